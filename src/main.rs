@@ -1,0 +1,4 @@
+//! The `prism` command line.
+fn main() {
+    println!("prism");
+}
