@@ -1,0 +1,2 @@
+//! Placeholder replaced by the pipeline benches.
+fn main() {}
