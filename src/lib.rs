@@ -1,5 +1,49 @@
 //! # prism: the OpenGL pipeline on the CPU
 //!
-//! (The stage diagram and module map are filled in as the stages land.)
+//! A reference rasterizer: it draws triangles the way a conforming GL implementation does, and
+//! every stage is a small module named after the GL stage it implements, in pipeline order:
+//!
+//! ```text
+//!  vertices, indices
+//!        │
+//!  vertex.rs        vertex shading: the vertex closure, once per vertex        (GL 4.6 §11.1)
+//!  assembly.rs      primitive assembly: indices → triangles                    (§10.1)
+//!  clip.rs          clipping in homogeneous space: near, far, w > 0, guard band (§13.7)
+//!  setup.rs         divide, viewport, 8-bit sub-pixel snap, exact edges, cull  (§13.8, §14.6)
+//!  raster.rs        binning into 64×64 tiles, covered spans per row            (§14.6)
+//!  interpolate.rs   perspective-correct varyings                               (§14.6.1)
+//!  fragment.rs      fragment shading: the fragment closure                     (§15)
+//!  depth.rs         depth test                                                 (§17.3.4)
+//!  blend.rs         blending                                                   (§17.3.6)
+//!  framebuffer.rs   colour / depth / coverage storage, unorm conversion, PNG   (§9, §17.4)
+//!        │
+//!  image
+//! ```
+//!
+//! [`pipeline`] runs the stages in order (in parallel, deterministically); [`state`] holds the
+//! fixed-function state; [`stats`] and [`trace`] report what each stage did, per draw and per
+//! pixel. The pipeline knows nothing about optics: shaders live in the `prism-shaders` crate.
 
 #![warn(missing_docs)]
+
+pub mod assembly;
+pub mod blend;
+pub mod clip;
+pub mod depth;
+pub mod fragment;
+pub mod framebuffer;
+pub mod interpolate;
+pub mod output;
+pub mod pipeline;
+pub mod raster;
+pub mod setup;
+pub mod state;
+pub mod stats;
+pub mod trace;
+pub mod vertex;
+
+pub use fragment::{FragmentIn, FragmentOutput, WithDepth};
+pub use framebuffer::{ColorFormat, Framebuffer};
+pub use interpolate::Varyings;
+pub use pipeline::{DrawError, DrawReport, Pipeline};
+pub use state::State;

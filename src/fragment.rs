@@ -1,0 +1,79 @@
+//! Fragment shading (GL 4.6 §15): the fragment closure runs once per covered pixel that survives
+//! the early depth test.
+//!
+//! Input: the fragment's built-ins ([`FragmentIn`]: `gl_FragCoord`, `gl_FrontFacing`) and its
+//! interpolated varyings. Output: a colour, a colour and a depth (`gl_FragDepth`), or a discard,
+//! through [`FragmentOutput`]. What a closure returns also tells the pipeline, at compile time,
+//! whether the early depth test is allowed: it is unless the shader writes depth.
+
+use glam::{Vec2, Vec4};
+
+/// The built-in inputs of a fragment.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FragmentIn {
+    /// `gl_FragCoord`: window `x, y` of the pixel centre, window depth `z`, and `1/w`.
+    pub frag_coord: Vec4,
+    /// `gl_FrontFacing`.
+    pub front_facing: bool,
+}
+
+impl FragmentIn {
+    /// The pixel centre in window coordinates.
+    pub fn xy(&self) -> Vec2 {
+        self.frag_coord.truncate().truncate()
+    }
+}
+
+/// A colour with a shader-written depth (`gl_FragDepth`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WithDepth {
+    /// `gl_FragColor`.
+    pub color: Vec4,
+    /// `gl_FragDepth`, clamped to the depth range's [0, 1] as GL does.
+    pub depth: f32,
+}
+
+/// What a fragment closure may return.
+///
+/// - `Vec4`: a colour.
+/// - `Option<Vec4>`: `None` is `discard`.
+/// - `WithDepth`, `Option<WithDepth>`: a colour and `gl_FragDepth` (disables early depth tests).
+pub trait FragmentOutput {
+    /// Whether the shader writes depth; if it does, the depth test must wait for it.
+    const WRITES_DEPTH: bool;
+    /// The colour and, when written, the depth; `None` for a discarded fragment.
+    fn resolve(self) -> Option<(Vec4, Option<f32>)>;
+}
+
+impl FragmentOutput for Vec4 {
+    const WRITES_DEPTH: bool = false;
+    #[inline(always)]
+    fn resolve(self) -> Option<(Vec4, Option<f32>)> {
+        Some((self, None))
+    }
+}
+
+impl FragmentOutput for Option<Vec4> {
+    const WRITES_DEPTH: bool = false;
+    #[inline(always)]
+    fn resolve(self) -> Option<(Vec4, Option<f32>)> {
+        self.map(|c| (c, None))
+    }
+}
+
+impl FragmentOutput for WithDepth {
+    const WRITES_DEPTH: bool = true;
+    #[inline(always)]
+    fn resolve(self) -> Option<(Vec4, Option<f32>)> {
+        let d = if self.depth.is_nan() { 0.0 } else { self.depth.clamp(0.0, 1.0) };
+        Some((self.color, Some(d)))
+    }
+}
+
+impl FragmentOutput for Option<WithDepth> {
+    const WRITES_DEPTH: bool = true;
+    #[inline(always)]
+    fn resolve(self) -> Option<(Vec4, Option<f32>)> {
+        self.and_then(WithDepth::resolve)
+    }
+}

@@ -1,0 +1,267 @@
+//! The framebuffer (GL 4.6 §9, §17.4): colour, depth and coverage, and reading them back.
+//!
+//! Storage is tiled: tile after tile (see [`crate::raster::TILE`]), each tile row-major, rows
+//! bottom-up as in GL's window coordinates. Tiles are contiguous, so the parallel stages hand each
+//! thread its own tiles as plain disjoint slices, and a tile's pixels share cache lines.
+//! Read-back converts to an image with the top row first, the one place where rows are flipped.
+//!
+//! Colour is stored as f32. With [`ColorFormat::Rgba8Unorm`] (GL's default framebuffer, and what
+//! the wgpu backend renders into), every write is clamped and quantized to the nearest multiple
+//! of 1/255, as a unorm framebuffer stores it, so blending reads back the stored 8-bit value.
+
+use std::path::Path;
+
+use glam::Vec4;
+
+use crate::raster::{TILE, TileGrid};
+
+/// How colour is stored.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ColorFormat {
+    /// 8 bits per channel, unsigned normalized: clamped to [0, 1] and quantized on every write.
+    #[default]
+    Rgba8Unorm,
+    /// 32-bit float per channel, unclamped.
+    Rgba32Float,
+}
+
+/// The largest framebuffer side prism accepts.
+pub const MAX_SIDE: u32 = 16384;
+
+/// A framebuffer size prism refuses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BadSize {
+    /// Requested width.
+    pub width: u32,
+    /// Requested height.
+    pub height: u32,
+}
+
+impl std::fmt::Display for BadSize {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "framebuffer size {}x{} is not allowed: each side must be 1 to {MAX_SIDE}", self.width, self.height)
+    }
+}
+
+impl std::error::Error for BadSize {}
+
+/// GL's float-to-unorm conversion (GL 4.6 §2.3.5.2): `round(clamp(c, 0, 1) · 255)`; NaN → 0.
+#[inline(always)]
+pub fn to_unorm8(c: f32) -> u8 {
+    // `max` first: f32::max returns the non-NaN operand, so NaN becomes 0.
+    (c.max(0.0).min(1.0) * 255.0 + 0.5) as u8
+}
+
+/// Quantizes a colour as an RGBA8 unorm framebuffer stores it.
+#[inline(always)]
+pub fn quantize_unorm8(c: Vec4) -> Vec4 {
+    let q = (c.max(Vec4::ZERO).min(Vec4::ONE) * 255.0 + 0.5).floor();
+    // NaN survives max/min on some paths: map it to 0 explicitly.
+    let q = Vec4::select(q.is_nan_mask(), Vec4::ZERO, q);
+    q * (1.0 / 255.0)
+}
+
+/// Colour, depth and (optionally) coverage buffers of one image.
+#[derive(Clone, Debug)]
+pub struct Framebuffer {
+    width: u32,
+    height: u32,
+    grid: TileGrid,
+    format: ColorFormat,
+    color: Vec<Vec4>,
+    depth: Vec<f32>,
+    coverage: Option<Vec<u32>>,
+}
+
+/// The mutable buffers of one tile, handed to one thread.
+pub struct TileMut<'a> {
+    /// Tile index.
+    pub index: usize,
+    /// Colour, `TILE·TILE`, row-major, bottom row first.
+    pub color: &'a mut [Vec4],
+    /// Depth, same layout.
+    pub depth: &'a mut [f32],
+    /// Coverage (`object_id + 1` of the last fragment written), when the framebuffer keeps it.
+    pub coverage: Option<&'a mut [u32]>,
+}
+
+impl Framebuffer {
+    /// A `width`×`height` framebuffer, colour cleared to transparent black and depth to 1.0.
+    pub fn new(width: u32, height: u32, format: ColorFormat) -> Result<Self, BadSize> {
+        if width == 0 || height == 0 || width > MAX_SIDE || height > MAX_SIDE {
+            return Err(BadSize { width, height });
+        }
+        let grid = TileGrid::new(width, height);
+        let n = grid.len() * TILE * TILE;
+        Ok(Framebuffer { width, height, grid, format, color: vec![Vec4::ZERO; n], depth: vec![1.0; n], coverage: None })
+    }
+
+    /// Also keep a coverage buffer: which draw (its `object_id + 1`) wrote each pixel last.
+    pub fn with_coverage(mut self) -> Self {
+        self.coverage = Some(vec![0; self.color.len()]);
+        self
+    }
+
+    /// Width in pixels.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Height in pixels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// The colour format.
+    pub fn format(&self) -> ColorFormat {
+        self.format
+    }
+
+    /// The tile grid.
+    pub fn grid(&self) -> TileGrid {
+        self.grid
+    }
+
+    /// `glClearColor` + `glClear(GL_COLOR_BUFFER_BIT)`, with the format's conversion.
+    pub fn clear_color(&mut self, c: Vec4) {
+        let c = match self.format {
+            ColorFormat::Rgba8Unorm => quantize_unorm8(c),
+            ColorFormat::Rgba32Float => c,
+        };
+        self.color.fill(c);
+        if let Some(cov) = &mut self.coverage {
+            cov.fill(0);
+        }
+    }
+
+    /// `glClearDepth` + `glClear(GL_DEPTH_BUFFER_BIT)`; the value is clamped to [0, 1] as in GL.
+    pub fn clear_depth(&mut self, d: f32) {
+        self.depth.fill(if d.is_nan() { 0.0 } else { d.clamp(0.0, 1.0) });
+    }
+
+    /// Index of window pixel `(x, y)` (origin lower left) in the tiled storage.
+    #[inline(always)]
+    fn offset(&self, x: u32, y: u32) -> usize {
+        let (x, y) = (x as usize, y as usize);
+        let tile = (y / TILE) * self.grid.cols + x / TILE;
+        tile * TILE * TILE + (y % TILE) * TILE + x % TILE
+    }
+
+    /// Colour at window pixel `(x, y)`, origin lower left.
+    pub fn color_at(&self, x: u32, y: u32) -> Vec4 {
+        self.color[self.offset(x, y)]
+    }
+
+    /// Depth at window pixel `(x, y)`, origin lower left.
+    pub fn depth_at(&self, x: u32, y: u32) -> f32 {
+        self.depth[self.offset(x, y)]
+    }
+
+    /// Coverage at window pixel `(x, y)`: 0 for none, else `object_id + 1`.
+    pub fn coverage_at(&self, x: u32, y: u32) -> Option<u32> {
+        self.coverage.as_ref().map(|c| c[self.offset(x, y)])
+    }
+
+    /// The format's write conversion, applied by the per-fragment stage.
+    #[inline(always)]
+    pub fn convert(format: ColorFormat, c: Vec4) -> Vec4 {
+        match format {
+            ColorFormat::Rgba8Unorm => quantize_unorm8(c),
+            ColorFormat::Rgba32Float => c,
+        }
+    }
+
+    /// The buffers split into tiles, for parallel drawing.
+    pub fn tiles_mut(&mut self) -> Vec<TileMut<'_>> {
+        let n = TILE * TILE;
+        let colors = self.color.chunks_mut(n);
+        let depths = self.depth.chunks_mut(n);
+        let mut coverage: Box<dyn Iterator<Item = Option<&mut [u32]>>> = match &mut self.coverage {
+            Some(c) => Box::new(c.chunks_mut(n).map(Some)),
+            None => Box::new(std::iter::repeat_with(|| None)),
+        };
+        colors
+            .zip(depths)
+            .enumerate()
+            .map(|(index, (color, depth))| TileMut { index, color, depth, coverage: coverage.next().flatten() })
+            .collect()
+    }
+
+    /// Colour as 8-bit RGBA, top row first (GL's conversion, then the one row flip).
+    pub fn to_rgba8(&self) -> Vec<u8> {
+        let mut out = Vec::with_capacity(self.width as usize * self.height as usize * 4);
+        for y in (0..self.height).rev() {
+            for x in 0..self.width {
+                let c = self.color_at(x, y);
+                out.extend_from_slice(&[to_unorm8(c.x), to_unorm8(c.y), to_unorm8(c.z), to_unorm8(c.w)]);
+            }
+        }
+        out
+    }
+
+    /// Colour as f32 RGBA, top row first.
+    pub fn to_rgba32f(&self) -> Vec<f32> {
+        let mut out = Vec::with_capacity(self.width as usize * self.height as usize * 4);
+        for y in (0..self.height).rev() {
+            for x in 0..self.width {
+                out.extend_from_slice(&self.color_at(x, y).to_array());
+            }
+        }
+        out
+    }
+
+    /// Coverage, top row first, when kept.
+    pub fn coverage_top_down(&self) -> Option<Vec<u32>> {
+        self.coverage.as_ref()?;
+        Some((0..self.height).rev().flat_map(|y| (0..self.width).map(move |x| (x, y))).map(|(x, y)| self.coverage_at(x, y).unwrap_or(0)).collect())
+    }
+
+    /// The colour as an `image` RGBA8 buffer, top row first.
+    pub fn to_image(&self) -> image::RgbaImage {
+        image::RgbaImage::from_raw(self.width, self.height, self.to_rgba8()).expect("buffer has width·height·4 bytes")
+    }
+
+    /// Writes the colour as a PNG, atomically: a temporary file beside `path`, then a rename, so
+    /// a failed write never leaves a truncated image.
+    pub fn write_png(&self, path: &Path) -> Result<(), image::ImageError> {
+        crate::output::write_atomically(path, |tmp| self.to_image().save_with_format(tmp, image::ImageFormat::Png))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unorm_conversion_rounds_and_clamps() {
+        assert_eq!(to_unorm8(0.0), 0);
+        assert_eq!(to_unorm8(1.0), 255);
+        assert_eq!(to_unorm8(0.5), 128); // 127.5 rounds up
+        assert_eq!(to_unorm8(-3.0), 0);
+        assert_eq!(to_unorm8(7.0), 255);
+        assert_eq!(to_unorm8(f32::NAN), 0);
+        assert_eq!(to_unorm8(f32::INFINITY), 255);
+        let q = quantize_unorm8(Vec4::new(0.5, f32::NAN, 2.0, -1.0));
+        assert_eq!(q, Vec4::new(128.0 / 255.0, 0.0, 1.0, 0.0));
+        for i in 0..=255u8 {
+            assert_eq!(to_unorm8(quantize_unorm8(Vec4::splat(i as f32 / 255.0)).x), i);
+        }
+    }
+
+    #[test]
+    fn readback_flips_rows_once() {
+        let mut fb = Framebuffer::new(70, 3, ColorFormat::Rgba32Float).unwrap();
+        let i = fb.offset(69, 0);
+        fb.color[i] = Vec4::new(1.0, 0.0, 0.0, 1.0); // bottom-right in GL
+        let img = fb.to_rgba8();
+        let last_row = 2 * 70 * 4;
+        assert_eq!(&img[last_row + 69 * 4..last_row + 70 * 4], &[255, 0, 0, 255]);
+    }
+
+    #[test]
+    fn sizes_are_checked() {
+        assert!(Framebuffer::new(0, 5, ColorFormat::default()).is_err());
+        assert!(Framebuffer::new(MAX_SIDE + 1, 5, ColorFormat::default()).is_err());
+        assert!(Framebuffer::new(MAX_SIDE, 1, ColorFormat::default()).is_ok());
+    }
+}

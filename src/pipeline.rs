@@ -1,0 +1,491 @@
+//! The draw call: runs the stages in order and connects them.
+//!
+//! ```text
+//! vertices ─ vertex ─ assembly ─ clip ─ setup ─ raster (bin, spans) ─┐
+//!                                                                    │ per tile, in parallel
+//!            framebuffer ◄─ blend ◄─ depth ◄─ fragment ◄─ interpolate ┘
+//! ```
+//!
+//! Vertex shading and setup run in parallel over chunks of vertices and triangles, keeping API
+//! order; binning is sequential; tiles are then drawn in parallel, each tile's triangles in API
+//! order, so the image is bit-identical for any number of threads and equal to drawing the
+//! triangles one at a time.
+//!
+//! What a draw does not need it does not pay for, decided at compile time: the span loop is
+//! instantiated per depth mode (`DEPTH`, `EARLY_Z`); `()` varyings interpolate nothing; a
+//! shader that does not read `gl_FragCoord.w` lets the compiler drop its division.
+
+use std::fmt;
+use std::time::Instant;
+
+use glam::Vec4;
+use rayon::prelude::*;
+
+use crate::assembly::{IndexOutOfRange, assemble_triangles};
+use crate::blend::blend;
+use crate::clip::{ClipResult, ClipVolume, clip_triangle};
+use crate::depth::{clamp_to_range, test_and_write};
+use crate::fragment::{FragmentIn, FragmentOutput};
+use crate::framebuffer::{ColorFormat, Framebuffer, TileMut};
+use crate::interpolate::{Barycentrics, Varyings, interpolate, perspective_weights};
+use crate::raster::{TILE, TileGrid, bin, spans};
+use crate::setup::{GUARD_BAND_PIXELS, Rejected, SetupParams, SetupTriangle, WindowTransform, setup_triangle};
+use crate::state::{ClipDepth, CullMode, State};
+use crate::stats::{DrawStats, StageTimes};
+use crate::trace::{DepthOutcome, FragmentRecord, PixelTrace};
+use crate::vertex::{ShadedVertex, shade_vertices};
+
+/// Why a draw was refused. Nothing is drawn when a draw returns an error.
+#[derive(Clone, Debug, PartialEq)]
+pub enum DrawError {
+    /// An index names no vertex.
+    Index(IndexOutOfRange),
+    /// A state value is out of its allowed range.
+    State(String),
+}
+
+impl fmt::Display for DrawError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            DrawError::Index(e) => e.fmt(f),
+            DrawError::State(s) => write!(f, "invalid draw state: {s}"),
+        }
+    }
+}
+
+impl std::error::Error for DrawError {}
+
+/// What a draw reports.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct DrawReport {
+    /// Counts per stage.
+    pub stats: DrawStats,
+    /// Time per stage.
+    pub times: StageTimes,
+}
+
+/// The CPU pipeline: where draws run (a thread pool of its own, or rayon's global one).
+#[derive(Debug, Default)]
+pub struct Pipeline {
+    pool: Option<rayon::ThreadPool>,
+}
+
+/// Triangles per parallel setup job.
+const SETUP_CHUNK: usize = 512;
+
+impl Pipeline {
+    /// A pipeline on rayon's global thread pool.
+    pub fn new() -> Self {
+        Pipeline { pool: None }
+    }
+
+    /// A pipeline on its own pool of `threads` threads (the image is the same for any count).
+    pub fn with_threads(threads: usize) -> Result<Self, rayon::ThreadPoolBuildError> {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.max(1)).build()?;
+        Ok(Pipeline { pool: Some(pool) })
+    }
+
+    fn run<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
+        match &self.pool {
+            Some(pool) => pool.install(f),
+            None => f(),
+        }
+    }
+
+    /// Draws an indexed triangle list (`glDrawElements(GL_TRIANGLES, …)`).
+    ///
+    /// `vertex` maps each vertex to `gl_Position` and its varyings; `fragment` maps the
+    /// interpolated varyings to a colour (or a discard, or a colour and a depth).
+    pub fn draw<A, V, O, VS, FS>(
+        &self,
+        fb: &mut Framebuffer,
+        state: &State,
+        vertices: &[A],
+        indices: &[u32],
+        vertex: VS,
+        fragment: FS,
+    ) -> Result<DrawReport, DrawError>
+    where
+        A: Sync,
+        V: Varyings,
+        O: FragmentOutput,
+        VS: Fn(&A) -> (Vec4, V) + Sync,
+        FS: Fn(&FragmentIn, &V) -> O + Sync,
+    {
+        self.run(|| draw_impl(fb, state, vertices, indices, &vertex, &fragment, None)).map(|(r, _)| r)
+    }
+
+    /// [`Pipeline::draw`], also recording every fragment at window pixel `(x, y)` (origin lower
+    /// left): covering triangle, barycentrics, depth test, varyings, colours.
+    #[allow(clippy::too_many_arguments)]
+    pub fn draw_traced<A, V, O, VS, FS>(
+        &self,
+        fb: &mut Framebuffer,
+        state: &State,
+        vertices: &[A],
+        indices: &[u32],
+        vertex: VS,
+        fragment: FS,
+        pixel: (u32, u32),
+    ) -> Result<(DrawReport, PixelTrace<V>), DrawError>
+    where
+        A: Sync,
+        V: Varyings,
+        O: FragmentOutput,
+        VS: Fn(&A) -> (Vec4, V) + Sync,
+        FS: Fn(&FragmentIn, &V) -> O + Sync,
+    {
+        let (report, trace) = self.run(|| draw_impl(fb, state, vertices, indices, &vertex, &fragment, Some(pixel)))?;
+        Ok((report, trace.unwrap_or(PixelTrace { x: pixel.0, y: pixel.1, fragments: Vec::new() })))
+    }
+}
+
+/// Checks the state and derives the per-draw constants of clipping and setup.
+fn prepare(fb: &Framebuffer, state: &State) -> Result<(ClipVolume, SetupParams, (f32, f32)), DrawError> {
+    let vp = state.viewport.unwrap_or(crate::state::Viewport::full(fb.width(), fb.height()));
+    let limit = crate::framebuffer::MAX_SIDE as i32 * 4;
+    if vp.width == 0 || vp.height == 0 || vp.width > crate::framebuffer::MAX_SIDE || vp.height > crate::framebuffer::MAX_SIDE {
+        return Err(DrawError::State(format!("viewport size {}x{} must be 1 to {} per side", vp.width, vp.height, crate::framebuffer::MAX_SIDE)));
+    }
+    if vp.x.abs() > limit || vp.y.abs() > limit {
+        return Err(DrawError::State(format!("viewport origin ({}, {}) is beyond ±{limit}", vp.x, vp.y)));
+    }
+    let (n, f) = state.depth_range;
+    if !(n.is_finite() && f.is_finite()) {
+        return Err(DrawError::State(format!("depth range ({n}, {f}) is not finite")));
+    }
+    // glDepthRange clamps both values to [0, 1].
+    let (n, f) = (n.clamp(0.0, 1.0) as f64, f.clamp(0.0, 1.0) as f64);
+    let (depth_scale, depth_offset) = match state.clip_depth {
+        ClipDepth::NegativeOneToOne => ((f - n) / 2.0, (n + f) / 2.0),
+        ClipDepth::ZeroToOne => (f - n, n),
+    };
+    let half = (vp.width as f64 / 2.0, vp.height as f64 / 2.0);
+    let window = WindowTransform {
+        half_size: half,
+        centre: (vp.x as f64 + half.0, vp.y as f64 + half.1),
+        depth_scale,
+        depth_offset,
+    };
+    // The guard band: ±GUARD_BAND_PIXELS/2 around the viewport centre, in units of w.
+    let volume = ClipVolume {
+        depth: state.clip_depth,
+        guard_x: GUARD_BAND_PIXELS / 2.0 / half.0 as f32,
+        guard_y: GUARD_BAND_PIXELS / 2.0 / half.1 as f32,
+    };
+    // Pixels that can be written: viewport ∩ framebuffer ∩ scissor.
+    let mut rect = [vp.x.max(0), vp.y.max(0), (vp.x + vp.width as i32).min(fb.width() as i32), (vp.y + vp.height as i32).min(fb.height() as i32)];
+    if let Some(s) = state.scissor {
+        rect = [rect[0].max(s.x), rect[1].max(s.y), rect[2].min(s.x.saturating_add(s.width as i32)), rect[3].min(s.y.saturating_add(s.height as i32))];
+    }
+    let params = SetupParams {
+        window,
+        fill_rule: state.fill_rule,
+        front_face: state.front_face,
+        cull_front: state.cull == CullMode::Front,
+        cull_back: state.cull == CullMode::Back,
+        scissor: rect,
+    };
+    Ok((volume, params, (n.min(f) as f32, n.max(f) as f32)))
+}
+
+type Traced<V> = Option<PixelTrace<V>>;
+
+fn draw_impl<A, V, O, VS, FS>(
+    fb: &mut Framebuffer,
+    state: &State,
+    vertices: &[A],
+    indices: &[u32],
+    vertex: &VS,
+    fragment: &FS,
+    trace: Option<(u32, u32)>,
+) -> Result<(DrawReport, Traced<V>), DrawError>
+where
+    A: Sync,
+    V: Varyings,
+    O: FragmentOutput,
+    VS: Fn(&A) -> (Vec4, V) + Sync,
+    FS: Fn(&FragmentIn, &V) -> O + Sync,
+{
+    let (volume, params, depth_bounds) = prepare(fb, state)?;
+    let (triangles, leftover) = assemble_triangles(indices, vertices.len()).map_err(DrawError::Index)?;
+    let mut report = DrawReport::default();
+    report.stats.triangles_in = triangles.len() as u64;
+    report.stats.indices_ignored = leftover as u64;
+    if triangles.is_empty() {
+        return Ok((report, None));
+    }
+
+    let t0 = Instant::now();
+    let shaded = shade_vertices(vertices, vertex);
+    report.stats.vertices_shaded = shaded.len() as u64;
+    let t1 = Instant::now();
+
+    let chunks: Vec<(Vec<SetupTriangle<V>>, DrawStats)> = triangles
+        .par_chunks(SETUP_CHUNK)
+        .enumerate()
+        .map(|(c, chunk)| setup_chunk(&shaded, chunk, (c * SETUP_CHUNK) as u32, &volume, &params))
+        .collect();
+    let mut setup = Vec::with_capacity(chunks.iter().map(|c| c.0.len()).sum());
+    for (tris, stats) in chunks {
+        setup.extend(tris);
+        report.stats += stats;
+    }
+    let t2 = Instant::now();
+
+    let grid = fb.grid();
+    let mut bins = Vec::new();
+    bin(&grid, &setup, &mut bins);
+    let t3 = Instant::now();
+
+    let ctx = TileContext { state, format: fb.format(), grid, trace, depth_bounds };
+    let results: Vec<(DrawStats, Traced<V>)> = fb
+        .tiles_mut()
+        .into_par_iter()
+        .filter(|tile| !bins[tile.index].is_empty())
+        .map(|mut tile| {
+            let list = &bins[tile.index];
+            draw_tile(&ctx, &mut tile, list, &setup, fragment)
+        })
+        .collect();
+    let mut traced = trace.map(|(x, y)| PixelTrace { x, y, fragments: Vec::new() });
+    for (stats, t) in results {
+        report.stats += stats;
+        if t.is_some() {
+            traced = t;
+        }
+    }
+    let t4 = Instant::now();
+    report.times = StageTimes { vertex: t1 - t0, setup: t2 - t1, binning: t3 - t2, raster: t4 - t3 };
+    Ok((report, traced))
+}
+
+/// Clips and sets up one chunk of triangles, in order.
+fn setup_chunk<V: Varyings>(
+    shaded: &[ShadedVertex<V>],
+    chunk: &[[u32; 3]],
+    first_primitive: u32,
+    volume: &ClipVolume,
+    params: &SetupParams,
+) -> (Vec<SetupTriangle<V>>, DrawStats) {
+    let mut out = Vec::with_capacity(chunk.len());
+    let mut stats = DrawStats::default();
+    let (mut poly, mut scratch) = (Vec::new(), Vec::new());
+    let mut emit = |a: &ShadedVertex<V>, b: &ShadedVertex<V>, c: &ShadedVertex<V>, primitive: u32, stats: &mut DrawStats| {
+        match setup_triangle([a.clip, b.clip, c.clip], [a.varyings, b.varyings, c.varyings], primitive, params) {
+            Ok(t) => {
+                stats.triangles_rasterized += 1;
+                out.push(t);
+            }
+            Err(Rejected::ZeroArea) => stats.triangles_zero_area += 1,
+            Err(Rejected::Culled) => stats.triangles_culled += 1,
+            Err(Rejected::NoPixels) => stats.triangles_no_pixels += 1,
+        }
+    };
+    for (k, idx) in chunk.iter().enumerate() {
+        let primitive = first_primitive + k as u32;
+        let v = idx.map(|i| &shaded[i as usize]);
+        // NaN and infinite positions have no defined place on screen: the triangle is dropped.
+        if v.iter().any(|v| !v.clip.is_finite()) {
+            stats.triangles_nonfinite += 1;
+            continue;
+        }
+        let codes = v.map(|v| volume.outcode(v.clip));
+        match clip_triangle(volume, v, codes, &mut poly, &mut scratch) {
+            ClipResult::Inside => emit(v[0], v[1], v[2], primitive, &mut stats),
+            ClipResult::Outside => stats.triangles_outside += 1,
+            ClipResult::Clipped => {
+                stats.triangles_clipped += 1;
+                // The clipped polygon is convex: fan it from its first vertex.
+                for i in 1..poly.len().saturating_sub(1) {
+                    stats.clip_pieces += 1;
+                    emit(&poly[0], &poly[i], &poly[i + 1], primitive, &mut stats);
+                }
+            }
+        }
+    }
+    (out, stats)
+}
+
+/// What every tile of a draw shares.
+struct TileContext<'a> {
+    state: &'a State,
+    format: ColorFormat,
+    grid: TileGrid,
+    trace: Option<(u32, u32)>,
+    depth_bounds: (f32, f32),
+}
+
+/// Draws the triangles binned to one tile, in API order.
+fn draw_tile<V, O, FS>(
+    ctx: &TileContext<'_>,
+    tile: &mut TileMut<'_>,
+    list: &[u32],
+    setup: &[SetupTriangle<V>],
+    fragment: &FS,
+) -> (DrawStats, Traced<V>)
+where
+    V: Varyings,
+    O: FragmentOutput,
+    FS: Fn(&FragmentIn, &V) -> O + Sync,
+{
+    // The depth mode is fixed per draw: pick the span loop compiled for it.
+    let early = ctx.state.early_z && !O::WRITES_DEPTH;
+    match (ctx.state.depth.test, early) {
+        (false, _) => draw_tile_as::<V, O, FS, false, false>(ctx, tile, list, setup, fragment),
+        (true, true) => draw_tile_as::<V, O, FS, true, true>(ctx, tile, list, setup, fragment),
+        (true, false) => draw_tile_as::<V, O, FS, true, false>(ctx, tile, list, setup, fragment),
+    }
+}
+
+fn draw_tile_as<V, O, FS, const DEPTH: bool, const EARLY_Z: bool>(
+    ctx: &TileContext<'_>,
+    tile: &mut TileMut<'_>,
+    list: &[u32],
+    setup: &[SetupTriangle<V>],
+    fragment: &FS,
+) -> (DrawStats, Traced<V>)
+where
+    V: Varyings,
+    O: FragmentOutput,
+    FS: Fn(&FragmentIn, &V) -> O + Sync,
+{
+    let rect = ctx.grid.rect(tile.index);
+    let traced_pixel = ctx.trace.map(|(x, y)| (x as i32, y as i32)).filter(|&(x, y)| x >= rect[0] && x < rect[2] && y >= rect[1] && y < rect[3]);
+    let mut records = Vec::new();
+    let mut stats = DrawStats::default();
+    for &t in list {
+        let tri = &setup[t as usize];
+        spans(tri, rect, |y, x0, x1| {
+            stats.fragments_covered += (x1 - x0) as u64;
+            let mut span = Span { ctx, tri, rect, y, stats: &mut stats };
+            match traced_pixel {
+                // Split the traced pixel out so the untraced loop stays the fast one.
+                Some((tx, ty)) if ty == y && (x0..x1).contains(&tx) => {
+                    span.shade::<O, FS, DEPTH, EARLY_Z, false>(tile, x0, tx, fragment, &mut records);
+                    span.shade::<O, FS, DEPTH, EARLY_Z, true>(tile, tx, tx + 1, fragment, &mut records);
+                    span.shade::<O, FS, DEPTH, EARLY_Z, false>(tile, tx + 1, x1, fragment, &mut records);
+                }
+                _ => span.shade::<O, FS, DEPTH, EARLY_Z, false>(tile, x0, x1, fragment, &mut records),
+            }
+        });
+    }
+    let trace = traced_pixel.map(|(x, y)| PixelTrace { x: x as u32, y: y as u32, fragments: records });
+    (stats, trace)
+}
+
+/// One covered span of one triangle in one tile row.
+struct Span<'a, 'c, V> {
+    ctx: &'a TileContext<'c>,
+    tri: &'a SetupTriangle<V>,
+    rect: [i32; 4],
+    y: i32,
+    stats: &'a mut DrawStats,
+}
+
+impl<V: Varyings> Span<'_, '_, V> {
+    /// Interpolation, fragment shading, depth test and blending for pixels `[x0, x1)` of the row.
+    /// With `TRACE`, also records each fragment (used for the one traced pixel only).
+    #[inline(always)]
+    fn shade<O, FS, const DEPTH: bool, const EARLY_Z: bool, const TRACE: bool>(
+        &mut self,
+        tile: &mut TileMut<'_>,
+        x0: i32,
+        x1: i32,
+        fragment: &FS,
+        records: &mut Vec<FragmentRecord<V>>,
+    ) where
+        O: FragmentOutput,
+        FS: Fn(&FragmentIn, &V) -> O + Sync,
+    {
+        let (tri, ctx) = (self.tri, self.ctx);
+        let depth = ctx.state.depth;
+        let (lo, hi) = ctx.depth_bounds;
+        // Planes are relative to the triangle's origin pixel; evaluate the row part once.
+        let j = (self.y - tri.bbox[1]) as f32;
+        let z_row = tri.z.c + tri.z.dy * j;
+        let q_row = tri.q.map(|q| q.c + q.dy * j);
+        let row = (self.y - self.rect[1]) as usize * TILE;
+        let fy = self.y as f32 + 0.5;
+        for x in x0..x1 {
+            let i = (x - tri.bbox[0]) as f32;
+            let idx = row + (x - self.rect[0]) as usize;
+            // Window depth: linear in window space.
+            let z = clamp_to_range(tri.z.dx * i + z_row, lo, hi);
+            let stored = if DEPTH { tile.depth[idx] } else { 1.0 };
+            // Varyings: perspective-correct weights from the λ/w planes.
+            let q = [tri.q[0].dx * i + q_row[0], tri.q[1].dx * i + q_row[1], tri.q[2].dx * i + q_row[2]];
+            let mut record = TRACE.then(|| FragmentRecord {
+                primitive: tri.primitive,
+                front_facing: tri.front_facing,
+                barycentrics: window_barycentrics(q, tri),
+                vertex_varyings: tri.varyings,
+                varyings: interpolate(&tri.varyings, perspective_weights(q[0], q[1], q[2])),
+                depth: z,
+                stored_depth: stored,
+                depth_test: if DEPTH { DepthOutcome::Passed } else { DepthOutcome::Disabled },
+                shader_output: None,
+                written: None,
+            });
+            if DEPTH && EARLY_Z && !depth.func.passes(z, stored) {
+                self.stats.fragments_depth_failed += 1;
+                if let Some(mut r) = record {
+                    r.depth_test = DepthOutcome::Failed;
+                    records.push(r);
+                }
+                continue;
+            }
+            let varyings = interpolate(&tri.varyings, perspective_weights(q[0], q[1], q[2]));
+            let input = FragmentIn { frag_coord: Vec4::new(x as f32 + 0.5, fy, z, q[0] + q[1] + q[2]), front_facing: tri.front_facing };
+            self.stats.fragments_shaded += 1;
+            let out = fragment(&input, &varyings).resolve();
+            if let Some(r) = &mut record {
+                r.shader_output = out.map(|o| o.0);
+            }
+            let Some((color, frag_depth)) = out else {
+                self.stats.fragments_discarded += 1;
+                records.extend(record);
+                continue;
+            };
+            if DEPTH {
+                if EARLY_Z {
+                    if depth.write {
+                        tile.depth[idx] = z;
+                    }
+                } else {
+                    let z = frag_depth.unwrap_or(z);
+                    if let Some(r) = &mut record {
+                        r.depth = z;
+                    }
+                    if !test_and_write(&depth, z, &mut tile.depth[idx]) {
+                        self.stats.fragments_depth_failed += 1;
+                        if let Some(mut r) = record {
+                            r.depth_test = DepthOutcome::Failed;
+                            records.push(r);
+                        }
+                        continue;
+                    }
+                }
+            }
+            let color = match &ctx.state.blend {
+                Some(b) => blend(b, color, tile.color[idx], ctx.format == ColorFormat::Rgba8Unorm),
+                None => color,
+            };
+            let color = Framebuffer::convert(ctx.format, color);
+            tile.color[idx] = color;
+            if let Some(cov) = &mut tile.coverage {
+                cov[idx] = ctx.state.object_id.wrapping_add(1);
+            }
+            self.stats.fragments_written += 1;
+            if let Some(mut r) = record {
+                r.written = Some(color);
+                records.push(r);
+            }
+        }
+    }
+}
+
+/// The window-space and perspective weights at a pixel from its `λk/wk` values.
+fn window_barycentrics<V>(q: [f32; 3], tri: &SetupTriangle<V>) -> Barycentrics {
+    Barycentrics { window: [q[0] * tri.w[0], q[1] * tri.w[1], q[2] * tri.w[2]], perspective: perspective_weights(q[0], q[1], q[2]) }
+}

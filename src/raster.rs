@@ -1,0 +1,183 @@
+//! Rasterization (GL 4.6 §14.6): which pixel centres a set-up triangle covers, tile by tile.
+//!
+//! Input: [`SetupTriangle`]s in API order. Output: for every screen tile, the list of triangles
+//! that may touch it ([`bin`]), and for a triangle inside a tile, its covered pixels row by row
+//! as spans ([`spans`]).
+//!
+//! A pixel is covered when its centre `(x+½, y+½)` satisfies all three edge functions, evaluated
+//! exactly in integers, so coverage is decided by the same rule everywhere and two triangles
+//! sharing an edge cover each centre on it exactly once. Per row the three inequalities are
+//! linear in `x`, so each bounds `x` from one side: the span is their intersection, found with
+//! one exact integer division per edge and row instead of a test per pixel.
+//!
+//! Tiles are the unit of parallel work: each tile is drawn by one thread, triangles in API order,
+//! so the image is the one a sequential renderer makes, for any number of threads.
+
+use crate::setup::{Edge, HALF, ONE, SetupTriangle};
+
+/// Tile side in pixels. 64×64 keeps a tile's colour (64 KiB as f32) and depth in L2.
+pub const TILE: usize = 64;
+
+/// The tiles of a framebuffer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TileGrid {
+    /// Tiles across.
+    pub cols: usize,
+    /// Tiles up.
+    pub rows: usize,
+}
+
+impl TileGrid {
+    /// The grid covering a `width`×`height` framebuffer.
+    pub fn new(width: u32, height: u32) -> Self {
+        TileGrid { cols: (width as usize).div_ceil(TILE), rows: (height as usize).div_ceil(TILE) }
+    }
+
+    /// Number of tiles.
+    pub fn len(&self) -> usize {
+        self.cols * self.rows
+    }
+
+    /// True when the framebuffer has no pixels.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The pixel rectangle `[x0, x1) × [y0, y1)` of tile `t` (not cut to the framebuffer).
+    pub fn rect(&self, t: usize) -> [i32; 4] {
+        let (tx, ty) = ((t % self.cols) as i32, (t / self.cols) as i32);
+        let s = TILE as i32;
+        [tx * s, ty * s, tx * s + s, ty * s + s]
+    }
+}
+
+/// Sorts triangles into the tiles their bounding boxes touch, keeping API order in each tile.
+/// `bins[t]` lists indices into `triangles`.
+pub fn bin<V>(grid: &TileGrid, triangles: &[SetupTriangle<V>], bins: &mut Vec<Vec<u32>>) {
+    bins.resize_with(grid.len(), Vec::new);
+    bins.iter_mut().for_each(Vec::clear);
+    let s = TILE as i32;
+    for (i, t) in triangles.iter().enumerate() {
+        let [x0, y0, x1, y1] = t.bbox;
+        for ty in (y0 / s)..=((y1 - 1) / s) {
+            for tx in (x0 / s)..=((x1 - 1) / s) {
+                bins[ty as usize * grid.cols + tx as usize].push(i as u32);
+            }
+        }
+    }
+}
+
+/// Calls `span(y, x0, x1)` for every row of `rect` the triangle covers, with `[x0, x1)` its
+/// covered pixels in that row, bottom row first.
+#[inline]
+pub fn spans<V>(tri: &SetupTriangle<V>, rect: [i32; 4], mut span: impl FnMut(i32, i32, i32)) {
+    let x_lo = tri.bbox[0].max(rect[0]);
+    let x_hi = tri.bbox[2].min(rect[2]);
+    let y_lo = tri.bbox[1].max(rect[1]);
+    let y_hi = tri.bbox[3].min(rect[3]);
+    if x_lo >= x_hi {
+        return;
+    }
+    for y in y_lo..y_hi {
+        let cy = y as i64 * ONE + HALF;
+        let (mut lo, mut hi) = (x_lo as i64, x_hi as i64);
+        for e in &tri.edges {
+            match bound(e, cy) {
+                Bound::AtLeast(x) => lo = lo.max(x),
+                Bound::AtMost(x) => hi = hi.min(x + 1),
+                Bound::All => {}
+                Bound::None => hi = lo,
+            }
+        }
+        if lo < hi {
+            span(y, lo as i32, hi as i32);
+        }
+    }
+}
+
+/// What one edge says about the pixels of a row.
+enum Bound {
+    /// Covered from this pixel on.
+    AtLeast(i64),
+    /// Covered up to and including this pixel.
+    AtMost(i64),
+    /// The whole row is on the inside.
+    All,
+    /// The whole row is on the outside.
+    None,
+}
+
+/// Solves `a·(ONE·x + HALF) + b·cy + c ≥ 0` for integer `x`.
+#[inline(always)]
+fn bound(e: &Edge, cy: i64) -> Bound {
+    let r = e.a * HALF + e.b * cy + e.c;
+    let s = e.a * ONE;
+    if s > 0 {
+        // x ≥ -r/s, rounded up.
+        Bound::AtLeast(-(r.div_euclid(s)))
+    } else if s < 0 {
+        // x ≤ r/|s|, rounded down.
+        Bound::AtMost(r.div_euclid(-s))
+    } else if r >= 0 {
+        Bound::All
+    } else {
+        Bound::None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::setup::{Plane, SetupTriangle};
+
+    fn tri(edges: [Edge; 3], bbox: [i32; 4]) -> SetupTriangle<()> {
+        SetupTriangle {
+            edges,
+            bbox,
+            z: Plane::default(),
+            q: [Plane::default(); 3],
+            w: [1.0; 3],
+            front_facing: true,
+            varyings: [(); 3],
+            primitive: 0,
+        }
+    }
+
+    #[test]
+    fn span_bounds_match_per_pixel_tests() {
+        // Random-ish edges; compare the span solution with testing every centre.
+        let edges = [
+            Edge { a: 37, b: -11, c: 1234 },
+            Edge { a: -53, b: 7, c: 90_000 },
+            Edge { a: 0, b: 29, c: -2000 },
+        ];
+        let t = tri(edges, [0, 0, 64, 64]);
+        let mut covered = vec![false; 64 * 64];
+        spans(&t, [0, 0, 64, 64], |y, x0, x1| {
+            for x in x0..x1 {
+                covered[y as usize * 64 + x as usize] = true;
+            }
+        });
+        for y in 0..64 {
+            for x in 0..64 {
+                let (cx, cy) = (x as i64 * ONE + HALF, y as i64 * ONE + HALF);
+                let inside = edges.iter().all(|e| e.at(cx, cy) >= 0);
+                assert_eq!(covered[y * 64 + x], inside, "pixel {x},{y}");
+            }
+        }
+    }
+
+    #[test]
+    fn bins_keep_api_order_and_cover_the_bbox() {
+        let grid = TileGrid::new(200, 100);
+        let e = [Edge { a: 0, b: 0, c: 0 }; 3];
+        let tris = vec![tri(e, [10, 10, 150, 20]), tri(e, [60, 0, 70, 100])];
+        let mut bins = Vec::new();
+        bin(&grid, &tris, &mut bins);
+        assert_eq!(bins[0], vec![0, 1]);
+        assert_eq!(bins[1], vec![0, 1]);
+        assert_eq!(bins[2], vec![0]);
+        assert_eq!(bins[grid.cols + 1], vec![1]);
+        assert!(bins[3].is_empty());
+    }
+}

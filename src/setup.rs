@@ -1,0 +1,285 @@
+//! Triangle setup (GL 4.6 §13.8, §14.6): from clip space to exact integer edge equations.
+//!
+//! Input: a clipped triangle's three clip-space positions, the viewport, depth range and fill
+//! rule. Output: a [`SetupTriangle`], or the reason it draws nothing.
+//!
+//! Steps, in the words of the spec:
+//! 1. perspective division: `(xd, yd, zd) = (x, y, z) / w`;
+//! 2. viewport transformation: `xw = (xd+1)·W/2 + x0`, `yw = (yd+1)·H/2 + y0`, and
+//!    `zw = (f-n)/2·zd + (n+f)/2` (GL) or `zw = n + (f-n)·zd` (Vulkan depth);
+//! 3. snapping `xw, yw` to [`SUBPIXEL_BITS`] fractional bits, as Mesa's drivers and the dEQP
+//!    reference rasterizer do;
+//! 4. the signed area from the snapped vertices, exactly, in integers: zero area draws nothing,
+//!    its sign decides facing (and culling);
+//! 5. three edge functions `E(X, Y) = a·X + b·Y + c`, exact in `i64`, oriented so that the
+//!    inside is `E ≥ 0`, with the fill rule folded into `c` as a bias of one unit;
+//! 6. the planes the per-pixel stages evaluate: window depth (linear in window space) and
+//!    `λi/wi` for perspective-correct interpolation (§14.6.1).
+//!
+//! The integer range: the clip stage keeps window coordinates within ±2^20 pixels, so snapped
+//! coordinates fit in 29 bits and every product and sum below fits in an `i64`.
+
+use crate::state::{FillRule, FrontFace};
+use glam::Vec4;
+
+/// Fractional bits of snapped window coordinates.
+pub const SUBPIXEL_BITS: u32 = 8;
+/// One pixel in snapped units.
+pub const ONE: i64 = 1 << SUBPIXEL_BITS;
+/// Half a pixel in snapped units: pixel centres sit at `ONE·i + HALF`.
+pub const HALF: i64 = ONE / 2;
+/// Window coordinates stay within this many pixels of the origin (see the clip stage).
+pub const GUARD_BAND_PIXELS: f32 = (1 << 20) as f32;
+
+/// The window-space transformation of one draw.
+#[derive(Clone, Copy, Debug)]
+pub struct WindowTransform {
+    /// `W/2`, `H/2`.
+    pub half_size: (f64, f64),
+    /// `x0 + W/2`, `y0 + H/2`.
+    pub centre: (f64, f64),
+    /// `zw = depth_scale·zd + depth_offset`.
+    pub depth_scale: f64,
+    /// See `depth_scale`.
+    pub depth_offset: f64,
+}
+
+/// An edge function `E(X, Y) = a·X + b·Y + c` over snapped coordinates, inside where `E ≥ 0`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Edge {
+    /// `∂E/∂X`.
+    pub a: i64,
+    /// `∂E/∂Y`.
+    pub b: i64,
+    /// The constant, with the fill-rule bias (0 or -1) folded in.
+    pub c: i64,
+}
+
+impl Edge {
+    /// The value at snapped point `(x, y)`.
+    #[inline(always)]
+    pub fn at(&self, x: i64, y: i64) -> i64 {
+        self.a * x + self.b * y + self.c
+    }
+}
+
+/// A plane `v(i, j) = c + dx·i + dy·j` over pixel offsets `(i, j)` from the triangle's origin
+/// pixel, evaluated at pixel centres.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Plane {
+    /// Change per pixel in x.
+    pub dx: f32,
+    /// Change per pixel in y.
+    pub dy: f32,
+    /// Value at the origin pixel's centre.
+    pub c: f32,
+}
+
+impl Plane {
+    /// The value at pixel offset `(i, j)`.
+    #[inline(always)]
+    pub fn at(&self, i: f32, j: f32) -> f32 {
+        self.c + self.dx * i + self.dy * j
+    }
+}
+
+/// A triangle ready for rasterization.
+#[derive(Clone, Copy, Debug)]
+pub struct SetupTriangle<V> {
+    /// Edge `k` is opposite vertex `k`.
+    pub edges: [Edge; 3],
+    /// Pixel bounding box, `[x0, x1) × [y0, y1)`, already cut to the scissor rectangle.
+    pub bbox: [i32; 4],
+    /// Window depth, linear in window space.
+    pub z: Plane,
+    /// `λk / wk` for `k = 0, 1, 2`: their normalized values are the perspective weights.
+    pub q: [Plane; 3],
+    /// Clip `w` of the three vertices (in the order of `edges`).
+    pub w: [f32; 3],
+    /// `gl_FrontFacing`.
+    pub front_facing: bool,
+    /// The vertices' varyings, in the (possibly reordered) vertex order of `edges`.
+    pub varyings: [V; 3],
+    /// Index of the API triangle this came from (clipping may split one into several).
+    pub primitive: u32,
+}
+
+/// Why a triangle draws nothing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rejected {
+    /// Its snapped area is zero (collinear or coincident vertices).
+    ZeroArea,
+    /// Face culling removed it.
+    Culled,
+    /// Its bounding box contains no pixel centre inside the scissor rectangle.
+    NoPixels,
+}
+
+/// Per-draw inputs of setup.
+#[derive(Clone, Copy, Debug)]
+pub struct SetupParams {
+    /// The viewport and depth-range transformation.
+    pub window: WindowTransform,
+    /// The fill rule.
+    pub fill_rule: FillRule,
+    /// Which winding is front.
+    pub front_face: FrontFace,
+    /// Cull front faces.
+    pub cull_front: bool,
+    /// Cull back faces.
+    pub cull_back: bool,
+    /// The pixel rectangle that can be written: viewport ∩ scissor ∩ framebuffer, `[x0, x1) × [y0, y1)`.
+    pub scissor: [i32; 4],
+}
+
+/// Steps 1–3: a clip-space position to snapped window `(X, Y)` and window depth.
+#[inline]
+pub fn to_window(p: Vec4, t: &WindowTransform) -> (i64, i64, f64) {
+    let w = p.w as f64;
+    let (xd, yd, zd) = (p.x as f64 / w, p.y as f64 / w, p.z as f64 / w);
+    let xw = xd * t.half_size.0 + t.centre.0;
+    let yw = yd * t.half_size.1 + t.centre.1;
+    let zw = zd * t.depth_scale + t.depth_offset;
+    let snap = |v: f64| (v * ONE as f64).round() as i64;
+    (snap(xw), snap(yw), zw)
+}
+
+/// Sets up one triangle from its three clip-space positions and varyings.
+pub fn setup_triangle<V: Copy>(
+    clip: [Vec4; 3],
+    varyings: [V; 3],
+    primitive: u32,
+    params: &SetupParams,
+) -> Result<SetupTriangle<V>, Rejected> {
+    let mut v = clip.map(|p| to_window(p, &params.window));
+    let mut w = clip.map(|p| p.w as f64);
+    let mut varyings = varyings;
+
+    // Step 4: the doubled signed area, exact. Positive is counter-clockwise in GL's y-up window.
+    let area = (v[1].0 - v[0].0) * (v[2].1 - v[0].1) - (v[2].0 - v[0].0) * (v[1].1 - v[0].1);
+    if area == 0 {
+        return Err(Rejected::ZeroArea);
+    }
+    let ccw = area > 0;
+    let front_facing = ccw == (params.front_face == FrontFace::Ccw);
+    if (front_facing && params.cull_front) || (!front_facing && params.cull_back) {
+        return Err(Rejected::Culled);
+    }
+    // Rasterize every triangle counter-clockwise: swapping two vertices flips the winding.
+    if !ccw {
+        v.swap(1, 2);
+        w.swap(1, 2);
+        varyings.swap(1, 2);
+    }
+    let area = area.abs();
+
+    // Bounding box of the pixel centres inside the snapped vertices, cut to the scissor.
+    let (xmin, xmax) = (v[0].0.min(v[1].0).min(v[2].0), v[0].0.max(v[1].0).max(v[2].0));
+    let (ymin, ymax) = (v[0].1.min(v[1].1).min(v[2].1), v[0].1.max(v[1].1).max(v[2].1));
+    let first_centre = |lo: i64| (lo - HALF).div_euclid(ONE) + i64::from((lo - HALF).rem_euclid(ONE) != 0);
+    let last_centre = |hi: i64| (hi - HALF).div_euclid(ONE);
+    let s = params.scissor;
+    let bbox = [
+        first_centre(xmin).max(s[0] as i64) as i32,
+        first_centre(ymin).max(s[1] as i64) as i32,
+        (last_centre(xmax) + 1).min(s[2] as i64) as i32,
+        (last_centre(ymax) + 1).min(s[3] as i64) as i32,
+    ];
+    if bbox[0] >= bbox[2] || bbox[1] >= bbox[3] {
+        return Err(Rejected::NoPixels);
+    }
+
+    // Step 5: edge k runs from vertex k+1 to vertex k+2; the inside is on its left.
+    let unbiased: [Edge; 3] = std::array::from_fn(|k| {
+        let (p, q) = (v[(k + 1) % 3], v[(k + 2) % 3]);
+        let (a, b) = (p.1 - q.1, q.0 - p.0);
+        Edge { a, b, c: -(a * p.0 + b * p.1) }
+    });
+    let edges = unbiased.map(|e| {
+        // The edge's direction is (dx, dy) = (b, -a).
+        let (dx, dy) = (e.b, -e.a);
+        let owns_centres_on_it = match params.fill_rule {
+            FillRule::Vulkan => dy < 0 || (dy == 0 && dx < 0),
+            FillRule::Gl => dy < 0 || (dy == 0 && dx > 0),
+        };
+        Edge { c: e.c - i64::from(!owns_centres_on_it), ..e }
+    });
+
+    // Step 6: λk = Ek / area (without the bias), as planes over pixel offsets from the bbox origin.
+    let (ox, oy) = (bbox[0] as i64 * ONE + HALF, bbox[1] as i64 * ONE + HALF);
+    let inv_area = 1.0 / area as f64;
+    let lambda = unbiased.map(|e| {
+        ((e.a * ONE) as f64 * inv_area, (e.b * ONE) as f64 * inv_area, e.at(ox, oy) as f64 * inv_area)
+    });
+    let plane = |f: &dyn Fn(usize) -> f64| {
+        let (mut dx, mut dy, mut c) = (0.0, 0.0, 0.0);
+        for k in 0..3 {
+            let s = f(k);
+            dx += lambda[k].0 * s;
+            dy += lambda[k].1 * s;
+            c += lambda[k].2 * s;
+        }
+        Plane { dx: dx as f32, dy: dy as f32, c: c as f32 }
+    };
+    let z = plane(&|k| v[k].2);
+    let q = std::array::from_fn(|m| {
+        let (l, inv_w) = (lambda[m], 1.0 / w[m]);
+        Plane { dx: (l.0 * inv_w) as f32, dy: (l.1 * inv_w) as f32, c: (l.2 * inv_w) as f32 }
+    });
+
+    Ok(SetupTriangle { edges, bbox, z, q, w: w.map(|w| w as f32), front_facing, varyings, primitive })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn params(rule: FillRule) -> SetupParams {
+        SetupParams {
+            window: WindowTransform { half_size: (4.0, 4.0), centre: (4.0, 4.0), depth_scale: 0.5, depth_offset: 0.5 },
+            fill_rule: rule,
+            front_face: FrontFace::Ccw,
+            cull_front: false,
+            cull_back: true,
+            scissor: [0, 0, 8, 8],
+        }
+    }
+
+    /// NDC position for window pixel coordinates on an 8×8 viewport.
+    fn at(x: f32, y: f32) -> Vec4 {
+        Vec4::new(x / 4.0 - 1.0, y / 4.0 - 1.0, 0.0, 1.0)
+    }
+
+    #[test]
+    fn back_faces_are_culled_and_zero_area_dropped() {
+        let p = params(FillRule::Vulkan);
+        assert!(setup_triangle([at(0., 0.), at(4., 0.), at(0., 4.)], [(); 3], 0, &p).is_ok());
+        assert_eq!(setup_triangle([at(0., 0.), at(0., 4.), at(4., 0.)], [(); 3], 0, &p).unwrap_err(), Rejected::Culled);
+        assert_eq!(setup_triangle([at(0., 0.), at(2., 2.), at(4., 4.)], [(); 3], 0, &p).unwrap_err(), Rejected::ZeroArea);
+    }
+
+    #[test]
+    fn barycentric_planes_sum_to_one_and_hit_vertices() {
+        let p = params(FillRule::Vulkan);
+        let t = setup_triangle([at(0.5, 0.5), at(6.5, 0.5), at(0.5, 6.5)], [(); 3], 0, &p).unwrap();
+        assert_eq!(t.bbox, [0, 0, 7, 7]);
+        // At the origin pixel centre (0.5, 0.5) λ0 = 1 (w = 1, so q = λ).
+        assert!((t.q[0].at(0., 0.) - 1.0).abs() < 1e-6);
+        assert!((t.q[1].at(6., 0.) - 1.0).abs() < 1e-6);
+        let sum = t.q[0].at(2., 3.) + t.q[1].at(2., 3.) + t.q[2].at(2., 3.);
+        assert!((sum - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn fill_rules_disagree_only_on_horizontal_edges() {
+        // A bottom horizontal edge through pixel centres y = 0.5: Gl owns it, Vulkan does not.
+        let tri = [at(0.5, 0.5), at(6.5, 0.5), at(3.5, 6.5)];
+        let centre = (3 * ONE + HALF, HALF);
+        let inside = |rule| {
+            let t = setup_triangle(tri, [(); 3], 0, &params(rule)).unwrap();
+            t.edges.iter().all(|e| e.at(centre.0, centre.1) >= 0)
+        };
+        assert!(inside(FillRule::Gl));
+        assert!(!inside(FillRule::Vulkan));
+    }
+}

@@ -1,0 +1,268 @@
+//! Fixed-function state: everything about a draw that is not a shader.
+//!
+//! GL keeps this state in the context (`glViewport`, `glDepthFunc`, `glCullFace`, …); prism keeps
+//! it in one plain value, [`State`], handed to every draw. Each field names the GL call it mirrors.
+//! Where GL leaves a choice to the implementation (the fill rule, the clip-space depth range of
+//! the API prism is compared with), the choice is a field here, never a hidden constant.
+
+/// The viewport rectangle in window pixels, origin at the lower left (`glViewport`, GL 4.6 §13.8.1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Viewport {
+    /// Left edge, in pixels.
+    pub x: i32,
+    /// Bottom edge, in pixels (GL's window origin is the lower left).
+    pub y: i32,
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+}
+
+impl Viewport {
+    /// A viewport covering a `width`×`height` framebuffer.
+    pub const fn full(width: u32, height: u32) -> Self {
+        Viewport { x: 0, y: 0, width, height }
+    }
+}
+
+/// Which clip-space depth range the projection produces (`glClipControl`'s depth mode).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ClipDepth {
+    /// GL's default: `-w ≤ z ≤ w`, mapped to the depth range by `zw = (f-n)/2·zd + (n+f)/2`.
+    #[default]
+    NegativeOneToOne,
+    /// Vulkan/WebGPU (and `GL_ZERO_TO_ONE`): `0 ≤ z ≤ w`, mapped by `zw = n + (f-n)·zd`.
+    ZeroToOne,
+}
+
+/// Which pixel centres exactly on a triangle edge belong to the triangle.
+///
+/// GL only requires that a centre on an edge shared by two triangles is drawn exactly once
+/// (GL 4.6 §14.6.1); how is up to the implementation. Both rules below do that.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum FillRule {
+    /// The Vulkan/D3D top-left rule in a y-down framebuffer: a centre on an edge is inside when
+    /// the edge is a left edge, or a horizontal edge at the top of the triangle *as displayed*.
+    /// What wgpu does, on lavapipe and on real GPUs.
+    #[default]
+    Vulkan,
+    /// The same rule applied in GL's y-up window coordinates: left edges and horizontal edges at
+    /// the *bottom* of the triangle as displayed. Mesa's GL drivers choose this mirror for the
+    /// usual y-up framebuffer (`bottom_edge_rule` in `lp_setup_tri.c`).
+    Gl,
+}
+
+/// Which triangles face culling removes (`glCullFace`, `glEnable(GL_CULL_FACE)`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum CullMode {
+    /// Culling disabled (GL's default).
+    #[default]
+    None,
+    /// Cull front faces.
+    Front,
+    /// Cull back faces.
+    Back,
+}
+
+/// Which winding is the front face (`glFrontFace`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum FrontFace {
+    /// Counter-clockwise in window coordinates is front (GL's default).
+    #[default]
+    Ccw,
+    /// Clockwise is front.
+    Cw,
+}
+
+/// A depth comparison (`glDepthFunc`, GL 4.6 §17.3.4): the fragment passes when
+/// `fragment_depth OP stored_depth`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum CompareFunc {
+    /// Never passes.
+    Never,
+    /// `<` (GL's default).
+    #[default]
+    Less,
+    /// `==`.
+    Equal,
+    /// `<=`.
+    LessEqual,
+    /// `>`.
+    Greater,
+    /// `!=`.
+    NotEqual,
+    /// `>=`.
+    GreaterEqual,
+    /// Always passes.
+    Always,
+}
+
+impl CompareFunc {
+    /// Applies the comparison to a fragment depth and the stored depth.
+    #[inline(always)]
+    pub fn passes(self, fragment: f32, stored: f32) -> bool {
+        match self {
+            CompareFunc::Never => false,
+            CompareFunc::Less => fragment < stored,
+            CompareFunc::Equal => fragment == stored,
+            CompareFunc::LessEqual => fragment <= stored,
+            CompareFunc::Greater => fragment > stored,
+            CompareFunc::NotEqual => fragment != stored,
+            CompareFunc::GreaterEqual => fragment >= stored,
+            CompareFunc::Always => true,
+        }
+    }
+}
+
+/// The depth test (`glEnable(GL_DEPTH_TEST)`, `glDepthFunc`, `glDepthMask`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DepthState {
+    /// Whether the test runs at all. With it off, depth is neither read nor written (GL 4.6
+    /// §17.3.4: "the depth buffer is not updated" when the test is disabled).
+    pub test: bool,
+    /// The comparison.
+    pub func: CompareFunc,
+    /// `glDepthMask`: whether passing fragments write their depth.
+    pub write: bool,
+}
+
+impl DepthState {
+    /// No depth test (GL's default state).
+    pub const DISABLED: DepthState = DepthState { test: false, func: CompareFunc::Less, write: true };
+    /// `GL_LESS` with depth writes: the usual opaque-geometry setting.
+    pub const LESS_WRITE: DepthState = DepthState { test: true, func: CompareFunc::Less, write: true };
+    /// `GL_LESS` without depth writes: translucent geometry drawn after the opaque.
+    pub const LESS_READ_ONLY: DepthState = DepthState { test: true, func: CompareFunc::Less, write: false };
+}
+
+impl Default for DepthState {
+    fn default() -> Self {
+        DepthState::LESS_WRITE
+    }
+}
+
+/// A blend factor (`glBlendFunc`, GL 4.6 §17.3.6.2, table 17.2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[allow(missing_docs)]
+pub enum BlendFactor {
+    Zero,
+    One,
+    SrcColor,
+    OneMinusSrcColor,
+    DstColor,
+    OneMinusDstColor,
+    SrcAlpha,
+    OneMinusSrcAlpha,
+    DstAlpha,
+    OneMinusDstAlpha,
+}
+
+/// A blend equation (`glBlendEquation`, GL 4.6 §17.3.6.1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum BlendEquation {
+    /// `src·sfactor + dst·dfactor`.
+    #[default]
+    Add,
+    /// `src·sfactor - dst·dfactor`.
+    Subtract,
+    /// `dst·dfactor - src·sfactor`.
+    ReverseSubtract,
+    /// Component-wise minimum (factors ignored).
+    Min,
+    /// Component-wise maximum (factors ignored).
+    Max,
+}
+
+/// Blending (`glEnable(GL_BLEND)`, `glBlendFuncSeparate`, `glBlendEquation`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BlendState {
+    /// Source factor for RGB.
+    pub src_rgb: BlendFactor,
+    /// Destination factor for RGB.
+    pub dst_rgb: BlendFactor,
+    /// Source factor for alpha.
+    pub src_alpha: BlendFactor,
+    /// Destination factor for alpha.
+    pub dst_alpha: BlendFactor,
+    /// The equation, for all four channels.
+    pub equation: BlendEquation,
+}
+
+impl BlendState {
+    /// `glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA)`: classic transparency.
+    pub const ALPHA: BlendState = BlendState {
+        src_rgb: BlendFactor::SrcAlpha,
+        dst_rgb: BlendFactor::OneMinusSrcAlpha,
+        src_alpha: BlendFactor::SrcAlpha,
+        dst_alpha: BlendFactor::OneMinusSrcAlpha,
+        equation: BlendEquation::Add,
+    };
+    /// `glBlendFunc(GL_ONE, GL_ONE)`: additive.
+    pub const ADDITIVE: BlendState = BlendState {
+        src_rgb: BlendFactor::One,
+        dst_rgb: BlendFactor::One,
+        src_alpha: BlendFactor::One,
+        dst_alpha: BlendFactor::One,
+        equation: BlendEquation::Add,
+    };
+}
+
+/// A scissor rectangle in window pixels, origin lower left (`glScissor`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Scissor {
+    /// Left edge.
+    pub x: i32,
+    /// Bottom edge.
+    pub y: i32,
+    /// Width.
+    pub width: u32,
+    /// Height.
+    pub height: u32,
+}
+
+/// All fixed-function state of a draw.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct State {
+    /// `glViewport`. `None` covers the whole framebuffer.
+    pub viewport: Option<Viewport>,
+    /// `glDepthRange(n, f)`, default `(0, 1)`.
+    pub depth_range: (f32, f32),
+    /// The clip-space depth convention of the projection.
+    pub clip_depth: ClipDepth,
+    /// The rule for pixel centres exactly on an edge.
+    pub fill_rule: FillRule,
+    /// Face culling.
+    pub cull: CullMode,
+    /// Which winding is front.
+    pub front_face: FrontFace,
+    /// The depth test.
+    pub depth: DepthState,
+    /// Blending; `None` writes the fragment colour as it is.
+    pub blend: Option<BlendState>,
+    /// `glScissor`; `None` disables the scissor test.
+    pub scissor: Option<Scissor>,
+    /// Whether the depth test may run before the fragment shader when the shader does not write
+    /// depth. On by default; turning it off never changes the image, only the cost.
+    pub early_z: bool,
+    /// The value written to the framebuffer's coverage buffer (when it has one) by this draw's
+    /// fragments: `object_id + 1`, so 0 means "no geometry".
+    pub object_id: u32,
+}
+
+impl Default for State {
+    fn default() -> Self {
+        State {
+            viewport: None,
+            depth_range: (0.0, 1.0),
+            clip_depth: ClipDepth::NegativeOneToOne,
+            fill_rule: FillRule::Vulkan,
+            cull: CullMode::None,
+            front_face: FrontFace::Ccw,
+            depth: DepthState::LESS_WRITE,
+            blend: None,
+            scissor: None,
+            early_z: true,
+            object_id: 0,
+        }
+    }
+}

@@ -1,0 +1,55 @@
+//! Following one pixel through the pipeline: what every stage did to it, fragment by fragment.
+//!
+//! Asked for with [`crate::pipeline::Pipeline::draw_traced`]; a draw that does not ask pays
+//! nothing (the traced pixel is split out of its span, so the fast path is the untraced one).
+
+use glam::Vec4;
+
+use crate::interpolate::Barycentrics;
+
+/// What the depth test did to a fragment.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DepthOutcome {
+    /// The test is disabled.
+    Disabled,
+    /// It passed.
+    Passed,
+    /// It failed: the fragment was dropped.
+    Failed,
+}
+
+/// One fragment at the traced pixel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FragmentRecord<V> {
+    /// Index of the API triangle in the draw.
+    pub primitive: u32,
+    /// `gl_FrontFacing`.
+    pub front_facing: bool,
+    /// Window-space and perspective-corrected barycentrics at the pixel centre.
+    pub barycentrics: Barycentrics,
+    /// The triangle's three varyings (after clipping, in rasterization order).
+    pub vertex_varyings: [V; 3],
+    /// The interpolated varyings the fragment closure saw.
+    pub varyings: V,
+    /// Window depth interpolated at the centre (clamped to the depth range).
+    pub depth: f32,
+    /// The depth stored at the pixel before the test.
+    pub stored_depth: f32,
+    /// The depth test's result.
+    pub depth_test: DepthOutcome,
+    /// The closure's colour, `None` if it discarded (or was not run after a failed early test).
+    pub shader_output: Option<Vec4>,
+    /// The colour stored after blending and the framebuffer's conversion, if written.
+    pub written: Option<Vec4>,
+}
+
+/// All fragments one draw produced at one pixel, in the order they were processed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PixelTrace<V> {
+    /// Window x (origin lower left).
+    pub x: u32,
+    /// Window y (origin lower left).
+    pub y: u32,
+    /// The fragments, in API order.
+    pub fragments: Vec<FragmentRecord<V>>,
+}

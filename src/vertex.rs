@@ -1,0 +1,60 @@
+//! Vertex shading (GL 4.6 §11.1): the vertex closure runs once per vertex of the draw.
+//!
+//! Input: the vertex array (any user type) and the vertex closure.
+//! Output: one [`ShadedVertex`] per vertex: the clip-space position (`gl_Position`) and the
+//! varyings. Each distinct vertex is shaded exactly once per draw, however many triangles share
+//! it (GL's post-transform vertex cache, made total); vertices are shaded in parallel, and the
+//! result does not depend on how the work is split.
+
+use glam::Vec4;
+use rayon::prelude::*;
+
+use crate::interpolate::Varyings;
+
+/// A vertex after the vertex shader.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShadedVertex<V> {
+    /// `gl_Position`: the clip-space position.
+    pub clip: Vec4,
+    /// The vertex shader's outputs.
+    pub varyings: V,
+}
+
+/// Vertices per parallel job: large enough that scheduling costs little next to shading.
+const CHUNK: usize = 1024;
+
+/// Runs `shader` on every vertex, in parallel, keeping vertex order.
+pub fn shade_vertices<A, V, VS>(vertices: &[A], shader: &VS) -> Vec<ShadedVertex<V>>
+where
+    A: Sync,
+    V: Varyings,
+    VS: Fn(&A) -> (Vec4, V) + Sync,
+{
+    let shade = |a: &A| {
+        let (clip, varyings) = shader(a);
+        ShadedVertex { clip, varyings }
+    };
+    if vertices.len() <= CHUNK {
+        vertices.iter().map(shade).collect()
+    } else {
+        vertices.par_iter().with_min_len(CHUNK).map(shade).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    #[test]
+    fn each_vertex_is_shaded_once_in_order() {
+        let calls = AtomicUsize::new(0);
+        let verts: Vec<f32> = (0..5000).map(|i| i as f32).collect();
+        let out = shade_vertices(&verts, &|&x: &f32| {
+            calls.fetch_add(1, Ordering::Relaxed);
+            (Vec4::new(x, 0.0, 0.0, 1.0), x * 2.0)
+        });
+        assert_eq!(calls.load(Ordering::Relaxed), 5000);
+        assert!(out.iter().enumerate().all(|(i, v)| v.clip.x == i as f32 && v.varyings == 2.0 * i as f32));
+    }
+}
