@@ -13,18 +13,22 @@
 //!   viewport at all (the scissor does that, pixel-exactly) but only to a band wide enough that
 //!   snapped window coordinates stay within the setup stage's exact integer range.
 //!
+//! Clipping computes in f64: near `w = 0` a new vertex's `w` is a small difference of large
+//! values, and in f32 its rounding error, divided by that small `w`, would bend the projected
+//! edge by a visible fraction of a pixel (the f64 reference test caught exactly this).
+//!
 //! A vertex is interpolated from the inside end of an edge toward the outside end, whichever
 //! triangle the edge belongs to, so two triangles that share a clipped edge get bit-identical new
 //! vertices and stay watertight.
 
-use glam::Vec4;
+use glam::DVec4;
 
 use crate::interpolate::Varyings;
 use crate::state::ClipDepth;
 use crate::vertex::ShadedVertex;
 
 /// The smallest `w` that reaches the perspective divide.
-pub const W_MIN: f32 = 1e-6;
+pub const W_MIN: f64 = 1e-6;
 
 /// The clip planes of one draw.
 #[derive(Clone, Copy, Debug)]
@@ -32,9 +36,9 @@ pub struct ClipVolume {
     /// GL's or Vulkan's clip-space depth range.
     pub depth: ClipDepth,
     /// Half-width of the guard band in clip units of `w`, along x.
-    pub guard_x: f32,
+    pub guard_x: f64,
     /// Half-height of the guard band in clip units of `w`, along y.
-    pub guard_y: f32,
+    pub guard_y: f64,
 }
 
 /// How many planes [`ClipVolume`] has.
@@ -43,7 +47,7 @@ const PLANES: usize = 7;
 impl ClipVolume {
     /// Signed distance of `p` to plane `i`; inside where `≥ 0`.
     #[inline(always)]
-    fn distance(&self, i: usize, p: Vec4) -> f32 {
+    fn distance(&self, i: usize, p: DVec4) -> f64 {
         match i {
             0 => match self.depth {
                 ClipDepth::NegativeOneToOne => p.z + p.w,
@@ -60,13 +64,30 @@ impl ClipVolume {
 
     /// Bit `i` set when `p` is outside plane `i`.
     #[inline(always)]
-    pub fn outcode(&self, p: Vec4) -> u8 {
+    pub fn outcode(&self, p: DVec4) -> u8 {
         let mut code = 0;
         for i in 0..PLANES {
             // `!(d >= 0)` so that a NaN distance counts as outside.
             code |= u8::from(!(self.distance(i, p) >= 0.0)) << i;
         }
         code
+    }
+}
+
+/// A vertex during clipping: position in f64, varyings as the shader made them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ClipVertex<V> {
+    /// Clip-space position.
+    pub clip: DVec4,
+    /// The varyings.
+    pub varyings: V,
+}
+
+impl<V: Copy> ClipVertex<V> {
+    /// From a shaded vertex.
+    #[inline]
+    pub fn new(v: &ShadedVertex<V>) -> Self {
+        ClipVertex { clip: v.clip.as_dvec4(), varyings: v.varyings }
     }
 }
 
@@ -86,10 +107,10 @@ pub enum ClipResult {
 /// space. Neither buffer is allocated again once it has grown to 10 vertices.
 pub fn clip_triangle<V: Varyings>(
     volume: &ClipVolume,
-    tri: [&ShadedVertex<V>; 3],
+    tri: [&ClipVertex<V>; 3],
     codes: [u8; 3],
-    out: &mut Vec<ShadedVertex<V>>,
-    scratch: &mut Vec<ShadedVertex<V>>,
+    out: &mut Vec<ClipVertex<V>>,
+    scratch: &mut Vec<ClipVertex<V>>,
 ) -> ClipResult {
     let any = codes[0] | codes[1] | codes[2];
     if any == 0 {
@@ -119,8 +140,8 @@ pub fn clip_triangle<V: Varyings>(
 fn clip_polygon_to_plane<V: Varyings>(
     volume: &ClipVolume,
     plane: usize,
-    poly: &[ShadedVertex<V>],
-    out: &mut Vec<ShadedVertex<V>>,
+    poly: &[ClipVertex<V>],
+    out: &mut Vec<ClipVertex<V>>,
 ) {
     let n = poly.len();
     for i in 0..n {
@@ -144,11 +165,11 @@ fn clip_polygon_to_plane<V: Varyings>(
 /// The point where the edge from `inside` (distance `di ≥ 0`) to `outside` (`dout < 0`) meets
 /// the plane, with its varyings.
 #[inline]
-fn intersect<V: Varyings>(inside: &ShadedVertex<V>, outside: &ShadedVertex<V>, di: f32, dout: f32) -> ShadedVertex<V> {
+fn intersect<V: Varyings>(inside: &ClipVertex<V>, outside: &ClipVertex<V>, di: f64, dout: f64) -> ClipVertex<V> {
     let t = (di / (di - dout)).clamp(0.0, 1.0);
-    ShadedVertex {
+    ClipVertex {
         clip: inside.clip + (outside.clip - inside.clip) * t,
-        varyings: V::lerp(&inside.varyings, &outside.varyings, t),
+        varyings: V::lerp(&inside.varyings, &outside.varyings, t as f32),
     }
 }
 
@@ -160,11 +181,11 @@ mod tests {
         ClipVolume { depth: ClipDepth::NegativeOneToOne, guard_x: 100.0, guard_y: 100.0 }
     }
 
-    fn sv(x: f32, y: f32, z: f32, w: f32) -> ShadedVertex<f32> {
-        ShadedVertex { clip: Vec4::new(x, y, z, w), varyings: z }
+    fn sv(x: f64, y: f64, z: f64, w: f64) -> ClipVertex<f32> {
+        ClipVertex { clip: DVec4::new(x, y, z, w), varyings: z as f32 }
     }
 
-    fn run(t: [ShadedVertex<f32>; 3]) -> (ClipResult, Vec<ShadedVertex<f32>>) {
+    fn run(t: [ClipVertex<f32>; 3]) -> (ClipResult, Vec<ClipVertex<f32>>) {
         let v = vol();
         let codes = [v.outcode(t[0].clip), v.outcode(t[1].clip), v.outcode(t[2].clip)];
         let (mut out, mut scratch) = (Vec::new(), Vec::new());
@@ -186,7 +207,7 @@ mod tests {
         assert_eq!(poly.len(), 4);
         for v in &poly {
             assert!(v.clip.z + v.clip.w >= -1e-6, "{v:?}");
-            assert_eq!(v.varyings, v.clip.z, "varyings follow the position");
+            assert!((v.varyings as f64 - v.clip.z).abs() < 1e-6, "varyings follow the position");
         }
     }
 
@@ -200,8 +221,8 @@ mod tests {
 
     #[test]
     fn nan_vertex_counts_as_outside_every_plane() {
-        assert_eq!(vol().outcode(Vec4::new(f32::NAN, 0., 0., 1.)), 0b0011000);
-        assert_eq!(vol().outcode(Vec4::splat(f32::NAN)), 0b1111111);
+        assert_eq!(vol().outcode(DVec4::new(f64::NAN, 0., 0., 1.)), 0b0011000);
+        assert_eq!(vol().outcode(DVec4::splat(f64::NAN)), 0b1111111);
     }
 
     #[test]
@@ -211,7 +232,7 @@ mod tests {
         let b = sv(0.7, 0.9, 0.5, 1.0);
         let (_, p1) = run([a, b, sv(0.9, 0.1, 0.0, 1.0)]);
         let (_, p2) = run([b, a, sv(0.1, 0.8, 0.0, 1.0)]);
-        let on_plane = |p: &[ShadedVertex<f32>]| -> Vec<Vec4> {
+        let on_plane = |p: &[ClipVertex<f32>]| -> Vec<DVec4> {
             p.iter().map(|v| v.clip).filter(|c| (c.z + c.w).abs() < 1e-5).collect()
         };
         let (s1, s2) = (on_plane(&p1), on_plane(&p2));

@@ -33,6 +33,7 @@ pub mod depth;
 pub mod fragment;
 pub mod framebuffer;
 pub mod interpolate;
+pub mod mesh;
 pub mod output;
 pub mod pipeline;
 pub mod raster;

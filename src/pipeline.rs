@@ -23,7 +23,7 @@ use rayon::prelude::*;
 
 use crate::assembly::{IndexOutOfRange, assemble_triangles};
 use crate::blend::blend;
-use crate::clip::{ClipResult, ClipVolume, clip_triangle};
+use crate::clip::{ClipResult, ClipVertex, ClipVolume, clip_triangle};
 use crate::depth::{clamp_to_range, test_and_write};
 use crate::fragment::{FragmentIn, FragmentOutput};
 use crate::framebuffer::{ColorFormat, Framebuffer, TileMut};
@@ -170,8 +170,8 @@ fn prepare(fb: &Framebuffer, state: &State) -> Result<(ClipVolume, SetupParams, 
     // The guard band: ±GUARD_BAND_PIXELS/2 around the viewport centre, in units of w.
     let volume = ClipVolume {
         depth: state.clip_depth,
-        guard_x: GUARD_BAND_PIXELS / 2.0 / half.0 as f32,
-        guard_y: GUARD_BAND_PIXELS / 2.0 / half.1 as f32,
+        guard_x: GUARD_BAND_PIXELS / 2.0 / half.0,
+        guard_y: GUARD_BAND_PIXELS / 2.0 / half.1,
     };
     // Pixels that can be written: viewport ∩ framebuffer ∩ scissor.
     let mut rect = [vp.x.max(0), vp.y.max(0), (vp.x + vp.width as i32).min(fb.width() as i32), (vp.y + vp.height as i32).min(fb.height() as i32)];
@@ -271,7 +271,7 @@ fn setup_chunk<V: Varyings>(
     let mut out = Vec::with_capacity(chunk.len());
     let mut stats = DrawStats::default();
     let (mut poly, mut scratch) = (Vec::new(), Vec::new());
-    let mut emit = |a: &ShadedVertex<V>, b: &ShadedVertex<V>, c: &ShadedVertex<V>, primitive: u32, stats: &mut DrawStats| {
+    let mut emit = |a: &ClipVertex<V>, b: &ClipVertex<V>, c: &ClipVertex<V>, primitive: u32, stats: &mut DrawStats| {
         match setup_triangle([a.clip, b.clip, c.clip], [a.varyings, b.varyings, c.varyings], primitive, params) {
             Ok(t) => {
                 stats.triangles_rasterized += 1;
@@ -284,15 +284,15 @@ fn setup_chunk<V: Varyings>(
     };
     for (k, idx) in chunk.iter().enumerate() {
         let primitive = first_primitive + k as u32;
-        let v = idx.map(|i| &shaded[i as usize]);
+        let v = idx.map(|i| ClipVertex::new(&shaded[i as usize]));
         // NaN and infinite positions have no defined place on screen: the triangle is dropped.
         if v.iter().any(|v| !v.clip.is_finite()) {
             stats.triangles_nonfinite += 1;
             continue;
         }
         let codes = v.map(|v| volume.outcode(v.clip));
-        match clip_triangle(volume, v, codes, &mut poly, &mut scratch) {
-            ClipResult::Inside => emit(v[0], v[1], v[2], primitive, &mut stats),
+        match clip_triangle(volume, [&v[0], &v[1], &v[2]], codes, &mut poly, &mut scratch) {
+            ClipResult::Inside => emit(&v[0], &v[1], &v[2], primitive, &mut stats),
             ClipResult::Outside => stats.triangles_outside += 1,
             ClipResult::Clipped => {
                 stats.triangles_clipped += 1;

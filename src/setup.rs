@@ -20,7 +20,7 @@
 //! coordinates fit in 29 bits and every product and sum below fits in an `i64`.
 
 use crate::state::{FillRule, FrontFace};
-use glam::Vec4;
+use glam::DVec4;
 
 /// Fractional bits of snapped window coordinates.
 pub const SUBPIXEL_BITS: u32 = 8;
@@ -29,7 +29,7 @@ pub const ONE: i64 = 1 << SUBPIXEL_BITS;
 /// Half a pixel in snapped units: pixel centres sit at `ONE·i + HALF`.
 pub const HALF: i64 = ONE / 2;
 /// Window coordinates stay within this many pixels of the origin (see the clip stage).
-pub const GUARD_BAND_PIXELS: f32 = (1 << 20) as f32;
+pub const GUARD_BAND_PIXELS: f64 = (1 << 20) as f64;
 
 /// The window-space transformation of one draw.
 #[derive(Clone, Copy, Debug)]
@@ -134,9 +134,8 @@ pub struct SetupParams {
 
 /// Steps 1–3: a clip-space position to snapped window `(X, Y)` and window depth.
 #[inline]
-pub fn to_window(p: Vec4, t: &WindowTransform) -> (i64, i64, f64) {
-    let w = p.w as f64;
-    let (xd, yd, zd) = (p.x as f64 / w, p.y as f64 / w, p.z as f64 / w);
+pub fn to_window(p: DVec4, t: &WindowTransform) -> (i64, i64, f64) {
+    let (xd, yd, zd) = (p.x / p.w, p.y / p.w, p.z / p.w);
     let xw = xd * t.half_size.0 + t.centre.0;
     let yw = yd * t.half_size.1 + t.centre.1;
     let zw = zd * t.depth_scale + t.depth_offset;
@@ -146,13 +145,13 @@ pub fn to_window(p: Vec4, t: &WindowTransform) -> (i64, i64, f64) {
 
 /// Sets up one triangle from its three clip-space positions and varyings.
 pub fn setup_triangle<V: Copy>(
-    clip: [Vec4; 3],
+    clip: [DVec4; 3],
     varyings: [V; 3],
     primitive: u32,
     params: &SetupParams,
 ) -> Result<SetupTriangle<V>, Rejected> {
     let mut v = clip.map(|p| to_window(p, &params.window));
-    let mut w = clip.map(|p| p.w as f64);
+    let mut w = clip.map(|p| p.w);
     let mut varyings = varyings;
 
     // Step 4: the doubled signed area, exact. Positive is counter-clockwise in GL's y-up window.
@@ -246,8 +245,8 @@ mod tests {
     }
 
     /// NDC position for window pixel coordinates on an 8×8 viewport.
-    fn at(x: f32, y: f32) -> Vec4 {
-        Vec4::new(x / 4.0 - 1.0, y / 4.0 - 1.0, 0.0, 1.0)
+    fn at(x: f64, y: f64) -> DVec4 {
+        DVec4::new(x / 4.0 - 1.0, y / 4.0 - 1.0, 0.0, 1.0)
     }
 
     #[test]
