@@ -62,6 +62,29 @@ impl ClipVolume {
         }
     }
 
+    /// Moves `p` exactly onto plane `i` by setting the coordinate that plane constrains.
+    ///
+    /// The interpolated value of that coordinate is a difference of the edge's end values and can
+    /// lose every digit (an edge from x = -1e30 to x = 1e30 crossing x = 8192·w gives x = 0);
+    /// the other coordinates do not cancel, so fixing this one keeps the new vertex accurate.
+    #[inline]
+    fn put_on_plane(&self, i: usize, p: &mut DVec4) {
+        match i {
+            0 => {
+                p.z = match self.depth {
+                    ClipDepth::NegativeOneToOne => -p.w,
+                    ClipDepth::ZeroToOne => 0.0,
+                }
+            }
+            1 => p.z = p.w,
+            2 => p.w = p.w.max(W_MIN),
+            3 => p.x = self.guard_x * p.w,
+            4 => p.x = -self.guard_x * p.w,
+            5 => p.y = self.guard_y * p.w,
+            _ => p.y = -self.guard_y * p.w,
+        }
+    }
+
     /// Bit `i` set when `p` is outside plane `i`.
     #[inline(always)]
     pub fn outcode(&self, p: DVec4) -> u8 {
@@ -157,7 +180,9 @@ fn clip_polygon_to_plane<V: Varyings>(
         if a_in != b_in {
             // Always from the inside end toward the outside end (see the module docs).
             let (inside, outside, di, dout) = if a_in { (a, b, da, db) } else { (b, a, db, da) };
-            out.push(intersect(inside, outside, di, dout));
+            let mut v = intersect(inside, outside, di, dout);
+            volume.put_on_plane(plane, &mut v.clip);
+            out.push(v);
         }
     }
 }

@@ -1,0 +1,370 @@
+//! The per-fragment stages and the draw as a whole: interpolation, depth, culling, blending,
+//! early-z, determinism across thread counts, and degenerate input.
+
+mod common;
+
+use common::{Rng, coverage_counts, ndc};
+use glam::{DVec3, DVec4, Mat4, Vec3, Vec4};
+use prism::framebuffer::{ColorFormat, Framebuffer};
+use prism::mesh::{Mesh, Vertex};
+use prism::state::{BlendState, CompareFunc, CullMode, DepthState, FrontFace, State};
+use prism::trace::DepthOutcome;
+use prism::{Pipeline, WithDepth};
+
+const W: u32 = 160;
+const H: u32 = 120;
+
+fn fb(format: ColorFormat) -> Framebuffer {
+    Framebuffer::new(W, H, format).unwrap()
+}
+
+/// A quad in window pixels at NDC depth `z`, as two CCW triangles.
+fn quad(x0: f64, y0: f64, x1: f64, y1: f64, z: f32) -> (Vec<Vec4>, Vec<u32>) {
+    let v = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)].map(|(x, y)| {
+        let (x, y) = ndc(x, y, W, H);
+        Vec4::new(x, y, z, 1.0)
+    });
+    (v.to_vec(), vec![0, 1, 2, 0, 2, 3])
+}
+
+fn solid(fb: &mut Framebuffer, state: &State, geo: &(Vec<Vec4>, Vec<u32>), color: Vec4) -> prism::DrawReport {
+    Pipeline::new().draw(fb, state, &geo.0, &geo.1, |&p: &Vec4| (p, ()), |_, _: &()| color).unwrap()
+}
+
+/// A perspective view of a tilted plane; the varying is the object-space position, which is
+/// affine in object space. At every covered pixel it must equal the f64 ray–plane intersection.
+#[test]
+fn varyings_are_perspective_correct() {
+    let proj = Mat4::perspective_rh_gl(70f32.to_radians(), W as f32 / H as f32, 0.5, 50.0);
+    let view = Mat4::look_at_rh(Vec3::new(0.0, 1.5, 3.0), Vec3::new(0.0, 0.0, -4.0), Vec3::Y);
+    let mvp = proj * view;
+    let plane = Mesh::plane(6.0, 3);
+    let mut f = fb(ColorFormat::Rgba32Float);
+    let state = State::default();
+    let report = Pipeline::new()
+        .draw(&mut f, &state, &plane.vertices, &plane.indices, |v: &Vertex| (mvp * v.position.extend(1.0), v.position), |_, &p: &Vec3| p.extend(1.0))
+        .unwrap();
+    assert!(report.stats.fragments_written > 5000);
+    let inv = (proj * view).as_dmat4().inverse();
+    let (mut worst, mut n) = (0.0f64, 0);
+    for y in 0..H {
+        for x in 0..W {
+            let c = f.color_at(x, y);
+            if c.w == 0.0 {
+                continue;
+            }
+            // Unproject the pixel centre: a ray from the near to the far plane, hit with y = 0.
+            let (xd, yd) = ((x as f64 + 0.5) / W as f64 * 2.0 - 1.0, (y as f64 + 0.5) / H as f64 * 2.0 - 1.0);
+            let a = inv * DVec4::new(xd, yd, -1.0, 1.0);
+            let b = inv * DVec4::new(xd, yd, 1.0, 1.0);
+            let (a, b) = (a.truncate() / a.w, b.truncate() / b.w);
+            let t = a.y / (a.y - b.y);
+            let hit: DVec3 = a + (b - a) * t;
+            let err = (c.truncate().as_dvec3() - hit).length() / hit.length().max(1.0);
+            worst = worst.max(err);
+            n += 1;
+        }
+    }
+    println!("perspective interpolation: {n} pixels, worst relative error {worst:.2e}");
+    assert!(n > 5000);
+    assert!(worst < 2e-4, "worst relative error {worst}");
+}
+
+/// Window depth is linear in window space (no perspective correction): gl_FragCoord.z on a
+/// tilted plane equals the plane's depth at the pixel centre.
+#[test]
+fn window_depth_is_linear_in_screen_space() {
+    // Depth varies linearly with window x from 0.2 to 0.8 across the quad; w differs per vertex.
+    let (x0, x1) = (10.0, 150.0);
+    let z = |x: f64| 0.2 + 0.6 * (x - x0) / (x1 - x0);
+    let mut v = Vec::new();
+    for (x, y, w) in [(x0, 10.0, 1.0), (x1, 10.0, 3.0), (x1, 110.0, 2.0), (x0, 110.0, 0.5)] {
+        let (xn, yn) = ndc(x, y, W, H);
+        let zn = 2.0 * z(x) - 1.0;
+        v.push(Vec4::new(xn * w, yn * w, zn as f32 * w, w));
+    }
+    let mut f = fb(ColorFormat::Rgba32Float);
+    Pipeline::new()
+        .draw(&mut f, &State::default(), &v, &[0, 1, 2, 0, 2, 3], |&p: &Vec4| (p, ()), |frag, _: &()| Vec4::new(frag.frag_coord.z, 0.0, 0.0, 1.0))
+        .unwrap();
+    for x in 11..149 {
+        let got = f.color_at(x, 60).x as f64;
+        assert!((got - z(x as f64 + 0.5)).abs() < 1e-5, "x {x}: {got} vs {}", z(x as f64 + 0.5));
+        assert_eq!(f.depth_at(x, 60), f.color_at(x, 60).x);
+    }
+}
+
+#[test]
+fn nearer_fragments_win_in_either_order_and_ties_go_to_the_first() {
+    let near = quad(20.0, 20.0, 100.0, 100.0, -0.5);
+    let far = quad(60.0, 60.0, 140.0, 110.0, 0.5);
+    let (red, blue) = (Vec4::new(1.0, 0.0, 0.0, 1.0), Vec4::new(0.0, 0.0, 1.0, 1.0));
+    for near_first in [true, false] {
+        let mut f = fb(ColorFormat::Rgba8Unorm);
+        let s = State::default();
+        if near_first {
+            solid(&mut f, &s, &near, red);
+            let r = solid(&mut f, &s, &far, blue);
+            assert!(r.stats.fragments_depth_failed > 0);
+        } else {
+            solid(&mut f, &s, &far, blue);
+            solid(&mut f, &s, &near, red);
+        }
+        assert_eq!(f.color_at(80, 80), red, "overlap, near_first {near_first}");
+        assert_eq!(f.color_at(120, 105), blue);
+        assert_eq!(f.color_at(30, 30), red);
+    }
+    // Equal depths: LESS keeps the first, LEQUAL takes the second.
+    for (func, expect) in [(CompareFunc::Less, red), (CompareFunc::LessEqual, blue)] {
+        let mut f = fb(ColorFormat::Rgba8Unorm);
+        let s = State { depth: DepthState { test: true, func, write: true }, ..State::default() };
+        solid(&mut f, &s, &near, red);
+        solid(&mut f, &s, &near, blue);
+        assert_eq!(f.color_at(50, 50), expect, "{func:?}");
+    }
+}
+
+#[test]
+fn depth_test_off_neither_reads_nor_writes_depth() {
+    let mut f = fb(ColorFormat::Rgba8Unorm);
+    f.clear_depth(0.25);
+    let q = quad(0.0, 0.0, 160.0, 120.0, 0.0);
+    let r = solid(&mut f, &State { depth: DepthState::DISABLED, ..State::default() }, &q, Vec4::ONE);
+    assert_eq!(r.stats.fragments_written, (W * H) as u64);
+    assert_eq!(f.depth_at(5, 5), 0.25);
+}
+
+#[test]
+fn culling_follows_winding_and_front_face() {
+    let (ccw, idx) = quad(10.0, 10.0, 50.0, 50.0, 0.0);
+    let cw_idx = vec![0, 2, 1, 0, 3, 2];
+    let cases = [
+        (CullMode::None, FrontFace::Ccw, true, true),
+        (CullMode::Back, FrontFace::Ccw, true, false),
+        (CullMode::Front, FrontFace::Ccw, false, true),
+        (CullMode::Back, FrontFace::Cw, false, true),
+        (CullMode::Front, FrontFace::Cw, true, false),
+    ];
+    for (cull, front_face, ccw_drawn, cw_drawn) in cases {
+        let state = State { cull, front_face, ..State::default() };
+        for (indices, expect) in [(&idx, ccw_drawn), (&cw_idx, cw_drawn)] {
+            let mut f = fb(ColorFormat::Rgba8Unorm);
+            let r = Pipeline::new()
+                .draw(&mut f, &state, &ccw, indices, |&p: &Vec4| (p, ()), |frag, _: &()| if frag.front_facing { Vec4::ONE } else { Vec4::new(0.0, 1.0, 0.0, 1.0) })
+                .unwrap();
+            assert_eq!(r.stats.fragments_written > 0, expect, "{cull:?} {front_face:?}");
+            if expect {
+                let facing_front = (indices == &idx) == (front_face == FrontFace::Ccw);
+                assert_eq!(f.color_at(30, 30) == Vec4::ONE, facing_front, "gl_FrontFacing {cull:?} {front_face:?}");
+                assert_eq!(r.stats.triangles_culled, 0);
+            } else {
+                assert_eq!(r.stats.triangles_culled, 2);
+            }
+        }
+    }
+}
+
+#[test]
+fn alpha_blending_matches_gl_on_an_rgba8_buffer() {
+    let mut f = fb(ColorFormat::Rgba8Unorm);
+    f.clear_color(Vec4::new(0.0, 0.0, 1.0, 1.0));
+    let state = State { blend: Some(BlendState::ALPHA), depth: DepthState::DISABLED, ..State::default() };
+    let q = quad(0.0, 0.0, 80.0, 120.0, 0.0);
+    solid(&mut f, &state, &q, Vec4::new(1.0, 0.5, 0.0, 0.4));
+    solid(&mut f, &state, &q, Vec4::new(0.0, 1.0, 0.0, 0.5));
+    // By hand, with the 8-bit store after each draw: first draw r = 0.4 → 102, g = 0.2 → 51,
+    // b = 0.6 → 153, a = 0.4·0.4 + 0.6 = 0.76 → 194.
+    let img = f.to_rgba8();
+    let px = |x: u32, y: u32| {
+        let i = (((H - 1 - y) * W + x) * 4) as usize;
+        [img[i], img[i + 1], img[i + 2], img[i + 3]]
+    };
+    let first = [102.0f32, 51.0, 153.0, 194.0].map(|v| v / 255.0);
+    let second = [first[0] * 0.5, 0.5 + first[1] * 0.5, first[2] * 0.5, 0.25 + first[3] * 0.5].map(|v| (v * 255.0 + 0.5) as u8);
+    assert_eq!(px(40, 60), second);
+    assert_eq!(px(120, 60), [0, 0, 255, 255]);
+}
+
+/// A scene with many overlapping triangles, a shader that discards some fragments, drawn with
+/// early-z on and off: identical images.
+#[test]
+fn early_depth_test_never_changes_the_image() {
+    let mesh = Mesh::icosphere(1.0, 3);
+    let mvp = Mat4::perspective_rh_gl(1.0, W as f32 / H as f32, 0.1, 10.0) * Mat4::from_translation(Vec3::new(0.0, 0.0, -3.0));
+    let render = |early_z: bool, discard: bool| {
+        let mut f = fb(ColorFormat::Rgba8Unorm);
+        let state = State { early_z, ..State::default() };
+        let r = Pipeline::new()
+            .draw(
+                &mut f,
+                &state,
+                &mesh.vertices,
+                &mesh.indices,
+                |v: &Vertex| (mvp * v.position.extend(1.0), v.normal),
+                |_, n: &Vec3| {
+                    let c = (n.normalize_or_zero() * 0.5 + 0.5).extend(1.0);
+                    if discard && (n.x * 8.0).sin() > 0.5 { None } else { Some(c) }
+                },
+            )
+            .unwrap();
+        (f.to_rgba8(), r.stats)
+    };
+    for discard in [false, true] {
+        let (a, sa) = render(true, discard);
+        let (b, sb) = render(false, discard);
+        assert!(a == b, "early-z changed the image (discard {discard})");
+        // Early-z skips shading for hidden fragments; the late path shades them all.
+        assert!(sa.fragments_shaded < sb.fragments_shaded);
+        assert_eq!(sa.fragments_written, sb.fragments_written);
+    }
+}
+
+#[test]
+fn shader_written_depth_is_tested_late() {
+    // Two overlapping quads at the same interpolated depth; the second writes a smaller depth.
+    let q = quad(10.0, 10.0, 100.0, 100.0, 0.0);
+    let mut f = fb(ColorFormat::Rgba8Unorm);
+    solid(&mut f, &State::default(), &q, Vec4::new(1.0, 0.0, 0.0, 1.0));
+    Pipeline::new()
+        .draw(&mut f, &State::default(), &q.0, &q.1, |&p: &Vec4| (p, ()), |_, _: &()| WithDepth { color: Vec4::ONE, depth: 0.1 })
+        .unwrap();
+    assert_eq!(f.color_at(50, 50), Vec4::ONE);
+    assert!((f.depth_at(50, 50) - 0.1).abs() < 1e-7);
+}
+
+/// Random overlapping triangles with depth and blending: byte-identical for 1, 2 and 8 threads,
+/// and identical to drawing the triangles one draw call at a time.
+#[test]
+fn output_is_identical_for_any_thread_count_and_equals_sequential_draws() {
+    let mut rng = Rng(99);
+    let mut clip = Vec::new();
+    for _ in 0..3000 {
+        let (cx, cy) = (rng.range(-1.2, 1.2), rng.range(-1.2, 1.2));
+        let z = rng.range(-0.9, 0.9);
+        let w = rng.range(0.5, 2.0);
+        for _ in 0..3 {
+            let p = DVec4::new(cx + rng.range(-0.3, 0.3), cy + rng.range(-0.3, 0.3), z + rng.range(-0.1, 0.1), 1.0) * w;
+            clip.push((p.as_vec4(), Vec4::new(rng.f64() as f32, rng.f64() as f32, rng.f64() as f32, 0.6)));
+        }
+    }
+    let indices: Vec<u32> = (0..clip.len() as u32).collect();
+    let state = State { blend: Some(BlendState::ALPHA), ..State::default() };
+    let draw = |threads: usize, one_by_one: bool| {
+        let pipeline = Pipeline::with_threads(threads).unwrap();
+        let mut f = fb(ColorFormat::Rgba8Unorm).with_coverage();
+        let chunks: Vec<&[u32]> = if one_by_one { indices.chunks(3).collect() } else { vec![&indices] };
+        for c in chunks {
+            pipeline.draw(&mut f, &state, &clip, c, |&(p, c): &(Vec4, Vec4)| (p, c), |_, c: &Vec4| *c).unwrap();
+        }
+        (f.to_rgba8(), f.coverage_top_down())
+    };
+    let one = draw(1, false);
+    assert!(one.0.iter().any(|&b| b != 0));
+    assert!(draw(2, false) == one);
+    assert!(draw(8, false) == one);
+    assert!(draw(2, true) == one, "one draw per triangle differs from one draw");
+}
+
+/// Zero-area, collinear, NaN, infinite, w = 0, far outside the guard band (1e30), sub-pixel:
+/// defined results, counted, no panic, no NaN in the framebuffer.
+#[test]
+fn degenerate_triangles_are_handled_and_counted() {
+    let n = f32::NAN;
+    let inf = f32::INFINITY;
+    let big = 1e30;
+    let p = |x: f32, y: f32, z: f32, w: f32| Vec4::new(x, y, z, w);
+    let tris: Vec<[Vec4; 3]> = vec![
+        [p(0., 0., 0., 1.), p(0., 0., 0., 1.), p(0., 0., 0., 1.)],          // 0 coincident
+        [p(-0.5, -0.5, 0., 1.), p(0., 0., 0., 1.), p(0.5, 0.5, 0., 1.)],     // 1 collinear
+        [p(n, 0., 0., 1.), p(0.5, 0., 0., 1.), p(0., 0.5, 0., 1.)],          // 2 NaN
+        [p(inf, 0., 0., 1.), p(0.5, 0., 0., 1.), p(0., 0.5, 0., 1.)],        // 3 infinite
+        [p(0., 0., 0., 0.), p(0.5, 0., 0., 1.), p(0., 0.5, 0., 1.)],         // 4 w = 0 vertex
+        [p(0., 0., 0., 0.), p(0., 0., 0., 0.), p(0., 0., 0., 0.)],           // 5 all w = 0
+        [p(-big, -big, 0., 1.), p(big, -big, 0., 1.), p(0., big, 0., 1.)],   // 6 huge: covers the screen
+        [p(0.001, 0.001, 0., 1.), p(0.002, 0.001, 0., 1.), p(0.001, 0.002, 0., 1.)], // 7 sub-pixel
+        [p(-0.5, -0.5, 0., -1.), p(0.5, -0.5, 0., -1.), p(0., 0.5, 0., -1.)], // 8 behind the camera
+        [p(big, big, big, big), p(-big, big, 0., big), p(0., -big, 0., big)], // 9 huge w
+    ];
+    for (i, t) in tris.iter().enumerate() {
+        let mut f = fb(ColorFormat::Rgba32Float);
+        let r = Pipeline::new()
+            .draw(&mut f, &State::default(), &t[..], &[0, 1, 2], |&p: &Vec4| (p, p), |frag, v: &Vec4| Vec4::new(frag.frag_coord.z, v.x, v.y, 1.0))
+            .unwrap();
+        let s = r.stats;
+        let dropped = s.triangles_nonfinite + s.triangles_outside + s.triangles_zero_area + s.triangles_culled + s.triangles_no_pixels;
+        assert!(dropped + s.triangles_rasterized + s.triangles_clipped >= 1, "case {i}: not accounted for: {s:?}");
+        for y in 0..H {
+            for x in 0..W {
+                assert!(f.color_at(x, y).is_finite(), "case {i}: NaN at {x},{y}");
+                assert!(f.depth_at(x, y).is_finite());
+            }
+        }
+        match i {
+            0 | 1 => assert_eq!(s.triangles_zero_area, 1, "case {i}"),
+            2 | 3 => assert_eq!(s.triangles_nonfinite, 1, "case {i}"),
+            5 | 8 => assert_eq!(s.triangles_outside, 1, "case {i}"),
+            6 => assert_eq!(s.fragments_written, (W * H) as u64, "case 6 covers the screen"),
+            7 => assert!(s.fragments_written <= 1),
+            _ => {}
+        }
+    }
+}
+
+#[test]
+fn out_of_range_index_is_an_error_and_draws_nothing() {
+    let mut f = fb(ColorFormat::Rgba8Unorm);
+    let q = quad(0.0, 0.0, 160.0, 120.0, 0.0);
+    let err = Pipeline::new().draw(&mut f, &State::default(), &q.0, &[0, 1, 9], |&p: &Vec4| (p, ()), |_, _: &()| Vec4::ONE).unwrap_err();
+    assert!(err.to_string().contains("index 9"), "{err}");
+    assert_eq!(f.color_at(10, 10), Vec4::ZERO);
+}
+
+#[test]
+fn stats_add_up() {
+    let mesh = Mesh::uv_sphere(1.0, 16, 32);
+    let mvp = Mat4::perspective_rh_gl(1.0, W as f32 / H as f32, 0.1, 10.0) * Mat4::from_translation(Vec3::new(0.0, 0.0, -3.0));
+    let mut f = fb(ColorFormat::Rgba8Unorm);
+    let state = State { cull: CullMode::Back, ..State::default() };
+    let r = Pipeline::new()
+        .draw(&mut f, &state, &mesh.vertices, &mesh.indices, |v: &Vertex| (mvp * v.position.extend(1.0), ()), |_, _: &()| Vec4::ONE)
+        .unwrap();
+    let s = r.stats;
+    assert_eq!(s.vertices_shaded, mesh.vertices.len() as u64);
+    assert_eq!(s.triangles_in, mesh.triangle_count() as u64);
+    // From three radii away a third of the sphere's area faces the eye: more than half is culled.
+    assert!(s.triangles_culled > s.triangles_in / 2 && s.triangles_culled < 4 * s.triangles_in / 5, "{s:?}");
+    assert_eq!(s.triangles_in, s.triangles_culled + s.triangles_rasterized + s.triangles_zero_area + s.triangles_no_pixels);
+    assert_eq!(s.fragments_covered, s.fragments_depth_failed + s.fragments_shaded);
+    assert_eq!(s.fragments_shaded, s.fragments_written + s.fragments_discarded);
+    // A convex object with back faces culled: no fragment is hidden by another.
+    assert_eq!(s.fragments_depth_failed, 0);
+    let (counts, _) = coverage_counts(W, H, &mesh.vertices.iter().map(|v| mvp * v.position.extend(1.0)).collect::<Vec<_>>(), &mesh.indices, state);
+    assert_eq!(counts.iter().filter(|&&c| c > 0).count() as u64, s.fragments_written);
+}
+
+#[test]
+fn trace_records_every_fragment_at_the_pixel() {
+    let near = quad(20.0, 20.0, 100.0, 100.0, -0.5);
+    let far = quad(10.0, 10.0, 140.0, 110.0, 0.5);
+    let mut f = fb(ColorFormat::Rgba8Unorm);
+    let p = Pipeline::new();
+    let vs = |&p: &Vec4| (p, p.z);
+    let fs = |_: &prism::FragmentIn, z: &f32| Vec4::new(*z * 0.5 + 0.5, 0.0, 0.0, 1.0);
+    p.draw(&mut f, &State::default(), &near.0, &near.1, vs, fs).unwrap();
+    let (_, trace) = p.draw_traced(&mut f, &State::default(), &far.0, &far.1, vs, fs, (50, 50)).unwrap();
+    assert_eq!((trace.x, trace.y), (50, 50));
+    assert_eq!(trace.fragments.len(), 1, "one of the far quad's two triangles covers the pixel");
+    let r = &trace.fragments[0];
+    assert_eq!(r.depth_test, DepthOutcome::Failed);
+    assert!((r.depth - 0.75).abs() < 1e-6 && (r.stored_depth - 0.25).abs() < 1e-6);
+    assert!((r.varyings - 0.5).abs() < 1e-6);
+    assert!((r.barycentrics.window.iter().sum::<f32>() - 1.0).abs() < 1e-5);
+    assert_eq!(r.written, None);
+    // Where the far quad is visible, the record shows the shader output and the stored colour.
+    let mut f = fb(ColorFormat::Rgba8Unorm);
+    p.draw(&mut f, &State::default(), &near.0, &near.1, vs, fs).unwrap();
+    let (_, trace) = p.draw_traced(&mut f, &State::default(), &far.0, &far.1, vs, fs, (120, 105)).unwrap();
+    let r = &trace.fragments[0];
+    assert_eq!(r.depth_test, DepthOutcome::Passed);
+    assert_eq!(r.written, Some(f.color_at(120, 105)));
+}
