@@ -1,9 +1,33 @@
 //! # prism-shaders: the refraction lecture in code
 //!
-//! GLSL's vocabulary in Rust ([`glsl`]), the optics the lecture teaches ([`optics`]), and the
-//! slide shaders as plain functions that read like the slides, each beside its WGSL twin.
-//! Nothing here knows about rasterization: shaders see vertices, varyings and a [`SamplerCube`].
+//! GLSL's vocabulary in Rust ([`glsl`]), the optics the lecture teaches ([`optics`], with the
+//! index table in [`materials`]), and the slide shaders as plain functions that read like the
+//! slides, each beside its WGSL twin:
+//!
+//! | module | shader | WGSL twin |
+//! |---|---|---|
+//! | [`fresnel`] | reflection + refraction mixed by Schlick's Fresnel term | `fresnel.wgsl` |
+//! | [`chromatic`] | the same with one refraction per colour channel | `chromatic.wgsl` |
+//! | [`phong_refract`] | the local light model with a transmitted (refracted) term | `phong_refract.wgsl` |
+//!
+//! Each shader has a per-vertex form as on the slides (`vertex`, `fragment`) and a per-fragment
+//! form (`vertex_per_fragment`, `fragment_per_fragment`) over the shared [`SurfaceVaryings`].
+//! Nothing here knows about rasterization: shaders see vertices ([`VertexIn`]), uniforms
+//! ([`Transforms`]), varyings and a [`SamplerCube`].
+#![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
+pub mod chromatic;
+pub mod fresnel;
 pub mod glsl;
+pub mod materials;
+pub mod optics;
+pub mod phong_refract;
+pub mod transforms;
 
+pub use chromatic::{Chromatic, ChromaticVaryings};
+pub use fresnel::{Fresnel, FresnelVaryings};
 pub use glsl::SamplerCube;
+pub use materials::{Material, UnknownMaterial};
+pub use phong_refract::{Light, PhongMaterial, PhongRefract, PhongVaryings};
+pub use transforms::{SurfaceVaryings, Transforms, VertexIn};

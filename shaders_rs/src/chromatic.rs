@@ -1,0 +1,164 @@
+//! The Orange Book's chromatic aberration shader (OpenGL Shading Language, 3rd ed., §14.4): the
+//! Fresnel shader with one refraction per colour channel, each with its own `Eta`.
+//!
+//! Per-vertex ([`Chromatic::vertex`], [`Chromatic::fragment`]) as on the slide, and per-fragment
+//! ([`Chromatic::vertex_per_fragment`], [`Chromatic::fragment_per_fragment`]) with the same
+//! constants. Its WGSL twin is [`WGSL`] (`chromatic.wgsl`), line for line.
+
+use glam::{Vec3, Vec4};
+
+use crate::glsl::{SamplerCube, dot, mix, normalize, pow, reflect, refract};
+use crate::transforms::{SurfaceVaryings, Transforms, VertexIn, through_texture_matrix};
+
+/// The WGSL twin of this shader (entry points `vs_main`, `fs_main`, `vs_per_fragment`,
+/// `fs_per_fragment`; uniforms as [`Chromatic::uniforms`] packs them).
+pub const WGSL: &str = include_str!("chromatic.wgsl");
+
+/// The shader's uniforms, slide values by default.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Chromatic {
+    /// `EtaR`: ratio of indices for red (0.65 on the slide).
+    pub eta_r: f32,
+    /// `EtaG`: ratio of indices for green (0.67); also gives the Fresnel term `F`.
+    pub eta_g: f32,
+    /// `EtaB`: ratio of indices for blue (0.69).
+    pub eta_b: f32,
+    /// `FresnelPower`: Schlick's exponent (5 on the slide).
+    pub fresnel_power: f32,
+}
+
+impl Default for Chromatic {
+    /// `EtaR = 0.65`, `EtaG = 0.67`, `EtaB = 0.69`, `FresnelPower = 5.0`.
+    fn default() -> Self {
+        Self { eta_r: 0.65, eta_g: 0.67, eta_b: 0.69, fresnel_power: 5.0 }
+    }
+}
+
+/// The varyings the vertex shader hands the fragment shader.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct ChromaticVaryings {
+    /// `Reflect`: the reflected direction, through `TextureMatrix`.
+    pub reflect: Vec3,
+    /// `RefractR`: the refracted direction for red, through `TextureMatrix`.
+    pub refract_r: Vec3,
+    /// `RefractG`: the refracted direction for green, through `TextureMatrix`.
+    pub refract_g: Vec3,
+    /// `RefractB`: the refracted direction for blue, through `TextureMatrix`.
+    pub refract_b: Vec3,
+    /// `Ratio`: the fraction of reflected light.
+    pub ratio: f32,
+}
+
+/// The number of floats of [`Chromatic::uniforms`]: 4 matrices of 16, then `eta_r`, `eta_g`,
+/// `eta_b`, `fresnel_power`.
+pub const UNIFORMS_LEN: usize = 4 * 16 + 4;
+
+impl Chromatic {
+    /// The vertex shader, per vertex as on the slide.
+    pub fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, ChromaticVaryings) {
+        let mc_vertex = v.position.extend(1.0);
+        let ec_position = t.model_view * mc_vertex; // vec4 ecPosition = MVMatrix * MCVertex;
+        let i = normalize(ec_position.truncate() / ec_position.w); // vec3 i = normalize(ecPosition.xyz / ecPosition.w);
+        let n = normalize(t.normal_matrix * v.normal); // vec3 n = normalize(NormalMatrix * MCNormal);
+        (t.mvp() * mc_vertex, self.varyings(t, i, n)) // gl_Position = MVPMatrix * MCVertex;
+    }
+
+    /// `Ratio`, `RefractR/G/B` and `Reflect` from the unit view direction `i` and normal `n`.
+    pub fn varyings(&self, t: &Transforms, i: Vec3, n: Vec3) -> ChromaticVaryings {
+        let eta_g = self.eta_g;
+        let f = ((1.0 - eta_g) * (1.0 - eta_g)) / ((1.0 + eta_g) * (1.0 + eta_g)); // const float F = ((1.0-EtaG) * (1.0-EtaG)) / ((1.0+EtaG) * (1.0+EtaG));
+        let ratio = f + (1.0 - f) * pow(1.0 - dot(-i, n), self.fresnel_power); // Ratio = F + (1.0 - F) * pow((1.0 - dot(-i, n)), FresnelPower);
+        let refract_r = refract(i, n, self.eta_r); // RefractR = refract(i, n, EtaR);
+        let refract_r = through_texture_matrix(t, refract_r); // RefractR = vec3(TextureMatrix * vec4(RefractR, 1.0));
+        let refract_g = refract(i, n, self.eta_g); // RefractG = refract(i, n, EtaG);
+        let refract_g = through_texture_matrix(t, refract_g); // RefractG = vec3(TextureMatrix * vec4(RefractG, 1.0));
+        let refract_b = refract(i, n, self.eta_b); // RefractB = refract(i, n, EtaB);
+        let refract_b = through_texture_matrix(t, refract_b); // RefractB = vec3(TextureMatrix * vec4(RefractB, 1.0));
+        let reflect = reflect(i, n); // Reflect = reflect(i, n);
+        let reflect = through_texture_matrix(t, reflect); // Reflect = vec3(TextureMatrix * vec4(Reflect, 1.0));
+        ChromaticVaryings { reflect, refract_r, refract_g, refract_b, ratio }
+    }
+
+    /// The fragment shader: red, green and blue each refracted on their own, then
+    /// `mix(refractColor, reflectColor, Ratio)`, alpha 1.
+    pub fn fragment(&self, env: &impl SamplerCube, v: &ChromaticVaryings) -> Vec4 {
+        let refract_color = Vec3::new(
+            env.texture_channel(v.refract_r, 0), // refractColor.r = vec3(texture(Cubemap, RefractR)).r;
+            env.texture_channel(v.refract_g, 1), // refractColor.g = vec3(texture(Cubemap, RefractG)).g;
+            env.texture_channel(v.refract_b, 2), // refractColor.b = vec3(texture(Cubemap, RefractB)).b;
+        );
+        let reflect_color = env.texture(v.reflect).truncate(); // reflectColor = vec3(texture(Cubemap, Reflect));
+        let color = mix(refract_color, reflect_color, v.ratio); // color = mix(refractColor, reflectColor, Ratio);
+        color.extend(1.0) // gl_FragColor = vec4(color, 1.0);
+    }
+
+    /// The per-fragment variant's vertex shader: eye-space position and normal only.
+    pub fn vertex_per_fragment(&self, t: &Transforms, v: &VertexIn) -> (Vec4, SurfaceVaryings) {
+        SurfaceVaryings::vertex(t, v)
+    }
+
+    /// The per-fragment variant's fragment shader: the vertex shader's quantities computed
+    /// here from the interpolated (renormalized) position and normal.
+    pub fn fragment_per_fragment(
+        &self,
+        t: &Transforms,
+        env: &impl SamplerCube,
+        s: &SurfaceVaryings,
+    ) -> Vec4 {
+        let (i, n) = s.view_and_normal();
+        self.fragment(env, &self.varyings(t, i, n))
+    }
+
+    /// The WGSL `Uniforms` struct, packed: `mvp`, `model_view`, `normal_matrix` (as a mat4x4),
+    /// `texture_matrix`, then `eta_r`, `eta_g`, `eta_b`, `fresnel_power` ([`UNIFORMS_LEN`]).
+    pub fn uniforms(&self, t: &Transforms) -> Vec<f32> {
+        let mut out = Vec::with_capacity(UNIFORMS_LEN);
+        t.pack(&mut out);
+        out.extend_from_slice(&[self.eta_r, self.eta_g, self.eta_b, self.fresnel_power]);
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fresnel::Fresnel;
+
+    /// A sampler whose colour is the direction itself, mapped to `[0, 1]`.
+    struct DirectionColour;
+    impl SamplerCube for DirectionColour {
+        fn texture(&self, dir: Vec3) -> Vec4 {
+            (normalize(dir) * 0.5 + Vec3::splat(0.5)).extend(1.0)
+        }
+    }
+
+    #[test]
+    fn equal_etas_give_the_fresnel_shader() {
+        let chromatic = Chromatic { eta_r: 0.66, eta_g: 0.66, eta_b: 0.66, fresnel_power: 5.0 };
+        let fresnel = Fresnel::default();
+        let t = Transforms::default();
+        let vertex = VertexIn { position: Vec3::new(0.7, -0.3, -3.0), normal: Vec3::new(0.2, 0.1, 1.0) };
+        let (p, c) = chromatic.vertex(&t, &vertex);
+        let (q, f) = fresnel.vertex(&t, &vertex);
+        assert_eq!(p, q);
+        assert_eq!(c.ratio, f.ratio);
+        assert_eq!(chromatic.fragment(&DirectionColour, &c), fresnel.fragment(&DirectionColour, &f));
+    }
+
+    #[test]
+    fn channels_refract_differently() {
+        let t = Transforms::default();
+        let vertex = VertexIn { position: Vec3::new(1.0, 0.0, -2.0), normal: Vec3::Z };
+        let (_, v) = Chromatic::default().vertex(&t, &vertex);
+        assert!(v.refract_r != v.refract_g && v.refract_g != v.refract_b);
+    }
+
+    #[test]
+    fn uniforms_have_the_hand_counted_length() {
+        // 4 mat4x4 (16 floats each) + eta_r, eta_g, eta_b, fresnel_power = 68.
+        let u = Chromatic::default().uniforms(&Transforms::default());
+        assert_eq!(u.len(), 68);
+        assert_eq!(u.len(), UNIFORMS_LEN);
+        assert_eq!(&u[64..], &[0.65, 0.67, 0.69, 5.0]);
+    }
+}

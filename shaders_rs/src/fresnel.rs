@@ -1,0 +1,174 @@
+//! The Orange Book's Fresnel shader (OpenGL Shading Language, 3rd ed., §14.3): one reflection and
+//! one refraction lookup in a cube map, mixed by Schlick's approximation of the Fresnel term.
+//!
+//! Per-vertex ([`Fresnel::vertex`], [`Fresnel::fragment`]) as on the slide, and per-fragment
+//! ([`Fresnel::vertex_per_fragment`], [`Fresnel::fragment_per_fragment`]) with the same
+//! constants. Its WGSL twin is [`WGSL`] (`fresnel.wgsl`), line for line.
+
+use glam::{Vec3, Vec4};
+
+use crate::glsl::{SamplerCube, dot, mix, normalize, pow, reflect, refract};
+use crate::transforms::{SurfaceVaryings, Transforms, VertexIn, through_texture_matrix};
+
+/// The WGSL twin of this shader (entry points `vs_main`, `fs_main`, `vs_per_fragment`,
+/// `fs_per_fragment`; uniforms as [`Fresnel::uniforms`] packs them).
+pub const WGSL: &str = include_str!("fresnel.wgsl");
+
+/// The shader's uniforms, slide values by default.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fresnel {
+    /// `Eta`: ratio of indices of refraction, `n_outside / n_inside` (0.66 on the slide).
+    pub eta: f32,
+    /// `FresnelPower`: Schlick's exponent (5 on the slide).
+    pub fresnel_power: f32,
+}
+
+impl Default for Fresnel {
+    /// `Eta = 0.66`, `FresnelPower = 5.0`.
+    fn default() -> Self {
+        Self { eta: 0.66, fresnel_power: 5.0 }
+    }
+}
+
+/// The varyings the vertex shader hands the fragment shader.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct FresnelVaryings {
+    /// `Reflect`: the reflected direction, through `TextureMatrix`.
+    pub reflect: Vec3,
+    /// `Refract`: the refracted direction, through `TextureMatrix` (`vec3(0)` on TIR).
+    pub refract: Vec3,
+    /// `Ratio`: the fraction of reflected light (above 1 on back faces, as on a GPU).
+    pub ratio: f32,
+}
+
+/// The number of floats of [`Fresnel::uniforms`]: 4 matrices of 16, then `eta`,
+/// `fresnel_power` and 2 floats of padding (a struct size is a multiple of 16 bytes).
+pub const UNIFORMS_LEN: usize = 4 * 16 + 4;
+
+impl Fresnel {
+    /// The vertex shader, per vertex as on the slide.
+    pub fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, FresnelVaryings) {
+        let mc_vertex = v.position.extend(1.0);
+        let ec_position = t.model_view * mc_vertex; // vec4 ecPosition = MVMatrix * MCVertex;
+        let i = normalize(ec_position.truncate() / ec_position.w); // vec3 i = normalize(ecPosition.xyz / ecPosition.w);
+        let n = normalize(t.normal_matrix * v.normal); // vec3 n = normalize(NormalMatrix * MCNormal);
+        (t.mvp() * mc_vertex, self.varyings(t, i, n)) // gl_Position = MVPMatrix * MCVertex;
+    }
+
+    /// `Ratio`, `Refract` and `Reflect` from the unit view direction `i` and normal `n`.
+    pub fn varyings(&self, t: &Transforms, i: Vec3, n: Vec3) -> FresnelVaryings {
+        let eta = self.eta;
+        let f = ((1.0 - eta) * (1.0 - eta)) / ((1.0 + eta) * (1.0 + eta)); // const float F = ((1.0-Eta) * (1.0-Eta)) / ((1.0+Eta) * (1.0+Eta));
+        let ratio = f + (1.0 - f) * pow(1.0 - dot(-i, n), self.fresnel_power); // Ratio = F + (1.0 - F) * pow((1.0 - dot(-i, n)), FresnelPower);
+        let refract = refract(i, n, eta); // Refract = refract(i, n, Eta);
+        let refract = through_texture_matrix(t, refract); // Refract = vec3(TextureMatrix * vec4(Refract, 1.0));
+        let reflect = reflect(i, n); // Reflect = reflect(i, n);
+        let reflect = through_texture_matrix(t, reflect); // Reflect = vec3(TextureMatrix * vec4(Reflect, 1.0));
+        FresnelVaryings { reflect, refract, ratio }
+    }
+
+    /// The fragment shader: `mix(refractColor, reflectColor, Ratio)`, alpha 1.
+    pub fn fragment(&self, env: &impl SamplerCube, v: &FresnelVaryings) -> Vec4 {
+        let refract_color = env.texture(v.refract).truncate(); // vec3 refractColor = vec3(texture(Cubemap, Refract));
+        let reflect_color = env.texture(v.reflect).truncate(); // vec3 reflectColor = vec3(texture(Cubemap, Reflect));
+        let color = mix(refract_color, reflect_color, v.ratio); // color = mix(refractColor, reflectColor, Ratio);
+        color.extend(1.0) // gl_FragColor = vec4(color, 1.0);
+    }
+
+    /// The per-fragment variant's vertex shader: eye-space position and normal only.
+    pub fn vertex_per_fragment(&self, t: &Transforms, v: &VertexIn) -> (Vec4, SurfaceVaryings) {
+        SurfaceVaryings::vertex(t, v)
+    }
+
+    /// The per-fragment variant's fragment shader: the vertex shader's `Ratio`, `Refract` and
+    /// `Reflect`, computed here from the interpolated (renormalized) position and normal.
+    pub fn fragment_per_fragment(
+        &self,
+        t: &Transforms,
+        env: &impl SamplerCube,
+        s: &SurfaceVaryings,
+    ) -> Vec4 {
+        let (i, n) = s.view_and_normal();
+        self.fragment(env, &self.varyings(t, i, n))
+    }
+
+    /// The WGSL `Uniforms` struct, packed: `mvp`, `model_view`, `normal_matrix` (as a mat4x4),
+    /// `texture_matrix`, then `eta`, `fresnel_power`, padding ([`UNIFORMS_LEN`] floats).
+    pub fn uniforms(&self, t: &Transforms) -> Vec<f32> {
+        let mut out = Vec::with_capacity(UNIFORMS_LEN);
+        t.pack(&mut out);
+        out.extend_from_slice(&[self.eta, self.fresnel_power, 0.0, 0.0]);
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Mat4;
+
+    /// A sampler whose colour is the direction itself, mapped to `[0, 1]`.
+    struct DirectionColour;
+    impl SamplerCube for DirectionColour {
+        fn texture(&self, dir: Vec3) -> Vec4 {
+            (normalize(dir) * 0.5 + Vec3::splat(0.5)).extend(0.5)
+        }
+    }
+
+    fn facing_vertex() -> VertexIn {
+        VertexIn { position: Vec3::new(0.0, 0.0, -5.0), normal: Vec3::Z }
+    }
+
+    #[test]
+    fn ratio_is_f_at_normal_incidence() {
+        let shader = Fresnel::default();
+        let (_, v) = shader.vertex(&Transforms::default(), &facing_vertex());
+        let f = (0.34f32 * 0.34) / (1.66 * 1.66);
+        assert!((v.ratio - f).abs() < 1e-7, "{} vs {f}", v.ratio);
+        assert!((v.refract - -Vec3::Z).length() < 1e-6);
+        assert!((v.reflect - Vec3::Z).length() < 1e-6);
+    }
+
+    #[test]
+    fn eta_one_refracts_along_the_view_direction() {
+        let shader = Fresnel { eta: 1.0, ..Fresnel::default() };
+        let vertex = VertexIn { position: Vec3::new(1.0, 2.0, -5.0), normal: Vec3::new(0.1, 0.2, 1.0) };
+        let (_, v) = shader.vertex(&Transforms::default(), &vertex);
+        let i = normalize(vertex.position);
+        assert!((v.refract - i).length() < 1e-6, "{} vs {i}", v.refract);
+    }
+
+    #[test]
+    fn fragment_mixes_with_alpha_one() {
+        let shader = Fresnel::default();
+        let v = FresnelVaryings { reflect: Vec3::X, refract: -Vec3::X, ratio: 0.25 };
+        let c = shader.fragment(&DirectionColour, &v);
+        assert!((c - Vec4::new(0.25, 0.5, 0.5, 1.0)).length() < 1e-6, "{c}");
+    }
+
+    #[test]
+    fn per_fragment_agrees_with_per_vertex_at_a_vertex() {
+        let shader = Fresnel::default();
+        let t = Transforms::new(
+            Mat4::from_rotation_y(0.4),
+            Mat4::from_translation(Vec3::new(0.3, -0.2, -4.0)),
+            Mat4::perspective_rh_gl(1.0, 1.3, 0.1, 50.0),
+        );
+        let vertex = VertexIn { position: Vec3::new(0.5, 0.2, 0.7), normal: Vec3::new(0.3, 0.1, 2.0) };
+        let (p, v) = shader.vertex(&t, &vertex);
+        let (q, s) = shader.vertex_per_fragment(&t, &vertex);
+        assert_eq!(p, q);
+        let a = shader.fragment(&DirectionColour, &v);
+        let b = shader.fragment_per_fragment(&t, &DirectionColour, &s);
+        assert!((a - b).abs().max_element() < 1e-6, "{a} vs {b}");
+    }
+
+    #[test]
+    fn uniforms_have_the_hand_counted_length() {
+        // 4 mat4x4 (16 floats each) + eta + fresnel_power + vec2 padding = 68.
+        let u = Fresnel::default().uniforms(&Transforms::default());
+        assert_eq!(u.len(), 68);
+        assert_eq!(u.len(), UNIFORMS_LEN);
+        assert_eq!(&u[64..66], &[0.66, 5.0]);
+    }
+}

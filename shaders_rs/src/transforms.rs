@@ -1,0 +1,156 @@
+//! What every slide shader reads: the vertex attributes, the uniform matrices (GL conventions),
+//! the eye-space varyings of the per-fragment variants, and the packing of the matrices into
+//! the WGSL twins' uniform buffers.
+
+use glam::{Mat3, Mat4, Vec3, Vec4};
+
+use crate::glsl::normalize;
+
+/// Vertex attributes as the slides name them.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct VertexIn {
+    /// `MCVertex`: the position in model coordinates.
+    pub position: Vec3,
+    /// `MCNormal`: the normal in model coordinates (any length).
+    pub normal: Vec3,
+}
+
+/// The uniform matrices (GL conventions: column vectors, eye looks down `-z`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Transforms {
+    /// `MVMatrix`: model to eye coordinates.
+    pub model_view: Mat4,
+    /// `ProjectionMatrix`: eye to clip coordinates (GL's depth range `-w ≤ z ≤ w`).
+    pub projection: Mat4,
+    /// `NormalMatrix`: the inverse-transpose of `MVMatrix`'s upper 3×3.
+    pub normal_matrix: Mat3,
+    /// `TextureMatrix`: applied to the reflection and refraction directions.
+    pub texture_matrix: Mat4,
+}
+
+impl Default for Transforms {
+    /// Every matrix the identity.
+    fn default() -> Self {
+        Self::new(Mat4::IDENTITY, Mat4::IDENTITY, Mat4::IDENTITY)
+    }
+}
+
+impl Transforms {
+    /// `MVMatrix = view·model`, `NormalMatrix` its inverse-transpose (3×3), `TextureMatrix` the
+    /// identity.
+    pub fn new(model: Mat4, view: Mat4, projection: Mat4) -> Self {
+        let model_view = view * model;
+        Self {
+            model_view,
+            projection,
+            normal_matrix: normal_matrix(model_view),
+            texture_matrix: Mat4::IDENTITY,
+        }
+    }
+
+    /// `MVPMatrix = ProjectionMatrix·MVMatrix`.
+    pub fn mvp(&self) -> Mat4 {
+        self.projection * self.model_view
+    }
+
+    /// Appends the uniform block every WGSL twin opens with, in this order:
+    /// `mvp`, `model_view`, `normal_matrix` (as a `mat4x4`: the 3×3 in its upper left, a 1 in
+    /// its corner), `texture_matrix`; 4 × 16 floats, column by column.
+    pub fn pack(&self, out: &mut Vec<f32>) {
+        out.extend_from_slice(&self.mvp().to_cols_array());
+        out.extend_from_slice(&self.model_view.to_cols_array());
+        out.extend_from_slice(&Mat4::from_mat3(self.normal_matrix).to_cols_array());
+        out.extend_from_slice(&self.texture_matrix.to_cols_array());
+    }
+}
+
+/// The number of floats [`Transforms::pack`] appends.
+pub const PACKED_TRANSFORMS_LEN: usize = 4 * 16;
+
+/// The inverse-transpose of `mv`'s upper 3×3, `[b×c | c×a | a×b] / det` for columns `a, b, c`.
+///
+/// A singular matrix has no inverse (GL leaves it undefined): prism then keeps the cofactor
+/// matrix `[b×c | c×a | a×b]`, which gives the same directions once normals are normalized.
+pub fn normal_matrix(mv: Mat4) -> Mat3 {
+    let m = Mat3::from_mat4(mv);
+    let (a, b, c) = (m.x_axis, m.y_axis, m.z_axis);
+    let cofactor = Mat3::from_cols(b.cross(c), c.cross(a), a.cross(b));
+    let inverse_transpose = cofactor * (1.0 / a.dot(b.cross(c)));
+    if inverse_transpose.is_finite() { inverse_transpose } else { cofactor }
+}
+
+/// The eye-space surface point and normal that the per-fragment variants interpolate (the same
+/// struct for all three shaders).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct SurfaceVaryings {
+    /// `ecPosition.xyz / ecPosition.w`: the point in eye coordinates.
+    pub ec_position: Vec3,
+    /// `NormalMatrix·MCNormal`, normalized at the vertex (renormalized per fragment).
+    pub normal: Vec3,
+}
+
+impl SurfaceVaryings {
+    /// The per-fragment vertex stage shared by all three shaders:
+    /// `ecPosition = MVMatrix·MCVertex`, `normal = normalize(NormalMatrix·MCNormal)`,
+    /// `gl_Position = MVPMatrix·MCVertex`.
+    pub fn vertex(t: &Transforms, v: &VertexIn) -> (Vec4, SurfaceVaryings) {
+        let mc_vertex = v.position.extend(1.0);
+        let ec_position = t.model_view * mc_vertex; // vec4 ecPosition = MVMatrix * MCVertex;
+        let surface = SurfaceVaryings {
+            ec_position: ec_position.truncate() / ec_position.w, // ecPosition.xyz / ecPosition.w
+            normal: normalize(t.normal_matrix * v.normal), // normalize(NormalMatrix * MCNormal)
+        };
+        (t.mvp() * mc_vertex, surface) // gl_Position = MVPMatrix * MCVertex;
+    }
+
+    /// The fragment's view direction and normal, `i = normalize(ecPosition)`,
+    /// `n = normalize(normal)` (the interpolated normal is no longer unit length).
+    pub fn view_and_normal(&self) -> (Vec3, Vec3) {
+        (normalize(self.ec_position), normalize(self.normal))
+    }
+}
+
+/// `vec3(TextureMatrix * vec4(v, 1.0))`: a direction through the texture matrix, as the slides
+/// write it (with `w = 1`, so a translation in the matrix does move the direction).
+#[inline]
+pub fn through_texture_matrix(t: &Transforms, v: Vec3) -> Vec3 {
+    (t.texture_matrix * v.extend(1.0)).truncate()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn normal_matrix_is_the_inverse_transpose() {
+        let mv = Mat4::from_scale_rotation_translation(
+            Vec3::new(1.0, 2.0, 3.0),
+            glam::Quat::from_rotation_y(0.7),
+            Vec3::new(1.0, -2.0, 5.0),
+        );
+        let expected = Mat3::from_mat4(mv).inverse().transpose();
+        assert!(normal_matrix(mv).abs_diff_eq(expected, 1e-6));
+    }
+
+    #[test]
+    fn singular_model_view_gives_finite_normals() {
+        let flat = Mat4::from_scale(Vec3::new(1.0, 0.0, 1.0));
+        let n = normal_matrix(flat) * Vec3::Y;
+        assert!(n.is_finite());
+        assert_eq!(normalize(n), Vec3::Y);
+    }
+
+    #[test]
+    fn mvp_is_projection_times_model_view() {
+        let t = Transforms::new(
+            Mat4::from_translation(Vec3::X),
+            Mat4::from_translation(-5.0 * Vec3::Z),
+            Mat4::perspective_rh_gl(1.0, 1.0, 0.1, 100.0),
+        );
+        assert_eq!(t.mvp(), t.projection * t.model_view);
+        let mut packed = Vec::new();
+        t.pack(&mut packed);
+        assert_eq!(packed.len(), PACKED_TRANSFORMS_LEN);
+        assert_eq!(packed[16 + 12], 1.0); // model_view's translation x, column 3
+    }
+}
