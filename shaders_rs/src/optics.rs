@@ -27,18 +27,24 @@ fn incidence(theta: f32) -> f32 {
     theta.max(0.0).min(core::f32::consts::FRAC_PI_2)
 }
 
+/// How far above 1 a computed `sin θt` may be and still count as refraction at 90°: the
+/// rounding of `sin(asin(n_t/n_i))·n_i/n_t` at the critical angle itself (4 ulps of 1).
+const GRAZING_SLACK: f32 = 4.0 * f32::EPSILON;
+
 /// `sin θt = (n_i / n_t)·sin θi`: the sine of the refracted angle, written so that it never
-/// computes `0·∞` (it can exceed 1: total internal reflection).
+/// computes `0·∞`; `None` on total internal reflection (`sin θt > 1`, beyond rounding slack),
+/// else at most 1.
 #[inline]
-fn snell_sine(n_i: f32, n_t: f32, theta_i: f32) -> f32 {
-    (index(n_i) * incidence(theta_i).sin()) / index(n_t)
+fn snell_sine(n_i: f32, n_t: f32, theta_i: f32) -> Option<f32> {
+    let sin_t = (index(n_i) * incidence(theta_i).sin()) / index(n_t);
+    (sin_t <= 1.0 + GRAZING_SLACK).then_some(sin_t.min(1.0))
 }
 
 /// Snell's law `n_i·sin θi = n_t·sin θt`: the refracted angle θt, or `None` on total internal
-/// reflection (`sin θt > 1`).
+/// reflection (`sin θt > 1`). At the critical angle itself θt is 90° (not TIR), even where
+/// rounding puts the computed `sin θt` a few ulps above 1.
 pub fn snell(n_i: f32, n_t: f32, theta_i: f32) -> Option<f32> {
-    let sin_t = snell_sine(n_i, n_t, theta_i);
-    (sin_t <= 1.0).then(|| sin_t.asin())
+    snell_sine(n_i, n_t, theta_i).map(f32::asin)
 }
 
 /// Snell's law backwards: the incidence angle θi that refracts into θt (light travelling from
@@ -144,9 +150,9 @@ pub fn rp_angle_form(n_i: f32, n_t: f32, theta_i: f32) -> f32 {
 
 /// `(cos θi, cos θt)` for light from `n_i` into `n_t`, or `None` on total internal reflection.
 fn cosines(n_i: f32, n_t: f32, theta_i: f32) -> Option<(f32, f32)> {
-    let theta_i = incidence(theta_i);
-    let sin_t = snell_sine(n_i, n_t, theta_i);
-    (sin_t <= 1.0).then(|| (theta_i.cos(), (1.0 - sin_t * sin_t).max(0.0).sqrt()))
+    let sin_t = snell_sine(n_i, n_t, theta_i)?;
+    // cos(π/2) is -4e-8 in f32: clamp, or a grazing R would exceed 1.
+    Some((incidence(theta_i).cos().max(0.0), (1.0 - sin_t * sin_t).sqrt()))
 }
 
 /// `((a - b) / (a + b))²` for `a, b ≥ 0`; 1 when both are 0 (the grazing limit).
