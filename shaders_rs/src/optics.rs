@@ -6,10 +6,21 @@
 //! never returns NaN: an incidence angle is clamped to `[0, π/2]`, and an index below
 //! `f32::MIN_POSITIVE` (zero, negative) is taken as `f32::MIN_POSITIVE`.
 //!
-//! Accuracy, measured against an f64 evaluation of the same formulas over random input
-//! (`tests/f64_reference.rs`): the worst absolute error of the unpolarized reflectance `R` is
-//! about `1.2e-6`, of Schlick's `F` about `1.2e-7`, of the lecture's refraction vector `T`
-//! about `4.8e-7` per component.
+//! Accuracy, measured against an f64 evaluation of the same formulas on the same f32 inputs, a
+//! million pseudo-random samples each (`tests/f64_reference.rs` prints the figures):
+//!
+//! | quantity | worst absolute error |
+//! |---|---|
+//! | `reflect` (per component) | `2.4e-7` |
+//! | `refract` / lecture `T`, `k = 1 - sin²θt ≥ 0.1` | `6.4e-7` |
+//! | `refract` / lecture `T`, any `k` (worst at `k = 6.5e-5`, near the critical angle) | `1.4e-5` |
+//! | exact `R`, `k > 0.01` | `3.3e-6` |
+//! | exact `R`, `|k| > 1e-5` (worst at `k = 4.3e-5`, where `R` climbs steeply to 1) | `4.1e-4` |
+//! | Schlick `F` | `2.5e-7` |
+//!
+//! Near the critical angle `sqrt(k)` is ill-conditioned: the refraction error grows as about
+//! `2e-7/sqrt(k)`. The worst error found is `4.1e-4`, in `R`; within `|k| ≤ 1e-5` of the
+//! critical angle f32 and f64 may disagree on whether the light is totally reflected at all.
 
 use glam::Vec3;
 
