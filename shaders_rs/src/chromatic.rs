@@ -30,7 +30,12 @@ pub struct Chromatic {
 impl Default for Chromatic {
     /// `EtaR = 0.65`, `EtaG = 0.67`, `EtaB = 0.69`, `FresnelPower = 5.0`.
     fn default() -> Self {
-        Self { eta_r: 0.65, eta_g: 0.67, eta_b: 0.69, fresnel_power: 5.0 }
+        Self {
+            eta_r: 0.65,
+            eta_g: 0.67,
+            eta_b: 0.69,
+            fresnel_power: 5.0,
+        }
     }
 }
 
@@ -76,7 +81,13 @@ impl Chromatic {
         let refract_b = through_texture_matrix(t, refract_b); // RefractB = vec3(TextureMatrix * vec4(RefractB, 1.0));
         let reflect = reflect(i, n); // Reflect = reflect(i, n);
         let reflect = through_texture_matrix(t, reflect); // Reflect = vec3(TextureMatrix * vec4(Reflect, 1.0));
-        ChromaticVaryings { reflect, refract_r, refract_g, refract_b, ratio }
+        ChromaticVaryings {
+            reflect,
+            refract_r,
+            refract_g,
+            refract_b,
+            ratio,
+        }
     }
 
     /// The fragment shader: red, green and blue each refracted on their own, then
@@ -134,21 +145,35 @@ mod tests {
 
     #[test]
     fn equal_etas_give_the_fresnel_shader() {
-        let chromatic = Chromatic { eta_r: 0.66, eta_g: 0.66, eta_b: 0.66, fresnel_power: 5.0 };
+        let chromatic = Chromatic {
+            eta_r: 0.66,
+            eta_g: 0.66,
+            eta_b: 0.66,
+            fresnel_power: 5.0,
+        };
         let fresnel = Fresnel::default();
         let t = Transforms::default();
-        let vertex = VertexIn { position: Vec3::new(0.7, -0.3, -3.0), normal: Vec3::new(0.2, 0.1, 1.0) };
+        let vertex = VertexIn {
+            position: Vec3::new(0.7, -0.3, -3.0),
+            normal: Vec3::new(0.2, 0.1, 1.0),
+        };
         let (p, c) = chromatic.vertex(&t, &vertex);
         let (q, f) = fresnel.vertex(&t, &vertex);
         assert_eq!(p, q);
         assert_eq!(c.ratio, f.ratio);
-        assert_eq!(chromatic.fragment(&DirectionColour, &c), fresnel.fragment(&DirectionColour, &f));
+        assert_eq!(
+            chromatic.fragment(&DirectionColour, &c),
+            fresnel.fragment(&DirectionColour, &f)
+        );
     }
 
     #[test]
     fn channels_refract_differently() {
         let t = Transforms::default();
-        let vertex = VertexIn { position: Vec3::new(1.0, 0.0, -2.0), normal: Vec3::Z };
+        let vertex = VertexIn {
+            position: Vec3::new(1.0, 0.0, -2.0),
+            normal: Vec3::Z,
+        };
         let (_, v) = Chromatic::default().vertex(&t, &vertex);
         assert!(v.refract_r != v.refract_g && v.refract_g != v.refract_b);
     }

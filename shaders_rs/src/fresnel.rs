@@ -26,7 +26,10 @@ pub struct Fresnel {
 impl Default for Fresnel {
     /// `Eta = 0.66`, `FresnelPower = 5.0`.
     fn default() -> Self {
-        Self { eta: 0.66, fresnel_power: 5.0 }
+        Self {
+            eta: 0.66,
+            fresnel_power: 5.0,
+        }
     }
 }
 
@@ -64,7 +67,11 @@ impl Fresnel {
         let refract = through_texture_matrix(t, refract); // Refract = vec3(TextureMatrix * vec4(Refract, 1.0));
         let reflect = reflect(i, n); // Reflect = reflect(i, n);
         let reflect = through_texture_matrix(t, reflect); // Reflect = vec3(TextureMatrix * vec4(Reflect, 1.0));
-        FresnelVaryings { reflect, refract, ratio }
+        FresnelVaryings {
+            reflect,
+            refract,
+            ratio,
+        }
     }
 
     /// The fragment shader: `mix(refractColor, reflectColor, Ratio)`, alpha 1.
@@ -116,7 +123,10 @@ mod tests {
     }
 
     fn facing_vertex() -> VertexIn {
-        VertexIn { position: Vec3::new(0.0, 0.0, -5.0), normal: Vec3::Z }
+        VertexIn {
+            position: Vec3::new(0.0, 0.0, -5.0),
+            normal: Vec3::Z,
+        }
     }
 
     #[test]
@@ -131,8 +141,14 @@ mod tests {
 
     #[test]
     fn eta_one_refracts_along_the_view_direction() {
-        let shader = Fresnel { eta: 1.0, ..Fresnel::default() };
-        let vertex = VertexIn { position: Vec3::new(1.0, 2.0, -5.0), normal: Vec3::new(0.1, 0.2, 1.0) };
+        let shader = Fresnel {
+            eta: 1.0,
+            ..Fresnel::default()
+        };
+        let vertex = VertexIn {
+            position: Vec3::new(1.0, 2.0, -5.0),
+            normal: Vec3::new(0.1, 0.2, 1.0),
+        };
         let (_, v) = shader.vertex(&Transforms::default(), &vertex);
         let i = normalize(vertex.position);
         assert!((v.refract - i).length() < 1e-6, "{} vs {i}", v.refract);
@@ -141,7 +157,11 @@ mod tests {
     #[test]
     fn fragment_mixes_with_alpha_one() {
         let shader = Fresnel::default();
-        let v = FresnelVaryings { reflect: Vec3::X, refract: -Vec3::X, ratio: 0.25 };
+        let v = FresnelVaryings {
+            reflect: Vec3::X,
+            refract: -Vec3::X,
+            ratio: 0.25,
+        };
         let c = shader.fragment(&DirectionColour, &v);
         assert!((c - Vec4::new(0.25, 0.5, 0.5, 1.0)).length() < 1e-6, "{c}");
     }
@@ -154,7 +174,10 @@ mod tests {
             Mat4::from_translation(Vec3::new(0.3, -0.2, -4.0)),
             Mat4::perspective_rh_gl(1.0, 1.3, 0.1, 50.0),
         );
-        let vertex = VertexIn { position: Vec3::new(0.5, 0.2, 0.7), normal: Vec3::new(0.3, 0.1, 2.0) };
+        let vertex = VertexIn {
+            position: Vec3::new(0.5, 0.2, 0.7),
+            normal: Vec3::new(0.3, 0.1, 2.0),
+        };
         let (p, v) = shader.vertex(&t, &vertex);
         let (q, s) = shader.vertex_per_fragment(&t, &vertex);
         assert_eq!(p, q);

@@ -13,21 +13,45 @@ pub struct Material {
 }
 
 /// Vacuum, `n = 1` by definition.
-pub const VACUUM: Material = Material { name: "vacuum", index: 1.0 };
+pub const VACUUM: Material = Material {
+    name: "vacuum",
+    index: 1.0,
+};
 /// Air at 20 °C, `n = 1.0003`.
-pub const AIR: Material = Material { name: "air", index: 1.0003 };
+pub const AIR: Material = Material {
+    name: "air",
+    index: 1.0003,
+};
 /// Water, `n = 1.33`.
-pub const WATER: Material = Material { name: "water", index: 1.33 };
+pub const WATER: Material = Material {
+    name: "water",
+    index: 1.33,
+};
 /// Fused quartz, `n = 1.46`.
-pub const FUSED_QUARTZ: Material = Material { name: "fused quartz", index: 1.46 };
+pub const FUSED_QUARTZ: Material = Material {
+    name: "fused quartz",
+    index: 1.46,
+};
 /// Crown glass, `n = 1.52`: the default material of the shaders.
-pub const CROWN_GLASS: Material = Material { name: "crown glass", index: 1.52 };
+pub const CROWN_GLASS: Material = Material {
+    name: "crown glass",
+    index: 1.52,
+};
 /// Dense flint glass, `n = 1.66`.
-pub const DENSE_FLINT_GLASS: Material = Material { name: "dense flint glass", index: 1.66 };
+pub const DENSE_FLINT_GLASS: Material = Material {
+    name: "dense flint glass",
+    index: 1.66,
+};
 
 /// The whole table, in the lecture's order (increasing index).
-pub const MATERIALS: [Material; 6] =
-    [VACUUM, AIR, WATER, FUSED_QUARTZ, CROWN_GLASS, DENSE_FLINT_GLASS];
+pub const MATERIALS: [Material; 6] = [
+    VACUUM,
+    AIR,
+    WATER,
+    FUSED_QUARTZ,
+    CROWN_GLASS,
+    DENSE_FLINT_GLASS,
+];
 
 impl Material {
     /// The material named `name`, ignoring case, and treating `-`, `_` and runs of spaces alike
@@ -37,7 +61,9 @@ impl Material {
         MATERIALS
             .into_iter()
             .find(|m| m.name == wanted)
-            .ok_or_else(|| UnknownMaterial { name: name.to_owned() })
+            .ok_or_else(|| UnknownMaterial {
+                name: name.to_owned(),
+            })
     }
 }
 
@@ -86,7 +112,12 @@ mod tests {
 
     #[test]
     fn lookup_ignores_case_and_separators() {
-        for name in ["crown glass", "Crown-Glass", "CROWN_GLASS", "  crown   glass "] {
+        for name in [
+            "crown glass",
+            "Crown-Glass",
+            "CROWN_GLASS",
+            "  crown   glass ",
+        ] {
             assert_eq!(Material::by_name(name), Ok(CROWN_GLASS), "{name}");
         }
         assert_eq!("dense-flint-glass".parse(), Ok(DENSE_FLINT_GLASS));

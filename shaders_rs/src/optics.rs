@@ -29,7 +29,11 @@ use crate::glsl::{dot, refract};
 /// An index of refraction made safe to divide by (see the module docs).
 #[inline]
 fn index(n: f32) -> f32 {
-    if n >= f32::MIN_POSITIVE { n } else { f32::MIN_POSITIVE }
+    if n >= f32::MIN_POSITIVE {
+        n
+    } else {
+        f32::MIN_POSITIVE
+    }
 }
 
 /// An incidence angle clamped to `[0, π/2]`.
@@ -115,11 +119,21 @@ impl FresnelTerms {
     /// The terms from `Rs` and `Rp`: `R = (Rs + Rp)/2`, `T = 1 - R`.
     pub fn from_rs_rp(rs: f32, rp: f32) -> Self {
         let r = 0.5 * (rs + rp);
-        Self { rs, rp, r, t: 1.0 - r }
+        Self {
+            rs,
+            rp,
+            r,
+            t: 1.0 - r,
+        }
     }
 
     /// Total internal reflection: everything is reflected (`R = 1`, `T = 0`).
-    pub const TOTAL: Self = Self { rs: 1.0, rp: 1.0, r: 1.0, t: 0.0 };
+    pub const TOTAL: Self = Self {
+        rs: 1.0,
+        rp: 1.0,
+        r: 1.0,
+        t: 0.0,
+    };
 }
 
 /// Below this incidence angle the angle forms, `0/0` at normal incidence, take their limit.
@@ -138,7 +152,9 @@ pub fn normal_incidence_reflectance(n_i: f32, n_t: f32) -> f32 {
 /// limit [`normal_incidence_reflectance`] at normal incidence.
 pub fn rs_angle_form(n_i: f32, n_t: f32, theta_i: f32) -> f32 {
     let theta_i = incidence(theta_i);
-    let Some(theta_t) = snell(n_i, n_t, theta_i) else { return 1.0 };
+    let Some(theta_t) = snell(n_i, n_t, theta_i) else {
+        return 1.0;
+    };
     if theta_i < NORMAL_INCIDENCE {
         return normal_incidence_reflectance(n_i, n_t);
     }
@@ -151,7 +167,9 @@ pub fn rs_angle_form(n_i: f32, n_t: f32, theta_i: f32) -> f32 {
 /// (`θi + θt = 90°`) the denominator is huge and `Rp ≈ 0`.
 pub fn rp_angle_form(n_i: f32, n_t: f32, theta_i: f32) -> f32 {
     let theta_i = incidence(theta_i);
-    let Some(theta_t) = snell(n_i, n_t, theta_i) else { return 1.0 };
+    let Some(theta_t) = snell(n_i, n_t, theta_i) else {
+        return 1.0;
+    };
     if theta_i < NORMAL_INCIDENCE {
         return normal_incidence_reflectance(n_i, n_t);
     }
@@ -163,7 +181,10 @@ pub fn rp_angle_form(n_i: f32, n_t: f32, theta_i: f32) -> f32 {
 fn cosines(n_i: f32, n_t: f32, theta_i: f32) -> Option<(f32, f32)> {
     let sin_t = snell_sine(n_i, n_t, theta_i)?;
     // cos(π/2) is -4e-8 in f32: clamp, or a grazing R would exceed 1.
-    Some((incidence(theta_i).cos().max(0.0), (1.0 - sin_t * sin_t).sqrt()))
+    Some((
+        incidence(theta_i).cos().max(0.0),
+        (1.0 - sin_t * sin_t).sqrt(),
+    ))
 }
 
 /// `((a - b) / (a + b))²` for `a, b ≥ 0`; 1 when both are 0 (the grazing limit).
@@ -181,7 +202,9 @@ fn squared_ratio(a: f32, b: f32) -> f32 {
 /// `Rs = ((n_i cos θi - n_t cos θt) / (n_i cos θi + n_t cos θt))²`, the index form; 1 on total
 /// internal reflection.
 pub fn rs_index_form(n_i: f32, n_t: f32, theta_i: f32) -> f32 {
-    let Some((cos_i, cos_t)) = cosines(n_i, n_t, theta_i) else { return 1.0 };
+    let Some((cos_i, cos_t)) = cosines(n_i, n_t, theta_i) else {
+        return 1.0;
+    };
     let (n_i, n_t) = (index(n_i), index(n_t));
     squared_ratio(n_i * cos_i, n_t * cos_t)
 }
@@ -189,7 +212,9 @@ pub fn rs_index_form(n_i: f32, n_t: f32, theta_i: f32) -> f32 {
 /// `Rp = ((n_i cos θt - n_t cos θi) / (n_i cos θt + n_t cos θi))²`, the index form; 1 on total
 /// internal reflection.
 pub fn rp_index_form(n_i: f32, n_t: f32, theta_i: f32) -> f32 {
-    let Some((cos_i, cos_t)) = cosines(n_i, n_t, theta_i) else { return 1.0 };
+    let Some((cos_i, cos_t)) = cosines(n_i, n_t, theta_i) else {
+        return 1.0;
+    };
     let (n_i, n_t) = (index(n_i), index(n_t));
     squared_ratio(n_i * cos_t, n_t * cos_i)
 }
@@ -200,7 +225,10 @@ pub fn fresnel_exact(n_i: f32, n_t: f32, theta_i: f32) -> FresnelTerms {
     if is_total_internal_reflection(n_i, n_t, theta_i) {
         return FresnelTerms::TOTAL;
     }
-    FresnelTerms::from_rs_rp(rs_index_form(n_i, n_t, theta_i), rp_index_form(n_i, n_t, theta_i))
+    FresnelTerms::from_rs_rp(
+        rs_index_form(n_i, n_t, theta_i),
+        rp_index_form(n_i, n_t, theta_i),
+    )
 }
 
 /// Schlick's reflectance at normal incidence, `f = (1 - n1/n2)² / (1 + n1/n2)²`.
@@ -313,8 +341,15 @@ mod tests {
         let documented = [0.8091, 0.9999, 0.0600, 0.0389, 0.0345, 0.0316];
         for (m, expected) in MATERIALS.into_iter().zip(documented) {
             let (worst, at) = schlick_max_error(AIR.index as f64, m.index as f64);
-            println!("Schlick max error, air -> {}: {worst:.4} at {at:.1}°", m.name);
-            assert!((worst - expected).abs() < 1e-4, "{}: {worst} (documented {expected})", m.name);
+            println!(
+                "Schlick max error, air -> {}: {worst:.4} at {at:.1}°",
+                m.name
+            );
+            assert!(
+                (worst - expected).abs() < 1e-4,
+                "{}: {worst} (documented {expected})",
+                m.name
+            );
         }
     }
 }

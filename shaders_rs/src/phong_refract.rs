@@ -87,12 +87,18 @@ impl Default for Light {
 impl Light {
     /// A white point light at `position` (eye coordinates).
     pub fn point(position: Vec3) -> Self {
-        Self { position: position.extend(1.0), ..Self::default() }
+        Self {
+            position: position.extend(1.0),
+            ..Self::default()
+        }
     }
 
     /// A white directional light; `toward_light` points from the scene toward it.
     pub fn directional(toward_light: Vec3) -> Self {
-        Self { position: toward_light.extend(0.0), ..Self::default() }
+        Self {
+            position: toward_light.extend(0.0),
+            ..Self::default()
+        }
     }
 
     /// A white spot light at `position` shining along `direction`, cone half-angle
@@ -120,8 +126,9 @@ impl Light {
         if self.position.w == 0.0 {
             return 1.0;
         }
-        let denominator =
-            self.constant_attenuation + self.linear_attenuation * d + self.quadratic_attenuation * d * d;
+        let denominator = self.constant_attenuation
+            + self.linear_attenuation * d
+            + self.quadratic_attenuation * d * d;
         1.0 / denominator.max(f32::MIN_POSITIVE)
     }
 
@@ -224,7 +231,11 @@ impl PhongRefract {
             let (l, d) = light.direction_from(p);
             let n_dot_l = dot(n, l).max(0.0); // N·L, clamped
             let r = reflect(-l, n); // R: L mirrored about N
-            let specular = if n_dot_l > 0.0 { pow(dot(r, v).max(0.0), m.shininess) } else { 0.0 }; // (R·V)^ns
+            let specular = if n_dot_l > 0.0 {
+                pow(dot(r, v).max(0.0), m.shininess)
+            } else {
+                0.0
+            }; // (R·V)^ns
             let n_toward_light = if dot(n, l) < 0.0 { -n } else { n };
             let transmitted = match lecture_refraction(n_toward_light, l, k) {
                 Some(t) => pow(dot(t, v).max(0.0), m.transmission_exponent), // (T·V)^nt
@@ -237,8 +248,12 @@ impl PhongRefract {
                     + light.specular * m.specular * specular // Is*Ks*(R·V)^ns
                     + light.specular * m.transmission * transmitted); // Is*Kt*(T·V)^nt
         }
-        Vec3::new(clamp(color.x, 0.0, 1.0), clamp(color.y, 0.0, 1.0), clamp(color.z, 0.0, 1.0))
-            .extend(1.0)
+        Vec3::new(
+            clamp(color.x, 0.0, 1.0),
+            clamp(color.y, 0.0, 1.0),
+            clamp(color.z, 0.0, 1.0),
+        )
+        .extend(1.0)
     }
 
     /// The vertex shader (Gouraud): the light model at the vertex.

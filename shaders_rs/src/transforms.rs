@@ -76,7 +76,11 @@ pub fn normal_matrix(mv: Mat4) -> Mat3 {
     let (a, b, c) = (m.x_axis, m.y_axis, m.z_axis);
     let cofactor = Mat3::from_cols(b.cross(c), c.cross(a), a.cross(b));
     let inverse_transpose = cofactor * (1.0 / a.dot(b.cross(c)));
-    if inverse_transpose.is_finite() { inverse_transpose } else { cofactor }
+    if inverse_transpose.is_finite() {
+        inverse_transpose
+    } else {
+        cofactor
+    }
 }
 
 /// The eye-space surface point and normal that the per-fragment variants interpolate (the same

@@ -24,7 +24,11 @@ impl Rng {
     }
     fn unit(&mut self) -> Vec3 {
         loop {
-            let v = Vec3::new(self.range(-1.0, 1.0) as f32, self.range(-1.0, 1.0) as f32, self.range(-1.0, 1.0) as f32);
+            let v = Vec3::new(
+                self.range(-1.0, 1.0) as f32,
+                self.range(-1.0, 1.0) as f32,
+                self.range(-1.0, 1.0) as f32,
+            );
             if v.length() > 0.1 {
                 return normalize(v);
             }
@@ -75,7 +79,8 @@ const REFRACT_BOUNDS: [f64; 5] = [1e-6, 2.5e-6, 6e-6, 1.2e-5, 2e-5];
 #[test]
 fn reflect_and_refract_against_f64() {
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
-    let (mut reflect_worst, mut refract_all, mut lecture_all) = (Worst::default(), Worst::default(), Worst::default());
+    let (mut reflect_worst, mut refract_all, mut lecture_all) =
+        (Worst::default(), Worst::default(), Worst::default());
     // The error grows as the radicand k -> 0 (sqrt is ill-conditioned there): binned by k.
     let bins = [1e-1, 1e-2, 1e-3, 1e-4, 0.0];
     let mut refract_by_k: [Worst; 5] = Default::default();
@@ -85,7 +90,12 @@ fn reflect_and_refract_against_f64() {
             n = -n;
         }
         let eta = rng.range(0.3, 2.0) as f32;
-        reflect_worst.see((d(reflect(i, n)) - (d(i) - 2.0 * d(n).dot(d(i)) * d(n))).abs().max_element(), 1.0);
+        reflect_worst.see(
+            (d(reflect(i, n)) - (d(i) - 2.0 * d(n).dot(d(i)) * d(n)))
+                .abs()
+                .max_element(),
+            1.0,
+        );
         let c = d(n).dot(d(i));
         let k = 1.0 - (eta as f64).powi(2) * (1.0 - c * c);
         if let (t, Some(t64)) = (refract(i, n, eta), refract64(d(i), d(n), eta as f64)) {
@@ -97,16 +107,29 @@ fn reflect_and_refract_against_f64() {
             }
         }
         // The slide's T with L = -I: the same vector, written the lecture's way.
-        if let (Some(t), Some(t64)) = (lecture_refraction(n, -i, eta), refract64(d(i), d(n), eta as f64)) {
+        if let (Some(t), Some(t64)) = (
+            lecture_refraction(n, -i, eta),
+            refract64(d(i), d(n), eta as f64),
+        ) {
             lecture_all.see((d(t) - t64).abs().max_element(), k);
         }
     }
     println!("reflect: worst |f32 - f64| = {:.2e}", reflect_worst.error);
-    println!("refract: worst {:.2e} (at k = {:.1e})", refract_all.error, refract_all.at_k);
+    println!(
+        "refract: worst {:.2e} (at k = {:.1e})",
+        refract_all.error, refract_all.at_k
+    );
     for (lo, w) in bins.iter().zip(&refract_by_k) {
-        println!("refract with k >= {lo:.0e}: worst {:.2e} (sqrt(k)·error = {:.2e})", w.error, w.error * w.at_k.sqrt());
+        println!(
+            "refract with k >= {lo:.0e}: worst {:.2e} (sqrt(k)·error = {:.2e})",
+            w.error,
+            w.error * w.at_k.sqrt()
+        );
     }
-    println!("lecture T: worst {:.2e} (at k = {:.1e})", lecture_all.error, lecture_all.at_k);
+    println!(
+        "lecture T: worst {:.2e} (at k = {:.1e})",
+        lecture_all.error, lecture_all.at_k
+    );
     assert!(reflect_worst.error < 5e-7, "{reflect_worst:?}");
     for (bound, w) in REFRACT_BOUNDS.iter().zip(&refract_by_k) {
         assert!(w.error < *bound, "{w:?} above {bound}");
@@ -118,7 +141,8 @@ fn reflect_and_refract_against_f64() {
 #[test]
 fn fresnel_and_schlick_against_f64() {
     let mut rng = Rng(0xD1B5_4A32_D192_ED03);
-    let (mut fresnel_worst, mut fresnel_clear, mut schlick_worst) = (Worst::default(), Worst::default(), Worst::default());
+    let (mut fresnel_worst, mut fresnel_clear, mut schlick_worst) =
+        (Worst::default(), Worst::default(), Worst::default());
     for _ in 0..SAMPLES {
         let (n_i, n_t) = (rng.range(1.0, 2.5) as f32, rng.range(1.0, 2.5) as f32);
         let theta = rng.range(0.0, FRAC_PI_2) as f32;
@@ -138,7 +162,10 @@ fn fresnel_and_schlick_against_f64() {
         let s64 = f + (1.0 - f) * (1.0 - cos).powi(5);
         schlick_worst.see((schlick(n_i, n_t, cos as f32) as f64 - s64).abs(), k);
     }
-    println!("Fresnel R: worst |f32 - f64| = {:.2e} (at k = {:.1e})", fresnel_worst.error, fresnel_worst.at_k);
+    println!(
+        "Fresnel R: worst |f32 - f64| = {:.2e} (at k = {:.1e})",
+        fresnel_worst.error, fresnel_worst.at_k
+    );
     println!("Fresnel R with k > 1e-2: worst {:.2e}", fresnel_clear.error);
     println!("Schlick F: worst |f32 - f64| = {:.2e}", schlick_worst.error);
     assert!(fresnel_worst.error < 6e-4, "{fresnel_worst:?}");

@@ -3,10 +3,10 @@
 use core::f32::consts::FRAC_PI_2;
 
 use glam::{Mat4, Quat, Vec3, Vec4};
-use proptest::prelude::*;
 use prism_shaders::glsl::{dot, normalize, pow, reflect, refract};
 use prism_shaders::optics::*;
 use prism_shaders::{Chromatic, Fresnel, PhongRefract, SamplerCube, Transforms, VertexIn};
+use proptest::prelude::*;
 
 /// Any finite `f32`, zero, subnormal and huge included.
 fn finite() -> impl Strategy<Value = f32> {
@@ -25,7 +25,9 @@ fn moderate_vec() -> impl Strategy<Value = Vec3> {
 
 /// A unit vector (rejecting near-zero draws).
 fn unit() -> impl Strategy<Value = Vec3> {
-    moderate_vec().prop_filter("non-zero", |v| v.length() > 1e-3).prop_map(normalize)
+    moderate_vec()
+        .prop_filter("non-zero", |v| v.length() > 1e-3)
+        .prop_map(normalize)
 }
 
 /// A unit incident direction and a unit normal facing it (`dot(N, I) ≤ 0`).
@@ -174,7 +176,11 @@ impl SamplerCube for DirectionColour {
 /// A camera looking at a rotated, translated object.
 fn transforms() -> impl Strategy<Value = Transforms> {
     (unit(), -3.1f32..3.1, moderate_vec(), 0.5f32..2.0).prop_map(|(axis, angle, offset, scale)| {
-        let model = Mat4::from_scale_rotation_translation(Vec3::splat(scale), Quat::from_axis_angle(axis, angle), offset);
+        let model = Mat4::from_scale_rotation_translation(
+            Vec3::splat(scale),
+            Quat::from_axis_angle(axis, angle),
+            offset,
+        );
         let view = Mat4::from_translation(Vec3::new(0.0, 0.0, -30.0));
         Transforms::new(model, view, Mat4::perspective_rh_gl(1.0, 1.0, 0.1, 100.0))
     })

@@ -5,7 +5,9 @@
 use naga::proc::Layouter;
 use naga::valid::{Capabilities, ValidationFlags, Validator};
 use naga::{AddressSpace, ImageClass, ImageDimension, Module, ShaderStage, TypeInner};
-use prism_shaders::{Chromatic, Fresnel, PhongRefract, Transforms, chromatic, fresnel, phong_refract};
+use prism_shaders::{
+    Chromatic, Fresnel, PhongRefract, Transforms, chromatic, fresnel, phong_refract,
+};
 
 /// Parses and validates `source`, with naga's own diagnostics on failure.
 fn module(name: &str, source: &str) -> Module {
@@ -26,13 +28,21 @@ fn check_contract(name: &str, m: &Module) {
         ("fs_per_fragment", ShaderStage::Fragment),
     ] {
         let found = m.entry_points.iter().find(|e| e.name == entry);
-        assert_eq!(found.map(|e| e.stage), Some(stage), "{name}: entry point {entry}");
+        assert_eq!(
+            found.map(|e| e.stage),
+            Some(stage),
+            "{name}: entry point {entry}"
+        );
     }
     let binding = |b: u32| {
         m.global_variables
             .iter()
             .map(|(_, g)| g)
-            .find(|g| g.binding.as_ref().is_some_and(|r| r.group == 0 && r.binding == b))
+            .find(|g| {
+                g.binding
+                    .as_ref()
+                    .is_some_and(|r| r.group == 0 && r.binding == b)
+            })
             .unwrap_or_else(|| panic!("{name}: no @group(0) @binding({b})"))
     };
     let u = binding(0);
@@ -42,35 +52,64 @@ fn check_contract(name: &str, m: &Module) {
     assert!(
         matches!(
             m.types[env.ty].inner,
-            TypeInner::Image { dim: ImageDimension::Cube, arrayed: false, class: ImageClass::Sampled { .. } }
+            TypeInner::Image {
+                dim: ImageDimension::Cube,
+                arrayed: false,
+                class: ImageClass::Sampled { .. }
+            }
         ),
         "{name}: binding 1 is not a texture_cube"
     );
-    assert!(matches!(m.types[binding(2).ty].inner, TypeInner::Sampler { comparison: false }));
+    assert!(matches!(
+        m.types[binding(2).ty].inner,
+        TypeInner::Sampler { comparison: false }
+    ));
 }
 
 /// `(byte size, [(member, byte offset)])` of the uniform struct.
 fn uniform_layout(m: &Module) -> (u32, Vec<(String, u32)>) {
     let mut layouter = Layouter::default();
     layouter.update(m.to_ctx()).expect("layout");
-    let u = m.global_variables.iter().find(|(_, g)| g.space == AddressSpace::Uniform).unwrap().1;
-    let TypeInner::Struct { members, .. } = &m.types[u.ty].inner else { panic!("not a struct") };
-    let offsets = members.iter().map(|s| (s.name.clone().unwrap_or_default(), s.offset)).collect();
+    let u = m
+        .global_variables
+        .iter()
+        .find(|(_, g)| g.space == AddressSpace::Uniform)
+        .unwrap()
+        .1;
+    let TypeInner::Struct { members, .. } = &m.types[u.ty].inner else {
+        panic!("not a struct")
+    };
+    let offsets = members
+        .iter()
+        .map(|s| (s.name.clone().unwrap_or_default(), s.offset))
+        .collect();
     (layouter[u.ty].size, offsets)
 }
 
 /// Checks the struct size against `packed` floats and each listed member's offset (in floats).
 fn check_layout(name: &str, m: &Module, packed: usize, members: &[(&str, usize)]) {
     let (size, offsets) = uniform_layout(m);
-    assert_eq!(size as usize, packed * 4, "{name}: Uniforms size vs uniforms().len()");
+    assert_eq!(
+        size as usize,
+        packed * 4,
+        "{name}: Uniforms size vs uniforms().len()"
+    );
     for (member, float_index) in members {
         let offset = offsets.iter().find(|(n, _)| n == member).map(|(_, o)| *o);
-        assert_eq!(offset, Some(*float_index as u32 * 4), "{name}: offset of {member}");
+        assert_eq!(
+            offset,
+            Some(*float_index as u32 * 4),
+            "{name}: offset of {member}"
+        );
     }
 }
 
-const MATRICES: [(&str, usize); 4] =
-    [("mvp", 0), ("model_view", 16), ("normal_matrix", 32), ("texture_matrix", 48)];
+const MATRICES: [(&str, usize); 4] = [
+    ("mvp", 0),
+    ("model_view", 16),
+    ("normal_matrix", 32),
+    ("texture_matrix", 48),
+];
 
 #[test]
 fn fresnel_wgsl_is_valid_and_matches_its_packing() {
@@ -88,7 +127,12 @@ fn chromatic_wgsl_is_valid_and_matches_its_packing() {
     check_contract("chromatic.wgsl", &m);
     let packed = Chromatic::default().uniforms(&Transforms::default()).len();
     let mut members = MATRICES.to_vec();
-    members.extend([("eta_r", 64), ("eta_g", 65), ("eta_b", 66), ("fresnel_power", 67)]);
+    members.extend([
+        ("eta_r", 64),
+        ("eta_g", 65),
+        ("eta_b", 66),
+        ("fresnel_power", 67),
+    ]);
     check_layout("chromatic.wgsl", &m, packed, &members);
 }
 
@@ -96,7 +140,9 @@ fn chromatic_wgsl_is_valid_and_matches_its_packing() {
 fn phong_refract_wgsl_is_valid_and_matches_its_packing() {
     let m = module("phong_refract.wgsl", phong_refract::WGSL);
     check_contract("phong_refract.wgsl", &m);
-    let packed = PhongRefract::default().uniforms(&Transforms::default()).len();
+    let packed = PhongRefract::default()
+        .uniforms(&Transforms::default())
+        .len();
     let mut members = MATRICES.to_vec();
     members.extend([
         ("global_ambient", 64),

@@ -25,14 +25,25 @@ fn bare() -> PhongMaterial {
 }
 
 fn shader(material: PhongMaterial, light: Light) -> PhongRefract {
-    PhongRefract { material, lights: vec![light], global_ambient: Vec3::ZERO, ..PhongRefract::default() }
+    PhongRefract {
+        material,
+        lights: vec![light],
+        global_ambient: Vec3::ZERO,
+        ..PhongRefract::default()
+    }
 }
 
 const P: Vec3 = Vec3::new(0.0, 0.0, -5.0);
 
 #[test]
 fn diffuse_is_n_dot_l_and_clamped_behind() {
-    let s = shader(PhongMaterial { diffuse: Vec3::ONE, ..bare() }, Light::directional(Vec3::new(0.0, 1.0, 1.0)));
+    let s = shader(
+        PhongMaterial {
+            diffuse: Vec3::ONE,
+            ..bare()
+        },
+        Light::directional(Vec3::new(0.0, 1.0, 1.0)),
+    );
     let c = s.light_model(P, Vec3::Z);
     assert!((c.x - core::f32::consts::FRAC_1_SQRT_2).abs() < 1e-6, "{c}");
     assert_eq!(s.light_model(P, -Vec3::Z), Vec4::new(0.0, 0.0, 0.0, 1.0));
@@ -40,15 +51,32 @@ fn diffuse_is_n_dot_l_and_clamped_behind() {
 
 #[test]
 fn emission_and_global_ambient() {
-    let mut s = shader(PhongMaterial { emission: Vec3::new(0.1, 0.0, 0.0), ambient: Vec3::ONE, ..bare() }, Light::default());
+    let mut s = shader(
+        PhongMaterial {
+            emission: Vec3::new(0.1, 0.0, 0.0),
+            ambient: Vec3::ONE,
+            ..bare()
+        },
+        Light::default(),
+    );
     s.global_ambient = Vec3::splat(0.25);
     assert!((s.light_model(P, Vec3::Z) - Vec4::new(0.35, 0.25, 0.25, 1.0)).length() < 1e-6);
 }
 
 #[test]
 fn point_light_attenuates_quadratically() {
-    let light = Light { constant_attenuation: 0.0, quadratic_attenuation: 1.0, ..Light::point(P + 2.0 * Vec3::Z) };
-    let s = shader(PhongMaterial { diffuse: Vec3::ONE, ..bare() }, light);
+    let light = Light {
+        constant_attenuation: 0.0,
+        quadratic_attenuation: 1.0,
+        ..Light::point(P + 2.0 * Vec3::Z)
+    };
+    let s = shader(
+        PhongMaterial {
+            diffuse: Vec3::ONE,
+            ..bare()
+        },
+        light,
+    );
     assert!((s.light_model(P, Vec3::Z).x - 0.25).abs() < 1e-6);
 }
 
@@ -68,7 +96,11 @@ fn spot_cone_and_exponent() {
 
 #[test]
 fn no_highlight_on_the_unlit_side() {
-    let m = PhongMaterial { specular: Vec3::ONE, shininess: 0.0, ..bare() };
+    let m = PhongMaterial {
+        specular: Vec3::ONE,
+        shininess: 0.0,
+        ..bare()
+    };
     let s = shader(m, Light::directional(-Vec3::Z));
     assert_eq!(s.light_model(P, Vec3::Z).truncate(), Vec3::ZERO);
     let lit = shader(m, Light::directional(Vec3::Z));
@@ -77,7 +109,10 @@ fn no_highlight_on_the_unlit_side() {
 
 #[test]
 fn light_from_behind_is_transmitted_toward_the_viewer() {
-    let m = PhongMaterial { transmission: Vec3::splat(0.5), ..bare() };
+    let m = PhongMaterial {
+        transmission: Vec3::splat(0.5),
+        ..bare()
+    };
     let behind = shader(m, Light::directional(-Vec3::Z));
     assert!((behind.light_model(P, Vec3::Z).x - 0.5).abs() < 1e-6);
     let in_front = shader(m, Light::directional(Vec3::Z));
@@ -86,14 +121,23 @@ fn light_from_behind_is_transmitted_toward_the_viewer() {
 
 #[test]
 fn colour_is_clamped() {
-    let s = shader(PhongMaterial { emission: Vec3::splat(3.0), ..bare() }, Light::default());
+    let s = shader(
+        PhongMaterial {
+            emission: Vec3::splat(3.0),
+            ..bare()
+        },
+        Light::default(),
+    );
     assert_eq!(s.light_model(P, Vec3::Z), Vec4::ONE);
 }
 
 #[test]
 fn per_fragment_agrees_with_per_vertex_at_a_vertex() {
     let s = PhongRefract {
-        lights: vec![Light::point(Vec3::new(1.0, 2.0, 0.0)), Light::directional(Vec3::new(-1.0, 0.5, 1.0))],
+        lights: vec![
+            Light::point(Vec3::new(1.0, 2.0, 0.0)),
+            Light::directional(Vec3::new(-1.0, 0.5, 1.0)),
+        ],
         ..PhongRefract::default()
     };
     let t = Transforms::new(
@@ -101,7 +145,10 @@ fn per_fragment_agrees_with_per_vertex_at_a_vertex() {
         Mat4::from_translation(Vec3::new(0.0, 0.0, -4.0)),
         Mat4::perspective_rh_gl(1.0, 1.0, 0.1, 20.0),
     );
-    let v = VertexIn { position: Vec3::new(0.2, 0.4, 0.9), normal: Vec3::new(0.1, 0.3, 1.0) };
+    let v = VertexIn {
+        position: Vec3::new(0.2, 0.4, 0.9),
+        normal: Vec3::new(0.1, 0.3, 1.0),
+    };
     let (p, g) = s.vertex(&t, &v);
     let (q, f) = s.vertex_per_fragment(&t, &v);
     assert_eq!(p, q);
