@@ -1,0 +1,208 @@
+//! The measurements: per-pixel differences, FLIP and coverage.
+//!
+//! Every function here takes inputs already checked by `check_inputs` (same size, full data).
+//! Differences are in 1/255 steps of the stored 8-bit values; a pixel's *difference* is the
+//! largest of its four channel differences.
+
+use super::images::{CoverageImage, Rgba8Image};
+use super::report::{
+    ChannelStats, Channels, CoverageExample, CoverageStats, FlipStats, HISTOGRAM_BINS,
+    HistogramBin, WorstPixel,
+};
+
+/// What one pass over the colour pixels measures.
+pub(crate) struct PixelStats {
+    pub identical_pixels: u64,
+    pub channels: Channels,
+    pub rmse: f64,
+    pub histogram: Vec<HistogramBin>,
+    pub worst: Vec<WorstPixel>,
+}
+
+/// Which histogram bin a difference falls into: 0, 1, 2, 3, then powers of two up to 128–255.
+#[inline]
+pub(crate) fn histogram_bin(diff: u8) -> usize {
+    if diff < 4 {
+        diff as usize
+    } else {
+        diff.ilog2() as usize + 2
+    }
+}
+
+/// One pass over both images: identical pixels, per-channel max and mean, RMSE over RGB, the
+/// histogram of the max-channel difference, and the `worst_count` worst pixels.
+pub(crate) fn pixel_stats(a: &Rgba8Image, b: &Rgba8Image, worst_count: usize) -> PixelStats {
+    let n = a.width as u64 * a.height as u64;
+    let mut max = [0u8; 4];
+    let mut sum = [0u64; 4];
+    let mut sum_sq_rgb = 0u64;
+    let mut counts = [0u64; HISTOGRAM_BINS.len()];
+    // (difference, pixel index) of every differing pixel; sorted below.
+    let mut differing: Vec<(u8, usize)> = Vec::new();
+
+    for (i, (pa, pb)) in a
+        .data
+        .chunks_exact(4)
+        .zip(b.data.chunks_exact(4))
+        .enumerate()
+    {
+        let mut pixel_max = 0u8;
+        for c in 0..4 {
+            let d = pa[c].abs_diff(pb[c]);
+            max[c] = max[c].max(d);
+            sum[c] += d as u64;
+            if c < 3 {
+                sum_sq_rgb += d as u64 * d as u64;
+            }
+            pixel_max = pixel_max.max(d);
+        }
+        counts[histogram_bin(pixel_max)] += 1;
+        if pixel_max > 0 {
+            differing.push((pixel_max, i));
+        }
+    }
+
+    // Worst first; ties by position (row-major), so the order never depends on the sort.
+    let key = |&(d, i): &(u8, usize)| (std::cmp::Reverse(d), i);
+    if differing.len() > worst_count && worst_count > 0 {
+        differing.select_nth_unstable_by_key(worst_count - 1, key);
+    }
+    differing.truncate(worst_count);
+    differing.sort_unstable_by_key(key);
+    let worst = differing
+        .into_iter()
+        .map(|(diff, i)| WorstPixel {
+            x: (i % a.width as usize) as u32,
+            y: (i / a.width as usize) as u32,
+            a: a.data[i * 4..i * 4 + 4].try_into().expect("4 bytes"),
+            b: b.data[i * 4..i * 4 + 4].try_into().expect("4 bytes"),
+            diff,
+        })
+        .collect();
+
+    let mean = |c: usize| {
+        if n == 0 {
+            0.0
+        } else {
+            sum[c] as f64 / n as f64
+        }
+    };
+    let stats = |c: usize| ChannelStats {
+        max: max[c],
+        mean: mean(c),
+    };
+    PixelStats {
+        identical_pixels: counts[0],
+        channels: Channels {
+            r: stats(0),
+            g: stats(1),
+            b: stats(2),
+            a: stats(3),
+        },
+        rmse: if n == 0 {
+            0.0
+        } else {
+            (sum_sq_rgb as f64 / (3 * n) as f64).sqrt()
+        },
+        histogram: HISTOGRAM_BINS
+            .iter()
+            .zip(counts)
+            .map(|(&(min, max), count)| HistogramBin { min, max, count })
+            .collect(),
+        worst,
+    }
+}
+
+/// The FLIP error map of `b` (test) against `a` (reference), RGB only; `None` for an empty
+/// image (the C++ library is not asked about zero-sized images).
+pub(crate) fn flip_error_map(a: &Rgba8Image, b: &Rgba8Image) -> Option<nv_flip::FlipImageFloat> {
+    if a.width == 0 || a.height == 0 {
+        return None;
+    }
+    let reference = nv_flip::FlipImageRgb8::with_data(a.width, a.height, &a.to_rgb());
+    let test = nv_flip::FlipImageRgb8::with_data(b.width, b.height, &b.to_rgb());
+    Some(nv_flip::flip(
+        reference,
+        test,
+        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
+    ))
+}
+
+/// nv-flip's pool (a 100-bucket weighted histogram) of `b`'s FLIP error against `a`;
+/// `None` for an empty image.
+pub(crate) fn flip_pool(a: &Rgba8Image, b: &Rgba8Image) -> Option<nv_flip::FlipPool> {
+    flip_error_map(a, b).map(|map| nv_flip::FlipPool::from_image(&map))
+}
+
+/// The FLIP weighted percentile `p` (0..=1), as wgpu's image tests and the FLIP tool read it
+/// (bucketed: resolves to about 0.01); 0 for an empty image.
+pub(crate) fn flip_percentile(pool: Option<&mut nv_flip::FlipPool>, p: f32) -> f32 {
+    pool.map_or(0.0, |pool| pool.get_percentile(p, true))
+}
+
+/// FLIP mean, percentiles and max; all 0 for an empty image.
+pub(crate) fn flip_stats(mut pool: Option<&mut nv_flip::FlipPool>) -> FlipStats {
+    let mut pct = |p| flip_percentile(pool.as_deref_mut(), p);
+    let (p50, p90, p95, p99) = (pct(0.50), pct(0.90), pct(0.95), pct(0.99));
+    FlipStats {
+        mean: pool.as_deref().map_or(0.0, |p| p.mean()),
+        p50,
+        p90,
+        p95,
+        p99,
+        max: pool.as_deref().map_or(0.0, |p| p.max_value()),
+    }
+}
+
+/// Coverage mismatches: pixels covered in only one image, or by different objects; the first
+/// `example_count` of them in row-major order.
+pub(crate) fn coverage_stats(
+    a: &CoverageImage,
+    b: &CoverageImage,
+    example_count: usize,
+) -> CoverageStats {
+    let mut s = CoverageStats::default();
+    for (i, (&ia, &ib)) in a.ids.iter().zip(&b.ids).enumerate() {
+        if ia == ib {
+            continue;
+        }
+        match (ia, ib) {
+            (_, 0) => s.only_a += 1,
+            (0, _) => s.only_b += 1,
+            _ => s.different_ids += 1,
+        }
+        if s.examples.len() < example_count {
+            let (x, y) = ((i % a.width as usize) as u32, (i / a.width as usize) as u32);
+            s.examples.push(CoverageExample { x, y, a: ia, b: ib });
+        }
+    }
+    s.mismatches = s.only_a + s.only_b + s.different_ids;
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn histogram_bins_match_their_bounds() {
+        for d in 0..=255u8 {
+            let (min, max) = HISTOGRAM_BINS[histogram_bin(d)];
+            assert!(min <= d && d <= max, "{d} in bin {min}..={max}");
+        }
+    }
+
+    #[test]
+    fn worst_is_sorted_by_difference_then_position() {
+        let a = Rgba8Image::filled(4, 1, [0; 4]);
+        let mut b = a.clone();
+        b.set_pixel(0, 0, [1, 0, 0, 0]);
+        b.set_pixel(1, 0, [5, 0, 0, 0]);
+        b.set_pixel(2, 0, [0, 0, 5, 0]);
+        b.set_pixel(3, 0, [0, 9, 0, 0]);
+        let s = pixel_stats(&a, &b, 3);
+        let got: Vec<_> = s.worst.iter().map(|w| (w.x, w.diff)).collect();
+        assert_eq!(got, [(3, 9), (1, 5), (2, 5)]);
+        assert!(pixel_stats(&a, &b, 0).worst.is_empty());
+    }
+}
