@@ -128,29 +128,41 @@ pub(crate) fn flip_error_map(a: &Rgba8Image, b: &Rgba8Image) -> Option<nv_flip::
     ))
 }
 
-/// nv-flip's pool (a 100-bucket weighted histogram) of `b`'s FLIP error against `a`;
-/// `None` for an empty image.
-pub(crate) fn flip_pool(a: &Rgba8Image, b: &Rgba8Image) -> Option<nv_flip::FlipPool> {
-    flip_error_map(a, b).map(|map| nv_flip::FlipPool::from_image(&map))
+/// FLIP's error map of `b` against `a`, and nv-flip's pool (a 100-bucket weighted histogram)
+/// of it for the percentiles.
+pub(crate) struct Flip {
+    values: Vec<f32>,
+    pool: nv_flip::FlipPool,
 }
 
-/// The FLIP weighted percentile `p` (0..=1), as wgpu's image tests and the FLIP tool read it
-/// (bucketed: resolves to about 0.01); 0 for an empty image.
-pub(crate) fn flip_percentile(pool: Option<&mut nv_flip::FlipPool>, p: f32) -> f32 {
-    pool.map_or(0.0, |pool| pool.get_percentile(p, true))
-}
+impl Flip {
+    /// Runs FLIP; `None` for an empty image.
+    pub(crate) fn new(a: &Rgba8Image, b: &Rgba8Image) -> Option<Self> {
+        let map = flip_error_map(a, b)?;
+        Some(Self {
+            pool: nv_flip::FlipPool::from_image(&map),
+            values: map.to_vec(),
+        })
+    }
 
-/// FLIP mean, percentiles and max; all 0 for an empty image.
-pub(crate) fn flip_stats(mut pool: Option<&mut nv_flip::FlipPool>) -> FlipStats {
-    let mut pct = |p| flip_percentile(pool.as_deref_mut(), p);
-    let (p50, p90, p95, p99) = (pct(0.50), pct(0.90), pct(0.95), pct(0.99));
-    FlipStats {
-        mean: pool.as_deref().map_or(0.0, |p| p.mean()),
-        p50,
-        p90,
-        p95,
-        p99,
-        max: pool.as_deref().map_or(0.0, |p| p.max_value()),
+    /// The weighted percentile `p` (0..=1), as wgpu's image tests and the FLIP tool read it
+    /// (bucketed: resolves to about 0.01).
+    pub(crate) fn percentile(&mut self, p: f32) -> f32 {
+        self.pool.get_percentile(p, true)
+    }
+
+    /// Mean, percentiles and max. Mean and max come from the error map itself: the pool's
+    /// max of an all-zero map is `f32::MIN_POSITIVE`, not 0.
+    pub(crate) fn stats(&mut self) -> FlipStats {
+        let sum: f64 = self.values.iter().map(|&v| v as f64).sum();
+        FlipStats {
+            mean: (sum / self.values.len() as f64) as f32,
+            p50: self.percentile(0.50),
+            p90: self.percentile(0.90),
+            p95: self.percentile(0.95),
+            p99: self.percentile(0.99),
+            max: self.values.iter().copied().fold(0.0, f32::max),
+        }
     }
 }
 

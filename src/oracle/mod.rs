@@ -187,8 +187,8 @@ pub fn compare_with(
 ) -> Result<Report, CompareError> {
     check_inputs(a, b, coverage)?;
     let pixels = metrics::pixel_stats(a, b, options.worst);
-    let mut pool = metrics::flip_pool(a, b);
-    let flip = metrics::flip_stats(pool.as_mut());
+    let mut flip_map = metrics::Flip::new(a, b);
+    let flip = flip_map.as_mut().map(|f| f.stats()).unwrap_or_default();
     let coverage =
         coverage.map(|(ca, cb)| metrics::coverage_stats(ca, cb, options.coverage_examples));
 
@@ -200,7 +200,7 @@ pub fn compare_with(
     let verdict = Verdict::evaluate(tolerance, |check| match *check {
         Check::FlipMean(_) => Some(flip.mean as f64),
         Check::FlipPercentile { percentile, .. } => {
-            Some(metrics::flip_percentile(pool.as_mut(), percentile) as f64)
+            Some(flip_map.as_mut().map_or(0.0, |f| f.percentile(percentile)) as f64)
         }
         Check::MaxDiff(_) => Some(pixels.channels.max() as f64),
         Check::MeanDiff(_) => Some(pixels.channels.max_mean()),

@@ -250,21 +250,29 @@ impl fmt::Display for Report {
             }
         }
         writeln!(f)?;
-        for w in &self.worst {
+        const SHOWN: usize = 5;
+        for w in self.worst.iter().take(SHOWN) {
             writeln!(
                 f,
                 "  worst ({:>4},{:>4})  a {:?}  b {:?}  diff {}",
                 w.x, w.y, w.a, w.b, w.diff
             )?;
         }
+        if self.worst.len() > SHOWN {
+            writeln!(
+                f,
+                "  ... {} more worst pixels in the JSON",
+                self.worst.len() - SHOWN
+            )?;
+        }
         for c in &self.verdict.checks {
             let op = if c.check.is_minimum() { ">=" } else { "<=" };
             let measured = c.measured.map_or("n/a".to_owned(), |m| format!("{m}"));
+            let status = if c.passed { "pass" } else { "FAIL" };
+            let name = c.check.to_string();
             writeln!(
                 f,
-                "  {} {:<20} measured {measured} {op} allowed {}",
-                if c.passed { "pass" } else { "FAIL" },
-                c.check.to_string(),
+                "  {status} {name:<20} measured {measured:<12} allowed {op} {}",
                 c.allowed
             )?;
         }
