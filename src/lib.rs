@@ -34,6 +34,7 @@ pub mod fragment;
 pub mod framebuffer;
 pub mod interpolate;
 pub mod mesh;
+pub mod oracle;
 pub mod output;
 pub mod pipeline;
 pub mod raster;
