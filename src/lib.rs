@@ -3,3 +3,5 @@
 //! (The stage diagram and module map are filled in as the stages land.)
 
 #![warn(missing_docs)]
+
+pub mod texture;

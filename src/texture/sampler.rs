@@ -1,0 +1,217 @@
+//! Cube map filtering (GL 4.6 §8.14.2, §8.13.1): `NEAREST` or bilinear `LINEAR` on the selected
+//! face, non-seamless (clamped to the face's edge) or seamless (past the edge, the neighbouring
+//! face; at a corner, the average of the three texels that exist).
+//!
+//! The hot path allocates nothing: face selection is a few compares, the 2×2 quad of an interior
+//! lookup is four reads at fixed offsets, and only quads that cross an edge take the slower
+//! per-texel route through the precomputed edge links. One generic routine filters either a whole
+//! `Vec4` ([`SamplerCube::texture`]) or a single channel ([`SamplerCube::texture_channel`]), so
+//! a shader that reads `.r` of one lookup pays for one channel.
+
+use std::ops::{Add, Mul};
+
+use glam::{Vec3, Vec4};
+use prism_shaders::SamplerCube;
+
+use super::cubemap::CubeMap;
+use super::seam::Edge;
+use super::select::{FaceCoords, FaceTie, select_face};
+use super::Face;
+
+/// The texture filter (GL's `TEXTURE_MAG_FILTER`/`MIN_FILTER` without mipmaps).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Filter {
+    /// `NEAREST`: the texel containing `(s·W, t·W)`.
+    Nearest,
+    /// `LINEAR`: bilinear over the four texels around `(s·W − ½, t·W − ½)`.
+    #[default]
+    Linear,
+}
+
+/// Where a lookup lands: face and texel coordinates, for explaining differences between peers.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TexelLocation {
+    /// The selected face.
+    pub face: Face,
+    /// Face coordinate `s` in `[0, 1]` (0 = column 0's left edge).
+    pub s: f32,
+    /// Face coordinate `t` in `[0, 1]` (0 = row 0's top edge).
+    pub t: f32,
+    /// Bilinear: `floor(s·W − ½)`, the left column of the 2×2 quad (−1 past the left edge).
+    pub i0: i32,
+    /// Bilinear: `floor(t·W − ½)`, the top row of the 2×2 quad (−1 past the top edge).
+    pub j0: i32,
+    /// Bilinear weight of column `i0 + 1`: `frac(s·W − ½)`.
+    pub alpha: f32,
+    /// Bilinear weight of row `j0 + 1`: `frac(t·W − ½)`.
+    pub beta: f32,
+    /// Nearest: the column `min(floor(s·W), W−1)`.
+    pub i: u32,
+    /// Nearest: the row `min(floor(t·W), W−1)`.
+    pub j: u32,
+}
+
+/// `floor(x)` as an integer, exactly, without the `floorf` call that plain x86-64 makes of
+/// `f32::floor` (NaN gives 0, out-of-range values saturate; neither reaches here).
+#[inline]
+fn floor_i32(x: f32) -> i32 {
+    let i = x as i32;
+    if (i as f32) > x { i - 1 } else { i }
+}
+
+/// Bilinear coordinate of `s` on a face of `size` texels: `(i0, α)` with `u = s·W − ½`.
+#[inline]
+fn bilinear_coord(s: f32, size: f32) -> (i32, f32) {
+    let u = s * size - 0.5;
+    let i0 = floor_i32(u);
+    (i0, u - i0 as f32)
+}
+
+/// Nearest coordinate of `s` on a face of `size` texels: `min(floor(s·W), W−1)`.
+#[inline]
+fn nearest_coord(s: f32, size: u32) -> u32 {
+    ((s * size as f32) as u32).min(size - 1)
+}
+
+impl CubeMap {
+    /// Where `texture(dir)` reads: face, `s, t` and the texel coordinates of both filters.
+    /// `None` for a zero, NaN or infinite direction. Uses the default [`FaceTie`].
+    pub fn locate(&self, dir: Vec3) -> Option<TexelLocation> {
+        self.locate_with(dir, FaceTie::default())
+    }
+
+    /// [`CubeMap::locate`] under the tie rule `tie`.
+    pub fn locate_with(&self, dir: Vec3, tie: FaceTie) -> Option<TexelLocation> {
+        let FaceCoords { face, s, t } = select_face(dir, tie)?;
+        let n = self.size() as f32;
+        let ((i0, alpha), (j0, beta)) = (bilinear_coord(s, n), bilinear_coord(t, n));
+        let (i, j) = (nearest_coord(s, self.size()), nearest_coord(t, self.size()));
+        Some(TexelLocation { face, s, t, i0, j0, alpha, beta, i, j })
+    }
+
+    /// The flat index of texel `(i, j)` of `face` where `i` or `j` may lie one texel past an
+    /// edge, fetched seamlessly: from the neighbouring face, or `None` past a corner.
+    #[inline]
+    fn seamless_index(&self, face: Face, i: i32, j: i32) -> Option<usize> {
+        let n = self.size() as i32;
+        let (i_in, j_in) = ((0..n).contains(&i), (0..n).contains(&j));
+        let (edge, along, depth) = match (i_in, j_in) {
+            (true, true) => return Some(self.index(face, i, j)),
+            (false, false) => return None,
+            (false, true) if i < 0 => (Edge::Left, j, -1 - i),
+            (false, true) => (Edge::Right, j, i - n),
+            (true, false) if j < 0 => (Edge::Top, i, -1 - j),
+            (true, false) => (Edge::Bottom, i, j - n),
+        };
+        let link = self.link(face, edge as usize);
+        let (ni, nj) = link.texel(along, depth.min(n - 1), n);
+        Some(self.index(link.face, ni, nj))
+    }
+}
+
+/// A `samplerCube` as a shader sees it: a cube map with its filter, seam mode and tie rule.
+#[derive(Clone, Copy, Debug)]
+pub struct CubeSampler<'a> {
+    /// The texture.
+    pub map: &'a CubeMap,
+    /// `NEAREST` or `LINEAR`.
+    pub filter: Filter,
+    /// `TEXTURE_CUBE_MAP_SEAMLESS`: off is GL's default; Vulkan/WebGPU are always on.
+    pub seamless: bool,
+    /// How ties between equal major components pick a face.
+    pub tie: FaceTie,
+}
+
+impl<'a> CubeSampler<'a> {
+    /// A sampler of `map` with `filter` and seam mode, and the default tie rule.
+    pub fn new(map: &'a CubeMap, filter: Filter, seamless: bool) -> Self {
+        CubeSampler { map, filter, seamless, tie: FaceTie::default() }
+    }
+
+    /// What the wgpu peer samples: bilinear and seamless.
+    pub fn wgpu(map: &'a CubeMap) -> Self {
+        CubeSampler::new(map, Filter::Linear, true)
+    }
+
+    /// This sampler with the tie rule `tie`.
+    pub fn with_tie(self, tie: FaceTie) -> Self {
+        CubeSampler { tie, ..self }
+    }
+
+    /// [`CubeMap::locate`] with this sampler's tie rule.
+    pub fn locate(&self, dir: Vec3) -> Option<TexelLocation> {
+        self.map.locate_with(dir, self.tie)
+    }
+
+    /// Filters `dir` with `get` reading the wanted part of each texel (all of it, or a channel).
+    /// Degenerate directions give `T::default()` (zero).
+    #[inline]
+    fn sample<T>(&self, dir: Vec3, get: impl Fn(&Vec4) -> T) -> T
+    where
+        T: Copy + Default + Add<Output = T> + Mul<f32, Output = T>,
+    {
+        let Some(FaceCoords { face, s, t }) = select_face(dir, self.tie) else {
+            return T::default();
+        };
+        let map = self.map;
+        if self.filter == Filter::Nearest {
+            let (i, j) = (nearest_coord(s, map.size()), nearest_coord(t, map.size()));
+            return get(map.texel_at(map.index(face, i as i32, j as i32)));
+        }
+        let n = map.size() as f32;
+        let ((i0, a), (j0, b)) = (bilinear_coord(s, n), bilinear_coord(t, n));
+        let [t00, t10, t01, t11] = self.quad(face, i0, j0, &get);
+        (t00 * (1.0 - a) + t10 * a) * (1.0 - b) + (t01 * (1.0 - a) + t11 * a) * b
+    }
+
+    /// The 2×2 texels `(i0, j0), (i0+1, j0), (i0, j0+1), (i0+1, j0+1)` of `face`, read by `get`.
+    #[inline]
+    fn quad<T>(&self, face: Face, i0: i32, j0: i32, get: &impl Fn(&Vec4) -> T) -> [T; 4]
+    where
+        T: Copy + Default + Add<Output = T> + Mul<f32, Output = T>,
+    {
+        let map = self.map;
+        let n = map.size() as i32;
+        if i0 >= 0 && j0 >= 0 && i0 < n - 1 && j0 < n - 1 {
+            // Interior: the common case, four reads at fixed offsets.
+            let k = map.index(face, i0, j0);
+            let row = n as usize;
+            return [k, k + 1, k + row, k + row + 1].map(|k| get(map.texel_at(k)));
+        }
+        let (i1, j1) = (i0 + 1, j0 + 1);
+        if !self.seamless {
+            // GL's default: each face clamped to its own edge (CLAMP_TO_EDGE).
+            let (c0, c1) = (i0.clamp(0, n - 1), i1.clamp(0, n - 1));
+            let (r0, r1) = (j0.clamp(0, n - 1), j1.clamp(0, n - 1));
+            return [(c0, r0), (c1, r0), (c0, r1), (c1, r1)]
+                .map(|(i, j)| get(map.texel_at(map.index(face, i, j))));
+        }
+        let texels = [(i0, j0), (i1, j0), (i0, j1), (i1, j1)]
+            .map(|(i, j)| map.seamless_index(face, i, j).map(|k| get(map.texel_at(k))));
+        // Past a corner one texel does not exist: it is the average of the three that do.
+        let (sum, count) = texels
+            .iter()
+            .flatten()
+            .fold((T::default(), 0u32), |(sum, count), &v| (sum + v, count + 1));
+        let average = if count > 0 { sum * (1.0 / count as f32) } else { T::default() };
+        texels.map(|v| v.unwrap_or(average))
+    }
+}
+
+impl SamplerCube for CubeSampler<'_> {
+    /// Filtered RGBA along `dir`; `Vec4::ZERO` for a zero, NaN or infinite `dir`.
+    #[inline]
+    fn texture(&self, dir: Vec3) -> Vec4 {
+        self.sample(dir, |texel| *texel)
+    }
+
+    /// Channel `channel` of [`texture`](Self::texture), filtering that channel only;
+    /// 0 for a channel past 3 and for a zero, NaN or infinite `dir`.
+    #[inline]
+    fn texture_channel(&self, dir: Vec3, channel: usize) -> f32 {
+        if channel > 3 {
+            return 0.0;
+        }
+        self.sample(dir, |texel| texel[channel])
+    }
+}
