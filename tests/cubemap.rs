@@ -40,7 +40,10 @@ fn smooth_map(size: u32) -> CubeMap {
             let mut out = Vec::new();
             for j in 0..size {
                 for i in 0..size {
-                    let (s, t) = ((i as f32 + 0.5) / size as f32, (j as f32 + 0.5) / size as f32);
+                    let (s, t) = (
+                        (i as f32 + 0.5) / size as f32,
+                        (j as f32 + 0.5) / size as f32,
+                    );
                     let d = face_direction(face, s, t).normalize();
                     let c = (d + 1.0) * 0.5 * 255.0 + 0.5;
                     out.extend([c.x as u8, c.y as u8, c.z as u8, 255]);
@@ -57,20 +60,39 @@ fn smooth_map(size: u32) -> CubeMap {
 fn reference_select(r: DVec3) -> (Face, f64, f64) {
     let (ax, ay, az) = (r.x.abs(), r.y.abs(), r.z.abs());
     let (face, sc, tc, ma) = if ax >= ay && ax >= az {
-        if r.x > 0.0 { (Face::PosX, -r.z, -r.y, r.x) } else { (Face::NegX, r.z, -r.y, r.x) }
+        if r.x > 0.0 {
+            (Face::PosX, -r.z, -r.y, r.x)
+        } else {
+            (Face::NegX, r.z, -r.y, r.x)
+        }
     } else if ay >= az {
-        if r.y > 0.0 { (Face::PosY, r.x, r.z, r.y) } else { (Face::NegY, r.x, -r.z, r.y) }
+        if r.y > 0.0 {
+            (Face::PosY, r.x, r.z, r.y)
+        } else {
+            (Face::NegY, r.x, -r.z, r.y)
+        }
     } else if r.z > 0.0 {
         (Face::PosZ, r.x, -r.y, r.z)
     } else {
         (Face::NegZ, -r.x, -r.y, r.z)
     };
-    (face, (sc / ma.abs() + 1.0) / 2.0, (tc / ma.abs() + 1.0) / 2.0)
+    (
+        face,
+        (sc / ma.abs() + 1.0) / 2.0,
+        (tc / ma.abs() + 1.0) / 2.0,
+    )
 }
 
 /// The outward axis of each face, and two unit axes spanning it (in no particular orientation).
 fn face_axes(face: Face) -> (DVec3, DVec3, DVec3) {
-    let n = [DVec3::X, -DVec3::X, DVec3::Y, -DVec3::Y, DVec3::Z, -DVec3::Z][face.index()];
+    let n = [
+        DVec3::X,
+        -DVec3::X,
+        DVec3::Y,
+        -DVec3::Y,
+        DVec3::Z,
+        -DVec3::Z,
+    ][face.index()];
     let (u, v) = match face.index() / 2 {
         0 => (DVec3::Y, DVec3::Z),
         1 => (DVec3::Z, DVec3::X),
@@ -91,8 +113,8 @@ fn reference_bilinear(map: &CubeMap, face: Face, s: f64, t: f64) -> [f64; 4] {
     let (i0, j0) = (u.floor(), v.floor());
     let (a, b) = (u - i0, v - j0);
     let (i0, j0) = (i0 as u32, j0 as u32);
-    let [t00, t10, t01, t11] = [(0, 0), (1, 0), (0, 1), (1, 1)]
-        .map(|(di, dj)| texel64(map, face, i0 + di, j0 + dj));
+    let [t00, t10, t01, t11] =
+        [(0, 0), (1, 0), (0, 1), (1, 1)].map(|(di, dj)| texel64(map, face, i0 + di, j0 + dj));
     std::array::from_fn(|c| {
         (t00[c] * (1.0 - a) + t10[c] * a) * (1.0 - b) + (t01[c] * (1.0 - a) + t11[c] * a) * b
     })
@@ -112,7 +134,10 @@ fn samplers(map: &CubeMap) -> Vec<CubeSampler<'_>> {
 }
 
 fn assert_valid(v: Vec4, what: &str) {
-    assert!(v.is_finite() && v.cmpge(Vec4::ZERO).all() && v.cmple(Vec4::ONE).all(), "{what}: {v}");
+    assert!(
+        v.is_finite() && v.cmpge(Vec4::ZERO).all() && v.cmple(Vec4::ONE).all(),
+        "{what}: {v}"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -138,7 +163,10 @@ fn centres_and_edge_midpoints_match_the_table() {
                 assert_eq!(loc.face, face, "{d}");
                 assert!((loc.s as f64 - rs).abs() < 1e-6 && (loc.t as f64 - rt).abs() < 1e-6);
                 let w = map.size() as f64;
-                assert_eq!((loc.i, loc.j), ((rs * w).floor() as u32, (rt * w).floor() as u32));
+                assert_eq!(
+                    (loc.i, loc.j),
+                    ((rs * w).floor() as u32, (rt * w).floor() as u32)
+                );
                 let want = texel64(&map, face, loc.i, loc.j);
                 let got = CubeSampler::new(&map, Filter::Nearest, false).texture(d.as_vec3());
                 assert_eq!(got.to_array().map(f64::from), want, "{d}");
@@ -151,7 +179,10 @@ fn centres_and_edge_midpoints_match_the_table() {
 #[test]
 fn orientation_of_pos_z_and_neg_y() {
     let right_top = select_face(Vec3::new(0.5, 0.5, 1.0), FaceTie::PreferZ).unwrap();
-    assert_eq!((right_top.face, right_top.s, right_top.t), (Face::PosZ, 0.75, 0.25));
+    assert_eq!(
+        (right_top.face, right_top.s, right_top.t),
+        (Face::PosZ, 0.75, 0.25)
+    );
     let down = select_face(Vec3::new(0.5, -1.0, 0.5), FaceTie::PreferZ).unwrap();
     assert_eq!((down.face, down.s, down.t), (Face::NegY, 0.75, 0.25));
 }
@@ -178,7 +209,11 @@ fn edges_and_corners_exactly() {
             let axis = |f: Face| f.index() / 2;
             let nonzero = |a: usize| d[a] != 0.0;
             // PreferZ takes the last nonzero axis among the largest, PreferX the first.
-            assert_eq!(axis(pz.face), (0..3).rev().find(|&a| nonzero(a)).unwrap(), "{d}");
+            assert_eq!(
+                axis(pz.face),
+                (0..3).rev().find(|&a| nonzero(a)).unwrap(),
+                "{d}"
+            );
             assert_eq!(axis(px.face), (0..3).find(|&a| nonzero(a)).unwrap(), "{d}");
             for l in [pz, px] {
                 assert!((0.0..=1.0).contains(&l.s) && (0.0..=1.0).contains(&l.t));
@@ -215,7 +250,11 @@ fn degenerate_directions_give_zero() {
         }
     }
     // Extreme but finite directions still select a face.
-    for d in [Vec3::splat(f32::MAX), Vec3::new(1e-45, -1e-45, 0.0), Vec3::splat(f32::MIN)] {
+    for d in [
+        Vec3::splat(f32::MAX),
+        Vec3::new(1e-45, -1e-45, 0.0),
+        Vec3::splat(f32::MIN),
+    ] {
         assert!(map.locate(d).is_some(), "{d}");
         for sampler in samplers(&map) {
             assert_valid(sampler.texture(d), &format!("{d}"));
@@ -237,7 +276,10 @@ fn nearest_and_bilinear_agree_on_texel_centres() {
                 let want = map.texel(face, i, j).unwrap();
                 for sampler in samplers(&map) {
                     let got = sampler.texture(d);
-                    assert!((got - want).abs().max_element() < 1e-6, "{face:?} {i} {j} {sampler:?}");
+                    assert!(
+                        (got - want).abs().max_element() < 1e-6,
+                        "{face:?} {i} {j} {sampler:?}"
+                    );
                 }
             }
         }
@@ -252,7 +294,10 @@ fn bilinear_interior_matches_f64() {
     for face in Face::ALL {
         let (n, u, v) = face_axes(face);
         for k in 0..400 {
-            let (a, b) = ((k % 20) as f64 / 20.0 * 1.8 - 0.9, (k / 20) as f64 / 20.0 * 1.8 - 0.9);
+            let (a, b) = (
+                (k % 20) as f64 / 20.0 * 1.8 - 0.9,
+                (k / 20) as f64 / 20.0 * 1.8 - 0.9,
+            );
             let d = n + u * a + v * b;
             let (_, s, t) = reference_select(d);
             let want = reference_bilinear(&map, face, s, t);
@@ -310,9 +355,15 @@ fn seamless_is_continuous_across_every_edge() {
             for edge in 0..4 {
                 for along in [0.03, 0.31, 0.5, 0.77, 0.97] {
                     let j = sweep_jump(&seamless.with_tie(tie), face, edge, along, steps);
-                    assert!(j < bound, "{face:?} edge {edge} at {along}: jump {j} >= {bound}");
+                    assert!(
+                        j < bound,
+                        "{face:?} edge {edge} at {along}: jump {j} >= {bound}"
+                    );
                     let jc = sweep_jump(&clamped.with_tie(tie), face, edge, along, steps);
-                    assert!(jc > 0.03, "{face:?} edge {edge} at {along}: clamped jump only {jc}");
+                    assert!(
+                        jc > 0.03,
+                        "{face:?} edge {edge} at {along}: clamped jump only {jc}"
+                    );
                 }
             }
         }
@@ -330,8 +381,14 @@ fn non_seamless_clamps_to_the_face() {
         // is row 2's centre), so clamping gives texel (3, 2) of this face.
         let d = face_direction(face, 0.95, 0.625);
         let want = map.texel(face, 3, 2).unwrap();
-        assert!((clamped.texture(d) - want).abs().max_element() < 1e-6, "{face:?}");
-        assert!((seamless.texture(d) - want).abs().max_element() > 1e-3, "{face:?}");
+        assert!(
+            (clamped.texture(d) - want).abs().max_element() < 1e-6,
+            "{face:?}"
+        );
+        assert!(
+            (seamless.texture(d) - want).abs().max_element() > 1e-3,
+            "{face:?}"
+        );
     }
 }
 
@@ -358,7 +415,10 @@ fn corners_average_three_texels() {
                     let sampler = CubeSampler::wgpu(&map).with_tie(tie);
                     for d in [corner, corner * Vec3::new(1.0, 0.99999, 0.99999)] {
                         let got = sampler.texture(d);
-                        assert!((got - mean).abs().max_element() < 2e-4, "{d} {tie:?}: {got} vs {mean}");
+                        assert!(
+                            (got - mean).abs().max_element() < 2e-4,
+                            "{d} {tie:?}: {got} vs {mean}"
+                        );
                     }
                 }
             }
@@ -401,7 +461,9 @@ fn temp_dir(name: &str) -> PathBuf {
 
 /// Writes a `w×h` RGBA PNG filled with `value`.
 fn write_png(path: &Path, w: u32, h: u32, value: u8) {
-    image::RgbaImage::from_pixel(w, h, image::Rgba([value, 0, 255 - value, 255])).save(path).unwrap();
+    image::RgbaImage::from_pixel(w, h, image::Rgba([value, 0, 255 - value, 255]))
+        .save(path)
+        .unwrap();
 }
 
 /// Six valid face files in `dir`, `px.png` ... `nz.png`, face `f` filled with `f·40`.
@@ -425,9 +487,16 @@ fn loads_faces_in_gl_order() {
     for f in Face::ALL {
         let bytes = map.face_rgba8(f);
         assert_eq!(bytes.len(), 64);
-        assert_eq!(&bytes[..4], &[f.index() as u8 * 40, 0, 255 - f.index() as u8 * 40, 255]);
+        assert_eq!(
+            &bytes[..4],
+            &[f.index() as u8 * 40, 0, 255 - f.index() as u8 * 40, 255]
+        );
         let v = map.texel(f, 3, 3).unwrap();
-        assert_eq!(v.x, (f.index() * 40) as f32 / 255.0, "exact unorm: byte / 255");
+        assert_eq!(
+            v.x,
+            (f.index() * 40) as f32 / 255.0,
+            "exact unorm: byte / 255"
+        );
     }
     assert_eq!(map.rgba8().len(), 6 * 64);
     let _ = std::fs::remove_dir_all(&dir);
@@ -440,16 +509,27 @@ fn loading_errors_name_the_file_and_the_fault() {
     let expect = |result: Result<CubeMap, CubeMapError>, file: &str, words: &str| {
         let err = result.expect_err(words);
         let text = err.to_string();
-        assert!(text.contains(file) && text.contains(words), "{text:?} lacks {file:?}/{words:?}");
+        assert!(
+            text.contains(file) && text.contains(words),
+            "{text:?} lacks {file:?}/{words:?}"
+        );
     };
     let mut files = paths.clone();
 
     files[2] = dir.join("absent.png");
-    expect(CubeMap::from_files(files.clone()), "absent.png", "does not exist");
+    expect(
+        CubeMap::from_files(files.clone()),
+        "absent.png",
+        "does not exist",
+    );
 
     std::fs::write(dir.join("garbage.png"), b"this is not a png").unwrap();
     files[2] = dir.join("garbage.png");
-    expect(CubeMap::from_files(files.clone()), "garbage.png", "cannot decode");
+    expect(
+        CubeMap::from_files(files.clone()),
+        "garbage.png",
+        "cannot decode",
+    );
 
     write_png(&dir.join("wide.png"), 4, 3, 0);
     files[2] = dir.join("wide.png");
@@ -458,7 +538,17 @@ fn loading_errors_name_the_file_and_the_fault() {
     write_png(&dir.join("big.png"), 8, 8, 0);
     files[2] = dir.join("big.png");
     let err = CubeMap::from_files(files.clone()).unwrap_err();
-    assert!(matches!(err, CubeMapError::SizeMismatch { size: 8, first_size: 4, .. }), "{err}");
+    assert!(
+        matches!(
+            err,
+            CubeMapError::SizeMismatch {
+                size: 8,
+                first_size: 4,
+                ..
+            }
+        ),
+        "{err}"
+    );
     expect(Err(err), "big.png", "px.png");
 
     // Directories: a missing face, and a face claimed twice.
@@ -467,7 +557,11 @@ fn loading_errors_name_the_file_and_the_fault() {
     write_png(&dir.join("nz.png"), 4, 4, 0);
     image::RgbImage::new(4, 4).save(dir.join("nz.jpg")).unwrap();
     expect(CubeMap::from_dir(&dir), "nz.jpg", "several images");
-    expect(CubeMap::from_dir(dir.join("nowhere")), "nowhere", "cannot list");
+    expect(
+        CubeMap::from_dir(dir.join("nowhere")),
+        "nowhere",
+        "cannot list",
+    );
 
     // Raw data.
     let face = vec![0u8; 16];
@@ -475,9 +569,15 @@ fn loading_errors_name_the_file_and_the_fault() {
     let ok = CubeMap::from_rgba8(2, [&face, &face, &face, &face, &face, &face]);
     assert!(ok.is_ok());
     let err = CubeMap::from_rgba8(2, [&face, &face, &face, &short, &face, &face]).unwrap_err();
-    assert!(err.to_string().contains("ny") && err.to_string().contains("15"), "{err}");
+    assert!(
+        err.to_string().contains("ny") && err.to_string().contains("15"),
+        "{err}"
+    );
     let err = CubeMap::from_rgba8(0, [&[] as &[u8]; 6]).unwrap_err();
-    assert!(matches!(err, CubeMapError::InvalidSize { size: 0, .. }), "{err}");
+    assert!(
+        matches!(err, CubeMapError::InvalidSize { size: 0, .. }),
+        "{err}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -513,21 +613,46 @@ fn committed_environment_matches_the_generator() {
 fn default_faces_are_distinct_and_asymmetric() {
     let map = default_environment(64);
     let n = map.size() as usize;
-    let face = |f: Face| map.face_rgba8(f).chunks_exact(4).map(|p| [p[0], p[1], p[2]]).collect::<Vec<_>>();
-    let mirror = |img: &[[u8; 3]]| (0..n * n).map(|k| img[(k / n) * n + n - 1 - k % n]).collect::<Vec<_>>();
-    let flip = |img: &[[u8; 3]]| (0..n * n).map(|k| img[(n - 1 - k / n) * n + k % n]).collect::<Vec<_>>();
-    let turn = |img: &[[u8; 3]]| (0..n * n).map(|k| img[(k % n) * n + n - 1 - k / n]).collect::<Vec<_>>();
-    let differs = |a: &[[u8; 3]], b: &[[u8; 3]]| a.iter().zip(b).filter(|(x, y)| x != y).count() > n;
+    let face = |f: Face| {
+        map.face_rgba8(f)
+            .chunks_exact(4)
+            .map(|p| [p[0], p[1], p[2]])
+            .collect::<Vec<_>>()
+    };
+    let mirror = |img: &[[u8; 3]]| {
+        (0..n * n)
+            .map(|k| img[(k / n) * n + n - 1 - k % n])
+            .collect::<Vec<_>>()
+    };
+    let flip = |img: &[[u8; 3]]| {
+        (0..n * n)
+            .map(|k| img[(n - 1 - k / n) * n + k % n])
+            .collect::<Vec<_>>()
+    };
+    let turn = |img: &[[u8; 3]]| {
+        (0..n * n)
+            .map(|k| img[(k % n) * n + n - 1 - k / n])
+            .collect::<Vec<_>>()
+    };
+    let differs =
+        |a: &[[u8; 3]], b: &[[u8; 3]]| a.iter().zip(b).filter(|(x, y)| x != y).count() > n;
     for a in Face::ALL {
         let img = face(a);
-        assert!(differs(&img, &mirror(&img)) && differs(&img, &flip(&img)) && differs(&img, &turn(&img)));
+        assert!(
+            differs(&img, &mirror(&img))
+                && differs(&img, &flip(&img))
+                && differs(&img, &turn(&img))
+        );
         for b in Face::ALL.into_iter().filter(|&b| b != a) {
             assert!(differs(&img, &face(b)), "{a:?} vs {b:?}");
         }
     }
     // Smooth somewhere: some neighbouring texels differ by a little, not only by a lot.
     let img = face(Face::PosZ);
-    let small = img.windows(2).filter(|w| w[0] != w[1] && w[0].iter().zip(w[1]).all(|(a, b)| a.abs_diff(b) <= 3)).count();
+    let small = img
+        .windows(2)
+        .filter(|w| w[0] != w[1] && w[0].iter().zip(w[1]).all(|(a, b)| a.abs_diff(b) <= 3))
+        .count();
     assert!(small > n, "no smooth gradient");
     // Out-of-range sizes are clamped, not refused.
     assert_eq!(default_environment(0).size(), 16);

@@ -10,8 +10,8 @@ use std::path::{Path, PathBuf};
 
 use glam::Vec4;
 
-use super::error::CubeMapError;
 use super::Face;
+use super::error::CubeMapError;
 use super::seam::{EdgeLink, derive_links};
 
 /// The largest face size accepted (GL's `MAX_CUBE_MAP_TEXTURE_SIZE` on common hardware).
@@ -32,7 +32,9 @@ pub struct CubeMap {
 
 impl fmt::Debug for CubeMap {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_struct("CubeMap").field("size", &self.size).finish_non_exhaustive()
+        f.debug_struct("CubeMap")
+            .field("size", &self.size)
+            .finish_non_exhaustive()
     }
 }
 
@@ -40,13 +42,20 @@ impl CubeMap {
     /// A cube map from six faces of RGBA8 bytes (`size·size·4` each, rows top first, GL order).
     pub fn from_rgba8(size: u32, faces: [&[u8]; 6]) -> Result<CubeMap, CubeMapError> {
         if size == 0 || size > MAX_SIZE {
-            return Err(CubeMapError::InvalidSize { origin: PathBuf::from("face data"), size });
+            return Err(CubeMapError::InvalidSize {
+                origin: PathBuf::from("face data"),
+                size,
+            });
         }
         let expected = face_bytes(size);
         let mut rgba8 = Vec::with_capacity(expected * 6);
         for (face, data) in Face::ALL.into_iter().zip(faces) {
             if data.len() != expected {
-                return Err(CubeMapError::DataLength { face, expected, actual: data.len() });
+                return Err(CubeMapError::DataLength {
+                    face,
+                    expected,
+                    actual: data.len(),
+                });
             }
             rgba8.extend_from_slice(data);
         }
@@ -60,7 +69,12 @@ impl CubeMap {
             .chunks_exact(4)
             .map(|p| Vec4::new(p[0] as f32, p[1] as f32, p[2] as f32, p[3] as f32) / 255.0)
             .collect();
-        CubeMap { size, rgba8, texels, links: derive_links() }
+        CubeMap {
+            size,
+            rgba8,
+            texels,
+            links: derive_links(),
+        }
     }
 
     /// Loads six face images in GL order (+X, −X, +Y, −Y, +Z, −Z), any format `image` decodes;
@@ -94,7 +108,10 @@ impl CubeMap {
     /// (`px.png`, `nz.jpg`, ...).
     pub fn from_dir(dir: impl AsRef<Path>) -> Result<CubeMap, CubeMapError> {
         let dir = dir.as_ref();
-        let read_dir = |source| CubeMapError::ReadDir { dir: dir.to_path_buf(), source };
+        let read_dir = |source| CubeMapError::ReadDir {
+            dir: dir.to_path_buf(),
+            source,
+        };
         let mut found: [Vec<PathBuf>; 6] = Default::default();
         for entry in std::fs::read_dir(dir).map_err(read_dir)? {
             let path = entry.map_err(read_dir)?.path();
@@ -103,17 +120,21 @@ impl CubeMap {
                 .and_then(|e| e.to_str())
                 .is_some_and(|e| image::ImageFormat::from_extension(e).is_some());
             let stem = path.file_stem().and_then(|s| s.to_str());
-            if let Some(face) = Face::ALL.into_iter().find(|f| Some(f.name()) == stem) {
-                if is_image {
-                    found[face.index()].push(path);
-                }
+            let face = Face::ALL.into_iter().find(|f| Some(f.name()) == stem);
+            if let (Some(face), true) = (face, is_image) {
+                found[face.index()].push(path);
             }
         }
         let mut paths: [PathBuf; 6] = Default::default();
         for (face, mut candidates) in Face::ALL.into_iter().zip(found) {
             candidates.sort();
             paths[face.index()] = match candidates.len() {
-                0 => return Err(CubeMapError::FaceNotFound { dir: dir.to_path_buf(), face }),
+                0 => {
+                    return Err(CubeMapError::FaceNotFound {
+                        dir: dir.to_path_buf(),
+                        face,
+                    });
+                }
                 1 => candidates.remove(0),
                 _ => {
                     return Err(CubeMapError::AmbiguousFace {
@@ -148,7 +169,8 @@ impl CubeMap {
 
     /// Texel `(i, j)` (column, row from the top) of `face` as unorm floats; `None` outside.
     pub fn texel(&self, face: Face, i: u32, j: u32) -> Option<Vec4> {
-        (i < self.size && j < self.size).then(|| *self.texel_at(self.index(face, i as i32, j as i32)))
+        (i < self.size && j < self.size)
+            .then(|| *self.texel_at(self.index(face, i as i32, j as i32)))
     }
 
     /// The flat index of texel `(i, j)` of `face`; `i, j` must be in `0..size`.
@@ -180,24 +202,41 @@ fn face_bytes(size: u32) -> usize {
 /// Reads and decodes one face file, checking that it is square and of a valid size.
 fn load_face(path: &Path) -> Result<image::RgbaImage, CubeMapError> {
     let io_error = |source: io::Error| match source.kind() {
-        io::ErrorKind::NotFound => CubeMapError::Missing { path: path.to_path_buf() },
-        _ => CubeMapError::Io { path: path.to_path_buf(), source },
+        io::ErrorKind::NotFound => CubeMapError::Missing {
+            path: path.to_path_buf(),
+        },
+        _ => CubeMapError::Io {
+            path: path.to_path_buf(),
+            source,
+        },
     };
     let reader = image::ImageReader::open(path).map_err(io_error)?;
     let reader = reader.with_guessed_format().map_err(io_error)?;
     let image = reader
         .decode()
-        .map_err(|source| CubeMapError::Decode { path: path.to_path_buf(), source })?
+        .map_err(|source| CubeMapError::Decode {
+            path: path.to_path_buf(),
+            source,
+        })?
         .into_rgba8();
     let (width, height) = image.dimensions();
     if width == 0 || height == 0 {
-        return Err(CubeMapError::ZeroSize { path: path.to_path_buf() });
+        return Err(CubeMapError::ZeroSize {
+            path: path.to_path_buf(),
+        });
     }
     if width != height {
-        return Err(CubeMapError::NotSquare { path: path.to_path_buf(), width, height });
+        return Err(CubeMapError::NotSquare {
+            path: path.to_path_buf(),
+            width,
+            height,
+        });
     }
     if width > MAX_SIZE {
-        return Err(CubeMapError::InvalidSize { origin: path.to_path_buf(), size: width });
+        return Err(CubeMapError::InvalidSize {
+            origin: path.to_path_buf(),
+            size: width,
+        });
     }
     Ok(image)
 }

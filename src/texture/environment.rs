@@ -20,17 +20,45 @@ pub const SIZE_RANGE: (u32, u32) = (16, 4096);
 
 /// 5×7 glyphs, one row per byte, bit 4 = leftmost column: `+ - X Y Z`.
 const GLYPHS: [(char, [u8; 7]); 5] = [
-    ('+', [0b00000, 0b00100, 0b00100, 0b11111, 0b00100, 0b00100, 0b00000]),
-    ('-', [0b00000, 0b00000, 0b00000, 0b11111, 0b00000, 0b00000, 0b00000]),
-    ('X', [0b10001, 0b10001, 0b01010, 0b00100, 0b01010, 0b10001, 0b10001]),
-    ('Y', [0b10001, 0b10001, 0b01010, 0b00100, 0b00100, 0b00100, 0b00100]),
-    ('Z', [0b11111, 0b00001, 0b00010, 0b00100, 0b01000, 0b10000, 0b11111]),
+    (
+        '+',
+        [
+            0b00000, 0b00100, 0b00100, 0b11111, 0b00100, 0b00100, 0b00000,
+        ],
+    ),
+    (
+        '-',
+        [
+            0b00000, 0b00000, 0b00000, 0b11111, 0b00000, 0b00000, 0b00000,
+        ],
+    ),
+    (
+        'X',
+        [
+            0b10001, 0b10001, 0b01010, 0b00100, 0b01010, 0b10001, 0b10001,
+        ],
+    ),
+    (
+        'Y',
+        [
+            0b10001, 0b10001, 0b01010, 0b00100, 0b00100, 0b00100, 0b00100,
+        ],
+    ),
+    (
+        'Z',
+        [
+            0b11111, 0b00001, 0b00010, 0b00100, 0b01000, 0b10000, 0b11111,
+        ],
+    ),
 ];
 
 /// The cube map of [`face_image`] faces of `size` (clamped to [`SIZE_RANGE`]).
 pub fn default_environment(size: u32) -> CubeMap {
     let size = size.clamp(SIZE_RANGE.0, SIZE_RANGE.1);
-    let rgba8 = Face::ALL.iter().flat_map(|&face| face_image(face, size)).collect();
+    let rgba8 = Face::ALL
+        .iter()
+        .flat_map(|&face| face_image(face, size))
+        .collect();
     CubeMap::build(size, rgba8)
 }
 
@@ -41,11 +69,19 @@ pub fn write_default_environment(dir: &Path, size: u32) -> Result<(), CubeMapErr
     let map = default_environment(size);
     for face in Face::ALL {
         let path = dir.join(format!("{}.png", face.name()));
-        let encode = |source| CubeMapError::Encode { path: path.clone(), source };
-        let rgb: Vec<u8> =
-            map.face_rgba8(face).chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
-        let file = std::fs::File::create(&path)
-            .map_err(|source| CubeMapError::Io { path: path.clone(), source })?;
+        let encode = |source| CubeMapError::Encode {
+            path: path.clone(),
+            source,
+        };
+        let rgb: Vec<u8> = map
+            .face_rgba8(face)
+            .chunks_exact(4)
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .collect();
+        let file = std::fs::File::create(&path).map_err(|source| CubeMapError::Io {
+            path: path.clone(),
+            source,
+        })?;
         PngEncoder::new_with_quality(file, CompressionType::Best, FilterType::Adaptive)
             .write_image(&rgb, map.size(), map.size(), image::ExtendedColorType::Rgb8)
             .map_err(encode)?;
@@ -70,10 +106,13 @@ fn text_cell(text: &[char], cx: i32, cy: i32) -> bool {
     if cx < 0 || !(0..7).contains(&cy) || cx % 6 == 5 {
         return false;
     }
-    let Some(&c) = text.get((cx / 6) as usize) else { return false };
-    GLYPHS.iter().find(|(g, _)| *g == c).is_some_and(|(_, rows)| {
-        rows[cy as usize] & (0b10000 >> (cx % 6)) != 0
-    })
+    let Some(&c) = text.get((cx / 6) as usize) else {
+        return false;
+    };
+    GLYPHS
+        .iter()
+        .find(|(g, _)| *g == c)
+        .is_some_and(|(_, rows)| rows[cy as usize] & (0b10000 >> (cx % 6)) != 0)
 }
 
 /// Coverage of the face's overlay at face coordinates `(s, t)`: 2 = white (label, arrow),
@@ -81,8 +120,18 @@ fn text_cell(text: &[char], cx: i32, cy: i32) -> bool {
 fn overlay(face: Face, s: f32, t: f32, size: u32) -> u8 {
     // The label: two glyphs, 11×7 font cells of `cell` texels, centred at (0.5, 0.62).
     let cell = (size / 32).max(1) as f32;
-    let text = [if face.index() % 2 == 0 { '+' } else { '-' }, ['X', 'Y', 'Z'][face.index() / 2]];
-    let (x0, y0) = (0.5 * size as f32 - 5.5 * cell, 0.62 * size as f32 - 3.5 * cell);
+    let text = [
+        if face.index().is_multiple_of(2) {
+            '+'
+        } else {
+            '-'
+        },
+        ['X', 'Y', 'Z'][face.index() / 2],
+    ];
+    let (x0, y0) = (
+        0.5 * size as f32 - 5.5 * cell,
+        0.62 * size as f32 - 3.5 * cell,
+    );
     let (fx, fy) = (s * size as f32 - x0, t * size as f32 - y0);
     let (cx, cy) = ((fx / cell + 8.0) as i32 - 8, (fy / cell + 8.0) as i32 - 8);
     if text_cell(&text, cx, cy) {

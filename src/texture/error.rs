@@ -107,17 +107,32 @@ impl fmt::Display for CubeMapError {
         use CubeMapError::*;
         match self {
             Missing { path } => write!(f, "cube map face {} does not exist", path.display()),
-            Io { path, source } => write!(f, "cannot read cube map face {}: {source}", path.display()),
-            Decode { path, source } => {
-                write!(f, "cannot decode cube map face {}: {source}", path.display())
+            Io { path, source } => {
+                write!(f, "cannot read cube map face {}: {source}", path.display())
             }
-            NotSquare { path, width, height } => write!(
+            Decode { path, source } => {
+                write!(
+                    f,
+                    "cannot decode cube map face {}: {source}",
+                    path.display()
+                )
+            }
+            NotSquare {
+                path,
+                width,
+                height,
+            } => write!(
                 f,
                 "cube map face {} is {width}x{height}; faces must be square",
                 path.display()
             ),
             ZeroSize { path } => write!(f, "cube map face {} has no texels", path.display()),
-            SizeMismatch { path, size, first, first_size } => write!(
+            SizeMismatch {
+                path,
+                size,
+                first,
+                first_size,
+            } => write!(
                 f,
                 "cube map face {} is {size}x{size} but {} is {first_size}x{first_size}; all faces \
                  must have one size",
@@ -130,13 +145,21 @@ impl fmt::Display for CubeMapError {
                 origin.display(),
                 super::MAX_SIZE
             ),
-            DataLength { face, expected, actual } => write!(
+            DataLength {
+                face,
+                expected,
+                actual,
+            } => write!(
                 f,
                 "cube map face {} has {actual} bytes of RGBA8 data, expected {expected}",
                 face.name()
             ),
             ReadDir { dir, source } => {
-                write!(f, "cannot list cube map directory {}: {source}", dir.display())
+                write!(
+                    f,
+                    "cannot list cube map directory {}: {source}",
+                    dir.display()
+                )
             }
             FaceNotFound { dir, face } => write!(
                 f,
@@ -144,7 +167,11 @@ impl fmt::Display for CubeMapError {
                 dir.display(),
                 face.name()
             ),
-            AmbiguousFace { dir, face, candidates } => {
+            AmbiguousFace {
+                dir,
+                face,
+                candidates,
+            } => {
                 let names: Vec<String> =
                     candidates.iter().map(|p| p.display().to_string()).collect();
                 write!(

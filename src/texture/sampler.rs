@@ -13,10 +13,10 @@ use std::ops::{Add, Mul};
 use glam::{Vec3, Vec4};
 use prism_shaders::SamplerCube;
 
+use super::Face;
 use super::cubemap::CubeMap;
 use super::seam::Edge;
 use super::select::{FaceCoords, FaceTie, select_face};
-use super::Face;
 
 /// The texture filter (GL's `TEXTURE_MAG_FILTER`/`MIN_FILTER` without mipmaps).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -86,7 +86,17 @@ impl CubeMap {
         let n = self.size() as f32;
         let ((i0, alpha), (j0, beta)) = (bilinear_coord(s, n), bilinear_coord(t, n));
         let (i, j) = (nearest_coord(s, self.size()), nearest_coord(t, self.size()));
-        Some(TexelLocation { face, s, t, i0, j0, alpha, beta, i, j })
+        Some(TexelLocation {
+            face,
+            s,
+            t,
+            i0,
+            j0,
+            alpha,
+            beta,
+            i,
+            j,
+        })
     }
 
     /// The flat index of texel `(i, j)` of `face` where `i` or `j` may lie one texel past an
@@ -125,7 +135,12 @@ pub struct CubeSampler<'a> {
 impl<'a> CubeSampler<'a> {
     /// A sampler of `map` with `filter` and seam mode, and the default tie rule.
     pub fn new(map: &'a CubeMap, filter: Filter, seamless: bool) -> Self {
-        CubeSampler { map, filter, seamless, tie: FaceTie::default() }
+        CubeSampler {
+            map,
+            filter,
+            seamless,
+            tie: FaceTie::default(),
+        }
     }
 
     /// What the wgpu peer samples: bilinear and seamless.
@@ -192,8 +207,14 @@ impl<'a> CubeSampler<'a> {
         let (sum, count) = texels
             .iter()
             .flatten()
-            .fold((T::default(), 0u32), |(sum, count), &v| (sum + v, count + 1));
-        let average = if count > 0 { sum * (1.0 / count as f32) } else { T::default() };
+            .fold((T::default(), 0u32), |(sum, count), &v| {
+                (sum + v, count + 1)
+            });
+        let average = if count > 0 {
+            sum * (1.0 / count as f32)
+        } else {
+            T::default()
+        };
         texels.map(|v| v.unwrap_or(average))
     }
 }
