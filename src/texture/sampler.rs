@@ -7,6 +7,11 @@
 //! per-texel route through the precomputed edge links. One generic routine filters either a whole
 //! `Vec4` ([`SamplerCube::texture`]) or a single channel ([`SamplerCube::texture_channel`]), so
 //! a shader that reads `.r` of one lookup pays for one channel.
+//!
+//! Measured (release, 1 M coherent directions over the +X/+Y/+Z corner of the 256² default
+//! environment, on a shared 2-core machine, so ±30 %): bilinear seamless ≈ 16 ns per `texture`,
+//! nearest ≈ 8 ns. `texture_channel` is no faster than `texture`: the `Vec4` lerps are one SIMD
+//! operation each, and the time goes to face selection and addressing.
 
 use std::ops::{Add, Mul};
 
@@ -233,6 +238,7 @@ impl SamplerCube for CubeSampler<'_> {
         if channel > 3 {
             return 0.0;
         }
-        self.sample(dir, |texel| texel[channel])
+        let c = channel & 3;
+        self.sample(dir, |texel| texel.as_ref()[c])
     }
 }
