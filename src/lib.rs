@@ -41,6 +41,7 @@ pub mod raster;
 pub mod setup;
 pub mod state;
 pub mod stats;
+pub mod texture;
 pub mod trace;
 pub mod vertex;
 
