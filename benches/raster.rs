@@ -1,2 +1,75 @@
-//! Placeholder replaced by the pipeline benches.
-fn main() {}
+//! The pipeline's benchmarks: a 20k-triangle UV sphere at 1024×1024.
+//!
+//! - `constant`: raster + depth only (a constant-colour fragment closure, no varyings);
+//! - `varyings13`: 13 float varyings interpolated perspective-correctly and summed by the shader;
+//! - `clear`: clearing colour and depth, which every frame pays too.
+//!
+//! Each is measured on 1 thread and on all cores, so speed-ups are ratios from one run.
+//! Run: `cargo bench --bench raster`.
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use glam::{Mat4, Vec3, Vec4};
+use prism::framebuffer::{ColorFormat, Framebuffer};
+use prism::mesh::{Mesh, Vertex};
+use prism::state::{CullMode, State};
+use prism::{FragmentIn, Pipeline};
+
+const SIZE: u32 = 1024;
+
+fn scene() -> (Mesh, Mat4) {
+    let mesh = Mesh::uv_sphere_with_triangles(1.0, 20_000);
+    let proj = Mat4::perspective_rh_gl(45f32.to_radians(), 1.0, 0.1, 100.0);
+    let view = Mat4::look_at_rh(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO, Vec3::Y);
+    (mesh, proj * view)
+}
+
+fn bench(c: &mut Criterion) {
+    let (mesh, mvp) = scene();
+    let state = State { cull: CullMode::Back, ..State::default() };
+    let threads = [1, std::thread::available_parallelism().map_or(1, |n| n.get())];
+    let mut fb = Framebuffer::new(SIZE, SIZE, ColorFormat::Rgba8Unorm).unwrap();
+
+    let mut g = c.benchmark_group("sphere20k_1024");
+    g.sample_size(30);
+    for &t in &threads {
+        let p = Pipeline::with_threads(t).unwrap();
+        g.bench_with_input(BenchmarkId::new("constant", t), &t, |b, _| {
+            b.iter(|| {
+                fb.clear_depth(1.0);
+                p.draw(&mut fb, &state, &mesh.vertices, &mesh.indices, |v: &Vertex| (mvp * v.position.extend(1.0), ()), |_, _: &()| Vec4::new(1.0, 0.5, 0.25, 1.0))
+                    .unwrap()
+            })
+        });
+        g.bench_with_input(BenchmarkId::new("varyings13", t), &t, |b, _| {
+            b.iter(|| {
+                fb.clear_depth(1.0);
+                p.draw(
+                    &mut fb,
+                    &state,
+                    &mesh.vertices,
+                    &mesh.indices,
+                    |v: &Vertex| {
+                        let (p, n) = (v.position, v.normal);
+                        let vary: [f32; 13] = [p.x, p.y, p.z, n.x, n.y, n.z, p.x * n.y, p.y * n.z, p.z * n.x, 1.0, 0.5, p.x + n.x, p.y - n.y];
+                        (mvp * p.extend(1.0), vary)
+                    },
+                    |_: &FragmentIn, v: &[f32; 13]| {
+                        let s: f32 = v.iter().sum();
+                        Vec4::new(v[0] * 0.5 + 0.5, v[4] * 0.5 + 0.5, s * 0.05, 1.0)
+                    },
+                )
+                .unwrap()
+            })
+        });
+        g.bench_with_input(BenchmarkId::new("clear", t), &t, |b, _| {
+            b.iter(|| {
+                fb.clear_color(Vec4::ZERO);
+                fb.clear_depth(1.0);
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
