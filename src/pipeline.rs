@@ -29,7 +29,7 @@ use crate::fragment::{FragmentIn, FragmentOutput};
 use crate::framebuffer::{ColorFormat, Framebuffer, TileMut};
 use crate::interpolate::{Barycentrics, Varyings, interpolate, perspective_weights};
 use crate::raster::{TILE, TileGrid, bin, spans};
-use crate::setup::{GUARD_BAND_PIXELS, Rejected, SetupParams, SetupTriangle, WindowTransform, setup_triangle};
+use crate::setup::{GUARD_BAND_PIXELS, Rejected, SetupParams, SetupTriangle, WindowTransform, WindowVertex, setup_triangle, to_window};
 use crate::state::{ClipDepth, CullMode, State};
 use crate::stats::{DrawStats, StageTimes};
 use crate::trace::{DepthOutcome, FragmentRecord, PixelTrace};
@@ -221,10 +221,21 @@ where
     report.stats.vertices_shaded = shaded.len() as u64;
     let t1 = Instant::now();
 
+    // Per vertex, once: which clip planes it is outside, and its window position when inside all.
+    let window: Vec<(u8, WindowVertex)> = shaded
+        .par_iter()
+        .with_min_len(SETUP_CHUNK)
+        .map(|v| {
+            let p = v.clip.as_dvec4();
+            let code = if p.is_finite() { volume.outcode(p) } else { NONFINITE };
+            let wv = if code == 0 { to_window(p, &params.window) } else { WindowVertex { x: 0, y: 0, z: 0.0, w: 1.0 } };
+            (code, wv)
+        })
+        .collect();
     let chunks: Vec<(Vec<SetupTriangle<V>>, DrawStats)> = triangles
         .par_chunks(SETUP_CHUNK)
         .enumerate()
-        .map(|(c, chunk)| setup_chunk(&shaded, chunk, (c * SETUP_CHUNK) as u32, &volume, &params))
+        .map(|(c, chunk)| setup_chunk(&shaded, &window, chunk, (c * SETUP_CHUNK) as u32, &volume, &params))
         .collect();
     let mut setup = Vec::with_capacity(chunks.iter().map(|c| c.0.len()).sum());
     for (tris, stats) in chunks {
@@ -260,9 +271,13 @@ where
     Ok((report, traced))
 }
 
+/// The outcode of a vertex with a NaN or infinite coordinate.
+const NONFINITE: u8 = 0x80;
+
 /// Clips and sets up one chunk of triangles, in order.
 fn setup_chunk<V: Varyings>(
     shaded: &[ShadedVertex<V>],
+    window: &[(u8, WindowVertex)],
     chunk: &[[u32; 3]],
     first_primitive: u32,
     volume: &ClipVolume,
@@ -271,35 +286,44 @@ fn setup_chunk<V: Varyings>(
     let mut out = Vec::with_capacity(chunk.len());
     let mut stats = DrawStats::default();
     let (mut poly, mut scratch) = (Vec::new(), Vec::new());
-    let mut emit = |a: &ClipVertex<V>, b: &ClipVertex<V>, c: &ClipVertex<V>, primitive: u32, stats: &mut DrawStats| {
-        match setup_triangle([a.clip, b.clip, c.clip], [a.varyings, b.varyings, c.varyings], primitive, params) {
-            Ok(t) => {
-                stats.triangles_rasterized += 1;
-                out.push(t);
-            }
-            Err(Rejected::ZeroArea) => stats.triangles_zero_area += 1,
-            Err(Rejected::Culled) => stats.triangles_culled += 1,
-            Err(Rejected::NoPixels) => stats.triangles_no_pixels += 1,
+    let mut emit = |w: [&WindowVertex; 3], v: [&V; 3], primitive: u32, stats: &mut DrawStats| match setup_triangle(w, v, primitive, params) {
+        Ok(t) => {
+            stats.triangles_rasterized += 1;
+            out.push(t);
         }
+        Err(Rejected::ZeroArea) => stats.triangles_zero_area += 1,
+        Err(Rejected::Culled) => stats.triangles_culled += 1,
+        Err(Rejected::NoPixels) => stats.triangles_no_pixels += 1,
     };
     for (k, idx) in chunk.iter().enumerate() {
         let primitive = first_primitive + k as u32;
-        let v = idx.map(|i| ClipVertex::new(&shaded[i as usize]));
+        let [a, b, c] = idx.map(|i| i as usize);
+        let codes = [window[a].0, window[b].0, window[c].0];
         // NaN and infinite positions have no defined place on screen: the triangle is dropped.
-        if v.iter().any(|v| !v.clip.is_finite()) {
+        if (codes[0] | codes[1] | codes[2]) & NONFINITE != 0 {
             stats.triangles_nonfinite += 1;
             continue;
         }
-        let codes = v.map(|v| volume.outcode(v.clip));
+        // The common case: inside every plane, window positions already computed per vertex.
+        if codes == [0, 0, 0] {
+            emit([&window[a].1, &window[b].1, &window[c].1], [&shaded[a].varyings, &shaded[b].varyings, &shaded[c].varyings], primitive, &mut stats);
+            continue;
+        }
+        let v = [a, b, c].map(|i| ClipVertex::new(&shaded[i]));
         match clip_triangle(volume, [&v[0], &v[1], &v[2]], codes, &mut poly, &mut scratch) {
-            ClipResult::Inside => emit(&v[0], &v[1], &v[2], primitive, &mut stats),
+            // Not reached (some outcode is set), but harmless: draw the triangle as it is.
+            ClipResult::Inside => {
+                let w = v.map(|v| to_window(v.clip, &params.window));
+                emit([&w[0], &w[1], &w[2]], [&v[0].varyings, &v[1].varyings, &v[2].varyings], primitive, &mut stats);
+            }
             ClipResult::Outside => stats.triangles_outside += 1,
             ClipResult::Clipped => {
                 stats.triangles_clipped += 1;
+                let win: Vec<WindowVertex> = poly.iter().map(|v| to_window(v.clip, &params.window)).collect();
                 // The clipped polygon is convex: fan it from its first vertex.
                 for i in 1..poly.len().saturating_sub(1) {
                     stats.clip_pieces += 1;
-                    emit(&poly[0], &poly[i], &poly[i + 1], primitive, &mut stats);
+                    emit([&win[0], &win[i], &win[i + 1]], [&poly[0].varyings, &poly[i].varyings, &poly[i + 1].varyings], primitive, &mut stats);
                 }
             }
         }

@@ -71,23 +71,28 @@ pub fn bin<V>(grid: &TileGrid, triangles: &[SetupTriangle<V>], bins: &mut Vec<Ve
 /// covered pixels in that row, bottom row first.
 #[inline]
 pub fn spans<V>(tri: &SetupTriangle<V>, rect: [i32; 4], mut span: impl FnMut(i32, i32, i32)) {
-    let x_lo = tri.bbox[0].max(rect[0]);
-    let x_hi = tri.bbox[2].min(rect[2]);
+    let x_lo = tri.bbox[0].max(rect[0]) as i64;
+    let x_hi = tri.bbox[2].min(rect[2]) as i64;
     let y_lo = tri.bbox[1].max(rect[1]);
     let y_hi = tri.bbox[3].min(rect[3]);
-    if x_lo >= x_hi {
+    if x_lo >= x_hi || y_lo >= y_hi {
         return;
     }
+    let cy = y_lo as i64 * ONE + HALF;
+    let mut bounds = tri.edges.map(|e| EdgeWalk::new(&e, cy));
     for y in y_lo..y_hi {
-        let cy = y as i64 * ONE + HALF;
-        let (mut lo, mut hi) = (x_lo as i64, x_hi as i64);
-        for e in &tri.edges {
-            match bound(e, cy) {
-                Bound::AtLeast(x) => lo = lo.max(x),
-                Bound::AtMost(x) => hi = hi.min(x + 1),
-                Bound::All => {}
-                Bound::None => hi = lo,
+        let (mut lo, mut hi) = (x_lo, x_hi);
+        for b in &mut bounds {
+            match b.side {
+                Side::Left => lo = lo.max(-b.q),
+                Side::Right => hi = hi.min(b.q + 1),
+                Side::Flat => {
+                    if b.q < 0 {
+                        hi = lo;
+                    }
+                }
             }
+            b.step();
         }
         if lo < hi {
             span(y, lo as i32, hi as i32);
@@ -95,33 +100,64 @@ pub fn spans<V>(tri: &SetupTriangle<V>, rect: [i32; 4], mut span: impl FnMut(i32
     }
 }
 
-/// What one edge says about the pixels of a row.
-enum Bound {
-    /// Covered from this pixel on.
-    AtLeast(i64),
-    /// Covered up to and including this pixel.
-    AtMost(i64),
-    /// The whole row is on the inside.
-    All,
-    /// The whole row is on the outside.
-    None,
+/// Which side of a row's covered pixels an edge bounds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Side {
+    /// `∂E/∂X > 0`: the edge bounds the span on the left, `x ≥ -q`.
+    Left,
+    /// `∂E/∂X < 0`: the edge bounds the span on the right, `x ≤ q`.
+    Right,
+    /// `∂E/∂X = 0` (a horizontal edge): the row is all inside (`q ≥ 0`) or all outside.
+    Flat,
 }
 
-/// Solves `a·(ONE·x + HALF) + b·cy + c ≥ 0` for integer `x`.
-#[inline(always)]
-fn bound(e: &Edge, cy: i64) -> Bound {
-    let r = e.a * HALF + e.b * cy + e.c;
-    let s = e.a * ONE;
-    if s > 0 {
-        // x ≥ -r/s, rounded up.
-        Bound::AtLeast(-(r.div_euclid(s)))
-    } else if s < 0 {
-        // x ≤ r/|s|, rounded down.
-        Bound::AtMost(r.div_euclid(-s))
-    } else if r >= 0 {
-        Bound::All
-    } else {
-        Bound::None
+/// One edge's bound on the covered pixels of successive rows, exactly, without a division per
+/// row: `q = floor(r / d)` with remainder `rem`, where `r` is the edge function at the row's
+/// first pixel centre less one pixel, stepped by a precomputed quotient and remainder per row
+/// (a Bresenham walk in exact integers).
+///
+/// Per row the edge condition is `a·(ONE·x + HALF) + b·cy + c ≥ 0`. With `r = a·HALF + b·cy + c`
+/// and `s = a·ONE`: for `s > 0` it is `x ≥ ceil(-r/s) = -floor(r/s)`; for `s < 0` it is
+/// `x ≤ floor(r/|s|)`. Both are `floor(r/d)` with `d = |s|`.
+#[derive(Clone, Copy, Debug)]
+struct EdgeWalk {
+    side: Side,
+    q: i64,
+    rem: i64,
+    d: i64,
+    dq: i64,
+    dr: i64,
+}
+
+impl EdgeWalk {
+    #[inline]
+    fn new(e: &Edge, cy: i64) -> Self {
+        let r = e.a * HALF + e.b * cy + e.c;
+        let step = e.b * ONE;
+        if e.a == 0 {
+            // r itself says whether the row is inside; walk it with d = 1.
+            return EdgeWalk { side: Side::Flat, q: r, rem: 0, d: 1, dq: step, dr: 0 };
+        }
+        let d = (e.a * ONE).abs();
+        EdgeWalk {
+            side: if e.a > 0 { Side::Left } else { Side::Right },
+            q: r.div_euclid(d),
+            rem: r.rem_euclid(d),
+            d,
+            dq: step.div_euclid(d),
+            dr: step.rem_euclid(d),
+        }
+    }
+
+    /// Moves to the next row up: `r += b·ONE`.
+    #[inline(always)]
+    fn step(&mut self) {
+        self.q += self.dq;
+        self.rem += self.dr;
+        if self.rem >= self.d {
+            self.rem -= self.d;
+            self.q += 1;
+        }
     }
 }
 

@@ -132,30 +132,42 @@ pub struct SetupParams {
     pub scissor: [i32; 4],
 }
 
-/// Steps 1–3: a clip-space position to snapped window `(X, Y)` and window depth.
+/// A vertex in window coordinates: snapped `X, Y`, window depth, and clip `w`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WindowVertex {
+    /// Window x in snapped units (`ONE` per pixel).
+    pub x: i64,
+    /// Window y in snapped units, origin at the bottom.
+    pub y: i64,
+    /// Window depth `zw`.
+    pub z: f64,
+    /// Clip-space `w`, for perspective correction.
+    pub w: f64,
+}
+
+/// Steps 1–3: a clip-space position (inside the clip volume) to window coordinates.
+///
+/// Computed once per vertex for triangles that need no clipping, shared by all its triangles.
 #[inline]
-pub fn to_window(p: DVec4, t: &WindowTransform) -> (i64, i64, f64) {
-    let (xd, yd, zd) = (p.x / p.w, p.y / p.w, p.z / p.w);
+pub fn to_window(p: DVec4, t: &WindowTransform) -> WindowVertex {
+    let inv_w = 1.0 / p.w;
+    let (xd, yd, zd) = (p.x * inv_w, p.y * inv_w, p.z * inv_w);
     let xw = xd * t.half_size.0 + t.centre.0;
     let yw = yd * t.half_size.1 + t.centre.1;
-    let zw = zd * t.depth_scale + t.depth_offset;
     let snap = |v: f64| (v * ONE as f64).round() as i64;
-    (snap(xw), snap(yw), zw)
+    WindowVertex { x: snap(xw), y: snap(yw), z: zd * t.depth_scale + t.depth_offset, w: p.w }
 }
 
 /// Sets up one triangle from its three clip-space positions and varyings.
 pub fn setup_triangle<V: Copy>(
-    clip: [DVec4; 3],
-    varyings: [V; 3],
+    window: [&WindowVertex; 3],
+    varyings: [&V; 3],
     primitive: u32,
     params: &SetupParams,
 ) -> Result<SetupTriangle<V>, Rejected> {
-    let mut v = clip.map(|p| to_window(p, &params.window));
-    let mut w = clip.map(|p| p.w);
-    let mut varyings = varyings;
-
+    let [a, b, c] = window;
     // Step 4: the doubled signed area, exact. Positive is counter-clockwise in GL's y-up window.
-    let area = (v[1].0 - v[0].0) * (v[2].1 - v[0].1) - (v[2].0 - v[0].0) * (v[1].1 - v[0].1);
+    let area = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
     if area == 0 {
         return Err(Rejected::ZeroArea);
     }
@@ -165,11 +177,9 @@ pub fn setup_triangle<V: Copy>(
         return Err(Rejected::Culled);
     }
     // Rasterize every triangle counter-clockwise: swapping two vertices flips the winding.
-    if !ccw {
-        v.swap(1, 2);
-        w.swap(1, 2);
-        varyings.swap(1, 2);
-    }
+    let (order, varyings) = if ccw { ([a, b, c], [*varyings[0], *varyings[1], *varyings[2]]) } else { ([a, c, b], [*varyings[0], *varyings[2], *varyings[1]]) };
+    let v = order.map(|v| (v.x, v.y, v.z));
+    let w = order.map(|v| v.w);
     let area = area.abs();
 
     // Bounding box of the pixel centres inside the snapped vertices, cut to the scissor.
@@ -245,22 +255,26 @@ mod tests {
     }
 
     /// NDC position for window pixel coordinates on an 8×8 viewport.
-    fn at(x: f64, y: f64) -> DVec4 {
-        DVec4::new(x / 4.0 - 1.0, y / 4.0 - 1.0, 0.0, 1.0)
+    fn at(x: f64, y: f64) -> WindowVertex {
+        to_window(DVec4::new(x / 4.0 - 1.0, y / 4.0 - 1.0, 0.0, 1.0), &params(FillRule::Vulkan).window)
+    }
+
+    fn setup(t: [WindowVertex; 3], p: &SetupParams) -> Result<SetupTriangle<()>, Rejected> {
+        setup_triangle([&t[0], &t[1], &t[2]], [&(); 3], 0, p)
     }
 
     #[test]
     fn back_faces_are_culled_and_zero_area_dropped() {
         let p = params(FillRule::Vulkan);
-        assert!(setup_triangle([at(0., 0.), at(4., 0.), at(0., 4.)], [(); 3], 0, &p).is_ok());
-        assert_eq!(setup_triangle([at(0., 0.), at(0., 4.), at(4., 0.)], [(); 3], 0, &p).unwrap_err(), Rejected::Culled);
-        assert_eq!(setup_triangle([at(0., 0.), at(2., 2.), at(4., 4.)], [(); 3], 0, &p).unwrap_err(), Rejected::ZeroArea);
+        assert!(setup([at(0., 0.), at(4., 0.), at(0., 4.)], &p).is_ok());
+        assert_eq!(setup([at(0., 0.), at(0., 4.), at(4., 0.)], &p).unwrap_err(), Rejected::Culled);
+        assert_eq!(setup([at(0., 0.), at(2., 2.), at(4., 4.)], &p).unwrap_err(), Rejected::ZeroArea);
     }
 
     #[test]
     fn barycentric_planes_sum_to_one_and_hit_vertices() {
         let p = params(FillRule::Vulkan);
-        let t = setup_triangle([at(0.5, 0.5), at(6.5, 0.5), at(0.5, 6.5)], [(); 3], 0, &p).unwrap();
+        let t = setup([at(0.5, 0.5), at(6.5, 0.5), at(0.5, 6.5)], &p).unwrap();
         assert_eq!(t.bbox, [0, 0, 7, 7]);
         // At the origin pixel centre (0.5, 0.5) λ0 = 1 (w = 1, so q = λ).
         assert!((t.q[0].at(0., 0.) - 1.0).abs() < 1e-6);
@@ -275,7 +289,7 @@ mod tests {
         let tri = [at(0.5, 0.5), at(6.5, 0.5), at(3.5, 6.5)];
         let centre = (3 * ONE + HALF, HALF);
         let inside = |rule| {
-            let t = setup_triangle(tri, [(); 3], 0, &params(rule)).unwrap();
+            let t = setup(tri, &params(rule)).unwrap();
             t.edges.iter().all(|e| e.at(centre.0, centre.1) >= 0)
         };
         assert!(inside(FillRule::Gl));
