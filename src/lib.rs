@@ -3,3 +3,4 @@
 //! (The stage diagram and module map are filled in as the stages land.)
 
 #![warn(missing_docs)]
+pub mod gpu;
