@@ -418,6 +418,7 @@ fn faults_are_errors_not_panics() {
         d.wgsl = "this is not wgsl";
         let e = r.render(&frame(4, 4, vec![d])).unwrap_err();
         assert!(matches!(e, GpuError::Shader { draw: 0, .. }), "{backend}: {e}");
+        eprintln!("{backend}: bad WGSL -> {e}");
 
         let mut d = draw(&mesh, &u, 0);
         d.fs_entry = "no_such_entry";
@@ -428,6 +429,7 @@ fn faults_are_errors_not_panics() {
         let short = [0.0f32; 4];
         let e = r.render(&frame(4, 4, vec![draw(&mesh, &short, 0)])).unwrap_err();
         assert!(matches!(e, GpuError::Validation(_) | GpuError::Shader { .. }), "{backend}: {e}");
+        eprintln!("{backend}: short uniforms -> {e}");
 
         let bad = GpuMesh { positions: vec![[0.0; 3]; 3], normals: vec![], indices: vec![0, 1, 3] };
         let e = r.render(&frame(4, 4, vec![draw(&bad, &u, 0)])).unwrap_err();

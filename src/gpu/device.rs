@@ -91,7 +91,7 @@ impl GpuRenderer {
         let sink = uncaptured.clone();
         device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
             if let Ok(mut v) = sink.lock() {
-                v.push(e.to_string());
+                v.push(super::render::error_text(&e));
             }
         }));
 
@@ -158,7 +158,10 @@ impl GpuRenderer {
         });
         let black_cube = super::render::upload_cube(&device, &queue, 1, &[&[0, 0, 0, 255][..]; 6]);
         if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(GpuError::Device(format!("setting up the device failed: {e}")));
+            return Err(GpuError::Device(format!(
+                "setting up the device failed: {}",
+                super::render::error_text(&e)
+            )));
         }
 
         Ok(GpuRenderer {
@@ -186,8 +189,6 @@ impl GpuRenderer {
 
 /// `name | driver driver_info | backend (device type)`.
 fn describe(info: &wgpu::AdapterInfo) -> String {
-    format!(
-        "{} | {} {} | {:?} ({:?})",
-        info.name, info.driver, info.driver_info, info.backend, info.device_type
-    )
+    let driver = format!("{} {}", info.driver.trim(), info.driver_info.trim());
+    format!("{} | {} | {:?} ({:?})", info.name, driver.trim(), info.backend, info.device_type)
 }

@@ -49,10 +49,35 @@ impl Scopes {
         let mut first = None;
         while let Some(scope) = self.0.pop() {
             if let Some(e) = pollster::block_on(scope.pop()) {
-                first.get_or_insert_with(|| e.to_string());
+                first.get_or_insert_with(|| error_text(&e));
             }
         }
         first
+    }
+}
+
+/// A wgpu error with its whole `source()` chain (its `Display` alone says only
+/// "Validation Error").
+pub(super) fn error_text(e: &wgpu::Error) -> String {
+    let mut text = e.to_string();
+    let mut source = std::error::Error::source(e);
+    while let Some(s) = source {
+        let s_text = s.to_string();
+        if !text.contains(&s_text) {
+            text.push_str(": ");
+            text.push_str(&s_text);
+        }
+        source = s.source();
+    }
+    text
+}
+
+impl Drop for Scopes {
+    /// An early return drops the guards: pop them innermost first too, as wgpu requires.
+    fn drop(&mut self) {
+        while let Some(scope) = self.0.pop() {
+            drop(scope);
+        }
     }
 }
 
@@ -126,8 +151,11 @@ impl GpuRenderer {
         }
         let shader_error = |message| GpuError::Shader { draw: index, message };
 
+        let module = self.module(draw.wgsl).map_err(|e| match e {
+            GpuError::Validation(m) => shader_error(m),
+            other => other,
+        })?;
         let scopes = Scopes::push(&self.device);
-        let module = self.module(draw.wgsl)?;
         let vertex_buffers = [
             Some(wgpu::VertexBufferLayout {
                 array_stride: 12,
