@@ -6,8 +6,8 @@
 
 use glam::{Mat4, Vec3};
 use prism::gpu::{
-    Backend, CoverageSource, GpuBlend, GpuCubeMap, GpuCull, GpuDraw, GpuError, GpuFrame,
-    GpuImage, GpuMesh, GpuRenderer, gl_to_wgpu_depth,
+    Backend, CoverageSource, GpuBlend, GpuCubeMap, GpuCull, GpuDraw, GpuError, GpuFrame, GpuImage,
+    GpuMesh, GpuRenderer, gl_to_wgpu_depth,
 };
 use std::sync::OnceLock;
 
@@ -117,7 +117,13 @@ fn draw<'a>(mesh: &'a GpuMesh, u: &'a [f32], object_id: u32) -> GpuDraw<'a> {
 }
 
 fn frame<'a>(width: u32, height: u32, draws: Vec<GpuDraw<'a>>) -> GpuFrame<'a> {
-    GpuFrame { width, height, clear: [0.0, 0.0, 0.0, 1.0], environment: None, draws }
+    GpuFrame {
+        width,
+        height,
+        clear: [0.0, 0.0, 0.0, 1.0],
+        environment: None,
+        draws,
+    }
 }
 
 fn render(backend: Backend, r: &GpuRenderer, f: &GpuFrame) -> GpuImage {
@@ -137,7 +143,10 @@ fn full_screen_quad_is_one_colour_everywhere() {
         for px in img.rgba8.chunks_exact(4) {
             assert_eq!(px, [51, 102, 153, 255], "{backend}");
         }
-        assert!(img.coverage.iter().all(|&c| c == 4), "{backend}: coverage is object_id + 1");
+        assert!(
+            img.coverage.iter().all(|&c| c == 4),
+            "{backend}: coverage is object_id + 1"
+        );
         assert!(!img.adapter.is_empty());
     });
 }
@@ -149,7 +158,13 @@ fn odd_width_reads_back_unsheared_and_top_row_first() {
         let (w, h) = (37u32, 19u32);
         let (cols, rows) = (10u32, 5u32);
         // Pixels x < 10 of the top 5 rows; NDC y is up, so the top rows are y near +1.
-        let mesh = quad(-1.0, 1.0 - 2.0 * rows as f32 / h as f32, -1.0 + 2.0 * cols as f32 / w as f32, 1.0, 0.5);
+        let mesh = quad(
+            -1.0,
+            1.0 - 2.0 * rows as f32 / h as f32,
+            -1.0 + 2.0 * cols as f32 / w as f32,
+            1.0,
+            0.5,
+        );
         let u = uniforms(Mat4::IDENTITY, [1.0, 0.0, 0.0, 1.0]);
         let mut f = frame(w, h, vec![draw(&mesh, &u, 0)]);
         f.clear = [0.0, 0.0, 1.0, 1.0];
@@ -157,9 +172,17 @@ fn odd_width_reads_back_unsheared_and_top_row_first() {
         for y in 0..h {
             for x in 0..w {
                 let inside = x < cols && y < rows;
-                let want = if inside { [255, 0, 0, 255] } else { [0, 0, 255, 255] };
+                let want = if inside {
+                    [255, 0, 0, 255]
+                } else {
+                    [0, 0, 255, 255]
+                };
                 assert_eq!(img.pixel(x, y), want, "{backend}: pixel ({x}, {y})");
-                assert_eq!(img.coverage_at(x, y), inside as u32, "{backend}: coverage ({x}, {y})");
+                assert_eq!(
+                    img.coverage_at(x, y),
+                    inside as u32,
+                    "{backend}: coverage ({x}, {y})"
+                );
             }
         }
     });
@@ -184,7 +207,12 @@ fn triangle_coverage_matches_pixel_centres_and_area() {
         // Window coordinates, y down (row 0 on top), as the image is stored.
         let win: Vec<[f64; 2]> = ndc
             .iter()
-            .map(|p| [(p[0] as f64 + 1.0) * w as f64 / 2.0, (1.0 - p[1] as f64) * h as f64 / 2.0])
+            .map(|p| {
+                [
+                    (p[0] as f64 + 1.0) * w as f64 / 2.0,
+                    (1.0 - p[1] as f64) * h as f64 / 2.0,
+                ]
+            })
             .collect();
         let edge = |a: [f64; 2], b: [f64; 2], p: [f64; 2]| {
             // Signed distance of p from edge a→b, in pixels.
@@ -199,7 +227,11 @@ fn triangle_coverage_matches_pixel_centres_and_area() {
         for y in 0..h {
             for x in 0..w {
                 let c = [x as f64 + 0.5, y as f64 + 0.5];
-                let d = [edge(win[0], win[1], c), edge(win[1], win[2], c), edge(win[2], win[0], c)];
+                let d = [
+                    edge(win[0], win[1], c),
+                    edge(win[1], win[2], c),
+                    edge(win[2], win[0], c),
+                ];
                 // y-down flips the winding: inside is all distances negative here.
                 let inside = d.iter().all(|&e| e < -0.01);
                 let outside = d.iter().any(|&e| e > 0.01);
@@ -224,7 +256,9 @@ fn triangle_coverage_matches_pixel_centres_and_area() {
         assert!(rel < 0.02, "{backend}: {count} pixels vs area {area:.1}");
 
         // The same frame with coverage from clip_from_object: identical, since it is the MVP.
-        let again = r.render_with(&f, CoverageSource::ClipFromObject).expect("render");
+        let again = r
+            .render_with(&f, CoverageSource::ClipFromObject)
+            .expect("render");
         assert_eq!(again.coverage, img.coverage, "{backend}");
 
         // Culling front faces removes the triangle.
@@ -246,7 +280,10 @@ fn nearer_draw_wins_in_either_order() {
             let all = [draw(&near, &red, 10), draw(&far, &green, 20)];
             let f = frame(16, 16, order.iter().map(|&i| all[i].clone()).collect());
             let img = render(backend, r, &f);
-            assert!(img.rgba8.chunks_exact(4).all(|p| p == [255, 0, 0, 255]), "{backend} {order:?}");
+            assert!(
+                img.rgba8.chunks_exact(4).all(|p| p == [255, 0, 0, 255]),
+                "{backend} {order:?}"
+            );
             assert!(img.coverage.iter().all(|&c| c == 11), "{backend} {order:?}");
         }
         // With the depth test off the later draw wins, as in GL.
@@ -276,7 +313,10 @@ fn gl_projection_through_gl_to_wgpu_depth_orders_like_gl() {
         a.clip_from_object = p;
         b.clip_from_object = p;
         let img = render(backend, r, &frame(8, 8, vec![b, a]));
-        assert!(img.rgba8.chunks_exact(4).all(|p| p == [255, 0, 0, 255]), "{backend}");
+        assert!(
+            img.rgba8.chunks_exact(4).all(|p| p == [255, 0, 0, 255]),
+            "{backend}"
+        );
         assert!(img.coverage.iter().all(|&c| c == 1), "{backend}");
     });
 }
@@ -337,7 +377,11 @@ fn cube_map_faces_land_in_gl_order_and_orientation() {
     on_every_backend(|backend, r| {
         // Six 2×2 faces, each texel distinct; nearest filtering at texel centres.
         let faces: Vec<Vec<u8>> = (0..6)
-            .map(|f| (0..2).flat_map(|j| (0..2).flat_map(move |i| texel_colour(f, i, j))).collect())
+            .map(|f| {
+                (0..2)
+                    .flat_map(|j| (0..2).flat_map(move |i| texel_colour(f, i, j)))
+                    .collect()
+            })
             .collect();
         // One pixel-wide quad per (face, texel), its normal the direction to sample.
         let mut mesh = GpuMesh::default();
@@ -351,7 +395,12 @@ fn cube_map_faces_land_in_gl_order_and_orientation() {
                     let k = expected.len() as f32;
                     let (x0, x1) = (-1.0 + 2.0 * k / 24.0, -1.0 + 2.0 * (k + 1.0) / 24.0);
                     let base = mesh.positions.len() as u32;
-                    mesh.positions.extend([[x0, -1.0, 0.5], [x1, -1.0, 0.5], [x1, 1.0, 0.5], [x0, 1.0, 0.5]]);
+                    mesh.positions.extend([
+                        [x0, -1.0, 0.5],
+                        [x1, -1.0, 0.5],
+                        [x1, 1.0, 0.5],
+                        [x0, 1.0, 0.5],
+                    ]);
                     mesh.normals.extend([dir; 4]);
                     mesh.indices.extend([0, 1, 2, 0, 2, 3].map(|v| v + base));
                     expected.push(((f, i, j), texel_colour(f, i, j)));
@@ -369,7 +418,11 @@ fn cube_map_faces_land_in_gl_order_and_orientation() {
         });
         let img = render(backend, r, &f);
         for (k, ((face, i, j), want)) in expected.iter().enumerate() {
-            assert_eq!(img.pixel(k as u32, 0), *want, "{backend}: face {face} texel ({i}, {j})");
+            assert_eq!(
+                img.pixel(k as u32, 0),
+                *want,
+                "{backend}: face {face} texel ({i}, {j})"
+            );
         }
 
         // Bilinear along the six axes of uniform faces gives each face's colour.
@@ -379,17 +432,30 @@ fn cube_map_faces_land_in_gl_order_and_orientation() {
         for (k, axis) in axes.iter().enumerate() {
             let (x0, x1) = (-1.0 + k as f32 / 3.0, -1.0 + (k + 1) as f32 / 3.0);
             let base = mesh.positions.len() as u32;
-            mesh.positions.extend([[x0, -1.0, 0.5], [x1, -1.0, 0.5], [x1, 1.0, 0.5], [x0, 1.0, 0.5]]);
+            mesh.positions.extend([
+                [x0, -1.0, 0.5],
+                [x1, -1.0, 0.5],
+                [x1, 1.0, 0.5],
+                [x0, 1.0, 0.5],
+            ]);
             mesh.normals.extend([axis.to_array(); 4]);
             mesh.indices.extend([0, 1, 2, 0, 2, 3].map(|v| v + base));
         }
         let mut d = draw(&mesh, &u, 0);
         d.fs_entry = "fs_env";
         let mut f = frame(6, 1, vec![d]);
-        f.environment = Some(GpuCubeMap { size: 4, faces: std::array::from_fn(|i| flat[i].as_slice()), linear: true });
+        f.environment = Some(GpuCubeMap {
+            size: 4,
+            faces: std::array::from_fn(|i| flat[i].as_slice()),
+            linear: true,
+        });
         let img = render(backend, r, &f);
         for k in 0..6 {
-            assert_eq!(img.pixel(k, 0), texel_colour(k as usize, 0, 0), "{backend}: axis {k}");
+            assert_eq!(
+                img.pixel(k, 0),
+                texel_colour(k as usize, 0, 0),
+                "{backend}: axis {k}"
+            );
         }
     });
 }
@@ -404,7 +470,11 @@ fn no_environment_binds_a_black_cube() {
         d.fs_entry = "fs_env";
         let mut f = frame(4, 4, vec![d]);
         f.clear = [1.0, 1.0, 1.0, 1.0];
-        assert_eq!(render(backend, r, &f).pixel(2, 2), [0, 0, 0, 255], "{backend}");
+        assert_eq!(
+            render(backend, r, &f).pixel(2, 2),
+            [0, 0, 0, 255],
+            "{backend}"
+        );
     });
 }
 
@@ -417,7 +487,10 @@ fn faults_are_errors_not_panics() {
         let mut d = draw(&mesh, &u, 0);
         d.wgsl = "this is not wgsl";
         let e = r.render(&frame(4, 4, vec![d])).unwrap_err();
-        assert!(matches!(e, GpuError::Shader { draw: 0, .. }), "{backend}: {e}");
+        assert!(
+            matches!(e, GpuError::Shader { draw: 0, .. }),
+            "{backend}: {e}"
+        );
         eprintln!("{backend}: bad WGSL -> {e}");
 
         let mut d = draw(&mesh, &u, 0);
@@ -427,11 +500,20 @@ fn faults_are_errors_not_panics() {
 
         // Uniforms shorter than the WGSL struct.
         let short = [0.0f32; 4];
-        let e = r.render(&frame(4, 4, vec![draw(&mesh, &short, 0)])).unwrap_err();
-        assert!(matches!(e, GpuError::Validation(_) | GpuError::Shader { .. }), "{backend}: {e}");
+        let e = r
+            .render(&frame(4, 4, vec![draw(&mesh, &short, 0)]))
+            .unwrap_err();
+        assert!(
+            matches!(e, GpuError::Validation(_) | GpuError::Shader { .. }),
+            "{backend}: {e}"
+        );
         eprintln!("{backend}: short uniforms -> {e}");
 
-        let bad = GpuMesh { positions: vec![[0.0; 3]; 3], normals: vec![], indices: vec![0, 1, 3] };
+        let bad = GpuMesh {
+            positions: vec![[0.0; 3]; 3],
+            normals: vec![],
+            indices: vec![0, 1, 3],
+        };
         let e = r.render(&frame(4, 4, vec![draw(&bad, &u, 0)])).unwrap_err();
         assert!(matches!(e, GpuError::InvalidFrame(_)), "{backend}: {e}");
         let e = r.render(&frame(0, 4, vec![])).unwrap_err();
@@ -445,12 +527,25 @@ fn faults_are_errors_not_panics() {
 
 #[test]
 fn missing_adapter_message_says_what_to_install() {
-    let e = GpuError::NoAdapter { backend: Backend::Vulkan, detail: "none".into() };
+    let e = GpuError::NoAdapter {
+        backend: Backend::Vulkan,
+        detail: "none".into(),
+    };
     let m = e.to_string();
-    assert!(m.contains("apt-get install -y mesa-vulkan-drivers libvulkan1"), "{m}");
+    assert!(
+        m.contains("apt-get install -y mesa-vulkan-drivers libvulkan1"),
+        "{m}"
+    );
     assert!(m.contains("PRISM_GPU_BACKEND"), "{m}");
-    let m = GpuError::NoAdapter { backend: Backend::Gl, detail: "none".into() }.to_string();
-    assert!(m.contains("libegl-mesa0") && m.contains("libgl1-mesa-dri"), "{m}");
+    let m = GpuError::NoAdapter {
+        backend: Backend::Gl,
+        detail: "none".into(),
+    }
+    .to_string();
+    assert!(
+        m.contains("libegl-mesa0") && m.contains("libgl1-mesa-dri"),
+        "{m}"
+    );
     assert_eq!(Backend::parse("GL"), Some(Backend::Gl));
     assert_eq!(Backend::parse("vulkan"), Some(Backend::Vulkan));
     assert_eq!(Backend::parse("dx12"), None);

@@ -141,11 +141,12 @@ impl GpuRenderer {
                 count: None,
             }],
         });
-        let color_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("prism colour"),
-            bind_group_layouts: &[Some(&scene_layout)],
-            immediate_size: 0,
-        });
+        let color_pipeline_layout =
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("prism colour"),
+                bind_group_layouts: &[Some(&scene_layout)],
+                immediate_size: 0,
+            });
         let coverage_pipeline_layout =
             device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
                 label: Some("prism coverage"),
@@ -190,5 +191,11 @@ impl GpuRenderer {
 /// `name | driver driver_info | backend (device type)`.
 fn describe(info: &wgpu::AdapterInfo) -> String {
     let driver = format!("{} {}", info.driver.trim(), info.driver_info.trim());
-    format!("{} | {} | {:?} ({:?})", info.name, driver.trim(), info.backend, info.device_type)
+    format!(
+        "{} | {} | {:?} ({:?})",
+        info.name,
+        driver.trim(),
+        info.backend,
+        info.device_type
+    )
 }

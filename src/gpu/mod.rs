@@ -16,6 +16,9 @@
 //!   (`mesa-vulkan-drivers`), a CPU Vulkan driver.
 //! - [`Backend::Gl`]: wgpu's GLES backend over **surfaceless EGL** (`EGL_MESA_platform_surfaceless`),
 //!   which on a GPU-less machine is Mesa's **llvmpipe** (`libegl-mesa0`, `libgl1-mesa-dri`).
+//!   No display handle is given, so wgpu-hal opens `EGL_PLATFORM_SURFACELESS_MESA`; where EGL
+//!   offers desktop OpenGL (Mesa does) wgpu creates a desktop core context, not GLES, and the
+//!   adapter reads `4.5 (Core Profile) Mesa …`.
 //!
 //! [`Backend::from_env`] reads `PRISM_GPU_BACKEND` (`vulkan`, the default, or `gl`);
 //! `PRISM_GPU_ADAPTER` picks an adapter whose name contains the given text (say `llvmpipe` on a
@@ -172,7 +175,10 @@ impl GpuBlend {
         dst: GpuBlendFactor::OneMinusSrcAlpha,
     };
     /// `ONE, ONE`: additive.
-    pub const ADD: GpuBlend = GpuBlend { src: GpuBlendFactor::One, dst: GpuBlendFactor::One };
+    pub const ADD: GpuBlend = GpuBlend {
+        src: GpuBlendFactor::One,
+        dst: GpuBlendFactor::One,
+    };
 }
 
 /// One draw call: a mesh, its shader and its fixed-function state.
@@ -201,7 +207,7 @@ pub struct GpuDraw<'a> {
     pub depth_write: bool,
     /// Blending, or `None` to replace.
     pub blend: Option<GpuBlend>,
-    /// Written to the coverage image as `object_id + 1`.
+    /// Written to the coverage image as `object_id + 1`; below `u32::MAX`.
     pub object_id: u32,
 }
 
@@ -261,7 +267,12 @@ impl GpuImage {
     /// The RGBA of pixel `(x, y)`, `y = 0` the top row.
     pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
         let i = ((y * self.width + x) * 4) as usize;
-        [self.rgba8[i], self.rgba8[i + 1], self.rgba8[i + 2], self.rgba8[i + 3]]
+        [
+            self.rgba8[i],
+            self.rgba8[i + 1],
+            self.rgba8[i + 2],
+            self.rgba8[i + 3],
+        ]
     }
 
     /// The coverage value of pixel `(x, y)`, `y = 0` the top row.
@@ -321,12 +332,19 @@ impl fmt::Display for GpuError {
                 }
             ),
             GpuError::Device(m) => write!(f, "wgpu could not create a device: {m}"),
-            GpuError::BadEnv { var, value, expected } => {
+            GpuError::BadEnv {
+                var,
+                value,
+                expected,
+            } => {
                 write!(f, "{var}={value:?} is not valid: expected {expected}")
             }
             GpuError::InvalidFrame(m) => write!(f, "invalid GPU frame: {m}"),
             GpuError::Shader { draw, message } => {
-                write!(f, "wgpu rejected the shader or pipeline of draw {draw}: {message}")
+                write!(
+                    f,
+                    "wgpu rejected the shader or pipeline of draw {draw}: {message}"
+                )
             }
             GpuError::Validation(m) => write!(f, "wgpu validation error: {m}"),
             GpuError::Readback(m) => write!(f, "GPU readback failed: {m}"),

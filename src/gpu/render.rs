@@ -149,7 +149,10 @@ impl GpuRenderer {
         if let Some(p) = self.pipelines.lock().map_err(poisoned)?.get(&key) {
             return Ok(p.clone());
         }
-        let shader_error = |message| GpuError::Shader { draw: index, message };
+        let shader_error = |message| GpuError::Shader {
+            draw: index,
+            message,
+        };
 
         let module = self.module(draw.wgsl).map_err(|e| match e {
             GpuError::Validation(m) => shader_error(m),
@@ -190,73 +193,82 @@ impl GpuRenderer {
                 &self.coverage_pipeline_layout,
             ),
         };
-        let pipeline = self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("prism draw"),
-            layout: Some(layout),
-            vertex: wgpu::VertexState {
-                module: vs_module,
-                entry_point: Some(vs_entry),
-                compilation_options: Default::default(),
-                buffers,
-            },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                strip_index_format: None,
-                front_face: wgpu::FrontFace::Ccw,
-                cull_mode: match draw.cull {
-                    GpuCull::None => None,
-                    GpuCull::Front => Some(wgpu::Face::Front),
-                    GpuCull::Back => Some(wgpu::Face::Back),
+        let pipeline = self
+            .device
+            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("prism draw"),
+                layout: Some(layout),
+                vertex: wgpu::VertexState {
+                    module: vs_module,
+                    entry_point: Some(vs_entry),
+                    compilation_options: Default::default(),
+                    buffers,
                 },
-                unclipped_depth: false,
-                polygon_mode: wgpu::PolygonMode::Fill,
-                conservative: false,
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                // GL 4.6 §17.3.4: with the depth test disabled there are no depth writes either.
-                depth_write_enabled: Some(draw.depth_test && draw.depth_write),
-                depth_compare: Some(if draw.depth_test {
-                    wgpu::CompareFunction::Less
-                } else {
-                    wgpu::CompareFunction::Always
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    strip_index_format: None,
+                    front_face: wgpu::FrontFace::Ccw,
+                    cull_mode: match draw.cull {
+                        GpuCull::None => None,
+                        GpuCull::Front => Some(wgpu::Face::Front),
+                        GpuCull::Back => Some(wgpu::Face::Back),
+                    },
+                    unclipped_depth: false,
+                    polygon_mode: wgpu::PolygonMode::Fill,
+                    conservative: false,
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    // GL 4.6 §17.3.4: with the depth test disabled there are no depth writes either.
+                    depth_write_enabled: Some(draw.depth_test && draw.depth_write),
+                    depth_compare: Some(if draw.depth_test {
+                        wgpu::CompareFunction::Less
+                    } else {
+                        wgpu::CompareFunction::Always
+                    }),
+                    stencil: wgpu::StencilState::default(),
+                    bias: wgpu::DepthBiasState::default(),
                 }),
-                stencil: wgpu::StencilState::default(),
-                bias: wgpu::DepthBiasState::default(),
-            }),
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: fs_module,
-                entry_point: Some(fs_entry),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format,
-                    blend,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+                multisample: wgpu::MultisampleState::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: fs_module,
+                    entry_point: Some(fs_entry),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format,
+                        blend,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            });
         if let Some(e) = scopes.pop() {
             return Err(shader_error(e));
         }
-        self.pipelines.lock().map_err(poisoned)?.insert(key, pipeline.clone());
+        self.pipelines
+            .lock()
+            .map_err(poisoned)?
+            .insert(key, pipeline.clone());
         Ok(pipeline)
     }
 
     /// The cached (or newly compiled) module of `wgsl`. Errors land in the caller's scope.
     fn module(&self, wgsl: &str) -> Result<wgpu::ShaderModule, GpuError> {
-        let mut modules =
-            self.modules.lock().map_err(|_| GpuError::Validation("module cache poisoned".into()))?;
+        let mut modules = self
+            .modules
+            .lock()
+            .map_err(|_| GpuError::Validation("module cache poisoned".into()))?;
         if let Some(m) = modules.get(wgsl) {
             return Ok(m.clone());
         }
         let scopes = Scopes::push(&self.device);
-        let m = self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("prism draw wgsl"),
-            source: wgpu::ShaderSource::Wgsl(wgsl.into()),
-        });
+        let m = self
+            .device
+            .create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("prism draw wgsl"),
+                source: wgpu::ShaderSource::Wgsl(wgsl.into()),
+            });
         if let Some(e) = scopes.pop() {
             return Err(GpuError::Validation(e));
         }
@@ -305,7 +317,11 @@ impl GpuRenderer {
         let target = |label, format| {
             device.create_texture(&wgpu::TextureDescriptor {
                 label: Some(label),
-                size: wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+                size: wgpu::Extent3d {
+                    width: w,
+                    height: h,
+                    depth_or_array_layers: 1,
+                },
                 mip_level_count: 1,
                 sample_count: 1,
                 dimension: wgpu::TextureDimension::D2,
@@ -328,7 +344,11 @@ impl GpuRenderer {
         for (pass_index, (texture, clear)) in passes.into_iter().enumerate() {
             let view = texture.create_view(&Default::default());
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some(if pass_index == 0 { "prism colour pass" } else { "prism coverage pass" }),
+                label: Some(if pass_index == 0 {
+                    "prism colour pass"
+                } else {
+                    "prism coverage pass"
+                }),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
                     view: &view,
                     depth_slice: None,
@@ -352,7 +372,11 @@ impl GpuRenderer {
             });
             for (res, (color_pipeline, cover_pipeline)) in draws.iter().zip(pipelines) {
                 let Some(res) = res else { continue };
-                pass.set_pipeline(if pass_index == 0 { color_pipeline } else { cover_pipeline });
+                pass.set_pipeline(if pass_index == 0 {
+                    color_pipeline
+                } else {
+                    cover_pipeline
+                });
                 pass.set_bind_group(0, &res.scene, &[]);
                 if pass_index == 1 {
                     pass.set_bind_group(1, &res.coverage, &[]);
@@ -385,7 +409,11 @@ impl GpuRenderer {
                         rows_per_image: Some(h),
                     },
                 },
-                wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+                wgpu::Extent3d {
+                    width: w,
+                    height: h,
+                    depth_or_array_layers: 1,
+                },
             );
             buffer
         };
@@ -410,7 +438,9 @@ impl GpuRenderer {
         }
 
         let unpad = |buf: &wgpu::Buffer| -> Result<Vec<u8>, GpuError> {
-            let view = buf.get_mapped_range(..).map_err(|e| GpuError::Readback(e.to_string()))?;
+            let view = buf
+                .get_mapped_range(..)
+                .map_err(|e| GpuError::Readback(e.to_string()))?;
             let mut out = Vec::with_capacity((row_bytes * h) as usize);
             for row in view.chunks_exact(padded as usize) {
                 out.extend_from_slice(&row[..row_bytes as usize]);
@@ -424,7 +454,13 @@ impl GpuRenderer {
             .chunks_exact(4)
             .map(|b| u32::from_ne_bytes([b[0], b[1], b[2], b[3]]))
             .collect();
-        Ok(GpuImage { width: w, height: h, rgba8, coverage, adapter: self.adapter_info.clone() })
+        Ok(GpuImage {
+            width: w,
+            height: h,
+            rgba8,
+            coverage,
+            adapter: self.adapter_info.clone(),
+        })
     }
 
     /// The buffers and bind groups of one draw; `None` for a draw with no triangles.
@@ -455,28 +491,65 @@ impl GpuRenderer {
         let mut uniforms = draw.uniforms.to_vec();
         uniforms.resize(draw.uniforms.len().div_ceil(4).max(1) * 4, 0.0);
         let mut coverage = draw.clip_from_object.to_cols_array().to_vec();
-        coverage.extend([f32::from_bits(draw.object_id.wrapping_add(1)), 0.0, 0.0, 0.0]);
+        coverage.extend([
+            f32::from_bits(draw.object_id.wrapping_add(1)),
+            0.0,
+            0.0,
+            0.0,
+        ]);
 
-        let uniform_buf = init("prism uniforms", bytemuck::cast_slice(&uniforms), wgpu::BufferUsages::UNIFORM);
-        let coverage_buf = init("prism coverage uniforms", bytemuck::cast_slice(&coverage), wgpu::BufferUsages::UNIFORM);
+        let uniform_buf = init(
+            "prism uniforms",
+            bytemuck::cast_slice(&uniforms),
+            wgpu::BufferUsages::UNIFORM,
+        );
+        let coverage_buf = init(
+            "prism coverage uniforms",
+            bytemuck::cast_slice(&coverage),
+            wgpu::BufferUsages::UNIFORM,
+        );
         let scene = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("prism scene group"),
             layout: &self.scene_layout,
             entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: uniform_buf.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(env_view) },
-                wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::Sampler(sampler) },
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: uniform_buf.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(env_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(sampler),
+                },
             ],
         });
         let coverage = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("prism coverage group"),
             layout: &self.coverage_layout,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: coverage_buf.as_entire_binding() }],
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: coverage_buf.as_entire_binding(),
+            }],
         });
         Some(DrawResources {
-            positions: init("prism positions", bytemuck::cast_slice(&mesh.positions), wgpu::BufferUsages::VERTEX),
-            normals: init("prism normals", bytemuck::cast_slice(&normals), wgpu::BufferUsages::VERTEX),
-            indices: init("prism indices", bytemuck::cast_slice(&mesh.indices), wgpu::BufferUsages::INDEX),
+            positions: init(
+                "prism positions",
+                bytemuck::cast_slice(&mesh.positions),
+                wgpu::BufferUsages::VERTEX,
+            ),
+            normals: init(
+                "prism normals",
+                bytemuck::cast_slice(&normals),
+                wgpu::BufferUsages::VERTEX,
+            ),
+            indices: init(
+                "prism indices",
+                bytemuck::cast_slice(&mesh.indices),
+                wgpu::BufferUsages::INDEX,
+            ),
             index_count: mesh.indices.len() as u32,
             scene,
             coverage,
@@ -503,7 +576,11 @@ pub(super) fn upload_cube(
     size: u32,
     faces: &[&[u8]; 6],
 ) -> wgpu::TextureView {
-    let extent = wgpu::Extent3d { width: size, height: size, depth_or_array_layers: 6 };
+    let extent = wgpu::Extent3d {
+        width: size,
+        height: size,
+        depth_or_array_layers: 6,
+    };
     let texture = device.create_texture(&wgpu::TextureDescriptor {
         label: Some("prism cube"),
         size: extent,
@@ -519,7 +596,11 @@ pub(super) fn upload_cube(
             wgpu::TexelCopyTextureInfo {
                 texture: &texture,
                 mip_level: 0,
-                origin: wgpu::Origin3d { x: 0, y: 0, z: layer as u32 },
+                origin: wgpu::Origin3d {
+                    x: 0,
+                    y: 0,
+                    z: layer as u32,
+                },
                 aspect: wgpu::TextureAspect::All,
             },
             face,
@@ -528,7 +609,11 @@ pub(super) fn upload_cube(
                 bytes_per_row: Some(size * 4),
                 rows_per_image: Some(size),
             },
-            wgpu::Extent3d { width: size, height: size, depth_or_array_layers: 1 },
+            wgpu::Extent3d {
+                width: size,
+                height: size,
+                depth_or_array_layers: 1,
+            },
         );
     }
     texture.create_view(&wgpu::TextureViewDescriptor {
@@ -545,7 +630,10 @@ fn blend_state(b: GpuBlend) -> wgpu::BlendState {
         dst_factor: blend_factor(b.dst),
         operation: wgpu::BlendOperation::Add,
     };
-    wgpu::BlendState { color: component, alpha: component }
+    wgpu::BlendState {
+        color: component,
+        alpha: component,
+    }
 }
 
 fn blend_factor(f: GpuBlendFactor) -> wgpu::BlendFactor {
@@ -576,7 +664,10 @@ fn validate(frame: &GpuFrame, max_size: u32) -> Result<(), GpuError> {
     if let Some(env) = &frame.environment {
         let want = env.size as usize * env.size as usize * 4;
         if env.size == 0 || env.size > max_size {
-            return bad(format!("cube map size {} is outside 1..={max_size}", env.size));
+            return bad(format!(
+                "cube map size {} is outside 1..={max_size}",
+                env.size
+            ));
         }
         for (i, face) in env.faces.iter().enumerate() {
             if face.len() != want {
@@ -597,16 +688,24 @@ fn validate(frame: &GpuFrame, max_size: u32) -> Result<(), GpuError> {
                 m.positions.len()
             ));
         }
-        if m.indices.len() % 3 != 0 {
-            return bad(format!("draw {i}: {} indices is not a triangle list", m.indices.len()));
+        if d.object_id == u32::MAX {
+            return bad(format!(
+                "draw {i}: object_id u32::MAX would write coverage 0 (background)"
+            ));
         }
-        if let Some(&max) = m.indices.iter().max() {
-            if max as usize >= m.positions.len() {
-                return bad(format!(
-                    "draw {i}: index {max} is past the {} positions",
-                    m.positions.len()
-                ));
-            }
+        if m.indices.len() % 3 != 0 {
+            return bad(format!(
+                "draw {i}: {} indices is not a triangle list",
+                m.indices.len()
+            ));
+        }
+        if let Some(&max) = m.indices.iter().max()
+            && max as usize >= m.positions.len()
+        {
+            return bad(format!(
+                "draw {i}: index {max} is past the {} positions",
+                m.positions.len()
+            ));
         }
     }
     Ok(())
