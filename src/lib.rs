@@ -32,6 +32,7 @@ pub mod clip;
 pub mod depth;
 pub mod fragment;
 pub mod framebuffer;
+pub mod gpu;
 pub mod interpolate;
 pub mod mesh;
 pub mod oracle;
