@@ -5,9 +5,12 @@
 //! thread its own tiles as plain disjoint slices, and a tile's pixels share cache lines.
 //! Read-back converts to an image with the top row first, the one place where rows are flipped.
 //!
-//! Colour is stored as f32. With [`ColorFormat::Rgba8Unorm`] (GL's default framebuffer, and what
-//! the wgpu backend renders into), every write is clamped and quantized to the nearest multiple
-//! of 1/255, as a unorm framebuffer stores it, so blending reads back the stored 8-bit value.
+//! Colour is stored in the framebuffer's format: [`ColorFormat::Rgba8Unorm`] (GL's default
+//! framebuffer, and what the wgpu backend renders into) keeps 4 bytes per pixel, converted on
+//! every write with GL's float-to-unorm rule, so blending reads back the stored 8-bit value;
+//! [`ColorFormat::Rgba32Float`] keeps an unclamped `Vec4`. Storing bytes rather than floats for
+//! RGBA8 is also a measured speed decision: on the 20k-triangle benchmark sphere the colour
+//! buffer's memory traffic was the largest single cost of the f32 store (see the README).
 
 use std::path::Path;
 
@@ -52,13 +55,73 @@ pub fn to_unorm8(c: f32) -> u8 {
     (c.max(0.0).min(1.0) * 255.0 + 0.5) as u8
 }
 
+/// GL's float-to-unorm conversion of a whole colour; NaN channels become 0.
+#[inline(always)]
+pub fn pack_unorm8(c: Vec4) -> [u8; 4] {
+    // `max(0)` first: SSE's max returns its second operand when the first is NaN, so NaN → 0.
+    let q = c.max(Vec4::ZERO).min(Vec4::ONE) * 255.0 + Vec4::splat(0.5);
+    [q.x as u8, q.y as u8, q.z as u8, q.w as u8]
+}
+
+/// An 8-bit unorm colour as float, exactly `k / 255`.
+#[inline(always)]
+pub fn unpack_unorm8(c: [u8; 4]) -> Vec4 {
+    Vec4::new(c[0] as f32, c[1] as f32, c[2] as f32, c[3] as f32) * (1.0 / 255.0)
+}
+
 /// Quantizes a colour as an RGBA8 unorm framebuffer stores it.
 #[inline(always)]
 pub fn quantize_unorm8(c: Vec4) -> Vec4 {
-    let q = (c.max(Vec4::ZERO).min(Vec4::ONE) * 255.0 + 0.5).floor();
-    // NaN survives max/min on some paths: map it to 0 explicitly.
-    let q = Vec4::select(q.is_nan_mask(), Vec4::ZERO, q);
-    q * (1.0 / 255.0)
+    unpack_unorm8(pack_unorm8(c))
+}
+
+/// Colour storage for one run of pixels (a tile, a row), in the framebuffer's format.
+pub trait ColorStore {
+    /// Whether the format is fixed-point (clamped to [0, 1], GL §17.3.6.1).
+    const FIXED_POINT: bool;
+    /// The stored colour of pixel `i`, as float.
+    fn load(&self, i: usize) -> Vec4;
+    /// Converts and stores a colour at pixel `i`.
+    fn store(&mut self, i: usize, c: Vec4);
+}
+
+impl ColorStore for [[u8; 4]] {
+    const FIXED_POINT: bool = true;
+    #[inline(always)]
+    fn load(&self, i: usize) -> Vec4 {
+        unpack_unorm8(self[i])
+    }
+    #[inline(always)]
+    fn store(&mut self, i: usize, c: Vec4) {
+        self[i] = pack_unorm8(c);
+    }
+}
+
+impl ColorStore for [Vec4] {
+    const FIXED_POINT: bool = false;
+    #[inline(always)]
+    fn load(&self, i: usize) -> Vec4 {
+        self[i]
+    }
+    #[inline(always)]
+    fn store(&mut self, i: usize, c: Vec4) {
+        self[i] = c;
+    }
+}
+
+/// The colour buffer, in its format.
+#[derive(Clone, Debug)]
+enum ColorBuffer {
+    Rgba8(Vec<[u8; 4]>),
+    Rgba32F(Vec<Vec4>),
+}
+
+/// One tile's colour, in the framebuffer's format.
+pub enum ColorTile<'a> {
+    /// RGBA8 unorm.
+    Rgba8(&'a mut [[u8; 4]]),
+    /// RGBA32F.
+    Rgba32F(&'a mut [Vec4]),
 }
 
 /// Colour, depth and (optionally) coverage buffers of one image.
@@ -68,7 +131,7 @@ pub struct Framebuffer {
     height: u32,
     grid: TileGrid,
     format: ColorFormat,
-    color: Vec<Vec4>,
+    color: ColorBuffer,
     depth: Vec<f32>,
     coverage: Option<Vec<u32>>,
 }
@@ -78,7 +141,7 @@ pub struct TileMut<'a> {
     /// Tile index.
     pub index: usize,
     /// Colour, `TILE·TILE`, row-major, bottom row first.
-    pub color: &'a mut [Vec4],
+    pub color: ColorTile<'a>,
     /// Depth, same layout.
     pub depth: &'a mut [f32],
     /// Coverage (`object_id + 1` of the last fragment written), when the framebuffer keeps it.
@@ -93,12 +156,16 @@ impl Framebuffer {
         }
         let grid = TileGrid::new(width, height);
         let n = grid.len() * TILE * TILE;
-        Ok(Framebuffer { width, height, grid, format, color: vec![Vec4::ZERO; n], depth: vec![1.0; n], coverage: None })
+        let color = match format {
+            ColorFormat::Rgba8Unorm => ColorBuffer::Rgba8(vec![[0; 4]; n]),
+            ColorFormat::Rgba32Float => ColorBuffer::Rgba32F(vec![Vec4::ZERO; n]),
+        };
+        Ok(Framebuffer { width, height, grid, format, color, depth: vec![1.0; n], coverage: None })
     }
 
     /// Also keep a coverage buffer: which draw (its `object_id + 1`) wrote each pixel last.
     pub fn with_coverage(mut self) -> Self {
-        self.coverage = Some(vec![0; self.color.len()]);
+        self.coverage = Some(vec![0; self.depth.len()]);
         self
     }
 
@@ -124,11 +191,10 @@ impl Framebuffer {
 
     /// `glClearColor` + `glClear(GL_COLOR_BUFFER_BIT)`, with the format's conversion.
     pub fn clear_color(&mut self, c: Vec4) {
-        let c = match self.format {
-            ColorFormat::Rgba8Unorm => quantize_unorm8(c),
-            ColorFormat::Rgba32Float => c,
-        };
-        self.color.fill(c);
+        match &mut self.color {
+            ColorBuffer::Rgba8(b) => b.fill(pack_unorm8(c)),
+            ColorBuffer::Rgba32F(b) => b.fill(c),
+        }
         if let Some(cov) = &mut self.coverage {
             cov.fill(0);
         }
@@ -149,7 +215,11 @@ impl Framebuffer {
 
     /// Colour at window pixel `(x, y)`, origin lower left.
     pub fn color_at(&self, x: u32, y: u32) -> Vec4 {
-        self.color[self.offset(x, y)]
+        let i = self.offset(x, y);
+        match &self.color {
+            ColorBuffer::Rgba8(b) => b.load(i),
+            ColorBuffer::Rgba32F(b) => b.load(i),
+        }
     }
 
     /// Depth at window pixel `(x, y)`, origin lower left.
@@ -162,19 +232,13 @@ impl Framebuffer {
         self.coverage.as_ref().map(|c| c[self.offset(x, y)])
     }
 
-    /// The format's write conversion, applied by the per-fragment stage.
-    #[inline(always)]
-    pub fn convert(format: ColorFormat, c: Vec4) -> Vec4 {
-        match format {
-            ColorFormat::Rgba8Unorm => quantize_unorm8(c),
-            ColorFormat::Rgba32Float => c,
-        }
-    }
-
     /// The buffers split into tiles, for parallel drawing.
     pub fn tiles_mut(&mut self) -> Vec<TileMut<'_>> {
         let n = TILE * TILE;
-        let colors = self.color.chunks_mut(n);
+        let colors: Box<dyn Iterator<Item = ColorTile<'_>>> = match &mut self.color {
+            ColorBuffer::Rgba8(b) => Box::new(b.chunks_mut(n).map(ColorTile::Rgba8)),
+            ColorBuffer::Rgba32F(b) => Box::new(b.chunks_mut(n).map(ColorTile::Rgba32F)),
+        };
         let depths = self.depth.chunks_mut(n);
         let mut coverage: Box<dyn Iterator<Item = Option<&mut [u32]>>> = match &mut self.coverage {
             Some(c) => Box::new(c.chunks_mut(n).map(Some)),
@@ -192,8 +256,11 @@ impl Framebuffer {
         let mut out = Vec::with_capacity(self.width as usize * self.height as usize * 4);
         for y in (0..self.height).rev() {
             for x in 0..self.width {
-                let c = self.color_at(x, y);
-                out.extend_from_slice(&[to_unorm8(c.x), to_unorm8(c.y), to_unorm8(c.z), to_unorm8(c.w)]);
+                let i = self.offset(x, y);
+                out.extend_from_slice(&match &self.color {
+                    ColorBuffer::Rgba8(b) => b[i],
+                    ColorBuffer::Rgba32F(b) => pack_unorm8(b[i]),
+                });
             }
         }
         out
@@ -243,6 +310,11 @@ mod tests {
         assert_eq!(to_unorm8(f32::INFINITY), 255);
         let q = quantize_unorm8(Vec4::new(0.5, f32::NAN, 2.0, -1.0));
         assert_eq!(q, Vec4::new(128.0 / 255.0, 0.0, 1.0, 0.0));
+        assert_eq!(pack_unorm8(Vec4::new(f32::NAN, f32::INFINITY, f32::NEG_INFINITY, 0.998)), [0, 255, 0, 254]);
+        for i in 0..=1000 {
+            let c = i as f32 / 1000.0;
+            assert_eq!(pack_unorm8(Vec4::splat(c))[0], to_unorm8(c));
+        }
         for i in 0..=255u8 {
             assert_eq!(to_unorm8(quantize_unorm8(Vec4::splat(i as f32 / 255.0)).x), i);
         }
@@ -252,7 +324,9 @@ mod tests {
     fn readback_flips_rows_once() {
         let mut fb = Framebuffer::new(70, 3, ColorFormat::Rgba32Float).unwrap();
         let i = fb.offset(69, 0);
-        fb.color[i] = Vec4::new(1.0, 0.0, 0.0, 1.0); // bottom-right in GL
+        if let ColorBuffer::Rgba32F(b) = &mut fb.color {
+            b[i] = Vec4::new(1.0, 0.0, 0.0, 1.0); // bottom-right in GL
+        }
         let img = fb.to_rgba8();
         let last_row = 2 * 70 * 4;
         assert_eq!(&img[last_row + 69 * 4..last_row + 70 * 4], &[255, 0, 0, 255]);

@@ -43,6 +43,7 @@ pub mod setup;
 pub mod state;
 pub mod stats;
 pub mod texture;
+mod tile;
 pub mod trace;
 pub mod vertex;
 

@@ -22,17 +22,16 @@ use glam::Vec4;
 use rayon::prelude::*;
 
 use crate::assembly::{IndexOutOfRange, assemble_triangles};
-use crate::blend::blend;
 use crate::clip::{ClipResult, ClipVertex, ClipVolume, clip_triangle};
-use crate::depth::{clamp_to_range, test_and_write};
 use crate::fragment::{FragmentIn, FragmentOutput};
-use crate::framebuffer::{ColorFormat, Framebuffer, TileMut};
-use crate::interpolate::{Barycentrics, Varyings, interpolate, perspective_weights};
-use crate::raster::{TILE, TileGrid, bin, spans};
+use crate::framebuffer::Framebuffer;
+use crate::interpolate::Varyings;
+use crate::raster::bin;
 use crate::setup::{GUARD_BAND_PIXELS, Rejected, SetupParams, SetupTriangle, WindowTransform, WindowVertex, setup_triangle, to_window};
 use crate::state::{ClipDepth, CullMode, State};
 use crate::stats::{DrawStats, StageTimes};
-use crate::trace::{DepthOutcome, FragmentRecord, PixelTrace};
+use crate::tile::{TileContext, draw_tile};
+use crate::trace::PixelTrace;
 use crate::vertex::{ShadedVertex, shade_vertices};
 
 /// Why a draw was refused. Nothing is drawn when a draw returns an error.
@@ -249,14 +248,14 @@ where
     bin(&grid, &setup, &mut bins);
     let t3 = Instant::now();
 
-    let ctx = TileContext { state, format: fb.format(), grid, trace, depth_bounds };
+    let ctx = TileContext { state, grid, trace, depth_bounds };
     let results: Vec<(DrawStats, Traced<V>)> = fb
         .tiles_mut()
         .into_par_iter()
         .filter(|tile| !bins[tile.index].is_empty())
-        .map(|mut tile| {
+        .map(|tile| {
             let list = &bins[tile.index];
-            draw_tile(&ctx, &mut tile, list, &setup, fragment)
+            draw_tile(&ctx, tile, list, &setup, fragment)
         })
         .collect();
     let mut traced = trace.map(|(x, y)| PixelTrace { x, y, fragments: Vec::new() });
@@ -331,185 +330,3 @@ fn setup_chunk<V: Varyings>(
     (out, stats)
 }
 
-/// What every tile of a draw shares.
-struct TileContext<'a> {
-    state: &'a State,
-    format: ColorFormat,
-    grid: TileGrid,
-    trace: Option<(u32, u32)>,
-    depth_bounds: (f32, f32),
-}
-
-/// Draws the triangles binned to one tile, in API order.
-fn draw_tile<V, O, FS>(
-    ctx: &TileContext<'_>,
-    tile: &mut TileMut<'_>,
-    list: &[u32],
-    setup: &[SetupTriangle<V>],
-    fragment: &FS,
-) -> (DrawStats, Traced<V>)
-where
-    V: Varyings,
-    O: FragmentOutput,
-    FS: Fn(&FragmentIn, &V) -> O + Sync,
-{
-    // The depth mode is fixed per draw: pick the span loop compiled for it.
-    let early = ctx.state.early_z && !O::WRITES_DEPTH;
-    match (ctx.state.depth.test, early) {
-        (false, _) => draw_tile_as::<V, O, FS, false, false>(ctx, tile, list, setup, fragment),
-        (true, true) => draw_tile_as::<V, O, FS, true, true>(ctx, tile, list, setup, fragment),
-        (true, false) => draw_tile_as::<V, O, FS, true, false>(ctx, tile, list, setup, fragment),
-    }
-}
-
-fn draw_tile_as<V, O, FS, const DEPTH: bool, const EARLY_Z: bool>(
-    ctx: &TileContext<'_>,
-    tile: &mut TileMut<'_>,
-    list: &[u32],
-    setup: &[SetupTriangle<V>],
-    fragment: &FS,
-) -> (DrawStats, Traced<V>)
-where
-    V: Varyings,
-    O: FragmentOutput,
-    FS: Fn(&FragmentIn, &V) -> O + Sync,
-{
-    let rect = ctx.grid.rect(tile.index);
-    let traced_pixel = ctx.trace.map(|(x, y)| (x as i32, y as i32)).filter(|&(x, y)| x >= rect[0] && x < rect[2] && y >= rect[1] && y < rect[3]);
-    let mut records = Vec::new();
-    let mut stats = DrawStats::default();
-    for &t in list {
-        let tri = &setup[t as usize];
-        spans(tri, rect, |y, x0, x1| {
-            stats.fragments_covered += (x1 - x0) as u64;
-            let mut span = Span { ctx, tri, rect, y, stats: &mut stats };
-            match traced_pixel {
-                // Split the traced pixel out so the untraced loop stays the fast one.
-                Some((tx, ty)) if ty == y && (x0..x1).contains(&tx) => {
-                    span.shade::<O, FS, DEPTH, EARLY_Z, false>(tile, x0, tx, fragment, &mut records);
-                    span.shade::<O, FS, DEPTH, EARLY_Z, true>(tile, tx, tx + 1, fragment, &mut records);
-                    span.shade::<O, FS, DEPTH, EARLY_Z, false>(tile, tx + 1, x1, fragment, &mut records);
-                }
-                _ => span.shade::<O, FS, DEPTH, EARLY_Z, false>(tile, x0, x1, fragment, &mut records),
-            }
-        });
-    }
-    let trace = traced_pixel.map(|(x, y)| PixelTrace { x: x as u32, y: y as u32, fragments: records });
-    (stats, trace)
-}
-
-/// One covered span of one triangle in one tile row.
-struct Span<'a, 'c, V> {
-    ctx: &'a TileContext<'c>,
-    tri: &'a SetupTriangle<V>,
-    rect: [i32; 4],
-    y: i32,
-    stats: &'a mut DrawStats,
-}
-
-impl<V: Varyings> Span<'_, '_, V> {
-    /// Interpolation, fragment shading, depth test and blending for pixels `[x0, x1)` of the row.
-    /// With `TRACE`, also records each fragment (used for the one traced pixel only).
-    #[inline(always)]
-    fn shade<O, FS, const DEPTH: bool, const EARLY_Z: bool, const TRACE: bool>(
-        &mut self,
-        tile: &mut TileMut<'_>,
-        x0: i32,
-        x1: i32,
-        fragment: &FS,
-        records: &mut Vec<FragmentRecord<V>>,
-    ) where
-        O: FragmentOutput,
-        FS: Fn(&FragmentIn, &V) -> O + Sync,
-    {
-        let (tri, ctx) = (self.tri, self.ctx);
-        let depth = ctx.state.depth;
-        let (lo, hi) = ctx.depth_bounds;
-        // Planes are relative to the triangle's origin pixel; evaluate the row part once.
-        let j = (self.y - tri.bbox[1]) as f32;
-        let z_row = tri.z.c + tri.z.dy * j;
-        let q_row = tri.q.map(|q| q.c + q.dy * j);
-        let row = (self.y - self.rect[1]) as usize * TILE;
-        let fy = self.y as f32 + 0.5;
-        for x in x0..x1 {
-            let i = (x - tri.bbox[0]) as f32;
-            let idx = row + (x - self.rect[0]) as usize;
-            // Window depth: linear in window space.
-            let z = clamp_to_range(tri.z.dx * i + z_row, lo, hi);
-            let stored = if DEPTH { tile.depth[idx] } else { 1.0 };
-            // Varyings: perspective-correct weights from the λ/w planes.
-            let q = [tri.q[0].dx * i + q_row[0], tri.q[1].dx * i + q_row[1], tri.q[2].dx * i + q_row[2]];
-            let mut record = TRACE.then(|| FragmentRecord {
-                primitive: tri.primitive,
-                front_facing: tri.front_facing,
-                barycentrics: window_barycentrics(q, tri),
-                vertex_varyings: tri.varyings,
-                varyings: interpolate(&tri.varyings, perspective_weights(q[0], q[1], q[2])),
-                depth: z,
-                stored_depth: stored,
-                depth_test: if DEPTH { DepthOutcome::Passed } else { DepthOutcome::Disabled },
-                shader_output: None,
-                written: None,
-            });
-            if DEPTH && EARLY_Z && !depth.func.passes(z, stored) {
-                self.stats.fragments_depth_failed += 1;
-                if let Some(mut r) = record {
-                    r.depth_test = DepthOutcome::Failed;
-                    records.push(r);
-                }
-                continue;
-            }
-            let varyings = interpolate(&tri.varyings, perspective_weights(q[0], q[1], q[2]));
-            let input = FragmentIn { frag_coord: Vec4::new(x as f32 + 0.5, fy, z, q[0] + q[1] + q[2]), front_facing: tri.front_facing };
-            self.stats.fragments_shaded += 1;
-            let out = fragment(&input, &varyings).resolve();
-            if let Some(r) = &mut record {
-                r.shader_output = out.map(|o| o.0);
-            }
-            let Some((color, frag_depth)) = out else {
-                self.stats.fragments_discarded += 1;
-                records.extend(record);
-                continue;
-            };
-            if DEPTH {
-                if EARLY_Z {
-                    if depth.write {
-                        tile.depth[idx] = z;
-                    }
-                } else {
-                    let z = frag_depth.unwrap_or(z);
-                    if let Some(r) = &mut record {
-                        r.depth = z;
-                    }
-                    if !test_and_write(&depth, z, &mut tile.depth[idx]) {
-                        self.stats.fragments_depth_failed += 1;
-                        if let Some(mut r) = record {
-                            r.depth_test = DepthOutcome::Failed;
-                            records.push(r);
-                        }
-                        continue;
-                    }
-                }
-            }
-            let color = match &ctx.state.blend {
-                Some(b) => blend(b, color, tile.color[idx], ctx.format == ColorFormat::Rgba8Unorm),
-                None => color,
-            };
-            let color = Framebuffer::convert(ctx.format, color);
-            tile.color[idx] = color;
-            if let Some(cov) = &mut tile.coverage {
-                cov[idx] = ctx.state.object_id.wrapping_add(1);
-            }
-            self.stats.fragments_written += 1;
-            if let Some(mut r) = record {
-                r.written = Some(color);
-                records.push(r);
-            }
-        }
-    }
-}
-
-/// The window-space and perspective weights at a pixel from its `λk/wk` values.
-fn window_barycentrics<V>(q: [f32; 3], tri: &SetupTriangle<V>) -> Barycentrics {
-    Barycentrics { window: [q[0] * tri.w[0], q[1] * tri.w[1], q[2] * tri.w[2]], perspective: perspective_weights(q[0], q[1], q[2]) }
-}

@@ -1,0 +1,245 @@
+//! Drawing one tile: the per-pixel end of the pipeline, connected.
+//!
+//! For each triangle binned to the tile, in API order: the rasterizer's covered spans
+//! ([`crate::raster::spans`]), then per pixel the depth plane, the early depth test
+//! ([`crate::depth`]), interpolation ([`crate::interpolate`]), the fragment closure
+//! ([`crate::fragment`]), the late depth test, blending ([`crate::blend`]) and the store in the
+//! framebuffer's format ([`crate::framebuffer::ColorStore`]).
+//!
+//! The span loop is compiled once per combination of what a draw can skip, chosen once per tile:
+//! colour format (`C`), depth test on/off (`DEPTH`), early or late test (`EARLY_Z`), and the
+//! common `LESS` compare inlined. Measured on the benchmark sphere (callgrind, one thread):
+//! with these choices made at run time inside the loop a constant-colour fragment cost about
+//! 100 instructions; specialized, it costs a few tens. Counters are kept in locals and added
+//! once per span.
+
+use glam::Vec4;
+
+use crate::blend::blend;
+use crate::depth::{clamp_to_range, test_and_write};
+use crate::fragment::{FragmentIn, FragmentOutput};
+use crate::framebuffer::{ColorStore, ColorTile, TileMut};
+use crate::interpolate::{Barycentrics, Varyings, interpolate, perspective_weights};
+use crate::raster::{TILE, TileGrid, spans};
+use crate::setup::SetupTriangle;
+use crate::state::{CompareFunc, State};
+use crate::stats::DrawStats;
+use crate::trace::{DepthOutcome, FragmentRecord, PixelTrace};
+
+/// What every tile of a draw shares.
+pub(crate) struct TileContext<'a> {
+    /// The draw's fixed-function state.
+    pub state: &'a State,
+    /// The framebuffer's tiles.
+    pub grid: TileGrid,
+    /// The pixel to trace, if any.
+    pub trace: Option<(u32, u32)>,
+    /// The window depth range `[min(n, f), max(n, f)]`.
+    pub depth_bounds: (f32, f32),
+}
+
+/// Draws the triangles `list` (indices into `setup`) into one tile.
+pub(crate) fn draw_tile<V, O, FS>(
+    ctx: &TileContext<'_>,
+    tile: TileMut<'_>,
+    list: &[u32],
+    setup: &[SetupTriangle<V>],
+    fragment: &FS,
+) -> (DrawStats, Option<PixelTrace<V>>)
+where
+    V: Varyings,
+    O: FragmentOutput,
+    FS: Fn(&FragmentIn, &V) -> O + Sync,
+{
+    let TileMut { index, color, depth, coverage } = tile;
+    let t = Tile { ctx, index, depth, coverage, stats: DrawStats::default(), records: Vec::new() };
+    match color {
+        ColorTile::Rgba8(c) => t.draw_in::<[[u8; 4]], O, FS>(c, list, setup, fragment),
+        ColorTile::Rgba32F(c) => t.draw_in::<[Vec4], O, FS>(c, list, setup, fragment),
+    }
+}
+
+/// One tile's buffers (other than colour) and what drawing it has counted.
+struct Tile<'a, 'c, V> {
+    ctx: &'a TileContext<'c>,
+    index: usize,
+    depth: &'a mut [f32],
+    coverage: Option<&'a mut [u32]>,
+    stats: DrawStats,
+    records: Vec<FragmentRecord<V>>,
+}
+
+impl<V: Varyings> Tile<'_, '_, V> {
+    /// Picks the span loop compiled for this draw's depth mode, then draws.
+    fn draw_in<C, O, FS>(mut self, color: &mut C, list: &[u32], setup: &[SetupTriangle<V>], fragment: &FS) -> (DrawStats, Option<PixelTrace<V>>)
+    where
+        C: ColorStore + ?Sized,
+        O: FragmentOutput,
+        FS: Fn(&FragmentIn, &V) -> O + Sync,
+    {
+        let st = self.ctx.state;
+        let early = st.early_z && !O::WRITES_DEPTH;
+        let less = st.depth.func == CompareFunc::Less;
+        match (st.depth.test, early, less) {
+            (false, _, _) => self.triangles::<C, O, FS, false, false, false>(color, list, setup, fragment),
+            (true, true, true) => self.triangles::<C, O, FS, true, true, true>(color, list, setup, fragment),
+            (true, true, false) => self.triangles::<C, O, FS, true, true, false>(color, list, setup, fragment),
+            (true, false, true) => self.triangles::<C, O, FS, true, false, true>(color, list, setup, fragment),
+            (true, false, false) => self.triangles::<C, O, FS, true, false, false>(color, list, setup, fragment),
+        }
+        let rect = self.ctx.grid.rect(self.index);
+        let trace = self.traced_pixel(rect).map(|(x, y)| PixelTrace { x: x as u32, y: y as u32, fragments: self.records });
+        (self.stats, trace)
+    }
+
+    /// The traced pixel, when it lies in this tile.
+    fn traced_pixel(&self, rect: [i32; 4]) -> Option<(i32, i32)> {
+        let (x, y) = self.ctx.trace?;
+        let (x, y) = (x as i32, y as i32);
+        (x >= rect[0] && x < rect[2] && y >= rect[1] && y < rect[3]).then_some((x, y))
+    }
+
+    fn triangles<C, O, FS, const DEPTH: bool, const EARLY_Z: bool, const LESS: bool>(
+        &mut self,
+        color: &mut C,
+        list: &[u32],
+        setup: &[SetupTriangle<V>],
+        fragment: &FS,
+    ) where
+        C: ColorStore + ?Sized,
+        O: FragmentOutput,
+        FS: Fn(&FragmentIn, &V) -> O + Sync,
+    {
+        let rect = self.ctx.grid.rect(self.index);
+        let traced = self.traced_pixel(rect);
+        for &t in list {
+            let tri = &setup[t as usize];
+            spans(tri, rect, |y, x0, x1| {
+                self.stats.fragments_covered += (x1 - x0) as u64;
+                match traced {
+                    // Split the traced pixel out so the untraced loop stays the fast one.
+                    Some((tx, ty)) if ty == y && (x0..x1).contains(&tx) => {
+                        self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, false>(color, tri, rect, y, x0, tx, fragment);
+                        self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, true>(color, tri, rect, y, tx, tx + 1, fragment);
+                        self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, false>(color, tri, rect, y, tx + 1, x1, fragment);
+                    }
+                    _ => self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, false>(color, tri, rect, y, x0, x1, fragment),
+                }
+            });
+        }
+    }
+
+    /// Pixels `[x0, x1)` of row `y` of one triangle: depth, interpolation, shading, blending.
+    /// With `TRACE`, also records each fragment (used for the one traced pixel only).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn span<C, O, FS, const DEPTH: bool, const EARLY_Z: bool, const LESS: bool, const TRACE: bool>(
+        &mut self,
+        color: &mut C,
+        tri: &SetupTriangle<V>,
+        rect: [i32; 4],
+        y: i32,
+        x0: i32,
+        x1: i32,
+        fragment: &FS,
+    ) where
+        C: ColorStore + ?Sized,
+        O: FragmentOutput,
+        FS: Fn(&FragmentIn, &V) -> O + Sync,
+    {
+        let st = self.ctx.state;
+        let func = st.depth.func;
+        let passes = |z: f32, stored: f32| if LESS { z < stored } else { func.passes(z, stored) };
+        let (lo, hi) = self.ctx.depth_bounds;
+        let object = st.object_id.wrapping_add(1);
+        // Planes are relative to the triangle's origin pixel; evaluate the row part once.
+        let j = (y - tri.bbox[1]) as f32;
+        let z_row = tri.z.c + tri.z.dy * j;
+        let q_row = tri.q.map(|q| q.c + q.dy * j);
+        let row = (y - rect[1]) as usize * TILE;
+        let first = row + (x0 - rect[0]) as usize;
+        let fy = y as f32 + 0.5;
+        let (mut shaded, mut discarded, mut failed, mut written) = (0u64, 0u64, 0u64, 0u64);
+        for (k, x) in (x0..x1).enumerate() {
+            let idx = first + k;
+            let i = (x - tri.bbox[0]) as f32;
+            // Window depth: linear in window space, clamped to the depth range.
+            let z = clamp_to_range(tri.z.dx * i + z_row, lo, hi);
+            let stored = if DEPTH { self.depth[idx] } else { 1.0 };
+            // λk/wk at the pixel; their normalized values are the perspective weights.
+            let q = [tri.q[0].dx * i + q_row[0], tri.q[1].dx * i + q_row[1], tri.q[2].dx * i + q_row[2]];
+            let mut record = TRACE.then(|| FragmentRecord {
+                primitive: tri.primitive,
+                front_facing: tri.front_facing,
+                barycentrics: Barycentrics {
+                    window: [q[0] * tri.w[0], q[1] * tri.w[1], q[2] * tri.w[2]],
+                    perspective: perspective_weights(q[0], q[1], q[2]),
+                },
+                vertex_varyings: tri.varyings,
+                varyings: interpolate(&tri.varyings, perspective_weights(q[0], q[1], q[2])),
+                depth: z,
+                stored_depth: stored,
+                depth_test: if DEPTH { DepthOutcome::Passed } else { DepthOutcome::Disabled },
+                shader_output: None,
+                written: None,
+            });
+            if DEPTH && EARLY_Z && !passes(z, stored) {
+                failed += 1;
+                if let Some(mut r) = record {
+                    r.depth_test = DepthOutcome::Failed;
+                    self.records.push(r);
+                }
+                continue;
+            }
+            let varyings = interpolate(&tri.varyings, perspective_weights(q[0], q[1], q[2]));
+            let input = FragmentIn { frag_coord: Vec4::new(x as f32 + 0.5, fy, z, q[0] + q[1] + q[2]), front_facing: tri.front_facing };
+            shaded += 1;
+            let out = fragment(&input, &varyings).resolve();
+            if let Some(r) = &mut record {
+                r.shader_output = out.map(|o| o.0);
+            }
+            let Some((src, frag_depth)) = out else {
+                discarded += 1;
+                self.records.extend(record);
+                continue;
+            };
+            if DEPTH {
+                if EARLY_Z {
+                    if st.depth.write {
+                        self.depth[idx] = z;
+                    }
+                } else {
+                    let z = frag_depth.unwrap_or(z);
+                    if let Some(r) = &mut record {
+                        r.depth = z;
+                    }
+                    if !test_and_write(&st.depth, z, &mut self.depth[idx]) {
+                        failed += 1;
+                        if let Some(mut r) = record {
+                            r.depth_test = DepthOutcome::Failed;
+                            self.records.push(r);
+                        }
+                        continue;
+                    }
+                }
+            }
+            match &st.blend {
+                Some(b) => color.store(idx, blend(b, src, color.load(idx), C::FIXED_POINT)),
+                None => color.store(idx, src),
+            }
+            if let Some(cov) = &mut self.coverage {
+                cov[idx] = object;
+            }
+            written += 1;
+            if let Some(mut r) = record {
+                r.written = Some(color.load(idx));
+                self.records.push(r);
+            }
+        }
+        let s = &mut self.stats;
+        s.fragments_shaded += shaded;
+        s.fragments_discarded += discarded;
+        s.fragments_depth_failed += failed;
+        s.fragments_written += written;
+    }
+}
