@@ -19,7 +19,10 @@ pub fn test_and_write(state: &DepthState, z: f32, stored: &mut f32) -> bool {
 /// Clamps window depth to the depth range `[lo, hi]` (`lo ≤ hi`). NaN becomes `lo`.
 #[inline(always)]
 pub fn clamp_to_range(z: f32, lo: f32, hi: f32) -> f32 {
-    z.max(lo).min(hi)
+    // Comparisons rather than f32::max/min, whose NaN rules cost several instructions each in
+    // the per-pixel loop (callgrind: 14% of a constant-colour draw); NaN fails `z > lo`.
+    let z = if z > lo { z } else { lo };
+    if z < hi { z } else { hi }
 }
 
 #[cfg(test)]

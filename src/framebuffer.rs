@@ -83,6 +83,8 @@ pub trait ColorStore {
     fn load(&self, i: usize) -> Vec4;
     /// Converts and stores a colour at pixel `i`.
     fn store(&mut self, i: usize, c: Vec4);
+    /// Pixels `start .. start + len`.
+    fn run_mut(&mut self, start: usize, len: usize) -> &mut Self;
 }
 
 impl ColorStore for [[u8; 4]] {
@@ -95,6 +97,10 @@ impl ColorStore for [[u8; 4]] {
     fn store(&mut self, i: usize, c: Vec4) {
         self[i] = pack_unorm8(c);
     }
+    #[inline(always)]
+    fn run_mut(&mut self, start: usize, len: usize) -> &mut Self {
+        &mut self[start..start + len]
+    }
 }
 
 impl ColorStore for [Vec4] {
@@ -106,6 +112,10 @@ impl ColorStore for [Vec4] {
     #[inline(always)]
     fn store(&mut self, i: usize, c: Vec4) {
         self[i] = c;
+    }
+    #[inline(always)]
+    fn run_mut(&mut self, start: usize, len: usize) -> &mut Self {
+        &mut self[start..start + len]
     }
 }
 

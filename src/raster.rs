@@ -152,12 +152,12 @@ impl EdgeWalk {
     /// Moves to the next row up: `r += b·ONE`.
     #[inline(always)]
     fn step(&mut self) {
-        self.q += self.dq;
+        // Branch-free carry: the carry pattern of a sloped edge is irregular, so a branch here
+        // mispredicts often.
         self.rem += self.dr;
-        if self.rem >= self.d {
-            self.rem -= self.d;
-            self.q += 1;
-        }
+        let carry = i64::from(self.rem >= self.d);
+        self.rem -= carry * self.d;
+        self.q += self.dq + carry;
     }
 }
 

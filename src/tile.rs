@@ -151,21 +151,29 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let func = st.depth.func;
         let passes = |z: f32, stored: f32| if LESS { z < stored } else { func.passes(z, stored) };
         let (lo, hi) = self.ctx.depth_bounds;
+        let (write_depth, blend_state) = (st.depth.write, st.blend);
         let object = st.object_id.wrapping_add(1);
         // Planes are relative to the triangle's origin pixel; evaluate the row part once.
         let j = (y - tri.bbox[1]) as f32;
         let z_row = tri.z.c + tri.z.dy * j;
         let q_row = tri.q.map(|q| q.c + q.dy * j);
-        let row = (y - rect[1]) as usize * TILE;
-        let first = row + (x0 - rect[0]) as usize;
+        // This span's pixels as slices of their own, so the loop indexes without checks.
+        let first = (y - rect[1]) as usize * TILE + (x0 - rect[0]) as usize;
+        let n = (x1 - x0) as usize;
+        let depth = &mut self.depth[first..first + n];
+        let color = color.run_mut(first, n);
+        let mut coverage = self.coverage.as_deref_mut().map(|c| &mut c[first..first + n]);
         let fy = y as f32 + 0.5;
+        // Pixel offsets as floats, stepped exactly (integers below 2^24).
+        let mut i = (x0 - tri.bbox[0]) as f32 - 1.0;
+        let mut fx = x0 as f32 - 0.5;
         let (mut shaded, mut discarded, mut failed, mut written) = (0u64, 0u64, 0u64, 0u64);
-        for (k, x) in (x0..x1).enumerate() {
-            let idx = first + k;
-            let i = (x - tri.bbox[0]) as f32;
+        for k in 0..n {
+            i += 1.0;
+            fx += 1.0;
             // Window depth: linear in window space, clamped to the depth range.
             let z = clamp_to_range(tri.z.dx * i + z_row, lo, hi);
-            let stored = if DEPTH { self.depth[idx] } else { 1.0 };
+            let stored = if DEPTH { depth[k] } else { 1.0 };
             // λk/wk at the pixel; their normalized values are the perspective weights.
             let q = [tri.q[0].dx * i + q_row[0], tri.q[1].dx * i + q_row[1], tri.q[2].dx * i + q_row[2]];
             let mut record = TRACE.then(|| FragmentRecord {
@@ -192,7 +200,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 continue;
             }
             let varyings = interpolate(&tri.varyings, perspective_weights(q[0], q[1], q[2]));
-            let input = FragmentIn { frag_coord: Vec4::new(x as f32 + 0.5, fy, z, q[0] + q[1] + q[2]), front_facing: tri.front_facing };
+            let input = FragmentIn { frag_coord: Vec4::new(fx, fy, z, q[0] + q[1] + q[2]), front_facing: tri.front_facing };
             shaded += 1;
             let out = fragment(&input, &varyings).resolve();
             if let Some(r) = &mut record {
@@ -205,15 +213,15 @@ impl<V: Varyings> Tile<'_, '_, V> {
             };
             if DEPTH {
                 if EARLY_Z {
-                    if st.depth.write {
-                        self.depth[idx] = z;
+                    if write_depth {
+                        depth[k] = z;
                     }
                 } else {
                     let z = frag_depth.unwrap_or(z);
                     if let Some(r) = &mut record {
                         r.depth = z;
                     }
-                    if !test_and_write(&st.depth, z, &mut self.depth[idx]) {
+                    if !test_and_write(&st.depth, z, &mut depth[k]) {
                         failed += 1;
                         if let Some(mut r) = record {
                             r.depth_test = DepthOutcome::Failed;
@@ -223,16 +231,16 @@ impl<V: Varyings> Tile<'_, '_, V> {
                     }
                 }
             }
-            match &st.blend {
-                Some(b) => color.store(idx, blend(b, src, color.load(idx), C::FIXED_POINT)),
-                None => color.store(idx, src),
+            match &blend_state {
+                Some(b) => color.store(k, blend(b, src, color.load(k), C::FIXED_POINT)),
+                None => color.store(k, src),
             }
-            if let Some(cov) = &mut self.coverage {
-                cov[idx] = object;
+            if let Some(cov) = &mut coverage {
+                cov[k] = object;
             }
             written += 1;
             if let Some(mut r) = record {
-                r.written = Some(color.load(idx));
+                r.written = Some(color.load(k));
                 self.records.push(r);
             }
         }

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Runs every prism test: the CPU pipeline, the shaders, the scenes and their goldens, the CLI,
+# and the CPU-vs-GPU comparison on wgpu for real (lavapipe on a machine without a GPU).
+# Installs the software GPU drivers first when they are missing. Usage: scripts/test.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+bash scripts/install-gpu-deps.sh
+# Mesa's device-select layer is noise on a headless machine.
+export NODEVICE_SELECT=1
+
+cargo test --workspace --no-fail-fast
