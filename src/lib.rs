@@ -4,25 +4,31 @@
 //! every stage is a small module named after the GL stage it implements, in pipeline order:
 //!
 //! ```text
-//!  vertices, indices
+//!  vertices, indices                                                     GL 4.6 core spec
 //!        │
-//!  vertex.rs        vertex shading: the vertex closure, once per vertex        (GL 4.6 §11.1)
-//!  assembly.rs      primitive assembly: indices → triangles                    (§10.1)
-//!  clip.rs          clipping in homogeneous space: near, far, w > 0, guard band (§13.7)
-//!  setup.rs         divide, viewport, 8-bit sub-pixel snap, exact edges, cull  (§13.8, §14.6)
-//!  raster.rs        binning into 64×64 tiles, covered spans per row            (§14.6)
-//!  interpolate.rs   perspective-correct varyings                               (§14.6.1)
-//!  fragment.rs      fragment shading: the fragment closure                     (§15)
-//!  depth.rs         depth test                                                 (§17.3.4)
-//!  blend.rs         blending                                                   (§17.3.6)
-//!  framebuffer.rs   colour / depth / coverage storage, unorm conversion, PNG   (§9, §17.4)
+//!  vertex.rs        vertex shading: the vertex closure, once per vertex        §11.1
+//!  assembly.rs      primitive assembly: indices → triangles                    §10.1
+//!  clip.rs          clipping in homogeneous space: near, far, w > 0, guard band §13.7
+//!  setup.rs         divide, viewport, 8-bit sub-pixel snap, exact edges, cull  §13.8, §14.6
+//!  raster.rs        binning into 64×64 tiles, covered spans per row            §14.6
+//!  ─ per tile, in parallel (tile.rs connects the per-pixel stages) ─
+//!  interpolate.rs   perspective-correct varyings                               §14.6.1
+//!  fragment.rs      fragment shading: the fragment closure                     §15
+//!  texture/         cube-map sampling, for the closures that ask               §8.13, §8.14
+//!  depth.rs         depth test (early when the shader does not write depth)    §17.3.4
+//!  blend.rs         blending                                                   §17.3.6
+//!  framebuffer.rs   colour / depth / coverage storage, unorm conversion, PNG   §9, §17.4
 //!        │
 //!  image
 //! ```
 //!
 //! [`pipeline`] runs the stages in order (in parallel, deterministically); [`state`] holds the
 //! fixed-function state; [`stats`] and [`trace`] report what each stage did, per draw and per
-//! pixel. The pipeline knows nothing about optics: shaders live in the `prism-shaders` crate.
+//! pixel. The pipeline knows nothing about optics: shaders live in the `prism-shaders` crate and
+//! reach textures through its `SamplerCube` trait.
+//!
+//! Around the pipeline: [`mesh`] (procedural primitives and OBJ files), [`gpu`] (the same draws
+//! on wgpu, headless, for comparison) and [`oracle`] (how far two images are apart, and where).
 
 #![warn(missing_docs)]
 
