@@ -100,6 +100,26 @@ pub fn spans<V>(tri: &SetupTriangle<V>, rect: [i32; 4], mut span: impl FnMut(i32
     }
 }
 
+/// `(floor(n / d), n mod d)` for `d > 0`, exactly.
+///
+/// The quotient is estimated in f64 and corrected in integers: a 64-bit `idiv` costs tens of
+/// cycles, and this runs for every edge of every triangle in every tile it touches. Quotients
+/// here are pixel positions (below 2^22), so the estimate is off by at most one.
+#[inline(always)]
+fn floor_div(n: i64, d: i64) -> (i64, i64) {
+    let mut q = (n as f64 / d as f64) as i64;
+    let mut r = n - q * d;
+    while r < 0 {
+        q -= 1;
+        r += d;
+    }
+    while r >= d {
+        q += 1;
+        r -= d;
+    }
+    (q, r)
+}
+
 /// Which side of a row's covered pixels an edge bounds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Side {
@@ -139,14 +159,9 @@ impl EdgeWalk {
             return EdgeWalk { side: Side::Flat, q: r, rem: 0, d: 1, dq: step, dr: 0 };
         }
         let d = (e.a * ONE).abs();
-        EdgeWalk {
-            side: if e.a > 0 { Side::Left } else { Side::Right },
-            q: r.div_euclid(d),
-            rem: r.rem_euclid(d),
-            d,
-            dq: step.div_euclid(d),
-            dr: step.rem_euclid(d),
-        }
+        let (q, rem) = floor_div(r, d);
+        let (dq, dr) = floor_div(step, d);
+        EdgeWalk { side: if e.a > 0 { Side::Left } else { Side::Right }, q, rem, d, dq, dr }
     }
 
     /// Moves to the next row up: `r += b·ONE`.
@@ -200,6 +215,14 @@ mod tests {
                 let inside = edges.iter().all(|e| e.at(cx, cy) >= 0);
                 assert_eq!(covered[y * 64 + x], inside, "pixel {x},{y}");
             }
+        }
+    }
+
+    #[test]
+    fn floor_div_is_exact() {
+        for (n, d) in [(7, 2), (-7, 2), (0, 5), (-1, 5), (5, 5), (-5, 5), (1 << 60, 3), (-(1 << 60) - 7, 256 * 1000), (123_456_789_012, 256)] {
+            let (q, r) = floor_div(n, d);
+            assert_eq!((q, r), (n.div_euclid(d), n.rem_euclid(d)), "{n} / {d}");
         }
     }
 

@@ -154,7 +154,12 @@ pub fn to_window(p: DVec4, t: &WindowTransform) -> WindowVertex {
     let (xd, yd, zd) = (p.x * inv_w, p.y * inv_w, p.z * inv_w);
     let xw = xd * t.half_size.0 + t.centre.0;
     let yw = yd * t.half_size.1 + t.centre.1;
-    let snap = |v: f64| (v * ONE as f64).round() as i64;
+    // Round half away from zero. `f64::round` is a library call on baseline x86-64 (no SSE4.1);
+    // adding ±½ and truncating is one instruction and, for the guard band's range, the same.
+    let snap = |v: f64| {
+        let s = v * ONE as f64;
+        (s + 0.5f64.copysign(s)) as i64
+    };
     WindowVertex { x: snap(xw), y: snap(yw), z: zd * t.depth_scale + t.depth_offset, w: p.w }
 }
 
@@ -185,8 +190,10 @@ pub fn setup_triangle<V: Copy>(
     // Bounding box of the pixel centres inside the snapped vertices, cut to the scissor.
     let (xmin, xmax) = (v[0].0.min(v[1].0).min(v[2].0), v[0].0.max(v[1].0).max(v[2].0));
     let (ymin, ymax) = (v[0].1.min(v[1].1).min(v[2].1), v[0].1.max(v[1].1).max(v[2].1));
-    let first_centre = |lo: i64| (lo - HALF).div_euclid(ONE) + i64::from((lo - HALF).rem_euclid(ONE) != 0);
-    let last_centre = |hi: i64| (hi - HALF).div_euclid(ONE);
+    // Arithmetic shifts are floor divisions by ONE: the first centre at or right of `lo` is
+    // ceil((lo - HALF) / ONE), the last at or left of `hi` is floor((hi - HALF) / ONE).
+    let first_centre = |lo: i64| (lo - HALF + ONE - 1) >> SUBPIXEL_BITS;
+    let last_centre = |hi: i64| (hi - HALF) >> SUBPIXEL_BITS;
     let s = params.scissor;
     let bbox = [
         first_centre(xmin).max(s[0] as i64) as i32,
