@@ -19,9 +19,22 @@ fn main() {
     for _ in 0..50 {
         fb.clear_depth(1.0);
         let t = std::time::Instant::now();
-        let r = p
-            .draw(&mut fb, &state, &mesh.vertices, &mesh.indices, |v: &Vertex| (mvp * v.position.extend(1.0), ()), |_, _: &()| Vec4::new(1.0, 0.5, 0.25, 1.0))
-            .expect("draw");
+        let r = if std::env::var("VARYINGS").is_ok() {
+            p.draw(
+                &mut fb,
+                &state,
+                &mesh.vertices,
+                &mesh.indices,
+                |v: &Vertex| {
+                    let (p, n) = (v.position, v.normal);
+                    (mvp * p.extend(1.0), [p.x, p.y, p.z, n.x, n.y, n.z, p.x * n.y, p.y * n.z, p.z * n.x, 1.0, 0.5, p.x + n.x, p.y - n.y])
+                },
+                |_, v: &[f32; 13]| Vec4::new(v[0] * 0.5 + 0.5, v[4] * 0.5 + 0.5, v.iter().sum::<f32>() * 0.05, 1.0),
+            )
+        } else {
+            p.draw(&mut fb, &state, &mesh.vertices, &mesh.indices, |v: &Vertex| (mvp * v.position.extend(1.0), ()), |_, _: &()| Vec4::new(1.0, 0.5, 0.25, 1.0))
+        }
+        .expect("draw");
         let total = t.elapsed();
         let ms = [r.times.vertex, r.times.setup, r.times.binning, r.times.raster, total].map(|d| d.as_secs_f64() * 1e3);
         for (b, m) in best.iter_mut().zip(ms) {

@@ -3,9 +3,13 @@
 //! Input: a triangle's three varyings and a pixel's window-space barycentrics `a, b, c`.
 //! Output: the varyings at that pixel,
 //! `f = (a·fa/wa + b·fb/wb + c·fc/wc) / (a/wa + b/wb + c/wc)` (GL's equation 14.9).
-//! The rasterizer hands this stage `a/wa`, `b/wb`, `c/wc` as planes, so the per-pixel work is one
-//! division and the weighted sum [`Varyings::weighted`]; window depth is interpolated linearly
-//! (no `1/w`), as GL requires, by the setup stage's depth plane.
+//!
+//! Numerator and denominator are both linear in window coordinates, so setup turns them into
+//! planes ([`VaryingPlanes`], one per component, built with [`Varyings::weighted`]): per pixel
+//! the work is one plane evaluation per component ([`Varyings::affine`]), one division for the
+//! denominator, and one multiply per component ([`Varyings::scaled`]) — three operations per
+//! component instead of the five of a weighted sum of three. Window depth is interpolated
+//! linearly (no `1/w`), as GL requires, by the setup stage's depth plane.
 //!
 //! Varyings are any `Copy` type that can form a weighted sum of three values: `()` (nothing to
 //! interpolate, nothing paid), `f32`, glam vectors, arrays and tuples of those, and user structs
@@ -20,6 +24,12 @@ pub trait Varyings: Copy + Send + Sync {
     /// `a·x + b·y + c·z`, component by component.
     fn weighted(x: &Self, y: &Self, z: &Self, a: f32, b: f32, c: f32) -> Self;
 
+    /// `x + y·t`, component by component (a plane evaluated one step along).
+    fn affine(x: &Self, y: &Self, t: f32) -> Self;
+
+    /// `x·s`, component by component.
+    fn scaled(x: &Self, s: f32) -> Self;
+
     /// `x + t·(y - x)`: a point on the segment from `x` to `y` (used by clipping, GL 4.6 §13.7).
     #[inline]
     fn lerp(x: &Self, y: &Self, t: f32) -> Self {
@@ -30,6 +40,10 @@ pub trait Varyings: Copy + Send + Sync {
 impl Varyings for () {
     #[inline(always)]
     fn weighted(_: &(), _: &(), _: &(), _: f32, _: f32, _: f32) {}
+    #[inline(always)]
+    fn affine(_: &(), _: &(), _: f32) {}
+    #[inline(always)]
+    fn scaled(_: &(), _: f32) {}
 }
 
 macro_rules! impl_linear {
@@ -39,6 +53,14 @@ macro_rules! impl_linear {
             fn weighted(x: &Self, y: &Self, z: &Self, a: f32, b: f32, c: f32) -> Self {
                 *x * a + *y * b + *z * c
             }
+            #[inline(always)]
+            fn affine(x: &Self, y: &Self, t: f32) -> Self {
+                *x + *y * t
+            }
+            #[inline(always)]
+            fn scaled(x: &Self, s: f32) -> Self {
+                *x * s
+            }
         }
     )*};
 }
@@ -47,7 +69,29 @@ impl_linear!(f32, Vec2, Vec3, Vec3A, Vec4);
 impl<T: Varyings, const N: usize> Varyings for [T; N] {
     #[inline(always)]
     fn weighted(x: &Self, y: &Self, z: &Self, a: f32, b: f32, c: f32) -> Self {
-        std::array::from_fn(|i| T::weighted(&x[i], &y[i], &z[i], a, b, c))
+        // A plain loop over a copy: `array::from_fn` here kept the 13-float benchmark's
+        // interpolation from vectorizing (13.5 → see README ms per frame on one thread).
+        let mut out = *x;
+        for i in 0..N {
+            out[i] = T::weighted(&x[i], &y[i], &z[i], a, b, c);
+        }
+        out
+    }
+    #[inline(always)]
+    fn affine(x: &Self, y: &Self, t: f32) -> Self {
+        let mut out = *x;
+        for i in 0..N {
+            out[i] = T::affine(&x[i], &y[i], t);
+        }
+        out
+    }
+    #[inline(always)]
+    fn scaled(x: &Self, s: f32) -> Self {
+        let mut out = *x;
+        for i in 0..N {
+            out[i] = T::scaled(&x[i], s);
+        }
+        out
     }
 }
 
@@ -57,6 +101,14 @@ macro_rules! impl_tuple {
             #[inline(always)]
             fn weighted(x: &Self, y: &Self, z: &Self, a: f32, b: f32, c: f32) -> Self {
                 ($($name::weighted(&x.$idx, &y.$idx, &z.$idx, a, b, c),)*)
+            }
+            #[inline(always)]
+            fn affine(x: &Self, y: &Self, t: f32) -> Self {
+                ($($name::affine(&x.$idx, &y.$idx, t),)*)
+            }
+            #[inline(always)]
+            fn scaled(x: &Self, s: f32) -> Self {
+                ($($name::scaled(&x.$idx, s),)*)
             }
         }
     };
@@ -87,8 +139,49 @@ macro_rules! varyings {
                     ),)*
                 }
             }
+            #[inline(always)]
+            fn affine(x: &Self, y: &Self, t: f32) -> Self {
+                Self { $($field: $crate::interpolate::Varyings::affine(&x.$field, &y.$field, t),)* }
+            }
+            #[inline(always)]
+            fn scaled(x: &Self, s: f32) -> Self {
+                Self { $($field: $crate::interpolate::Varyings::scaled(&x.$field, s),)* }
+            }
         }
     };
+}
+
+/// A triangle's varyings as planes over window pixels: `c + dx·i + dy·j` is `Σ λk·Vk/wk` at
+/// pixel offset `(i, j)` from the triangle's origin pixel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VaryingPlanes<V> {
+    /// The value at the origin pixel's centre.
+    pub c: V,
+    /// Change per pixel in x.
+    pub dx: V,
+    /// Change per pixel in y.
+    pub dy: V,
+}
+
+impl<V: Varyings> VaryingPlanes<V> {
+    /// The planes of `Σ λk·Vk/wk` from the three `λk/wk` planes `(c, dx, dy)`.
+    #[inline]
+    pub fn new(v: &[V; 3], q: [(f32, f32, f32); 3]) -> Self {
+        let plane = |f: fn(&(f32, f32, f32)) -> f32| V::weighted(&v[0], &v[1], &v[2], f(&q[0]), f(&q[1]), f(&q[2]));
+        VaryingPlanes { c: plane(|q| q.0), dx: plane(|q| q.1), dy: plane(|q| q.2) }
+    }
+
+    /// The row part at row offset `j`: `c + dy·j`.
+    #[inline(always)]
+    pub fn row(&self, j: f32) -> V {
+        V::affine(&self.c, &self.dy, j)
+    }
+
+    /// The varyings at column offset `i` of a row, given `1/Σ(λk/wk)` there (that is, `w`).
+    #[inline(always)]
+    pub fn at(&self, row: &V, i: f32, w: f32) -> V {
+        V::scaled(&V::affine(row, &self.dx, i), w)
+    }
 }
 
 /// A pixel's barycentric weights after perspective correction.
@@ -137,6 +230,20 @@ mod tests {
         assert_eq!(r.a, Vec3::new(0.5, 0.25, 0.25));
         assert_eq!(r.b, 0.5 + 0.5 + 1.0);
         assert_eq!(r.c, [1.0, 0.75]);
+    }
+
+    #[test]
+    fn planes_reproduce_the_weighted_sum() {
+        // Arbitrary λ/w planes and varyings: the plane route equals the direct GL formula.
+        let v = [Vec3::new(1.0, 2.0, 3.0), Vec3::new(-4.0, 0.5, 2.0), Vec3::new(0.0, 7.0, -1.0)];
+        let q = [(0.3, 0.01, -0.02), (0.2, -0.015, 0.01), (0.1, 0.004, 0.012)];
+        let planes = VaryingPlanes::new(&v, q);
+        for (i, j) in [(0.0, 0.0), (3.0, 5.0), (10.0, 2.0)] {
+            let qk: Vec<f32> = q.iter().map(|p| p.0 + p.1 * i + p.2 * j).collect();
+            let direct = interpolate(&v, perspective_weights(qk[0], qk[1], qk[2]));
+            let via = planes.at(&planes.row(j), i, 1.0 / (qk[0] + qk[1] + qk[2]));
+            assert!((direct - via).length() < 1e-5, "{direct} vs {via}");
+        }
     }
 
     #[test]

@@ -265,6 +265,12 @@ where
             traced = t;
         }
     }
+    // The trace names API triangles: attach their vertices' varyings.
+    if let Some(t) = &mut traced {
+        for r in &mut t.fragments {
+            r.vertex_varyings = triangles[r.primitive as usize].map(|i| shaded[i as usize].varyings);
+        }
+    }
     let t4 = Instant::now();
     report.times = StageTimes { vertex: t1 - t0, setup: t2 - t1, binning: t3 - t2, raster: t4 - t3 };
     Ok((report, traced))

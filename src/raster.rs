@@ -188,8 +188,9 @@ mod tests {
             z: Plane::default(),
             q: [Plane::default(); 3],
             w: [1.0; 3],
+            inv_w: Plane::default(),
+            planes: crate::interpolate::VaryingPlanes { c: (), dx: (), dy: () },
             front_facing: true,
-            varyings: [(); 3],
             primitive: 0,
         }
     }

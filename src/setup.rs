@@ -19,6 +19,7 @@
 //! The integer range: the clip stage keeps window coordinates within ±2^20 pixels, so snapped
 //! coordinates fit in 29 bits and every product and sum below fits in an `i64`.
 
+use crate::interpolate::{VaryingPlanes, Varyings};
 use crate::state::{FillRule, FrontFace};
 use glam::DVec4;
 
@@ -98,8 +99,10 @@ pub struct SetupTriangle<V> {
     pub w: [f32; 3],
     /// `gl_FrontFacing`.
     pub front_facing: bool,
-    /// The vertices' varyings, in the (possibly reordered) vertex order of `edges`.
-    pub varyings: [V; 3],
+    /// `Σ λk/wk`, that is `1/w` (`gl_FragCoord.w`), linear in window space.
+    pub inv_w: Plane,
+    /// The varyings as planes of `Σ λk·Vk/wk` (see [`crate::interpolate`]).
+    pub planes: VaryingPlanes<V>,
     /// Index of the API triangle this came from (clipping may split one into several).
     pub primitive: u32,
 }
@@ -164,7 +167,7 @@ pub fn to_window(p: DVec4, t: &WindowTransform) -> WindowVertex {
 }
 
 /// Sets up one triangle from its three clip-space positions and varyings.
-pub fn setup_triangle<V: Copy>(
+pub fn setup_triangle<V: Varyings>(
     window: [&WindowVertex; 3],
     varyings: [&V; 3],
     primitive: u32,
@@ -243,7 +246,9 @@ pub fn setup_triangle<V: Copy>(
         Plane { dx: (l.0 * inv_w) as f32, dy: (l.1 * inv_w) as f32, c: (l.2 * inv_w) as f32 }
     });
 
-    Ok(SetupTriangle { edges, bbox, z, q, w: w.map(|w| w as f32), front_facing, varyings, primitive })
+    let inv_w = Plane { dx: q[0].dx + q[1].dx + q[2].dx, dy: q[0].dy + q[1].dy + q[2].dy, c: q[0].c + q[1].c + q[2].c };
+    let planes = VaryingPlanes::new(&varyings, q.map(|q| (q.c, q.dx, q.dy)));
+    Ok(SetupTriangle { edges, bbox, z, q, w: w.map(|w| w as f32), inv_w, planes, front_facing, primitive })
 }
 
 #[cfg(test)]

@@ -19,7 +19,7 @@ use crate::blend::blend;
 use crate::depth::{clamp_to_range, test_and_write};
 use crate::fragment::{FragmentIn, FragmentOutput};
 use crate::framebuffer::{ColorStore, ColorTile, TileMut};
-use crate::interpolate::{Barycentrics, Varyings, interpolate, perspective_weights};
+use crate::interpolate::{Barycentrics, Varyings, perspective_weights};
 use crate::raster::{TILE, TileGrid, spans};
 use crate::setup::SetupTriangle;
 use crate::state::{CompareFunc, State};
@@ -156,7 +156,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
         // Planes are relative to the triangle's origin pixel; evaluate the row part once.
         let j = (y - tri.bbox[1]) as f32;
         let z_row = tri.z.c + tri.z.dy * j;
-        let q_row = tri.q.map(|q| q.c + q.dy * j);
+        let inv_w_row = tri.inv_w.c + tri.inv_w.dy * j;
+        let varyings_row = tri.planes.row(j);
         // This span's pixels as slices of their own, so the loop indexes without checks.
         let first = (y - rect[1]) as usize * TILE + (x0 - rect[0]) as usize;
         let n = (x1 - x0) as usize;
@@ -174,17 +175,21 @@ impl<V: Varyings> Tile<'_, '_, V> {
             // Window depth: linear in window space, clamped to the depth range.
             let z = clamp_to_range(tri.z.dx * i + z_row, lo, hi);
             let stored = if DEPTH { depth[k] } else { 1.0 };
-            // λk/wk at the pixel; their normalized values are the perspective weights.
-            let q = [tri.q[0].dx * i + q_row[0], tri.q[1].dx * i + q_row[1], tri.q[2].dx * i + q_row[2]];
-            let mut record = TRACE.then(|| FragmentRecord {
+            // 1/w at the pixel: the denominator of GL's perspective-correct interpolation.
+            let inv_w = tri.inv_w.dx * i + inv_w_row;
+            let mut record = TRACE.then(|| {
+                let q = tri.q.map(|q| q.at(i, j));
+                (q, tri.planes.at(&varyings_row, i, 1.0 / inv_w))
+            })
+            .map(|(q, varyings)| FragmentRecord {
                 primitive: tri.primitive,
                 front_facing: tri.front_facing,
                 barycentrics: Barycentrics {
                     window: [q[0] * tri.w[0], q[1] * tri.w[1], q[2] * tri.w[2]],
                     perspective: perspective_weights(q[0], q[1], q[2]),
                 },
-                vertex_varyings: tri.varyings,
-                varyings: interpolate(&tri.varyings, perspective_weights(q[0], q[1], q[2])),
+                vertex_varyings: [varyings; 3],
+                varyings,
                 depth: z,
                 stored_depth: stored,
                 depth_test: if DEPTH { DepthOutcome::Passed } else { DepthOutcome::Disabled },
@@ -199,8 +204,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 }
                 continue;
             }
-            let varyings = interpolate(&tri.varyings, perspective_weights(q[0], q[1], q[2]));
-            let input = FragmentIn { frag_coord: Vec4::new(fx, fy, z, q[0] + q[1] + q[2]), front_facing: tri.front_facing };
+            let varyings = tri.planes.at(&varyings_row, i, 1.0 / inv_w);
+            let input = FragmentIn { frag_coord: Vec4::new(fx, fy, z, inv_w), front_facing: tri.front_facing };
             shaded += 1;
             let out = fragment(&input, &varyings).resolve();
             if let Some(r) = &mut record {

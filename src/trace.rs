@@ -27,7 +27,8 @@ pub struct FragmentRecord<V> {
     pub front_facing: bool,
     /// Window-space and perspective-corrected barycentrics at the pixel centre.
     pub barycentrics: Barycentrics,
-    /// The triangle's three varyings (after clipping, in rasterization order).
+    /// The vertex shader's varyings at the API triangle's three vertices, in index order
+    /// (before clipping: a clipped triangle's new vertices lie between these).
     pub vertex_varyings: [V; 3],
     /// The interpolated varyings the fragment closure saw.
     pub varyings: V,

@@ -180,7 +180,8 @@ fn alpha_blending_matches_gl_on_an_rgba8_buffer() {
         [img[i], img[i + 1], img[i + 2], img[i + 3]]
     };
     let first = [102.0f32, 51.0, 153.0, 194.0].map(|v| v / 255.0);
-    let second = [first[0] * 0.5, 0.5 + first[1] * 0.5, first[2] * 0.5, 0.25 + first[3] * 0.5].map(|v| (v * 255.0 + 0.5) as u8);
+    // Ties (b = 76.5 here) round to even, as D3D and Vulkan specify the conversion.
+    let second = [first[0] * 0.5, 0.5 + first[1] * 0.5, first[2] * 0.5, 0.25 + first[3] * 0.5].map(|v| (v * 255.0).round_ties_even() as u8);
     assert_eq!(px(40, 60), second);
     assert_eq!(px(120, 60), [0, 0, 255, 255]);
 }
