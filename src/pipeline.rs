@@ -71,6 +71,8 @@ pub struct Pipeline {
 
 /// Triangles per parallel setup job.
 const SETUP_CHUNK: usize = 512;
+// Clipping cuts a triangle into at most 8: a chunk's output must fit the bin ids' chunk index.
+const _: () = assert!(SETUP_CHUNK * 8 < 1 << crate::raster::CHUNK_BITS);
 
 impl Pipeline {
     /// A pipeline on rayon's global thread pool.
@@ -236,9 +238,9 @@ where
         .enumerate()
         .map(|(c, chunk)| setup_chunk(&shaded, &window, chunk, (c * SETUP_CHUNK) as u32, &volume, &params))
         .collect();
-    let mut setup = Vec::with_capacity(chunks.iter().map(|c| c.0.len()).sum());
+    let mut setup = Vec::with_capacity(chunks.len());
     for (tris, stats) in chunks {
-        setup.extend(tris);
+        setup.push(tris);
         report.stats += stats;
     }
     let t2 = Instant::now();

@@ -51,20 +51,35 @@ impl TileGrid {
     }
 }
 
+/// Bits of a binned triangle's id that index into its setup chunk; the rest name the chunk.
+/// Setup produces triangles in chunks (one per parallel job); binning refers to them where they
+/// are instead of first copying them into one array (that copy was ~2% of a frame).
+pub const CHUNK_BITS: u32 = 13;
+
 /// Sorts triangles into the tiles their bounding boxes touch, keeping API order in each tile.
-/// `bins[t]` lists indices into `triangles`.
-pub fn bin<V>(grid: &TileGrid, triangles: &[SetupTriangle<V>], bins: &mut Vec<Vec<u32>>) {
+/// `bins[t]` lists ids for [`binned`]; each chunk holds fewer than `2^CHUNK_BITS` triangles.
+pub fn bin<V>(grid: &TileGrid, chunks: &[Vec<SetupTriangle<V>>], bins: &mut Vec<Vec<u32>>) {
     bins.resize_with(grid.len(), Vec::new);
     bins.iter_mut().for_each(Vec::clear);
     let s = TILE as i32;
-    for (i, t) in triangles.iter().enumerate() {
-        let [x0, y0, x1, y1] = t.bbox;
-        for ty in (y0 / s)..=((y1 - 1) / s) {
-            for tx in (x0 / s)..=((x1 - 1) / s) {
-                bins[ty as usize * grid.cols + tx as usize].push(i as u32);
+    for (c, chunk) in chunks.iter().enumerate() {
+        debug_assert!(chunk.len() < 1 << CHUNK_BITS);
+        for (i, t) in chunk.iter().enumerate() {
+            let id = ((c as u32) << CHUNK_BITS) | i as u32;
+            let [x0, y0, x1, y1] = t.bbox;
+            for ty in (y0 / s)..=((y1 - 1) / s) {
+                for tx in (x0 / s)..=((x1 - 1) / s) {
+                    bins[ty as usize * grid.cols + tx as usize].push(id);
+                }
             }
         }
     }
+}
+
+/// The triangle a bin's id names.
+#[inline(always)]
+pub fn binned<V>(chunks: &[Vec<SetupTriangle<V>>], id: u32) -> &SetupTriangle<V> {
+    &chunks[(id >> CHUNK_BITS) as usize][(id & ((1 << CHUNK_BITS) - 1)) as usize]
 }
 
 /// Calls `span(y, x0, x1)` for every row of `rect` the triangle covers, with `[x0, x1)` its
@@ -231,9 +246,12 @@ mod tests {
     fn bins_keep_api_order_and_cover_the_bbox() {
         let grid = TileGrid::new(200, 100);
         let e = [Edge { a: 0, b: 0, c: 0 }; 3];
-        let tris = vec![tri(e, [10, 10, 150, 20]), tri(e, [60, 0, 70, 100])];
+        let tris = vec![vec![tri(e, [10, 10, 150, 20])], vec![tri(e, [60, 0, 70, 100])]];
         let mut bins = Vec::new();
         bin(&grid, &tris, &mut bins);
+        let one = 1 << CHUNK_BITS;
+        assert_eq!(binned(&tris, one).bbox, [60, 0, 70, 100]);
+        let bins: Vec<Vec<u32>> = bins.into_iter().map(|b| b.into_iter().map(|id| u32::from(id >= one)).collect()).collect();
         assert_eq!(bins[0], vec![0, 1]);
         assert_eq!(bins[1], vec![0, 1]);
         assert_eq!(bins[2], vec![0]);

@@ -20,7 +20,7 @@ use crate::depth::{clamp_to_range, test_and_write};
 use crate::fragment::{FragmentIn, FragmentOutput};
 use crate::framebuffer::{ColorStore, ColorTile, TileMut};
 use crate::interpolate::{Barycentrics, Varyings, perspective_weights};
-use crate::raster::{TILE, TileGrid, spans};
+use crate::raster::{TILE, TileGrid, binned, spans};
 use crate::setup::SetupTriangle;
 use crate::state::{CompareFunc, State};
 use crate::stats::DrawStats;
@@ -43,7 +43,7 @@ pub(crate) fn draw_tile<V, O, FS>(
     ctx: &TileContext<'_>,
     tile: TileMut<'_>,
     list: &[u32],
-    setup: &[SetupTriangle<V>],
+    setup: &[Vec<SetupTriangle<V>>],
     fragment: &FS,
 ) -> (DrawStats, Option<PixelTrace<V>>)
 where
@@ -71,7 +71,7 @@ struct Tile<'a, 'c, V> {
 
 impl<V: Varyings> Tile<'_, '_, V> {
     /// Picks the span loop compiled for this draw's depth mode, then draws.
-    fn draw_in<C, O, FS>(mut self, color: &mut C, list: &[u32], setup: &[SetupTriangle<V>], fragment: &FS) -> (DrawStats, Option<PixelTrace<V>>)
+    fn draw_in<C, O, FS>(mut self, color: &mut C, list: &[u32], setup: &[Vec<SetupTriangle<V>>], fragment: &FS) -> (DrawStats, Option<PixelTrace<V>>)
     where
         C: ColorStore + ?Sized,
         O: FragmentOutput,
@@ -103,7 +103,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         &mut self,
         color: &mut C,
         list: &[u32],
-        setup: &[SetupTriangle<V>],
+        setup: &[Vec<SetupTriangle<V>>],
         fragment: &FS,
     ) where
         C: ColorStore + ?Sized,
@@ -113,7 +113,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let rect = self.ctx.grid.rect(self.index);
         let traced = self.traced_pixel(rect);
         for &t in list {
-            let tri = &setup[t as usize];
+            let tri = binned(setup, t);
             spans(tri, rect, |y, x0, x1| {
                 self.stats.fragments_covered += (x1 - x0) as u64;
                 match traced {
