@@ -39,6 +39,8 @@ pub mod oracle;
 pub mod output;
 pub mod pipeline;
 pub mod raster;
+pub mod render;
+pub mod scene;
 pub mod setup;
 pub mod state;
 pub mod stats;

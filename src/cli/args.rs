@@ -1,0 +1,207 @@
+//! The command line's grammar (clap): subcommands, options, and the parsers of their values.
+//! Every value is checked here, so a bad one gets clap's one-line message naming the option.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+use glam::{Vec3, Vec4};
+
+use prism::scene::{ShaderName, check_size, parse_cull, parse_fill_rule};
+use prism::state::{CullMode, FillRule};
+
+/// prism: the OpenGL pipeline on the CPU. Renders the refraction lecture's scenes.
+#[derive(Debug, Parser)]
+#[command(name = "prism", version, about, propagate_version = true)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Render a scene to PNG (and EXR); with no scene, the built-in chromatic scene.
+    Render(RenderArgs),
+    /// Show what a scene contains, render it once and print the pipeline's counts and times per stage.
+    Info(InfoArgs),
+    /// Print the index table: indices, critical angles and normal-incidence reflectance.
+    Materials,
+}
+
+/// `prism render`.
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    /// The scene file (TOML); the built-in chromatic scene when left out.
+    pub scene: Option<PathBuf>,
+    /// The PNG to write (with --turntable, frames are OUT_000.png, OUT_001.png, ...).
+    #[arg(short, long, value_name = "OUT.png", default_value = "prism.png")]
+    pub output: PathBuf,
+    /// Also write the colour as 32-bit float EXR (rendered into a float framebuffer).
+    #[arg(long, value_name = "OUT.exr")]
+    pub float: Option<PathBuf>,
+    /// Render N frames orbiting the camera around its target (about `up`).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub turntable: Option<u32>,
+    #[command(flatten)]
+    pub overrides: Overrides,
+}
+
+/// `prism info`.
+#[derive(Debug, Args)]
+pub struct InfoArgs {
+    /// The scene file (TOML); the built-in chromatic scene when left out.
+    pub scene: Option<PathBuf>,
+    #[command(flatten)]
+    pub overrides: Overrides,
+}
+
+/// Changes to the scene from the command line, so anyone can render without writing a file.
+#[derive(Debug, Default, Args)]
+pub struct Overrides {
+    /// Draw this OBJ instead of the scene's objects (identity model matrix; the first object's shader).
+    #[arg(long, value_name = "FILE.obj")]
+    pub mesh: Option<PathBuf>,
+    /// Environment cube map: a folder with faces px nx py ny pz nz (any image extension).
+    #[arg(long, value_name = "DIR")]
+    pub env: Option<PathBuf>,
+    /// Shader for every object: fresnel, chromatic, phong-refract, plain.
+    #[arg(long, value_name = "NAME", value_parser = ShaderName::parse)]
+    pub shader: Option<ShaderName>,
+    /// Output size in pixels (each side 1 to 16384).
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    pub size: Option<(u32, u32)>,
+    /// Camera position.
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub eye: Option<Vec3>,
+    /// Point the camera looks at.
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub target: Option<Vec3>,
+    /// Camera up direction.
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub up: Option<Vec3>,
+    /// Vertical field of view, degrees (0 to 180, exclusive).
+    #[arg(long, value_name = "DEG", value_parser = parse_fovy)]
+    pub fovy: Option<f32>,
+    /// Near plane distance (> 0).
+    #[arg(long, value_name = "N", value_parser = parse_positive)]
+    pub near: Option<f32>,
+    /// Far plane distance (> near).
+    #[arg(long, value_name = "F", value_parser = parse_positive)]
+    pub far: Option<f32>,
+    /// Eta = n_outside / n_object for every object (chromatic: EtaG, with EtaR, EtaB 0.02 either side).
+    #[arg(long, value_name = "E", value_parser = parse_positive)]
+    pub eta: Option<f32>,
+    /// EtaR, EtaG, EtaB of the chromatic shader.
+    #[arg(long, value_name = "R,G,B", value_parser = parse_eta_rgb)]
+    pub eta_rgb: Option<[f32; 3]>,
+    /// Schlick's exponent (FresnelPower, >= 0).
+    #[arg(long, value_name = "P", value_parser = parse_non_negative)]
+    pub fresnel_power: Option<f32>,
+    /// Seamless cube-map filtering (true/false).
+    #[arg(long, value_name = "BOOL", value_parser = parse_bool)]
+    pub seamless: Option<bool>,
+    /// The rule for pixel centres on an edge: gl or vulkan.
+    #[arg(long, value_name = "RULE", value_parser = parse_fill_rule)]
+    pub fill_rule: Option<FillRule>,
+    /// Face culling for every object: back, front or none.
+    #[arg(long, value_name = "MODE", value_parser = parse_cull)]
+    pub cull: Option<CullMode>,
+    /// Clear colour (replaces a sky box background), components 0 to 1.
+    #[arg(long, value_name = "R,G,B,A", value_parser = parse_vec4)]
+    pub clear: Option<Vec4>,
+    /// Shade every object per fragment instead of per vertex.
+    #[arg(long)]
+    pub per_fragment: bool,
+    /// Worker threads (the image is the same for any count).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub threads: Option<u32>,
+}
+
+fn parse_f32(s: &str) -> Result<f32, String> {
+    let v: f32 = s.trim().parse().map_err(|_| format!("{s:?} is not a number"))?;
+    if v.is_finite() { Ok(v) } else { Err(format!("{s} is not finite")) }
+}
+
+fn parse_list<const N: usize>(s: &str, what: &str) -> Result<[f32; N], String> {
+    let parts: Vec<&str> = s.split(',').collect();
+    if parts.len() != N {
+        return Err(format!("expected {N} comma-separated numbers ({what}), got {}", parts.len()));
+    }
+    let mut out = [0.0; N];
+    for (o, p) in out.iter_mut().zip(parts) {
+        *o = parse_f32(p)?;
+    }
+    Ok(out)
+}
+
+/// `X,Y,Z`.
+pub fn parse_vec3(s: &str) -> Result<Vec3, String> {
+    parse_list::<3>(s, "X,Y,Z").map(Vec3::from)
+}
+
+/// `R,G,B,A`, each 0 to 1.
+pub fn parse_vec4(s: &str) -> Result<Vec4, String> {
+    let v = parse_list::<4>(s, "R,G,B,A")?;
+    if v.iter().any(|c| !(0.0..=1.0).contains(c)) {
+        return Err("each component must be 0 to 1".into());
+    }
+    Ok(Vec4::from(v))
+}
+
+fn parse_eta_rgb(s: &str) -> Result<[f32; 3], String> {
+    let v = parse_list::<3>(s, "R,G,B")?;
+    if v.iter().any(|e| *e <= 0.0) {
+        return Err("each eta must be above 0".into());
+    }
+    Ok(v)
+}
+
+/// `WxH`, each side 1 to 16384.
+pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("{s:?} is not WxH (say 512x512)"))?;
+    let side = |v: &str| v.trim().parse::<u32>().map_err(|_| format!("{v:?} is not a whole number of pixels"));
+    let (w, h) = (side(w)?, side(h)?);
+    check_size(w, h)?;
+    Ok((w, h))
+}
+
+fn parse_fovy(s: &str) -> Result<f32, String> {
+    let v = parse_f32(s)?;
+    if v > 0.0 && v < 180.0 { Ok(v) } else { Err(format!("{v} must be between 0 and 180 degrees")) }
+}
+
+fn parse_positive(s: &str) -> Result<f32, String> {
+    let v = parse_f32(s)?;
+    if v > 0.0 { Ok(v) } else { Err(format!("{v} must be above 0")) }
+}
+
+fn parse_non_negative(s: &str) -> Result<f32, String> {
+    let v = parse_f32(s)?;
+    if v >= 0.0 { Ok(v) } else { Err(format!("{v} must not be negative")) }
+}
+
+fn parse_bool(s: &str) -> Result<bool, String> {
+    match s.to_ascii_lowercase().as_str() {
+        "true" | "yes" | "on" | "1" => Ok(true),
+        "false" | "no" | "off" | "0" => Ok(false),
+        _ => Err(format!("{s:?} is not true or false")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_parse() {
+        assert_eq!(parse_size("640x480"), Ok((640, 480)));
+        assert!(parse_size("0x5").is_err());
+        assert!(parse_size("20000x5").unwrap_err().contains("16384"));
+        assert_eq!(parse_vec3("1,-2,3.5"), Ok(Vec3::new(1.0, -2.0, 3.5)));
+        assert!(parse_vec3("1,2").is_err());
+        assert!(parse_vec3("1,nan,2").is_err());
+        assert!(parse_vec4("1,1,1,2").is_err());
+        assert_eq!(parse_bool("off"), Ok(false));
+    }
+}
