@@ -29,19 +29,37 @@ use std::time::{Duration, Instant};
 
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use prism_shaders::glsl::{SamplerCube, dot};
-use prism_shaders::{Chromatic, ChromaticVaryings, Fresnel, FresnelVaryings, Light, PhongRefract, PhongVaryings, SurfaceVaryings, Transforms, VertexIn};
+use prism_shaders::{
+    Chromatic, ChromaticVaryings, Fresnel, FresnelVaryings, Light, PhongRefract, PhongVaryings,
+    SurfaceVaryings, Transforms, VertexIn,
+};
 
 use crate::framebuffer::{BadSize, ColorFormat, Framebuffer};
 use crate::mesh::{Mesh, MeshError, Vertex};
 use crate::pipeline::{DrawError, DrawReport, Pipeline};
-use crate::scene::{BlendMode, Camera, EnvironmentSource, LightKind, MeshSource, Object, Scene, ShaderName};
+use crate::scene::{
+    BlendMode, Camera, EnvironmentSource, LightKind, MeshSource, Object, Scene, ShaderName,
+};
 use crate::state::{BlendState, CullMode, DepthState, State};
 use crate::texture::{CubeMap, CubeMapError, CubeSampler, Filter};
 
-crate::varyings!(FresnelVaryings { reflect, refract, ratio });
-crate::varyings!(ChromaticVaryings { reflect, refract_r, refract_g, refract_b, ratio });
+crate::varyings!(FresnelVaryings {
+    reflect,
+    refract,
+    ratio
+});
+crate::varyings!(ChromaticVaryings {
+    reflect,
+    refract_r,
+    refract_g,
+    refract_b,
+    ratio
+});
 crate::varyings!(PhongVaryings { color });
-crate::varyings!(SurfaceVaryings { ec_position, normal });
+crate::varyings!(SurfaceVaryings {
+    ec_position,
+    normal
+});
 
 /// The "plain" shader: a constant colour under a headlight, both faces lit,
 /// `rgb·(0.25 + 0.75·|dot(n, -i)|)`, alpha from the colour. For scenes that need an opaque
@@ -119,7 +137,11 @@ impl PreparedShader {
 
     /// The WGSL entry points `(vertex, fragment)` for per-vertex or per-fragment shading.
     pub fn entry_points(per_fragment: bool) -> (&'static str, &'static str) {
-        if per_fragment { ("vs_per_fragment", "fs_per_fragment") } else { ("vs_main", "fs_main") }
+        if per_fragment {
+            ("vs_per_fragment", "fs_per_fragment")
+        } else {
+            ("vs_main", "fs_main")
+        }
     }
 }
 
@@ -161,7 +183,11 @@ pub struct PreparedSky {
 
 impl PreparedSky {
     /// The full-screen triangle, in NDC (`z = 0, w = 1`).
-    pub const TRIANGLE: [Vec2; 3] = [Vec2::new(-1.0, -1.0), Vec2::new(3.0, -1.0), Vec2::new(-1.0, 3.0)];
+    pub const TRIANGLE: [Vec2; 3] = [
+        Vec2::new(-1.0, -1.0),
+        Vec2::new(3.0, -1.0),
+        Vec2::new(-1.0, 3.0),
+    ];
 
     /// The eye-space ray through NDC point `ndc` (not normalized).
     #[inline]
@@ -250,22 +276,39 @@ pub fn load_mesh(source: &MeshSource) -> Result<(Mesh, bool), MeshError> {
         MeshSource::Obj(ref path) => {
             // tobj only says "open file failed": ask the OS why first.
             if let Err(e) = std::fs::File::open(path) {
-                return Err(MeshError { path: path.clone(), message: e.to_string() });
+                return Err(MeshError {
+                    path: path.clone(),
+                    message: e.to_string(),
+                });
             }
             return Mesh::load_obj(path);
         }
-        MeshSource::UvSphere { radius, stacks, slices } => (Mesh::uv_sphere(radius, stacks, slices), false),
+        MeshSource::UvSphere {
+            radius,
+            stacks,
+            slices,
+        } => (Mesh::uv_sphere(radius, stacks, slices), false),
         MeshSource::Icosphere { radius, level } => (Mesh::icosphere(radius, level), false),
-        MeshSource::Torus { major, minor, rings, sides } => (Mesh::torus(major, minor, rings, sides), false),
+        MeshSource::Torus {
+            major,
+            minor,
+            rings,
+            sides,
+        } => (Mesh::torus(major, minor, rings, sides), false),
         MeshSource::Cube { half_size } => (Mesh::cube(half_size), false),
-        MeshSource::Plane { half_size, divisions } => (Mesh::plane(half_size, divisions), false),
+        MeshSource::Plane {
+            half_size,
+            divisions,
+        } => (Mesh::plane(half_size, divisions), false),
     })
 }
 
 /// Loads the environment cube map.
 pub fn load_environment(source: &EnvironmentSource) -> Result<CubeMap, CubeMapError> {
     match source {
-        EnvironmentSource::Procedural { size } => Ok(crate::texture::environment::default_environment(*size)),
+        EnvironmentSource::Procedural { size } => {
+            Ok(crate::texture::environment::default_environment(*size))
+        }
         EnvironmentSource::Dir(dir) => CubeMap::from_dir(dir),
         EnvironmentSource::Faces(files) => CubeMap::from_files((**files).clone()),
     }
@@ -274,20 +317,31 @@ pub fn load_environment(source: &EnvironmentSource) -> Result<CubeMap, CubeMapEr
 /// Loads the scene's meshes and environment and places everything for its camera and size.
 pub fn prepare(scene: &Scene) -> Result<PreparedScene, RenderError> {
     crate::scene::check_size(scene.width, scene.height).map_err(RenderError::Scene)?;
-    scene.camera.check().map_err(|m| RenderError::Scene(format!("{}: camera: {m}", scene.file)))?;
+    scene
+        .camera
+        .check()
+        .map_err(|m| RenderError::Scene(format!("{}: camera: {m}", scene.file)))?;
     let mut warnings = Vec::new();
     let mut meshes = Vec::with_capacity(scene.objects.len());
     for o in &scene.objects {
-        let (mesh, computed) = load_mesh(&o.mesh).map_err(|error| RenderError::Mesh { object: o.name.clone(), error })?;
-        if computed {
-            if let MeshSource::Obj(p) = &o.mesh {
-                warnings.push(format!("{}: the OBJ has no normals; using smooth normals computed from its faces", p.display()));
-            }
+        let (mesh, computed) = load_mesh(&o.mesh).map_err(|error| RenderError::Mesh {
+            object: o.name.clone(),
+            error,
+        })?;
+        if let (true, MeshSource::Obj(p)) = (computed, &o.mesh) {
+            warnings.push(format!(
+                "{}: the OBJ has no normals; using smooth normals computed from its faces",
+                p.display()
+            ));
         }
         meshes.push(std::sync::Arc::new(mesh));
     }
     if scene.lights.len() > prism_shaders::phong_refract::MAX_LIGHTS {
-        warnings.push(format!("{} lights given; the light model uses the first {}", scene.lights.len(), prism_shaders::phong_refract::MAX_LIGHTS));
+        warnings.push(format!(
+            "{} lights given; the light model uses the first {}",
+            scene.lights.len(),
+            prism_shaders::phong_refract::MAX_LIGHTS
+        ));
     }
     let environment = load_environment(&scene.environment).map_err(RenderError::Environment)?;
     let mut prepared = PreparedScene {
@@ -312,7 +366,9 @@ pub fn prepare(scene: &Scene) -> Result<PreparedScene, RenderError> {
 impl PreparedScene {
     /// Moves the camera (e.g. one turntable frame) and places everything again.
     pub fn set_camera(&mut self, camera: Camera) -> Result<(), RenderError> {
-        camera.check().map_err(|m| RenderError::Scene(format!("camera: {m}")))?;
+        camera
+            .check()
+            .map_err(|m| RenderError::Scene(format!("camera: {m}")))?;
         self.scene.camera = camera;
         self.replace();
         Ok(())
@@ -334,7 +390,12 @@ impl PreparedScene {
         for o in self.objects.drain(..) {
             meshes[o.index] = Some(o.mesh);
         }
-        self.place(meshes.into_iter().map(|m| m.expect("every object was placed")).collect());
+        self.place(
+            meshes
+                .into_iter()
+                .map(|m| m.expect("every object was placed"))
+                .collect(),
+        );
     }
 
     /// Computes view, projection, eye-space lights, every object's transforms, shader and state,
@@ -342,17 +403,39 @@ impl PreparedScene {
     fn place(&mut self, meshes: Vec<std::sync::Arc<Mesh>>) {
         let scene = &self.scene;
         let view = scene.camera.view();
-        let projection = scene.camera.projection(self.width as f32 / self.height as f32);
+        let projection = scene
+            .camera
+            .projection(self.width as f32 / self.height as f32);
         let view3 = Mat3::from_mat4(view);
         let lights: Vec<Light> = scene
             .lights
             .iter()
             .map(|l| {
                 let (position, spot_direction, spot_cutoff, spot_exponent) = match l.kind {
-                    LightKind::Point { position } => ((view * position.extend(1.0)), Vec3::new(0.0, 0.0, -1.0), 180.0, 0.0),
+                    LightKind::Point { position } => (
+                        (view * position.extend(1.0)),
+                        Vec3::new(0.0, 0.0, -1.0),
+                        180.0,
+                        0.0,
+                    ),
                     // GL's directional position points toward the light: minus the travel direction.
-                    LightKind::Directional { direction } => ((-(view3 * direction)).extend(0.0), Vec3::new(0.0, 0.0, -1.0), 180.0, 0.0),
-                    LightKind::Spot { position, direction, cutoff, exponent } => (view * position.extend(1.0), view3 * direction, cutoff, exponent),
+                    LightKind::Directional { direction } => (
+                        (-(view3 * direction)).extend(0.0),
+                        Vec3::new(0.0, 0.0, -1.0),
+                        180.0,
+                        0.0,
+                    ),
+                    LightKind::Spot {
+                        position,
+                        direction,
+                        cutoff,
+                        exponent,
+                    } => (
+                        view * position.extend(1.0),
+                        view3 * direction,
+                        cutoff,
+                        exponent,
+                    ),
                 };
                 Light {
                     position,
@@ -375,7 +458,11 @@ impl PreparedScene {
             .enumerate()
             .map(|(index, (o, mesh))| {
                 let shader = resolve_shader(o, &lights, scene.global_ambient);
-                let alpha = if let PreparedShader::Plain(p) = &shader { p.color.w } else { 1.0 };
+                let alpha = if let PreparedShader::Plain(p) = &shader {
+                    p.color.w
+                } else {
+                    1.0
+                };
                 let translucent = o.opacity * alpha < 1.0;
                 let settings = &scene.settings;
                 let depth = match (settings.depth_test, translucent) {
@@ -388,7 +475,14 @@ impl PreparedScene {
                     (true, BlendMode::Auto) => Some(BlendState::ALPHA),
                     (true, BlendMode::Additive) => Some(BlendState::ADDITIVE),
                 };
-                let state = State { fill_rule: settings.fill_rule, cull: o.cull.unwrap_or(settings.cull), depth, blend, object_id: index as u32, ..State::default() };
+                let state = State {
+                    fill_rule: settings.fill_rule,
+                    cull: o.cull.unwrap_or(settings.cull),
+                    depth,
+                    blend,
+                    object_id: index as u32,
+                    ..State::default()
+                };
                 let eye_depth = (view * o.model.w_axis).z;
                 PreparedObject {
                     name: o.name.clone(),
@@ -408,11 +502,24 @@ impl PreparedScene {
         // Opaque first in file order, then translucent back to front (farthest: most negative z).
         objects.sort_by(|a, b| match (a.translucent, b.translucent) {
             (false, false) => a.index.cmp(&b.index),
-            (true, true) => a.eye_depth.total_cmp(&b.eye_depth).then(a.index.cmp(&b.index)),
+            (true, true) => a
+                .eye_depth
+                .total_cmp(&b.eye_depth)
+                .then(a.index.cmp(&b.index)),
             (x, _) => x.cmp(&!x),
         });
-        let sky_state = State { fill_rule: scene.settings.fill_rule, cull: CullMode::None, depth: DepthState::DISABLED, blend: None, object_id: scene.objects.len() as u32, ..State::default() };
-        self.sky = scene.background.sky.then(|| PreparedSky { inverse_projection: projection.inverse(), state: sky_state });
+        let sky_state = State {
+            fill_rule: scene.settings.fill_rule,
+            cull: CullMode::None,
+            depth: DepthState::DISABLED,
+            blend: None,
+            object_id: scene.objects.len() as u32,
+            ..State::default()
+        };
+        self.sky = scene.background.sky.then(|| PreparedSky {
+            inverse_projection: projection.inverse(),
+            state: sky_state,
+        });
         self.view = view;
         self.projection = projection;
         self.lights = lights;
@@ -429,19 +536,35 @@ pub fn resolve_shader(o: &Object, lights: &[Light], global_ambient: Vec3) -> Pre
     match o.shader {
         ShaderName::Fresnel => {
             let d = Fresnel::default();
-            PreparedShader::Fresnel(Fresnel { eta: eta.unwrap_or(d.eta), fresnel_power: p.fresnel_power.unwrap_or(d.fresnel_power) })
+            PreparedShader::Fresnel(Fresnel {
+                eta: eta.unwrap_or(d.eta),
+                fresnel_power: p.fresnel_power.unwrap_or(d.fresnel_power),
+            })
         }
         ShaderName::Chromatic => {
             let d = Chromatic::default();
-            let [eta_r, eta_g, eta_b] = p.eta_rgb.or(eta.map(|e| [e - 0.02, e, e + 0.02])).unwrap_or([d.eta_r, d.eta_g, d.eta_b]);
-            PreparedShader::Chromatic(Chromatic { eta_r, eta_g, eta_b, fresnel_power: p.fresnel_power.unwrap_or(d.fresnel_power) })
+            let [eta_r, eta_g, eta_b] = p
+                .eta_rgb
+                .or(eta.map(|e| [e - 0.02, e, e + 0.02]))
+                .unwrap_or([d.eta_r, d.eta_g, d.eta_b]);
+            PreparedShader::Chromatic(Chromatic {
+                eta_r,
+                eta_g,
+                eta_b,
+                fresnel_power: p.fresnel_power.unwrap_or(d.fresnel_power),
+            })
         }
         ShaderName::PhongRefract => {
             let mut material = p.phong;
             if let Some(e) = p.eta.filter(|e| *e > 0.0) {
                 material.index = p.outside / e;
             }
-            PreparedShader::PhongRefract(PhongRefract { material, lights: lights.to_vec(), global_ambient, outside_index: p.outside })
+            PreparedShader::PhongRefract(PhongRefract {
+                material,
+                lights: lights.to_vec(),
+                global_ambient,
+                outside_index: p.outside,
+            })
         }
         ShaderName::Plain => PreparedShader::Plain(Plain { color: p.color }),
     }
@@ -500,13 +623,20 @@ pub fn pipeline(threads: Option<usize>) -> Result<Pipeline, RenderError> {
 }
 
 /// Renders a prepared scene (its own size; `options.size` is ignored here).
-pub fn render_prepared(p: &PreparedScene, options: &RenderOptions) -> Result<Rendered, RenderError> {
+pub fn render_prepared(
+    p: &PreparedScene,
+    options: &RenderOptions,
+) -> Result<Rendered, RenderError> {
     let pipeline = pipeline(options.threads.or(p.scene.settings.threads))?;
     render_with(&pipeline, p, options)
 }
 
 /// [`render_prepared`] on a given pipeline (reused across turntable frames).
-pub fn render_with(pipeline: &Pipeline, p: &PreparedScene, options: &RenderOptions) -> Result<Rendered, RenderError> {
+pub fn render_with(
+    pipeline: &Pipeline,
+    p: &PreparedScene,
+    options: &RenderOptions,
+) -> Result<Rendered, RenderError> {
     let start = Instant::now();
     let mut fb = Framebuffer::new(p.width, p.height, options.format).map_err(RenderError::Size)?;
     fb.clear_color(p.clear);
@@ -515,50 +645,96 @@ pub fn render_with(pipeline: &Pipeline, p: &PreparedScene, options: &RenderOptio
     let mut draws = Vec::new();
     if let Some(sky) = &p.sky {
         let report = pipeline
-            .draw(&mut fb, &sky.state, &PreparedSky::TRIANGLE, &[0, 1, 2], |&ndc: &Vec2| (ndc.extend(0.0).extend(1.0), ndc), |_, ndc: &Vec2| env.texture(sky.ray(*ndc)))
-            .map_err(|error| RenderError::Draw { object: "sky".into(), error })?;
-        draws.push(DrawRecord { name: "sky".into(), report });
+            .draw(
+                &mut fb,
+                &sky.state,
+                &PreparedSky::TRIANGLE,
+                &[0, 1, 2],
+                |&ndc: &Vec2| (ndc.extend(0.0).extend(1.0), ndc),
+                |_, ndc: &Vec2| env.texture(sky.ray(*ndc)),
+            )
+            .map_err(|error| RenderError::Draw {
+                object: "sky".into(),
+                error,
+            })?;
+        draws.push(DrawRecord {
+            name: "sky".into(),
+            report,
+        });
     }
     if options.coverage {
         fb = fb.with_coverage();
     }
     for o in &p.objects {
-        let report = draw_object(pipeline, &mut fb, o, &env).map_err(|error| RenderError::Draw { object: o.name.clone(), error })?;
-        draws.push(DrawRecord { name: o.name.clone(), report });
+        let report =
+            draw_object(pipeline, &mut fb, o, &env).map_err(|error| RenderError::Draw {
+                object: o.name.clone(),
+                error,
+            })?;
+        draws.push(DrawRecord {
+            name: o.name.clone(),
+            report,
+        });
     }
     let mut total = DrawReport::default();
     for d in &draws {
         total.stats += d.report.stats;
         total.times += d.report.times;
     }
-    Ok(Rendered { framebuffer: fb, draws, total, elapsed: start.elapsed() })
+    Ok(Rendered {
+        framebuffer: fb,
+        draws,
+        total,
+        elapsed: start.elapsed(),
+    })
 }
 
 /// The vertex attributes as the shaders name them.
 #[inline(always)]
 fn attributes(v: &Vertex) -> VertexIn {
-    VertexIn { position: v.position, normal: v.normal }
+    VertexIn {
+        position: v.position,
+        normal: v.normal,
+    }
 }
 
 /// One object's draw: the shader's vertex and fragment stages as the pipeline's closures.
-fn draw_object(pipeline: &Pipeline, fb: &mut Framebuffer, o: &PreparedObject, env: &CubeSampler) -> Result<DrawReport, DrawError> {
+fn draw_object(
+    pipeline: &Pipeline,
+    fb: &mut Framebuffer,
+    o: &PreparedObject,
+    env: &CubeSampler,
+) -> Result<DrawReport, DrawError> {
     let t = &o.transforms;
     let (vertices, indices, state) = (&o.mesh.vertices[..], &o.mesh.indices[..], &o.state);
     let alpha = o.opacity;
     let out = move |c: Vec4| c.truncate().extend(c.w * alpha);
     macro_rules! draw {
         ($vs:expr, $fs:expr) => {
-            pipeline.draw(fb, state, vertices, indices, |v: &Vertex| $vs(&attributes(v)), |_, v: &_| out($fs(v)))
+            pipeline.draw(
+                fb,
+                state,
+                vertices,
+                indices,
+                |v: &Vertex| $vs(&attributes(v)),
+                |_, v: &_| out($fs(v)),
+            )
         };
     }
     match (&o.shader, o.per_fragment) {
         (PreparedShader::Fresnel(s), false) => draw!(|v| s.vertex(t, v), |v| s.fragment(env, v)),
-        (PreparedShader::Fresnel(s), true) => draw!(|v| s.vertex_per_fragment(t, v), |v| s.fragment_per_fragment(t, env, v)),
+        (PreparedShader::Fresnel(s), true) => draw!(|v| s.vertex_per_fragment(t, v), |v| s
+            .fragment_per_fragment(t, env, v)),
         (PreparedShader::Chromatic(s), false) => draw!(|v| s.vertex(t, v), |v| s.fragment(env, v)),
-        (PreparedShader::Chromatic(s), true) => draw!(|v| s.vertex_per_fragment(t, v), |v| s.fragment_per_fragment(t, env, v)),
-        (PreparedShader::PhongRefract(s), false) => draw!(|v| s.vertex(t, v), |v| s.fragment(env, v)),
-        (PreparedShader::PhongRefract(s), true) => draw!(|v| s.vertex_per_fragment(t, v), |v| s.fragment_per_fragment(t, env, v)),
+        (PreparedShader::Chromatic(s), true) => draw!(|v| s.vertex_per_fragment(t, v), |v| s
+            .fragment_per_fragment(t, env, v)),
+        (PreparedShader::PhongRefract(s), false) => {
+            draw!(|v| s.vertex(t, v), |v| s.fragment(env, v))
+        }
+        (PreparedShader::PhongRefract(s), true) => draw!(|v| s.vertex_per_fragment(t, v), |v| s
+            .fragment_per_fragment(t, env, v)),
         (PreparedShader::Plain(s), false) => draw!(|v| s.vertex(t, v), |v: &Vec4| *v),
-        (PreparedShader::Plain(s), true) => draw!(|v| SurfaceVaryings::vertex(t, v), |v| s.fragment_per_fragment(v)),
+        (PreparedShader::Plain(s), true) => draw!(|v| SurfaceVaryings::vertex(t, v), |v| s
+            .fragment_per_fragment(v)),
     }
 }

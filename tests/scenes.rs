@@ -34,7 +34,10 @@ fn scene_files() -> Vec<PathBuf> {
 /// The golden size: the scene's aspect, scaled down to about 256×256 pixels of area.
 fn golden_size(w: u32, h: u32) -> (u32, u32) {
     let f = (65536.0 / (w as f64 * h as f64)).sqrt().min(1.0);
-    (((w as f64 * f).round() as u32).max(1), ((h as f64 * f).round() as u32).max(1))
+    (
+        ((w as f64 * f).round() as u32).max(1),
+        ((h as f64 * f).round() as u32).max(1),
+    )
 }
 
 #[derive(Deserialize)]
@@ -45,17 +48,25 @@ struct GoldenTolerance {
 }
 
 fn tolerances() -> BTreeMap<String, GoldenTolerance> {
-    let text = std::fs::read_to_string(Path::new(ROOT).join("tests/golden/tolerances.toml")).unwrap();
+    let text =
+        std::fs::read_to_string(Path::new(ROOT).join("tests/golden/tolerances.toml")).unwrap();
     let table: BTreeMap<String, GoldenTolerance> = toml::from_str(&text).unwrap();
     for (name, t) in &table {
-        assert!(!t.reason.trim().is_empty(), "tests/golden/tolerances.toml: {name} needs a reason");
+        assert!(
+            !t.reason.trim().is_empty(),
+            "tests/golden/tolerances.toml: {name} needs a reason"
+        );
     }
     table
 }
 
 fn load_png(path: &Path) -> Option<Rgba8Image> {
     let img = image::open(path).ok()?.to_rgba8();
-    Some(Rgba8Image { width: img.width(), height: img.height(), data: img.into_raw() })
+    Some(Rgba8Image {
+        width: img.width(),
+        height: img.height(),
+        data: img.into_raw(),
+    })
 }
 
 #[test]
@@ -68,11 +79,26 @@ fn every_scene_matches_its_golden() {
         let stem = file.file_stem().unwrap().to_string_lossy().into_owned();
         let scene = Scene::load(file).unwrap_or_else(|e| panic!("{e}"));
         let size = golden_size(scene.width, scene.height);
-        let r = render::render_scene(&scene, &RenderOptions { size: Some(size), ..Default::default() }).unwrap_or_else(|e| panic!("{stem}: {e}"));
-        let actual = Rgba8Image { width: size.0, height: size.1, data: r.framebuffer.to_rgba8() };
+        let r = render::render_scene(
+            &scene,
+            &RenderOptions {
+                size: Some(size),
+                ..Default::default()
+            },
+        )
+        .unwrap_or_else(|e| panic!("{stem}: {e}"));
+        let actual = Rgba8Image {
+            width: size.0,
+            height: size.1,
+            data: r.framebuffer.to_rgba8(),
+        };
         assert!(r.total.stats.fragments_written > 0, "{stem}: nothing drawn");
-        let golden_path = Path::new(ROOT).join("tests/golden").join(format!("{stem}.png"));
-        let tolerance = tolerances.get(&stem).map_or_else(Tolerance::exact, |t| t.tolerance.clone());
+        let golden_path = Path::new(ROOT)
+            .join("tests/golden")
+            .join(format!("{stem}.png"));
+        let tolerance = tolerances
+            .get(&stem)
+            .map_or_else(Tolerance::exact, |t| t.tolerance.clone());
         let verdict = match load_png(&golden_path) {
             None => Err(format!("{stem}: no golden image {}", golden_path.display())),
             Some(golden) => match compare(&golden, &actual, &tolerance) {
@@ -82,8 +108,13 @@ fn every_scene_matches_its_golden() {
                     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("golden");
                     std::fs::create_dir_all(&dir).unwrap();
                     let _ = write_diff_images(&dir, &stem, &golden, &actual, None);
-                    let _ = r.framebuffer.write_png(&dir.join(format!("{stem}-actual.png")));
-                    Err(format!("{stem}: differs from its golden (diff images in {}):\n{report}", dir.display()))
+                    let _ = r
+                        .framebuffer
+                        .write_png(&dir.join(format!("{stem}-actual.png")));
+                    Err(format!(
+                        "{stem}: differs from its golden (diff images in {}):\n{report}",
+                        dir.display()
+                    ))
                 }
             },
         };
@@ -96,14 +127,24 @@ fn every_scene_matches_its_golden() {
             }
         }
     }
-    assert!(failures.is_empty(), "{}\n(set PRISM_BLESS=1 to write the goldens)", failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{}\n(set PRISM_BLESS=1 to write the goldens)",
+        failures.join("\n")
+    );
 }
 
 #[test]
 fn golden_tolerances_name_existing_scenes() {
-    let names: Vec<String> = scene_files().iter().map(|f| f.file_stem().unwrap().to_string_lossy().into_owned()).collect();
+    let names: Vec<String> = scene_files()
+        .iter()
+        .map(|f| f.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
     for name in tolerances().keys() {
-        assert!(names.contains(name), "tests/golden/tolerances.toml names no scene {name}");
+        assert!(
+            names.contains(name),
+            "tests/golden/tolerances.toml names no scene {name}"
+        );
     }
 }
 
@@ -117,7 +158,12 @@ fn meshes_are_generated_by_prism() {
         if bless() {
             std::fs::write(&path, &text).unwrap();
         }
-        assert_eq!(std::fs::read_to_string(&path).ok().as_deref(), Some(text.as_str()), "{} is stale (PRISM_BLESS=1 rewrites it)", path.display());
+        assert_eq!(
+            std::fs::read_to_string(&path).ok().as_deref(),
+            Some(text.as_str()),
+            "{} is stale (PRISM_BLESS=1 rewrites it)",
+            path.display()
+        );
         let (loaded, computed) = Mesh::load_obj(&path).unwrap();
         assert!(!computed);
         assert_eq!(loaded.triangle_count(), mesh.triangle_count());
@@ -127,7 +173,8 @@ fn meshes_are_generated_by_prism() {
 /// The built-in default scene is `assets/scenes/chromatic.toml`, byte for byte.
 #[test]
 fn builtin_scene_is_the_chromatic_asset() {
-    let file = std::fs::read_to_string(Path::new(ROOT).join("assets/scenes/chromatic.toml")).unwrap();
+    let file =
+        std::fs::read_to_string(Path::new(ROOT).join("assets/scenes/chromatic.toml")).unwrap();
     assert_eq!(prism::scene::DEFAULT_SCENE, file);
 }
 
@@ -136,9 +183,19 @@ fn builtin_scene_is_the_chromatic_asset() {
 #[test]
 fn threads_do_not_change_the_image() {
     let scene = Scene::load(&Path::new(ROOT).join("assets/scenes/transparency.toml")).unwrap();
-    let opts = |t| RenderOptions { size: Some((96, 96)), threads: Some(t), ..Default::default() };
-    let a = render::render_scene(&scene, &opts(1)).unwrap().framebuffer.to_rgba8();
-    let b = render::render_scene(&scene, &opts(3)).unwrap().framebuffer.to_rgba8();
+    let opts = |t| RenderOptions {
+        size: Some((96, 96)),
+        threads: Some(t),
+        ..Default::default()
+    };
+    let a = render::render_scene(&scene, &opts(1))
+        .unwrap()
+        .framebuffer
+        .to_rgba8();
+    let b = render::render_scene(&scene, &opts(3))
+        .unwrap()
+        .framebuffer
+        .to_rgba8();
     assert!(a == b);
 }
 
@@ -148,12 +205,26 @@ fn invisible_glass_shows_the_sky_behind_it() {
                 [[objects]]\nmesh = { kind = \"icosphere\", level = 3 }\nshader = \"fresnel\"\nper_fragment = true\n\
                 eta = 1.0\nfresnel_power = 1000.0\n";
     let scene = Scene::from_toml(text, "glass.toml", Path::new(".")).unwrap();
-    let with = render::render_scene(&scene, &RenderOptions::default()).unwrap().framebuffer.to_rgba8();
+    let with = render::render_scene(&scene, &RenderOptions::default())
+        .unwrap()
+        .framebuffer
+        .to_rgba8();
     let mut empty = scene.clone();
     empty.objects[0].opacity = 0.0; // drawn, fully transparent: the sky alone
-    let sky = render::render_scene(&empty, &RenderOptions::default()).unwrap().framebuffer.to_rgba8();
-    let worst = with.iter().zip(&sky).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
-    assert!(worst <= 2, "Eta = 1 glass differs from the sky by {worst}/255");
+    let sky = render::render_scene(&empty, &RenderOptions::default())
+        .unwrap()
+        .framebuffer
+        .to_rgba8();
+    let worst = with
+        .iter()
+        .zip(&sky)
+        .map(|(a, b)| a.abs_diff(*b))
+        .max()
+        .unwrap();
+    assert!(
+        worst <= 2,
+        "Eta = 1 glass differs from the sky by {worst}/255"
+    );
 }
 
 /// Translucent objects are drawn after the opaque ones, farthest first.
@@ -162,8 +233,15 @@ fn translucent_objects_are_sorted_back_to_front() {
     let scene = Scene::load(&Path::new(ROOT).join("assets/scenes/transparency.toml")).unwrap();
     let p = render::prepare(&scene).unwrap();
     let first_translucent = p.objects.iter().position(|o| o.translucent).unwrap();
-    assert!(p.objects[..first_translucent].iter().all(|o| !o.translucent));
-    let depths: Vec<f32> = p.objects[first_translucent..].iter().map(|o| o.eye_depth).collect();
+    assert!(
+        p.objects[..first_translucent]
+            .iter()
+            .all(|o| !o.translucent)
+    );
+    let depths: Vec<f32> = p.objects[first_translucent..]
+        .iter()
+        .map(|o| o.eye_depth)
+        .collect();
     assert!(depths.windows(2).all(|w| w[0] <= w[1]), "{depths:?}");
     for o in &p.objects[first_translucent..] {
         assert!(!o.state.depth.write && o.state.depth.test);
@@ -175,7 +253,14 @@ fn translucent_objects_are_sorted_back_to_front() {
 #[test]
 fn near_plane_scene_clips() {
     let scene = Scene::load(&Path::new(ROOT).join("assets/scenes/near-plane.toml")).unwrap();
-    let r = render::render_scene(&scene, &RenderOptions { size: Some((64, 64)), ..Default::default() }).unwrap();
+    let r = render::render_scene(
+        &scene,
+        &RenderOptions {
+            size: Some((64, 64)),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     assert!(r.total.stats.triangles_clipped > 0);
 }
 

@@ -81,22 +81,22 @@ pub struct Overrides {
     #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
     pub up: Option<Vec3>,
     /// Vertical field of view, degrees (0 to 180, exclusive).
-    #[arg(long, value_name = "DEG", value_parser = parse_fovy)]
+    #[arg(long, value_name = "DEG", value_parser = parse_fovy, allow_negative_numbers = true)]
     pub fovy: Option<f32>,
     /// Near plane distance (> 0).
-    #[arg(long, value_name = "N", value_parser = parse_positive)]
+    #[arg(long, value_name = "N", value_parser = parse_positive, allow_negative_numbers = true)]
     pub near: Option<f32>,
     /// Far plane distance (> near).
-    #[arg(long, value_name = "F", value_parser = parse_positive)]
+    #[arg(long, value_name = "F", value_parser = parse_positive, allow_negative_numbers = true)]
     pub far: Option<f32>,
     /// Eta = n_outside / n_object for every object (chromatic: EtaG, with EtaR, EtaB 0.02 either side).
-    #[arg(long, value_name = "E", value_parser = parse_positive)]
+    #[arg(long, value_name = "E", value_parser = parse_positive, allow_negative_numbers = true)]
     pub eta: Option<f32>,
     /// EtaR, EtaG, EtaB of the chromatic shader.
-    #[arg(long, value_name = "R,G,B", value_parser = parse_eta_rgb)]
+    #[arg(long, value_name = "R,G,B", value_parser = parse_eta_rgb, allow_negative_numbers = true)]
     pub eta_rgb: Option<[f32; 3]>,
     /// Schlick's exponent (FresnelPower, >= 0).
-    #[arg(long, value_name = "P", value_parser = parse_non_negative)]
+    #[arg(long, value_name = "P", value_parser = parse_non_negative, allow_negative_numbers = true)]
     pub fresnel_power: Option<f32>,
     /// Seamless cube-map filtering (true/false).
     #[arg(long, value_name = "BOOL", value_parser = parse_bool)]
@@ -108,7 +108,7 @@ pub struct Overrides {
     #[arg(long, value_name = "MODE", value_parser = parse_cull)]
     pub cull: Option<CullMode>,
     /// Clear colour (replaces a sky box background), components 0 to 1.
-    #[arg(long, value_name = "R,G,B,A", value_parser = parse_vec4)]
+    #[arg(long, value_name = "R,G,B,A", value_parser = parse_vec4, allow_negative_numbers = true)]
     pub clear: Option<Vec4>,
     /// Shade every object per fragment instead of per vertex.
     #[arg(long)]
@@ -119,14 +119,24 @@ pub struct Overrides {
 }
 
 fn parse_f32(s: &str) -> Result<f32, String> {
-    let v: f32 = s.trim().parse().map_err(|_| format!("{s:?} is not a number"))?;
-    if v.is_finite() { Ok(v) } else { Err(format!("{s} is not finite")) }
+    let v: f32 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("{s:?} is not a number"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("{s} is not finite"))
+    }
 }
 
 fn parse_list<const N: usize>(s: &str, what: &str) -> Result<[f32; N], String> {
     let parts: Vec<&str> = s.split(',').collect();
     if parts.len() != N {
-        return Err(format!("expected {N} comma-separated numbers ({what}), got {}", parts.len()));
+        return Err(format!(
+            "expected {N} comma-separated numbers ({what}), got {}",
+            parts.len()
+        ));
     }
     let mut out = [0.0; N];
     for (o, p) in out.iter_mut().zip(parts) {
@@ -159,8 +169,14 @@ fn parse_eta_rgb(s: &str) -> Result<[f32; 3], String> {
 
 /// `WxH`, each side 1 to 16384.
 pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("{s:?} is not WxH (say 512x512)"))?;
-    let side = |v: &str| v.trim().parse::<u32>().map_err(|_| format!("{v:?} is not a whole number of pixels"));
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("{s:?} is not WxH (say 512x512)"))?;
+    let side = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .map_err(|_| format!("{v:?} is not a whole number of pixels"))
+    };
     let (w, h) = (side(w)?, side(h)?);
     check_size(w, h)?;
     Ok((w, h))
@@ -168,17 +184,29 @@ pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
 
 fn parse_fovy(s: &str) -> Result<f32, String> {
     let v = parse_f32(s)?;
-    if v > 0.0 && v < 180.0 { Ok(v) } else { Err(format!("{v} must be between 0 and 180 degrees")) }
+    if v > 0.0 && v < 180.0 {
+        Ok(v)
+    } else {
+        Err(format!("{v} must be between 0 and 180 degrees"))
+    }
 }
 
 fn parse_positive(s: &str) -> Result<f32, String> {
     let v = parse_f32(s)?;
-    if v > 0.0 { Ok(v) } else { Err(format!("{v} must be above 0")) }
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("{v} must be above 0"))
+    }
 }
 
 fn parse_non_negative(s: &str) -> Result<f32, String> {
     let v = parse_f32(s)?;
-    if v >= 0.0 { Ok(v) } else { Err(format!("{v} must not be negative")) }
+    if v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("{v} must not be negative"))
+    }
 }
 
 fn parse_bool(s: &str) -> Result<bool, String> {

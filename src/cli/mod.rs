@@ -46,8 +46,16 @@ fn load_scene(path: Option<&Path>) -> CliResult<Scene> {
 pub fn apply_overrides(scene: &mut Scene, o: &Overrides) -> CliResult<()> {
     if let Some(path) = &o.mesh {
         let first = scene.objects[0].clone();
-        let name = path.file_stem().map_or("mesh".into(), |s| s.to_string_lossy().into_owned());
-        scene.objects = vec![Object { name, mesh: MeshSource::Obj(path.clone()), model: Mat4::IDENTITY, opacity: 1.0, ..first }];
+        let name = path
+            .file_stem()
+            .map_or("mesh".into(), |s| s.to_string_lossy().into_owned());
+        scene.objects = vec![Object {
+            name,
+            mesh: MeshSource::Obj(path.clone()),
+            model: Mat4::IDENTITY,
+            opacity: 1.0,
+            ..first
+        }];
     }
     if let Some(dir) = &o.env {
         scene.environment = EnvironmentSource::Dir(dir.clone());
@@ -63,7 +71,8 @@ pub fn apply_overrides(scene: &mut Scene, o: &Overrides) -> CliResult<()> {
     c.fovy = o.fovy.unwrap_or(c.fovy);
     c.near = o.near.unwrap_or(c.near);
     c.far = o.far.unwrap_or(c.far);
-    c.check().map_err(|m| format!("camera (after the command line's changes): {m}"))?;
+    c.check()
+        .map_err(|m| format!("camera (after the command line's changes): {m}"))?;
     for obj in &mut scene.objects {
         if let Some(s) = o.shader {
             obj.shader = s;
@@ -109,19 +118,29 @@ fn warn(prepared: &PreparedScene) {
 /// The name of turntable frame `i` of `n`: `OUT_007.png`.
 pub fn frame_path(out: &Path, i: u32, n: u32) -> PathBuf {
     let digits = (n.saturating_sub(1)).to_string().len().max(3);
-    let stem = out.file_stem().map_or("frame".into(), |s| s.to_string_lossy().into_owned());
-    let ext = out.extension().map_or("png".into(), |e| e.to_string_lossy().into_owned());
+    let stem = out
+        .file_stem()
+        .map_or("frame".into(), |s| s.to_string_lossy().into_owned());
+    let ext = out
+        .extension()
+        .map_or("png".into(), |e| e.to_string_lossy().into_owned());
     out.with_file_name(format!("{stem}_{i:0digits$}.{ext}"))
 }
 
 fn write_png(r: &Rendered, path: &Path) -> CliResult<()> {
-    r.framebuffer.write_png(path).map_err(|e| format!("cannot write {}: {e}", path.display()).into())
+    r.framebuffer
+        .write_png(path)
+        .map_err(|e| format!("cannot write {}: {e}", path.display()).into())
 }
 
 fn write_exr(r: &Rendered, path: &Path) -> CliResult<()> {
     let fb = &r.framebuffer;
-    let image = image::Rgba32FImage::from_raw(fb.width(), fb.height(), fb.to_rgba32f()).ok_or("framebuffer size mismatch")?;
-    write_atomically(path, |tmp| image.save_with_format(tmp, image::ImageFormat::OpenExr)).map_err(|e: image::ImageError| format!("cannot write {}: {e}", path.display()).into())
+    let image = image::Rgba32FImage::from_raw(fb.width(), fb.height(), fb.to_rgba32f())
+        .ok_or("framebuffer size mismatch")?;
+    write_atomically(path, |tmp| {
+        image.save_with_format(tmp, image::ImageFormat::OpenExr)
+    })
+    .map_err(|e: image::ImageError| format!("cannot write {}: {e}", path.display()).into())
 }
 
 fn render_command(a: RenderArgs) -> CliResult<()> {
@@ -129,7 +148,14 @@ fn render_command(a: RenderArgs) -> CliResult<()> {
     apply_overrides(&mut scene, &a.overrides)?;
     let mut prepared = render::prepare(&scene)?;
     warn(&prepared);
-    let options = RenderOptions { format: if a.float.is_some() { ColorFormat::Rgba32Float } else { ColorFormat::Rgba8Unorm }, ..RenderOptions::default() };
+    let options = RenderOptions {
+        format: if a.float.is_some() {
+            ColorFormat::Rgba32Float
+        } else {
+            ColorFormat::Rgba8Unorm
+        },
+        ..RenderOptions::default()
+    };
     let pipeline = render::pipeline(scene.settings.threads)?;
     match a.turntable {
         None => {
@@ -138,11 +164,23 @@ fn render_command(a: RenderArgs) -> CliResult<()> {
             if let Some(exr) = &a.float {
                 write_exr(&r, exr)?;
             }
-            eprintln!("prism: wrote {} ({}x{}, {:.1} ms)", a.output.display(), prepared.width, prepared.height, r.elapsed.as_secs_f64() * 1e3);
+            eprintln!(
+                "prism: wrote {} ({}x{}, {:.1} ms)",
+                a.output.display(),
+                prepared.width,
+                prepared.height,
+                r.elapsed.as_secs_f64() * 1e3
+            );
         }
         Some(n) => {
             let bar = indicatif::ProgressBar::new(n as u64);
-            bar.set_style(indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames, {eta} left").map_err(|e| e.to_string())?.progress_chars("=> "));
+            bar.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{msg} [{bar:40}] {pos}/{len} frames, {eta} left",
+                )
+                .map_err(|e| e.to_string())?
+                .progress_chars("=> "),
+            );
             bar.set_message("turntable");
             let camera = scene.camera;
             for i in 0..n {
@@ -155,7 +193,11 @@ fn render_command(a: RenderArgs) -> CliResult<()> {
                 bar.inc(1);
             }
             bar.finish();
-            eprintln!("prism: wrote {} .. {}", frame_path(&a.output, 0, n).display(), frame_path(&a.output, n - 1, n).display());
+            eprintln!(
+                "prism: wrote {} .. {}",
+                frame_path(&a.output, 0, n).display(),
+                frame_path(&a.output, n - 1, n).display()
+            );
         }
     }
     Ok(())
@@ -186,14 +228,39 @@ pub fn describe(p: &PreparedScene) -> String {
     }
     let _ = writeln!(o, "size        {}x{}", p.width, p.height);
     let c = &s.camera;
-    let _ = writeln!(o, "camera      eye {} target {} up {}, fovy {}°, near {}, far {}", v3(c.eye), v3(c.target), v3(c.up), c.fovy, c.near, c.far);
+    let _ = writeln!(
+        o,
+        "camera      eye {} target {} up {}, fovy {}°, near {}, far {}",
+        v3(c.eye),
+        v3(c.target),
+        v3(c.up),
+        c.fovy,
+        c.near,
+        c.far
+    );
     let env = match &s.environment {
-        EnvironmentSource::Procedural { size } => format!("procedural default, {size}x{size} per face"),
-        EnvironmentSource::Dir(d) => format!("{} ({}x{} per face)", d.display(), p.environment.size(), p.environment.size()),
-        EnvironmentSource::Faces(f) => format!("{} ... ({}x{} per face)", f[0].display(), p.environment.size(), p.environment.size()),
+        EnvironmentSource::Procedural { size } => {
+            format!("procedural default, {size}x{size} per face")
+        }
+        EnvironmentSource::Dir(d) => format!(
+            "{} ({}x{} per face)",
+            d.display(),
+            p.environment.size(),
+            p.environment.size()
+        ),
+        EnvironmentSource::Faces(f) => format!(
+            "{} ... ({}x{} per face)",
+            f[0].display(),
+            p.environment.size(),
+            p.environment.size()
+        ),
     };
     let _ = writeln!(o, "environment {env}");
-    let bg = if s.background.sky { "sky box (the environment along each eye-space ray)".to_string() } else { format!("clear {}", s.background.clear) };
+    let bg = if s.background.sky {
+        "sky box (the environment along each eye-space ray)".to_string()
+    } else {
+        format!("clear {}", s.background.clear)
+    };
     let _ = writeln!(o, "background  {bg}");
     let st = &s.settings;
     let threads = st.threads.map_or("default".to_string(), |t| t.to_string());
@@ -207,16 +274,35 @@ pub fn describe(p: &PreparedScene) -> String {
         let what = match l.kind {
             LightKind::Point { position } => format!("point at {}", v3(position)),
             LightKind::Directional { direction } => format!("directional along {}", v3(direction)),
-            LightKind::Spot { position, direction, cutoff, exponent } => format!("spot at {} along {}, cutoff {cutoff}°, exponent {exponent}", v3(position), v3(direction)),
+            LightKind::Spot {
+                position,
+                direction,
+                cutoff,
+                exponent,
+            } => format!(
+                "spot at {} along {}, cutoff {cutoff}°, exponent {exponent}",
+                v3(position),
+                v3(direction)
+            ),
         };
         let _ = writeln!(o, "  {}. {what}, colour {}", i + 1, v3(l.color));
     }
     let _ = writeln!(o, "objects     {} (in draw order)", p.objects.len());
     for obj in &p.objects {
         let params = match &obj.shader {
-            PreparedShader::Fresnel(f) => format!("Eta {:.4}, FresnelPower {}", f.eta, f.fresnel_power),
-            PreparedShader::Chromatic(c) => format!("EtaR/G/B {:.4}/{:.4}/{:.4}, FresnelPower {}", c.eta_r, c.eta_g, c.eta_b, c.fresnel_power),
-            PreparedShader::PhongRefract(m) => format!("n_t {:.4}, n_i {:.4}, {} lights", m.material.index, m.outside_index, m.lights.len()),
+            PreparedShader::Fresnel(f) => {
+                format!("Eta {:.4}, FresnelPower {}", f.eta, f.fresnel_power)
+            }
+            PreparedShader::Chromatic(c) => format!(
+                "EtaR/G/B {:.4}/{:.4}/{:.4}, FresnelPower {}",
+                c.eta_r, c.eta_g, c.eta_b, c.fresnel_power
+            ),
+            PreparedShader::PhongRefract(m) => format!(
+                "n_t {:.4}, n_i {:.4}, {} lights",
+                m.material.index,
+                m.outside_index,
+                m.lights.len()
+            ),
             PreparedShader::Plain(pl) => format!("colour {}", pl.color),
         };
         let mesh = match &s.objects[obj.index].mesh {
@@ -230,12 +316,33 @@ pub fn describe(p: &PreparedScene) -> String {
             obj.name,
             obj.mesh.triangle_count(),
             obj.shader.name(),
-            if obj.per_fragment { "per fragment" } else { "per vertex" },
-            if obj.translucent { format!("translucent (opacity {})", obj.opacity) } else { "opaque".into() }
+            if obj.per_fragment {
+                "per fragment"
+            } else {
+                "per vertex"
+            },
+            if obj.translucent {
+                format!("translucent (opacity {})", obj.opacity)
+            } else {
+                "opaque".into()
+            }
         );
     }
-    let checks: Vec<String> = s.tolerance.checks.iter().map(|c| format!("{c} <= {}", c.allowed())).collect();
-    let _ = writeln!(o, "tolerance   {} (CPU vs GPU)", if checks.is_empty() { "none".into() } else { checks.join(", ") });
+    let checks: Vec<String> = s
+        .tolerance
+        .checks
+        .iter()
+        .map(|c| format!("{c} <= {}", c.allowed()))
+        .collect();
+    let _ = writeln!(
+        o,
+        "tolerance   {} (CPU vs GPU)",
+        if checks.is_empty() {
+            "none".into()
+        } else {
+            checks.join(", ")
+        }
+    );
     o
 }
 
@@ -250,10 +357,19 @@ pub fn report(r: &Rendered) -> String {
     }
     let t = &r.total.times;
     let _ = writeln!(o, "\ntime per stage (all draws)");
-    for (name, d) in [("vertex shading", t.vertex), ("assembly, clipping, setup", t.setup), ("binning", t.binning), ("raster, fragment, depth, blend", t.raster)] {
+    for (name, d) in [
+        ("vertex shading", t.vertex),
+        ("assembly, clipping, setup", t.setup),
+        ("binning", t.binning),
+        ("raster, fragment, depth, blend", t.raster),
+    ] {
         let _ = writeln!(o, "  {name:<34} {:>9.3} ms", ms(d));
     }
-    let _ = writeln!(o, "\nper draw      {:>10} {:>10} {:>8} {:>8} {:>12} {:>12} {:>9}", "vertices", "tris in", "clipped", "culled", "frag shaded", "depth kill", "ms");
+    let _ = writeln!(
+        o,
+        "\nper draw      {:>10} {:>10} {:>8} {:>8} {:>12} {:>12} {:>9}",
+        "vertices", "tris in", "clipped", "culled", "frag shaded", "depth kill", "ms"
+    );
     for d in &r.draws {
         let (s, t) = (&d.report.stats, &d.report.times);
         let total = t.vertex + t.setup + t.binning + t.raster;
@@ -277,16 +393,34 @@ pub fn report(r: &Rendered) -> String {
 /// reflectance against air.
 pub fn materials_table() -> String {
     let mut o = String::new();
-    let _ = writeln!(o, "{:<20} {:>8} {:>12} {:>16} {:>14}", "material", "n", "eta (air/n)", "critical angle", "R0 vs air");
+    let _ = writeln!(
+        o,
+        "{:<20} {:>8} {:>12} {:>16} {:>14}",
+        "material", "n", "eta (air/n)", "critical angle", "R0 vs air"
+    );
     for m in MATERIALS {
         let critical = match critical_angle(m.index, AIR.index) {
             Some(a) => format!("{:.2}°", a.to_degrees()),
             None => "none".to_string(),
         };
         let r0 = normal_incidence_reflectance(AIR.index, m.index);
-        let _ = writeln!(o, "{:<20} {:>8.4} {:>12.4} {:>16} {:>13.4}%", m.name, m.index, AIR.index / m.index, critical, r0 * 100.0);
+        let _ = writeln!(
+            o,
+            "{:<20} {:>8.4} {:>12.4} {:>16} {:>13.4}%",
+            m.name,
+            m.index,
+            AIR.index / m.index,
+            critical,
+            r0 * 100.0
+        );
     }
-    let _ = writeln!(o, "\ncritical angle: light inside the material meeting air beyond it is totally reflected;");
-    let _ = writeln!(o, "\"none\" where the material is not denser than air. R0 = ((n_air - n)/(n_air + n))².");
+    let _ = writeln!(
+        o,
+        "\ncritical angle: light inside the material meeting air beyond it is totally reflected;"
+    );
+    let _ = writeln!(
+        o,
+        "\"none\" where the material is not denser than air. R0 = ((n_air - n)/(n_air + n))²."
+    );
     o
 }

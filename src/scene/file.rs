@@ -134,12 +134,31 @@ pub struct ObjectFile {
 #[derive(Debug, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum MeshFile {
-    Obj { path: PathBuf },
-    UvSphere { radius: Option<f32>, stacks: Option<u32>, slices: Option<u32> },
-    Icosphere { radius: Option<f32>, level: Option<u32> },
-    Torus { major: Option<f32>, minor: Option<f32>, rings: Option<u32>, sides: Option<u32> },
-    Cube { half_size: Option<f32> },
-    Plane { half_size: Option<f32>, divisions: Option<u32> },
+    Obj {
+        path: PathBuf,
+    },
+    UvSphere {
+        radius: Option<f32>,
+        stacks: Option<u32>,
+        slices: Option<u32>,
+    },
+    Icosphere {
+        radius: Option<f32>,
+        level: Option<u32>,
+    },
+    Torus {
+        major: Option<f32>,
+        minor: Option<f32>,
+        rings: Option<u32>,
+        sides: Option<u32>,
+    },
+    Cube {
+        half_size: Option<f32>,
+    },
+    Plane {
+        half_size: Option<f32>,
+        divisions: Option<u32>,
+    },
 }
 
 #[derive(Debug, Default, Deserialize)]

@@ -113,7 +113,14 @@ pub struct Camera {
 
 impl Default for Camera {
     fn default() -> Self {
-        Camera { eye: Vec3::new(0.0, 0.0, 4.0), target: Vec3::ZERO, up: Vec3::Y, fovy: 45.0, near: 0.1, far: 100.0 }
+        Camera {
+            eye: Vec3::new(0.0, 0.0, 4.0),
+            target: Vec3::ZERO,
+            up: Vec3::Y,
+            fovy: 45.0,
+            near: 0.1,
+            far: 100.0,
+        }
     }
 }
 
@@ -131,12 +138,17 @@ impl Camera {
     /// This camera turned by `angle` radians about the `up` axis through the target.
     pub fn orbited(&self, angle: f32) -> Camera {
         let axis = self.up.normalize_or(Vec3::Y);
-        Camera { eye: self.target + Quat::from_axis_angle(axis, angle) * (self.eye - self.target), ..*self }
+        Camera {
+            eye: self.target + Quat::from_axis_angle(axis, angle) * (self.eye - self.target),
+            ..*self
+        }
     }
 
     /// Checks the values `lookAt` and `perspective` need.
     pub fn check(&self) -> Result<(), String> {
-        let finite = [self.eye, self.target, self.up].iter().all(|v| v.is_finite());
+        let finite = [self.eye, self.target, self.up]
+            .iter()
+            .all(|v| v.is_finite());
         if !finite {
             return Err("eye, target and up must be finite".into());
         }
@@ -147,13 +159,19 @@ impl Camera {
             return Err(format!("up {} is parallel to the view direction", self.up));
         }
         if !(self.fovy > 0.0 && self.fovy < 180.0) {
-            return Err(format!("fovy {} must be between 0 and 180 degrees", self.fovy));
+            return Err(format!(
+                "fovy {} must be between 0 and 180 degrees",
+                self.fovy
+            ));
         }
         if !(self.near > 0.0 && self.near.is_finite()) {
             return Err(format!("near {} must be a positive distance", self.near));
         }
         if !(self.far > self.near && self.far.is_finite()) {
-            return Err(format!("far {} must be beyond near {}", self.far, self.near));
+            return Err(format!(
+                "far {} must be beyond near {}",
+                self.far, self.near
+            ));
         }
         Ok(())
     }
@@ -447,15 +465,32 @@ struct Ctx<'a> {
 impl Ctx<'_> {
     fn origin(&self, span: std::ops::Range<usize>) -> Origin {
         let (line, column) = line_column(self.text, span.start);
-        Origin { file: self.file.to_string(), line, column }
+        Origin {
+            file: self.file.to_string(),
+            line,
+            column,
+        }
     }
 
-    fn err<T>(&self, span: std::ops::Range<usize>, key: impl Into<String>, message: impl Into<String>) -> Result<T, SceneError> {
-        Err(SceneError { origin: self.origin(span), key: Some(key.into()), message: message.into() })
+    fn err<T>(
+        &self,
+        span: std::ops::Range<usize>,
+        key: impl Into<String>,
+        message: impl Into<String>,
+    ) -> Result<T, SceneError> {
+        Err(SceneError {
+            origin: self.origin(span),
+            key: Some(key.into()),
+            message: message.into(),
+        })
     }
 
     fn path(&self, p: &Path) -> PathBuf {
-        if p.is_absolute() { p.to_path_buf() } else { self.base.join(p) }
+        if p.is_absolute() {
+            p.to_path_buf()
+        } else {
+            self.base.join(p)
+        }
     }
 }
 
@@ -463,7 +498,15 @@ impl Scene {
     /// Reads and checks a scene file; relative paths in it are relative to its folder.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError { origin: Origin { file: file.clone(), line: 0, column: 0 }, key: None, message: format!("cannot read: {e}") })?;
+        let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+            origin: Origin {
+                file: file.clone(),
+                line: 0,
+                column: 0,
+            },
+            key: None,
+            message: format!("cannot read: {e}"),
+        })?;
         let base = path.parent().unwrap_or(Path::new("."));
         Scene::from_toml(&text, &file, base)
     }
@@ -471,14 +514,23 @@ impl Scene {
     /// The built-in default scene ([`DEFAULT_SCENE`]); its relative paths, if any, would be
     /// relative to the current folder, and it uses none.
     pub fn builtin() -> Scene {
-        Scene::from_toml(DEFAULT_SCENE, DEFAULT_SCENE_NAME, Path::new(".")).expect("the built-in scene is valid")
+        Scene::from_toml(DEFAULT_SCENE, DEFAULT_SCENE_NAME, Path::new("."))
+            .expect("the built-in scene is valid")
     }
 
     /// Parses and checks scene text; `file` names it in errors, `base` resolves relative paths.
     pub fn from_toml(text: &str, file: &str, base: &Path) -> Result<Scene, SceneError> {
         let raw: SceneFile = toml::from_str(text).map_err(|e| {
             let (line, column) = e.span().map_or((0, 0), |s| line_column(text, s.start));
-            SceneError { origin: Origin { file: file.to_string(), line, column }, key: None, message: e.message().trim().replace('\n', " ") }
+            SceneError {
+                origin: Origin {
+                    file: file.to_string(),
+                    line,
+                    column,
+                },
+                key: None,
+                message: e.message().trim().replace('\n', " "),
+            }
         })?;
         let ctx = Ctx { text, file, base };
         convert(&ctx, raw)
@@ -494,7 +546,9 @@ impl Scene {
 pub fn check_size(width: u32, height: u32) -> Result<(), String> {
     let max = crate::framebuffer::MAX_SIDE;
     if width == 0 || height == 0 || width > max || height > max {
-        return Err(format!("size {width}x{height} is not allowed: each side must be 1 to {max} pixels"));
+        return Err(format!(
+            "size {width}x{height} is not allowed: each side must be 1 to {max} pixels"
+        ));
     }
     Ok(())
 }
@@ -505,7 +559,9 @@ pub fn parse_cull(s: &str) -> Result<CullMode, String> {
         "back" => Ok(CullMode::Back),
         "front" => Ok(CullMode::Front),
         "none" => Ok(CullMode::None),
-        _ => Err(format!("unknown cull mode {s:?} (known: back, front, none)")),
+        _ => Err(format!(
+            "unknown cull mode {s:?} (known: back, front, none)"
+        )),
     }
 }
 
@@ -518,10 +574,17 @@ pub fn parse_fill_rule(s: &str) -> Result<FillRule, String> {
     }
 }
 
-fn spanned_parse<T>(ctx: &Ctx, v: &Option<Spanned<String>>, key: &str, parse: impl Fn(&str) -> Result<T, String>) -> Result<Option<T>, SceneError> {
+fn spanned_parse<T>(
+    ctx: &Ctx,
+    v: &Option<Spanned<String>>,
+    key: &str,
+    parse: impl Fn(&str) -> Result<T, String>,
+) -> Result<Option<T>, SceneError> {
     match v {
         None => Ok(None),
-        Some(s) => parse(s.get_ref()).map(Some).or_else(|m| ctx.err(s.span(), key, m)),
+        Some(s) => parse(s.get_ref())
+            .map(Some)
+            .or_else(|m| ctx.err(s.span(), key, m)),
     }
 }
 
@@ -546,18 +609,32 @@ fn convert(ctx: &Ctx, raw: SceneFile) -> Result<Scene, SceneError> {
         far: c.far.as_ref().map_or(d.far, |v| *v.get_ref()),
     };
     if let Err(m) = camera.check() {
-        let span = [&c.fovy, &c.near, &c.far].into_iter().flatten().next().map_or(0..0, |s| s.span());
+        let span = [&c.fovy, &c.near, &c.far]
+            .into_iter()
+            .flatten()
+            .next()
+            .map_or(0..0, |s| s.span());
         return ctx.err(span, "camera", m);
     }
 
     let e = &raw.environment;
     let environment = match (&e.dir, &e.faces) {
-        (Some(_), Some(f)) => return ctx.err(f.span(), "environment", "give either `dir` or `faces`, not both"),
+        (Some(_), Some(f)) => {
+            return ctx.err(
+                f.span(),
+                "environment",
+                "give either `dir` or `faces`, not both",
+            );
+        }
         (Some(dir), None) => EnvironmentSource::Dir(ctx.path(dir.get_ref())),
         (None, Some(faces)) => {
             let list = faces.get_ref();
             if list.len() != 6 {
-                return ctx.err(faces.span(), "environment.faces", format!("needs 6 files (+X -X +Y -Y +Z -Z), found {}", list.len()));
+                return ctx.err(
+                    faces.span(),
+                    "environment.faces",
+                    format!("needs 6 files (+X -X +Y -Y +Z -Z), found {}", list.len()),
+                );
             }
             EnvironmentSource::Faces(Box::new(std::array::from_fn(|i| ctx.path(&list[i]))))
         }
@@ -567,7 +644,11 @@ fn convert(ctx: &Ctx, raw: SceneFile) -> Result<Scene, SceneError> {
                 Some(s) => {
                     let (lo, hi) = crate::texture::environment::SIZE_RANGE;
                     if !(lo..=hi).contains(s.get_ref()) {
-                        return ctx.err(s.span(), "environment.size", format!("{} is outside {lo}..={hi}", s.get_ref()));
+                        return ctx.err(
+                            s.span(),
+                            "environment.size",
+                            format!("{} is outside {lo}..={hi}", s.get_ref()),
+                        );
                     }
                     *s.get_ref()
                 }
@@ -576,7 +657,13 @@ fn convert(ctx: &Ctx, raw: SceneFile) -> Result<Scene, SceneError> {
         }
     };
 
-    let background = Background { clear: raw.background.clear.map_or(Vec4::new(0.0, 0.0, 0.0, 1.0), Vec4::from), sky: raw.background.sky.unwrap_or(false) };
+    let background = Background {
+        clear: raw
+            .background
+            .clear
+            .map_or(Vec4::new(0.0, 0.0, 0.0, 1.0), Vec4::from),
+        sky: raw.background.sky.unwrap_or(false),
+    };
 
     let p = &raw.pipeline;
     let mut settings = Settings::default();
@@ -597,7 +684,9 @@ fn convert(ctx: &Ctx, raw: SceneFile) -> Result<Scene, SceneError> {
         "auto" | "alpha" => Ok(BlendMode::Auto),
         "none" => Ok(BlendMode::None),
         "additive" => Ok(BlendMode::Additive),
-        _ => Err(format!("unknown blend mode {s:?} (known: auto, alpha, additive, none)")),
+        _ => Err(format!(
+            "unknown blend mode {s:?} (known: auto, alpha, additive, none)"
+        )),
     })? {
         settings.blend = b;
     }
@@ -605,14 +694,36 @@ fn convert(ctx: &Ctx, raw: SceneFile) -> Result<Scene, SceneError> {
     settings.depth_test = p.depth_test.unwrap_or(settings.depth_test);
     settings.threads = p.threads.filter(|&t| t > 0);
 
-    let lights = raw.lights.iter().enumerate().map(|(i, l)| convert_light(ctx, i, l)).collect::<Result<Vec<_>, _>>()?;
-    let objects = raw.objects.into_iter().enumerate().map(|(i, o)| convert_object(ctx, i, o)).collect::<Result<Vec<_>, _>>()?;
+    let lights = raw
+        .lights
+        .iter()
+        .enumerate()
+        .map(|(i, l)| convert_light(ctx, i, l))
+        .collect::<Result<Vec<_>, _>>()?;
+    let objects = raw
+        .objects
+        .into_iter()
+        .enumerate()
+        .map(|(i, o)| convert_object(ctx, i, o))
+        .collect::<Result<Vec<_>, _>>()?;
     if objects.is_empty() {
-        return Err(SceneError { origin: Origin { file: ctx.file.to_string(), line: 0, column: 0 }, key: Some("objects".into()), message: "the scene has no objects ([[objects]])".into() });
+        return Err(SceneError {
+            origin: Origin {
+                file: ctx.file.to_string(),
+                line: 0,
+                column: 0,
+            },
+            key: Some("objects".into()),
+            message: "the scene has no objects ([[objects]])".into(),
+        });
     }
 
     Ok(Scene {
-        name: raw.name.unwrap_or_else(|| Path::new(ctx.file).file_stem().map_or("scene".into(), |s| s.to_string_lossy().into_owned())),
+        name: raw.name.unwrap_or_else(|| {
+            Path::new(ctx.file)
+                .file_stem()
+                .map_or("scene".into(), |s| s.to_string_lossy().into_owned())
+        }),
         description: raw.description.unwrap_or_default(),
         file: ctx.file.to_string(),
         width,
@@ -633,26 +744,56 @@ fn convert_light(ctx: &Ctx, i: usize, l: &file::LightFile) -> Result<LightSpec, 
     let need = |v: Option<[f32; 3]>, what: &str| -> Result<Vec3, SceneError> {
         match v {
             Some(v) => Ok(Vec3::from(v)),
-            None => ctx.err(l.kind.span(), key.clone(), format!("a {} light needs `{what}`", l.kind.get_ref())),
+            None => ctx.err(
+                l.kind.span(),
+                key.clone(),
+                format!("a {} light needs `{what}`", l.kind.get_ref()),
+            ),
         }
     };
     let kind = match l.kind.get_ref().as_str() {
-        "point" => LightKind::Point { position: need(l.position, "position")? },
-        "directional" => LightKind::Directional { direction: need(l.direction, "direction")? },
+        "point" => LightKind::Point {
+            position: need(l.position, "position")?,
+        },
+        "directional" => LightKind::Directional {
+            direction: need(l.direction, "direction")?,
+        },
         "spot" => {
             let cutoff = l.cutoff.as_ref().map_or(30.0, |c| *c.get_ref());
             if !(0.0..=90.0).contains(&cutoff) {
-                return ctx.err(l.cutoff.as_ref().unwrap().span(), format!("{key}.cutoff"), format!("{cutoff} must be 0 to 90 degrees"));
+                return ctx.err(
+                    l.cutoff.as_ref().unwrap().span(),
+                    format!("{key}.cutoff"),
+                    format!("{cutoff} must be 0 to 90 degrees"),
+                );
             }
-            LightKind::Spot { position: need(l.position, "position")?, direction: need(l.direction, "direction")?, cutoff, exponent: l.exponent.unwrap_or(0.0) }
+            LightKind::Spot {
+                position: need(l.position, "position")?,
+                direction: need(l.direction, "direction")?,
+                cutoff,
+                exponent: l.exponent.unwrap_or(0.0),
+            }
         }
-        other => return ctx.err(l.kind.span(), format!("{key}.kind"), format!("unknown light kind {other:?} (known: point, directional, spot)")),
+        other => {
+            return ctx.err(
+                l.kind.span(),
+                format!("{key}.kind"),
+                format!("unknown light kind {other:?} (known: point, directional, spot)"),
+            );
+        }
     };
-    Ok(LightSpec { kind, color: l.color.map_or(Vec3::ONE, Vec3::from), ambient: l.ambient.map_or(Vec3::ZERO, Vec3::from), attenuation: l.attenuation.unwrap_or([1.0, 0.0, 0.0]) })
+    Ok(LightSpec {
+        kind,
+        color: l.color.map_or(Vec3::ONE, Vec3::from),
+        ambient: l.ambient.map_or(Vec3::ZERO, Vec3::from),
+        attenuation: l.attenuation.unwrap_or([1.0, 0.0, 0.0]),
+    })
 }
 
 fn material_index(ctx: &Ctx, s: &Spanned<String>, key: String) -> Result<f32, SceneError> {
-    Material::by_name(s.get_ref()).map(|m| m.index).or_else(|e| ctx.err(s.span(), key, e.to_string()))
+    Material::by_name(s.get_ref())
+        .map(|m| m.index)
+        .or_else(|e| ctx.err(s.span(), key, e.to_string()))
 }
 
 fn convert_object(ctx: &Ctx, i: usize, o: ObjectFile) -> Result<Object, SceneError> {
@@ -660,17 +801,50 @@ fn convert_object(ctx: &Ctx, i: usize, o: ObjectFile) -> Result<Object, SceneErr
     let mesh_span = o.mesh.span();
     let mesh = match o.mesh.into_inner() {
         MeshFile::Obj { path } => MeshSource::Obj(ctx.path(&path)),
-        MeshFile::UvSphere { radius, stacks, slices } => MeshSource::UvSphere { radius: radius.unwrap_or(1.0), stacks: stacks.unwrap_or(32), slices: slices.unwrap_or(64) },
+        MeshFile::UvSphere {
+            radius,
+            stacks,
+            slices,
+        } => MeshSource::UvSphere {
+            radius: radius.unwrap_or(1.0),
+            stacks: stacks.unwrap_or(32),
+            slices: slices.unwrap_or(64),
+        },
         MeshFile::Icosphere { radius, level } => {
             let l = level.unwrap_or(4);
             if l > 7 {
-                return ctx.err(mesh_span, key("mesh.level"), format!("{l} is above the largest subdivision level, 7"));
+                return ctx.err(
+                    mesh_span,
+                    key("mesh.level"),
+                    format!("{l} is above the largest subdivision level, 7"),
+                );
             }
-            MeshSource::Icosphere { radius: radius.unwrap_or(1.0), level: l }
+            MeshSource::Icosphere {
+                radius: radius.unwrap_or(1.0),
+                level: l,
+            }
         }
-        MeshFile::Torus { major, minor, rings, sides } => MeshSource::Torus { major: major.unwrap_or(1.0), minor: minor.unwrap_or(0.35), rings: rings.unwrap_or(64), sides: sides.unwrap_or(32) },
-        MeshFile::Cube { half_size } => MeshSource::Cube { half_size: half_size.unwrap_or(1.0) },
-        MeshFile::Plane { half_size, divisions } => MeshSource::Plane { half_size: half_size.unwrap_or(1.0), divisions: divisions.unwrap_or(1) },
+        MeshFile::Torus {
+            major,
+            minor,
+            rings,
+            sides,
+        } => MeshSource::Torus {
+            major: major.unwrap_or(1.0),
+            minor: minor.unwrap_or(0.35),
+            rings: rings.unwrap_or(64),
+            sides: sides.unwrap_or(32),
+        },
+        MeshFile::Cube { half_size } => MeshSource::Cube {
+            half_size: half_size.unwrap_or(1.0),
+        },
+        MeshFile::Plane {
+            half_size,
+            divisions,
+        } => MeshSource::Plane {
+            half_size: half_size.unwrap_or(1.0),
+            divisions: divisions.unwrap_or(1),
+        },
     };
     let t = &o.transform;
     let scale = match t.scale {
@@ -678,19 +852,36 @@ fn convert_object(ctx: &Ctx, i: usize, o: ObjectFile) -> Result<Object, SceneErr
         Some(file::Scale::Uniform(s)) => Vec3::splat(s),
         Some(file::Scale::Axes(a)) => Vec3::from(a),
     };
-    let r = t.rotate.map_or(Vec3::ZERO, |r| Vec3::from(r) * (std::f32::consts::PI / 180.0));
+    let r = t.rotate.map_or(Vec3::ZERO, |r| {
+        Vec3::from(r) * (std::f32::consts::PI / 180.0)
+    });
     // Rotate about x, then y, then z: R = Rz·Ry·Rx.
     let rotation = Quat::from_euler(EulerRot::ZYX, r.z, r.y, r.x);
-    let model = Mat4::from_scale_rotation_translation(scale, rotation, t.translate.map_or(Vec3::ZERO, Vec3::from));
+    let model = Mat4::from_scale_rotation_translation(
+        scale,
+        rotation,
+        t.translate.map_or(Vec3::ZERO, Vec3::from),
+    );
 
-    let shader = spanned_parse(ctx, &o.shader, &key("shader"), ShaderName::parse)?.unwrap_or(ShaderName::Fresnel);
+    let shader = spanned_parse(ctx, &o.shader, &key("shader"), ShaderName::parse)?
+        .unwrap_or(ShaderName::Fresnel);
     let index = match (&o.material, &o.index) {
-        (Some(_), Some(n)) => return ctx.err(n.span(), key("index"), "give either `material` or `index`, not both"),
+        (Some(_), Some(n)) => {
+            return ctx.err(
+                n.span(),
+                key("index"),
+                "give either `material` or `index`, not both",
+            );
+        }
         (Some(m), None) => Some(material_index(ctx, m, key("material"))?),
         (None, Some(n)) => {
             let v = *n.get_ref();
             if !(v.is_finite() && v > 0.0) {
-                return ctx.err(n.span(), key("index"), format!("{v} is not a positive index of refraction"));
+                return ctx.err(
+                    n.span(),
+                    key("index"),
+                    format!("{v} is not a positive index of refraction"),
+                );
             }
             Some(v)
         }
@@ -703,7 +894,13 @@ fn convert_object(ctx: &Ctx, i: usize, o: ObjectFile) -> Result<Object, SceneErr
     let opacity = match &o.opacity {
         None => 1.0,
         Some(a) if (0.0..=1.0).contains(a.get_ref()) => *a.get_ref(),
-        Some(a) => return ctx.err(a.span(), key("opacity"), format!("{} must be 0 to 1", a.get_ref())),
+        Some(a) => {
+            return ctx.err(
+                a.span(),
+                key("opacity"),
+                format!("{} must be 0 to 1", a.get_ref()),
+            );
+        }
     };
     let cull = spanned_parse(ctx, &o.cull, &key("cull"), parse_cull)?;
     let pf = o.phong.unwrap_or_default();
@@ -725,7 +922,15 @@ fn convert_object(ctx: &Ctx, i: usize, o: ObjectFile) -> Result<Object, SceneErr
         model,
         shader,
         per_fragment: o.per_fragment.unwrap_or(false),
-        optics: Optics { index, outside, eta: o.eta, eta_rgb: o.eta_rgb, fresnel_power: o.fresnel_power, color: o.color.map_or(Vec4::new(0.8, 0.8, 0.8, 1.0), Vec4::from), phong },
+        optics: Optics {
+            index,
+            outside,
+            eta: o.eta,
+            eta_rgb: o.eta_rgb,
+            fresnel_power: o.fresnel_power,
+            color: o.color.map_or(Vec4::new(0.8, 0.8, 0.8, 1.0), Vec4::from),
+            phong,
+        },
         opacity,
         cull,
     })
@@ -745,7 +950,10 @@ mod tests {
     fn builtin_scene_parses() {
         let s = Scene::builtin();
         assert_eq!(s.objects[0].shader, ShaderName::Chromatic);
-        assert!(matches!(s.environment, EnvironmentSource::Procedural { .. }));
+        assert!(matches!(
+            s.environment,
+            EnvironmentSource::Procedural { .. }
+        ));
     }
 
     #[test]
@@ -759,7 +967,8 @@ mod tests {
 
     #[test]
     fn unknown_key_names_line_and_key() {
-        let e = parse("[camera]\nfovyy = 3\n[[objects]]\nmesh = { kind = \"cube\" }\n").unwrap_err();
+        let e =
+            parse("[camera]\nfovyy = 3\n[[objects]]\nmesh = { kind = \"cube\" }\n").unwrap_err();
         let text = e.to_string();
         assert!(text.starts_with("t.toml:2:1: "), "{text}");
         assert!(text.contains("fovyy"), "{text}");
@@ -767,7 +976,8 @@ mod tests {
 
     #[test]
     fn bad_material_names_key() {
-        let e = parse("[[objects]]\nmesh = { kind = \"cube\" }\nmaterial = \"diamond\"\n").unwrap_err();
+        let e =
+            parse("[[objects]]\nmesh = { kind = \"cube\" }\nmaterial = \"diamond\"\n").unwrap_err();
         assert_eq!(e.origin.line, 3);
         assert_eq!(e.key.as_deref(), Some("objects[0].material"));
         assert!(e.message.contains("diamond"));
@@ -782,7 +992,10 @@ mod tests {
 
     #[test]
     fn tolerance_table_is_read() {
-        let s = parse(&format!("{MINIMAL}[[tolerance]]\nkind = \"max-diff\"\nvalue = 2\n")).unwrap();
+        let s = parse(&format!(
+            "{MINIMAL}[[tolerance]]\nkind = \"max-diff\"\nvalue = 2\n"
+        ))
+        .unwrap();
         assert_eq!(s.tolerance, Tolerance::new(vec![Check::MaxDiff(2)]));
     }
 
