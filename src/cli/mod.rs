@@ -332,7 +332,7 @@ pub fn describe(p: &PreparedScene) -> String {
         .tolerance
         .checks
         .iter()
-        .map(|c| format!("{c} <= {}", c.allowed()))
+        .map(|c| format!("{c} <= {}", c.allowed() as f32))
         .collect();
     let _ = writeln!(
         o,
