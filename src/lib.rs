@@ -35,6 +35,7 @@
 pub mod assembly;
 pub mod blend;
 pub mod clip;
+pub mod compare;
 pub mod depth;
 pub mod fragment;
 pub mod framebuffer;

@@ -36,6 +36,8 @@ use prism_shaders::{
 
 use crate::framebuffer::{BadSize, ColorFormat, Framebuffer};
 use crate::mesh::{Mesh, MeshError, Vertex};
+use crate::fragment::{FragmentIn, FragmentOutput};
+use crate::interpolate::Varyings;
 use crate::pipeline::{DrawError, DrawReport, Pipeline};
 use crate::scene::{
     BlendMode, Camera, EnvironmentSource, LightKind, MeshSource, Object, Scene, ShaderName,
@@ -638,14 +640,82 @@ pub fn render_with(
     options: &RenderOptions,
 ) -> Result<Rendered, RenderError> {
     let start = Instant::now();
+    let env = CubeSampler::new(&p.environment, p.filter, p.seamless);
+    let (framebuffer, results) = render_frame(pipeline, p, options, &env)?;
+    let draws: Vec<DrawRecord> = results.into_iter().map(|(name, report)| DrawRecord { name, report }).collect();
+    let mut total = DrawReport::default();
+    for d in &draws {
+        total.stats += d.report.stats;
+        total.times += d.report.times;
+    }
+    Ok(Rendered {
+        framebuffer,
+        draws,
+        total,
+        elapsed: start.elapsed(),
+    })
+}
+
+/// How a frame's draws are issued: plainly ([`Pipeline`]), or tracing a pixel as they go (the
+/// oracle's explanations). The scene code is written once, against this.
+pub trait DrawCall {
+    /// What one draw returns.
+    type Out;
+    /// Issues one draw with the given shader stages.
+    fn issue<A, V, O, VS, FS>(
+        &self,
+        fb: &mut Framebuffer,
+        state: &State,
+        vertices: &[A],
+        indices: &[u32],
+        vertex: VS,
+        fragment: FS,
+    ) -> Result<Self::Out, DrawError>
+    where
+        A: Sync,
+        V: Varyings + fmt::Debug,
+        O: FragmentOutput,
+        VS: Fn(&A) -> (Vec4, V) + Sync,
+        FS: Fn(&FragmentIn, &V) -> O + Sync;
+}
+
+impl DrawCall for Pipeline {
+    type Out = DrawReport;
+    fn issue<A, V, O, VS, FS>(
+        &self,
+        fb: &mut Framebuffer,
+        state: &State,
+        vertices: &[A],
+        indices: &[u32],
+        vertex: VS,
+        fragment: FS,
+    ) -> Result<DrawReport, DrawError>
+    where
+        A: Sync,
+        V: Varyings + fmt::Debug,
+        O: FragmentOutput,
+        VS: Fn(&A) -> (Vec4, V) + Sync,
+        FS: Fn(&FragmentIn, &V) -> O + Sync,
+    {
+        self.draw(fb, state, vertices, indices, vertex, fragment)
+    }
+}
+
+/// Draws a frame: clear, the sky box, the objects in order, each through `calls`, sampling the
+/// environment through `env`. Returns the framebuffer and each draw's name and result.
+pub fn render_frame<D: DrawCall, S: SamplerCube + Sync>(
+    calls: &D,
+    p: &PreparedScene,
+    options: &RenderOptions,
+    env: &S,
+) -> Result<(Framebuffer, Vec<(String, D::Out)>), RenderError> {
     let mut fb = Framebuffer::new(p.width, p.height, options.format).map_err(RenderError::Size)?;
     fb.clear_color(p.clear);
     fb.clear_depth(1.0);
-    let env = CubeSampler::new(&p.environment, p.filter, p.seamless);
     let mut draws = Vec::new();
     if let Some(sky) = &p.sky {
-        let report = pipeline
-            .draw(
+        let out = calls
+            .issue(
                 &mut fb,
                 &sky.state,
                 &PreparedSky::TRIANGLE,
@@ -657,36 +727,19 @@ pub fn render_with(
                 object: "sky".into(),
                 error,
             })?;
-        draws.push(DrawRecord {
-            name: "sky".into(),
-            report,
-        });
+        draws.push(("sky".to_string(), out));
     }
     if options.coverage {
         fb = fb.with_coverage();
     }
     for o in &p.objects {
-        let report =
-            draw_object(pipeline, &mut fb, o, &env).map_err(|error| RenderError::Draw {
-                object: o.name.clone(),
-                error,
-            })?;
-        draws.push(DrawRecord {
-            name: o.name.clone(),
-            report,
-        });
+        let out = draw_object(calls, &mut fb, o, env).map_err(|error| RenderError::Draw {
+            object: o.name.clone(),
+            error,
+        })?;
+        draws.push((o.name.clone(), out));
     }
-    let mut total = DrawReport::default();
-    for d in &draws {
-        total.stats += d.report.stats;
-        total.times += d.report.times;
-    }
-    Ok(Rendered {
-        framebuffer: fb,
-        draws,
-        total,
-        elapsed: start.elapsed(),
-    })
+    Ok((fb, draws))
 }
 
 /// The vertex attributes as the shaders name them.
@@ -699,19 +752,19 @@ fn attributes(v: &Vertex) -> VertexIn {
 }
 
 /// One object's draw: the shader's vertex and fragment stages as the pipeline's closures.
-fn draw_object(
-    pipeline: &Pipeline,
+fn draw_object<D: DrawCall, S: SamplerCube + Sync>(
+    calls: &D,
     fb: &mut Framebuffer,
     o: &PreparedObject,
-    env: &CubeSampler,
-) -> Result<DrawReport, DrawError> {
+    env: &S,
+) -> Result<D::Out, DrawError> {
     let t = &o.transforms;
     let (vertices, indices, state) = (&o.mesh.vertices[..], &o.mesh.indices[..], &o.state);
     let alpha = o.opacity;
     let out = move |c: Vec4| c.truncate().extend(c.w * alpha);
     macro_rules! draw {
         ($vs:expr, $fs:expr) => {
-            pipeline.draw(
+            calls.issue(
                 fb,
                 state,
                 vertices,

@@ -227,14 +227,31 @@ fn edges_and_corners_exactly() {
     }
 }
 
-/// Zero, NaN and infinite directions give `Vec4::ZERO` (and channel 0), never NaN or a panic.
+/// The zero direction samples the centre of +Z (−Z for z = −0.0) by default, as Mesa does, or
+/// zero when asked; never NaN or a panic.
+#[test]
+fn zero_direction_samples_the_z_face_centre_or_zero() {
+    use prism::texture::ZeroDirection;
+    let map = random_map(4);
+    for sampler in samplers(&map) {
+        for (d, axis) in [(Vec3::ZERO, Vec3::Z), (Vec3::new(0.0, 0.0, -0.0), Vec3::NEG_Z), (Vec3::new(-0.0, -0.0, 0.0), Vec3::Z)] {
+            assert_eq!(sampler.texture(d), sampler.texture(axis), "{d} {sampler:?}");
+            for c in 0..4 {
+                assert_eq!(sampler.texture_channel(d, c), sampler.texture_channel(axis, c));
+            }
+            let zero = sampler.with_zero_direction(ZeroDirection::Zero);
+            assert_eq!(zero.texture(d), Vec4::ZERO);
+            assert_eq!(zero.texture_channel(d, 1), 0.0);
+        }
+    }
+}
+
+/// NaN and infinite directions give `Vec4::ZERO` (and channel 0), never NaN or a panic.
 #[test]
 fn degenerate_directions_give_zero() {
     let map = random_map(4);
     let inf = f32::INFINITY;
     let dirs = [
-        Vec3::ZERO,
-        -Vec3::ZERO,
         Vec3::NAN,
         Vec3::new(f32::NAN, 1.0, 0.0),
         Vec3::new(inf, 0.0, 0.0),

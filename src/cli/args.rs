@@ -27,6 +27,41 @@ pub enum Command {
     Info(InfoArgs),
     /// Print the index table: indices, critical angles and normal-incidence reflectance.
     Materials,
+    /// Render a scene on the CPU and on wgpu, report how far apart they are, and explain the worst pixels.
+    Compare(CompareArgs),
+}
+
+/// `prism compare`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// The scene file (TOML); the built-in chromatic scene when left out.
+    pub scene: Option<PathBuf>,
+    /// The wgpu backend: vulkan (lavapipe without a GPU) or gl (llvmpipe through EGL).
+    #[arg(long, value_name = "vulkan|gl", default_value = "vulkan", value_parser = parse_backend)]
+    pub backend: prism::gpu::Backend,
+    /// Write the report as JSON (format in the README).
+    #[arg(long, value_name = "REPORT.json")]
+    pub json: Option<PathBuf>,
+    /// Write cpu.png, gpu.png, diff-difference.png, diff-flip.png and diff-coverage.png into DIR (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// How many of the worst pixels to explain stage by stage.
+    #[arg(long, value_name = "N", default_value_t = 3)]
+    pub explain: usize,
+    /// The CPU's fill rule (default: the rule measured for the backend).
+    #[arg(long = "cpu-fill-rule", value_name = "gl|vulkan", value_parser = parse_fill_rule)]
+    pub cpu_fill_rule: Option<FillRule>,
+    #[command(flatten)]
+    pub overrides: Overrides,
+}
+
+/// `vulkan` or `gl`.
+fn parse_backend(s: &str) -> Result<prism::gpu::Backend, String> {
+    match s.to_ascii_lowercase().as_str() {
+        "vulkan" | "vk" => Ok(prism::gpu::Backend::Vulkan),
+        "gl" | "gles" | "opengl" => Ok(prism::gpu::Backend::Gl),
+        _ => Err(format!("unknown backend {s:?} (expected vulkan or gl)")),
+    }
 }
 
 /// `prism render`.

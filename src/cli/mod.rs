@@ -1,4 +1,4 @@
-//! The `prism` command line: `render`, `info`, `materials`.
+//! The `prism` command line: `render`, `info`, `materials`, `compare`.
 //!
 //! Every failure is one line on stderr (`prism: error: FILE:LINE:COL: KEY: fault`) and exit
 //! status 1; clap's own usage errors exit with status 2. Nothing panics on bad input.
@@ -31,6 +31,34 @@ pub fn run(cli: args::Cli) -> CliResult<()> {
             print!("{}", materials_table());
             Ok(())
         }
+        Command::Compare(a) => compare_command(a),
+    }
+}
+
+/// `prism compare`: exit status 1 when a tolerance of the scene is exceeded.
+fn compare_command(a: args::CompareArgs) -> CliResult<()> {
+    let mut scene = load_scene(a.scene.as_deref())?;
+    apply_overrides(&mut scene, &a.overrides)?;
+    let prepared = render::prepare(&scene)?;
+    warn(&prepared);
+    let gpu = prism::gpu::GpuRenderer::new(a.backend)?;
+    let options = prism::compare::CompareOptions { fill_rule: a.cpu_fill_rule, explain: a.explain, threads: a.overrides.threads.map(|t| t as usize) };
+    let c = prism::compare::compare_scene(&prepared, &gpu, &scene.tolerance, &options)?;
+    print!("{c}");
+    if let Some(dir) = &a.out {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        for path in c.write_images(dir)? {
+            println!("wrote {}", path.display());
+        }
+    }
+    if let Some(path) = &a.json {
+        write_atomically(path, |tmp| std::fs::write(tmp, c.to_json())).map_err(|e: std::io::Error| format!("{}: {e}", path.display()))?;
+        println!("wrote {}", path.display());
+    }
+    if c.report.passed() {
+        Ok(())
+    } else {
+        Err(format!("{}: the CPU and GPU images differ beyond the scene's tolerance", c.scene).into())
     }
 }
 

@@ -13,6 +13,7 @@ pub struct GpuRenderer {
     pub(super) device: wgpu::Device,
     pub(super) queue: wgpu::Queue,
     pub(super) adapter_info: String,
+    pub(super) backend: Backend,
     pub(super) max_texture_size: u32,
     /// Group 0: uniforms, cube map, sampler (the shader contract).
     pub(super) scene_layout: wgpu::BindGroupLayout,
@@ -167,6 +168,7 @@ impl GpuRenderer {
 
         Ok(GpuRenderer {
             adapter_info: describe(&info),
+            backend,
             max_texture_size: limits.max_texture_dimension_2d,
             device,
             queue,
@@ -185,6 +187,11 @@ impl GpuRenderer {
     /// The adapter in words: name, driver, driver version, backend, device type.
     pub fn adapter_info(&self) -> String {
         self.adapter_info.clone()
+    }
+
+    /// The backend this renderer runs on.
+    pub fn backend(&self) -> Backend {
+        self.backend
     }
 }
 

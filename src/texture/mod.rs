@@ -23,7 +23,7 @@ mod select;
 
 pub use cubemap::{CubeMap, MAX_SIZE};
 pub use error::CubeMapError;
-pub use sampler::{CubeSampler, Filter, TexelLocation};
+pub use sampler::{CubeSampler, Filter, TexelLocation, ZeroDirection};
 pub use select::{FaceCoords, FaceTie, face_direction, select_face};
 
 /// One face of a cube map, in GL's order (`TEXTURE_CUBE_MAP_POSITIVE_X + index`), which is also

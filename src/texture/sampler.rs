@@ -21,7 +21,7 @@ use prism_shaders::SamplerCube;
 use super::Face;
 use super::cubemap::CubeMap;
 use super::seam::Edge;
-use super::select::{FaceCoords, FaceTie, select_face};
+use super::select::{FaceCoords, FaceTie, face_direction, select_face};
 
 /// The texture filter (GL's `TEXTURE_MAG_FILTER`/`MIN_FILTER` without mipmaps).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -135,6 +135,21 @@ pub struct CubeSampler<'a> {
     pub seamless: bool,
     /// How ties between equal major components pick a face.
     pub tie: FaceTie,
+    /// What the zero direction samples.
+    pub zero: ZeroDirection,
+}
+
+/// What `texture(samplerCube, vec3(0))` returns. GL leaves it undefined; it happens in the
+/// slide shaders whenever `refract` reports total internal reflection with `vec3(0)`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum ZeroDirection {
+    /// The centre of +Z (of −Z when `z` is −0.0), filtered as usual: what Mesa's llvmpipe and
+    /// lavapipe return (measured: the `tir` scene's total-internal-reflection pixels matched
+    /// the +Z centre texel on lavapipe, and were 13/255 darker with `Zero`).
+    #[default]
+    FaceCentre,
+    /// Transparent black.
+    Zero,
 }
 
 impl<'a> CubeSampler<'a> {
@@ -145,6 +160,25 @@ impl<'a> CubeSampler<'a> {
             filter,
             seamless,
             tie: FaceTie::default(),
+            zero: ZeroDirection::default(),
+        }
+    }
+
+    /// This sampler with the zero-direction rule `zero`.
+    pub fn with_zero_direction(self, zero: ZeroDirection) -> Self {
+        CubeSampler { zero, ..self }
+    }
+
+    /// Face selection with this sampler's tie and zero-direction rules.
+    #[inline]
+    fn select(&self, dir: Vec3) -> Option<FaceCoords> {
+        match select_face(dir, self.tie) {
+            Some(c) => Some(c),
+            None if self.zero == ZeroDirection::FaceCentre && dir == Vec3::ZERO => {
+                let face = if dir.z.is_sign_negative() { Face::NegZ } else { Face::PosZ };
+                Some(FaceCoords { face, s: 0.5, t: 0.5 })
+            }
+            None => None,
         }
     }
 
@@ -158,19 +192,22 @@ impl<'a> CubeSampler<'a> {
         CubeSampler { tie, ..self }
     }
 
-    /// [`CubeMap::locate`] with this sampler's tie rule.
+    /// [`CubeMap::locate`] with this sampler's tie and zero-direction rules.
     pub fn locate(&self, dir: Vec3) -> Option<TexelLocation> {
-        self.map.locate_with(dir, self.tie)
+        match self.map.locate_with(dir, self.tie) {
+            Some(l) => Some(l),
+            None => self.select(dir).and_then(|c| self.map.locate_with(face_direction(c.face, c.s, c.t), self.tie)),
+        }
     }
 
     /// Filters `dir` with `get` reading the wanted part of each texel (all of it, or a channel).
-    /// Degenerate directions give `T::default()` (zero).
+    /// The zero direction follows [`ZeroDirection`]; NaN and infinite ones give `T::default()`.
     #[inline]
     fn sample<T>(&self, dir: Vec3, get: impl Fn(&Vec4) -> T) -> T
     where
         T: Copy + Default + Add<Output = T> + Mul<f32, Output = T>,
     {
-        let Some(FaceCoords { face, s, t }) = select_face(dir, self.tie) else {
+        let Some(FaceCoords { face, s, t }) = self.select(dir) else {
             return T::default();
         };
         let map = self.map;
@@ -225,14 +262,15 @@ impl<'a> CubeSampler<'a> {
 }
 
 impl SamplerCube for CubeSampler<'_> {
-    /// Filtered RGBA along `dir`; `Vec4::ZERO` for a zero, NaN or infinite `dir`.
+    /// Filtered RGBA along `dir`; the zero `dir` follows [`ZeroDirection`]; `Vec4::ZERO` for a
+    /// NaN or infinite `dir`.
     #[inline]
     fn texture(&self, dir: Vec3) -> Vec4 {
         self.sample(dir, |texel| *texel)
     }
 
     /// Channel `channel` of [`texture`](Self::texture), filtering that channel only;
-    /// 0 for a channel past 3 and for a zero, NaN or infinite `dir`.
+    /// 0 for a channel past 3 and for a NaN or infinite `dir`.
     #[inline]
     fn texture_channel(&self, dir: Vec3, channel: usize) -> f32 {
         if channel > 3 {

@@ -1,0 +1,184 @@
+//! A prepared scene as a wgpu frame: the same meshes, matrices, faces and shaders (their WGSL
+//! twins), with GL's clip depth remapped to wgpu's `0 ≤ z ≤ w`.
+
+use glam::{Mat4, Vec4};
+use prism_shaders::Transforms;
+
+use crate::gpu::{GpuBlend, GpuBlendFactor, GpuCubeMap, GpuCull, GpuDraw, GpuFrame, GpuMesh, gl_to_wgpu_depth};
+use crate::render::{PreparedObject, PreparedScene, PreparedShader, PreparedSky};
+use crate::state::{BlendFactor, BlendState, CompareFunc, CullMode, FrontFace};
+use crate::texture::{Face, Filter};
+
+/// The WGSL twin of the plain shader.
+pub const PLAIN_WGSL: &str = include_str!("plain.wgsl");
+/// The WGSL twin of the sky box draw.
+pub const SKY_WGSL: &str = include_str!("sky.wgsl");
+
+/// One draw's data, owned, so that [`GpuDraw`]s can borrow it.
+pub struct GpuObject {
+    /// Its name (for messages).
+    pub name: String,
+    /// Geometry.
+    pub mesh: GpuMesh,
+    /// WGSL source.
+    pub wgsl: &'static str,
+    /// Entry points.
+    pub entries: (&'static str, &'static str),
+    /// Packed uniforms.
+    pub uniforms: Vec<f32>,
+    /// MVP in wgpu's depth convention.
+    pub clip_from_object: Mat4,
+    /// Fixed-function state as wgpu takes it.
+    pub cull: GpuCull,
+    /// Depth test (LESS) on.
+    pub depth_test: bool,
+    /// Depth writes on.
+    pub depth_write: bool,
+    /// Blending.
+    pub blend: Option<GpuBlend>,
+    /// Coverage id.
+    pub object_id: u32,
+}
+
+/// Why a prepared scene cannot be drawn on wgpu as it is on the CPU.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Unsupported(pub String);
+
+impl std::fmt::Display for Unsupported {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Unsupported {}
+
+/// All the draws of a scene, in the CPU's draw order (sky first).
+pub fn gpu_objects(p: &PreparedScene) -> Result<Vec<GpuObject>, Unsupported> {
+    let mut out = Vec::with_capacity(p.objects.len() + 1);
+    if let Some(sky) = &p.sky {
+        out.push(sky_object(sky, p.objects.len() as u32));
+    }
+    for o in &p.objects {
+        out.push(object(o)?);
+    }
+    Ok(out)
+}
+
+/// The frame referencing `objects`, the environment and the clear colour.
+pub fn frame<'a>(p: &'a PreparedScene, objects: &'a [GpuObject]) -> GpuFrame<'a> {
+    let env = &p.environment;
+    GpuFrame {
+        width: p.width,
+        height: p.height,
+        clear: p.clear.to_array(),
+        environment: Some(GpuCubeMap { size: env.size(), faces: Face::ALL.map(|f| env.face_rgba8(f)), linear: p.filter == Filter::Linear }),
+        draws: objects
+            .iter()
+            .map(|o| GpuDraw {
+                mesh: &o.mesh,
+                wgsl: o.wgsl,
+                vs_entry: o.entries.0,
+                fs_entry: o.entries.1,
+                uniforms: &o.uniforms,
+                clip_from_object: o.clip_from_object,
+                cull: o.cull,
+                depth_test: o.depth_test,
+                depth_write: o.depth_write,
+                blend: o.blend,
+                object_id: o.object_id,
+            })
+            .collect(),
+    }
+}
+
+fn sky_object(sky: &PreparedSky, id: u32) -> GpuObject {
+    GpuObject {
+        name: "sky".into(),
+        mesh: GpuMesh { positions: PreparedSky::TRIANGLE.iter().map(|v| [v.x, v.y, 0.0]).collect(), normals: Vec::new(), indices: vec![0, 1, 2] },
+        wgsl: SKY_WGSL,
+        entries: ("vs_main", "fs_main"),
+        uniforms: sky.inverse_projection.to_cols_array().to_vec(),
+        clip_from_object: Mat4::IDENTITY,
+        cull: GpuCull::None,
+        depth_test: false,
+        depth_write: false,
+        blend: None,
+        object_id: id,
+    }
+}
+
+fn object(o: &PreparedObject) -> Result<GpuObject, Unsupported> {
+    let fault = |what: &str| Unsupported(format!("{}: {what} is not supported by the wgpu backend", o.name));
+    let st = &o.state;
+    if st.depth.test && st.depth.func != CompareFunc::Less {
+        return Err(fault(&format!("depth function {:?}", st.depth.func)));
+    }
+    if st.front_face != FrontFace::Ccw {
+        return Err(fault("a clockwise front face"));
+    }
+    // The same matrices, with GL's clip depth (-w..w) remapped to wgpu's (0..w).
+    let t = &o.transforms;
+    let gpu_t = Transforms { projection: gl_to_wgpu_depth(t.projection), ..*t };
+    let (wgsl, uniforms) = match &o.shader {
+        PreparedShader::Plain(s) => {
+            let mut u = Vec::with_capacity(68);
+            gpu_t.pack(&mut u);
+            u.extend_from_slice(&(s.color * Vec4::new(1.0, 1.0, 1.0, o.opacity)).to_array());
+            (PLAIN_WGSL, u)
+        }
+        shader => {
+            if o.opacity < 1.0 {
+                // The slide shaders' WGSL twins write alpha 1 and have no opacity uniform.
+                return Err(fault("opacity below 1 on a slide shader"));
+            }
+            let wgsl = shader.wgsl().ok_or_else(|| fault("a shader without a WGSL twin"))?;
+            let uniforms = shader.uniforms(&gpu_t).ok_or_else(|| fault("a shader without a WGSL twin"))?;
+            (wgsl, uniforms)
+        }
+    };
+    let blend = match st.blend {
+        None => None,
+        Some(b) => Some(gpu_blend(&b).ok_or_else(|| fault(&format!("blending {b:?}")))?),
+    };
+    Ok(GpuObject {
+        name: o.name.clone(),
+        mesh: GpuMesh {
+            positions: o.mesh.vertices.iter().map(|v| v.position.to_array()).collect(),
+            normals: o.mesh.vertices.iter().map(|v| v.normal.to_array()).collect(),
+            indices: o.mesh.indices.clone(),
+        },
+        wgsl,
+        entries: PreparedShader::entry_points(o.per_fragment),
+        uniforms,
+        clip_from_object: gpu_t.mvp(),
+        cull: match st.cull {
+            CullMode::None => GpuCull::None,
+            CullMode::Front => GpuCull::Front,
+            CullMode::Back => GpuCull::Back,
+        },
+        depth_test: st.depth.test,
+        depth_write: st.depth.write,
+        blend,
+        object_id: st.object_id,
+    })
+}
+
+/// GL blend state as the wgpu backend's (same factors for colour and alpha, add).
+fn gpu_blend(b: &BlendState) -> Option<GpuBlend> {
+    if b.src_rgb != b.src_alpha || b.dst_rgb != b.dst_alpha || b.equation != crate::state::BlendEquation::Add {
+        return None;
+    }
+    let f = |f: BlendFactor| match f {
+        BlendFactor::Zero => GpuBlendFactor::Zero,
+        BlendFactor::One => GpuBlendFactor::One,
+        BlendFactor::SrcColor => GpuBlendFactor::SrcColor,
+        BlendFactor::OneMinusSrcColor => GpuBlendFactor::OneMinusSrcColor,
+        BlendFactor::DstColor => GpuBlendFactor::DstColor,
+        BlendFactor::OneMinusDstColor => GpuBlendFactor::OneMinusDstColor,
+        BlendFactor::SrcAlpha => GpuBlendFactor::SrcAlpha,
+        BlendFactor::OneMinusSrcAlpha => GpuBlendFactor::OneMinusSrcAlpha,
+        BlendFactor::DstAlpha => GpuBlendFactor::DstAlpha,
+        BlendFactor::OneMinusDstAlpha => GpuBlendFactor::OneMinusDstAlpha,
+    };
+    Some(GpuBlend { src: f(b.src_rgb), dst: f(b.dst_rgb) })
+}

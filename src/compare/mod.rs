@@ -1,0 +1,250 @@
+//! The pixel-diff oracle for whole scenes: the same prepared scene on the CPU pipeline and on
+//! wgpu, compared, and the worst pixels explained.
+//!
+//! Like is compared with like: Vulkan and WebGPU cube maps are always seamless, so the CPU side
+//! samples seamlessly too (the report says so); the CPU fill rule is the one the backend uses
+//! (the Vulkan top-left rule for both wgpu backends, established by comparing coverage with
+//! both rules, see the README); coverage comes from both rasterizers (an object-id buffer on
+//! each side), not from colours.
+//!
+//! ```no_run
+//! use prism::compare::{CompareOptions, compare_scene};
+//! use prism::gpu::{Backend, GpuRenderer};
+//! let scene = prism::scene::Scene::builtin();
+//! let prepared = prism::render::prepare(&scene).unwrap();
+//! let gpu = GpuRenderer::new(Backend::Vulkan).unwrap();
+//! let c = compare_scene(&prepared, &gpu, &scene.tolerance, &CompareOptions::default()).unwrap();
+//! println!("{}", c.report);
+//! assert!(c.report.passed());
+//! ```
+
+mod explain;
+mod gpu_scene;
+
+use std::path::Path;
+
+use serde::Serialize;
+
+pub use explain::{ExplainedFragment, Lookup, explain_pixel};
+pub use gpu_scene::{GpuObject, PLAIN_WGSL, SKY_WGSL, Unsupported, frame, gpu_objects};
+
+use crate::framebuffer::ColorFormat;
+use crate::gpu::{Backend, GpuError, GpuRenderer};
+use crate::oracle::{self, CompareError, CoverageImage, Options, Report, Rgba8Image, Tolerance};
+use crate::render::{PreparedScene, RenderError, RenderOptions, render_with};
+use crate::state::FillRule;
+
+/// How to compare.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CompareOptions {
+    /// The CPU's fill rule; `None` uses the one the backend was measured to use.
+    pub fill_rule: Option<FillRule>,
+    /// How many of the worst pixels to explain stage by stage.
+    pub explain: usize,
+    /// CPU threads (`None`: rayon's default).
+    pub threads: Option<usize>,
+}
+
+impl Default for CompareOptions {
+    fn default() -> Self {
+        CompareOptions { fill_rule: None, explain: 3, threads: None }
+    }
+}
+
+/// The fill rule a wgpu backend rasterizes with, as measured (README, "The oracle"): both
+/// lavapipe (Vulkan) and llvmpipe behind wgpu's GL backend match the Vulkan top-left rule.
+pub fn measured_fill_rule(_backend: Backend) -> FillRule {
+    FillRule::Vulkan
+}
+
+/// One explained pixel.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PixelExplanation {
+    /// Image x (top row first, as in the PNGs and the report).
+    pub x: u32,
+    /// Image y (top row first).
+    pub y: u32,
+    /// The CPU's pixel.
+    pub cpu: [u8; 4],
+    /// The GPU's pixel.
+    pub gpu: [u8; 4],
+    /// What the CPU pipeline did there, fragment by fragment.
+    pub fragments: Vec<ExplainedFragment>,
+}
+
+/// A scene compared on both sides.
+#[derive(Clone, Debug, Serialize)]
+pub struct SceneComparison {
+    /// The scene's name.
+    pub scene: String,
+    /// `vulkan` or `gl`.
+    pub backend: &'static str,
+    /// The wgpu adapter (name, driver, backend).
+    pub adapter: String,
+    /// The cube-map mode each side used.
+    pub cube_maps: CubeMapModes,
+    /// The CPU's fill rule.
+    pub fill_rule: &'static str,
+    /// The measurements and the tolerance verdict.
+    pub report: Report,
+    /// The worst pixels, explained.
+    pub explanations: Vec<PixelExplanation>,
+    /// The CPU image.
+    #[serde(skip)]
+    pub cpu: Rgba8Image,
+    /// The GPU image.
+    #[serde(skip)]
+    pub gpu: Rgba8Image,
+    /// The CPU coverage.
+    #[serde(skip)]
+    pub cpu_coverage: CoverageImage,
+    /// The GPU coverage.
+    #[serde(skip)]
+    pub gpu_coverage: CoverageImage,
+}
+
+/// The cube-map filtering each side used.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct CubeMapModes {
+    /// Always `seamless` (forced, to match the GPU).
+    pub cpu: &'static str,
+    /// Always `seamless` (Vulkan and WebGPU cube maps are).
+    pub gpu: &'static str,
+    /// `linear` or `nearest`, both sides.
+    pub filter: &'static str,
+}
+
+/// Why a comparison could not be made.
+#[derive(Debug)]
+pub enum CompareSceneError {
+    /// The CPU render.
+    Render(RenderError),
+    /// The scene uses something the wgpu backend cannot draw the same way.
+    Unsupported(Unsupported),
+    /// The GPU render.
+    Gpu(GpuError),
+    /// The images.
+    Compare(CompareError),
+}
+
+impl std::fmt::Display for CompareSceneError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CompareSceneError::Render(e) => write!(f, "CPU render: {e}"),
+            CompareSceneError::Unsupported(e) => e.fmt(f),
+            CompareSceneError::Gpu(e) => write!(f, "GPU render: {e}"),
+            CompareSceneError::Compare(e) => e.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for CompareSceneError {}
+
+/// Renders `p` on the CPU and on `gpu`, compares them under `tolerance`, and explains the worst
+/// pixels.
+pub fn compare_scene(p: &PreparedScene, gpu: &GpuRenderer, tolerance: &Tolerance, options: &CompareOptions) -> Result<SceneComparison, CompareSceneError> {
+    let backend = gpu.backend();
+    let rule = options.fill_rule.unwrap_or_else(|| measured_fill_rule(backend));
+    let p = like_the_gpu(p, rule);
+    let render_options = RenderOptions { threads: options.threads, format: ColorFormat::Rgba8Unorm, coverage: true, ..RenderOptions::default() };
+
+    let pipeline = crate::render::pipeline(options.threads).map_err(CompareSceneError::Render)?;
+    let cpu = render_with(&pipeline, &p, &render_options).map_err(CompareSceneError::Render)?;
+    let fb = &cpu.framebuffer;
+    let cpu_image = Rgba8Image { width: fb.width(), height: fb.height(), data: fb.to_rgba8() };
+    let cpu_coverage = CoverageImage { width: fb.width(), height: fb.height(), ids: fb.coverage_top_down().unwrap_or_default() };
+
+    let objects = gpu_objects(&p).map_err(CompareSceneError::Unsupported)?;
+    let image = gpu.render(&frame(&p, &objects)).map_err(CompareSceneError::Gpu)?;
+    // The CPU draws the sky before it keeps coverage; on the GPU the sky's id is background.
+    let sky_id = p.sky.map(|s| s.state.object_id.wrapping_add(1));
+    let ids = image.coverage.iter().map(|&id| if Some(id) == sky_id { 0 } else { id }).collect();
+    let gpu_image = Rgba8Image { width: image.width, height: image.height, data: image.rgba8 };
+    let gpu_coverage = CoverageImage { width: image.width, height: image.height, ids };
+
+    let oracle_options = Options { worst: options.explain.max(16), ..Options::default() };
+    let report = oracle::compare_with(&cpu_image, &gpu_image, Some((&cpu_coverage, &gpu_coverage)), tolerance, &oracle_options).map_err(CompareSceneError::Compare)?;
+
+    let mut explanations = Vec::new();
+    for w in report.worst.iter().filter(|w| w.diff > 0).take(options.explain) {
+        // The report's rows are top row first; GL's window origin is the lower left.
+        let window = (w.x, p.height - 1 - w.y);
+        let fragments = explain_pixel(&p, &render_options, window).map_err(CompareSceneError::Render)?;
+        explanations.push(PixelExplanation { x: w.x, y: w.y, cpu: w.a, gpu: w.b, fragments });
+    }
+
+    Ok(SceneComparison {
+        scene: p.scene.name.clone(),
+        backend: match backend {
+            Backend::Vulkan => "vulkan",
+            Backend::Gl => "gl",
+        },
+        adapter: gpu.adapter_info(),
+        cube_maps: CubeMapModes { cpu: "seamless", gpu: "seamless", filter: if p.filter == crate::texture::Filter::Linear { "linear" } else { "nearest" } },
+        fill_rule: match rule {
+            FillRule::Vulkan => "vulkan",
+            FillRule::Gl => "gl",
+        },
+        report,
+        explanations,
+        cpu: cpu_image,
+        gpu: gpu_image,
+        cpu_coverage,
+        gpu_coverage,
+    })
+}
+
+/// The scene as the GPU will draw it: seamless cube maps, the backend's fill rule.
+fn like_the_gpu(p: &PreparedScene, rule: FillRule) -> PreparedScene {
+    let mut p = p.clone();
+    p.seamless = true;
+    for o in &mut p.objects {
+        o.state.fill_rule = rule;
+    }
+    if let Some(sky) = &mut p.sky {
+        sky.state.fill_rule = rule;
+    }
+    p
+}
+
+impl SceneComparison {
+    /// Writes `cpu.png`, `gpu.png`, the amplified difference, the FLIP heatmap and the coverage
+    /// difference into `dir` (which must exist), each atomically.
+    pub fn write_images(&self, dir: &Path) -> Result<Vec<std::path::PathBuf>, String> {
+        let mut written = Vec::new();
+        for (name, img) in [("cpu.png", &self.cpu), ("gpu.png", &self.gpu)] {
+            let path = dir.join(name);
+            let buffer = image::RgbaImage::from_raw(img.width, img.height, img.data.clone()).ok_or("image buffer has the wrong size")?;
+            crate::output::write_atomically(&path, |tmp| buffer.save_with_format(tmp, image::ImageFormat::Png)).map_err(|e| format!("{}: {e}", path.display()))?;
+            written.push(path);
+        }
+        let diff = oracle::write_diff_images(dir, "diff", &self.cpu, &self.gpu, Some((&self.cpu_coverage, &self.gpu_coverage))).map_err(|e| e.to_string())?;
+        written.push(diff.difference);
+        written.push(diff.flip);
+        written.extend(diff.coverage);
+        Ok(written)
+    }
+
+    /// The stable JSON form (documented in the README): the report's fields under `report`.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
+    }
+}
+
+impl std::fmt::Display for SceneComparison {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(f, "scene {} · backend {} · adapter {}", self.scene, self.backend, self.adapter)?;
+        writeln!(f, "cube maps: CPU {}, GPU {} ({} filtering); CPU fill rule {}", self.cube_maps.cpu, self.cube_maps.gpu, self.cube_maps.filter, self.fill_rule)?;
+        write!(f, "{}", self.report)?;
+        for e in &self.explanations {
+            writeln!(f, "\npixel ({}, {}) (image coordinates, top row first): CPU {:?} GPU {:?}", e.x, e.y, e.cpu, e.gpu)?;
+            if e.fragments.is_empty() {
+                writeln!(f, "    no CPU fragment here: the CPU shows the clear colour")?;
+            }
+            for fr in &e.fragments {
+                writeln!(f, "{fr}")?;
+            }
+        }
+        Ok(())
+    }
+}

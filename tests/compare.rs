@@ -1,0 +1,166 @@
+//! The oracle on whole scenes: every scene in `assets/scenes` rendered on the CPU and on wgpu,
+//! on Vulkan (lavapipe here) and on wgpu's GL backend (llvmpipe), compared under the scene's
+//! own tolerance. These tests **fail** when no adapter is found (`scripts/install-gpu-deps.sh`
+//! installs one); `PRISM_SKIP_GPU=1` opts out loudly, for machines that cannot install drivers,
+//! and CI never sets it.
+
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+use prism::compare::{CompareOptions, compare_scene};
+use prism::gpu::{Backend, GpuError, GpuRenderer};
+use prism::render::prepare;
+use prism::scene::Scene;
+use prism::state::FillRule;
+
+fn opted_out() -> bool {
+    let out = std::env::var("PRISM_SKIP_GPU").is_ok_and(|v| v == "1");
+    if out {
+        eprintln!("\n!!!!!!!! PRISM_SKIP_GPU=1: the CPU-vs-GPU comparisons did NOT run !!!!!!!!\n");
+    }
+    out
+}
+
+fn renderer(backend: Backend) -> &'static GpuRenderer {
+    static VK: OnceLock<Result<GpuRenderer, GpuError>> = OnceLock::new();
+    static GL: OnceLock<Result<GpuRenderer, GpuError>> = OnceLock::new();
+    let cell = if backend == Backend::Vulkan { &VK } else { &GL };
+    match cell.get_or_init(|| GpuRenderer::new(backend)) {
+        Ok(r) => r,
+        Err(e) => panic!("no wgpu adapter for {backend:?}: {e}"),
+    }
+}
+
+fn scenes() -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenes"))
+        .expect("assets/scenes")
+        .map(|e| e.expect("dir entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    v.sort();
+    assert!(v.len() >= 7, "expected the lecture's scenes, found {v:?}");
+    v
+}
+
+/// Every scene, both backends: within the scene's tolerance, and no coverage mismatch.
+fn compare_all(backend: Backend) {
+    if opted_out() {
+        return;
+    }
+    let gpu = renderer(backend);
+    let mut failures = Vec::new();
+    for path in scenes() {
+        let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        let prepared = prepare(&scene).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let c = compare_scene(&prepared, gpu, &scene.tolerance, &CompareOptions { explain: 1, ..CompareOptions::default() })
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let r = &c.report;
+        let cov = r.coverage.as_ref().expect("both sides give coverage");
+        println!(
+            "{:<14} {:<6} max {:?} mean {:.4}/{:.4}/{:.4} identical {:.4} flip {:.5} coverage mismatches {}",
+            c.scene, c.backend, [r.channels.r.max, r.channels.g.max, r.channels.b.max, r.channels.a.max], r.channels.r.mean, r.channels.g.mean, r.channels.b.mean, r.identical_fraction, r.flip.mean, cov.mismatches
+        );
+        if !r.passed() {
+            failures.push(format!("{}\n{c}", path.display()));
+        }
+    }
+    assert!(failures.is_empty(), "{} scene(s) exceed their tolerance:\n{}", failures.len(), failures.join("\n"));
+}
+
+#[test]
+fn every_scene_matches_on_vulkan() {
+    compare_all(Backend::Vulkan);
+}
+
+#[test]
+fn every_scene_matches_on_gl() {
+    compare_all(Backend::Gl);
+}
+
+/// Which fill rule each backend uses is measured, not assumed: a grid of quads whose horizontal
+/// and vertical edges run exactly through pixel centres, drawn on the GPU and on the CPU under
+/// both rules; the measured rule gives no coverage mismatch, the other one does.
+#[test]
+fn the_fill_rule_of_each_backend_is_established_by_comparison() {
+    use glam::{Mat4, Vec4};
+    use prism::framebuffer::{ColorFormat, Framebuffer};
+    use prism::gpu::{GpuCull, GpuDraw, GpuFrame, GpuMesh};
+    use prism::state::{DepthState, State};
+    use prism::{Pipeline, compare::PLAIN_WGSL};
+    if opted_out() {
+        return;
+    }
+    const N: u32 = 64;
+    let ndc = |px: f64| (2.0 * px / N as f64 - 1.0) as f32;
+    // Columns at x = 4.5, 12.5, …, rows at y = 4.5, 12.5, … (pixel centres), both exact in f32.
+    let lines: Vec<f32> = (0..8).map(|k| ndc(4.5 + 8.0 * k as f64)).collect();
+    let mut positions = Vec::new();
+    for y in &lines {
+        for x in &lines {
+            positions.push([*x, *y, 0.0]);
+        }
+    }
+    let mut indices = Vec::new();
+    for j in 0..7u32 {
+        for i in 0..7u32 {
+            let (a, b, c, d) = (j * 8 + i, j * 8 + i + 1, (j + 1) * 8 + i + 1, (j + 1) * 8 + i);
+            indices.extend([a, b, c, a, c, d]);
+        }
+    }
+    let mesh = GpuMesh { positions: positions.clone(), normals: vec![[0.0, 0.0, 1.0]; positions.len()], indices: indices.clone() };
+    let mut uniforms: Vec<f32> = [Mat4::IDENTITY; 4].iter().flat_map(|m| m.to_cols_array()).collect();
+    uniforms.extend([1.0, 1.0, 1.0, 1.0]);
+    for backend in [Backend::Vulkan, Backend::Gl] {
+        let frame = GpuFrame {
+            width: N,
+            height: N,
+            clear: [0.0; 4],
+            environment: None,
+            draws: vec![GpuDraw { mesh: &mesh, wgsl: PLAIN_WGSL, vs_entry: "vs_main", fs_entry: "fs_main", uniforms: &uniforms, clip_from_object: Mat4::IDENTITY, cull: GpuCull::None, depth_test: false, depth_write: false, blend: None, object_id: 0 }],
+        };
+        let gpu = renderer(backend).render(&frame).expect("GPU render");
+        let mismatches = |rule| {
+            let mut fb = Framebuffer::new(N, N, ColorFormat::Rgba8Unorm).unwrap().with_coverage();
+            let state = State { fill_rule: rule, depth: DepthState::DISABLED, ..State::default() };
+            Pipeline::new().draw(&mut fb, &state, &positions, &indices, |p: &[f32; 3]| (Vec4::new(p[0], p[1], p[2], 1.0), ()), |_, _: &()| Vec4::ONE).unwrap();
+            let cpu = fb.coverage_top_down().unwrap();
+            cpu.iter().zip(&gpu.coverage).filter(|(a, b)| a != b).count()
+        };
+        let (vulkan, gl) = (mismatches(FillRule::Vulkan), mismatches(FillRule::Gl));
+        println!("{backend:?}: coverage mismatches with the Vulkan rule {vulkan}, with the GL rule {gl}");
+        assert_eq!(prism::compare::measured_fill_rule(backend), FillRule::Vulkan);
+        assert_eq!(vulkan, 0, "{backend:?} with the Vulkan rule");
+        assert!(gl > 0, "{backend:?}: the GL rule must differ on edges through pixel centres");
+    }
+}
+
+/// The explanation names what the CPU did at a differing pixel, stage by stage.
+#[test]
+fn worst_pixels_are_explained_stage_by_stage() {
+    if opted_out() {
+        return;
+    }
+    let scene = Scene::builtin();
+    let prepared = prepare(&scene).expect("prepare");
+    let c = compare_scene(&prepared, renderer(Backend::Vulkan), &scene.tolerance, &CompareOptions { explain: 2, ..CompareOptions::default() }).expect("compare");
+    if c.report.is_identical() {
+        return;
+    }
+    let e = &c.explanations[0];
+    assert!(!e.fragments.is_empty(), "an explained pixel has fragments: {e:?}");
+    let glass = e.fragments.iter().find(|f| f.draw != "sky");
+    let sky = &e.fragments[0];
+    assert_eq!(sky.draw, "sky", "the sky is drawn first");
+    assert_eq!(sky.lookups.len(), 1, "the sky looks up the environment once");
+    if let Some(g) = glass {
+        // The chromatic shader: three one-channel refraction lookups and one reflection.
+        assert_eq!(g.lookups.len(), 4, "{g:?}");
+        assert_eq!(g.lookups.iter().filter(|l| l.channel.is_some()).count(), 3);
+        assert!(g.varyings.contains("ratio"), "{}", g.varyings);
+    }
+    let text = c.to_string();
+    assert!(text.contains("texture") && text.contains("barycentrics"), "{text}");
+    let json: serde_json::Value = serde_json::from_str(&c.to_json()).expect("JSON");
+    assert!(json["report"]["channels"]["r"]["max"].is_number());
+    assert!(json["explanations"][0]["fragments"][0]["lookups"].is_array());
+}
