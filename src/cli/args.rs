@@ -29,6 +29,20 @@ pub enum Command {
     Materials,
     /// Render a scene on the CPU and on wgpu, report how far apart they are, and explain the worst pixels.
     Compare(CompareArgs),
+    /// Time a scene's frames per stage, and weigh run time against error: per-vertex against per-fragment shading.
+    Bench(BenchArgs),
+}
+
+/// `prism bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// The scene file (TOML); the built-in chromatic scene when left out.
+    pub scene: Option<PathBuf>,
+    /// Frames to time (the minimum and the median are reported).
+    #[arg(long, value_name = "N", default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    pub frames: u32,
+    #[command(flatten)]
+    pub overrides: Overrides,
 }
 
 /// `prism compare`.

@@ -1,4 +1,4 @@
-//! The `prism` command line: `render`, `info`, `materials`, `compare`.
+//! The `prism` command line: `render`, `info`, `materials`, `compare`, `bench`.
 //!
 //! Every failure is one line on stderr (`prism: error: FILE:LINE:COL: KEY: fault`) and exit
 //! status 1; clap's own usage errors exit with status 2. Nothing panics on bad input.
@@ -32,7 +32,65 @@ pub fn run(cli: args::Cli) -> CliResult<()> {
             Ok(())
         }
         Command::Compare(a) => compare_command(a),
+        Command::Bench(a) => bench_command(a),
     }
+}
+
+/// `prism bench`: per-stage times over many frames (minimum and median, as ratios between runs
+/// of one process are what is comparable on a shared machine), then the same scene shaded per
+/// vertex and per fragment: the time of each and the per-vertex image's error against the
+/// per-fragment one (the exact evaluation of the slide's formulas at every pixel).
+fn bench_command(a: args::BenchArgs) -> CliResult<()> {
+    let mut scene = load_scene(a.scene.as_deref())?;
+    apply_overrides(&mut scene, &a.overrides)?;
+    let prepared = render::prepare(&scene)?;
+    warn(&prepared);
+    let pipeline = render::pipeline(a.overrides.threads.map(|t| t as usize).or(prepared.scene.settings.threads))?;
+    let options = RenderOptions::default();
+    let timed = |p: &PreparedScene| -> CliResult<(Vec<f64>, [f64; 5], Rendered)> {
+        let mut frames = Vec::new();
+        let mut stages = [f64::INFINITY; 5];
+        let mut last = None;
+        for _ in 0..a.frames {
+            let r = render::render_with(&pipeline, p, &options)?;
+            let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
+            let t = &r.total.times;
+            for (m, v) in stages.iter_mut().zip([ms(t.vertex), ms(t.setup), ms(t.binning), ms(t.raster), ms(r.elapsed)]) {
+                *m = m.min(v);
+            }
+            frames.push(ms(r.elapsed));
+            last = Some(r);
+        }
+        frames.sort_by(f64::total_cmp);
+        Ok((frames, stages, last.ok_or("no frame")?))
+    };
+    let (frames, stages, first) = timed(&prepared)?;
+    println!("scene {} · {}x{} · {} frames · {} threads", prepared.scene.name, prepared.width, prepared.height, a.frames, rayon::current_num_threads());
+    println!("frame       min {:.3} ms  median {:.3} ms", frames[0], frames[frames.len() / 2]);
+    println!("stages      (minimum over frames, summed over draws) vertex {:.3} ms  setup {:.3} ms  binning {:.3} ms  raster+shading {:.3} ms", stages[0], stages[1], stages[2], stages[3]);
+    println!("fragments   {} shaded, {} covered", first.total.stats.fragments_shaded, first.total.stats.fragments_covered);
+
+    // Run time against error: the same scene per vertex and per fragment.
+    let with = |per_fragment: bool| {
+        let mut p = prepared.clone();
+        for o in &mut p.objects {
+            o.per_fragment = per_fragment;
+        }
+        p
+    };
+    let (vertex_frames, _, per_vertex) = timed(&with(false))?;
+    let (fragment_frames, _, per_fragment) = timed(&with(true))?;
+    let image = |r: &Rendered| prism::oracle::Rgba8Image { width: r.framebuffer.width(), height: r.framebuffer.height(), data: r.framebuffer.to_rgba8() };
+    let e = prism::oracle::compare(&image(&per_fragment), &image(&per_vertex), &prism::oracle::Tolerance::new(Vec::new()))?;
+    println!("\nrun time against error (per-fragment shading is the reference)");
+    println!("  shading        median ms   max diff (r,g,b)   mean diff (r,g,b)        FLIP mean");
+    println!("  per fragment   {:9.3}   0, 0, 0            0, 0, 0                  0", fragment_frames[fragment_frames.len() / 2]);
+    let c = &e.channels;
+    println!(
+        "  per vertex     {:9.3}   {}, {}, {}    {:.3}, {:.3}, {:.3}    {:.5}",
+        vertex_frames[vertex_frames.len() / 2], c.r.max, c.g.max, c.b.max, c.r.mean, c.g.mean, c.b.mean, e.flip.mean
+    );
+    Ok(())
 }
 
 /// `prism compare`: exit status 1 when a tolerance of the scene is exceeded.
