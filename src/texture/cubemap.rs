@@ -180,6 +180,12 @@ impl CubeMap {
         (face.index() * n + j as usize) * n + i as usize
     }
 
+    /// Texels `start .. start + len` (an empty slice past the end: never reached).
+    #[inline]
+    pub(crate) fn texel_run(&self, start: usize, len: usize) -> &[Vec4] {
+        self.texels.get(start..start + len).unwrap_or(&[])
+    }
+
     /// The texel at a flat index (transparent black past the end: never reached).
     #[inline]
     pub(crate) fn texel_at(&self, index: usize) -> &Vec4 {

@@ -57,11 +57,11 @@ pub struct TexelLocation {
 }
 
 /// `floor(x)` as an integer, exactly, without the `floorf` call that plain x86-64 makes of
-/// `f32::floor` (NaN gives 0, out-of-range values saturate; neither reaches here).
+/// `floor(x)` for `x > -1` (bilinear coordinates are at least `-½`): truncation, less one on
+/// `(-1, 0)`, exactly; no int-to-float round trip.
 #[inline]
 fn floor_i32(x: f32) -> i32 {
-    let i = x as i32;
-    if (i as f32) > x { i - 1 } else { i }
+    x as i32 - i32::from(x < 0.0)
 }
 
 /// Bilinear coordinate of `s` on a face of `size` texels: `(i0, α)` with `u = s·W − ½`.
@@ -230,10 +230,12 @@ impl<'a> CubeSampler<'a> {
         let map = self.map;
         let n = map.size() as i32;
         if i0 >= 0 && j0 >= 0 && i0 < n - 1 && j0 < n - 1 {
-            // Interior: the common case, four reads at fixed offsets.
-            let k = map.index(face, i0, j0);
+            // Interior: the common case, four reads at fixed offsets from one checked slice
+            // (one bounds check instead of four: callgrind put a lookup at ~177 instructions).
             let row = n as usize;
-            return [k, k + 1, k + row, k + row + 1].map(|k| get(map.texel_at(k)));
+            if let [t00, t10, .., t01, t11] = map.texel_run(map.index(face, i0, j0), row + 2) {
+                return [get(t00), get(t10), get(t01), get(t11)];
+            }
         }
         let (i1, j1) = (i0 + 1, j0 + 1);
         if !self.seamless {
