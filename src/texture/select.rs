@@ -92,10 +92,18 @@ pub fn select_face(dir: Vec3, tie: FaceTie) -> Option<FaceCoords> {
     if ma == 0.0 {
         return None;
     }
+    // GL's (sc/|ma| + 1)/2, computed as Mesa's gallivm does, sc·(½/|ma|) + ½: one division
+    // instead of two, and the same rounding as lavapipe. Clamped, since the reciprocal's
+    // rounding may step a hair past an edge.
+    let half_inv = 0.5 / ma;
+    if !half_inv.is_finite() {
+        // A denormal |ma| overflows the reciprocal: divide as the spec writes it.
+        return Some(FaceCoords { face, s: (sc / ma + 1.0) * 0.5, t: (tc / ma + 1.0) * 0.5 });
+    }
     Some(FaceCoords {
         face,
-        s: (sc / ma + 1.0) * 0.5,
-        t: (tc / ma + 1.0) * 0.5,
+        s: (sc * half_inv + 0.5).clamp(0.0, 1.0),
+        t: (tc * half_inv + 0.5).clamp(0.0, 1.0),
     })
 }
 
