@@ -292,7 +292,7 @@ fn setup_chunk<V: Varyings>(
 ) -> (Vec<SetupTriangle<V>>, DrawStats) {
     let mut out = Vec::with_capacity(chunk.len());
     let mut stats = DrawStats::default();
-    let (mut poly, mut scratch) = (Vec::new(), Vec::new());
+    let (mut poly, mut scratch, mut win) = (Vec::new(), Vec::new(), Vec::new());
     let mut emit = |w: [&WindowVertex; 3], v: [&V; 3], primitive: u32, stats: &mut DrawStats| match setup_triangle(w, v, primitive, params) {
         Ok(t) => {
             stats.triangles_rasterized += 1;
@@ -326,7 +326,8 @@ fn setup_chunk<V: Varyings>(
             ClipResult::Outside => stats.triangles_outside += 1,
             ClipResult::Clipped => {
                 stats.triangles_clipped += 1;
-                let win: Vec<WindowVertex> = poly.iter().map(|v| to_window(v.clip, &params.window)).collect();
+                win.clear();
+                win.extend(poly.iter().map(|v| to_window(v.clip, &params.window)));
                 // The clipped polygon is convex: fan it from its first vertex.
                 for i in 1..poly.len().saturating_sub(1) {
                     stats.clip_pieces += 1;

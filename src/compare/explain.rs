@@ -9,6 +9,7 @@
 use std::cell::Cell;
 use std::fmt;
 use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use glam::{Vec3, Vec4};
 use prism_shaders::SamplerCube;
@@ -109,7 +110,8 @@ thread_local! {
 struct Recording<'a> {
     inner: CubeSampler<'a>,
     log: Mutex<Vec<(usize, Lookup)>>,
-    fragment: Mutex<usize>,
+    /// Sequence number of the traced fragment being shaded (one per armed closure call).
+    fragment: AtomicUsize,
 }
 
 impl Recording<'_> {
@@ -126,7 +128,7 @@ impl Recording<'_> {
             texels: loc.map(|l| [[l.i0, l.j0], [l.i as i32, l.j as i32]]),
             value: value.to_array(),
         };
-        let n = *self.fragment.lock().unwrap_or_else(|e| e.into_inner());
+        let n = self.fragment.load(Ordering::Relaxed);
         self.log.lock().unwrap_or_else(|e| e.into_inner()).push((n, lookup));
     }
 }
@@ -163,7 +165,7 @@ impl DrawCall for Tracer<'_, '_> {
         FS: Fn(&FragmentIn, &V) -> O + Sync,
     {
         let (px, py) = (self.pixel.0 as f32 + 0.5, self.pixel.1 as f32 + 0.5);
-        let first = *self.sampler.fragment.lock().unwrap_or_else(|e| e.into_inner());
+        let first = self.sampler.fragment.load(Ordering::Relaxed);
         let armed = |input: &FragmentIn, v: &V| {
             let here = input.frag_coord.x == px && input.frag_coord.y == py;
             if here {
@@ -172,7 +174,7 @@ impl DrawCall for Tracer<'_, '_> {
             let out = fragment(input, v);
             if here {
                 ARMED.with(|a| a.set(false));
-                *self.sampler.fragment.lock().unwrap_or_else(|e| e.into_inner()) += 1;
+                self.sampler.fragment.fetch_add(1, Ordering::Relaxed);
             }
             out
         };
@@ -217,10 +219,10 @@ impl DrawCall for Tracer<'_, '_> {
 /// drawing the scene, in order, with its lookups.
 pub fn explain_pixel(p: &PreparedScene, options: &RenderOptions, pixel: (u32, u32)) -> Result<Vec<ExplainedFragment>, RenderError> {
     let pipeline = crate::render::pipeline(options.threads)?;
-    let sampler = Recording { inner: CubeSampler::new(&p.environment, p.filter, p.seamless), log: Mutex::new(Vec::new()), fragment: Mutex::new(0) };
+    let sampler = Recording { inner: CubeSampler::new(&p.environment, p.filter, p.seamless), log: Mutex::new(Vec::new()), fragment: AtomicUsize::new(0) };
     let tracer = Tracer { pipeline: &pipeline, pixel, sampler: &sampler };
     let (_, draws) = render_frame(&tracer, p, options, &sampler)?;
-    let mut log = sampler.log.into_inner().unwrap_or_else(|e| e.into_inner());
+    let log = sampler.log.into_inner().unwrap_or_else(|e| e.into_inner());
     let mut out = Vec::new();
     for (name, fragments) in draws {
         for (mut e, id) in fragments {
@@ -229,6 +231,5 @@ pub fn explain_pixel(p: &PreparedScene, options: &RenderOptions, pixel: (u32, u3
             out.push(e);
         }
     }
-    log.clear();
     Ok(out)
 }
