@@ -93,22 +93,21 @@ pub fn spans<V>(tri: &SetupTriangle<V>, rect: [i32; 4], mut span: impl FnMut(i32
     if x_lo >= x_hi || y_lo >= y_hi {
         return;
     }
-    let cy = y_lo as i64 * ONE + HALF;
-    let mut bounds = tri.edges.map(|e| EdgeWalk::new(&e, cy));
+    // The walk starts at the triangle's first row; a tile above it starts further up.
+    let mut w = tri.walk;
+    if y_lo > tri.bbox[1] {
+        w.advance((y_lo - tri.bbox[1]) as i64);
+    }
+    let RowWalk { left: [l0, l1], right: [r0, r1] } = &mut w;
     for y in y_lo..y_hi {
-        let (mut lo, mut hi) = (x_lo, x_hi);
-        for b in &mut bounds {
-            match b.side {
-                Side::Left => lo = lo.max(-b.q),
-                Side::Right => hi = hi.min(b.q + 1),
-                Side::Flat => {
-                    if b.q < 0 {
-                        hi = lo;
-                    }
-                }
-            }
-            b.step();
-        }
+        // Branch-free: a triangle has at most two edges on each side; a missing one is a
+        // sentinel that never binds.
+        let lo = x_lo.max(-l0.q).max(-l1.q);
+        let hi = x_hi.min(r0.q + 1).min(r1.q + 1);
+        l0.step();
+        l1.step();
+        r0.step();
+        r1.step();
         if lo < hi {
             span(y, lo as i32, hi as i32);
         }
@@ -118,12 +117,17 @@ pub fn spans<V>(tri: &SetupTriangle<V>, rect: [i32; 4], mut span: impl FnMut(i32
 /// `(floor(n / d), n mod d)` for `d > 0`, exactly.
 ///
 /// The quotient is estimated in f64 and corrected in integers: a 64-bit `idiv` costs tens of
-/// cycles, and this runs for every edge of every triangle in every tile it touches. Quotients
-/// here are pixel positions (below 2^22), so the estimate is off by at most one.
+/// cycles. For quotients below 2^22 (pixel positions, row counts) the rounded f64 quotient is
+/// within 2^-20 of the true one and its truncation within one of the floor: one correction each
+/// way, as selects (the remainder's sign is random; a branch on it mispredicts). Larger
+/// quotients (the far intercepts of nearly horizontal edges) can be further off; the loops
+/// finish those, and are not entered otherwise.
 #[inline(always)]
 fn floor_div(n: i64, d: i64) -> (i64, i64) {
-    let mut q = (n as f64 / d as f64) as i64;
-    let mut r = n - q * d;
+    let q = (n as f64 / d as f64) as i64;
+    let r = n - q * d;
+    let (mut q, mut r) = if r < 0 { (q - 1, r + d) } else { (q, r) };
+    (q, r) = if r >= d { (q + 1, r - d) } else { (q, r) };
     while r < 0 {
         q -= 1;
         r += d;
@@ -135,28 +139,16 @@ fn floor_div(n: i64, d: i64) -> (i64, i64) {
     (q, r)
 }
 
-/// Which side of a row's covered pixels an edge bounds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Side {
-    /// `∂E/∂X > 0`: the edge bounds the span on the left, `x ≥ -q`.
-    Left,
-    /// `∂E/∂X < 0`: the edge bounds the span on the right, `x ≤ q`.
-    Right,
-    /// `∂E/∂X = 0` (a horizontal edge): the row is all inside (`q ≥ 0`) or all outside.
-    Flat,
-}
-
-/// One edge's bound on the covered pixels of successive rows, exactly, without a division per
-/// row: `q = floor(r / d)` with remainder `rem`, where `r` is the edge function at the row's
+/// One sloped edge's bound on the covered pixels of successive rows, exactly, without a division
+/// per row: `q = floor(r / d)` with remainder `rem`, where `r` is the edge function at the row's
 /// first pixel centre less one pixel, stepped by a precomputed quotient and remainder per row
 /// (a Bresenham walk in exact integers).
 ///
 /// Per row the edge condition is `a·(ONE·x + HALF) + b·cy + c ≥ 0`. With `r = a·HALF + b·cy + c`
-/// and `s = a·ONE`: for `s > 0` it is `x ≥ ceil(-r/s) = -floor(r/s)`; for `s < 0` it is
-/// `x ≤ floor(r/|s|)`. Both are `floor(r/d)` with `d = |s|`.
-#[derive(Clone, Copy, Debug)]
-struct EdgeWalk {
-    side: Side,
+/// and `s = a·ONE`: for `s > 0` (a left edge) it is `x ≥ ceil(-r/s) = -floor(r/s)`; for `s < 0`
+/// (a right edge) it is `x ≤ floor(r/|s|)`. Both are `floor(r/d)` with `d = |s|`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct EdgeWalk {
     q: i64,
     rem: i64,
     d: i64,
@@ -165,18 +157,15 @@ struct EdgeWalk {
 }
 
 impl EdgeWalk {
-    #[inline]
+    /// A bound that never binds: `-q` is below every left limit, `q + 1` above every right one.
+    const NONE: EdgeWalk = EdgeWalk { q: 1 << 40, rem: 0, d: 1, dq: 0, dr: 0 };
+
+    /// The walk of a sloped edge (`a ≠ 0`) from the row whose centres are at `cy`.
     fn new(e: &Edge, cy: i64) -> Self {
-        let r = e.a * HALF + e.b * cy + e.c;
-        let step = e.b * ONE;
-        if e.a == 0 {
-            // r itself says whether the row is inside; walk it with d = 1.
-            return EdgeWalk { side: Side::Flat, q: r, rem: 0, d: 1, dq: step, dr: 0 };
-        }
         let d = (e.a * ONE).abs();
-        let (q, rem) = floor_div(r, d);
-        let (dq, dr) = floor_div(step, d);
-        EdgeWalk { side: if e.a > 0 { Side::Left } else { Side::Right }, q, rem, d, dq, dr }
+        let (q, rem) = floor_div(e.a * HALF + e.b * cy + e.c, d);
+        let (dq, dr) = floor_div(e.b * ONE, d);
+        EdgeWalk { q, rem, d, dq, dr }
     }
 
     /// Moves to the next row up: `r += b·ONE`.
@@ -189,6 +178,69 @@ impl EdgeWalk {
         self.rem -= carry * self.d;
         self.q += self.dq + carry;
     }
+
+    /// Moves `rows` rows up at once.
+    fn advance(&mut self, rows: i64) {
+        let (q, rem) = floor_div(self.rem + self.dr * rows, self.d);
+        self.q += self.dq * rows + q;
+        self.rem = rem;
+    }
+}
+
+/// A triangle's edges as the rasterizer walks them, from the first row of its bounding box:
+/// the edges bounding each row's span on the left (`∂E/∂X > 0`) and on the right (`∂E/∂X < 0`).
+/// Horizontal edges bound rows, not columns: setup folds them into the bounding box.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RowWalk {
+    left: [EdgeWalk; 2],
+    right: [EdgeWalk; 2],
+}
+
+impl RowWalk {
+    /// Prepares the walk of `edges` over the pixel rows `bbox[1] .. bbox[3]`, first cutting those
+    /// rows to the ones a horizontal edge allows (`b·cy + c ≥ 0`). Returns the walk and the cut
+    /// row range, or `None` when no row is left. Done once per triangle, at setup.
+    pub fn new(edges: &[Edge; 3], rows: [i32; 2]) -> Option<(RowWalk, [i32; 2])> {
+        let [mut y0, mut y1] = rows.map(i64::from);
+        for e in edges.iter().filter(|e| e.a == 0) {
+            // `b·ONE·y + (b·HALF + c) ≥ 0`: a bound on y from below (b > 0) or above (b < 0).
+            let (s, r) = (e.b * ONE, e.b * HALF + e.c);
+            match s.signum() {
+                1 => y0 = y0.max(-floor_div(r, s).0),
+                -1 => y1 = y1.min(floor_div(r, -s).0 + 1),
+                // a = b = 0: the edge of a zero-area triangle, which setup has already dropped;
+                // its sign alone says whether anything is inside.
+                _ => {
+                    if e.c < 0 {
+                        y1 = y0;
+                    }
+                }
+            }
+        }
+        if y0 >= y1 {
+            return None;
+        }
+        let cy = y0 * ONE + HALF;
+        let mut walk = RowWalk { left: [EdgeWalk::NONE; 2], right: [EdgeWalk::NONE; 2] };
+        let (mut nl, mut nr) = (0, 0);
+        for e in edges.iter().filter(|e| e.a != 0) {
+            // At most two of a triangle's edges face one way: three would enclose nothing.
+            let (side, n) = if e.a > 0 { (&mut walk.left, &mut nl) } else { (&mut walk.right, &mut nr) };
+            if *n == 2 {
+                return None;
+            }
+            side[*n] = EdgeWalk::new(e, cy);
+            *n += 1;
+        }
+        Some((walk, [y0 as i32, y1 as i32]))
+    }
+
+    /// Moves the walk `rows` rows up.
+    fn advance(&mut self, rows: i64) {
+        for w in self.left.iter_mut().chain(&mut self.right) {
+            w.advance(rows);
+        }
+    }
 }
 
 #[cfg(test)]
@@ -197,9 +249,10 @@ mod tests {
     use crate::setup::{Plane, SetupTriangle};
 
     fn tri(edges: [Edge; 3], bbox: [i32; 4]) -> SetupTriangle<()> {
+        let (walk, rows) = RowWalk::new(&edges, [bbox[1], bbox[3]]).unwrap_or((RowWalk { left: [EdgeWalk::NONE; 2], right: [EdgeWalk::NONE; 2] }, [bbox[1], bbox[1]]));
         SetupTriangle {
-            edges,
-            bbox,
+            bbox: [bbox[0], rows[0], bbox[2], rows[1]],
+            walk,
             z: Plane::default(),
             q: [Plane::default(); 3],
             w: [1.0; 3],
@@ -210,26 +263,54 @@ mod tests {
         }
     }
 
+    /// Spans against testing every centre, for edge sets with horizontal edges and for tiles
+    /// that start above the first row (where the walk is advanced, not stepped).
     #[test]
     fn span_bounds_match_per_pixel_tests() {
-        // Random-ish edges; compare the span solution with testing every centre.
-        let edges = [
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move |n: i64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % (2 * n as u64 + 1)) as i64 - n
+        };
+        let mut sets = vec![[
             Edge { a: 37, b: -11, c: 1234 },
             Edge { a: -53, b: 7, c: 90_000 },
             Edge { a: 0, b: 29, c: -2000 },
-        ];
-        let t = tri(edges, [0, 0, 64, 64]);
-        let mut covered = vec![false; 64 * 64];
-        spans(&t, [0, 0, 64, 64], |y, x0, x1| {
-            for x in x0..x1 {
-                covered[y as usize * 64 + x as usize] = true;
+        ]];
+        for k in 0..300 {
+            // Random half-planes through the 64×64 block; some horizontal, some steep.
+            sets.push(std::array::from_fn(|m| {
+                let a = if (k + m) % 5 == 0 { 0 } else { next(300) };
+                let b = if a == 0 { next(300).max(1) * if next(1) < 0 { -1 } else { 1 } } else { next(300) };
+                let (px, py) = (next(32 * ONE) + 32 * ONE, next(32 * ONE) + 32 * ONE);
+                Edge { a, b, c: -(a * px + b * py) + next(2) }
+            }));
+        }
+        for edges in sets {
+            // Three half-planes facing the same way are skipped by the walk (they enclose nothing
+            // in a triangle); keep to sets a triangle can have.
+            if edges.iter().filter(|e| e.a > 0).count() > 2 || edges.iter().filter(|e| e.a < 0).count() > 2 {
+                continue;
             }
-        });
-        for y in 0..64 {
-            for x in 0..64 {
-                let (cx, cy) = (x as i64 * ONE + HALF, y as i64 * ONE + HALF);
-                let inside = edges.iter().all(|e| e.at(cx, cy) >= 0);
-                assert_eq!(covered[y * 64 + x], inside, "pixel {x},{y}");
+            let t = tri(edges, [0, 0, 64, 64]);
+            for rect in [[0, 0, 64, 64], [0, 17, 64, 64], [5, 40, 30, 63], [0, 63, 64, 64]] {
+                let mut covered = vec![false; 64 * 64];
+                spans(&t, rect, |y, x0, x1| {
+                    for x in x0..x1 {
+                        assert!(!covered[y as usize * 64 + x as usize], "pixel {x},{y} twice");
+                        covered[y as usize * 64 + x as usize] = true;
+                    }
+                });
+                for y in 0..64 {
+                    for x in 0..64 {
+                        let (cx, cy) = (x as i64 * ONE + HALF, y as i64 * ONE + HALF);
+                        let in_rect = x >= rect[0] as usize && x < rect[2] as usize && y >= rect[1] as usize && y < rect[3] as usize;
+                        let inside = in_rect && edges.iter().all(|e| e.at(cx, cy) >= 0);
+                        assert_eq!(covered[y * 64 + x], inside, "pixel {x},{y} of {edges:?} in {rect:?}");
+                    }
+                }
             }
         }
     }

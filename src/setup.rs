@@ -20,6 +20,7 @@
 //! coordinates fit in 29 bits and every product and sum below fits in an `i64`.
 
 use crate::interpolate::{VaryingPlanes, Varyings};
+use crate::raster::RowWalk;
 use crate::state::{FillRule, FrontFace};
 use glam::DVec4;
 
@@ -87,15 +88,16 @@ impl Plane {
 /// A triangle ready for rasterization.
 #[derive(Clone, Copy, Debug)]
 pub struct SetupTriangle<V> {
-    /// Edge `k` is opposite vertex `k`.
-    pub edges: [Edge; 3],
-    /// Pixel bounding box, `[x0, x1) × [y0, y1)`, already cut to the scissor rectangle.
+    /// Pixel bounding box, `[x0, x1) × [y0, y1)`, already cut to the scissor rectangle and to
+    /// the rows its horizontal edges allow.
     pub bbox: [i32; 4],
+    /// The edges as the rasterizer walks them, from row `bbox[1]`.
+    pub walk: RowWalk,
     /// Window depth, linear in window space.
     pub z: Plane,
     /// `λk / wk` for `k = 0, 1, 2`: their normalized values are the perspective weights.
     pub q: [Plane; 3],
-    /// Clip `w` of the three vertices (in the order of `edges`).
+    /// Clip `w` of the three vertices, counter-clockwise (the order of `q`).
     pub w: [f32; 3],
     /// `gl_FrontFacing`.
     pub front_facing: bool,
@@ -223,6 +225,10 @@ pub fn setup_triangle<V: Varyings>(
         };
         Edge { c: e.c - i64::from(!owns_centres_on_it), ..e }
     });
+    let Some((walk, rows)) = RowWalk::new(&edges, [bbox[1], bbox[3]]) else {
+        return Err(Rejected::NoPixels);
+    };
+    let bbox = [bbox[0], rows[0], bbox[2], rows[1]];
 
     // Step 6: λk = Ek / area (without the bias), as planes over pixel offsets from the bbox origin.
     let (ox, oy) = (bbox[0] as i64 * ONE + HALF, bbox[1] as i64 * ONE + HALF);
@@ -248,7 +254,7 @@ pub fn setup_triangle<V: Varyings>(
 
     let inv_w = Plane { dx: q[0].dx + q[1].dx + q[2].dx, dy: q[0].dy + q[1].dy + q[2].dy, c: q[0].c + q[1].c + q[2].c };
     let planes = VaryingPlanes::new(&varyings, q.map(|q| (q.c, q.dx, q.dy)));
-    Ok(SetupTriangle { edges, bbox, z, q, w: w.map(|w| w as f32), inv_w, planes, front_facing, primitive })
+    Ok(SetupTriangle { bbox, walk, z, q, w: w.map(|w| w as f32), inv_w, planes, front_facing, primitive })
 }
 
 #[cfg(test)]
@@ -285,9 +291,12 @@ mod tests {
 
     #[test]
     fn barycentric_planes_sum_to_one_and_hit_vertices() {
-        let p = params(FillRule::Vulkan);
+        // The GL rule owns the bottom edge through the centres of row 0 (the Vulkan rule would
+        // cut that row from the box).
+        let p = params(FillRule::Gl);
         let t = setup([at(0.5, 0.5), at(6.5, 0.5), at(0.5, 6.5)], &p).unwrap();
         assert_eq!(t.bbox, [0, 0, 7, 7]);
+        assert_eq!(setup([at(0.5, 0.5), at(6.5, 0.5), at(0.5, 6.5)], &params(FillRule::Vulkan)).unwrap().bbox, [0, 1, 7, 7]);
         // At the origin pixel centre (0.5, 0.5) λ0 = 1 (w = 1, so q = λ).
         assert!((t.q[0].at(0., 0.) - 1.0).abs() < 1e-6);
         assert!((t.q[1].at(6., 0.) - 1.0).abs() < 1e-6);
@@ -299,10 +308,11 @@ mod tests {
     fn fill_rules_disagree_only_on_horizontal_edges() {
         // A bottom horizontal edge through pixel centres y = 0.5: Gl owns it, Vulkan does not.
         let tri = [at(0.5, 0.5), at(6.5, 0.5), at(3.5, 6.5)];
-        let centre = (3 * ONE + HALF, HALF);
         let inside = |rule| {
-            let t = setup(tri, &params(rule)).unwrap();
-            t.edges.iter().all(|e| e.at(centre.0, centre.1) >= 0)
+            let Ok(t) = setup(tri, &params(rule)) else { return false };
+            let mut hit = false;
+            crate::raster::spans(&t, [0, 0, 8, 8], |y, x0, x1| hit |= y == 0 && (x0..x1).contains(&3));
+            hit
         };
         assert!(inside(FillRule::Gl));
         assert!(!inside(FillRule::Vulkan));

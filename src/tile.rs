@@ -80,12 +80,19 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let st = self.ctx.state;
         let early = st.early_z && !O::WRITES_DEPTH;
         let less = st.depth.func == CompareFunc::Less;
-        match (st.depth.test, early, less) {
-            (false, _, _) => self.triangles::<C, O, FS, false, false, false>(color, list, setup, fragment),
-            (true, true, true) => self.triangles::<C, O, FS, true, true, true>(color, list, setup, fragment),
-            (true, true, false) => self.triangles::<C, O, FS, true, true, false>(color, list, setup, fragment),
-            (true, false, true) => self.triangles::<C, O, FS, true, false, true>(color, list, setup, fragment),
-            (true, false, false) => self.triangles::<C, O, FS, true, false, false>(color, list, setup, fragment),
+        // The common opaque draw: no blending, no coverage ids, depth writes on (when tested).
+        let plain = st.blend.is_none() && self.coverage.is_none() && (st.depth.write || !st.depth.test);
+        match (st.depth.test, early, less, plain) {
+            (false, _, _, true) => self.triangles::<C, O, FS, false, false, false, true>(color, list, setup, fragment),
+            (false, _, _, false) => self.triangles::<C, O, FS, false, false, false, false>(color, list, setup, fragment),
+            (true, true, true, true) => self.triangles::<C, O, FS, true, true, true, true>(color, list, setup, fragment),
+            (true, true, true, false) => self.triangles::<C, O, FS, true, true, true, false>(color, list, setup, fragment),
+            (true, true, false, true) => self.triangles::<C, O, FS, true, true, false, true>(color, list, setup, fragment),
+            (true, true, false, false) => self.triangles::<C, O, FS, true, true, false, false>(color, list, setup, fragment),
+            (true, false, true, true) => self.triangles::<C, O, FS, true, false, true, true>(color, list, setup, fragment),
+            (true, false, true, false) => self.triangles::<C, O, FS, true, false, true, false>(color, list, setup, fragment),
+            (true, false, false, true) => self.triangles::<C, O, FS, true, false, false, true>(color, list, setup, fragment),
+            (true, false, false, false) => self.triangles::<C, O, FS, true, false, false, false>(color, list, setup, fragment),
         }
         let rect = self.ctx.grid.rect(self.index);
         let trace = self.traced_pixel(rect).map(|(x, y)| PixelTrace { x: x as u32, y: y as u32, fragments: self.records });
@@ -99,7 +106,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         (x >= rect[0] && x < rect[2] && y >= rect[1] && y < rect[3]).then_some((x, y))
     }
 
-    fn triangles<C, O, FS, const DEPTH: bool, const EARLY_Z: bool, const LESS: bool>(
+    fn triangles<C, O, FS, const DEPTH: bool, const EARLY_Z: bool, const LESS: bool, const PLAIN: bool>(
         &mut self,
         color: &mut C,
         list: &[u32],
@@ -112,28 +119,37 @@ impl<V: Varyings> Tile<'_, '_, V> {
     {
         let rect = self.ctx.grid.rect(self.index);
         let traced = self.traced_pixel(rect);
+        // Counted in locals (registers), not in `self.stats` (memory) once per span.
+        let mut n = Counts::default();
         for &t in list {
             let tri = binned(setup, t);
             spans(tri, rect, |y, x0, x1| {
-                self.stats.fragments_covered += (x1 - x0) as u64;
+                n.covered += (x1 - x0) as u64;
                 match traced {
                     // Split the traced pixel out so the untraced loop stays the fast one.
                     Some((tx, ty)) if ty == y && (x0..x1).contains(&tx) => {
-                        self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, false>(color, tri, rect, y, x0, tx, fragment);
-                        self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, true>(color, tri, rect, y, tx, tx + 1, fragment);
-                        self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, false>(color, tri, rect, y, tx + 1, x1, fragment);
+                        n += self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, PLAIN, false>(color, tri, rect, y, x0, tx, fragment);
+                        n += self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, false, true>(color, tri, rect, y, tx, tx + 1, fragment);
+                        n += self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, PLAIN, false>(color, tri, rect, y, tx + 1, x1, fragment);
                     }
-                    _ => self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, false>(color, tri, rect, y, x0, x1, fragment),
+                    _ => n += self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, PLAIN, false>(color, tri, rect, y, x0, x1, fragment),
                 }
             });
         }
+        let s = &mut self.stats;
+        s.fragments_covered += n.covered;
+        s.fragments_shaded += n.shaded;
+        s.fragments_discarded += n.discarded;
+        s.fragments_depth_failed += n.failed;
+        s.fragments_written += n.written;
     }
 
     /// Pixels `[x0, x1)` of row `y` of one triangle: depth, interpolation, shading, blending.
-    /// With `TRACE`, also records each fragment (used for the one traced pixel only).
+    /// With `PLAIN` (no blending, no coverage ids, depth writes on) those checks leave the loop;
+    /// with `TRACE`, also records each fragment (used for the one traced pixel only).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn span<C, O, FS, const DEPTH: bool, const EARLY_Z: bool, const LESS: bool, const TRACE: bool>(
+    fn span<C, O, FS, const DEPTH: bool, const EARLY_Z: bool, const LESS: bool, const PLAIN: bool, const TRACE: bool>(
         &mut self,
         color: &mut C,
         tri: &SetupTriangle<V>,
@@ -142,7 +158,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
         x0: i32,
         x1: i32,
         fragment: &FS,
-    ) where
+    ) -> Counts
+    where
         C: ColorStore + ?Sized,
         O: FragmentOutput,
         FS: Fn(&FragmentIn, &V) -> O + Sync,
@@ -151,7 +168,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let func = st.depth.func;
         let passes = |z: f32, stored: f32| if LESS { z < stored } else { func.passes(z, stored) };
         let (lo, hi) = self.ctx.depth_bounds;
-        let (write_depth, blend_state) = (st.depth.write, st.blend);
+        let (write_depth, blend_state) = if PLAIN { (true, None) } else { (st.depth.write, st.blend) };
         let object = st.object_id.wrapping_add(1);
         // Planes are relative to the triangle's origin pixel; evaluate the row part once.
         let j = (y - tri.bbox[1]) as f32;
@@ -163,7 +180,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let n = (x1 - x0) as usize;
         let depth = &mut self.depth[first..first + n];
         let color = color.run_mut(first, n);
-        let mut coverage = self.coverage.as_deref_mut().map(|c| &mut c[first..first + n]);
+        let mut coverage = if PLAIN { None } else { self.coverage.as_deref_mut().map(|c| &mut c[first..first + n]) };
         let fy = y as f32 + 0.5;
         // Pixel offsets as floats, stepped exactly (integers below 2^24).
         let mut i = (x0 - tri.bbox[0]) as f32 - 1.0;
@@ -249,10 +266,27 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 self.records.push(r);
             }
         }
-        let s = &mut self.stats;
-        s.fragments_shaded += shaded;
-        s.fragments_discarded += discarded;
-        s.fragments_depth_failed += failed;
-        s.fragments_written += written;
+        Counts { covered: 0, shaded, discarded, failed, written }
+    }
+}
+
+/// Fragments counted while drawing (see [`DrawStats`]).
+#[derive(Clone, Copy, Default)]
+struct Counts {
+    covered: u64,
+    shaded: u64,
+    discarded: u64,
+    failed: u64,
+    written: u64,
+}
+
+impl std::ops::AddAssign for Counts {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Counts) {
+        self.covered += o.covered;
+        self.shaded += o.shaded;
+        self.discarded += o.discarded;
+        self.failed += o.failed;
+        self.written += o.written;
     }
 }
