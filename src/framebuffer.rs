@@ -144,6 +144,13 @@ pub enum ColorTile<'a> {
 }
 
 /// Colour, depth and (optionally) coverage buffers of one image.
+///
+/// Clears are deferred, tile by tile, as tiled GPUs do: `clear_color` and `clear_depth` record
+/// the value, and a tile is filled with it only when it is next drawn into (by the thread that
+/// draws it, just before, so the tile is in that core's cache when drawing starts) or read (a
+/// reader sees the clear value). A tile no draw touches is never written at all. Measured on
+/// the benchmark sphere (1024², one thread): a full clear of depth and colour costs more than a
+/// millisecond and leaves both buffers out of cache for the draw that follows.
 #[derive(Clone, Debug)]
 pub struct Framebuffer {
     width: u32,
@@ -153,9 +160,32 @@ pub struct Framebuffer {
     color: ColorBuffer,
     depth: Vec<f32>,
     coverage: Option<Vec<u32>>,
+    /// Per tile, the clears recorded and not yet written.
+    pending: Vec<Pending>,
+    /// The values of those clears.
+    clear_value: ClearValue,
+}
+
+/// The clears a tile is waiting for.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+struct Pending {
+    /// Colour (and coverage, which a colour clear resets to 0).
+    color: bool,
+    depth: bool,
+}
+
+/// The last clear values.
+#[derive(Clone, Copy, Debug)]
+struct ClearValue {
+    /// As the format stores it (an RGBA8 buffer holds the quantized colour).
+    color: Vec4,
+    depth: f32,
 }
 
 /// The mutable buffers of one tile, handed to one thread.
+///
+/// Call [`TileMut::apply_clears`] before reading or writing them: until then they may hold
+/// what was there before the last clear.
 pub struct TileMut<'a> {
     /// Tile index.
     pub index: usize,
@@ -165,6 +195,28 @@ pub struct TileMut<'a> {
     pub depth: &'a mut [f32],
     /// Coverage (`object_id + 1` of the last fragment written), when the framebuffer keeps it.
     pub coverage: Option<&'a mut [u32]>,
+    pending: &'a mut Pending,
+    clear_value: ClearValue,
+}
+
+impl TileMut<'_> {
+    /// Writes the clears the tile is waiting for.
+    pub fn apply_clears(&mut self) {
+        let (p, v) = (*self.pending, self.clear_value);
+        if p.color {
+            match &mut self.color {
+                ColorTile::Rgba8(b) => b.fill(pack_unorm8(v.color)),
+                ColorTile::Rgba32F(b) => b.fill(v.color),
+            }
+            if let Some(cov) = &mut self.coverage {
+                cov.fill(0);
+            }
+        }
+        if p.depth {
+            self.depth.fill(v.depth);
+        }
+        *self.pending = Pending::default();
+    }
 }
 
 impl Framebuffer {
@@ -179,7 +231,10 @@ impl Framebuffer {
             ColorFormat::Rgba8Unorm => ColorBuffer::Rgba8(vec![[0; 4]; n]),
             ColorFormat::Rgba32Float => ColorBuffer::Rgba32F(vec![Vec4::ZERO; n]),
         };
-        Ok(Framebuffer { width, height, grid, format, color, depth: vec![1.0; n], coverage: None })
+        // Zeroed memory comes from the allocator untouched; depth 1.0 is a pending clear.
+        let pending = vec![Pending { color: false, depth: true }; grid.len()];
+        let clear_value = ClearValue { color: Vec4::ZERO, depth: 1.0 };
+        Ok(Framebuffer { width, height, grid, format, color, depth: vec![0.0; n], coverage: None, pending, clear_value })
     }
 
     /// Also keep a coverage buffer: which draw (its `object_id + 1`) wrote each pixel last.
@@ -208,20 +263,27 @@ impl Framebuffer {
         self.grid
     }
 
-    /// `glClearColor` + `glClear(GL_COLOR_BUFFER_BIT)`, with the format's conversion.
+    /// `glClearColor` + `glClear(GL_COLOR_BUFFER_BIT)`, with the format's conversion; also
+    /// resets coverage to 0. Deferred: see [`Framebuffer`].
     pub fn clear_color(&mut self, c: Vec4) {
-        match &mut self.color {
-            ColorBuffer::Rgba8(b) => b.fill(pack_unorm8(c)),
-            ColorBuffer::Rgba32F(b) => b.fill(c),
-        }
-        if let Some(cov) = &mut self.coverage {
-            cov.fill(0);
-        }
+        self.clear_value.color = match self.color {
+            ColorBuffer::Rgba8(_) => quantize_unorm8(c),
+            ColorBuffer::Rgba32F(_) => c,
+        };
+        self.pending.iter_mut().for_each(|p| p.color = true);
     }
 
     /// `glClearDepth` + `glClear(GL_DEPTH_BUFFER_BIT)`; the value is clamped to [0, 1] as in GL.
+    /// Deferred: see [`Framebuffer`].
     pub fn clear_depth(&mut self, d: f32) {
-        self.depth.fill(if d.is_nan() { 0.0 } else { d.clamp(0.0, 1.0) });
+        self.clear_value.depth = if d.is_nan() { 0.0 } else { d.clamp(0.0, 1.0) };
+        self.pending.iter_mut().for_each(|p| p.depth = true);
+    }
+
+    /// The clears pixel `i` of the tiled storage is waiting for.
+    #[inline(always)]
+    fn pending_at(&self, i: usize) -> Pending {
+        self.pending[i / (TILE * TILE)]
     }
 
     /// Index of window pixel `(x, y)` (origin lower left) in the tiled storage.
@@ -235,6 +297,9 @@ impl Framebuffer {
     /// Colour at window pixel `(x, y)`, origin lower left.
     pub fn color_at(&self, x: u32, y: u32) -> Vec4 {
         let i = self.offset(x, y);
+        if self.pending_at(i).color {
+            return self.clear_value.color;
+        }
         match &self.color {
             ColorBuffer::Rgba8(b) => b.load(i),
             ColorBuffer::Rgba32F(b) => b.load(i),
@@ -243,15 +308,18 @@ impl Framebuffer {
 
     /// Depth at window pixel `(x, y)`, origin lower left.
     pub fn depth_at(&self, x: u32, y: u32) -> f32 {
-        self.depth[self.offset(x, y)]
+        let i = self.offset(x, y);
+        if self.pending_at(i).depth { self.clear_value.depth } else { self.depth[i] }
     }
 
     /// Coverage at window pixel `(x, y)`: 0 for none, else `object_id + 1`.
     pub fn coverage_at(&self, x: u32, y: u32) -> Option<u32> {
-        self.coverage.as_ref().map(|c| c[self.offset(x, y)])
+        let i = self.offset(x, y);
+        self.coverage.as_ref().map(|c| if self.pending_at(i).color { 0 } else { c[i] })
     }
 
-    /// The buffers split into tiles, for parallel drawing.
+    /// The buffers split into tiles, for parallel drawing. Each tile's pending clears are
+    /// written by [`TileMut::apply_clears`], which drawing calls first.
     pub fn tiles_mut(&mut self) -> Vec<TileMut<'_>> {
         let n = TILE * TILE;
         let colors: Box<dyn Iterator<Item = ColorTile<'_>>> = match &mut self.color {
@@ -263,10 +331,12 @@ impl Framebuffer {
             Some(c) => Box::new(c.chunks_mut(n).map(Some)),
             None => Box::new(std::iter::repeat_with(|| None)),
         };
+        let clear_value = self.clear_value;
         colors
             .zip(depths)
+            .zip(self.pending.iter_mut())
             .enumerate()
-            .map(|(index, (color, depth))| TileMut { index, color, depth, coverage: coverage.next().flatten() })
+            .map(|(index, ((color, depth), pending))| TileMut { index, color, depth, coverage: coverage.next().flatten(), pending, clear_value })
             .collect()
     }
 
@@ -277,6 +347,7 @@ impl Framebuffer {
             for x in 0..self.width {
                 let i = self.offset(x, y);
                 out.extend_from_slice(&match &self.color {
+                    _ if self.pending_at(i).color => pack_unorm8(self.clear_value.color),
                     ColorBuffer::Rgba8(b) => b[i],
                     ColorBuffer::Rgba32F(b) => pack_unorm8(b[i]),
                 });
@@ -353,6 +424,41 @@ mod tests {
         let img = fb.to_rgba8();
         let last_row = 2 * 70 * 4;
         assert_eq!(&img[last_row + 69 * 4..last_row + 70 * 4], &[255, 0, 0, 255]);
+    }
+
+    /// A deferred clear reads back as written, on tiles drawn since and on tiles never touched,
+    /// and a tile's old contents never show through.
+    #[test]
+    fn deferred_clears_read_back_as_clears() {
+        let mut fb = Framebuffer::new(100, 70, ColorFormat::Rgba8Unorm).unwrap().with_coverage();
+        assert_eq!(fb.depth_at(99, 69), 1.0);
+        // Scribble on every tile, then clear: nothing of the scribble may be seen.
+        for mut t in fb.tiles_mut() {
+            t.apply_clears();
+            t.depth.fill(0.25);
+            t.coverage.as_mut().unwrap().fill(7);
+            if let ColorTile::Rgba8(c) = t.color {
+                c.fill([9; 4]);
+            }
+        }
+        fb.clear_color(Vec4::new(0.2, 0.4, 0.6, 1.0));
+        fb.clear_depth(0.75);
+        // Draw one pixel into tile 1 only (x 64..100, y 0..64).
+        for mut t in fb.tiles_mut().into_iter().filter(|t| t.index == 1) {
+            t.apply_clears();
+            t.depth[0] = 0.5;
+            if let ColorTile::Rgba8(c) = t.color {
+                c[0] = [255, 0, 0, 255];
+            }
+        }
+        let clear = quantize_unorm8(Vec4::new(0.2, 0.4, 0.6, 1.0));
+        assert_eq!((fb.color_at(64, 0), fb.depth_at(64, 0)), (Vec4::new(1.0, 0.0, 0.0, 1.0), 0.5));
+        for (x, y) in [(65, 0), (0, 0), (99, 69), (10, 65)] {
+            assert_eq!((fb.color_at(x, y), fb.depth_at(x, y), fb.coverage_at(x, y)), (clear, 0.75, Some(0)), "pixel {x},{y}");
+        }
+        let rgba = fb.to_rgba8();
+        assert_eq!(&rgba[..4], &pack_unorm8(clear));
+        assert_eq!(&rgba[(69 * 100 + 64) * 4..][..4], &[255, 0, 0, 255]);
     }
 
     #[test]

@@ -51,7 +51,9 @@ where
     O: FragmentOutput,
     FS: Fn(&FragmentIn, &V) -> O + Sync,
 {
-    let TileMut { index, color, depth, coverage } = tile;
+    let mut tile = tile;
+    tile.apply_clears();
+    let TileMut { index, color, depth, coverage, .. } = tile;
     let t = Tile { ctx, index, depth, coverage, stats: DrawStats::default(), records: Vec::new() };
     match color {
         ColorTile::Rgba8(c) => t.draw_in::<[[u8; 4]], O, FS>(c, list, setup, fragment),
