@@ -1,5 +1,6 @@
 //! Per-stage times of the benchmark scene (20k-triangle sphere, 1024², constant colour), the
-//! minimum over 50 frames: `THREADS=1 cargo run --release --example profile`.
+//! minimum over 50 frames (`FRAMES=n` for more): `THREADS=1 cargo run --release --example profile`;
+//! `VARYINGS=1` for the 13-varying draw.
 use glam::{Mat4, Vec3, Vec4};
 use prism::Pipeline;
 use prism::framebuffer::{ColorFormat, Framebuffer};
@@ -16,7 +17,8 @@ fn main() {
         Err(_) => Pipeline::new(),
     };
     let mut best = [f64::INFINITY; 5];
-    for _ in 0..50 {
+    let frames: usize = std::env::var("FRAMES").ok().and_then(|f| f.parse().ok()).unwrap_or(50);
+    for _ in 0..frames {
         fb.clear_depth(1.0);
         let t = std::time::Instant::now();
         let r = if std::env::var("VARYINGS").is_ok() {

@@ -19,8 +19,10 @@ use glam::{Vec2, Vec3, Vec3A, Vec4};
 
 /// Values a shader passes from the vertex stage to the fragment stage.
 ///
-/// Only what a type contains is interpolated: `()` costs nothing per pixel.
-pub trait Varyings: Copy + Send + Sync {
+/// Only what a type contains is interpolated: `()` costs nothing per pixel. Varyings are plain
+/// values (`'static`: no borrowed data), which also lets a pipeline keep its per-draw buffers
+/// for each varyings type from one draw to the next.
+pub trait Varyings: Copy + Send + Sync + 'static {
     /// `a·x + b·y + c·z`, component by component.
     fn weighted(x: &Self, y: &Self, z: &Self, a: f32, b: f32, c: f32) -> Self;
 

@@ -16,6 +16,9 @@
 //! shader that does not read `gl_FragCoord.w` lets the compiler drop its division.
 
 use std::fmt;
+use std::any::{Any, TypeId};
+use std::collections::HashMap;
+use std::sync::Mutex;
 use std::time::Instant;
 
 use glam::Vec4;
@@ -32,7 +35,7 @@ use crate::state::{ClipDepth, CullMode, State};
 use crate::stats::{DrawStats, StageTimes};
 use crate::tile::{TileContext, draw_tile};
 use crate::trace::PixelTrace;
-use crate::vertex::{ShadedVertex, shade_vertices};
+use crate::vertex::{ShadedVertex, shade_vertices_into};
 
 /// Why a draw was refused. Nothing is drawn when a draw returns an error.
 #[derive(Clone, Debug, PartialEq)]
@@ -67,6 +70,35 @@ pub struct DrawReport {
 #[derive(Debug, Default)]
 pub struct Pipeline {
     pool: Option<rayon::ThreadPool>,
+    /// Buffers kept from one draw to the next, so a steady stream of draws allocates (and
+    /// page-faults) less. A draw that finds them in use by another gets fresh ones.
+    scratch: Mutex<Scratch>,
+}
+
+/// The per-draw buffers. Measured on the benchmark sphere: allocating them afresh for each
+/// draw page-faulted about 250 KiB a frame back in (the allocator returns freed worker-thread
+/// memory to the system), and the copies into new pages were most of setup's time.
+#[derive(Debug, Default)]
+struct Scratch {
+    /// Per vertex: outcode and window position.
+    window: Vec<(u8, WindowVertex)>,
+    /// Per tile: the binned triangles.
+    bins: Vec<Vec<u32>>,
+    /// The buffers whose type depends on the varyings: a [`Typed<V>`] per varyings type drawn.
+    typed: HashMap<TypeId, Box<dyn Any + Send>>,
+}
+
+/// The per-draw buffers of one varyings type.
+struct Typed<V> {
+    shaded: Vec<ShadedVertex<V>>,
+    /// Setup's output, one vector per parallel chunk of triangles.
+    setup: Vec<Vec<SetupTriangle<V>>>,
+}
+
+impl<V> Default for Typed<V> {
+    fn default() -> Self {
+        Typed { shaded: Vec::new(), setup: Vec::new() }
+    }
 }
 
 /// Triangles per parallel setup job.
@@ -77,13 +109,13 @@ const _: () = assert!(SETUP_CHUNK * 8 < 1 << crate::raster::CHUNK_BITS);
 impl Pipeline {
     /// A pipeline on rayon's global thread pool.
     pub fn new() -> Self {
-        Pipeline { pool: None }
+        Pipeline { pool: None, scratch: Mutex::default() }
     }
 
     /// A pipeline on its own pool of `threads` threads (the image is the same for any count).
     pub fn with_threads(threads: usize) -> Result<Self, rayon::ThreadPoolBuildError> {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.max(1)).build()?;
-        Ok(Pipeline { pool: Some(pool) })
+        Ok(Pipeline { pool: Some(pool), scratch: Mutex::default() })
     }
 
     fn run<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
@@ -113,7 +145,7 @@ impl Pipeline {
         VS: Fn(&A) -> (Vec4, V) + Sync,
         FS: Fn(&FragmentIn, &V) -> O + Sync,
     {
-        self.run(|| draw_impl(fb, state, vertices, indices, &vertex, &fragment, None)).map(|(r, _)| r)
+        self.run(|| draw_impl(&self.scratch, fb, state, vertices, indices, &vertex, &fragment, None)).map(|(r, _)| r)
     }
 
     /// [`Pipeline::draw`], also recording every fragment at window pixel `(x, y)` (origin lower
@@ -136,7 +168,7 @@ impl Pipeline {
         VS: Fn(&A) -> (Vec4, V) + Sync,
         FS: Fn(&FragmentIn, &V) -> O + Sync,
     {
-        let (report, trace) = self.run(|| draw_impl(fb, state, vertices, indices, &vertex, &fragment, Some(pixel)))?;
+        let (report, trace) = self.run(|| draw_impl(&self.scratch, fb, state, vertices, indices, &vertex, &fragment, Some(pixel)))?;
         Ok((report, trace.unwrap_or(PixelTrace { x: pixel.0, y: pixel.1, fragments: Vec::new() })))
     }
 }
@@ -192,7 +224,9 @@ fn prepare(fb: &Framebuffer, state: &State) -> Result<(ClipVolume, SetupParams, 
 
 type Traced<V> = Option<PixelTrace<V>>;
 
+#[allow(clippy::too_many_arguments)]
 fn draw_impl<A, V, O, VS, FS>(
+    scratch: &Mutex<Scratch>,
     fb: &mut Framebuffer,
     state: &State,
     vertices: &[A],
@@ -217,13 +251,19 @@ where
         return Ok((report, None));
     }
 
+    let mut kept = scratch.try_lock().ok();
+    let mut fresh = Scratch::default();
+    let Scratch { window, bins, typed } = kept.as_deref_mut().unwrap_or(&mut fresh);
+    let mut buffers: Box<Typed<V>> = typed.remove(&TypeId::of::<V>()).and_then(|b| b.downcast().ok()).unwrap_or_default();
+    let Typed { shaded, setup } = &mut *buffers;
+
     let t0 = Instant::now();
-    let shaded = shade_vertices(vertices, vertex);
+    shade_vertices_into(vertices, vertex, shaded);
     report.stats.vertices_shaded = shaded.len() as u64;
     let t1 = Instant::now();
 
     // Per vertex, once: which clip planes it is outside, and its window position when inside all.
-    let window: Vec<(u8, WindowVertex)> = shaded
+    shaded
         .par_iter()
         .with_min_len(SETUP_CHUNK)
         .map(|v| {
@@ -232,22 +272,25 @@ where
             let wv = if code == 0 { to_window(p, &params.window) } else { WindowVertex { x: 0, y: 0, z: 0.0, w: 1.0 } };
             (code, wv)
         })
-        .collect();
-    let chunks: Vec<(Vec<SetupTriangle<V>>, DrawStats)> = triangles
-        .par_chunks(SETUP_CHUNK)
+        .collect_into_vec(window);
+    let window = &window[..];
+    let shaded = &shaded[..];
+    setup.resize_with(triangles.len().div_ceil(SETUP_CHUNK), Vec::new);
+    let chunk_stats: Vec<DrawStats> = setup
+        .par_iter_mut()
+        .zip(triangles.par_chunks(SETUP_CHUNK))
         .enumerate()
-        .map(|(c, chunk)| setup_chunk(&shaded, &window, chunk, (c * SETUP_CHUNK) as u32, &volume, &params))
+        .map(|(c, (out, chunk))| setup_chunk(shaded, window, chunk, (c * SETUP_CHUNK) as u32, &volume, &params, out))
         .collect();
-    let mut setup = Vec::with_capacity(chunks.len());
-    for (tris, stats) in chunks {
-        setup.push(tris);
+    for stats in chunk_stats {
         report.stats += stats;
     }
+    let setup = &setup[..];
     let t2 = Instant::now();
 
     let grid = fb.grid();
-    let mut bins = Vec::new();
-    bin(&grid, &setup, &mut bins);
+    bin(&grid, setup, bins);
+    let bins = &bins[..];
     let t3 = Instant::now();
 
     let ctx = TileContext { state, grid, trace, depth_bounds };
@@ -257,7 +300,7 @@ where
         .filter(|tile| !bins[tile.index].is_empty())
         .map(|tile| {
             let list = &bins[tile.index];
-            draw_tile(&ctx, tile, list, &setup, fragment)
+            draw_tile(&ctx, tile, list, setup, fragment)
         })
         .collect();
     let mut traced = trace.map(|(x, y)| PixelTrace { x, y, fragments: Vec::new() });
@@ -274,6 +317,7 @@ where
         }
     }
     let t4 = Instant::now();
+    typed.insert(TypeId::of::<V>(), buffers);
     report.times = StageTimes { vertex: t1 - t0, setup: t2 - t1, binning: t3 - t2, raster: t4 - t3 };
     Ok((report, traced))
 }
@@ -281,7 +325,8 @@ where
 /// The outcode of a vertex with a NaN or infinite coordinate.
 const NONFINITE: u8 = 0x80;
 
-/// Clips and sets up one chunk of triangles, in order.
+/// Clips and sets up one chunk of triangles, in order, into `out`.
+#[allow(clippy::too_many_arguments)]
 fn setup_chunk<V: Varyings>(
     shaded: &[ShadedVertex<V>],
     window: &[(u8, WindowVertex)],
@@ -289,8 +334,9 @@ fn setup_chunk<V: Varyings>(
     first_primitive: u32,
     volume: &ClipVolume,
     params: &SetupParams,
-) -> (Vec<SetupTriangle<V>>, DrawStats) {
-    let mut out = Vec::with_capacity(chunk.len());
+    out: &mut Vec<SetupTriangle<V>>,
+) -> DrawStats {
+    out.clear();
     let mut stats = DrawStats::default();
     let (mut poly, mut scratch, mut win) = (Vec::new(), Vec::new(), Vec::new());
     let mut emit = |w: [&WindowVertex; 3], v: [&V; 3], primitive: u32, stats: &mut DrawStats| match setup_triangle(w, v, primitive, params) {
@@ -336,6 +382,6 @@ fn setup_chunk<V: Varyings>(
             }
         }
     }
-    (out, stats)
+    stats
 }
 

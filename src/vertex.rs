@@ -30,14 +30,27 @@ where
     V: Varyings,
     VS: Fn(&A) -> (Vec4, V) + Sync,
 {
+    let mut out = Vec::new();
+    shade_vertices_into(vertices, shader, &mut out);
+    out
+}
+
+/// [`shade_vertices`] into `out` (replacing its contents, reusing its memory).
+pub fn shade_vertices_into<A, V, VS>(vertices: &[A], shader: &VS, out: &mut Vec<ShadedVertex<V>>)
+where
+    A: Sync,
+    V: Varyings,
+    VS: Fn(&A) -> (Vec4, V) + Sync,
+{
     let shade = |a: &A| {
         let (clip, varyings) = shader(a);
         ShadedVertex { clip, varyings }
     };
     if vertices.len() <= CHUNK {
-        vertices.iter().map(shade).collect()
+        out.clear();
+        out.extend(vertices.iter().map(shade));
     } else {
-        vertices.par_iter().with_min_len(CHUNK).map(shade).collect()
+        vertices.par_iter().with_min_len(CHUNK).map(shade).collect_into_vec(out);
     }
 }
 

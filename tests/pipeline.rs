@@ -266,6 +266,30 @@ fn output_is_identical_for_any_thread_count_and_equals_sequential_draws() {
     assert!(draw(2, true) == one, "one draw per triangle differs from one draw");
 }
 
+/// A pipeline keeps its buffers between draws (per varyings type): draws of different varyings
+/// types and sizes, interleaved on one pipeline, give what fresh pipelines give.
+#[test]
+fn kept_buffers_do_not_leak_between_draws() {
+    let mesh = Mesh::uv_sphere_with_triangles(0.8, 3000);
+    let small = Mesh::uv_sphere_with_triangles(0.5, 200);
+    let mvp = Mat4::perspective_rh_gl(1.0, W as f32 / H as f32, 0.1, 10.0) * Mat4::look_at_rh(Vec3::new(0.3, 0.2, 2.5), Vec3::ZERO, Vec3::Y);
+    let state = State { cull: CullMode::Back, ..State::default() };
+    let run = |p: &Pipeline, f: &mut Framebuffer, m: &Mesh, kind: u32| match kind {
+        0 => p.draw(f, &state, &m.vertices, &m.indices, |v: &Vertex| (mvp * v.position.extend(1.0), v.normal), |_, n: &Vec3| (*n * 0.5 + 0.5).extend(1.0)),
+        _ => p.draw(f, &state, &m.vertices, &m.indices, |v: &Vertex| (mvp * v.position.extend(1.0), v.position.x), |_, x: &f32| Vec4::new(*x, 0.5, 0.0, 1.0)),
+    }
+    .unwrap();
+    let plan = [(&mesh, 0), (&small, 1), (&small, 0), (&mesh, 1), (&mesh, 0)];
+    let kept = Pipeline::with_threads(2).unwrap();
+    for (m, kind) in plan {
+        let (mut a, mut b) = (fb(ColorFormat::Rgba8Unorm), fb(ColorFormat::Rgba8Unorm));
+        let ra = run(&kept, &mut a, m, kind);
+        let rb = run(&Pipeline::with_threads(2).unwrap(), &mut b, m, kind);
+        assert_eq!(ra.stats, rb.stats);
+        assert!(a.to_rgba8() == b.to_rgba8());
+    }
+}
+
 /// Zero-area, collinear, NaN, infinite, w = 0, far outside the guard band (1e30), sub-pixel:
 /// defined results, counted, no panic, no NaN in the framebuffer.
 #[test]
