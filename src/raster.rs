@@ -124,7 +124,14 @@ pub fn spans<V>(tri: &SetupTriangle<V>, rect: [i32; 4], mut span: impl FnMut(i32
 /// finish those, and are not entered otherwise.
 #[inline(always)]
 fn floor_div(n: i64, d: i64) -> (i64, i64) {
-    let q = (n as f64 / d as f64) as i64;
+    floor_div_by(n, d, 1.0 / d as f64)
+}
+
+/// [`floor_div`] given `inv_d = 1 / d` (rounded): the estimate `n · inv_d` has two roundings
+/// instead of one, still far inside the one-step correction for quotients below 2^22.
+#[inline(always)]
+fn floor_div_by(n: i64, d: i64, inv_d: f64) -> (i64, i64) {
+    let q = (n as f64 * inv_d) as i64;
     let r = n - q * d;
     let (mut q, mut r) = if r < 0 { (q - 1, r + d) } else { (q, r) };
     (q, r) = if r >= d { (q + 1, r - d) } else { (q, r) };
@@ -161,10 +168,13 @@ impl EdgeWalk {
     const NONE: EdgeWalk = EdgeWalk { q: 1 << 40, rem: 0, d: 1, dq: 0, dr: 0 };
 
     /// The walk of a sloped edge (`a ≠ 0`) from the row whose centres are at `cy`.
+    #[inline(always)]
     fn new(e: &Edge, cy: i64) -> Self {
         let d = (e.a * ONE).abs();
-        let (q, rem) = floor_div(e.a * HALF + e.b * cy + e.c, d);
-        let (dq, dr) = floor_div(e.b * ONE, d);
+        // One division for both quotients.
+        let inv_d = 1.0 / d as f64;
+        let (q, rem) = floor_div_by(e.a * HALF + e.b * cy + e.c, d, inv_d);
+        let (dq, dr) = floor_div_by(e.b * ONE, d, inv_d);
         EdgeWalk { q, rem, d, dq, dr }
     }
 
@@ -180,6 +190,7 @@ impl EdgeWalk {
     }
 
     /// Moves `rows` rows up at once.
+    #[inline(always)]
     fn advance(&mut self, rows: i64) {
         let (q, rem) = floor_div(self.rem + self.dr * rows, self.d);
         self.q += self.dq * rows + q;
@@ -199,7 +210,9 @@ pub struct RowWalk {
 impl RowWalk {
     /// Prepares the walk of `edges` over the pixel rows `bbox[1] .. bbox[3]`, first cutting those
     /// rows to the ones a horizontal edge allows (`b·cy + c ≥ 0`). Returns the walk and the cut
-    /// row range, or `None` when no row is left. Done once per triangle, at setup.
+    /// row range, or `None` when no row is left. Done once per triangle, at setup (inlined
+    /// there, so the walk is built in place rather than returned and copied).
+    #[inline(always)]
     pub fn new(edges: &[Edge; 3], rows: [i32; 2]) -> Option<(RowWalk, [i32; 2])> {
         let [mut y0, mut y1] = rows.map(i64::from);
         for e in edges.iter().filter(|e| e.a == 0) {
@@ -236,6 +249,7 @@ impl RowWalk {
     }
 
     /// Moves the walk `rows` rows up.
+    #[inline]
     fn advance(&mut self, rows: i64) {
         for w in self.left.iter_mut().chain(&mut self.right) {
             w.advance(rows);

@@ -169,6 +169,10 @@ pub fn to_window(p: DVec4, t: &WindowTransform) -> WindowVertex {
 }
 
 /// Sets up one triangle from its three clip-space positions and varyings.
+///
+/// Inlined into the caller so that the triangle is built where it is stored: returned through
+/// a call, it was built on the stack and copied (a `memmove` of the whole struct per triangle).
+#[inline(always)]
 pub fn setup_triangle<V: Varyings>(
     window: [&WindowVertex; 3],
     varyings: [&V; 3],
