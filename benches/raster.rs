@@ -2,7 +2,9 @@
 //!
 //! - `constant`: raster + depth only (a constant-colour fragment closure, no varyings);
 //! - `varyings13`: 13 float varyings interpolated perspective-correctly and summed by the shader;
-//! - `clear`: clearing colour and depth, which every frame pays too.
+//! - `clear`: recording a clear of colour and depth. Clears are deferred per tile (see
+//!   `Framebuffer`): the tiles a draw touches are cleared inside that draw, so `constant` and
+//!   `varyings13`, which clear depth each iteration, include that cost.
 //!
 //! Each is measured on 1 thread and on all cores, so speed-ups are ratios from one run.
 //! Run: `cargo bench --bench raster`.
