@@ -7,11 +7,17 @@
 //! framebuffer's format ([`crate::framebuffer::ColorStore`]).
 //!
 //! The span loop is compiled once per combination of what a draw can skip, chosen once per tile:
-//! colour format (`C`), depth test on/off (`DEPTH`), early or late test (`EARLY_Z`), and the
-//! common `LESS` compare inlined. Measured on the benchmark sphere (callgrind, one thread):
-//! with these choices made at run time inside the loop a constant-colour fragment cost about
-//! 100 instructions; specialized, it costs a few tens. Counters are kept in locals and added
-//! once per span.
+//! colour format (`C`), depth test on/off (`DEPTH`), early or late test (`EARLY_Z`), the
+//! common `LESS` compare inlined, and `PLAIN` (no blending, no coverage ids, depth writes on:
+//! the opaque draw, whose loop has none of those checks). Measured on the benchmark sphere
+//! (callgrind, one thread): with these choices made at run time inside the loop a
+//! constant-colour fragment cost about 100 instructions; specialized, it costs a few tens, and
+//! `PLAIN` took the frame's tiles from 2.27 to 1.79 ms. Counters are kept in locals.
+//!
+//! Tried and measured slower: a two-pass span (early depth test four pixels at a time in SSE2
+//! lanes, then the closure per surviving pixel). The spans here average 6.6 pixels, and the
+//! second variable-length loop per span cost a branch miss more than the lanes saved (raster
+//! 2.2 → 2.8 ms on one thread).
 
 use glam::Vec4;
 
@@ -122,11 +128,11 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let rect = self.ctx.grid.rect(self.index);
         let traced = self.traced_pixel(rect);
         // Counted in locals (registers), not in `self.stats` (memory) once per span.
-        let mut n = Counts::default();
+        let mut n = DrawStats::default();
         for &t in list {
             let tri = binned(setup, t);
             spans(tri, rect, |y, x0, x1| {
-                n.covered += (x1 - x0) as u64;
+                n.fragments_covered += (x1 - x0) as u64;
                 match traced {
                     // Split the traced pixel out so the untraced loop stays the fast one.
                     Some((tx, ty)) if ty == y && (x0..x1).contains(&tx) => {
@@ -138,12 +144,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 }
             });
         }
-        let s = &mut self.stats;
-        s.fragments_covered += n.covered;
-        s.fragments_shaded += n.shaded;
-        s.fragments_discarded += n.discarded;
-        s.fragments_depth_failed += n.failed;
-        s.fragments_written += n.written;
+        self.stats += n;
     }
 
     /// Pixels `[x0, x1)` of row `y` of one triangle: depth, interpolation, shading, blending.
@@ -160,7 +161,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         x0: i32,
         x1: i32,
         fragment: &FS,
-    ) -> Counts
+    ) -> DrawStats
     where
         C: ColorStore + ?Sized,
         O: FragmentOutput,
@@ -268,27 +269,6 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 self.records.push(r);
             }
         }
-        Counts { covered: 0, shaded, discarded, failed, written }
-    }
-}
-
-/// Fragments counted while drawing (see [`DrawStats`]).
-#[derive(Clone, Copy, Default)]
-struct Counts {
-    covered: u64,
-    shaded: u64,
-    discarded: u64,
-    failed: u64,
-    written: u64,
-}
-
-impl std::ops::AddAssign for Counts {
-    #[inline(always)]
-    fn add_assign(&mut self, o: Counts) {
-        self.covered += o.covered;
-        self.shaded += o.shaded;
-        self.discarded += o.discarded;
-        self.failed += o.failed;
-        self.written += o.written;
+        DrawStats { fragments_shaded: shaded, fragments_discarded: discarded, fragments_depth_failed: failed, fragments_written: written, ..DrawStats::default() }
     }
 }
