@@ -47,7 +47,7 @@ pub(crate) struct TileContext<'a> {
 /// Draws the triangles `list` (indices into `setup`) into one tile.
 pub(crate) fn draw_tile<V, O, FS>(
     ctx: &TileContext<'_>,
-    tile: TileMut<'_>,
+    mut tile: TileMut<'_>,
     list: &[u32],
     setup: &[Vec<SetupTriangle<V>>],
     fragment: &FS,
@@ -57,7 +57,6 @@ where
     O: FragmentOutput,
     FS: Fn(&FragmentIn, &V) -> O + Sync,
 {
-    let mut tile = tile;
     tile.apply_clears();
     let TileMut { index, color, depth, coverage, .. } = tile;
     let t = Tile { ctx, index, depth, coverage, stats: DrawStats::default(), records: Vec::new() };
