@@ -56,7 +56,12 @@ proptest! {
     #[test]
     fn refract_keeps_unit_length_and_obeys_snell((i, n) in incident_and_normal(), n_i in index(), n_t in index()) {
         let t = refract(i, n, n_i / n_t);
-        prop_assume!(t != Vec3::ZERO); // TIR
+        // Zero exactly at total internal reflection: n_i·sin θi > n_t (within rounding).
+        if t == Vec3::ZERO {
+            prop_assert!(n_i * sine(i, n) > n_t * (1.0 - 1e-5), "zero T without TIR");
+            return Ok(());
+        }
+        prop_assert!(n_i * sine(i, n) <= n_t * (1.0 + 1e-5), "T past the critical angle");
         prop_assert!((t.length() - 1.0).abs() < 1e-5, "|T| = {}", t.length());
         // n_i·sin θi = n_t·sin θt
         prop_assert!((n_i * sine(i, n) - n_t * sine(t, n)).abs() < 1e-5);
@@ -198,10 +203,18 @@ proptest! {
         let shader = Fresnel { eta: 1.0, ..Fresnel::default() };
         let ec = t.model_view * v.position.extend(1.0);
         let i = normalize(ec.truncate() / ec.w);
+        // A front face: the normal flipped where it faces away (no rejection of half the draws).
+        let v = if dot(i, t.normal_matrix * v.normal) > 0.0 { VertexIn { normal: -v.normal, ..v } } else { v };
         let n = normalize(t.normal_matrix * v.normal);
-        prop_assume!(dot(i, n) < -1e-3); // a front face
+        let d = dot(i, n);
+        prop_assume!(d < -1e-3);
         let (_, out) = shader.vertex(&t, &v);
-        prop_assert!((out.refract - i).length() < 1e-5, "{} vs {}", out.refract, i);
+        // At eta = 1, refract's `k = 1 - (1 - d²)` equals `d²` only up to the rounding of
+        // `1 - d²` (≤ 2⁻²⁵, the subtraction from 1 is then exact), and `sqrt(k)` carries that
+        // error divided by `2|d|` into the coefficient of `n`: f32's own conditioning at grazing
+        // view angles, not a shader error. Bound: twice that, plus a few ulps for the rest.
+        let tolerance = 2.0 * 2f32.powi(-25) / (2.0 * d.abs()) + 2e-6;
+        prop_assert!((out.refract - i).length() < tolerance, "{} vs {} (i·n = {d})", out.refract, i);
     }
 
     #[test]
