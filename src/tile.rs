@@ -25,7 +25,7 @@ use crate::blend::blend;
 use crate::depth::{clamp_to_range, test_and_write};
 use crate::fragment::{FragmentIn, FragmentOutput};
 use crate::framebuffer::{ColorStore, ColorTile, TileMut};
-use crate::interpolate::{Barycentrics, Varyings, perspective_weights};
+use crate::interpolate::{Barycentrics, FlatRow, Varyings, perspective_weights};
 use crate::raster::{TILE, TileGrid, binned, spans};
 use crate::setup::SetupTriangle;
 use crate::state::{CompareFunc, State};
@@ -177,6 +177,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let z_row = tri.z.c + tri.z.dy * j;
         let inv_w_row = tri.inv_w.c + tri.inv_w.dy * j;
         let varyings_row = tri.planes.row(j);
+        // Varyings with a flat form are interpolated four components per SIMD operation.
+        let flat = if FlatRow::applies::<V>() { FlatRow::new(&varyings_row, &tri.planes) } else { FlatRow::UNUSED };
         // This span's pixels as slices of their own, so the loop indexes without checks.
         let first = (y - rect[1]) as usize * TILE + (x0 - rect[0]) as usize;
         let n = (x1 - x0) as usize;
@@ -223,7 +225,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 }
                 continue;
             }
-            let varyings = tri.planes.at(&varyings_row, i, 1.0 / inv_w);
+            let w = 1.0 / inv_w;
+            let varyings = if FlatRow::applies::<V>() { flat.at(i, w, &varyings_row) } else { tri.planes.at(&varyings_row, i, w) };
             let input = FragmentIn { frag_coord: Vec4::new(fx, fy, z, inv_w), front_facing: tri.front_facing };
             shaded += 1;
             let out = fragment(&input, &varyings).resolve();

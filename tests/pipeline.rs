@@ -393,3 +393,45 @@ fn trace_records_every_fragment_at_the_pixel() {
     assert_eq!(r.depth_test, DepthOutcome::Passed);
     assert_eq!(r.written, Some(f.color_at(120, 105)));
 }
+
+/// The same 13 varyings, without a flat form: interpolated field by field.
+#[derive(Clone, Copy)]
+struct FieldByField([f32; 13]);
+impl prism::interpolate::Varyings for FieldByField {
+    fn weighted(x: &Self, y: &Self, z: &Self, a: f32, b: f32, c: f32) -> Self {
+        FieldByField(prism::interpolate::Varyings::weighted(&x.0, &y.0, &z.0, a, b, c))
+    }
+    fn affine(x: &Self, y: &Self, t: f32) -> Self {
+        FieldByField(prism::interpolate::Varyings::affine(&x.0, &y.0, t))
+    }
+    fn scaled(x: &Self, s: f32) -> Self {
+        FieldByField(prism::interpolate::Varyings::scaled(&x.0, s))
+    }
+}
+
+/// Varyings with a flat form are interpolated four components at a time; the image (f32, so
+/// every bit shows) is the one field-by-field interpolation gives.
+#[test]
+fn flat_interpolation_draws_the_same_bits_as_field_by_field() {
+    let sphere = Mesh::uv_sphere_with_triangles(1.0, 2000);
+    let mvp = Mat4::perspective_rh_gl(50f32.to_radians(), W as f32 / H as f32, 0.1, 10.0) * Mat4::look_at_rh(Vec3::new(0.3, 0.4, 2.6), Vec3::ZERO, Vec3::Y);
+    let vs = |v: &Vertex| {
+        let (p, n) = (v.position, v.normal);
+        (mvp * p.extend(1.0), [p.x, p.y, p.z, n.x, n.y, n.z, p.x * n.y, p.y * n.z, p.z * n.x, 1.0, 0.5, p.x + n.x, p.y - n.y])
+    };
+    let fs = |v: &[f32; 13]| Vec4::new(v[0] + v[5] * v[12], v[1] - v[4] * v[11], v[2] + v[3] + v[6] + v[7], v[8] * v[9] + v[10]);
+    let state = State { cull: CullMode::Back, ..State::default() };
+    let (mut a, mut b) = (fb(ColorFormat::Rgba32Float), fb(ColorFormat::Rgba32Float));
+    let p = Pipeline::new();
+    p.draw(&mut a, &state, &sphere.vertices, &sphere.indices, vs, |_, v: &[f32; 13]| fs(v)).unwrap();
+    let r = p
+        .draw(&mut b, &state, &sphere.vertices, &sphere.indices, |v: &Vertex| { let (p, x) = vs(v); (p, FieldByField(x)) }, |_, v: &FieldByField| fs(&v.0))
+        .unwrap();
+    assert!(r.stats.fragments_written > 3000);
+    for y in 0..H {
+        for x in 0..W {
+            let (ca, cb) = (a.color_at(x, y), b.color_at(x, y));
+            assert_eq!(ca.to_array().map(f32::to_bits), cb.to_array().map(f32::to_bits), "pixel ({x}, {y}): {ca} vs {cb}");
+        }
+    }
+}
