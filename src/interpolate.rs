@@ -458,7 +458,7 @@ mod tests {
 
     #[test]
     fn flat_forms_round_trip_in_field_order() {
-        assert!(S::FLAT && S::COMPONENTS == 6);
+        const { assert!(S::FLAT && S::COMPONENTS == 6) };
         let x = S { a: Vec3::new(1.0, 2.0, 3.0), b: 4.0, c: [5.0, 6.0] };
         let mut flat = [0.0; MAX_FLAT];
         x.to_flat(&mut flat);
@@ -467,7 +467,7 @@ mod tests {
         assert_eq!(S::from_flat(&flat, &like), x);
         // Tuples and nested arrays, (), and the route's limits.
         type T = (Vec4, [Vec2; 3], f32, ());
-        assert!(T::FLAT && T::COMPONENTS == 11);
+        const { assert!(T::FLAT && T::COMPONENTS == 11) };
         let t: T = (Vec4::new(1.0, 2.0, 3.0, 4.0), [Vec2::new(5.0, 6.0), Vec2::new(7.0, 8.0), Vec2::new(9.0, 10.0)], 11.0, ());
         t.to_flat(&mut flat);
         assert_eq!(flat[..11], core::array::from_fn::<f32, 11, _>(|k| k as f32 + 1.0));
