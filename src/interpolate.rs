@@ -370,6 +370,29 @@ impl<V: Varyings> VaryingPlanes<V> {
     pub fn at(&self, row: &V, i: f32, w: f32) -> V {
         V::scaled(&V::affine(row, &self.dx, i), w)
     }
+
+    /// Row `j` prepared for [`at_row`](Self::at_row): the row part, and for a type with a flat
+    /// form the same laid out in SIMD lanes (once per span, not per pixel).
+    #[inline(always)]
+    pub fn row_at(&self, j: f32) -> PlaneRow<V> {
+        let value = self.row(j);
+        let flat = if FlatRow::applies::<V>() { FlatRow::new(&value, self) } else { FlatRow::UNUSED };
+        PlaneRow { value, flat }
+    }
+
+    /// [`at`](Self::at) on a prepared row, by the flat route where the type has one
+    /// (bit-identical either way).
+    #[inline(always)]
+    pub fn at_row(&self, row: &PlaneRow<V>, i: f32, w: f32) -> V {
+        if FlatRow::applies::<V>() { row.flat.at(i, w, &row.value) } else { self.at(&row.value, i, w) }
+    }
+}
+
+/// A row of a triangle's varyings planes, from [`VaryingPlanes::row_at`].
+#[derive(Clone, Copy)]
+pub struct PlaneRow<V> {
+    value: V,
+    flat: FlatRow,
 }
 
 /// A pixel's barycentric weights after perspective correction.

@@ -25,7 +25,7 @@ use crate::blend::blend;
 use crate::depth::{clamp_to_range, test_and_write};
 use crate::fragment::{FragmentIn, FragmentOutput};
 use crate::framebuffer::{ColorStore, ColorTile, TileMut};
-use crate::interpolate::{Barycentrics, FlatRow, Varyings, perspective_weights};
+use crate::interpolate::{Barycentrics, Varyings, perspective_weights};
 use crate::raster::{TILE, TileGrid, binned, spans};
 use crate::setup::SetupTriangle;
 use crate::state::{CompareFunc, State};
@@ -176,9 +176,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let j = (y - tri.bbox[1]) as f32;
         let z_row = tri.z.c + tri.z.dy * j;
         let inv_w_row = tri.inv_w.c + tri.inv_w.dy * j;
-        let varyings_row = tri.planes.row(j);
         // Varyings with a flat form are interpolated four components per SIMD operation.
-        let flat = if FlatRow::applies::<V>() { FlatRow::new(&varyings_row, &tri.planes) } else { FlatRow::UNUSED };
+        let varyings_row = tri.planes.row_at(j);
         // This span's pixels as slices of their own, so the loop indexes without checks.
         let first = (y - rect[1]) as usize * TILE + (x0 - rect[0]) as usize;
         let n = (x1 - x0) as usize;
@@ -200,7 +199,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             let inv_w = tri.inv_w.dx * i + inv_w_row;
             let mut record = TRACE.then(|| {
                 let q = tri.q.map(|q| q.at(i, j));
-                (q, tri.planes.at(&varyings_row, i, 1.0 / inv_w))
+                (q, tri.planes.at_row(&varyings_row, i, 1.0 / inv_w))
             })
             .map(|(q, varyings)| FragmentRecord {
                 primitive: tri.primitive,
@@ -225,8 +224,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 }
                 continue;
             }
-            let w = 1.0 / inv_w;
-            let varyings = if FlatRow::applies::<V>() { flat.at(i, w, &varyings_row) } else { tri.planes.at(&varyings_row, i, w) };
+            let varyings = tri.planes.at_row(&varyings_row, i, 1.0 / inv_w);
             let input = FragmentIn { frag_coord: Vec4::new(fx, fy, z, inv_w), front_facing: tri.front_facing };
             shaded += 1;
             let out = fragment(&input, &varyings).resolve();
