@@ -77,13 +77,6 @@ pub const fn field_form<S, F: Varyings>(_: fn(&S) -> &F) -> (bool, usize) {
     (F::FLAT, F::COMPONENTS)
 }
 
-/// `COMPONENTS` of a value's type (used by [`varyings!`](crate::varyings)).
-#[doc(hidden)]
-#[inline(always)]
-pub const fn components_of<F: Varyings>(_: &F) -> usize {
-    F::COMPONENTS
-}
-
 /// Interpolation in flat form: four components per SIMD operation (see [`Varyings::FLAT`]).
 /// Types with more than `MAX_FLAT` components are interpolated field by field.
 pub const MAX_FLAT: usize = 32;
@@ -302,7 +295,7 @@ macro_rules! varyings {
                 let mut at = 0;
                 $(
                     $crate::interpolate::Varyings::to_flat(&self.$field, &mut out[at..]);
-                    at += $crate::interpolate::components_of(&self.$field);
+                    at += $crate::interpolate::field_form(|s: &Self| &s.$field).1;
                 )*
                 let _ = at;
             }
@@ -312,7 +305,7 @@ macro_rules! varyings {
                 let out = Self {
                     $($field: {
                         let v = $crate::interpolate::Varyings::from_flat(&flat[at..], &like.$field);
-                        at += $crate::interpolate::components_of(&like.$field);
+                        at += $crate::interpolate::field_form(|s: &Self| &s.$field).1;
                         v
                     },)*
                 };
