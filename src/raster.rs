@@ -13,7 +13,7 @@
 //! Tiles are the unit of parallel work: each tile is drawn by one thread, triangles in API order,
 //! so the image is the one a sequential renderer makes, for any number of threads.
 
-use crate::setup::{Edge, HALF, ONE, SetupTriangle};
+use crate::setup::{Edge, HALF, ONE, SUBPIXEL_BITS, SetupTriangle};
 
 /// Tile side in pixels. 64×64 keeps a tile's colour (64 KiB as f32) and depth in L2.
 pub const TILE: usize = 64;
@@ -84,6 +84,9 @@ pub fn binned<V>(chunks: &[Vec<SetupTriangle<V>>], id: u32) -> &SetupTriangle<V>
 
 /// Calls `span(y, x0, x1)` for every row of `rect` the triangle covers, with `[x0, x1)` its
 /// covered pixels in that row, bottom row first.
+///
+/// Below the middle vertex the two-edge side is bounded by its lower edge, above it by its upper
+/// one (see [`RowWalk`]), so each row steps two edge walks, not one per edge.
 #[inline]
 pub fn spans<V>(tri: &SetupTriangle<V>, rect: [i32; 4], mut span: impl FnMut(i32, i32, i32)) {
     let x_lo = tri.bbox[0].max(rect[0]) as i64;
@@ -93,21 +96,38 @@ pub fn spans<V>(tri: &SetupTriangle<V>, rect: [i32; 4], mut span: impl FnMut(i32
     if x_lo >= x_hi || y_lo >= y_hi {
         return;
     }
-    // The walk starts at the triangle's first row; a tile above it starts further up.
-    let mut w = tri.walk;
+    let w = &tri.walk;
+    let mut sides = w.sides;
+    // The walks start at the triangle's first row; a tile above it starts further up. The lower
+    // edge is needed up to the split row (inclusive: that row is bounded by both); above it,
+    // the upper edge starts at the split row.
     if y_lo > tri.bbox[1] {
-        w.advance((y_lo - tri.bbox[1]) as i64);
+        let rows = (y_lo - tri.bbox[1]) as i64;
+        sides[1 - w.two].advance(rows);
+        if y_lo <= w.split {
+            sides[w.two].advance(rows);
+        }
     }
-    let RowWalk { left: [l0, l1], right: [r0, r1] } = &mut w;
+    let mut upper = w.upper;
+    if y_lo > w.split {
+        upper.advance((y_lo - w.split) as i64);
+        sides[w.two] = upper;
+    }
     for y in y_lo..y_hi {
-        // Branch-free: a triangle has at most two edges on each side; a missing one is a
-        // sentinel that never binds.
-        let lo = x_lo.max(-l0.q).max(-l1.q);
-        let hi = x_hi.min(r0.q + 1).min(r1.q + 1);
-        l0.step();
-        l1.step();
-        r0.step();
-        r1.step();
+        let (mut lo, mut hi) = (x_lo, x_hi);
+        if y == w.split {
+            // The upper edge takes over; this row is bounded by both (a centre exactly on the
+            // middle vertex needs both fill-rule biases). Taken once per triangle.
+            let lower = sides[w.two].q;
+            (lo, hi) = if w.two == 0 { (lo.max(-lower), hi) } else { (lo, hi.min(lower + 1)) };
+            sides[w.two] = upper;
+        }
+        // Branch-free: one edge bounds each side.
+        let [l, r] = &mut sides;
+        let lo = lo.max(-l.q);
+        let hi = hi.min(r.q + 1);
+        l.step();
+        r.step();
         if lo < hi {
             span(y, lo as i32, hi as i32);
         }
@@ -198,24 +218,43 @@ impl EdgeWalk {
     }
 }
 
-/// A triangle's edges as the rasterizer walks them, from the first row of its bounding box:
-/// the edges bounding each row's span on the left (`∂E/∂X > 0`) and on the right (`∂E/∂X < 0`).
-/// Horizontal edges bound rows, not columns: setup folds them into the bounding box.
+/// A triangle's edges as the rasterizer walks them: per row, the edge bounding the span on the
+/// left (`∂E/∂X > 0`) and the one on the right (`∂E/∂X < 0`). Horizontal edges bound rows, not
+/// columns: setup folds them into the bounding box.
+///
+/// A triangle has three edges, so one side has two: they meet at the middle vertex `M`, and
+/// below `M` only the lower one can bind, above it only the upper one. (Proof: with both edges'
+/// functions zero at `M`, the points inside the lower edge but outside the upper one form the
+/// wedge between the upper edge's ray from `M` and the lower edge's extension beyond `M`; both
+/// rays point up, so the wedge lies above `M`, touching its row only at `M`. Pixel centres
+/// give integer edge values, so the fill-rule bias of one unit changes nothing away from `M`.)
+/// The row of `M`, when a centre row passes through it, is bounded by both.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct RowWalk {
-    left: [EdgeWalk; 2],
-    right: [EdgeWalk; 2],
+    /// Left and right bounds from row `bbox[1]`.
+    sides: [EdgeWalk; 2],
+    /// Which side (0 left, 1 right) has two edges.
+    two: usize,
+    /// That side's upper edge, from row `split`.
+    upper: EdgeWalk,
+    /// The first row whose centres are at or above the middle vertex, within the row range
+    /// (its end when no side has two edges, or the upper edge binds no row).
+    split: i32,
 }
 
 impl RowWalk {
-    /// Prepares the walk of `edges` over the pixel rows `bbox[1] .. bbox[3]`, first cutting those
-    /// rows to the ones a horizontal edge allows (`b·cy + c ≥ 0`). Returns the walk and the cut
-    /// row range, or `None` when no row is left. Done once per triangle, at setup (inlined
-    /// there, so the walk is built in place rather than returned and copied).
+    /// Prepares the walk of a triangle's `edges` over the pixel rows `bbox[1] .. bbox[3]`, first
+    /// cutting those rows to the ones a horizontal edge allows (`b·cy + c ≥ 0`). Edge `k` runs
+    /// between vertices `k+1` and `k+2` (mod 3), whose snapped `y` are `ys`. Returns the walk
+    /// and the cut row range, or `None` when no row is left. Done once per triangle, at setup
+    /// (inlined there, so the walk is built in place rather than returned and copied).
     #[inline(always)]
-    pub fn new(edges: &[Edge; 3], rows: [i32; 2]) -> Option<(RowWalk, [i32; 2])> {
+    pub fn new(edges: &[Edge; 3], ys: [i64; 3], rows: [i32; 2]) -> Option<(RowWalk, [i32; 2])> {
         let [mut y0, mut y1] = rows.map(i64::from);
-        for e in edges.iter().filter(|e| e.a == 0) {
+        for e in edges {
+            if e.a != 0 {
+                continue;
+            }
             // `b·ONE·y + (b·HALF + c) ≥ 0`: a bound on y from below (b > 0) or above (b < 0).
             let (s, r) = (e.b * ONE, e.b * HALF + e.c);
             match s.signum() {
@@ -234,26 +273,43 @@ impl RowWalk {
             return None;
         }
         let cy = y0 * ONE + HALF;
-        let mut walk = RowWalk { left: [EdgeWalk::NONE; 2], right: [EdgeWalk::NONE; 2] };
-        let (mut nl, mut nr) = (0, 0);
-        for e in edges.iter().filter(|e| e.a != 0) {
-            // At most two of a triangle's edges face one way: three would enclose nothing.
-            let (side, n) = if e.a > 0 { (&mut walk.left, &mut nl) } else { (&mut walk.right, &mut nr) };
-            if *n == 2 {
+        // The sloped edges of each side; a side without one (no triangle has that) never binds.
+        let mut side: [[usize; 2]; 2] = [[3; 2]; 2];
+        let mut count = [0; 2];
+        for (k, e) in edges.iter().enumerate() {
+            if e.a == 0 {
+                continue;
+            }
+            let s = usize::from(e.a < 0);
+            if count[s] == 2 {
+                // Three edges facing one way enclose nothing.
                 return None;
             }
-            side[*n] = EdgeWalk::new(e, cy);
-            *n += 1;
+            side[s][count[s]] = k;
+            count[s] += 1;
         }
+        let walk_of = |k: usize, cy: i64| if k < 3 { EdgeWalk::new(&edges[k], cy) } else { EdgeWalk::NONE };
+        let two = usize::from(count[1] == 2);
+        let (mut lower, mut upper) = (side[two][0], side[two][1]);
+        let mut split = y1;
+        if count[two] == 2 {
+            // The two edges share the vertex neither leaves out; edge `i` joins it to vertex `j`.
+            let (i, j) = (lower, upper);
+            let my = ys[3 - i - j];
+            if ys[j] > my {
+                (lower, upper) = (j, i);
+            }
+            // ceil((my - HALF) / ONE): the first row with centres at or above M.
+            split = ((my - HALF + ONE - 1) >> SUBPIXEL_BITS).clamp(y0, y1);
+        }
+        let (left, right) = if two == 0 { (lower, side[1][0]) } else { (side[0][0], lower) };
+        let walk = RowWalk {
+            sides: [walk_of(left, cy), walk_of(right, cy)],
+            two,
+            upper: if split < y1 { walk_of(upper, split * ONE + HALF) } else { EdgeWalk::NONE },
+            split: split as i32,
+        };
         Some((walk, [y0 as i32, y1 as i32]))
-    }
-
-    /// Moves the walk `rows` rows up.
-    #[inline]
-    fn advance(&mut self, rows: i64) {
-        for w in self.left.iter_mut().chain(&mut self.right) {
-            w.advance(rows);
-        }
     }
 }
 
@@ -262,8 +318,9 @@ mod tests {
     use super::*;
     use crate::setup::{Plane, SetupTriangle};
 
-    fn tri(edges: [Edge; 3], bbox: [i32; 4]) -> SetupTriangle<()> {
-        let (walk, rows) = RowWalk::new(&edges, [bbox[1], bbox[3]]).unwrap_or((RowWalk { left: [EdgeWalk::NONE; 2], right: [EdgeWalk::NONE; 2] }, [bbox[1], bbox[1]]));
+    fn tri(edges: [Edge; 3], ys: [i64; 3], bbox: [i32; 4]) -> SetupTriangle<()> {
+        let none = RowWalk { sides: [EdgeWalk::NONE; 2], two: 0, upper: EdgeWalk::NONE, split: bbox[1] };
+        let (walk, rows) = RowWalk::new(&edges, ys, [bbox[1], bbox[3]]).unwrap_or((none, [bbox[1], bbox[1]]));
         SetupTriangle {
             bbox: [bbox[0], rows[0], bbox[2], rows[1]],
             walk,
@@ -277,8 +334,19 @@ mod tests {
         }
     }
 
-    /// Spans against testing every centre, for edge sets with horizontal edges and for tiles
-    /// that start above the first row (where the walk is advanced, not stepped).
+    /// The edges of the counter-clockwise triangle `v` (snapped units) as setup builds them,
+    /// with fill-rule biases `bias` (edge `k` runs from vertex `k+1` to `k+2`).
+    fn edges_of(v: [(i64, i64); 3], bias: [i64; 3]) -> [Edge; 3] {
+        std::array::from_fn(|k| {
+            let (p, q) = (v[(k + 1) % 3], v[(k + 2) % 3]);
+            let (a, b) = (p.1 - q.1, q.0 - p.0);
+            Edge { a, b, c: -(a * p.0 + b * p.1) - bias[k] }
+        })
+    }
+
+    /// Spans against testing every centre, on random triangles (thin slivers, vertices on pixel
+    /// centres, horizontal edges, every bias combination) and on tiles that start above the
+    /// first row, at the middle vertex's row or between (where walks are advanced, not stepped).
     #[test]
     fn span_bounds_match_per_pixel_tests() {
         let mut seed = 0x9e37_79b9_7f4a_7c15u64;
@@ -288,28 +356,38 @@ mod tests {
             seed ^= seed << 17;
             (seed % (2 * n as u64 + 1)) as i64 - n
         };
-        let mut sets = vec![[
-            Edge { a: 37, b: -11, c: 1234 },
-            Edge { a: -53, b: 7, c: 90_000 },
-            Edge { a: 0, b: 29, c: -2000 },
-        ]];
-        for k in 0..300 {
-            // Random half-planes through the 64×64 block; some horizontal, some steep.
-            sets.push(std::array::from_fn(|m| {
-                let a = if (k + m) % 5 == 0 { 0 } else { next(300) };
-                let b = if a == 0 { next(300).max(1) * if next(1) < 0 { -1 } else { 1 } } else { next(300) };
-                let (px, py) = (next(32 * ONE) + 32 * ONE, next(32 * ONE) + 32 * ONE);
-                Edge { a, b, c: -(a * px + b * py) + next(2) }
-            }));
-        }
-        for edges in sets {
-            // Three half-planes facing the same way are skipped by the walk (they enclose nothing
-            // in a triangle); keep to sets a triangle can have.
-            if edges.iter().filter(|e| e.a > 0).count() > 2 || edges.iter().filter(|e| e.a < 0).count() > 2 {
+        let mut checked = 0;
+        for k in 0..3000 {
+            // Vertices around the 64×64 block: anywhere, or on pixel centres (where the middle
+            // vertex's row is a centre row), some pairs sharing a y (horizontal edges), some
+            // nearly collinear.
+            let mut v: [(i64, i64); 3] = std::array::from_fn(|_| (next(40 * ONE) + 32 * ONE, next(40 * ONE) + 32 * ONE));
+            if k % 3 == 0 {
+                v = v.map(|(x, y)| ((x & !(ONE - 1)) + HALF, (y & !(ONE - 1)) + HALF));
+            }
+            if k % 7 == 0 {
+                v[1].1 = v[0].1;
+            }
+            if k % 5 == 0 {
+                // A sliver: the third vertex just off the line through the other two.
+                let t = next(ONE) as f64 / ONE as f64;
+                v[2] = (v[0].0 + ((v[1].0 - v[0].0) as f64 * t) as i64 + next(2), v[0].1 + ((v[1].1 - v[0].1) as f64 * t) as i64 + next(2));
+            }
+            let area = (v[1].0 - v[0].0) * (v[2].1 - v[0].1) - (v[2].0 - v[0].0) * (v[1].1 - v[0].1);
+            if area == 0 {
                 continue;
             }
-            let t = tri(edges, [0, 0, 64, 64]);
-            for rect in [[0, 0, 64, 64], [0, 17, 64, 64], [5, 40, 30, 63], [0, 63, 64, 64]] {
+            if area < 0 {
+                v.swap(1, 2);
+            }
+            let bias = [k & 1, (k >> 1) & 1, (k >> 2) & 1].map(|b| b as i64);
+            let edges = edges_of(v, bias);
+            let t = tri(edges, v.map(|v| v.1), [0, 0, 64, 64]);
+            // Rows from the middle vertex's row (and one either side) up, and fixed cuts.
+            let mut ys: Vec<i32> = v.iter().flat_map(|&(_, y)| (-1..=1).map(move |d| ((y - HALF + ONE - 1) >> SUBPIXEL_BITS) as i32 + d)).filter(|y| (0..64).contains(y)).collect();
+            ys.extend([0, 17, 40, 63]);
+            for y0 in ys {
+                let rect = [(y0 % 7) * (k as i32 % 2), y0, 64 - (y0 % 5), 64];
                 let mut covered = vec![false; 64 * 64];
                 spans(&t, rect, |y, x0, x1| {
                     for x in x0..x1 {
@@ -322,10 +400,29 @@ mod tests {
                         let (cx, cy) = (x as i64 * ONE + HALF, y as i64 * ONE + HALF);
                         let in_rect = x >= rect[0] as usize && x < rect[2] as usize && y >= rect[1] as usize && y < rect[3] as usize;
                         let inside = in_rect && edges.iter().all(|e| e.at(cx, cy) >= 0);
-                        assert_eq!(covered[y * 64 + x], inside, "pixel {x},{y} of {edges:?} in {rect:?}");
+                        assert_eq!(covered[y * 64 + x], inside, "pixel {x},{y} of {v:?} (bias {bias:?}) in {rect:?}");
+                        checked += usize::from(inside);
                     }
                 }
             }
+        }
+        assert!(checked > 1_000_000, "{checked} covered pixels checked");
+    }
+
+    /// The case the split row exists for: a centre exactly on the middle vertex, which only
+    /// the lower edge's bias excludes.
+    #[test]
+    fn centre_on_the_middle_vertex_is_bounded_by_both_edges() {
+        let c = |x: i64, y: i64| (x * ONE + HALF, y * ONE + HALF);
+        // M = (0, 5) is the left vertex between (3, 10) above and (6, 0) below (pixel units).
+        let v = [c(6, 0), c(3, 10), c(0, 5)];
+        for bias in [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 1]] {
+            let edges = edges_of(v, bias);
+            let t = tri(edges, v.map(|v| v.1), [0, 0, 16, 16]);
+            let mut hit = false;
+            spans(&t, [0, 0, 16, 16], |y, x0, x1| hit |= y == 5 && (x0..x1).contains(&0));
+            let inside = edges.iter().all(|e| e.at(HALF, 5 * ONE + HALF) >= 0);
+            assert_eq!(hit, inside, "bias {bias:?}");
         }
     }
 
@@ -341,7 +438,7 @@ mod tests {
     fn bins_keep_api_order_and_cover_the_bbox() {
         let grid = TileGrid::new(200, 100);
         let e = [Edge { a: 0, b: 0, c: 0 }; 3];
-        let tris = vec![vec![tri(e, [10, 10, 150, 20])], vec![tri(e, [60, 0, 70, 100])]];
+        let tris = vec![vec![tri(e, [0; 3], [10, 10, 150, 20])], vec![tri(e, [0; 3], [60, 0, 70, 100])]];
         let mut bins = Vec::new();
         bin(&grid, &tris, &mut bins);
         let one = 1 << CHUNK_BITS;

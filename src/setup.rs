@@ -229,7 +229,7 @@ pub fn setup_triangle<V: Varyings>(
         };
         Edge { c: e.c - i64::from(!owns_centres_on_it), ..e }
     });
-    let Some((walk, rows)) = RowWalk::new(&edges, [bbox[1], bbox[3]]) else {
+    let Some((walk, rows)) = RowWalk::new(&edges, v.map(|v| v.1), [bbox[1], bbox[3]]) else {
         return Err(Rejected::NoPixels);
     };
     let bbox = [bbox[0], rows[0], bbox[2], rows[1]];
