@@ -33,7 +33,11 @@ impl std::error::Error for IndexOutOfRange {}
 
 /// The triangles of an indexed `GL_TRIANGLES` draw, and how many indices were left over.
 pub fn assemble_triangles(indices: &[u32], vertex_count: usize) -> Result<(&[[u32; 3]], usize), IndexOutOfRange> {
-    if let Some(position) = indices.iter().position(|&i| i as usize >= vertex_count) {
+    // The largest index first (a loop without early exit, which vectorizes), then, only when
+    // it is out of range, the first bad one.
+    let max = indices.iter().fold(0u32, |m, &i| m.max(i));
+    if !indices.is_empty() && max as usize >= vertex_count {
+        let position = indices.iter().position(|&i| i as usize >= vertex_count).unwrap_or_default();
         return Err(IndexOutOfRange { position, index: indices[position], vertex_count });
     }
     let (triangles, rest) = indices.as_chunks::<3>();

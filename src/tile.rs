@@ -188,7 +188,9 @@ impl<V: Varyings> Tile<'_, '_, V> {
         // Pixel offsets as floats, stepped exactly (integers below 2^24).
         let mut i = (x0 - tri.bbox[0]) as f32 - 1.0;
         let mut fx = x0 as f32 - 0.5;
-        let (mut shaded, mut discarded, mut failed, mut written) = (0u64, 0u64, 0u64, 0u64);
+        // Only the fragments that leave early are counted; the rest follow (one add per pixel
+        // less in the loop).
+        let (mut discarded, mut failed) = (0u64, 0u64);
         for k in 0..n {
             i += 1.0;
             fx += 1.0;
@@ -226,7 +228,6 @@ impl<V: Varyings> Tile<'_, '_, V> {
             }
             let varyings = tri.planes.at_row(&varyings_row, i, 1.0 / inv_w);
             let input = FragmentIn { frag_coord: Vec4::new(fx, fy, z, inv_w), front_facing: tri.front_facing };
-            shaded += 1;
             let out = fragment(&input, &varyings).resolve();
             if let Some(r) = &mut record {
                 r.shader_output = out.map(|o| o.0);
@@ -263,12 +264,14 @@ impl<V: Varyings> Tile<'_, '_, V> {
             if let Some(cov) = &mut coverage {
                 cov[k] = object;
             }
-            written += 1;
             if let Some(mut r) = record {
                 r.written = Some(color.load(k));
                 self.records.push(r);
             }
         }
+        // An early test fails fragments before shading, a late one after.
+        let shaded = if DEPTH && EARLY_Z { n as u64 - failed } else { n as u64 };
+        let written = if DEPTH && EARLY_Z { shaded - discarded } else { shaded - discarded - failed };
         DrawStats { fragments_shaded: shaded, fragments_discarded: discarded, fragments_depth_failed: failed, fragments_written: written, ..DrawStats::default() }
     }
 }
