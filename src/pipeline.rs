@@ -325,6 +325,21 @@ where
 /// The outcode of a vertex with a NaN or infinite coordinate.
 const NONFINITE: u8 = 0x80;
 
+/// Sets up one triangle into `out`, or counts why it draws nothing. Inlined at each call (a
+/// closure called from three places was not, and paid a call per triangle).
+#[inline(always)]
+fn emit_triangle<V: Varyings>(w: [&WindowVertex; 3], v: [&V; 3], primitive: u32, params: &SetupParams, stats: &mut DrawStats, out: &mut Vec<SetupTriangle<V>>) {
+    match setup_triangle(w, v, primitive, params) {
+        Ok(t) => {
+            stats.triangles_rasterized += 1;
+            out.push(t);
+        }
+        Err(Rejected::ZeroArea) => stats.triangles_zero_area += 1,
+        Err(Rejected::Culled) => stats.triangles_culled += 1,
+        Err(Rejected::NoPixels) => stats.triangles_no_pixels += 1,
+    }
+}
+
 /// Clips and sets up one chunk of triangles, in order, into `out`.
 #[allow(clippy::too_many_arguments)]
 fn setup_chunk<V: Varyings>(
@@ -339,15 +354,7 @@ fn setup_chunk<V: Varyings>(
     out.clear();
     let mut stats = DrawStats::default();
     let (mut poly, mut scratch, mut win) = (Vec::new(), Vec::new(), Vec::new());
-    let mut emit = |w: [&WindowVertex; 3], v: [&V; 3], primitive: u32, stats: &mut DrawStats| match setup_triangle(w, v, primitive, params) {
-        Ok(t) => {
-            stats.triangles_rasterized += 1;
-            out.push(t);
-        }
-        Err(Rejected::ZeroArea) => stats.triangles_zero_area += 1,
-        Err(Rejected::Culled) => stats.triangles_culled += 1,
-        Err(Rejected::NoPixels) => stats.triangles_no_pixels += 1,
-    };
+    let mut emit = |w: [&WindowVertex; 3], v: [&V; 3], primitive: u32, stats: &mut DrawStats| emit_triangle(w, v, primitive, params, stats, out);
     for (k, idx) in chunk.iter().enumerate() {
         let primitive = first_primitive + k as u32;
         let [a, b, c] = idx.map(|i| i as usize);
