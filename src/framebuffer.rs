@@ -430,8 +430,11 @@ mod tests {
     /// and a tile's old contents never show through.
     #[test]
     fn deferred_clears_read_back_as_clears() {
-        let mut fb = Framebuffer::new(100, 70, ColorFormat::Rgba8Unorm).unwrap().with_coverage();
-        assert_eq!(fb.depth_at(99, 69), 1.0);
+        // Two tiles across, two up; the right and top ones partly outside the image.
+        let t = TILE as u32;
+        let (w, h) = (t + 36, t + 6);
+        let mut fb = Framebuffer::new(w, h, ColorFormat::Rgba8Unorm).unwrap().with_coverage();
+        assert_eq!(fb.depth_at(w - 1, h - 1), 1.0);
         // Scribble on every tile, then clear: nothing of the scribble may be seen.
         for mut t in fb.tiles_mut() {
             t.apply_clears();
@@ -443,7 +446,7 @@ mod tests {
         }
         fb.clear_color(Vec4::new(0.2, 0.4, 0.6, 1.0));
         fb.clear_depth(0.75);
-        // Draw one pixel into tile 1 only (x 64..100, y 0..64).
+        // Draw one pixel into tile 1 only (its bottom-left pixel, at x = TILE, y = 0).
         for mut t in fb.tiles_mut().into_iter().filter(|t| t.index == 1) {
             t.apply_clears();
             t.depth[0] = 0.5;
@@ -452,13 +455,14 @@ mod tests {
             }
         }
         let clear = quantize_unorm8(Vec4::new(0.2, 0.4, 0.6, 1.0));
-        assert_eq!((fb.color_at(64, 0), fb.depth_at(64, 0)), (Vec4::new(1.0, 0.0, 0.0, 1.0), 0.5));
-        for (x, y) in [(65, 0), (0, 0), (99, 69), (10, 65)] {
+        assert_eq!((fb.color_at(t, 0), fb.depth_at(t, 0)), (Vec4::new(1.0, 0.0, 0.0, 1.0), 0.5));
+        for (x, y) in [(t + 1, 0), (0, 0), (w - 1, h - 1), (10, t + 1)] {
             assert_eq!((fb.color_at(x, y), fb.depth_at(x, y), fb.coverage_at(x, y)), (clear, 0.75, Some(0)), "pixel {x},{y}");
         }
         let rgba = fb.to_rgba8();
         assert_eq!(&rgba[..4], &pack_unorm8(clear));
-        assert_eq!(&rgba[(69 * 100 + 64) * 4..][..4], &[255, 0, 0, 255]);
+        // Row 0 is the image's last row.
+        assert_eq!(&rgba[(((h - 1) * w + t) * 4) as usize..][..4], &[255, 0, 0, 255]);
     }
 
     #[test]

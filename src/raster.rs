@@ -15,8 +15,12 @@
 
 use crate::setup::{Edge, HALF, ONE, SUBPIXEL_BITS, SetupTriangle};
 
-/// Tile side in pixels. 64×64 keeps a tile's colour (64 KiB as f32) and depth in L2.
-pub const TILE: usize = 64;
+/// Tile side in pixels. A 128×128 tile keeps its colour (64 KiB as RGBA8, 256 KiB as f32) and
+/// depth (64 KiB) in L2. Larger tiles split fewer triangles (and spans) at tile edges: on the
+/// benchmark sphere at 1024² (constant colour, two threads, alternated), 64×64 tiles drew in
+/// 1.07–1.10 ms a frame, 128×64 in 1.03, 128×128 in 0.98–0.99; 256×256 was no faster and leaves
+/// too few tiles to share out.
+pub const TILE: usize = 128;
 
 /// The tiles of a framebuffer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -436,13 +440,17 @@ mod tests {
 
     #[test]
     fn bins_keep_api_order_and_cover_the_bbox() {
-        let grid = TileGrid::new(200, 100);
+        // Four tiles across, two up; a wide triangle over the first three of the bottom row and
+        // a tall one over the edge between the first two columns, in both rows.
+        let t = TILE as i32;
+        let grid = TileGrid::new(3 * t as u32 + 8, t as u32 + 36);
+        assert_eq!((grid.cols, grid.rows), (4, 2));
         let e = [Edge { a: 0, b: 0, c: 0 }; 3];
-        let tris = vec![vec![tri(e, [0; 3], [10, 10, 150, 20])], vec![tri(e, [0; 3], [60, 0, 70, 100])]];
+        let tris = vec![vec![tri(e, [0; 3], [10, 10, 2 * t + 22, 20])], vec![tri(e, [0; 3], [t - 4, 0, t + 6, t + 36])]];
         let mut bins = Vec::new();
         bin(&grid, &tris, &mut bins);
         let one = 1 << CHUNK_BITS;
-        assert_eq!(binned(&tris, one).bbox, [60, 0, 70, 100]);
+        assert_eq!(binned(&tris, one).bbox, [t - 4, 0, t + 6, t + 36]);
         let bins: Vec<Vec<u32>> = bins.into_iter().map(|b| b.into_iter().map(|id| u32::from(id >= one)).collect()).collect();
         assert_eq!(bins[0], vec![0, 1]);
         assert_eq!(bins[1], vec![0, 1]);
