@@ -230,8 +230,9 @@ impl EdgeWalk {
 /// below `M` only the lower one can bind, above it only the upper one. (Proof: with both edges'
 /// functions zero at `M`, the points inside the lower edge but outside the upper one form the
 /// wedge between the upper edge's ray from `M` and the lower edge's extension beyond `M`; both
-/// rays point up, so the wedge lies above `M`, touching its row only at `M`. Pixel centres
-/// give integer edge values, so the fill-rule bias of one unit changes nothing away from `M`.)
+/// rays point up, so the wedge lies above `M`, touching its row only at `M`; the mirror argument
+/// holds above `M`. Pixel centres give integer edge values, so the fill-rule bias of one unit
+/// changes nothing away from `M`.)
 /// The row of `M`, when a centre row passes through it, is bounded by both.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct RowWalk {
