@@ -7,7 +7,8 @@
 //! ```
 //!
 //! Vertex shading and setup run in parallel over chunks of vertices and triangles, keeping API
-//! order; binning is sequential; tiles are then drawn in parallel, each tile's triangles in API
+//! order; each setup job bins its own chunk; tiles are then drawn in parallel, each tile's
+//! triangles (the chunks' bins for it, in chunk order) in API
 //! order, so the image is bit-identical for any number of threads and equal to drawing the
 //! triangles one at a time.
 //!
@@ -29,7 +30,7 @@ use crate::clip::{ClipResult, ClipVertex, ClipVolume, clip_triangle};
 use crate::fragment::{FragmentIn, FragmentOutput};
 use crate::framebuffer::Framebuffer;
 use crate::interpolate::Varyings;
-use crate::raster::bin;
+use crate::raster::bin_chunk;
 use crate::setup::{GUARD_BAND_PIXELS, Rejected, SetupParams, SetupTriangle, WindowTransform, WindowVertex, setup_triangle, to_window};
 use crate::state::{ClipDepth, CullMode, State};
 use crate::stats::{DrawStats, StageTimes};
@@ -82,8 +83,8 @@ pub struct Pipeline {
 struct Scratch {
     /// Per vertex: outcode and window position.
     window: Vec<(u8, WindowVertex)>,
-    /// Per tile: the binned triangles.
-    bins: Vec<Vec<u32>>,
+    /// Per setup chunk, per tile: the chunk's triangles binned to the tile.
+    bins: Vec<Vec<Vec<u32>>>,
     /// The buffers whose type depends on the varyings: a [`Typed<V>`] per varyings type drawn.
     typed: HashMap<TypeId, Box<dyn Any + Send>>,
 }
@@ -275,32 +276,42 @@ where
         .collect_into_vec(window);
     let window = &window[..];
     let shaded = &shaded[..];
-    setup.resize_with(triangles.len().div_ceil(SETUP_CHUNK), Vec::new);
+    // Setup, and each job bins its own chunk (a sequential pass over all triangles was ~4 % of
+    // the two-thread frame).
+    let grid = fb.grid();
+    let chunks = triangles.len().div_ceil(SETUP_CHUNK);
+    setup.resize_with(chunks, Vec::new);
+    bins.resize_with(chunks, Vec::new);
     let chunk_stats: Vec<DrawStats> = setup
         .par_iter_mut()
+        .zip(bins.par_iter_mut())
         .zip(triangles.par_chunks(SETUP_CHUNK))
         .enumerate()
-        .map(|(c, (out, chunk))| setup_chunk(shaded, window, chunk, (c * SETUP_CHUNK) as u32, &volume, &params, out))
+        .map(|(c, ((out, bins), chunk))| {
+            let stats = setup_chunk(shaded, window, chunk, (c * SETUP_CHUNK) as u32, &volume, &params, out);
+            bin_chunk(&grid, c, out, bins);
+            stats
+        })
         .collect();
     for stats in chunk_stats {
         report.stats += stats;
     }
     let setup = &setup[..];
+    let bins = &bins[..chunks];
     let t2 = Instant::now();
 
-    let grid = fb.grid();
-    bin(&grid, setup, bins);
-    let bins = &bins[..];
+    // Which tiles have triangles.
+    let busy: Vec<bool> = (0..grid.len()).map(|t| bins.iter().any(|b| !b[t].is_empty())).collect();
     let t3 = Instant::now();
 
     let ctx = TileContext { state, grid, trace, depth_bounds };
     let results: Vec<(DrawStats, Traced<V>)> = fb
         .tiles_mut()
         .into_par_iter()
-        .filter(|tile| !bins[tile.index].is_empty())
+        .filter(|tile| busy[tile.index])
         .map(|tile| {
-            let list = &bins[tile.index];
-            draw_tile(&ctx, tile, list, setup, fragment)
+            let list: Vec<u32> = bins.iter().flat_map(|b| &b[tile.index]).copied().collect();
+            draw_tile(&ctx, tile, &list, setup, fragment)
         })
         .collect();
     let mut traced = trace.map(|(x, y)| PixelTrace { x, y, fragments: Vec::new() });

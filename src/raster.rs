@@ -60,21 +60,21 @@ impl TileGrid {
 /// are instead of first copying them into one array (that copy was ~2% of a frame).
 pub const CHUNK_BITS: u32 = 13;
 
-/// Sorts triangles into the tiles their bounding boxes touch, keeping API order in each tile.
-/// `bins[t]` lists ids for [`binned`]; each chunk holds fewer than `2^CHUNK_BITS` triangles.
-pub fn bin<V>(grid: &TileGrid, chunks: &[Vec<SetupTriangle<V>>], bins: &mut Vec<Vec<u32>>) {
+/// Sorts the triangles of setup chunk `c` into the tiles their bounding boxes touch, keeping
+/// API order: `bins[t]` lists ids for [`binned`] (each chunk holds fewer than `2^CHUNK_BITS`
+/// triangles). Done per chunk, in parallel, where setup leaves the chunk; a tile's list is
+/// the chunks' lists for it, in chunk order.
+pub fn bin_chunk<V>(grid: &TileGrid, c: usize, chunk: &[SetupTriangle<V>], bins: &mut Vec<Vec<u32>>) {
     bins.resize_with(grid.len(), Vec::new);
     bins.iter_mut().for_each(Vec::clear);
     let s = TILE as i32;
-    for (c, chunk) in chunks.iter().enumerate() {
-        debug_assert!(chunk.len() < 1 << CHUNK_BITS);
-        for (i, t) in chunk.iter().enumerate() {
-            let id = ((c as u32) << CHUNK_BITS) | i as u32;
-            let [x0, y0, x1, y1] = t.bbox;
-            for ty in (y0 / s)..=((y1 - 1) / s) {
-                for tx in (x0 / s)..=((x1 - 1) / s) {
-                    bins[ty as usize * grid.cols + tx as usize].push(id);
-                }
+    debug_assert!(chunk.len() < 1 << CHUNK_BITS);
+    for (i, t) in chunk.iter().enumerate() {
+        let id = ((c as u32) << CHUNK_BITS) | i as u32;
+        let [x0, y0, x1, y1] = t.bbox;
+        for ty in (y0 / s)..=((y1 - 1) / s) {
+            for tx in (x0 / s)..=((x1 - 1) / s) {
+                bins[ty as usize * grid.cols + tx as usize].push(id);
             }
         }
     }
@@ -448,11 +448,14 @@ mod tests {
         assert_eq!((grid.cols, grid.rows), (4, 2));
         let e = [Edge { a: 0, b: 0, c: 0 }; 3];
         let tris = vec![vec![tri(e, [0; 3], [10, 10, 2 * t + 22, 20])], vec![tri(e, [0; 3], [t - 4, 0, t + 6, t + 36])]];
-        let mut bins = Vec::new();
-        bin(&grid, &tris, &mut bins);
+        let mut chunk_bins = vec![Vec::new(); 2];
+        for (c, b) in chunk_bins.iter_mut().enumerate() {
+            bin_chunk(&grid, c, &tris[c], b);
+        }
         let one = 1 << CHUNK_BITS;
         assert_eq!(binned(&tris, one).bbox, [t - 4, 0, t + 6, t + 36]);
-        let bins: Vec<Vec<u32>> = bins.into_iter().map(|b| b.into_iter().map(|id| u32::from(id >= one)).collect()).collect();
+        // Each tile's list: the chunks' lists in order, as ids of chunk 0 or 1.
+        let bins: Vec<Vec<u32>> = (0..grid.len()).map(|k| chunk_bins.iter().flat_map(|b| &b[k]).map(|&id| u32::from(id >= one)).collect()).collect();
         assert_eq!(bins[0], vec![0, 1]);
         assert_eq!(bins[1], vec![0, 1]);
         assert_eq!(bins[2], vec![0]);

@@ -92,7 +92,8 @@ pub struct StageTimes {
     pub vertex: Duration,
     /// Assembly, clipping and triangle setup.
     pub setup: Duration,
-    /// Binning into tiles.
+    /// Finding the tiles with triangles (the binning itself runs in the setup jobs, and is
+    /// counted in `setup`).
     pub binning: Duration,
     /// Rasterization, interpolation, fragment shading and per-fragment operations, per tile.
     pub raster: Duration,
