@@ -81,6 +81,42 @@ pub const fn field_form<S, F: Varyings>(_: fn(&S) -> &F) -> (bool, usize) {
 /// Types with more than `MAX_FLAT` components are interpolated field by field.
 pub const MAX_FLAT: usize = 32;
 
+/// A triangle's varyings planes in flat form, four components to a lane group: laid out once
+/// per triangle and tile, so that a span only evaluates `c + dy·j` in lanes
+/// ([`FlatPlanes::row`]).
+#[derive(Clone, Copy)]
+pub struct FlatPlanes {
+    c: [Vec4; MAX_FLAT / 4],
+    dx: [Vec4; MAX_FLAT / 4],
+    dy: [Vec4; MAX_FLAT / 4],
+}
+
+impl FlatPlanes {
+    /// Planes for types that do not take the flat route (never read).
+    pub const UNUSED: FlatPlanes = FlatPlanes { c: [Vec4::ZERO; MAX_FLAT / 4], dx: [Vec4::ZERO; MAX_FLAT / 4], dy: [Vec4::ZERO; MAX_FLAT / 4] };
+
+    /// `planes` flattened.
+    #[inline(always)]
+    pub fn new<V: Varyings>(planes: &VaryingPlanes<V>) -> Self {
+        let lanes = |v: &V| {
+            let mut f = [0.0; MAX_FLAT];
+            v.to_flat(&mut f);
+            std::array::from_fn(|k| Vec4::from_slice(&f[4 * k..4 * k + 4]))
+        };
+        FlatPlanes { c: lanes(&planes.c), dx: lanes(&planes.dx), dy: lanes(&planes.dy) }
+    }
+
+    /// Row `j`: [`VaryingPlanes::row`]'s arithmetic (`c + dy·j`) in lanes, bit-identical.
+    #[inline(always)]
+    pub fn row<V: Varyings>(&self, j: f32) -> FlatRow {
+        let mut row = [Vec4::ZERO; MAX_FLAT / 4];
+        for (k, r) in row.iter_mut().enumerate().take(V::COMPONENTS.div_ceil(4)) {
+            *r = self.c[k] + self.dy[k] * j;
+        }
+        FlatRow { row, dx: self.dx }
+    }
+}
+
 /// A triangle row's numerators and their change per pixel, four components to a lane group,
 /// for the flat interpolation of `V` ([`FlatRow::at`]).
 #[derive(Clone, Copy)]
@@ -97,16 +133,6 @@ impl FlatRow {
     #[inline(always)]
     pub const fn applies<V: Varyings>() -> bool {
         V::FLAT && V::COMPONENTS > 0 && V::COMPONENTS <= MAX_FLAT
-    }
-
-    /// The row part `row` (see [`VaryingPlanes::row`]) and the planes' `dx`, flattened.
-    #[inline(always)]
-    pub fn new<V: Varyings>(row: &V, planes: &VaryingPlanes<V>) -> Self {
-        let (mut r, mut d) = ([0.0; MAX_FLAT], [0.0; MAX_FLAT]);
-        row.to_flat(&mut r);
-        planes.dx.to_flat(&mut d);
-        let lanes = |f: &[f32; MAX_FLAT]| std::array::from_fn(|k| Vec4::from_slice(&f[4 * k..4 * k + 4]));
-        FlatRow { row: lanes(&r), dx: lanes(&d) }
     }
 
     /// `(row + dx·i)·w` for every component: [`VaryingPlanes::at`]'s arithmetic, operation for
@@ -364,13 +390,23 @@ impl<V: Varyings> VaryingPlanes<V> {
         V::scaled(&V::affine(row, &self.dx, i), w)
     }
 
-    /// Row `j` prepared for [`at_row`](Self::at_row): the row part, and for a type with a flat
-    /// form the same laid out in SIMD lanes (once per span, not per pixel).
+    /// These planes as [`at_row`](Self::at_row) takes them: for a type with a flat form, laid
+    /// out in SIMD lanes (once per triangle and tile, not per span or pixel).
     #[inline(always)]
-    pub fn row_at(&self, j: f32) -> PlaneRow<V> {
-        let value = self.row(j);
-        let flat = if FlatRow::applies::<V>() { FlatRow::new(&value, self) } else { FlatRow::UNUSED };
-        PlaneRow { value, flat }
+    pub fn prepared(&self) -> FlatPlanes {
+        if FlatRow::applies::<V>() { FlatPlanes::new(self) } else { FlatPlanes::UNUSED }
+    }
+
+    /// Row `j` prepared for [`at_row`](Self::at_row) from [`prepared`](Self::prepared) planes:
+    /// the row part, by the flat route where the type has one.
+    #[inline(always)]
+    pub fn row_at(&self, flat: &FlatPlanes, j: f32) -> PlaneRow<V> {
+        if FlatRow::applies::<V>() {
+            // `c` only stands in for the type (`from_flat`'s `like`); the values are in `flat`.
+            PlaneRow { value: self.c, flat: flat.row::<V>(j) }
+        } else {
+            PlaneRow { value: self.row(j), flat: FlatRow::UNUSED }
+        }
     }
 
     /// [`at`](Self::at) on a prepared row, by the flat route where the type has one
@@ -510,7 +546,7 @@ mod tests {
             let planes = VaryingPlanes { c: v(), dx: v(), dy: v() };
             let (i, j, w) = (r().abs().floor(), r().abs().floor(), r().abs() * 0.01 + 1e-3);
             let row = planes.row(j);
-            let flat = FlatRow::new(&row, &planes).at(i, w, &row);
+            let flat = planes.at_row(&planes.row_at(&planes.prepared(), j), i, w);
             let direct = planes.at(&row, i, w);
             let bits = |x: &V| {
                 let mut f = [0.0; MAX_FLAT];

@@ -25,7 +25,7 @@ use crate::blend::blend;
 use crate::depth::{clamp_to_range, test_and_write};
 use crate::fragment::{FragmentIn, FragmentOutput};
 use crate::framebuffer::{ColorStore, ColorTile, TileMut};
-use crate::interpolate::{Barycentrics, Varyings, perspective_weights};
+use crate::interpolate::{Barycentrics, FlatPlanes, Varyings, perspective_weights};
 use crate::raster::{TILE, TileGrid, binned, spans};
 use crate::setup::SetupTriangle;
 use crate::state::{CompareFunc, State};
@@ -130,16 +130,17 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let mut n = DrawStats::default();
         for &t in list {
             let tri = binned(setup, t);
+            let planes = tri.planes.prepared();
             spans(tri, rect, |y, x0, x1| {
                 n.fragments_covered += (x1 - x0) as u64;
                 match traced {
                     // Split the traced pixel out so the untraced loop stays the fast one.
                     Some((tx, ty)) if ty == y && (x0..x1).contains(&tx) => {
-                        n += self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, PLAIN, false>(color, tri, rect, y, x0, tx, fragment);
-                        n += self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, false, true>(color, tri, rect, y, tx, tx + 1, fragment);
-                        n += self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, PLAIN, false>(color, tri, rect, y, tx + 1, x1, fragment);
+                        n += self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, PLAIN, false>(color, tri, &planes, rect, y, x0, tx, fragment);
+                        n += self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, false, true>(color, tri, &planes, rect, y, tx, tx + 1, fragment);
+                        n += self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, PLAIN, false>(color, tri, &planes, rect, y, tx + 1, x1, fragment);
                     }
-                    _ => n += self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, PLAIN, false>(color, tri, rect, y, x0, x1, fragment),
+                    _ => n += self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, PLAIN, false>(color, tri, &planes, rect, y, x0, x1, fragment),
                 }
             });
         }
@@ -155,6 +156,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         &mut self,
         color: &mut C,
         tri: &SetupTriangle<V>,
+        planes: &FlatPlanes,
         rect: [i32; 4],
         y: i32,
         x0: i32,
@@ -177,7 +179,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let z_row = tri.z.c + tri.z.dy * j;
         let inv_w_row = tri.inv_w.c + tri.inv_w.dy * j;
         // Varyings with a flat form are interpolated four components per SIMD operation.
-        let varyings_row = tri.planes.row_at(j);
+        let varyings_row = tri.planes.row_at(planes, j);
         // This span's pixels as slices of their own, so the loop indexes without checks.
         let first = (y - rect[1]) as usize * TILE + (x0 - rect[0]) as usize;
         let n = (x1 - x0) as usize;
