@@ -65,10 +65,29 @@ pub fn to_unorm8(c: f32) -> u8 {
 }
 
 /// GL's float-to-unorm conversion of a whole colour; NaN channels become 0.
+///
+/// On x86-64 the four bytes are gathered with SSE2 packs, in registers: the portable form
+/// goes through memory (a 16-byte store, then byte loads), at the end of every shaded
+/// fragment's dependency chain. Measured on the 13-varying benchmark (alternated, minimum of
+/// 6×50 frames): tiles 4.55 → 4.46 ms on one thread, 2.26 → 2.22 ms on two.
 #[inline(always)]
 pub fn pack_unorm8(c: Vec4) -> [u8; 4] {
     // `max(0)` first: SSE's max returns its second operand when the first is NaN, so NaN → 0.
     let q = c.max(Vec4::ZERO).min(Vec4::ONE) * 255.0 + Vec4::splat(ROUND_MAGIC);
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_and_si128, _mm_castps_si128, _mm_cvtsi128_si32, _mm_packs_epi32, _mm_packus_epi16, _mm_set_ps, _mm_set1_epi32};
+        // SAFETY: these are SSE2 instructions on values (no memory is touched), and SSE2 is part
+        // of the x86-64 baseline: every x86-64 CPU has it and the target enables it.
+        unsafe {
+            // Each lane's low byte is its value (the 2^23 trick); the packs saturate nothing,
+            // as every lane is masked to 0..=255 first.
+            let low = _mm_and_si128(_mm_castps_si128(_mm_set_ps(q.w, q.z, q.y, q.x)), _mm_set1_epi32(0xff));
+            let words = _mm_packs_epi32(low, low);
+            _mm_cvtsi128_si32(_mm_packus_epi16(words, words)).to_le_bytes()
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
     [q.x.to_bits() as u8, q.y.to_bits() as u8, q.z.to_bits() as u8, q.w.to_bits() as u8]
 }
 
@@ -388,6 +407,26 @@ impl Framebuffer {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The whole-colour conversion (SSE2 packing on x86-64) against the per-channel one, lane by
+    /// lane, with four different values per colour so that a lane mix-up shows.
+    #[test]
+    fn packed_conversion_matches_the_channel_conversion() {
+        let special = [f32::NAN, -f32::NAN, f32::INFINITY, f32::NEG_INFINITY, -0.0, 0.0, f32::MIN_POSITIVE, 1e-45, -1e-45, 1.0, 1.0000001, 0.99999994, -1.0, 255.0, 1e30, -1e30];
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut values: Vec<f32> = special.to_vec();
+        values.extend((0..=2550).map(|k| k as f32 / 2550.0));
+        values.extend((0..20_000).map(|_| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            f32::from_bits(seed as u32) // any bit pattern: NaNs, infinities, huge and tiny values
+        }));
+        for w in values.windows(4) {
+            let c = Vec4::new(w[0], w[1], w[2], w[3]);
+            assert_eq!(pack_unorm8(c), [w[0], w[1], w[2], w[3]].map(to_unorm8), "{c:?}");
+        }
+    }
 
     #[test]
     fn unorm_conversion_rounds_and_clamps() {
