@@ -392,7 +392,7 @@ mod tests {
             let mut ys: Vec<i32> = v.iter().flat_map(|&(_, y)| (-1..=1).map(move |d| ((y - HALF + ONE - 1) >> SUBPIXEL_BITS) as i32 + d)).filter(|y| (0..64).contains(y)).collect();
             ys.extend([0, 17, 40, 63]);
             for y0 in ys {
-                let rect = [(y0 % 7) * (k as i32 % 2), y0, 64 - (y0 % 5), 64];
+                let rect = [(y0 % 7) * (k % 2), y0, 64 - (y0 % 5), 64];
                 let mut covered = vec![false; 64 * 64];
                 spans(&t, rect, |y, x0, x1| {
                     for x in x0..x1 {
