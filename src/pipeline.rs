@@ -8,9 +8,8 @@
 //!
 //! Vertex shading and setup run in parallel over chunks of vertices and triangles, keeping API
 //! order; each setup job bins its own chunk; tiles are then drawn in parallel, each tile's
-//! triangles (the chunks' bins for it, in chunk order) in API
-//! order, so the image is bit-identical for any number of threads and equal to drawing the
-//! triangles one at a time.
+//! triangles (the chunks' bins for it, in chunk order) in API order, so the image is
+//! bit-identical for any number of threads and equal to drawing the triangles one at a time.
 //!
 //! What a draw does not need it does not pay for, decided at compile time: the span loop is
 //! instantiated per depth mode (`DEPTH`, `EARLY_Z`); `()` varyings interpolate nothing; a
