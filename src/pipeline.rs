@@ -44,6 +44,8 @@ pub enum DrawError {
     Index(IndexOutOfRange),
     /// A state value is out of its allowed range.
     State(String),
+    /// More triangles than one draw can take ([`MAX_TRIANGLES`]); the count is given.
+    TooManyTriangles(usize),
 }
 
 impl fmt::Display for DrawError {
@@ -51,6 +53,7 @@ impl fmt::Display for DrawError {
         match self {
             DrawError::Index(e) => e.fmt(f),
             DrawError::State(s) => write!(f, "invalid draw state: {s}"),
+            DrawError::TooManyTriangles(n) => write!(f, "a draw of {n} triangles: one draw takes at most {MAX_TRIANGLES}; split it into several"),
         }
     }
 }
@@ -105,6 +108,14 @@ impl<V> Default for Typed<V> {
 const SETUP_CHUNK: usize = 512;
 // Clipping cuts a triangle into at most 8: a chunk's output must fit the bin ids' chunk index.
 const _: () = assert!(SETUP_CHUNK * 8 < 1 << crate::raster::CHUNK_BITS);
+
+/// The most triangles one draw takes: 2^28. A binned triangle's id holds its setup chunk in
+/// the `32 - CHUNK_BITS` bits above the index within the chunk, so a draw has at most
+/// `2^(32 - CHUNK_BITS)` chunks of `SETUP_CHUNK` triangles; a larger one is refused
+/// ([`DrawError::TooManyTriangles`]) rather than drawn with ids that wrap.
+pub const MAX_TRIANGLES: usize = (1 << (32 - crate::raster::CHUNK_BITS)) * SETUP_CHUNK;
+// The last chunk's last id fits in 32 bits.
+const _: () = assert!((MAX_TRIANGLES / SETUP_CHUNK - 1) << crate::raster::CHUNK_BITS | ((1 << crate::raster::CHUNK_BITS) - 1) <= u32::MAX as usize);
 
 impl Pipeline {
     /// A pipeline on rayon's global thread pool.
@@ -243,6 +254,9 @@ where
     FS: Fn(&FragmentIn, &V) -> O + Sync,
 {
     let (volume, params, depth_bounds) = prepare(fb, state)?;
+    if indices.len() / 3 > MAX_TRIANGLES {
+        return Err(DrawError::TooManyTriangles(indices.len() / 3));
+    }
     let (triangles, leftover) = assemble_triangles(indices, vertices.len()).map_err(DrawError::Index)?;
     let mut report = DrawReport::default();
     report.stats.triangles_in = triangles.len() as u64;

@@ -9,7 +9,7 @@ use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::mesh::{Mesh, Vertex};
 use prism::state::{BlendState, CompareFunc, CullMode, DepthState, FrontFace, State};
 use prism::trace::DepthOutcome;
-use prism::{Pipeline, WithDepth};
+use prism::{DrawError, Pipeline, WithDepth};
 
 const W: u32 = 160;
 const H: u32 = 120;
@@ -341,6 +341,21 @@ fn out_of_range_index_is_an_error_and_draws_nothing() {
     let q = quad(0.0, 0.0, 160.0, 120.0, 0.0);
     let err = Pipeline::new().draw(&mut f, &State::default(), &q.0, &[0, 1, 9], |&p: &Vec4| (p, ()), |_, _: &()| Vec4::ONE).unwrap_err();
     assert!(err.to_string().contains("index 9"), "{err}");
+    assert_eq!(f.color_at(10, 10), Vec4::ZERO);
+}
+
+#[test]
+fn a_draw_past_the_triangle_limit_is_an_error_and_draws_nothing() {
+    // 2^28 + 1 triangles, all of index 0: zeroed memory the allocator maps lazily (3.2 GB of
+    // address space, no page touched), as the limit is checked before any index is read.
+    // Without the check the draw would read them all and return `Ok` (every triangle zero-area).
+    let n = prism::pipeline::MAX_TRIANGLES + 1;
+    let indices = vec![0u32; 3 * n];
+    let mut f = fb(ColorFormat::Rgba8Unorm);
+    let q = quad(0.0, 0.0, 160.0, 120.0, 0.0);
+    let err = Pipeline::new().draw(&mut f, &State::default(), &q.0, &indices, |&p: &Vec4| (p, ()), |_, _: &()| Vec4::ONE).unwrap_err();
+    assert_eq!(err, DrawError::TooManyTriangles(n));
+    assert!(err.to_string().contains(&n.to_string()), "{err}");
     assert_eq!(f.color_at(10, 10), Vec4::ZERO);
 }
 
