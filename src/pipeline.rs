@@ -7,8 +7,8 @@
 //! ```
 //!
 //! Vertex shading and setup run in parallel over chunks of vertices and triangles, keeping API
-//! order; each setup job bins its own chunk; tiles are then drawn in parallel, each tile's
-//! triangles (the chunks' bins for it, in chunk order) in API order, so the image is
+//! order; each setup job sorts its own chunk by tile, and the chunks' runs are gathered by
+//! tile; tiles are then drawn in parallel, each tile's triangles in API order, so the image is
 //! bit-identical for any number of threads and equal to drawing the triangles one at a time.
 //!
 //! What a draw does not need it does not pay for, decided at compile time: the span loop is
@@ -29,7 +29,7 @@ use crate::clip::{ClipResult, ClipVertex, ClipVolume, clip_triangle};
 use crate::fragment::{FragmentIn, FragmentOutput};
 use crate::framebuffer::Framebuffer;
 use crate::interpolate::Varyings;
-use crate::raster::bin_chunk;
+use crate::raster::{ChunkBins, TileBins, bin_chunk};
 use crate::setup::{GUARD_BAND_PIXELS, Rejected, SetupParams, SetupTriangle, WindowTransform, WindowVertex, setup_triangle, to_window};
 use crate::state::{ClipDepth, CullMode, State};
 use crate::stats::{DrawStats, StageTimes};
@@ -85,8 +85,10 @@ pub struct Pipeline {
 struct Scratch {
     /// Per vertex: outcode and window position.
     window: Vec<(u8, WindowVertex)>,
-    /// Per setup chunk, per tile: the chunk's triangles binned to the tile.
-    bins: Vec<Vec<Vec<u32>>>,
+    /// Per setup chunk: its triangles by tile.
+    chunk_bins: Vec<ChunkBins>,
+    /// Per tile: its triangles, gathered from `chunk_bins`.
+    bins: TileBins,
     /// The buffers whose type depends on the varyings: a [`Typed<V>`] per varyings type drawn.
     typed: HashMap<TypeId, Box<dyn Any + Send>>,
 }
@@ -267,7 +269,7 @@ where
 
     let mut kept = scratch.try_lock().ok();
     let mut fresh = Scratch::default();
-    let Scratch { window, bins, typed } = kept.as_deref_mut().unwrap_or(&mut fresh);
+    let Scratch { window, chunk_bins, bins, typed } = kept.as_deref_mut().unwrap_or(&mut fresh);
     let mut buffers: Box<Typed<V>> = typed.remove(&TypeId::of::<V>()).and_then(|b| b.downcast().ok()).unwrap_or_default();
     let Typed { shaded, setup } = &mut *buffers;
 
@@ -294,37 +296,44 @@ where
     let grid = fb.grid();
     let chunks = triangles.len().div_ceil(SETUP_CHUNK);
     setup.resize_with(chunks, Vec::new);
-    bins.resize_with(chunks, Vec::new);
+    chunk_bins.resize_with(chunks, ChunkBins::default);
     let chunk_stats: Vec<DrawStats> = setup
         .par_iter_mut()
-        .zip(bins.par_iter_mut())
+        .zip(chunk_bins.par_iter_mut())
         .zip(triangles.par_chunks(SETUP_CHUNK))
         .enumerate()
-        .map(|(c, ((out, bins), chunk))| {
-            let stats = setup_chunk(shaded, window, chunk, (c * SETUP_CHUNK) as u32, &volume, &params, out);
-            bin_chunk(&grid, c, out, bins);
-            stats
-        })
+        .map_init(
+            || vec![0; grid.len()],
+            |counts, (c, ((out, bins), chunk))| {
+                let stats = setup_chunk(shaded, window, chunk, (c * SETUP_CHUNK) as u32, &volume, &params, out);
+                bin_chunk(&grid, c, out, counts, bins);
+                stats
+            },
+        )
         .collect();
     for stats in chunk_stats {
         report.stats += stats;
     }
     let setup = &setup[..];
-    let bins = &bins[..chunks];
     let t2 = Instant::now();
 
-    // Which tiles have triangles.
-    let busy: Vec<bool> = (0..grid.len()).map(|t| bins.iter().any(|b| !b[t].is_empty())).collect();
+    // Each tile's triangles: the chunks' runs for it (sequential, linear in the runs).
+    let chunk_bins = &chunk_bins[..chunks];
+    bins.gather(grid.len(), chunk_bins);
+    let bins = &*bins;
     let t3 = Instant::now();
 
     let ctx = TileContext { state, grid, trace, depth_bounds };
     let results: Vec<(DrawStats, Traced<V>)> = fb
         .tiles_mut()
         .into_par_iter()
-        .filter(|tile| busy[tile.index])
-        .map(|tile| {
-            let list: Vec<u32> = bins.iter().flat_map(|b| &b[tile.index]).copied().collect();
-            draw_tile(&ctx, tile, &list, setup, fragment)
+        .filter(|tile| !bins.is_empty(tile.index))
+        .map_init(Vec::new, |list, tile| {
+            // The tile's runs in one array: a nested loop over runs in the tile's triangle loop
+            // cost ~9 instructions a span in the 13-varying draw (registers).
+            list.clear();
+            bins.list(tile.index, chunk_bins).for_each(|run| list.extend_from_slice(run));
+            draw_tile(&ctx, tile, list, setup, fragment)
         })
         .collect();
     let mut traced = trace.map(|(x, y)| PixelTrace { x, y, fragments: Vec::new() });

@@ -60,23 +60,144 @@ impl TileGrid {
 /// are instead of first copying them into one array (that copy was ~2% of a frame).
 pub const CHUNK_BITS: u32 = 13;
 
-/// Sorts the triangles of setup chunk `c` into the tiles their bounding boxes touch, keeping
-/// API order: `bins[t]` lists ids for [`binned`] (each chunk holds fewer than `2^CHUNK_BITS`
-/// triangles). Done per chunk, in parallel, where setup leaves the chunk; a tile's list is
-/// the chunks' lists for it, in chunk order.
-pub fn bin_chunk<V>(grid: &TileGrid, c: usize, chunk: &[SetupTriangle<V>], bins: &mut Vec<Vec<u32>>) {
-    bins.resize_with(grid.len(), Vec::new);
-    bins.iter_mut().for_each(Vec::clear);
-    let s = TILE as i32;
+/// One setup chunk's triangles sorted into the tiles their bounding boxes touch: per tile it
+/// touches, a run of ids (for [`binned`]) in API order. Built by [`bin_chunk`].
+#[derive(Debug, Default)]
+pub struct ChunkBins {
+    /// Per touched tile, in the order first touched: the tile and where its run ends in `ids`
+    /// (it starts where the previous one ends).
+    runs: Vec<(u32, u32)>,
+    ids: Vec<u32>,
+}
+
+/// Bins the triangles of setup chunk `c` (fewer than `2^CHUNK_BITS`) into `out`: a counting
+/// sort by tile, stable, so each tile's run keeps API order. Done per chunk, in parallel,
+/// where setup leaves the chunk. `counts` is scratch, one zero per tile, left all zeros.
+pub fn bin_chunk<V>(grid: &TileGrid, c: usize, chunk: &[SetupTriangle<V>], counts: &mut [u32], out: &mut ChunkBins) {
     debug_assert!(chunk.len() < 1 << CHUNK_BITS);
+    debug_assert!(counts.len() == grid.len() && counts.iter().all(|&n| n == 0));
+    // Count per tile, noting each tile when first touched. Neighbouring triangles mostly
+    // share a tile, so the count of the current tile is kept in a register until the tile
+    // changes (an add to memory per pair would chain each on the last).
+    let runs = &mut out.runs;
+    runs.clear();
+    let (mut last, mut n) = (usize::MAX, 0);
+    each_pair(grid, c, chunk, |tile, _| {
+        if tile == last {
+            n += 1;
+        } else {
+            if last != usize::MAX {
+                counts[last] += n;
+            }
+            if counts[tile] == 0 {
+                runs.push((tile as u32, 0));
+            }
+            (last, n) = (tile, 1);
+        }
+    });
+    if last != usize::MAX {
+        counts[last] += n;
+    }
+    // Where each run ends; `counts` becomes each run's next free slot.
+    let mut end = 0;
+    for (tile, run_end) in runs.iter_mut() {
+        let n = counts[*tile as usize];
+        counts[*tile as usize] = end;
+        end += n;
+        *run_end = end;
+    }
+    // Place the ids, the current tile's slot in a register likewise.
+    let ids = &mut out.ids;
+    ids.clear();
+    ids.resize(end as usize, 0);
+    let (mut last, mut at) = (usize::MAX, 0);
+    each_pair(grid, c, chunk, |tile, id| {
+        if tile != last {
+            if last != usize::MAX {
+                counts[last] = at;
+            }
+            (last, at) = (tile, counts[tile]);
+        }
+        ids[at as usize] = id;
+        at += 1;
+    });
+    for &(tile, _) in runs.iter() {
+        counts[tile as usize] = 0;
+    }
+}
+
+/// Calls `f(tile, id)` for each tile each triangle's bounding box touches, in API order.
+#[inline(always)]
+fn each_pair<V>(grid: &TileGrid, c: usize, chunk: &[SetupTriangle<V>], mut f: impl FnMut(usize, u32)) {
+    const SHIFT: u32 = TILE.trailing_zeros();
     for (i, t) in chunk.iter().enumerate() {
         let id = ((c as u32) << CHUNK_BITS) | i as u32;
-        let [x0, y0, x1, y1] = t.bbox;
-        for ty in (y0 / s)..=((y1 - 1) / s) {
-            for tx in (x0 / s)..=((x1 - 1) / s) {
-                bins[ty as usize * grid.cols + tx as usize].push(id);
+        // Setup leaves a non-empty box inside the framebuffer: non-negative, x0 < x1, y0 < y1.
+        let [x0, y0, x1, y1] = t.bbox.map(|v| v as u32);
+        let (tx0, tx1) = ((x0 >> SHIFT) as usize, ((x1 - 1) >> SHIFT) as usize + 1);
+        let (ty0, ty1) = ((y0 >> SHIFT) as usize, ((y1 - 1) >> SHIFT) as usize + 1);
+        if tx1 - tx0 == 1 && ty1 - ty0 == 1 {
+            // Most triangles: one tile.
+            f(ty0 * grid.cols + tx0, id);
+            continue;
+        }
+        for ty in ty0..ty1 {
+            for tx in tx0..tx1 {
+                f(ty * grid.cols + tx, id);
             }
         }
+    }
+}
+
+/// Each tile's triangles in API order, as the runs the chunks' [`ChunkBins`] hold for it, in
+/// chunk order. Memory and time are linear in the number of runs (at most the number of
+/// `(tile, triangle)` pairs), whatever the number of chunks and tiles: per-chunk lists for
+/// every tile cost chunks × tiles (200 MB and 61 ms a draw for 2^22 triangles at 4096²).
+#[derive(Debug, Default)]
+pub struct TileBins {
+    /// Tile `t`'s runs are `runs[starts[t]..starts[t + 1]]`.
+    starts: Vec<usize>,
+    next: Vec<usize>,
+    /// A run: its chunk and its `[start, end)` in that chunk's ids.
+    runs: Vec<(u32, u32, u32)>,
+}
+
+impl TileBins {
+    /// Gathers the chunks' runs by tile (a counting sort over the runs, stable: chunk order).
+    pub fn gather(&mut self, tiles: usize, chunks: &[ChunkBins]) {
+        self.starts.clear();
+        self.starts.resize(tiles + 1, 0);
+        for &(tile, _) in chunks.iter().flat_map(|c| &c.runs) {
+            self.starts[tile as usize + 1] += 1;
+        }
+        for t in 0..tiles {
+            self.starts[t + 1] += self.starts[t];
+        }
+        self.next.clear();
+        self.next.extend_from_slice(&self.starts[..tiles]);
+        self.runs.clear();
+        self.runs.resize(self.starts[tiles], (0, 0, 0));
+        for (c, chunk) in chunks.iter().enumerate() {
+            let mut start = 0;
+            for &(tile, end) in &chunk.runs {
+                let at = &mut self.next[tile as usize];
+                self.runs[*at] = (c as u32, start, end);
+                *at += 1;
+                start = end;
+            }
+        }
+    }
+
+    /// True when no triangle touches tile `t`.
+    #[inline]
+    pub fn is_empty(&self, t: usize) -> bool {
+        self.starts[t] == self.starts[t + 1]
+    }
+
+    /// Tile `t`'s triangles, as runs of ids for [`binned`], in API order.
+    #[inline]
+    pub fn list<'a>(&'a self, t: usize, chunks: &'a [ChunkBins]) -> impl Iterator<Item = &'a [u32]> + 'a {
+        self.runs[self.starts[t]..self.starts[t + 1]].iter().map(move |&(c, start, end)| &chunks[c as usize].ids[start as usize..end as usize])
     }
 }
 
@@ -448,18 +569,74 @@ mod tests {
         assert_eq!((grid.cols, grid.rows), (4, 2));
         let e = [Edge { a: 0, b: 0, c: 0 }; 3];
         let tris = vec![vec![tri(e, [0; 3], [10, 10, 2 * t + 22, 20])], vec![tri(e, [0; 3], [t - 4, 0, t + 6, t + 36])]];
-        let mut chunk_bins = vec![Vec::new(); 2];
+        let mut chunk_bins = [ChunkBins::default(), ChunkBins::default()];
+        let mut counts = vec![0; grid.len()];
         for (c, b) in chunk_bins.iter_mut().enumerate() {
-            bin_chunk(&grid, c, &tris[c], b);
+            bin_chunk(&grid, c, &tris[c], &mut counts, b);
         }
         let one = 1 << CHUNK_BITS;
         assert_eq!(binned(&tris, one).bbox, [t - 4, 0, t + 6, t + 36]);
         // Each tile's list: the chunks' lists in order, as ids of chunk 0 or 1.
-        let bins: Vec<Vec<u32>> = (0..grid.len()).map(|k| chunk_bins.iter().flat_map(|b| &b[k]).map(|&id| u32::from(id >= one)).collect()).collect();
+        let mut gathered = TileBins::default();
+        gathered.gather(grid.len(), &chunk_bins);
+        let bins: Vec<Vec<u32>> = (0..grid.len()).map(|k| gathered.list(k, &chunk_bins).flatten().map(|&id| u32::from(id >= one)).collect()).collect();
         assert_eq!(bins[0], vec![0, 1]);
         assert_eq!(bins[1], vec![0, 1]);
         assert_eq!(bins[2], vec![0]);
         assert_eq!(bins[grid.cols + 1], vec![1]);
         assert!(bins[3].is_empty());
+        assert!(gathered.is_empty(3) && !gathered.is_empty(0));
+    }
+
+    #[test]
+    fn bins_equal_a_filter_of_every_triangle_by_tile() {
+        // Many chunks of random boxes, small and large, over a 9 × 7 grid with ragged edges:
+        // each tile's list is exactly the triangles whose box touches it, in API order.
+        let t = TILE as i32;
+        let (w, h) = (8 * t + 5, 6 * t + 77);
+        let grid = TileGrid::new(w as u32, h as u32);
+        let e = [Edge { a: 0, b: 0, c: 0 }; 3];
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move |n: i32| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % n as u64) as i32
+        };
+        let chunks: Vec<Vec<SetupTriangle<()>>> = (0..37)
+            .map(|_| {
+                (0..next(60))
+                    .map(|_| {
+                        let size = if next(8) == 0 { 4 * t } else { 40 };
+                        let (x0, y0) = (next(w), next(h));
+                        let (x1, y1) = ((x0 + 1 + next(size)).min(w), (y0 + 1 + next(size)).min(h));
+                        tri(e, [0; 3], [x0, y0, x1, y1])
+                    })
+                    .collect()
+            })
+            .collect();
+        let mut bins: Vec<ChunkBins> = (0..chunks.len()).map(|_| ChunkBins::default()).collect();
+        let mut counts = vec![0; grid.len()];
+        let mut gathered = TileBins::default();
+        // Twice, so reused buffers are checked too.
+        for _ in 0..2 {
+            for (c, b) in bins.iter_mut().enumerate() {
+                bin_chunk(&grid, c, &chunks[c], &mut counts, b);
+            }
+            assert!(counts.iter().all(|&n| n == 0));
+            gathered.gather(grid.len(), &bins);
+            for k in 0..grid.len() {
+                let [rx0, ry0, rx1, ry1] = grid.rect(k);
+                let want: Vec<u32> = (0..chunks.len())
+                    .flat_map(|c| (0..chunks[c].len()).map(move |i| ((c as u32) << CHUNK_BITS) | i as u32))
+                    .filter(|&id| {
+                        let [x0, y0, x1, y1] = binned(&chunks, id).bbox;
+                        x0 < rx1 && rx0 < x1 && y0 < ry1 && ry0 < y1
+                    })
+                    .collect();
+                assert_eq!(gathered.list(k, &bins).flatten().copied().collect::<Vec<_>>(), want, "tile {k}");
+                assert_eq!(gathered.is_empty(k), want.is_empty());
+            }
+        }
     }
 }
