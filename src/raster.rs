@@ -133,6 +133,7 @@ fn each_pair<V>(grid: &TileGrid, c: usize, chunk: &[SetupTriangle<V>], mut f: im
     for (i, t) in chunk.iter().enumerate() {
         let id = ((c as u32) << CHUNK_BITS) | i as u32;
         // Setup leaves a non-empty box inside the framebuffer: non-negative, x0 < x1, y0 < y1.
+        debug_assert!(t.bbox[0] >= 0 && t.bbox[1] >= 0 && t.bbox[0] < t.bbox[2] && t.bbox[1] < t.bbox[3]);
         let [x0, y0, x1, y1] = t.bbox.map(|v| v as u32);
         let (tx0, tx1) = ((x0 >> SHIFT) as usize, ((x1 - 1) >> SHIFT) as usize + 1);
         let (ty0, ty1) = ((y0 >> SHIFT) as usize, ((y1 - 1) >> SHIFT) as usize + 1);
