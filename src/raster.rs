@@ -131,7 +131,7 @@ pub fn bin_chunk<V>(grid: &TileGrid, c: usize, chunk: &[SetupTriangle<V>], count
 fn each_pair<V>(grid: &TileGrid, c: usize, chunk: &[SetupTriangle<V>], mut f: impl FnMut(usize, u32)) {
     const SHIFT: u32 = TILE.trailing_zeros();
     for (i, t) in chunk.iter().enumerate() {
-        let id = ((c as u32) << CHUNK_BITS) | i as u32;
+        let id = bin_id(c, i);
         // Setup leaves a non-empty box inside the framebuffer: non-negative, x0 < x1, y0 < y1.
         debug_assert!(t.bbox[0] >= 0 && t.bbox[1] >= 0 && t.bbox[0] < t.bbox[2] && t.bbox[1] < t.bbox[3]);
         let [x0, y0, x1, y1] = t.bbox.map(|v| v as u32);
@@ -202,6 +202,12 @@ impl TileBins {
     pub fn list<'a>(&'a self, t: usize, chunks: &'a [ChunkBins]) -> impl Iterator<Item = &'a [u32]> + 'a {
         self.runs[self.starts[t]..self.starts[t + 1]].iter().map(move |&(c, start, end)| &chunks[c as usize].ids[start as usize..end as usize])
     }
+}
+
+/// The id of triangle `i` of setup chunk `c`, as bins hold it ([`binned`] reads it back).
+#[inline(always)]
+pub fn bin_id(c: usize, i: usize) -> u32 {
+    ((c as u32) << CHUNK_BITS) | i as u32
 }
 
 /// The triangle a bin's id names.
@@ -631,7 +637,7 @@ mod tests {
             for k in 0..grid.len() {
                 let [rx0, ry0, rx1, ry1] = grid.rect(k);
                 let want: Vec<u32> = (0..chunks.len())
-                    .flat_map(|c| (0..chunks[c].len()).map(move |i| ((c as u32) << CHUNK_BITS) | i as u32))
+                    .flat_map(|c| (0..chunks[c].len()).map(move |i| bin_id(c, i)))
                     .filter(|&id| {
                         let [x0, y0, x1, y1] = binned(&chunks, id).bbox;
                         x0 < rx1 && rx0 < x1 && y0 < ry1 && ry0 < y1
