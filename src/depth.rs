@@ -4,7 +4,8 @@
 //! and the stored depth updated when the fragment passes and depth writes are on. Window depth is
 //! clamped to the depth range before the test, as GL does for every depth buffer (§15.2.3).
 
-use crate::state::DepthState;
+use crate::state::{CompareFunc, DepthState};
+use glam::Vec4;
 
 /// Tests `z` against `*stored`; on a pass with writes enabled, stores `z`.
 #[inline(always)]
@@ -25,10 +26,25 @@ pub fn clamp_to_range(z: f32, lo: f32, hi: f32) -> f32 {
     if z < hi { z } else { hi }
 }
 
+/// [`CompareFunc::passes`] for four fragments at once: bit `l` of the result is set where
+/// lane `l` of `z` passes against lane `l` of `stored` (the same IEEE comparisons, NaN included).
+#[inline(always)]
+pub fn passes4(func: CompareFunc, z: Vec4, stored: Vec4) -> u32 {
+    match func {
+        CompareFunc::Never => 0,
+        CompareFunc::Less => z.cmplt(stored).bitmask(),
+        CompareFunc::Equal => z.cmpeq(stored).bitmask(),
+        CompareFunc::LessEqual => z.cmple(stored).bitmask(),
+        CompareFunc::Greater => z.cmpgt(stored).bitmask(),
+        CompareFunc::NotEqual => z.cmpne(stored).bitmask(),
+        CompareFunc::GreaterEqual => z.cmpge(stored).bitmask(),
+        CompareFunc::Always => 0xF,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::state::CompareFunc;
 
     #[test]
     fn every_compare_func() {
@@ -48,6 +64,24 @@ mod tests {
                 let st = DepthState { test: true, func, write: true };
                 assert_eq!(test_and_write(&st, z, &mut stored), e, "{func:?} {z}");
                 assert_eq!(stored, if e { z } else { 0.5 });
+            }
+        }
+    }
+
+    /// The four-lane test against the scalar one, on values where IEEE comparisons differ
+    /// from naive ones: NaN, signed zeros, infinities, neighbours.
+    #[test]
+    fn four_lane_test_matches_the_scalar_one() {
+        let funcs = [CompareFunc::Never, CompareFunc::Less, CompareFunc::Equal, CompareFunc::LessEqual, CompareFunc::Greater, CompareFunc::NotEqual, CompareFunc::GreaterEqual, CompareFunc::Always];
+        let values = [f32::NAN, -0.0, 0.0, 0.5, 0.5f32.next_up(), 1.0, f32::INFINITY, f32::NEG_INFINITY, f32::MIN_POSITIVE, -1.0];
+        for func in funcs {
+            for (n, &a) in values.iter().enumerate() {
+                // Each lane a different pair, so that a lane mix-up shows.
+                let z: [f32; 4] = std::array::from_fn(|l| values[(n + l) % values.len()]);
+                let stored: [f32; 4] = std::array::from_fn(|l| values[(n + 3 * l + 1) % values.len()]);
+                let expect = (0..4).map(|l| u32::from(func.passes(z[l], stored[l])) << l).sum::<u32>();
+                assert_eq!(passes4(func, Vec4::from_array(z), Vec4::from_array(stored)), expect, "{func:?} {z:?} {stored:?}");
+                assert_eq!(passes4(func, Vec4::splat(a), Vec4::splat(a)), if func.passes(a, a) { 0xF } else { 0 }, "{func:?} {a}");
             }
         }
     }

@@ -135,6 +135,13 @@ impl FlatRow {
         V::FLAT && V::COMPONENTS > 0 && V::COMPONENTS <= MAX_FLAT
     }
 
+    /// Whether `V` can be interpolated for a quad of pixels at once
+    /// ([`VaryingPlanes::at_row4`]): it has a flat form, or nothing to interpolate.
+    #[inline(always)]
+    pub const fn quads<V: Varyings>() -> bool {
+        V::FLAT && V::COMPONENTS <= MAX_FLAT
+    }
+
     /// `(row + dx·i)·w` for every component: [`VaryingPlanes::at`]'s arithmetic, operation for
     /// operation, so the result is bit-identical.
     #[inline(always)]
@@ -145,6 +152,30 @@ impl FlatRow {
         }
         V::from_flat(&out, like)
     }
+}
+
+impl FlatRow {
+    /// Four pixels `i` (one per lane) at once, component-major: `out[c]` holds component `c`
+    /// of the four pixels, `(row_c + dx_c·i_l)·w_l`: the arithmetic of [`FlatRow::at`], lane for
+    /// lane, so bit-identical to it.
+    #[inline(always)]
+    pub fn at4<V: Varyings>(&self, i: Vec4, w: Vec4, out: &mut [Vec4; MAX_FLAT]) {
+        // As arrays: indexing a `Vec4` by a lane number compiled to a jump table.
+        let (row, dx): ([[f32; 4]; MAX_FLAT / 4], [[f32; 4]; MAX_FLAT / 4]) = (self.row.map(|v| v.to_array()), self.dx.map(|v| v.to_array()));
+        for c in 0..V::COMPONENTS {
+            out[c] = (Vec4::splat(row[c / 4][c % 4]) + Vec4::splat(dx[c / 4][c % 4]) * i) * w;
+        }
+    }
+}
+
+/// Pixel `l` of a quad's component-major varyings ([`VaryingPlanes::at_row4`]), as the type.
+#[inline(always)]
+pub fn lane_of<V: Varyings>(soa: &[Vec4; MAX_FLAT], l: usize, row: &PlaneRow<V>) -> V {
+    let mut f = [0.0; MAX_FLAT];
+    for (c, x) in f.iter_mut().enumerate().take(V::COMPONENTS) {
+        *x = soa[c][l];
+    }
+    V::from_flat(&f, &row.value)
 }
 
 impl Varyings for () {
@@ -406,6 +437,17 @@ impl<V: Varyings> VaryingPlanes<V> {
             PlaneRow { value: self.c, flat: flat.row::<V>(j) }
         } else {
             PlaneRow { value: self.row(j), flat: FlatRow::UNUSED }
+        }
+    }
+
+    /// [`at_row`](Self::at_row) for four pixels `i` of the row at once (their `w` in the
+    /// lanes of `w`), component-major: `out[c]` holds component `c` of the four pixels. For
+    /// types for which [`FlatRow::quads`] holds; read a pixel's value with [`lane_of`].
+    /// Bit-identical to `at_row` pixel by pixel.
+    #[inline(always)]
+    pub fn at_row4(&self, row: &PlaneRow<V>, i: Vec4, w: Vec4, out: &mut [Vec4; MAX_FLAT]) {
+        if FlatRow::applies::<V>() {
+            row.flat.at4::<V>(i, w, out);
         }
     }
 

@@ -14,18 +14,32 @@
 //! constant-colour fragment cost about 100 instructions; specialized, it costs a few tens, and
 //! `PLAIN` took the frame's tiles from 2.27 to 1.79 ms. Counters are kept in locals.
 //!
+//! **Quads.** Where the depth test comes before shading (or there is none) and the varyings
+//! have a flat form, the span is walked four pixels at a time while four remain: the early
+//! test of the four in SIMD lanes, and when all four pass, `1/w` and every varyings component
+//! of the four computed component-major (four pixels to a SIMD operation), then the closure
+//! called on each pixel in straight-line code. Because the four calls see their inputs
+//! component-major, LLVM vectorizes what they do in common across the four pixels (the
+//! benchmark closure's 13-float sum becomes 12 vector additions for the four). Otherwise (a
+//! quad that does not all pass, the last pixels of a span) one pixel at a time, as before. The
+//! closure is still called exactly once per fragment that passes, in pixel order, and the
+//! arithmetic is the same lane for lane, so the image is bit-identical either way (tested).
+//! Measured on the 13-varying benchmark (alternated, two threads): tiles 2.65 → 2.11 ms,
+//! 82 → 56 instructions a fragment in quads (callgrind); constant colour 0.80 → 0.76 ms.
+//!
 //! Tried and measured slower: a two-pass span (early depth test four pixels at a time in SSE2
-//! lanes, then the closure per surviving pixel). The spans here average 6.6 pixels, and the
+//! lanes, then the closure per surviving pixel). The spans here average 6.9 pixels, and the
 //! second variable-length loop per span cost a branch miss more than the lanes saved (raster
-//! 2.2 → 2.8 ms on one thread).
+//! 2.2 → 2.8 ms on one thread). Quads have no loop of their own: one loop per span, in which
+//! a step is four pixels or one.
 
 use glam::Vec4;
 
 use crate::blend::blend;
-use crate::depth::{clamp_to_range, test_and_write};
+use crate::depth::{clamp_to_range, passes4, test_and_write};
 use crate::fragment::{FragmentIn, FragmentOutput};
 use crate::framebuffer::{ColorStore, ColorTile, TileMut};
-use crate::interpolate::{Barycentrics, FlatPlanes, Varyings, perspective_weights};
+use crate::interpolate::{Barycentrics, FlatPlanes, FlatRow, MAX_FLAT, Varyings, lane_of, perspective_weights};
 use crate::raster::{TILE, TileGrid, binned, spans};
 use crate::setup::SetupTriangle;
 use crate::state::{CompareFunc, State};
@@ -147,9 +161,10 @@ impl<V: Varyings> Tile<'_, '_, V> {
         self.stats += n;
     }
 
-    /// Pixels `[x0, x1)` of row `y` of one triangle: depth, interpolation, shading, blending.
-    /// With `PLAIN` (no blending, no coverage ids, depth writes on) those checks leave the loop;
-    /// with `TRACE`, also records each fragment (used for the one traced pixel only).
+    /// Pixels `[x0, x1)` of row `y` of one triangle: depth, interpolation, shading, blending,
+    /// in quads where it can (see the module's documentation). With `PLAIN` (no blending, no
+    /// coverage ids, depth writes on) those checks leave the loop; with `TRACE`, also records
+    /// each fragment (used for the one traced pixel only, always one pixel at a time).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn span<C, O, FS, const DEPTH: bool, const EARLY_Z: bool, const LESS: bool, const PLAIN: bool, const TRACE: bool>(
@@ -169,8 +184,11 @@ impl<V: Varyings> Tile<'_, '_, V> {
         FS: Fn(&FragmentIn, &V) -> O + Sync,
     {
         let st = self.ctx.state;
-        let func = st.depth.func;
+        let func = if LESS { CompareFunc::Less } else { st.depth.func };
         let passes = |z: f32, stored: f32| if LESS { z < stored } else { func.passes(z, stored) };
+        // Quads where the depth test, if any, comes before shading, the varyings have a flat
+        // form (or are empty), and no pixel is traced.
+        let quads = (!DEPTH || EARLY_Z) && !TRACE && FlatRow::quads::<V>();
         let (lo, hi) = self.ctx.depth_bounds;
         let (write_depth, blend_state) = if PLAIN { (true, None) } else { (st.depth.write, st.blend) };
         let object = st.object_id.wrapping_add(1);
@@ -187,15 +205,61 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let color = color.run_mut(first, n);
         let mut coverage = if PLAIN { None } else { self.coverage.as_deref_mut().map(|c| &mut c[first..first + n]) };
         let fy = y as f32 + 0.5;
-        // Pixel offsets as floats, stepped exactly (integers below 2^24).
-        let mut i = (x0 - tri.bbox[0]) as f32 - 1.0;
-        let mut fx = x0 as f32 - 0.5;
+        // The next pixel's offset from the triangle's origin and its window x, as floats,
+        // stepped exactly (integers and half-integers below 2^23).
+        let mut next_i = (x0 - tri.bbox[0]) as f32;
+        let mut next_fx = x0 as f32 + 0.5;
         // Only the fragments that leave early are counted; the rest follow (one add per pixel
         // less in the loop).
         let (mut discarded, mut failed) = (0u64, 0u64);
-        for k in 0..n {
-            i += 1.0;
-            fx += 1.0;
+        // A quad's varyings, component-major (see the module's documentation).
+        let mut soa = [Vec4::ZERO; MAX_FLAT];
+        let mut next = 0;
+        while next < n {
+            // Four pixels at once where all four pass the (early) depth test: their varyings
+            // interpolated component-major, four pixels to a SIMD operation, and the closure
+            // called on each in straight-line code.
+            if quads && next + 4 <= n {
+                let k = next;
+                let i4 = Vec4::splat(next_i) + Vec4::new(0.0, 1.0, 2.0, 3.0);
+                // `max` then `min`: lane for lane the comparisons of `clamp_to_range`.
+                let z4 = (Vec4::splat(tri.z.dx) * i4 + Vec4::splat(z_row)).max(Vec4::splat(lo)).min(Vec4::splat(hi));
+                let all = !DEPTH || passes4(func, z4, Vec4::from_slice(&depth[k..k + 4])) == 0xF;
+                if all {
+                    next += 4;
+                    next_i += 4.0;
+                    let fx = next_fx;
+                    next_fx += 4.0;
+                    let inv_w4 = Vec4::splat(tri.inv_w.dx) * i4 + Vec4::splat(inv_w_row);
+                    tri.planes.at_row4(&varyings_row, i4, Vec4::ONE / inv_w4, &mut soa);
+                    let (z4, inv_w4) = (z4.to_array(), inv_w4.to_array());
+                    for l in 0..4 {
+                        let varyings = lane_of(&soa, l, &varyings_row);
+                        let input = FragmentIn { frag_coord: Vec4::new(fx + l as f32, fy, z4[l], inv_w4[l]), front_facing: tri.front_facing };
+                        let Some((src, _)) = fragment(&input, &varyings).resolve() else {
+                            discarded += 1;
+                            continue;
+                        };
+                        if DEPTH && write_depth {
+                            depth[k + l] = z4[l];
+                        }
+                        match &blend_state {
+                            Some(b) => color.store(k + l, blend(b, src, color.load(k + l), C::FIXED_POINT)),
+                            None => color.store(k + l, src),
+                        }
+                        if let Some(cov) = &mut coverage {
+                            cov[k + l] = object;
+                        }
+                    }
+                    continue;
+                }
+            }
+            // One pixel.
+            let k = next;
+            let (i, fx) = (next_i, next_fx);
+            next += 1;
+            next_i += 1.0;
+            next_fx += 1.0;
             // Window depth: linear in window space, clamped to the depth range.
             let z = clamp_to_range(tri.z.dx * i + z_row, lo, hi);
             let stored = if DEPTH { depth[k] } else { 1.0 };

@@ -220,6 +220,139 @@ fn early_depth_test_never_changes_the_image() {
     }
 }
 
+/// The span loop shades four pixels at once where all four pass an early depth test (or there
+/// is none) and the varyings have a flat form; elsewhere one at a time. Both must give the same
+/// bits: colour (as f32, each varying component and `gl_FragCoord` written out), depth,
+/// coverage ids and every count, for every compare function, depth writes on and off,
+/// blending, coverage ids and discards. The reference is the same draw with the varyings in a
+/// type without a flat form, which always takes the one-pixel path.
+#[test]
+fn quads_shade_exactly_like_single_pixels() {
+    let mut rng = Rng(4242);
+    let mut clip = Vec::new();
+    for _ in 0..400 {
+        let (cx, cy) = (rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+        let z = rng.range(-0.9, 0.9);
+        let w = rng.range(0.5, 3.0);
+        for _ in 0..3 {
+            // Random w per vertex: perspective-correct interpolation with a real `1/w` plane.
+            let p = DVec4::new(cx + rng.range(-0.4, 0.4), cy + rng.range(-0.4, 0.4), z + rng.range(-0.2, 0.2), 1.0) * w * rng.range(0.7, 1.4);
+            clip.push(p.as_vec4());
+        }
+    }
+    let indices: Vec<u32> = (0..clip.len() as u32).collect();
+    let vary = |p: &Vec4| std::array::from_fn::<f32, 13, _>(|k| (p.x * (k as f32 + 1.0)).sin() + p.y * k as f32 - p.z);
+    // Output `part` shows four of the 16 values (13 varyings, then x, z and 1/w of gl_FragCoord).
+    let show = |f: &prism::FragmentIn, v: &[f32; 13], part: usize| {
+        let all: [f32; 16] = std::array::from_fn(|k| if k < 13 { v[k] } else { [f.frag_coord.x, f.frag_coord.z, f.frag_coord.w][k - 13] });
+        Vec4::from_slice(&all[4 * part..4 * part + 4])
+    };
+    /// The same 13 floats without a flat form.
+    #[derive(Clone, Copy)]
+    struct Opaque([f32; 13]);
+    impl prism::interpolate::Varyings for Opaque {
+        fn weighted(x: &Self, y: &Self, z: &Self, a: f32, b: f32, c: f32) -> Self {
+            Opaque(<[f32; 13]>::weighted(&x.0, &y.0, &z.0, a, b, c))
+        }
+        fn affine(x: &Self, y: &Self, t: f32) -> Self {
+            Opaque(<[f32; 13]>::affine(&x.0, &y.0, t))
+        }
+        fn scaled(x: &Self, s: f32) -> Self {
+            Opaque(<[f32; 13]>::scaled(&x.0, s))
+        }
+    }
+    let funcs = [CompareFunc::Less, CompareFunc::LessEqual, CompareFunc::Greater, CompareFunc::GreaterEqual, CompareFunc::Equal, CompareFunc::NotEqual, CompareFunc::Always, CompareFunc::Never];
+    let mut cases: Vec<(DepthState, Option<BlendState>, bool, bool)> = Vec::new();
+    for func in funcs {
+        for write in [true, false] {
+            cases.push((DepthState { test: true, func, write }, None, false, func == CompareFunc::Less));
+        }
+    }
+    cases.push((DepthState::LESS_WRITE, Some(BlendState::ALPHA), false, false));
+    cases.push((DepthState::LESS_WRITE, None, true, true));
+    cases.push((DepthState::DISABLED, None, false, true));
+    cases.push((DepthState::DISABLED, Some(BlendState::ADDITIVE), true, false));
+    for (depth, blend, coverage, discard) in cases {
+        for part in 0..4 {
+            let render = |flat: bool| {
+                let state = State { depth, blend, ..State::default() };
+                let mut f = fb(ColorFormat::Rgba32Float);
+                if coverage {
+                    f = f.with_coverage();
+                }
+                // A mid-range clear so that every compare function passes somewhere.
+                f.clear_depth(0.5);
+                f.clear_color(Vec4::new(0.1, 0.2, 0.3, 0.4));
+                let keep = |v: &[f32; 13]| !(discard && v[3] > 0.8);
+                let p = Pipeline::new();
+                let r = if flat {
+                    p.draw(&mut f, &state, &clip, &indices, |p: &Vec4| (*p, vary(p)), |frag, v: &[f32; 13]| keep(v).then(|| show(frag, v, part)))
+                } else {
+                    p.draw(&mut f, &state, &clip, &indices, |p: &Vec4| (*p, Opaque(vary(p))), |frag, v: &Opaque| keep(&v.0).then(|| show(frag, &v.0, part)))
+                }
+                .unwrap();
+                let colors: Vec<u32> = (0..W * H).flat_map(|i| f.color_at(i % W, i / W).to_array()).map(f32::to_bits).collect();
+                let depths: Vec<u32> = (0..W * H).map(|i| f.depth_at(i % W, i / W).to_bits()).collect();
+                (colors, depths, f.coverage_top_down(), r.stats)
+            };
+            let (quads, single) = (render(true), render(false));
+            let s = quads.3;
+            assert!(s.fragments_written > 1000 || matches!(depth.func, CompareFunc::Never | CompareFunc::Equal), "{depth:?}: only {} fragments written", s.fragments_written);
+            assert!(quads.0 == single.0, "colour differs: {depth:?} blend {blend:?} coverage {coverage} discard {discard} part {part}");
+            assert!(quads.1 == single.1, "depth differs: {depth:?} blend {blend:?} part {part}");
+            assert_eq!(quads.2, single.2, "coverage differs: {depth:?}");
+            assert_eq!(quads.3, single.3, "counts differ: {depth:?} blend {blend:?} discard {discard}");
+        }
+    }
+    // Other layouts of the same 13 floats: a tuple of vectors, and a struct.
+    #[derive(Clone, Copy)]
+    struct Split {
+        a: Vec3,
+        b: glam::Vec2,
+        c: Vec4,
+        d: f32,
+        e: glam::Vec3A,
+    }
+    prism::varyings!(Split { a, b, c, d, e });
+    let render = |early_z: bool, tuple: bool| {
+        let state = State { early_z, ..State::default() };
+        let mut f = fb(ColorFormat::Rgba32Float);
+        let mut out = Vec::new();
+        for part in 0..4 {
+            f.clear_depth(1.0);
+            if tuple {
+                Pipeline::new()
+                    .draw(&mut f, &state, &clip, &indices, |p: &Vec4| { let v = vary(p); (*p, (Vec3::from_slice(&v[0..3]), Vec4::from_slice(&v[3..7]), Vec4::from_slice(&v[7..11]), glam::Vec2::from_slice(&v[11..13]))) }, |frag, v: &(Vec3, Vec4, Vec4, glam::Vec2)| {
+                        let mut a = [0.0; 13];
+                        a[0..3].copy_from_slice(&v.0.to_array());
+                        a[3..7].copy_from_slice(&v.1.to_array());
+                        a[7..11].copy_from_slice(&v.2.to_array());
+                        a[11..13].copy_from_slice(&v.3.to_array());
+                        show(frag, &a, part)
+                    })
+                    .unwrap();
+            } else {
+                Pipeline::new()
+                    .draw(&mut f, &state, &clip, &indices, |p: &Vec4| { let v = vary(p); (*p, Split { a: Vec3::from_slice(&v[0..3]), b: glam::Vec2::from_slice(&v[3..5]), c: Vec4::from_slice(&v[5..9]), d: v[9], e: glam::Vec3A::from_slice(&v[10..13]) }) }, |frag, v: &Split| {
+                        let mut a = [0.0; 13];
+                        a[0..3].copy_from_slice(&v.a.to_array());
+                        a[3..5].copy_from_slice(&v.b.to_array());
+                        a[5..9].copy_from_slice(&v.c.to_array());
+                        a[9] = v.d;
+                        a[10..13].copy_from_slice(&v.e.to_array());
+                        show(frag, &a, part)
+                    })
+                    .unwrap();
+            }
+            out.extend((0..W * H).flat_map(|i| f.color_at(i % W, i / W).to_array()).map(f32::to_bits));
+        }
+        out
+    };
+    for tuple in [true, false] {
+        assert!(render(true, tuple) == render(false, tuple), "tuple {tuple}");
+    }
+}
+
 #[test]
 fn shader_written_depth_is_tested_late() {
     // Two overlapping quads at the same interpolated depth; the second writes a smaller depth.
