@@ -91,6 +91,30 @@ pub fn pack_unorm8(c: Vec4) -> [u8; 4] {
     [q.x.to_bits() as u8, q.y.to_bits() as u8, q.z.to_bits() as u8, q.w.to_bits() as u8]
 }
 
+/// [`pack_unorm8`] of four colours at once; on x86-64 the sixteen bytes are gathered by three
+/// SSE2 packs instead of two per colour.
+#[inline(always)]
+pub fn pack_unorm8x4(c: [Vec4; 4]) -> [[u8; 4]; 4] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{__m128i, _mm_and_si128, _mm_castps_si128, _mm_packs_epi32, _mm_packus_epi16, _mm_set_ps, _mm_set1_epi32, _mm_storeu_si128};
+        // As in `pack_unorm8`: `max(0)` first, so NaN → 0, then the `2^23` trick.
+        let q = c.map(|c| c.max(Vec4::ZERO).min(Vec4::ONE) * 255.0 + Vec4::splat(ROUND_MAGIC));
+        let mut out = [[0u8; 4]; 4];
+        // SAFETY: SSE2 instructions on values, and one unaligned 16-byte store into `out`,
+        // which is 16 bytes; SSE2 is part of the x86-64 baseline.
+        unsafe {
+            let low = q.map(|q| _mm_and_si128(_mm_castps_si128(_mm_set_ps(q.w, q.z, q.y, q.x)), _mm_set1_epi32(0xff)));
+            // Every lane is in 0..=255: the packs saturate nothing.
+            let words = [_mm_packs_epi32(low[0], low[1]), _mm_packs_epi32(low[2], low[3])];
+            _mm_storeu_si128(out.as_mut_ptr().cast::<__m128i>(), _mm_packus_epi16(words[0], words[1]));
+        }
+        out
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    c.map(pack_unorm8)
+}
+
 /// An 8-bit unorm colour as float, exactly `k / 255`.
 #[inline(always)]
 pub fn unpack_unorm8(c: [u8; 4]) -> Vec4 {
@@ -111,6 +135,8 @@ pub trait ColorStore {
     fn load(&self, i: usize) -> Vec4;
     /// Converts and stores a colour at pixel `i`.
     fn store(&mut self, i: usize, c: Vec4);
+    /// Converts and stores four colours at pixels `i .. i + 4`, those where `keep` is set.
+    fn store4(&mut self, i: usize, c: [Vec4; 4], keep: [bool; 4]);
     /// Pixels `start .. start + len`.
     fn run_mut(&mut self, start: usize, len: usize) -> &mut Self;
 }
@@ -124,6 +150,20 @@ impl ColorStore for [[u8; 4]] {
     #[inline(always)]
     fn store(&mut self, i: usize, c: Vec4) {
         self[i] = pack_unorm8(c);
+    }
+    #[inline(always)]
+    fn store4(&mut self, i: usize, c: [Vec4; 4], keep: [bool; 4]) {
+        let packed = pack_unorm8x4(c);
+        let run: &mut [[u8; 4]; 4] = (&mut self[i..i + 4]).try_into().expect("four pixels");
+        if keep == [true; 4] {
+            *run = packed;
+        } else {
+            for l in 0..4 {
+                if keep[l] {
+                    run[l] = packed[l];
+                }
+            }
+        }
     }
     #[inline(always)]
     fn run_mut(&mut self, start: usize, len: usize) -> &mut Self {
@@ -140,6 +180,15 @@ impl ColorStore for [Vec4] {
     #[inline(always)]
     fn store(&mut self, i: usize, c: Vec4) {
         self[i] = c;
+    }
+    #[inline(always)]
+    fn store4(&mut self, i: usize, c: [Vec4; 4], keep: [bool; 4]) {
+        let run: &mut [Vec4; 4] = (&mut self[i..i + 4]).try_into().expect("four pixels");
+        for l in 0..4 {
+            if keep[l] {
+                run[l] = c[l];
+            }
+        }
     }
     #[inline(always)]
     fn run_mut(&mut self, start: usize, len: usize) -> &mut Self {
@@ -425,6 +474,23 @@ mod tests {
         for w in values.windows(4) {
             let c = Vec4::new(w[0], w[1], w[2], w[3]);
             assert_eq!(pack_unorm8(c), [w[0], w[1], w[2], w[3]].map(to_unorm8), "{c:?}");
+        }
+    }
+
+    /// Four colours at once against one at a time, on the same values of any bit pattern.
+    #[test]
+    fn four_colour_conversion_matches_one_colour() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut values: Vec<f32> = vec![f32::NAN, f32::INFINITY, f32::NEG_INFINITY, -0.0, 0.5, 1.0, 1.5, -1.0, 0.5 / 255.0, 1.5 / 255.0];
+        values.extend((0..40_000).map(|_| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            if seed % 3 == 0 { f32::from_bits(seed as u32) } else { (seed >> 40) as f32 / (1u64 << 24) as f32 * 1.2 - 0.1 }
+        }));
+        for w in values.windows(16).step_by(5) {
+            let c: [Vec4; 4] = std::array::from_fn(|l| Vec4::from_slice(&w[4 * l..4 * l + 4]));
+            assert_eq!(pack_unorm8x4(c), c.map(pack_unorm8), "{c:?}");
         }
     }
 

@@ -26,6 +26,10 @@
 //! arithmetic is the same lane for lane, so the image is bit-identical either way (tested).
 //! Measured on the 13-varying benchmark (alternated, two threads): tiles 2.65 → 2.11 ms,
 //! 82 → 56 instructions a fragment in quads (callgrind); constant colour 0.80 → 0.76 ms.
+//! The quad's results are then stored together ([`ColorStore::store4`]: one 16-byte store of
+//! RGBA8 from three SSE2 packs, one of depth) where no lane discarded: 13 varyings 2.12 →
+//! 1.94 ms, constant colour 0.78 → 0.72 ms (callgrind, five frames: 337.0 M → 311.6 M and
+//! 140.4 M → 130.3 M instructions).
 //!
 //! Tried and measured slower: a two-pass span (early depth test four pixels at a time in SSE2
 //! lanes, then the closure per surviving pixel). The spans here average 6.9 pixels, and the
@@ -233,22 +237,39 @@ impl<V: Varyings> Tile<'_, '_, V> {
                     let inv_w4 = Vec4::splat(tri.inv_w.dx) * i4 + Vec4::splat(inv_w_row);
                     tri.planes.at_row4(&varyings_row, i4, Vec4::ONE / inv_w4, &mut soa);
                     let (z4, inv_w4) = (z4.to_array(), inv_w4.to_array());
+                    let (mut src, mut keep) = ([Vec4::ZERO; 4], [false; 4]);
                     for l in 0..4 {
                         let varyings = lane_of(&soa, l, &varyings_row);
                         let input = FragmentIn { frag_coord: Vec4::new(fx + l as f32, fy, z4[l], inv_w4[l]), front_facing: tri.front_facing };
-                        let Some((src, _)) = fragment(&input, &varyings).resolve() else {
-                            discarded += 1;
-                            continue;
-                        };
-                        if DEPTH && write_depth {
-                            depth[k + l] = z4[l];
+                        if let Some((s, _)) = fragment(&input, &varyings).resolve() {
+                            (src[l], keep[l]) = (s, true);
                         }
-                        match &blend_state {
-                            Some(b) => color.store(k + l, blend(b, src, color.load(k + l), C::FIXED_POINT)),
-                            None => color.store(k + l, src),
+                    }
+                    // The four results stored together (a shader that cannot discard keeps all).
+                    discarded += keep.iter().filter(|&&k| !k).count() as u64;
+                    if DEPTH && write_depth {
+                        let d4: &mut [f32; 4] = (&mut depth[k..k + 4]).try_into().expect("four pixels");
+                        if keep == [true; 4] {
+                            *d4 = z4;
+                        } else {
+                            for l in 0..4 {
+                                if keep[l] {
+                                    d4[l] = z4[l];
+                                }
+                            }
                         }
-                        if let Some(cov) = &mut coverage {
-                            cov[k + l] = object;
+                    }
+                    if let Some(b) = &blend_state {
+                        for (l, s) in src.iter_mut().enumerate() {
+                            *s = blend(b, *s, color.load(k + l), C::FIXED_POINT);
+                        }
+                    }
+                    color.store4(k, src, keep);
+                    if let Some(cov) = &mut coverage {
+                        for l in 0..4 {
+                            if keep[l] {
+                                cov[k + l] = object;
+                            }
                         }
                     }
                     continue;

@@ -272,11 +272,11 @@ fn quads_shade_exactly_like_single_pixels() {
     cases.push((DepthState::LESS_WRITE, None, true, true));
     cases.push((DepthState::DISABLED, None, false, true));
     cases.push((DepthState::DISABLED, Some(BlendState::ADDITIVE), true, false));
-    for (depth, blend, coverage, discard) in cases {
+    for ((depth, blend, coverage, discard), format) in cases.into_iter().flat_map(|c| [(c, ColorFormat::Rgba32Float), (c, ColorFormat::Rgba8Unorm)]) {
         for part in 0..4 {
             let render = |flat: bool| {
                 let state = State { depth, blend, ..State::default() };
-                let mut f = fb(ColorFormat::Rgba32Float);
+                let mut f = fb(format);
                 if coverage {
                     f = f.with_coverage();
                 }
@@ -291,6 +291,7 @@ fn quads_shade_exactly_like_single_pixels() {
                     p.draw(&mut f, &state, &clip, &indices, |p: &Vec4| (*p, Opaque(vary(p))), |frag, v: &Opaque| keep(&v.0).then(|| show(frag, &v.0, part)))
                 }
                 .unwrap();
+                // Both formats through `color_at` (an RGBA8 pixel as its exact k/255).
                 let colors: Vec<u32> = (0..W * H).flat_map(|i| f.color_at(i % W, i / W).to_array()).map(f32::to_bits).collect();
                 let depths: Vec<u32> = (0..W * H).map(|i| f.depth_at(i % W, i / W).to_bits()).collect();
                 (colors, depths, f.coverage_top_down(), r.stats)
@@ -298,7 +299,7 @@ fn quads_shade_exactly_like_single_pixels() {
             let (quads, single) = (render(true), render(false));
             let s = quads.3;
             assert!(s.fragments_written > 1000 || matches!(depth.func, CompareFunc::Never | CompareFunc::Equal), "{depth:?}: only {} fragments written", s.fragments_written);
-            assert!(quads.0 == single.0, "colour differs: {depth:?} blend {blend:?} coverage {coverage} discard {discard} part {part}");
+            assert!(quads.0 == single.0, "colour differs: {format:?} {depth:?} blend {blend:?} coverage {coverage} discard {discard} part {part}");
             assert!(quads.1 == single.1, "depth differs: {depth:?} blend {blend:?} part {part}");
             assert_eq!(quads.2, single.2, "coverage differs: {depth:?}");
             assert_eq!(quads.3, single.3, "counts differ: {depth:?} blend {blend:?} discard {discard}");
