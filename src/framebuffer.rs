@@ -486,7 +486,7 @@ mod tests {
             seed ^= seed << 13;
             seed ^= seed >> 7;
             seed ^= seed << 17;
-            if seed % 3 == 0 { f32::from_bits(seed as u32) } else { (seed >> 40) as f32 / (1u64 << 24) as f32 * 1.2 - 0.1 }
+            if seed.is_multiple_of(3) { f32::from_bits(seed as u32) } else { (seed >> 40) as f32 / (1u64 << 24) as f32 * 1.2 - 0.1 }
         }));
         for w in values.windows(16).step_by(5) {
             let c: [Vec4; 4] = std::array::from_fn(|l| Vec4::from_slice(&w[4 * l..4 * l + 4]));
