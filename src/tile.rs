@@ -219,17 +219,21 @@ impl<V: Varyings> Tile<'_, '_, V> {
         // A quad's varyings, component-major (see the module's documentation).
         let mut soa = [Vec4::ZERO; MAX_FLAT];
         let mut next = 0;
-        while next < n {
+        loop {
             // Four pixels at once where all four pass the (early) depth test: their varyings
             // interpolated component-major, four pixels to a SIMD operation, and the closure
-            // called on each in straight-line code.
-            if quads && next + 4 <= n {
+            // called on each in straight-line code. A loop of its own, so that what the quads
+            // share (the row's values in all four lanes) is set up only for spans with quads.
+            while quads && next + 4 <= n {
                 let k = next;
                 let i4 = Vec4::splat(next_i) + Vec4::new(0.0, 1.0, 2.0, 3.0);
                 // `max` then `min`: lane for lane the comparisons of `clamp_to_range`.
                 let z4 = (Vec4::splat(tri.z.dx) * i4 + Vec4::splat(z_row)).max(Vec4::splat(lo)).min(Vec4::splat(hi));
-                let all = !DEPTH || passes4(func, z4, Vec4::from_slice(&depth[k..k + 4])) == 0xF;
-                if all {
+                if DEPTH && passes4(func, z4, Vec4::from_slice(&depth[k..k + 4])) != 0xF {
+                    // One pixel at a time until a quad passes whole.
+                    break;
+                }
+                {
                     next += 4;
                     next_i += 4.0;
                     let fx = next_fx;
@@ -272,8 +276,10 @@ impl<V: Varyings> Tile<'_, '_, V> {
                             }
                         }
                     }
-                    continue;
                 }
+            }
+            if next >= n {
+                break;
             }
             // One pixel.
             let k = next;
