@@ -26,6 +26,25 @@ pub fn clamp_to_range(z: f32, lo: f32, hi: f32) -> f32 {
     if z < hi { z } else { hi }
 }
 
+/// [`clamp_to_range`] on four depths at once, lane for lane the same results (NaN becomes
+/// `lo`; `-0.0` against `lo = 0.0` gives `lo`).
+#[inline(always)]
+pub fn clamp_to_range4(z: Vec4, lo: f32, hi: f32) -> Vec4 {
+    let (lo, hi) = (Vec4::splat(lo), Vec4::splat(hi));
+    // SSE's `max`/`min` return their second operand unless the first is greater/smaller: the
+    // comparisons of `clamp_to_range`, in one instruction each. Elsewhere glam's `max`/`min`
+    // may pass NaN through (NEON) or order zeros differently (wasm), so compare and select.
+    #[cfg(target_feature = "sse2")]
+    {
+        z.max(lo).min(hi)
+    }
+    #[cfg(not(target_feature = "sse2"))]
+    {
+        let z = Vec4::select(z.cmpgt(lo), z, lo);
+        Vec4::select(z.cmplt(hi), z, hi)
+    }
+}
+
 /// [`CompareFunc::passes`] for four fragments at once: bit `l` of the result is set where
 /// lane `l` of `z` passes against lane `l` of `stored` (the same IEEE comparisons, NaN included).
 #[inline(always)]
@@ -91,6 +110,19 @@ mod tests {
         let mut stored = 0.5;
         assert!(test_and_write(&DepthState::LESS_READ_ONLY, 0.1, &mut stored));
         assert_eq!(stored, 0.5);
+    }
+
+    #[test]
+    fn four_lane_clamp_matches_the_scalar_one() {
+        let values = [f32::NAN, -f32::NAN, -0.0, 0.0, 0.25, 0.3, 0.6, 0.6f32.next_up(), 1.0, f32::INFINITY, f32::NEG_INFINITY, -1e30, 1e-45];
+        for (lo, hi) in [(0.0, 1.0), (0.3, 0.6), (-0.0, 0.0), (0.25, 0.25)] {
+            for w in values.windows(4) {
+                let got = clamp_to_range4(Vec4::from_slice(w), lo, hi).to_array();
+                for l in 0..4 {
+                    assert_eq!(got[l].to_bits(), clamp_to_range(w[l], lo, hi).to_bits(), "{w:?} [{lo}, {hi}] lane {l}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -136,7 +136,14 @@ pub trait ColorStore {
     /// Converts and stores a colour at pixel `i`.
     fn store(&mut self, i: usize, c: Vec4);
     /// Converts and stores four colours at pixels `i .. i + 4`, those where `keep` is set.
-    fn store4(&mut self, i: usize, c: [Vec4; 4], keep: [bool; 4]);
+    #[inline(always)]
+    fn store4(&mut self, i: usize, c: [Vec4; 4], keep: [bool; 4]) {
+        for l in 0..4 {
+            if keep[l] {
+                self.store(i + l, c[l]);
+            }
+        }
+    }
     /// Pixels `start .. start + len`.
     fn run_mut(&mut self, start: usize, len: usize) -> &mut Self;
 }
@@ -184,9 +191,13 @@ impl ColorStore for [Vec4] {
     #[inline(always)]
     fn store4(&mut self, i: usize, c: [Vec4; 4], keep: [bool; 4]) {
         let run: &mut [Vec4; 4] = (&mut self[i..i + 4]).try_into().expect("four pixels");
-        for l in 0..4 {
-            if keep[l] {
-                run[l] = c[l];
+        if keep == [true; 4] {
+            *run = c;
+        } else {
+            for l in 0..4 {
+                if keep[l] {
+                    run[l] = c[l];
+                }
             }
         }
     }

@@ -446,6 +446,7 @@ impl<V: Varyings> VaryingPlanes<V> {
     /// Bit-identical to `at_row` pixel by pixel.
     #[inline(always)]
     pub fn at_row4(&self, row: &PlaneRow<V>, i: Vec4, w: Vec4, out: &mut [Vec4; MAX_FLAT]) {
+        debug_assert!(FlatRow::quads::<V>(), "at_row4 on a type without a flat form");
         if FlatRow::applies::<V>() {
             row.flat.at4::<V>(i, w, out);
         }

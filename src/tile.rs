@@ -29,18 +29,20 @@
 //! The quad's results are then stored together ([`ColorStore::store4`]: one 16-byte store of
 //! RGBA8 from three SSE2 packs, one of depth) where no lane discarded: 13 varyings 2.12 →
 //! 1.94 ms, constant colour 0.78 → 0.72 ms (callgrind, five frames: 337.0 M → 311.6 M and
-//! 140.4 M → 130.3 M instructions).
+//! 140.4 M → 130.3 M instructions). The quads run in a loop of their own inside the span's
+//! loop (311.6 M → 298.6 M); after a quad that does not pass whole, one pixel goes alone and
+//! quads are tried again from the next.
 //!
-//! Tried and measured slower: a two-pass span (early depth test four pixels at a time in SSE2
-//! lanes, then the closure per surviving pixel). The spans here average 6.9 pixels, and the
-//! second variable-length loop per span cost a branch miss more than the lanes saved (raster
-//! 2.2 → 2.8 ms on one thread). Quads have no loop of their own: one loop per span, in which
-//! a step is four pixels or one.
+//! Tried and measured slower, in an earlier round: a two-pass span (early depth test four
+//! pixels at a time in SSE2 lanes, then the closure per surviving pixel, one at a time). With
+//! spans of 6.6 pixels then, the second variable-length loop per span cost a branch miss more
+//! than the lanes saved (raster 2.2 → 2.8 ms on one thread). Quads shade in lanes too, and
+//! only whole quads take that path, so they need no second loop over survivors.
 
 use glam::Vec4;
 
 use crate::blend::blend;
-use crate::depth::{clamp_to_range, passes4, test_and_write};
+use crate::depth::{clamp_to_range, clamp_to_range4, passes4, test_and_write};
 use crate::fragment::{FragmentIn, FragmentOutput};
 use crate::framebuffer::{ColorStore, ColorTile, TileMut};
 use crate::interpolate::{Barycentrics, FlatPlanes, FlatRow, MAX_FLAT, Varyings, lane_of, perspective_weights};
@@ -227,8 +229,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             while quads && next + 4 <= n {
                 let k = next;
                 let i4 = Vec4::splat(next_i) + Vec4::new(0.0, 1.0, 2.0, 3.0);
-                // `max` then `min`: lane for lane the comparisons of `clamp_to_range`.
-                let z4 = (Vec4::splat(tri.z.dx) * i4 + Vec4::splat(z_row)).max(Vec4::splat(lo)).min(Vec4::splat(hi));
+                let z4 = clamp_to_range4(Vec4::splat(tri.z.dx) * i4 + Vec4::splat(z_row), lo, hi);
                 if DEPTH && passes4(func, z4, Vec4::from_slice(&depth[k..k + 4])) != 0xF {
                     // One pixel at a time until a quad passes whole.
                     break;

@@ -232,7 +232,8 @@ fn quads_shade_exactly_like_single_pixels() {
     let mut clip = Vec::new();
     for _ in 0..400 {
         let (cx, cy) = (rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
-        let z = rng.range(-0.9, 0.9);
+        // Some cross the near or far plane: clipped, with window depths at the range's ends.
+        let z = rng.range(-1.3, 1.3);
         let w = rng.range(0.5, 3.0);
         for _ in 0..3 {
             // Random w per vertex: perspective-correct interpolation with a real `1/w` plane.
@@ -240,13 +241,18 @@ fn quads_shade_exactly_like_single_pixels() {
             clip.push(p.as_vec4());
         }
     }
+    // Both windings, culling off: `gl_FrontFacing` both ways.
     let indices: Vec<u32> = (0..clip.len() as u32).collect();
     let vary = |p: &Vec4| std::array::from_fn::<f32, 13, _>(|k| (p.x * (k as f32 + 1.0)).sin() + p.y * k as f32 - p.z);
-    // Output `part` shows four of the 16 values (13 varyings, then x, z and 1/w of gl_FragCoord).
+    // Output `part` shows four of 20 values: 13 varyings, then gl_FragCoord, gl_FrontFacing.
     let show = |f: &prism::FragmentIn, v: &[f32; 13], part: usize| {
-        let all: [f32; 16] = std::array::from_fn(|k| if k < 13 { v[k] } else { [f.frag_coord.x, f.frag_coord.z, f.frag_coord.w][k - 13] });
+        let frag = [f.frag_coord.x, f.frag_coord.y, f.frag_coord.z, f.frag_coord.w, f32::from(u8::from(f.front_facing)), 0.0, 0.0];
+        let all: [f32; 20] = std::array::from_fn(|k| if k < 13 { v[k] } else { frag[k - 13] });
         Vec4::from_slice(&all[4 * part..4 * part + 4])
     };
+    // Fragment shader calls, to hold them to `fragments_shaded` (once per shaded fragment).
+    let calls = std::sync::atomic::AtomicU64::new(0);
+    let count = || calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     /// The same 13 floats without a flat form.
     #[derive(Clone, Copy)]
     struct Opaque([f32; 13]);
@@ -269,13 +275,16 @@ fn quads_shade_exactly_like_single_pixels() {
         }
     }
     cases.push((DepthState::LESS_WRITE, Some(BlendState::ALPHA), false, false));
+    cases.push((DepthState::LESS_WRITE, Some(BlendState::ALPHA), true, true));
     cases.push((DepthState::LESS_WRITE, None, true, true));
     cases.push((DepthState::DISABLED, None, false, true));
     cases.push((DepthState::DISABLED, Some(BlendState::ADDITIVE), true, false));
     for ((depth, blend, coverage, discard), format) in cases.into_iter().flat_map(|c| [(c, ColorFormat::Rgba32Float), (c, ColorFormat::Rgba8Unorm)]) {
-        for part in 0..4 {
+        for part in 0..5 {
             let render = |flat: bool| {
-                let state = State { depth, blend, ..State::default() };
+                // A depth range inside [0, 1]; the clipped triangles reach its ends.
+                let state = State { depth, blend, depth_range: (0.2, 0.7), ..State::default() };
+                calls.store(0, std::sync::atomic::Ordering::Relaxed);
                 let mut f = fb(format);
                 if coverage {
                     f = f.with_coverage();
@@ -286,11 +295,18 @@ fn quads_shade_exactly_like_single_pixels() {
                 let keep = |v: &[f32; 13]| !(discard && v[3] > 0.8);
                 let p = Pipeline::new();
                 let r = if flat {
-                    p.draw(&mut f, &state, &clip, &indices, |p: &Vec4| (*p, vary(p)), |frag, v: &[f32; 13]| keep(v).then(|| show(frag, v, part)))
+                    p.draw(&mut f, &state, &clip, &indices, |p: &Vec4| (*p, vary(p)), |frag, v: &[f32; 13]| {
+                        count();
+                        keep(v).then(|| show(frag, v, part))
+                    })
                 } else {
-                    p.draw(&mut f, &state, &clip, &indices, |p: &Vec4| (*p, Opaque(vary(p))), |frag, v: &Opaque| keep(&v.0).then(|| show(frag, &v.0, part)))
+                    p.draw(&mut f, &state, &clip, &indices, |p: &Vec4| (*p, Opaque(vary(p))), |frag, v: &Opaque| {
+                        count();
+                        keep(&v.0).then(|| show(frag, &v.0, part))
+                    })
                 }
                 .unwrap();
+                assert_eq!(calls.load(std::sync::atomic::Ordering::Relaxed), r.stats.fragments_shaded, "{depth:?} flat {flat}");
                 // Both formats through `color_at` (an RGBA8 pixel as its exact k/255).
                 let colors: Vec<u32> = (0..W * H).flat_map(|i| f.color_at(i % W, i / W).to_array()).map(f32::to_bits).collect();
                 let depths: Vec<u32> = (0..W * H).map(|i| f.depth_at(i % W, i / W).to_bits()).collect();
@@ -303,6 +319,38 @@ fn quads_shade_exactly_like_single_pixels() {
             assert!(quads.1 == single.1, "depth differs: {depth:?} blend {blend:?} part {part}");
             assert_eq!(quads.2, single.2, "coverage differs: {depth:?}");
             assert_eq!(quads.3, single.3, "counts differ: {depth:?} blend {blend:?} discard {discard}");
+        }
+    }
+    // No varyings (`()`, which takes quads) against a type with no components and no flat
+    // form; the shader writes depth, with the depth test off (quads) and on (late, one pixel).
+    #[derive(Clone, Copy)]
+    struct Nothing;
+    impl prism::interpolate::Varyings for Nothing {
+        fn weighted(_: &Self, _: &Self, _: &Self, _: f32, _: f32, _: f32) -> Self {
+            Nothing
+        }
+        fn affine(_: &Self, _: &Self, _: f32) -> Self {
+            Nothing
+        }
+        fn scaled(_: &Self, _: f32) -> Self {
+            Nothing
+        }
+    }
+    for depth in [DepthState::DISABLED, DepthState::LESS_WRITE] {
+        for part in 3..5 {
+            let render = |flat: bool| {
+                let state = State { depth, depth_range: (0.2, 0.7), ..State::default() };
+                let mut f = fb(ColorFormat::Rgba32Float);
+                let out = |frag: &prism::FragmentIn| WithDepth { color: show(frag, &[0.0; 13], part), depth: frag.frag_coord.z * 0.5 };
+                let p = Pipeline::new();
+                let r = if flat { p.draw(&mut f, &state, &clip, &indices, |p: &Vec4| (*p, ()), |frag, _: &()| out(frag)) } else { p.draw(&mut f, &state, &clip, &indices, |p: &Vec4| (*p, Nothing), |frag, _: &Nothing| out(frag)) }.unwrap();
+                let colors: Vec<u32> = (0..W * H).flat_map(|i| f.color_at(i % W, i / W).to_array()).map(f32::to_bits).collect();
+                let depths: Vec<u32> = (0..W * H).map(|i| f.depth_at(i % W, i / W).to_bits()).collect();
+                (colors, depths, r.stats)
+            };
+            let (quads, single) = (render(true), render(false));
+            assert!(quads.2.fragments_written > 1000);
+            assert!(quads == single, "no varyings: {depth:?} part {part}");
         }
     }
     // Other layouts of the same 13 floats: a tuple of vectors, and a struct.
@@ -319,7 +367,7 @@ fn quads_shade_exactly_like_single_pixels() {
         let state = State { early_z, ..State::default() };
         let mut f = fb(ColorFormat::Rgba32Float);
         let mut out = Vec::new();
-        for part in 0..4 {
+        for part in 0..5 {
             f.clear_depth(1.0);
             if tuple {
                 Pipeline::new()
