@@ -115,6 +115,22 @@ pub fn pack_unorm8x4(c: [Vec4; 4]) -> [[u8; 4]; 4] {
     c.map(pack_unorm8)
 }
 
+/// Writes `values[l]` to `run[l]` where `keep[l]`; all four in one store when all are kept (a
+/// shader that cannot discard keeps all, and the branch folds away). `run` is four long.
+#[inline(always)]
+pub fn store_kept<T: Copy>(run: &mut [T], values: [T; 4], keep: [bool; 4]) {
+    let run: &mut [T; 4] = run.try_into().expect("four values");
+    if keep == [true; 4] {
+        *run = values;
+    } else {
+        for l in 0..4 {
+            if keep[l] {
+                run[l] = values[l];
+            }
+        }
+    }
+}
+
 /// An 8-bit unorm colour as float, exactly `k / 255`.
 #[inline(always)]
 pub fn unpack_unorm8(c: [u8; 4]) -> Vec4 {
@@ -160,17 +176,7 @@ impl ColorStore for [[u8; 4]] {
     }
     #[inline(always)]
     fn store4(&mut self, i: usize, c: [Vec4; 4], keep: [bool; 4]) {
-        let packed = pack_unorm8x4(c);
-        let run: &mut [[u8; 4]; 4] = (&mut self[i..i + 4]).try_into().expect("four pixels");
-        if keep == [true; 4] {
-            *run = packed;
-        } else {
-            for l in 0..4 {
-                if keep[l] {
-                    run[l] = packed[l];
-                }
-            }
-        }
+        store_kept(&mut self[i..i + 4], pack_unorm8x4(c), keep);
     }
     #[inline(always)]
     fn run_mut(&mut self, start: usize, len: usize) -> &mut Self {
@@ -190,16 +196,7 @@ impl ColorStore for [Vec4] {
     }
     #[inline(always)]
     fn store4(&mut self, i: usize, c: [Vec4; 4], keep: [bool; 4]) {
-        let run: &mut [Vec4; 4] = (&mut self[i..i + 4]).try_into().expect("four pixels");
-        if keep == [true; 4] {
-            *run = c;
-        } else {
-            for l in 0..4 {
-                if keep[l] {
-                    run[l] = c[l];
-                }
-            }
-        }
+        store_kept(&mut self[i..i + 4], c, keep);
     }
     #[inline(always)]
     fn run_mut(&mut self, start: usize, len: usize) -> &mut Self {

@@ -44,7 +44,7 @@ use glam::Vec4;
 use crate::blend::blend;
 use crate::depth::{clamp_to_range, clamp_to_range4, passes4, test_and_write};
 use crate::fragment::{FragmentIn, FragmentOutput};
-use crate::framebuffer::{ColorStore, ColorTile, TileMut};
+use crate::framebuffer::{ColorStore, ColorTile, TileMut, store_kept};
 use crate::interpolate::{Barycentrics, FlatPlanes, FlatRow, MAX_FLAT, Varyings, lane_of, perspective_weights};
 use crate::raster::{TILE, TileGrid, binned, spans};
 use crate::setup::SetupTriangle;
@@ -253,16 +253,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
                     // The four results stored together (a shader that cannot discard keeps all).
                     discarded += keep.iter().filter(|&&k| !k).count() as u64;
                     if DEPTH && write_depth {
-                        let d4: &mut [f32; 4] = (&mut depth[k..k + 4]).try_into().expect("four pixels");
-                        if keep == [true; 4] {
-                            *d4 = z4;
-                        } else {
-                            for l in 0..4 {
-                                if keep[l] {
-                                    d4[l] = z4[l];
-                                }
-                            }
-                        }
+                        store_kept(&mut depth[k..k + 4], z4, keep);
                     }
                     if let Some(b) = &blend_state {
                         for (l, s) in src.iter_mut().enumerate() {
