@@ -492,6 +492,27 @@ pub fn interpolate<V: Varyings>(v: &[V; 3], w: [f32; 3]) -> V {
     V::weighted(&v[0], &v[1], &v[2], w[0], w[1], w[2])
 }
 
+// The lecture's shaders (crate `prism-shaders`) pass plain `f32` fields from vertex to fragment.
+use prism_shaders::{ChromaticVaryings, FresnelVaryings, PhongVaryings, SurfaceVaryings};
+crate::varyings!(FresnelVaryings {
+    reflect,
+    refract,
+    ratio
+});
+crate::varyings!(ChromaticVaryings {
+    reflect,
+    refract_r,
+    refract_g,
+    refract_b,
+    ratio
+});
+crate::varyings!(PhongVaryings { color });
+crate::varyings!(SurfaceVaryings {
+    ec_position,
+    normal
+});
+
+
 #[cfg(test)]
 mod tests {
     use super::*;

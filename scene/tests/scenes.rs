@@ -10,12 +10,15 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use prism::mesh::Mesh;
-use prism::oracle::{Rgba8Image, Tolerance, compare, write_diff_images};
-use prism::render::{self, RenderOptions};
-use prism::scene::Scene;
+use prism_oracle::{Rgba8Image, Tolerance, compare, write_diff_images};
+use prism_scene::render::{self, RenderOptions};
+use prism_scene::Scene;
 use serde::Deserialize;
 
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+/// The workspace root, where `assets/` is.
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+/// This crate, where `tests/golden/` is.
+const CRATE: &str = env!("CARGO_MANIFEST_DIR");
 
 fn bless() -> bool {
     std::env::var_os("PRISM_BLESS").is_some_and(|v| v == "1")
@@ -49,7 +52,7 @@ struct GoldenTolerance {
 
 fn tolerances() -> BTreeMap<String, GoldenTolerance> {
     let text =
-        std::fs::read_to_string(Path::new(ROOT).join("tests/golden/tolerances.toml")).unwrap();
+        std::fs::read_to_string(Path::new(CRATE).join("tests/golden/tolerances.toml")).unwrap();
     let table: BTreeMap<String, GoldenTolerance> = toml::from_str(&text).unwrap();
     for (name, t) in &table {
         assert!(
@@ -93,7 +96,7 @@ fn every_scene_matches_its_golden() {
             data: r.framebuffer.to_rgba8(),
         };
         assert!(r.total.stats.fragments_written > 0, "{stem}: nothing drawn");
-        let golden_path = Path::new(ROOT)
+        let golden_path = Path::new(CRATE)
             .join("tests/golden")
             .join(format!("{stem}.png"));
         let tolerance = tolerances
@@ -175,7 +178,7 @@ fn meshes_are_generated_by_prism() {
 fn builtin_scene_is_the_chromatic_asset() {
     let file =
         std::fs::read_to_string(Path::new(ROOT).join("assets/scenes/chromatic.toml")).unwrap();
-    assert_eq!(prism::scene::DEFAULT_SCENE, file);
+    assert_eq!(prism_scene::DEFAULT_SCENE, file);
 }
 
 /// Same image for any number of threads, and the sky is what the shaders see: a Fresnel object

@@ -31,6 +31,7 @@
 //! column, and the key; unknown keys are errors.
 
 mod file;
+pub mod render;
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -40,9 +41,9 @@ use prism_shaders::Material;
 use prism_shaders::materials::AIR;
 use toml::Spanned;
 
-use crate::oracle::{Check, Tolerance};
-use crate::state::{CullMode, FillRule};
-use crate::texture::Filter;
+use prism_oracle::{Check, Tolerance};
+use prism::state::{CullMode, FillRule};
+use prism::texture::Filter;
 
 use file::{MeshFile, ObjectFile, SceneFile};
 
@@ -180,7 +181,7 @@ impl Camera {
 /// Where the environment cube map comes from.
 #[derive(Clone, Debug, PartialEq)]
 pub enum EnvironmentSource {
-    /// [`crate::texture::environment::default_environment`], no files.
+    /// [`prism::texture::environment::default_environment`], no files.
     Procedural {
         /// Face size in texels.
         size: u32,
@@ -251,7 +252,7 @@ impl Default for Settings {
 pub enum MeshSource {
     /// A Wavefront OBJ file (smooth normals are computed when it has none).
     Obj(PathBuf),
-    /// [`crate::mesh::Mesh::uv_sphere`].
+    /// [`prism::mesh::Mesh::uv_sphere`].
     UvSphere {
         /// Radius.
         radius: f32,
@@ -260,14 +261,14 @@ pub enum MeshSource {
         /// Segments.
         slices: u32,
     },
-    /// [`crate::mesh::Mesh::icosphere`].
+    /// [`prism::mesh::Mesh::icosphere`].
     Icosphere {
         /// Radius.
         radius: f32,
         /// Subdivision level (0..=7).
         level: u32,
     },
-    /// [`crate::mesh::Mesh::torus`].
+    /// [`prism::mesh::Mesh::torus`].
     Torus {
         /// Ring radius.
         major: f32,
@@ -278,12 +279,12 @@ pub enum MeshSource {
         /// Segments around the tube.
         sides: u32,
     },
-    /// [`crate::mesh::Mesh::cube`].
+    /// [`prism::mesh::Mesh::cube`].
     Cube {
         /// Half the side.
         half_size: f32,
     },
-    /// [`crate::mesh::Mesh::plane`] (facing +y).
+    /// [`prism::mesh::Mesh::plane`] (facing +y).
     Plane {
         /// Half the side.
         half_size: f32,
@@ -544,7 +545,7 @@ impl Scene {
 
 /// Checks `size` against the framebuffer limit.
 pub fn check_size(width: u32, height: u32) -> Result<(), String> {
-    let max = crate::framebuffer::MAX_SIDE;
+    let max = prism::framebuffer::MAX_SIDE;
     if width == 0 || height == 0 || width > max || height > max {
         return Err(format!(
             "size {width}x{height} is not allowed: each side must be 1 to {max} pixels"
@@ -640,9 +641,9 @@ fn convert(ctx: &Ctx, raw: SceneFile) -> Result<Scene, SceneError> {
         }
         (None, None) => {
             let size = match &e.size {
-                None => crate::texture::environment::DEFAULT_SIZE,
+                None => prism::texture::environment::DEFAULT_SIZE,
                 Some(s) => {
-                    let (lo, hi) = crate::texture::environment::SIZE_RANGE;
+                    let (lo, hi) = prism::texture::environment::SIZE_RANGE;
                     if !(lo..=hi).contains(s.get_ref()) {
                         return ctx.err(
                             s.span(),

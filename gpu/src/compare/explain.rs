@@ -15,14 +15,14 @@ use glam::{Vec3, Vec4};
 use prism_shaders::SamplerCube;
 use serde::Serialize;
 
-use crate::fragment::{FragmentIn, FragmentOutput};
-use crate::framebuffer::{Framebuffer, pack_unorm8};
-use crate::interpolate::Varyings;
-use crate::pipeline::{DrawError, DrawReport, Pipeline};
-use crate::render::{DrawCall, PreparedScene, RenderError, RenderOptions, render_frame};
-use crate::state::State;
-use crate::texture::CubeSampler;
-use crate::trace::DepthOutcome;
+use prism::fragment::{FragmentIn, FragmentOutput};
+use prism::framebuffer::{Framebuffer, pack_unorm8};
+use prism::interpolate::Varyings;
+use prism::pipeline::{DrawError, DrawReport, Pipeline};
+use prism_scene::render::{DrawCall, PreparedScene, RenderError, RenderOptions, render_frame};
+use prism::state::State;
+use prism::texture::CubeSampler;
+use prism::trace::DepthOutcome;
 
 /// One cube-map lookup a traced fragment made.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -218,7 +218,7 @@ impl DrawCall for Tracer<'_, '_> {
 /// Every fragment the CPU pipeline produced at window pixel `(x, y)` (origin lower left) while
 /// drawing the scene, in order, with its lookups.
 pub fn explain_pixel(p: &PreparedScene, options: &RenderOptions, pixel: (u32, u32)) -> Result<Vec<ExplainedFragment>, RenderError> {
-    let pipeline = crate::render::pipeline(options.threads)?;
+    let pipeline = prism_scene::render::pipeline(options.threads)?;
     let sampler = Recording { inner: CubeSampler::new(&p.environment, p.filter, p.seamless), log: Mutex::new(Vec::new()), fragment: AtomicUsize::new(0) };
     let tracer = Tracer { pipeline: &pipeline, pixel, sampler: &sampler };
     let (_, draws) = render_frame(&tracer, p, options, &sampler)?;

@@ -1,7 +1,7 @@
 //! The report: what a comparison measured, as JSON for tools and as a table for people.
 //!
 //! The JSON field names are the Rust field names below and are stable within a
-//! [`REPORT_VERSION`]; the layout is written out in the module docs of [`crate::oracle`].
+//! [`REPORT_VERSION`]; the layout is written out in the module docs of [`crate`].
 
 use std::fmt;
 

@@ -8,10 +8,10 @@
 //! each side), not from colours.
 //!
 //! ```no_run
-//! use prism::compare::{CompareOptions, compare_scene};
-//! use prism::gpu::{Backend, GpuRenderer};
-//! let scene = prism::scene::Scene::builtin();
-//! let prepared = prism::render::prepare(&scene).unwrap();
+//! use prism_gpu::compare::{CompareOptions, compare_scene};
+//! use prism_gpu::{Backend, GpuRenderer};
+//! let scene = prism_scene::Scene::builtin();
+//! let prepared = prism_scene::render::prepare(&scene).unwrap();
 //! let gpu = GpuRenderer::new(Backend::Vulkan).unwrap();
 //! let c = compare_scene(&prepared, &gpu, &scene.tolerance, &CompareOptions::default()).unwrap();
 //! println!("{}", c.report);
@@ -28,11 +28,11 @@ use serde::Serialize;
 pub use explain::{ExplainedFragment, Lookup, explain_pixel};
 pub use gpu_scene::{GpuObject, PLAIN_WGSL, SKY_WGSL, Unsupported, frame, gpu_objects};
 
-use crate::framebuffer::ColorFormat;
-use crate::gpu::{Backend, GpuError, GpuRenderer};
-use crate::oracle::{self, CompareError, CoverageImage, Options, Report, Rgba8Image, Tolerance};
-use crate::render::{PreparedScene, RenderError, RenderOptions, render_with};
-use crate::state::FillRule;
+use prism::framebuffer::ColorFormat;
+use crate::{Backend, GpuError, GpuRenderer};
+use prism_oracle::{self, CompareError, CoverageImage, Options, Report, Rgba8Image, Tolerance};
+use prism_scene::render::{PreparedScene, RenderError, RenderOptions, render_with};
+use prism::state::FillRule;
 
 /// How to compare.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -148,7 +148,7 @@ pub fn compare_scene(p: &PreparedScene, gpu: &GpuRenderer, tolerance: &Tolerance
     let p = like_the_gpu(p, rule);
     let render_options = RenderOptions { threads: options.threads, format: ColorFormat::Rgba8Unorm, coverage: true, ..RenderOptions::default() };
 
-    let pipeline = crate::render::pipeline(options.threads).map_err(CompareSceneError::Render)?;
+    let pipeline = prism_scene::render::pipeline(options.threads).map_err(CompareSceneError::Render)?;
     let cpu = render_with(&pipeline, &p, &render_options).map_err(CompareSceneError::Render)?;
     let fb = &cpu.framebuffer;
     let cpu_image = Rgba8Image { width: fb.width(), height: fb.height(), data: fb.to_rgba8() };
@@ -163,7 +163,7 @@ pub fn compare_scene(p: &PreparedScene, gpu: &GpuRenderer, tolerance: &Tolerance
     let gpu_coverage = CoverageImage { width: image.width, height: image.height, ids };
 
     let oracle_options = Options { worst: options.explain.max(16), ..Options::default() };
-    let report = oracle::compare_with(&cpu_image, &gpu_image, Some((&cpu_coverage, &gpu_coverage)), tolerance, &oracle_options).map_err(CompareSceneError::Compare)?;
+    let report = prism_oracle::compare_with(&cpu_image, &gpu_image, Some((&cpu_coverage, &gpu_coverage)), tolerance, &oracle_options).map_err(CompareSceneError::Compare)?;
 
     let mut explanations = Vec::new();
     for w in report.worst.iter().filter(|w| w.diff > 0).take(options.explain) {
@@ -180,7 +180,7 @@ pub fn compare_scene(p: &PreparedScene, gpu: &GpuRenderer, tolerance: &Tolerance
             Backend::Gl => "gl",
         },
         adapter: gpu.adapter_info(),
-        cube_maps: CubeMapModes { cpu: "seamless", gpu: "seamless", filter: if p.filter == crate::texture::Filter::Linear { "linear" } else { "nearest" } },
+        cube_maps: CubeMapModes { cpu: "seamless", gpu: "seamless", filter: if p.filter == prism::texture::Filter::Linear { "linear" } else { "nearest" } },
         fill_rule: match rule {
             FillRule::Vulkan => "vulkan",
             FillRule::Gl => "gl",
@@ -215,10 +215,10 @@ impl SceneComparison {
         for (name, img) in [("cpu.png", &self.cpu), ("gpu.png", &self.gpu)] {
             let path = dir.join(name);
             let buffer = image::RgbaImage::from_raw(img.width, img.height, img.data.clone()).ok_or("image buffer has the wrong size")?;
-            crate::output::write_atomically(&path, |tmp| buffer.save_with_format(tmp, image::ImageFormat::Png)).map_err(|e| format!("{}: {e}", path.display()))?;
+            prism::output::write_atomically(&path, |tmp| buffer.save_with_format(tmp, image::ImageFormat::Png)).map_err(|e| format!("{}: {e}", path.display()))?;
             written.push(path);
         }
-        let diff = oracle::write_diff_images(dir, "diff", &self.cpu, &self.gpu, Some((&self.cpu_coverage, &self.gpu_coverage))).map_err(|e| e.to_string())?;
+        let diff = prism_oracle::write_diff_images(dir, "diff", &self.cpu, &self.gpu, Some((&self.cpu_coverage, &self.gpu_coverage))).map_err(|e| e.to_string())?;
         written.push(diff.difference);
         written.push(diff.flip);
         written.extend(diff.coverage);

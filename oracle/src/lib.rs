@@ -139,7 +139,7 @@ impl Default for Options {
 /// # Example: a GPU test asserting that its output matches prism
 ///
 /// ```rust
-/// use prism::oracle::{compare, Check, Rgba8Image, Tolerance};
+/// use prism_oracle::{compare, Check, Rgba8Image, Tolerance};
 ///
 /// // prism's reference render, and the GPU's render of the same scene (here: one pixel off).
 /// let reference = Rgba8Image::filled(32, 32, [200, 40, 40, 255]);
@@ -150,7 +150,7 @@ impl Default for Options {
 /// let report = compare(&reference, &gpu, &tolerance)?;
 /// assert!(report.passed(), "GPU output differs from prism's reference:\n{report}");
 /// assert_eq!((report.worst[0].x, report.worst[0].y), (5, 7));
-/// # Ok::<(), prism::oracle::CompareError>(())
+/// # Ok::<(), crate::CompareError>(())
 /// ```
 pub fn compare(
     a: &Rgba8Image,

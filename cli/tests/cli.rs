@@ -5,7 +5,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 const BIN: &str = env!("CARGO_BIN_EXE_prism");
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+/// The workspace root, where `assets/` is.
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
 /// A fresh, empty folder for one test.
 fn temp_dir(name: &str) -> PathBuf {

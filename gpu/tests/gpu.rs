@@ -1,11 +1,11 @@
-//! The wgpu backend (`prism::gpu`) on known frames, on Vulkan (lavapipe) and GL (llvmpipe).
+//! The wgpu backend (`prism_gpu`) on known frames, on Vulkan (lavapipe) and GL (llvmpipe).
 //!
 //! These tests **fail** when no adapter is found: install the drivers with
 //! `scripts/install-gpu-deps.sh`. `PRISM_SKIP_GPU=1` skips them with a loud message, for a
 //! developer machine that cannot install drivers; CI never sets it.
 
 use glam::{Mat4, Vec3};
-use prism::gpu::{
+use prism_gpu::{
     Backend, CoverageSource, GpuBlend, GpuCubeMap, GpuCull, GpuDraw, GpuError, GpuFrame, GpuImage,
     GpuMesh, GpuRenderer, gl_to_wgpu_depth,
 };

@@ -59,6 +59,7 @@
 
 mod device;
 mod render;
+pub mod compare;
 
 pub use device::GpuRenderer;
 

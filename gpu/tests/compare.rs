@@ -7,10 +7,10 @@
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-use prism::compare::{CompareOptions, compare_scene};
-use prism::gpu::{Backend, GpuError, GpuRenderer};
-use prism::render::prepare;
-use prism::scene::Scene;
+use prism_gpu::compare::{CompareOptions, compare_scene};
+use prism_gpu::{Backend, GpuError, GpuRenderer};
+use prism_scene::render::prepare;
+use prism_scene::Scene;
 use prism::state::FillRule;
 
 fn opted_out() -> bool {
@@ -32,7 +32,7 @@ fn renderer(backend: Backend) -> &'static GpuRenderer {
 }
 
 fn scenes() -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenes"))
+    let mut v: Vec<PathBuf> = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/scenes"))
         .expect("assets/scenes")
         .map(|e| e.expect("dir entry").path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
@@ -84,9 +84,10 @@ fn every_scene_matches_on_gl() {
 fn the_fill_rule_of_each_backend_is_established_by_comparison() {
     use glam::{Mat4, Vec4};
     use prism::framebuffer::{ColorFormat, Framebuffer};
-    use prism::gpu::{GpuCull, GpuDraw, GpuFrame, GpuMesh};
+    use prism_gpu::{GpuCull, GpuDraw, GpuFrame, GpuMesh};
     use prism::state::{DepthState, State};
-    use prism::{Pipeline, compare::PLAIN_WGSL};
+    use prism::Pipeline;
+    use prism_gpu::compare::PLAIN_WGSL;
     if opted_out() {
         return;
     }
@@ -128,7 +129,7 @@ fn the_fill_rule_of_each_backend_is_established_by_comparison() {
         };
         let (vulkan, gl) = (mismatches(FillRule::Vulkan), mismatches(FillRule::Gl));
         println!("{backend:?}: coverage mismatches with the Vulkan rule {vulkan}, with the GL rule {gl}");
-        assert_eq!(prism::compare::measured_fill_rule(backend), FillRule::Vulkan);
+        assert_eq!(prism_gpu::compare::measured_fill_rule(backend), FillRule::Vulkan);
         assert_eq!(vulkan, 0, "{backend:?} with the Vulkan rule");
         assert!(gl > 0, "{backend:?}: the GL rule must differ on edges through pixel centres");
     }

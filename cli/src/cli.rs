@@ -3,7 +3,7 @@
 //! Every failure is one line on stderr (`prism: error: FILE:LINE:COL: KEY: fault`) and exit
 //! status 1; clap's own usage errors exit with status 2. Nothing panics on bad input.
 
-pub mod args;
+use crate::args;
 
 use std::error::Error;
 use std::fmt::Write as _;
@@ -12,8 +12,8 @@ use std::path::{Path, PathBuf};
 use glam::Mat4;
 use prism::framebuffer::ColorFormat;
 use prism::output::write_atomically;
-use prism::render::{self, PreparedScene, PreparedShader, RenderOptions, Rendered};
-use prism::scene::{EnvironmentSource, LightKind, MeshSource, Object, Scene};
+use prism_scene::render::{self, PreparedScene, PreparedShader, RenderOptions, Rendered};
+use prism_scene::{EnvironmentSource, LightKind, MeshSource, Object, Scene};
 use prism_shaders::materials::{AIR, MATERIALS};
 use prism_shaders::optics::{critical_angle, normal_incidence_reflectance};
 
@@ -80,8 +80,8 @@ fn bench_command(a: args::BenchArgs) -> CliResult<()> {
     };
     let (vertex_frames, _, per_vertex) = timed(&with(false))?;
     let (fragment_frames, _, per_fragment) = timed(&with(true))?;
-    let image = |r: &Rendered| prism::oracle::Rgba8Image { width: r.framebuffer.width(), height: r.framebuffer.height(), data: r.framebuffer.to_rgba8() };
-    let e = prism::oracle::compare(&image(&per_fragment), &image(&per_vertex), &prism::oracle::Tolerance::new(Vec::new()))?;
+    let image = |r: &Rendered| prism_oracle::Rgba8Image { width: r.framebuffer.width(), height: r.framebuffer.height(), data: r.framebuffer.to_rgba8() };
+    let e = prism_oracle::compare(&image(&per_fragment), &image(&per_vertex), &prism_oracle::Tolerance::new(Vec::new()))?;
     println!("\nrun time against error (per-fragment shading is the reference)");
     println!("  shading        median ms   max diff (r,g,b)   mean diff (r,g,b)        FLIP mean");
     println!("  per fragment   {:9.3}   0, 0, 0            0, 0, 0                  0", fragment_frames[fragment_frames.len() / 2]);
@@ -99,9 +99,9 @@ fn compare_command(a: args::CompareArgs) -> CliResult<()> {
     apply_overrides(&mut scene, &a.overrides)?;
     let prepared = render::prepare(&scene)?;
     warn(&prepared);
-    let gpu = prism::gpu::GpuRenderer::new(a.backend)?;
-    let options = prism::compare::CompareOptions { fill_rule: a.cpu_fill_rule, explain: a.explain, threads: a.overrides.threads.map(|t| t as usize) };
-    let c = prism::compare::compare_scene(&prepared, &gpu, &scene.tolerance, &options)?;
+    let gpu = prism_gpu::GpuRenderer::new(a.backend)?;
+    let options = prism_gpu::compare::CompareOptions { fill_rule: a.cpu_fill_rule, explain: a.explain, threads: a.overrides.threads.map(|t| t as usize) };
+    let c = prism_gpu::compare::compare_scene(&prepared, &gpu, &scene.tolerance, &options)?;
     print!("{c}");
     if let Some(dir) = &a.out {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use prism::oracle::{
+use prism_oracle::{
     Check, CompareError, CoverageImage, HISTOGRAM_BINS, Options, Report, Rgba8Image, Tolerance,
     WriteError, compare, compare_with, compare_with_coverage, write_diff_images,
 };

@@ -4,10 +4,10 @@
 use glam::{Mat4, Vec4};
 use prism_shaders::Transforms;
 
-use crate::gpu::{GpuBlend, GpuBlendFactor, GpuCubeMap, GpuCull, GpuDraw, GpuFrame, GpuMesh, gl_to_wgpu_depth};
-use crate::render::{PreparedObject, PreparedScene, PreparedShader, PreparedSky};
-use crate::state::{BlendFactor, BlendState, CompareFunc, CullMode, FrontFace};
-use crate::texture::{Face, Filter};
+use crate::{GpuBlend, GpuBlendFactor, GpuCubeMap, GpuCull, GpuDraw, GpuFrame, GpuMesh, gl_to_wgpu_depth};
+use prism_scene::render::{PreparedObject, PreparedScene, PreparedShader, PreparedSky};
+use prism::state::{BlendFactor, BlendState, CompareFunc, CullMode, FrontFace};
+use prism::texture::{Face, Filter};
 
 /// The WGSL twin of the plain shader.
 pub const PLAIN_WGSL: &str = include_str!("plain.wgsl");
@@ -165,7 +165,7 @@ fn object(o: &PreparedObject) -> Result<GpuObject, Unsupported> {
 
 /// GL blend state as the wgpu backend's (same factors for colour and alpha, add).
 fn gpu_blend(b: &BlendState) -> Option<GpuBlend> {
-    if b.src_rgb != b.src_alpha || b.dst_rgb != b.dst_alpha || b.equation != crate::state::BlendEquation::Add {
+    if b.src_rgb != b.src_alpha || b.dst_rgb != b.dst_alpha || b.equation != prism::state::BlendEquation::Add {
         return None;
     }
     let f = |f: BlendFactor| match f {

@@ -4,7 +4,7 @@
 //! `cargo run --release --example gpu_timing [frames]`
 
 use glam::{Mat4, Vec3};
-use prism::gpu::{Backend, GpuCull, GpuDraw, GpuFrame, GpuMesh, GpuRenderer, gl_to_wgpu_depth};
+use prism_gpu::{Backend, GpuCull, GpuDraw, GpuFrame, GpuMesh, GpuRenderer, gl_to_wgpu_depth};
 use std::time::Instant;
 
 const WGSL: &str = r#"

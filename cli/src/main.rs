@@ -2,6 +2,7 @@
 //!
 //! Errors are printed as one line and give exit status 1; there is no panic on bad input.
 
+mod args;
 mod cli;
 
 use std::process::ExitCode;
@@ -9,7 +10,7 @@ use std::process::ExitCode;
 use clap::Parser;
 
 fn main() -> ExitCode {
-    let args = cli::args::Cli::parse();
+    let args = args::Cli::parse();
     match cli::run(args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

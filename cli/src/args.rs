@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 use glam::{Vec3, Vec4};
 
-use prism::scene::{ShaderName, check_size, parse_cull, parse_fill_rule};
+use prism_scene::{ShaderName, check_size, parse_cull, parse_fill_rule};
 use prism::state::{CullMode, FillRule};
 
 /// prism: the OpenGL pipeline on the CPU. Renders the refraction lecture's scenes.
@@ -52,7 +52,7 @@ pub struct CompareArgs {
     pub scene: Option<PathBuf>,
     /// The wgpu backend: vulkan (lavapipe without a GPU) or gl (llvmpipe through EGL).
     #[arg(long, value_name = "vulkan|gl", default_value = "vulkan", value_parser = parse_backend)]
-    pub backend: prism::gpu::Backend,
+    pub backend: prism_gpu::Backend,
     /// Write the report as JSON (format in the README).
     #[arg(long, value_name = "REPORT.json")]
     pub json: Option<PathBuf>,
@@ -70,10 +70,10 @@ pub struct CompareArgs {
 }
 
 /// `vulkan` or `gl`.
-fn parse_backend(s: &str) -> Result<prism::gpu::Backend, String> {
+fn parse_backend(s: &str) -> Result<prism_gpu::Backend, String> {
     match s.to_ascii_lowercase().as_str() {
-        "vulkan" | "vk" => Ok(prism::gpu::Backend::Vulkan),
-        "gl" | "gles" | "opengl" => Ok(prism::gpu::Backend::Gl),
+        "vulkan" | "vk" => Ok(prism_gpu::Backend::Vulkan),
+        "gl" | "gles" | "opengl" => Ok(prism_gpu::Backend::Gl),
         _ => Err(format!("unknown backend {s:?} (expected vulkan or gl)")),
     }
 }

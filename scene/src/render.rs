@@ -30,38 +30,20 @@ use std::time::{Duration, Instant};
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use prism_shaders::glsl::{SamplerCube, dot};
 use prism_shaders::{
-    Chromatic, ChromaticVaryings, Fresnel, FresnelVaryings, Light, PhongRefract, PhongVaryings,
+    Chromatic, Fresnel, Light, PhongRefract,
     SurfaceVaryings, Transforms, VertexIn,
 };
 
-use crate::framebuffer::{BadSize, ColorFormat, Framebuffer};
-use crate::mesh::{Mesh, MeshError, Vertex};
-use crate::fragment::{FragmentIn, FragmentOutput};
-use crate::interpolate::Varyings;
-use crate::pipeline::{DrawError, DrawReport, Pipeline};
-use crate::scene::{
+use prism::framebuffer::{BadSize, ColorFormat, Framebuffer};
+use prism::mesh::{Mesh, MeshError, Vertex};
+use prism::fragment::{FragmentIn, FragmentOutput};
+use prism::interpolate::Varyings;
+use prism::pipeline::{DrawError, DrawReport, Pipeline};
+use crate::{
     BlendMode, Camera, EnvironmentSource, LightKind, MeshSource, Object, Scene, ShaderName,
 };
-use crate::state::{BlendState, CullMode, DepthState, State};
-use crate::texture::{CubeMap, CubeMapError, CubeSampler, Filter};
-
-crate::varyings!(FresnelVaryings {
-    reflect,
-    refract,
-    ratio
-});
-crate::varyings!(ChromaticVaryings {
-    reflect,
-    refract_r,
-    refract_g,
-    refract_b,
-    ratio
-});
-crate::varyings!(PhongVaryings { color });
-crate::varyings!(SurfaceVaryings {
-    ec_position,
-    normal
-});
+use prism::state::{BlendState, CullMode, DepthState, State};
+use prism::texture::{CubeMap, CubeMapError, CubeSampler, Filter};
 
 /// The "plain" shader: a constant colour under a headlight, both faces lit,
 /// `rgb·(0.25 + 0.75·|dot(n, -i)|)`, alpha from the colour. For scenes that need an opaque
@@ -309,7 +291,7 @@ pub fn load_mesh(source: &MeshSource) -> Result<(Mesh, bool), MeshError> {
 pub fn load_environment(source: &EnvironmentSource) -> Result<CubeMap, CubeMapError> {
     match source {
         EnvironmentSource::Procedural { size } => {
-            Ok(crate::texture::environment::default_environment(*size))
+            Ok(prism::texture::environment::default_environment(*size))
         }
         EnvironmentSource::Dir(dir) => CubeMap::from_dir(dir),
         EnvironmentSource::Faces(files) => CubeMap::from_files((**files).clone()),
@@ -318,7 +300,7 @@ pub fn load_environment(source: &EnvironmentSource) -> Result<CubeMap, CubeMapEr
 
 /// Loads the scene's meshes and environment and places everything for its camera and size.
 pub fn prepare(scene: &Scene) -> Result<PreparedScene, RenderError> {
-    crate::scene::check_size(scene.width, scene.height).map_err(RenderError::Scene)?;
+    crate::check_size(scene.width, scene.height).map_err(RenderError::Scene)?;
     scene
         .camera
         .check()
@@ -378,7 +360,7 @@ impl PreparedScene {
 
     /// Changes the framebuffer size (the projection's aspect follows).
     pub fn set_size(&mut self, width: u32, height: u32) -> Result<(), RenderError> {
-        crate::scene::check_size(width, height).map_err(RenderError::Scene)?;
+        crate::check_size(width, height).map_err(RenderError::Scene)?;
         self.scene.width = width;
         self.scene.height = height;
         self.width = width;

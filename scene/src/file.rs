@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use serde::Deserialize;
 use toml::Spanned;
 
-use crate::oracle::Tolerance;
+use prism_oracle::Tolerance;
 
 /// The whole file.
 #[derive(Debug, Deserialize)]
@@ -33,7 +33,7 @@ pub struct SceneFile {
     pub lights: Vec<LightFile>,
     #[serde(default)]
     pub objects: Vec<ObjectFile>,
-    /// The CPU-vs-GPU tolerance (`[[tolerance]]` entries, see [`crate::oracle::tolerance`]).
+    /// The CPU-vs-GPU tolerance (`[[tolerance]]` entries, see [`prism_oracle::tolerance`]).
     pub tolerance: Option<Tolerance>,
 }
 
