@@ -27,7 +27,10 @@ fn scene() -> (Mesh, Mat4) {
 
 fn bench(c: &mut Criterion) {
     let (mesh, mvp) = scene();
-    let state = State { cull: CullMode::Back, ..State::default() };
+    let state = State {
+        cull: CullMode::Back,
+        ..State::default()
+    };
     let threads = [1, std::thread::available_parallelism().map_or(1, |n| n.get())];
     let mut fb = Framebuffer::new(SIZE, SIZE, ColorFormat::Rgba8Unorm).unwrap();
 
@@ -38,8 +41,15 @@ fn bench(c: &mut Criterion) {
         g.bench_with_input(BenchmarkId::new("constant", t), &t, |b, _| {
             b.iter(|| {
                 fb.clear_depth(1.0);
-                p.draw(&mut fb, &state, &mesh.vertices, &mesh.indices, |v: &Vertex| (mvp * v.position.extend(1.0), ()), |_, _: &()| Vec4::new(1.0, 0.5, 0.25, 1.0))
-                    .unwrap()
+                p.draw(
+                    &mut fb,
+                    &state,
+                    &mesh.vertices,
+                    &mesh.indices,
+                    |v: &Vertex| (mvp * v.position.extend(1.0), ()),
+                    |_, _: &()| Vec4::new(1.0, 0.5, 0.25, 1.0),
+                )
+                .unwrap()
             })
         });
         g.bench_with_input(BenchmarkId::new("varyings13", t), &t, |b, _| {
@@ -52,7 +62,21 @@ fn bench(c: &mut Criterion) {
                     &mesh.indices,
                     |v: &Vertex| {
                         let (p, n) = (v.position, v.normal);
-                        let vary: [f32; 13] = [p.x, p.y, p.z, n.x, n.y, n.z, p.x * n.y, p.y * n.z, p.z * n.x, 1.0, 0.5, p.x + n.x, p.y - n.y];
+                        let vary: [f32; 13] = [
+                            p.x,
+                            p.y,
+                            p.z,
+                            n.x,
+                            n.y,
+                            n.z,
+                            p.x * n.y,
+                            p.y * n.z,
+                            p.z * n.x,
+                            1.0,
+                            0.5,
+                            p.x + n.x,
+                            p.y - n.y,
+                        ];
                         (mvp * p.extend(1.0), vary)
                     },
                     |_: &FragmentIn, v: &[f32; 13]| {

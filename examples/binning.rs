@@ -10,7 +10,10 @@ use prism::state::State;
 /// Peak resident memory in MB (Linux; NaN elsewhere).
 fn hwm_mb() -> f64 {
     let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
-    let kb = status.lines().find_map(|l| l.strip_prefix("VmHWM:")).and_then(|v| v.split_whitespace().next()?.parse::<f64>().ok());
+    let kb = status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmHWM:"))
+        .and_then(|v| v.split_whitespace().next()?.parse::<f64>().ok());
     kb.map_or(f64::NAN, |kb| kb / 1024.0)
 }
 
@@ -33,7 +36,11 @@ fn main() {
     }
     // SAME=1: one small triangle's three vertices, drawn 2^22 times (one tile, many chunks).
     let same = std::env::var("SAME").is_ok();
-    let idx: Vec<u32> = if same { (0..3 * n as u32).map(|i| i % 3).collect() } else { (0..3 * n as u32).collect() };
+    let idx: Vec<u32> = if same {
+        (0..3 * n as u32).map(|i| i % 3).collect()
+    } else {
+        (0..3 * n as u32).collect()
+    };
     if same {
         verts.truncate(3);
     }
@@ -45,11 +52,23 @@ fn main() {
     let (mut bin, mut setup, mut raster) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
     for _ in 0..5 {
         let t = std::time::Instant::now();
-        let r = p.draw(&mut fb, &State::default(), &verts, &idx, |v: &Vec4| (*v, ()), |_, _: &()| Vec4::ONE).unwrap();
+        let r = p
+            .draw(
+                &mut fb,
+                &State::default(),
+                &verts,
+                &idx,
+                |v: &Vec4| (*v, ()),
+                |_, _: &()| Vec4::ONE,
+            )
+            .unwrap();
         best = best.min(t.elapsed().as_secs_f64() * 1e3);
         bin = bin.min(r.times.binning.as_secs_f64() * 1e3);
         setup = setup.min(r.times.setup.as_secs_f64() * 1e3);
         raster = raster.min(r.times.raster.as_secs_f64() * 1e3);
     }
-    println!("draw {best:.1} ms: setup {setup:.1} binning {bin:.1} raster {raster:.1} ms, peak RSS {:.0} MB (before drawing {before:.0} MB)", hwm_mb());
+    println!(
+        "draw {best:.1} ms: setup {setup:.1} binning {bin:.1} raster {raster:.1} ms, peak RSS {:.0} MB (before drawing {before:.0} MB)",
+        hwm_mb()
+    );
 }

@@ -9,8 +9,12 @@ use prism::state::{CullMode, State};
 
 fn main() {
     let mesh = Mesh::uv_sphere_with_triangles(1.0, 20_000);
-    let mvp = Mat4::perspective_rh_gl(45f32.to_radians(), 1.0, 0.1, 100.0) * Mat4::look_at_rh(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO, Vec3::Y);
-    let state = State { cull: CullMode::Back, ..State::default() };
+    let mvp = Mat4::perspective_rh_gl(45f32.to_radians(), 1.0, 0.1, 100.0)
+        * Mat4::look_at_rh(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO, Vec3::Y);
+    let state = State {
+        cull: CullMode::Back,
+        ..State::default()
+    };
     let mut fb = Framebuffer::new(1024, 1024, ColorFormat::Rgba8Unorm).unwrap();
     let p = match std::env::var("THREADS") {
         Ok(t) => Pipeline::with_threads(t.parse().expect("THREADS is a number")).expect("thread pool"),
@@ -29,12 +33,36 @@ fn main() {
                 &mesh.indices,
                 |v: &Vertex| {
                     let (p, n) = (v.position, v.normal);
-                    (mvp * p.extend(1.0), [p.x, p.y, p.z, n.x, n.y, n.z, p.x * n.y, p.y * n.z, p.z * n.x, 1.0, 0.5, p.x + n.x, p.y - n.y])
+                    (
+                        mvp * p.extend(1.0),
+                        [
+                            p.x,
+                            p.y,
+                            p.z,
+                            n.x,
+                            n.y,
+                            n.z,
+                            p.x * n.y,
+                            p.y * n.z,
+                            p.z * n.x,
+                            1.0,
+                            0.5,
+                            p.x + n.x,
+                            p.y - n.y,
+                        ],
+                    )
                 },
                 |_, v: &[f32; 13]| Vec4::new(v[0] * 0.5 + 0.5, v[4] * 0.5 + 0.5, v.iter().sum::<f32>() * 0.05, 1.0),
             )
         } else {
-            p.draw(&mut fb, &state, &mesh.vertices, &mesh.indices, |v: &Vertex| (mvp * v.position.extend(1.0), ()), |_, _: &()| Vec4::new(1.0, 0.5, 0.25, 1.0))
+            p.draw(
+                &mut fb,
+                &state,
+                &mesh.vertices,
+                &mesh.indices,
+                |v: &Vertex| (mvp * v.position.extend(1.0), ()),
+                |_, _: &()| Vec4::new(1.0, 0.5, 0.25, 1.0),
+            )
         }
         .expect("draw");
         let total = t.elapsed();
@@ -43,5 +71,8 @@ fn main() {
             *b = b.min(m);
         }
     }
-    println!("min ms: vertex {:.3} setup {:.3} binning {:.3} raster {:.3} total {:.3}", best[0], best[1], best[2], best[3], best[4]);
+    println!(
+        "min ms: vertex {:.3} setup {:.3} binning {:.3} raster {:.3} total {:.3}",
+        best[0], best[1], best[2], best[3], best[4]
+    );
 }

@@ -37,8 +37,15 @@ pub fn assemble_triangles(indices: &[u32], vertex_count: usize) -> Result<(&[[u3
     // it is out of range, the first bad one.
     let max = indices.iter().fold(0u32, |m, &i| m.max(i));
     if !indices.is_empty() && max as usize >= vertex_count {
-        let position = indices.iter().position(|&i| i as usize >= vertex_count).unwrap_or_default();
-        return Err(IndexOutOfRange { position, index: indices[position], vertex_count });
+        let position = indices
+            .iter()
+            .position(|&i| i as usize >= vertex_count)
+            .unwrap_or_default();
+        return Err(IndexOutOfRange {
+            position,
+            index: indices[position],
+            vertex_count,
+        });
     }
     let (triangles, rest) = indices.as_chunks::<3>();
     Ok((triangles, rest.len()))
@@ -58,7 +65,14 @@ mod tests {
     #[test]
     fn out_of_range_index_is_named() {
         let e = assemble_triangles(&[0, 1, 7], 3).unwrap_err();
-        assert_eq!(e, IndexOutOfRange { position: 2, index: 7, vertex_count: 3 });
+        assert_eq!(
+            e,
+            IndexOutOfRange {
+                position: 2,
+                index: 7,
+                vertex_count: 3
+            }
+        );
         assert!(e.to_string().contains("index 7 at position 2"));
     }
 }

@@ -69,8 +69,17 @@ mod tests {
     fn min_max_ignore_factors() {
         let a = Vec4::new(0.1, 0.9, 0.5, 1.0);
         let b = Vec4::new(0.4, 0.2, 0.5, 0.0);
-        let st = |equation| BlendState { equation, ..BlendState::ALPHA };
-        assert_eq!(blend(&st(BlendEquation::Min), a, b, true), Vec4::new(0.1, 0.2, 0.5, 0.0));
-        assert_eq!(blend(&st(BlendEquation::Max), a, b, true), Vec4::new(0.4, 0.9, 0.5, 1.0));
+        let st = |equation| BlendState {
+            equation,
+            ..BlendState::ALPHA
+        };
+        assert_eq!(
+            blend(&st(BlendEquation::Min), a, b, true),
+            Vec4::new(0.1, 0.2, 0.5, 0.0)
+        );
+        assert_eq!(
+            blend(&st(BlendEquation::Max), a, b, true),
+            Vec4::new(0.4, 0.9, 0.5, 1.0)
+        );
     }
 }

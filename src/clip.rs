@@ -110,7 +110,10 @@ impl<V: Copy> ClipVertex<V> {
     /// From a shaded vertex.
     #[inline]
     pub fn new(v: &ShadedVertex<V>) -> Self {
-        ClipVertex { clip: v.clip.as_dvec4(), varyings: v.varyings }
+        ClipVertex {
+            clip: v.clip.as_dvec4(),
+            varyings: v.varyings,
+        }
     }
 }
 
@@ -203,11 +206,18 @@ mod tests {
     use super::*;
 
     fn vol() -> ClipVolume {
-        ClipVolume { depth: ClipDepth::NegativeOneToOne, guard_x: 100.0, guard_y: 100.0 }
+        ClipVolume {
+            depth: ClipDepth::NegativeOneToOne,
+            guard_x: 100.0,
+            guard_y: 100.0,
+        }
     }
 
     fn sv(x: f64, y: f64, z: f64, w: f64) -> ClipVertex<f32> {
-        ClipVertex { clip: DVec4::new(x, y, z, w), varyings: z as f32 }
+        ClipVertex {
+            clip: DVec4::new(x, y, z, w),
+            varyings: z as f32,
+        }
     }
 
     fn run(t: [ClipVertex<f32>; 3]) -> (ClipResult, Vec<ClipVertex<f32>>) {
@@ -220,8 +230,14 @@ mod tests {
 
     #[test]
     fn inside_and_outside_are_trivial() {
-        assert_eq!(run([sv(0., 0., 0., 1.), sv(1., 0., 0., 1.), sv(0., 1., 0., 1.)]).0, ClipResult::Inside);
-        assert_eq!(run([sv(0., 0., 2., 1.), sv(1., 0., 3., 1.), sv(0., 1., 2., 1.)]).0, ClipResult::Outside);
+        assert_eq!(
+            run([sv(0., 0., 0., 1.), sv(1., 0., 0., 1.), sv(0., 1., 0., 1.)]).0,
+            ClipResult::Inside
+        );
+        assert_eq!(
+            run([sv(0., 0., 2., 1.), sv(1., 0., 3., 1.), sv(0., 1., 2., 1.)]).0,
+            ClipResult::Outside
+        );
     }
 
     #[test]
@@ -232,7 +248,10 @@ mod tests {
         assert_eq!(poly.len(), 4);
         for v in &poly {
             assert!(v.clip.z + v.clip.w >= -1e-6, "{v:?}");
-            assert!((v.varyings as f64 - v.clip.z).abs() < 1e-6, "varyings follow the position");
+            assert!(
+                (v.varyings as f64 - v.clip.z).abs() < 1e-6,
+                "varyings follow the position"
+            );
         }
     }
 

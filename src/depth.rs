@@ -80,7 +80,11 @@ mod tests {
         for (func, expect) in cases {
             for (z, e) in [0.25f32, 0.5, 0.75].into_iter().zip(expect) {
                 let mut stored = 0.5;
-                let st = DepthState { test: true, func, write: true };
+                let st = DepthState {
+                    test: true,
+                    func,
+                    write: true,
+                };
                 assert_eq!(test_and_write(&st, z, &mut stored), e, "{func:?} {z}");
                 assert_eq!(stored, if e { z } else { 0.5 });
             }
@@ -91,16 +95,46 @@ mod tests {
     /// from naive ones: NaN, signed zeros, infinities, neighbours.
     #[test]
     fn four_lane_test_matches_the_scalar_one() {
-        let funcs = [CompareFunc::Never, CompareFunc::Less, CompareFunc::Equal, CompareFunc::LessEqual, CompareFunc::Greater, CompareFunc::NotEqual, CompareFunc::GreaterEqual, CompareFunc::Always];
-        let values = [f32::NAN, -0.0, 0.0, 0.5, 0.5f32.next_up(), 1.0, f32::INFINITY, f32::NEG_INFINITY, f32::MIN_POSITIVE, -1.0];
+        let funcs = [
+            CompareFunc::Never,
+            CompareFunc::Less,
+            CompareFunc::Equal,
+            CompareFunc::LessEqual,
+            CompareFunc::Greater,
+            CompareFunc::NotEqual,
+            CompareFunc::GreaterEqual,
+            CompareFunc::Always,
+        ];
+        let values = [
+            f32::NAN,
+            -0.0,
+            0.0,
+            0.5,
+            0.5f32.next_up(),
+            1.0,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::MIN_POSITIVE,
+            -1.0,
+        ];
         for func in funcs {
             for (n, &a) in values.iter().enumerate() {
                 // Each lane a different pair, so that a lane mix-up shows.
                 let z: [f32; 4] = std::array::from_fn(|l| values[(n + l) % values.len()]);
                 let stored: [f32; 4] = std::array::from_fn(|l| values[(n + 3 * l + 1) % values.len()]);
-                let expect = (0..4).map(|l| u32::from(func.passes(z[l], stored[l])) << l).sum::<u32>();
-                assert_eq!(passes4(func, Vec4::from_array(z), Vec4::from_array(stored)), expect, "{func:?} {z:?} {stored:?}");
-                assert_eq!(passes4(func, Vec4::splat(a), Vec4::splat(a)), if func.passes(a, a) { 0xF } else { 0 }, "{func:?} {a}");
+                let expect = (0..4)
+                    .map(|l| u32::from(func.passes(z[l], stored[l])) << l)
+                    .sum::<u32>();
+                assert_eq!(
+                    passes4(func, Vec4::from_array(z), Vec4::from_array(stored)),
+                    expect,
+                    "{func:?} {z:?} {stored:?}"
+                );
+                assert_eq!(
+                    passes4(func, Vec4::splat(a), Vec4::splat(a)),
+                    if func.passes(a, a) { 0xF } else { 0 },
+                    "{func:?} {a}"
+                );
             }
         }
     }
@@ -114,12 +148,30 @@ mod tests {
 
     #[test]
     fn four_lane_clamp_matches_the_scalar_one() {
-        let values = [f32::NAN, -f32::NAN, -0.0, 0.0, 0.25, 0.3, 0.6, 0.6f32.next_up(), 1.0, f32::INFINITY, f32::NEG_INFINITY, -1e30, 1e-45];
+        let values = [
+            f32::NAN,
+            -f32::NAN,
+            -0.0,
+            0.0,
+            0.25,
+            0.3,
+            0.6,
+            0.6f32.next_up(),
+            1.0,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            -1e30,
+            1e-45,
+        ];
         for (lo, hi) in [(0.0, 1.0), (0.3, 0.6), (-0.0, 0.0), (0.25, 0.25)] {
             for w in values.windows(4) {
                 let got = clamp_to_range4(Vec4::from_slice(w), lo, hi).to_array();
                 for l in 0..4 {
-                    assert_eq!(got[l].to_bits(), clamp_to_range(w[l], lo, hi).to_bits(), "{w:?} [{lo}, {hi}] lane {l}");
+                    assert_eq!(
+                        got[l].to_bits(),
+                        clamp_to_range(w[l], lo, hi).to_bits(),
+                        "{w:?} [{lo}, {hi}] lane {l}"
+                    );
                 }
             }
         }

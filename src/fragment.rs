@@ -65,7 +65,11 @@ impl FragmentOutput for WithDepth {
     const WRITES_DEPTH: bool = true;
     #[inline(always)]
     fn resolve(self) -> Option<(Vec4, Option<f32>)> {
-        let d = if self.depth.is_nan() { 0.0 } else { self.depth.clamp(0.0, 1.0) };
+        let d = if self.depth.is_nan() {
+            0.0
+        } else {
+            self.depth.clamp(0.0, 1.0)
+        };
         Some((self.color, Some(d)))
     }
 }

@@ -42,7 +42,11 @@ pub struct BadSize {
 
 impl std::fmt::Display for BadSize {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "framebuffer size {}x{} is not allowed: each side must be 1 to {MAX_SIDE}", self.width, self.height)
+        write!(
+            f,
+            "framebuffer size {}x{} is not allowed: each side must be 1 to {MAX_SIDE}",
+            self.width, self.height
+        )
     }
 }
 
@@ -76,7 +80,10 @@ pub fn pack_unorm8(c: Vec4) -> [u8; 4] {
     let q = c.max(Vec4::ZERO).min(Vec4::ONE) * 255.0 + Vec4::splat(ROUND_MAGIC);
     #[cfg(target_arch = "x86_64")]
     {
-        use std::arch::x86_64::{_mm_and_si128, _mm_castps_si128, _mm_cvtsi128_si32, _mm_packs_epi32, _mm_packus_epi16, _mm_set_ps, _mm_set1_epi32};
+        use std::arch::x86_64::{
+            _mm_and_si128, _mm_castps_si128, _mm_cvtsi128_si32, _mm_packs_epi32, _mm_packus_epi16, _mm_set_ps,
+            _mm_set1_epi32,
+        };
         // SAFETY: these are SSE2 instructions on values (no memory is touched), and SSE2 is part
         // of the x86-64 baseline: every x86-64 CPU has it and the target enables it.
         unsafe {
@@ -88,7 +95,12 @@ pub fn pack_unorm8(c: Vec4) -> [u8; 4] {
         }
     }
     #[cfg(not(target_arch = "x86_64"))]
-    [q.x.to_bits() as u8, q.y.to_bits() as u8, q.z.to_bits() as u8, q.w.to_bits() as u8]
+    [
+        q.x.to_bits() as u8,
+        q.y.to_bits() as u8,
+        q.z.to_bits() as u8,
+        q.w.to_bits() as u8,
+    ]
 }
 
 /// [`pack_unorm8`] of four colours at once; on x86-64 the sixteen bytes are gathered by three
@@ -97,7 +109,10 @@ pub fn pack_unorm8(c: Vec4) -> [u8; 4] {
 pub fn pack_unorm8x4(c: [Vec4; 4]) -> [[u8; 4]; 4] {
     #[cfg(target_arch = "x86_64")]
     {
-        use std::arch::x86_64::{__m128i, _mm_and_si128, _mm_castps_si128, _mm_packs_epi32, _mm_packus_epi16, _mm_set_ps, _mm_set1_epi32, _mm_storeu_si128};
+        use std::arch::x86_64::{
+            __m128i, _mm_and_si128, _mm_castps_si128, _mm_packs_epi32, _mm_packus_epi16, _mm_set_ps, _mm_set1_epi32,
+            _mm_storeu_si128,
+        };
         // As in `pack_unorm8`: `max(0)` first, so NaN → 0, then the `2^23` trick.
         let q = c.map(|c| c.max(Vec4::ZERO).min(Vec4::ONE) * 255.0 + Vec4::splat(ROUND_MAGIC));
         let mut out = [[0u8; 4]; 4];
@@ -308,9 +323,28 @@ impl Framebuffer {
             ColorFormat::Rgba32Float => ColorBuffer::Rgba32F(vec![Vec4::ZERO; n]),
         };
         // Zeroed memory comes from the allocator untouched; depth 1.0 is a pending clear.
-        let pending = vec![Pending { color: false, depth: true }; grid.len()];
-        let clear_value = ClearValue { color: Vec4::ZERO, depth: 1.0 };
-        Ok(Framebuffer { width, height, grid, format, color, depth: vec![0.0; n], coverage: None, pending, clear_value })
+        let pending = vec![
+            Pending {
+                color: false,
+                depth: true
+            };
+            grid.len()
+        ];
+        let clear_value = ClearValue {
+            color: Vec4::ZERO,
+            depth: 1.0,
+        };
+        Ok(Framebuffer {
+            width,
+            height,
+            grid,
+            format,
+            color,
+            depth: vec![0.0; n],
+            coverage: None,
+            pending,
+            clear_value,
+        })
     }
 
     /// Also keep a coverage buffer: which draw (its `object_id + 1`) wrote each pixel last.
@@ -385,13 +419,19 @@ impl Framebuffer {
     /// Depth at window pixel `(x, y)`, origin lower left.
     pub fn depth_at(&self, x: u32, y: u32) -> f32 {
         let i = self.offset(x, y);
-        if self.pending_at(i).depth { self.clear_value.depth } else { self.depth[i] }
+        if self.pending_at(i).depth {
+            self.clear_value.depth
+        } else {
+            self.depth[i]
+        }
     }
 
     /// Coverage at window pixel `(x, y)`: 0 for none, else `object_id + 1`.
     pub fn coverage_at(&self, x: u32, y: u32) -> Option<u32> {
         let i = self.offset(x, y);
-        self.coverage.as_ref().map(|c| if self.pending_at(i).color { 0 } else { c[i] })
+        self.coverage
+            .as_ref()
+            .map(|c| if self.pending_at(i).color { 0 } else { c[i] })
     }
 
     /// The buffers split into tiles, for parallel drawing. Each tile's pending clears are
@@ -412,7 +452,14 @@ impl Framebuffer {
             .zip(depths)
             .zip(self.pending.iter_mut())
             .enumerate()
-            .map(|(index, ((color, depth), pending))| TileMut { index, color, depth, coverage: coverage.next().flatten(), pending, clear_value })
+            .map(|(index, ((color, depth), pending))| TileMut {
+                index,
+                color,
+                depth,
+                coverage: coverage.next().flatten(),
+                pending,
+                clear_value,
+            })
             .collect()
     }
 
@@ -446,7 +493,13 @@ impl Framebuffer {
     /// Coverage, top row first, when kept.
     pub fn coverage_top_down(&self) -> Option<Vec<u32>> {
         self.coverage.as_ref()?;
-        Some((0..self.height).rev().flat_map(|y| (0..self.width).map(move |x| (x, y))).map(|(x, y)| self.coverage_at(x, y).unwrap_or(0)).collect())
+        Some(
+            (0..self.height)
+                .rev()
+                .flat_map(|y| (0..self.width).map(move |x| (x, y)))
+                .map(|(x, y)| self.coverage_at(x, y).unwrap_or(0))
+                .collect(),
+        )
     }
 
     /// The colour as an `image` RGBA8 buffer, top row first.
@@ -457,7 +510,9 @@ impl Framebuffer {
     /// Writes the colour as a PNG, atomically: a temporary file beside `path`, then a rename, so
     /// a failed write never leaves a truncated image.
     pub fn write_png(&self, path: &Path) -> Result<(), image::ImageError> {
-        crate::output::write_atomically(path, |tmp| self.to_image().save_with_format(tmp, image::ImageFormat::Png))
+        crate::output::write_atomically(path, |tmp| {
+            self.to_image().save_with_format(tmp, image::ImageFormat::Png)
+        })
     }
 }
 
@@ -469,7 +524,24 @@ mod tests {
     /// lane, with four different values per colour so that a lane mix-up shows.
     #[test]
     fn packed_conversion_matches_the_channel_conversion() {
-        let special = [f32::NAN, -f32::NAN, f32::INFINITY, f32::NEG_INFINITY, -0.0, 0.0, f32::MIN_POSITIVE, 1e-45, -1e-45, 1.0, 1.0000001, 0.99999994, -1.0, 255.0, 1e30, -1e30];
+        let special = [
+            f32::NAN,
+            -f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            -0.0,
+            0.0,
+            f32::MIN_POSITIVE,
+            1e-45,
+            -1e-45,
+            1.0,
+            1.0000001,
+            0.99999994,
+            -1.0,
+            255.0,
+            1e30,
+            -1e30,
+        ];
         let mut seed = 0x2545_f491_4f6c_dd1du64;
         let mut values: Vec<f32> = special.to_vec();
         values.extend((0..=2550).map(|k| k as f32 / 2550.0));
@@ -489,12 +561,27 @@ mod tests {
     #[test]
     fn four_colour_conversion_matches_one_colour() {
         let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut values: Vec<f32> = vec![f32::NAN, f32::INFINITY, f32::NEG_INFINITY, -0.0, 0.5, 1.0, 1.5, -1.0, 0.5 / 255.0, 1.5 / 255.0];
+        let mut values: Vec<f32> = vec![
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            -0.0,
+            0.5,
+            1.0,
+            1.5,
+            -1.0,
+            0.5 / 255.0,
+            1.5 / 255.0,
+        ];
         values.extend((0..40_000).map(|_| {
             seed ^= seed << 13;
             seed ^= seed >> 7;
             seed ^= seed << 17;
-            if seed.is_multiple_of(3) { f32::from_bits(seed as u32) } else { (seed >> 40) as f32 / (1u64 << 24) as f32 * 1.2 - 0.1 }
+            if seed.is_multiple_of(3) {
+                f32::from_bits(seed as u32)
+            } else {
+                (seed >> 40) as f32 / (1u64 << 24) as f32 * 1.2 - 0.1
+            }
         }));
         for w in values.windows(16).step_by(5) {
             let c: [Vec4; 4] = std::array::from_fn(|l| Vec4::from_slice(&w[4 * l..4 * l + 4]));
@@ -517,7 +604,10 @@ mod tests {
         assert_eq!(to_unorm8(f32::INFINITY), 255);
         let q = quantize_unorm8(Vec4::new(0.5, f32::NAN, 2.0, -1.0));
         assert_eq!(q, Vec4::new(128.0 / 255.0, 0.0, 1.0, 0.0));
-        assert_eq!(pack_unorm8(Vec4::new(f32::NAN, f32::INFINITY, f32::NEG_INFINITY, 0.998)), [0, 255, 0, 254]);
+        assert_eq!(
+            pack_unorm8(Vec4::new(f32::NAN, f32::INFINITY, f32::NEG_INFINITY, 0.998)),
+            [0, 255, 0, 254]
+        );
         for i in 0..=1000 {
             let c = i as f32 / 1000.0;
             assert_eq!(pack_unorm8(Vec4::splat(c))[0], to_unorm8(c));
@@ -568,9 +658,16 @@ mod tests {
             }
         }
         let clear = quantize_unorm8(Vec4::new(0.2, 0.4, 0.6, 1.0));
-        assert_eq!((fb.color_at(t, 0), fb.depth_at(t, 0)), (Vec4::new(1.0, 0.0, 0.0, 1.0), 0.5));
+        assert_eq!(
+            (fb.color_at(t, 0), fb.depth_at(t, 0)),
+            (Vec4::new(1.0, 0.0, 0.0, 1.0), 0.5)
+        );
         for (x, y) in [(t + 1, 0), (0, 0), (w - 1, h - 1), (10, t + 1)] {
-            assert_eq!((fb.color_at(x, y), fb.depth_at(x, y), fb.coverage_at(x, y)), (clear, 0.75, Some(0)), "pixel {x},{y}");
+            assert_eq!(
+                (fb.color_at(x, y), fb.depth_at(x, y), fb.coverage_at(x, y)),
+                (clear, 0.75, Some(0)),
+                "pixel {x},{y}"
+            );
         }
         let rgba = fb.to_rgba8();
         assert_eq!(&rgba[..4], &pack_unorm8(clear));

@@ -93,7 +93,11 @@ pub struct FlatPlanes {
 
 impl FlatPlanes {
     /// Planes for types that do not take the flat route (never read).
-    pub const UNUSED: FlatPlanes = FlatPlanes { c: [Vec4::ZERO; MAX_FLAT / 4], dx: [Vec4::ZERO; MAX_FLAT / 4], dy: [Vec4::ZERO; MAX_FLAT / 4] };
+    pub const UNUSED: FlatPlanes = FlatPlanes {
+        c: [Vec4::ZERO; MAX_FLAT / 4],
+        dx: [Vec4::ZERO; MAX_FLAT / 4],
+        dy: [Vec4::ZERO; MAX_FLAT / 4],
+    };
 
     /// `planes` flattened.
     #[inline(always)]
@@ -103,7 +107,11 @@ impl FlatPlanes {
             v.to_flat(&mut f);
             std::array::from_fn(|k| Vec4::from_slice(&f[4 * k..4 * k + 4]))
         };
-        FlatPlanes { c: lanes(&planes.c), dx: lanes(&planes.dx), dy: lanes(&planes.dy) }
+        FlatPlanes {
+            c: lanes(&planes.c),
+            dx: lanes(&planes.dx),
+            dy: lanes(&planes.dy),
+        }
     }
 
     /// Row `j`: [`VaryingPlanes::row`]'s arithmetic (`c + dy·j`) in lanes, bit-identical.
@@ -127,7 +135,10 @@ pub struct FlatRow {
 
 impl FlatRow {
     /// A row for types that do not take the flat route (never read).
-    pub const UNUSED: FlatRow = FlatRow { row: [Vec4::ZERO; MAX_FLAT / 4], dx: [Vec4::ZERO; MAX_FLAT / 4] };
+    pub const UNUSED: FlatRow = FlatRow {
+        row: [Vec4::ZERO; MAX_FLAT / 4],
+        dx: [Vec4::ZERO; MAX_FLAT / 4],
+    };
 
     /// Whether `V` takes the flat route.
     #[inline(always)]
@@ -161,7 +172,8 @@ impl FlatRow {
     #[inline(always)]
     pub fn at4<V: Varyings>(&self, i: Vec4, w: Vec4, out: &mut [Vec4; MAX_FLAT]) {
         // As arrays: indexing a `Vec4` by a lane number compiled to a jump table.
-        let (row, dx): ([[f32; 4]; MAX_FLAT / 4], [[f32; 4]; MAX_FLAT / 4]) = (self.row.map(|v| v.to_array()), self.dx.map(|v| v.to_array()));
+        let (row, dx): ([[f32; 4]; MAX_FLAT / 4], [[f32; 4]; MAX_FLAT / 4]) =
+            (self.row.map(|v| v.to_array()), self.dx.map(|v| v.to_array()));
         for c in 0..V::COMPONENTS {
             out[c] = (Vec4::splat(row[c / 4][c % 4]) + Vec4::splat(dx[c / 4][c % 4]) * i) * w;
         }
@@ -406,7 +418,11 @@ impl<V: Varyings> VaryingPlanes<V> {
     #[inline]
     pub fn new(v: &[V; 3], q: [(f32, f32, f32); 3]) -> Self {
         let plane = |f: fn(&(f32, f32, f32)) -> f32| V::weighted(&v[0], &v[1], &v[2], f(&q[0]), f(&q[1]), f(&q[2]));
-        VaryingPlanes { c: plane(|q| q.0), dx: plane(|q| q.1), dy: plane(|q| q.2) }
+        VaryingPlanes {
+            c: plane(|q| q.0),
+            dx: plane(|q| q.1),
+            dy: plane(|q| q.2),
+        }
     }
 
     /// The row part at row offset `j`: `c + dy·j`.
@@ -425,7 +441,11 @@ impl<V: Varyings> VaryingPlanes<V> {
     /// out in SIMD lanes (once per triangle and tile, not per span or pixel).
     #[inline(always)]
     pub fn prepared(&self) -> FlatPlanes {
-        if FlatRow::applies::<V>() { FlatPlanes::new(self) } else { FlatPlanes::UNUSED }
+        if FlatRow::applies::<V>() {
+            FlatPlanes::new(self)
+        } else {
+            FlatPlanes::UNUSED
+        }
     }
 
     /// Row `j` prepared for [`at_row`](Self::at_row) from [`prepared`](Self::prepared) planes:
@@ -434,9 +454,15 @@ impl<V: Varyings> VaryingPlanes<V> {
     pub fn row_at(&self, flat: &FlatPlanes, j: f32) -> PlaneRow<V> {
         if FlatRow::applies::<V>() {
             // `c` only stands in for the type (`from_flat`'s `like`); the values are in `flat`.
-            PlaneRow { value: self.c, flat: flat.row::<V>(j) }
+            PlaneRow {
+                value: self.c,
+                flat: flat.row::<V>(j),
+            }
         } else {
-            PlaneRow { value: self.row(j), flat: FlatRow::UNUSED }
+            PlaneRow {
+                value: self.row(j),
+                flat: FlatRow::UNUSED,
+            }
         }
     }
 
@@ -456,7 +482,11 @@ impl<V: Varyings> VaryingPlanes<V> {
     /// (bit-identical either way).
     #[inline(always)]
     pub fn at_row(&self, row: &PlaneRow<V>, i: f32, w: f32) -> V {
-        if FlatRow::applies::<V>() { row.flat.at(i, w, &row.value) } else { self.at(&row.value, i, w) }
+        if FlatRow::applies::<V>() {
+            row.flat.at(i, w, &row.value)
+        } else {
+            self.at(&row.value, i, w)
+        }
     }
 }
 
@@ -507,11 +537,7 @@ crate::varyings!(ChromaticVaryings {
     ratio
 });
 crate::varyings!(PhongVaryings { color });
-crate::varyings!(SurfaceVaryings {
-    ec_position,
-    normal
-});
-
+crate::varyings!(SurfaceVaryings { ec_position, normal });
 
 #[cfg(test)]
 mod tests {
@@ -527,9 +553,21 @@ mod tests {
 
     #[test]
     fn struct_varyings_are_weighted_field_by_field() {
-        let x = S { a: Vec3::X, b: 1.0, c: [1.0, 0.0] };
-        let y = S { a: Vec3::Y, b: 2.0, c: [0.0, 1.0] };
-        let z = S { a: Vec3::Z, b: 4.0, c: [2.0, 2.0] };
+        let x = S {
+            a: Vec3::X,
+            b: 1.0,
+            c: [1.0, 0.0],
+        };
+        let y = S {
+            a: Vec3::Y,
+            b: 2.0,
+            c: [0.0, 1.0],
+        };
+        let z = S {
+            a: Vec3::Z,
+            b: 4.0,
+            c: [2.0, 2.0],
+        };
         let r = S::weighted(&x, &y, &z, 0.5, 0.25, 0.25);
         assert_eq!(r.a, Vec3::new(0.5, 0.25, 0.25));
         assert_eq!(r.b, 0.5 + 0.5 + 1.0);
@@ -539,7 +577,11 @@ mod tests {
     #[test]
     fn planes_reproduce_the_weighted_sum() {
         // Arbitrary λ/w planes and varyings: the plane route equals the direct GL formula.
-        let v = [Vec3::new(1.0, 2.0, 3.0), Vec3::new(-4.0, 0.5, 2.0), Vec3::new(0.0, 7.0, -1.0)];
+        let v = [
+            Vec3::new(1.0, 2.0, 3.0),
+            Vec3::new(-4.0, 0.5, 2.0),
+            Vec3::new(0.0, 7.0, -1.0),
+        ];
         let q = [(0.3, 0.01, -0.02), (0.2, -0.015, 0.01), (0.1, 0.004, 0.012)];
         let planes = VaryingPlanes::new(&v, q);
         for (i, j) in [(0.0, 0.0), (3.0, 5.0), (10.0, 2.0)] {
@@ -575,16 +617,29 @@ mod tests {
     #[test]
     fn flat_forms_round_trip_in_field_order() {
         const { assert!(S::FLAT && S::COMPONENTS == 6) };
-        let x = S { a: Vec3::new(1.0, 2.0, 3.0), b: 4.0, c: [5.0, 6.0] };
+        let x = S {
+            a: Vec3::new(1.0, 2.0, 3.0),
+            b: 4.0,
+            c: [5.0, 6.0],
+        };
         let mut flat = [0.0; MAX_FLAT];
         x.to_flat(&mut flat);
         assert_eq!(flat[..7], [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 0.0]);
-        let like = S { a: Vec3::ZERO, b: 0.0, c: [0.0; 2] };
+        let like = S {
+            a: Vec3::ZERO,
+            b: 0.0,
+            c: [0.0; 2],
+        };
         assert_eq!(S::from_flat(&flat, &like), x);
         // Tuples and nested arrays, (), and the route's limits.
         type T = (Vec4, [Vec2; 3], f32, ());
         const { assert!(T::FLAT && T::COMPONENTS == 11) };
-        let t: T = (Vec4::new(1.0, 2.0, 3.0, 4.0), [Vec2::new(5.0, 6.0), Vec2::new(7.0, 8.0), Vec2::new(9.0, 10.0)], 11.0, ());
+        let t: T = (
+            Vec4::new(1.0, 2.0, 3.0, 4.0),
+            [Vec2::new(5.0, 6.0), Vec2::new(7.0, 8.0), Vec2::new(9.0, 10.0)],
+            11.0,
+            (),
+        );
         t.to_flat(&mut flat);
         assert_eq!(flat[..11], core::array::from_fn::<f32, 11, _>(|k| k as f32 + 1.0));
         assert_eq!(T::from_flat(&flat, &(Vec4::ZERO, [Vec2::ZERO; 3], 0.0, ())), t);
@@ -606,8 +661,20 @@ mod tests {
             (seed >> 40) as f32 / (1u64 << 24) as f32 * 200.0 - 100.0
         };
         for _ in 0..2000 {
-            let mut v = || (Vec3::new(r(), r(), r()), Vec3::new(r(), r(), r()), Vec3::new(r(), r(), r()), Vec3::new(r(), r(), r()), r());
-            let planes = VaryingPlanes { c: v(), dx: v(), dy: v() };
+            let mut v = || {
+                (
+                    Vec3::new(r(), r(), r()),
+                    Vec3::new(r(), r(), r()),
+                    Vec3::new(r(), r(), r()),
+                    Vec3::new(r(), r(), r()),
+                    r(),
+                )
+            };
+            let planes = VaryingPlanes {
+                c: v(),
+                dx: v(),
+                dy: v(),
+            };
             let (i, j, w) = (r().abs().floor(), r().abs().floor(), r().abs() * 0.01 + 1e-3);
             let row = planes.row(j);
             let flat = planes.at_row(&planes.row_at(&planes.prepared(), j), i, w);

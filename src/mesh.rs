@@ -40,11 +40,18 @@ impl Mesh {
         let mut vertices = Vec::new();
         for i in 0..=stacks {
             // The poles and the seam reuse exact values, so the mesh closes bit for bit.
-            let (sin_phi, cos_phi) = if i == stacks { (0.0, -1.0) } else { (PI * i as f32 / stacks as f32).sin_cos() };
+            let (sin_phi, cos_phi) = if i == stacks {
+                (0.0, -1.0)
+            } else {
+                (PI * i as f32 / stacks as f32).sin_cos()
+            };
             for j in 0..=slices {
                 let theta = TAU * (j % slices) as f32 / slices as f32;
                 let n = Vec3::new(sin_phi * theta.cos(), cos_phi, -sin_phi * theta.sin());
-                vertices.push(Vertex { position: n * r, normal: n });
+                vertices.push(Vertex {
+                    position: n * r,
+                    normal: n,
+                });
             }
         }
         let row = slices + 1;
@@ -73,18 +80,43 @@ impl Mesh {
     pub fn icosphere(r: f32, level: u32) -> Mesh {
         let t = (1.0 + 5f32.sqrt()) / 2.0;
         let mut pos: Vec<Vec3> = [
-            (-1., t, 0.), (1., t, 0.), (-1., -t, 0.), (1., -t, 0.),
-            (0., -1., t), (0., 1., t), (0., -1., -t), (0., 1., -t),
-            (t, 0., -1.), (t, 0., 1.), (-t, 0., -1.), (-t, 0., 1.),
+            (-1., t, 0.),
+            (1., t, 0.),
+            (-1., -t, 0.),
+            (1., -t, 0.),
+            (0., -1., t),
+            (0., 1., t),
+            (0., -1., -t),
+            (0., 1., -t),
+            (t, 0., -1.),
+            (t, 0., 1.),
+            (-t, 0., -1.),
+            (-t, 0., 1.),
         ]
         .iter()
         .map(|&(x, y, z)| Vec3::new(x, y, z).normalize())
         .collect();
         let mut tris: Vec<[u32; 3]> = vec![
-            [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11],
-            [1, 5, 9], [5, 11, 4], [11, 10, 2], [10, 7, 6], [7, 1, 8],
-            [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9],
-            [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+            [0, 11, 5],
+            [0, 5, 1],
+            [0, 1, 7],
+            [0, 7, 10],
+            [0, 10, 11],
+            [1, 5, 9],
+            [5, 11, 4],
+            [11, 10, 2],
+            [10, 7, 6],
+            [7, 1, 8],
+            [3, 9, 4],
+            [3, 4, 2],
+            [3, 2, 6],
+            [3, 6, 8],
+            [3, 8, 9],
+            [4, 9, 5],
+            [2, 4, 11],
+            [6, 2, 10],
+            [8, 6, 7],
+            [9, 8, 1],
         ];
         for _ in 0..level.min(7) {
             let mut mid = std::collections::HashMap::new();
@@ -97,13 +129,23 @@ impl Mesh {
             tris = tris
                 .iter()
                 .flat_map(|&[a, b, c]| {
-                    let (ab, bc, ca) = (midpoint(a, b, &mut pos), midpoint(b, c, &mut pos), midpoint(c, a, &mut pos));
+                    let (ab, bc, ca) = (
+                        midpoint(a, b, &mut pos),
+                        midpoint(b, c, &mut pos),
+                        midpoint(c, a, &mut pos),
+                    );
                     [[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]
                 })
                 .collect();
         }
         Mesh {
-            vertices: pos.iter().map(|&n| Vertex { position: n * r, normal: n }).collect(),
+            vertices: pos
+                .iter()
+                .map(|&n| Vertex {
+                    position: n * r,
+                    normal: n,
+                })
+                .collect(),
             indices: tris.into_iter().flatten().collect(),
         }
     }
@@ -118,7 +160,10 @@ impl Mesh {
             for j in 0..=sides {
                 let v = TAU * j as f32 / sides as f32;
                 let n = Vec3::new(u.cos() * v.cos(), v.sin(), -u.sin() * v.cos());
-                vertices.push(Vertex { position: centre + n * minor, normal: n });
+                vertices.push(Vertex {
+                    position: centre + n * minor,
+                    normal: n,
+                });
             }
         }
         let row = sides + 1;
@@ -142,7 +187,10 @@ impl Mesh {
                 let (u, v) = (Vec3::new(n.y, n.z, n.x), Vec3::new(n.z, n.x, n.y));
                 let base = m.vertices.len() as u32;
                 for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
-                    m.vertices.push(Vertex { position: (n + u * a + v * b) * h, normal: n });
+                    m.vertices.push(Vertex {
+                        position: (n + u * a + v * b) * h,
+                        normal: n,
+                    });
                 }
                 // u × v = n for sign +1 and -n for sign -1: wind to face outward.
                 if u.cross(v).dot(n) > 0.0 {
@@ -162,7 +210,10 @@ impl Mesh {
         for i in 0..=n {
             for j in 0..=n {
                 let (x, z) = (-h + 2.0 * h * j as f32 / n as f32, h - 2.0 * h * i as f32 / n as f32);
-                m.vertices.push(Vertex { position: Vec3::new(x, 0.0, z), normal: Vec3::Y });
+                m.vertices.push(Vertex {
+                    position: Vec3::new(x, 0.0, z),
+                    normal: Vec3::Y,
+                });
             }
         }
         for i in 0..n {
@@ -192,8 +243,15 @@ impl Mesh {
     /// Loads a Wavefront OBJ (all its models, merged), triangulated. Returns the mesh and whether
     /// normals had to be computed because the file has none.
     pub fn load_obj(path: &Path) -> Result<(Mesh, bool), MeshError> {
-        let opts = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
-        let (models, _) = tobj::load_obj(path, &opts).map_err(|e| MeshError { path: path.to_path_buf(), message: e.to_string() })?;
+        let opts = tobj::LoadOptions {
+            triangulate: true,
+            single_index: true,
+            ..Default::default()
+        };
+        let (models, _) = tobj::load_obj(path, &opts).map_err(|e| MeshError {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
         let mut mesh = Mesh::default();
         let mut missing_normals = false;
         for m in &models {
@@ -203,16 +261,26 @@ impl Mesh {
             missing_normals |= !has_normals;
             for i in 0..mm.positions.len() / 3 {
                 let p = Vec3::new(mm.positions[3 * i], mm.positions[3 * i + 1], mm.positions[3 * i + 2]);
-                let n = if has_normals { Vec3::new(mm.normals[3 * i], mm.normals[3 * i + 1], mm.normals[3 * i + 2]).normalize_or_zero() } else { Vec3::ZERO };
+                let n = if has_normals {
+                    Vec3::new(mm.normals[3 * i], mm.normals[3 * i + 1], mm.normals[3 * i + 2]).normalize_or_zero()
+                } else {
+                    Vec3::ZERO
+                };
                 if !p.is_finite() {
-                    return Err(MeshError { path: path.to_path_buf(), message: format!("vertex {} of '{}' is not finite: {p}", i + 1, m.name) });
+                    return Err(MeshError {
+                        path: path.to_path_buf(),
+                        message: format!("vertex {} of '{}' is not finite: {p}", i + 1, m.name),
+                    });
                 }
                 mesh.vertices.push(Vertex { position: p, normal: n });
             }
             mesh.indices.extend(mm.indices.iter().map(|&i| base + i));
         }
         if mesh.indices.is_empty() {
-            return Err(MeshError { path: path.to_path_buf(), message: "no faces".into() });
+            return Err(MeshError {
+                path: path.to_path_buf(),
+                message: "no faces".into(),
+            });
         }
         if missing_normals {
             mesh.compute_smooth_normals();

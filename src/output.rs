@@ -11,7 +11,10 @@ pub fn temporary_path(path: &Path) -> PathBuf {
 
 /// Runs `write` on a temporary file beside `path`, then renames it to `path`; on any error the
 /// temporary file is removed and `path` is left as it was.
-pub fn write_atomically<E: From<std::io::Error>>(path: &Path, write: impl FnOnce(&Path) -> Result<(), E>) -> Result<(), E> {
+pub fn write_atomically<E: From<std::io::Error>>(
+    path: &Path,
+    write: impl FnOnce(&Path) -> Result<(), E>,
+) -> Result<(), E> {
     let tmp = temporary_path(path);
     let result = write(&tmp).and_then(|()| std::fs::rename(&tmp, path).map_err(E::from));
     if result.is_err() {

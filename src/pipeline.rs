@@ -15,9 +15,9 @@
 //! instantiated per depth mode (`DEPTH`, `EARLY_Z`); `()` varyings interpolate nothing; a
 //! shader that does not read `gl_FragCoord.w` lets the compiler drop its division.
 
-use std::fmt;
 use std::any::{Any, TypeId};
 use std::collections::HashMap;
+use std::fmt;
 use std::sync::Mutex;
 use std::time::Instant;
 
@@ -30,7 +30,9 @@ use crate::fragment::{FragmentIn, FragmentOutput};
 use crate::framebuffer::Framebuffer;
 use crate::interpolate::Varyings;
 use crate::raster::{ChunkBins, TileBins, bin_chunk};
-use crate::setup::{GUARD_BAND_PIXELS, Rejected, SetupParams, SetupTriangle, WindowTransform, WindowVertex, setup_triangle, to_window};
+use crate::setup::{
+    GUARD_BAND_PIXELS, Rejected, SetupParams, SetupTriangle, WindowTransform, WindowVertex, setup_triangle, to_window,
+};
 use crate::state::{ClipDepth, CullMode, State};
 use crate::stats::{DrawStats, StageTimes};
 use crate::tile::{TileContext, draw_tile};
@@ -53,7 +55,10 @@ impl fmt::Display for DrawError {
         match self {
             DrawError::Index(e) => e.fmt(f),
             DrawError::State(s) => write!(f, "invalid draw state: {s}"),
-            DrawError::TooManyTriangles(n) => write!(f, "a draw of {n} triangles: one draw takes at most {MAX_TRIANGLES}; split it into several"),
+            DrawError::TooManyTriangles(n) => write!(
+                f,
+                "a draw of {n} triangles: one draw takes at most {MAX_TRIANGLES}; split it into several"
+            ),
         }
     }
 }
@@ -102,7 +107,10 @@ struct Typed<V> {
 
 impl<V> Default for Typed<V> {
     fn default() -> Self {
-        Typed { shaded: Vec::new(), setup: Vec::new() }
+        Typed {
+            shaded: Vec::new(),
+            setup: Vec::new(),
+        }
     }
 }
 
@@ -117,18 +125,27 @@ const _: () = assert!(SETUP_CHUNK * 8 < 1 << crate::raster::CHUNK_BITS);
 /// ([`DrawError::TooManyTriangles`]) rather than drawn with ids that wrap.
 pub const MAX_TRIANGLES: usize = (1 << (32 - crate::raster::CHUNK_BITS)) * SETUP_CHUNK;
 // The last chunk's last id fits in 32 bits.
-const _: () = assert!((MAX_TRIANGLES / SETUP_CHUNK - 1) << crate::raster::CHUNK_BITS | ((1 << crate::raster::CHUNK_BITS) - 1) <= u32::MAX as usize);
+const _: () = assert!(
+    (MAX_TRIANGLES / SETUP_CHUNK - 1) << crate::raster::CHUNK_BITS | ((1 << crate::raster::CHUNK_BITS) - 1)
+        <= u32::MAX as usize
+);
 
 impl Pipeline {
     /// A pipeline on rayon's global thread pool.
     pub fn new() -> Self {
-        Pipeline { pool: None, scratch: Mutex::default() }
+        Pipeline {
+            pool: None,
+            scratch: Mutex::default(),
+        }
     }
 
     /// A pipeline on its own pool of `threads` threads (the image is the same for any count).
     pub fn with_threads(threads: usize) -> Result<Self, rayon::ThreadPoolBuildError> {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.max(1)).build()?;
-        Ok(Pipeline { pool: Some(pool), scratch: Mutex::default() })
+        Ok(Pipeline {
+            pool: Some(pool),
+            scratch: Mutex::default(),
+        })
     }
 
     fn run<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
@@ -158,7 +175,8 @@ impl Pipeline {
         VS: Fn(&A) -> (Vec4, V) + Sync,
         FS: Fn(&FragmentIn, &V) -> O + Sync,
     {
-        self.run(|| draw_impl(&self.scratch, fb, state, vertices, indices, &vertex, &fragment, None)).map(|(r, _)| r)
+        self.run(|| draw_impl(&self.scratch, fb, state, vertices, indices, &vertex, &fragment, None))
+            .map(|(r, _)| r)
     }
 
     /// [`Pipeline::draw`], also recording every fragment at window pixel `(x, y)` (origin lower
@@ -181,20 +199,52 @@ impl Pipeline {
         VS: Fn(&A) -> (Vec4, V) + Sync,
         FS: Fn(&FragmentIn, &V) -> O + Sync,
     {
-        let (report, trace) = self.run(|| draw_impl(&self.scratch, fb, state, vertices, indices, &vertex, &fragment, Some(pixel)))?;
-        Ok((report, trace.unwrap_or(PixelTrace { x: pixel.0, y: pixel.1, fragments: Vec::new() })))
+        let (report, trace) = self.run(|| {
+            draw_impl(
+                &self.scratch,
+                fb,
+                state,
+                vertices,
+                indices,
+                &vertex,
+                &fragment,
+                Some(pixel),
+            )
+        })?;
+        Ok((
+            report,
+            trace.unwrap_or(PixelTrace {
+                x: pixel.0,
+                y: pixel.1,
+                fragments: Vec::new(),
+            }),
+        ))
     }
 }
 
 /// Checks the state and derives the per-draw constants of clipping and setup.
 fn prepare(fb: &Framebuffer, state: &State) -> Result<(ClipVolume, SetupParams, (f32, f32)), DrawError> {
-    let vp = state.viewport.unwrap_or(crate::state::Viewport::full(fb.width(), fb.height()));
+    let vp = state
+        .viewport
+        .unwrap_or(crate::state::Viewport::full(fb.width(), fb.height()));
     let limit = crate::framebuffer::MAX_SIDE as i32 * 4;
-    if vp.width == 0 || vp.height == 0 || vp.width > crate::framebuffer::MAX_SIDE || vp.height > crate::framebuffer::MAX_SIDE {
-        return Err(DrawError::State(format!("viewport size {}x{} must be 1 to {} per side", vp.width, vp.height, crate::framebuffer::MAX_SIDE)));
+    if vp.width == 0
+        || vp.height == 0
+        || vp.width > crate::framebuffer::MAX_SIDE
+        || vp.height > crate::framebuffer::MAX_SIDE
+    {
+        return Err(DrawError::State(format!(
+            "viewport size {}x{} must be 1 to {} per side",
+            vp.width,
+            vp.height,
+            crate::framebuffer::MAX_SIDE
+        )));
     }
     if vp.x.abs() > limit || vp.y.abs() > limit {
-        return Err(DrawError::State(format!("viewport origin ({}, {}) is beyond ±{limit}", vp.x, vp.y)));
+        return Err(DrawError::State(format!(
+            "viewport origin ({}, {}) is beyond ±{limit}",
+            vp.x, vp.y
+        )));
     }
     let (n, f) = state.depth_range;
     if !(n.is_finite() && f.is_finite()) {
@@ -220,9 +270,19 @@ fn prepare(fb: &Framebuffer, state: &State) -> Result<(ClipVolume, SetupParams, 
         guard_y: GUARD_BAND_PIXELS / 2.0 / half.1,
     };
     // Pixels that can be written: viewport ∩ framebuffer ∩ scissor.
-    let mut rect = [vp.x.max(0), vp.y.max(0), (vp.x + vp.width as i32).min(fb.width() as i32), (vp.y + vp.height as i32).min(fb.height() as i32)];
+    let mut rect = [
+        vp.x.max(0),
+        vp.y.max(0),
+        (vp.x + vp.width as i32).min(fb.width() as i32),
+        (vp.y + vp.height as i32).min(fb.height() as i32),
+    ];
     if let Some(s) = state.scissor {
-        rect = [rect[0].max(s.x), rect[1].max(s.y), rect[2].min(s.x.saturating_add(s.width as i32)), rect[3].min(s.y.saturating_add(s.height as i32))];
+        rect = [
+            rect[0].max(s.x),
+            rect[1].max(s.y),
+            rect[2].min(s.x.saturating_add(s.width as i32)),
+            rect[3].min(s.y.saturating_add(s.height as i32)),
+        ];
     }
     let params = SetupParams {
         window,
@@ -269,8 +329,16 @@ where
 
     let mut kept = scratch.try_lock().ok();
     let mut fresh = Scratch::default();
-    let Scratch { window, chunk_bins, bins, typed } = kept.as_deref_mut().unwrap_or(&mut fresh);
-    let mut buffers: Box<Typed<V>> = typed.remove(&TypeId::of::<V>()).and_then(|b| b.downcast().ok()).unwrap_or_default();
+    let Scratch {
+        window,
+        chunk_bins,
+        bins,
+        typed,
+    } = kept.as_deref_mut().unwrap_or(&mut fresh);
+    let mut buffers: Box<Typed<V>> = typed
+        .remove(&TypeId::of::<V>())
+        .and_then(|b| b.downcast().ok())
+        .unwrap_or_default();
     let Typed { shaded, setup } = &mut *buffers;
 
     let t0 = Instant::now();
@@ -285,7 +353,16 @@ where
         .map(|v| {
             let p = v.clip.as_dvec4();
             let code = if p.is_finite() { volume.outcode(p) } else { NONFINITE };
-            let wv = if code == 0 { to_window(p, &params.window) } else { WindowVertex { x: 0, y: 0, z: 0.0, w: 1.0 } };
+            let wv = if code == 0 {
+                to_window(p, &params.window)
+            } else {
+                WindowVertex {
+                    x: 0,
+                    y: 0,
+                    z: 0.0,
+                    w: 1.0,
+                }
+            };
             (code, wv)
         })
         .collect_into_vec(window);
@@ -323,7 +400,12 @@ where
     let bins = &*bins;
     let t3 = Instant::now();
 
-    let ctx = TileContext { state, grid, trace, depth_bounds };
+    let ctx = TileContext {
+        state,
+        grid,
+        trace,
+        depth_bounds,
+    };
     let results: Vec<(DrawStats, Traced<V>)> = fb
         .tiles_mut()
         .into_par_iter()
@@ -332,11 +414,16 @@ where
             // The tile's runs in one array: a nested loop over runs in the tile's triangle loop
             // cost ~9 instructions a span in the 13-varying draw (registers).
             list.clear();
-            bins.list(tile.index, chunk_bins).for_each(|run| list.extend_from_slice(run));
+            bins.list(tile.index, chunk_bins)
+                .for_each(|run| list.extend_from_slice(run));
             draw_tile(&ctx, tile, list, setup, fragment)
         })
         .collect();
-    let mut traced = trace.map(|(x, y)| PixelTrace { x, y, fragments: Vec::new() });
+    let mut traced = trace.map(|(x, y)| PixelTrace {
+        x,
+        y,
+        fragments: Vec::new(),
+    });
     for (stats, t) in results {
         report.stats += stats;
         if t.is_some() {
@@ -351,7 +438,12 @@ where
     }
     let t4 = Instant::now();
     typed.insert(TypeId::of::<V>(), buffers);
-    report.times = StageTimes { vertex: t1 - t0, setup: t2 - t1, binning: t3 - t2, raster: t4 - t3 };
+    report.times = StageTimes {
+        vertex: t1 - t0,
+        setup: t2 - t1,
+        binning: t3 - t2,
+        raster: t4 - t3,
+    };
     Ok((report, traced))
 }
 
@@ -361,7 +453,14 @@ const NONFINITE: u8 = 0x80;
 /// Sets up one triangle into `out`, or counts why it draws nothing. Inlined at each call (a
 /// closure called from three places was not, and paid a call per triangle).
 #[inline(always)]
-fn emit_triangle<V: Varyings>(w: [&WindowVertex; 3], v: [&V; 3], primitive: u32, params: &SetupParams, stats: &mut DrawStats, out: &mut Vec<SetupTriangle<V>>) {
+fn emit_triangle<V: Varyings>(
+    w: [&WindowVertex; 3],
+    v: [&V; 3],
+    primitive: u32,
+    params: &SetupParams,
+    stats: &mut DrawStats,
+    out: &mut Vec<SetupTriangle<V>>,
+) {
     match setup_triangle(w, v, primitive, params) {
         Ok(t) => {
             stats.triangles_rasterized += 1;
@@ -387,7 +486,9 @@ fn setup_chunk<V: Varyings>(
     out.clear();
     let mut stats = DrawStats::default();
     let (mut poly, mut scratch, mut win) = (Vec::new(), Vec::new(), Vec::new());
-    let mut emit = |w: [&WindowVertex; 3], v: [&V; 3], primitive: u32, stats: &mut DrawStats| emit_triangle(w, v, primitive, params, stats, out);
+    let mut emit = |w: [&WindowVertex; 3], v: [&V; 3], primitive: u32, stats: &mut DrawStats| {
+        emit_triangle(w, v, primitive, params, stats, out)
+    };
     for (k, idx) in chunk.iter().enumerate() {
         let primitive = first_primitive + k as u32;
         let [a, b, c] = idx.map(|i| i as usize);
@@ -399,7 +500,12 @@ fn setup_chunk<V: Varyings>(
         }
         // The common case: inside every plane, window positions already computed per vertex.
         if codes == [0, 0, 0] {
-            emit([&window[a].1, &window[b].1, &window[c].1], [&shaded[a].varyings, &shaded[b].varyings, &shaded[c].varyings], primitive, &mut stats);
+            emit(
+                [&window[a].1, &window[b].1, &window[c].1],
+                [&shaded[a].varyings, &shaded[b].varyings, &shaded[c].varyings],
+                primitive,
+                &mut stats,
+            );
             continue;
         }
         let v = [a, b, c].map(|i| ClipVertex::new(&shaded[i]));
@@ -407,7 +513,12 @@ fn setup_chunk<V: Varyings>(
             // Not reached (some outcode is set), but harmless: draw the triangle as it is.
             ClipResult::Inside => {
                 let w = v.map(|v| to_window(v.clip, &params.window));
-                emit([&w[0], &w[1], &w[2]], [&v[0].varyings, &v[1].varyings, &v[2].varyings], primitive, &mut stats);
+                emit(
+                    [&w[0], &w[1], &w[2]],
+                    [&v[0].varyings, &v[1].varyings, &v[2].varyings],
+                    primitive,
+                    &mut stats,
+                );
             }
             ClipResult::Outside => stats.triangles_outside += 1,
             ClipResult::Clipped => {
@@ -417,11 +528,15 @@ fn setup_chunk<V: Varyings>(
                 // The clipped polygon is convex: fan it from its first vertex.
                 for i in 1..poly.len().saturating_sub(1) {
                     stats.clip_pieces += 1;
-                    emit([&win[0], &win[i], &win[i + 1]], [&poly[0].varyings, &poly[i].varyings, &poly[i + 1].varyings], primitive, &mut stats);
+                    emit(
+                        [&win[0], &win[i], &win[i + 1]],
+                        [&poly[0].varyings, &poly[i].varyings, &poly[i + 1].varyings],
+                        primitive,
+                        &mut stats,
+                    );
                 }
             }
         }
     }
     stats
 }
-

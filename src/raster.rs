@@ -34,7 +34,10 @@ pub struct TileGrid {
 impl TileGrid {
     /// The grid covering a `width`×`height` framebuffer.
     pub fn new(width: u32, height: u32) -> Self {
-        TileGrid { cols: (width as usize).div_ceil(TILE), rows: (height as usize).div_ceil(TILE) }
+        TileGrid {
+            cols: (width as usize).div_ceil(TILE),
+            rows: (height as usize).div_ceil(TILE),
+        }
     }
 
     /// Number of tiles.
@@ -200,7 +203,9 @@ impl TileBins {
     /// Tile `t`'s triangles, as runs of ids for [`binned`], in API order.
     #[inline]
     pub fn list<'a>(&'a self, t: usize, chunks: &'a [ChunkBins]) -> impl Iterator<Item = &'a [u32]> + 'a {
-        self.runs[self.starts[t]..self.starts[t + 1]].iter().map(move |&(c, start, end)| &chunks[c as usize].ids[start as usize..end as usize])
+        self.runs[self.starts[t]..self.starts[t + 1]]
+            .iter()
+            .map(move |&(c, start, end)| &chunks[c as usize].ids[start as usize..end as usize])
     }
 }
 
@@ -253,7 +258,11 @@ pub fn spans<V>(tri: &SetupTriangle<V>, rect: [i32; 4], mut span: impl FnMut(i32
             // The upper edge takes over; this row is bounded by both (a centre exactly on the
             // middle vertex needs both fill-rule biases). Taken once per triangle.
             let lower = sides[w.two].q;
-            (lo, hi) = if w.two == 0 { (lo.max(-lower), hi) } else { (lo, hi.min(lower + 1)) };
+            (lo, hi) = if w.two == 0 {
+                (lo.max(-lower), hi)
+            } else {
+                (lo, hi.min(lower + 1))
+            };
             sides[w.two] = upper;
         }
         // Branch-free: one edge bounds each side.
@@ -319,7 +328,13 @@ pub struct EdgeWalk {
 
 impl EdgeWalk {
     /// A bound that never binds: `-q` is below every left limit, `q + 1` above every right one.
-    const NONE: EdgeWalk = EdgeWalk { q: 1 << 40, rem: 0, d: 1, dq: 0, dr: 0 };
+    const NONE: EdgeWalk = EdgeWalk {
+        q: 1 << 40,
+        rem: 0,
+        d: 1,
+        dq: 0,
+        dr: 0,
+    };
 
     /// The walk of a sloped edge (`a ≠ 0`) from the row whose centres are at `cy`.
     #[inline(always)]
@@ -423,7 +438,13 @@ impl RowWalk {
             side[s][count[s]] = k;
             count[s] += 1;
         }
-        let walk_of = |k: usize, cy: i64| if k < 3 { EdgeWalk::new(&edges[k], cy) } else { EdgeWalk::NONE };
+        let walk_of = |k: usize, cy: i64| {
+            if k < 3 {
+                EdgeWalk::new(&edges[k], cy)
+            } else {
+                EdgeWalk::NONE
+            }
+        };
         let two = usize::from(count[1] == 2);
         let (mut lower, mut upper) = (side[two][0], side[two][1]);
         let mut split = y1;
@@ -437,11 +458,19 @@ impl RowWalk {
             // ceil((my - HALF) / ONE): the first row with centres at or above M.
             split = ((my - HALF + ONE - 1) >> SUBPIXEL_BITS).clamp(y0, y1);
         }
-        let (left, right) = if two == 0 { (lower, side[1][0]) } else { (side[0][0], lower) };
+        let (left, right) = if two == 0 {
+            (lower, side[1][0])
+        } else {
+            (side[0][0], lower)
+        };
         let walk = RowWalk {
             sides: [walk_of(left, cy), walk_of(right, cy)],
             two,
-            upper: if split < y1 { walk_of(upper, split * ONE + HALF) } else { EdgeWalk::NONE },
+            upper: if split < y1 {
+                walk_of(upper, split * ONE + HALF)
+            } else {
+                EdgeWalk::NONE
+            },
             split: split as i32,
         };
         Some((walk, [y0 as i32, y1 as i32]))
@@ -454,7 +483,12 @@ mod tests {
     use crate::setup::{Plane, SetupTriangle};
 
     fn tri(edges: [Edge; 3], ys: [i64; 3], bbox: [i32; 4]) -> SetupTriangle<()> {
-        let none = RowWalk { sides: [EdgeWalk::NONE; 2], two: 0, upper: EdgeWalk::NONE, split: bbox[1] };
+        let none = RowWalk {
+            sides: [EdgeWalk::NONE; 2],
+            two: 0,
+            upper: EdgeWalk::NONE,
+            split: bbox[1],
+        };
         let (walk, rows) = RowWalk::new(&edges, ys, [bbox[1], bbox[3]]).unwrap_or((none, [bbox[1], bbox[1]]));
         SetupTriangle {
             bbox: [bbox[0], rows[0], bbox[2], rows[1]],
@@ -475,7 +509,11 @@ mod tests {
         std::array::from_fn(|k| {
             let (p, q) = (v[(k + 1) % 3], v[(k + 2) % 3]);
             let (a, b) = (p.1 - q.1, q.0 - p.0);
-            Edge { a, b, c: -(a * p.0 + b * p.1) - bias[k] }
+            Edge {
+                a,
+                b,
+                c: -(a * p.0 + b * p.1) - bias[k],
+            }
         })
     }
 
@@ -496,7 +534,8 @@ mod tests {
             // Vertices around the 64×64 block: anywhere, or on pixel centres (where the middle
             // vertex's row is a centre row), some pairs sharing a y (horizontal edges), some
             // nearly collinear.
-            let mut v: [(i64, i64); 3] = std::array::from_fn(|_| (next(40 * ONE) + 32 * ONE, next(40 * ONE) + 32 * ONE));
+            let mut v: [(i64, i64); 3] =
+                std::array::from_fn(|_| (next(40 * ONE) + 32 * ONE, next(40 * ONE) + 32 * ONE));
             if k % 3 == 0 {
                 v = v.map(|(x, y)| ((x & !(ONE - 1)) + HALF, (y & !(ONE - 1)) + HALF));
             }
@@ -506,7 +545,10 @@ mod tests {
             if k % 5 == 0 {
                 // A sliver: the third vertex just off the line through the other two.
                 let t = next(ONE) as f64 / ONE as f64;
-                v[2] = (v[0].0 + ((v[1].0 - v[0].0) as f64 * t) as i64 + next(2), v[0].1 + ((v[1].1 - v[0].1) as f64 * t) as i64 + next(2));
+                v[2] = (
+                    v[0].0 + ((v[1].0 - v[0].0) as f64 * t) as i64 + next(2),
+                    v[0].1 + ((v[1].1 - v[0].1) as f64 * t) as i64 + next(2),
+                );
             }
             let area = (v[1].0 - v[0].0) * (v[2].1 - v[0].1) - (v[2].0 - v[0].0) * (v[1].1 - v[0].1);
             if area == 0 {
@@ -519,7 +561,11 @@ mod tests {
             let edges = edges_of(v, bias);
             let t = tri(edges, v.map(|v| v.1), [0, 0, 64, 64]);
             // Rows from the middle vertex's row (and one either side) up, and fixed cuts.
-            let mut ys: Vec<i32> = v.iter().flat_map(|&(_, y)| (-1..=1).map(move |d| ((y - HALF + ONE - 1) >> SUBPIXEL_BITS) as i32 + d)).filter(|y| (0..64).contains(y)).collect();
+            let mut ys: Vec<i32> = v
+                .iter()
+                .flat_map(|&(_, y)| (-1..=1).map(move |d| ((y - HALF + ONE - 1) >> SUBPIXEL_BITS) as i32 + d))
+                .filter(|y| (0..64).contains(y))
+                .collect();
             ys.extend([0, 17, 40, 63]);
             for y0 in ys {
                 let rect = [(y0 % 7) * (k % 2), y0, 64 - (y0 % 5), 64];
@@ -533,9 +579,16 @@ mod tests {
                 for y in 0..64 {
                     for x in 0..64 {
                         let (cx, cy) = (x as i64 * ONE + HALF, y as i64 * ONE + HALF);
-                        let in_rect = x >= rect[0] as usize && x < rect[2] as usize && y >= rect[1] as usize && y < rect[3] as usize;
+                        let in_rect = x >= rect[0] as usize
+                            && x < rect[2] as usize
+                            && y >= rect[1] as usize
+                            && y < rect[3] as usize;
                         let inside = in_rect && edges.iter().all(|e| e.at(cx, cy) >= 0);
-                        assert_eq!(covered[y * 64 + x], inside, "pixel {x},{y} of {v:?} (bias {bias:?}) in {rect:?}");
+                        assert_eq!(
+                            covered[y * 64 + x],
+                            inside,
+                            "pixel {x},{y} of {v:?} (bias {bias:?}) in {rect:?}"
+                        );
                         checked += usize::from(inside);
                     }
                 }
@@ -563,7 +616,17 @@ mod tests {
 
     #[test]
     fn floor_div_is_exact() {
-        for (n, d) in [(7, 2), (-7, 2), (0, 5), (-1, 5), (5, 5), (-5, 5), (1 << 60, 3), (-(1 << 60) - 7, 256 * 1000), (123_456_789_012, 256)] {
+        for (n, d) in [
+            (7, 2),
+            (-7, 2),
+            (0, 5),
+            (-1, 5),
+            (5, 5),
+            (-5, 5),
+            (1 << 60, 3),
+            (-(1 << 60) - 7, 256 * 1000),
+            (123_456_789_012, 256),
+        ] {
             let (q, r) = floor_div(n, d);
             assert_eq!((q, r), (n.div_euclid(d), n.rem_euclid(d)), "{n} / {d}");
         }
@@ -577,7 +640,10 @@ mod tests {
         let grid = TileGrid::new(3 * t as u32 + 8, t as u32 + 36);
         assert_eq!((grid.cols, grid.rows), (4, 2));
         let e = [Edge { a: 0, b: 0, c: 0 }; 3];
-        let tris = vec![vec![tri(e, [0; 3], [10, 10, 2 * t + 22, 20])], vec![tri(e, [0; 3], [t - 4, 0, t + 6, t + 36])]];
+        let tris = vec![
+            vec![tri(e, [0; 3], [10, 10, 2 * t + 22, 20])],
+            vec![tri(e, [0; 3], [t - 4, 0, t + 6, t + 36])],
+        ];
         let mut chunk_bins = [ChunkBins::default(), ChunkBins::default()];
         let mut counts = vec![0; grid.len()];
         for (c, b) in chunk_bins.iter_mut().enumerate() {
@@ -588,7 +654,15 @@ mod tests {
         // Each tile's list: the chunks' lists in order, as ids of chunk 0 or 1.
         let mut gathered = TileBins::default();
         gathered.gather(grid.len(), &chunk_bins);
-        let bins: Vec<Vec<u32>> = (0..grid.len()).map(|k| gathered.list(k, &chunk_bins).flatten().map(|&id| u32::from(id >= one)).collect()).collect();
+        let bins: Vec<Vec<u32>> = (0..grid.len())
+            .map(|k| {
+                gathered
+                    .list(k, &chunk_bins)
+                    .flatten()
+                    .map(|&id| u32::from(id >= one))
+                    .collect()
+            })
+            .collect();
         assert_eq!(bins[0], vec![0, 1]);
         assert_eq!(bins[1], vec![0, 1]);
         assert_eq!(bins[2], vec![0]);
@@ -643,7 +717,11 @@ mod tests {
                         x0 < rx1 && rx0 < x1 && y0 < ry1 && ry0 < y1
                     })
                     .collect();
-                assert_eq!(gathered.list(k, &bins).flatten().copied().collect::<Vec<_>>(), want, "tile {k}");
+                assert_eq!(
+                    gathered.list(k, &bins).flatten().copied().collect::<Vec<_>>(),
+                    want,
+                    "tile {k}"
+                );
                 assert_eq!(gathered.is_empty(k), want.is_empty());
             }
         }

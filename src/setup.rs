@@ -165,7 +165,12 @@ pub fn to_window(p: DVec4, t: &WindowTransform) -> WindowVertex {
         let s = v * ONE as f64;
         (s + 0.5f64.copysign(s)) as i64
     };
-    WindowVertex { x: snap(xw), y: snap(yw), z: zd * t.depth_scale + t.depth_offset, w: p.w }
+    WindowVertex {
+        x: snap(xw),
+        y: snap(yw),
+        z: zd * t.depth_scale + t.depth_offset,
+        w: p.w,
+    }
 }
 
 /// Sets up one triangle from its three clip-space positions and varyings.
@@ -191,7 +196,11 @@ pub fn setup_triangle<V: Varyings>(
         return Err(Rejected::Culled);
     }
     // Rasterize every triangle counter-clockwise: swapping two vertices flips the winding.
-    let (order, varyings) = if ccw { ([a, b, c], [*varyings[0], *varyings[1], *varyings[2]]) } else { ([a, c, b], [*varyings[0], *varyings[2], *varyings[1]]) };
+    let (order, varyings) = if ccw {
+        ([a, b, c], [*varyings[0], *varyings[1], *varyings[2]])
+    } else {
+        ([a, c, b], [*varyings[0], *varyings[2], *varyings[1]])
+    };
     let v = order.map(|v| (v.x, v.y, v.z));
     let w = order.map(|v| v.w);
     let area = area.abs();
@@ -218,7 +227,11 @@ pub fn setup_triangle<V: Varyings>(
     let unbiased: [Edge; 3] = std::array::from_fn(|k| {
         let (p, q) = (v[(k + 1) % 3], v[(k + 2) % 3]);
         let (a, b) = (p.1 - q.1, q.0 - p.0);
-        Edge { a, b, c: -(a * p.0 + b * p.1) }
+        Edge {
+            a,
+            b,
+            c: -(a * p.0 + b * p.1),
+        }
     });
     let edges = unbiased.map(|e| {
         // The edge's direction is (dx, dy) = (b, -a).
@@ -227,7 +240,10 @@ pub fn setup_triangle<V: Varyings>(
             FillRule::Vulkan => dy < 0 || (dy == 0 && dx < 0),
             FillRule::Gl => dy < 0 || (dy == 0 && dx > 0),
         };
-        Edge { c: e.c - i64::from(!owns_centres_on_it), ..e }
+        Edge {
+            c: e.c - i64::from(!owns_centres_on_it),
+            ..e
+        }
     });
     let Some((walk, rows)) = RowWalk::new(&edges, v.map(|v| v.1), [bbox[1], bbox[3]]) else {
         return Err(Rejected::NoPixels);
@@ -238,7 +254,11 @@ pub fn setup_triangle<V: Varyings>(
     let (ox, oy) = (bbox[0] as i64 * ONE + HALF, bbox[1] as i64 * ONE + HALF);
     let inv_area = 1.0 / area as f64;
     let lambda = unbiased.map(|e| {
-        ((e.a * ONE) as f64 * inv_area, (e.b * ONE) as f64 * inv_area, e.at(ox, oy) as f64 * inv_area)
+        (
+            (e.a * ONE) as f64 * inv_area,
+            (e.b * ONE) as f64 * inv_area,
+            e.at(ox, oy) as f64 * inv_area,
+        )
     });
     let plane = |f: &dyn Fn(usize) -> f64| {
         let (mut dx, mut dy, mut c) = (0.0, 0.0, 0.0);
@@ -248,17 +268,39 @@ pub fn setup_triangle<V: Varyings>(
             dy += lambda[k].1 * s;
             c += lambda[k].2 * s;
         }
-        Plane { dx: dx as f32, dy: dy as f32, c: c as f32 }
+        Plane {
+            dx: dx as f32,
+            dy: dy as f32,
+            c: c as f32,
+        }
     };
     let z = plane(&|k| v[k].2);
     let q = std::array::from_fn(|m| {
         let (l, inv_w) = (lambda[m], 1.0 / w[m]);
-        Plane { dx: (l.0 * inv_w) as f32, dy: (l.1 * inv_w) as f32, c: (l.2 * inv_w) as f32 }
+        Plane {
+            dx: (l.0 * inv_w) as f32,
+            dy: (l.1 * inv_w) as f32,
+            c: (l.2 * inv_w) as f32,
+        }
     });
 
-    let inv_w = Plane { dx: q[0].dx + q[1].dx + q[2].dx, dy: q[0].dy + q[1].dy + q[2].dy, c: q[0].c + q[1].c + q[2].c };
+    let inv_w = Plane {
+        dx: q[0].dx + q[1].dx + q[2].dx,
+        dy: q[0].dy + q[1].dy + q[2].dy,
+        c: q[0].c + q[1].c + q[2].c,
+    };
     let planes = VaryingPlanes::new(&varyings, q.map(|q| (q.c, q.dx, q.dy)));
-    Ok(SetupTriangle { bbox, walk, z, q, w: w.map(|w| w as f32), inv_w, planes, front_facing, primitive })
+    Ok(SetupTriangle {
+        bbox,
+        walk,
+        z,
+        q,
+        w: w.map(|w| w as f32),
+        inv_w,
+        planes,
+        front_facing,
+        primitive,
+    })
 }
 
 #[cfg(test)]
@@ -267,7 +309,12 @@ mod tests {
 
     fn params(rule: FillRule) -> SetupParams {
         SetupParams {
-            window: WindowTransform { half_size: (4.0, 4.0), centre: (4.0, 4.0), depth_scale: 0.5, depth_offset: 0.5 },
+            window: WindowTransform {
+                half_size: (4.0, 4.0),
+                centre: (4.0, 4.0),
+                depth_scale: 0.5,
+                depth_offset: 0.5,
+            },
             fill_rule: rule,
             front_face: FrontFace::Ccw,
             cull_front: false,
@@ -278,7 +325,10 @@ mod tests {
 
     /// NDC position for window pixel coordinates on an 8×8 viewport.
     fn at(x: f64, y: f64) -> WindowVertex {
-        to_window(DVec4::new(x / 4.0 - 1.0, y / 4.0 - 1.0, 0.0, 1.0), &params(FillRule::Vulkan).window)
+        to_window(
+            DVec4::new(x / 4.0 - 1.0, y / 4.0 - 1.0, 0.0, 1.0),
+            &params(FillRule::Vulkan).window,
+        )
     }
 
     fn setup(t: [WindowVertex; 3], p: &SetupParams) -> Result<SetupTriangle<()>, Rejected> {
@@ -289,8 +339,14 @@ mod tests {
     fn back_faces_are_culled_and_zero_area_dropped() {
         let p = params(FillRule::Vulkan);
         assert!(setup([at(0., 0.), at(4., 0.), at(0., 4.)], &p).is_ok());
-        assert_eq!(setup([at(0., 0.), at(0., 4.), at(4., 0.)], &p).unwrap_err(), Rejected::Culled);
-        assert_eq!(setup([at(0., 0.), at(2., 2.), at(4., 4.)], &p).unwrap_err(), Rejected::ZeroArea);
+        assert_eq!(
+            setup([at(0., 0.), at(0., 4.), at(4., 0.)], &p).unwrap_err(),
+            Rejected::Culled
+        );
+        assert_eq!(
+            setup([at(0., 0.), at(2., 2.), at(4., 4.)], &p).unwrap_err(),
+            Rejected::ZeroArea
+        );
     }
 
     #[test]
@@ -300,7 +356,12 @@ mod tests {
         let p = params(FillRule::Gl);
         let t = setup([at(0.5, 0.5), at(6.5, 0.5), at(0.5, 6.5)], &p).unwrap();
         assert_eq!(t.bbox, [0, 0, 7, 7]);
-        assert_eq!(setup([at(0.5, 0.5), at(6.5, 0.5), at(0.5, 6.5)], &params(FillRule::Vulkan)).unwrap().bbox, [0, 1, 7, 7]);
+        assert_eq!(
+            setup([at(0.5, 0.5), at(6.5, 0.5), at(0.5, 6.5)], &params(FillRule::Vulkan))
+                .unwrap()
+                .bbox,
+            [0, 1, 7, 7]
+        );
         // At the origin pixel centre (0.5, 0.5) λ0 = 1 (w = 1, so q = λ).
         assert!((t.q[0].at(0., 0.) - 1.0).abs() < 1e-6);
         assert!((t.q[1].at(6., 0.) - 1.0).abs() < 1e-6);

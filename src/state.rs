@@ -21,7 +21,12 @@ pub struct Viewport {
 impl Viewport {
     /// A viewport covering a `width`×`height` framebuffer.
     pub const fn full(width: u32, height: u32) -> Self {
-        Viewport { x: 0, y: 0, width, height }
+        Viewport {
+            x: 0,
+            y: 0,
+            width,
+            height,
+        }
     }
 }
 
@@ -128,11 +133,23 @@ pub struct DepthState {
 
 impl DepthState {
     /// No depth test (GL's default state).
-    pub const DISABLED: DepthState = DepthState { test: false, func: CompareFunc::Less, write: true };
+    pub const DISABLED: DepthState = DepthState {
+        test: false,
+        func: CompareFunc::Less,
+        write: true,
+    };
     /// `GL_LESS` with depth writes: the usual opaque-geometry setting.
-    pub const LESS_WRITE: DepthState = DepthState { test: true, func: CompareFunc::Less, write: true };
+    pub const LESS_WRITE: DepthState = DepthState {
+        test: true,
+        func: CompareFunc::Less,
+        write: true,
+    };
     /// `GL_LESS` without depth writes: translucent geometry drawn after the opaque.
-    pub const LESS_READ_ONLY: DepthState = DepthState { test: true, func: CompareFunc::Less, write: false };
+    pub const LESS_READ_ONLY: DepthState = DepthState {
+        test: true,
+        func: CompareFunc::Less,
+        write: false,
+    };
 }
 
 impl Default for DepthState {

@@ -78,8 +78,21 @@ where
     FS: Fn(&FragmentIn, &V) -> O + Sync,
 {
     tile.apply_clears();
-    let TileMut { index, color, depth, coverage, .. } = tile;
-    let t = Tile { ctx, index, depth, coverage, stats: DrawStats::default(), records: Vec::new() };
+    let TileMut {
+        index,
+        color,
+        depth,
+        coverage,
+        ..
+    } = tile;
+    let t = Tile {
+        ctx,
+        index,
+        depth,
+        coverage,
+        stats: DrawStats::default(),
+        records: Vec::new(),
+    };
     match color {
         ColorTile::Rgba8(c) => t.draw_in::<[[u8; 4]], O, FS>(c, list, setup, fragment),
         ColorTile::Rgba32F(c) => t.draw_in::<[Vec4], O, FS>(c, list, setup, fragment),
@@ -98,7 +111,13 @@ struct Tile<'a, 'c, V> {
 
 impl<V: Varyings> Tile<'_, '_, V> {
     /// Picks the span loop compiled for this draw's depth mode, then draws.
-    fn draw_in<C, O, FS>(mut self, color: &mut C, list: &[u32], setup: &[Vec<SetupTriangle<V>>], fragment: &FS) -> (DrawStats, Option<PixelTrace<V>>)
+    fn draw_in<C, O, FS>(
+        mut self,
+        color: &mut C,
+        list: &[u32],
+        setup: &[Vec<SetupTriangle<V>>],
+        fragment: &FS,
+    ) -> (DrawStats, Option<PixelTrace<V>>)
     where
         C: ColorStore + ?Sized,
         O: FragmentOutput,
@@ -111,18 +130,40 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let plain = st.blend.is_none() && self.coverage.is_none() && (st.depth.write || !st.depth.test);
         match (st.depth.test, early, less, plain) {
             (false, _, _, true) => self.triangles::<C, O, FS, false, false, false, true>(color, list, setup, fragment),
-            (false, _, _, false) => self.triangles::<C, O, FS, false, false, false, false>(color, list, setup, fragment),
-            (true, true, true, true) => self.triangles::<C, O, FS, true, true, true, true>(color, list, setup, fragment),
-            (true, true, true, false) => self.triangles::<C, O, FS, true, true, true, false>(color, list, setup, fragment),
-            (true, true, false, true) => self.triangles::<C, O, FS, true, true, false, true>(color, list, setup, fragment),
-            (true, true, false, false) => self.triangles::<C, O, FS, true, true, false, false>(color, list, setup, fragment),
-            (true, false, true, true) => self.triangles::<C, O, FS, true, false, true, true>(color, list, setup, fragment),
-            (true, false, true, false) => self.triangles::<C, O, FS, true, false, true, false>(color, list, setup, fragment),
-            (true, false, false, true) => self.triangles::<C, O, FS, true, false, false, true>(color, list, setup, fragment),
-            (true, false, false, false) => self.triangles::<C, O, FS, true, false, false, false>(color, list, setup, fragment),
+            (false, _, _, false) => {
+                self.triangles::<C, O, FS, false, false, false, false>(color, list, setup, fragment)
+            }
+            (true, true, true, true) => {
+                self.triangles::<C, O, FS, true, true, true, true>(color, list, setup, fragment)
+            }
+            (true, true, true, false) => {
+                self.triangles::<C, O, FS, true, true, true, false>(color, list, setup, fragment)
+            }
+            (true, true, false, true) => {
+                self.triangles::<C, O, FS, true, true, false, true>(color, list, setup, fragment)
+            }
+            (true, true, false, false) => {
+                self.triangles::<C, O, FS, true, true, false, false>(color, list, setup, fragment)
+            }
+            (true, false, true, true) => {
+                self.triangles::<C, O, FS, true, false, true, true>(color, list, setup, fragment)
+            }
+            (true, false, true, false) => {
+                self.triangles::<C, O, FS, true, false, true, false>(color, list, setup, fragment)
+            }
+            (true, false, false, true) => {
+                self.triangles::<C, O, FS, true, false, false, true>(color, list, setup, fragment)
+            }
+            (true, false, false, false) => {
+                self.triangles::<C, O, FS, true, false, false, false>(color, list, setup, fragment)
+            }
         }
         let rect = self.ctx.grid.rect(self.index);
-        let trace = self.traced_pixel(rect).map(|(x, y)| PixelTrace { x: x as u32, y: y as u32, fragments: self.records });
+        let trace = self.traced_pixel(rect).map(|(x, y)| PixelTrace {
+            x: x as u32,
+            y: y as u32,
+            fragments: self.records,
+        });
         (self.stats, trace)
     }
 
@@ -156,11 +197,35 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 match traced {
                     // Split the traced pixel out so the untraced loop stays the fast one.
                     Some((tx, ty)) if ty == y && (x0..x1).contains(&tx) => {
-                        n += self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, PLAIN, false>(color, tri, &planes, rect, y, x0, tx, fragment);
-                        n += self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, false, true>(color, tri, &planes, rect, y, tx, tx + 1, fragment);
-                        n += self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, PLAIN, false>(color, tri, &planes, rect, y, tx + 1, x1, fragment);
+                        n += self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, PLAIN, false>(
+                            color, tri, &planes, rect, y, x0, tx, fragment,
+                        );
+                        n += self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, false, true>(
+                            color,
+                            tri,
+                            &planes,
+                            rect,
+                            y,
+                            tx,
+                            tx + 1,
+                            fragment,
+                        );
+                        n += self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, PLAIN, false>(
+                            color,
+                            tri,
+                            &planes,
+                            rect,
+                            y,
+                            tx + 1,
+                            x1,
+                            fragment,
+                        );
                     }
-                    _ => n += self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, PLAIN, false>(color, tri, &planes, rect, y, x0, x1, fragment),
+                    _ => {
+                        n += self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, PLAIN, false>(
+                            color, tri, &planes, rect, y, x0, x1, fragment,
+                        )
+                    }
                 }
             });
         }
@@ -196,7 +261,11 @@ impl<V: Varyings> Tile<'_, '_, V> {
         // form (or are empty), and no pixel is traced.
         let quads = (!DEPTH || EARLY_Z) && !TRACE && FlatRow::quads::<V>();
         let (lo, hi) = self.ctx.depth_bounds;
-        let (write_depth, blend_state) = if PLAIN { (true, None) } else { (st.depth.write, st.blend) };
+        let (write_depth, blend_state) = if PLAIN {
+            (true, None)
+        } else {
+            (st.depth.write, st.blend)
+        };
         let object = st.object_id.wrapping_add(1);
         // Planes are relative to the triangle's origin pixel; evaluate the row part once.
         let j = (y - tri.bbox[1]) as f32;
@@ -209,7 +278,11 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let n = (x1 - x0) as usize;
         let depth = &mut self.depth[first..first + n];
         let color = color.run_mut(first, n);
-        let mut coverage = if PLAIN { None } else { self.coverage.as_deref_mut().map(|c| &mut c[first..first + n]) };
+        let mut coverage = if PLAIN {
+            None
+        } else {
+            self.coverage.as_deref_mut().map(|c| &mut c[first..first + n])
+        };
         let fy = y as f32 + 0.5;
         // The next pixel's offset from the triangle's origin and its window x, as floats,
         // stepped exactly (integers and half-integers below 2^23).
@@ -245,7 +318,10 @@ impl<V: Varyings> Tile<'_, '_, V> {
                     let (mut src, mut keep) = ([Vec4::ZERO; 4], [false; 4]);
                     for l in 0..4 {
                         let varyings = lane_of(&soa, l, &varyings_row);
-                        let input = FragmentIn { frag_coord: Vec4::new(fx + l as f32, fy, z4[l], inv_w4[l]), front_facing: tri.front_facing };
+                        let input = FragmentIn {
+                            frag_coord: Vec4::new(fx + l as f32, fy, z4[l], inv_w4[l]),
+                            front_facing: tri.front_facing,
+                        };
                         if let Some((s, _)) = fragment(&input, &varyings).resolve() {
                             (src[l], keep[l]) = (s, true);
                         }
@@ -284,25 +360,30 @@ impl<V: Varyings> Tile<'_, '_, V> {
             let stored = if DEPTH { depth[k] } else { 1.0 };
             // 1/w at the pixel: the denominator of GL's perspective-correct interpolation.
             let inv_w = tri.inv_w.dx * i + inv_w_row;
-            let mut record = TRACE.then(|| {
-                let q = tri.q.map(|q| q.at(i, j));
-                (q, tri.planes.at_row(&varyings_row, i, 1.0 / inv_w))
-            })
-            .map(|(q, varyings)| FragmentRecord {
-                primitive: tri.primitive,
-                front_facing: tri.front_facing,
-                barycentrics: Barycentrics {
-                    window: [q[0] * tri.w[0], q[1] * tri.w[1], q[2] * tri.w[2]],
-                    perspective: perspective_weights(q[0], q[1], q[2]),
-                },
-                vertex_varyings: [varyings; 3],
-                varyings,
-                depth: z,
-                stored_depth: stored,
-                depth_test: if DEPTH { DepthOutcome::Passed } else { DepthOutcome::Disabled },
-                shader_output: None,
-                written: None,
-            });
+            let mut record = TRACE
+                .then(|| {
+                    let q = tri.q.map(|q| q.at(i, j));
+                    (q, tri.planes.at_row(&varyings_row, i, 1.0 / inv_w))
+                })
+                .map(|(q, varyings)| FragmentRecord {
+                    primitive: tri.primitive,
+                    front_facing: tri.front_facing,
+                    barycentrics: Barycentrics {
+                        window: [q[0] * tri.w[0], q[1] * tri.w[1], q[2] * tri.w[2]],
+                        perspective: perspective_weights(q[0], q[1], q[2]),
+                    },
+                    vertex_varyings: [varyings; 3],
+                    varyings,
+                    depth: z,
+                    stored_depth: stored,
+                    depth_test: if DEPTH {
+                        DepthOutcome::Passed
+                    } else {
+                        DepthOutcome::Disabled
+                    },
+                    shader_output: None,
+                    written: None,
+                });
             if DEPTH && EARLY_Z && !passes(z, stored) {
                 failed += 1;
                 if let Some(mut r) = record {
@@ -312,7 +393,10 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 continue;
             }
             let varyings = tri.planes.at_row(&varyings_row, i, 1.0 / inv_w);
-            let input = FragmentIn { frag_coord: Vec4::new(fx, fy, z, inv_w), front_facing: tri.front_facing };
+            let input = FragmentIn {
+                frag_coord: Vec4::new(fx, fy, z, inv_w),
+                front_facing: tri.front_facing,
+            };
             let out = fragment(&input, &varyings).resolve();
             if let Some(r) = &mut record {
                 r.shader_output = out.map(|o| o.0);
@@ -356,7 +440,17 @@ impl<V: Varyings> Tile<'_, '_, V> {
         }
         // An early test fails fragments before shading, a late one after.
         let shaded = if DEPTH && EARLY_Z { n as u64 - failed } else { n as u64 };
-        let written = if DEPTH && EARLY_Z { shaded - discarded } else { shaded - discarded - failed };
-        DrawStats { fragments_shaded: shaded, fragments_discarded: discarded, fragments_depth_failed: failed, fragments_written: written, ..DrawStats::default() }
+        let written = if DEPTH && EARLY_Z {
+            shaded - discarded
+        } else {
+            shaded - discarded - failed
+        };
+        DrawStats {
+            fragments_shaded: shaded,
+            fragments_discarded: discarded,
+            fragments_depth_failed: failed,
+            fragments_written: written,
+            ..DrawStats::default()
+        }
     }
 }

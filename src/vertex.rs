@@ -68,6 +68,10 @@ mod tests {
             (Vec4::new(x, 0.0, 0.0, 1.0), x * 2.0)
         });
         assert_eq!(calls.load(Ordering::Relaxed), 5000);
-        assert!(out.iter().enumerate().all(|(i, v)| v.clip.x == i as f32 && v.varyings == 2.0 * i as f32));
+        assert!(
+            out.iter()
+                .enumerate()
+                .all(|(i, v)| v.clip.x == i as f32 && v.varyings == 2.0 * i as f32)
+        );
     }
 }

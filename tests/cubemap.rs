@@ -5,9 +5,7 @@ use std::path::{Path, PathBuf};
 
 use glam::{DVec3, Vec3, Vec4};
 use prism::texture::environment::{DEFAULT_SIZE, default_environment, write_default_environment};
-use prism::texture::{
-    CubeMap, CubeMapError, CubeSampler, Face, FaceTie, Filter, face_direction, select_face,
-};
+use prism::texture::{CubeMap, CubeMapError, CubeSampler, Face, FaceTie, Filter, face_direction, select_face};
 use prism_shaders::SamplerCube;
 use proptest::prelude::*;
 
@@ -40,10 +38,7 @@ fn smooth_map(size: u32) -> CubeMap {
             let mut out = Vec::new();
             for j in 0..size {
                 for i in 0..size {
-                    let (s, t) = (
-                        (i as f32 + 0.5) / size as f32,
-                        (j as f32 + 0.5) / size as f32,
-                    );
+                    let (s, t) = ((i as f32 + 0.5) / size as f32, (j as f32 + 0.5) / size as f32);
                     let d = face_direction(face, s, t).normalize();
                     let c = (d + 1.0) * 0.5 * 255.0 + 0.5;
                     out.extend([c.x as u8, c.y as u8, c.z as u8, 255]);
@@ -76,23 +71,12 @@ fn reference_select(r: DVec3) -> (Face, f64, f64) {
     } else {
         (Face::NegZ, -r.x, -r.y, r.z)
     };
-    (
-        face,
-        (sc / ma.abs() + 1.0) / 2.0,
-        (tc / ma.abs() + 1.0) / 2.0,
-    )
+    (face, (sc / ma.abs() + 1.0) / 2.0, (tc / ma.abs() + 1.0) / 2.0)
 }
 
 /// The outward axis of each face, and two unit axes spanning it (in no particular orientation).
 fn face_axes(face: Face) -> (DVec3, DVec3, DVec3) {
-    let n = [
-        DVec3::X,
-        -DVec3::X,
-        DVec3::Y,
-        -DVec3::Y,
-        DVec3::Z,
-        -DVec3::Z,
-    ][face.index()];
+    let n = [DVec3::X, -DVec3::X, DVec3::Y, -DVec3::Y, DVec3::Z, -DVec3::Z][face.index()];
     let (u, v) = match face.index() / 2 {
         0 => (DVec3::Y, DVec3::Z),
         1 => (DVec3::Z, DVec3::X),
@@ -113,11 +97,8 @@ fn reference_bilinear(map: &CubeMap, face: Face, s: f64, t: f64) -> [f64; 4] {
     let (i0, j0) = (u.floor(), v.floor());
     let (a, b) = (u - i0, v - j0);
     let (i0, j0) = (i0 as u32, j0 as u32);
-    let [t00, t10, t01, t11] =
-        [(0, 0), (1, 0), (0, 1), (1, 1)].map(|(di, dj)| texel64(map, face, i0 + di, j0 + dj));
-    std::array::from_fn(|c| {
-        (t00[c] * (1.0 - a) + t10[c] * a) * (1.0 - b) + (t01[c] * (1.0 - a) + t11[c] * a) * b
-    })
+    let [t00, t10, t01, t11] = [(0, 0), (1, 0), (0, 1), (1, 1)].map(|(di, dj)| texel64(map, face, i0 + di, j0 + dj));
+    std::array::from_fn(|c| (t00[c] * (1.0 - a) + t10[c] * a) * (1.0 - b) + (t01[c] * (1.0 - a) + t11[c] * a) * b)
 }
 
 /// Every combination of filter and seam mode, with both tie rules.
@@ -163,10 +144,7 @@ fn centres_and_edge_midpoints_match_the_table() {
                 assert_eq!(loc.face, face, "{d}");
                 assert!((loc.s as f64 - rs).abs() < 1e-6 && (loc.t as f64 - rt).abs() < 1e-6);
                 let w = map.size() as f64;
-                assert_eq!(
-                    (loc.i, loc.j),
-                    ((rs * w).floor() as u32, (rt * w).floor() as u32)
-                );
+                assert_eq!((loc.i, loc.j), ((rs * w).floor() as u32, (rt * w).floor() as u32));
                 let want = texel64(&map, face, loc.i, loc.j);
                 let got = CubeSampler::new(&map, Filter::Nearest, false).texture(d.as_vec3());
                 assert_eq!(got.to_array().map(f64::from), want, "{d}");
@@ -179,10 +157,7 @@ fn centres_and_edge_midpoints_match_the_table() {
 #[test]
 fn orientation_of_pos_z_and_neg_y() {
     let right_top = select_face(Vec3::new(0.5, 0.5, 1.0), FaceTie::PreferZ).unwrap();
-    assert_eq!(
-        (right_top.face, right_top.s, right_top.t),
-        (Face::PosZ, 0.75, 0.25)
-    );
+    assert_eq!((right_top.face, right_top.s, right_top.t), (Face::PosZ, 0.75, 0.25));
     let down = select_face(Vec3::new(0.5, -1.0, 0.5), FaceTie::PreferZ).unwrap();
     assert_eq!((down.face, down.s, down.t), (Face::NegY, 0.75, 0.25));
 }
@@ -209,11 +184,7 @@ fn edges_and_corners_exactly() {
             let axis = |f: Face| f.index() / 2;
             let nonzero = |a: usize| d[a] != 0.0;
             // PreferZ takes the last nonzero axis among the largest, PreferX the first.
-            assert_eq!(
-                axis(pz.face),
-                (0..3).rev().find(|&a| nonzero(a)).unwrap(),
-                "{d}"
-            );
+            assert_eq!(axis(pz.face), (0..3).rev().find(|&a| nonzero(a)).unwrap(), "{d}");
             assert_eq!(axis(px.face), (0..3).find(|&a| nonzero(a)).unwrap(), "{d}");
             for l in [pz, px] {
                 assert!((0.0..=1.0).contains(&l.s) && (0.0..=1.0).contains(&l.t));
@@ -234,7 +205,11 @@ fn zero_direction_samples_the_z_face_centre_or_zero() {
     use prism::texture::ZeroDirection;
     let map = random_map(4);
     for sampler in samplers(&map) {
-        for (d, axis) in [(Vec3::ZERO, Vec3::Z), (Vec3::new(0.0, 0.0, -0.0), Vec3::NEG_Z), (Vec3::new(-0.0, -0.0, 0.0), Vec3::Z)] {
+        for (d, axis) in [
+            (Vec3::ZERO, Vec3::Z),
+            (Vec3::new(0.0, 0.0, -0.0), Vec3::NEG_Z),
+            (Vec3::new(-0.0, -0.0, 0.0), Vec3::Z),
+        ] {
             assert_eq!(sampler.texture(d), sampler.texture(axis), "{d} {sampler:?}");
             for c in 0..4 {
                 assert_eq!(sampler.texture_channel(d, c), sampler.texture_channel(axis, c));
@@ -293,10 +268,7 @@ fn nearest_and_bilinear_agree_on_texel_centres() {
                 let want = map.texel(face, i, j).unwrap();
                 for sampler in samplers(&map) {
                     let got = sampler.texture(d);
-                    assert!(
-                        (got - want).abs().max_element() < 1e-6,
-                        "{face:?} {i} {j} {sampler:?}"
-                    );
+                    assert!((got - want).abs().max_element() < 1e-6, "{face:?} {i} {j} {sampler:?}");
                 }
             }
         }
@@ -311,10 +283,7 @@ fn bilinear_interior_matches_f64() {
     for face in Face::ALL {
         let (n, u, v) = face_axes(face);
         for k in 0..400 {
-            let (a, b) = (
-                (k % 20) as f64 / 20.0 * 1.8 - 0.9,
-                (k / 20) as f64 / 20.0 * 1.8 - 0.9,
-            );
+            let (a, b) = ((k % 20) as f64 / 20.0 * 1.8 - 0.9, (k / 20) as f64 / 20.0 * 1.8 - 0.9);
             let d = n + u * a + v * b;
             let (_, s, t) = reference_select(d);
             let want = reference_bilinear(&map, face, s, t);
@@ -372,15 +341,9 @@ fn seamless_is_continuous_across_every_edge() {
             for edge in 0..4 {
                 for along in [0.03, 0.31, 0.5, 0.77, 0.97] {
                     let j = sweep_jump(&seamless.with_tie(tie), face, edge, along, steps);
-                    assert!(
-                        j < bound,
-                        "{face:?} edge {edge} at {along}: jump {j} >= {bound}"
-                    );
+                    assert!(j < bound, "{face:?} edge {edge} at {along}: jump {j} >= {bound}");
                     let jc = sweep_jump(&clamped.with_tie(tie), face, edge, along, steps);
-                    assert!(
-                        jc > 0.03,
-                        "{face:?} edge {edge} at {along}: clamped jump only {jc}"
-                    );
+                    assert!(jc > 0.03, "{face:?} edge {edge} at {along}: clamped jump only {jc}");
                 }
             }
         }
@@ -398,14 +361,8 @@ fn non_seamless_clamps_to_the_face() {
         // is row 2's centre), so clamping gives texel (3, 2) of this face.
         let d = face_direction(face, 0.95, 0.625);
         let want = map.texel(face, 3, 2).unwrap();
-        assert!(
-            (clamped.texture(d) - want).abs().max_element() < 1e-6,
-            "{face:?}"
-        );
-        assert!(
-            (seamless.texture(d) - want).abs().max_element() > 1e-3,
-            "{face:?}"
-        );
+        assert!((clamped.texture(d) - want).abs().max_element() < 1e-6, "{face:?}");
+        assert!((seamless.texture(d) - want).abs().max_element() > 1e-3, "{face:?}");
     }
 }
 
@@ -432,10 +389,7 @@ fn corners_average_three_texels() {
                     let sampler = CubeSampler::wgpu(&map).with_tie(tie);
                     for d in [corner, corner * Vec3::new(1.0, 0.99999, 0.99999)] {
                         let got = sampler.texture(d);
-                        assert!(
-                            (got - mean).abs().max_element() < 2e-4,
-                            "{d} {tie:?}: {got} vs {mean}"
-                        );
+                        assert!((got - mean).abs().max_element() < 2e-4, "{d} {tie:?}: {got} vs {mean}");
                     }
                 }
             }
@@ -504,16 +458,9 @@ fn loads_faces_in_gl_order() {
     for f in Face::ALL {
         let bytes = map.face_rgba8(f);
         assert_eq!(bytes.len(), 64);
-        assert_eq!(
-            &bytes[..4],
-            &[f.index() as u8 * 40, 0, 255 - f.index() as u8 * 40, 255]
-        );
+        assert_eq!(&bytes[..4], &[f.index() as u8 * 40, 0, 255 - f.index() as u8 * 40, 255]);
         let v = map.texel(f, 3, 3).unwrap();
-        assert_eq!(
-            v.x,
-            (f.index() * 40) as f32 / 255.0,
-            "exact unorm: byte / 255"
-        );
+        assert_eq!(v.x, (f.index() * 40) as f32 / 255.0, "exact unorm: byte / 255");
     }
     assert_eq!(map.rgba8().len(), 6 * 64);
     let _ = std::fs::remove_dir_all(&dir);
@@ -534,19 +481,11 @@ fn loading_errors_name_the_file_and_the_fault() {
     let mut files = paths.clone();
 
     files[2] = dir.join("absent.png");
-    expect(
-        CubeMap::from_files(files.clone()),
-        "absent.png",
-        "does not exist",
-    );
+    expect(CubeMap::from_files(files.clone()), "absent.png", "does not exist");
 
     std::fs::write(dir.join("garbage.png"), b"this is not a png").unwrap();
     files[2] = dir.join("garbage.png");
-    expect(
-        CubeMap::from_files(files.clone()),
-        "garbage.png",
-        "cannot decode",
-    );
+    expect(CubeMap::from_files(files.clone()), "garbage.png", "cannot decode");
 
     write_png(&dir.join("wide.png"), 4, 3, 0);
     files[2] = dir.join("wide.png");
@@ -574,11 +513,7 @@ fn loading_errors_name_the_file_and_the_fault() {
     write_png(&dir.join("nz.png"), 4, 4, 0);
     image::RgbImage::new(4, 4).save(dir.join("nz.jpg")).unwrap();
     expect(CubeMap::from_dir(&dir), "nz.jpg", "several images");
-    expect(
-        CubeMap::from_dir(dir.join("nowhere")),
-        "nowhere",
-        "cannot list",
-    );
+    expect(CubeMap::from_dir(dir.join("nowhere")), "nowhere", "cannot list");
 
     // Raw data.
     let face = vec![0u8; 16];
@@ -591,10 +526,7 @@ fn loading_errors_name_the_file_and_the_fault() {
         "{err}"
     );
     let err = CubeMap::from_rgba8(0, [&[] as &[u8]; 6]).unwrap_err();
-    assert!(
-        matches!(err, CubeMapError::InvalidSize { size: 0, .. }),
-        "{err}"
-    );
+    assert!(matches!(err, CubeMapError::InvalidSize { size: 0, .. }), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -610,9 +542,8 @@ fn committed_environment_matches_the_generator() {
         std::fs::create_dir_all(&dir).unwrap();
         write_default_environment(&dir, DEFAULT_SIZE).unwrap();
     }
-    let committed = CubeMap::from_dir(&dir).unwrap_or_else(|e| {
-        panic!("{e} (run `PRISM_BLESS_ENV=1 cargo test --test cubemap committed` to write them)")
-    });
+    let committed = CubeMap::from_dir(&dir)
+        .unwrap_or_else(|e| panic!("{e} (run `PRISM_BLESS_ENV=1 cargo test --test cubemap committed` to write them)"));
     let generated = default_environment(DEFAULT_SIZE);
     assert_eq!(committed.size(), DEFAULT_SIZE);
     for face in Face::ALL {
@@ -636,30 +567,13 @@ fn default_faces_are_distinct_and_asymmetric() {
             .map(|p| [p[0], p[1], p[2]])
             .collect::<Vec<_>>()
     };
-    let mirror = |img: &[[u8; 3]]| {
-        (0..n * n)
-            .map(|k| img[(k / n) * n + n - 1 - k % n])
-            .collect::<Vec<_>>()
-    };
-    let flip = |img: &[[u8; 3]]| {
-        (0..n * n)
-            .map(|k| img[(n - 1 - k / n) * n + k % n])
-            .collect::<Vec<_>>()
-    };
-    let turn = |img: &[[u8; 3]]| {
-        (0..n * n)
-            .map(|k| img[(k % n) * n + n - 1 - k / n])
-            .collect::<Vec<_>>()
-    };
-    let differs =
-        |a: &[[u8; 3]], b: &[[u8; 3]]| a.iter().zip(b).filter(|(x, y)| x != y).count() > n;
+    let mirror = |img: &[[u8; 3]]| (0..n * n).map(|k| img[(k / n) * n + n - 1 - k % n]).collect::<Vec<_>>();
+    let flip = |img: &[[u8; 3]]| (0..n * n).map(|k| img[(n - 1 - k / n) * n + k % n]).collect::<Vec<_>>();
+    let turn = |img: &[[u8; 3]]| (0..n * n).map(|k| img[(k % n) * n + n - 1 - k / n]).collect::<Vec<_>>();
+    let differs = |a: &[[u8; 3]], b: &[[u8; 3]]| a.iter().zip(b).filter(|(x, y)| x != y).count() > n;
     for a in Face::ALL {
         let img = face(a);
-        assert!(
-            differs(&img, &mirror(&img))
-                && differs(&img, &flip(&img))
-                && differs(&img, &turn(&img))
-        );
+        assert!(differs(&img, &mirror(&img)) && differs(&img, &flip(&img)) && differs(&img, &turn(&img)));
         for b in Face::ALL.into_iter().filter(|&b| b != a) {
             assert!(differs(&img, &face(b)), "{a:?} vs {b:?}");
         }

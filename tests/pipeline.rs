@@ -28,7 +28,9 @@ fn quad(x0: f64, y0: f64, x1: f64, y1: f64, z: f32) -> (Vec<Vec4>, Vec<u32>) {
 }
 
 fn solid(fb: &mut Framebuffer, state: &State, geo: &(Vec<Vec4>, Vec<u32>), color: Vec4) -> prism::DrawReport {
-    Pipeline::new().draw(fb, state, &geo.0, &geo.1, |&p: &Vec4| (p, ()), |_, _: &()| color).unwrap()
+    Pipeline::new()
+        .draw(fb, state, &geo.0, &geo.1, |&p: &Vec4| (p, ()), |_, _: &()| color)
+        .unwrap()
 }
 
 /// A perspective view of a tilted plane; the varying is the object-space position, which is
@@ -42,7 +44,14 @@ fn varyings_are_perspective_correct() {
     let mut f = fb(ColorFormat::Rgba32Float);
     let state = State::default();
     let report = Pipeline::new()
-        .draw(&mut f, &state, &plane.vertices, &plane.indices, |v: &Vertex| (mvp * v.position.extend(1.0), v.position), |_, &p: &Vec3| p.extend(1.0))
+        .draw(
+            &mut f,
+            &state,
+            &plane.vertices,
+            &plane.indices,
+            |v: &Vertex| (mvp * v.position.extend(1.0), v.position),
+            |_, &p: &Vec3| p.extend(1.0),
+        )
         .unwrap();
     assert!(report.stats.fragments_written > 5000);
     let inv = (proj * view).as_dmat4().inverse();
@@ -54,7 +63,10 @@ fn varyings_are_perspective_correct() {
                 continue;
             }
             // Unproject the pixel centre: a ray from the near to the far plane, hit with y = 0.
-            let (xd, yd) = ((x as f64 + 0.5) / W as f64 * 2.0 - 1.0, (y as f64 + 0.5) / H as f64 * 2.0 - 1.0);
+            let (xd, yd) = (
+                (x as f64 + 0.5) / W as f64 * 2.0 - 1.0,
+                (y as f64 + 0.5) / H as f64 * 2.0 - 1.0,
+            );
             let a = inv * DVec4::new(xd, yd, -1.0, 1.0);
             let b = inv * DVec4::new(xd, yd, 1.0, 1.0);
             let (a, b) = (a.truncate() / a.w, b.truncate() / b.w);
@@ -85,11 +97,22 @@ fn window_depth_is_linear_in_screen_space() {
     }
     let mut f = fb(ColorFormat::Rgba32Float);
     Pipeline::new()
-        .draw(&mut f, &State::default(), &v, &[0, 1, 2, 0, 2, 3], |&p: &Vec4| (p, ()), |frag, _: &()| Vec4::new(frag.frag_coord.z, 0.0, 0.0, 1.0))
+        .draw(
+            &mut f,
+            &State::default(),
+            &v,
+            &[0, 1, 2, 0, 2, 3],
+            |&p: &Vec4| (p, ()),
+            |frag, _: &()| Vec4::new(frag.frag_coord.z, 0.0, 0.0, 1.0),
+        )
         .unwrap();
     for x in 11..149 {
         let got = f.color_at(x, 60).x as f64;
-        assert!((got - z(x as f64 + 0.5)).abs() < 1e-5, "x {x}: {got} vs {}", z(x as f64 + 0.5));
+        assert!(
+            (got - z(x as f64 + 0.5)).abs() < 1e-5,
+            "x {x}: {got} vs {}",
+            z(x as f64 + 0.5)
+        );
         assert_eq!(f.depth_at(x, 60), f.color_at(x, 60).x);
     }
 }
@@ -117,7 +140,14 @@ fn nearer_fragments_win_in_either_order_and_ties_go_to_the_first() {
     // Equal depths: LESS keeps the first, LEQUAL takes the second.
     for (func, expect) in [(CompareFunc::Less, red), (CompareFunc::LessEqual, blue)] {
         let mut f = fb(ColorFormat::Rgba8Unorm);
-        let s = State { depth: DepthState { test: true, func, write: true }, ..State::default() };
+        let s = State {
+            depth: DepthState {
+                test: true,
+                func,
+                write: true,
+            },
+            ..State::default()
+        };
         solid(&mut f, &s, &near, red);
         solid(&mut f, &s, &near, blue);
         assert_eq!(f.color_at(50, 50), expect, "{func:?}");
@@ -129,7 +159,15 @@ fn depth_test_off_neither_reads_nor_writes_depth() {
     let mut f = fb(ColorFormat::Rgba8Unorm);
     f.clear_depth(0.25);
     let q = quad(0.0, 0.0, 160.0, 120.0, 0.0);
-    let r = solid(&mut f, &State { depth: DepthState::DISABLED, ..State::default() }, &q, Vec4::ONE);
+    let r = solid(
+        &mut f,
+        &State {
+            depth: DepthState::DISABLED,
+            ..State::default()
+        },
+        &q,
+        Vec4::ONE,
+    );
     assert_eq!(r.stats.fragments_written, (W * H) as u64);
     assert_eq!(f.depth_at(5, 5), 0.25);
 }
@@ -146,16 +184,37 @@ fn culling_follows_winding_and_front_face() {
         (CullMode::Front, FrontFace::Cw, true, false),
     ];
     for (cull, front_face, ccw_drawn, cw_drawn) in cases {
-        let state = State { cull, front_face, ..State::default() };
+        let state = State {
+            cull,
+            front_face,
+            ..State::default()
+        };
         for (indices, expect) in [(&idx, ccw_drawn), (&cw_idx, cw_drawn)] {
             let mut f = fb(ColorFormat::Rgba8Unorm);
             let r = Pipeline::new()
-                .draw(&mut f, &state, &ccw, indices, |&p: &Vec4| (p, ()), |frag, _: &()| if frag.front_facing { Vec4::ONE } else { Vec4::new(0.0, 1.0, 0.0, 1.0) })
+                .draw(
+                    &mut f,
+                    &state,
+                    &ccw,
+                    indices,
+                    |&p: &Vec4| (p, ()),
+                    |frag, _: &()| {
+                        if frag.front_facing {
+                            Vec4::ONE
+                        } else {
+                            Vec4::new(0.0, 1.0, 0.0, 1.0)
+                        }
+                    },
+                )
                 .unwrap();
             assert_eq!(r.stats.fragments_written > 0, expect, "{cull:?} {front_face:?}");
             if expect {
                 let facing_front = (indices == &idx) == (front_face == FrontFace::Ccw);
-                assert_eq!(f.color_at(30, 30) == Vec4::ONE, facing_front, "gl_FrontFacing {cull:?} {front_face:?}");
+                assert_eq!(
+                    f.color_at(30, 30) == Vec4::ONE,
+                    facing_front,
+                    "gl_FrontFacing {cull:?} {front_face:?}"
+                );
                 assert_eq!(r.stats.triangles_culled, 0);
             } else {
                 assert_eq!(r.stats.triangles_culled, 2);
@@ -168,7 +227,11 @@ fn culling_follows_winding_and_front_face() {
 fn alpha_blending_matches_gl_on_an_rgba8_buffer() {
     let mut f = fb(ColorFormat::Rgba8Unorm);
     f.clear_color(Vec4::new(0.0, 0.0, 1.0, 1.0));
-    let state = State { blend: Some(BlendState::ALPHA), depth: DepthState::DISABLED, ..State::default() };
+    let state = State {
+        blend: Some(BlendState::ALPHA),
+        depth: DepthState::DISABLED,
+        ..State::default()
+    };
     let q = quad(0.0, 0.0, 80.0, 120.0, 0.0);
     solid(&mut f, &state, &q, Vec4::new(1.0, 0.5, 0.0, 0.4));
     solid(&mut f, &state, &q, Vec4::new(0.0, 1.0, 0.0, 0.5));
@@ -181,7 +244,13 @@ fn alpha_blending_matches_gl_on_an_rgba8_buffer() {
     };
     let first = [102.0f32, 51.0, 153.0, 194.0].map(|v| v / 255.0);
     // Ties (b = 76.5 here) round to even, as D3D and Vulkan specify the conversion.
-    let second = [first[0] * 0.5, 0.5 + first[1] * 0.5, first[2] * 0.5, 0.25 + first[3] * 0.5].map(|v| (v * 255.0).round_ties_even() as u8);
+    let second = [
+        first[0] * 0.5,
+        0.5 + first[1] * 0.5,
+        first[2] * 0.5,
+        0.25 + first[3] * 0.5,
+    ]
+    .map(|v| (v * 255.0).round_ties_even() as u8);
     assert_eq!(px(40, 60), second);
     assert_eq!(px(120, 60), [0, 0, 255, 255]);
 }
@@ -191,10 +260,14 @@ fn alpha_blending_matches_gl_on_an_rgba8_buffer() {
 #[test]
 fn early_depth_test_never_changes_the_image() {
     let mesh = Mesh::icosphere(1.0, 3);
-    let mvp = Mat4::perspective_rh_gl(1.0, W as f32 / H as f32, 0.1, 10.0) * Mat4::from_translation(Vec3::new(0.0, 0.0, -3.0));
+    let mvp = Mat4::perspective_rh_gl(1.0, W as f32 / H as f32, 0.1, 10.0)
+        * Mat4::from_translation(Vec3::new(0.0, 0.0, -3.0));
     let render = |early_z: bool, discard: bool| {
         let mut f = fb(ColorFormat::Rgba8Unorm);
-        let state = State { early_z, ..State::default() };
+        let state = State {
+            early_z,
+            ..State::default()
+        };
         let r = Pipeline::new()
             .draw(
                 &mut f,
@@ -204,7 +277,11 @@ fn early_depth_test_never_changes_the_image() {
                 |v: &Vertex| (mvp * v.position.extend(1.0), v.normal),
                 |_, n: &Vec3| {
                     let c = (n.normalize_or_zero() * 0.5 + 0.5).extend(1.0);
-                    if discard && (n.x * 8.0).sin() > 0.5 { None } else { Some(c) }
+                    if discard && (n.x * 8.0).sin() > 0.5 {
+                        None
+                    } else {
+                        Some(c)
+                    }
                 },
             )
             .unwrap();
@@ -237,7 +314,13 @@ fn quads_shade_exactly_like_single_pixels() {
         let w = rng.range(0.5, 3.0);
         for _ in 0..3 {
             // Random w per vertex: perspective-correct interpolation with a real `1/w` plane.
-            let p = DVec4::new(cx + rng.range(-0.4, 0.4), cy + rng.range(-0.4, 0.4), z + rng.range(-0.2, 0.2), 1.0) * w * rng.range(0.7, 1.4);
+            let p = DVec4::new(
+                cx + rng.range(-0.4, 0.4),
+                cy + rng.range(-0.4, 0.4),
+                z + rng.range(-0.2, 0.2),
+                1.0,
+            ) * w
+                * rng.range(0.7, 1.4);
             clip.push(p.as_vec4());
         }
     }
@@ -246,7 +329,15 @@ fn quads_shade_exactly_like_single_pixels() {
     let vary = |p: &Vec4| std::array::from_fn::<f32, 13, _>(|k| (p.x * (k as f32 + 1.0)).sin() + p.y * k as f32 - p.z);
     // Output `part` shows four of 20 values: 13 varyings, then gl_FragCoord, gl_FrontFacing.
     let show = |f: &prism::FragmentIn, v: &[f32; 13], part: usize| {
-        let frag = [f.frag_coord.x, f.frag_coord.y, f.frag_coord.z, f.frag_coord.w, f32::from(u8::from(f.front_facing)), 0.0, 0.0];
+        let frag = [
+            f.frag_coord.x,
+            f.frag_coord.y,
+            f.frag_coord.z,
+            f.frag_coord.w,
+            f32::from(u8::from(f.front_facing)),
+            0.0,
+            0.0,
+        ];
         let all: [f32; 20] = std::array::from_fn(|k| if k < 13 { v[k] } else { frag[k - 13] });
         Vec4::from_slice(&all[4 * part..4 * part + 4])
     };
@@ -267,11 +358,29 @@ fn quads_shade_exactly_like_single_pixels() {
             Opaque(<[f32; 13]>::scaled(&x.0, s))
         }
     }
-    let funcs = [CompareFunc::Less, CompareFunc::LessEqual, CompareFunc::Greater, CompareFunc::GreaterEqual, CompareFunc::Equal, CompareFunc::NotEqual, CompareFunc::Always, CompareFunc::Never];
+    let funcs = [
+        CompareFunc::Less,
+        CompareFunc::LessEqual,
+        CompareFunc::Greater,
+        CompareFunc::GreaterEqual,
+        CompareFunc::Equal,
+        CompareFunc::NotEqual,
+        CompareFunc::Always,
+        CompareFunc::Never,
+    ];
     let mut cases: Vec<(DepthState, Option<BlendState>, bool, bool)> = Vec::new();
     for func in funcs {
         for write in [true, false] {
-            cases.push((DepthState { test: true, func, write }, None, false, func == CompareFunc::Less));
+            cases.push((
+                DepthState {
+                    test: true,
+                    func,
+                    write,
+                },
+                None,
+                false,
+                func == CompareFunc::Less,
+            ));
         }
     }
     cases.push((DepthState::LESS_WRITE, Some(BlendState::ALPHA), false, false));
@@ -279,11 +388,19 @@ fn quads_shade_exactly_like_single_pixels() {
     cases.push((DepthState::LESS_WRITE, None, true, true));
     cases.push((DepthState::DISABLED, None, false, true));
     cases.push((DepthState::DISABLED, Some(BlendState::ADDITIVE), true, false));
-    for ((depth, blend, coverage, discard), format) in cases.into_iter().flat_map(|c| [(c, ColorFormat::Rgba32Float), (c, ColorFormat::Rgba8Unorm)]) {
+    for ((depth, blend, coverage, discard), format) in cases
+        .into_iter()
+        .flat_map(|c| [(c, ColorFormat::Rgba32Float), (c, ColorFormat::Rgba8Unorm)])
+    {
         for part in 0..5 {
             let render = |flat: bool| {
                 // A depth range inside [0, 1]; the clipped triangles reach its ends.
-                let state = State { depth, blend, depth_range: (0.2, 0.7), ..State::default() };
+                let state = State {
+                    depth,
+                    blend,
+                    depth_range: (0.2, 0.7),
+                    ..State::default()
+                };
                 calls.store(0, std::sync::atomic::Ordering::Relaxed);
                 let mut f = fb(format);
                 if coverage {
@@ -295,30 +412,64 @@ fn quads_shade_exactly_like_single_pixels() {
                 let keep = |v: &[f32; 13]| !(discard && v[3] > 0.8);
                 let p = Pipeline::new();
                 let r = if flat {
-                    p.draw(&mut f, &state, &clip, &indices, |p: &Vec4| (*p, vary(p)), |frag, v: &[f32; 13]| {
-                        count();
-                        keep(v).then(|| show(frag, v, part))
-                    })
+                    p.draw(
+                        &mut f,
+                        &state,
+                        &clip,
+                        &indices,
+                        |p: &Vec4| (*p, vary(p)),
+                        |frag, v: &[f32; 13]| {
+                            count();
+                            keep(v).then(|| show(frag, v, part))
+                        },
+                    )
                 } else {
-                    p.draw(&mut f, &state, &clip, &indices, |p: &Vec4| (*p, Opaque(vary(p))), |frag, v: &Opaque| {
-                        count();
-                        keep(&v.0).then(|| show(frag, &v.0, part))
-                    })
+                    p.draw(
+                        &mut f,
+                        &state,
+                        &clip,
+                        &indices,
+                        |p: &Vec4| (*p, Opaque(vary(p))),
+                        |frag, v: &Opaque| {
+                            count();
+                            keep(&v.0).then(|| show(frag, &v.0, part))
+                        },
+                    )
                 }
                 .unwrap();
-                assert_eq!(calls.load(std::sync::atomic::Ordering::Relaxed), r.stats.fragments_shaded, "{depth:?} flat {flat}");
+                assert_eq!(
+                    calls.load(std::sync::atomic::Ordering::Relaxed),
+                    r.stats.fragments_shaded,
+                    "{depth:?} flat {flat}"
+                );
                 // Both formats through `color_at` (an RGBA8 pixel as its exact k/255).
-                let colors: Vec<u32> = (0..W * H).flat_map(|i| f.color_at(i % W, i / W).to_array()).map(f32::to_bits).collect();
+                let colors: Vec<u32> = (0..W * H)
+                    .flat_map(|i| f.color_at(i % W, i / W).to_array())
+                    .map(f32::to_bits)
+                    .collect();
                 let depths: Vec<u32> = (0..W * H).map(|i| f.depth_at(i % W, i / W).to_bits()).collect();
                 (colors, depths, f.coverage_top_down(), r.stats)
             };
             let (quads, single) = (render(true), render(false));
             let s = quads.3;
-            assert!(s.fragments_written > 1000 || matches!(depth.func, CompareFunc::Never | CompareFunc::Equal), "{depth:?}: only {} fragments written", s.fragments_written);
-            assert!(quads.0 == single.0, "colour differs: {format:?} {depth:?} blend {blend:?} coverage {coverage} discard {discard} part {part}");
-            assert!(quads.1 == single.1, "depth differs: {depth:?} blend {blend:?} part {part}");
+            assert!(
+                s.fragments_written > 1000 || matches!(depth.func, CompareFunc::Never | CompareFunc::Equal),
+                "{depth:?}: only {} fragments written",
+                s.fragments_written
+            );
+            assert!(
+                quads.0 == single.0,
+                "colour differs: {format:?} {depth:?} blend {blend:?} coverage {coverage} discard {discard} part {part}"
+            );
+            assert!(
+                quads.1 == single.1,
+                "depth differs: {depth:?} blend {blend:?} part {part}"
+            );
             assert_eq!(quads.2, single.2, "coverage differs: {depth:?}");
-            assert_eq!(quads.3, single.3, "counts differ: {depth:?} blend {blend:?} discard {discard}");
+            assert_eq!(
+                quads.3, single.3,
+                "counts differ: {depth:?} blend {blend:?} discard {discard}"
+            );
         }
     }
     // No varyings (`()`, which takes quads) against a type with no components and no flat
@@ -339,12 +490,41 @@ fn quads_shade_exactly_like_single_pixels() {
     for depth in [DepthState::DISABLED, DepthState::LESS_WRITE] {
         for part in 3..5 {
             let render = |flat: bool| {
-                let state = State { depth, depth_range: (0.2, 0.7), ..State::default() };
+                let state = State {
+                    depth,
+                    depth_range: (0.2, 0.7),
+                    ..State::default()
+                };
                 let mut f = fb(ColorFormat::Rgba32Float);
-                let out = |frag: &prism::FragmentIn| WithDepth { color: show(frag, &[0.0; 13], part), depth: frag.frag_coord.z * 0.5 };
+                let out = |frag: &prism::FragmentIn| WithDepth {
+                    color: show(frag, &[0.0; 13], part),
+                    depth: frag.frag_coord.z * 0.5,
+                };
                 let p = Pipeline::new();
-                let r = if flat { p.draw(&mut f, &state, &clip, &indices, |p: &Vec4| (*p, ()), |frag, _: &()| out(frag)) } else { p.draw(&mut f, &state, &clip, &indices, |p: &Vec4| (*p, Nothing), |frag, _: &Nothing| out(frag)) }.unwrap();
-                let colors: Vec<u32> = (0..W * H).flat_map(|i| f.color_at(i % W, i / W).to_array()).map(f32::to_bits).collect();
+                let r = if flat {
+                    p.draw(
+                        &mut f,
+                        &state,
+                        &clip,
+                        &indices,
+                        |p: &Vec4| (*p, ()),
+                        |frag, _: &()| out(frag),
+                    )
+                } else {
+                    p.draw(
+                        &mut f,
+                        &state,
+                        &clip,
+                        &indices,
+                        |p: &Vec4| (*p, Nothing),
+                        |frag, _: &Nothing| out(frag),
+                    )
+                }
+                .unwrap();
+                let colors: Vec<u32> = (0..W * H)
+                    .flat_map(|i| f.color_at(i % W, i / W).to_array())
+                    .map(f32::to_bits)
+                    .collect();
                 let depths: Vec<u32> = (0..W * H).map(|i| f.depth_at(i % W, i / W).to_bits()).collect();
                 (colors, depths, r.stats)
             };
@@ -364,36 +544,80 @@ fn quads_shade_exactly_like_single_pixels() {
     }
     prism::varyings!(Split { a, b, c, d, e });
     let render = |early_z: bool, tuple: bool| {
-        let state = State { early_z, ..State::default() };
+        let state = State {
+            early_z,
+            ..State::default()
+        };
         let mut f = fb(ColorFormat::Rgba32Float);
         let mut out = Vec::new();
         for part in 0..5 {
             f.clear_depth(1.0);
             if tuple {
                 Pipeline::new()
-                    .draw(&mut f, &state, &clip, &indices, |p: &Vec4| { let v = vary(p); (*p, (Vec3::from_slice(&v[0..3]), Vec4::from_slice(&v[3..7]), Vec4::from_slice(&v[7..11]), glam::Vec2::from_slice(&v[11..13]))) }, |frag, v: &(Vec3, Vec4, Vec4, glam::Vec2)| {
-                        let mut a = [0.0; 13];
-                        a[0..3].copy_from_slice(&v.0.to_array());
-                        a[3..7].copy_from_slice(&v.1.to_array());
-                        a[7..11].copy_from_slice(&v.2.to_array());
-                        a[11..13].copy_from_slice(&v.3.to_array());
-                        show(frag, &a, part)
-                    })
+                    .draw(
+                        &mut f,
+                        &state,
+                        &clip,
+                        &indices,
+                        |p: &Vec4| {
+                            let v = vary(p);
+                            (
+                                *p,
+                                (
+                                    Vec3::from_slice(&v[0..3]),
+                                    Vec4::from_slice(&v[3..7]),
+                                    Vec4::from_slice(&v[7..11]),
+                                    glam::Vec2::from_slice(&v[11..13]),
+                                ),
+                            )
+                        },
+                        |frag, v: &(Vec3, Vec4, Vec4, glam::Vec2)| {
+                            let mut a = [0.0; 13];
+                            a[0..3].copy_from_slice(&v.0.to_array());
+                            a[3..7].copy_from_slice(&v.1.to_array());
+                            a[7..11].copy_from_slice(&v.2.to_array());
+                            a[11..13].copy_from_slice(&v.3.to_array());
+                            show(frag, &a, part)
+                        },
+                    )
                     .unwrap();
             } else {
                 Pipeline::new()
-                    .draw(&mut f, &state, &clip, &indices, |p: &Vec4| { let v = vary(p); (*p, Split { a: Vec3::from_slice(&v[0..3]), b: glam::Vec2::from_slice(&v[3..5]), c: Vec4::from_slice(&v[5..9]), d: v[9], e: glam::Vec3A::from_slice(&v[10..13]) }) }, |frag, v: &Split| {
-                        let mut a = [0.0; 13];
-                        a[0..3].copy_from_slice(&v.a.to_array());
-                        a[3..5].copy_from_slice(&v.b.to_array());
-                        a[5..9].copy_from_slice(&v.c.to_array());
-                        a[9] = v.d;
-                        a[10..13].copy_from_slice(&v.e.to_array());
-                        show(frag, &a, part)
-                    })
+                    .draw(
+                        &mut f,
+                        &state,
+                        &clip,
+                        &indices,
+                        |p: &Vec4| {
+                            let v = vary(p);
+                            (
+                                *p,
+                                Split {
+                                    a: Vec3::from_slice(&v[0..3]),
+                                    b: glam::Vec2::from_slice(&v[3..5]),
+                                    c: Vec4::from_slice(&v[5..9]),
+                                    d: v[9],
+                                    e: glam::Vec3A::from_slice(&v[10..13]),
+                                },
+                            )
+                        },
+                        |frag, v: &Split| {
+                            let mut a = [0.0; 13];
+                            a[0..3].copy_from_slice(&v.a.to_array());
+                            a[3..5].copy_from_slice(&v.b.to_array());
+                            a[5..9].copy_from_slice(&v.c.to_array());
+                            a[9] = v.d;
+                            a[10..13].copy_from_slice(&v.e.to_array());
+                            show(frag, &a, part)
+                        },
+                    )
                     .unwrap();
             }
-            out.extend((0..W * H).flat_map(|i| f.color_at(i % W, i / W).to_array()).map(f32::to_bits));
+            out.extend(
+                (0..W * H)
+                    .flat_map(|i| f.color_at(i % W, i / W).to_array())
+                    .map(f32::to_bits),
+            );
         }
         out
     };
@@ -409,7 +633,17 @@ fn shader_written_depth_is_tested_late() {
     let mut f = fb(ColorFormat::Rgba8Unorm);
     solid(&mut f, &State::default(), &q, Vec4::new(1.0, 0.0, 0.0, 1.0));
     Pipeline::new()
-        .draw(&mut f, &State::default(), &q.0, &q.1, |&p: &Vec4| (p, ()), |_, _: &()| WithDepth { color: Vec4::ONE, depth: 0.1 })
+        .draw(
+            &mut f,
+            &State::default(),
+            &q.0,
+            &q.1,
+            |&p: &Vec4| (p, ()),
+            |_, _: &()| WithDepth {
+                color: Vec4::ONE,
+                depth: 0.1,
+            },
+        )
         .unwrap();
     assert_eq!(f.color_at(50, 50), Vec4::ONE);
     assert!((f.depth_at(50, 50) - 0.1).abs() < 1e-7);
@@ -426,18 +660,42 @@ fn output_is_identical_for_any_thread_count_and_equals_sequential_draws() {
         let z = rng.range(-0.9, 0.9);
         let w = rng.range(0.5, 2.0);
         for _ in 0..3 {
-            let p = DVec4::new(cx + rng.range(-0.3, 0.3), cy + rng.range(-0.3, 0.3), z + rng.range(-0.1, 0.1), 1.0) * w;
-            clip.push((p.as_vec4(), Vec4::new(rng.f64() as f32, rng.f64() as f32, rng.f64() as f32, 0.6)));
+            let p = DVec4::new(
+                cx + rng.range(-0.3, 0.3),
+                cy + rng.range(-0.3, 0.3),
+                z + rng.range(-0.1, 0.1),
+                1.0,
+            ) * w;
+            clip.push((
+                p.as_vec4(),
+                Vec4::new(rng.f64() as f32, rng.f64() as f32, rng.f64() as f32, 0.6),
+            ));
         }
     }
     let indices: Vec<u32> = (0..clip.len() as u32).collect();
-    let state = State { blend: Some(BlendState::ALPHA), ..State::default() };
+    let state = State {
+        blend: Some(BlendState::ALPHA),
+        ..State::default()
+    };
     let draw = |threads: usize, one_by_one: bool| {
         let pipeline = Pipeline::with_threads(threads).unwrap();
         let mut f = fb(ColorFormat::Rgba8Unorm).with_coverage();
-        let chunks: Vec<&[u32]> = if one_by_one { indices.chunks(3).collect() } else { vec![&indices] };
+        let chunks: Vec<&[u32]> = if one_by_one {
+            indices.chunks(3).collect()
+        } else {
+            vec![&indices]
+        };
         for c in chunks {
-            pipeline.draw(&mut f, &state, &clip, c, |&(p, c): &(Vec4, Vec4)| (p, c), |_, c: &Vec4| *c).unwrap();
+            pipeline
+                .draw(
+                    &mut f,
+                    &state,
+                    &clip,
+                    c,
+                    |&(p, c): &(Vec4, Vec4)| (p, c),
+                    |_, c: &Vec4| *c,
+                )
+                .unwrap();
         }
         (f.to_rgba8(), f.coverage_top_down())
     };
@@ -454,13 +712,33 @@ fn output_is_identical_for_any_thread_count_and_equals_sequential_draws() {
 fn kept_buffers_do_not_leak_between_draws() {
     let mesh = Mesh::uv_sphere_with_triangles(0.8, 3000);
     let small = Mesh::uv_sphere_with_triangles(0.5, 200);
-    let mvp = Mat4::perspective_rh_gl(1.0, W as f32 / H as f32, 0.1, 10.0) * Mat4::look_at_rh(Vec3::new(0.3, 0.2, 2.5), Vec3::ZERO, Vec3::Y);
-    let state = State { cull: CullMode::Back, ..State::default() };
-    let run = |p: &Pipeline, f: &mut Framebuffer, m: &Mesh, kind: u32| match kind {
-        0 => p.draw(f, &state, &m.vertices, &m.indices, |v: &Vertex| (mvp * v.position.extend(1.0), v.normal), |_, n: &Vec3| (*n * 0.5 + 0.5).extend(1.0)),
-        _ => p.draw(f, &state, &m.vertices, &m.indices, |v: &Vertex| (mvp * v.position.extend(1.0), v.position.x), |_, x: &f32| Vec4::new(*x, 0.5, 0.0, 1.0)),
-    }
-    .unwrap();
+    let mvp = Mat4::perspective_rh_gl(1.0, W as f32 / H as f32, 0.1, 10.0)
+        * Mat4::look_at_rh(Vec3::new(0.3, 0.2, 2.5), Vec3::ZERO, Vec3::Y);
+    let state = State {
+        cull: CullMode::Back,
+        ..State::default()
+    };
+    let run = |p: &Pipeline, f: &mut Framebuffer, m: &Mesh, kind: u32| {
+        match kind {
+            0 => p.draw(
+                f,
+                &state,
+                &m.vertices,
+                &m.indices,
+                |v: &Vertex| (mvp * v.position.extend(1.0), v.normal),
+                |_, n: &Vec3| (*n * 0.5 + 0.5).extend(1.0),
+            ),
+            _ => p.draw(
+                f,
+                &state,
+                &m.vertices,
+                &m.indices,
+                |v: &Vertex| (mvp * v.position.extend(1.0), v.position.x),
+                |_, x: &f32| Vec4::new(*x, 0.5, 0.0, 1.0),
+            ),
+        }
+        .unwrap()
+    };
     let plan = [(&mesh, 0), (&small, 1), (&small, 0), (&mesh, 1), (&mesh, 0)];
     let kept = Pipeline::with_threads(2).unwrap();
     for (m, kind) in plan {
@@ -481,25 +759,43 @@ fn degenerate_triangles_are_handled_and_counted() {
     let big = 1e30;
     let p = |x: f32, y: f32, z: f32, w: f32| Vec4::new(x, y, z, w);
     let tris: Vec<[Vec4; 3]> = vec![
-        [p(0., 0., 0., 1.), p(0., 0., 0., 1.), p(0., 0., 0., 1.)],          // 0 coincident
-        [p(-0.5, -0.5, 0., 1.), p(0., 0., 0., 1.), p(0.5, 0.5, 0., 1.)],     // 1 collinear
-        [p(n, 0., 0., 1.), p(0.5, 0., 0., 1.), p(0., 0.5, 0., 1.)],          // 2 NaN
-        [p(inf, 0., 0., 1.), p(0.5, 0., 0., 1.), p(0., 0.5, 0., 1.)],        // 3 infinite
-        [p(0., 0., 0., 0.), p(0.5, 0., 0., 1.), p(0., 0.5, 0., 1.)],         // 4 w = 0 vertex
-        [p(0., 0., 0., 0.), p(0., 0., 0., 0.), p(0., 0., 0., 0.)],           // 5 all w = 0
-        [p(-big, -big, 0., 1.), p(big, -big, 0., 1.), p(0., big, 0., 1.)],   // 6 huge: covers the screen
-        [p(0.001, 0.001, 0., 1.), p(0.002, 0.001, 0., 1.), p(0.001, 0.002, 0., 1.)], // 7 sub-pixel
+        [p(0., 0., 0., 1.), p(0., 0., 0., 1.), p(0., 0., 0., 1.)], // 0 coincident
+        [p(-0.5, -0.5, 0., 1.), p(0., 0., 0., 1.), p(0.5, 0.5, 0., 1.)], // 1 collinear
+        [p(n, 0., 0., 1.), p(0.5, 0., 0., 1.), p(0., 0.5, 0., 1.)], // 2 NaN
+        [p(inf, 0., 0., 1.), p(0.5, 0., 0., 1.), p(0., 0.5, 0., 1.)], // 3 infinite
+        [p(0., 0., 0., 0.), p(0.5, 0., 0., 1.), p(0., 0.5, 0., 1.)], // 4 w = 0 vertex
+        [p(0., 0., 0., 0.), p(0., 0., 0., 0.), p(0., 0., 0., 0.)], // 5 all w = 0
+        [p(-big, -big, 0., 1.), p(big, -big, 0., 1.), p(0., big, 0., 1.)], // 6 huge: covers the screen
+        [
+            p(0.001, 0.001, 0., 1.),
+            p(0.002, 0.001, 0., 1.),
+            p(0.001, 0.002, 0., 1.),
+        ], // 7 sub-pixel
         [p(-0.5, -0.5, 0., -1.), p(0.5, -0.5, 0., -1.), p(0., 0.5, 0., -1.)], // 8 behind the camera
         [p(big, big, big, big), p(-big, big, 0., big), p(0., -big, 0., big)], // 9 huge w
     ];
     for (i, t) in tris.iter().enumerate() {
         let mut f = fb(ColorFormat::Rgba32Float);
         let r = Pipeline::new()
-            .draw(&mut f, &State::default(), &t[..], &[0, 1, 2], |&p: &Vec4| (p, p), |frag, v: &Vec4| Vec4::new(frag.frag_coord.z, v.x, v.y, 1.0))
+            .draw(
+                &mut f,
+                &State::default(),
+                &t[..],
+                &[0, 1, 2],
+                |&p: &Vec4| (p, p),
+                |frag, v: &Vec4| Vec4::new(frag.frag_coord.z, v.x, v.y, 1.0),
+            )
             .unwrap();
         let s = r.stats;
-        let dropped = s.triangles_nonfinite + s.triangles_outside + s.triangles_zero_area + s.triangles_culled + s.triangles_no_pixels;
-        assert!(dropped + s.triangles_rasterized + s.triangles_clipped >= 1, "case {i}: not accounted for: {s:?}");
+        let dropped = s.triangles_nonfinite
+            + s.triangles_outside
+            + s.triangles_zero_area
+            + s.triangles_culled
+            + s.triangles_no_pixels;
+        assert!(
+            dropped + s.triangles_rasterized + s.triangles_clipped >= 1,
+            "case {i}: not accounted for: {s:?}"
+        );
         for y in 0..H {
             for x in 0..W {
                 assert!(f.color_at(x, y).is_finite(), "case {i}: NaN at {x},{y}");
@@ -521,7 +817,16 @@ fn degenerate_triangles_are_handled_and_counted() {
 fn out_of_range_index_is_an_error_and_draws_nothing() {
     let mut f = fb(ColorFormat::Rgba8Unorm);
     let q = quad(0.0, 0.0, 160.0, 120.0, 0.0);
-    let err = Pipeline::new().draw(&mut f, &State::default(), &q.0, &[0, 1, 9], |&p: &Vec4| (p, ()), |_, _: &()| Vec4::ONE).unwrap_err();
+    let err = Pipeline::new()
+        .draw(
+            &mut f,
+            &State::default(),
+            &q.0,
+            &[0, 1, 9],
+            |&p: &Vec4| (p, ()),
+            |_, _: &()| Vec4::ONE,
+        )
+        .unwrap_err();
     assert!(err.to_string().contains("index 9"), "{err}");
     assert_eq!(f.color_at(10, 10), Vec4::ZERO);
 }
@@ -535,7 +840,16 @@ fn a_draw_past_the_triangle_limit_is_an_error_and_draws_nothing() {
     let indices = vec![0u32; 3 * n];
     let mut f = fb(ColorFormat::Rgba8Unorm);
     let q = quad(0.0, 0.0, 160.0, 120.0, 0.0);
-    let err = Pipeline::new().draw(&mut f, &State::default(), &q.0, &indices, |&p: &Vec4| (p, ()), |_, _: &()| Vec4::ONE).unwrap_err();
+    let err = Pipeline::new()
+        .draw(
+            &mut f,
+            &State::default(),
+            &q.0,
+            &indices,
+            |&p: &Vec4| (p, ()),
+            |_, _: &()| Vec4::ONE,
+        )
+        .unwrap_err();
     assert_eq!(err, DrawError::TooManyTriangles(n));
     assert!(err.to_string().contains(&n.to_string()), "{err}");
     assert_eq!(f.color_at(10, 10), Vec4::ZERO);
@@ -544,23 +858,50 @@ fn a_draw_past_the_triangle_limit_is_an_error_and_draws_nothing() {
 #[test]
 fn stats_add_up() {
     let mesh = Mesh::uv_sphere(1.0, 16, 32);
-    let mvp = Mat4::perspective_rh_gl(1.0, W as f32 / H as f32, 0.1, 10.0) * Mat4::from_translation(Vec3::new(0.0, 0.0, -3.0));
+    let mvp = Mat4::perspective_rh_gl(1.0, W as f32 / H as f32, 0.1, 10.0)
+        * Mat4::from_translation(Vec3::new(0.0, 0.0, -3.0));
     let mut f = fb(ColorFormat::Rgba8Unorm);
-    let state = State { cull: CullMode::Back, ..State::default() };
+    let state = State {
+        cull: CullMode::Back,
+        ..State::default()
+    };
     let r = Pipeline::new()
-        .draw(&mut f, &state, &mesh.vertices, &mesh.indices, |v: &Vertex| (mvp * v.position.extend(1.0), ()), |_, _: &()| Vec4::ONE)
+        .draw(
+            &mut f,
+            &state,
+            &mesh.vertices,
+            &mesh.indices,
+            |v: &Vertex| (mvp * v.position.extend(1.0), ()),
+            |_, _: &()| Vec4::ONE,
+        )
         .unwrap();
     let s = r.stats;
     assert_eq!(s.vertices_shaded, mesh.vertices.len() as u64);
     assert_eq!(s.triangles_in, mesh.triangle_count() as u64);
     // From three radii away a third of the sphere's area faces the eye: more than half is culled.
-    assert!(s.triangles_culled > s.triangles_in / 2 && s.triangles_culled < 4 * s.triangles_in / 5, "{s:?}");
-    assert_eq!(s.triangles_in, s.triangles_culled + s.triangles_rasterized + s.triangles_zero_area + s.triangles_no_pixels);
+    assert!(
+        s.triangles_culled > s.triangles_in / 2 && s.triangles_culled < 4 * s.triangles_in / 5,
+        "{s:?}"
+    );
+    assert_eq!(
+        s.triangles_in,
+        s.triangles_culled + s.triangles_rasterized + s.triangles_zero_area + s.triangles_no_pixels
+    );
     assert_eq!(s.fragments_covered, s.fragments_depth_failed + s.fragments_shaded);
     assert_eq!(s.fragments_shaded, s.fragments_written + s.fragments_discarded);
     // A convex object with back faces culled: no fragment is hidden by another.
     assert_eq!(s.fragments_depth_failed, 0);
-    let (counts, _) = coverage_counts(W, H, &mesh.vertices.iter().map(|v| mvp * v.position.extend(1.0)).collect::<Vec<_>>(), &mesh.indices, state);
+    let (counts, _) = coverage_counts(
+        W,
+        H,
+        &mesh
+            .vertices
+            .iter()
+            .map(|v| mvp * v.position.extend(1.0))
+            .collect::<Vec<_>>(),
+        &mesh.indices,
+        state,
+    );
     assert_eq!(counts.iter().filter(|&&c| c > 0).count() as u64, s.fragments_written);
 }
 
@@ -573,9 +914,15 @@ fn trace_records_every_fragment_at_the_pixel() {
     let vs = |&p: &Vec4| (p, p.z);
     let fs = |_: &prism::FragmentIn, z: &f32| Vec4::new(*z * 0.5 + 0.5, 0.0, 0.0, 1.0);
     p.draw(&mut f, &State::default(), &near.0, &near.1, vs, fs).unwrap();
-    let (_, trace) = p.draw_traced(&mut f, &State::default(), &far.0, &far.1, vs, fs, (50, 50)).unwrap();
+    let (_, trace) = p
+        .draw_traced(&mut f, &State::default(), &far.0, &far.1, vs, fs, (50, 50))
+        .unwrap();
     assert_eq!((trace.x, trace.y), (50, 50));
-    assert_eq!(trace.fragments.len(), 1, "one of the far quad's two triangles covers the pixel");
+    assert_eq!(
+        trace.fragments.len(),
+        1,
+        "one of the far quad's two triangles covers the pixel"
+    );
     let r = &trace.fragments[0];
     assert_eq!(r.depth_test, DepthOutcome::Failed);
     assert!((r.depth - 0.75).abs() < 1e-6 && (r.stored_depth - 0.25).abs() < 1e-6);
@@ -585,7 +932,9 @@ fn trace_records_every_fragment_at_the_pixel() {
     // Where the far quad is visible, the record shows the shader output and the stored colour.
     let mut f = fb(ColorFormat::Rgba8Unorm);
     p.draw(&mut f, &State::default(), &near.0, &near.1, vs, fs).unwrap();
-    let (_, trace) = p.draw_traced(&mut f, &State::default(), &far.0, &far.1, vs, fs, (120, 105)).unwrap();
+    let (_, trace) = p
+        .draw_traced(&mut f, &State::default(), &far.0, &far.1, vs, fs, (120, 105))
+        .unwrap();
     let r = &trace.fragments[0];
     assert_eq!(r.depth_test, DepthOutcome::Passed);
     assert_eq!(r.written, Some(f.color_at(120, 105)));
@@ -611,24 +960,74 @@ impl prism::interpolate::Varyings for FieldByField {
 #[test]
 fn flat_interpolation_draws_the_same_bits_as_field_by_field() {
     let sphere = Mesh::uv_sphere_with_triangles(1.0, 2000);
-    let mvp = Mat4::perspective_rh_gl(50f32.to_radians(), W as f32 / H as f32, 0.1, 10.0) * Mat4::look_at_rh(Vec3::new(0.3, 0.4, 2.6), Vec3::ZERO, Vec3::Y);
+    let mvp = Mat4::perspective_rh_gl(50f32.to_radians(), W as f32 / H as f32, 0.1, 10.0)
+        * Mat4::look_at_rh(Vec3::new(0.3, 0.4, 2.6), Vec3::ZERO, Vec3::Y);
     let vs = |v: &Vertex| {
         let (p, n) = (v.position, v.normal);
-        (mvp * p.extend(1.0), [p.x, p.y, p.z, n.x, n.y, n.z, p.x * n.y, p.y * n.z, p.z * n.x, 1.0, 0.5, p.x + n.x, p.y - n.y])
+        (
+            mvp * p.extend(1.0),
+            [
+                p.x,
+                p.y,
+                p.z,
+                n.x,
+                n.y,
+                n.z,
+                p.x * n.y,
+                p.y * n.z,
+                p.z * n.x,
+                1.0,
+                0.5,
+                p.x + n.x,
+                p.y - n.y,
+            ],
+        )
     };
-    let fs = |v: &[f32; 13]| Vec4::new(v[0] + v[5] * v[12], v[1] - v[4] * v[11], v[2] + v[3] + v[6] + v[7], v[8] * v[9] + v[10]);
-    let state = State { cull: CullMode::Back, ..State::default() };
+    let fs = |v: &[f32; 13]| {
+        Vec4::new(
+            v[0] + v[5] * v[12],
+            v[1] - v[4] * v[11],
+            v[2] + v[3] + v[6] + v[7],
+            v[8] * v[9] + v[10],
+        )
+    };
+    let state = State {
+        cull: CullMode::Back,
+        ..State::default()
+    };
     let (mut a, mut b) = (fb(ColorFormat::Rgba32Float), fb(ColorFormat::Rgba32Float));
     let p = Pipeline::new();
-    p.draw(&mut a, &state, &sphere.vertices, &sphere.indices, vs, |_, v: &[f32; 13]| fs(v)).unwrap();
+    p.draw(
+        &mut a,
+        &state,
+        &sphere.vertices,
+        &sphere.indices,
+        vs,
+        |_, v: &[f32; 13]| fs(v),
+    )
+    .unwrap();
     let r = p
-        .draw(&mut b, &state, &sphere.vertices, &sphere.indices, |v: &Vertex| { let (p, x) = vs(v); (p, FieldByField(x)) }, |_, v: &FieldByField| fs(&v.0))
+        .draw(
+            &mut b,
+            &state,
+            &sphere.vertices,
+            &sphere.indices,
+            |v: &Vertex| {
+                let (p, x) = vs(v);
+                (p, FieldByField(x))
+            },
+            |_, v: &FieldByField| fs(&v.0),
+        )
         .unwrap();
     assert!(r.stats.fragments_written > 3000);
     for y in 0..H {
         for x in 0..W {
             let (ca, cb) = (a.color_at(x, y), b.color_at(x, y));
-            assert_eq!(ca.to_array().map(f32::to_bits), cb.to_array().map(f32::to_bits), "pixel ({x}, {y}): {ca} vs {cb}");
+            assert_eq!(
+                ca.to_array().map(f32::to_bits),
+                cb.to_array().map(f32::to_bits),
+                "pixel ({x}, {y}): {ca} vs {cb}"
+            );
         }
     }
 }

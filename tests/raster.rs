@@ -41,9 +41,14 @@ fn fans_cover_every_inner_pixel_exactly_once() {
             let pick = |v: f64| if snap { v.floor() + 0.5 } else { v };
             let centre = DVec2::new(pick(rng.range(40.0, 88.0)), pick(rng.range(30.0, 66.0)));
             // Jittered, sorted angles: consecutive gaps stay below half a turn.
-            let angles: Vec<f64> = (0..n).map(|i| (i as f64 + 0.5 * rng.f64()) / n as f64 * std::f64::consts::TAU).collect();
+            let angles: Vec<f64> = (0..n)
+                .map(|i| (i as f64 + 0.5 * rng.f64()) / n as f64 * std::f64::consts::TAU)
+                .collect();
             let r = rng.range(10.0, 60.0);
-            let mut outer: Vec<DVec2> = angles.iter().map(|a| DVec2::new(pick(centre.x + r * a.cos()), pick(centre.y + r * a.sin()))).collect();
+            let mut outer: Vec<DVec2> = angles
+                .iter()
+                .map(|a| DVec2::new(pick(centre.x + r * a.cos()), pick(centre.y + r * a.sin())))
+                .collect();
             outer.dedup();
             let m = outer.len();
             // Snapping to pixel centres can flatten or flip a thin triangle: keep proper fans only.
@@ -59,7 +64,16 @@ fn fans_cover_every_inner_pixel_exactly_once() {
             }
             let m = outer.len() as u32;
             let indices: Vec<u32> = (0..m).flat_map(|i| [0, 1 + i, 1 + (i + 1) % m]).collect();
-            let (counts, report) = coverage_counts(W, H, &clip, &indices, State { fill_rule: rule, ..State::default() });
+            let (counts, report) = coverage_counts(
+                W,
+                H,
+                &clip,
+                &indices,
+                State {
+                    fill_rule: rule,
+                    ..State::default()
+                },
+            );
             // The fan is star-shaped around the centre: a pixel is inside when it is inside one of
             // its triangles; count how many triangles contain it strictly, in f64.
             for y in 0..H {
@@ -84,7 +98,10 @@ fn fans_cover_every_inner_pixel_exactly_once() {
                     }
                 }
             }
-            assert_eq!(report.stats.fragments_covered, counts.iter().map(|&c| c as u64).sum::<u64>());
+            assert_eq!(
+                report.stats.fragments_covered,
+                counts.iter().map(|&c| c as u64).sum::<u64>()
+            );
         }
         assert!(checked > 100_000, "too few pixels checked: {checked}");
     }
@@ -134,12 +151,25 @@ fn grids_cover_every_pixel_exactly_once() {
                     }
                 }
             }
-            let (counts, _) = coverage_counts(W, H, &clip, &indices, State { fill_rule: rule, ..State::default() });
+            let (counts, _) = coverage_counts(
+                W,
+                H,
+                &clip,
+                &indices,
+                State {
+                    fill_rule: rule,
+                    ..State::default()
+                },
+            );
             for y in 0..H {
                 for x in 0..W {
                     let (cx, cy) = (x as f64 + 0.5, y as f64 + 0.5);
                     let inside = cx > x0 && cx < x1 && cy > y0 && cy < y1;
-                    assert_eq!(counts[(y * W + x) as usize], u32::from(inside), "{rule:?} grid {g}: pixel {x},{y}");
+                    assert_eq!(
+                        counts[(y * W + x) as usize],
+                        u32::from(inside),
+                        "{rule:?} grid {g}: pixel {x},{y}"
+                    );
                 }
             }
         }
@@ -159,7 +189,16 @@ fn fill_rules_own_opposite_horizontal_edges() {
     let clip = quad(20.5, 40.5);
     let idx = [0, 1, 2, 0, 2, 3];
     let rows = |rule| {
-        let (c, _) = coverage_counts(W, H, &clip, &idx, State { fill_rule: rule, ..State::default() });
+        let (c, _) = coverage_counts(
+            W,
+            H,
+            &clip,
+            &idx,
+            State {
+                fill_rule: rule,
+                ..State::default()
+            },
+        );
         (c[(20 * W + 15) as usize], c[(40 * W + 15) as usize])
     };
     // Vulkan: top edge as displayed (y = 40.5 in GL's y-up window) is drawn, bottom is not.
@@ -191,10 +230,19 @@ fn clipped_coverage_matches_f64_reference() {
     let mut compared = 0u64;
     let mut crossing = 0;
     for case in 0..400 {
-        let depth = if case % 2 == 0 { ClipDepth::NegativeOneToOne } else { ClipDepth::ZeroToOne };
+        let depth = if case % 2 == 0 {
+            ClipDepth::NegativeOneToOne
+        } else {
+            ClipDepth::ZeroToOne
+        };
         let v: [DVec4; 3] = std::array::from_fn(|_| {
             let w = rng.range(-1.5, 3.0);
-            DVec4::new(rng.range(-2.0, 2.0) * w.abs().max(0.2), rng.range(-2.0, 2.0) * w.abs().max(0.2), rng.range(-3.0, 3.0), w)
+            DVec4::new(
+                rng.range(-2.0, 2.0) * w.abs().max(0.2),
+                rng.range(-2.0, 2.0) * w.abs().max(0.2),
+                rng.range(-3.0, 3.0),
+                w,
+            )
         });
         let clip: Vec<Vec4> = v.iter().map(|p| p.as_vec4()).collect();
         let v: Vec<DVec4> = clip.iter().map(|p| p.as_dvec4()).collect();
@@ -210,20 +258,44 @@ fn clipped_coverage_matches_f64_reference() {
         if v.iter().any(|p| p.w <= 0.0 || p.z.abs() > p.w) {
             crossing += 1;
         }
-        let win: Vec<DVec2> = poly.iter().map(|p| DVec2::new((p.x / p.w + 1.0) * W as f64 / 2.0, (p.y / p.w + 1.0) * H as f64 / 2.0)).collect();
+        let win: Vec<DVec2> = poly
+            .iter()
+            .map(|p| DVec2::new((p.x / p.w + 1.0) * W as f64 / 2.0, (p.y / p.w + 1.0) * H as f64 / 2.0))
+            .collect();
         // Orient counter-clockwise for the inside test (no culling in the pipeline).
         let area: f64 = (0..win.len()).map(|i| win[i].perp_dot(win[(i + 1) % win.len()])).sum();
-        let win: Vec<DVec2> = if area < 0.0 { win.into_iter().rev().collect() } else { win };
-        let (counts, _) = coverage_counts(W, H, &clip, &[0, 1, 2], State { clip_depth: depth, ..State::default() });
+        let win: Vec<DVec2> = if area < 0.0 {
+            win.into_iter().rev().collect()
+        } else {
+            win
+        };
+        let (counts, _) = coverage_counts(
+            W,
+            H,
+            &clip,
+            &[0, 1, 2],
+            State {
+                clip_depth: depth,
+                ..State::default()
+            },
+        );
         for y in 0..H {
             for x in 0..W {
                 let p = DVec2::new(x as f64 + 0.5, y as f64 + 0.5);
-                let (inside, d) = if win.len() >= 3 && area.abs() > 1e-9 { inside_convex(&win, p) } else { (false, f64::INFINITY) };
+                let (inside, d) = if win.len() >= 3 && area.abs() > 1e-9 {
+                    inside_convex(&win, p)
+                } else {
+                    (false, f64::INFINITY)
+                };
                 // Snapping moves vertices by up to 1/512 px; pixels that close to an edge may go either way.
                 if d < 0.01 {
                     continue;
                 }
-                assert_eq!(counts[(y * W + x) as usize], u32::from(inside), "case {case} pixel {x},{y}: {v:?}");
+                assert_eq!(
+                    counts[(y * W + x) as usize],
+                    u32::from(inside),
+                    "case {case} pixel {x},{y}: {v:?}"
+                );
                 compared += 1;
             }
         }
@@ -238,7 +310,11 @@ fn clipped_coverage_matches_f64_reference() {
 fn triangle_through_the_camera_draws_its_visible_part() {
     // A ground-plane triangle under a camera at the origin looking down -z, one vertex behind it.
     let proj = glam::Mat4::perspective_rh_gl(60f32.to_radians(), W as f32 / H as f32, 0.1, 100.0);
-    let world = [glam::Vec3::new(-3.0, -1.0, -10.0), glam::Vec3::new(3.0, -1.0, -10.0), glam::Vec3::new(0.0, -1.0, 5.0)];
+    let world = [
+        glam::Vec3::new(-3.0, -1.0, -10.0),
+        glam::Vec3::new(3.0, -1.0, -10.0),
+        glam::Vec3::new(0.0, -1.0, 5.0),
+    ];
     let clip: Vec<Vec4> = world.iter().map(|p| proj * p.extend(1.0)).collect();
     assert!(clip[2].w < 0.0);
     let (counts, report) = coverage_counts(W, H, &clip, &[0, 1, 2], State::default());
@@ -250,4 +326,3 @@ fn triangle_through_the_camera_draws_its_visible_part() {
     // The bottom row below the camera is covered (the triangle runs under the camera).
     assert_eq!(counts[(W / 2) as usize], 1);
 }
-

@@ -6,8 +6,8 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 use glam::{Vec3, Vec4};
 
-use prism_scene::{ShaderName, check_size, parse_cull, parse_fill_rule};
 use prism::state::{CullMode, FillRule};
+use prism_scene::{ShaderName, check_size, parse_cull, parse_fill_rule};
 
 /// prism: the OpenGL pipeline on the CPU. Renders the refraction lecture's scenes.
 #[derive(Debug, Parser)]
@@ -168,10 +168,7 @@ pub struct Overrides {
 }
 
 fn parse_f32(s: &str) -> Result<f32, String> {
-    let v: f32 = s
-        .trim()
-        .parse()
-        .map_err(|_| format!("{s:?} is not a number"))?;
+    let v: f32 = s.trim().parse().map_err(|_| format!("{s:?} is not a number"))?;
     if v.is_finite() {
         Ok(v)
     } else {

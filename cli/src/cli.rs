@@ -45,7 +45,12 @@ fn bench_command(a: args::BenchArgs) -> CliResult<()> {
     apply_overrides(&mut scene, &a.overrides)?;
     let prepared = render::prepare(&scene)?;
     warn(&prepared);
-    let pipeline = render::pipeline(a.overrides.threads.map(|t| t as usize).or(prepared.scene.settings.threads))?;
+    let pipeline = render::pipeline(
+        a.overrides
+            .threads
+            .map(|t| t as usize)
+            .or(prepared.scene.settings.threads),
+    )?;
     let options = RenderOptions::default();
     let timed = |p: &PreparedScene| -> CliResult<(Vec<f64>, [f64; 5], Rendered)> {
         let mut frames = Vec::new();
@@ -55,7 +60,10 @@ fn bench_command(a: args::BenchArgs) -> CliResult<()> {
             let r = render::render_with(&pipeline, p, &options)?;
             let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
             let t = &r.total.times;
-            for (m, v) in stages.iter_mut().zip([ms(t.vertex), ms(t.setup), ms(t.binning), ms(t.raster), ms(r.elapsed)]) {
+            for (m, v) in stages
+                .iter_mut()
+                .zip([ms(t.vertex), ms(t.setup), ms(t.binning), ms(t.raster), ms(r.elapsed)])
+            {
                 *m = m.min(v);
             }
             frames.push(ms(r.elapsed));
@@ -65,10 +73,27 @@ fn bench_command(a: args::BenchArgs) -> CliResult<()> {
         Ok((frames, stages, last.ok_or("no frame")?))
     };
     let (frames, stages, first) = timed(&prepared)?;
-    println!("scene {} · {}x{} · {} frames · {} threads", prepared.scene.name, prepared.width, prepared.height, a.frames, rayon::current_num_threads());
-    println!("frame       min {:.3} ms  median {:.3} ms", frames[0], frames[frames.len() / 2]);
-    println!("stages      (minimum over frames, summed over draws) vertex {:.3} ms  setup {:.3} ms  binning {:.3} ms  raster+shading {:.3} ms", stages[0], stages[1], stages[2], stages[3]);
-    println!("fragments   {} shaded, {} covered", first.total.stats.fragments_shaded, first.total.stats.fragments_covered);
+    println!(
+        "scene {} · {}x{} · {} frames · {} threads",
+        prepared.scene.name,
+        prepared.width,
+        prepared.height,
+        a.frames,
+        rayon::current_num_threads()
+    );
+    println!(
+        "frame       min {:.3} ms  median {:.3} ms",
+        frames[0],
+        frames[frames.len() / 2]
+    );
+    println!(
+        "stages      (minimum over frames, summed over draws) vertex {:.3} ms  setup {:.3} ms  binning {:.3} ms  raster+shading {:.3} ms",
+        stages[0], stages[1], stages[2], stages[3]
+    );
+    println!(
+        "fragments   {} shaded, {} covered",
+        first.total.stats.fragments_shaded, first.total.stats.fragments_covered
+    );
 
     // Run time against error: the same scene per vertex and per fragment.
     let with = |per_fragment: bool| {
@@ -80,15 +105,33 @@ fn bench_command(a: args::BenchArgs) -> CliResult<()> {
     };
     let (vertex_frames, _, per_vertex) = timed(&with(false))?;
     let (fragment_frames, _, per_fragment) = timed(&with(true))?;
-    let image = |r: &Rendered| prism_oracle::Rgba8Image { width: r.framebuffer.width(), height: r.framebuffer.height(), data: r.framebuffer.to_rgba8() };
-    let e = prism_oracle::compare(&image(&per_fragment), &image(&per_vertex), &prism_oracle::Tolerance::new(Vec::new()))?;
+    let image = |r: &Rendered| prism_oracle::Rgba8Image {
+        width: r.framebuffer.width(),
+        height: r.framebuffer.height(),
+        data: r.framebuffer.to_rgba8(),
+    };
+    let e = prism_oracle::compare(
+        &image(&per_fragment),
+        &image(&per_vertex),
+        &prism_oracle::Tolerance::new(Vec::new()),
+    )?;
     println!("\nrun time against error (per-fragment shading is the reference)");
     println!("  shading        median ms   max diff (r,g,b)   mean diff (r,g,b)        FLIP mean");
-    println!("  per fragment   {:9.3}   0, 0, 0            0, 0, 0                  0", fragment_frames[fragment_frames.len() / 2]);
+    println!(
+        "  per fragment   {:9.3}   0, 0, 0            0, 0, 0                  0",
+        fragment_frames[fragment_frames.len() / 2]
+    );
     let c = &e.channels;
     println!(
         "  per vertex     {:9.3}   {}, {}, {}    {:.3}, {:.3}, {:.3}    {:.5}",
-        vertex_frames[vertex_frames.len() / 2], c.r.max, c.g.max, c.b.max, c.r.mean, c.g.mean, c.b.mean, e.flip.mean
+        vertex_frames[vertex_frames.len() / 2],
+        c.r.max,
+        c.g.max,
+        c.b.max,
+        c.r.mean,
+        c.g.mean,
+        c.b.mean,
+        e.flip.mean
     );
     Ok(())
 }
@@ -100,7 +143,11 @@ fn compare_command(a: args::CompareArgs) -> CliResult<()> {
     let prepared = render::prepare(&scene)?;
     warn(&prepared);
     let gpu = prism_gpu::GpuRenderer::new(a.backend)?;
-    let options = prism_gpu::compare::CompareOptions { fill_rule: a.cpu_fill_rule, explain: a.explain, threads: a.overrides.threads.map(|t| t as usize) };
+    let options = prism_gpu::compare::CompareOptions {
+        fill_rule: a.cpu_fill_rule,
+        explain: a.explain,
+        threads: a.overrides.threads.map(|t| t as usize),
+    };
     let c = prism_gpu::compare::compare_scene(&prepared, &gpu, &scene.tolerance, &options)?;
     print!("{c}");
     if let Some(dir) = &a.out {
@@ -110,13 +157,18 @@ fn compare_command(a: args::CompareArgs) -> CliResult<()> {
         }
     }
     if let Some(path) = &a.json {
-        write_atomically(path, |tmp| std::fs::write(tmp, c.to_json())).map_err(|e: std::io::Error| format!("{}: {e}", path.display()))?;
+        write_atomically(path, |tmp| std::fs::write(tmp, c.to_json()))
+            .map_err(|e: std::io::Error| format!("{}: {e}", path.display()))?;
         println!("wrote {}", path.display());
     }
     if c.report.passed() {
         Ok(())
     } else {
-        Err(format!("{}: the CPU and GPU images differ beyond the scene's tolerance", c.scene).into())
+        Err(format!(
+            "{}: the CPU and GPU images differ beyond the scene's tolerance",
+            c.scene
+        )
+        .into())
     }
 }
 
@@ -221,12 +273,10 @@ fn write_png(r: &Rendered, path: &Path) -> CliResult<()> {
 
 fn write_exr(r: &Rendered, path: &Path) -> CliResult<()> {
     let fb = &r.framebuffer;
-    let image = image::Rgba32FImage::from_raw(fb.width(), fb.height(), fb.to_rgba32f())
-        .ok_or("framebuffer size mismatch")?;
-    write_atomically(path, |tmp| {
-        image.save_with_format(tmp, image::ImageFormat::OpenExr)
-    })
-    .map_err(|e: image::ImageError| format!("cannot write {}: {e}", path.display()).into())
+    let image =
+        image::Rgba32FImage::from_raw(fb.width(), fb.height(), fb.to_rgba32f()).ok_or("framebuffer size mismatch")?;
+    write_atomically(path, |tmp| image.save_with_format(tmp, image::ImageFormat::OpenExr))
+        .map_err(|e: image::ImageError| format!("cannot write {}: {e}", path.display()).into())
 }
 
 fn render_command(a: RenderArgs) -> CliResult<()> {
@@ -261,11 +311,9 @@ fn render_command(a: RenderArgs) -> CliResult<()> {
         Some(n) => {
             let bar = indicatif::ProgressBar::new(n as u64);
             bar.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "{msg} [{bar:40}] {pos}/{len} frames, {eta} left",
-                )
-                .map_err(|e| e.to_string())?
-                .progress_chars("=> "),
+                indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames, {eta} left")
+                    .map_err(|e| e.to_string())?
+                    .progress_chars("=> "),
             );
             bar.set_message("turntable");
             let camera = scene.camera;
@@ -402,11 +450,7 @@ pub fn describe(p: &PreparedScene) -> String {
             obj.name,
             obj.mesh.triangle_count(),
             obj.shader.name(),
-            if obj.per_fragment {
-                "per fragment"
-            } else {
-                "per vertex"
-            },
+            if obj.per_fragment { "per fragment" } else { "per vertex" },
             if obj.translucent {
                 format!("translucent (opacity {})", obj.opacity)
             } else {

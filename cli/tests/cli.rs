@@ -10,9 +10,7 @@ const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
 /// A fresh, empty folder for one test.
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join("cli")
-        .join(name);
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli").join(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
@@ -42,10 +40,7 @@ fn assert_fails(o: &Output, needle: &str) {
         !o.status.success(),
         "expected failure ({needle:?}), got success; stderr: {err}"
     );
-    assert!(
-        !err.contains("panicked") && !err.contains("backtrace"),
-        "panic: {err}"
-    );
+    assert!(!err.contains("panicked") && !err.contains("backtrace"), "panic: {err}");
     assert!(err.contains(needle), "stderr lacks {needle:?}:\n{err}");
 }
 
@@ -71,10 +66,7 @@ fn render_with_no_arguments_draws_the_builtin_scene_anywhere() {
     // The same image as rendering the asset file itself.
     let o = run_in(&dir, &["render", &scene("chromatic"), "-o", "file.png"]);
     assert_ok(&o);
-    assert!(
-        std::fs::read(dir.join("prism.png")).unwrap()
-            == std::fs::read(dir.join("file.png")).unwrap()
-    );
+    assert!(std::fs::read(dir.join("prism.png")).unwrap() == std::fs::read(dir.join("file.png")).unwrap());
     let leftovers: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().file_name())
@@ -175,11 +167,7 @@ fn every_override_is_accepted_and_changes_the_image() {
     }
     let o = run_in(
         &dir,
-        &[
-            &base[..],
-            &["--env", &env, "--threads", "2", "-o", "same.png"],
-        ]
-        .concat(),
+        &[&base[..], &["--env", &env, "--threads", "2", "-o", "same.png"]].concat(),
     );
     assert_ok(&o);
     assert!(
@@ -191,11 +179,7 @@ fn every_override_is_accepted_and_changes_the_image() {
 #[test]
 fn mesh_without_normals_warns() {
     let dir = temp_dir("warn");
-    std::fs::write(
-        dir.join("bare.obj"),
-        "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n",
-    )
-    .unwrap();
+    std::fs::write(dir.join("bare.obj"), "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n").unwrap();
     let o = run_in(&dir, &["render", "--size", "16x16", "--mesh", "bare.obj"]);
     assert_ok(&o);
     assert!(
@@ -208,20 +192,11 @@ fn mesh_without_normals_warns() {
 #[test]
 fn float_output_writes_exr() {
     let dir = temp_dir("exr");
-    let o = run_in(
-        &dir,
-        &[
-            "render", "--size", "24x16", "-o", "a.png", "--float", "a.exr",
-        ],
-    );
+    let o = run_in(&dir, &["render", "--size", "24x16", "-o", "a.png", "--float", "a.exr"]);
     assert_ok(&o);
     let img = image::open(dir.join("a.exr")).unwrap();
     assert_eq!((img.width(), img.height()), (24, 16));
-    assert!(
-        matches!(img, image::DynamicImage::ImageRgba32F(_)),
-        "{:?}",
-        img.color()
-    );
+    assert!(matches!(img, image::DynamicImage::ImageRgba32F(_)), "{:?}", img.color());
 }
 
 #[test]
@@ -229,24 +204,13 @@ fn turntable_writes_numbered_frames() {
     let dir = temp_dir("turntable");
     let o = run_in(
         &dir,
-        &[
-            "render",
-            "--size",
-            "16x16",
-            "--turntable",
-            "3",
-            "-o",
-            "spin.png",
-        ],
+        &["render", "--size", "16x16", "--turntable", "3", "-o", "spin.png"],
     );
     assert_ok(&o);
     for i in 0..3 {
         assert_eq!(png_size(&dir.join(format!("spin_{i:03}.png"))), (16, 16));
     }
-    assert!(
-        std::fs::read(dir.join("spin_000.png")).unwrap()
-            != std::fs::read(dir.join("spin_001.png")).unwrap()
-    );
+    assert!(std::fs::read(dir.join("spin_000.png")).unwrap() != std::fs::read(dir.join("spin_001.png")).unwrap());
     assert!(!dir.join("spin.png").exists());
 }
 
@@ -327,11 +291,7 @@ fn bad_values_each_get_their_message() {
         (&["--bogus"], "--bogus"),
     ];
     for (args, needle) in cases {
-        let size: &[&str] = if args[0] == "--size" {
-            &[]
-        } else {
-            &["--size", "8x8"]
-        };
+        let size: &[&str] = if args[0] == "--size" { &[] } else { &["--size", "8x8"] };
         let o = run_in(&dir, &[&["render"][..], size, args].concat());
         assert_fails(&o, needle);
     }
@@ -364,19 +324,12 @@ fn bad_files_each_get_their_message() {
     .unwrap();
     std::fs::write(dir.join("bad.obj"), "v 1 2\nf 1 2 3 garbage\n").unwrap();
     std::fs::create_dir_all(dir.join("halfenv")).unwrap();
-    std::fs::copy(
-        format!("{ROOT}/assets/env/px.png"),
-        dir.join("halfenv/px.png"),
-    )
-    .unwrap();
+    std::fs::copy(format!("{ROOT}/assets/env/px.png"), dir.join("halfenv/px.png")).unwrap();
     std::fs::write(dir.join("notimage.png"), "not a png").unwrap();
     let cases: &[(&[&str], &str)] = &[
         (&["render", "missing.toml"], "missing.toml: cannot read"),
         (&["render", "broken.toml"], "broken.toml:1:"),
-        (
-            &["render", "unknown.toml"],
-            "unknown.toml:2:1: unknown field `fovyy`",
-        ),
+        (&["render", "unknown.toml"], "unknown.toml:2:1: unknown field `fovyy`"),
         (
             &["render", "material.toml"],
             "material.toml:3:12: objects[0].material: unknown material \"unobtainium\"",
@@ -406,10 +359,7 @@ fn output_is_atomic() {
     assert_fails(&o, "nothere.obj");
     assert_eq!(std::fs::read(dir.join("keep.png")).unwrap(), b"old");
     // A write that cannot happen fails with the file named, and leaves no temporary file.
-    let o = run_in(
-        &dir,
-        &["render", "--size", "8x8", "-o", "no-such-dir/out.png"],
-    );
+    let o = run_in(&dir, &["render", "--size", "8x8", "-o", "no-such-dir/out.png"]);
     assert_fails(&o, "no-such-dir/out.png");
     // A successful render replaces the file whole, with no temporary left beside it.
     let o = run_in(&dir, &["render", "--size", "8x8", "-o", "keep.png"]);

@@ -29,11 +29,7 @@ fn sphere(slices: u32, stacks: u32) -> GpuMesh {
         let theta = std::f32::consts::PI * j as f32 / stacks as f32;
         for i in 0..=slices {
             let phi = std::f32::consts::TAU * i as f32 / slices as f32;
-            let n = [
-                theta.sin() * phi.cos(),
-                theta.cos(),
-                -theta.sin() * phi.sin(),
-            ];
+            let n = [theta.sin() * phi.cos(), theta.cos(), -theta.sin() * phi.sin()];
             m.positions.push(n);
             m.normals.push(n);
         }
@@ -41,12 +37,7 @@ fn sphere(slices: u32, stacks: u32) -> GpuMesh {
     let row = slices + 1;
     for j in 0..stacks {
         for i in 0..slices {
-            let (a, b, c, d) = (
-                j * row + i,
-                (j + 1) * row + i,
-                (j + 1) * row + i + 1,
-                j * row + i + 1,
-            );
+            let (a, b, c, d) = (j * row + i, (j + 1) * row + i, (j + 1) * row + i + 1, j * row + i + 1);
             m.indices.extend([a, b, c, a, c, d]);
         }
     }
@@ -54,10 +45,7 @@ fn sphere(slices: u32, stacks: u32) -> GpuMesh {
 }
 
 fn main() {
-    let frames: usize = std::env::args()
-        .nth(1)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(10);
+    let frames: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(10);
     let mesh = sphere(100, 100);
     let proj = gl_to_wgpu_depth(Mat4::perspective_rh_gl(0.8, 1.0, 0.1, 10.0));
     let view = Mat4::look_at_rh(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO, Vec3::Y);

@@ -142,18 +142,16 @@ impl GpuRenderer {
                 count: None,
             }],
         });
-        let color_pipeline_layout =
-            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("prism colour"),
-                bind_group_layouts: &[Some(&scene_layout)],
-                immediate_size: 0,
-            });
-        let coverage_pipeline_layout =
-            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("prism coverage"),
-                bind_group_layouts: &[Some(&scene_layout), Some(&coverage_layout)],
-                immediate_size: 0,
-            });
+        let color_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("prism colour"),
+            bind_group_layouts: &[Some(&scene_layout)],
+            immediate_size: 0,
+        });
+        let coverage_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("prism coverage"),
+            bind_group_layouts: &[Some(&scene_layout), Some(&coverage_layout)],
+            immediate_size: 0,
+        });
         let coverage_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("prism coverage.wgsl"),
             source: wgpu::ShaderSource::Wgsl(COVERAGE_WGSL.into()),

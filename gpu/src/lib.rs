@@ -57,9 +57,9 @@
 //! ```
 //! Group 1 is reserved for the coverage pass.
 
+pub mod compare;
 mod device;
 mod render;
-pub mod compare;
 
 pub use device::GpuRenderer;
 
@@ -268,12 +268,7 @@ impl GpuImage {
     /// The RGBA of pixel `(x, y)`, `y = 0` the top row.
     pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
         let i = ((y * self.width + x) * 4) as usize;
-        [
-            self.rgba8[i],
-            self.rgba8[i + 1],
-            self.rgba8[i + 2],
-            self.rgba8[i + 3],
-        ]
+        [self.rgba8[i], self.rgba8[i + 1], self.rgba8[i + 2], self.rgba8[i + 3]]
     }
 
     /// The coverage value of pixel `(x, y)`, `y = 0` the top row.
@@ -333,19 +328,12 @@ impl fmt::Display for GpuError {
                 }
             ),
             GpuError::Device(m) => write!(f, "wgpu could not create a device: {m}"),
-            GpuError::BadEnv {
-                var,
-                value,
-                expected,
-            } => {
+            GpuError::BadEnv { var, value, expected } => {
                 write!(f, "{var}={value:?} is not valid: expected {expected}")
             }
             GpuError::InvalidFrame(m) => write!(f, "invalid GPU frame: {m}"),
             GpuError::Shader { draw, message } => {
-                write!(
-                    f,
-                    "wgpu rejected the shader or pipeline of draw {draw}: {message}"
-                )
+                write!(f, "wgpu rejected the shader or pipeline of draw {draw}: {message}")
             }
             GpuError::Validation(m) => write!(f, "wgpu validation error: {m}"),
             GpuError::Readback(m) => write!(f, "GPU readback failed: {m}"),

@@ -2,8 +2,7 @@
 
 use super::device::GpuRenderer;
 use super::{
-    CoverageSource, GpuBlend, GpuBlendFactor, GpuCubeMap, GpuCull, GpuDraw, GpuError, GpuFrame,
-    GpuImage, GpuMesh,
+    CoverageSource, GpuBlend, GpuBlendFactor, GpuCubeMap, GpuCull, GpuDraw, GpuError, GpuFrame, GpuImage, GpuMesh,
 };
 use wgpu::util::DeviceExt;
 
@@ -88,11 +87,7 @@ impl GpuRenderer {
     }
 
     /// Renders `frame`, taking the coverage pass's positions from `coverage`.
-    pub fn render_with(
-        &self,
-        frame: &GpuFrame,
-        coverage: CoverageSource,
-    ) -> Result<GpuImage, GpuError> {
+    pub fn render_with(&self, frame: &GpuFrame, coverage: CoverageSource) -> Result<GpuImage, GpuError> {
         validate(frame, self.max_texture_size)?;
         // Pipelines first, each in its own scope, so a bad shader names its draw.
         let mut pipelines = Vec::with_capacity(frame.draws.len());
@@ -129,12 +124,7 @@ impl GpuRenderer {
     }
 
     /// The cached (or newly built) pipeline for draw `index` in `pass`.
-    fn pipeline(
-        &self,
-        index: usize,
-        draw: &GpuDraw,
-        pass: Pass,
-    ) -> Result<wgpu::RenderPipeline, GpuError> {
+    fn pipeline(&self, index: usize, draw: &GpuDraw, pass: Pass) -> Result<wgpu::RenderPipeline, GpuError> {
         let key = PipelineKey {
             wgsl: draw.wgsl.to_owned(),
             vs_entry: draw.vs_entry.to_owned(),
@@ -149,10 +139,7 @@ impl GpuRenderer {
         if let Some(p) = self.pipelines.lock().map_err(poisoned)?.get(&key) {
             return Ok(p.clone());
         }
-        let shader_error = |message| GpuError::Shader {
-            draw: index,
-            message,
-        };
+        let shader_error = |message| GpuError::Shader { draw: index, message };
 
         let module = self.module(draw.wgsl).map_err(|e| match e {
             GpuError::Validation(m) => shader_error(m),
@@ -172,9 +159,7 @@ impl GpuRenderer {
             }),
         ];
         let (vs_module, vs_entry, buffers): (_, _, &[_]) = match pass {
-            Pass::Coverage(CoverageSource::ClipFromObject) => {
-                (&self.coverage_module, "vs_clip", &vertex_buffers[..1])
-            }
+            Pass::Coverage(CoverageSource::ClipFromObject) => (&self.coverage_module, "vs_clip", &vertex_buffers[..1]),
             _ => (&module, draw.vs_entry, &vertex_buffers[..]),
         };
         let (fs_module, fs_entry, format, blend, layout) = match pass {
@@ -193,63 +178,58 @@ impl GpuRenderer {
                 &self.coverage_pipeline_layout,
             ),
         };
-        let pipeline = self
-            .device
-            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("prism draw"),
-                layout: Some(layout),
-                vertex: wgpu::VertexState {
-                    module: vs_module,
-                    entry_point: Some(vs_entry),
-                    compilation_options: Default::default(),
-                    buffers,
+        let pipeline = self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("prism draw"),
+            layout: Some(layout),
+            vertex: wgpu::VertexState {
+                module: vs_module,
+                entry_point: Some(vs_entry),
+                compilation_options: Default::default(),
+                buffers,
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                strip_index_format: None,
+                front_face: wgpu::FrontFace::Ccw,
+                cull_mode: match draw.cull {
+                    GpuCull::None => None,
+                    GpuCull::Front => Some(wgpu::Face::Front),
+                    GpuCull::Back => Some(wgpu::Face::Back),
                 },
-                primitive: wgpu::PrimitiveState {
-                    topology: wgpu::PrimitiveTopology::TriangleList,
-                    strip_index_format: None,
-                    front_face: wgpu::FrontFace::Ccw,
-                    cull_mode: match draw.cull {
-                        GpuCull::None => None,
-                        GpuCull::Front => Some(wgpu::Face::Front),
-                        GpuCull::Back => Some(wgpu::Face::Back),
-                    },
-                    unclipped_depth: false,
-                    polygon_mode: wgpu::PolygonMode::Fill,
-                    conservative: false,
-                },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    // GL 4.6 §17.3.4: with the depth test disabled there are no depth writes either.
-                    depth_write_enabled: Some(draw.depth_test && draw.depth_write),
-                    depth_compare: Some(if draw.depth_test {
-                        wgpu::CompareFunction::Less
-                    } else {
-                        wgpu::CompareFunction::Always
-                    }),
-                    stencil: wgpu::StencilState::default(),
-                    bias: wgpu::DepthBiasState::default(),
+                unclipped_depth: false,
+                polygon_mode: wgpu::PolygonMode::Fill,
+                conservative: false,
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                // GL 4.6 §17.3.4: with the depth test disabled there are no depth writes either.
+                depth_write_enabled: Some(draw.depth_test && draw.depth_write),
+                depth_compare: Some(if draw.depth_test {
+                    wgpu::CompareFunction::Less
+                } else {
+                    wgpu::CompareFunction::Always
                 }),
-                multisample: wgpu::MultisampleState::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: fs_module,
-                    entry_point: Some(fs_entry),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format,
-                        blend,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            });
+                stencil: wgpu::StencilState::default(),
+                bias: wgpu::DepthBiasState::default(),
+            }),
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: fs_module,
+                entry_point: Some(fs_entry),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format,
+                    blend,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
         if let Some(e) = scopes.pop() {
             return Err(shader_error(e));
         }
-        self.pipelines
-            .lock()
-            .map_err(poisoned)?
-            .insert(key, pipeline.clone());
+        self.pipelines.lock().map_err(poisoned)?.insert(key, pipeline.clone());
         Ok(pipeline)
     }
 
@@ -263,12 +243,10 @@ impl GpuRenderer {
             return Ok(m.clone());
         }
         let scopes = Scopes::push(&self.device);
-        let m = self
-            .device
-            .create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some("prism draw wgsl"),
-                source: wgpu::ShaderSource::Wgsl(wgsl.into()),
-            });
+        let m = self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("prism draw wgsl"),
+            source: wgpu::ShaderSource::Wgsl(wgsl.into()),
+        });
         if let Some(e) = scopes.pop() {
             return Err(GpuError::Validation(e));
         }
@@ -390,8 +368,7 @@ impl GpuRenderer {
 
         // Readback: rows padded to COPY_BYTES_PER_ROW_ALIGNMENT (256) bytes.
         let row_bytes = w * 4; // both RGBA8 and R32Uint are 4 bytes a pixel
-        let padded = row_bytes.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
-            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let padded = row_bytes.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let readback = |texture: &wgpu::Texture, encoder: &mut wgpu::CommandEncoder| {
             let buffer = device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("prism readback"),
@@ -491,12 +468,7 @@ impl GpuRenderer {
         let mut uniforms = draw.uniforms.to_vec();
         uniforms.resize(draw.uniforms.len().div_ceil(4).max(1) * 4, 0.0);
         let mut coverage = draw.clip_from_object.to_cols_array().to_vec();
-        coverage.extend([
-            f32::from_bits(draw.object_id.wrapping_add(1)),
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        coverage.extend([f32::from_bits(draw.object_id.wrapping_add(1)), 0.0, 0.0, 0.0]);
 
         let uniform_buf = init(
             "prism uniforms",
@@ -664,10 +636,7 @@ fn validate(frame: &GpuFrame, max_size: u32) -> Result<(), GpuError> {
     if let Some(env) = &frame.environment {
         let want = env.size as usize * env.size as usize * 4;
         if env.size == 0 || env.size > max_size {
-            return bad(format!(
-                "cube map size {} is outside 1..={max_size}",
-                env.size
-            ));
+            return bad(format!("cube map size {} is outside 1..={max_size}", env.size));
         }
         for (i, face) in env.faces.iter().enumerate() {
             if face.len() != want {
@@ -694,10 +663,7 @@ fn validate(frame: &GpuFrame, max_size: u32) -> Result<(), GpuError> {
             ));
         }
         if m.indices.len() % 3 != 0 {
-            return bad(format!(
-                "draw {i}: {} indices is not a triangle list",
-                m.indices.len()
-            ));
+            return bad(format!("draw {i}: {} indices is not a triangle list", m.indices.len()));
         }
         if let Some(&max) = m.indices.iter().max()
             && max as usize >= m.positions.len()

@@ -7,11 +7,11 @@
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
+use prism::state::FillRule;
 use prism_gpu::compare::{CompareOptions, compare_scene};
 use prism_gpu::{Backend, GpuError, GpuRenderer};
-use prism_scene::render::prepare;
 use prism_scene::Scene;
-use prism::state::FillRule;
+use prism_scene::render::prepare;
 
 fn opted_out() -> bool {
     let out = std::env::var("PRISM_SKIP_GPU").is_ok_and(|v| v == "1");
@@ -52,19 +52,40 @@ fn compare_all(backend: Backend) {
     for path in scenes() {
         let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
         let prepared = prepare(&scene).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        let c = compare_scene(&prepared, gpu, &scene.tolerance, &CompareOptions { explain: 1, ..CompareOptions::default() })
-            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let c = compare_scene(
+            &prepared,
+            gpu,
+            &scene.tolerance,
+            &CompareOptions {
+                explain: 1,
+                ..CompareOptions::default()
+            },
+        )
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let r = &c.report;
         let cov = r.coverage.as_ref().expect("both sides give coverage");
         println!(
             "{:<14} {:<6} max {:?} mean {:.4}/{:.4}/{:.4} identical {:.4} flip {:.5} coverage mismatches {}",
-            c.scene, c.backend, [r.channels.r.max, r.channels.g.max, r.channels.b.max, r.channels.a.max], r.channels.r.mean, r.channels.g.mean, r.channels.b.mean, r.identical_fraction, r.flip.mean, cov.mismatches
+            c.scene,
+            c.backend,
+            [r.channels.r.max, r.channels.g.max, r.channels.b.max, r.channels.a.max],
+            r.channels.r.mean,
+            r.channels.g.mean,
+            r.channels.b.mean,
+            r.identical_fraction,
+            r.flip.mean,
+            cov.mismatches
         );
         if !r.passed() {
             failures.push(format!("{}\n{c}", path.display()));
         }
     }
-    assert!(failures.is_empty(), "{} scene(s) exceed their tolerance:\n{}", failures.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} scene(s) exceed their tolerance:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
 }
 
 #[test]
@@ -83,11 +104,11 @@ fn every_scene_matches_on_gl() {
 #[test]
 fn the_fill_rule_of_each_backend_is_established_by_comparison() {
     use glam::{Mat4, Vec4};
-    use prism::framebuffer::{ColorFormat, Framebuffer};
-    use prism_gpu::{GpuCull, GpuDraw, GpuFrame, GpuMesh};
-    use prism::state::{DepthState, State};
     use prism::Pipeline;
+    use prism::framebuffer::{ColorFormat, Framebuffer};
+    use prism::state::{DepthState, State};
     use prism_gpu::compare::PLAIN_WGSL;
+    use prism_gpu::{GpuCull, GpuDraw, GpuFrame, GpuMesh};
     if opted_out() {
         return;
     }
@@ -108,7 +129,11 @@ fn the_fill_rule_of_each_backend_is_established_by_comparison() {
             indices.extend([a, b, c, a, c, d]);
         }
     }
-    let mesh = GpuMesh { positions: positions.clone(), normals: vec![[0.0, 0.0, 1.0]; positions.len()], indices: indices.clone() };
+    let mesh = GpuMesh {
+        positions: positions.clone(),
+        normals: vec![[0.0, 0.0, 1.0]; positions.len()],
+        indices: indices.clone(),
+    };
     let mut uniforms: Vec<f32> = [Mat4::IDENTITY; 4].iter().flat_map(|m| m.to_cols_array()).collect();
     uniforms.extend([1.0, 1.0, 1.0, 1.0]);
     for backend in [Backend::Vulkan, Backend::Gl] {
@@ -117,13 +142,38 @@ fn the_fill_rule_of_each_backend_is_established_by_comparison() {
             height: N,
             clear: [0.0; 4],
             environment: None,
-            draws: vec![GpuDraw { mesh: &mesh, wgsl: PLAIN_WGSL, vs_entry: "vs_main", fs_entry: "fs_main", uniforms: &uniforms, clip_from_object: Mat4::IDENTITY, cull: GpuCull::None, depth_test: false, depth_write: false, blend: None, object_id: 0 }],
+            draws: vec![GpuDraw {
+                mesh: &mesh,
+                wgsl: PLAIN_WGSL,
+                vs_entry: "vs_main",
+                fs_entry: "fs_main",
+                uniforms: &uniforms,
+                clip_from_object: Mat4::IDENTITY,
+                cull: GpuCull::None,
+                depth_test: false,
+                depth_write: false,
+                blend: None,
+                object_id: 0,
+            }],
         };
         let gpu = renderer(backend).render(&frame).expect("GPU render");
         let mismatches = |rule| {
             let mut fb = Framebuffer::new(N, N, ColorFormat::Rgba8Unorm).unwrap().with_coverage();
-            let state = State { fill_rule: rule, depth: DepthState::DISABLED, ..State::default() };
-            Pipeline::new().draw(&mut fb, &state, &positions, &indices, |p: &[f32; 3]| (Vec4::new(p[0], p[1], p[2], 1.0), ()), |_, _: &()| Vec4::ONE).unwrap();
+            let state = State {
+                fill_rule: rule,
+                depth: DepthState::DISABLED,
+                ..State::default()
+            };
+            Pipeline::new()
+                .draw(
+                    &mut fb,
+                    &state,
+                    &positions,
+                    &indices,
+                    |p: &[f32; 3]| (Vec4::new(p[0], p[1], p[2], 1.0), ()),
+                    |_, _: &()| Vec4::ONE,
+                )
+                .unwrap();
             let cpu = fb.coverage_top_down().unwrap();
             cpu.iter().zip(&gpu.coverage).filter(|(a, b)| a != b).count()
         };
@@ -131,7 +181,10 @@ fn the_fill_rule_of_each_backend_is_established_by_comparison() {
         println!("{backend:?}: coverage mismatches with the Vulkan rule {vulkan}, with the GL rule {gl}");
         assert_eq!(prism_gpu::compare::measured_fill_rule(backend), FillRule::Vulkan);
         assert_eq!(vulkan, 0, "{backend:?} with the Vulkan rule");
-        assert!(gl > 0, "{backend:?}: the GL rule must differ on edges through pixel centres");
+        assert!(
+            gl > 0,
+            "{backend:?}: the GL rule must differ on edges through pixel centres"
+        );
     }
 }
 
@@ -143,7 +196,16 @@ fn worst_pixels_are_explained_stage_by_stage() {
     }
     let scene = Scene::builtin();
     let prepared = prepare(&scene).expect("prepare");
-    let c = compare_scene(&prepared, renderer(Backend::Vulkan), &scene.tolerance, &CompareOptions { explain: 2, ..CompareOptions::default() }).expect("compare");
+    let c = compare_scene(
+        &prepared,
+        renderer(Backend::Vulkan),
+        &scene.tolerance,
+        &CompareOptions {
+            explain: 2,
+            ..CompareOptions::default()
+        },
+    )
+    .expect("compare");
     if c.report.is_identical() {
         return;
     }

@@ -6,8 +6,8 @@
 
 use glam::{Mat4, Vec3};
 use prism_gpu::{
-    Backend, CoverageSource, GpuBlend, GpuCubeMap, GpuCull, GpuDraw, GpuError, GpuFrame, GpuImage,
-    GpuMesh, GpuRenderer, gl_to_wgpu_depth,
+    Backend, CoverageSource, GpuBlend, GpuCubeMap, GpuCull, GpuDraw, GpuError, GpuFrame, GpuImage, GpuMesh,
+    GpuRenderer, gl_to_wgpu_depth,
 };
 use std::sync::OnceLock;
 
@@ -49,9 +49,7 @@ const BACKENDS: [Backend; 2] = [Backend::Vulkan, Backend::Gl];
 
 fn skip() -> bool {
     if std::env::var("PRISM_SKIP_GPU").is_ok_and(|v| v == "1") {
-        eprintln!(
-            "\n!!!!!!!! PRISM_SKIP_GPU=1: the GPU tests are SKIPPED, nothing was checked !!!!!!!!\n"
-        );
+        eprintln!("\n!!!!!!!! PRISM_SKIP_GPU=1: the GPU tests are SKIPPED, nothing was checked !!!!!!!!\n");
         return true;
     }
     false
@@ -172,17 +170,9 @@ fn odd_width_reads_back_unsheared_and_top_row_first() {
         for y in 0..h {
             for x in 0..w {
                 let inside = x < cols && y < rows;
-                let want = if inside {
-                    [255, 0, 0, 255]
-                } else {
-                    [0, 0, 255, 255]
-                };
+                let want = if inside { [255, 0, 0, 255] } else { [0, 0, 255, 255] };
                 assert_eq!(img.pixel(x, y), want, "{backend}: pixel ({x}, {y})");
-                assert_eq!(
-                    img.coverage_at(x, y),
-                    inside as u32,
-                    "{backend}: coverage ({x}, {y})"
-                );
+                assert_eq!(img.coverage_at(x, y), inside as u32, "{backend}: coverage ({x}, {y})");
             }
         }
     });
@@ -216,12 +206,10 @@ fn triangle_coverage_matches_pixel_centres_and_area() {
             .collect();
         let edge = |a: [f64; 2], b: [f64; 2], p: [f64; 2]| {
             // Signed distance of p from edge a→b, in pixels.
-            ((b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]))
-                / ((b[0] - a[0]).hypot(b[1] - a[1]))
+            ((b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])) / ((b[0] - a[0]).hypot(b[1] - a[1]))
         };
         let area = 0.5
-            * ((win[1][0] - win[0][0]) * (win[2][1] - win[0][1])
-                - (win[2][0] - win[0][0]) * (win[1][1] - win[0][1]))
+            * ((win[1][0] - win[0][0]) * (win[2][1] - win[0][1]) - (win[2][0] - win[0][0]) * (win[1][1] - win[0][1]))
                 .abs();
         let mut count = 0usize;
         for y in 0..h {
@@ -256,9 +244,7 @@ fn triangle_coverage_matches_pixel_centres_and_area() {
         assert!(rel < 0.02, "{backend}: {count} pixels vs area {area:.1}");
 
         // The same frame with coverage from clip_from_object: identical, since it is the MVP.
-        let again = r
-            .render_with(&f, CoverageSource::ClipFromObject)
-            .expect("render");
+        let again = r.render_with(&f, CoverageSource::ClipFromObject).expect("render");
         assert_eq!(again.coverage, img.coverage, "{backend}");
 
         // Culling front faces removes the triangle.
@@ -313,10 +299,7 @@ fn gl_projection_through_gl_to_wgpu_depth_orders_like_gl() {
         a.clip_from_object = p;
         b.clip_from_object = p;
         let img = render(backend, r, &frame(8, 8, vec![b, a]));
-        assert!(
-            img.rgba8.chunks_exact(4).all(|p| p == [255, 0, 0, 255]),
-            "{backend}"
-        );
+        assert!(img.rgba8.chunks_exact(4).all(|p| p == [255, 0, 0, 255]), "{backend}");
         assert!(img.coverage.iter().all(|&c| c == 1), "{backend}");
     });
 }
@@ -395,12 +378,8 @@ fn cube_map_faces_land_in_gl_order_and_orientation() {
                     let k = expected.len() as f32;
                     let (x0, x1) = (-1.0 + 2.0 * k / 24.0, -1.0 + 2.0 * (k + 1.0) / 24.0);
                     let base = mesh.positions.len() as u32;
-                    mesh.positions.extend([
-                        [x0, -1.0, 0.5],
-                        [x1, -1.0, 0.5],
-                        [x1, 1.0, 0.5],
-                        [x0, 1.0, 0.5],
-                    ]);
+                    mesh.positions
+                        .extend([[x0, -1.0, 0.5], [x1, -1.0, 0.5], [x1, 1.0, 0.5], [x0, 1.0, 0.5]]);
                     mesh.normals.extend([dir; 4]);
                     mesh.indices.extend([0, 1, 2, 0, 2, 3].map(|v| v + base));
                     expected.push(((f, i, j), texel_colour(f, i, j)));
@@ -418,11 +397,7 @@ fn cube_map_faces_land_in_gl_order_and_orientation() {
         });
         let img = render(backend, r, &f);
         for (k, ((face, i, j), want)) in expected.iter().enumerate() {
-            assert_eq!(
-                img.pixel(k as u32, 0),
-                *want,
-                "{backend}: face {face} texel ({i}, {j})"
-            );
+            assert_eq!(img.pixel(k as u32, 0), *want, "{backend}: face {face} texel ({i}, {j})");
         }
 
         // Bilinear along the six axes of uniform faces gives each face's colour.
@@ -432,12 +407,8 @@ fn cube_map_faces_land_in_gl_order_and_orientation() {
         for (k, axis) in axes.iter().enumerate() {
             let (x0, x1) = (-1.0 + k as f32 / 3.0, -1.0 + (k + 1) as f32 / 3.0);
             let base = mesh.positions.len() as u32;
-            mesh.positions.extend([
-                [x0, -1.0, 0.5],
-                [x1, -1.0, 0.5],
-                [x1, 1.0, 0.5],
-                [x0, 1.0, 0.5],
-            ]);
+            mesh.positions
+                .extend([[x0, -1.0, 0.5], [x1, -1.0, 0.5], [x1, 1.0, 0.5], [x0, 1.0, 0.5]]);
             mesh.normals.extend([axis.to_array(); 4]);
             mesh.indices.extend([0, 1, 2, 0, 2, 3].map(|v| v + base));
         }
@@ -451,11 +422,7 @@ fn cube_map_faces_land_in_gl_order_and_orientation() {
         });
         let img = render(backend, r, &f);
         for k in 0..6 {
-            assert_eq!(
-                img.pixel(k, 0),
-                texel_colour(k as usize, 0, 0),
-                "{backend}: axis {k}"
-            );
+            assert_eq!(img.pixel(k, 0), texel_colour(k as usize, 0, 0), "{backend}: axis {k}");
         }
     });
 }
@@ -470,11 +437,7 @@ fn no_environment_binds_a_black_cube() {
         d.fs_entry = "fs_env";
         let mut f = frame(4, 4, vec![d]);
         f.clear = [1.0, 1.0, 1.0, 1.0];
-        assert_eq!(
-            render(backend, r, &f).pixel(2, 2),
-            [0, 0, 0, 255],
-            "{backend}"
-        );
+        assert_eq!(render(backend, r, &f).pixel(2, 2), [0, 0, 0, 255], "{backend}");
     });
 }
 
@@ -487,10 +450,7 @@ fn faults_are_errors_not_panics() {
         let mut d = draw(&mesh, &u, 0);
         d.wgsl = "this is not wgsl";
         let e = r.render(&frame(4, 4, vec![d])).unwrap_err();
-        assert!(
-            matches!(e, GpuError::Shader { draw: 0, .. }),
-            "{backend}: {e}"
-        );
+        assert!(matches!(e, GpuError::Shader { draw: 0, .. }), "{backend}: {e}");
         eprintln!("{backend}: bad WGSL -> {e}");
 
         let mut d = draw(&mesh, &u, 0);
@@ -500,9 +460,7 @@ fn faults_are_errors_not_panics() {
 
         // Uniforms shorter than the WGSL struct.
         let short = [0.0f32; 4];
-        let e = r
-            .render(&frame(4, 4, vec![draw(&mesh, &short, 0)]))
-            .unwrap_err();
+        let e = r.render(&frame(4, 4, vec![draw(&mesh, &short, 0)])).unwrap_err();
         assert!(
             matches!(e, GpuError::Validation(_) | GpuError::Shader { .. }),
             "{backend}: {e}"
@@ -532,20 +490,14 @@ fn missing_adapter_message_says_what_to_install() {
         detail: "none".into(),
     };
     let m = e.to_string();
-    assert!(
-        m.contains("apt-get install -y mesa-vulkan-drivers libvulkan1"),
-        "{m}"
-    );
+    assert!(m.contains("apt-get install -y mesa-vulkan-drivers libvulkan1"), "{m}");
     assert!(m.contains("PRISM_GPU_BACKEND"), "{m}");
     let m = GpuError::NoAdapter {
         backend: Backend::Gl,
         detail: "none".into(),
     }
     .to_string();
-    assert!(
-        m.contains("libegl-mesa0") && m.contains("libgl1-mesa-dri"),
-        "{m}"
-    );
+    assert!(m.contains("libegl-mesa0") && m.contains("libgl1-mesa-dri"), "{m}");
     assert_eq!(Backend::parse("GL"), Some(Backend::Gl));
     assert_eq!(Backend::parse("vulkan"), Some(Backend::Vulkan));
     assert_eq!(Backend::parse("dx12"), None);

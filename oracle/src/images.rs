@@ -65,10 +65,7 @@ impl Rgba8Image {
 
     /// The RGB bytes (alpha dropped), the layout FLIP takes.
     pub fn to_rgb(&self) -> Vec<u8> {
-        self.data
-            .chunks_exact(4)
-            .flat_map(|p| [p[0], p[1], p[2]])
-            .collect()
+        self.data.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect()
     }
 
     #[inline]
@@ -115,11 +112,7 @@ impl CoverageImage {
     #[inline]
     pub fn get(&self, x: u32, y: u32) -> Option<u32> {
         (x < self.width && y < self.height)
-            .then(|| {
-                self.ids
-                    .get(y as usize * self.width as usize + x as usize)
-                    .copied()
-            })
+            .then(|| self.ids.get(y as usize * self.width as usize + x as usize).copied())
             .flatten()
     }
 
@@ -129,10 +122,7 @@ impl CoverageImage {
         if x >= self.width || y >= self.height {
             return false;
         }
-        match self
-            .ids
-            .get_mut(y as usize * self.width as usize + x as usize)
-        {
+        match self.ids.get_mut(y as usize * self.width as usize + x as usize) {
             Some(v) => {
                 *v = id;
                 true

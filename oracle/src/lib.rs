@@ -46,12 +46,10 @@ pub mod tolerance;
 
 use std::fmt;
 
-pub use images::{
-    CoverageImage, DIFF_AMPLIFY, DiffImages, Rgba8Image, WriteError, write_diff_images,
-};
+pub use images::{CoverageImage, DIFF_AMPLIFY, DiffImages, Rgba8Image, WriteError, write_diff_images};
 pub use report::{
-    ChannelStats, Channels, CoverageExample, CoverageStats, FlipStats, HISTOGRAM_BINS,
-    HistogramBin, REPORT_VERSION, Report, WorstPixel,
+    ChannelStats, Channels, CoverageExample, CoverageStats, FlipStats, HISTOGRAM_BINS, HistogramBin, REPORT_VERSION,
+    Report, WorstPixel,
 };
 pub use tolerance::{Check, CheckResult, Tolerance, Verdict};
 
@@ -91,10 +89,7 @@ impl fmt::Display for CompareError {
                 second,
                 second_size: (w2, h2),
             } => {
-                write!(
-                    f,
-                    "image sizes differ: {first} is {w1}x{h1}, {second} is {w2}x{h2}"
-                )
+                write!(f, "image sizes differ: {first} is {w1}x{h1}, {second} is {w2}x{h2}")
             }
             Self::DataLength {
                 image,
@@ -102,10 +97,7 @@ impl fmt::Display for CompareError {
                 expected,
                 actual,
             } => {
-                write!(
-                    f,
-                    "image {image} is {w}x{h} and needs {expected} values, has {actual}"
-                )
+                write!(f, "image {image} is {w}x{h} and needs {expected} values, has {actual}")
             }
         }
     }
@@ -152,11 +144,7 @@ impl Default for Options {
 /// assert_eq!((report.worst[0].x, report.worst[0].y), (5, 7));
 /// # Ok::<(), crate::CompareError>(())
 /// ```
-pub fn compare(
-    a: &Rgba8Image,
-    b: &Rgba8Image,
-    tolerance: &Tolerance,
-) -> Result<Report, CompareError> {
+pub fn compare(a: &Rgba8Image, b: &Rgba8Image, tolerance: &Tolerance) -> Result<Report, CompareError> {
     compare_with(a, b, None, tolerance, &Options::default())
 }
 
@@ -168,13 +156,7 @@ pub fn compare_with_coverage(
     coverage_b: &CoverageImage,
     tolerance: &Tolerance,
 ) -> Result<Report, CompareError> {
-    compare_with(
-        a,
-        b,
-        Some((coverage_a, coverage_b)),
-        tolerance,
-        &Options::default(),
-    )
+    compare_with(a, b, Some((coverage_a, coverage_b)), tolerance, &Options::default())
 }
 
 /// The general form of [`compare`]: optional coverage images and [`Options`].
@@ -189,8 +171,7 @@ pub fn compare_with(
     let pixels = metrics::pixel_stats(a, b, options.worst);
     let mut flip_map = metrics::Flip::new(a, b);
     let flip = flip_map.as_mut().map(|f| f.stats()).unwrap_or_default();
-    let coverage =
-        coverage.map(|(ca, cb)| metrics::coverage_stats(ca, cb, options.coverage_examples));
+    let coverage = coverage.map(|(ca, cb)| metrics::coverage_stats(ca, cb, options.coverage_examples));
 
     let pixel_count = a.width as u64 * a.height as u64;
     let identical_fraction = match pixel_count {

@@ -6,8 +6,7 @@
 
 use super::images::{CoverageImage, Rgba8Image};
 use super::report::{
-    ChannelStats, Channels, CoverageExample, CoverageStats, FlipStats, HISTOGRAM_BINS,
-    HistogramBin, WorstPixel,
+    ChannelStats, Channels, CoverageExample, CoverageStats, FlipStats, HISTOGRAM_BINS, HistogramBin, WorstPixel,
 };
 
 /// What one pass over the colour pixels measures.
@@ -40,12 +39,7 @@ pub(crate) fn pixel_stats(a: &Rgba8Image, b: &Rgba8Image, worst_count: usize) ->
     // (difference, pixel index) of every differing pixel; sorted below.
     let mut differing: Vec<(u8, usize)> = Vec::new();
 
-    for (i, (pa, pb)) in a
-        .data
-        .chunks_exact(4)
-        .zip(b.data.chunks_exact(4))
-        .enumerate()
-    {
+    for (i, (pa, pb)) in a.data.chunks_exact(4).zip(b.data.chunks_exact(4)).enumerate() {
         let mut pixel_max = 0u8;
         for c in 0..4 {
             let d = pa[c].abs_diff(pb[c]);
@@ -81,11 +75,7 @@ pub(crate) fn pixel_stats(a: &Rgba8Image, b: &Rgba8Image, worst_count: usize) ->
         .collect();
 
     let mean = |c: usize| {
-        if n == 0 {
-            0.0
-        } else {
-            sum[c] as f64 / n as f64
-        }
+        if n == 0 { 0.0 } else { sum[c] as f64 / n as f64 }
     };
     let stats = |c: usize| ChannelStats {
         max: max[c],
@@ -121,11 +111,7 @@ pub(crate) fn flip_error_map(a: &Rgba8Image, b: &Rgba8Image) -> Option<nv_flip::
     }
     let reference = nv_flip::FlipImageRgb8::with_data(a.width, a.height, &a.to_rgb());
     let test = nv_flip::FlipImageRgb8::with_data(b.width, b.height, &b.to_rgb());
-    Some(nv_flip::flip(
-        reference,
-        test,
-        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
-    ))
+    Some(nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE))
 }
 
 /// FLIP's error map of `b` against `a`, and nv-flip's pool (a 100-bucket weighted histogram)
@@ -168,11 +154,7 @@ impl Flip {
 
 /// Coverage mismatches: pixels covered in only one image, or by different objects; the first
 /// `example_count` of them in row-major order.
-pub(crate) fn coverage_stats(
-    a: &CoverageImage,
-    b: &CoverageImage,
-    example_count: usize,
-) -> CoverageStats {
+pub(crate) fn coverage_stats(a: &CoverageImage, b: &CoverageImage, example_count: usize) -> CoverageStats {
     let mut s = CoverageStats::default();
     for (i, (&ia, &ib)) in a.ids.iter().zip(&b.ids).enumerate() {
         if ia == ib {

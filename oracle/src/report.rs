@@ -211,11 +211,7 @@ impl fmt::Display for Report {
         )?;
         writeln!(f, "  channel          r        g        b        a")?;
         let [r, g, b, a] = self.channels.all();
-        writeln!(
-            f,
-            "  max diff  {:>8} {:>8} {:>8} {:>8}",
-            r.max, g.max, b.max, a.max
-        )?;
+        writeln!(f, "  max diff  {:>8} {:>8} {:>8} {:>8}", r.max, g.max, b.max, a.max)?;
         writeln!(
             f,
             "  mean diff {:>8.4} {:>8.4} {:>8.4} {:>8.4}",
@@ -259,11 +255,7 @@ impl fmt::Display for Report {
             )?;
         }
         if self.worst.len() > SHOWN {
-            writeln!(
-                f,
-                "  ... {} more worst pixels in the JSON",
-                self.worst.len() - SHOWN
-            )?;
+            writeln!(f, "  ... {} more worst pixels in the JSON", self.worst.len() - SHOWN)?;
         }
         for c in &self.verdict.checks {
             let op = if c.check.is_minimum() { ">=" } else { "<=" };

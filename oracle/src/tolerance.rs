@@ -126,10 +126,7 @@ impl From<Check> for CheckRepr {
     fn from(c: Check) -> Self {
         match c {
             Check::FlipMean(value) => Self::FlipMean { value },
-            Check::FlipPercentile {
-                percentile,
-                threshold,
-            } => Self::FlipPercentile {
+            Check::FlipPercentile { percentile, threshold } => Self::FlipPercentile {
                 percentile,
                 value: threshold,
             },
@@ -216,10 +213,7 @@ pub struct Verdict {
 
 impl Verdict {
     /// Evaluates `tolerance`; `measure` gives the measured value of a check, `None` if unknown.
-    pub(crate) fn evaluate(
-        tolerance: &Tolerance,
-        mut measure: impl FnMut(&Check) -> Option<f64>,
-    ) -> Self {
+    pub(crate) fn evaluate(tolerance: &Tolerance, mut measure: impl FnMut(&Check) -> Option<f64>) -> Self {
         let checks: Vec<CheckResult> = tolerance
             .checks
             .iter()
@@ -251,10 +245,7 @@ mod tests {
             threshold: 0.25,
         };
         let json = serde_json::to_string(&c).unwrap();
-        assert_eq!(
-            json,
-            r#"{"kind":"flip-percentile","percentile":0.5,"value":0.25}"#
-        );
+        assert_eq!(json, r#"{"kind":"flip-percentile","percentile":0.5,"value":0.25}"#);
         assert_eq!(serde_json::from_str::<Check>(&json).unwrap(), c);
     }
 

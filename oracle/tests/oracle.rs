@@ -3,8 +3,8 @@
 use std::path::PathBuf;
 
 use prism_oracle::{
-    Check, CompareError, CoverageImage, HISTOGRAM_BINS, Options, Report, Rgba8Image, Tolerance,
-    WriteError, compare, compare_with, compare_with_coverage, write_diff_images,
+    Check, CompareError, CoverageImage, HISTOGRAM_BINS, Options, Report, Rgba8Image, Tolerance, WriteError, compare,
+    compare_with, compare_with_coverage, write_diff_images,
 };
 
 const BG: [u8; 4] = [0, 0, 0, 255];
@@ -47,9 +47,7 @@ fn counts(r: &Report) -> Vec<u64> {
 
 /// A fresh empty directory under the target dir's tmp.
 fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join("oracle")
-        .join(name);
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("oracle").join(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
@@ -141,20 +139,9 @@ fn one_pixel_shift_of_sharp_edges() {
     // Columns 2 (red -> bg), 6 (blue -> red) and 10 (bg -> blue) differ, 4 rows each.
     assert_eq!(r.pixel_count - r.identical_pixels, 12);
     let c = r.coverage.as_ref().unwrap();
-    assert_eq!(
-        (c.mismatches, c.only_a, c.only_b, c.different_ids),
-        (12, 4, 4, 4)
-    );
-    let first: Vec<_> = c
-        .examples
-        .iter()
-        .take(4)
-        .map(|e| (e.x, e.y, e.a, e.b))
-        .collect();
-    assert_eq!(
-        first,
-        [(2, 3, 1, 0), (6, 3, 2, 1), (10, 3, 0, 2), (2, 4, 1, 0)]
-    );
+    assert_eq!((c.mismatches, c.only_a, c.only_b, c.different_ids), (12, 4, 4, 4));
+    let first: Vec<_> = c.examples.iter().take(4).map(|e| (e.x, e.y, e.a, e.b)).collect();
+    assert_eq!(first, [(2, 3, 1, 0), (6, 3, 2, 1), (10, 3, 0, 2), (2, 4, 1, 0)]);
     assert_eq!(c.examples.len(), 8);
     // Worst: the 220-step box/background edges (columns 2 and 10), ties in row-major order.
     assert_eq!((r.worst[0].x, r.worst[0].y, r.worst[0].diff), (2, 3, 220));
@@ -188,10 +175,7 @@ fn different_sizes_are_an_error() {
 fn empty_images_compare_without_panic() {
     let a = Rgba8Image::filled(0, 7, BG);
     let r = compare(&a, &a, &Tolerance::exact()).unwrap();
-    assert_eq!(
-        (r.pixel_count, r.identical_fraction, r.flip.mean),
-        (0, 1.0, 0.0)
-    );
+    assert_eq!((r.pixel_count, r.identical_fraction, r.flip.mean), (0, 1.0, 0.0));
 }
 
 /// The smallest f32 that is >= `m`.
@@ -201,13 +185,7 @@ fn f32_at_or_above(m: f64) -> f32 {
 }
 
 /// `pass` (a bound at the measured value) passes and `fail` (one step past it) fails.
-fn flips_at(
-    a: &Rgba8Image,
-    b: &Rgba8Image,
-    cov: Option<(&CoverageImage, &CoverageImage)>,
-    pass: Check,
-    fail: Check,
-) {
+fn flips_at(a: &Rgba8Image, b: &Rgba8Image, cov: Option<(&CoverageImage, &CoverageImage)>, pass: Check, fail: Check) {
     let opts = Options::default();
     let p = compare_with(a, b, cov, &Tolerance::new(vec![pass]), &opts).unwrap();
     assert!(p.passed(), "{pass:?} should pass:\n{p}");
@@ -230,13 +208,7 @@ fn tolerance_verdicts_flip_at_the_threshold() {
     let m = r.channels.max_mean();
     assert_eq!(m, 1760.0 / 192.0);
     let mean = f32_at_or_above(m);
-    flips_at(
-        &a,
-        &b,
-        cov,
-        Check::MeanDiff(mean),
-        Check::MeanDiff(mean.next_down()),
-    );
+    flips_at(&a, &b, cov, Check::MeanDiff(mean), Check::MeanDiff(mean.next_down()));
     flips_at(
         &a,
         &b,
@@ -255,13 +227,7 @@ fn tolerance_verdicts_flip_at_the_threshold() {
     );
     let fm = r.flip.mean;
     assert!(fm > 0.0);
-    flips_at(
-        &a,
-        &b,
-        cov,
-        Check::FlipMean(fm),
-        Check::FlipMean(fm.next_down()),
-    );
+    flips_at(&a, &b, cov, Check::FlipMean(fm), Check::FlipMean(fm.next_down()));
     let p99 = r.flip.p99;
     assert!(p99 > 0.0);
     let pct = |threshold| Check::FlipPercentile {
@@ -271,12 +237,7 @@ fn tolerance_verdicts_flip_at_the_threshold() {
     flips_at(&a, &b, cov, pct(p99), pct(p99.next_down()));
 
     // Without coverage images a coverage check cannot be measured, and fails.
-    let r = compare(
-        &a,
-        &b,
-        &Tolerance::new(vec![Check::CoverageMismatches(1000)]),
-    )
-    .unwrap();
+    let r = compare(&a, &b, &Tolerance::new(vec![Check::CoverageMismatches(1000)])).unwrap();
     assert!(!r.passed());
     assert_eq!(r.verdict.checks[0].measured, None);
 }
@@ -365,28 +326,16 @@ fn json_round_trip_has_the_documented_fields() {
     assert_eq!(v["version"], 1);
     assert_eq!(keys(&v["channels"]), ["a", "b", "g", "r"]);
     assert_eq!(keys(&v["channels"]["r"]), ["max", "mean"]);
-    assert_eq!(
-        keys(&v["flip"]),
-        ["max", "mean", "p50", "p90", "p95", "p99"]
-    );
+    assert_eq!(keys(&v["flip"]), ["max", "mean", "p50", "p90", "p95", "p99"]);
     assert_eq!(
         keys(&v["coverage"]),
-        [
-            "different_ids",
-            "examples",
-            "mismatches",
-            "only_a",
-            "only_b"
-        ]
+        ["different_ids", "examples", "mismatches", "only_a", "only_b"]
     );
     assert_eq!(keys(&v["coverage"]["examples"][0]), ["a", "b", "x", "y"]);
     assert_eq!(v["histogram"].as_array().unwrap().len(), 10);
     assert_eq!(keys(&v["histogram"][4]), ["count", "max", "min"]);
     assert_eq!(
-        (
-            v["histogram"][4]["min"].as_u64(),
-            v["histogram"][4]["max"].as_u64()
-        ),
+        (v["histogram"][4]["min"].as_u64(), v["histogram"][4]["max"].as_u64()),
         (Some(4), Some(7))
     );
     assert_eq!(keys(&v["worst"][0]), ["a", "b", "diff", "x", "y"]);
@@ -434,9 +383,7 @@ fn diff_images_are_written_and_decodable() {
     assert_eq!(diff.get_pixel(2, 3).0, [255, 255, 255]); // |red - bg| * 16, saturated
     let flip = image::open(&out.flip).unwrap().into_rgb8();
     assert_eq!(flip.dimensions(), (16, 12));
-    let cov = image::open(out.coverage.as_ref().unwrap())
-        .unwrap()
-        .into_rgb8();
+    let cov = image::open(out.coverage.as_ref().unwrap()).unwrap().into_rgb8();
     assert_eq!(cov.get_pixel(2, 3).0, [0, 255, 0]); // only A
     assert_eq!(cov.get_pixel(6, 3).0, [255, 255, 0]); // different ids
     assert_eq!(cov.get_pixel(10, 3).0, [255, 0, 255]); // only B
@@ -447,14 +394,7 @@ fn diff_images_are_written_and_decodable() {
         .map(|e| e.unwrap().file_name().into_string().unwrap())
         .collect();
     names.sort();
-    assert_eq!(
-        names,
-        [
-            "boxes-coverage.png",
-            "boxes-difference.png",
-            "boxes-flip.png"
-        ]
-    );
+    assert_eq!(names, ["boxes-coverage.png", "boxes-difference.png", "boxes-flip.png"]);
 }
 
 #[test]
@@ -465,11 +405,7 @@ fn writing_into_a_missing_directory_fails_cleanly() {
     let err = write_diff_images(&dir, "x", &a, &a, None).unwrap_err();
     assert!(matches!(err, WriteError::NotADirectory(_)), "{err}");
     assert!(!dir.exists());
-    assert_eq!(
-        std::fs::read_dir(&parent).unwrap().count(),
-        0,
-        "stray files left"
-    );
+    assert_eq!(std::fs::read_dir(&parent).unwrap().count(), 0, "stray files left");
 
     assert!(matches!(
         write_diff_images(&parent, "../x", &a, &a, None),
@@ -480,9 +416,5 @@ fn writing_into_a_missing_directory_fails_cleanly() {
         write_diff_images(&parent, "x", &a, &other, None),
         Err(WriteError::Inputs(_))
     ));
-    assert_eq!(
-        std::fs::read_dir(&parent).unwrap().count(),
-        0,
-        "stray files left"
-    );
+    assert_eq!(std::fs::read_dir(&parent).unwrap().count(), 0, "stray files left");
 }

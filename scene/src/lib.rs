@@ -41,9 +41,9 @@ use prism_shaders::Material;
 use prism_shaders::materials::AIR;
 use toml::Spanned;
 
-use prism_oracle::{Check, Tolerance};
 use prism::state::{CullMode, FillRule};
 use prism::texture::Filter;
+use prism_oracle::{Check, Tolerance};
 
 use file::{MeshFile, ObjectFile, SceneFile};
 
@@ -147,9 +147,7 @@ impl Camera {
 
     /// Checks the values `lookAt` and `perspective` need.
     pub fn check(&self) -> Result<(), String> {
-        let finite = [self.eye, self.target, self.up]
-            .iter()
-            .all(|v| v.is_finite());
+        let finite = [self.eye, self.target, self.up].iter().all(|v| v.is_finite());
         if !finite {
             return Err("eye, target and up must be finite".into());
         }
@@ -160,19 +158,13 @@ impl Camera {
             return Err(format!("up {} is parallel to the view direction", self.up));
         }
         if !(self.fovy > 0.0 && self.fovy < 180.0) {
-            return Err(format!(
-                "fovy {} must be between 0 and 180 degrees",
-                self.fovy
-            ));
+            return Err(format!("fovy {} must be between 0 and 180 degrees", self.fovy));
         }
         if !(self.near > 0.0 && self.near.is_finite()) {
             return Err(format!("near {} must be a positive distance", self.near));
         }
         if !(self.far > self.near && self.far.is_finite()) {
-            return Err(format!(
-                "far {} must be beyond near {}",
-                self.far, self.near
-            ));
+            return Err(format!("far {} must be beyond near {}", self.far, self.near));
         }
         Ok(())
     }
@@ -515,8 +507,7 @@ impl Scene {
     /// The built-in default scene ([`DEFAULT_SCENE`]); its relative paths, if any, would be
     /// relative to the current folder, and it uses none.
     pub fn builtin() -> Scene {
-        Scene::from_toml(DEFAULT_SCENE, DEFAULT_SCENE_NAME, Path::new("."))
-            .expect("the built-in scene is valid")
+        Scene::from_toml(DEFAULT_SCENE, DEFAULT_SCENE_NAME, Path::new(".")).expect("the built-in scene is valid")
     }
 
     /// Parses and checks scene text; `file` names it in errors, `base` resolves relative paths.
@@ -560,9 +551,7 @@ pub fn parse_cull(s: &str) -> Result<CullMode, String> {
         "back" => Ok(CullMode::Back),
         "front" => Ok(CullMode::Front),
         "none" => Ok(CullMode::None),
-        _ => Err(format!(
-            "unknown cull mode {s:?} (known: back, front, none)"
-        )),
+        _ => Err(format!("unknown cull mode {s:?} (known: back, front, none)")),
     }
 }
 
@@ -583,9 +572,7 @@ fn spanned_parse<T>(
 ) -> Result<Option<T>, SceneError> {
     match v {
         None => Ok(None),
-        Some(s) => parse(s.get_ref())
-            .map(Some)
-            .or_else(|m| ctx.err(s.span(), key, m)),
+        Some(s) => parse(s.get_ref()).map(Some).or_else(|m| ctx.err(s.span(), key, m)),
     }
 }
 
@@ -621,11 +608,7 @@ fn convert(ctx: &Ctx, raw: SceneFile) -> Result<Scene, SceneError> {
     let e = &raw.environment;
     let environment = match (&e.dir, &e.faces) {
         (Some(_), Some(f)) => {
-            return ctx.err(
-                f.span(),
-                "environment",
-                "give either `dir` or `faces`, not both",
-            );
+            return ctx.err(f.span(), "environment", "give either `dir` or `faces`, not both");
         }
         (Some(dir), None) => EnvironmentSource::Dir(ctx.path(dir.get_ref())),
         (None, Some(faces)) => {
@@ -659,10 +642,7 @@ fn convert(ctx: &Ctx, raw: SceneFile) -> Result<Scene, SceneError> {
     };
 
     let background = Background {
-        clear: raw
-            .background
-            .clear
-            .map_or(Vec4::new(0.0, 0.0, 0.0, 1.0), Vec4::from),
+        clear: raw.background.clear.map_or(Vec4::new(0.0, 0.0, 0.0, 1.0), Vec4::from),
         sky: raw.background.sky.unwrap_or(false),
     };
 
@@ -685,9 +665,7 @@ fn convert(ctx: &Ctx, raw: SceneFile) -> Result<Scene, SceneError> {
         "auto" | "alpha" => Ok(BlendMode::Auto),
         "none" => Ok(BlendMode::None),
         "additive" => Ok(BlendMode::Additive),
-        _ => Err(format!(
-            "unknown blend mode {s:?} (known: auto, alpha, additive, none)"
-        )),
+        _ => Err(format!("unknown blend mode {s:?} (known: auto, alpha, additive, none)")),
     })? {
         settings.blend = b;
     }
@@ -802,11 +780,7 @@ fn convert_object(ctx: &Ctx, i: usize, o: ObjectFile) -> Result<Object, SceneErr
     let mesh_span = o.mesh.span();
     let mesh = match o.mesh.into_inner() {
         MeshFile::Obj { path } => MeshSource::Obj(ctx.path(&path)),
-        MeshFile::UvSphere {
-            radius,
-            stacks,
-            slices,
-        } => MeshSource::UvSphere {
+        MeshFile::UvSphere { radius, stacks, slices } => MeshSource::UvSphere {
             radius: radius.unwrap_or(1.0),
             stacks: stacks.unwrap_or(32),
             slices: slices.unwrap_or(64),
@@ -839,10 +813,7 @@ fn convert_object(ctx: &Ctx, i: usize, o: ObjectFile) -> Result<Object, SceneErr
         MeshFile::Cube { half_size } => MeshSource::Cube {
             half_size: half_size.unwrap_or(1.0),
         },
-        MeshFile::Plane {
-            half_size,
-            divisions,
-        } => MeshSource::Plane {
+        MeshFile::Plane { half_size, divisions } => MeshSource::Plane {
             half_size: half_size.unwrap_or(1.0),
             divisions: divisions.unwrap_or(1),
         },
@@ -853,26 +824,17 @@ fn convert_object(ctx: &Ctx, i: usize, o: ObjectFile) -> Result<Object, SceneErr
         Some(file::Scale::Uniform(s)) => Vec3::splat(s),
         Some(file::Scale::Axes(a)) => Vec3::from(a),
     };
-    let r = t.rotate.map_or(Vec3::ZERO, |r| {
-        Vec3::from(r) * (std::f32::consts::PI / 180.0)
-    });
+    let r = t
+        .rotate
+        .map_or(Vec3::ZERO, |r| Vec3::from(r) * (std::f32::consts::PI / 180.0));
     // Rotate about x, then y, then z: R = Rz·Ry·Rx.
     let rotation = Quat::from_euler(EulerRot::ZYX, r.z, r.y, r.x);
-    let model = Mat4::from_scale_rotation_translation(
-        scale,
-        rotation,
-        t.translate.map_or(Vec3::ZERO, Vec3::from),
-    );
+    let model = Mat4::from_scale_rotation_translation(scale, rotation, t.translate.map_or(Vec3::ZERO, Vec3::from));
 
-    let shader = spanned_parse(ctx, &o.shader, &key("shader"), ShaderName::parse)?
-        .unwrap_or(ShaderName::Fresnel);
+    let shader = spanned_parse(ctx, &o.shader, &key("shader"), ShaderName::parse)?.unwrap_or(ShaderName::Fresnel);
     let index = match (&o.material, &o.index) {
         (Some(_), Some(n)) => {
-            return ctx.err(
-                n.span(),
-                key("index"),
-                "give either `material` or `index`, not both",
-            );
+            return ctx.err(n.span(), key("index"), "give either `material` or `index`, not both");
         }
         (Some(m), None) => Some(material_index(ctx, m, key("material"))?),
         (None, Some(n)) => {
@@ -896,11 +858,7 @@ fn convert_object(ctx: &Ctx, i: usize, o: ObjectFile) -> Result<Object, SceneErr
         None => 1.0,
         Some(a) if (0.0..=1.0).contains(a.get_ref()) => *a.get_ref(),
         Some(a) => {
-            return ctx.err(
-                a.span(),
-                key("opacity"),
-                format!("{} must be 0 to 1", a.get_ref()),
-            );
+            return ctx.err(a.span(), key("opacity"), format!("{} must be 0 to 1", a.get_ref()));
         }
     };
     let cull = spanned_parse(ctx, &o.cull, &key("cull"), parse_cull)?;
@@ -951,10 +909,7 @@ mod tests {
     fn builtin_scene_parses() {
         let s = Scene::builtin();
         assert_eq!(s.objects[0].shader, ShaderName::Chromatic);
-        assert!(matches!(
-            s.environment,
-            EnvironmentSource::Procedural { .. }
-        ));
+        assert!(matches!(s.environment, EnvironmentSource::Procedural { .. }));
     }
 
     #[test]
@@ -968,8 +923,7 @@ mod tests {
 
     #[test]
     fn unknown_key_names_line_and_key() {
-        let e =
-            parse("[camera]\nfovyy = 3\n[[objects]]\nmesh = { kind = \"cube\" }\n").unwrap_err();
+        let e = parse("[camera]\nfovyy = 3\n[[objects]]\nmesh = { kind = \"cube\" }\n").unwrap_err();
         let text = e.to_string();
         assert!(text.starts_with("t.toml:2:1: "), "{text}");
         assert!(text.contains("fovyy"), "{text}");
@@ -977,8 +931,7 @@ mod tests {
 
     #[test]
     fn bad_material_names_key() {
-        let e =
-            parse("[[objects]]\nmesh = { kind = \"cube\" }\nmaterial = \"diamond\"\n").unwrap_err();
+        let e = parse("[[objects]]\nmesh = { kind = \"cube\" }\nmaterial = \"diamond\"\n").unwrap_err();
         assert_eq!(e.origin.line, 3);
         assert_eq!(e.key.as_deref(), Some("objects[0].material"));
         assert!(e.message.contains("diamond"));
@@ -993,10 +946,7 @@ mod tests {
 
     #[test]
     fn tolerance_table_is_read() {
-        let s = parse(&format!(
-            "{MINIMAL}[[tolerance]]\nkind = \"max-diff\"\nvalue = 2\n"
-        ))
-        .unwrap();
+        let s = parse(&format!("{MINIMAL}[[tolerance]]\nkind = \"max-diff\"\nvalue = 2\n")).unwrap();
         assert_eq!(s.tolerance, Tolerance::new(vec![Check::MaxDiff(2)]));
     }
 

@@ -29,19 +29,14 @@ use std::time::{Duration, Instant};
 
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use prism_shaders::glsl::{SamplerCube, dot};
-use prism_shaders::{
-    Chromatic, Fresnel, Light, PhongRefract,
-    SurfaceVaryings, Transforms, VertexIn,
-};
+use prism_shaders::{Chromatic, Fresnel, Light, PhongRefract, SurfaceVaryings, Transforms, VertexIn};
 
-use prism::framebuffer::{BadSize, ColorFormat, Framebuffer};
-use prism::mesh::{Mesh, MeshError, Vertex};
+use crate::{BlendMode, Camera, EnvironmentSource, LightKind, MeshSource, Object, Scene, ShaderName};
 use prism::fragment::{FragmentIn, FragmentOutput};
+use prism::framebuffer::{BadSize, ColorFormat, Framebuffer};
 use prism::interpolate::Varyings;
+use prism::mesh::{Mesh, MeshError, Vertex};
 use prism::pipeline::{DrawError, DrawReport, Pipeline};
-use crate::{
-    BlendMode, Camera, EnvironmentSource, LightKind, MeshSource, Object, Scene, ShaderName,
-};
 use prism::state::{BlendState, CullMode, DepthState, State};
 use prism::texture::{CubeMap, CubeMapError, CubeSampler, Filter};
 
@@ -167,11 +162,7 @@ pub struct PreparedSky {
 
 impl PreparedSky {
     /// The full-screen triangle, in NDC (`z = 0, w = 1`).
-    pub const TRIANGLE: [Vec2; 3] = [
-        Vec2::new(-1.0, -1.0),
-        Vec2::new(3.0, -1.0),
-        Vec2::new(-1.0, 3.0),
-    ];
+    pub const TRIANGLE: [Vec2; 3] = [Vec2::new(-1.0, -1.0), Vec2::new(3.0, -1.0), Vec2::new(-1.0, 3.0)];
 
     /// The eye-space ray through NDC point `ndc` (not normalized).
     #[inline]
@@ -267,11 +258,7 @@ pub fn load_mesh(source: &MeshSource) -> Result<(Mesh, bool), MeshError> {
             }
             return Mesh::load_obj(path);
         }
-        MeshSource::UvSphere {
-            radius,
-            stacks,
-            slices,
-        } => (Mesh::uv_sphere(radius, stacks, slices), false),
+        MeshSource::UvSphere { radius, stacks, slices } => (Mesh::uv_sphere(radius, stacks, slices), false),
         MeshSource::Icosphere { radius, level } => (Mesh::icosphere(radius, level), false),
         MeshSource::Torus {
             major,
@@ -280,19 +267,14 @@ pub fn load_mesh(source: &MeshSource) -> Result<(Mesh, bool), MeshError> {
             sides,
         } => (Mesh::torus(major, minor, rings, sides), false),
         MeshSource::Cube { half_size } => (Mesh::cube(half_size), false),
-        MeshSource::Plane {
-            half_size,
-            divisions,
-        } => (Mesh::plane(half_size, divisions), false),
+        MeshSource::Plane { half_size, divisions } => (Mesh::plane(half_size, divisions), false),
     })
 }
 
 /// Loads the environment cube map.
 pub fn load_environment(source: &EnvironmentSource) -> Result<CubeMap, CubeMapError> {
     match source {
-        EnvironmentSource::Procedural { size } => {
-            Ok(prism::texture::environment::default_environment(*size))
-        }
+        EnvironmentSource::Procedural { size } => Ok(prism::texture::environment::default_environment(*size)),
         EnvironmentSource::Dir(dir) => CubeMap::from_dir(dir),
         EnvironmentSource::Faces(files) => CubeMap::from_files((**files).clone()),
     }
@@ -350,9 +332,7 @@ pub fn prepare(scene: &Scene) -> Result<PreparedScene, RenderError> {
 impl PreparedScene {
     /// Moves the camera (e.g. one turntable frame) and places everything again.
     pub fn set_camera(&mut self, camera: Camera) -> Result<(), RenderError> {
-        camera
-            .check()
-            .map_err(|m| RenderError::Scene(format!("camera: {m}")))?;
+        camera.check().map_err(|m| RenderError::Scene(format!("camera: {m}")))?;
         self.scene.camera = camera;
         self.replace();
         Ok(())
@@ -387,21 +367,16 @@ impl PreparedScene {
     fn place(&mut self, meshes: Vec<std::sync::Arc<Mesh>>) {
         let scene = &self.scene;
         let view = scene.camera.view();
-        let projection = scene
-            .camera
-            .projection(self.width as f32 / self.height as f32);
+        let projection = scene.camera.projection(self.width as f32 / self.height as f32);
         let view3 = Mat3::from_mat4(view);
         let lights: Vec<Light> = scene
             .lights
             .iter()
             .map(|l| {
                 let (position, spot_direction, spot_cutoff, spot_exponent) = match l.kind {
-                    LightKind::Point { position } => (
-                        (view * position.extend(1.0)),
-                        Vec3::new(0.0, 0.0, -1.0),
-                        180.0,
-                        0.0,
-                    ),
+                    LightKind::Point { position } => {
+                        ((view * position.extend(1.0)), Vec3::new(0.0, 0.0, -1.0), 180.0, 0.0)
+                    }
                     // GL's directional position points toward the light: minus the travel direction.
                     LightKind::Directional { direction } => (
                         (-(view3 * direction)).extend(0.0),
@@ -414,12 +389,7 @@ impl PreparedScene {
                         direction,
                         cutoff,
                         exponent,
-                    } => (
-                        view * position.extend(1.0),
-                        view3 * direction,
-                        cutoff,
-                        exponent,
-                    ),
+                    } => (view * position.extend(1.0), view3 * direction, cutoff, exponent),
                 };
                 Light {
                     position,
@@ -486,10 +456,7 @@ impl PreparedScene {
         // Opaque first in file order, then translucent back to front (farthest: most negative z).
         objects.sort_by(|a, b| match (a.translucent, b.translucent) {
             (false, false) => a.index.cmp(&b.index),
-            (true, true) => a
-                .eye_depth
-                .total_cmp(&b.eye_depth)
-                .then(a.index.cmp(&b.index)),
+            (true, true) => a.eye_depth.total_cmp(&b.eye_depth).then(a.index.cmp(&b.index)),
             (x, _) => x.cmp(&!x),
         });
         let sky_state = State {
@@ -607,24 +574,20 @@ pub fn pipeline(threads: Option<usize>) -> Result<Pipeline, RenderError> {
 }
 
 /// Renders a prepared scene (its own size; `options.size` is ignored here).
-pub fn render_prepared(
-    p: &PreparedScene,
-    options: &RenderOptions,
-) -> Result<Rendered, RenderError> {
+pub fn render_prepared(p: &PreparedScene, options: &RenderOptions) -> Result<Rendered, RenderError> {
     let pipeline = pipeline(options.threads.or(p.scene.settings.threads))?;
     render_with(&pipeline, p, options)
 }
 
 /// [`render_prepared`] on a given pipeline (reused across turntable frames).
-pub fn render_with(
-    pipeline: &Pipeline,
-    p: &PreparedScene,
-    options: &RenderOptions,
-) -> Result<Rendered, RenderError> {
+pub fn render_with(pipeline: &Pipeline, p: &PreparedScene, options: &RenderOptions) -> Result<Rendered, RenderError> {
     let start = Instant::now();
     let env = CubeSampler::new(&p.environment, p.filter, p.seamless);
     let (framebuffer, results) = render_frame(pipeline, p, options, &env)?;
-    let draws: Vec<DrawRecord> = results.into_iter().map(|(name, report)| DrawRecord { name, report }).collect();
+    let draws: Vec<DrawRecord> = results
+        .into_iter()
+        .map(|(name, report)| DrawRecord { name, report })
+        .collect();
     let mut total = DrawReport::default();
     for d in &draws {
         total.stats += d.report.stats;
@@ -758,18 +721,20 @@ fn draw_object<D: DrawCall, S: SamplerCube + Sync>(
     }
     match (&o.shader, o.per_fragment) {
         (PreparedShader::Fresnel(s), false) => draw!(|v| s.vertex(t, v), |v| s.fragment(env, v)),
-        (PreparedShader::Fresnel(s), true) => draw!(|v| s.vertex_per_fragment(t, v), |v| s
-            .fragment_per_fragment(t, env, v)),
+        (PreparedShader::Fresnel(s), true) => {
+            draw!(|v| s.vertex_per_fragment(t, v), |v| s.fragment_per_fragment(t, env, v))
+        }
         (PreparedShader::Chromatic(s), false) => draw!(|v| s.vertex(t, v), |v| s.fragment(env, v)),
-        (PreparedShader::Chromatic(s), true) => draw!(|v| s.vertex_per_fragment(t, v), |v| s
-            .fragment_per_fragment(t, env, v)),
+        (PreparedShader::Chromatic(s), true) => {
+            draw!(|v| s.vertex_per_fragment(t, v), |v| s.fragment_per_fragment(t, env, v))
+        }
         (PreparedShader::PhongRefract(s), false) => {
             draw!(|v| s.vertex(t, v), |v| s.fragment(env, v))
         }
-        (PreparedShader::PhongRefract(s), true) => draw!(|v| s.vertex_per_fragment(t, v), |v| s
-            .fragment_per_fragment(t, env, v)),
+        (PreparedShader::PhongRefract(s), true) => {
+            draw!(|v| s.vertex_per_fragment(t, v), |v| s.fragment_per_fragment(t, env, v))
+        }
         (PreparedShader::Plain(s), false) => draw!(|v| s.vertex(t, v), |v: &Vec4| *v),
-        (PreparedShader::Plain(s), true) => draw!(|v| SurfaceVaryings::vertex(t, v), |v| s
-            .fragment_per_fragment(v)),
+        (PreparedShader::Plain(s), true) => draw!(|v| SurfaceVaryings::vertex(t, v), |v| s.fragment_per_fragment(v)),
     }
 }

@@ -11,8 +11,8 @@ use std::path::{Path, PathBuf};
 
 use prism::mesh::Mesh;
 use prism_oracle::{Rgba8Image, Tolerance, compare, write_diff_images};
-use prism_scene::render::{self, RenderOptions};
 use prism_scene::Scene;
+use prism_scene::render::{self, RenderOptions};
 use serde::Deserialize;
 
 /// The workspace root, where `assets/` is.
@@ -51,8 +51,7 @@ struct GoldenTolerance {
 }
 
 fn tolerances() -> BTreeMap<String, GoldenTolerance> {
-    let text =
-        std::fs::read_to_string(Path::new(CRATE).join("tests/golden/tolerances.toml")).unwrap();
+    let text = std::fs::read_to_string(Path::new(CRATE).join("tests/golden/tolerances.toml")).unwrap();
     let table: BTreeMap<String, GoldenTolerance> = toml::from_str(&text).unwrap();
     for (name, t) in &table {
         assert!(
@@ -96,9 +95,7 @@ fn every_scene_matches_its_golden() {
             data: r.framebuffer.to_rgba8(),
         };
         assert!(r.total.stats.fragments_written > 0, "{stem}: nothing drawn");
-        let golden_path = Path::new(CRATE)
-            .join("tests/golden")
-            .join(format!("{stem}.png"));
+        let golden_path = Path::new(CRATE).join("tests/golden").join(format!("{stem}.png"));
         let tolerance = tolerances
             .get(&stem)
             .map_or_else(Tolerance::exact, |t| t.tolerance.clone());
@@ -111,9 +108,7 @@ fn every_scene_matches_its_golden() {
                     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("golden");
                     std::fs::create_dir_all(&dir).unwrap();
                     let _ = write_diff_images(&dir, &stem, &golden, &actual, None);
-                    let _ = r
-                        .framebuffer
-                        .write_png(&dir.join(format!("{stem}-actual.png")));
+                    let _ = r.framebuffer.write_png(&dir.join(format!("{stem}-actual.png")));
                     Err(format!(
                         "{stem}: differs from its golden (diff images in {}):\n{report}",
                         dir.display()
@@ -176,8 +171,7 @@ fn meshes_are_generated_by_prism() {
 /// The built-in default scene is `assets/scenes/chromatic.toml`, byte for byte.
 #[test]
 fn builtin_scene_is_the_chromatic_asset() {
-    let file =
-        std::fs::read_to_string(Path::new(ROOT).join("assets/scenes/chromatic.toml")).unwrap();
+    let file = std::fs::read_to_string(Path::new(ROOT).join("assets/scenes/chromatic.toml")).unwrap();
     assert_eq!(prism_scene::DEFAULT_SCENE, file);
 }
 
@@ -191,14 +185,8 @@ fn threads_do_not_change_the_image() {
         threads: Some(t),
         ..Default::default()
     };
-    let a = render::render_scene(&scene, &opts(1))
-        .unwrap()
-        .framebuffer
-        .to_rgba8();
-    let b = render::render_scene(&scene, &opts(3))
-        .unwrap()
-        .framebuffer
-        .to_rgba8();
+    let a = render::render_scene(&scene, &opts(1)).unwrap().framebuffer.to_rgba8();
+    let b = render::render_scene(&scene, &opts(3)).unwrap().framebuffer.to_rgba8();
     assert!(a == b);
 }
 
@@ -218,16 +206,8 @@ fn invisible_glass_shows_the_sky_behind_it() {
         .unwrap()
         .framebuffer
         .to_rgba8();
-    let worst = with
-        .iter()
-        .zip(&sky)
-        .map(|(a, b)| a.abs_diff(*b))
-        .max()
-        .unwrap();
-    assert!(
-        worst <= 2,
-        "Eta = 1 glass differs from the sky by {worst}/255"
-    );
+    let worst = with.iter().zip(&sky).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
+    assert!(worst <= 2, "Eta = 1 glass differs from the sky by {worst}/255");
 }
 
 /// Translucent objects are drawn after the opaque ones, farthest first.
@@ -236,15 +216,8 @@ fn translucent_objects_are_sorted_back_to_front() {
     let scene = Scene::load(&Path::new(ROOT).join("assets/scenes/transparency.toml")).unwrap();
     let p = render::prepare(&scene).unwrap();
     let first_translucent = p.objects.iter().position(|o| o.translucent).unwrap();
-    assert!(
-        p.objects[..first_translucent]
-            .iter()
-            .all(|o| !o.translucent)
-    );
-    let depths: Vec<f32> = p.objects[first_translucent..]
-        .iter()
-        .map(|o| o.eye_depth)
-        .collect();
+    assert!(p.objects[..first_translucent].iter().all(|o| !o.translucent));
+    let depths: Vec<f32> = p.objects[first_translucent..].iter().map(|o| o.eye_depth).collect();
     assert!(depths.windows(2).all(|w| w[0] <= w[1]), "{depths:?}");
     for o in &p.objects[first_translucent..] {
         assert!(!o.state.depth.write && o.state.depth.test);

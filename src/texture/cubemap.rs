@@ -169,8 +169,7 @@ impl CubeMap {
 
     /// Texel `(i, j)` (column, row from the top) of `face` as unorm floats; `None` outside.
     pub fn texel(&self, face: Face, i: u32, j: u32) -> Option<Vec4> {
-        (i < self.size && j < self.size)
-            .then(|| *self.texel_at(self.index(face, i as i32, j as i32)))
+        (i < self.size && j < self.size).then(|| *self.texel_at(self.index(face, i as i32, j as i32)))
     }
 
     /// The flat index of texel `(i, j)` of `face`; `i, j` must be in `0..size`.

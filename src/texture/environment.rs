@@ -20,45 +20,17 @@ pub const SIZE_RANGE: (u32, u32) = (16, 4096);
 
 /// 5×7 glyphs, one row per byte, bit 4 = leftmost column: `+ - X Y Z`.
 const GLYPHS: [(char, [u8; 7]); 5] = [
-    (
-        '+',
-        [
-            0b00000, 0b00100, 0b00100, 0b11111, 0b00100, 0b00100, 0b00000,
-        ],
-    ),
-    (
-        '-',
-        [
-            0b00000, 0b00000, 0b00000, 0b11111, 0b00000, 0b00000, 0b00000,
-        ],
-    ),
-    (
-        'X',
-        [
-            0b10001, 0b10001, 0b01010, 0b00100, 0b01010, 0b10001, 0b10001,
-        ],
-    ),
-    (
-        'Y',
-        [
-            0b10001, 0b10001, 0b01010, 0b00100, 0b00100, 0b00100, 0b00100,
-        ],
-    ),
-    (
-        'Z',
-        [
-            0b11111, 0b00001, 0b00010, 0b00100, 0b01000, 0b10000, 0b11111,
-        ],
-    ),
+    ('+', [0b00000, 0b00100, 0b00100, 0b11111, 0b00100, 0b00100, 0b00000]),
+    ('-', [0b00000, 0b00000, 0b00000, 0b11111, 0b00000, 0b00000, 0b00000]),
+    ('X', [0b10001, 0b10001, 0b01010, 0b00100, 0b01010, 0b10001, 0b10001]),
+    ('Y', [0b10001, 0b10001, 0b01010, 0b00100, 0b00100, 0b00100, 0b00100]),
+    ('Z', [0b11111, 0b00001, 0b00010, 0b00100, 0b01000, 0b10000, 0b11111]),
 ];
 
 /// The cube map of [`face_image`] faces of `size` (clamped to [`SIZE_RANGE`]).
 pub fn default_environment(size: u32) -> CubeMap {
     let size = size.clamp(SIZE_RANGE.0, SIZE_RANGE.1);
-    let rgba8 = Face::ALL
-        .iter()
-        .flat_map(|&face| face_image(face, size))
-        .collect();
+    let rgba8 = Face::ALL.iter().flat_map(|&face| face_image(face, size)).collect();
     CubeMap::build(size, rgba8)
 }
 
@@ -121,17 +93,10 @@ fn overlay(face: Face, s: f32, t: f32, size: u32) -> u8 {
     // The label: two glyphs, 11×7 font cells of `cell` texels, centred at (0.5, 0.62).
     let cell = (size / 32).max(1) as f32;
     let text = [
-        if face.index().is_multiple_of(2) {
-            '+'
-        } else {
-            '-'
-        },
+        if face.index().is_multiple_of(2) { '+' } else { '-' },
         ['X', 'Y', 'Z'][face.index() / 2],
     ];
-    let (x0, y0) = (
-        0.5 * size as f32 - 5.5 * cell,
-        0.62 * size as f32 - 3.5 * cell,
-    );
+    let (x0, y0) = (0.5 * size as f32 - 5.5 * cell, 0.62 * size as f32 - 3.5 * cell);
     let (fx, fy) = (s * size as f32 - x0, t * size as f32 - y0);
     let (cx, cy) = ((fx / cell + 8.0) as i32 - 8, (fy / cell + 8.0) as i32 - 8);
     if text_cell(&text, cx, cy) {

@@ -111,17 +111,9 @@ impl fmt::Display for CubeMapError {
                 write!(f, "cannot read cube map face {}: {source}", path.display())
             }
             Decode { path, source } => {
-                write!(
-                    f,
-                    "cannot decode cube map face {}: {source}",
-                    path.display()
-                )
+                write!(f, "cannot decode cube map face {}: {source}", path.display())
             }
-            NotSquare {
-                path,
-                width,
-                height,
-            } => write!(
+            NotSquare { path, width, height } => write!(
                 f,
                 "cube map face {} is {width}x{height}; faces must be square",
                 path.display()
@@ -145,21 +137,13 @@ impl fmt::Display for CubeMapError {
                 origin.display(),
                 super::MAX_SIZE
             ),
-            DataLength {
-                face,
-                expected,
-                actual,
-            } => write!(
+            DataLength { face, expected, actual } => write!(
                 f,
                 "cube map face {} has {actual} bytes of RGBA8 data, expected {expected}",
                 face.name()
             ),
             ReadDir { dir, source } => {
-                write!(
-                    f,
-                    "cannot list cube map directory {}: {source}",
-                    dir.display()
-                )
+                write!(f, "cannot list cube map directory {}: {source}", dir.display())
             }
             FaceNotFound { dir, face } => write!(
                 f,
@@ -167,13 +151,8 @@ impl fmt::Display for CubeMapError {
                 dir.display(),
                 face.name()
             ),
-            AmbiguousFace {
-                dir,
-                face,
-                candidates,
-            } => {
-                let names: Vec<String> =
-                    candidates.iter().map(|p| p.display().to_string()).collect();
+            AmbiguousFace { dir, face, candidates } => {
+                let names: Vec<String> = candidates.iter().map(|p| p.display().to_string()).collect();
                 write!(
                     f,
                     "cube map directory {} has several images for face {}: {}",
@@ -193,9 +172,7 @@ impl std::error::Error for CubeMapError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
             CubeMapError::Io { source, .. } | CubeMapError::ReadDir { source, .. } => Some(source),
-            CubeMapError::Decode { source, .. } | CubeMapError::Encode { source, .. } => {
-                Some(source)
-            }
+            CubeMapError::Decode { source, .. } | CubeMapError::Encode { source, .. } => Some(source),
             _ => None,
         }
     }

@@ -46,14 +46,7 @@ pub enum Face {
 
 impl Face {
     /// All six faces in GL order.
-    pub const ALL: [Face; 6] = [
-        Face::PosX,
-        Face::NegX,
-        Face::PosY,
-        Face::NegY,
-        Face::PosZ,
-        Face::NegZ,
-    ];
+    pub const ALL: [Face; 6] = [Face::PosX, Face::NegX, Face::PosY, Face::NegY, Face::PosZ, Face::NegZ];
 
     /// The face's index in GL order (0..6).
     #[inline]
@@ -63,11 +56,7 @@ impl Face {
 
     /// The face with GL index `index`, or `None` past 5.
     pub const fn from_index(index: usize) -> Option<Face> {
-        if index < 6 {
-            Some(Face::ALL[index])
-        } else {
-            None
-        }
+        if index < 6 { Some(Face::ALL[index]) } else { None }
     }
 
     /// The conventional file stem: `px nx py ny pz nz`.

@@ -181,7 +181,11 @@ impl<'a> CubeSampler<'a> {
         match select_face(dir, self.tie) {
             Some(c) => Some(c),
             None if self.zero == ZeroDirection::FaceCentre && dir == Vec3::ZERO => {
-                let face = if dir.z.is_sign_negative() { Face::NegZ } else { Face::PosZ };
+                let face = if dir.z.is_sign_negative() {
+                    Face::NegZ
+                } else {
+                    Face::PosZ
+                };
                 Some(FaceCoords { face, s: 0.5, t: 0.5 })
             }
             None => None,
@@ -202,7 +206,9 @@ impl<'a> CubeSampler<'a> {
     pub fn locate(&self, dir: Vec3) -> Option<TexelLocation> {
         match self.map.locate_with(dir, self.tie) {
             Some(l) => Some(l),
-            None => self.select(dir).and_then(|c| self.map.locate_with(face_direction(c.face, c.s, c.t), self.tie)),
+            None => self
+                .select(dir)
+                .and_then(|c| self.map.locate_with(face_direction(c.face, c.s, c.t), self.tie)),
         }
     }
 
@@ -248,8 +254,7 @@ impl<'a> CubeSampler<'a> {
             // GL's default: each face clamped to its own edge (CLAMP_TO_EDGE).
             let (c0, c1) = (i0.clamp(0, n - 1), i1.clamp(0, n - 1));
             let (r0, r1) = (j0.clamp(0, n - 1), j1.clamp(0, n - 1));
-            return [(c0, r0), (c1, r0), (c0, r1), (c1, r1)]
-                .map(|(i, j)| get(map.texel_at(map.index(face, i, j))));
+            return [(c0, r0), (c1, r0), (c0, r1), (c1, r1)].map(|(i, j)| get(map.texel_at(map.index(face, i, j))));
         }
         let texels = [(i0, j0), (i1, j0), (i0, j1), (i1, j1)]
             .map(|(i, j)| map.seamless_index(face, i, j).map(|k| get(map.texel_at(k))));
@@ -257,9 +262,7 @@ impl<'a> CubeSampler<'a> {
         let (sum, count) = texels
             .iter()
             .flatten()
-            .fold((T::default(), 0u32), |(sum, count), &v| {
-                (sum + v, count + 1)
-            });
+            .fold((T::default(), 0u32), |(sum, count), &v| (sum + v, count + 1));
         let average = if count > 0 {
             sum * (1.0 / count as f32)
         } else {
@@ -300,7 +303,10 @@ mod floor_tests {
             assert_eq!(floor_i32(x), x.floor() as i32, "{x}");
             x = if x < 4.0 { x + 0.0625 } else { x * 1.0001 };
         }
-        for x in [-0.5f32, -0.0, 0.0, 0.49999997, 0.5, 1.5, 2.5, 255.5, 16383.5, 16383.999, 1e-30, -1e-30, 0.99999994, 255.99998] {
+        for x in [
+            -0.5f32, -0.0, 0.0, 0.49999997, 0.5, 1.5, 2.5, 255.5, 16383.5, 16383.999, 1e-30, -1e-30, 0.99999994,
+            255.99998,
+        ] {
             assert_eq!(floor_i32(x), x.floor() as i32, "{x}");
         }
     }

@@ -70,11 +70,7 @@ fn derive_link(face: Face, edge: Edge) -> EdgeLink {
     let (g, s0, t0) = point(0.25);
     let (_, s1, t1) = point(0.75);
     let along_is_i = (s1 - s0).abs() > (t1 - t0).abs();
-    let (a0, a1, perp) = if along_is_i {
-        (s0, s1, t0)
-    } else {
-        (t0, t1, s0)
-    };
+    let (a0, a1, perp) = if along_is_i { (s0, s1, t0) } else { (t0, t1, s0) };
     EdgeLink {
         face: g,
         along_is_i,
@@ -112,10 +108,7 @@ mod tests {
         for f in Face::ALL {
             for edge in EDGES {
                 let link = links[f.index()][edge as usize];
-                assert!(
-                    link.face != f && link.face != f.opposite(),
-                    "{f:?} {edge:?}"
-                );
+                assert!(link.face != f && link.face != f.opposite(), "{f:?} {edge:?}");
                 for along in 0..size {
                     let (i, j) = link.texel(along, 0, size);
                     let (back_edge, back_along) = match (link.along_is_i, link.at_max) {
@@ -127,11 +120,7 @@ mod tests {
                     let back = links[link.face.index()][back_edge as usize];
                     assert_eq!(back.face, f, "{f:?} {edge:?}");
                     let returned = back.texel(back_along, 0, size);
-                    assert_eq!(
-                        returned,
-                        on_edge(edge, along, size),
-                        "{f:?} {edge:?} {along}"
-                    );
+                    assert_eq!(returned, on_edge(edge, along, size), "{f:?} {edge:?} {along}");
                 }
             }
         }

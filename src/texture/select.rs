@@ -98,7 +98,11 @@ pub fn select_face(dir: Vec3, tie: FaceTie) -> Option<FaceCoords> {
     let half_inv = 0.5 / ma;
     if !half_inv.is_finite() {
         // A denormal |ma| overflows the reciprocal: divide as the spec writes it.
-        return Some(FaceCoords { face, s: (sc / ma + 1.0) * 0.5, t: (tc / ma + 1.0) * 0.5 });
+        return Some(FaceCoords {
+            face,
+            s: (sc / ma + 1.0) * 0.5,
+            t: (tc / ma + 1.0) * 0.5,
+        });
     }
     Some(FaceCoords {
         face,
@@ -134,10 +138,7 @@ mod tests {
             for (s, t) in [(0.5, 0.5), (0.1, 0.8), (0.9, 0.3)] {
                 let fc = select_face(face_direction(face, s, t), FaceTie::PreferZ).unwrap();
                 assert_eq!(fc.face, face);
-                assert!(
-                    (fc.s - s).abs() < 1e-6 && (fc.t - t).abs() < 1e-6,
-                    "{face:?} {fc:?}"
-                );
+                assert!((fc.s - s).abs() < 1e-6 && (fc.t - t).abs() < 1e-6, "{face:?} {fc:?}");
             }
         }
     }
@@ -145,14 +146,8 @@ mod tests {
     #[test]
     fn tie_rules() {
         let corner = Vec3::new(1.0, -1.0, 1.0);
-        assert_eq!(
-            select_face(corner, FaceTie::PreferZ).unwrap().face,
-            Face::PosZ
-        );
-        assert_eq!(
-            select_face(corner, FaceTie::PreferX).unwrap().face,
-            Face::PosX
-        );
+        assert_eq!(select_face(corner, FaceTie::PreferZ).unwrap().face, Face::PosZ);
+        assert_eq!(select_face(corner, FaceTie::PreferX).unwrap().face, Face::PosX);
         let xy = Vec3::new(-2.0, 2.0, 1.0);
         assert_eq!(select_face(xy, FaceTie::PreferZ).unwrap().face, Face::PosY);
         assert_eq!(select_face(xy, FaceTie::PreferX).unwrap().face, Face::NegX);
@@ -160,12 +155,7 @@ mod tests {
 
     #[test]
     fn degenerate_directions_select_nothing() {
-        for d in [
-            Vec3::ZERO,
-            -Vec3::ZERO,
-            Vec3::NAN,
-            Vec3::new(f32::INFINITY, 0.0, 0.0),
-        ] {
+        for d in [Vec3::ZERO, -Vec3::ZERO, Vec3::NAN, Vec3::new(f32::INFINITY, 0.0, 0.0)] {
             assert_eq!(select_face(d, FaceTie::PreferZ), None);
             assert_eq!(select_face(d, FaceTie::PreferX), None);
         }

@@ -33,11 +33,28 @@ pub fn ndc(x: f64, y: f64, w: u32, h: u32) -> (f32, f32) {
 
 /// Draws clip-space triangles (no varyings) additively into a float framebuffer and returns the
 /// number of times each pixel (GL order, bottom row first) was covered.
-pub fn coverage_counts(width: u32, height: u32, clip: &[Vec4], indices: &[u32], state: State) -> (Vec<u32>, DrawReport) {
+pub fn coverage_counts(
+    width: u32,
+    height: u32,
+    clip: &[Vec4],
+    indices: &[u32],
+    state: State,
+) -> (Vec<u32>, DrawReport) {
     let mut fb = Framebuffer::new(width, height, ColorFormat::Rgba32Float).unwrap();
-    let state = State { blend: Some(BlendState::ADDITIVE), depth: DepthState::DISABLED, ..state };
+    let state = State {
+        blend: Some(BlendState::ADDITIVE),
+        depth: DepthState::DISABLED,
+        ..state
+    };
     let report = Pipeline::new()
-        .draw(&mut fb, &state, clip, indices, |&p: &Vec4| (p, ()), |_, _: &()| Vec4::new(1.0, 0.0, 0.0, 0.0))
+        .draw(
+            &mut fb,
+            &state,
+            clip,
+            indices,
+            |&p: &Vec4| (p, ()),
+            |_, _: &()| Vec4::new(1.0, 0.0, 0.0, 0.0),
+        )
         .unwrap();
     let mut counts = Vec::with_capacity((width * height) as usize);
     for y in 0..height {

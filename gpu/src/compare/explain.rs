@@ -19,10 +19,10 @@ use prism::fragment::{FragmentIn, FragmentOutput};
 use prism::framebuffer::{Framebuffer, pack_unorm8};
 use prism::interpolate::Varyings;
 use prism::pipeline::{DrawError, DrawReport, Pipeline};
-use prism_scene::render::{DrawCall, PreparedScene, RenderError, RenderOptions, render_frame};
 use prism::state::State;
 use prism::texture::CubeSampler;
 use prism::trace::DepthOutcome;
+use prism_scene::render::{DrawCall, PreparedScene, RenderError, RenderOptions, render_frame};
 
 /// One cube-map lookup a traced fragment made.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -75,23 +75,58 @@ pub struct ExplainedFragment {
 impl fmt::Display for ExplainedFragment {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let b = |v: [f32; 3]| format!("({:.4}, {:.4}, {:.4})", v[0], v[1], v[2]);
-        writeln!(f, "    draw '{}', triangle {} ({} facing)", self.draw, self.primitive, if self.front_facing { "front" } else { "back" })?;
-        writeln!(f, "      raster       barycentrics window {} perspective {}", b(self.window_barycentrics), b(self.perspective_barycentrics))?;
-        writeln!(f, "      depth        {:.7} vs stored {:.7}: {}", self.depth, self.stored_depth, self.depth_test)?;
+        writeln!(
+            f,
+            "    draw '{}', triangle {} ({} facing)",
+            self.draw,
+            self.primitive,
+            if self.front_facing { "front" } else { "back" }
+        )?;
+        writeln!(
+            f,
+            "      raster       barycentrics window {} perspective {}",
+            b(self.window_barycentrics),
+            b(self.perspective_barycentrics)
+        )?;
+        writeln!(
+            f,
+            "      depth        {:.7} vs stored {:.7}: {}",
+            self.depth, self.stored_depth, self.depth_test
+        )?;
         writeln!(f, "      varyings     {}", self.varyings)?;
         for l in &self.lookups {
-            let ch = l.channel.map_or("rgba".to_string(), |c| ["r", "g", "b", "a"].get(c).unwrap_or(&"?").to_string());
+            let ch = l.channel.map_or("rgba".to_string(), |c| {
+                ["r", "g", "b", "a"].get(c).unwrap_or(&"?").to_string()
+            });
             match (l.face, l.st, l.texels) {
                 (Some(face), Some(st), Some([t0, tn])) => writeln!(
                     f,
                     "      texture      .{ch} dir ({:.4}, {:.4}, {:.4}) → face {face} s,t ({:.5}, {:.5}) texels {:?}+1 nearest {:?} = ({:.4}, {:.4}, {:.4}, {:.4})",
-                    l.direction[0], l.direction[1], l.direction[2], st[0], st[1], t0, tn, l.value[0], l.value[1], l.value[2], l.value[3]
+                    l.direction[0],
+                    l.direction[1],
+                    l.direction[2],
+                    st[0],
+                    st[1],
+                    t0,
+                    tn,
+                    l.value[0],
+                    l.value[1],
+                    l.value[2],
+                    l.value[3]
                 )?,
-                _ => writeln!(f, "      texture      .{ch} dir {:?} → no face (zero or non-finite): {:?}", l.direction, l.value)?,
+                _ => writeln!(
+                    f,
+                    "      texture      .{ch} dir {:?} → no face (zero or non-finite): {:?}",
+                    l.direction, l.value
+                )?,
             }
         }
         match (self.shader_output, self.shader_output_unorm8) {
-            (Some(c), Some(u)) => writeln!(f, "      fragment     ({:.5}, {:.5}, {:.5}, {:.5}) → unorm8 {:?}", c[0], c[1], c[2], c[3], u)?,
+            (Some(c), Some(u)) => writeln!(
+                f,
+                "      fragment     ({:.5}, {:.5}, {:.5}, {:.5}) → unorm8 {:?}",
+                c[0], c[1], c[2], c[3], u
+            )?,
             _ => writeln!(f, "      fragment     not run or discarded")?,
         }
         match self.written {
@@ -156,7 +191,15 @@ struct Tracer<'a, 'b> {
 impl DrawCall for Tracer<'_, '_> {
     type Out = Vec<(ExplainedFragment, usize)>;
 
-    fn issue<A, V, O, VS, FS>(&self, fb: &mut Framebuffer, state: &State, vertices: &[A], indices: &[u32], vertex: VS, fragment: FS) -> Result<Self::Out, DrawError>
+    fn issue<A, V, O, VS, FS>(
+        &self,
+        fb: &mut Framebuffer,
+        state: &State,
+        vertices: &[A],
+        indices: &[u32],
+        vertex: VS,
+        fragment: FS,
+    ) -> Result<Self::Out, DrawError>
     where
         A: Sync,
         V: Varyings + fmt::Debug,
@@ -178,7 +221,9 @@ impl DrawCall for Tracer<'_, '_> {
             }
             out
         };
-        let (_, trace): (DrawReport, _) = self.pipeline.draw_traced(fb, state, vertices, indices, vertex, armed, self.pixel)?;
+        let (_, trace): (DrawReport, _) = self
+            .pipeline
+            .draw_traced(fb, state, vertices, indices, vertex, armed, self.pixel)?;
         let mut seq = first;
         Ok(trace
             .fragments
@@ -217,10 +262,22 @@ impl DrawCall for Tracer<'_, '_> {
 
 /// Every fragment the CPU pipeline produced at window pixel `(x, y)` (origin lower left) while
 /// drawing the scene, in order, with its lookups.
-pub fn explain_pixel(p: &PreparedScene, options: &RenderOptions, pixel: (u32, u32)) -> Result<Vec<ExplainedFragment>, RenderError> {
+pub fn explain_pixel(
+    p: &PreparedScene,
+    options: &RenderOptions,
+    pixel: (u32, u32),
+) -> Result<Vec<ExplainedFragment>, RenderError> {
     let pipeline = prism_scene::render::pipeline(options.threads)?;
-    let sampler = Recording { inner: CubeSampler::new(&p.environment, p.filter, p.seamless), log: Mutex::new(Vec::new()), fragment: AtomicUsize::new(0) };
-    let tracer = Tracer { pipeline: &pipeline, pixel, sampler: &sampler };
+    let sampler = Recording {
+        inner: CubeSampler::new(&p.environment, p.filter, p.seamless),
+        log: Mutex::new(Vec::new()),
+        fragment: AtomicUsize::new(0),
+    };
+    let tracer = Tracer {
+        pipeline: &pipeline,
+        pixel,
+        sampler: &sampler,
+    };
     let (_, draws) = render_frame(&tracer, p, options, &sampler)?;
     let log = sampler.log.into_inner().unwrap_or_else(|e| e.into_inner());
     let mut out = Vec::new();

@@ -5,9 +5,9 @@ use glam::{Mat4, Vec4};
 use prism_shaders::Transforms;
 
 use crate::{GpuBlend, GpuBlendFactor, GpuCubeMap, GpuCull, GpuDraw, GpuFrame, GpuMesh, gl_to_wgpu_depth};
-use prism_scene::render::{PreparedObject, PreparedScene, PreparedShader, PreparedSky};
 use prism::state::{BlendFactor, BlendState, CompareFunc, CullMode, FrontFace};
 use prism::texture::{Face, Filter};
+use prism_scene::render::{PreparedObject, PreparedScene, PreparedShader, PreparedSky};
 
 /// The WGSL twin of the plain shader.
 pub const PLAIN_WGSL: &str = include_str!("plain.wgsl");
@@ -71,7 +71,11 @@ pub fn frame<'a>(p: &'a PreparedScene, objects: &'a [GpuObject]) -> GpuFrame<'a>
         width: p.width,
         height: p.height,
         clear: p.clear.to_array(),
-        environment: Some(GpuCubeMap { size: env.size(), faces: Face::ALL.map(|f| env.face_rgba8(f)), linear: p.filter == Filter::Linear }),
+        environment: Some(GpuCubeMap {
+            size: env.size(),
+            faces: Face::ALL.map(|f| env.face_rgba8(f)),
+            linear: p.filter == Filter::Linear,
+        }),
         draws: objects
             .iter()
             .map(|o| GpuDraw {
@@ -94,7 +98,11 @@ pub fn frame<'a>(p: &'a PreparedScene, objects: &'a [GpuObject]) -> GpuFrame<'a>
 fn sky_object(sky: &PreparedSky, id: u32) -> GpuObject {
     GpuObject {
         name: "sky".into(),
-        mesh: GpuMesh { positions: PreparedSky::TRIANGLE.iter().map(|v| [v.x, v.y, 0.0]).collect(), normals: Vec::new(), indices: vec![0, 1, 2] },
+        mesh: GpuMesh {
+            positions: PreparedSky::TRIANGLE.iter().map(|v| [v.x, v.y, 0.0]).collect(),
+            normals: Vec::new(),
+            indices: vec![0, 1, 2],
+        },
         wgsl: SKY_WGSL,
         entries: ("vs_main", "fs_main"),
         uniforms: sky.inverse_projection.to_cols_array().to_vec(),
@@ -118,7 +126,10 @@ fn object(o: &PreparedObject) -> Result<GpuObject, Unsupported> {
     }
     // The same matrices, with GL's clip depth (-w..w) remapped to wgpu's (0..w).
     let t = &o.transforms;
-    let gpu_t = Transforms { projection: gl_to_wgpu_depth(t.projection), ..*t };
+    let gpu_t = Transforms {
+        projection: gl_to_wgpu_depth(t.projection),
+        ..*t
+    };
     let (wgsl, uniforms) = match &o.shader {
         PreparedShader::Plain(s) => {
             let mut u = Vec::with_capacity(68);
@@ -132,7 +143,9 @@ fn object(o: &PreparedObject) -> Result<GpuObject, Unsupported> {
                 return Err(fault("opacity below 1 on a slide shader"));
             }
             let wgsl = shader.wgsl().ok_or_else(|| fault("a shader without a WGSL twin"))?;
-            let uniforms = shader.uniforms(&gpu_t).ok_or_else(|| fault("a shader without a WGSL twin"))?;
+            let uniforms = shader
+                .uniforms(&gpu_t)
+                .ok_or_else(|| fault("a shader without a WGSL twin"))?;
             (wgsl, uniforms)
         }
     };
@@ -180,5 +193,8 @@ fn gpu_blend(b: &BlendState) -> Option<GpuBlend> {
         BlendFactor::DstAlpha => GpuBlendFactor::DstAlpha,
         BlendFactor::OneMinusDstAlpha => GpuBlendFactor::OneMinusDstAlpha,
     };
-    Some(GpuBlend { src: f(b.src_rgb), dst: f(b.dst_rgb) })
+    Some(GpuBlend {
+        src: f(b.src_rgb),
+        dst: f(b.dst_rgb),
+    })
 }

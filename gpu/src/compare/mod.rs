@@ -28,11 +28,11 @@ use serde::Serialize;
 pub use explain::{ExplainedFragment, Lookup, explain_pixel};
 pub use gpu_scene::{GpuObject, PLAIN_WGSL, SKY_WGSL, Unsupported, frame, gpu_objects};
 
-use prism::framebuffer::ColorFormat;
 use crate::{Backend, GpuError, GpuRenderer};
+use prism::framebuffer::ColorFormat;
+use prism::state::FillRule;
 use prism_oracle::{self, CompareError, CoverageImage, Options, Report, Rgba8Image, Tolerance};
 use prism_scene::render::{PreparedScene, RenderError, RenderOptions, render_with};
-use prism::state::FillRule;
 
 /// How to compare.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -47,7 +47,11 @@ pub struct CompareOptions {
 
 impl Default for CompareOptions {
     fn default() -> Self {
-        CompareOptions { fill_rule: None, explain: 3, threads: None }
+        CompareOptions {
+            fill_rule: None,
+            explain: 3,
+            threads: None,
+        }
     }
 }
 
@@ -142,35 +146,81 @@ impl std::error::Error for CompareSceneError {}
 
 /// Renders `p` on the CPU and on `gpu`, compares them under `tolerance`, and explains the worst
 /// pixels.
-pub fn compare_scene(p: &PreparedScene, gpu: &GpuRenderer, tolerance: &Tolerance, options: &CompareOptions) -> Result<SceneComparison, CompareSceneError> {
+pub fn compare_scene(
+    p: &PreparedScene,
+    gpu: &GpuRenderer,
+    tolerance: &Tolerance,
+    options: &CompareOptions,
+) -> Result<SceneComparison, CompareSceneError> {
     let backend = gpu.backend();
     let rule = options.fill_rule.unwrap_or_else(|| measured_fill_rule(backend));
     let p = like_the_gpu(p, rule);
-    let render_options = RenderOptions { threads: options.threads, format: ColorFormat::Rgba8Unorm, coverage: true, ..RenderOptions::default() };
+    let render_options = RenderOptions {
+        threads: options.threads,
+        format: ColorFormat::Rgba8Unorm,
+        coverage: true,
+        ..RenderOptions::default()
+    };
 
     let pipeline = prism_scene::render::pipeline(options.threads).map_err(CompareSceneError::Render)?;
     let cpu = render_with(&pipeline, &p, &render_options).map_err(CompareSceneError::Render)?;
     let fb = &cpu.framebuffer;
-    let cpu_image = Rgba8Image { width: fb.width(), height: fb.height(), data: fb.to_rgba8() };
-    let cpu_coverage = CoverageImage { width: fb.width(), height: fb.height(), ids: fb.coverage_top_down().unwrap_or_default() };
+    let cpu_image = Rgba8Image {
+        width: fb.width(),
+        height: fb.height(),
+        data: fb.to_rgba8(),
+    };
+    let cpu_coverage = CoverageImage {
+        width: fb.width(),
+        height: fb.height(),
+        ids: fb.coverage_top_down().unwrap_or_default(),
+    };
 
     let objects = gpu_objects(&p).map_err(CompareSceneError::Unsupported)?;
     let image = gpu.render(&frame(&p, &objects)).map_err(CompareSceneError::Gpu)?;
     // The CPU draws the sky before it keeps coverage; on the GPU the sky's id is background.
     let sky_id = p.sky.map(|s| s.state.object_id.wrapping_add(1));
-    let ids = image.coverage.iter().map(|&id| if Some(id) == sky_id { 0 } else { id }).collect();
-    let gpu_image = Rgba8Image { width: image.width, height: image.height, data: image.rgba8 };
-    let gpu_coverage = CoverageImage { width: image.width, height: image.height, ids };
+    let ids = image
+        .coverage
+        .iter()
+        .map(|&id| if Some(id) == sky_id { 0 } else { id })
+        .collect();
+    let gpu_image = Rgba8Image {
+        width: image.width,
+        height: image.height,
+        data: image.rgba8,
+    };
+    let gpu_coverage = CoverageImage {
+        width: image.width,
+        height: image.height,
+        ids,
+    };
 
-    let oracle_options = Options { worst: options.explain.max(16), ..Options::default() };
-    let report = prism_oracle::compare_with(&cpu_image, &gpu_image, Some((&cpu_coverage, &gpu_coverage)), tolerance, &oracle_options).map_err(CompareSceneError::Compare)?;
+    let oracle_options = Options {
+        worst: options.explain.max(16),
+        ..Options::default()
+    };
+    let report = prism_oracle::compare_with(
+        &cpu_image,
+        &gpu_image,
+        Some((&cpu_coverage, &gpu_coverage)),
+        tolerance,
+        &oracle_options,
+    )
+    .map_err(CompareSceneError::Compare)?;
 
     let mut explanations = Vec::new();
     for w in report.worst.iter().filter(|w| w.diff > 0).take(options.explain) {
         // The report's rows are top row first; GL's window origin is the lower left.
         let window = (w.x, p.height - 1 - w.y);
         let fragments = explain_pixel(&p, &render_options, window).map_err(CompareSceneError::Render)?;
-        explanations.push(PixelExplanation { x: w.x, y: w.y, cpu: w.a, gpu: w.b, fragments });
+        explanations.push(PixelExplanation {
+            x: w.x,
+            y: w.y,
+            cpu: w.a,
+            gpu: w.b,
+            fragments,
+        });
     }
 
     Ok(SceneComparison {
@@ -180,7 +230,15 @@ pub fn compare_scene(p: &PreparedScene, gpu: &GpuRenderer, tolerance: &Tolerance
             Backend::Gl => "gl",
         },
         adapter: gpu.adapter_info(),
-        cube_maps: CubeMapModes { cpu: "seamless", gpu: "seamless", filter: if p.filter == prism::texture::Filter::Linear { "linear" } else { "nearest" } },
+        cube_maps: CubeMapModes {
+            cpu: "seamless",
+            gpu: "seamless",
+            filter: if p.filter == prism::texture::Filter::Linear {
+                "linear"
+            } else {
+                "nearest"
+            },
+        },
         fill_rule: match rule {
             FillRule::Vulkan => "vulkan",
             FillRule::Gl => "gl",
@@ -214,11 +272,20 @@ impl SceneComparison {
         let mut written = Vec::new();
         for (name, img) in [("cpu.png", &self.cpu), ("gpu.png", &self.gpu)] {
             let path = dir.join(name);
-            let buffer = image::RgbaImage::from_raw(img.width, img.height, img.data.clone()).ok_or("image buffer has the wrong size")?;
-            prism::output::write_atomically(&path, |tmp| buffer.save_with_format(tmp, image::ImageFormat::Png)).map_err(|e| format!("{}: {e}", path.display()))?;
+            let buffer = image::RgbaImage::from_raw(img.width, img.height, img.data.clone())
+                .ok_or("image buffer has the wrong size")?;
+            prism::output::write_atomically(&path, |tmp| buffer.save_with_format(tmp, image::ImageFormat::Png))
+                .map_err(|e| format!("{}: {e}", path.display()))?;
             written.push(path);
         }
-        let diff = prism_oracle::write_diff_images(dir, "diff", &self.cpu, &self.gpu, Some((&self.cpu_coverage, &self.gpu_coverage))).map_err(|e| e.to_string())?;
+        let diff = prism_oracle::write_diff_images(
+            dir,
+            "diff",
+            &self.cpu,
+            &self.gpu,
+            Some((&self.cpu_coverage, &self.gpu_coverage)),
+        )
+        .map_err(|e| e.to_string())?;
         written.push(diff.difference);
         written.push(diff.flip);
         written.extend(diff.coverage);
@@ -233,11 +300,23 @@ impl SceneComparison {
 
 impl std::fmt::Display for SceneComparison {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        writeln!(f, "scene {} · backend {} · adapter {}", self.scene, self.backend, self.adapter)?;
-        writeln!(f, "cube maps: CPU {}, GPU {} ({} filtering); CPU fill rule {}", self.cube_maps.cpu, self.cube_maps.gpu, self.cube_maps.filter, self.fill_rule)?;
+        writeln!(
+            f,
+            "scene {} · backend {} · adapter {}",
+            self.scene, self.backend, self.adapter
+        )?;
+        writeln!(
+            f,
+            "cube maps: CPU {}, GPU {} ({} filtering); CPU fill rule {}",
+            self.cube_maps.cpu, self.cube_maps.gpu, self.cube_maps.filter, self.fill_rule
+        )?;
         write!(f, "{}", self.report)?;
         for e in &self.explanations {
-            writeln!(f, "\npixel ({}, {}) (image coordinates, top row first): CPU {:?} GPU {:?}", e.x, e.y, e.cpu, e.gpu)?;
+            writeln!(
+                f,
+                "\npixel ({}, {}) (image coordinates, top row first): CPU {:?} GPU {:?}",
+                e.x, e.y, e.cpu, e.gpu
+            )?;
             if e.fragments.is_empty() {
                 writeln!(f, "    no CPU fragment here: the CPU shows the clear colour")?;
             }
