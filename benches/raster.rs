@@ -14,7 +14,7 @@ use glam::{Mat4, Vec3, Vec4};
 use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::mesh::{Mesh, Vertex};
 use prism::state::{CullMode, State};
-use prism::{FragmentIn, Pipeline};
+use prism::{Draw, FragmentIn, Pipeline};
 
 const SIZE: u32 = 1024;
 
@@ -44,10 +44,12 @@ fn bench(c: &mut Criterion) {
                 p.draw(
                     &mut fb,
                     &state,
-                    &mesh.vertices,
-                    &mesh.indices,
-                    |v: &Vertex| (mvp * v.position.extend(1.0), ()),
-                    |_, _: &()| Vec4::new(1.0, 0.5, 0.25, 1.0),
+                    &Draw::new(
+                        &mesh.vertices,
+                        &mesh.indices,
+                        |v: &Vertex| (mvp * v.position.extend(1.0), ()),
+                        |_, _: &()| Vec4::new(1.0, 0.5, 0.25, 1.0),
+                    ),
                 )
                 .unwrap()
             })
@@ -58,31 +60,33 @@ fn bench(c: &mut Criterion) {
                 p.draw(
                     &mut fb,
                     &state,
-                    &mesh.vertices,
-                    &mesh.indices,
-                    |v: &Vertex| {
-                        let (p, n) = (v.position, v.normal);
-                        let vary: [f32; 13] = [
-                            p.x,
-                            p.y,
-                            p.z,
-                            n.x,
-                            n.y,
-                            n.z,
-                            p.x * n.y,
-                            p.y * n.z,
-                            p.z * n.x,
-                            1.0,
-                            0.5,
-                            p.x + n.x,
-                            p.y - n.y,
-                        ];
-                        (mvp * p.extend(1.0), vary)
-                    },
-                    |_: &FragmentIn, v: &[f32; 13]| {
-                        let s: f32 = v.iter().sum();
-                        Vec4::new(v[0] * 0.5 + 0.5, v[4] * 0.5 + 0.5, s * 0.05, 1.0)
-                    },
+                    &Draw::new(
+                        &mesh.vertices,
+                        &mesh.indices,
+                        |v: &Vertex| {
+                            let (p, n) = (v.position, v.normal);
+                            let vary: [f32; 13] = [
+                                p.x,
+                                p.y,
+                                p.z,
+                                n.x,
+                                n.y,
+                                n.z,
+                                p.x * n.y,
+                                p.y * n.z,
+                                p.z * n.x,
+                                1.0,
+                                0.5,
+                                p.x + n.x,
+                                p.y - n.y,
+                            ];
+                            (mvp * p.extend(1.0), vary)
+                        },
+                        |_: &FragmentIn, v: &[f32; 13]| {
+                            let s: f32 = v.iter().sum();
+                            Vec4::new(v[0] * 0.5 + 0.5, v[4] * 0.5 + 0.5, s * 0.05, 1.0)
+                        },
+                    ),
                 )
                 .unwrap()
             })

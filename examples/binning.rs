@@ -3,9 +3,9 @@
 //! times (one tile). Prints per-stage minima over 5 draws and the peak resident memory:
 //! `SAME=1 SIDE=16384 cargo run --release --example binning`.
 use glam::Vec4;
-use prism::Pipeline;
 use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::state::State;
+use prism::{Draw, Pipeline};
 
 /// Peak resident memory in MB (Linux; NaN elsewhere).
 fn hwm_mb() -> f64 {
@@ -56,10 +56,7 @@ fn main() {
             .draw(
                 &mut fb,
                 &State::default(),
-                &verts,
-                &idx,
-                |v: &Vec4| (*v, ()),
-                |_, _: &()| Vec4::ONE,
+                &Draw::new(&verts, &idx, |v: &Vec4| (*v, ()), |_, _: &()| Vec4::ONE),
             )
             .unwrap();
         best = best.min(t.elapsed().as_secs_f64() * 1e3);

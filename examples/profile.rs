@@ -2,10 +2,10 @@
 //! minimum over 50 frames (`FRAMES=n` for more): `THREADS=1 cargo run --release --example profile`;
 //! `VARYINGS=1` for the 13-varying draw.
 use glam::{Mat4, Vec3, Vec4};
-use prism::Pipeline;
 use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::mesh::{Mesh, Vertex};
 use prism::state::{CullMode, State};
+use prism::{Draw, Pipeline};
 
 fn main() {
     let mesh = Mesh::uv_sphere_with_triangles(1.0, 20_000);
@@ -29,39 +29,43 @@ fn main() {
             p.draw(
                 &mut fb,
                 &state,
-                &mesh.vertices,
-                &mesh.indices,
-                |v: &Vertex| {
-                    let (p, n) = (v.position, v.normal);
-                    (
-                        mvp * p.extend(1.0),
-                        [
-                            p.x,
-                            p.y,
-                            p.z,
-                            n.x,
-                            n.y,
-                            n.z,
-                            p.x * n.y,
-                            p.y * n.z,
-                            p.z * n.x,
-                            1.0,
-                            0.5,
-                            p.x + n.x,
-                            p.y - n.y,
-                        ],
-                    )
-                },
-                |_, v: &[f32; 13]| Vec4::new(v[0] * 0.5 + 0.5, v[4] * 0.5 + 0.5, v.iter().sum::<f32>() * 0.05, 1.0),
+                &Draw::new(
+                    &mesh.vertices,
+                    &mesh.indices,
+                    |v: &Vertex| {
+                        let (p, n) = (v.position, v.normal);
+                        (
+                            mvp * p.extend(1.0),
+                            [
+                                p.x,
+                                p.y,
+                                p.z,
+                                n.x,
+                                n.y,
+                                n.z,
+                                p.x * n.y,
+                                p.y * n.z,
+                                p.z * n.x,
+                                1.0,
+                                0.5,
+                                p.x + n.x,
+                                p.y - n.y,
+                            ],
+                        )
+                    },
+                    |_, v: &[f32; 13]| Vec4::new(v[0] * 0.5 + 0.5, v[4] * 0.5 + 0.5, v.iter().sum::<f32>() * 0.05, 1.0),
+                ),
             )
         } else {
             p.draw(
                 &mut fb,
                 &state,
-                &mesh.vertices,
-                &mesh.indices,
-                |v: &Vertex| (mvp * v.position.extend(1.0), ()),
-                |_, _: &()| Vec4::new(1.0, 0.5, 0.25, 1.0),
+                &Draw::new(
+                    &mesh.vertices,
+                    &mesh.indices,
+                    |v: &Vertex| (mvp * v.position.extend(1.0), ()),
+                    |_, _: &()| Vec4::new(1.0, 0.5, 0.25, 1.0),
+                ),
             )
         }
         .expect("draw");

@@ -36,6 +36,7 @@ pub mod assembly;
 pub mod blend;
 pub mod clip;
 pub mod depth;
+pub mod draw;
 pub mod fragment;
 pub mod framebuffer;
 pub mod interpolate;
@@ -51,6 +52,7 @@ mod tile;
 pub mod trace;
 pub mod vertex;
 
+pub use draw::{Draw, Program};
 pub use fragment::{FragmentIn, FragmentOutput, WithDepth};
 pub use framebuffer::{ColorFormat, Framebuffer};
 pub use interpolate::Varyings;

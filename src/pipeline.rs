@@ -21,12 +21,12 @@ use std::fmt;
 use std::sync::Mutex;
 use std::time::Instant;
 
-use glam::Vec4;
 use rayon::prelude::*;
 
 use crate::assembly::{IndexOutOfRange, assemble_triangles};
 use crate::clip::{ClipResult, ClipVertex, ClipVolume, clip_triangle};
-use crate::fragment::{FragmentIn, FragmentOutput};
+use crate::draw::{Draw, Program};
+use crate::fragment::FragmentIn;
 use crate::framebuffer::Framebuffer;
 use crate::interpolate::Varyings;
 use crate::raster::{ChunkBins, TileBins, bin_chunk};
@@ -155,62 +155,27 @@ impl Pipeline {
         }
     }
 
-    /// Draws an indexed triangle list (`glDrawElements(GL_TRIANGLES, …)`).
-    ///
-    /// `vertex` maps each vertex to `gl_Position` and its varyings; `fragment` maps the
-    /// interpolated varyings to a colour (or a discard, or a colour and a depth).
-    pub fn draw<A, V, O, VS, FS>(
+    /// Draws an indexed triangle list (`glDrawElements(GL_TRIANGLES, …)`) with its program.
+    pub fn draw<A: Sync, P: Program<A>>(
         &self,
         fb: &mut Framebuffer,
         state: &State,
-        vertices: &[A],
-        indices: &[u32],
-        vertex: VS,
-        fragment: FS,
-    ) -> Result<DrawReport, DrawError>
-    where
-        A: Sync,
-        V: Varyings,
-        O: FragmentOutput,
-        VS: Fn(&A) -> (Vec4, V) + Sync,
-        FS: Fn(&FragmentIn, &V) -> O + Sync,
-    {
-        self.run(|| draw_impl(&self.scratch, fb, state, vertices, indices, &vertex, &fragment, None))
+        draw: &Draw<'_, A, P>,
+    ) -> Result<DrawReport, DrawError> {
+        self.run(|| draw_impl(&self.scratch, fb, state, draw, None))
             .map(|(r, _)| r)
     }
 
     /// [`Pipeline::draw`], also recording every fragment at window pixel `(x, y)` (origin lower
     /// left): covering triangle, barycentrics, depth test, varyings, colours.
-    #[allow(clippy::too_many_arguments)]
-    pub fn draw_traced<A, V, O, VS, FS>(
+    pub fn draw_traced<A: Sync, P: Program<A>>(
         &self,
         fb: &mut Framebuffer,
         state: &State,
-        vertices: &[A],
-        indices: &[u32],
-        vertex: VS,
-        fragment: FS,
+        draw: &Draw<'_, A, P>,
         pixel: (u32, u32),
-    ) -> Result<(DrawReport, PixelTrace<V>), DrawError>
-    where
-        A: Sync,
-        V: Varyings,
-        O: FragmentOutput,
-        VS: Fn(&A) -> (Vec4, V) + Sync,
-        FS: Fn(&FragmentIn, &V) -> O + Sync,
-    {
-        let (report, trace) = self.run(|| {
-            draw_impl(
-                &self.scratch,
-                fb,
-                state,
-                vertices,
-                indices,
-                &vertex,
-                &fragment,
-                Some(pixel),
-            )
-        })?;
+    ) -> Result<(DrawReport, PixelTrace<P::Varyings>), DrawError> {
+        let (report, trace) = self.run(|| draw_impl(&self.scratch, fb, state, draw, Some(pixel)))?;
         Ok((
             report,
             trace.unwrap_or(PixelTrace {
@@ -297,24 +262,20 @@ fn prepare(fb: &Framebuffer, state: &State) -> Result<(ClipVolume, SetupParams, 
 
 type Traced<V> = Option<PixelTrace<V>>;
 
-#[allow(clippy::too_many_arguments)]
-fn draw_impl<A, V, O, VS, FS>(
+fn draw_impl<A: Sync, P: Program<A>>(
     scratch: &Mutex<Scratch>,
     fb: &mut Framebuffer,
     state: &State,
-    vertices: &[A],
-    indices: &[u32],
-    vertex: &VS,
-    fragment: &FS,
+    draw: &Draw<'_, A, P>,
     trace: Option<(u32, u32)>,
-) -> Result<(DrawReport, Traced<V>), DrawError>
-where
-    A: Sync,
-    V: Varyings,
-    O: FragmentOutput,
-    VS: Fn(&A) -> (Vec4, V) + Sync,
-    FS: Fn(&FragmentIn, &V) -> O + Sync,
-{
+) -> Result<(DrawReport, Traced<P::Varyings>), DrawError> {
+    let Draw {
+        vertices,
+        indices,
+        program,
+    } = draw;
+    let vertex = |a: &A| program.vertex(a);
+    let fragment = |f: &FragmentIn, v: &P::Varyings| program.fragment(f, v);
     let (volume, params, depth_bounds) = prepare(fb, state)?;
     if indices.len() / 3 > MAX_TRIANGLES {
         return Err(DrawError::TooManyTriangles(indices.len() / 3));
@@ -335,14 +296,14 @@ where
         bins,
         typed,
     } = kept.as_deref_mut().unwrap_or(&mut fresh);
-    let mut buffers: Box<Typed<V>> = typed
-        .remove(&TypeId::of::<V>())
+    let mut buffers: Box<Typed<P::Varyings>> = typed
+        .remove(&TypeId::of::<P::Varyings>())
         .and_then(|b| b.downcast().ok())
         .unwrap_or_default();
     let Typed { shaded, setup } = &mut *buffers;
 
     let t0 = Instant::now();
-    shade_vertices_into(vertices, vertex, shaded);
+    shade_vertices_into(vertices, &vertex, shaded);
     report.stats.vertices_shaded = shaded.len() as u64;
     let t1 = Instant::now();
 
@@ -406,7 +367,7 @@ where
         trace,
         depth_bounds,
     };
-    let results: Vec<(DrawStats, Traced<V>)> = fb
+    let results: Vec<(DrawStats, Traced<P::Varyings>)> = fb
         .tiles_mut()
         .into_par_iter()
         .filter(|tile| !bins.is_empty(tile.index))
@@ -416,7 +377,7 @@ where
             list.clear();
             bins.list(tile.index, chunk_bins)
                 .for_each(|run| list.extend_from_slice(run));
-            draw_tile(&ctx, tile, list, setup, fragment)
+            draw_tile(&ctx, tile, list, setup, &fragment)
         })
         .collect();
     let mut traced = trace.map(|(x, y)| PixelTrace {
@@ -437,7 +398,7 @@ where
         }
     }
     let t4 = Instant::now();
-    typed.insert(TypeId::of::<V>(), buffers);
+    typed.insert(TypeId::of::<P::Varyings>(), buffers);
     report.times = StageTimes {
         vertex: t1 - t0,
         setup: t2 - t1,

@@ -9,7 +9,7 @@ use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::mesh::{Mesh, Vertex};
 use prism::state::{BlendState, CompareFunc, CullMode, DepthState, FrontFace, State};
 use prism::trace::DepthOutcome;
-use prism::{DrawError, Pipeline, WithDepth};
+use prism::{Draw, DrawError, Pipeline, WithDepth};
 
 const W: u32 = 160;
 const H: u32 = 120;
@@ -29,7 +29,11 @@ fn quad(x0: f64, y0: f64, x1: f64, y1: f64, z: f32) -> (Vec<Vec4>, Vec<u32>) {
 
 fn solid(fb: &mut Framebuffer, state: &State, geo: &(Vec<Vec4>, Vec<u32>), color: Vec4) -> prism::DrawReport {
     Pipeline::new()
-        .draw(fb, state, &geo.0, &geo.1, |&p: &Vec4| (p, ()), |_, _: &()| color)
+        .draw(
+            fb,
+            state,
+            &Draw::new(&geo.0, &geo.1, |&p: &Vec4| (p, ()), |_, _: &()| color),
+        )
         .unwrap()
 }
 
@@ -47,10 +51,12 @@ fn varyings_are_perspective_correct() {
         .draw(
             &mut f,
             &state,
-            &plane.vertices,
-            &plane.indices,
-            |v: &Vertex| (mvp * v.position.extend(1.0), v.position),
-            |_, &p: &Vec3| p.extend(1.0),
+            &Draw::new(
+                &plane.vertices,
+                &plane.indices,
+                |v: &Vertex| (mvp * v.position.extend(1.0), v.position),
+                |_, &p: &Vec3| p.extend(1.0),
+            ),
         )
         .unwrap();
     assert!(report.stats.fragments_written > 5000);
@@ -100,10 +106,12 @@ fn window_depth_is_linear_in_screen_space() {
         .draw(
             &mut f,
             &State::default(),
-            &v,
-            &[0, 1, 2, 0, 2, 3],
-            |&p: &Vec4| (p, ()),
-            |frag, _: &()| Vec4::new(frag.frag_coord.z, 0.0, 0.0, 1.0),
+            &Draw::new(
+                &v,
+                &[0, 1, 2, 0, 2, 3],
+                |&p: &Vec4| (p, ()),
+                |frag, _: &()| Vec4::new(frag.frag_coord.z, 0.0, 0.0, 1.0),
+            ),
         )
         .unwrap();
     for x in 11..149 {
@@ -195,16 +203,18 @@ fn culling_follows_winding_and_front_face() {
                 .draw(
                     &mut f,
                     &state,
-                    &ccw,
-                    indices,
-                    |&p: &Vec4| (p, ()),
-                    |frag, _: &()| {
-                        if frag.front_facing {
-                            Vec4::ONE
-                        } else {
-                            Vec4::new(0.0, 1.0, 0.0, 1.0)
-                        }
-                    },
+                    &Draw::new(
+                        &ccw,
+                        indices,
+                        |&p: &Vec4| (p, ()),
+                        |frag, _: &()| {
+                            if frag.front_facing {
+                                Vec4::ONE
+                            } else {
+                                Vec4::new(0.0, 1.0, 0.0, 1.0)
+                            }
+                        },
+                    ),
                 )
                 .unwrap();
             assert_eq!(r.stats.fragments_written > 0, expect, "{cull:?} {front_face:?}");
@@ -272,17 +282,19 @@ fn early_depth_test_never_changes_the_image() {
             .draw(
                 &mut f,
                 &state,
-                &mesh.vertices,
-                &mesh.indices,
-                |v: &Vertex| (mvp * v.position.extend(1.0), v.normal),
-                |_, n: &Vec3| {
-                    let c = (n.normalize_or_zero() * 0.5 + 0.5).extend(1.0);
-                    if discard && (n.x * 8.0).sin() > 0.5 {
-                        None
-                    } else {
-                        Some(c)
-                    }
-                },
+                &Draw::new(
+                    &mesh.vertices,
+                    &mesh.indices,
+                    |v: &Vertex| (mvp * v.position.extend(1.0), v.normal),
+                    |_, n: &Vec3| {
+                        let c = (n.normalize_or_zero() * 0.5 + 0.5).extend(1.0);
+                        if discard && (n.x * 8.0).sin() > 0.5 {
+                            None
+                        } else {
+                            Some(c)
+                        }
+                    },
+                ),
             )
             .unwrap();
         (f.to_rgba8(), r.stats)
@@ -415,25 +427,29 @@ fn quads_shade_exactly_like_single_pixels() {
                     p.draw(
                         &mut f,
                         &state,
-                        &clip,
-                        &indices,
-                        |p: &Vec4| (*p, vary(p)),
-                        |frag, v: &[f32; 13]| {
-                            count();
-                            keep(v).then(|| show(frag, v, part))
-                        },
+                        &Draw::new(
+                            &clip,
+                            &indices,
+                            |p: &Vec4| (*p, vary(p)),
+                            |frag, v: &[f32; 13]| {
+                                count();
+                                keep(v).then(|| show(frag, v, part))
+                            },
+                        ),
                     )
                 } else {
                     p.draw(
                         &mut f,
                         &state,
-                        &clip,
-                        &indices,
-                        |p: &Vec4| (*p, Opaque(vary(p))),
-                        |frag, v: &Opaque| {
-                            count();
-                            keep(&v.0).then(|| show(frag, &v.0, part))
-                        },
+                        &Draw::new(
+                            &clip,
+                            &indices,
+                            |p: &Vec4| (*p, Opaque(vary(p))),
+                            |frag, v: &Opaque| {
+                                count();
+                                keep(&v.0).then(|| show(frag, &v.0, part))
+                            },
+                        ),
                     )
                 }
                 .unwrap();
@@ -505,19 +521,13 @@ fn quads_shade_exactly_like_single_pixels() {
                     p.draw(
                         &mut f,
                         &state,
-                        &clip,
-                        &indices,
-                        |p: &Vec4| (*p, ()),
-                        |frag, _: &()| out(frag),
+                        &Draw::new(&clip, &indices, |p: &Vec4| (*p, ()), |frag, _: &()| out(frag)),
                     )
                 } else {
                     p.draw(
                         &mut f,
                         &state,
-                        &clip,
-                        &indices,
-                        |p: &Vec4| (*p, Nothing),
-                        |frag, _: &Nothing| out(frag),
+                        &Draw::new(&clip, &indices, |p: &Vec4| (*p, Nothing), |frag, _: &Nothing| out(frag)),
                     )
                 }
                 .unwrap();
@@ -557,28 +567,30 @@ fn quads_shade_exactly_like_single_pixels() {
                     .draw(
                         &mut f,
                         &state,
-                        &clip,
-                        &indices,
-                        |p: &Vec4| {
-                            let v = vary(p);
-                            (
-                                *p,
+                        &Draw::new(
+                            &clip,
+                            &indices,
+                            |p: &Vec4| {
+                                let v = vary(p);
                                 (
-                                    Vec3::from_slice(&v[0..3]),
-                                    Vec4::from_slice(&v[3..7]),
-                                    Vec4::from_slice(&v[7..11]),
-                                    glam::Vec2::from_slice(&v[11..13]),
-                                ),
-                            )
-                        },
-                        |frag, v: &(Vec3, Vec4, Vec4, glam::Vec2)| {
-                            let mut a = [0.0; 13];
-                            a[0..3].copy_from_slice(&v.0.to_array());
-                            a[3..7].copy_from_slice(&v.1.to_array());
-                            a[7..11].copy_from_slice(&v.2.to_array());
-                            a[11..13].copy_from_slice(&v.3.to_array());
-                            show(frag, &a, part)
-                        },
+                                    *p,
+                                    (
+                                        Vec3::from_slice(&v[0..3]),
+                                        Vec4::from_slice(&v[3..7]),
+                                        Vec4::from_slice(&v[7..11]),
+                                        glam::Vec2::from_slice(&v[11..13]),
+                                    ),
+                                )
+                            },
+                            |frag, v: &(Vec3, Vec4, Vec4, glam::Vec2)| {
+                                let mut a = [0.0; 13];
+                                a[0..3].copy_from_slice(&v.0.to_array());
+                                a[3..7].copy_from_slice(&v.1.to_array());
+                                a[7..11].copy_from_slice(&v.2.to_array());
+                                a[11..13].copy_from_slice(&v.3.to_array());
+                                show(frag, &a, part)
+                            },
+                        ),
                     )
                     .unwrap();
             } else {
@@ -586,30 +598,32 @@ fn quads_shade_exactly_like_single_pixels() {
                     .draw(
                         &mut f,
                         &state,
-                        &clip,
-                        &indices,
-                        |p: &Vec4| {
-                            let v = vary(p);
-                            (
-                                *p,
-                                Split {
-                                    a: Vec3::from_slice(&v[0..3]),
-                                    b: glam::Vec2::from_slice(&v[3..5]),
-                                    c: Vec4::from_slice(&v[5..9]),
-                                    d: v[9],
-                                    e: glam::Vec3A::from_slice(&v[10..13]),
-                                },
-                            )
-                        },
-                        |frag, v: &Split| {
-                            let mut a = [0.0; 13];
-                            a[0..3].copy_from_slice(&v.a.to_array());
-                            a[3..5].copy_from_slice(&v.b.to_array());
-                            a[5..9].copy_from_slice(&v.c.to_array());
-                            a[9] = v.d;
-                            a[10..13].copy_from_slice(&v.e.to_array());
-                            show(frag, &a, part)
-                        },
+                        &Draw::new(
+                            &clip,
+                            &indices,
+                            |p: &Vec4| {
+                                let v = vary(p);
+                                (
+                                    *p,
+                                    Split {
+                                        a: Vec3::from_slice(&v[0..3]),
+                                        b: glam::Vec2::from_slice(&v[3..5]),
+                                        c: Vec4::from_slice(&v[5..9]),
+                                        d: v[9],
+                                        e: glam::Vec3A::from_slice(&v[10..13]),
+                                    },
+                                )
+                            },
+                            |frag, v: &Split| {
+                                let mut a = [0.0; 13];
+                                a[0..3].copy_from_slice(&v.a.to_array());
+                                a[3..5].copy_from_slice(&v.b.to_array());
+                                a[5..9].copy_from_slice(&v.c.to_array());
+                                a[9] = v.d;
+                                a[10..13].copy_from_slice(&v.e.to_array());
+                                show(frag, &a, part)
+                            },
+                        ),
                     )
                     .unwrap();
             }
@@ -636,13 +650,15 @@ fn shader_written_depth_is_tested_late() {
         .draw(
             &mut f,
             &State::default(),
-            &q.0,
-            &q.1,
-            |&p: &Vec4| (p, ()),
-            |_, _: &()| WithDepth {
-                color: Vec4::ONE,
-                depth: 0.1,
-            },
+            &Draw::new(
+                &q.0,
+                &q.1,
+                |&p: &Vec4| (p, ()),
+                |_, _: &()| WithDepth {
+                    color: Vec4::ONE,
+                    depth: 0.1,
+                },
+            ),
         )
         .unwrap();
     assert_eq!(f.color_at(50, 50), Vec4::ONE);
@@ -690,10 +706,7 @@ fn output_is_identical_for_any_thread_count_and_equals_sequential_draws() {
                 .draw(
                     &mut f,
                     &state,
-                    &clip,
-                    c,
-                    |&(p, c): &(Vec4, Vec4)| (p, c),
-                    |_, c: &Vec4| *c,
+                    &Draw::new(&clip, c, |&(p, c): &(Vec4, Vec4)| (p, c), |_, c: &Vec4| *c),
                 )
                 .unwrap();
         }
@@ -723,18 +736,22 @@ fn kept_buffers_do_not_leak_between_draws() {
             0 => p.draw(
                 f,
                 &state,
-                &m.vertices,
-                &m.indices,
-                |v: &Vertex| (mvp * v.position.extend(1.0), v.normal),
-                |_, n: &Vec3| (*n * 0.5 + 0.5).extend(1.0),
+                &Draw::new(
+                    &m.vertices,
+                    &m.indices,
+                    |v: &Vertex| (mvp * v.position.extend(1.0), v.normal),
+                    |_, n: &Vec3| (*n * 0.5 + 0.5).extend(1.0),
+                ),
             ),
             _ => p.draw(
                 f,
                 &state,
-                &m.vertices,
-                &m.indices,
-                |v: &Vertex| (mvp * v.position.extend(1.0), v.position.x),
-                |_, x: &f32| Vec4::new(*x, 0.5, 0.0, 1.0),
+                &Draw::new(
+                    &m.vertices,
+                    &m.indices,
+                    |v: &Vertex| (mvp * v.position.extend(1.0), v.position.x),
+                    |_, x: &f32| Vec4::new(*x, 0.5, 0.0, 1.0),
+                ),
             ),
         }
         .unwrap()
@@ -780,10 +797,12 @@ fn degenerate_triangles_are_handled_and_counted() {
             .draw(
                 &mut f,
                 &State::default(),
-                &t[..],
-                &[0, 1, 2],
-                |&p: &Vec4| (p, p),
-                |frag, v: &Vec4| Vec4::new(frag.frag_coord.z, v.x, v.y, 1.0),
+                &Draw::new(
+                    &t[..],
+                    &[0, 1, 2],
+                    |&p: &Vec4| (p, p),
+                    |frag, v: &Vec4| Vec4::new(frag.frag_coord.z, v.x, v.y, 1.0),
+                ),
             )
             .unwrap();
         let s = r.stats;
@@ -821,10 +840,7 @@ fn out_of_range_index_is_an_error_and_draws_nothing() {
         .draw(
             &mut f,
             &State::default(),
-            &q.0,
-            &[0, 1, 9],
-            |&p: &Vec4| (p, ()),
-            |_, _: &()| Vec4::ONE,
+            &Draw::new(&q.0, &[0, 1, 9], |&p: &Vec4| (p, ()), |_, _: &()| Vec4::ONE),
         )
         .unwrap_err();
     assert!(err.to_string().contains("index 9"), "{err}");
@@ -844,10 +860,7 @@ fn a_draw_past_the_triangle_limit_is_an_error_and_draws_nothing() {
         .draw(
             &mut f,
             &State::default(),
-            &q.0,
-            &indices,
-            |&p: &Vec4| (p, ()),
-            |_, _: &()| Vec4::ONE,
+            &Draw::new(&q.0, &indices, |&p: &Vec4| (p, ()), |_, _: &()| Vec4::ONE),
         )
         .unwrap_err();
     assert_eq!(err, DrawError::TooManyTriangles(n));
@@ -869,10 +882,12 @@ fn stats_add_up() {
         .draw(
             &mut f,
             &state,
-            &mesh.vertices,
-            &mesh.indices,
-            |v: &Vertex| (mvp * v.position.extend(1.0), ()),
-            |_, _: &()| Vec4::ONE,
+            &Draw::new(
+                &mesh.vertices,
+                &mesh.indices,
+                |v: &Vertex| (mvp * v.position.extend(1.0), ()),
+                |_, _: &()| Vec4::ONE,
+            ),
         )
         .unwrap();
     let s = r.stats;
@@ -913,9 +928,10 @@ fn trace_records_every_fragment_at_the_pixel() {
     let p = Pipeline::new();
     let vs = |&p: &Vec4| (p, p.z);
     let fs = |_: &prism::FragmentIn, z: &f32| Vec4::new(*z * 0.5 + 0.5, 0.0, 0.0, 1.0);
-    p.draw(&mut f, &State::default(), &near.0, &near.1, vs, fs).unwrap();
+    p.draw(&mut f, &State::default(), &Draw::new(&near.0, &near.1, vs, fs))
+        .unwrap();
     let (_, trace) = p
-        .draw_traced(&mut f, &State::default(), &far.0, &far.1, vs, fs, (50, 50))
+        .draw_traced(&mut f, &State::default(), &Draw::new(&far.0, &far.1, vs, fs), (50, 50))
         .unwrap();
     assert_eq!((trace.x, trace.y), (50, 50));
     assert_eq!(
@@ -931,9 +947,15 @@ fn trace_records_every_fragment_at_the_pixel() {
     assert_eq!(r.written, None);
     // Where the far quad is visible, the record shows the shader output and the stored colour.
     let mut f = fb(ColorFormat::Rgba8Unorm);
-    p.draw(&mut f, &State::default(), &near.0, &near.1, vs, fs).unwrap();
+    p.draw(&mut f, &State::default(), &Draw::new(&near.0, &near.1, vs, fs))
+        .unwrap();
     let (_, trace) = p
-        .draw_traced(&mut f, &State::default(), &far.0, &far.1, vs, fs, (120, 105))
+        .draw_traced(
+            &mut f,
+            &State::default(),
+            &Draw::new(&far.0, &far.1, vs, fs),
+            (120, 105),
+        )
         .unwrap();
     let r = &trace.fragments[0];
     assert_eq!(r.depth_test, DepthOutcome::Passed);
@@ -1000,23 +1022,22 @@ fn flat_interpolation_draws_the_same_bits_as_field_by_field() {
     p.draw(
         &mut a,
         &state,
-        &sphere.vertices,
-        &sphere.indices,
-        vs,
-        |_, v: &[f32; 13]| fs(v),
+        &Draw::new(&sphere.vertices, &sphere.indices, vs, |_, v: &[f32; 13]| fs(v)),
     )
     .unwrap();
     let r = p
         .draw(
             &mut b,
             &state,
-            &sphere.vertices,
-            &sphere.indices,
-            |v: &Vertex| {
-                let (p, x) = vs(v);
-                (p, FieldByField(x))
-            },
-            |_, v: &FieldByField| fs(&v.0),
+            &Draw::new(
+                &sphere.vertices,
+                &sphere.indices,
+                |v: &Vertex| {
+                    let (p, x) = vs(v);
+                    (p, FieldByField(x))
+                },
+                |_, v: &FieldByField| fs(&v.0),
+            ),
         )
         .unwrap();
     assert!(r.stats.fragments_written > 3000);

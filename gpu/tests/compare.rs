@@ -104,9 +104,9 @@ fn every_scene_matches_on_gl() {
 #[test]
 fn the_fill_rule_of_each_backend_is_established_by_comparison() {
     use glam::{Mat4, Vec4};
-    use prism::Pipeline;
     use prism::framebuffer::{ColorFormat, Framebuffer};
     use prism::state::{DepthState, State};
+    use prism::{Draw, Pipeline};
     use prism_gpu::compare::PLAIN_WGSL;
     use prism_gpu::{GpuCull, GpuDraw, GpuFrame, GpuMesh};
     if opted_out() {
@@ -168,10 +168,12 @@ fn the_fill_rule_of_each_backend_is_established_by_comparison() {
                 .draw(
                     &mut fb,
                     &state,
-                    &positions,
-                    &indices,
-                    |p: &[f32; 3]| (Vec4::new(p[0], p[1], p[2], 1.0), ()),
-                    |_, _: &()| Vec4::ONE,
+                    &Draw::new(
+                        &positions,
+                        &indices,
+                        |p: &[f32; 3]| (Vec4::new(p[0], p[1], p[2], 1.0), ()),
+                        |_, _: &()| Vec4::ONE,
+                    ),
                 )
                 .unwrap();
             let cpu = fb.coverage_top_down().unwrap();

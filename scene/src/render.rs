@@ -32,9 +32,8 @@ use prism_shaders::glsl::{SamplerCube, dot};
 use prism_shaders::{Chromatic, Fresnel, Light, PhongRefract, SurfaceVaryings, Transforms, VertexIn};
 
 use crate::{BlendMode, Camera, EnvironmentSource, LightKind, MeshSource, Object, Scene, ShaderName};
-use prism::fragment::{FragmentIn, FragmentOutput};
+use prism::draw::{Draw, Program};
 use prism::framebuffer::{BadSize, ColorFormat, Framebuffer};
-use prism::interpolate::Varyings;
 use prism::mesh::{Mesh, MeshError, Vertex};
 use prism::pipeline::{DrawError, DrawReport, Pipeline};
 use prism::state::{BlendState, CullMode, DepthState, State};
@@ -606,43 +605,29 @@ pub fn render_with(pipeline: &Pipeline, p: &PreparedScene, options: &RenderOptio
 pub trait DrawCall {
     /// What one draw returns.
     type Out;
-    /// Issues one draw with the given shader stages.
-    fn issue<A, V, O, VS, FS>(
+    /// Issues one draw.
+    fn issue<A: Sync, P: Program<A>>(
         &self,
         fb: &mut Framebuffer,
         state: &State,
-        vertices: &[A],
-        indices: &[u32],
-        vertex: VS,
-        fragment: FS,
+        draw: &Draw<'_, A, P>,
     ) -> Result<Self::Out, DrawError>
     where
-        A: Sync,
-        V: Varyings + fmt::Debug,
-        O: FragmentOutput,
-        VS: Fn(&A) -> (Vec4, V) + Sync,
-        FS: Fn(&FragmentIn, &V) -> O + Sync;
+        P::Varyings: fmt::Debug;
 }
 
 impl DrawCall for Pipeline {
     type Out = DrawReport;
-    fn issue<A, V, O, VS, FS>(
+    fn issue<A: Sync, P: Program<A>>(
         &self,
         fb: &mut Framebuffer,
         state: &State,
-        vertices: &[A],
-        indices: &[u32],
-        vertex: VS,
-        fragment: FS,
+        draw: &Draw<'_, A, P>,
     ) -> Result<DrawReport, DrawError>
     where
-        A: Sync,
-        V: Varyings + fmt::Debug,
-        O: FragmentOutput,
-        VS: Fn(&A) -> (Vec4, V) + Sync,
-        FS: Fn(&FragmentIn, &V) -> O + Sync,
+        P::Varyings: fmt::Debug,
     {
-        self.draw(fb, state, vertices, indices, vertex, fragment)
+        self.draw(fb, state, draw)
     }
 }
 
@@ -663,10 +648,12 @@ pub fn render_frame<D: DrawCall, S: SamplerCube + Sync>(
             .issue(
                 &mut fb,
                 &sky.state,
-                &PreparedSky::TRIANGLE,
-                &[0, 1, 2],
-                |&ndc: &Vec2| (ndc.extend(0.0).extend(1.0), ndc),
-                |_, ndc: &Vec2| env.texture(sky.ray(*ndc)),
+                &Draw::new(
+                    &PreparedSky::TRIANGLE,
+                    &[0, 1, 2],
+                    |&ndc: &Vec2| (ndc.extend(0.0).extend(1.0), ndc),
+                    |_, ndc: &Vec2| env.texture(sky.ray(*ndc)),
+                ),
             )
             .map_err(|error| RenderError::Draw {
                 object: "sky".into(),
@@ -712,10 +699,12 @@ fn draw_object<D: DrawCall, S: SamplerCube + Sync>(
             calls.issue(
                 fb,
                 state,
-                vertices,
-                indices,
-                |v: &Vertex| $vs(&attributes(v)),
-                |_, v: &_| out($fs(v)),
+                &Draw::new(
+                    vertices,
+                    indices,
+                    |v: &Vertex| $vs(&attributes(v)),
+                    |_, v: &_| out($fs(v)),
+                ),
             )
         };
     }

@@ -4,7 +4,7 @@
 use glam::Vec4;
 use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::state::{BlendState, DepthState, State};
-use prism::{DrawReport, Pipeline};
+use prism::{Draw, DrawReport, Pipeline};
 
 /// SplitMix64: a tiny deterministic generator, so every test has a fixed seed.
 pub struct Rng(pub u64);
@@ -50,10 +50,12 @@ pub fn coverage_counts(
         .draw(
             &mut fb,
             &state,
-            clip,
-            indices,
-            |&p: &Vec4| (p, ()),
-            |_, _: &()| Vec4::new(1.0, 0.0, 0.0, 0.0),
+            &Draw::new(
+                clip,
+                indices,
+                |&p: &Vec4| (p, ()),
+                |_, _: &()| Vec4::new(1.0, 0.0, 0.0, 0.0),
+            ),
         )
         .unwrap();
     let mut counts = Vec::with_capacity((width * height) as usize);

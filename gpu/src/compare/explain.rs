@@ -15,9 +15,9 @@ use glam::{Vec3, Vec4};
 use prism_shaders::SamplerCube;
 use serde::Serialize;
 
-use prism::fragment::{FragmentIn, FragmentOutput};
+use prism::draw::{Draw, Program};
+use prism::fragment::FragmentIn;
 use prism::framebuffer::{Framebuffer, pack_unorm8};
-use prism::interpolate::Varyings;
 use prism::pipeline::{DrawError, DrawReport, Pipeline};
 use prism::state::State;
 use prism::texture::CubeSampler;
@@ -191,39 +191,35 @@ struct Tracer<'a, 'b> {
 impl DrawCall for Tracer<'_, '_> {
     type Out = Vec<(ExplainedFragment, usize)>;
 
-    fn issue<A, V, O, VS, FS>(
+    fn issue<A: Sync, P: Program<A>>(
         &self,
         fb: &mut Framebuffer,
         state: &State,
-        vertices: &[A],
-        indices: &[u32],
-        vertex: VS,
-        fragment: FS,
+        draw: &Draw<'_, A, P>,
     ) -> Result<Self::Out, DrawError>
     where
-        A: Sync,
-        V: Varyings + fmt::Debug,
-        O: FragmentOutput,
-        VS: Fn(&A) -> (Vec4, V) + Sync,
-        FS: Fn(&FragmentIn, &V) -> O + Sync,
+        P::Varyings: fmt::Debug,
     {
         let (px, py) = (self.pixel.0 as f32 + 0.5, self.pixel.1 as f32 + 0.5);
         let first = self.sampler.fragment.load(Ordering::Relaxed);
-        let armed = |input: &FragmentIn, v: &V| {
+        let armed = |input: &FragmentIn, v: &P::Varyings| {
             let here = input.frag_coord.x == px && input.frag_coord.y == py;
             if here {
                 ARMED.with(|a| a.set(true));
             }
-            let out = fragment(input, v);
+            let out = draw.program.fragment(input, v);
             if here {
                 ARMED.with(|a| a.set(false));
                 self.sampler.fragment.fetch_add(1, Ordering::Relaxed);
             }
             out
         };
-        let (_, trace): (DrawReport, _) = self
-            .pipeline
-            .draw_traced(fb, state, vertices, indices, vertex, armed, self.pixel)?;
+        let (_, trace): (DrawReport, _) = self.pipeline.draw_traced(
+            fb,
+            state,
+            &Draw::new(draw.vertices, draw.indices, |a: &A| draw.program.vertex(a), armed),
+            self.pixel,
+        )?;
         let mut seq = first;
         Ok(trace
             .fragments
