@@ -64,8 +64,8 @@ pub fn reflect(i: Vec3, n: Vec3) -> Vec3 {
 pub fn refract(i: Vec3, n: Vec3, eta: f32) -> Vec3 {
     let n_dot_i = dot(n, i);
     let k = 1.0 - eta * eta * (1.0 - n_dot_i * n_dot_i);
-    if !(k >= 0.0) {
-        return Vec3::ZERO;
+    if k.is_nan() || k < 0.0 {
+        return Vec3::ZERO; // total internal reflection, or overflowed input
     }
     finite_or_zero(eta * i - (eta * n_dot_i + k.sqrt()) * n)
 }

@@ -24,22 +24,18 @@
 
 use glam::Vec3;
 
-use crate::glsl::{dot, refract};
+use crate::glsl::{clamp, dot, refract};
 
 /// An index of refraction made safe to divide by (see the module docs).
 #[inline]
 fn index(n: f32) -> f32 {
-    if n >= f32::MIN_POSITIVE {
-        n
-    } else {
-        f32::MIN_POSITIVE
-    }
+    if n >= f32::MIN_POSITIVE { n } else { f32::MIN_POSITIVE }
 }
 
 /// An incidence angle clamped to `[0, π/2]`.
 #[inline]
 fn incidence(theta: f32) -> f32 {
-    theta.max(0.0).min(core::f32::consts::FRAC_PI_2)
+    clamp(theta, 0.0, core::f32::consts::FRAC_PI_2)
 }
 
 /// How far above 1 a computed `sin θt` may be and still count as refraction at 90°: the
@@ -90,8 +86,8 @@ pub fn is_total_internal_reflection(n_i: f32, n_t: f32, theta_i: f32) -> bool {
 pub fn lecture_refraction(n: Vec3, l: Vec3, k: f32) -> Option<Vec3> {
     let n_dot_l = dot(n, l);
     let radicand = 1.0 - k * k * (1.0 - n_dot_l * n_dot_l);
-    if !(radicand >= 0.0) {
-        return None;
+    if radicand.is_nan() || radicand < 0.0 {
+        return None; // total internal reflection, or overflowed input
     }
     let t = (k * n_dot_l - radicand.sqrt()) * n - k * l;
     t.is_finite().then_some(t)
@@ -119,12 +115,7 @@ impl FresnelTerms {
     /// The terms from `Rs` and `Rp`: `R = (Rs + Rp)/2`, `T = 1 - R`.
     pub fn from_rs_rp(rs: f32, rp: f32) -> Self {
         let r = 0.5 * (rs + rp);
-        Self {
-            rs,
-            rp,
-            r,
-            t: 1.0 - r,
-        }
+        Self { rs, rp, r, t: 1.0 - r }
     }
 
     /// Total internal reflection: everything is reflected (`R = 1`, `T = 0`).
@@ -181,10 +172,7 @@ pub fn rp_angle_form(n_i: f32, n_t: f32, theta_i: f32) -> f32 {
 fn cosines(n_i: f32, n_t: f32, theta_i: f32) -> Option<(f32, f32)> {
     let sin_t = snell_sine(n_i, n_t, theta_i)?;
     // cos(π/2) is -4e-8 in f32: clamp, or a grazing R would exceed 1.
-    Some((
-        incidence(theta_i).cos().max(0.0),
-        (1.0 - sin_t * sin_t).sqrt(),
-    ))
+    Some((incidence(theta_i).cos().max(0.0), (1.0 - sin_t * sin_t).sqrt()))
 }
 
 /// `((a - b) / (a + b))²` for `a, b ≥ 0`; 1 when both are 0 (the grazing limit).
@@ -225,10 +213,7 @@ pub fn fresnel_exact(n_i: f32, n_t: f32, theta_i: f32) -> FresnelTerms {
     if is_total_internal_reflection(n_i, n_t, theta_i) {
         return FresnelTerms::TOTAL;
     }
-    FresnelTerms::from_rs_rp(
-        rs_index_form(n_i, n_t, theta_i),
-        rp_index_form(n_i, n_t, theta_i),
-    )
+    FresnelTerms::from_rs_rp(rs_index_form(n_i, n_t, theta_i), rp_index_form(n_i, n_t, theta_i))
 }
 
 /// Schlick's reflectance at normal incidence, `f = (1 - n1/n2)² / (1 + n1/n2)²`.
@@ -259,7 +244,7 @@ pub fn schlick_f0(n1: f32, n2: f32) -> f32 {
 /// the exact `R` is 0 everywhere while Schlick's `(1 - V·N)^5` still goes to 1 at grazing.
 pub fn schlick(n1: f32, n2: f32, v_dot_n: f32) -> f32 {
     let f = schlick_f0(n1, n2);
-    let c = v_dot_n.max(0.0).min(1.0);
+    let c = clamp(v_dot_n, 0.0, 1.0);
     f + (1.0 - f) * (1.0 - c).powi(5)
 }
 
@@ -341,10 +326,7 @@ mod tests {
         let documented = [0.8091, 0.9999, 0.0600, 0.0389, 0.0345, 0.0316];
         for (m, expected) in MATERIALS.into_iter().zip(documented) {
             let (worst, at) = schlick_max_error(AIR.index as f64, m.index as f64);
-            println!(
-                "Schlick max error, air -> {}: {worst:.4} at {at:.1}°",
-                m.name
-            );
+            println!("Schlick max error, air -> {}: {worst:.4} at {at:.1}°", m.name);
             assert!(
                 (worst - expected).abs() < 1e-4,
                 "{}: {worst} (documented {expected})",

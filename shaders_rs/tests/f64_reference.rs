@@ -79,8 +79,7 @@ const REFRACT_BOUNDS: [f64; 5] = [1e-6, 2.5e-6, 6e-6, 1.2e-5, 2e-5];
 #[test]
 fn reflect_and_refract_against_f64() {
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
-    let (mut reflect_worst, mut refract_all, mut lecture_all) =
-        (Worst::default(), Worst::default(), Worst::default());
+    let (mut reflect_worst, mut refract_all, mut lecture_all) = (Worst::default(), Worst::default(), Worst::default());
     // The error grows as the radicand k -> 0 (sqrt is ill-conditioned there): binned by k.
     let bins = [1e-1, 1e-2, 1e-3, 1e-4, 0.0];
     let mut refract_by_k: [Worst; 5] = Default::default();
@@ -98,19 +97,16 @@ fn reflect_and_refract_against_f64() {
         );
         let c = d(n).dot(d(i));
         let k = 1.0 - (eta as f64).powi(2) * (1.0 - c * c);
-        if let (t, Some(t64)) = (refract(i, n, eta), refract64(d(i), d(n), eta as f64)) {
-            if t != Vec3::ZERO {
-                let error = (d(t) - t64).abs().max_element();
-                refract_all.see(error, k);
-                let bin = bins.iter().position(|&lo| k >= lo).unwrap_or(4);
-                refract_by_k[bin].see(error, k);
-            }
+        if let (t, Some(t64)) = (refract(i, n, eta), refract64(d(i), d(n), eta as f64))
+            && t != Vec3::ZERO
+        {
+            let error = (d(t) - t64).abs().max_element();
+            refract_all.see(error, k);
+            let bin = bins.iter().position(|&lo| k >= lo).unwrap_or(4);
+            refract_by_k[bin].see(error, k);
         }
         // The slide's T with L = -I: the same vector, written the lecture's way.
-        if let (Some(t), Some(t64)) = (
-            lecture_refraction(n, -i, eta),
-            refract64(d(i), d(n), eta as f64),
-        ) {
+        if let (Some(t), Some(t64)) = (lecture_refraction(n, -i, eta), refract64(d(i), d(n), eta as f64)) {
             lecture_all.see((d(t) - t64).abs().max_element(), k);
         }
     }
