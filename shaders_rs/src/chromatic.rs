@@ -8,11 +8,12 @@
 use glam::{Vec3, Vec4};
 
 use crate::glsl::{SamplerCube, dot, mix, normalize, pow, reflect, refract};
-use crate::transforms::{SurfaceVaryings, Transforms, VertexIn, through_texture_matrix};
+use crate::transforms::{PACKED_TRANSFORMS_LEN, SurfaceVaryings, Transforms, VertexIn, through_texture_matrix};
 
-/// The WGSL twin of this shader (entry points `vs_main`, `fs_main`, `vs_per_fragment`,
-/// `fs_per_fragment`; uniforms as [`Chromatic::uniforms`] packs them).
-pub const WGSL: &str = include_str!("chromatic.wgsl");
+/// The WGSL twin of this shader, [`PREAMBLE_WGSL`](crate::PREAMBLE_WGSL) then `chromatic.wgsl`
+/// (entry points `vs_main`, `fs_main`, `vs_per_fragment`, `fs_per_fragment`; uniforms as
+/// [`Chromatic::uniforms`] packs them).
+pub const WGSL: &str = concat!(include_str!("preamble.wgsl"), include_str!("chromatic.wgsl"));
 
 /// The shader's uniforms, slide values by default.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -56,16 +57,15 @@ pub struct ChromaticVaryings {
 
 /// The number of floats of [`Chromatic::uniforms`]: 4 matrices of 16, then `eta_r`, `eta_g`,
 /// `eta_b`, `fresnel_power`.
-pub const UNIFORMS_LEN: usize = 4 * 16 + 4;
+pub const UNIFORMS_LEN: usize = PACKED_TRANSFORMS_LEN + 4;
 
 impl Chromatic {
     /// The vertex shader, per vertex as on the slide.
     pub fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, ChromaticVaryings) {
-        let mc_vertex = v.position.extend(1.0);
-        let ec_position = t.model_view * mc_vertex; // vec4 ecPosition = MVMatrix * MCVertex;
-        let i = normalize(ec_position.truncate() / ec_position.w); // vec3 i = normalize(ecPosition.xyz / ecPosition.w);
-        let n = normalize(t.normal_matrix * v.normal); // vec3 n = normalize(NormalMatrix * MCNormal);
-        (t.mvp() * mc_vertex, self.varyings(t, i, n)) // gl_Position = MVPMatrix * MCVertex;
+        let (gl_position, s) = SurfaceVaryings::vertex(t, v); // vec4 ecPosition = MVMatrix * MCVertex; gl_Position = MVPMatrix * MCVertex;
+        let i = normalize(s.ec_position); // vec3 i = normalize(ecPosition.xyz / ecPosition.w);
+        let n = s.normal; // vec3 n = normalize(NormalMatrix * MCNormal);
+        (gl_position, self.varyings(t, i, n))
     }
 
     /// `Ratio`, `RefractR/G/B` and `Reflect` from the unit view direction `i` and normal `n`.
@@ -110,12 +110,7 @@ impl Chromatic {
 
     /// The per-fragment variant's fragment shader: the vertex shader's quantities computed
     /// here from the interpolated (renormalized) position and normal.
-    pub fn fragment_per_fragment(
-        &self,
-        t: &Transforms,
-        env: &impl SamplerCube,
-        s: &SurfaceVaryings,
-    ) -> Vec4 {
+    pub fn fragment_per_fragment(&self, t: &Transforms, env: &impl SamplerCube, s: &SurfaceVaryings) -> Vec4 {
         let (i, n) = s.view_and_normal();
         self.fragment(env, &self.varyings(t, i, n))
     }
@@ -123,10 +118,7 @@ impl Chromatic {
     /// The WGSL `Uniforms` struct, packed: `mvp`, `model_view`, `normal_matrix` (as a mat4x4),
     /// `texture_matrix`, then `eta_r`, `eta_g`, `eta_b`, `fresnel_power` ([`UNIFORMS_LEN`]).
     pub fn uniforms(&self, t: &Transforms) -> Vec<f32> {
-        let mut out = Vec::with_capacity(UNIFORMS_LEN);
-        t.pack(&mut out);
-        out.extend_from_slice(&[self.eta_r, self.eta_g, self.eta_b, self.fresnel_power]);
-        out
+        t.pack_with([self.eta_r, self.eta_g, self.eta_b, self.fresnel_power])
     }
 }
 

@@ -1,6 +1,6 @@
 // chromatic.wgsl: the Orange Book's chromatic aberration shader, the WGSL twin of chromatic.rs,
-// line for line. Binding contract: group 0, binding 0 the uniforms, 1 the cube map, 2 its sampler.
-// The backend supplies `mvp` already remapped to wgpu's depth range: no remapping here.
+// line for line. It follows preamble.wgsl (bindings, VertexIn, SurfaceVaryings, surface()),
+// which reads `u`.
 
 struct Uniforms {
     mvp: mat4x4<f32>,            // MVPMatrix
@@ -13,15 +13,6 @@ struct Uniforms {
     fresnel_power: f32,          // FresnelPower
 }
 
-@group(0) @binding(0) var<uniform> u: Uniforms;
-@group(0) @binding(1) var env: texture_cube<f32>;
-@group(0) @binding(2) var env_sampler: sampler;
-
-struct VertexIn {
-    @location(0) position: vec3<f32>, // MCVertex
-    @location(1) normal: vec3<f32>,   // MCNormal
-}
-
 struct ChromaticVaryings {
     @builtin(position) position: vec4<f32>, // gl_Position
     @location(0) reflect_dir: vec3<f32>,    // Reflect
@@ -29,26 +20,6 @@ struct ChromaticVaryings {
     @location(2) refract_g: vec3<f32>,      // RefractG
     @location(3) refract_b: vec3<f32>,      // RefractB
     @location(4) ratio: f32,                // Ratio
-}
-
-struct SurfaceVaryings {
-    @builtin(position) position: vec4<f32>, // gl_Position
-    @location(0) ec_position: vec3<f32>,    // ecPosition.xyz / ecPosition.w
-    @location(1) normal: vec3<f32>,         // normalize(NormalMatrix * MCNormal)
-}
-
-// pow as prism defines it: 0 for a negative base (GLSL and WGSL leave it undefined).
-fn glsl_pow(x: f32, y: f32) -> f32 {
-    return select(pow(x, y), 0.0, x < 0.0);
-}
-
-// vec3(TextureMatrix * vec4(v, 1.0))
-fn through_texture_matrix(v: vec3<f32>) -> vec3<f32> {
-    return (u.texture_matrix * vec4<f32>(v, 1.0)).xyz;
-}
-
-fn normal_matrix() -> mat3x3<f32> {
-    return mat3x3<f32>(u.normal_matrix[0].xyz, u.normal_matrix[1].xyz, u.normal_matrix[2].xyz);
 }
 
 // Chromatic::varyings: Ratio, RefractR/G/B and Reflect from the unit view direction i and normal n.
@@ -82,11 +53,10 @@ fn shade(v: ChromaticVaryings) -> vec4<f32> {
 
 @vertex
 fn vs_main(v: VertexIn) -> ChromaticVaryings {
-    let mc_vertex = vec4<f32>(v.position, 1.0);
-    let ec_position = u.model_view * mc_vertex;         // vec4 ecPosition = MVMatrix * MCVertex;
-    let i = normalize(ec_position.xyz / ec_position.w); // vec3 i = normalize(ecPosition.xyz / ecPosition.w);
-    let n = normalize(normal_matrix() * v.normal);      // vec3 n = normalize(NormalMatrix * MCNormal);
-    return varyings(u.mvp * mc_vertex, i, n);           // gl_Position = MVPMatrix * MCVertex;
+    let s = surface(v);               // vec4 ecPosition = MVMatrix * MCVertex; gl_Position = MVPMatrix * MCVertex;
+    let i = normalize(s.ec_position); // vec3 i = normalize(ecPosition.xyz / ecPosition.w);
+    let n = s.normal;                 // vec3 n = normalize(NormalMatrix * MCNormal);
+    return varyings(s.position, i, n);
 }
 
 @fragment
@@ -96,13 +66,7 @@ fn fs_main(v: ChromaticVaryings) -> @location(0) vec4<f32> {
 
 @vertex
 fn vs_per_fragment(v: VertexIn) -> SurfaceVaryings {
-    let mc_vertex = vec4<f32>(v.position, 1.0);
-    let ec_position = u.model_view * mc_vertex;         // vec4 ecPosition = MVMatrix * MCVertex;
-    var out: SurfaceVaryings;
-    out.position = u.mvp * mc_vertex;                   // gl_Position = MVPMatrix * MCVertex;
-    out.ec_position = ec_position.xyz / ec_position.w;
-    out.normal = normalize(normal_matrix() * v.normal); // normalize(NormalMatrix * MCNormal)
-    return out;
+    return surface(v);
 }
 
 @fragment

@@ -30,11 +30,12 @@ use glam::{Vec3, Vec4};
 use crate::glsl::{SamplerCube, clamp, dot, normalize, pow, reflect};
 use crate::materials::{AIR, CROWN_GLASS};
 use crate::optics::lecture_refraction;
-use crate::transforms::{SurfaceVaryings, Transforms, VertexIn};
+use crate::transforms::{PACKED_TRANSFORMS_LEN, SurfaceVaryings, Transforms, VertexIn};
 
-/// The WGSL twin of this shader (entry points `vs_main`, `fs_main`, `vs_per_fragment`,
-/// `fs_per_fragment`; uniforms as [`PhongRefract::uniforms`] packs them).
-pub const WGSL: &str = include_str!("phong_refract.wgsl");
+/// The WGSL twin of this shader, [`PREAMBLE_WGSL`](crate::PREAMBLE_WGSL) then `phong_refract.wgsl`
+/// (entry points `vs_main`, `fs_main`, `vs_per_fragment`, `fs_per_fragment`; uniforms as
+/// [`PhongRefract::uniforms`] packs them).
+pub const WGSL: &str = concat!(include_str!("preamble.wgsl"), include_str!("phong_refract.wgsl"));
 
 /// The most lights the model sums over (GL's minimum `GL_MAX_LIGHTS`); the rest are ignored.
 pub const MAX_LIGHTS: usize = 8;
@@ -126,9 +127,7 @@ impl Light {
         if self.position.w == 0.0 {
             return 1.0;
         }
-        let denominator = self.constant_attenuation
-            + self.linear_attenuation * d
-            + self.quadratic_attenuation * d * d;
+        let denominator = self.constant_attenuation + self.linear_attenuation * d + self.quadratic_attenuation * d * d;
         1.0 / denominator.max(f32::MIN_POSITIVE)
     }
 
@@ -218,7 +217,7 @@ pub struct PhongVaryings {
 /// The number of floats of [`PhongRefract::uniforms`]: the 4 matrices (64), `global_ambient`
 /// (4), `outside_index`, `light_count` and 2 of padding (4), the material (6 vec4: 24), and
 /// [`MAX_LIGHTS`] lights of 6 vec4 (24) each.
-pub const UNIFORMS_LEN: usize = 4 * 16 + 4 + 4 + 24 + MAX_LIGHTS * 24;
+pub const UNIFORMS_LEN: usize = PACKED_TRANSFORMS_LEN + 4 + 4 + 24 + MAX_LIGHTS * 24;
 
 impl PhongRefract {
     /// The light model at the eye-space point `p` with unit normal `n`: `I`, clamped, alpha 1.
@@ -258,12 +257,11 @@ impl PhongRefract {
 
     /// The vertex shader (Gouraud): the light model at the vertex.
     pub fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, PhongVaryings) {
-        let mc_vertex = v.position.extend(1.0);
-        let ec_position = t.model_view * mc_vertex; // vec4 ecPosition = MVMatrix * MCVertex;
-        let p = ec_position.truncate() / ec_position.w; // vec3 p = ecPosition.xyz / ecPosition.w;
-        let n = normalize(t.normal_matrix * v.normal); // vec3 n = normalize(NormalMatrix * MCNormal);
+        let (gl_position, s) = SurfaceVaryings::vertex(t, v); // vec4 ecPosition = MVMatrix * MCVertex; gl_Position = MVPMatrix * MCVertex;
+        let p = s.ec_position; // vec3 p = ecPosition.xyz / ecPosition.w;
+        let n = s.normal; // vec3 n = normalize(NormalMatrix * MCNormal);
         let color = self.light_model(p, n); // Color = lightModel(p, n);
-        (t.mvp() * mc_vertex, PhongVaryings { color }) // gl_Position = MVPMatrix * MCVertex;
+        (gl_position, PhongVaryings { color })
     }
 
     /// The fragment shader (Gouraud): the interpolated colour. `env` is unused; the signature
@@ -279,12 +277,7 @@ impl PhongRefract {
 
     /// The per-fragment variant's fragment shader (Phong shading): the light model at the
     /// interpolated position with the renormalized normal. `t` and `env` are unused.
-    pub fn fragment_per_fragment(
-        &self,
-        _t: &Transforms,
-        _env: &impl SamplerCube,
-        s: &SurfaceVaryings,
-    ) -> Vec4 {
+    pub fn fragment_per_fragment(&self, _t: &Transforms, _env: &impl SamplerCube, s: &SurfaceVaryings) -> Vec4 {
         self.light_model(s.ec_position, normalize(s.normal))
     }
 

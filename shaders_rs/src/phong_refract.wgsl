@@ -1,8 +1,8 @@
 // phong_refract.wgsl: the lecture's local light model with a transmitted term, the WGSL twin of
 // phong_refract.rs, line for line:
 //   I = E + Ga*Ka + sum Att*Spot*(Ia*Ka + Id*Kd*(N.L) + Is*Ks*(R.V)^ns + Is*Kt*(T.V)^nt)
-// Binding contract: group 0, binding 0 the uniforms, 1 the cube map, 2 its sampler (declared for
-// the common layout; this shader does not sample). `mvp` comes remapped to wgpu's depth range.
+// It follows preamble.wgsl (bindings, VertexIn, SurfaceVaryings, surface()), which reads `u`;
+// this shader does not sample the cube map the preamble binds.
 
 const MAX_LIGHTS: u32 = 8u; // GL's minimum GL_MAX_LIGHTS
 
@@ -40,33 +40,9 @@ struct Uniforms {
     lights: array<Light, MAX_LIGHTS>,
 }
 
-@group(0) @binding(0) var<uniform> u: Uniforms;
-@group(0) @binding(1) var env: texture_cube<f32>;
-@group(0) @binding(2) var env_sampler: sampler;
-
-struct VertexIn {
-    @location(0) position: vec3<f32>, // MCVertex
-    @location(1) normal: vec3<f32>,   // MCNormal
-}
-
 struct PhongVaryings {
     @builtin(position) position: vec4<f32>, // gl_Position
     @location(0) color: vec4<f32>,          // Color
-}
-
-struct SurfaceVaryings {
-    @builtin(position) position: vec4<f32>, // gl_Position
-    @location(0) ec_position: vec3<f32>,    // ecPosition.xyz / ecPosition.w
-    @location(1) normal: vec3<f32>,         // normalize(NormalMatrix * MCNormal)
-}
-
-// pow as prism defines it: 0 for a negative base (GLSL and WGSL leave it undefined).
-fn glsl_pow(x: f32, y: f32) -> f32 {
-    return select(pow(x, y), 0.0, x < 0.0);
-}
-
-fn normal_matrix() -> mat3x3<f32> {
-    return mat3x3<f32>(u.normal_matrix[0].xyz, u.normal_matrix[1].xyz, u.normal_matrix[2].xyz);
 }
 
 // Light::direction_from: L (unit, toward the light) in xyz, the distance d in w.
@@ -139,13 +115,12 @@ fn light_model(p: vec3<f32>, n: vec3<f32>) -> vec4<f32> {
 
 @vertex
 fn vs_main(v: VertexIn) -> PhongVaryings {
-    let mc_vertex = vec4<f32>(v.position, 1.0);
-    let ec_position = u.model_view * mc_vertex;    // vec4 ecPosition = MVMatrix * MCVertex;
-    let p = ec_position.xyz / ec_position.w;       // vec3 p = ecPosition.xyz / ecPosition.w;
-    let n = normalize(normal_matrix() * v.normal); // vec3 n = normalize(NormalMatrix * MCNormal);
+    let s = surface(v);            // vec4 ecPosition = MVMatrix * MCVertex; gl_Position = MVPMatrix * MCVertex;
+    let p = s.ec_position;         // vec3 p = ecPosition.xyz / ecPosition.w;
+    let n = s.normal;              // vec3 n = normalize(NormalMatrix * MCNormal);
     var out: PhongVaryings;
-    out.color = light_model(p, n);                 // Color = lightModel(p, n);
-    out.position = u.mvp * mc_vertex;              // gl_Position = MVPMatrix * MCVertex;
+    out.color = light_model(p, n); // Color = lightModel(p, n);
+    out.position = s.position;
     return out;
 }
 
@@ -156,13 +131,7 @@ fn fs_main(v: PhongVaryings) -> @location(0) vec4<f32> {
 
 @vertex
 fn vs_per_fragment(v: VertexIn) -> SurfaceVaryings {
-    let mc_vertex = vec4<f32>(v.position, 1.0);
-    let ec_position = u.model_view * mc_vertex;         // vec4 ecPosition = MVMatrix * MCVertex;
-    var out: SurfaceVaryings;
-    out.position = u.mvp * mc_vertex;                   // gl_Position = MVPMatrix * MCVertex;
-    out.ec_position = ec_position.xyz / ec_position.w;
-    out.normal = normalize(normal_matrix() * v.normal); // normalize(NormalMatrix * MCNormal)
-    return out;
+    return surface(v);
 }
 
 @fragment

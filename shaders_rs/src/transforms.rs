@@ -1,10 +1,19 @@
-//! What every slide shader reads: the vertex attributes, the uniform matrices (GL conventions),
-//! the eye-space varyings of the per-fragment variants, and the packing of the matrices into
-//! the WGSL twins' uniform buffers.
+//! What every shader reads: the vertex attributes, the uniform matrices (GL conventions), the
+//! eye-space varyings of the per-fragment variants, and the packing of the matrices into the WGSL
+//! twins' uniform buffers.
+//!
+//! Its WGSL twin is [`PREAMBLE_WGSL`] (`preamble.wgsl`), line for line: the bindings, `VertexIn`,
+//! `SurfaceVaryings` and its vertex stage `surface()`, which every shader's WGSL opens with.
 
 use glam::{Mat3, Mat4, Vec3, Vec4};
 
 use crate::glsl::normalize;
+
+/// The WGSL every twin opens with: the group-0 bindings (`u`, `env`, `env_sampler`), `VertexIn`,
+/// `SurfaceVaryings`, `glsl_pow`, `through_texture_matrix`, `normal_matrix()` and `surface()`
+/// ([`SurfaceVaryings::vertex`]). It reads `var<uniform> u: Uniforms`, a struct each shader
+/// defines, opening with the matrices of [`Transforms::pack`]; alone it is not a valid module.
+pub const PREAMBLE_WGSL: &str = include_str!("preamble.wgsl");
 
 /// Vertex attributes as the slides name them.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -62,6 +71,15 @@ impl Transforms {
         out.extend_from_slice(&Mat4::from_mat3(self.normal_matrix).to_cols_array());
         out.extend_from_slice(&self.texture_matrix.to_cols_array());
     }
+
+    /// The packed `Uniforms` of a twin whose struct is the four matrices of [`Transforms::pack`]
+    /// and one `vec4` of the shader's own parameters ([`PACKED_TRANSFORMS_LEN`] + 4 floats).
+    pub fn pack_with(&self, parameters: [f32; 4]) -> Vec<f32> {
+        let mut out = Vec::with_capacity(PACKED_TRANSFORMS_LEN + 4);
+        self.pack(&mut out);
+        out.extend_from_slice(&parameters);
+        out
+    }
 }
 
 /// The number of floats [`Transforms::pack`] appends.
@@ -84,7 +102,7 @@ pub fn normal_matrix(mv: Mat4) -> Mat3 {
 }
 
 /// The eye-space surface point and normal that the per-fragment variants interpolate (the same
-/// struct for all three shaders).
+/// struct for every shader).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct SurfaceVaryings {
     /// `ecPosition.xyz / ecPosition.w`: the point in eye coordinates.
@@ -94,15 +112,15 @@ pub struct SurfaceVaryings {
 }
 
 impl SurfaceVaryings {
-    /// The per-fragment vertex stage shared by all three shaders:
-    /// `ecPosition = MVMatrix·MCVertex`, `normal = normalize(NormalMatrix·MCNormal)`,
+    /// The lines every vertex shader opens and ends with, and the per-fragment variants' whole
+    /// vertex stage: `ecPosition = MVMatrix·MCVertex`, `normal = normalize(NormalMatrix·MCNormal)`,
     /// `gl_Position = MVPMatrix·MCVertex`.
     pub fn vertex(t: &Transforms, v: &VertexIn) -> (Vec4, SurfaceVaryings) {
         let mc_vertex = v.position.extend(1.0);
         let ec_position = t.model_view * mc_vertex; // vec4 ecPosition = MVMatrix * MCVertex;
         let surface = SurfaceVaryings {
             ec_position: ec_position.truncate() / ec_position.w, // ecPosition.xyz / ecPosition.w
-            normal: normalize(t.normal_matrix * v.normal), // normalize(NormalMatrix * MCNormal)
+            normal: normalize(t.normal_matrix * v.normal),       // normalize(NormalMatrix * MCNormal)
         };
         (t.mvp() * mc_vertex, surface) // gl_Position = MVPMatrix * MCVertex;
     }
