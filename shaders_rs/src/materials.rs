@@ -44,14 +44,7 @@ pub const DENSE_FLINT_GLASS: Material = Material {
 };
 
 /// The whole table, in the lecture's order (increasing index).
-pub const MATERIALS: [Material; 6] = [
-    VACUUM,
-    AIR,
-    WATER,
-    FUSED_QUARTZ,
-    CROWN_GLASS,
-    DENSE_FLINT_GLASS,
-];
+pub const MATERIALS: [Material; 6] = [VACUUM, AIR, WATER, FUSED_QUARTZ, CROWN_GLASS, DENSE_FLINT_GLASS];
 
 impl Material {
     /// The material named `name`, ignoring case, and treating `-`, `_` and runs of spaces alike
@@ -61,9 +54,7 @@ impl Material {
         MATERIALS
             .into_iter()
             .find(|m| m.name == wanted)
-            .ok_or_else(|| UnknownMaterial {
-                name: name.to_owned(),
-            })
+            .ok_or_else(|| UnknownMaterial { name: name.to_owned() })
     }
 }
 
@@ -112,12 +103,7 @@ mod tests {
 
     #[test]
     fn lookup_ignores_case_and_separators() {
-        for name in [
-            "crown glass",
-            "Crown-Glass",
-            "CROWN_GLASS",
-            "  crown   glass ",
-        ] {
+        for name in ["crown glass", "Crown-Glass", "CROWN_GLASS", "  crown   glass "] {
             assert_eq!(Material::by_name(name), Ok(CROWN_GLASS), "{name}");
         }
         assert_eq!("dense-flint-glass".parse(), Ok(DENSE_FLINT_GLASS));

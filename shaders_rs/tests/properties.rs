@@ -181,11 +181,8 @@ impl SamplerCube for DirectionColour {
 /// A camera looking at a rotated, translated object.
 fn transforms() -> impl Strategy<Value = Transforms> {
     (unit(), -3.1f32..3.1, moderate_vec(), 0.5f32..2.0).prop_map(|(axis, angle, offset, scale)| {
-        let model = Mat4::from_scale_rotation_translation(
-            Vec3::splat(scale),
-            Quat::from_axis_angle(axis, angle),
-            offset,
-        );
+        let model =
+            Mat4::from_scale_rotation_translation(Vec3::splat(scale), Quat::from_axis_angle(axis, angle), offset);
         let view = Mat4::from_translation(Vec3::new(0.0, 0.0, -30.0));
         Transforms::new(model, view, Mat4::perspective_rh_gl(1.0, 1.0, 0.1, 100.0))
     })
