@@ -11,7 +11,7 @@
 //! use prism::{ColorFormat, Draw, Framebuffer, Pipeline, State};
 //!
 //! let corners = [Vec4::new(-1.0, -1.0, 0.0, 1.0), Vec4::new(3.0, -1.0, 0.0, 1.0), Vec4::new(-1.0, 3.0, 0.0, 1.0)];
-//! let mut fb = Framebuffer::new(4, 4, ColorFormat::Rgba8).unwrap();
+//! let mut fb = Framebuffer::new(4, 4, ColorFormat::Rgba8Unorm).unwrap();
 //! let draw = Draw::new(&corners, &[0, 1, 2], |p: &Vec4| (*p, ()), |_, _: &()| Vec4::ONE);
 //! Pipeline::new().draw(&mut fb, &State::default(), &draw).unwrap();
 //! ```

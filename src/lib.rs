@@ -4,15 +4,17 @@
 //! every stage is a small module named after the GL stage it implements, in pipeline order:
 //!
 //! ```text
-//!  vertices, indices                                                     GL 4.6 core spec
+//!  Draw { vertices, indices, program }                                   GL 4.6 core spec
 //!        │
 //!  vertex.rs        vertex shading: the vertex closure, once per vertex        §11.1
 //!  assembly.rs      primitive assembly: indices → triangles                    §10.1
 //!  clip.rs          clipping in homogeneous space: near, far, w > 0, guard band §13.7
 //!  setup.rs         divide, viewport, 8-bit sub-pixel snap, exact edges, cull  §13.8, §14.6
 //!  raster.rs        binning into 128×128 tiles, covered spans per row            §14.6
-//!  ─ per tile, in parallel (tile.rs connects the per-pixel stages) ─
-//!  interpolate.rs   perspective-correct varyings                               §14.6.1
+//!  ─ per tile, in parallel (tile/ connects the per-pixel stages) ─
+//!  tile/reference.rs  shade_pixel: one fragment, every step below in order (the path to read)
+//!  tile/fast.rs       the same steps specialized, four pixels at a time (same bits)
+//!  interpolate/     perspective-correct varyings                               §14.6.1
 //!  fragment.rs      fragment shading: the fragment closure                     §15
 //!  texture/         cube-map sampling, for the closures that ask               §8.13, §8.14
 //!  depth.rs         depth test (early when the shader does not write depth)    §17.3.4
@@ -22,13 +24,16 @@
 //!  image
 //! ```
 //!
-//! [`pipeline`] runs the stages in order (in parallel, deterministically); [`state`] holds the
-//! fixed-function state; [`stats`] and [`trace`] report what each stage did, per draw and per
-//! pixel. The pipeline knows nothing about optics: shaders live in the `prism-shaders` crate and
-//! reach textures through its `SamplerCube` trait.
+//! [`draw`] is the draw call as one value (attributes, indices and a [`Program`]: a vertex and a
+//! fragment closure). [`pipeline`] runs the stages in order (in parallel, deterministically);
+//! [`state`] holds the fixed-function state; [`stats`] and [`trace`] report what each stage did,
+//! per draw and per pixel. The pipeline knows nothing about optics: shaders live in the
+//! `prism-shaders` crate and reach textures through its `SamplerCube` trait.
 //!
-//! Around the pipeline: [`mesh`] (procedural primitives and OBJ files), [`gpu`] (the same draws
-//! on wgpu, headless, for comparison) and [`oracle`] (how far two images are apart, and where).
+//! This crate is the CPU reference alone (glam, rayon, image, tobj). Beside it in the
+//! workspace: `prism-scene` (scene files and the CPU render of a scene), `prism-oracle` (how
+//! far two images are apart, and where), `prism-gpu` (the same scenes on wgpu, and the
+//! comparison) and `prism-cli` (the `prism` command).
 
 #![warn(missing_docs)]
 
@@ -58,3 +63,4 @@ pub use framebuffer::{ColorFormat, Framebuffer};
 pub use interpolate::Varyings;
 pub use pipeline::{DrawError, DrawReport, Pipeline};
 pub use state::State;
+pub use tile::ShadingPath;

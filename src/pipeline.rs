@@ -26,16 +26,16 @@ use rayon::prelude::*;
 use crate::assembly::{IndexOutOfRange, assemble_triangles};
 use crate::clip::{ClipResult, ClipVertex, ClipVolume, clip_triangle};
 use crate::draw::{Draw, Program};
-use crate::fragment::FragmentIn;
+use crate::fragment::{FragmentIn, FragmentOutput};
 use crate::framebuffer::Framebuffer;
 use crate::interpolate::Varyings;
-use crate::raster::{ChunkBins, TileBins, bin_chunk};
+use crate::raster::{ChunkBins, TileBins, TileGrid, bin_chunk};
 use crate::setup::{
     GUARD_BAND_PIXELS, Rejected, SetupParams, SetupTriangle, WindowTransform, WindowVertex, setup_triangle, to_window,
 };
 use crate::state::{ClipDepth, CullMode, State};
 use crate::stats::{DrawStats, StageTimes};
-use crate::tile::{TileContext, draw_tile};
+use crate::tile::{ShadingPath, TileContext, draw_tile};
 use crate::trace::PixelTrace;
 use crate::vertex::{ShadedVertex, shade_vertices_into};
 
@@ -81,6 +81,8 @@ pub struct Pipeline {
     /// Buffers kept from one draw to the next, so a steady stream of draws allocates (and
     /// page-faults) less. A draw that finds them in use by another gets fresh ones.
     scratch: Mutex<Scratch>,
+    /// The per-pixel path its draws take.
+    path: ShadingPath,
 }
 
 /// The per-draw buffers. Measured on the benchmark sphere: allocating them afresh for each
@@ -131,11 +133,12 @@ const _: () = assert!(
 );
 
 impl Pipeline {
-    /// A pipeline on rayon's global thread pool.
+    /// A pipeline on rayon's global thread pool, on the path [`ShadingPath::from_env`] names.
     pub fn new() -> Self {
         Pipeline {
             pool: None,
             scratch: Mutex::default(),
+            path: ShadingPath::from_env(),
         }
     }
 
@@ -144,8 +147,18 @@ impl Pipeline {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.max(1)).build()?;
         Ok(Pipeline {
             pool: Some(pool),
-            scratch: Mutex::default(),
+            ..Pipeline::new()
         })
+    }
+
+    /// This pipeline with its draws on `path` (the image is the same on either).
+    pub fn with_path(self, path: ShadingPath) -> Self {
+        Pipeline { path, ..self }
+    }
+
+    /// The per-pixel path this pipeline's draws take.
+    pub fn path(&self) -> ShadingPath {
+        self.path
     }
 
     fn run<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
@@ -162,12 +175,13 @@ impl Pipeline {
         state: &State,
         draw: &Draw<'_, A, P>,
     ) -> Result<DrawReport, DrawError> {
-        self.run(|| draw_impl(&self.scratch, fb, state, draw, None))
+        self.run(|| draw_impl::<A, P, false>(self, fb, state, draw, None))
             .map(|(r, _)| r)
     }
 
     /// [`Pipeline::draw`], also recording every fragment at window pixel `(x, y)` (origin lower
-    /// left): covering triangle, barycentrics, depth test, varyings, colours.
+    /// left): covering triangle, barycentrics, depth test, varyings, colours. A traced draw
+    /// takes [`ShadingPath::Reference`], the path the records describe (same image).
     pub fn draw_traced<A: Sync, P: Program<A>>(
         &self,
         fb: &mut Framebuffer,
@@ -175,7 +189,7 @@ impl Pipeline {
         draw: &Draw<'_, A, P>,
         pixel: (u32, u32),
     ) -> Result<(DrawReport, PixelTrace<P::Varyings>), DrawError> {
-        let (report, trace) = self.run(|| draw_impl(&self.scratch, fb, state, draw, Some(pixel)))?;
+        let (report, trace) = self.run(|| draw_impl::<A, P, true>(self, fb, state, draw, Some(pixel)))?;
         Ok((
             report,
             trace.unwrap_or(PixelTrace {
@@ -262,52 +276,99 @@ fn prepare(fb: &Framebuffer, state: &State) -> Result<(ClipVolume, SetupParams, 
 
 type Traced<V> = Option<PixelTrace<V>>;
 
-fn draw_impl<A: Sync, P: Program<A>>(
-    scratch: &Mutex<Scratch>,
+/// A draw, stage by stage: assembly, vertex shading, clipping and setup (each setup job
+/// binning its own triangles), each tile's list, then the tiles in parallel. A `TRACED` draw
+/// takes the reference path whatever the pipeline's, so that only that path is compiled for
+/// traced draws.
+fn draw_impl<A: Sync, P: Program<A>, const TRACED: bool>(
+    pipeline: &Pipeline,
     fb: &mut Framebuffer,
     state: &State,
     draw: &Draw<'_, A, P>,
     trace: Option<(u32, u32)>,
 ) -> Result<(DrawReport, Traced<P::Varyings>), DrawError> {
-    let Draw {
-        vertices,
-        indices,
-        program,
-    } = draw;
-    let vertex = |a: &A| program.vertex(a);
-    let fragment = |f: &FragmentIn, v: &P::Varyings| program.fragment(f, v);
     let (volume, params, depth_bounds) = prepare(fb, state)?;
-    if indices.len() / 3 > MAX_TRIANGLES {
-        return Err(DrawError::TooManyTriangles(indices.len() / 3));
+    if draw.indices.len() / 3 > MAX_TRIANGLES {
+        return Err(DrawError::TooManyTriangles(draw.indices.len() / 3));
     }
-    let (triangles, leftover) = assemble_triangles(indices, vertices.len()).map_err(DrawError::Index)?;
+    let (triangles, leftover) = assemble_triangles(draw.indices, draw.vertices.len()).map_err(DrawError::Index)?;
     let mut report = DrawReport::default();
     report.stats.triangles_in = triangles.len() as u64;
     report.stats.indices_ignored = leftover as u64;
     if triangles.is_empty() {
         return Ok((report, None));
     }
-
-    let mut kept = scratch.try_lock().ok();
+    let mut kept = pipeline.scratch.try_lock().ok();
     let mut fresh = Scratch::default();
-    let Scratch {
-        window,
-        chunk_bins,
-        bins,
-        typed,
-    } = kept.as_deref_mut().unwrap_or(&mut fresh);
-    let mut buffers: Box<Typed<P::Varyings>> = typed
-        .remove(&TypeId::of::<P::Varyings>())
-        .and_then(|b| b.downcast().ok())
-        .unwrap_or_default();
-    let Typed { shaded, setup } = &mut *buffers;
+    let scratch = kept.as_deref_mut().unwrap_or(&mut fresh);
+    let mut typed = scratch.typed::<P::Varyings>();
 
     let t0 = Instant::now();
-    shade_vertices_into(vertices, &vertex, shaded);
-    report.stats.vertices_shaded = shaded.len() as u64;
+    shade_vertices_into(draw.vertices, &|a: &A| draw.program.vertex(a), &mut typed.shaded);
+    report.stats.vertices_shaded = typed.shaded.len() as u64;
     let t1 = Instant::now();
+    window_positions(&typed.shaded, &volume, &params, &mut scratch.window);
+    let grid = fb.grid();
+    let chunks = triangles.len().div_ceil(SETUP_CHUNK);
+    let (shaded, window) = (&typed.shaded[..], &scratch.window[..]);
+    report.stats += setup_and_bin(
+        shaded,
+        window,
+        &triangles,
+        (&volume, &params, &grid),
+        &mut typed.setup,
+        &mut scratch.chunk_bins,
+    );
+    let t2 = Instant::now();
+    // Each tile's triangles: the chunks' runs for it (sequential, linear in the runs).
+    let chunk_bins = &scratch.chunk_bins[..chunks];
+    scratch.bins.gather(grid.len(), chunk_bins);
+    let t3 = Instant::now();
+    let ctx = TileContext {
+        state,
+        grid,
+        trace,
+        depth_bounds,
+        path: pipeline.path,
+    };
+    let fragment = |f: &FragmentIn, v: &P::Varyings| draw.program.fragment(f, v);
+    let (stats, mut traced) =
+        draw_tiles::<_, _, TRACED>(fb, &ctx, (&scratch.bins, chunk_bins), &typed.setup, &fragment);
+    report.stats += stats;
+    // The trace names API triangles: attach their vertices' varyings.
+    if let Some(t) = &mut traced {
+        for r in &mut t.fragments {
+            r.vertex_varyings = triangles[r.primitive as usize].map(|i| shaded[i as usize].varyings);
+        }
+    }
+    let t4 = Instant::now();
+    scratch.typed.insert(TypeId::of::<P::Varyings>(), typed);
+    report.times = StageTimes {
+        vertex: t1 - t0,
+        setup: t2 - t1,
+        binning: t3 - t2,
+        raster: t4 - t3,
+    };
+    Ok((report, traced))
+}
 
-    // Per vertex, once: which clip planes it is outside, and its window position when inside all.
+impl Scratch {
+    /// The buffers of varyings type `V`, taken out (put back with `typed.insert` after the draw).
+    fn typed<V: Varyings>(&mut self) -> Box<Typed<V>> {
+        self.typed
+            .remove(&TypeId::of::<V>())
+            .and_then(|b| b.downcast().ok())
+            .unwrap_or_default()
+    }
+}
+
+/// Per vertex, once: which clip planes it is outside, and its window position when inside all.
+fn window_positions<V: Varyings>(
+    shaded: &[ShadedVertex<V>],
+    volume: &ClipVolume,
+    params: &SetupParams,
+    out: &mut Vec<(u8, WindowVertex)>,
+) {
     shaded
         .par_iter()
         .with_min_len(SETUP_CHUNK)
@@ -326,16 +387,23 @@ fn draw_impl<A: Sync, P: Program<A>>(
             };
             (code, wv)
         })
-        .collect_into_vec(window);
-    let window = &window[..];
-    let shaded = &shaded[..];
-    // Setup, and each job bins its own chunk (a sequential pass over all triangles was ~4 % of
-    // the two-thread frame).
-    let grid = fb.grid();
+        .collect_into_vec(out);
+}
+
+/// Clipping and setup in parallel chunks of triangles, each job binning its own chunk (a
+/// sequential pass over all triangles was ~4 % of the two-thread frame). Returns the counts.
+fn setup_and_bin<V: Varyings>(
+    shaded: &[ShadedVertex<V>],
+    window: &[(u8, WindowVertex)],
+    triangles: &[[u32; 3]],
+    (volume, params, grid): (&ClipVolume, &SetupParams, &TileGrid),
+    setup: &mut Vec<Vec<SetupTriangle<V>>>,
+    chunk_bins: &mut Vec<ChunkBins>,
+) -> DrawStats {
     let chunks = triangles.len().div_ceil(SETUP_CHUNK);
     setup.resize_with(chunks, Vec::new);
     chunk_bins.resize_with(chunks, ChunkBins::default);
-    let chunk_stats: Vec<DrawStats> = setup
+    setup
         .par_iter_mut()
         .zip(chunk_bins.par_iter_mut())
         .zip(triangles.par_chunks(SETUP_CHUNK))
@@ -343,31 +411,27 @@ fn draw_impl<A: Sync, P: Program<A>>(
         .map_init(
             || vec![0; grid.len()],
             |counts, (c, ((out, bins), chunk))| {
-                let stats = setup_chunk(shaded, window, chunk, (c * SETUP_CHUNK) as u32, &volume, &params, out);
-                bin_chunk(&grid, c, out, counts, bins);
+                let stats = setup_chunk(shaded, window, chunk, (c * SETUP_CHUNK) as u32, volume, params, out);
+                bin_chunk(grid, c, out, counts, bins);
                 stats
             },
         )
-        .collect();
-    for stats in chunk_stats {
-        report.stats += stats;
-    }
-    let setup = &setup[..];
-    let t2 = Instant::now();
+        .reduce(DrawStats::default, |mut a, b| {
+            a += b;
+            a
+        })
+}
 
-    // Each tile's triangles: the chunks' runs for it (sequential, linear in the runs).
-    let chunk_bins = &chunk_bins[..chunks];
-    bins.gather(grid.len(), chunk_bins);
-    let bins = &*bins;
-    let t3 = Instant::now();
-
-    let ctx = TileContext {
-        state,
-        grid,
-        trace,
-        depth_bounds,
-    };
-    let results: Vec<(DrawStats, Traced<P::Varyings>)> = fb
+/// The tiles with triangles, in parallel, each its list in API order. Returns the counts and
+/// the traced pixel's fragments.
+fn draw_tiles<V: Varyings, O: FragmentOutput, const TRACED: bool>(
+    fb: &mut Framebuffer,
+    ctx: &TileContext<'_>,
+    (bins, chunk_bins): (&TileBins, &[ChunkBins]),
+    setup: &[Vec<SetupTriangle<V>>],
+    fragment: &(impl Fn(&FragmentIn, &V) -> O + Sync),
+) -> (DrawStats, Traced<V>) {
+    let results: Vec<(DrawStats, Traced<V>)> = fb
         .tiles_mut()
         .into_par_iter()
         .filter(|tile| !bins.is_empty(tile.index))
@@ -377,35 +441,22 @@ fn draw_impl<A: Sync, P: Program<A>>(
             list.clear();
             bins.list(tile.index, chunk_bins)
                 .for_each(|run| list.extend_from_slice(run));
-            draw_tile(&ctx, tile, list, setup, &fragment)
+            draw_tile::<V, O, _, TRACED>(ctx, tile, list, setup, fragment)
         })
         .collect();
-    let mut traced = trace.map(|(x, y)| PixelTrace {
+    let mut stats = DrawStats::default();
+    let mut traced = ctx.trace.map(|(x, y)| PixelTrace {
         x,
         y,
         fragments: Vec::new(),
     });
-    for (stats, t) in results {
-        report.stats += stats;
+    for (s, t) in results {
+        stats += s;
         if t.is_some() {
             traced = t;
         }
     }
-    // The trace names API triangles: attach their vertices' varyings.
-    if let Some(t) = &mut traced {
-        for r in &mut t.fragments {
-            r.vertex_varyings = triangles[r.primitive as usize].map(|i| shaded[i as usize].varyings);
-        }
-    }
-    let t4 = Instant::now();
-    typed.insert(TypeId::of::<P::Varyings>(), buffers);
-    report.times = StageTimes {
-        vertex: t1 - t0,
-        setup: t2 - t1,
-        binning: t3 - t2,
-        raster: t4 - t3,
-    };
-    Ok((report, traced))
+    (stats, traced)
 }
 
 /// The outcode of a vertex with a NaN or infinite coordinate.

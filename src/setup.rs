@@ -83,6 +83,19 @@ impl Plane {
     pub fn at(&self, i: f32, j: f32) -> f32 {
         self.c + self.dx * i + self.dy * j
     }
+
+    /// The value at the start of row offset `j`: `c + dy·j`.
+    #[inline(always)]
+    pub fn row_start(&self, j: f32) -> f32 {
+        self.c + self.dy * j
+    }
+
+    /// The value at column offset `i` of a row, from the row's start: `dx·i + row_start`. The
+    /// per-pixel stages evaluate planes this way (row first), on every path.
+    #[inline(always)]
+    pub fn along_row(&self, row_start: f32, i: f32) -> f32 {
+        self.dx * i + row_start
+    }
 }
 
 /// A triangle ready for rasterization.

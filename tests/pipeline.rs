@@ -9,7 +9,7 @@ use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::mesh::{Mesh, Vertex};
 use prism::state::{BlendState, CompareFunc, CullMode, DepthState, FrontFace, State};
 use prism::trace::DepthOutcome;
-use prism::{Draw, DrawError, Pipeline, WithDepth};
+use prism::{Draw, DrawError, Pipeline, ShadingPath, WithDepth};
 
 const W: u32 = 160;
 const H: u32 = 120;
@@ -309,14 +309,13 @@ fn early_depth_test_never_changes_the_image() {
     }
 }
 
-/// The span loop shades four pixels at once where all four pass an early depth test (or there
-/// is none) and the varyings have a flat form; elsewhere one at a time. Both must give the same
-/// bits: colour (as f32, each varying component and `gl_FragCoord` written out), depth,
-/// coverage ids and every count, for every compare function, depth writes on and off,
-/// blending, coverage ids and discards. The reference is the same draw with the varyings in a
-/// type without a flat form, which always takes the one-pixel path.
+/// The fast path (specialized loops, four pixels at once where all four pass an early depth
+/// test or there is none) and the reference path (`shade_pixel`, one fragment at a time) must
+/// give the same bits: colour (as f32, each varying component and `gl_FragCoord` written out),
+/// depth, coverage ids and every count, for every compare function, depth writes on and off,
+/// blending, coverage ids, discards and both colour formats.
 #[test]
-fn quads_shade_exactly_like_single_pixels() {
+fn fast_path_shades_exactly_like_the_reference() {
     let mut rng = Rng(4242);
     let mut clip = Vec::new();
     for _ in 0..400 {
@@ -356,20 +355,6 @@ fn quads_shade_exactly_like_single_pixels() {
     // Fragment shader calls, to hold them to `fragments_shaded` (once per shaded fragment).
     let calls = std::sync::atomic::AtomicU64::new(0);
     let count = || calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    /// The same 13 floats without a flat form.
-    #[derive(Clone, Copy)]
-    struct Opaque([f32; 13]);
-    impl prism::interpolate::Varyings for Opaque {
-        fn weighted(x: &Self, y: &Self, z: &Self, a: f32, b: f32, c: f32) -> Self {
-            Opaque(<[f32; 13]>::weighted(&x.0, &y.0, &z.0, a, b, c))
-        }
-        fn affine(x: &Self, y: &Self, t: f32) -> Self {
-            Opaque(<[f32; 13]>::affine(&x.0, &y.0, t))
-        }
-        fn scaled(x: &Self, s: f32) -> Self {
-            Opaque(<[f32; 13]>::scaled(&x.0, s))
-        }
-    }
     let funcs = [
         CompareFunc::Less,
         CompareFunc::LessEqual,
@@ -405,7 +390,7 @@ fn quads_shade_exactly_like_single_pixels() {
         .flat_map(|c| [(c, ColorFormat::Rgba32Float), (c, ColorFormat::Rgba8Unorm)])
     {
         for part in 0..5 {
-            let render = |flat: bool| {
+            let render = |path: ShadingPath| {
                 // A depth range inside [0, 1]; the clipped triangles reach its ends.
                 let state = State {
                     depth,
@@ -422,9 +407,9 @@ fn quads_shade_exactly_like_single_pixels() {
                 f.clear_depth(0.5);
                 f.clear_color(Vec4::new(0.1, 0.2, 0.3, 0.4));
                 let keep = |v: &[f32; 13]| !(discard && v[3] > 0.8);
-                let p = Pipeline::new();
-                let r = if flat {
-                    p.draw(
+                let r = Pipeline::new()
+                    .with_path(path)
+                    .draw(
                         &mut f,
                         &state,
                         &Draw::new(
@@ -437,26 +422,11 @@ fn quads_shade_exactly_like_single_pixels() {
                             },
                         ),
                     )
-                } else {
-                    p.draw(
-                        &mut f,
-                        &state,
-                        &Draw::new(
-                            &clip,
-                            &indices,
-                            |p: &Vec4| (*p, Opaque(vary(p))),
-                            |frag, v: &Opaque| {
-                                count();
-                                keep(&v.0).then(|| show(frag, &v.0, part))
-                            },
-                        ),
-                    )
-                }
-                .unwrap();
+                    .unwrap();
                 assert_eq!(
                     calls.load(std::sync::atomic::Ordering::Relaxed),
                     r.stats.fragments_shaded,
-                    "{depth:?} flat {flat}"
+                    "{depth:?} {path:?}"
                 );
                 // Both formats through `color_at` (an RGBA8 pixel as its exact k/255).
                 let colors: Vec<u32> = (0..W * H)
@@ -466,7 +436,7 @@ fn quads_shade_exactly_like_single_pixels() {
                 let depths: Vec<u32> = (0..W * H).map(|i| f.depth_at(i % W, i / W).to_bits()).collect();
                 (colors, depths, f.coverage_top_down(), r.stats)
             };
-            let (quads, single) = (render(true), render(false));
+            let (quads, single) = (render(ShadingPath::Fast), render(ShadingPath::Reference));
             let s = quads.3;
             assert!(
                 s.fragments_written > 1000 || matches!(depth.func, CompareFunc::Never | CompareFunc::Equal),
@@ -488,24 +458,10 @@ fn quads_shade_exactly_like_single_pixels() {
             );
         }
     }
-    // No varyings (`()`, which takes quads) against a type with no components and no flat
-    // form; the shader writes depth, with the depth test off (quads) and on (late, one pixel).
-    #[derive(Clone, Copy)]
-    struct Nothing;
-    impl prism::interpolate::Varyings for Nothing {
-        fn weighted(_: &Self, _: &Self, _: &Self, _: f32, _: f32, _: f32) -> Self {
-            Nothing
-        }
-        fn affine(_: &Self, _: &Self, _: f32) -> Self {
-            Nothing
-        }
-        fn scaled(_: &Self, _: f32) -> Self {
-            Nothing
-        }
-    }
+    // No varyings; the shader writes depth, with the depth test off (quads) and on (late).
     for depth in [DepthState::DISABLED, DepthState::LESS_WRITE] {
         for part in 3..5 {
-            let render = |flat: bool| {
+            let render = |path: ShadingPath| {
                 let state = State {
                     depth,
                     depth_range: (0.2, 0.7),
@@ -516,21 +472,14 @@ fn quads_shade_exactly_like_single_pixels() {
                     color: show(frag, &[0.0; 13], part),
                     depth: frag.frag_coord.z * 0.5,
                 };
-                let p = Pipeline::new();
-                let r = if flat {
-                    p.draw(
+                let r = Pipeline::new()
+                    .with_path(path)
+                    .draw(
                         &mut f,
                         &state,
                         &Draw::new(&clip, &indices, |p: &Vec4| (*p, ()), |frag, _: &()| out(frag)),
                     )
-                } else {
-                    p.draw(
-                        &mut f,
-                        &state,
-                        &Draw::new(&clip, &indices, |p: &Vec4| (*p, Nothing), |frag, _: &Nothing| out(frag)),
-                    )
-                }
-                .unwrap();
+                    .unwrap();
                 let colors: Vec<u32> = (0..W * H)
                     .flat_map(|i| f.color_at(i % W, i / W).to_array())
                     .map(f32::to_bits)
@@ -538,7 +487,7 @@ fn quads_shade_exactly_like_single_pixels() {
                 let depths: Vec<u32> = (0..W * H).map(|i| f.depth_at(i % W, i / W).to_bits()).collect();
                 (colors, depths, r.stats)
             };
-            let (quads, single) = (render(true), render(false));
+            let (quads, single) = (render(ShadingPath::Fast), render(ShadingPath::Reference));
             assert!(quads.2.fragments_written > 1000);
             assert!(quads == single, "no varyings: {depth:?} part {part}");
         }
@@ -962,25 +911,26 @@ fn trace_records_every_fragment_at_the_pixel() {
     assert_eq!(r.written, Some(f.color_at(120, 105)));
 }
 
-/// The same 13 varyings, without a flat form: interpolated field by field.
+/// The same 13 varyings as a hand-written type: only its components, the arithmetic from the
+/// trait's defaults.
 #[derive(Clone, Copy)]
-struct FieldByField([f32; 13]);
-impl prism::interpolate::Varyings for FieldByField {
-    fn weighted(x: &Self, y: &Self, z: &Self, a: f32, b: f32, c: f32) -> Self {
-        FieldByField(prism::interpolate::Varyings::weighted(&x.0, &y.0, &z.0, a, b, c))
+struct HandWritten([f32; 13]);
+impl prism::interpolate::Varyings for HandWritten {
+    const COMPONENTS: usize = 13;
+    fn write_components(&self, out: &mut [f32]) {
+        out[..13].copy_from_slice(&self.0);
     }
-    fn affine(x: &Self, y: &Self, t: f32) -> Self {
-        FieldByField(prism::interpolate::Varyings::affine(&x.0, &y.0, t))
-    }
-    fn scaled(x: &Self, s: f32) -> Self {
-        FieldByField(prism::interpolate::Varyings::scaled(&x.0, s))
+    fn from_components(c: &[f32]) -> Self {
+        let mut a = [0.0; 13];
+        a.copy_from_slice(&c[..13]);
+        HandWritten(a)
     }
 }
 
-/// Varyings with a flat form are interpolated four components at a time; the image (f32, so
-/// every bit shows) is the one field-by-field interpolation gives.
+/// A hand-written varyings type (the trait's default arithmetic) draws the same bits as the
+/// built-in `[f32; 13]`, on both paths (f32 colour, so every bit shows).
 #[test]
-fn flat_interpolation_draws_the_same_bits_as_field_by_field() {
+fn hand_written_varyings_draw_the_same_bits_as_built_in_ones() {
     let sphere = Mesh::uv_sphere_with_triangles(1.0, 2000);
     let mvp = Mat4::perspective_rh_gl(50f32.to_radians(), W as f32 / H as f32, 0.1, 10.0)
         * Mat4::look_at_rh(Vec3::new(0.3, 0.4, 2.6), Vec3::ZERO, Vec3::Y);
@@ -1018,36 +968,44 @@ fn flat_interpolation_draws_the_same_bits_as_field_by_field() {
         ..State::default()
     };
     let (mut a, mut b) = (fb(ColorFormat::Rgba32Float), fb(ColorFormat::Rgba32Float));
-    let p = Pipeline::new();
-    p.draw(
-        &mut a,
-        &state,
-        &Draw::new(&sphere.vertices, &sphere.indices, vs, |_, v: &[f32; 13]| fs(v)),
-    )
-    .unwrap();
-    let r = p
+    Pipeline::new()
         .draw(
-            &mut b,
+            &mut a,
             &state,
-            &Draw::new(
-                &sphere.vertices,
-                &sphere.indices,
-                |v: &Vertex| {
-                    let (p, x) = vs(v);
-                    (p, FieldByField(x))
-                },
-                |_, v: &FieldByField| fs(&v.0),
-            ),
+            &Draw::new(&sphere.vertices, &sphere.indices, vs, |_, v: &[f32; 13]| fs(v)),
         )
         .unwrap();
-    assert!(r.stats.fragments_written > 3000);
+    for path in [ShadingPath::Fast, ShadingPath::Reference] {
+        let mut b = fb(ColorFormat::Rgba32Float);
+        let r = Pipeline::new()
+            .with_path(path)
+            .draw(
+                &mut b,
+                &state,
+                &Draw::new(
+                    &sphere.vertices,
+                    &sphere.indices,
+                    |v: &Vertex| {
+                        let (p, x) = vs(v);
+                        (p, HandWritten(x))
+                    },
+                    |_, v: &HandWritten| fs(&v.0),
+                ),
+            )
+            .unwrap();
+        assert!(r.stats.fragments_written > 3000);
+        same_bits(&a, &b, path);
+    }
+}
+
+fn same_bits(a: &Framebuffer, b: &Framebuffer, path: ShadingPath) {
     for y in 0..H {
         for x in 0..W {
             let (ca, cb) = (a.color_at(x, y), b.color_at(x, y));
             assert_eq!(
                 ca.to_array().map(f32::to_bits),
                 cb.to_array().map(f32::to_bits),
-                "pixel ({x}, {y}): {ca} vs {cb}"
+                "{path:?}: pixel ({x}, {y}): {ca} vs {cb}"
             );
         }
     }

@@ -1,0 +1,296 @@
+//! Drawing one tile: the per-pixel end of the pipeline, connected.
+//!
+//! For each triangle binned to the tile, in API order: the rasterizer's covered spans
+//! ([`crate::raster::spans`]), then per pixel the window depth, the early depth test
+//! ([`crate::depth`]), interpolation ([`crate::interpolate`]), the fragment closure
+//! ([`crate::fragment`]), the late depth test, blending ([`crate::blend`]) and the store in the
+//! framebuffer's format ([`crate::framebuffer::ColorStore`]).
+//!
+//! Two paths do this and give the same bits:
+//! - [`reference`]: `shade_pixel`, one fragment at a time with every GL step named in order,
+//!   the fixed-function state read as it goes. It is the path a student reads, the one the
+//!   trace records ([`crate::trace`]), and the one [`ShadingPath::Reference`] selects for a
+//!   whole draw.
+//! - [`fast`]: the same steps compiled once per combination of what a draw can skip, and four
+//!   pixels at a time where they can be (see that module for what it does and what it saves).
+//!
+//! Tests draw the same scenes both ways and compare colour, depth and coverage bit for bit,
+//! and every count.
+
+mod fast;
+mod reference;
+
+use glam::Vec4;
+
+use crate::fragment::{FragmentIn, FragmentOutput};
+use crate::framebuffer::{ColorStore, ColorTile, TileMut};
+use crate::interpolate::Varyings;
+use crate::raster::{TileGrid, binned, spans};
+use crate::setup::SetupTriangle;
+use crate::state::{CompareFunc, State};
+use crate::stats::DrawStats;
+use crate::trace::{FragmentRecord, PixelTrace};
+
+/// Which per-pixel path a pipeline's draws take. Both give the same image bit for bit.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ShadingPath {
+    /// Specialized per draw, four pixels at a time where it can (the default).
+    #[default]
+    Fast,
+    /// One fragment at a time, every GL step in order: the path to read and to trace.
+    Reference,
+}
+
+/// What every tile of a draw shares.
+pub(crate) struct TileContext<'a> {
+    /// The draw's fixed-function state.
+    pub state: &'a State,
+    /// The framebuffer's tiles.
+    pub grid: TileGrid,
+    /// The pixel to trace, if any.
+    pub trace: Option<(u32, u32)>,
+    /// The window depth range `[min(n, f), max(n, f)]`.
+    pub depth_bounds: (f32, f32),
+    /// Which per-pixel path to take.
+    pub path: ShadingPath,
+}
+
+/// Draws the triangles `list` (indices into `setup`) into one tile; on the reference path
+/// where `REFERENCE` (only that path is then compiled), else on the context's.
+pub(crate) fn draw_tile<V, O, FS, const REFERENCE: bool>(
+    ctx: &TileContext<'_>,
+    mut tile: TileMut<'_>,
+    list: &[u32],
+    setup: &[Vec<SetupTriangle<V>>],
+    fragment: &FS,
+) -> (DrawStats, Option<PixelTrace<V>>)
+where
+    V: Varyings,
+    O: FragmentOutput,
+    FS: Fn(&FragmentIn, &V) -> O + Sync,
+{
+    tile.apply_clears();
+    let TileMut {
+        index,
+        color,
+        depth,
+        coverage,
+        ..
+    } = tile;
+    let rect = ctx.grid.rect(index);
+    let traced = ctx
+        .trace
+        .map(|(x, y)| (x as i32, y as i32))
+        .filter(|&(x, y)| x >= rect[0] && x < rect[2] && y >= rect[1] && y < rect[3]);
+    let mut t = Tile {
+        ctx,
+        rect,
+        traced,
+        depth,
+        coverage,
+        stats: DrawStats::default(),
+        records: Vec::new(),
+    };
+    match color {
+        ColorTile::Rgba8(c) => t.triangles::<[[u8; 4]], O, FS, REFERENCE>(c, list, setup, fragment),
+        ColorTile::Rgba32F(c) => t.triangles::<[Vec4], O, FS, REFERENCE>(c, list, setup, fragment),
+    }
+    let trace = traced.map(|(x, y)| PixelTrace {
+        x: x as u32,
+        y: y as u32,
+        fragments: t.records,
+    });
+    (t.stats, trace)
+}
+
+/// One tile's buffers (other than colour) and what drawing it has counted.
+struct Tile<'a, 'c, V> {
+    ctx: &'a TileContext<'c>,
+    /// The tile's pixels `[x0, y0, x1, y1)` in window coordinates.
+    rect: [i32; 4],
+    /// The traced pixel, when it lies in this tile.
+    traced: Option<(i32, i32)>,
+    depth: &'a mut [f32],
+    coverage: Option<&'a mut [u32]>,
+    stats: DrawStats,
+    records: Vec<FragmentRecord<V>>,
+}
+
+impl<V: Varyings> Tile<'_, '_, V> {
+    /// Every triangle of the list, in order, on the draw's path.
+    fn triangles<C, O, FS, const REFERENCE: bool>(
+        &mut self,
+        color: &mut C,
+        list: &[u32],
+        setup: &[Vec<SetupTriangle<V>>],
+        fragment: &FS,
+    ) where
+        C: ColorStore + ?Sized,
+        O: FragmentOutput,
+        FS: Fn(&FragmentIn, &V) -> O + Sync,
+    {
+        if REFERENCE {
+            self.reference_triangles::<C, O, FS>(color, list, setup, fragment);
+        } else {
+            match self.ctx.path {
+                ShadingPath::Reference => self.reference_triangles::<C, O, FS>(color, list, setup, fragment),
+                ShadingPath::Fast => self.fast_triangles::<C, O, FS>(color, list, setup, fragment),
+            }
+        }
+    }
+
+    /// The reference path: every covered pixel of every triangle, one at a time.
+    fn reference_triangles<C, O, FS>(
+        &mut self,
+        color: &mut C,
+        list: &[u32],
+        setup: &[Vec<SetupTriangle<V>>],
+        fragment: &FS,
+    ) where
+        C: ColorStore + ?Sized,
+        O: FragmentOutput,
+        FS: Fn(&FragmentIn, &V) -> O + Sync,
+    {
+        for &t in list {
+            let tri = binned(setup, t);
+            spans(tri, self.rect, |y, x0, x1| {
+                self.stats.fragments_covered += (x1 - x0) as u64;
+                for x in x0..x1 {
+                    self.reference_pixel(color, tri, x, y, fragment);
+                }
+            });
+        }
+    }
+
+    /// One pixel on the reference path: shaded, counted, and recorded when it is the traced one.
+    fn reference_pixel<C, O, FS>(&mut self, color: &mut C, tri: &SetupTriangle<V>, x: i32, y: i32, fragment: &FS)
+    where
+        C: ColorStore + ?Sized,
+        O: FragmentOutput,
+        FS: Fn(&FragmentIn, &V) -> O + Sync,
+    {
+        let record = self.shade_pixel(color, tri, x, y, fragment);
+        self.stats += counts_of(&record);
+        if self.traced == Some((x, y)) {
+            self.records.push(record);
+        }
+    }
+
+    /// Picks the fast span loop compiled for this draw's depth mode, then draws.
+    fn fast_triangles<C, O, FS>(&mut self, color: &mut C, list: &[u32], setup: &[Vec<SetupTriangle<V>>], fragment: &FS)
+    where
+        C: ColorStore + ?Sized,
+        O: FragmentOutput,
+        FS: Fn(&FragmentIn, &V) -> O + Sync,
+    {
+        let st = self.ctx.state;
+        let early = st.early_z && !O::WRITES_DEPTH;
+        let less = st.depth.func == CompareFunc::Less;
+        // The common opaque draw: no blending, no coverage ids, depth writes on (when tested).
+        let plain = st.blend.is_none() && self.coverage.is_none() && (st.depth.write || !st.depth.test);
+        macro_rules! go {
+            ($key:expr; $($depth:literal $early:literal $less:literal $plain:literal)*) => {
+                match $key {
+                    $(($depth, $early, $less, $plain) => {
+                        self.fast_spans::<C, O, FS, $depth, $early, $less, $plain>(color, list, setup, fragment)
+                    })*
+                    _ => unreachable!("the depth flags are false whenever the test is off"),
+                }
+            };
+        }
+        let test = st.depth.test;
+        if C::FIXED_POINT {
+            go!((test, early && test, less && test, plain);
+                false false false true
+                false false false false
+                true true true true
+                true true true false
+                true true false true
+                true true false false
+                true false true true
+                true false true false
+                true false false true
+                true false false false
+            );
+        } else {
+            // Float colour (EXR output) is specialized by depth mode only: a third fewer loops
+            // to compile, for a format that is rarely drawn in bulk.
+            go!((test, early && test, false, false);
+                false false false false
+                true true false false
+                true false false false
+            );
+        }
+    }
+
+    /// The fast path over the list's spans, with the traced pixel (if any) split out to the
+    /// reference path so that the untraced loop stays the fast one.
+    fn fast_spans<C, O, FS, const DEPTH: bool, const EARLY_Z: bool, const LESS: bool, const PLAIN: bool>(
+        &mut self,
+        color: &mut C,
+        list: &[u32],
+        setup: &[Vec<SetupTriangle<V>>],
+        fragment: &FS,
+    ) where
+        C: ColorStore + ?Sized,
+        O: FragmentOutput,
+        FS: Fn(&FragmentIn, &V) -> O + Sync,
+    {
+        // Counted in locals (registers), not in `self.stats` (memory) once per span.
+        let mut n = DrawStats::default();
+        let traced = self.traced;
+        for &t in list {
+            let tri = binned(setup, t);
+            let lanes = tri.planes.to_lanes();
+            spans(tri, self.rect, |y, x0, x1| {
+                n.fragments_covered += (x1 - x0) as u64;
+                let mut span = |x0: i32, x1: i32| {
+                    self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, PLAIN>(color, tri, &lanes, (y, x0, x1), fragment)
+                };
+                match traced {
+                    Some((tx, ty)) if ty == y && (x0..x1).contains(&tx) => {
+                        n += span(x0, tx);
+                        let record = self.shade_pixel(color, tri, tx, ty, fragment);
+                        n += counts_of(&record);
+                        self.records.push(record);
+                        n += self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, PLAIN>(
+                            color,
+                            tri,
+                            &lanes,
+                            (y, tx + 1, x1),
+                            fragment,
+                        );
+                    }
+                    _ => n += span(x0, x1),
+                }
+            });
+        }
+        self.stats += n;
+    }
+}
+
+/// What one fragment's record adds to the counts (the covered count aside).
+fn counts_of<V>(r: &FragmentRecord<V>) -> DrawStats {
+    use crate::trace::DepthOutcome::Failed;
+    let failed = r.depth_test == Failed;
+    // The shader ran unless an early test failed the fragment before it.
+    let shaded = !(failed && r.shader_output.is_none());
+    DrawStats {
+        fragments_shaded: shaded as u64,
+        fragments_discarded: (shaded && r.shader_output.is_none()) as u64,
+        fragments_depth_failed: failed as u64,
+        fragments_written: r.written.is_some() as u64,
+        ..DrawStats::default()
+    }
+}
+
+impl ShadingPath {
+    /// The path `PRISM_SHADING` names (`reference` or `fast`); fast when it is unset or names
+    /// neither. The test script renders every golden on both.
+    pub fn from_env() -> ShadingPath {
+        match std::env::var("PRISM_SHADING").as_deref() {
+            Ok("reference") => ShadingPath::Reference,
+            _ => ShadingPath::Fast,
+        }
+    }
+}
