@@ -1,0 +1,231 @@
+//! The draws of one frame on the CPU pipeline: clear, the sky box, then each prepared object with
+//! its shader's vertex and fragment stages as the pipeline's two closures. The frame is written
+//! once against [`DrawCall`], so the same code draws plainly ([`Pipeline`]) or traces a pixel.
+
+use std::fmt;
+use std::time::{Duration, Instant};
+
+use glam::{Vec2, Vec4};
+use prism_shaders::glsl::SamplerCube;
+use prism_shaders::{SurfaceVaryings, VertexIn};
+
+use prism::draw::{Draw, Program};
+use prism::framebuffer::{ColorFormat, Framebuffer};
+use prism::mesh::Vertex;
+use prism::pipeline::{DrawError, DrawReport, Pipeline};
+use prism::state::State;
+use prism::texture::CubeSampler;
+
+use super::{PreparedObject, PreparedScene, PreparedShader, PreparedSky, RenderError, prepare};
+use crate::Scene;
+
+/// How to render.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RenderOptions {
+    /// Overrides the scene's size.
+    pub size: Option<(u32, u32)>,
+    /// Overrides the scene's thread count.
+    pub threads: Option<usize>,
+    /// The framebuffer's colour format (`Rgba32Float` keeps values past 1 for EXR output).
+    pub format: ColorFormat,
+    /// Keep a coverage buffer (`object_id + 1` per pixel; the sky writes none).
+    pub coverage: bool,
+}
+
+/// One draw's report.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DrawRecord {
+    /// The object's name (`sky` for the sky box).
+    pub name: String,
+    /// Counts and times.
+    pub report: DrawReport,
+}
+
+/// A rendered frame.
+#[derive(Debug)]
+pub struct Rendered {
+    /// The image (and depth, and coverage when asked for).
+    pub framebuffer: Framebuffer,
+    /// One record per draw, in draw order.
+    pub draws: Vec<DrawRecord>,
+    /// All draws summed.
+    pub total: DrawReport,
+    /// Wall time of the whole frame, clearing included.
+    pub elapsed: Duration,
+}
+
+/// Prepares and renders a scene.
+pub fn render_scene(scene: &Scene, options: &RenderOptions) -> Result<Rendered, RenderError> {
+    let mut prepared = prepare(scene)?;
+    if let Some((w, h)) = options.size {
+        prepared.set_size(w, h)?;
+    }
+    render_prepared(&prepared, options)
+}
+
+/// A pipeline for `threads` (rayon's global pool when `None`).
+pub fn pipeline(threads: Option<usize>) -> Result<Pipeline, RenderError> {
+    match threads {
+        None | Some(0) => Ok(Pipeline::new()),
+        Some(n) => Pipeline::with_threads(n).map_err(|e| RenderError::Threads(e.to_string())),
+    }
+}
+
+/// Renders a prepared scene (its own size; `options.size` is ignored here).
+pub fn render_prepared(p: &PreparedScene, options: &RenderOptions) -> Result<Rendered, RenderError> {
+    let pipeline = pipeline(options.threads.or(p.scene.settings.threads))?;
+    render_with(&pipeline, p, options)
+}
+
+/// [`render_prepared`] on a given pipeline (reused across turntable frames).
+pub fn render_with(pipeline: &Pipeline, p: &PreparedScene, options: &RenderOptions) -> Result<Rendered, RenderError> {
+    let start = Instant::now();
+    let env = CubeSampler::new(&p.environment, p.filter, p.seamless);
+    let (framebuffer, results) = render_frame(pipeline, p, options, &env)?;
+    let draws: Vec<DrawRecord> = results
+        .into_iter()
+        .map(|(name, report)| DrawRecord { name, report })
+        .collect();
+    let mut total = DrawReport::default();
+    for d in &draws {
+        total.stats += d.report.stats;
+        total.times += d.report.times;
+    }
+    Ok(Rendered {
+        framebuffer,
+        draws,
+        total,
+        elapsed: start.elapsed(),
+    })
+}
+
+/// How a frame's draws are issued: plainly ([`Pipeline`]), or tracing a pixel as they go (the
+/// oracle's explanations). The scene code is written once, against this.
+pub trait DrawCall {
+    /// What one draw returns.
+    type Out;
+    /// Issues one draw.
+    fn issue<A: Sync, P: Program<A>>(
+        &self,
+        fb: &mut Framebuffer,
+        state: &State,
+        draw: &Draw<'_, A, P>,
+    ) -> Result<Self::Out, DrawError>
+    where
+        P::Varyings: fmt::Debug;
+}
+
+impl DrawCall for Pipeline {
+    type Out = DrawReport;
+    fn issue<A: Sync, P: Program<A>>(
+        &self,
+        fb: &mut Framebuffer,
+        state: &State,
+        draw: &Draw<'_, A, P>,
+    ) -> Result<DrawReport, DrawError>
+    where
+        P::Varyings: fmt::Debug,
+    {
+        self.draw(fb, state, draw)
+    }
+}
+
+/// A drawn frame: the framebuffer and, in draw order, each draw's name and what its call returned.
+pub type Frame<Out> = (Framebuffer, Vec<(String, Out)>);
+
+/// Draws a frame: clear, the sky box, the objects in order, each through `calls`, sampling the
+/// environment through `env`. Returns the framebuffer and each draw's name and result.
+pub fn render_frame<D: DrawCall, S: SamplerCube + Sync>(
+    calls: &D,
+    p: &PreparedScene,
+    options: &RenderOptions,
+    env: &S,
+) -> Result<Frame<D::Out>, RenderError> {
+    let mut fb = Framebuffer::new(p.width, p.height, options.format).map_err(RenderError::Size)?;
+    fb.clear_color(p.clear);
+    fb.clear_depth(1.0);
+    let mut draws = Vec::new();
+    if let Some(sky) = &p.sky {
+        let out = calls
+            .issue(
+                &mut fb,
+                &sky.state,
+                &Draw::new(
+                    &PreparedSky::TRIANGLE,
+                    &[0, 1, 2],
+                    |&ndc: &Vec2| (ndc.extend(0.0).extend(1.0), ndc),
+                    |_, ndc: &Vec2| env.texture(sky.ray(*ndc)),
+                ),
+            )
+            .map_err(|error| RenderError::Draw {
+                object: "sky".into(),
+                error,
+            })?;
+        draws.push(("sky".to_string(), out));
+    }
+    if options.coverage {
+        fb = fb.with_coverage();
+    }
+    for o in &p.objects {
+        let out = draw_object(calls, &mut fb, o, env).map_err(|error| RenderError::Draw {
+            object: o.name.clone(),
+            error,
+        })?;
+        draws.push((o.name.clone(), out));
+    }
+    Ok((fb, draws))
+}
+
+/// The vertex attributes as the shaders name them.
+#[inline(always)]
+fn attributes(v: &Vertex) -> VertexIn {
+    VertexIn {
+        position: v.position,
+        normal: v.normal,
+    }
+}
+
+/// One object's draw: the shader's vertex and fragment stages as the pipeline's closures.
+fn draw_object<D: DrawCall, S: SamplerCube + Sync>(
+    calls: &D,
+    fb: &mut Framebuffer,
+    o: &PreparedObject,
+    env: &S,
+) -> Result<D::Out, DrawError> {
+    let t = &o.transforms;
+    let (vertices, indices, state) = (&o.mesh.vertices[..], &o.mesh.indices[..], &o.state);
+    let alpha = o.opacity;
+    let out = move |c: Vec4| c.truncate().extend(c.w * alpha);
+    macro_rules! draw {
+        ($vs:expr, $fs:expr) => {
+            calls.issue(
+                fb,
+                state,
+                &Draw::new(
+                    vertices,
+                    indices,
+                    |v: &Vertex| $vs(&attributes(v)),
+                    |_, v: &_| out($fs(v)),
+                ),
+            )
+        };
+    }
+    match (&o.shader, o.per_fragment) {
+        (PreparedShader::Fresnel(s), false) => draw!(|v| s.vertex(t, v), |v| s.fragment(env, v)),
+        (PreparedShader::Fresnel(s), true) => {
+            draw!(|v| s.vertex_per_fragment(t, v), |v| s.fragment_per_fragment(t, env, v))
+        }
+        (PreparedShader::Chromatic(s), false) => draw!(|v| s.vertex(t, v), |v| s.fragment(env, v)),
+        (PreparedShader::Chromatic(s), true) => {
+            draw!(|v| s.vertex_per_fragment(t, v), |v| s.fragment_per_fragment(t, env, v))
+        }
+        (PreparedShader::PhongRefract(s), false) => {
+            draw!(|v| s.vertex(t, v), |v| s.fragment(env, v))
+        }
+        (PreparedShader::PhongRefract(s), true) => {
+            draw!(|v| s.vertex_per_fragment(t, v), |v| s.fragment_per_fragment(t, env, v))
+        }
+        (PreparedShader::Plain(s), false) => draw!(|v| s.vertex(t, v), |v: &Vec4| *v),
+        (PreparedShader::Plain(s), true) => draw!(|v| SurfaceVaryings::vertex(t, v), |v| s.fragment_per_fragment(v)),
+    }
+}

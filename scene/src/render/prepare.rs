@@ -1,0 +1,354 @@
+//! Preparing a scene for one camera: the meshes and the environment loaded once, then
+//! everything placed (lights in eye coordinates, each object's transforms, shader and
+//! fixed-function state, the draw order, the sky) again whenever the camera or the size changes.
+
+use std::sync::Arc;
+
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+use prism_shaders::{Light, Transforms};
+
+use prism::mesh::{Mesh, MeshError};
+use prism::state::{BlendState, CullMode, DepthState, State};
+use prism::texture::{CubeMap, CubeMapError, Filter};
+
+use super::{PreparedShader, RenderError, resolve_shader};
+use crate::{BlendMode, Camera, EnvironmentSource, LightKind, LightSpec, MeshSource, Object, Scene, Settings};
+
+/// One object, ready to draw on any backend.
+#[derive(Clone, Debug)]
+pub struct PreparedObject {
+    /// Its name.
+    pub name: String,
+    /// Its index in the scene file (also `state.object_id`).
+    pub index: usize,
+    /// The geometry (model space).
+    pub mesh: Arc<Mesh>,
+    /// Model to world.
+    pub model: Mat4,
+    /// `MVMatrix`, `ProjectionMatrix`, `NormalMatrix`, `TextureMatrix` for the current camera.
+    pub transforms: Transforms,
+    /// The shader with its parameters.
+    pub shader: PreparedShader,
+    /// Per-fragment variant instead of per-vertex.
+    pub per_fragment: bool,
+    /// Multiplies the fragment's alpha (the WGSL twins write alpha 1).
+    pub opacity: f32,
+    /// Drawn after the opaque objects, blended, without depth writes.
+    pub translucent: bool,
+    /// Eye-space z of the model origin (more negative is farther), the sort key.
+    pub eye_depth: f32,
+    /// The fixed-function state of its draw.
+    pub state: State,
+}
+
+/// The sky box draw (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PreparedSky {
+    /// `ProjectionMatrix⁻¹`: NDC to eye space.
+    pub inverse_projection: Mat4,
+    /// Its state: no depth test, no culling, no blending.
+    pub state: State,
+}
+
+impl PreparedSky {
+    /// The full-screen triangle, in NDC (`z = 0, w = 1`).
+    pub const TRIANGLE: [Vec2; 3] = [Vec2::new(-1.0, -1.0), Vec2::new(3.0, -1.0), Vec2::new(-1.0, 3.0)];
+
+    /// The eye-space ray through NDC point `ndc` (not normalized).
+    #[inline]
+    pub fn ray(&self, ndc: Vec2) -> Vec3 {
+        let p = self.inverse_projection * Vec4::new(ndc.x, ndc.y, 1.0, 1.0);
+        p.truncate() / p.w
+    }
+}
+
+/// A scene with its assets loaded and everything placed for one camera.
+#[derive(Clone, Debug)]
+pub struct PreparedScene {
+    /// The scene it came from (camera and size as placed).
+    pub scene: Scene,
+    /// Framebuffer width.
+    pub width: u32,
+    /// Framebuffer height.
+    pub height: u32,
+    /// `lookAt`.
+    pub view: Mat4,
+    /// `perspective`, GL's depth range.
+    pub projection: Mat4,
+    /// The objects in draw order.
+    pub objects: Vec<PreparedObject>,
+    /// The environment cube map.
+    pub environment: CubeMap,
+    /// The cube-map filter.
+    pub filter: Filter,
+    /// `TEXTURE_CUBE_MAP_SEAMLESS`.
+    pub seamless: bool,
+    /// The clear colour.
+    pub clear: Vec4,
+    /// The sky box, when the background is the environment.
+    pub sky: Option<PreparedSky>,
+    /// Lights in eye coordinates (as the phong-refract shaders hold them).
+    pub lights: Vec<Light>,
+    /// Things worth telling the user (an OBJ without normals, more than 8 lights).
+    pub warnings: Vec<String>,
+}
+
+/// Loads one mesh; `true` when its normals had to be computed.
+pub fn load_mesh(source: &MeshSource) -> Result<(Mesh, bool), MeshError> {
+    Ok(match *source {
+        MeshSource::Obj(ref path) => {
+            // tobj only says "open file failed": ask the OS why first.
+            if let Err(e) = std::fs::File::open(path) {
+                return Err(MeshError {
+                    path: path.clone(),
+                    message: e.to_string(),
+                });
+            }
+            return Mesh::load_obj(path);
+        }
+        MeshSource::UvSphere { radius, stacks, slices } => (Mesh::uv_sphere(radius, stacks, slices), false),
+        MeshSource::Icosphere { radius, level } => (Mesh::icosphere(radius, level), false),
+        MeshSource::Torus {
+            major,
+            minor,
+            rings,
+            sides,
+        } => (Mesh::torus(major, minor, rings, sides), false),
+        MeshSource::Cube { half_size } => (Mesh::cube(half_size), false),
+        MeshSource::Plane { half_size, divisions } => (Mesh::plane(half_size, divisions), false),
+    })
+}
+
+/// Loads the environment cube map.
+pub fn load_environment(source: &EnvironmentSource) -> Result<CubeMap, CubeMapError> {
+    match source {
+        EnvironmentSource::Procedural { size } => Ok(prism::texture::environment::default_environment(*size)),
+        EnvironmentSource::Dir(dir) => CubeMap::from_dir(dir),
+        EnvironmentSource::Faces(files) => CubeMap::from_files((**files).clone()),
+    }
+}
+
+/// Loads the scene's meshes and environment and places everything for its camera and size.
+pub fn prepare(scene: &Scene) -> Result<PreparedScene, RenderError> {
+    crate::check_size(scene.width, scene.height).map_err(RenderError::Scene)?;
+    scene
+        .camera
+        .check()
+        .map_err(|m| RenderError::Scene(format!("{}: camera: {m}", scene.file)))?;
+    let mut warnings = Vec::new();
+    let mut meshes = Vec::with_capacity(scene.objects.len());
+    for o in &scene.objects {
+        let (mesh, computed) = load_mesh(&o.mesh).map_err(|error| RenderError::Mesh {
+            object: o.name.clone(),
+            error,
+        })?;
+        if let (true, MeshSource::Obj(p)) = (computed, &o.mesh) {
+            warnings.push(format!(
+                "{}: the OBJ has no normals; using smooth normals computed from its faces",
+                p.display()
+            ));
+        }
+        meshes.push(Arc::new(mesh));
+    }
+    if scene.lights.len() > prism_shaders::phong_refract::MAX_LIGHTS {
+        warnings.push(format!(
+            "{} lights given; the light model uses the first {}",
+            scene.lights.len(),
+            prism_shaders::phong_refract::MAX_LIGHTS
+        ));
+    }
+    let environment = load_environment(&scene.environment).map_err(RenderError::Environment)?;
+    let mut prepared = PreparedScene {
+        scene: scene.clone(),
+        width: scene.width,
+        height: scene.height,
+        view: Mat4::IDENTITY,
+        projection: Mat4::IDENTITY,
+        objects: Vec::new(),
+        environment,
+        filter: scene.settings.filter,
+        seamless: scene.settings.seamless,
+        clear: scene.background.clear,
+        sky: None,
+        lights: Vec::new(),
+        warnings,
+    };
+    prepared.place(meshes);
+    Ok(prepared)
+}
+
+impl PreparedScene {
+    /// Moves the camera (e.g. one turntable frame) and places everything again.
+    pub fn set_camera(&mut self, camera: Camera) -> Result<(), RenderError> {
+        camera.check().map_err(|m| RenderError::Scene(format!("camera: {m}")))?;
+        self.scene.camera = camera;
+        self.replace();
+        Ok(())
+    }
+
+    /// Changes the framebuffer size (the projection's aspect follows).
+    pub fn set_size(&mut self, width: u32, height: u32) -> Result<(), RenderError> {
+        crate::check_size(width, height).map_err(RenderError::Scene)?;
+        self.scene.width = width;
+        self.scene.height = height;
+        self.width = width;
+        self.height = height;
+        self.replace();
+        Ok(())
+    }
+
+    /// Places everything again with the meshes already loaded (each back at its file index).
+    fn replace(&mut self) {
+        let mut meshes: Vec<_> = (0..self.scene.objects.len()).map(|_| None).collect();
+        for o in self.objects.drain(..) {
+            meshes[o.index] = Some(o.mesh);
+        }
+        self.place(
+            meshes
+                .into_iter()
+                .map(|m| m.expect("every object was placed"))
+                .collect(),
+        );
+    }
+
+    /// Computes view, projection, eye-space lights, every object's transforms, shader and state,
+    /// and the draw order.
+    fn place(&mut self, meshes: Vec<Arc<Mesh>>) {
+        let scene = &self.scene;
+        let view = scene.camera.view();
+        let projection = scene.camera.projection(self.width as f32 / self.height as f32);
+        let lights: Vec<Light> = scene.lights.iter().map(|l| eye_light(l, view)).collect();
+        let mut objects: Vec<PreparedObject> = scene
+            .objects
+            .iter()
+            .zip(meshes)
+            .enumerate()
+            .map(|(index, (o, mesh))| place_object(scene, index, o, mesh, view, projection, &lights))
+            .collect();
+        sort_draw_order(&mut objects);
+        self.sky = place_sky(scene, projection);
+        self.view = view;
+        self.projection = projection;
+        self.lights = lights;
+        self.objects = objects;
+    }
+}
+
+/// `glLight`: a light's position and spot direction taken to eye coordinates by the view matrix,
+/// as GL stores them when the light is set.
+fn eye_light(l: &LightSpec, view: Mat4) -> Light {
+    let view3 = Mat3::from_mat4(view);
+    let (position, spot_direction, spot_cutoff, spot_exponent) = match l.kind {
+        LightKind::Point { position } => ((view * position.extend(1.0)), Vec3::new(0.0, 0.0, -1.0), 180.0, 0.0),
+        // GL's directional position points toward the light: minus the travel direction.
+        LightKind::Directional { direction } => (
+            (-(view3 * direction)).extend(0.0),
+            Vec3::new(0.0, 0.0, -1.0),
+            180.0,
+            0.0,
+        ),
+        LightKind::Spot {
+            position,
+            direction,
+            cutoff,
+            exponent,
+        } => (view * position.extend(1.0), view3 * direction, cutoff, exponent),
+    };
+    Light {
+        position,
+        ambient: l.ambient,
+        diffuse: l.color,
+        specular: l.color,
+        spot_direction,
+        spot_exponent,
+        spot_cutoff,
+        constant_attenuation: l.attenuation[0],
+        linear_attenuation: l.attenuation[1],
+        quadratic_attenuation: l.attenuation[2],
+    }
+}
+
+/// One object placed for the camera: its transforms, resolved shader, translucency, sort key and
+/// fixed-function state.
+fn place_object(
+    scene: &Scene,
+    index: usize,
+    o: &Object,
+    mesh: Arc<Mesh>,
+    view: Mat4,
+    projection: Mat4,
+    lights: &[Light],
+) -> PreparedObject {
+    let shader = resolve_shader(o, lights, scene.global_ambient);
+    let alpha = if let PreparedShader::Plain(p) = &shader {
+        p.color.w
+    } else {
+        1.0
+    };
+    let translucent = o.opacity * alpha < 1.0;
+    let state = object_state(&scene.settings, o, index, translucent);
+    let eye_depth = (view * o.model.w_axis).z;
+    PreparedObject {
+        name: o.name.clone(),
+        index,
+        mesh,
+        model: o.model,
+        transforms: Transforms::new(o.model, view, projection),
+        shader,
+        per_fragment: o.per_fragment,
+        opacity: o.opacity,
+        translucent,
+        eye_depth,
+        state,
+    }
+}
+
+/// Per-fragment operations of an object's draw: the depth test (`LESS`, read-only when
+/// translucent), blending for translucent objects, culling, the edge rule and its coverage id.
+fn object_state(settings: &Settings, o: &Object, index: usize, translucent: bool) -> State {
+    let depth = match (settings.depth_test, translucent) {
+        (false, _) => DepthState::DISABLED,
+        (true, false) => DepthState::LESS_WRITE,
+        (true, true) => DepthState::LESS_READ_ONLY,
+    };
+    let blend = match (translucent, settings.blend) {
+        (false, _) | (true, BlendMode::None) => None,
+        (true, BlendMode::Auto) => Some(BlendState::ALPHA),
+        (true, BlendMode::Additive) => Some(BlendState::ADDITIVE),
+    };
+    State {
+        fill_rule: settings.fill_rule,
+        cull: o.cull.unwrap_or(settings.cull),
+        depth,
+        blend,
+        object_id: index as u32,
+        ..State::default()
+    }
+}
+
+/// The draw order: opaque objects first in file order, then translucent ones back to front
+/// (farthest, the most negative eye-space z, first).
+fn sort_draw_order(objects: &mut [PreparedObject]) {
+    objects.sort_by(|a, b| match (a.translucent, b.translucent) {
+        (false, false) => a.index.cmp(&b.index),
+        (true, true) => a.eye_depth.total_cmp(&b.eye_depth).then(a.index.cmp(&b.index)),
+        (x, _) => x.cmp(&!x),
+    });
+}
+
+/// The sky box draw, when the background is the environment: the inverse projection, no depth
+/// test, no culling, no blending; its id is one past the objects'.
+fn place_sky(scene: &Scene, projection: Mat4) -> Option<PreparedSky> {
+    let sky_state = State {
+        fill_rule: scene.settings.fill_rule,
+        cull: CullMode::None,
+        depth: DepthState::DISABLED,
+        blend: None,
+        object_id: scene.objects.len() as u32,
+        ..State::default()
+    };
+    scene.background.sky.then(|| PreparedSky {
+        inverse_projection: projection.inverse(),
+        state: sky_state,
+    })
+}
