@@ -90,8 +90,9 @@ impl ClipVolume {
     pub fn outcode(&self, p: DVec4) -> u8 {
         let mut code = 0;
         for i in 0..PLANES {
-            // `!(d >= 0)` so that a NaN distance counts as outside.
-            code |= u8::from(!(self.distance(i, p) >= 0.0)) << i;
+            // A NaN distance counts as outside.
+            let d = self.distance(i, p);
+            code |= u8::from(d.is_nan() || d < 0.0) << i;
         }
         code
     }

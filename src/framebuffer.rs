@@ -64,8 +64,10 @@ const ROUND_MAGIC: f32 = 8_388_608.0;
 /// shaded colour before, on the 13-varying benchmark.
 #[inline(always)]
 pub fn to_unorm8(c: f32) -> u8 {
-    // `max` first: f32::max returns the non-NaN operand, so NaN becomes 0.
-    (c.max(0.0).min(1.0) * 255.0 + ROUND_MAGIC).to_bits() as u8
+    // `max` first: f32::max returns the non-NaN operand, so NaN becomes 0 (`clamp` keeps NaN).
+    #[allow(clippy::manual_clamp)]
+    let c = c.max(0.0).min(1.0);
+    (c * 255.0 + ROUND_MAGIC).to_bits() as u8
 }
 
 /// GL's float-to-unorm conversion of a whole colour; NaN channels become 0.

@@ -314,7 +314,7 @@ fn draw_impl<A: Sync, P: Program<A>, const TRACED: bool>(
     report.stats += setup_and_bin(
         shaded,
         window,
-        &triangles,
+        triangles,
         (&volume, &params, &grid),
         &mut typed.setup,
         &mut scratch.chunk_bins,

@@ -275,11 +275,11 @@ pub fn setup_triangle<V: Varyings>(
     });
     let plane = |f: &dyn Fn(usize) -> f64| {
         let (mut dx, mut dy, mut c) = (0.0, 0.0, 0.0);
-        for k in 0..3 {
+        for (k, l) in lambda.iter().enumerate() {
             let s = f(k);
-            dx += lambda[k].0 * s;
-            dy += lambda[k].1 * s;
-            c += lambda[k].2 * s;
+            dx += l.0 * s;
+            dy += l.1 * s;
+            c += l.2 * s;
         }
         Plane {
             dx: dx as f32,

@@ -967,7 +967,7 @@ fn hand_written_varyings_draw_the_same_bits_as_built_in_ones() {
         cull: CullMode::Back,
         ..State::default()
     };
-    let (mut a, mut b) = (fb(ColorFormat::Rgba32Float), fb(ColorFormat::Rgba32Float));
+    let mut a = fb(ColorFormat::Rgba32Float);
     Pipeline::new()
         .draw(
             &mut a,

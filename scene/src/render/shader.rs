@@ -1,43 +1,13 @@
 //! The shaders an object is drawn with, every parameter resolved from its [`Optics`]: the slide
-//! shaders of [`prism_shaders`], and [`Plain`], a constant colour for objects that are not glass.
+//! shaders of [`prism_shaders`], and its [`Plain`], a constant colour for objects that are not glass.
 //!
 //! [`Optics`]: crate::Optics
 
-use glam::{Vec3, Vec4};
-use prism_shaders::glsl::dot;
-use prism_shaders::{Chromatic, Fresnel, Light, PhongRefract, SurfaceVaryings, Transforms, VertexIn};
+use glam::Vec3;
+pub use prism_shaders::Plain;
+use prism_shaders::{Chromatic, Fresnel, Light, PhongRefract, Transforms};
 
 use crate::{Object, ShaderName};
-
-/// The "plain" shader: a constant colour under a headlight, both faces lit,
-/// `rgb·(0.25 + 0.75·|dot(n, -i)|)`, alpha from the colour. For scenes that need an opaque
-/// or translucent object that is not glass.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Plain {
-    /// The colour, RGBA.
-    pub color: Vec4,
-}
-
-impl Plain {
-    /// The colour at a point with unit view direction `i` and unit normal `n`.
-    pub fn shade(&self, i: Vec3, n: Vec3) -> Vec4 {
-        let lit = 0.25 + 0.75 * dot(n, -i).abs();
-        (self.color.truncate() * lit).extend(self.color.w)
-    }
-
-    /// Per vertex: the shaded colour is the varying.
-    pub fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, Vec4) {
-        let (clip, s) = SurfaceVaryings::vertex(t, v);
-        let (i, n) = s.view_and_normal();
-        (clip, self.shade(i, n))
-    }
-
-    /// Per fragment: shaded from the interpolated surface.
-    pub fn fragment_per_fragment(&self, s: &SurfaceVaryings) -> Vec4 {
-        let (i, n) = s.view_and_normal();
-        self.shade(i, n)
-    }
-}
 
 /// An object's shader with every parameter resolved.
 #[derive(Clone, Debug, PartialEq)]
@@ -63,13 +33,13 @@ impl PreparedShader {
         }
     }
 
-    /// The WGSL twin, where one exists (the plain shader has none yet).
+    /// The WGSL twin.
     pub fn wgsl(&self) -> Option<&'static str> {
         match self {
             PreparedShader::Fresnel(_) => Some(prism_shaders::fresnel::WGSL),
             PreparedShader::Chromatic(_) => Some(prism_shaders::chromatic::WGSL),
             PreparedShader::PhongRefract(_) => Some(prism_shaders::phong_refract::WGSL),
-            PreparedShader::Plain(_) => None,
+            PreparedShader::Plain(_) => Some(prism_shaders::plain::WGSL),
         }
     }
 
@@ -79,7 +49,7 @@ impl PreparedShader {
             PreparedShader::Fresnel(s) => Some(s.uniforms(t)),
             PreparedShader::Chromatic(s) => Some(s.uniforms(t)),
             PreparedShader::PhongRefract(s) => Some(s.uniforms(t)),
-            PreparedShader::Plain(_) => None,
+            PreparedShader::Plain(s) => Some(s.uniforms(t)),
         }
     }
 
