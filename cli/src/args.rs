@@ -53,7 +53,7 @@ pub struct CompareArgs {
     /// The wgpu backend: vulkan (lavapipe without a GPU) or gl (llvmpipe through EGL).
     #[arg(long, value_name = "vulkan|gl", default_value = "vulkan", value_parser = parse_backend)]
     pub backend: prism_gpu::Backend,
-    /// Write the report as JSON (format in the README).
+    /// Write the report as JSON (format in docs/oracle.md).
     #[arg(long, value_name = "REPORT.json")]
     pub json: Option<PathBuf>,
     /// Write cpu.png, gpu.png, diff-difference.png, diff-flip.png and diff-coverage.png into DIR (created if missing).

@@ -27,7 +27,7 @@
 //! value = 0.015
 //! ```
 //!
-//! The full format is in `README.md` ("Scene files"). Every error names the file, the line and
+//! The full format is in `docs/scenes.md`. Every error names the file, the line and
 //! column, and the key; unknown keys are errors.
 //!
 //! ## Files

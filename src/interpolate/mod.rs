@@ -210,7 +210,7 @@ impl<T: Varyings, const N: usize> Varyings for [T; N] {
     #[inline(always)]
     fn weighted(x: &Self, y: &Self, z: &Self, a: f32, b: f32, c: f32) -> Self {
         // A plain loop over a copy: `array::from_fn` here kept the 13-float benchmark's
-        // interpolation from vectorizing (13.5 → see README ms per frame on one thread).
+        // interpolation from vectorizing.
         let mut out = *x;
         for i in 0..N {
             out[i] = T::weighted(&x[i], &y[i], &z[i], a, b, c);

@@ -1,0 +1,278 @@
+//! Rasterization (GL 4.6 §14.6): which pixel centres a set-up triangle covers, tile by tile.
+//!
+//! Input: [`SetupTriangle`]s in API order. Output: for every screen tile, the list of triangles
+//! that may touch it ([`bin`]), and for a triangle inside a tile, its covered pixels row by row
+//! as spans ([`spans`]).
+//!
+//! A pixel is covered when its centre `(x+½, y+½)` satisfies all three edge functions, evaluated
+//! exactly in integers, so coverage is decided by the same rule everywhere and two triangles
+//! sharing an edge cover each centre on it exactly once. Per row the three inequalities are
+//! linear in `x`, so each bounds `x` from one side: the span is their intersection, found with
+//! one exact integer division per edge and row instead of a test per pixel.
+//!
+//! Tiles are the unit of parallel work: each tile is drawn by one thread, triangles in API order,
+//! so the image is the one a sequential renderer makes, for any number of threads.
+
+mod bins;
+#[cfg(test)]
+mod tests;
+
+pub use bins::{CHUNK_BITS, ChunkBins, TILE, TileBins, TileGrid, bin_chunk, bin_id, binned};
+
+use crate::setup::{Edge, HALF, ONE, SUBPIXEL_BITS, SetupTriangle};
+
+/// Calls `span(y, x0, x1)` for every row of `rect` the triangle covers, with `[x0, x1)` its
+/// covered pixels in that row, bottom row first.
+///
+/// Below the middle vertex the two-edge side is bounded by its lower edge, above it by its upper
+/// one (see [`RowWalk`]), so each row steps two edge walks, not one per edge.
+#[inline]
+pub fn spans<V>(tri: &SetupTriangle<V>, rect: [i32; 4], mut span: impl FnMut(i32, i32, i32)) {
+    let x_lo = tri.bbox[0].max(rect[0]) as i64;
+    let x_hi = tri.bbox[2].min(rect[2]) as i64;
+    let y_lo = tri.bbox[1].max(rect[1]);
+    let y_hi = tri.bbox[3].min(rect[3]);
+    if x_lo >= x_hi || y_lo >= y_hi {
+        return;
+    }
+    let w = &tri.walk;
+    let mut sides = w.sides;
+    // The walks start at the triangle's first row; a tile above it starts further up. The lower
+    // edge is needed up to the split row (inclusive: that row is bounded by both); above it,
+    // the upper edge starts at the split row.
+    if y_lo > tri.bbox[1] {
+        let rows = (y_lo - tri.bbox[1]) as i64;
+        sides[1 - w.two].advance(rows);
+        if y_lo <= w.split {
+            sides[w.two].advance(rows);
+        }
+    }
+    let mut upper = w.upper;
+    if y_lo > w.split {
+        upper.advance((y_lo - w.split) as i64);
+        sides[w.two] = upper;
+    }
+    for y in y_lo..y_hi {
+        let (mut lo, mut hi) = (x_lo, x_hi);
+        if y == w.split {
+            // The upper edge takes over; this row is bounded by both (a centre exactly on the
+            // middle vertex needs both fill-rule biases). Taken once per triangle.
+            let lower = sides[w.two].q;
+            (lo, hi) = if w.two == 0 {
+                (lo.max(-lower), hi)
+            } else {
+                (lo, hi.min(lower + 1))
+            };
+            sides[w.two] = upper;
+        }
+        // Branch-free: one edge bounds each side.
+        let [l, r] = &mut sides;
+        let lo = lo.max(-l.q);
+        let hi = hi.min(r.q + 1);
+        l.step();
+        r.step();
+        if lo < hi {
+            span(y, lo as i32, hi as i32);
+        }
+    }
+}
+
+/// `(floor(n / d), n mod d)` for `d > 0`, exactly.
+///
+/// The quotient is estimated in f64 and corrected in integers: a 64-bit `idiv` costs tens of
+/// cycles. For quotients below 2^22 (pixel positions, row counts) the rounded f64 quotient is
+/// within 2^-20 of the true one and its truncation within one of the floor: one correction each
+/// way, as selects (the remainder's sign is random; a branch on it mispredicts). Larger
+/// quotients (the far intercepts of nearly horizontal edges) can be further off; the loops
+/// finish those, and are not entered otherwise.
+#[inline(always)]
+fn floor_div(n: i64, d: i64) -> (i64, i64) {
+    floor_div_by(n, d, 1.0 / d as f64)
+}
+
+/// [`floor_div`] given `inv_d = 1 / d` (rounded): the estimate `n · inv_d` has two roundings
+/// instead of one, still far inside the one-step correction for quotients below 2^22.
+#[inline(always)]
+fn floor_div_by(n: i64, d: i64, inv_d: f64) -> (i64, i64) {
+    let q = (n as f64 * inv_d) as i64;
+    let r = n - q * d;
+    let (mut q, mut r) = if r < 0 { (q - 1, r + d) } else { (q, r) };
+    (q, r) = if r >= d { (q + 1, r - d) } else { (q, r) };
+    while r < 0 {
+        q -= 1;
+        r += d;
+    }
+    while r >= d {
+        q += 1;
+        r -= d;
+    }
+    (q, r)
+}
+
+/// One sloped edge's bound on the covered pixels of successive rows, exactly, without a division
+/// per row: `q = floor(r / d)` with remainder `rem`, where `r` is the edge function at the row's
+/// first pixel centre less one pixel, stepped by a precomputed quotient and remainder per row
+/// (a Bresenham walk in exact integers).
+///
+/// Per row the edge condition is `a·(ONE·x + HALF) + b·cy + c ≥ 0`. With `r = a·HALF + b·cy + c`
+/// and `s = a·ONE`: for `s > 0` (a left edge) it is `x ≥ ceil(-r/s) = -floor(r/s)`; for `s < 0`
+/// (a right edge) it is `x ≤ floor(r/|s|)`. Both are `floor(r/d)` with `d = |s|`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct EdgeWalk {
+    q: i64,
+    rem: i64,
+    d: i64,
+    dq: i64,
+    dr: i64,
+}
+
+impl EdgeWalk {
+    /// A bound that never binds: `-q` is below every left limit, `q + 1` above every right one.
+    const NONE: EdgeWalk = EdgeWalk {
+        q: 1 << 40,
+        rem: 0,
+        d: 1,
+        dq: 0,
+        dr: 0,
+    };
+
+    /// The walk of a sloped edge (`a ≠ 0`) from the row whose centres are at `cy`.
+    #[inline(always)]
+    fn new(e: &Edge, cy: i64) -> Self {
+        let d = (e.a * ONE).abs();
+        // One division for both quotients.
+        let inv_d = 1.0 / d as f64;
+        let (q, rem) = floor_div_by(e.a * HALF + e.b * cy + e.c, d, inv_d);
+        let (dq, dr) = floor_div_by(e.b * ONE, d, inv_d);
+        EdgeWalk { q, rem, d, dq, dr }
+    }
+
+    /// Moves to the next row up: `r += b·ONE`.
+    #[inline(always)]
+    fn step(&mut self) {
+        // Branch-free carry: the carry pattern of a sloped edge is irregular, so a branch here
+        // mispredicts often.
+        self.rem += self.dr;
+        let carry = i64::from(self.rem >= self.d);
+        self.rem -= carry * self.d;
+        self.q += self.dq + carry;
+    }
+
+    /// Moves `rows` rows up at once.
+    #[inline(always)]
+    fn advance(&mut self, rows: i64) {
+        let (q, rem) = floor_div(self.rem + self.dr * rows, self.d);
+        self.q += self.dq * rows + q;
+        self.rem = rem;
+    }
+}
+
+/// A triangle's edges as the rasterizer walks them: per row, the edge bounding the span on the
+/// left (`∂E/∂X > 0`) and the one on the right (`∂E/∂X < 0`). Horizontal edges bound rows, not
+/// columns: setup folds them into the bounding box.
+///
+/// A triangle has three edges, so one side has two: they meet at the middle vertex `M`, and
+/// below `M` only the lower one can bind, above it only the upper one. (Proof: with both edges'
+/// functions zero at `M`, the points inside the lower edge but outside the upper one form the
+/// wedge between the upper edge's ray from `M` and the lower edge's extension beyond `M`; both
+/// rays point up, so the wedge lies above `M`, touching its row only at `M`; the mirror argument
+/// holds above `M`. Pixel centres give integer edge values, so the fill-rule bias of one unit
+/// changes nothing away from `M`.)
+/// The row of `M`, when a centre row passes through it, is bounded by both.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RowWalk {
+    /// Left and right bounds from row `bbox[1]`.
+    sides: [EdgeWalk; 2],
+    /// Which side (0 left, 1 right) has two edges.
+    two: usize,
+    /// That side's upper edge, from row `split`.
+    upper: EdgeWalk,
+    /// The first row whose centres are at or above the middle vertex, within the row range
+    /// (its end when no side has two edges, or the upper edge binds no row).
+    split: i32,
+}
+
+impl RowWalk {
+    /// Prepares the walk of a triangle's `edges` over the pixel rows `bbox[1] .. bbox[3]`, first
+    /// cutting those rows to the ones a horizontal edge allows (`b·cy + c ≥ 0`). Edge `k` runs
+    /// between vertices `k+1` and `k+2` (mod 3), whose snapped `y` are `ys`. Returns the walk
+    /// and the cut row range, or `None` when no row is left. Done once per triangle, at setup
+    /// (inlined there, so the walk is built in place rather than returned and copied).
+    #[inline(always)]
+    pub fn new(edges: &[Edge; 3], ys: [i64; 3], rows: [i32; 2]) -> Option<(RowWalk, [i32; 2])> {
+        let [mut y0, mut y1] = rows.map(i64::from);
+        for e in edges {
+            if e.a != 0 {
+                continue;
+            }
+            // `b·ONE·y + (b·HALF + c) ≥ 0`: a bound on y from below (b > 0) or above (b < 0).
+            let (s, r) = (e.b * ONE, e.b * HALF + e.c);
+            match s.signum() {
+                1 => y0 = y0.max(-floor_div(r, s).0),
+                -1 => y1 = y1.min(floor_div(r, -s).0 + 1),
+                // a = b = 0: the edge of a zero-area triangle, which setup has already dropped;
+                // its sign alone says whether anything is inside.
+                _ => {
+                    if e.c < 0 {
+                        y1 = y0;
+                    }
+                }
+            }
+        }
+        if y0 >= y1 {
+            return None;
+        }
+        let cy = y0 * ONE + HALF;
+        // The sloped edges of each side; a side without one (no triangle has that) never binds.
+        let mut side: [[usize; 2]; 2] = [[3; 2]; 2];
+        let mut count = [0; 2];
+        for (k, e) in edges.iter().enumerate() {
+            if e.a == 0 {
+                continue;
+            }
+            let s = usize::from(e.a < 0);
+            if count[s] == 2 {
+                // Three edges facing one way enclose nothing.
+                return None;
+            }
+            side[s][count[s]] = k;
+            count[s] += 1;
+        }
+        let walk_of = |k: usize, cy: i64| {
+            if k < 3 {
+                EdgeWalk::new(&edges[k], cy)
+            } else {
+                EdgeWalk::NONE
+            }
+        };
+        let two = usize::from(count[1] == 2);
+        let (mut lower, mut upper) = (side[two][0], side[two][1]);
+        let mut split = y1;
+        if count[two] == 2 {
+            // The two edges share the vertex neither leaves out; edge `i` joins it to vertex `j`.
+            let (i, j) = (lower, upper);
+            let my = ys[3 - i - j];
+            if ys[j] > my {
+                (lower, upper) = (j, i);
+            }
+            // ceil((my - HALF) / ONE): the first row with centres at or above M.
+            split = ((my - HALF + ONE - 1) >> SUBPIXEL_BITS).clamp(y0, y1);
+        }
+        let (left, right) = if two == 0 {
+            (lower, side[1][0])
+        } else {
+            (side[0][0], lower)
+        };
+        let walk = RowWalk {
+            sides: [walk_of(left, cy), walk_of(right, cy)],
+            two,
+            upper: if split < y1 {
+                walk_of(upper, split * ONE + HALF)
+            } else {
+                EdgeWalk::NONE
+            },
+            split: split as i32,
+        };
+        Some((walk, [y0 as i32, y1 as i32]))
+    }
+}
