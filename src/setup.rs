@@ -197,45 +197,9 @@ pub fn setup_triangle<V: Varyings>(
     primitive: u32,
     params: &SetupParams,
 ) -> Result<SetupTriangle<V>, Rejected> {
-    let [a, b, c] = window;
-    // Step 4: the doubled signed area, exact. Positive is counter-clockwise in GL's y-up window.
-    let area = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
-    if area == 0 {
-        return Err(Rejected::ZeroArea);
-    }
-    let ccw = area > 0;
-    let front_facing = ccw == (params.front_face == FrontFace::Ccw);
-    if (front_facing && params.cull_front) || (!front_facing && params.cull_back) {
-        return Err(Rejected::Culled);
-    }
-    // Rasterize every triangle counter-clockwise: swapping two vertices flips the winding.
-    let (order, varyings) = if ccw {
-        ([a, b, c], [*varyings[0], *varyings[1], *varyings[2]])
-    } else {
-        ([a, c, b], [*varyings[0], *varyings[2], *varyings[1]])
-    };
-    let v = order.map(|v| (v.x, v.y, v.z));
-    let w = order.map(|v| v.w);
-    let area = area.abs();
-
-    // Bounding box of the pixel centres inside the snapped vertices, cut to the scissor.
-    let (xmin, xmax) = (v[0].0.min(v[1].0).min(v[2].0), v[0].0.max(v[1].0).max(v[2].0));
-    let (ymin, ymax) = (v[0].1.min(v[1].1).min(v[2].1), v[0].1.max(v[1].1).max(v[2].1));
-    // Arithmetic shifts are floor divisions by ONE: the first centre at or right of `lo` is
-    // ceil((lo - HALF) / ONE), the last at or left of `hi` is floor((hi - HALF) / ONE).
-    let first_centre = |lo: i64| (lo - HALF + ONE - 1) >> SUBPIXEL_BITS;
-    let last_centre = |hi: i64| (hi - HALF) >> SUBPIXEL_BITS;
-    let s = params.scissor;
-    let bbox = [
-        first_centre(xmin).max(s[0] as i64) as i32,
-        first_centre(ymin).max(s[1] as i64) as i32,
-        (last_centre(xmax) + 1).min(s[2] as i64) as i32,
-        (last_centre(ymax) + 1).min(s[3] as i64) as i32,
-    ];
-    if bbox[0] >= bbox[2] || bbox[1] >= bbox[3] {
-        return Err(Rejected::NoPixels);
-    }
-
+    // Step 4: facing and culling; every triangle goes on counter-clockwise.
+    let (front_facing, v, w, varyings, area) = face(window, varyings, params)?;
+    let bbox = centre_bbox(&v, params.scissor).ok_or(Rejected::NoPixels)?;
     // Step 5: edge k runs from vertex k+1 to vertex k+2; the inside is on its left.
     let unbiased: [Edge; 3] = std::array::from_fn(|k| {
         let (p, q) = (v[(k + 1) % 3], v[(k + 2) % 3]);
@@ -246,57 +210,13 @@ pub fn setup_triangle<V: Varyings>(
             c: -(a * p.0 + b * p.1),
         }
     });
-    let edges = unbiased.map(|e| {
-        // The edge's direction is (dx, dy) = (b, -a).
-        let (dx, dy) = (e.b, -e.a);
-        let owns_centres_on_it = match params.fill_rule {
-            FillRule::Vulkan => dy < 0 || (dy == 0 && dx < 0),
-            FillRule::Gl => dy < 0 || (dy == 0 && dx > 0),
-        };
-        Edge {
-            c: e.c - i64::from(!owns_centres_on_it),
-            ..e
-        }
-    });
+    let edges = unbiased.map(|e| with_fill_rule(e, params.fill_rule));
     let Some((walk, rows)) = RowWalk::new(&edges, v.map(|v| v.1), [bbox[1], bbox[3]]) else {
         return Err(Rejected::NoPixels);
     };
     let bbox = [bbox[0], rows[0], bbox[2], rows[1]];
-
-    // Step 6: λk = Ek / area (without the bias), as planes over pixel offsets from the bbox origin.
-    let (ox, oy) = (bbox[0] as i64 * ONE + HALF, bbox[1] as i64 * ONE + HALF);
-    let inv_area = 1.0 / area as f64;
-    let lambda = unbiased.map(|e| {
-        (
-            (e.a * ONE) as f64 * inv_area,
-            (e.b * ONE) as f64 * inv_area,
-            e.at(ox, oy) as f64 * inv_area,
-        )
-    });
-    let plane = |f: &dyn Fn(usize) -> f64| {
-        let (mut dx, mut dy, mut c) = (0.0, 0.0, 0.0);
-        for (k, l) in lambda.iter().enumerate() {
-            let s = f(k);
-            dx += l.0 * s;
-            dy += l.1 * s;
-            c += l.2 * s;
-        }
-        Plane {
-            dx: dx as f32,
-            dy: dy as f32,
-            c: c as f32,
-        }
-    };
-    let z = plane(&|k| v[k].2);
-    let q = std::array::from_fn(|m| {
-        let (l, inv_w) = (lambda[m], 1.0 / w[m]);
-        Plane {
-            dx: (l.0 * inv_w) as f32,
-            dy: (l.1 * inv_w) as f32,
-            c: (l.2 * inv_w) as f32,
-        }
-    });
-
+    // Step 6: the planes the per-pixel stages evaluate.
+    let (z, q) = planes(&unbiased, &v, &w, bbox, area);
     let inv_w = Plane {
         dx: q[0].dx + q[1].dx + q[2].dx,
         dy: q[0].dy + q[1].dy + q[2].dy,
@@ -314,6 +234,108 @@ pub fn setup_triangle<V: Varyings>(
         front_facing,
         primitive,
     })
+}
+
+/// The vertices in window coordinates, snapped: `(x, y, z)`.
+type Snapped = [(i64, i64, f64); 3];
+
+/// Step 4: the doubled signed area (exact; positive is counter-clockwise in GL's y-up window),
+/// `gl_FrontFacing`, culling, and the vertices reordered counter-clockwise (swapping two flips
+/// the winding). Returns facing, positions, `w`s, varyings and `|area|`.
+#[allow(clippy::type_complexity)]
+fn face<V: Varyings>(
+    [a, b, c]: [&WindowVertex; 3],
+    varyings: [&V; 3],
+    params: &SetupParams,
+) -> Result<(bool, Snapped, [f64; 3], [V; 3], i64), Rejected> {
+    let area = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
+    if area == 0 {
+        return Err(Rejected::ZeroArea);
+    }
+    let ccw = area > 0;
+    let front_facing = ccw == (params.front_face == FrontFace::Ccw);
+    if (front_facing && params.cull_front) || (!front_facing && params.cull_back) {
+        return Err(Rejected::Culled);
+    }
+    let (order, varyings) = if ccw {
+        ([a, b, c], [*varyings[0], *varyings[1], *varyings[2]])
+    } else {
+        ([a, c, b], [*varyings[0], *varyings[2], *varyings[1]])
+    };
+    Ok((
+        front_facing,
+        order.map(|v| (v.x, v.y, v.z)),
+        order.map(|v| v.w),
+        varyings,
+        area.abs(),
+    ))
+}
+
+/// The bounding box `[x0, y0, x1, y1)` of the pixel centres inside the snapped vertices, cut
+/// to the scissor; `None` when it holds no centre.
+fn centre_bbox(v: &Snapped, s: [i32; 4]) -> Option<[i32; 4]> {
+    let (xmin, xmax) = (v[0].0.min(v[1].0).min(v[2].0), v[0].0.max(v[1].0).max(v[2].0));
+    let (ymin, ymax) = (v[0].1.min(v[1].1).min(v[2].1), v[0].1.max(v[1].1).max(v[2].1));
+    // Arithmetic shifts are floor divisions by ONE: the first centre at or right of `lo` is
+    // ceil((lo - HALF) / ONE), the last at or left of `hi` is floor((hi - HALF) / ONE).
+    let first_centre = |lo: i64| (lo - HALF + ONE - 1) >> SUBPIXEL_BITS;
+    let last_centre = |hi: i64| (hi - HALF) >> SUBPIXEL_BITS;
+    let bbox = [
+        first_centre(xmin).max(s[0] as i64) as i32,
+        first_centre(ymin).max(s[1] as i64) as i32,
+        (last_centre(xmax) + 1).min(s[2] as i64) as i32,
+        (last_centre(ymax) + 1).min(s[3] as i64) as i32,
+    ];
+    (bbox[0] < bbox[2] && bbox[1] < bbox[3]).then_some(bbox)
+}
+
+/// The edge with the fill rule's bias: a centre exactly on it is inside only if the edge owns
+/// it (the edge's direction is `(dx, dy) = (b, -a)`).
+fn with_fill_rule(e: Edge, rule: FillRule) -> Edge {
+    let (dx, dy) = (e.b, -e.a);
+    let owns_centres_on_it = match rule {
+        FillRule::Vulkan => dy < 0 || (dy == 0 && dx < 0),
+        FillRule::Gl => dy < 0 || (dy == 0 && dx > 0),
+    };
+    Edge {
+        c: e.c - i64::from(!owns_centres_on_it),
+        ..e
+    }
+}
+
+/// Step 6: `λk = Ek / area` (without the bias) as planes over pixel offsets from the bbox
+/// origin, in f64; from them window depth (linear) and the three `λk/wk` planes.
+fn planes(unbiased: &[Edge; 3], v: &Snapped, w: &[f64; 3], bbox: [i32; 4], area: i64) -> (Plane, [Plane; 3]) {
+    let (ox, oy) = (bbox[0] as i64 * ONE + HALF, bbox[1] as i64 * ONE + HALF);
+    let inv_area = 1.0 / area as f64;
+    let lambda = unbiased.map(|e| {
+        (
+            (e.a * ONE) as f64 * inv_area,
+            (e.b * ONE) as f64 * inv_area,
+            e.at(ox, oy) as f64 * inv_area,
+        )
+    });
+    let (mut dx, mut dy, mut c) = (0.0, 0.0, 0.0);
+    for (k, l) in lambda.iter().enumerate() {
+        let s = v[k].2;
+        dx += l.0 * s;
+        dy += l.1 * s;
+        c += l.2 * s;
+    }
+    let z = Plane {
+        dx: dx as f32,
+        dy: dy as f32,
+        c: c as f32,
+    };
+    let q = std::array::from_fn(|m| {
+        let (l, inv_w) = (lambda[m], 1.0 / w[m]);
+        Plane {
+            dx: (l.0 * inv_w) as f32,
+            dy: (l.1 * inv_w) as f32,
+            c: (l.2 * inv_w) as f32,
+        }
+    });
+    (z, q)
 }
 
 #[cfg(test)]
