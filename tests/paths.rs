@@ -1,0 +1,398 @@
+//! The two per-pixel paths give the same bits. The fast path (specialized loops, four pixels at
+//! once where all four pass an early depth test or there is none, varyings in SIMD lanes) is
+//! drawn against the reference path (`shade_pixel`, one fragment at a time): colour (as f32,
+//! each varying component and `gl_FragCoord` written out), depth, coverage ids and every count,
+//! for every compare function, depth writes on and off, blending, coverage ids, discards, both
+//! colour formats, shader-written depth, and varyings of every layout.
+
+mod common;
+
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use common::Rng;
+use glam::{DVec4, Mat4, Vec2, Vec3, Vec3A, Vec4};
+use prism::framebuffer::{ColorFormat, Framebuffer};
+use prism::mesh::{Mesh, Vertex};
+use prism::state::{BlendState, CompareFunc, CullMode, DepthState, State};
+use prism::stats::DrawStats;
+use prism::{Draw, FragmentIn, Pipeline, ShadingPath, Varyings, WithDepth};
+
+const W: u32 = 160;
+const H: u32 = 120;
+
+fn fb(format: ColorFormat) -> Framebuffer {
+    Framebuffer::new(W, H, format).unwrap()
+}
+
+/// 400 random perspective triangles (a random `w` per vertex), some crossing the near or far
+/// plane, both windings.
+fn random_triangles() -> (Vec<Vec4>, Vec<u32>) {
+    let mut rng = Rng(4242);
+    let mut clip = Vec::new();
+    for _ in 0..400 {
+        let (cx, cy) = (rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+        let z = rng.range(-1.3, 1.3);
+        let w = rng.range(0.5, 3.0);
+        for _ in 0..3 {
+            let p = DVec4::new(
+                cx + rng.range(-0.4, 0.4),
+                cy + rng.range(-0.4, 0.4),
+                z + rng.range(-0.2, 0.2),
+                1.0,
+            ) * w
+                * rng.range(0.7, 1.4);
+            clip.push(p.as_vec4());
+        }
+    }
+    let indices = (0..clip.len() as u32).collect();
+    (clip, indices)
+}
+
+/// 13 varyings of a clip position.
+fn vary(p: &Vec4) -> [f32; 13] {
+    std::array::from_fn(|k| (p.x * (k as f32 + 1.0)).sin() + p.y * k as f32 - p.z)
+}
+
+/// Output `part` (0 to 4) shows four of 20 values: 13 varyings, then `gl_FragCoord` and
+/// `gl_FrontFacing`.
+fn show(f: &FragmentIn, v: &[f32; 13], part: usize) -> Vec4 {
+    let frag = [
+        f.frag_coord.x,
+        f.frag_coord.y,
+        f.frag_coord.z,
+        f.frag_coord.w,
+        f32::from(u8::from(f.front_facing)),
+    ];
+    let all: [f32; 20] = std::array::from_fn(|k| match k {
+        0..13 => v[k],
+        13..18 => frag[k - 13],
+        _ => 0.0,
+    });
+    Vec4::from_slice(&all[4 * part..4 * part + 4])
+}
+
+/// What a draw leaves, as bits: colour, depth, coverage, counts.
+#[derive(Debug, PartialEq)]
+struct Leaves {
+    colors: Vec<u32>,
+    depths: Vec<u32>,
+    coverage: Option<Vec<u32>>,
+    stats: DrawStats,
+}
+
+fn leaves(f: &Framebuffer, stats: DrawStats) -> Leaves {
+    // Both formats through `color_at` (an RGBA8 pixel as its exact k/255).
+    let colors = (0..W * H)
+        .flat_map(|i| f.color_at(i % W, i / W).to_array())
+        .map(f32::to_bits)
+        .collect();
+    let depths = (0..W * H).map(|i| f.depth_at(i % W, i / W).to_bits()).collect();
+    Leaves {
+        colors,
+        depths,
+        coverage: f.coverage_top_down(),
+        stats,
+    }
+}
+
+/// One fixed-function case of the comparison.
+#[derive(Clone, Copy, Debug)]
+struct Case {
+    depth: DepthState,
+    blend: Option<BlendState>,
+    coverage: bool,
+    discard: bool,
+    format: ColorFormat,
+}
+
+/// Every compare function with writes on and off, blending, coverage ids, discards, no depth
+/// test; each in both colour formats.
+fn cases() -> Vec<Case> {
+    use CompareFunc::*;
+    let mut c = Vec::new();
+    for func in [Less, LessEqual, Greater, GreaterEqual, Equal, NotEqual, Always, Never] {
+        for write in [true, false] {
+            c.push((
+                DepthState {
+                    test: true,
+                    func,
+                    write,
+                },
+                None,
+                false,
+                func == Less,
+            ));
+        }
+    }
+    c.push((DepthState::LESS_WRITE, Some(BlendState::ALPHA), false, false));
+    c.push((DepthState::LESS_WRITE, Some(BlendState::ALPHA), true, true));
+    c.push((DepthState::LESS_WRITE, None, true, true));
+    c.push((DepthState::DISABLED, None, false, true));
+    c.push((DepthState::DISABLED, Some(BlendState::ADDITIVE), true, false));
+    c.into_iter()
+        .flat_map(|(depth, blend, coverage, discard)| {
+            [ColorFormat::Rgba32Float, ColorFormat::Rgba8Unorm].map(|format| Case {
+                depth,
+                blend,
+                coverage,
+                discard,
+                format,
+            })
+        })
+        .collect()
+}
+
+/// The case's draw of the triangles on `path`, showing output `part`; also checks that the
+/// fragment shader ran exactly `fragments_shaded` times.
+fn draw_case(geo: &(Vec<Vec4>, Vec<u32>), case: Case, part: usize, path: ShadingPath) -> Leaves {
+    // A depth range inside [0, 1]; the clipped triangles reach its ends.
+    let state = State {
+        depth: case.depth,
+        blend: case.blend,
+        depth_range: (0.2, 0.7),
+        ..State::default()
+    };
+    let mut f = fb(case.format);
+    if case.coverage {
+        f = f.with_coverage();
+    }
+    // A mid-range clear so that every compare function passes somewhere.
+    f.clear_depth(0.5);
+    f.clear_color(Vec4::new(0.1, 0.2, 0.3, 0.4));
+    let calls = AtomicU64::new(0);
+    let draw = Draw::new(
+        &geo.0,
+        &geo.1,
+        |p: &Vec4| (*p, vary(p)),
+        |frag, v: &[f32; 13]| {
+            calls.fetch_add(1, Ordering::Relaxed);
+            (!(case.discard && v[3] > 0.8)).then(|| show(frag, v, part))
+        },
+    );
+    let r = Pipeline::new().with_path(path).draw(&mut f, &state, &draw).unwrap();
+    assert_eq!(
+        calls.load(Ordering::Relaxed),
+        r.stats.fragments_shaded,
+        "{case:?} {path:?}"
+    );
+    leaves(&f, r.stats)
+}
+
+#[test]
+fn fast_path_shades_exactly_like_the_reference() {
+    let geo = random_triangles();
+    for case in cases() {
+        for part in 0..5 {
+            let fast = draw_case(&geo, case, part, ShadingPath::Fast);
+            let reference = draw_case(&geo, case, part, ShadingPath::Reference);
+            let s = fast.stats;
+            assert!(
+                s.fragments_written > 1000 || matches!(case.depth.func, CompareFunc::Never | CompareFunc::Equal),
+                "{case:?}: only {} fragments written",
+                s.fragments_written
+            );
+            assert!(fast.colors == reference.colors, "colour differs: {case:?} part {part}");
+            assert!(fast.depths == reference.depths, "depth differs: {case:?} part {part}");
+            assert_eq!(fast.coverage, reference.coverage, "coverage differs: {case:?}");
+            assert_eq!(fast.stats, reference.stats, "counts differ: {case:?}");
+        }
+    }
+}
+
+/// No varyings, and a shader that writes depth: with the depth test off (quads on the fast
+/// path) and on (late, one pixel at a time).
+#[test]
+fn shader_written_depth_is_the_same_on_both_paths() {
+    let (clip, indices) = random_triangles();
+    for depth in [DepthState::DISABLED, DepthState::LESS_WRITE] {
+        for part in 3..5 {
+            let draw = |path: ShadingPath| {
+                let state = State {
+                    depth,
+                    depth_range: (0.2, 0.7),
+                    ..State::default()
+                };
+                let mut f = fb(ColorFormat::Rgba32Float);
+                let out = |frag: &FragmentIn| WithDepth {
+                    color: show(frag, &[0.0; 13], part),
+                    depth: frag.frag_coord.z * 0.5,
+                };
+                let draw = Draw::new(&clip, &indices, |p: &Vec4| (*p, ()), |frag, _: &()| out(frag));
+                let r = Pipeline::new().with_path(path).draw(&mut f, &state, &draw).unwrap();
+                leaves(&f, r.stats)
+            };
+            let (fast, reference) = (draw(ShadingPath::Fast), draw(ShadingPath::Reference));
+            assert!(fast.stats.fragments_written > 1000);
+            assert!(fast == reference, "no varyings: {depth:?} part {part}");
+        }
+    }
+}
+
+/// The 13 floats as a struct of mixed fields.
+#[derive(Clone, Copy)]
+struct Split {
+    a: Vec3,
+    b: Vec2,
+    c: Vec4,
+    d: f32,
+    e: Vec3A,
+}
+prism::varyings!(Split { a, b, c, d, e });
+
+/// The same 13 varyings as a hand-written type: only its components, the arithmetic from the
+/// trait's defaults.
+#[derive(Clone, Copy)]
+struct HandWritten([f32; 13]);
+impl Varyings for HandWritten {
+    const COMPONENTS: usize = 13;
+    fn write_components(&self, out: &mut [f32]) {
+        out[..13].copy_from_slice(&self.0);
+    }
+    fn from_components(c: &[f32]) -> Self {
+        let mut a = [0.0; 13];
+        a.copy_from_slice(&c[..13]);
+        HandWritten(a)
+    }
+}
+
+/// The 13 floats through a varyings type `T` and back (`to`, `from`), drawn on `path`.
+fn draw_layout<T: Varyings>(
+    geo: &(Vec<Vec4>, Vec<u32>),
+    path: ShadingPath,
+    to: impl Fn([f32; 13]) -> T + Sync,
+    from: impl Fn(&T) -> [f32; 13] + Sync,
+) -> Vec<u32> {
+    let state = State::default();
+    let mut f = fb(ColorFormat::Rgba32Float);
+    let mut out = Vec::new();
+    for part in 0..5 {
+        f.clear_depth(1.0);
+        let draw = Draw::new(
+            &geo.0,
+            &geo.1,
+            |p: &Vec4| (*p, to(vary(p))),
+            |frag, v: &T| show(frag, &from(v), part),
+        );
+        Pipeline::new().with_path(path).draw(&mut f, &state, &draw).unwrap();
+        out.extend(
+            (0..W * H)
+                .flat_map(|i| f.color_at(i % W, i / W).to_array())
+                .map(f32::to_bits),
+        );
+    }
+    out
+}
+
+/// An array, a tuple of vectors, a struct of mixed fields and a hand-written type holding the
+/// same 13 floats draw the same bits, on both paths.
+#[test]
+fn every_varyings_layout_draws_the_same_bits() {
+    let geo = random_triangles();
+    let reference = draw_layout(&geo, ShadingPath::Reference, |v| v, |v| *v);
+    for path in [ShadingPath::Fast, ShadingPath::Reference] {
+        let tuple = draw_layout(
+            &geo,
+            path,
+            |v| {
+                (
+                    Vec3::from_slice(&v[0..3]),
+                    Vec4::from_slice(&v[3..7]),
+                    Vec4::from_slice(&v[7..11]),
+                    Vec2::from_slice(&v[11..13]),
+                )
+            },
+            |v| {
+                let mut a = [0.0; 13];
+                a[0..3].copy_from_slice(&v.0.to_array());
+                a[3..7].copy_from_slice(&v.1.to_array());
+                a[7..11].copy_from_slice(&v.2.to_array());
+                a[11..13].copy_from_slice(&v.3.to_array());
+                a
+            },
+        );
+        assert!(tuple == reference, "tuple, {path:?}");
+        let split = draw_layout(
+            &geo,
+            path,
+            |v| Split {
+                a: Vec3::from_slice(&v[0..3]),
+                b: Vec2::from_slice(&v[3..5]),
+                c: Vec4::from_slice(&v[5..9]),
+                d: v[9],
+                e: Vec3A::from_slice(&v[10..13]),
+            },
+            |v| {
+                let mut a = [0.0; 13];
+                a[0..3].copy_from_slice(&v.a.to_array());
+                a[3..5].copy_from_slice(&v.b.to_array());
+                a[5..9].copy_from_slice(&v.c.to_array());
+                a[9] = v.d;
+                a[10..13].copy_from_slice(&v.e.to_array());
+                a
+            },
+        );
+        assert!(split == reference, "struct, {path:?}");
+        let hand = draw_layout(&geo, path, HandWritten, |v| v.0);
+        assert!(hand == reference, "hand-written, {path:?}");
+        let array = draw_layout(&geo, path, |v| v, |v| *v);
+        assert!(array == reference, "array, {path:?}");
+    }
+}
+
+/// A hand-written type on a lit sphere (real interpolation across shared vertices): the same
+/// bits as the built-in `[f32; 13]`, on both paths.
+#[test]
+fn hand_written_varyings_draw_the_same_bits_on_a_sphere() {
+    let sphere = Mesh::uv_sphere_with_triangles(1.0, 2000);
+    let mvp = Mat4::perspective_rh_gl(50f32.to_radians(), W as f32 / H as f32, 0.1, 10.0)
+        * Mat4::look_at_rh(Vec3::new(0.3, 0.4, 2.6), Vec3::ZERO, Vec3::Y);
+    let vs = |v: &Vertex| {
+        let (p, n) = (v.position, v.normal);
+        let a = [
+            p.x,
+            p.y,
+            p.z,
+            n.x,
+            n.y,
+            n.z,
+            p.x * n.y,
+            p.y * n.z,
+            p.z * n.x,
+            1.0,
+            0.5,
+            p.x + n.x,
+            p.y - n.y,
+        ];
+        (mvp * p.extend(1.0), a)
+    };
+    let fs = |v: &[f32; 13]| {
+        Vec4::new(
+            v[0] + v[5] * v[12],
+            v[1] - v[4] * v[11],
+            v[2] + v[3] + v[6] + v[7],
+            v[8] * v[9] + v[10],
+        )
+    };
+    let state = State {
+        cull: CullMode::Back,
+        ..State::default()
+    };
+    let mut a = fb(ColorFormat::Rgba32Float);
+    let built_in = Draw::new(&sphere.vertices, &sphere.indices, vs, |_, v: &[f32; 13]| fs(v));
+    Pipeline::new().draw(&mut a, &state, &built_in).unwrap();
+    for path in [ShadingPath::Fast, ShadingPath::Reference] {
+        let mut b = fb(ColorFormat::Rgba32Float);
+        let hand = Draw::new(
+            &sphere.vertices,
+            &sphere.indices,
+            |v: &Vertex| {
+                let (p, x) = vs(v);
+                (p, HandWritten(x))
+            },
+            |_, v: &HandWritten| fs(&v.0),
+        );
+        let r = Pipeline::new().with_path(path).draw(&mut b, &state, &hand).unwrap();
+        assert!(r.stats.fragments_written > 3000);
+        assert!(leaves(&a, r.stats) == leaves(&b, r.stats), "{path:?}");
+    }
+}
