@@ -11,6 +11,15 @@
 //!                                               fragment writes object_id + 1) ─┘
 //! ```
 //!
+//! ## Where each step lives
+//! - `device.rs`: [`GpuRenderer::new`]: the instance, the adapter, the device and the sink for
+//!   errors outside any scope.
+//! - `shared.rs`: what every frame shares: bind group and pipeline layouts, the coverage
+//!   shader (`coverage.wgsl`), the black cube.
+//! - `render/`: one frame, in the order it runs: validation, pipelines (and the GL state they
+//!   carry), the environment and per-draw resources, the two passes, the readback.
+//! - [`compare`]: whole scenes on the CPU and on wgpu, compared and explained.
+//!
 //! ## Backends
 //! - [`Backend::Vulkan`]: on a machine without a GPU this is Mesa's **lavapipe**
 //!   (`mesa-vulkan-drivers`), a CPU Vulkan driver.
@@ -60,6 +69,7 @@
 pub mod compare;
 mod device;
 mod render;
+mod shared;
 
 pub use device::GpuRenderer;
 

@@ -161,59 +161,107 @@ pub fn compare_scene(
         coverage: true,
         ..RenderOptions::default()
     };
+    let (cpu, cpu_coverage) = render_cpu(&p, &render_options)?;
+    let (gpu_image, gpu_coverage) = render_gpu(&p, gpu)?;
+    let report = measure(
+        (&cpu, &cpu_coverage),
+        (&gpu_image, &gpu_coverage),
+        tolerance,
+        options.explain,
+    )?;
+    let explanations = explain_worst(&p, &render_options, &report, options.explain)?;
+    Ok(SceneComparison {
+        scene: p.scene.name.clone(),
+        backend: match backend {
+            Backend::Vulkan => "vulkan",
+            Backend::Gl => "gl",
+        },
+        adapter: gpu.adapter_info(),
+        cube_maps: cube_map_modes(&p),
+        fill_rule: match rule {
+            FillRule::Vulkan => "vulkan",
+            FillRule::Gl => "gl",
+        },
+        report,
+        explanations,
+        cpu,
+        gpu: gpu_image,
+        cpu_coverage,
+        gpu_coverage,
+    })
+}
 
+/// The CPU side: `p` through prism's pipeline, its RGBA8 image and its coverage, top row first.
+fn render_cpu(p: &PreparedScene, options: &RenderOptions) -> Result<(Rgba8Image, CoverageImage), CompareSceneError> {
     let pipeline = prism_scene::render::pipeline(options.threads).map_err(CompareSceneError::Render)?;
-    let cpu = render_with(&pipeline, &p, &render_options).map_err(CompareSceneError::Render)?;
+    let cpu = render_with(&pipeline, p, options).map_err(CompareSceneError::Render)?;
     let fb = &cpu.framebuffer;
-    let cpu_image = Rgba8Image {
+    let image = Rgba8Image {
         width: fb.width(),
         height: fb.height(),
         data: fb.to_rgba8(),
     };
-    let cpu_coverage = CoverageImage {
+    let coverage = CoverageImage {
         width: fb.width(),
         height: fb.height(),
         ids: fb.coverage_top_down().unwrap_or_default(),
     };
+    Ok((image, coverage))
+}
 
-    let objects = gpu_objects(&p).map_err(CompareSceneError::Unsupported)?;
-    let image = gpu.render(&frame(&p, &objects)).map_err(CompareSceneError::Gpu)?;
-    // The CPU draws the sky before it keeps coverage; on the GPU the sky's id is background.
+/// The GPU side: `p` as a wgpu frame on `gpu`, its image and its coverage, with the sky's id
+/// read as background (the CPU draws the sky before it keeps coverage).
+fn render_gpu(p: &PreparedScene, gpu: &GpuRenderer) -> Result<(Rgba8Image, CoverageImage), CompareSceneError> {
+    let objects = gpu_objects(p).map_err(CompareSceneError::Unsupported)?;
+    let image = gpu.render(&frame(p, &objects)).map_err(CompareSceneError::Gpu)?;
     let sky_id = p.sky.map(|s| s.state.object_id.wrapping_add(1));
     let ids = image
         .coverage
         .iter()
         .map(|&id| if Some(id) == sky_id { 0 } else { id })
         .collect();
-    let gpu_image = Rgba8Image {
-        width: image.width,
-        height: image.height,
-        data: image.rgba8,
-    };
-    let gpu_coverage = CoverageImage {
+    let coverage = CoverageImage {
         width: image.width,
         height: image.height,
         ids,
     };
+    let image = Rgba8Image {
+        width: image.width,
+        height: image.height,
+        data: image.rgba8,
+    };
+    Ok((image, coverage))
+}
 
+/// The oracle's report on both sides' colours and coverage under `tolerance`, keeping at
+/// least 16 worst pixels (and at least the `explain` to be explained).
+fn measure(
+    cpu: (&Rgba8Image, &CoverageImage),
+    gpu: (&Rgba8Image, &CoverageImage),
+    tolerance: &Tolerance,
+    explain: usize,
+) -> Result<Report, CompareSceneError> {
     let oracle_options = Options {
-        worst: options.explain.max(16),
+        worst: explain.max(16),
         ..Options::default()
     };
-    let report = prism_oracle::compare_with(
-        &cpu_image,
-        &gpu_image,
-        Some((&cpu_coverage, &gpu_coverage)),
-        tolerance,
-        &oracle_options,
-    )
-    .map_err(CompareSceneError::Compare)?;
+    prism_oracle::compare_with(cpu.0, gpu.0, Some((cpu.1, gpu.1)), tolerance, &oracle_options)
+        .map_err(CompareSceneError::Compare)
+}
 
+/// The first `explain` of the report's worst pixels that differ at all, each explained
+/// fragment by fragment on the CPU.
+fn explain_worst(
+    p: &PreparedScene,
+    render_options: &RenderOptions,
+    report: &Report,
+    explain: usize,
+) -> Result<Vec<PixelExplanation>, CompareSceneError> {
     let mut explanations = Vec::new();
-    for w in report.worst.iter().filter(|w| w.diff > 0).take(options.explain) {
+    for w in report.worst.iter().filter(|w| w.diff > 0).take(explain) {
         // The report's rows are top row first; GL's window origin is the lower left.
         let window = (w.x, p.height - 1 - w.y);
-        let fragments = explain_pixel(&p, &render_options, window).map_err(CompareSceneError::Render)?;
+        let fragments = explain_pixel(p, render_options, window).map_err(CompareSceneError::Render)?;
         explanations.push(PixelExplanation {
             x: w.x,
             y: w.y,
@@ -222,34 +270,20 @@ pub fn compare_scene(
             fragments,
         });
     }
+    Ok(explanations)
+}
 
-    Ok(SceneComparison {
-        scene: p.scene.name.clone(),
-        backend: match backend {
-            Backend::Vulkan => "vulkan",
-            Backend::Gl => "gl",
+/// Both sides sample seamlessly; the filter is the scene's.
+fn cube_map_modes(p: &PreparedScene) -> CubeMapModes {
+    CubeMapModes {
+        cpu: "seamless",
+        gpu: "seamless",
+        filter: if p.filter == prism::texture::Filter::Linear {
+            "linear"
+        } else {
+            "nearest"
         },
-        adapter: gpu.adapter_info(),
-        cube_maps: CubeMapModes {
-            cpu: "seamless",
-            gpu: "seamless",
-            filter: if p.filter == prism::texture::Filter::Linear {
-                "linear"
-            } else {
-                "nearest"
-            },
-        },
-        fill_rule: match rule {
-            FillRule::Vulkan => "vulkan",
-            FillRule::Gl => "gl",
-        },
-        report,
-        explanations,
-        cpu: cpu_image,
-        gpu: gpu_image,
-        cpu_coverage,
-        gpu_coverage,
-    })
+    }
 }
 
 /// The scene as the GPU will draw it: seamless cube maps, the backend's fill rule.
