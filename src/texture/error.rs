@@ -5,6 +5,7 @@ use std::io;
 use std::path::PathBuf;
 
 use super::Face;
+use super::layout::{Layout, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, MAX_RESAMPLED_SIZE};
 
 /// An error building, loading or writing a [`CubeMap`](super::CubeMap).
 #[derive(Debug)]
@@ -93,6 +94,13 @@ pub enum CubeMapError {
         /// The files that all claim it.
         candidates: Vec<PathBuf>,
     },
+    /// A one-image environment (a cross or a panorama) could not be loaded.
+    Image {
+        /// The file (or `"image data"`).
+        path: PathBuf,
+        /// What is wrong with it.
+        fault: ImageFault,
+    },
     /// A face image could not be written.
     Encode {
         /// The file.
@@ -164,6 +172,7 @@ impl fmt::Display for CubeMapError {
             Encode { path, source } => {
                 write!(f, "cannot write cube map face {}: {source}", path.display())
             }
+            Image { path, fault } => write!(f, "environment image {}: {fault}", path.display()),
         }
     }
 }
@@ -173,7 +182,108 @@ impl std::error::Error for CubeMapError {
         match self {
             CubeMapError::Io { source, .. } | CubeMapError::ReadDir { source, .. } => Some(source),
             CubeMapError::Decode { source, .. } | CubeMapError::Encode { source, .. } => Some(source),
+            CubeMapError::Image {
+                fault: ImageFault::Io(source),
+                ..
+            } => Some(source),
+            CubeMapError::Image {
+                fault: ImageFault::Decode(source),
+                ..
+            } => Some(source),
             _ => None,
+        }
+    }
+}
+
+/// What is wrong with a one-image environment ([`CubeMapError::Image`] names the file).
+#[derive(Debug)]
+#[non_exhaustive]
+pub enum ImageFault {
+    /// The file does not exist.
+    Missing,
+    /// The file exists but could not be read.
+    Io(io::Error),
+    /// The file could be read but not decoded as an image.
+    Decode(image::ImageError),
+    /// The image has no texels.
+    Empty,
+    /// The image is wider or taller than [`MAX_IMAGE_SIDE`] or has more than [`MAX_IMAGE_PIXELS`]
+    /// texels, or a cross's faces would be larger than [`MAX_SIZE`](super::MAX_SIZE).
+    TooLarge {
+        /// Its width in texels.
+        width: u32,
+        /// Its height in texels.
+        height: u32,
+    },
+    /// No layout was given and the aspect ratio is none of 4:3, 3:4, 2:1.
+    UnknownLayout {
+        /// Its width in texels.
+        width: u32,
+        /// Its height in texels.
+        height: u32,
+    },
+    /// The image does not divide into the cross's square faces.
+    CrossNotSquare {
+        /// The cross.
+        layout: Layout,
+        /// Its width in texels.
+        width: u32,
+        /// Its height in texels.
+        height: u32,
+    },
+    /// A cross was asked of a layout that is not one.
+    NotACross,
+    /// A resampled face size of 0 or above [`MAX_RESAMPLED_SIZE`].
+    ResampledSize {
+        /// The size asked for.
+        size: u32,
+    },
+    /// A face size was given for a cross, whose faces have their own size.
+    SizeForCross {
+        /// The cross.
+        layout: Layout,
+        /// The size given.
+        size: u32,
+    },
+}
+
+impl fmt::Display for ImageFault {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use ImageFault::*;
+        match self {
+            Missing => write!(f, "does not exist"),
+            Io(source) => write!(f, "cannot read: {source}"),
+            Decode(source) => write!(f, "cannot decode: {source}"),
+            Empty => write!(f, "has no texels"),
+            TooLarge { width, height } => write!(
+                f,
+                "{width}x{height} is too large: the limit is {MAX_IMAGE_SIDE} texels a side, \
+                 {MAX_IMAGE_PIXELS} texels in all, and faces of {}",
+                super::MAX_SIZE
+            ),
+            UnknownLayout { width, height } => write!(
+                f,
+                "{width}x{height} is not 4:3 (cross-horizontal), 3:4 (cross-vertical) or 2:1 (equirect); \
+                 name the layout to read it anyway"
+            ),
+            CrossNotSquare { layout, width, height } => {
+                let (columns, rows) = layout.cells().unwrap_or((1, 1));
+                write!(
+                    f,
+                    "{width}x{height} does not divide into {columns}x{rows} square faces ({}): \
+                     width/{columns} must equal height/{rows}",
+                    layout.name()
+                )
+            }
+            NotACross => write!(f, "the layout is not a cross"),
+            ResampledSize { size } => {
+                write!(f, "face size {size} is not in 1..={MAX_RESAMPLED_SIZE}")
+            }
+            SizeForCross { layout, size } => write!(
+                f,
+                "a face size ({size}) applies to an equirect panorama only; this is a {} image",
+                layout.name()
+            ),
         }
     }
 }
