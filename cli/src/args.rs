@@ -111,8 +111,9 @@ pub struct Overrides {
     /// Draw this OBJ instead of the scene's objects (identity model matrix; the first object's shader).
     #[arg(long, value_name = "FILE.obj")]
     pub mesh: Option<PathBuf>,
-    /// Environment cube map: a folder with faces px nx py ny pz nz (any image extension).
-    #[arg(long, value_name = "DIR")]
+    /// Environment cube map: a folder with faces px nx py ny pz nz (any image extension), or one
+    /// image: a 4:3 or 3:4 cross or a 2:1 equirectangular panorama (.hdr, .exr, .png, .jpg).
+    #[arg(long, value_name = "DIR|FILE")]
     pub env: Option<PathBuf>,
     /// Shader for every object: fresnel, chromatic, phong-refract, plain.
     #[arg(long, value_name = "NAME", value_parser = ShaderName::parse)]

@@ -195,8 +195,16 @@ pub fn apply_overrides(scene: &mut Scene, o: &Overrides) -> CliResult<()> {
             ..first
         }];
     }
-    if let Some(dir) = &o.env {
-        scene.environment = EnvironmentSource::Dir(dir.clone());
+    if let Some(path) = &o.env {
+        scene.environment = if path.is_dir() {
+            EnvironmentSource::Dir(path.clone())
+        } else {
+            EnvironmentSource::Image {
+                path: path.clone(),
+                layout: None,
+                size: None,
+            }
+        };
     }
     if let Some((w, h)) = o.size {
         scene.width = w;
@@ -385,6 +393,13 @@ pub fn describe(p: &PreparedScene) -> String {
         EnvironmentSource::Faces(f) => format!(
             "{} ... ({}x{} per face)",
             f[0].display(),
+            p.environment.size(),
+            p.environment.size()
+        ),
+        EnvironmentSource::Image { path, layout, .. } => format!(
+            "{} ({}, {}x{} per face)",
+            path.display(),
+            layout.map_or("layout from its aspect ratio", |l| l.name()),
             p.environment.size(),
             p.environment.size()
         ),

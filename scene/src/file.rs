@@ -56,7 +56,13 @@ pub struct EnvironmentFile {
     pub dir: Option<Spanned<PathBuf>>,
     /// Six face files in GL order (+X −X +Y −Y +Z −Z), relative to the scene file.
     pub faces: Option<Spanned<Vec<PathBuf>>>,
-    /// Face size of the procedural default environment.
+    /// One image, a cross or an equirectangular panorama, relative to the scene file.
+    pub image: Option<Spanned<PathBuf>>,
+    /// The image's layout: `cross-horizontal`, `cross-vertical` or `equirect` (default: from its
+    /// aspect ratio).
+    pub layout: Option<Spanned<String>>,
+    /// Face size of the procedural default environment, or of the faces an equirect `image` is
+    /// resampled to.
     pub size: Option<Spanned<u32>>,
 }
 

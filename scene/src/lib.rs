@@ -42,7 +42,8 @@ use prism_shaders::materials::AIR;
 use toml::Spanned;
 
 use prism::state::{CullMode, FillRule};
-use prism::texture::Filter;
+use prism::texture::layout::MAX_RESAMPLED_SIZE;
+use prism::texture::{Filter, Layout};
 use prism_oracle::{Check, Tolerance};
 
 use file::{MeshFile, ObjectFile, SceneFile};
@@ -182,6 +183,15 @@ pub enum EnvironmentSource {
     Dir(PathBuf),
     /// Six face files in GL order.
     Faces(Box<[PathBuf; 6]>),
+    /// One image: a cross or an equirectangular panorama ([`prism::texture::layout`]).
+    Image {
+        /// The file.
+        path: PathBuf,
+        /// Its layout; `None` detects it from the aspect ratio.
+        layout: Option<Layout>,
+        /// The face size a panorama is resampled to; `None` picks it from the width.
+        size: Option<u32>,
+    },
 }
 
 /// What is behind the objects.
@@ -576,6 +586,37 @@ fn spanned_parse<T>(
     }
 }
 
+/// `[environment] image = ...` with its `layout` and `size`.
+fn environment_image(
+    ctx: &Ctx,
+    image: &Spanned<PathBuf>,
+    e: &file::EnvironmentFile,
+) -> Result<EnvironmentSource, SceneError> {
+    let known = Layout::ALL.map(Layout::name).join(", ");
+    let layout = spanned_parse(ctx, &e.layout, "environment.layout", |s| {
+        Layout::from_name(s).ok_or_else(|| format!("unknown layout {s:?} (known: {known})"))
+    })?;
+    let size = match &e.size {
+        Some(s) if layout.is_some_and(|l| l != Layout::Equirect) => {
+            return ctx.err(
+                s.span(),
+                "environment.size",
+                "a cross's faces have their own size; `size` is for `equirect`",
+            );
+        }
+        Some(s) if !(1..=MAX_RESAMPLED_SIZE).contains(s.get_ref()) => {
+            let message = format!("{} is outside 1..={MAX_RESAMPLED_SIZE}", s.get_ref());
+            return ctx.err(s.span(), "environment.size", message);
+        }
+        s => s.as_ref().map(|s| *s.get_ref()),
+    };
+    Ok(EnvironmentSource::Image {
+        path: ctx.path(image.get_ref()),
+        layout,
+        size,
+    })
+}
+
 fn convert(ctx: &Ctx, raw: SceneFile) -> Result<Scene, SceneError> {
     let (width, height) = match &raw.size {
         None => (512, 512),
@@ -606,12 +647,21 @@ fn convert(ctx: &Ctx, raw: SceneFile) -> Result<Scene, SceneError> {
     }
 
     let e = &raw.environment;
-    let environment = match (&e.dir, &e.faces) {
-        (Some(_), Some(f)) => {
-            return ctx.err(f.span(), "environment", "give either `dir` or `faces`, not both");
-        }
-        (Some(dir), None) => EnvironmentSource::Dir(ctx.path(dir.get_ref())),
-        (None, Some(faces)) => {
+    let given = [
+        e.dir.as_ref().map(Spanned::span),
+        e.faces.as_ref().map(Spanned::span),
+        e.image.as_ref().map(Spanned::span),
+    ];
+    if let Some(span) = given.into_iter().flatten().nth(1) {
+        return ctx.err(span, "environment", "give one of `dir`, `faces` or `image`");
+    }
+    if let (Some(layout), None) = (&e.layout, &e.image) {
+        return ctx.err(layout.span(), "environment.layout", "applies to `image` only");
+    }
+    let environment = match (&e.dir, &e.faces, &e.image) {
+        (_, _, Some(image)) => environment_image(ctx, image, e)?,
+        (Some(dir), _, _) => EnvironmentSource::Dir(ctx.path(dir.get_ref())),
+        (None, Some(faces), _) => {
             let list = faces.get_ref();
             if list.len() != 6 {
                 return ctx.err(
@@ -622,7 +672,7 @@ fn convert(ctx: &Ctx, raw: SceneFile) -> Result<Scene, SceneError> {
             }
             EnvironmentSource::Faces(Box::new(std::array::from_fn(|i| ctx.path(&list[i]))))
         }
-        (None, None) => {
+        (None, None, None) => {
             let size = match &e.size {
                 None => prism::texture::environment::DEFAULT_SIZE,
                 Some(s) => {
@@ -954,6 +1004,47 @@ mod tests {
     fn line_column_counts_from_one() {
         assert_eq!(line_column("ab\ncd", 0), (1, 1));
         assert_eq!(line_column("ab\ncd", 4), (2, 2));
+    }
+
+    #[test]
+    fn environment_image_keys() {
+        let env = |keys: &str| parse(&format!("[environment]\n{keys}\n{MINIMAL}"));
+        let s = env("image = \"sky.hdr\"\nlayout = \"equirect\"\nsize = 512").unwrap();
+        let expect = EnvironmentSource::Image {
+            path: Path::new(".").join("sky.hdr"),
+            layout: Some(Layout::Equirect),
+            size: Some(512),
+        };
+        assert_eq!(s.environment, expect);
+        let s = env("image = \"cross.png\"").unwrap();
+        assert!(matches!(
+            s.environment,
+            EnvironmentSource::Image {
+                layout: None,
+                size: None,
+                ..
+            }
+        ));
+        let errors = [
+            ("dir = \"env\"\nimage = \"sky.hdr\"", "environment", "one of"),
+            (
+                "image = \"a.png\"\nlayout = \"cube\"",
+                "environment.layout",
+                "cross-vertical",
+            ),
+            ("layout = \"equirect\"", "environment.layout", "`image` only"),
+            (
+                "image = \"a.png\"\nlayout = \"cross-vertical\"\nsize = 64",
+                "environment.size",
+                "own size",
+            ),
+            ("image = \"a.hdr\"\nsize = 0", "environment.size", "4096"),
+        ];
+        for (keys, key, words) in errors {
+            let e = env(keys).unwrap_err();
+            assert_eq!(e.key.as_deref(), Some(key), "{keys}: {e}");
+            assert!(e.message.contains(words), "{keys}: {e}");
+        }
     }
 
     #[test]

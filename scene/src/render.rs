@@ -276,6 +276,7 @@ pub fn load_environment(source: &EnvironmentSource) -> Result<CubeMap, CubeMapEr
         EnvironmentSource::Procedural { size } => Ok(prism::texture::environment::default_environment(*size)),
         EnvironmentSource::Dir(dir) => CubeMap::from_dir(dir),
         EnvironmentSource::Faces(files) => CubeMap::from_files((**files).clone()),
+        EnvironmentSource::Image { path, layout, size } => CubeMap::from_image(path, *layout, *size),
     }
 }
 
