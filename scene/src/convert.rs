@@ -13,7 +13,8 @@ use prism_shaders::materials::AIR;
 use prism_shaders::{Material, PhongMaterial};
 use toml::Spanned;
 
-use prism::texture::Filter;
+use prism::texture::layout::MAX_RESAMPLED_SIZE;
+use prism::texture::{Filter, Layout};
 
 use crate::file::{
     BackgroundFile, CameraFile, EnvironmentFile, LightFile, MeshFile, ObjectFile, PhongFile, PipelineFile, Scale,
@@ -148,14 +149,24 @@ fn convert_camera(ctx: &Ctx, c: &CameraFile) -> Result<Camera, SceneError> {
     Ok(camera)
 }
 
-/// `[environment]`: a folder, six face files, or the procedural cube map.
+/// `[environment]`: a folder, six face files, one image (a cross or a panorama), or the
+/// procedural cube map.
 fn convert_environment(ctx: &Ctx, e: &EnvironmentFile) -> Result<EnvironmentSource, SceneError> {
-    Ok(match (&e.dir, &e.faces) {
-        (Some(_), Some(f)) => {
-            return ctx.err(f.span(), "environment", "give either `dir` or `faces`, not both");
-        }
-        (Some(dir), None) => EnvironmentSource::Dir(ctx.path(dir.get_ref())),
-        (None, Some(faces)) => {
+    let given = [
+        e.dir.as_ref().map(Spanned::span),
+        e.faces.as_ref().map(Spanned::span),
+        e.image.as_ref().map(Spanned::span),
+    ];
+    if let Some(span) = given.into_iter().flatten().nth(1) {
+        return ctx.err(span, "environment", "give one of `dir`, `faces` or `image`");
+    }
+    if let (Some(layout), None) = (&e.layout, &e.image) {
+        return ctx.err(layout.span(), "environment.layout", "applies to `image` only");
+    }
+    Ok(match (&e.dir, &e.faces, &e.image) {
+        (_, _, Some(image)) => environment_image(ctx, image, e)?,
+        (Some(dir), _, _) => EnvironmentSource::Dir(ctx.path(dir.get_ref())),
+        (None, Some(faces), _) => {
             let list = faces.get_ref();
             if list.len() != 6 {
                 return ctx.err(
@@ -166,9 +177,40 @@ fn convert_environment(ctx: &Ctx, e: &EnvironmentFile) -> Result<EnvironmentSour
             }
             EnvironmentSource::Faces(Box::new(std::array::from_fn(|i| ctx.path(&list[i]))))
         }
-        (None, None) => EnvironmentSource::Procedural {
+        (None, None, None) => EnvironmentSource::Procedural {
             size: procedural_size(ctx, &e.size)?,
         },
+    })
+}
+
+/// `[environment] image = ...` with its `layout` and `size`.
+fn environment_image(
+    ctx: &Ctx,
+    image: &Spanned<PathBuf>,
+    e: &EnvironmentFile,
+) -> Result<EnvironmentSource, SceneError> {
+    let known = Layout::ALL.map(Layout::name).join(", ");
+    let layout = spanned_parse(ctx, &e.layout, "environment.layout", |s| {
+        Layout::from_name(s).ok_or_else(|| format!("unknown layout {s:?} (known: {known})"))
+    })?;
+    let size = match &e.size {
+        Some(s) if layout.is_some_and(|l| l != Layout::Equirect) => {
+            return ctx.err(
+                s.span(),
+                "environment.size",
+                "a cross's faces have their own size; `size` is for `equirect`",
+            );
+        }
+        Some(s) if !(1..=MAX_RESAMPLED_SIZE).contains(s.get_ref()) => {
+            let message = format!("{} is outside 1..={MAX_RESAMPLED_SIZE}", s.get_ref());
+            return ctx.err(s.span(), "environment.size", message);
+        }
+        s => s.as_ref().map(|s| *s.get_ref()),
+    };
+    Ok(EnvironmentSource::Image {
+        path: ctx.path(image.get_ref()),
+        layout,
+        size,
     })
 }
 

@@ -104,6 +104,7 @@ impl Scene {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use prism::texture::Layout;
     use prism_oracle::{Check, Tolerance};
 
     fn parse(text: &str) -> Result<Scene, SceneError> {
@@ -161,6 +162,47 @@ mod tests {
     fn line_column_counts_from_one() {
         assert_eq!(line_column("ab\ncd", 0), (1, 1));
         assert_eq!(line_column("ab\ncd", 4), (2, 2));
+    }
+
+    #[test]
+    fn environment_image_keys() {
+        let env = |keys: &str| parse(&format!("[environment]\n{keys}\n{MINIMAL}"));
+        let s = env("image = \"sky.hdr\"\nlayout = \"equirect\"\nsize = 512").unwrap();
+        let expect = EnvironmentSource::Image {
+            path: Path::new(".").join("sky.hdr"),
+            layout: Some(Layout::Equirect),
+            size: Some(512),
+        };
+        assert_eq!(s.environment, expect);
+        let s = env("image = \"cross.png\"").unwrap();
+        assert!(matches!(
+            s.environment,
+            EnvironmentSource::Image {
+                layout: None,
+                size: None,
+                ..
+            }
+        ));
+        let errors = [
+            ("dir = \"env\"\nimage = \"sky.hdr\"", "environment", "one of"),
+            (
+                "image = \"a.png\"\nlayout = \"cube\"",
+                "environment.layout",
+                "cross-vertical",
+            ),
+            ("layout = \"equirect\"", "environment.layout", "`image` only"),
+            (
+                "image = \"a.png\"\nlayout = \"cross-vertical\"\nsize = 64",
+                "environment.size",
+                "own size",
+            ),
+            ("image = \"a.hdr\"\nsize = 0", "environment.size", "4096"),
+        ];
+        for (keys, key, words) in errors {
+            let e = env(keys).unwrap_err();
+            assert_eq!(e.key.as_deref(), Some(key), "{keys}: {e}");
+            assert!(e.message.contains(words), "{keys}: {e}");
+        }
     }
 
     #[test]

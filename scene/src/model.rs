@@ -12,7 +12,7 @@ use std::path::PathBuf;
 use glam::{Mat4, Quat, Vec3, Vec4};
 
 use prism::state::{CullMode, FillRule};
-use prism::texture::Filter;
+use prism::texture::{Filter, Layout};
 use prism_oracle::{Check, Tolerance};
 
 /// The camera, with GL's conventions: `lookAt(eye, target, up)`, `perspective(fovy, aspect,
@@ -103,6 +103,15 @@ pub enum EnvironmentSource {
     Dir(PathBuf),
     /// Six face files in GL order.
     Faces(Box<[PathBuf; 6]>),
+    /// One image: a cross or an equirectangular panorama ([`prism::texture::layout`]).
+    Image {
+        /// The file.
+        path: PathBuf,
+        /// Its layout; `None` detects it from the aspect ratio.
+        layout: Option<Layout>,
+        /// The face size a panorama is resampled to; `None` picks it from the width.
+        size: Option<u32>,
+    },
 }
 
 /// What is behind the objects.
