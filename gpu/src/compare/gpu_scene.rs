@@ -2,7 +2,7 @@
 //! twins), with GL's clip depth remapped to wgpu's `0 ≤ z ≤ w`.
 
 use glam::{Mat4, Vec4};
-use prism_shaders::Transforms;
+use prism_shaders::{Plain, Transforms};
 
 use crate::{GpuBlend, GpuBlendFactor, GpuCubeMap, GpuCull, GpuDraw, GpuFrame, GpuMesh, gl_to_wgpu_depth};
 use prism::state::{BlendFactor, BlendState, CompareFunc, CullMode, FrontFace};
@@ -10,7 +10,7 @@ use prism::texture::{Face, Filter};
 use prism_scene::render::{PreparedObject, PreparedScene, PreparedShader, PreparedSky};
 
 /// The WGSL twin of the plain shader.
-pub const PLAIN_WGSL: &str = include_str!("plain.wgsl");
+pub const PLAIN_WGSL: &str = prism_shaders::plain::WGSL;
 /// The WGSL twin of the sky box draw.
 pub const SKY_WGSL: &str = include_str!("sky.wgsl");
 
@@ -131,22 +131,19 @@ fn object(o: &PreparedObject) -> Result<GpuObject, Unsupported> {
         ..*t
     };
     let (wgsl, uniforms) = match &o.shader {
+        // The object's opacity multiplies the plain colour's alpha, as on the CPU.
         PreparedShader::Plain(s) => {
-            let mut u = Vec::with_capacity(68);
-            gpu_t.pack(&mut u);
-            u.extend_from_slice(&(s.color * Vec4::new(1.0, 1.0, 1.0, o.opacity)).to_array());
-            (PLAIN_WGSL, u)
+            let lit = Plain {
+                color: s.color * Vec4::new(1.0, 1.0, 1.0, o.opacity),
+            };
+            (PLAIN_WGSL, lit.uniforms(&gpu_t))
         }
         shader => {
             if o.opacity < 1.0 {
                 // The slide shaders' WGSL twins write alpha 1 and have no opacity uniform.
                 return Err(fault("opacity below 1 on a slide shader"));
             }
-            let wgsl = shader.wgsl().ok_or_else(|| fault("a shader without a WGSL twin"))?;
-            let uniforms = shader
-                .uniforms(&gpu_t)
-                .ok_or_else(|| fault("a shader without a WGSL twin"))?;
-            (wgsl, uniforms)
+            (shader.wgsl(), shader.uniforms(&gpu_t))
         }
     };
     let blend = match st.blend {

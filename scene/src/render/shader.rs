@@ -34,22 +34,22 @@ impl PreparedShader {
     }
 
     /// The WGSL twin.
-    pub fn wgsl(&self) -> Option<&'static str> {
+    pub fn wgsl(&self) -> &'static str {
         match self {
-            PreparedShader::Fresnel(_) => Some(prism_shaders::fresnel::WGSL),
-            PreparedShader::Chromatic(_) => Some(prism_shaders::chromatic::WGSL),
-            PreparedShader::PhongRefract(_) => Some(prism_shaders::phong_refract::WGSL),
-            PreparedShader::Plain(_) => Some(prism_shaders::plain::WGSL),
+            PreparedShader::Fresnel(_) => prism_shaders::fresnel::WGSL,
+            PreparedShader::Chromatic(_) => prism_shaders::chromatic::WGSL,
+            PreparedShader::PhongRefract(_) => prism_shaders::phong_refract::WGSL,
+            PreparedShader::Plain(_) => prism_shaders::plain::WGSL,
         }
     }
 
-    /// The WGSL twin's packed `Uniforms` for these transforms (`None` without a twin).
-    pub fn uniforms(&self, t: &Transforms) -> Option<Vec<f32>> {
+    /// The WGSL twin's packed `Uniforms` for these transforms.
+    pub fn uniforms(&self, t: &Transforms) -> Vec<f32> {
         match self {
-            PreparedShader::Fresnel(s) => Some(s.uniforms(t)),
-            PreparedShader::Chromatic(s) => Some(s.uniforms(t)),
-            PreparedShader::PhongRefract(s) => Some(s.uniforms(t)),
-            PreparedShader::Plain(s) => Some(s.uniforms(t)),
+            PreparedShader::Fresnel(s) => s.uniforms(t),
+            PreparedShader::Chromatic(s) => s.uniforms(t),
+            PreparedShader::PhongRefract(s) => s.uniforms(t),
+            PreparedShader::Plain(s) => s.uniforms(t),
         }
     }
 
