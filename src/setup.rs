@@ -243,6 +243,7 @@ type Snapped = [(i64, i64, f64); 3];
 /// `gl_FrontFacing`, culling, and the vertices reordered counter-clockwise (swapping two flips
 /// the winding). Returns facing, positions, `w`s, varyings and `|area|`.
 #[allow(clippy::type_complexity)]
+#[inline(always)]
 fn face<V: Varyings>(
     [a, b, c]: [&WindowVertex; 3],
     varyings: [&V; 3],
@@ -273,6 +274,7 @@ fn face<V: Varyings>(
 
 /// The bounding box `[x0, y0, x1, y1)` of the pixel centres inside the snapped vertices, cut
 /// to the scissor; `None` when it holds no centre.
+#[inline(always)]
 fn centre_bbox(v: &Snapped, s: [i32; 4]) -> Option<[i32; 4]> {
     let (xmin, xmax) = (v[0].0.min(v[1].0).min(v[2].0), v[0].0.max(v[1].0).max(v[2].0));
     let (ymin, ymax) = (v[0].1.min(v[1].1).min(v[2].1), v[0].1.max(v[1].1).max(v[2].1));
@@ -291,6 +293,7 @@ fn centre_bbox(v: &Snapped, s: [i32; 4]) -> Option<[i32; 4]> {
 
 /// The edge with the fill rule's bias: a centre exactly on it is inside only if the edge owns
 /// it (the edge's direction is `(dx, dy) = (b, -a)`).
+#[inline(always)]
 fn with_fill_rule(e: Edge, rule: FillRule) -> Edge {
     let (dx, dy) = (e.b, -e.a);
     let owns_centres_on_it = match rule {
@@ -305,6 +308,7 @@ fn with_fill_rule(e: Edge, rule: FillRule) -> Edge {
 
 /// Step 6: `λk = Ek / area` (without the bias) as planes over pixel offsets from the bbox
 /// origin, in f64; from them window depth (linear) and the three `λk/wk` planes.
+#[inline(always)]
 fn planes(unbiased: &[Edge; 3], v: &Snapped, w: &[f64; 3], bbox: [i32; 4], area: i64) -> (Plane, [Plane; 3]) {
     let (ox, oy) = (bbox[0] as i64 * ONE + HALF, bbox[1] as i64 * ONE + HALF);
     let inv_area = 1.0 / area as f64;

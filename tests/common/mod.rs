@@ -66,3 +66,22 @@ pub fn coverage_counts(
     }
     (counts, report)
 }
+
+/// The framebuffer size of the draw tests.
+pub const W: u32 = 160;
+/// The framebuffer size of the draw tests.
+pub const H: u32 = 120;
+
+/// A `W`×`H` framebuffer.
+pub fn fb(format: ColorFormat) -> Framebuffer {
+    Framebuffer::new(W, H, format).unwrap()
+}
+
+/// A quad in window pixels at NDC depth `z`, as two CCW triangles.
+pub fn quad(x0: f64, y0: f64, x1: f64, y1: f64, z: f32) -> (Vec<Vec4>, Vec<u32>) {
+    let v = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)].map(|(x, y)| {
+        let (x, y) = ndc(x, y, W, H);
+        Vec4::new(x, y, z, 1.0)
+    });
+    (v.to_vec(), vec![0, 1, 2, 0, 2, 3])
+}

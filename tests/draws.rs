@@ -1,0 +1,206 @@
+//! A draw as a whole: degenerate input, errors that draw nothing, the counts, and the trace.
+
+mod common;
+
+use common::{H, W, coverage_counts, fb, quad};
+use glam::{Mat4, Vec3, Vec4};
+use prism::framebuffer::{ColorFormat, Framebuffer};
+use prism::mesh::{Mesh, Vertex};
+use prism::state::{CullMode, State};
+use prism::trace::DepthOutcome;
+use prism::{Draw, DrawError, Pipeline};
+
+/// Zero-area, collinear, NaN, infinite, w = 0, far outside the guard band (1e30), sub-pixel:
+/// defined results, counted, no panic, no NaN in the framebuffer.
+#[test]
+fn degenerate_triangles_are_handled_and_counted() {
+    let n = f32::NAN;
+    let inf = f32::INFINITY;
+    let big = 1e30;
+    let p = |x: f32, y: f32, z: f32, w: f32| Vec4::new(x, y, z, w);
+    let tris: Vec<[Vec4; 3]> = vec![
+        [p(0., 0., 0., 1.), p(0., 0., 0., 1.), p(0., 0., 0., 1.)], // 0 coincident
+        [p(-0.5, -0.5, 0., 1.), p(0., 0., 0., 1.), p(0.5, 0.5, 0., 1.)], // 1 collinear
+        [p(n, 0., 0., 1.), p(0.5, 0., 0., 1.), p(0., 0.5, 0., 1.)], // 2 NaN
+        [p(inf, 0., 0., 1.), p(0.5, 0., 0., 1.), p(0., 0.5, 0., 1.)], // 3 infinite
+        [p(0., 0., 0., 0.), p(0.5, 0., 0., 1.), p(0., 0.5, 0., 1.)], // 4 w = 0 vertex
+        [p(0., 0., 0., 0.), p(0., 0., 0., 0.), p(0., 0., 0., 0.)], // 5 all w = 0
+        [p(-big, -big, 0., 1.), p(big, -big, 0., 1.), p(0., big, 0., 1.)], // 6 huge: covers the screen
+        [
+            p(0.001, 0.001, 0., 1.),
+            p(0.002, 0.001, 0., 1.),
+            p(0.001, 0.002, 0., 1.),
+        ], // 7 sub-pixel
+        [p(-0.5, -0.5, 0., -1.), p(0.5, -0.5, 0., -1.), p(0., 0.5, 0., -1.)], // 8 behind the camera
+        [p(big, big, big, big), p(-big, big, 0., big), p(0., -big, 0., big)], // 9 huge w
+    ];
+    for (i, t) in tris.iter().enumerate() {
+        let mut f = fb(ColorFormat::Rgba32Float);
+        let r = Pipeline::new()
+            .draw(
+                &mut f,
+                &State::default(),
+                &Draw::new(
+                    &t[..],
+                    &[0, 1, 2],
+                    |&p: &Vec4| (p, p),
+                    |frag, v: &Vec4| Vec4::new(frag.frag_coord.z, v.x, v.y, 1.0),
+                ),
+            )
+            .unwrap();
+        let s = r.stats;
+        let dropped = s.triangles_nonfinite
+            + s.triangles_outside
+            + s.triangles_zero_area
+            + s.triangles_culled
+            + s.triangles_no_pixels;
+        assert!(
+            dropped + s.triangles_rasterized + s.triangles_clipped >= 1,
+            "case {i}: not accounted for: {s:?}"
+        );
+        for y in 0..H {
+            for x in 0..W {
+                assert!(f.color_at(x, y).is_finite(), "case {i}: NaN at {x},{y}");
+                assert!(f.depth_at(x, y).is_finite());
+            }
+        }
+        match i {
+            0 | 1 => assert_eq!(s.triangles_zero_area, 1, "case {i}"),
+            2 | 3 => assert_eq!(s.triangles_nonfinite, 1, "case {i}"),
+            5 | 8 => assert_eq!(s.triangles_outside, 1, "case {i}"),
+            6 => assert_eq!(s.fragments_written, (W * H) as u64, "case 6 covers the screen"),
+            7 => assert!(s.fragments_written <= 1),
+            _ => {}
+        }
+    }
+}
+
+#[test]
+fn out_of_range_index_is_an_error_and_draws_nothing() {
+    let mut f = fb(ColorFormat::Rgba8Unorm);
+    let q = quad(0.0, 0.0, 160.0, 120.0, 0.0);
+    let err = Pipeline::new()
+        .draw(
+            &mut f,
+            &State::default(),
+            &Draw::new(&q.0, &[0, 1, 9], |&p: &Vec4| (p, ()), |_, _: &()| Vec4::ONE),
+        )
+        .unwrap_err();
+    assert!(err.to_string().contains("index 9"), "{err}");
+    assert_eq!(f.color_at(10, 10), Vec4::ZERO);
+}
+
+#[test]
+fn a_draw_past_the_triangle_limit_is_an_error_and_draws_nothing() {
+    // 2^28 + 1 triangles, all of index 0: zeroed memory the allocator maps lazily (3.2 GB of
+    // address space, no page touched), as the limit is checked before any index is read.
+    // Without the check the draw would read them all and return `Ok` (every triangle zero-area).
+    let n = prism::pipeline::MAX_TRIANGLES + 1;
+    let indices = vec![0u32; 3 * n];
+    let mut f = fb(ColorFormat::Rgba8Unorm);
+    let q = quad(0.0, 0.0, 160.0, 120.0, 0.0);
+    let err = Pipeline::new()
+        .draw(
+            &mut f,
+            &State::default(),
+            &Draw::new(&q.0, &indices, |&p: &Vec4| (p, ()), |_, _: &()| Vec4::ONE),
+        )
+        .unwrap_err();
+    assert_eq!(err, DrawError::TooManyTriangles(n));
+    assert!(err.to_string().contains(&n.to_string()), "{err}");
+    assert_eq!(f.color_at(10, 10), Vec4::ZERO);
+}
+
+#[test]
+fn stats_add_up() {
+    let mesh = Mesh::uv_sphere(1.0, 16, 32);
+    let mvp = Mat4::perspective_rh_gl(1.0, W as f32 / H as f32, 0.1, 10.0)
+        * Mat4::from_translation(Vec3::new(0.0, 0.0, -3.0));
+    let mut f = fb(ColorFormat::Rgba8Unorm);
+    let state = State {
+        cull: CullMode::Back,
+        ..State::default()
+    };
+    let r = Pipeline::new()
+        .draw(
+            &mut f,
+            &state,
+            &Draw::new(
+                &mesh.vertices,
+                &mesh.indices,
+                |v: &Vertex| (mvp * v.position.extend(1.0), ()),
+                |_, _: &()| Vec4::ONE,
+            ),
+        )
+        .unwrap();
+    let s = r.stats;
+    assert_eq!(s.vertices_shaded, mesh.vertices.len() as u64);
+    assert_eq!(s.triangles_in, mesh.triangle_count() as u64);
+    // From three radii away a third of the sphere's area faces the eye: more than half is culled.
+    assert!(
+        s.triangles_culled > s.triangles_in / 2 && s.triangles_culled < 4 * s.triangles_in / 5,
+        "{s:?}"
+    );
+    assert_eq!(
+        s.triangles_in,
+        s.triangles_culled + s.triangles_rasterized + s.triangles_zero_area + s.triangles_no_pixels
+    );
+    assert_eq!(s.fragments_covered, s.fragments_depth_failed + s.fragments_shaded);
+    assert_eq!(s.fragments_shaded, s.fragments_written + s.fragments_discarded);
+    // A convex object with back faces culled: no fragment is hidden by another.
+    assert_eq!(s.fragments_depth_failed, 0);
+    let (counts, _) = coverage_counts(
+        W,
+        H,
+        &mesh
+            .vertices
+            .iter()
+            .map(|v| mvp * v.position.extend(1.0))
+            .collect::<Vec<_>>(),
+        &mesh.indices,
+        state,
+    );
+    assert_eq!(counts.iter().filter(|&&c| c > 0).count() as u64, s.fragments_written);
+}
+
+#[test]
+fn trace_records_every_fragment_at_the_pixel() {
+    let near = quad(20.0, 20.0, 100.0, 100.0, -0.5);
+    let far = quad(10.0, 10.0, 140.0, 110.0, 0.5);
+    let mut f = fb(ColorFormat::Rgba8Unorm);
+    let p = Pipeline::new();
+    let vs = |&p: &Vec4| (p, p.z);
+    let fs = |_: &prism::FragmentIn, z: &f32| Vec4::new(*z * 0.5 + 0.5, 0.0, 0.0, 1.0);
+    p.draw(&mut f, &State::default(), &Draw::new(&near.0, &near.1, vs, fs))
+        .unwrap();
+    let (_, trace) = p
+        .draw_traced(&mut f, &State::default(), &Draw::new(&far.0, &far.1, vs, fs), (50, 50))
+        .unwrap();
+    assert_eq!((trace.x, trace.y), (50, 50));
+    assert_eq!(
+        trace.fragments.len(),
+        1,
+        "one of the far quad's two triangles covers the pixel"
+    );
+    let r = &trace.fragments[0];
+    assert_eq!(r.depth_test, DepthOutcome::Failed);
+    assert!((r.depth - 0.75).abs() < 1e-6 && (r.stored_depth - 0.25).abs() < 1e-6);
+    assert!((r.varyings - 0.5).abs() < 1e-6);
+    assert!((r.barycentrics.window.iter().sum::<f32>() - 1.0).abs() < 1e-5);
+    assert_eq!(r.written, None);
+    // Where the far quad is visible, the record shows the shader output and the stored colour.
+    let mut f = fb(ColorFormat::Rgba8Unorm);
+    p.draw(&mut f, &State::default(), &Draw::new(&near.0, &near.1, vs, fs))
+        .unwrap();
+    let (_, trace) = p
+        .draw_traced(
+            &mut f,
+            &State::default(),
+            &Draw::new(&far.0, &far.1, vs, fs),
+            (120, 105),
+        )
+        .unwrap();
+    let r = &trace.fragments[0];
+    assert_eq!(r.depth_test, DepthOutcome::Passed);
+    assert_eq!(r.written, Some(f.color_at(120, 105)));
+}
