@@ -1,11 +1,8 @@
 //! Cube map texture unit (GL 4.6 §8.13–8.14): face selection against an independent f64 table,
-//! filtering, seamless edges and corners, loading errors, and the committed default environment.
-
-use std::path::{Path, PathBuf};
+//! filtering, seamless edges and corners (loading: `cubemap_files.rs`).
 
 use glam::{DVec3, Vec3, Vec4};
-use prism::texture::environment::{DEFAULT_SIZE, default_environment, write_default_environment};
-use prism::texture::{CubeMap, CubeMapError, CubeSampler, Face, FaceTie, Filter, face_direction, select_face};
+use prism::texture::{CubeMap, CubeSampler, Face, FaceTie, Filter, face_direction, select_face};
 use prism_shaders::SamplerCube;
 use proptest::prelude::*;
 

@@ -4,7 +4,7 @@ mod common;
 
 use common::{H, W, coverage_counts, fb, quad};
 use glam::{Mat4, Vec3, Vec4};
-use prism::framebuffer::{ColorFormat, Framebuffer};
+use prism::framebuffer::ColorFormat;
 use prism::mesh::{Mesh, Vertex};
 use prism::state::{CullMode, State};
 use prism::trace::DepthOutcome;

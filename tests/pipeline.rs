@@ -3,13 +3,12 @@
 
 mod common;
 
-use common::{H, Rng, W, coverage_counts, fb, ndc, quad};
+use common::{H, Rng, W, fb, ndc, quad};
 use glam::{DVec3, DVec4, Mat4, Vec3, Vec4};
 use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::mesh::{Mesh, Vertex};
 use prism::state::{BlendState, CompareFunc, CullMode, DepthState, FrontFace, State};
-use prism::trace::DepthOutcome;
-use prism::{Draw, DrawError, Pipeline, WithDepth};
+use prism::{Draw, Pipeline, WithDepth};
 
 fn solid(fb: &mut Framebuffer, state: &State, geo: &(Vec<Vec4>, Vec<u32>), color: Vec4) -> prism::DrawReport {
     Pipeline::new()

@@ -21,23 +21,23 @@ use std::fmt;
 use std::sync::Mutex;
 use std::time::Instant;
 
-use rayon::prelude::*;
-
 use crate::assembly::{IndexOutOfRange, assemble_triangles};
-use crate::clip::{ClipResult, ClipVertex, ClipVolume, clip_triangle};
+use crate::clip::ClipVolume;
 use crate::draw::{Draw, Program};
-use crate::fragment::{FragmentIn, FragmentOutput};
+use crate::fragment::FragmentIn;
 use crate::framebuffer::Framebuffer;
 use crate::interpolate::Varyings;
-use crate::raster::{ChunkBins, TileBins, TileGrid, bin_chunk};
-use crate::setup::{
-    GUARD_BAND_PIXELS, Rejected, SetupParams, SetupTriangle, WindowTransform, WindowVertex, setup_triangle, to_window,
-};
+use crate::raster::{ChunkBins, TileBins};
+use crate::setup::{GUARD_BAND_PIXELS, SetupParams, SetupTriangle, WindowTransform, WindowVertex};
 use crate::state::{ClipDepth, CullMode, State};
 use crate::stats::{DrawStats, StageTimes};
-use crate::tile::{ShadingPath, TileContext, draw_tile};
+use crate::tile::{ShadingPath, TileContext};
 use crate::trace::PixelTrace;
 use crate::vertex::{ShadedVertex, shade_vertices_into};
+
+mod stages;
+
+use stages::{draw_tiles, setup_and_bin, window_positions};
 
 /// Why a draw was refused. Nothing is drawn when a draw returns an error.
 #[derive(Clone, Debug, PartialEq)]
@@ -360,195 +360,4 @@ impl Scratch {
             .and_then(|b| b.downcast().ok())
             .unwrap_or_default()
     }
-}
-
-/// Per vertex, once: which clip planes it is outside, and its window position when inside all.
-fn window_positions<V: Varyings>(
-    shaded: &[ShadedVertex<V>],
-    volume: &ClipVolume,
-    params: &SetupParams,
-    out: &mut Vec<(u8, WindowVertex)>,
-) {
-    shaded
-        .par_iter()
-        .with_min_len(SETUP_CHUNK)
-        .map(|v| {
-            let p = v.clip.as_dvec4();
-            let code = if p.is_finite() { volume.outcode(p) } else { NONFINITE };
-            let wv = if code == 0 {
-                to_window(p, &params.window)
-            } else {
-                WindowVertex {
-                    x: 0,
-                    y: 0,
-                    z: 0.0,
-                    w: 1.0,
-                }
-            };
-            (code, wv)
-        })
-        .collect_into_vec(out);
-}
-
-/// Clipping and setup in parallel chunks of triangles, each job binning its own chunk (a
-/// sequential pass over all triangles was ~4 % of the two-thread frame). Returns the counts.
-fn setup_and_bin<V: Varyings>(
-    shaded: &[ShadedVertex<V>],
-    window: &[(u8, WindowVertex)],
-    triangles: &[[u32; 3]],
-    (volume, params, grid): (&ClipVolume, &SetupParams, &TileGrid),
-    setup: &mut Vec<Vec<SetupTriangle<V>>>,
-    chunk_bins: &mut Vec<ChunkBins>,
-) -> DrawStats {
-    let chunks = triangles.len().div_ceil(SETUP_CHUNK);
-    setup.resize_with(chunks, Vec::new);
-    chunk_bins.resize_with(chunks, ChunkBins::default);
-    setup
-        .par_iter_mut()
-        .zip(chunk_bins.par_iter_mut())
-        .zip(triangles.par_chunks(SETUP_CHUNK))
-        .enumerate()
-        .map_init(
-            || vec![0; grid.len()],
-            |counts, (c, ((out, bins), chunk))| {
-                let stats = setup_chunk(shaded, window, chunk, (c * SETUP_CHUNK) as u32, volume, params, out);
-                bin_chunk(grid, c, out, counts, bins);
-                stats
-            },
-        )
-        .reduce(DrawStats::default, |mut a, b| {
-            a += b;
-            a
-        })
-}
-
-/// The tiles with triangles, in parallel, each its list in API order. Returns the counts and
-/// the traced pixel's fragments.
-fn draw_tiles<V: Varyings, O: FragmentOutput, const TRACED: bool>(
-    fb: &mut Framebuffer,
-    ctx: &TileContext<'_>,
-    (bins, chunk_bins): (&TileBins, &[ChunkBins]),
-    setup: &[Vec<SetupTriangle<V>>],
-    fragment: &(impl Fn(&FragmentIn, &V) -> O + Sync),
-) -> (DrawStats, Traced<V>) {
-    let results: Vec<(DrawStats, Traced<V>)> = fb
-        .tiles_mut()
-        .into_par_iter()
-        .filter(|tile| !bins.is_empty(tile.index))
-        .map_init(Vec::new, |list, tile| {
-            // The tile's runs in one array: a nested loop over runs in the tile's triangle loop
-            // cost ~9 instructions a span in the 13-varying draw (registers).
-            list.clear();
-            bins.list(tile.index, chunk_bins)
-                .for_each(|run| list.extend_from_slice(run));
-            draw_tile::<V, O, _, TRACED>(ctx, tile, list, setup, fragment)
-        })
-        .collect();
-    let mut stats = DrawStats::default();
-    let mut traced = ctx.trace.map(|(x, y)| PixelTrace {
-        x,
-        y,
-        fragments: Vec::new(),
-    });
-    for (s, t) in results {
-        stats += s;
-        if t.is_some() {
-            traced = t;
-        }
-    }
-    (stats, traced)
-}
-
-/// The outcode of a vertex with a NaN or infinite coordinate.
-const NONFINITE: u8 = 0x80;
-
-/// Sets up one triangle into `out`, or counts why it draws nothing. Inlined at each call (a
-/// closure called from three places was not, and paid a call per triangle).
-#[inline(always)]
-fn emit_triangle<V: Varyings>(
-    w: [&WindowVertex; 3],
-    v: [&V; 3],
-    primitive: u32,
-    params: &SetupParams,
-    stats: &mut DrawStats,
-    out: &mut Vec<SetupTriangle<V>>,
-) {
-    match setup_triangle(w, v, primitive, params) {
-        Ok(t) => {
-            stats.triangles_rasterized += 1;
-            out.push(t);
-        }
-        Err(Rejected::ZeroArea) => stats.triangles_zero_area += 1,
-        Err(Rejected::Culled) => stats.triangles_culled += 1,
-        Err(Rejected::NoPixels) => stats.triangles_no_pixels += 1,
-    }
-}
-
-/// Clips and sets up one chunk of triangles, in order, into `out`.
-#[allow(clippy::too_many_arguments)]
-fn setup_chunk<V: Varyings>(
-    shaded: &[ShadedVertex<V>],
-    window: &[(u8, WindowVertex)],
-    chunk: &[[u32; 3]],
-    first_primitive: u32,
-    volume: &ClipVolume,
-    params: &SetupParams,
-    out: &mut Vec<SetupTriangle<V>>,
-) -> DrawStats {
-    out.clear();
-    let mut stats = DrawStats::default();
-    let (mut poly, mut scratch, mut win) = (Vec::new(), Vec::new(), Vec::new());
-    let mut emit = |w: [&WindowVertex; 3], v: [&V; 3], primitive: u32, stats: &mut DrawStats| {
-        emit_triangle(w, v, primitive, params, stats, out)
-    };
-    for (k, idx) in chunk.iter().enumerate() {
-        let primitive = first_primitive + k as u32;
-        let [a, b, c] = idx.map(|i| i as usize);
-        let codes = [window[a].0, window[b].0, window[c].0];
-        // NaN and infinite positions have no defined place on screen: the triangle is dropped.
-        if (codes[0] | codes[1] | codes[2]) & NONFINITE != 0 {
-            stats.triangles_nonfinite += 1;
-            continue;
-        }
-        // The common case: inside every plane, window positions already computed per vertex.
-        if codes == [0, 0, 0] {
-            emit(
-                [&window[a].1, &window[b].1, &window[c].1],
-                [&shaded[a].varyings, &shaded[b].varyings, &shaded[c].varyings],
-                primitive,
-                &mut stats,
-            );
-            continue;
-        }
-        let v = [a, b, c].map(|i| ClipVertex::new(&shaded[i]));
-        match clip_triangle(volume, [&v[0], &v[1], &v[2]], codes, &mut poly, &mut scratch) {
-            // Not reached (some outcode is set), but harmless: draw the triangle as it is.
-            ClipResult::Inside => {
-                let w = v.map(|v| to_window(v.clip, &params.window));
-                emit(
-                    [&w[0], &w[1], &w[2]],
-                    [&v[0].varyings, &v[1].varyings, &v[2].varyings],
-                    primitive,
-                    &mut stats,
-                );
-            }
-            ClipResult::Outside => stats.triangles_outside += 1,
-            ClipResult::Clipped => {
-                stats.triangles_clipped += 1;
-                win.clear();
-                win.extend(poly.iter().map(|v| to_window(v.clip, &params.window)));
-                // The clipped polygon is convex: fan it from its first vertex.
-                for i in 1..poly.len().saturating_sub(1) {
-                    stats.clip_pieces += 1;
-                    emit(
-                        [&win[0], &win[i], &win[i + 1]],
-                        [&poly[0].varyings, &poly[i].varyings, &poly[i + 1].varyings],
-                        primitive,
-                        &mut stats,
-                    );
-                }
-            }
-        }
-    }
-    stats
 }
