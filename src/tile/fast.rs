@@ -31,11 +31,12 @@ use crate::blend::blend;
 use crate::depth::{clamp_to_range, clamp_to_range4, passes4, test_and_write};
 use crate::fragment::{FragmentIn, FragmentOutput};
 use crate::framebuffer::{ColorStore, store_kept};
-use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings, fits_lanes, quad_pixel};
+use crate::interpolate::{LanePlanes, MAX_COMPONENTS, SpanRow, Varyings, fits_lanes, quad_pixel};
 use crate::raster::TILE;
 use crate::setup::SetupTriangle;
-use crate::state::CompareFunc;
+use crate::state::{BlendState, CompareFunc, DepthState};
 use crate::stats::DrawStats;
+
 impl<V: Varyings> Tile<'_, '_, V> {
     /// Pixels `[x0, x1)` of row `y` of one triangle: depth, interpolation, shading, blending,
     /// in quads where it can. With `PLAIN` (no blending, no coverage ids, depth writes on)
@@ -55,144 +56,61 @@ impl<V: Varyings> Tile<'_, '_, V> {
         FS: Fn(&FragmentIn, &V) -> O + Sync,
     {
         let st = self.ctx.state;
-        let func = if LESS { CompareFunc::Less } else { st.depth.func };
-        let passes = |z: f32, stored: f32| if LESS { z < stored } else { func.passes(z, stored) };
-        // Quads where the depth test, if any, comes before shading and the varyings fit the lanes.
-        let quads = (!DEPTH || EARLY_Z) && fits_lanes::<V>();
-        let (lo, hi) = self.ctx.depth_bounds;
-        let (write_depth, blend_state) = if PLAIN {
-            (true, None)
-        } else {
-            (st.depth.write, st.blend)
-        };
-        let object = st.object_id.wrapping_add(1);
         // Planes are relative to the triangle's origin pixel; evaluate the row part once.
         let j = (y - tri.bbox[1]) as f32;
-        let z_row = tri.z.row_start(j);
-        let inv_w_row = tri.inv_w.row_start(j);
-        // Varyings that fit the lanes are interpolated four components per SIMD operation.
-        let varyings_row = tri.planes.span_row(lanes, j);
         // This span's pixels as slices of their own, so the loop indexes without checks.
         let first = (y - self.rect[1]) as usize * TILE + (x0 - self.rect[0]) as usize;
         let n = (x1 - x0) as usize;
-        let depth = &mut self.depth[first..first + n];
-        let color = color.run_mut(first, n);
-        let mut coverage = if PLAIN {
-            None
-        } else {
-            self.coverage.as_deref_mut().map(|c| &mut c[first..first + n])
+        let mut s = Span {
+            tri,
+            func: if LESS { CompareFunc::Less } else { st.depth.func },
+            depth_state: &st.depth,
+            depth_bounds: self.ctx.depth_bounds,
+            write_depth: PLAIN || st.depth.write,
+            blend: if PLAIN { None } else { st.blend },
+            object: st.object_id.wrapping_add(1),
+            z_row: tri.z.row_start(j),
+            inv_w_row: tri.inv_w.row_start(j),
+            // Varyings that fit the lanes are interpolated four components per SIMD operation.
+            varyings_row: tri.planes.span_row(lanes, j),
+            fy: y as f32 + 0.5,
+            depth: &mut self.depth[first..first + n],
+            color: color.run_mut(first, n),
+            coverage: if PLAIN {
+                None
+            } else {
+                self.coverage.as_deref_mut().map(|c| &mut c[first..first + n])
+            },
+            quad: [Vec4::ZERO; MAX_COMPONENTS],
+            discarded: 0,
+            failed: 0,
         };
-        let fy = y as f32 + 0.5;
+        // Quads where the depth test, if any, comes before shading and the varyings fit the lanes.
+        let quads = (!DEPTH || EARLY_Z) && fits_lanes::<V>();
         // The next pixel's offset from the triangle's origin and its window x, as floats,
         // stepped exactly (integers and half-integers below 2^23).
-        let mut next_i = (x0 - tri.bbox[0]) as f32;
-        let mut next_fx = x0 as f32 + 0.5;
-        // Only the fragments that leave early are counted; the rest follow (one add per pixel
-        // less in the loop).
-        let (mut discarded, mut failed) = (0u64, 0u64);
-        // A quad's varyings, component-major (see the module's documentation).
-        let mut quad = [Vec4::ZERO; MAX_COMPONENTS];
+        let (mut next_i, mut next_fx) = ((x0 - tri.bbox[0]) as f32, x0 as f32 + 0.5);
         let mut next = 0;
         loop {
-            // Four pixels at once where all four pass the (early) depth test: their varyings
-            // interpolated component-major, four pixels to a SIMD operation, and the closure
-            // called on each in straight-line code. A loop of its own, so that what the quads
-            // share (the row's values in all four lanes) is set up only for spans with quads.
-            while quads && next + 4 <= n {
-                let k = next;
-                let i4 = Vec4::splat(next_i) + Vec4::new(0.0, 1.0, 2.0, 3.0);
-                let z4 = clamp_to_range4(Vec4::splat(tri.z.dx) * i4 + Vec4::splat(z_row), lo, hi);
-                if DEPTH && passes4(func, z4, Vec4::from_slice(&depth[k..k + 4])) != 0xF {
-                    // One pixel at a time until a quad passes whole.
-                    break;
-                }
-                {
-                    next += 4;
-                    next_i += 4.0;
-                    let fx = next_fx;
-                    next_fx += 4.0;
-                    let inv_w4 = Vec4::splat(tri.inv_w.dx) * i4 + Vec4::splat(inv_w_row);
-                    varyings_row.lanes().quad::<V>(i4, Vec4::ONE / inv_w4, &mut quad);
-                    let (z4, inv_w4) = (z4.to_array(), inv_w4.to_array());
-                    let (mut src, mut keep) = ([Vec4::ZERO; 4], [false; 4]);
-                    for l in 0..4 {
-                        let varyings = quad_pixel(&quad, l);
-                        let input = FragmentIn {
-                            frag_coord: Vec4::new(fx + l as f32, fy, z4[l], inv_w4[l]),
-                            front_facing: tri.front_facing,
-                        };
-                        if let Some((s, _)) = fragment(&input, &varyings).resolve() {
-                            (src[l], keep[l]) = (s, true);
-                        }
-                    }
-                    // The four results stored together (a shader that cannot discard keeps all).
-                    discarded += keep.iter().filter(|&&k| !k).count() as u64;
-                    if DEPTH && write_depth {
-                        store_kept(&mut depth[k..k + 4], z4, keep);
-                    }
-                    if let Some(b) = &blend_state {
-                        for (l, s) in src.iter_mut().enumerate() {
-                            *s = blend(b, *s, color.load(k + l), C::FIXED_POINT);
-                        }
-                    }
-                    color.store4(k, src, keep);
-                    if let Some(cov) = &mut coverage {
-                        for l in 0..4 {
-                            if keep[l] {
-                                cov[k + l] = object;
-                            }
-                        }
-                    }
-                }
+            // Quads in a loop of their own, so that what they share (the row's values in all
+            // four lanes) is set up only for spans with quads.
+            while quads && next + 4 <= n && s.quad::<O, FS, DEPTH, EARLY_Z>(next, next_i, next_fx, fragment) {
+                next += 4;
+                next_i += 4.0;
+                next_fx += 4.0;
             }
             if next >= n {
                 break;
             }
-            // One pixel.
-            let k = next;
-            let (i, fx) = (next_i, next_fx);
+            // One pixel; a quad that did not pass whole goes one pixel at a time until the next.
+            s.pixel::<O, FS, DEPTH, EARLY_Z, LESS>(next, next_i, next_fx, fragment);
             next += 1;
             next_i += 1.0;
             next_fx += 1.0;
-            // Window depth: linear in window space, clamped to the depth range.
-            let z = clamp_to_range(tri.z.dx * i + z_row, lo, hi);
-            let stored = if DEPTH { depth[k] } else { 1.0 };
-            // 1/w at the pixel: the denominator of GL's perspective-correct interpolation.
-            let inv_w = tri.inv_w.dx * i + inv_w_row;
-            if DEPTH && EARLY_Z && !passes(z, stored) {
-                failed += 1;
-                continue;
-            }
-            let varyings = tri.planes.span_pixel(&varyings_row, i, 1.0 / inv_w);
-            let input = FragmentIn {
-                frag_coord: Vec4::new(fx, fy, z, inv_w),
-                front_facing: tri.front_facing,
-            };
-            let Some((src, frag_depth)) = fragment(&input, &varyings).resolve() else {
-                discarded += 1;
-                continue;
-            };
-            if DEPTH {
-                if EARLY_Z {
-                    if write_depth {
-                        depth[k] = z;
-                    }
-                } else {
-                    if !test_and_write(&st.depth, frag_depth.unwrap_or(z), &mut depth[k]) {
-                        failed += 1;
-                        continue;
-                    }
-                }
-            }
-            match &blend_state {
-                Some(b) => color.store(k, blend(b, src, color.load(k), C::FIXED_POINT)),
-                None => color.store(k, src),
-            }
-            if let Some(cov) = &mut coverage {
-                cov[k] = object;
-            }
         }
-        // An early test fails fragments before shading, a late one after.
+        // Only the fragments that leave early are counted; the rest follow. An early test
+        // fails fragments before shading, a late one after.
+        let (discarded, failed) = (s.discarded, s.failed);
         let shaded = if DEPTH && EARLY_Z { n as u64 - failed } else { n as u64 };
         let written = if DEPTH && EARLY_Z {
             shaded - discarded
@@ -205,6 +123,143 @@ impl<V: Varyings> Tile<'_, '_, V> {
             fragments_depth_failed: failed,
             fragments_written: written,
             ..DrawStats::default()
+        }
+    }
+}
+
+/// One span of one triangle on the fast path: what its pixels share, its slices of the tile,
+/// and what it has counted.
+struct Span<'a, C: ?Sized, V> {
+    tri: &'a SetupTriangle<V>,
+    func: CompareFunc,
+    depth_state: &'a DepthState,
+    /// The window depth range `[lo, hi]`.
+    depth_bounds: (f32, f32),
+    write_depth: bool,
+    blend: Option<BlendState>,
+    /// The coverage id written (`object_id + 1`).
+    object: u32,
+    /// The depth and `1/w` planes at the row's start.
+    z_row: f32,
+    inv_w_row: f32,
+    varyings_row: SpanRow<V>,
+    /// Window y of the row's pixel centres.
+    fy: f32,
+    depth: &'a mut [f32],
+    color: &'a mut C,
+    coverage: Option<&'a mut [u32]>,
+    /// A quad's varyings, component-major (see the module's documentation).
+    quad: [Vec4; MAX_COMPONENTS],
+    /// Fragments discarded by the shader, and failed by the depth test.
+    discarded: u64,
+    failed: u64,
+}
+
+impl<C: ColorStore + ?Sized, V: Varyings> Span<'_, C, V> {
+    /// Pixels `k..k + 4` (offsets `i..i + 4` from the triangle's origin, window x from `fx`) if
+    /// all four pass the (early) depth test: their varyings interpolated component-major, four
+    /// pixels to a SIMD operation, the closure called on each in straight-line code, and the
+    /// four results stored together. Returns `false`, having done nothing, otherwise.
+    #[inline(always)]
+    fn quad<O, FS, const DEPTH: bool, const EARLY_Z: bool>(&mut self, k: usize, i: f32, fx: f32, fragment: &FS) -> bool
+    where
+        O: FragmentOutput,
+        FS: Fn(&FragmentIn, &V) -> O + Sync,
+    {
+        let tri = self.tri;
+        let (lo, hi) = self.depth_bounds;
+        let i4 = Vec4::splat(i) + Vec4::new(0.0, 1.0, 2.0, 3.0);
+        let z4 = clamp_to_range4(Vec4::splat(tri.z.dx) * i4 + Vec4::splat(self.z_row), lo, hi);
+        if DEPTH && passes4(self.func, z4, Vec4::from_slice(&self.depth[k..k + 4])) != 0xF {
+            return false;
+        }
+        let inv_w4 = Vec4::splat(tri.inv_w.dx) * i4 + Vec4::splat(self.inv_w_row);
+        self.varyings_row
+            .lanes()
+            .quad::<V>(i4, Vec4::ONE / inv_w4, &mut self.quad);
+        let (z4, inv_w4) = (z4.to_array(), inv_w4.to_array());
+        let (mut src, mut keep) = ([Vec4::ZERO; 4], [false; 4]);
+        for l in 0..4 {
+            let varyings = quad_pixel(&self.quad, l);
+            let input = FragmentIn {
+                frag_coord: Vec4::new(fx + l as f32, self.fy, z4[l], inv_w4[l]),
+                front_facing: tri.front_facing,
+            };
+            if let Some((s, _)) = fragment(&input, &varyings).resolve() {
+                (src[l], keep[l]) = (s, true);
+            }
+        }
+        // The four results stored together (a shader that cannot discard keeps all).
+        self.discarded += keep.iter().filter(|&&k| !k).count() as u64;
+        if DEPTH && self.write_depth {
+            store_kept(&mut self.depth[k..k + 4], z4, keep);
+        }
+        if let Some(b) = &self.blend {
+            for (l, s) in src.iter_mut().enumerate() {
+                *s = blend(b, *s, self.color.load(k + l), C::FIXED_POINT);
+            }
+        }
+        self.color.store4(k, src, keep);
+        if let Some(cov) = &mut self.coverage {
+            for l in 0..4 {
+                if keep[l] {
+                    cov[k + l] = self.object;
+                }
+            }
+        }
+        true
+    }
+
+    /// Pixel `k` (offset `i` from the triangle's origin, window x `fx`): the reference path's
+    /// steps, specialized.
+    #[inline(always)]
+    fn pixel<O, FS, const DEPTH: bool, const EARLY_Z: bool, const LESS: bool>(
+        &mut self,
+        k: usize,
+        i: f32,
+        fx: f32,
+        fragment: &FS,
+    ) where
+        O: FragmentOutput,
+        FS: Fn(&FragmentIn, &V) -> O + Sync,
+    {
+        let tri = self.tri;
+        let (lo, hi) = self.depth_bounds;
+        // Window depth: linear in window space, clamped to the depth range.
+        let z = clamp_to_range(tri.z.dx * i + self.z_row, lo, hi);
+        let stored = if DEPTH { self.depth[k] } else { 1.0 };
+        // 1/w at the pixel: the denominator of GL's perspective-correct interpolation.
+        let inv_w = tri.inv_w.dx * i + self.inv_w_row;
+        let passes = if LESS { z < stored } else { self.func.passes(z, stored) };
+        if DEPTH && EARLY_Z && !passes {
+            self.failed += 1;
+            return;
+        }
+        let varyings = tri.planes.span_pixel(&self.varyings_row, i, 1.0 / inv_w);
+        let input = FragmentIn {
+            frag_coord: Vec4::new(fx, self.fy, z, inv_w),
+            front_facing: tri.front_facing,
+        };
+        let Some((src, frag_depth)) = fragment(&input, &varyings).resolve() else {
+            self.discarded += 1;
+            return;
+        };
+        if DEPTH {
+            if EARLY_Z {
+                if self.write_depth {
+                    self.depth[k] = z;
+                }
+            } else if !test_and_write(self.depth_state, frag_depth.unwrap_or(z), &mut self.depth[k]) {
+                self.failed += 1;
+                return;
+            }
+        }
+        match &self.blend {
+            Some(b) => self.color.store(k, blend(b, src, self.color.load(k), C::FIXED_POINT)),
+            None => self.color.store(k, src),
+        }
+        if let Some(cov) = &mut self.coverage {
+            cov[k] = self.object;
         }
     }
 }
