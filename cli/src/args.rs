@@ -168,6 +168,7 @@ pub struct Overrides {
     pub threads: Option<u32>,
 }
 
+/// A finite number.
 fn parse_f32(s: &str) -> Result<f32, String> {
     let v: f32 = s.trim().parse().map_err(|_| format!("{s:?} is not a number"))?;
     if v.is_finite() {
@@ -177,6 +178,7 @@ fn parse_f32(s: &str) -> Result<f32, String> {
     }
 }
 
+/// Exactly `N` comma-separated finite numbers; `what` names the form in the message.
 fn parse_list<const N: usize>(s: &str, what: &str) -> Result<[f32; N], String> {
     let parts: Vec<&str> = s.split(',').collect();
     if parts.len() != N {
@@ -206,6 +208,7 @@ pub fn parse_vec4(s: &str) -> Result<Vec4, String> {
     Ok(Vec4::from(v))
 }
 
+/// `R,G,B`, each eta above 0.
 fn parse_eta_rgb(s: &str) -> Result<[f32; 3], String> {
     let v = parse_list::<3>(s, "R,G,B")?;
     if v.iter().any(|e| *e <= 0.0) {
@@ -229,6 +232,7 @@ pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
     Ok((w, h))
 }
 
+/// Degrees, between 0 and 180 (exclusive).
 fn parse_fovy(s: &str) -> Result<f32, String> {
     let v = parse_f32(s)?;
     if v > 0.0 && v < 180.0 {
@@ -238,6 +242,7 @@ fn parse_fovy(s: &str) -> Result<f32, String> {
     }
 }
 
+/// A number above 0.
 fn parse_positive(s: &str) -> Result<f32, String> {
     let v = parse_f32(s)?;
     if v > 0.0 {
@@ -247,6 +252,7 @@ fn parse_positive(s: &str) -> Result<f32, String> {
     }
 }
 
+/// A number of 0 or more.
 fn parse_non_negative(s: &str) -> Result<f32, String> {
     let v = parse_f32(s)?;
     if v >= 0.0 {
@@ -256,6 +262,7 @@ fn parse_non_negative(s: &str) -> Result<f32, String> {
     }
 }
 
+/// `true`/`false`, `yes`/`no`, `on`/`off`, `1`/`0`.
 fn parse_bool(s: &str) -> Result<bool, String> {
     match s.to_ascii_lowercase().as_str() {
         "true" | "yes" | "on" | "1" => Ok(true),

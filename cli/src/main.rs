@@ -1,21 +1,65 @@
-//! The `prism` command line: `prism render`, `prism info`, `prism materials` (see `src/cli`).
+//! The `prism` command line: `render`, `info`, `materials`, `compare`, `bench` (docs/cli.md).
 //!
-//! Errors are printed as one line and give exit status 1; there is no panic on bad input.
+//! One module per subcommand, in the order `prism --help` lists them, beside the shared input:
+//!
+//! | module | what it holds |
+//! |---|---|
+//! | [`args`] | the grammar (clap): subcommands, options, and the parsers of their values |
+//! | [`scene_input`] | the scene file or the built-in one, the command line's overrides, the warnings |
+//! | [`render`] | `prism render`: one frame or a turntable, to PNG and EXR |
+//! | [`info`] | `prism info`: what a scene contains, then one frame's counts and times per stage |
+//! | [`materials`] | `prism materials`: the index table |
+//! | [`compare`] | `prism compare`: the CPU against wgpu, against the scene's tolerance |
+//! | [`bench`] | `prism bench`: per-stage times, then run time against error |
+//!
+//! Every failure is one line on stderr (`prism: error: FILE:LINE:COL: KEY: fault`) and exit
+//! status 1; clap's own usage errors exit with status 2. Nothing panics on bad input.
 
 mod args;
-mod cli;
+mod bench;
+mod compare;
+mod info;
+mod materials;
+mod render;
+mod scene_input;
 
+use std::error::Error;
 use std::process::ExitCode;
+use std::time::Duration;
 
+use args::Command;
 use clap::Parser;
 
+/// A failure, already worded for the user.
+pub type CliResult<T> = Result<T, Box<dyn Error>>;
+
+/// Parses the command line, runs it, and turns a failure into its one line and exit status 1.
 fn main() -> ExitCode {
     let args = args::Cli::parse();
-    match cli::run(args) {
+    match run(args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("prism: error: {e}");
             ExitCode::FAILURE
         }
     }
+}
+
+/// Runs a parsed command line: each subcommand to its module.
+fn run(cli: args::Cli) -> CliResult<()> {
+    match cli.command {
+        Command::Render(a) => render::render_command(a),
+        Command::Info(a) => info::info_command(a),
+        Command::Materials => {
+            print!("{}", materials::materials_table());
+            Ok(())
+        }
+        Command::Compare(a) => compare::compare_command(a),
+        Command::Bench(a) => bench::bench_command(a),
+    }
+}
+
+/// A duration in milliseconds, the unit every report prints.
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
 }

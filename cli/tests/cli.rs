@@ -16,6 +16,7 @@ fn temp_dir(name: &str) -> PathBuf {
     dir
 }
 
+/// Runs the binary in `dir` with `args`, without a backtrace in its environment.
 fn run_in(dir: &Path, args: &[&str]) -> Output {
     Command::new(BIN)
         .args(args)
@@ -25,10 +26,12 @@ fn run_in(dir: &Path, args: &[&str]) -> Output {
         .unwrap()
 }
 
+/// The command's stderr, as text.
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// The command's stdout, as text.
 fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
@@ -44,15 +47,18 @@ fn assert_fails(o: &Output, needle: &str) {
     assert!(err.contains(needle), "stderr lacks {needle:?}:\n{err}");
 }
 
+/// The command succeeded; otherwise its stderr and stdout are shown.
 fn assert_ok(o: &Output) {
     assert!(o.status.success(), "failed: {}\n{}", stderr(o), stdout(o));
 }
 
+/// An image file's width and height.
 fn png_size(path: &Path) -> (u32, u32) {
     let img = image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     (img.width(), img.height())
 }
 
+/// The path of a scene in `assets/scenes/`.
 fn scene(name: &str) -> String {
     format!("{ROOT}/assets/scenes/{name}.toml")
 }

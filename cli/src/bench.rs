@@ -1,0 +1,135 @@
+//! `prism bench`: per-stage times over many frames, then the same scene shaded per vertex and
+//! per fragment: the time of each and the per-vertex image's error against the per-fragment one
+//! (the exact evaluation of the slide's formulas at every pixel). See docs/performance.md.
+//!
+//! Times are the minimum and the median over frames, as ratios between runs of one process are
+//! what is comparable on a shared machine.
+
+use prism::pipeline::Pipeline;
+use prism_oracle::{Report, Rgba8Image, Tolerance};
+use prism_scene::render::{self, PreparedScene, RenderOptions, Rendered};
+
+use crate::args::BenchArgs;
+use crate::scene_input::load_prepared;
+use crate::{CliResult, ms};
+
+/// The frames of one scene, timed.
+struct Timing {
+    /// Every frame's wall time in ms, sorted.
+    frames: Vec<f64>,
+    /// Vertex, setup, binning and raster+shading time in ms, each the minimum over frames.
+    stages: [f64; 4],
+    /// The last frame rendered.
+    last: Rendered,
+}
+
+impl Timing {
+    /// The median frame time in ms.
+    fn median(&self) -> f64 {
+        self.frames[self.frames.len() / 2]
+    }
+}
+
+/// `prism bench`: the scene's stage times, then run time against error.
+pub fn bench_command(a: BenchArgs) -> CliResult<()> {
+    let prepared = load_prepared(a.scene.as_deref(), &a.overrides)?;
+    let threads = a.overrides.threads.map(|t| t as usize);
+    let pipeline = render::pipeline(threads.or(prepared.scene.settings.threads))?;
+    let scene = time_frames(&pipeline, &prepared, a.frames)?;
+    print_stages(&prepared, a.frames, &scene);
+    let per_vertex = time_frames(&pipeline, &with_shading(&prepared, false), a.frames)?;
+    let per_fragment = time_frames(&pipeline, &with_shading(&prepared, true), a.frames)?;
+    let error = prism_oracle::compare(
+        &rgba8(&per_fragment.last),
+        &rgba8(&per_vertex.last),
+        &Tolerance::new(Vec::new()),
+    )?;
+    print_run_time_against_error(&per_vertex, &per_fragment, &error);
+    Ok(())
+}
+
+/// Renders `n` frames of `p` and keeps their times.
+fn time_frames(pipeline: &Pipeline, p: &PreparedScene, n: u32) -> CliResult<Timing> {
+    let options = RenderOptions::default();
+    let mut frames = Vec::new();
+    let mut stages = [f64::INFINITY; 4];
+    let mut last = None;
+    for _ in 0..n {
+        let r = render::render_with(pipeline, p, &options)?;
+        let t = &r.total.times;
+        for (m, v) in stages.iter_mut().zip([t.vertex, t.setup, t.binning, t.raster]) {
+            *m = m.min(ms(v));
+        }
+        frames.push(ms(r.elapsed));
+        last = Some(r);
+    }
+    frames.sort_by(f64::total_cmp);
+    Ok(Timing {
+        frames,
+        stages,
+        last: last.ok_or("no frame")?,
+    })
+}
+
+/// The scene, its frame times, its stage minima and its fragment counts.
+fn print_stages(p: &PreparedScene, n: u32, t: &Timing) {
+    println!(
+        "scene {} · {}x{} · {} frames · {} threads",
+        p.scene.name,
+        p.width,
+        p.height,
+        n,
+        rayon::current_num_threads()
+    );
+    println!("frame       min {:.3} ms  median {:.3} ms", t.frames[0], t.median());
+    let s = &t.stages;
+    println!(
+        "stages      (minimum over frames, summed over draws) vertex {:.3} ms  setup {:.3} ms  binning {:.3} ms  raster+shading {:.3} ms",
+        s[0], s[1], s[2], s[3]
+    );
+    let stats = &t.last.total.stats;
+    println!(
+        "fragments   {} shaded, {} covered",
+        stats.fragments_shaded, stats.fragments_covered
+    );
+}
+
+/// The scene with every object shaded per fragment or per vertex.
+fn with_shading(prepared: &PreparedScene, per_fragment: bool) -> PreparedScene {
+    let mut p = prepared.clone();
+    for o in &mut p.objects {
+        o.per_fragment = per_fragment;
+    }
+    p
+}
+
+/// A frame's colour as the oracle's 8-bit image.
+fn rgba8(r: &Rendered) -> Rgba8Image {
+    Rgba8Image {
+        width: r.framebuffer.width(),
+        height: r.framebuffer.height(),
+        data: r.framebuffer.to_rgba8(),
+    }
+}
+
+/// The table of median time and error, per-fragment shading being the reference.
+fn print_run_time_against_error(per_vertex: &Timing, per_fragment: &Timing, e: &Report) {
+    println!("\nrun time against error (per-fragment shading is the reference)");
+    println!("  shading        median ms   max diff (r,g,b)   mean diff (r,g,b)        FLIP mean");
+    println!(
+        "  per fragment   {:9.3}   0, 0, 0            0, 0, 0                  0",
+        per_fragment.median()
+    );
+    let c = &e.channels;
+    println!(
+        "  per vertex     {:9.3}   {}, {}, {}    {:.3}, {:.3}, {:.3}    {:.5}",
+        per_vertex.median(),
+        c.r.max,
+        c.g.max,
+        c.b.max,
+        c.r.mean,
+        c.g.mean,
+        c.b.mean,
+        e.flip.mean
+    );
+}
