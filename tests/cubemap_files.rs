@@ -126,8 +126,9 @@ fn committed_environment_matches_the_generator() {
         std::fs::create_dir_all(&dir).unwrap();
         write_default_environment(&dir, DEFAULT_SIZE).unwrap();
     }
-    let committed = CubeMap::from_dir(&dir)
-        .unwrap_or_else(|e| panic!("{e} (run `PRISM_BLESS_ENV=1 cargo test --test cubemap committed` to write them)"));
+    let committed = CubeMap::from_dir(&dir).unwrap_or_else(|e| {
+        panic!("{e} (run `PRISM_BLESS_ENV=1 cargo test -p prism --test cubemap_files committed` to write them)")
+    });
     let generated = default_environment(DEFAULT_SIZE);
     assert_eq!(committed.size(), DEFAULT_SIZE);
     for face in Face::ALL {
