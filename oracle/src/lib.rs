@@ -142,7 +142,7 @@ impl Default for Options {
 /// let report = compare(&reference, &gpu, &tolerance)?;
 /// assert!(report.passed(), "GPU output differs from prism's reference:\n{report}");
 /// assert_eq!((report.worst[0].x, report.worst[0].y), (5, 7));
-/// # Ok::<(), crate::CompareError>(())
+/// # Ok::<(), prism_oracle::CompareError>(())
 /// ```
 pub fn compare(a: &Rgba8Image, b: &Rgba8Image, tolerance: &Tolerance) -> Result<Report, CompareError> {
     compare_with(a, b, None, tolerance, &Options::default())
