@@ -75,7 +75,7 @@ pub struct DrawReport {
 }
 
 /// The CPU pipeline: where draws run (a thread pool of its own, or rayon's global one).
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub struct Pipeline {
     pool: Option<rayon::ThreadPool>,
     /// Buffers kept from one draw to the next, so a steady stream of draws allocates (and
@@ -131,6 +131,13 @@ const _: () = assert!(
     (MAX_TRIANGLES / SETUP_CHUNK - 1) << crate::raster::CHUNK_BITS | ((1 << crate::raster::CHUNK_BITS) - 1)
         <= u32::MAX as usize
 );
+
+impl Default for Pipeline {
+    /// [`Pipeline::new`].
+    fn default() -> Self {
+        Pipeline::new()
+    }
+}
 
 impl Pipeline {
     /// A pipeline on rayon's global thread pool, on the path [`ShadingPath::from_env`] names.
