@@ -382,10 +382,41 @@ fn convert_object(ctx: &Ctx, i: usize, o: ObjectFile) -> Result<Object, SceneErr
     })
 }
 
+/// The most triangles a procedural mesh may have: 2^22 (about 4.2 million; the largest icosphere
+/// has 327,680). Counted in `u128` (no overflow for any `u32` sizes) before anything is allocated,
+/// so that absurd sizes are an error rather than a run without end.
+pub const MAX_PRIMITIVE_TRIANGLES: u64 = 1 << 22;
+
 /// `objects[i].mesh`: a file or a primitive with its defaults; the span covers the whole table.
 fn convert_mesh(ctx: &Ctx, i: usize, mesh: Spanned<MeshFile>) -> Result<MeshSource, SceneError> {
     let span = mesh.span();
-    Ok(match mesh.into_inner() {
+    let source = primitive(ctx, i, span.clone(), mesh.into_inner())?;
+    // The triangle count as the mesh builders make it (each clamps its sizes from below).
+    let (triangles, keys) = match &source {
+        MeshSource::UvSphere { stacks, slices, .. } => (
+            2 * u128::from((*stacks).max(2)) * u128::from((*slices).max(3)),
+            "stacks × slices × 2",
+        ),
+        MeshSource::Torus { rings, sides, .. } => (
+            2 * u128::from((*rings).max(3)) * u128::from((*sides).max(3)),
+            "rings × sides × 2",
+        ),
+        MeshSource::Plane { divisions, .. } => (2 * u128::from((*divisions).max(1)).pow(2), "divisions² × 2"),
+        _ => (0, ""),
+    };
+    if triangles > u128::from(MAX_PRIMITIVE_TRIANGLES) {
+        return ctx.err(
+            span,
+            format!("objects[{i}].mesh"),
+            format!("{keys} = {triangles} triangles; a procedural mesh has at most {MAX_PRIMITIVE_TRIANGLES}"),
+        );
+    }
+    Ok(source)
+}
+
+/// A primitive's table with its defaults (and the icosphere's level checked).
+fn primitive(ctx: &Ctx, i: usize, span: Range<usize>, mesh: MeshFile) -> Result<MeshSource, SceneError> {
+    Ok(match mesh {
         MeshFile::Obj { path } => MeshSource::Obj(ctx.path(&path)),
         MeshFile::UvSphere { radius, stacks, slices } => MeshSource::UvSphere {
             radius: radius.unwrap_or(1.0),

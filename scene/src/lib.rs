@@ -206,6 +206,32 @@ mod tests {
     }
 
     #[test]
+    fn absurd_procedural_meshes_are_refused_before_anything_is_built() {
+        let mesh = |m: &str| parse(&format!("\n[[objects]]\nmesh = {{ {m} }}\n"));
+        for m in [
+            "kind = \"uv-sphere\", radius = 1.0, stacks = 100000, slices = 100000",
+            "kind = \"torus\", rings = 100000, sides = 100000",
+            "kind = \"plane\", divisions = 1000000",
+            "kind = \"plane\", divisions = 1449",
+            "kind = \"uv-sphere\", stacks = 4294967295, slices = 4294967295",
+        ] {
+            let e = mesh(m).unwrap_err();
+            assert_eq!(e.key.as_deref(), Some("objects[0].mesh"), "{m}: {e}");
+            assert!(e.message.contains("at most 4194304"), "{m}: {e}");
+            let text = e.to_string();
+            assert!(text.starts_with("t.toml:3:"), "{m}: {text}");
+        }
+        // At the limit, and the largest icosphere, are accepted.
+        for m in [
+            "kind = \"plane\", divisions = 1448",
+            "kind = \"uv-sphere\", stacks = 1024, slices = 2048",
+            "kind = \"icosphere\", level = 7",
+        ] {
+            assert!(mesh(m).is_ok(), "{m}");
+        }
+    }
+
+    #[test]
     fn orbit_keeps_distance() {
         let c = Camera::default().orbited(1.0);
         assert!(((c.eye - c.target).length() - 4.0).abs() < 1e-5);
