@@ -13,6 +13,3 @@ export NODEVICE_SELECT=1
 cargo fmt --all --check
 cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace --no-fail-fast
-# The goldens again on the reference per-pixel path (shade_pixel): the same bits. `--workspace`
-# keeps the features of the build above (`-p prism-scene` alone rebuilt its dependencies).
-PRISM_SHADING=reference cargo test --workspace --test scenes

@@ -10,6 +10,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use prism::mesh::Mesh;
+use prism::{ColorFormat, Pipeline, ShadingPath};
 use prism_oracle::{Rgba8Image, Tolerance, compare, write_diff_images};
 use prism_scene::Scene;
 use prism_scene::render::{self, RenderOptions};
@@ -69,6 +70,38 @@ fn load_png(path: &Path) -> Option<Rgba8Image> {
         height: img.height(),
         data: img.into_raw(),
     })
+}
+
+/// Every scene, and the float framebuffer that `--float` renders, draws the same bytes on the
+/// reference per-pixel path (`shade_pixel`) as on the fast path.
+#[test]
+fn every_scene_draws_the_same_bits_on_both_per_pixel_paths() {
+    for file in scene_files() {
+        let scene = Scene::load(&file).unwrap_or_else(|e| panic!("{e}"));
+        let mut prepared = render::prepare(&scene).unwrap();
+        let (w, h) = golden_size(scene.width, scene.height);
+        prepared.set_size(w, h).unwrap();
+        for format in [ColorFormat::Rgba8Unorm, ColorFormat::Rgba32Float] {
+            let options = RenderOptions {
+                format,
+                coverage: true,
+                ..Default::default()
+            };
+            let draw = |path: ShadingPath| {
+                let r = render::render_with(&Pipeline::new().with_path(path), &prepared, &options).unwrap();
+                let f = &r.framebuffer;
+                let colors: Vec<u32> = (0..w * h)
+                    .flat_map(|i| f.color_at(i % w, i / w).to_array())
+                    .map(f32::to_bits)
+                    .collect();
+                let depths: Vec<u32> = (0..w * h).map(|i| f.depth_at(i % w, i / w).to_bits()).collect();
+                (colors, depths, f.coverage_top_down(), r.total.stats)
+            };
+            let (fast, reference) = (draw(ShadingPath::Fast), draw(ShadingPath::Reference));
+            assert!(fast.3.fragments_written > 0, "{}: nothing drawn", file.display());
+            assert!(fast == reference, "{} ({format:?}): the paths differ", file.display());
+        }
+    }
 }
 
 #[test]
