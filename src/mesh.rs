@@ -33,6 +33,22 @@ impl Mesh {
         self.indices.len() / 3
     }
 
+    /// The triangles [`Mesh::uv_sphere`] makes for these sizes, counted without building it
+    /// (in `u128`: no overflow for any sizes).
+    pub fn uv_sphere_triangles(stacks: u32, slices: u32) -> u128 {
+        2 * u128::from(slices.max(3)) * (u128::from(stacks.max(2)) - 1)
+    }
+
+    /// The triangles [`Mesh::torus`] makes for these sizes, counted without building it.
+    pub fn torus_triangles(rings: u32, sides: u32) -> u128 {
+        2 * u128::from(rings.max(3)) * u128::from(sides.max(3))
+    }
+
+    /// The triangles [`Mesh::plane`] makes for `n`, counted without building it.
+    pub fn plane_triangles(n: u32) -> u128 {
+        2 * u128::from(n.max(1)).pow(2)
+    }
+
     /// A UV sphere of radius `r` with `stacks` rings and `slices` segments
     /// (`2·slices·(stacks-1)` triangles).
     pub fn uv_sphere(r: f32, stacks: u32, slices: u32) -> Mesh {
@@ -323,6 +339,34 @@ impl std::error::Error for MeshError {}
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn triangle_counts_are_what_the_builders_make() {
+        for a in [0, 1, 2, 3, 7] {
+            for b in [0, 1, 2, 3, 5] {
+                let n = |m: Mesh| m.triangle_count() as u128;
+                assert_eq!(
+                    Mesh::uv_sphere_triangles(a, b),
+                    n(Mesh::uv_sphere(1.0, a, b)),
+                    "uv-sphere {a} {b}"
+                );
+                assert_eq!(
+                    Mesh::torus_triangles(a, b),
+                    n(Mesh::torus(1.0, 0.3, a, b)),
+                    "torus {a} {b}"
+                );
+            }
+            assert_eq!(
+                Mesh::plane_triangles(a),
+                Mesh::plane(1.0, a).triangle_count() as u128,
+                "plane {a}"
+            );
+        }
+        assert_eq!(
+            Mesh::uv_sphere_triangles(u32::MAX, u32::MAX),
+            2 * (u32::MAX as u128) * (u32::MAX as u128 - 1)
+        );
+    }
+
     use super::*;
 
     /// Every triangle's winding agrees with its outward normal, and the mesh is closed

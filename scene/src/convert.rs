@@ -13,6 +13,7 @@ use prism_shaders::materials::AIR;
 use prism_shaders::{Material, PhongMaterial};
 use toml::Spanned;
 
+use prism::mesh::Mesh;
 use prism::texture::layout::MAX_RESAMPLED_SIZE;
 use prism::texture::{Filter, Layout};
 
@@ -391,17 +392,13 @@ pub const MAX_PRIMITIVE_TRIANGLES: u64 = 1 << 22;
 fn convert_mesh(ctx: &Ctx, i: usize, mesh: Spanned<MeshFile>) -> Result<MeshSource, SceneError> {
     let span = mesh.span();
     let source = primitive(ctx, i, span.clone(), mesh.into_inner())?;
-    // The triangle count as the mesh builders make it (each clamps its sizes from below).
+    // The triangle count the mesh builders will make, counted before any is built.
     let (triangles, keys) = match &source {
-        MeshSource::UvSphere { stacks, slices, .. } => (
-            2 * u128::from((*stacks).max(2)) * u128::from((*slices).max(3)),
-            "stacks × slices × 2",
-        ),
-        MeshSource::Torus { rings, sides, .. } => (
-            2 * u128::from((*rings).max(3)) * u128::from((*sides).max(3)),
-            "rings × sides × 2",
-        ),
-        MeshSource::Plane { divisions, .. } => (2 * u128::from((*divisions).max(1)).pow(2), "divisions² × 2"),
+        MeshSource::UvSphere { stacks, slices, .. } => {
+            (Mesh::uv_sphere_triangles(*stacks, *slices), "2·slices·(stacks - 1)")
+        }
+        MeshSource::Torus { rings, sides, .. } => (Mesh::torus_triangles(*rings, *sides), "2·rings·sides"),
+        MeshSource::Plane { divisions, .. } => (Mesh::plane_triangles(*divisions), "2·divisions²"),
         _ => (0, ""),
     };
     if triangles > u128::from(MAX_PRIMITIVE_TRIANGLES) {
