@@ -7,11 +7,13 @@
 use std::fmt;
 use std::io;
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 
 use glam::Vec4;
 
 use super::Face;
 use super::error::CubeMapError;
+use super::padded::PaddedFaces;
 use super::seam::{EdgeLink, derive_links};
 
 /// The largest face size accepted (GL's `MAX_CUBE_MAP_TEXTURE_SIZE` on common hardware).
@@ -28,6 +30,8 @@ pub struct CubeMap {
     texels: Vec<Vec4>,
     /// Seamless filtering: where the texels past each face edge come from, `[face][edge]`.
     links: [[EdgeLink; 4]; 6],
+    /// The faces with borders for the four-lane sampler, `[clamped, seamless]`, built on first use.
+    padded: [OnceLock<PaddedFaces>; 2],
 }
 
 impl fmt::Debug for CubeMap {
@@ -74,6 +78,7 @@ impl CubeMap {
             rgba8,
             texels,
             links: derive_links(),
+            padded: Default::default(),
         }
     }
 
@@ -189,6 +194,12 @@ impl CubeMap {
     #[inline]
     pub(crate) fn texel_at(&self, index: usize) -> &Vec4 {
         self.texels.get(index).unwrap_or(&Vec4::ZERO)
+    }
+
+    /// The faces with seamless or clamped borders (see `padded.rs`), built on first use.
+    #[inline]
+    pub(crate) fn padded(&self, seamless: bool) -> &PaddedFaces {
+        self.padded[usize::from(seamless)].get_or_init(|| PaddedFaces::build(self, seamless))
     }
 
     /// The seamless link of `edge` (`Edge as usize`) of `face`.

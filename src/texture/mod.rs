@@ -18,13 +18,16 @@
 mod cubemap;
 pub mod environment;
 mod error;
+mod lanes;
 pub mod layout;
+mod padded;
 mod sampler;
 mod seam;
 mod select;
 
 pub use cubemap::{CubeMap, MAX_SIZE};
 pub use error::{CubeMapError, ImageFault};
+pub use lanes::SimdLevel;
 pub use layout::Layout;
 pub use sampler::{CubeSampler, Filter, TexelLocation, ZeroDirection};
 pub use select::{FaceCoords, FaceTie, face_direction, select_face};

@@ -20,6 +20,7 @@ use prism_shaders::SamplerCube;
 
 use super::Face;
 use super::cubemap::CubeMap;
+use super::lanes::SimdLevel;
 use super::seam::Edge;
 use super::select::{FaceCoords, FaceTie, face_direction, select_face};
 
@@ -113,7 +114,7 @@ impl CubeMap {
     /// The flat index of texel `(i, j)` of `face` where `i` or `j` may lie one texel past an
     /// edge, fetched seamlessly: from the neighbouring face, or `None` past a corner.
     #[inline]
-    fn seamless_index(&self, face: Face, i: i32, j: i32) -> Option<usize> {
+    pub(crate) fn seamless_index(&self, face: Face, i: i32, j: i32) -> Option<usize> {
         let n = self.size() as i32;
         let (i_in, j_in) = ((0..n).contains(&i), (0..n).contains(&j));
         let (edge, along, depth) = match (i_in, j_in) {
@@ -143,6 +144,8 @@ pub struct CubeSampler<'a> {
     pub tie: FaceTie,
     /// What the zero direction samples.
     pub zero: ZeroDirection,
+    /// How four lookups at once are done (the results are the same at every level).
+    pub level: SimdLevel,
 }
 
 /// What `texture(samplerCube, vec3(0))` returns. GL leaves it undefined; it happens in the
@@ -167,6 +170,7 @@ impl<'a> CubeSampler<'a> {
             seamless,
             tie: FaceTie::default(),
             zero: ZeroDirection::default(),
+            level: SimdLevel::from_env(),
         }
     }
 
@@ -197,6 +201,11 @@ impl<'a> CubeSampler<'a> {
         CubeSampler::new(map, Filter::Linear, true)
     }
 
+    /// This sampler with four-lane lookups done at `level`.
+    pub fn with_level(self, level: SimdLevel) -> Self {
+        CubeSampler { level, ..self }
+    }
+
     /// This sampler with the tie rule `tie`.
     pub fn with_tie(self, tie: FaceTie) -> Self {
         CubeSampler { tie, ..self }
@@ -210,6 +219,12 @@ impl<'a> CubeSampler<'a> {
                 .select(dir)
                 .and_then(|c| self.map.locate_with(face_direction(c.face, c.s, c.t), self.tie)),
         }
+    }
+
+    /// One lookup on the scalar path: the readable reference the lanes are tested against.
+    #[inline]
+    pub(crate) fn scalar_texture(&self, dir: Vec3) -> Vec4 {
+        self.sample(dir, |texel| *texel)
     }
 
     /// Filters `dir` with `get` reading the wanted part of each texel (all of it, or a channel).
@@ -258,17 +273,25 @@ impl<'a> CubeSampler<'a> {
         }
         let texels = [(i0, j0), (i1, j0), (i0, j1), (i1, j1)]
             .map(|(i, j)| map.seamless_index(face, i, j).map(|k| get(map.texel_at(k))));
-        // Past a corner one texel does not exist: it is the average of the three that do.
-        let (sum, count) = texels
-            .iter()
-            .flatten()
-            .fold((T::default(), 0u32), |(sum, count), &v| (sum + v, count + 1));
-        let average = if count > 0 {
-            sum * (1.0 / count as f32)
-        } else {
-            T::default()
-        };
-        texels.map(|v| v.unwrap_or(average))
+        texels.map(|v| v.unwrap_or_else(|| corner_average(&texels)))
+    }
+}
+
+/// Past a corner one texel of a seamless 2×2 quad does not exist: it is the average of the
+/// three that do, summed in quad order.
+#[inline]
+pub(crate) fn corner_average<T>(texels: &[Option<T>; 4]) -> T
+where
+    T: Copy + Default + Add<Output = T> + Mul<f32, Output = T>,
+{
+    let (sum, count) = texels
+        .iter()
+        .flatten()
+        .fold((T::default(), 0u32), |(sum, count), &v| (sum + v, count + 1));
+    if count > 0 {
+        sum * (1.0 / count as f32)
+    } else {
+        T::default()
     }
 }
 
@@ -277,7 +300,13 @@ impl SamplerCube for CubeSampler<'_> {
     /// NaN or infinite `dir`.
     #[inline]
     fn texture(&self, dir: Vec3) -> Vec4 {
-        self.sample(dir, |texel| *texel)
+        self.scalar_texture(dir)
+    }
+
+    /// Four lookups at once, at this sampler's [`SimdLevel`]: the same values as [`texture`](Self::texture).
+    #[inline]
+    fn texture4(&self, dirs: [Vec3; 4]) -> [Vec4; 4] {
+        self.texture_lanes(dirs)
     }
 
     /// Channel `channel` of [`texture`](Self::texture), filtering that channel only;
@@ -289,6 +318,16 @@ impl SamplerCube for CubeSampler<'_> {
         }
         let c = channel & 3;
         self.sample(dir, |texel| texel.as_ref()[c])
+    }
+
+    /// Channel `channel` of [`texture4`](Self::texture4): the four lanes filter all channels
+    /// (one SIMD lerp a lane), which gives the same bits as filtering one.
+    #[inline]
+    fn texture_channel4(&self, dirs: [Vec3; 4], channel: usize) -> [f32; 4] {
+        if channel > 3 {
+            return [0.0; 4];
+        }
+        self.texture_lanes(dirs).map(|texel| texel.as_ref()[channel & 3])
     }
 }
 

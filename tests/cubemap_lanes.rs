@@ -1,0 +1,189 @@
+//! The four-lane sampler against the scalar one, bit for bit, at every SIMD level this CPU has:
+//! more than a million adversarial directions (axis ties, face edges and corners, `s, t` at 0
+//! and 1, ±0, denormals, NaN, infinities, zero, huge) for every filter, seam mode, tie rule and
+//! zero-direction rule, on maps of 1, 2, 3 and 256 texels a side.
+
+use glam::{Vec3, Vec4};
+use prism::texture::{CubeMap, CubeSampler, FaceTie, Filter, SimdLevel, ZeroDirection, face_direction};
+use prism_shaders::SamplerCube;
+
+mod common;
+use common::Rng;
+
+/// A map of pseudo-random texels, so a wrong texel or weight shows.
+fn random_map(size: u32, seed: u64) -> CubeMap {
+    let mut rng = Rng(seed);
+    let faces: Vec<Vec<u8>> = (0..6)
+        .map(|_| (0..size * size * 4).map(|_| rng.next_u64() as u8).collect())
+        .collect();
+    CubeMap::from_rgba8(size, std::array::from_fn(|f| faces[f].as_slice())).unwrap()
+}
+
+/// Components chosen to hit every special case of the scalar sampler.
+const SPECIAL: [f32; 22] = [
+    0.0,
+    -0.0,
+    1.0,
+    -1.0,
+    0.5,
+    1e-45,
+    -1e-45,
+    1.4e-39,
+    -1.5e-39,
+    1e-38,
+    f32::MIN_POSITIVE,
+    3.0e-39,
+    1e30,
+    -1e38,
+    f32::MAX,
+    f32::MIN,
+    f32::NAN,
+    f32::INFINITY,
+    f32::NEG_INFINITY,
+    0.999_999_94,
+    1.000_000_1,
+    -2.5,
+];
+
+/// Direction number `k` of a deterministic adversarial stream for faces of `size` texels.
+fn adversarial(rng: &mut Rng, size: u32) -> Vec3 {
+    let pick = |rng: &mut Rng| SPECIAL[(rng.next_u64() % SPECIAL.len() as u64) as usize];
+    let uniform = |rng: &mut Rng| rng.range(-1.0, 1.0) as f32;
+    let n = size as f32;
+    match rng.next_u64() % 8 {
+        // Specials in every component.
+        0 => Vec3::new(pick(rng), pick(rng), pick(rng)),
+        // One special among ordinary values.
+        1 => {
+            let mut v = Vec3::new(uniform(rng), uniform(rng), uniform(rng));
+            v[(rng.next_u64() % 3) as usize] = pick(rng);
+            v
+        }
+        // Ties: two or three equal magnitudes, with any signs.
+        2 => {
+            let m = uniform(rng);
+            let sign = |rng: &mut Rng| if rng.next_u64() & 1 == 0 { 1.0 } else { -1.0 };
+            let mut v = Vec3::new(m * sign(rng), m * sign(rng), uniform(rng));
+            if rng.next_u64() & 1 == 0 {
+                v.z = m * sign(rng);
+            }
+            let r = (rng.next_u64() % 3) as usize;
+            v = Vec3::new(v[r], v[(r + 1) % 3], v[(r + 2) % 3]);
+            v
+        }
+        // Texel edges and centres on a face, and the face's own edges (s, t at 0 and 1).
+        3 => {
+            let face = prism::texture::Face::ALL[(rng.next_u64() % 6) as usize];
+            let at = |rng: &mut Rng| {
+                let k = (rng.next_u64() % (size as u64 + 1)) as f32;
+                let offset = [0.0, 0.5, 1e-7, -1e-7, 0.25][(rng.next_u64() % 5) as usize];
+                ((k + offset) / n).clamp(0.0, 1.0)
+            };
+            face_direction(face, at(rng), at(rng)) * rng.range(1e-3, 1e3) as f32
+        }
+        // Just past a face edge or corner, on the extended plane.
+        4 => {
+            let face = prism::texture::Face::ALL[(rng.next_u64() % 6) as usize];
+            let near =
+                |rng: &mut Rng| [0.0, 1.0, -1e-6, 1.0 + 1e-6, 0.5 / n, 1.0 - 0.5 / n][(rng.next_u64() % 6) as usize];
+            face_direction(face, near(rng), near(rng))
+        }
+        // Tiny and huge scales of ordinary directions.
+        5 => {
+            let scale = [1e-40, 1e-38, 1e-20, 1e20, 1e37, 3e38][(rng.next_u64() % 6) as usize];
+            Vec3::new(uniform(rng), uniform(rng), uniform(rng)) * scale
+        }
+        // Random bit patterns.
+        6 => Vec3::new(
+            f32::from_bits(rng.next_u64() as u32),
+            f32::from_bits(rng.next_u64() as u32),
+            f32::from_bits(rng.next_u64() as u32),
+        ),
+        _ => Vec3::new(uniform(rng), uniform(rng), uniform(rng)),
+    }
+}
+
+fn samplers(map: &CubeMap) -> Vec<CubeSampler<'_>> {
+    let mut out = Vec::new();
+    for filter in [Filter::Nearest, Filter::Linear] {
+        for seamless in [false, true] {
+            for tie in [FaceTie::PreferZ, FaceTie::PreferX] {
+                for zero in [ZeroDirection::FaceCentre, ZeroDirection::Zero] {
+                    out.push(
+                        CubeSampler::new(map, filter, seamless)
+                            .with_tie(tie)
+                            .with_zero_direction(zero),
+                    );
+                }
+            }
+        }
+    }
+    out
+}
+
+fn bits(v: Vec4) -> [u32; 4] {
+    v.to_array().map(f32::to_bits)
+}
+
+/// `texture4` and `texture_channel4` at `level` against the scalar `texture` and
+/// `texture_channel` for `count` directions; returns the number of lookups compared.
+fn compare(sampler: CubeSampler<'_>, level: SimdLevel, count: usize, seed: u64) -> usize {
+    let lanes = sampler.with_level(level);
+    let mut rng = Rng(seed);
+    let size = sampler.map.size();
+    for _ in 0..count / 4 {
+        let dirs: [Vec3; 4] = std::array::from_fn(|_| adversarial(&mut rng, size));
+        let got = lanes.texture4(dirs);
+        for l in 0..4 {
+            let want = sampler.texture(dirs[l]);
+            assert_eq!(
+                bits(got[l]),
+                bits(want),
+                "{level:?} {sampler:?} lane {l} of {dirs:?}: {} vs scalar {}",
+                got[l],
+                want
+            );
+        }
+        let channel = (rng.next_u64() % 5) as usize;
+        let got = lanes.texture_channel4(dirs, channel);
+        for l in 0..4 {
+            let want = sampler.texture_channel(dirs[l], channel);
+            assert_eq!(
+                got[l].to_bits(),
+                want.to_bits(),
+                "{level:?} channel {channel} of {:?}",
+                dirs[l]
+            );
+        }
+    }
+    count / 4 * 4
+}
+
+#[test]
+fn lanes_equal_the_scalar_sampler_on_a_million_adversarial_directions() {
+    let maps = [1, 2, 3, 256].map(|size| random_map(size, size as u64));
+    let mut compared = 0;
+    for level in SimdLevel::available() {
+        for (m, map) in maps.iter().enumerate() {
+            for (k, sampler) in samplers(map).into_iter().enumerate() {
+                // The 256² map, which scenes use, gets the most directions.
+                let count = if map.size() == 256 { 65_536 } else { 8_192 };
+                compared += compare(sampler, level, count, (m * 100 + k) as u64);
+            }
+        }
+    }
+    assert!(compared >= 1_000_000 * SimdLevel::available().len(), "{compared}");
+}
+
+#[test]
+fn every_level_is_listed_and_named() {
+    let levels = SimdLevel::available();
+    assert_eq!(levels[0], SimdLevel::Scalar);
+    assert!(levels.contains(&SimdLevel::best()));
+    if cfg!(target_arch = "x86_64") {
+        assert!(levels.contains(&SimdLevel::Sse2), "SSE2 is part of x86-64");
+    }
+    for l in levels {
+        assert!(!l.name().is_empty());
+    }
+}
