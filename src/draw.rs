@@ -16,9 +16,11 @@
 //! Pipeline::new().draw(&mut fb, &State::default(), &draw).unwrap();
 //! ```
 
+use std::marker::PhantomData;
+
 use glam::Vec4;
 
-use crate::fragment::{FragmentIn, FragmentOutput};
+use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::interpolate::Varyings;
 
 /// A program: a vertex stage and a fragment stage over vertex attributes of type `A`.
@@ -33,6 +35,17 @@ pub trait Program<A>: Sync {
 
     /// The fragment stage: the fragment's output from its window position and varyings.
     fn fragment(&self, fragment: &FragmentIn, varyings: &Self::Varyings) -> Self::Output;
+
+    /// Whether [`fragment4`](Self::fragment4) is a lane-wide form (four fragments a SIMD
+    /// operation), so that the fast path gathers fragments into groups of four for it.
+    const LANES: bool = false;
+
+    /// The fragment stage of four fragments at once. It must return exactly what four calls of
+    /// [`fragment`](Self::fragment) return, which is what the default does.
+    #[inline(always)]
+    fn fragment4(&self, fragments: &[FragmentIn; 4], varyings: [&Self::Varyings; 4]) -> [Self::Output; 4] {
+        std::array::from_fn(|l| self.fragment(&fragments[l], varyings[l]))
+    }
 }
 
 /// A vertex closure and a fragment closure are a program.
@@ -54,6 +67,61 @@ where
     #[inline(always)]
     fn fragment(&self, fragment: &FragmentIn, varyings: &V) -> O {
         (self.1)(fragment, varyings)
+    }
+}
+
+/// A vertex closure, a fragment closure and its four-lane form are a program whose fragments
+/// the fast path shades four at a time (see [`Draw::with_lanes`]).
+impl<A, V, O, VS, FS, FS4> Program<A> for (VS, FS, FS4)
+where
+    V: Varyings,
+    O: FragmentOutput,
+    VS: Fn(&A) -> (Vec4, V) + Sync,
+    FS: Fn(&FragmentIn, &V) -> O + Sync,
+    FS4: Fn(&[FragmentIn; 4], [&V; 4]) -> [O; 4] + Sync,
+{
+    type Varyings = V;
+    type Output = O;
+    const LANES: bool = true;
+
+    #[inline(always)]
+    fn vertex(&self, attributes: &A) -> (Vec4, V) {
+        (self.0)(attributes)
+    }
+
+    #[inline(always)]
+    fn fragment(&self, fragment: &FragmentIn, varyings: &V) -> O {
+        (self.1)(fragment, varyings)
+    }
+
+    #[inline(always)]
+    fn fragment4(&self, fragments: &[FragmentIn; 4], varyings: [&V; 4]) -> [O; 4] {
+        (self.2)(fragments, varyings)
+    }
+}
+
+/// A draw's program seen as its fragment stage, for the per-pixel paths.
+pub(crate) struct FragmentsOf<'p, A, P>(pub &'p P, PhantomData<fn(&A)>);
+
+impl<'p, A, P: Program<A>> FragmentsOf<'p, A, P> {
+    /// The fragment stage of `program`.
+    pub fn new(program: &'p P) -> Self {
+        FragmentsOf(program, PhantomData)
+    }
+}
+
+impl<A, P: Program<A>> FragmentStage<P::Varyings> for FragmentsOf<'_, A, P> {
+    type Output = P::Output;
+    const LANES: bool = P::LANES;
+
+    #[inline(always)]
+    fn shade(&self, fragment: &FragmentIn, varyings: &P::Varyings) -> P::Output {
+        self.0.fragment(fragment, varyings)
+    }
+
+    #[inline(always)]
+    fn shade4(&self, fragments: &[FragmentIn; 4], varyings: [&P::Varyings; 4]) -> [P::Output; 4] {
+        self.0.fragment4(fragments, varyings)
     }
 }
 
@@ -81,6 +149,25 @@ impl<'a, A, VS, FS> Draw<'a, A, (VS, FS)> {
             vertices,
             indices,
             program: (vertex, fragment),
+        }
+    }
+}
+
+impl<'a, A, VS, FS, FS4> Draw<'a, A, (VS, FS, FS4)> {
+    /// A draw whose program is a vertex closure, a fragment closure, and the fragment closure's
+    /// four-lane form, which must give the same results as four calls of `fragment`.
+    pub fn with_lanes<V, O>(vertices: &'a [A], indices: &'a [u32], vertex: VS, fragment: FS, lanes: FS4) -> Self
+    where
+        V: Varyings,
+        O: FragmentOutput,
+        VS: Fn(&A) -> (Vec4, V) + Sync,
+        FS: Fn(&FragmentIn, &V) -> O + Sync,
+        FS4: Fn(&[FragmentIn; 4], [&V; 4]) -> [O; 4] + Sync,
+    {
+        Draw {
+            vertices,
+            indices,
+            program: (vertex, fragment, lanes),
         }
     }
 }

@@ -8,6 +8,20 @@
 
 use glam::{Vec2, Vec4};
 
+/// The fragment stage as the per-pixel paths call it: one fragment, or four at once.
+///
+/// A draw's [`Program`](crate::Program) is one; see [`Program::fragment4`](crate::Program::fragment4).
+pub(crate) trait FragmentStage<V>: Sync {
+    /// What a fragment's shading returns.
+    type Output: FragmentOutput;
+    /// Whether [`shade4`](Self::shade4) is a lane-wide form, worth gathering fragments for.
+    const LANES: bool;
+    /// Shades one fragment.
+    fn shade(&self, fragment: &FragmentIn, varyings: &V) -> Self::Output;
+    /// Shades four fragments: the same four results as four calls of [`shade`](Self::shade).
+    fn shade4(&self, fragments: &[FragmentIn; 4], varyings: [&V; 4]) -> [Self::Output; 4];
+}
+
 /// The built-in inputs of a fragment.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FragmentIn {
@@ -41,12 +55,15 @@ pub struct WithDepth {
 pub trait FragmentOutput {
     /// Whether the shader writes depth; if it does, the depth test must wait for it.
     const WRITES_DEPTH: bool;
+    /// Whether the shader may discard.
+    const CAN_DISCARD: bool;
     /// The colour and, when written, the depth; `None` for a discarded fragment.
     fn resolve(self) -> Option<(Vec4, Option<f32>)>;
 }
 
 impl FragmentOutput for Vec4 {
     const WRITES_DEPTH: bool = false;
+    const CAN_DISCARD: bool = false;
     #[inline(always)]
     fn resolve(self) -> Option<(Vec4, Option<f32>)> {
         Some((self, None))
@@ -55,6 +72,7 @@ impl FragmentOutput for Vec4 {
 
 impl FragmentOutput for Option<Vec4> {
     const WRITES_DEPTH: bool = false;
+    const CAN_DISCARD: bool = true;
     #[inline(always)]
     fn resolve(self) -> Option<(Vec4, Option<f32>)> {
         self.map(|c| (c, None))
@@ -63,6 +81,7 @@ impl FragmentOutput for Option<Vec4> {
 
 impl FragmentOutput for WithDepth {
     const WRITES_DEPTH: bool = true;
+    const CAN_DISCARD: bool = false;
     #[inline(always)]
     fn resolve(self) -> Option<(Vec4, Option<f32>)> {
         let d = if self.depth.is_nan() {
@@ -76,6 +95,7 @@ impl FragmentOutput for WithDepth {
 
 impl FragmentOutput for Option<WithDepth> {
     const WRITES_DEPTH: bool = true;
+    const CAN_DISCARD: bool = true;
     #[inline(always)]
     fn resolve(self) -> Option<(Vec4, Option<f32>)> {
         self.and_then(WithDepth::resolve)

@@ -103,6 +103,20 @@ impl Chromatic {
         color.extend(1.0) // gl_FragColor = vec4(color, 1.0);
     }
 
+    /// [`fragment`](Self::fragment) for four fragments at once, each lookup four directions
+    /// wide ([`SamplerCube::texture4`]): line for line the same shader, the same four results.
+    pub fn fragment4(&self, env: &impl SamplerCube, v: [&ChromaticVaryings; 4]) -> [Vec4; 4] {
+        let refract_r = env.texture_channel4(v.map(|v| v.refract_r), 0); // refractColor.r = vec3(texture(Cubemap, RefractR)).r;
+        let refract_g = env.texture_channel4(v.map(|v| v.refract_g), 1); // refractColor.g = vec3(texture(Cubemap, RefractG)).g;
+        let refract_b = env.texture_channel4(v.map(|v| v.refract_b), 2); // refractColor.b = vec3(texture(Cubemap, RefractB)).b;
+        let reflect_color = env.texture4(v.map(|v| v.reflect)); // reflectColor = vec3(texture(Cubemap, Reflect));
+        std::array::from_fn(|l| {
+            let refract_color = Vec3::new(refract_r[l], refract_g[l], refract_b[l]);
+            let color = mix(refract_color, reflect_color[l].truncate(), v[l].ratio); // color = mix(refractColor, reflectColor, Ratio);
+            color.extend(1.0) // gl_FragColor = vec4(color, 1.0);
+        })
+    }
+
     /// The per-fragment variant's vertex shader: eye-space position and normal only.
     pub fn vertex_per_fragment(&self, t: &Transforms, v: &VertexIn) -> (Vec4, SurfaceVaryings) {
         SurfaceVaryings::vertex(t, v)
@@ -113,6 +127,21 @@ impl Chromatic {
     pub fn fragment_per_fragment(&self, t: &Transforms, env: &impl SamplerCube, s: &SurfaceVaryings) -> Vec4 {
         let (i, n) = s.view_and_normal();
         self.fragment(env, &self.varyings(t, i, n))
+    }
+
+    /// [`fragment_per_fragment`](Self::fragment_per_fragment) for four fragments at once.
+    pub fn fragment_per_fragment4(
+        &self,
+        t: &Transforms,
+        env: &impl SamplerCube,
+        s: [&SurfaceVaryings; 4],
+    ) -> [Vec4; 4] {
+        let varyings = s.map(|s| {
+            let (i, n) = s.view_and_normal();
+            self.varyings(t, i, n)
+        });
+        let [a, b, c, d] = &varyings;
+        self.fragment4(env, [a, b, c, d])
     }
 
     /// The WGSL `Uniforms` struct, packed: `mvp`, `model_view`, `normal_matrix` (as a mat4x4),

@@ -82,6 +82,17 @@ impl Fresnel {
         color.extend(1.0) // gl_FragColor = vec4(color, 1.0);
     }
 
+    /// [`fragment`](Self::fragment) for four fragments at once, each lookup four directions
+    /// wide ([`SamplerCube::texture4`]): line for line the same shader, the same four results.
+    pub fn fragment4(&self, env: &impl SamplerCube, v: [&FresnelVaryings; 4]) -> [Vec4; 4] {
+        let refract_color = env.texture4(v.map(|v| v.refract)); // vec3 refractColor = vec3(texture(Cubemap, Refract));
+        let reflect_color = env.texture4(v.map(|v| v.reflect)); // vec3 reflectColor = vec3(texture(Cubemap, Reflect));
+        std::array::from_fn(|l| {
+            let color = mix(refract_color[l].truncate(), reflect_color[l].truncate(), v[l].ratio); // color = mix(refractColor, reflectColor, Ratio);
+            color.extend(1.0) // gl_FragColor = vec4(color, 1.0);
+        })
+    }
+
     /// The per-fragment variant's vertex shader: eye-space position and normal only.
     pub fn vertex_per_fragment(&self, t: &Transforms, v: &VertexIn) -> (Vec4, SurfaceVaryings) {
         SurfaceVaryings::vertex(t, v)
@@ -92,6 +103,21 @@ impl Fresnel {
     pub fn fragment_per_fragment(&self, t: &Transforms, env: &impl SamplerCube, s: &SurfaceVaryings) -> Vec4 {
         let (i, n) = s.view_and_normal();
         self.fragment(env, &self.varyings(t, i, n))
+    }
+
+    /// [`fragment_per_fragment`](Self::fragment_per_fragment) for four fragments at once.
+    pub fn fragment_per_fragment4(
+        &self,
+        t: &Transforms,
+        env: &impl SamplerCube,
+        s: [&SurfaceVaryings; 4],
+    ) -> [Vec4; 4] {
+        let varyings = s.map(|s| {
+            let (i, n) = s.view_and_normal();
+            self.varyings(t, i, n)
+        });
+        let [a, b, c, d] = &varyings;
+        self.fragment4(env, [a, b, c, d])
     }
 
     /// The WGSL `Uniforms` struct, packed: `mvp`, `model_view`, `normal_matrix` (as a mat4x4),

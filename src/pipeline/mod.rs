@@ -23,8 +23,7 @@ use std::time::Instant;
 
 use crate::assembly::{IndexOutOfRange, assemble_triangles};
 use crate::clip::ClipVolume;
-use crate::draw::{Draw, Program};
-use crate::fragment::FragmentIn;
+use crate::draw::{Draw, FragmentsOf, Program};
 use crate::framebuffer::Framebuffer;
 use crate::interpolate::Varyings;
 use crate::raster::{ChunkBins, TileBins};
@@ -338,7 +337,7 @@ fn draw_impl<A: Sync, P: Program<A>, const TRACED: bool>(
         depth_bounds,
         path: pipeline.path,
     };
-    let fragment = |f: &FragmentIn, v: &P::Varyings| draw.program.fragment(f, v);
+    let fragment = FragmentsOf::new(&draw.program);
     let (stats, mut traced) =
         draw_tiles::<_, _, TRACED>(fb, &ctx, (&scratch.bins, chunk_bins), &typed.setup, &fragment);
     report.stats += stats;

@@ -6,7 +6,7 @@ use rayon::prelude::*;
 
 use super::{SETUP_CHUNK, Traced};
 use crate::clip::{ClipResult, ClipVertex, ClipVolume, clip_triangle};
-use crate::fragment::{FragmentIn, FragmentOutput};
+use crate::fragment::FragmentStage;
 use crate::framebuffer::Framebuffer;
 use crate::interpolate::Varyings;
 use crate::raster::{ChunkBins, TileBins, TileGrid, bin_chunk};
@@ -78,12 +78,12 @@ pub(super) fn setup_and_bin<V: Varyings>(
 
 /// The tiles with triangles, in parallel, each its list in API order. Returns the counts and
 /// the traced pixel's fragments.
-pub(super) fn draw_tiles<V: Varyings, O: FragmentOutput, const TRACED: bool>(
+pub(super) fn draw_tiles<V: Varyings, FS: FragmentStage<V>, const TRACED: bool>(
     fb: &mut Framebuffer,
     ctx: &TileContext<'_>,
     (bins, chunk_bins): (&TileBins, &[ChunkBins]),
     setup: &[Vec<SetupTriangle<V>>],
-    fragment: &(impl Fn(&FragmentIn, &V) -> O + Sync),
+    fragment: &FS,
 ) -> (DrawStats, Traced<V>) {
     let results: Vec<(DrawStats, Traced<V>)> = fb
         .tiles_mut()
@@ -95,7 +95,7 @@ pub(super) fn draw_tiles<V: Varyings, O: FragmentOutput, const TRACED: bool>(
             list.clear();
             bins.list(tile.index, chunk_bins)
                 .for_each(|run| list.extend_from_slice(run));
-            draw_tile::<V, O, _, TRACED>(ctx, tile, list, setup, fragment)
+            draw_tile::<V, FS, TRACED>(ctx, tile, list, setup, fragment)
         })
         .collect();
     let mut stats = DrawStats::default();

@@ -82,6 +82,18 @@ impl CubeSampler<'_> {
             _ => dirs.map(|d| self.scalar_texture(d)),
         }
     }
+
+    /// Channel `c` (0..4) of `texture` along four directions: the same four values as four calls
+    /// of the scalar `texture_channel`.
+    #[inline]
+    pub(crate) fn texture_channel_lanes(&self, dirs: [Vec3; 4], c: usize) -> [f32; 4] {
+        match self.level {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as for `texture_lanes`, SSE2 is part of the x86-64 baseline.
+            SimdLevel::Sse2 => unsafe { sse2::sample_channel4(self, dirs, c) },
+            _ => dirs.map(|d| self.scalar_texture(d).as_ref()[c & 3]),
+        }
+    }
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -102,7 +114,13 @@ mod sse2 {
     #[inline]
     #[target_feature(enable = "sse2")]
     fn ints(v: __m128i) -> [i32; 4] {
-        floats(_mm_castsi128_ps(v)).map(|f| f.to_bits() as i32)
+        let f = floats(_mm_castsi128_ps(v));
+        [
+            f[0].to_bits() as i32,
+            f[1].to_bits() as i32,
+            f[2].to_bits() as i32,
+            f[3].to_bits() as i32,
+        ]
     }
 
     /// `mask ? a : b`, lane by lane.
@@ -145,11 +163,25 @@ mod sse2 {
         (i0, _mm_sub_ps(u, _mm_cvtepi32_ps(i0)))
     }
 
-    /// Four lookups; see the module's documentation for what each step matches.
+    /// Where four lookups read: steps 1 and 2 of the module's documentation.
+    struct Footprint {
+        /// Per lane, the padded index of the nearest texel or of the bilinear quad's origin.
+        k: [usize; 4],
+        /// The bilinear weights `α`, `β` (unused for `NEAREST`).
+        a: __m128,
+        b: __m128,
+        /// Bit `l` set: lane `l` goes to the scalar sampler.
+        special: i32,
+    }
+
+    /// Face selection and coordinates of four directions.
+    #[inline]
     #[target_feature(enable = "sse2")]
-    pub(super) fn sample4(sampler: &CubeSampler<'_>, dirs: [Vec3; 4]) -> [Vec4; 4] {
-        let lane = |c: usize| _mm_setr_ps(dirs[0][c], dirs[1][c], dirs[2][c], dirs[3][c]);
-        let (x, y, z) = (lane(0), lane(1), lane(2));
+    fn footprint(sampler: &CubeSampler<'_>, dirs: &[Vec3; 4]) -> Footprint {
+        let [d0, d1, d2, d3] = *dirs;
+        let x = _mm_setr_ps(d0.x, d1.x, d2.x, d3.x);
+        let y = _mm_setr_ps(d0.y, d1.y, d2.y, d3.y);
+        let z = _mm_setr_ps(d0.z, d1.z, d2.z, d3.z);
         let sign = _mm_set1_ps(-0.0);
         let (ax, ay, az) = (_mm_andnot_ps(sign, x), _mm_andnot_ps(sign, y), _mm_andnot_ps(sign, z));
         let neg = |v: __m128| _mm_xor_ps(v, sign);
@@ -189,49 +221,132 @@ mod sse2 {
         let one = _mm_set1_ps(1.0);
         let clamp = |v: __m128| _mm_max_ps(zero, _mm_min_ps(one, v));
         let half = _mm_set1_ps(0.5);
-        // Special lanes are sampled by the scalar sampler below; here they read texel (0, 0).
+        // Special lanes are sampled by the scalar sampler; here they read texel (0, 0).
         let s = _mm_andnot_ps(special, clamp(_mm_add_ps(_mm_mul_ps(sc, half_inv), half)));
         let t = _mm_andnot_ps(special, clamp(_mm_add_ps(_mm_mul_ps(tc, half_inv), half)));
 
-        let map = sampler.map;
-        let size = map.size() as i32;
+        // 2. Texel coordinates, and the padded index face·stride² + (j + 1)·stride + i + 1.
+        let size = sampler.map.size() as i32;
         let n = _mm_set1_ps(size as f32);
-        let padded = map.padded(sampler.seamless);
+        let stride = size + 2;
         let face = ints(face);
-        let mut out = [Vec4::ZERO; 4];
-        if sampler.filter == Filter::Nearest {
-            // 2. min(trunc(s·W), W − 1), then 3. one read.
+        let (i, j, a, b) = if sampler.filter == Filter::Nearest {
+            // min(trunc(s·W), W − 1).
             let last = _mm_set1_epi32(size - 1);
             let coord = |s: __m128| {
                 let i = _mm_cvttps_epi32(_mm_mul_ps(s, n));
                 let past = _mm_castsi128_ps(_mm_cmpgt_epi32(i, last));
-                ints(select_i(past, last, i))
+                select_i(past, last, i)
             };
-            let (i, j) = (coord(s), coord(t));
+            (coord(s), coord(t), zero, zero)
+        } else {
+            let ((i0, a), (j0, b)) = (bilinear(s, n), bilinear(t, n));
+            (i0, j0, a, b)
+        };
+        // (j + 1)·stride + i + 1 in 32-bit lanes: `PMADDWD` multiplies the low 16 bits, exact
+        // since j + 1 ≤ 16385 and stride ≤ 16386 (MAX_SIZE + 2); the product is below 2^31.
+        let ones = _mm_set1_epi32(1);
+        let within = _mm_add_epi32(
+            _mm_madd_epi16(_mm_add_epi32(j, ones), _mm_set1_epi32(stride)),
+            _mm_add_epi32(i, ones),
+        );
+        let within = ints(within);
+        let face_len = stride as usize * stride as usize;
+        let k = [0, 1, 2, 3].map(|l| face[l] as usize * face_len + within[l] as usize);
+        Footprint {
+            k,
+            a,
+            b,
+            special: _mm_movemask_ps(special),
+        }
+    }
+
+    /// Four lookups of whole texels: the bilinear lerps per lane on RGBA, in the scalar order.
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    pub(super) fn sample4(sampler: &CubeSampler<'_>, dirs: [Vec3; 4]) -> [Vec4; 4] {
+        let f = footprint(sampler, &dirs);
+        let padded = sampler.map.padded(sampler.seamless);
+        let (texels, row) = (&padded.texels[..], padded.stride);
+        let mut out = [Vec4::ZERO; 4];
+        if sampler.filter == Filter::Nearest {
             for l in 0..4 {
-                let k = padded.index(face[l] as usize, i[l], j[l]);
-                out[l] = padded.texels.get(k).copied().unwrap_or(Vec4::ZERO);
+                out[l] = texels.get(f.k[l]).copied().unwrap_or(Vec4::ZERO);
             }
         } else {
-            // 2. The bilinear quad's origin and weights, then 3. four reads and the lerps.
-            let ((i0, a), (j0, b)) = (bilinear(s, n), bilinear(t, n));
-            let (i0, j0) = (ints(i0), ints(j0));
-            let (a, b) = (floats(a), floats(b));
-            let row = padded.stride;
+            let (a, b) = (floats(f.a), floats(f.b));
             for l in 0..4 {
-                let k = padded.index(face[l] as usize, i0[l], j0[l]);
-                if let Some(q) = padded.texels.get(k..k + row + 2) {
+                if let Some(q) = texels.get(f.k[l]..f.k[l] + row + 2) {
                     let (t00, t10, t01, t11) = (q[0], q[1], q[row], q[row + 1]);
                     let (a, b) = (a[l], b[l]);
                     out[l] = (t00 * (1.0 - a) + t10 * a) * (1.0 - b) + (t01 * (1.0 - a) + t11 * a) * b;
                 }
             }
         }
-        let special = _mm_movemask_ps(special);
-        if special != 0 {
+        if f.special != 0 {
             for l in 0..4 {
-                if special & (1 << l) != 0 {
+                if f.special & (1 << l) != 0 {
                     out[l] = sampler.scalar_texture(dirs[l]);
+                }
+            }
+        }
+        out
+    }
+
+    /// Four lookups of channel `c` (0..4): the four texels of each lane's quad gathered into
+    /// lanes, then one SIMD lerp for all four lookups, in the scalar order.
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    pub(super) fn sample_channel4(sampler: &CubeSampler<'_>, dirs: [Vec3; 4], c: usize) -> [f32; 4] {
+        let f = footprint(sampler, &dirs);
+        let padded = sampler.map.padded(sampler.seamless);
+        let (texels, row) = (&padded.texels[..], padded.stride);
+        let c = c & 3;
+        let mut out = [0.0; 4];
+        if sampler.filter == Filter::Nearest {
+            for l in 0..4 {
+                out[l] = texels.get(f.k[l]).map_or(0.0, |t| t.as_ref()[c]);
+            }
+        } else {
+            let quad = |l: usize| texels.get(f.k[l]..f.k[l] + row + 2);
+            let (Some(q0), Some(q1), Some(q2), Some(q3)) = (quad(0), quad(1), quad(2), quad(3)) else {
+                return dirs.map(|d| sampler.scalar_texture(d).as_ref()[c]); // never: k is in range
+            };
+            let (a0, a1, b0, b1) = (0, 1, row, row + 1);
+            let t00 = _mm_setr_ps(
+                q0[a0].as_ref()[c],
+                q1[a0].as_ref()[c],
+                q2[a0].as_ref()[c],
+                q3[a0].as_ref()[c],
+            );
+            let t10 = _mm_setr_ps(
+                q0[a1].as_ref()[c],
+                q1[a1].as_ref()[c],
+                q2[a1].as_ref()[c],
+                q3[a1].as_ref()[c],
+            );
+            let t01 = _mm_setr_ps(
+                q0[b0].as_ref()[c],
+                q1[b0].as_ref()[c],
+                q2[b0].as_ref()[c],
+                q3[b0].as_ref()[c],
+            );
+            let t11 = _mm_setr_ps(
+                q0[b1].as_ref()[c],
+                q1[b1].as_ref()[c],
+                q2[b1].as_ref()[c],
+                q3[b1].as_ref()[c],
+            );
+            let one = _mm_set1_ps(1.0);
+            let (ca, cb) = (_mm_sub_ps(one, f.a), _mm_sub_ps(one, f.b));
+            let top = _mm_add_ps(_mm_mul_ps(t00, ca), _mm_mul_ps(t10, f.a));
+            let bottom = _mm_add_ps(_mm_mul_ps(t01, ca), _mm_mul_ps(t11, f.a));
+            out = floats(_mm_add_ps(_mm_mul_ps(top, cb), _mm_mul_ps(bottom, f.b)));
+        }
+        if f.special != 0 {
+            for l in 0..4 {
+                if f.special & (1 << l) != 0 {
+                    out[l] = sampler.scalar_texture(dirs[l]).as_ref()[c];
                 }
             }
         }

@@ -37,18 +37,17 @@ impl PaddedFaces {
         let mut texels = Vec::with_capacity(6 * stride * stride);
         for face in Face::ALL {
             for j in -1..=n {
-                for i in -1..=n {
-                    texels.push(border_texel(map, face, i, j, seamless));
+                if (0..n).contains(&j) {
+                    // A row of the face: its texels as they are, one border texel each side.
+                    texels.push(border_texel(map, face, -1, j, seamless));
+                    texels.extend_from_slice(map.texel_run(map.index(face, 0, j), n as usize));
+                    texels.push(border_texel(map, face, n, j, seamless));
+                } else {
+                    texels.extend((-1..=n).map(|i| border_texel(map, face, i, j, seamless)));
                 }
             }
         }
         PaddedFaces { stride, texels }
-    }
-
-    /// The flat index of padded texel `(i, j)` of face `face` (`i, j` in `-1..=size`).
-    #[inline(always)]
-    pub fn index(&self, face: usize, i: i32, j: i32) -> usize {
-        (face * self.stride + (j + 1) as usize) * self.stride + (i + 1) as usize
     }
 }
 

@@ -320,14 +320,14 @@ impl SamplerCube for CubeSampler<'_> {
         self.sample(dir, |texel| texel.as_ref()[c])
     }
 
-    /// Channel `channel` of [`texture4`](Self::texture4): the four lanes filter all channels
-    /// (one SIMD lerp a lane), which gives the same bits as filtering one.
+    /// Channel `channel` of [`texture4`](Self::texture4), filtering that channel only (the four
+    /// lanes' lerps in one SIMD operation each); 0 for a channel past 3.
     #[inline]
     fn texture_channel4(&self, dirs: [Vec3; 4], channel: usize) -> [f32; 4] {
         if channel > 3 {
             return [0.0; 4];
         }
-        self.texture_lanes(dirs).map(|texel| texel.as_ref()[channel & 3])
+        self.texture_channel_lanes(dirs, channel)
     }
 }
 

@@ -29,7 +29,7 @@ use glam::Vec4;
 use super::Tile;
 use crate::blend::blend;
 use crate::depth::{clamp_to_range, clamp_to_range4, passes4, test_and_write};
-use crate::fragment::{FragmentIn, FragmentOutput};
+use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::{ColorStore, store_kept};
 use crate::interpolate::{LanePlanes, MAX_COMPONENTS, SpanRow, Varyings, fits_lanes, quad_pixel};
 use crate::raster::TILE;
@@ -42,7 +42,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
     /// in quads where it can. With `PLAIN` (no blending, no coverage ids, depth writes on)
     /// those checks leave the loop.
     #[inline(always)]
-    pub(super) fn span<C, O, FS, const DEPTH: bool, const EARLY_Z: bool, const LESS: bool, const PLAIN: bool>(
+    pub(super) fn span<C, FS, const DEPTH: bool, const EARLY_Z: bool, const LESS: bool, const PLAIN: bool>(
         &mut self,
         color: &mut C,
         tri: &SetupTriangle<V>,
@@ -52,8 +52,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
     ) -> DrawStats
     where
         C: ColorStore + ?Sized,
-        O: FragmentOutput,
-        FS: Fn(&FragmentIn, &V) -> O + Sync,
+        FS: FragmentStage<V>,
     {
         let st = self.ctx.state;
         // Planes are relative to the triangle's origin pixel; evaluate the row part once.
@@ -94,7 +93,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         loop {
             // Quads in a loop of their own, so that what they share (the row's values in all
             // four lanes) is set up only for spans with quads.
-            while quads && next + 4 <= n && s.quad::<O, FS, DEPTH, EARLY_Z>(next, next_i, next_fx, fragment) {
+            while quads && next + 4 <= n && s.quad::<FS, DEPTH, EARLY_Z>(next, next_i, next_fx, fragment) {
                 next += 4;
                 next_i += 4.0;
                 next_fx += 4.0;
@@ -103,7 +102,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 break;
             }
             // One pixel; a quad that did not pass whole goes one pixel at a time until the next.
-            s.pixel::<O, FS, DEPTH, EARLY_Z, LESS>(next, next_i, next_fx, fragment);
+            s.pixel::<FS, DEPTH, EARLY_Z, LESS>(next, next_i, next_fx, fragment);
             next += 1;
             next_i += 1.0;
             next_fx += 1.0;
@@ -161,10 +160,9 @@ impl<C: ColorStore + ?Sized, V: Varyings> Span<'_, C, V> {
     /// pixels to a SIMD operation, the closure called on each in straight-line code, and the
     /// four results stored together. Returns `false`, having done nothing, otherwise.
     #[inline(always)]
-    fn quad<O, FS, const DEPTH: bool, const EARLY_Z: bool>(&mut self, k: usize, i: f32, fx: f32, fragment: &FS) -> bool
+    fn quad<FS, const DEPTH: bool, const EARLY_Z: bool>(&mut self, k: usize, i: f32, fx: f32, fragment: &FS) -> bool
     where
-        O: FragmentOutput,
-        FS: Fn(&FragmentIn, &V) -> O + Sync,
+        FS: FragmentStage<V>,
     {
         let tri = self.tri;
         let (lo, hi) = self.depth_bounds;
@@ -178,14 +176,16 @@ impl<C: ColorStore + ?Sized, V: Varyings> Span<'_, C, V> {
             .lanes()
             .quad::<V>(i4, Vec4::ONE / inv_w4, &mut self.quad);
         let (z4, inv_w4) = (z4.to_array(), inv_w4.to_array());
+        let varyings: [V; 4] = std::array::from_fn(|l| quad_pixel(&self.quad, l));
+        let inputs: [FragmentIn; 4] = std::array::from_fn(|l| FragmentIn {
+            frag_coord: Vec4::new(fx + l as f32, self.fy, z4[l], inv_w4[l]),
+            front_facing: tri.front_facing,
+        });
+        let [v0, v1, v2, v3] = &varyings;
+        let out = fragment.shade4(&inputs, [v0, v1, v2, v3]);
         let (mut src, mut keep) = ([Vec4::ZERO; 4], [false; 4]);
-        for l in 0..4 {
-            let varyings = quad_pixel(&self.quad, l);
-            let input = FragmentIn {
-                frag_coord: Vec4::new(fx + l as f32, self.fy, z4[l], inv_w4[l]),
-                front_facing: tri.front_facing,
-            };
-            if let Some((s, _)) = fragment(&input, &varyings).resolve() {
+        for (l, o) in out.into_iter().enumerate() {
+            if let Some((s, _)) = o.resolve() {
                 (src[l], keep[l]) = (s, true);
             }
         }
@@ -213,15 +213,14 @@ impl<C: ColorStore + ?Sized, V: Varyings> Span<'_, C, V> {
     /// Pixel `k` (offset `i` from the triangle's origin, window x `fx`): the reference path's
     /// steps, specialized.
     #[inline(always)]
-    fn pixel<O, FS, const DEPTH: bool, const EARLY_Z: bool, const LESS: bool>(
+    fn pixel<FS, const DEPTH: bool, const EARLY_Z: bool, const LESS: bool>(
         &mut self,
         k: usize,
         i: f32,
         fx: f32,
         fragment: &FS,
     ) where
-        O: FragmentOutput,
-        FS: Fn(&FragmentIn, &V) -> O + Sync,
+        FS: FragmentStage<V>,
     {
         let tri = self.tri;
         let (lo, hi) = self.depth_bounds;
@@ -240,7 +239,7 @@ impl<C: ColorStore + ?Sized, V: Varyings> Span<'_, C, V> {
             frag_coord: Vec4::new(fx, self.fy, z, inv_w),
             front_facing: tri.front_facing,
         };
-        let Some((src, frag_depth)) = fragment(&input, &varyings).resolve() else {
+        let Some((src, frag_depth)) = fragment.shade(&input, &varyings).resolve() else {
             self.discarded += 1;
             return;
         };

@@ -18,11 +18,12 @@
 //! and every count.
 
 mod fast;
+mod gather;
 mod reference;
 
 use glam::Vec4;
 
-use crate::fragment::{FragmentIn, FragmentOutput};
+use crate::fragment::{FragmentOutput, FragmentStage};
 use crate::framebuffer::{ColorStore, ColorTile, TileMut};
 use crate::interpolate::Varyings;
 use crate::raster::{TileGrid, binned, spans};
@@ -57,7 +58,7 @@ pub(crate) struct TileContext<'a> {
 
 /// Draws the triangles `list` (indices into `setup`) into one tile; on the reference path
 /// where `REFERENCE` (only that path is then compiled), else on the context's.
-pub(crate) fn draw_tile<V, O, FS, const REFERENCE: bool>(
+pub(crate) fn draw_tile<V, FS, const REFERENCE: bool>(
     ctx: &TileContext<'_>,
     mut tile: TileMut<'_>,
     list: &[u32],
@@ -66,8 +67,7 @@ pub(crate) fn draw_tile<V, O, FS, const REFERENCE: bool>(
 ) -> (DrawStats, Option<PixelTrace<V>>)
 where
     V: Varyings,
-    O: FragmentOutput,
-    FS: Fn(&FragmentIn, &V) -> O + Sync,
+    FS: FragmentStage<V>,
 {
     tile.apply_clears();
     let TileMut {
@@ -92,8 +92,8 @@ where
         records: Vec::new(),
     };
     match color {
-        ColorTile::Rgba8(c) => t.triangles::<[[u8; 4]], O, FS, REFERENCE>(c, list, setup, fragment),
-        ColorTile::Rgba32F(c) => t.triangles::<[Vec4], O, FS, REFERENCE>(c, list, setup, fragment),
+        ColorTile::Rgba8(c) => t.triangles::<[[u8; 4]], FS, REFERENCE>(c, list, setup, fragment),
+        ColorTile::Rgba32F(c) => t.triangles::<[Vec4], FS, REFERENCE>(c, list, setup, fragment),
     }
     let trace = traced.map(|(x, y)| PixelTrace {
         x: x as u32,
@@ -118,7 +118,7 @@ struct Tile<'a, 'c, V> {
 
 impl<V: Varyings> Tile<'_, '_, V> {
     /// Every triangle of the list, in order, on the draw's path.
-    fn triangles<C, O, FS, const REFERENCE: bool>(
+    fn triangles<C, FS, const REFERENCE: bool>(
         &mut self,
         color: &mut C,
         list: &[u32],
@@ -126,21 +126,20 @@ impl<V: Varyings> Tile<'_, '_, V> {
         fragment: &FS,
     ) where
         C: ColorStore + ?Sized,
-        O: FragmentOutput,
-        FS: Fn(&FragmentIn, &V) -> O + Sync,
+        FS: FragmentStage<V>,
     {
         if REFERENCE {
-            self.reference_triangles::<C, O, FS>(color, list, setup, fragment);
+            self.reference_triangles::<C, FS>(color, list, setup, fragment);
         } else {
             match self.ctx.path {
-                ShadingPath::Reference => self.reference_triangles::<C, O, FS>(color, list, setup, fragment),
-                ShadingPath::Fast => self.fast_triangles::<C, O, FS>(color, list, setup, fragment),
+                ShadingPath::Reference => self.reference_triangles::<C, FS>(color, list, setup, fragment),
+                ShadingPath::Fast => self.fast_triangles::<C, FS>(color, list, setup, fragment),
             }
         }
     }
 
     /// The reference path: every covered pixel of every triangle, one at a time.
-    fn reference_triangles<C, O, FS>(
+    fn reference_triangles<C, FS>(
         &mut self,
         color: &mut C,
         list: &[u32],
@@ -148,8 +147,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         fragment: &FS,
     ) where
         C: ColorStore + ?Sized,
-        O: FragmentOutput,
-        FS: Fn(&FragmentIn, &V) -> O + Sync,
+        FS: FragmentStage<V>,
     {
         for &t in list {
             let tri = binned(setup, t);
@@ -163,11 +161,10 @@ impl<V: Varyings> Tile<'_, '_, V> {
     }
 
     /// One pixel on the reference path: shaded, counted, and recorded when it is the traced one.
-    fn reference_pixel<C, O, FS>(&mut self, color: &mut C, tri: &SetupTriangle<V>, x: i32, y: i32, fragment: &FS)
+    fn reference_pixel<C, FS>(&mut self, color: &mut C, tri: &SetupTriangle<V>, x: i32, y: i32, fragment: &FS)
     where
         C: ColorStore + ?Sized,
-        O: FragmentOutput,
-        FS: Fn(&FragmentIn, &V) -> O + Sync,
+        FS: FragmentStage<V>,
     {
         let record = self.shade_pixel(color, tri, x, y, fragment);
         self.stats += counts_of(&record);
@@ -177,14 +174,13 @@ impl<V: Varyings> Tile<'_, '_, V> {
     }
 
     /// Picks the fast span loop compiled for this draw's depth mode, then draws.
-    fn fast_triangles<C, O, FS>(&mut self, color: &mut C, list: &[u32], setup: &[Vec<SetupTriangle<V>>], fragment: &FS)
+    fn fast_triangles<C, FS>(&mut self, color: &mut C, list: &[u32], setup: &[Vec<SetupTriangle<V>>], fragment: &FS)
     where
         C: ColorStore + ?Sized,
-        O: FragmentOutput,
-        FS: Fn(&FragmentIn, &V) -> O + Sync,
+        FS: FragmentStage<V>,
     {
         let st = self.ctx.state;
-        let early = st.early_z && !O::WRITES_DEPTH;
+        let early = st.early_z && !FS::Output::WRITES_DEPTH;
         let less = st.depth.func == CompareFunc::Less;
         // The common opaque draw: no blending, no coverage ids, depth writes on (when tested).
         let plain = st.blend.is_none() && self.coverage.is_none() && (st.depth.write || !st.depth.test);
@@ -192,13 +188,20 @@ impl<V: Varyings> Tile<'_, '_, V> {
             ($key:expr; $($depth:literal $early:literal $less:literal $plain:literal)*) => {
                 match $key {
                     $(($depth, $early, $less, $plain) => {
-                        self.fast_spans::<C, O, FS, $depth, $early, $less, $plain>(color, list, setup, fragment)
+                        self.fast_spans::<C, FS, $depth, $early, $less, $plain>(color, list, setup, fragment)
                     })*
                     _ => unreachable!("the depth flags are false whenever the test is off"),
                 }
             };
         }
         let test = st.depth.test;
+        if gather::takes_lanes::<V, FS>(st.early_z, test) {
+            return match (test, less && test) {
+                (true, true) => self.gathered_spans::<C, FS, true, true>(color, list, setup, fragment),
+                (true, false) => self.gathered_spans::<C, FS, true, false>(color, list, setup, fragment),
+                (false, _) => self.gathered_spans::<C, FS, false, false>(color, list, setup, fragment),
+            };
+        }
         if C::FIXED_POINT {
             go!((test, early && test, less && test, plain);
                 false false false true
@@ -225,7 +228,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
 
     /// The fast path over the list's spans, with the traced pixel (if any) split out to the
     /// reference path so that the untraced loop stays the fast one.
-    fn fast_spans<C, O, FS, const DEPTH: bool, const EARLY_Z: bool, const LESS: bool, const PLAIN: bool>(
+    fn fast_spans<C, FS, const DEPTH: bool, const EARLY_Z: bool, const LESS: bool, const PLAIN: bool>(
         &mut self,
         color: &mut C,
         list: &[u32],
@@ -233,8 +236,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         fragment: &FS,
     ) where
         C: ColorStore + ?Sized,
-        O: FragmentOutput,
-        FS: Fn(&FragmentIn, &V) -> O + Sync,
+        FS: FragmentStage<V>,
     {
         // Counted in locals (registers), not in `self.stats` (memory) once per span.
         let mut n = DrawStats::default();
@@ -245,7 +247,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             spans(tri, self.rect, |y, x0, x1| {
                 n.fragments_covered += (x1 - x0) as u64;
                 let mut span = |x0: i32, x1: i32| {
-                    self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, PLAIN>(color, tri, &lanes, (y, x0, x1), fragment)
+                    self.span::<C, FS, DEPTH, EARLY_Z, LESS, PLAIN>(color, tri, &lanes, (y, x0, x1), fragment)
                 };
                 match traced {
                     Some((tx, ty)) if ty == y && (x0..x1).contains(&tx) => {
@@ -253,7 +255,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
                         let record = self.shade_pixel(color, tri, tx, ty, fragment);
                         n += counts_of(&record);
                         self.records.push(record);
-                        n += self.span::<C, O, FS, DEPTH, EARLY_Z, LESS, PLAIN>(
+                        n += self.span::<C, FS, DEPTH, EARLY_Z, LESS, PLAIN>(
                             color,
                             tri,
                             &lanes,

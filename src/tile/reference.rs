@@ -10,7 +10,7 @@ use glam::Vec4;
 use super::Tile;
 use crate::blend::blend;
 use crate::depth::{clamp_to_range, test_and_write};
-use crate::fragment::{FragmentIn, FragmentOutput};
+use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
 use crate::interpolate::{Barycentrics, Varyings, perspective_weights};
 use crate::raster::TILE;
@@ -19,7 +19,7 @@ use crate::trace::{DepthOutcome, FragmentRecord};
 
 impl<V: Varyings> Tile<'_, '_, V> {
     /// Shades window pixel `(x, y)`, covered by `tri`, and returns what each step did.
-    pub(super) fn shade_pixel<C, O, FS>(
+    pub(super) fn shade_pixel<C, FS>(
         &mut self,
         color: &mut C,
         tri: &SetupTriangle<V>,
@@ -29,8 +29,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
     ) -> FragmentRecord<V>
     where
         C: ColorStore + ?Sized,
-        O: FragmentOutput,
-        FS: Fn(&FragmentIn, &V) -> O + Sync,
+        FS: FragmentStage<V>,
     {
         let st = self.ctx.state;
         let k = (y - self.rect[1]) as usize * TILE + (x - self.rect[0]) as usize;
@@ -44,7 +43,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let varyings = tri.planes.pixel(&tri.planes.row_start(j), i, 1.0 / inv_w);
         let mut r = record(tri, varyings, (i, j), z, st.depth.test.then(|| self.depth[k]));
         // 3. The early depth test, before shading, where the shader does not write depth (§14.9).
-        let early = st.early_z && !O::WRITES_DEPTH;
+        let early = st.early_z && !FS::Output::WRITES_DEPTH;
         if st.depth.test && early && !st.depth.func.passes(z, self.depth[k]) {
             r.depth_test = DepthOutcome::Failed;
             return r;
@@ -54,7 +53,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             frag_coord: Vec4::new(x as f32 + 0.5, y as f32 + 0.5, z, inv_w),
             front_facing: tri.front_facing,
         };
-        let Some((src, frag_depth)) = fragment(&input, &varyings).resolve() else {
+        let Some((src, frag_depth)) = fragment.shade(&input, &varyings).resolve() else {
             return r;
         };
         r.shader_output = Some(src);

@@ -150,11 +150,12 @@ pub fn render_frame<D: DrawCall, S: SamplerCube + Sync>(
             .issue(
                 &mut fb,
                 &sky.state,
-                &Draw::new(
+                &Draw::with_lanes(
                     &PreparedSky::TRIANGLE,
                     &[0, 1, 2],
                     |&ndc: &Vec2| (ndc.extend(0.0).extend(1.0), ndc),
                     |_, ndc: &Vec2| env.texture(sky.ray(*ndc)),
+                    |_, ndc: [&Vec2; 4]| env.texture4(ndc.map(|ndc| sky.ray(*ndc))),
                 ),
             )
             .map_err(|error| RenderError::Draw {
@@ -197,6 +198,19 @@ fn draw_object<D: DrawCall, S: SamplerCube + Sync>(
     let alpha = o.opacity;
     let out = move |c: Vec4| c.truncate().extend(c.w * alpha);
     macro_rules! draw {
+        ($vs:expr, $fs:expr, $fs4:expr) => {
+            calls.issue(
+                fb,
+                state,
+                &Draw::with_lanes(
+                    vertices,
+                    indices,
+                    |v: &Vertex| $vs(&attributes(v)),
+                    |_, v: &_| out($fs(v)),
+                    |_, v: [&_; 4]| $fs4(v).map(out),
+                ),
+            )
+        };
         ($vs:expr, $fs:expr) => {
             calls.issue(
                 fb,
@@ -211,14 +225,22 @@ fn draw_object<D: DrawCall, S: SamplerCube + Sync>(
         };
     }
     match (&o.shader, o.per_fragment) {
-        (PreparedShader::Fresnel(s), false) => draw!(|v| s.vertex(t, v), |v| s.fragment(env, v)),
-        (PreparedShader::Fresnel(s), true) => {
-            draw!(|v| s.vertex_per_fragment(t, v), |v| s.fragment_per_fragment(t, env, v))
+        (PreparedShader::Fresnel(s), false) => {
+            draw!(|v| s.vertex(t, v), |v| s.fragment(env, v), |v| s.fragment4(env, v))
         }
-        (PreparedShader::Chromatic(s), false) => draw!(|v| s.vertex(t, v), |v| s.fragment(env, v)),
-        (PreparedShader::Chromatic(s), true) => {
-            draw!(|v| s.vertex_per_fragment(t, v), |v| s.fragment_per_fragment(t, env, v))
+        (PreparedShader::Fresnel(s), true) => draw!(
+            |v| s.vertex_per_fragment(t, v),
+            |v| s.fragment_per_fragment(t, env, v),
+            |v| s.fragment_per_fragment4(t, env, v)
+        ),
+        (PreparedShader::Chromatic(s), false) => {
+            draw!(|v| s.vertex(t, v), |v| s.fragment(env, v), |v| s.fragment4(env, v))
         }
+        (PreparedShader::Chromatic(s), true) => draw!(
+            |v| s.vertex_per_fragment(t, v),
+            |v| s.fragment_per_fragment(t, env, v),
+            |v| s.fragment_per_fragment4(t, env, v)
+        ),
         (PreparedShader::PhongRefract(s), false) => {
             draw!(|v| s.vertex(t, v), |v| s.fragment(env, v))
         }

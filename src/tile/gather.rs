@@ -1,0 +1,245 @@
+//! The lane path: every fragment of a tile shaded four at a time, for programs with a
+//! lane-wide fragment stage ([`crate::Program::fragment4`]).
+//!
+//! The fast path's quads take four pixels of one span at once, but the rest of a span (its
+//! last one to three pixels, and quads that do not pass whole) go one at a time: on a sphere
+//! whose spans average seven pixels that is about half the fragments. Here instead each
+//! fragment that passes the early depth test (or every fragment, without one) joins the
+//! tile's **queue**, whatever triangle or span it comes from, and the queue is shaded whenever
+//! four are waiting, then stored in the order the fragments came. The tile's last group is
+//! padded by repeating its last fragment (the copies' results are dropped).
+//!
+//! **Why the image is the same.** The path is taken only for a program that cannot discard
+//! and does not write depth, with the depth test (if any) before shading. Then whether a
+//! fragment passes, and the depth it writes, do not depend on its shading, so the test and the
+//! write happen in order at once, as on the reference path; the shading of a fragment depends
+//! only on its own inputs; and blending, the colour store and the coverage id happen at the
+//! flush in the fragments' order, which for any one pixel is API order. Before the traced
+//! pixel goes through the reference path, the queue is flushed.
+
+use glam::Vec4;
+
+use super::{Tile, counts_of};
+use crate::blend::blend;
+use crate::depth::{clamp_to_range, clamp_to_range4, passes4};
+use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
+use crate::framebuffer::ColorStore;
+use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings, fits_lanes, quad_pixel};
+use crate::raster::{TILE, binned, spans};
+use crate::setup::SetupTriangle;
+use crate::state::CompareFunc;
+use crate::stats::DrawStats;
+
+/// Up to four fragments waiting to be shaded: their tile pixels, built-ins and varyings.
+pub(super) struct Queue<V> {
+    len: usize,
+    pixel: [usize; 4],
+    inputs: [FragmentIn; 4],
+    varyings: [V; 4],
+}
+
+impl<V: Varyings> Queue<V> {
+    /// An empty queue.
+    pub fn new() -> Self {
+        let none = FragmentIn {
+            frag_coord: Vec4::ZERO,
+            front_facing: true,
+        };
+        Queue {
+            len: 0,
+            pixel: [0; 4],
+            inputs: [none; 4],
+            varyings: [V::from_components(&[0.0; MAX_COMPONENTS]); 4],
+        }
+    }
+}
+
+impl<V: Varyings> Tile<'_, '_, V> {
+    /// Pixels `[x0, x1)` of row `y` of one triangle on the lane path: depth tested and written
+    /// now, shading queued. Four pixels at a time where four remain and all pass, so their
+    /// varyings are interpolated in lanes as on the fast path.
+    #[inline(always)]
+    pub(super) fn gathered_span<C, FS, const DEPTH: bool, const LESS: bool>(
+        &mut self,
+        color: &mut C,
+        queue: &mut Queue<V>,
+        (tri, lanes): (&SetupTriangle<V>, &LanePlanes),
+        (y, x0, x1): (i32, i32, i32),
+        fragment: &FS,
+    ) -> DrawStats
+    where
+        C: ColorStore + ?Sized,
+        FS: FragmentStage<V>,
+    {
+        let st = self.ctx.state;
+        let func = if LESS { CompareFunc::Less } else { st.depth.func };
+        let write_depth = st.depth.write;
+        let (lo, hi) = self.ctx.depth_bounds;
+        let j = (y - tri.bbox[1]) as f32;
+        let (z_row, inv_w_row) = (tri.z.row_start(j), tri.inv_w.row_start(j));
+        let row = tri.planes.span_row(lanes, j);
+        let fy = y as f32 + 0.5;
+        let first = (y - self.rect[1]) as usize * TILE + (x0 - self.rect[0]) as usize;
+        let n = (x1 - x0) as usize;
+        let (mut i, mut fx) = ((x0 - tri.bbox[0]) as f32, x0 as f32 + 0.5);
+        let mut failed = 0u64;
+        let mut quad = [Vec4::ZERO; MAX_COMPONENTS];
+        let mut k = 0;
+        while k < n {
+            let p = first + k;
+            if fits_lanes::<V>() && k + 4 <= n {
+                let i4 = Vec4::splat(i) + Vec4::new(0.0, 1.0, 2.0, 3.0);
+                let z4 = clamp_to_range4(Vec4::splat(tri.z.dx) * i4 + Vec4::splat(z_row), lo, hi);
+                if !DEPTH || passes4(func, z4, Vec4::from_slice(&self.depth[p..p + 4])) == 0xF {
+                    if DEPTH && write_depth {
+                        self.depth[p..p + 4].copy_from_slice(&z4.to_array());
+                    }
+                    let inv_w4 = Vec4::splat(tri.inv_w.dx) * i4 + Vec4::splat(inv_w_row);
+                    row.lanes().quad::<V>(i4, Vec4::ONE / inv_w4, &mut quad);
+                    let (z4, inv_w4) = (z4.to_array(), inv_w4.to_array());
+                    for l in 0..4 {
+                        let input = FragmentIn {
+                            frag_coord: Vec4::new(fx + l as f32, fy, z4[l], inv_w4[l]),
+                            front_facing: tri.front_facing,
+                        };
+                        self.enqueue(color, queue, p + l, input, quad_pixel(&quad, l), fragment);
+                    }
+                    (k, i, fx) = (k + 4, i + 4.0, fx + 4.0);
+                    continue;
+                }
+            }
+            // One pixel: the fast path's arithmetic for it.
+            let z = clamp_to_range(tri.z.dx * i + z_row, lo, hi);
+            let passes = !DEPTH
+                || if LESS {
+                    z < self.depth[p]
+                } else {
+                    func.passes(z, self.depth[p])
+                };
+            if passes {
+                if DEPTH && write_depth {
+                    self.depth[p] = z;
+                }
+                let inv_w = tri.inv_w.dx * i + inv_w_row;
+                let input = FragmentIn {
+                    frag_coord: Vec4::new(fx, fy, z, inv_w),
+                    front_facing: tri.front_facing,
+                };
+                let varyings = tri.planes.span_pixel(&row, i, 1.0 / inv_w);
+                self.enqueue(color, queue, p, input, varyings, fragment);
+            } else {
+                failed += 1;
+            }
+            (k, i, fx) = (k + 1, i + 1.0, fx + 1.0);
+        }
+        // Nothing is discarded on this path; a failed fragment is never shaded.
+        let shaded = n as u64 - failed;
+        DrawStats {
+            fragments_shaded: shaded,
+            fragments_depth_failed: failed,
+            fragments_written: shaded,
+            ..DrawStats::default()
+        }
+    }
+
+    /// The lane path over the list's spans, with the traced pixel (if any) on the reference
+    /// path after the queue is flushed; the tile's last group is flushed at the end.
+    pub(super) fn gathered_spans<C, FS, const DEPTH: bool, const LESS: bool>(
+        &mut self,
+        color: &mut C,
+        list: &[u32],
+        setup: &[Vec<SetupTriangle<V>>],
+        fragment: &FS,
+    ) where
+        C: ColorStore + ?Sized,
+        FS: FragmentStage<V>,
+    {
+        let mut n = DrawStats::default();
+        let mut queue = Queue::new();
+        let traced = self.traced;
+        for &t in list {
+            let tri = binned(setup, t);
+            let lanes = tri.planes.to_lanes();
+            spans(tri, self.rect, |y, x0, x1| {
+                n.fragments_covered += (x1 - x0) as u64;
+                let span = |this: &mut Self, color: &mut C, queue: &mut Queue<V>, x0: i32, x1: i32| {
+                    this.gathered_span::<C, FS, DEPTH, LESS>(color, queue, (tri, &lanes), (y, x0, x1), fragment)
+                };
+                match traced {
+                    Some((tx, ty)) if ty == y && (x0..x1).contains(&tx) => {
+                        n += span(self, color, &mut queue, x0, tx);
+                        self.flush(color, &mut queue, fragment);
+                        let record = self.shade_pixel(color, tri, tx, ty, fragment);
+                        n += counts_of(&record);
+                        self.records.push(record);
+                        n += span(self, color, &mut queue, tx + 1, x1);
+                    }
+                    _ => n += span(self, color, &mut queue, x0, x1),
+                }
+            });
+        }
+        self.flush(color, &mut queue, fragment);
+        self.stats += n;
+    }
+
+    /// Adds one fragment to the queue, shading the queue when it is full.
+    #[inline(always)]
+    fn enqueue<C, FS>(
+        &mut self,
+        color: &mut C,
+        queue: &mut Queue<V>,
+        pixel: usize,
+        input: FragmentIn,
+        varyings: V,
+        fragment: &FS,
+    ) where
+        C: ColorStore + ?Sized,
+        FS: FragmentStage<V>,
+    {
+        let l = queue.len;
+        (queue.pixel[l], queue.inputs[l], queue.varyings[l]) = (pixel, input, varyings);
+        queue.len += 1;
+        if queue.len == 4 {
+            self.flush(color, queue, fragment);
+        }
+    }
+
+    /// Shades the waiting fragments (padding a partial group with copies of its last) and
+    /// stores them in order: blending, the colour store in the format, the coverage id.
+    pub(super) fn flush<C, FS>(&mut self, color: &mut C, queue: &mut Queue<V>, fragment: &FS)
+    where
+        C: ColorStore + ?Sized,
+        FS: FragmentStage<V>,
+    {
+        let len = queue.len;
+        if len == 0 {
+            return;
+        }
+        for l in len..4 {
+            (queue.inputs[l], queue.varyings[l]) = (queue.inputs[len - 1], queue.varyings[len - 1]);
+        }
+        let [v0, v1, v2, v3] = &queue.varyings;
+        let out = fragment.shade4(&queue.inputs, [v0, v1, v2, v3]);
+        let st = self.ctx.state;
+        let object = st.object_id.wrapping_add(1);
+        for (&p, o) in queue.pixel.iter().zip(out).take(len) {
+            let Some((src, _)) = o.resolve() else {
+                continue; // never: the lane path is taken only for shaders that cannot discard
+            };
+            match &st.blend {
+                Some(b) => color.store(p, blend(b, src, color.load(p), C::FIXED_POINT)),
+                None => color.store(p, src),
+            }
+            if let Some(cov) = self.coverage.as_deref_mut() {
+                cov[p] = object;
+            }
+        }
+        queue.len = 0;
+    }
+}
+
+/// Whether a draw's fragments take the lane path: a lane-wide program that cannot discard or
+/// write depth, with the depth test (if any) before shading.
+pub(super) fn takes_lanes<V, FS: FragmentStage<V>>(early_z: bool, depth_test: bool) -> bool {
+    FS::LANES && !FS::Output::CAN_DISCARD && !FS::Output::WRITES_DEPTH && (early_z || !depth_test)
+}
