@@ -184,7 +184,6 @@ mod sse2 {
         let z = _mm_setr_ps(d0.z, d1.z, d2.z, d3.z);
         let sign = _mm_set1_ps(-0.0);
         let (ax, ay, az) = (_mm_andnot_ps(sign, x), _mm_andnot_ps(sign, y), _mm_andnot_ps(sign, z));
-        let neg = |v: __m128| _mm_xor_ps(v, sign);
         let all_finite = _mm_and_ps(_mm_and_ps(finite(ax), finite(ay)), finite(az));
 
         // 1. The major axis under the tie rule (only finite lanes are kept, so no NaN here).
@@ -201,19 +200,27 @@ mod sse2 {
         };
         let zero = _mm_setzero_ps();
         let (pos_x, pos_y, pos_z) = (_mm_cmpgt_ps(x, zero), _mm_cmpgt_ps(y, zero), _mm_cmpgt_ps(z, zero));
-        // The face table: +X (−z, −y), −X (z, −y), +Y (x, z), −Y (x, −z), +Z (x, −y), −Z (−x, −y).
-        let sc_x = select(pos_x, neg(z), z);
-        let sc_z = select(pos_z, x, neg(x));
-        let sc = select(is_x, sc_x, select(is_y, x, sc_z));
-        let tc = select(is_y, select(pos_y, z, neg(z)), neg(y));
-        let ma = select(is_x, ax, select(is_y, ay, az));
+        // The face table, its negations as sign flips (what `-v` is):
+        //   +X (−z, −y), −X (z, −y), +Y (x, z), −Y (x, −z), +Z (x, −y), −Z (−x, −y).
+        let flip = |v: __m128, when: __m128| _mm_xor_ps(v, _mm_and_ps(when, sign));
+        let not = |m: __m128| _mm_andnot_ps(m, all_ones());
+        let sc_x = flip(z, pos_x);
+        let sc_yz = flip(x, not(_mm_or_ps(is_y, pos_z)));
+        let sc = select(is_x, sc_x, sc_yz);
+        let tc = flip(select(is_y, z, y), not(_mm_and_ps(is_y, pos_y)));
+        // |ma| is the largest magnitude whichever axis a tie picks.
+        let ma = _mm_max_ps(_mm_max_ps(ax, ay), az);
         // Face index: 2·axis + (negative ? 1 : 0); a compare's all-ones is −1.
-        let face_of = |base: i32, pos: __m128| _mm_add_epi32(_mm_set1_epi32(base), _mm_castps_si128(pos));
-        let face = select_i(
-            is_x,
-            face_of(1, pos_x),
-            select_i(is_y, face_of(3, pos_y), face_of(5, pos_z)),
+        let is_z = not(_mm_or_ps(is_x, is_y));
+        let axis2 = _mm_sub_epi32(
+            _mm_and_si128(_mm_castps_si128(is_y), _mm_set1_epi32(2)),
+            _mm_and_si128(_mm_castps_si128(is_z), _mm_set1_epi32(-4)),
         );
+        let positive = _mm_or_ps(
+            _mm_and_ps(is_x, pos_x),
+            _mm_or_ps(_mm_and_ps(is_y, pos_y), _mm_and_ps(is_z, pos_z)),
+        );
+        let face = _mm_add_epi32(_mm_add_epi32(axis2, _mm_set1_epi32(1)), _mm_castps_si128(positive));
 
         // GL's (sc/|ma| + 1)/2 as sc·(½/|ma|) + ½, clamped to [0, 1] as `f32::clamp` does.
         let half_inv = _mm_div_ps(_mm_set1_ps(0.5), ma);
@@ -252,7 +259,9 @@ mod sse2 {
         );
         let within = ints(within);
         let face_len = stride as usize * stride as usize;
-        let k = [0, 1, 2, 3].map(|l| face[l] as usize * face_len + within[l] as usize);
+        // Written out: a closure through `array::map` is not inlined into a target-feature function.
+        let at = |l: usize| face[l] as usize * face_len + within[l] as usize;
+        let k = [at(0), at(1), at(2), at(3)];
         Footprint {
             k,
             a,
@@ -308,8 +317,13 @@ mod sse2 {
                 out[l] = texels.get(f.k[l]).map_or(0.0, |t| t.as_ref()[c]);
             }
         } else {
-            let quad = |l: usize| texels.get(f.k[l]..f.k[l] + row + 2);
-            let (Some(q0), Some(q1), Some(q2), Some(q3)) = (quad(0), quad(1), quad(2), quad(3)) else {
+            let [k0, k1, k2, k3] = f.k;
+            let (Some(q0), Some(q1), Some(q2), Some(q3)) = (
+                texels.get(k0..k0 + row + 2),
+                texels.get(k1..k1 + row + 2),
+                texels.get(k2..k2 + row + 2),
+                texels.get(k3..k3 + row + 2),
+            ) else {
                 return dirs.map(|d| sampler.scalar_texture(d).as_ref()[c]); // never: k is in range
             };
             let (a0, a1, b0, b1) = (0, 1, row, row + 1);
