@@ -3,7 +3,8 @@
 //! drawn against the reference path (`shade_pixel`, one fragment at a time): colour (as f32,
 //! each varying component and `gl_FragCoord` written out), depth, coverage ids and every count,
 //! for every compare function, depth writes on and off, blending, coverage ids, discards, both
-//! colour formats, shader-written depth, and varyings of every layout.
+//! colour formats, shader-written depth, and varyings of every layout; and lane-wide programs
+//! (`Draw::with_lanes`), whose fragments are shaded four at a time, against the reference.
 
 mod common;
 
@@ -176,6 +177,64 @@ fn draw_case(geo: &(Vec<Vec4>, Vec<u32>), case: Case, part: usize, path: Shading
         "{case:?} {path:?}"
     );
     leaves(&f, r.stats)
+}
+
+/// The case's draw with a lane-wide program (`Draw::with_lanes`): one that cannot discard takes
+/// the lane path (a tile's fragments shaded four at a time from a queue, late depth aside); one
+/// that can discard uses its four-lane form on whole quads only.
+fn draw_case_in_lanes(geo: &(Vec<Vec4>, Vec<u32>), case: Case, part: usize) -> Leaves {
+    let state = State {
+        depth: case.depth,
+        blend: case.blend,
+        depth_range: (0.2, 0.7),
+        ..State::default()
+    };
+    let mut f = fb(case.format);
+    if case.coverage {
+        f = f.with_coverage();
+    }
+    f.clear_depth(0.5);
+    f.clear_color(Vec4::new(0.1, 0.2, 0.3, 0.4));
+    let groups = AtomicU64::new(0);
+    let vs = |p: &Vec4| (*p, vary(p));
+    let r = if case.discard {
+        let fs = |frag: &FragmentIn, v: &[f32; 13]| (v[3] <= 0.8).then(|| show(frag, v, part));
+        let fs4 = |frag: &[FragmentIn; 4], v: [&[f32; 13]; 4]| {
+            groups.fetch_add(1, Ordering::Relaxed);
+            [0, 1, 2, 3].map(|l| fs(&frag[l], v[l]))
+        };
+        let draw = Draw::with_lanes(&geo.0, &geo.1, vs, fs, fs4);
+        Pipeline::new().draw(&mut f, &state, &draw).unwrap()
+    } else {
+        let fs = |frag: &FragmentIn, v: &[f32; 13]| show(frag, v, part);
+        let fs4 = |frag: &[FragmentIn; 4], v: [&[f32; 13]; 4]| {
+            groups.fetch_add(1, Ordering::Relaxed);
+            [0, 1, 2, 3].map(|l| fs(&frag[l], v[l]))
+        };
+        let draw = Draw::with_lanes(&geo.0, &geo.1, vs, fs, fs4);
+        Pipeline::new().draw(&mut f, &state, &draw).unwrap()
+    };
+    let groups = groups.load(Ordering::Relaxed);
+    assert!(
+        groups > 0 || r.stats.fragments_shaded < 4,
+        "{case:?}: the four-lane form never ran"
+    );
+    leaves(&f, r.stats)
+}
+
+#[test]
+fn lane_wide_programs_shade_exactly_like_the_reference() {
+    let geo = random_triangles();
+    for case in cases() {
+        for part in [0, 3] {
+            let lanes = draw_case_in_lanes(&geo, case, part);
+            let reference = draw_case(&geo, case, part, ShadingPath::Reference);
+            assert!(lanes.colors == reference.colors, "colour differs: {case:?} part {part}");
+            assert!(lanes.depths == reference.depths, "depth differs: {case:?} part {part}");
+            assert_eq!(lanes.coverage, reference.coverage, "coverage differs: {case:?}");
+            assert_eq!(lanes.stats, reference.stats, "counts differ: {case:?}");
+        }
+    }
 }
 
 #[test]

@@ -10,6 +10,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use prism::mesh::Mesh;
+use prism::texture::SimdLevel;
 use prism::{ColorFormat, Pipeline, ShadingPath};
 use prism_oracle::{Rgba8Image, Tolerance, compare, write_diff_images};
 use prism_scene::Scene;
@@ -75,7 +76,7 @@ fn load_png(path: &Path) -> Option<Rgba8Image> {
 /// Every scene, and the float framebuffer that `--float` renders, draws the same bytes on the
 /// reference per-pixel path (`shade_pixel`) as on the fast path.
 #[test]
-fn every_scene_draws_the_same_bits_on_both_per_pixel_paths() {
+fn every_scene_draws_the_same_bits_on_both_per_pixel_paths_at_every_simd_level() {
     for file in scene_files() {
         let scene = Scene::load(&file).unwrap_or_else(|e| panic!("{e}"));
         let mut prepared = render::prepare(&scene).unwrap();
@@ -87,7 +88,11 @@ fn every_scene_draws_the_same_bits_on_both_per_pixel_paths() {
                 coverage: true,
                 ..Default::default()
             };
-            let draw = |path: ShadingPath| {
+            let draw = |path: ShadingPath, simd: SimdLevel| {
+                let options = RenderOptions {
+                    simd: Some(simd),
+                    ..options
+                };
                 let r = render::render_with(&Pipeline::new().with_path(path), &prepared, &options).unwrap();
                 let f = &r.framebuffer;
                 let colors: Vec<u32> = (0..w * h)
@@ -97,9 +102,16 @@ fn every_scene_draws_the_same_bits_on_both_per_pixel_paths() {
                 let depths: Vec<u32> = (0..w * h).map(|i| f.depth_at(i % w, i / w).to_bits()).collect();
                 (colors, depths, f.coverage_top_down(), r.total.stats)
             };
-            let (fast, reference) = (draw(ShadingPath::Fast), draw(ShadingPath::Reference));
-            assert!(fast.3.fragments_written > 0, "{}: nothing drawn", file.display());
-            assert!(fast == reference, "{} ({format:?}): the paths differ", file.display());
+            let reference = draw(ShadingPath::Reference, SimdLevel::Scalar);
+            assert!(reference.3.fragments_written > 0, "{}: nothing drawn", file.display());
+            for simd in SimdLevel::available() {
+                let fast = draw(ShadingPath::Fast, simd);
+                assert!(
+                    fast == reference,
+                    "{} ({format:?}, {simd:?}): the paths differ",
+                    file.display()
+                );
+            }
         }
     }
 }

@@ -279,8 +279,8 @@ mod sse2 {
         let (texels, row) = (&padded.texels[..], padded.stride);
         let mut out = [Vec4::ZERO; 4];
         if sampler.filter == Filter::Nearest {
-            for l in 0..4 {
-                out[l] = texels.get(f.k[l]).copied().unwrap_or(Vec4::ZERO);
+            for (o, &k) in out.iter_mut().zip(&f.k) {
+                *o = texels.get(k).copied().unwrap_or(Vec4::ZERO);
             }
         } else {
             let (a, b) = (floats(f.a), floats(f.b));
@@ -313,8 +313,8 @@ mod sse2 {
         let c = c & 3;
         let mut out = [0.0; 4];
         if sampler.filter == Filter::Nearest {
-            for l in 0..4 {
-                out[l] = texels.get(f.k[l]).map_or(0.0, |t| t.as_ref()[c]);
+            for (o, &k) in out.iter_mut().zip(&f.k) {
+                *o = texels.get(k).map_or(0.0, |t| t.as_ref()[c]);
             }
         } else {
             let [k0, k1, k2, k3] = f.k;

@@ -14,12 +14,11 @@
 //! fragment passes, and the depth it writes, do not depend on its shading, so the test and the
 //! write happen in order at once, as on the reference path; the shading of a fragment depends
 //! only on its own inputs; and blending, the colour store and the coverage id happen at the
-//! flush in the fragments' order, which for any one pixel is API order. Before the traced
-//! pixel goes through the reference path, the queue is flushed.
+//! flush in the fragments' order, which for any one pixel is API order.
 
 use glam::Vec4;
 
-use super::{Tile, counts_of};
+use super::Tile;
 use crate::blend::blend;
 use crate::depth::{clamp_to_range, clamp_to_range4, passes4};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
@@ -142,8 +141,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
         }
     }
 
-    /// The lane path over the list's spans, with the traced pixel (if any) on the reference
-    /// path after the queue is flushed; the tile's last group is flushed at the end.
+    /// The lane path over the list's spans; the tile's last group is flushed at the end.
+    /// (A traced draw never comes here: it takes the reference path.)
     pub(super) fn gathered_spans<C, FS, const DEPTH: bool, const LESS: bool>(
         &mut self,
         color: &mut C,
@@ -156,26 +155,12 @@ impl<V: Varyings> Tile<'_, '_, V> {
     {
         let mut n = DrawStats::default();
         let mut queue = Queue::new();
-        let traced = self.traced;
         for &t in list {
             let tri = binned(setup, t);
             let lanes = tri.planes.to_lanes();
             spans(tri, self.rect, |y, x0, x1| {
                 n.fragments_covered += (x1 - x0) as u64;
-                let span = |this: &mut Self, color: &mut C, queue: &mut Queue<V>, x0: i32, x1: i32| {
-                    this.gathered_span::<C, FS, DEPTH, LESS>(color, queue, (tri, &lanes), (y, x0, x1), fragment)
-                };
-                match traced {
-                    Some((tx, ty)) if ty == y && (x0..x1).contains(&tx) => {
-                        n += span(self, color, &mut queue, x0, tx);
-                        self.flush(color, &mut queue, fragment);
-                        let record = self.shade_pixel(color, tri, tx, ty, fragment);
-                        n += counts_of(&record);
-                        self.records.push(record);
-                        n += span(self, color, &mut queue, tx + 1, x1);
-                    }
-                    _ => n += span(self, color, &mut queue, x0, x1),
-                }
+                n += self.gathered_span::<C, FS, DEPTH, LESS>(color, &mut queue, (tri, &lanes), (y, x0, x1), fragment);
             });
         }
         self.flush(color, &mut queue, fragment);

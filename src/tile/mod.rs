@@ -195,7 +195,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             };
         }
         let test = st.depth.test;
-        if gather::takes_lanes::<V, FS>(st.early_z, test) {
+        if gather::takes_lanes::<V, FS>(st.early_z, test) && self.traced.is_none() {
             return match (test, less && test) {
                 (true, true) => self.gathered_spans::<C, FS, true, true>(color, list, setup, fragment),
                 (true, false) => self.gathered_spans::<C, FS, true, false>(color, list, setup, fragment),

@@ -14,7 +14,7 @@ use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::mesh::Vertex;
 use prism::pipeline::{DrawError, DrawReport, Pipeline};
 use prism::state::State;
-use prism::texture::CubeSampler;
+use prism::texture::{CubeSampler, SimdLevel};
 
 use super::{PreparedObject, PreparedScene, PreparedShader, PreparedSky, RenderError, prepare};
 use crate::Scene;
@@ -30,6 +30,9 @@ pub struct RenderOptions {
     pub format: ColorFormat,
     /// Keep a coverage buffer (`object_id + 1` per pixel; the sky writes none).
     pub coverage: bool,
+    /// The SIMD level of four-lane cube-map lookups (the image is the same at every level);
+    /// `None` takes `PRISM_SIMD`, else the best this CPU has.
+    pub simd: Option<SimdLevel>,
 }
 
 /// One draw's report.
@@ -80,7 +83,10 @@ pub fn render_prepared(p: &PreparedScene, options: &RenderOptions) -> Result<Ren
 /// [`render_prepared`] on a given pipeline (reused across turntable frames).
 pub fn render_with(pipeline: &Pipeline, p: &PreparedScene, options: &RenderOptions) -> Result<Rendered, RenderError> {
     let start = Instant::now();
-    let env = CubeSampler::new(&p.environment, p.filter, p.seamless);
+    let mut env = CubeSampler::new(&p.environment, p.filter, p.seamless);
+    if let Some(level) = options.simd {
+        env = env.with_level(level);
+    }
     let (framebuffer, results) = render_frame(pipeline, p, options, &env)?;
     let draws: Vec<DrawRecord> = results
         .into_iter()
