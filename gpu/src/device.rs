@@ -8,15 +8,23 @@
 use super::shared::Shared;
 use super::{ADAPTER_ENV, Backend, GpuError};
 use std::collections::HashMap;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 
-/// A headless wgpu renderer. Create it once; [`GpuRenderer::render`] draws any number of frames.
+/// The serial the next renderer takes.
+static NEXT_SERIAL: AtomicU64 = AtomicU64::new(0);
+
+/// A headless wgpu renderer. Create it once; [`GpuRenderer::render`] draws any number of frames,
+/// [`GpuRenderer::render_prepared`] any number of images of one prepared frame.
 pub struct GpuRenderer {
     pub(super) device: wgpu::Device,
     pub(super) queue: wgpu::Queue,
     pub(super) adapter_info: String,
     pub(super) backend: Backend,
     pub(super) max_texture_size: u32,
+    /// Unique in the process: a prepared frame names the renderer that made it (wgpu's handles
+    /// of two instances can compare equal).
+    pub(super) serial: u64,
     /// Bind group and pipeline layouts, the coverage shader, the black cube.
     pub(super) shared: Shared,
     /// Shader modules by WGSL source; pipelines by source, entries and state.
@@ -45,6 +53,7 @@ impl GpuRenderer {
             adapter_info: describe(&info),
             backend,
             max_texture_size: limits.max_texture_dimension_2d,
+            serial: NEXT_SERIAL.fetch_add(1, Ordering::Relaxed),
             device,
             queue,
             shared,

@@ -6,10 +6,17 @@
 //! nothing about the rest of prism.
 //!
 //! ```text
-//! GpuFrame ──► GpuRenderer::render ──► pass 1: colour  (the draw's own WGSL)   ─┐
-//!                                      pass 2: coverage (same vertex stage,    ├─► readback ─► GpuImage
-//!                                               fragment writes object_id + 1) ─┘
+//! GpuFrame ──► GpuRenderer::prepare_with ──► PreparedGpuFrame: pipelines, cube texture, buffers,
+//!              (validate, build, upload)       bind groups, targets, readback buffers (made once)
+//!
+//! PreparedGpuFrame ──► GpuRenderer::render_prepared ──► pass 1: colour  (the draw's own WGSL)   ─┐
+//!                      (every frame)                    pass 2: coverage (same vertex stage,    ├─► readback ─► GpuImage
+//!                                                                fragment writes object_id + 1) ─┘
 //! ```
+//!
+//! [`GpuRenderer::render`] does both for one image, with the coverage pass; the oracle uses it.
+//! [`GpuRenderer::prepare`] leaves the coverage pass out: a frame drawn the way an application
+//! draws the same scene every frame, which `prism bench --against` times.
 //!
 //! ## Where each step lives
 //! - `device.rs`: [`GpuRenderer::new`]: the instance, the adapter, the device and the sink for
@@ -17,7 +24,8 @@
 //! - `shared.rs`: what every frame shares: bind group and pipeline layouts, the coverage
 //!   shader (`coverage.wgsl`), the black cube.
 //! - `render/`: one frame, in the order it runs: validation, pipelines (and the GL state they
-//!   carry), the environment and per-draw resources, the two passes, the readback.
+//!   carry), the environment and per-draw resources, kept in a [`PreparedGpuFrame`]; then the
+//!   passes and the readback.
 //! - [`compare`]: whole scenes on the CPU and on wgpu, compared and explained.
 //!
 //! ## Backends
@@ -72,6 +80,7 @@ mod render;
 mod shared;
 
 pub use device::GpuRenderer;
+pub use render::PreparedGpuFrame;
 
 use glam::Mat4;
 use std::fmt;
@@ -269,6 +278,7 @@ pub struct GpuImage {
     /// RGBA8, `width·height·4` bytes, top row first.
     pub rgba8: Vec<u8>,
     /// Per pixel, top row first: `object_id + 1` of the draw that covers it (module docs), or 0.
+    /// Empty for a frame prepared without the coverage pass ([`GpuRenderer::prepare`]).
     pub coverage: Vec<u32>,
     /// Adapter name, driver and backend, e.g. `llvmpipe (LLVM 15.0.6, 256 bits) | Mesa 22.3.6 | Vulkan`.
     pub adapter: String,

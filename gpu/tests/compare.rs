@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use std::sync::OnceLock;
 
 use prism::state::FillRule;
-use prism_gpu::compare::{CompareOptions, compare_scene};
+use prism_gpu::compare::{CompareOptions, compare_scene, frame, gpu_objects};
 use prism_gpu::{Backend, GpuError, GpuRenderer};
 use prism_scene::Scene;
 use prism_scene::render::prepare;
@@ -96,6 +96,46 @@ fn every_scene_matches_on_vulkan() {
 #[test]
 fn every_scene_matches_on_gl() {
     compare_all(Backend::Gl);
+}
+
+/// Every scene, prepared once for the colour pass and drawn three times, gives the bytes of the
+/// one-shot render's colour each time: what `prism bench --against` times draws what the oracle
+/// compares.
+fn prepared_scenes_draw_the_one_shot_colour(backend: Backend) {
+    if opted_out() {
+        return;
+    }
+    let gpu = renderer(backend);
+    for path in scenes() {
+        let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        let prepared = prepare(&scene).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let objects = gpu_objects(&prepared).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let frame = frame(&prepared, &objects);
+        let once = gpu.render(&frame).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let mut colour_only = gpu
+            .prepare(&frame)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        for i in 0..3 {
+            let img = gpu
+                .render_prepared(&mut colour_only)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            assert!(
+                img.rgba8 == once.rgba8,
+                "{} on {backend}: prepared image {i} differs from the one-shot colour",
+                path.display()
+            );
+        }
+    }
+}
+
+#[test]
+fn prepared_scenes_draw_the_one_shot_colour_on_vulkan() {
+    prepared_scenes_draw_the_one_shot_colour(Backend::Vulkan);
+}
+
+#[test]
+fn prepared_scenes_draw_the_one_shot_colour_on_gl() {
+    prepared_scenes_draw_the_one_shot_colour(Backend::Gl);
 }
 
 /// The size of the fill-rule grid's image.

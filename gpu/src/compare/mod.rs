@@ -286,8 +286,9 @@ fn cube_map_modes(p: &PreparedScene) -> CubeMapModes {
     }
 }
 
-/// The scene as the GPU will draw it: seamless cube maps, the backend's fill rule.
-fn like_the_gpu(p: &PreparedScene, rule: FillRule) -> PreparedScene {
+/// The scene as the GPU will draw it: seamless cube maps, the backend's fill `rule` (see
+/// [`measured_fill_rule`]). [`compare_scene`] renders this on the CPU.
+pub fn like_the_gpu(p: &PreparedScene, rule: FillRule) -> PreparedScene {
     let mut p = p.clone();
     p.seamless = true;
     for o in &mut p.objects {

@@ -1,20 +1,25 @@
-//! One frame, in the order it runs:
+//! One frame, prepared once and drawn any number of times:
 //!
 //! 1. [`validate`]: the frame's sizes, indices and faces, checked before wgpu sees them.
-//! 2. [`pipeline`]: each draw's colour and coverage pipelines, from the cache or built, each in
-//!    its own error scope so that a bad shader names its draw; [`state`] turns the draw's GL
-//!    fixed-function state into wgpu's.
+//! 2. [`pipeline`]: each draw's colour pipeline (and coverage pipeline when asked for), from the
+//!    cache or built, each in its own error scope so that a bad shader names its draw;
+//!    [`state`] turns the draw's GL fixed-function state into wgpu's.
 //! 3. [`environment`] and [`resources`]: the cube map and its sampler, then per draw the vertex
-//!    and index buffers, the uniforms and the two bind groups.
-//! 4. [`passes`]: the colour, coverage and depth targets, and the two passes over them.
-//! 5. [`readback`]: both targets copied out, mapped and unpadded into a [`GpuImage`].
+//!    and index buffers, the uniforms and the bind groups; [`passes`]' targets and
+//!    [`readback`]'s buffers. Steps 1 to 3 are [`GpuRenderer::prepare`]: a
+//!    [`PreparedGpuFrame`] ([`prepared`]) keeps all of it.
+//! 4. [`passes`]: the colour pass (and the coverage pass) over the targets.
+//! 5. [`readback`]: the targets copied out, mapped and unpadded into a [`GpuImage`].
+//!    Steps 4 and 5 are [`GpuRenderer::render_prepared`], once per image.
 //!
-//! Steps 3 to 5 run inside one set of error scopes ([`scopes`]); anything wgpu reports there,
-//! or outside every scope, fails the frame with [`GpuError::Validation`].
+//! [`GpuRenderer::render`] is the two together, with the coverage pass. Step 3 and steps 4–5
+//! each run inside one set of error scopes ([`scopes`]); anything wgpu reports there, or outside
+//! every scope, fails the call with [`GpuError::Validation`].
 
 mod environment;
 mod passes;
 mod pipeline;
+mod prepared;
 mod readback;
 mod resources;
 mod scopes;
@@ -23,13 +28,11 @@ mod validate;
 
 pub(crate) use environment::upload_cube;
 pub(crate) use pipeline::PipelineKey;
+pub use prepared::PreparedGpuFrame;
 pub(crate) use scopes::error_text;
 
 use super::device::GpuRenderer;
 use super::{CoverageSource, GpuError, GpuFrame, GpuImage};
-use passes::Targets;
-use pipeline::DrawPipelines;
-use readback::Readback;
 use scopes::Scopes;
 
 const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -37,19 +40,23 @@ const COVERAGE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 impl GpuRenderer {
-    /// Renders `frame` with coverage from each draw's own vertex stage.
+    /// Renders `frame` once, with coverage from each draw's own vertex stage.
     pub fn render(&self, frame: &GpuFrame) -> Result<GpuImage, GpuError> {
         self.render_with(frame, CoverageSource::DrawShader)
     }
 
-    /// Renders `frame`, taking the coverage pass's positions from `coverage`.
+    /// Renders `frame` once, taking the coverage pass's positions from `coverage`: prepares it
+    /// with the coverage pass and draws it.
     pub fn render_with(&self, frame: &GpuFrame, coverage: CoverageSource) -> Result<GpuImage, GpuError> {
-        validate::validate(frame, self.max_texture_size)?;
-        let pipelines = self.draw_pipelines(frame, coverage)?;
-        self.take_uncaptured()?;
+        let mut prepared = self.prepare_with(frame, Some(coverage))?;
+        self.render_prepared(&mut prepared)
+    }
 
+    /// Runs `work` inside one set of error scopes: what wgpu reports there (or outside every
+    /// scope) fails it, before `work`'s own error.
+    fn scoped<T>(&self, work: impl FnOnce() -> Result<T, GpuError>) -> Result<T, GpuError> {
         let scopes = Scopes::push(&self.device);
-        let result = self.record_and_read(frame, &pipelines);
+        let result = work();
         let scoped = scopes.pop();
         self.take_uncaptured()?;
         if let Some(e) = scoped {
@@ -71,30 +78,5 @@ impl GpuRenderer {
             v.clear();
             Err(GpuError::Validation(all))
         }
-    }
-
-    /// Uploads, records both passes, submits and reads both images back.
-    fn record_and_read(&self, frame: &GpuFrame, pipelines: &[DrawPipelines]) -> Result<GpuImage, GpuError> {
-        let environment = self.environment(frame.environment.as_ref());
-        let draws: Vec<_> = frame
-            .draws
-            .iter()
-            .map(|d| self.draw_resources(d, &environment))
-            .collect();
-        let targets = Targets::new(&self.device, frame.width, frame.height);
-
-        let mut encoder = self.device.create_command_encoder(&Default::default());
-        passes::record(&mut encoder, &targets, frame.clear, &draws, pipelines);
-        let readback = Readback::record(&self.device, &mut encoder, &targets);
-        self.queue.submit([encoder.finish()]);
-
-        let (rgba8, coverage) = readback.read(&self.device)?;
-        Ok(GpuImage {
-            width: frame.width,
-            height: frame.height,
-            rgba8,
-            coverage,
-            adapter: self.adapter_info.clone(),
-        })
     }
 }

@@ -1,39 +1,44 @@
-//! The frame's targets and its two passes. Both passes clear depth to 1.0 and draw every draw
-//! in order: the colour pass into `Rgba8Unorm` cleared to the frame's colour, the coverage
-//! pass into `R32Uint` cleared to 0 (no draw) with group 1 bound as well.
+//! The frame's targets and its passes. Each pass clears depth to 1.0 and draws every draw in
+//! order: the colour pass into `Rgba8Unorm` cleared to the frame's colour, then, when the frame
+//! has one, the coverage pass into `R32Uint` cleared to 0 (no draw) with group 1 bound as well.
 
 use super::pipeline::DrawPipelines;
 use super::resources::DrawResources;
 use super::{COLOR_FORMAT, COVERAGE_FORMAT, DEPTH_FORMAT};
 
-/// The render targets of one frame, all `width × height`.
+/// The render targets of one frame, all `width × height`, with their views.
 pub(super) struct Targets {
     pub(super) width: u32,
     pub(super) height: u32,
     /// Colour, `Rgba8Unorm`.
     pub(super) color: wgpu::Texture,
-    /// Coverage ids, `R32Uint`.
-    pub(super) coverage: wgpu::Texture,
+    color_view: wgpu::TextureView,
+    /// Coverage ids, `R32Uint`, with its view; `None` for a colour-only frame.
+    pub(super) coverage: Option<(wgpu::Texture, wgpu::TextureView)>,
     /// Depth, `Depth32Float`, shared by both passes (each clears it).
     _depth: wgpu::Texture,
     depth_view: wgpu::TextureView,
 }
 
 impl Targets {
-    /// Creates the colour, coverage and depth targets.
-    pub(super) fn new(device: &wgpu::Device, width: u32, height: u32) -> Targets {
+    /// Creates the colour and depth targets, and the coverage target when `with_coverage`.
+    pub(super) fn new(device: &wgpu::Device, width: u32, height: u32, with_coverage: bool) -> Targets {
         let target = |label, format| target(device, label, format, width, height);
         let color = target("prism colour", COLOR_FORMAT);
-        let coverage = target("prism coverage", COVERAGE_FORMAT);
+        let coverage = with_coverage.then(|| {
+            let texture = target("prism coverage", COVERAGE_FORMAT);
+            let view = texture.create_view(&Default::default());
+            (texture, view)
+        });
         let depth = target("prism depth", DEPTH_FORMAT);
-        let depth_view = depth.create_view(&Default::default());
         Targets {
             width,
             height,
+            color_view: color.create_view(&Default::default()),
             color,
             coverage,
+            depth_view: depth.create_view(&Default::default()),
             _depth: depth,
-            depth_view,
         }
     }
 }
@@ -56,15 +61,8 @@ fn target(device: &wgpu::Device, label: &str, format: wgpu::TextureFormat, width
     })
 }
 
-/// The two passes, in the order they run.
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Which {
-    Color,
-    Coverage,
-}
-
-/// Records the colour pass, then the coverage pass; `draws[i]` (skipped when `None`) is drawn
-/// with `pipelines[i]`.
+/// Records the colour pass, then the coverage pass if the targets have one; `draws[i]`
+/// (skipped when `None`) is drawn with `pipelines[i]`.
 pub(super) fn record(
     encoder: &mut wgpu::CommandEncoder,
     targets: &Targets,
@@ -73,33 +71,49 @@ pub(super) fn record(
     pipelines: &[DrawPipelines],
 ) {
     let [r, g, b, a] = clear.map(f64::from);
-    let passes = [
-        (Which::Color, &targets.color, wgpu::Color { r, g, b, a }),
-        (Which::Coverage, &targets.coverage, wgpu::Color::TRANSPARENT), // R32Uint clears to 0: no draw
-    ];
-    for (which, texture, clear) in passes {
-        let view = texture.create_view(&Default::default());
-        let mut pass = begin(encoder, which, &view, clear, &targets.depth_view);
-        for (res, pipelines) in draws.iter().zip(pipelines) {
-            let Some(res) = res else { continue };
-            draw(&mut pass, which, res, pipelines);
+    let clear = wgpu::Color { r, g, b, a };
+    let mut pass = begin(
+        encoder,
+        "prism colour pass",
+        &targets.color_view,
+        clear,
+        &targets.depth_view,
+    );
+    for (res, pipelines) in draws.iter().zip(pipelines) {
+        if let Some(res) = res {
+            draw(&mut pass, &pipelines.color, &[&res.scene], res);
+        }
+    }
+    drop(pass);
+
+    let Some((_, view)) = &targets.coverage else { return };
+    // R32Uint clears to 0: no draw.
+    let mut pass = begin(
+        encoder,
+        "prism coverage pass",
+        view,
+        wgpu::Color::TRANSPARENT,
+        &targets.depth_view,
+    );
+    for (res, pipelines) in draws.iter().zip(pipelines) {
+        if let (Some(res), Some(pipeline)) = (res, &pipelines.coverage)
+            && let Some(group) = &res.coverage
+        {
+            draw(&mut pass, pipeline, &[&res.scene, group], res);
         }
     }
 }
 
-/// Begins pass `which` on `view`, clearing it to `clear` and `depth` to 1.0.
+/// Begins a pass named `label` on `view`, clearing it to `clear` and `depth` to 1.0.
 fn begin<'e>(
     encoder: &'e mut wgpu::CommandEncoder,
-    which: Which,
+    label: &str,
     view: &wgpu::TextureView,
     clear: wgpu::Color,
     depth: &wgpu::TextureView,
 ) -> wgpu::RenderPass<'e> {
     encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some(match which {
-            Which::Color => "prism colour pass",
-            Which::Coverage => "prism coverage pass",
-        }),
+        label: Some(label),
         color_attachments: &[Some(wgpu::RenderPassColorAttachment {
             view,
             depth_slice: None,
@@ -123,15 +137,16 @@ fn begin<'e>(
     })
 }
 
-/// One indexed draw in pass `which`: its pipeline, bind groups and buffers.
-fn draw(pass: &mut wgpu::RenderPass, which: Which, res: &DrawResources, pipelines: &DrawPipelines) {
-    pass.set_pipeline(match which {
-        Which::Color => &pipelines.color,
-        Which::Coverage => &pipelines.coverage,
-    });
-    pass.set_bind_group(0, &res.scene, &[]);
-    if which == Which::Coverage {
-        pass.set_bind_group(1, &res.coverage, &[]);
+/// One indexed draw: `pipeline`, `groups` bound as groups 0, 1, …, the draw's buffers.
+fn draw(
+    pass: &mut wgpu::RenderPass,
+    pipeline: &wgpu::RenderPipeline,
+    groups: &[&wgpu::BindGroup],
+    res: &DrawResources,
+) {
+    pass.set_pipeline(pipeline);
+    for (index, group) in groups.iter().enumerate() {
+        pass.set_bind_group(index as u32, *group, &[]);
     }
     pass.set_vertex_buffer(0, res.positions.slice(..));
     pass.set_vertex_buffer(1, res.normals.slice(..));

@@ -48,12 +48,12 @@ impl PipelineKey {
     }
 }
 
-/// One draw's two pipelines.
+/// One draw's pipelines.
 pub(super) struct DrawPipelines {
     /// The colour pass's.
     pub(super) color: wgpu::RenderPipeline,
-    /// The coverage pass's.
-    pub(super) coverage: wgpu::RenderPipeline,
+    /// The coverage pass's, when the frame has one.
+    pub(super) coverage: Option<wgpu::RenderPipeline>,
 }
 
 /// Positions at vertex buffer slot 0 (`@location(0)`), normals at slot 1 (`@location(1)`).
@@ -71,17 +71,21 @@ const VERTEX_BUFFERS: [Option<wgpu::VertexBufferLayout<'static>>; 2] = [
 ];
 
 impl GpuRenderer {
-    /// Both pipelines of every draw of `frame`, in order; the first failure names its draw.
+    /// The colour pipeline of every draw of `frame`, in order, and its coverage pipeline when
+    /// `coverage` is given; the first failure names its draw.
     pub(super) fn draw_pipelines(
         &self,
         frame: &GpuFrame,
-        coverage: CoverageSource,
+        coverage: Option<CoverageSource>,
     ) -> Result<Vec<DrawPipelines>, GpuError> {
         let mut pipelines = Vec::with_capacity(frame.draws.len());
         for (i, draw) in frame.draws.iter().enumerate() {
             pipelines.push(DrawPipelines {
                 color: self.pipeline(i, draw, Pass::Color)?,
-                coverage: self.pipeline(i, draw, Pass::Coverage(coverage))?,
+                coverage: match coverage {
+                    Some(source) => Some(self.pipeline(i, draw, Pass::Coverage(source))?),
+                    None => None,
+                },
             });
         }
         Ok(pipelines)

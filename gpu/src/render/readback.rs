@@ -1,15 +1,15 @@
-//! Reading the targets back: each is copied into a mappable buffer whose rows are padded to
-//! `COPY_BYTES_PER_ROW_ALIGNMENT` (256) bytes, both buffers are mapped, and the rows are
-//! unpadded, top row first. Both formats are 4 bytes a pixel; coverage words are native-endian
-//! `u32`s.
+//! Reading the targets back: each is copied into a mappable buffer (made once with the frame)
+//! whose rows are padded to `COPY_BYTES_PER_ROW_ALIGNMENT` (256) bytes, the buffers are mapped,
+//! and the rows are unpadded, top row first, before the buffers are unmapped for the next
+//! frame. Both formats are 4 bytes a pixel; coverage words are native-endian `u32`s.
 
 use super::passes::Targets;
 use crate::GpuError;
 
-/// The two readback buffers of a submitted frame.
+/// The readback buffers of a frame: colour, and coverage when the frame has it.
 pub(super) struct Readback {
     color: wgpu::Buffer,
-    coverage: wgpu::Buffer,
+    coverage: Option<wgpu::Buffer>,
     /// Bytes of one image row.
     row_bytes: u32,
     /// Bytes of one buffer row, `row_bytes` rounded up to 256.
@@ -18,29 +18,56 @@ pub(super) struct Readback {
 }
 
 impl Readback {
-    /// Records the copies of the colour and coverage targets into new buffers.
-    pub(super) fn record(device: &wgpu::Device, encoder: &mut wgpu::CommandEncoder, targets: &Targets) -> Readback {
+    /// The buffers for `targets`.
+    pub(super) fn new(device: &wgpu::Device, targets: &Targets) -> Readback {
         let row_bytes = targets.width * 4; // both RGBA8 and R32Uint are 4 bytes a pixel
         let padded = row_bytes.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let copy = |texture, encoder: &mut _| copy_out(device, encoder, texture, padded, targets.width, targets.height);
+        let buffer = || {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("prism readback"),
+                size: u64::from(padded) * u64::from(targets.height),
+                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                mapped_at_creation: false,
+            })
+        };
         Readback {
-            color: copy(&targets.color, encoder),
-            coverage: copy(&targets.coverage, encoder),
+            color: buffer(),
+            coverage: targets.coverage.as_ref().map(|_| buffer()),
             row_bytes,
             padded,
             height: targets.height,
         }
     }
 
-    /// Waits for the GPU, maps both buffers and returns the RGBA8 bytes and the coverage ids.
-    pub(super) fn read(self, device: &wgpu::Device) -> Result<(Vec<u8>, Vec<u32>), GpuError> {
-        map(device, [&self.color, &self.coverage])?;
+    /// Records the copies of the targets into the buffers.
+    pub(super) fn record(&self, encoder: &mut wgpu::CommandEncoder, targets: &Targets) {
+        copy_out(
+            encoder,
+            &targets.color,
+            &self.color,
+            self.padded,
+            targets.width,
+            targets.height,
+        );
+        if let (Some((texture, _)), Some(buffer)) = (&targets.coverage, &self.coverage) {
+            copy_out(encoder, texture, buffer, self.padded, targets.width, targets.height);
+        }
+    }
+
+    /// Waits for the GPU, maps the buffers and returns the RGBA8 bytes and the coverage ids
+    /// (empty without the coverage pass); the buffers are unmapped again.
+    pub(super) fn read(&self, device: &wgpu::Device) -> Result<(Vec<u8>, Vec<u32>), GpuError> {
+        let buffers: Vec<&wgpu::Buffer> = std::iter::once(&self.color).chain(&self.coverage).collect();
+        map(device, &buffers)?;
         let rgba8 = self.unpad(&self.color)?;
-        let coverage = self
-            .unpad(&self.coverage)?
-            .chunks_exact(4)
-            .map(|b| u32::from_ne_bytes([b[0], b[1], b[2], b[3]]))
-            .collect();
+        let coverage = match &self.coverage {
+            Some(buf) => self
+                .unpad(buf)?
+                .chunks_exact(4)
+                .map(|b| u32::from_ne_bytes([b[0], b[1], b[2], b[3]]))
+                .collect(),
+            None => Vec::new(),
+        };
         Ok((rgba8, coverage))
     }
 
@@ -59,25 +86,19 @@ impl Readback {
     }
 }
 
-/// Records the copy of `texture` (`width × height`) into a new buffer with `padded`-byte rows.
+/// Records the copy of `texture` (`width × height`) into `buffer`, in `padded`-byte rows.
 fn copy_out(
-    device: &wgpu::Device,
     encoder: &mut wgpu::CommandEncoder,
     texture: &wgpu::Texture,
+    buffer: &wgpu::Buffer,
     padded: u32,
     width: u32,
     height: u32,
-) -> wgpu::Buffer {
-    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("prism readback"),
-        size: u64::from(padded) * u64::from(height),
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
+) {
     encoder.copy_texture_to_buffer(
         texture.as_image_copy(),
         wgpu::TexelCopyBufferInfo {
-            buffer: &buffer,
+            buffer,
             layout: wgpu::TexelCopyBufferLayout {
                 offset: 0,
                 bytes_per_row: Some(padded),
@@ -90,11 +111,10 @@ fn copy_out(
             depth_or_array_layers: 1,
         },
     );
-    buffer
 }
 
 /// Maps `buffers` for reading and waits until the device has finished and each is mapped.
-fn map(device: &wgpu::Device, buffers: [&wgpu::Buffer; 2]) -> Result<(), GpuError> {
+fn map(device: &wgpu::Device, buffers: &[&wgpu::Buffer]) -> Result<(), GpuError> {
     let (tx, rx) = std::sync::mpsc::channel();
     for buf in buffers {
         let tx = tx.clone();

@@ -1,7 +1,7 @@
 //! One draw's GPU resources: its vertex buffers (positions at slot 0, normals at slot 1, zeros
-//! when the mesh has none), its index buffer, and its two bind groups: group 0 holds the
-//! shader's uniforms with the frame's cube map and sampler, group 1 the coverage pass's
-//! `clip_from_object` and `object_id + 1`.
+//! when the mesh has none), its index buffer, and its bind groups: group 0 holds the shader's
+//! uniforms with the frame's cube map and sampler, group 1 (made only for a frame with the
+//! coverage pass) the coverage pass's `clip_from_object` and `object_id + 1`.
 
 use super::environment::Environment;
 use crate::device::GpuRenderer;
@@ -17,13 +17,19 @@ pub(super) struct DrawResources {
     pub(super) index_count: u32,
     /// Group 0: uniforms, cube map, sampler.
     pub(super) scene: wgpu::BindGroup,
-    /// Group 1: the coverage uniforms.
-    pub(super) coverage: wgpu::BindGroup,
+    /// Group 1: the coverage uniforms, when the frame has the coverage pass.
+    pub(super) coverage: Option<wgpu::BindGroup>,
 }
 
 impl GpuRenderer {
-    /// The buffers and bind groups of `draw`; `None` for a draw with no triangles.
-    pub(super) fn draw_resources(&self, draw: &GpuDraw, env: &Environment) -> Option<DrawResources> {
+    /// The buffers and bind groups of `draw` (group 1 only `with_coverage`); `None` for a draw
+    /// with no triangles.
+    pub(super) fn draw_resources(
+        &self,
+        draw: &GpuDraw,
+        env: &Environment,
+        with_coverage: bool,
+    ) -> Option<DrawResources> {
         let mesh: &GpuMesh = draw.mesh;
         if mesh.indices.is_empty() {
             return None;
@@ -33,13 +39,15 @@ impl GpuRenderer {
             &padded_uniforms(draw.uniforms),
             wgpu::BufferUsages::UNIFORM,
         );
-        let coverage_buf = self.buffer(
-            "prism coverage uniforms",
-            &coverage_uniforms(draw),
-            wgpu::BufferUsages::UNIFORM,
-        );
         let scene = self.scene_group(&uniform_buf, env);
-        let coverage = self.coverage_group(&coverage_buf);
+        let coverage = with_coverage.then(|| {
+            let coverage_buf = self.buffer(
+                "prism coverage uniforms",
+                &coverage_uniforms(draw),
+                wgpu::BufferUsages::UNIFORM,
+            );
+            self.coverage_group(&coverage_buf)
+        });
         Some(DrawResources {
             positions: self.buffer("prism positions", &mesh.positions, wgpu::BufferUsages::VERTEX),
             normals: self.buffer("prism normals", &normals_or_zeros(mesh), wgpu::BufferUsages::VERTEX),
