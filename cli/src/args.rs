@@ -41,6 +41,13 @@ pub struct BenchArgs {
     /// Frames to time (the minimum and the median are reported).
     #[arg(long, value_name = "N", default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=10_000))]
     pub frames: u32,
+    /// Time the CPU frame against the same scene on wgpu, frame by frame in turn: vulkan
+    /// (lavapipe without a GPU) or gl (llvmpipe through EGL).
+    #[arg(long, value_name = "vulkan|gl", value_parser = parse_backend)]
+    pub against: Option<prism_gpu::Backend>,
+    /// With --against: also write the timings as JSON (format in docs/performance.md).
+    #[arg(long, value_name = "OUT.json", requires = "against")]
+    pub json: Option<PathBuf>,
     #[command(flatten)]
     pub overrides: Overrides,
 }

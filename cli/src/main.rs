@@ -10,7 +10,7 @@
 //! | [`info`] | `prism info`: what a scene contains, then one frame's counts and times per stage |
 //! | [`materials`] | `prism materials`: the index table |
 //! | [`compare`] | `prism compare`: the CPU against wgpu, against the scene's tolerance |
-//! | [`bench`] | `prism bench`: per-stage times, then run time against error |
+//! | [`bench`] | `prism bench`: per-stage times, then run time against error; or the CPU against wgpu |
 //!
 //! Every failure is one line on stderr (`prism: error: FILE:LINE:COL: KEY: fault`) and exit
 //! status 1; clap's own usage errors exit with status 2. Nothing panics on bad input.

@@ -4,6 +4,10 @@
 //!
 //! Times are the minimum and the median over frames, as ratios between runs of one process are
 //! what is comparable on a shared machine.
+//!
+//! With `--against vulkan|gl` it times the CPU frame against wgpu's instead ([`against`]).
+
+mod against;
 
 use prism::pipeline::Pipeline;
 use prism_oracle::{Report, Rgba8Image, Tolerance};
@@ -26,17 +30,25 @@ struct Timing {
 impl Timing {
     /// The median frame time in ms.
     fn median(&self) -> f64 {
-        self.frames[self.frames.len() / 2]
+        median(&self.frames)
     }
 }
 
-/// `prism bench`: the scene's stage times, then run time against error.
+/// `prism bench`: the scene's stage times, then run time against error; with `--against`, the
+/// CPU against wgpu.
 pub fn bench_command(a: BenchArgs) -> CliResult<()> {
     let prepared = load_prepared(a.scene.as_deref(), &a.overrides)?;
-    let threads = a.overrides.threads.map(|t| t as usize);
-    let pipeline = render::pipeline(threads.or(prepared.scene.settings.threads))?;
+    let threads = a
+        .overrides
+        .threads
+        .map(|t| t as usize)
+        .or(prepared.scene.settings.threads);
+    let pipeline = render::pipeline(threads)?;
+    if let Some(backend) = a.against {
+        return against::against_command(&a, &prepared, &pipeline, thread_count(threads), backend);
+    }
     let scene = time_frames(&pipeline, &prepared, a.frames)?;
-    print_stages(&prepared, a.frames, &scene);
+    print_stages(&prepared, a.frames, thread_count(threads), &scene);
     let per_vertex = time_frames(&pipeline, &with_shading(&prepared, false), a.frames)?;
     let per_fragment = time_frames(&pipeline, &with_shading(&prepared, true), a.frames)?;
     let error = prism_oracle::compare(
@@ -46,6 +58,16 @@ pub fn bench_command(a: BenchArgs) -> CliResult<()> {
     )?;
     print_run_time_against_error(&per_vertex, &per_fragment, &error);
     Ok(())
+}
+
+/// The worker threads of a pipeline made for `threads`: the count asked for, or rayon's default.
+fn thread_count(threads: Option<usize>) -> usize {
+    threads.filter(|&n| n > 0).unwrap_or_else(rayon::current_num_threads)
+}
+
+/// The median of sorted frame times in ms.
+fn median(sorted: &[f64]) -> f64 {
+    sorted[sorted.len() / 2]
 }
 
 /// Renders `n` frames of `p` and keeps their times.
@@ -72,14 +94,10 @@ fn time_frames(pipeline: &Pipeline, p: &PreparedScene, n: u32) -> CliResult<Timi
 }
 
 /// The scene, its frame times, its stage minima and its fragment counts.
-fn print_stages(p: &PreparedScene, n: u32, t: &Timing) {
+fn print_stages(p: &PreparedScene, n: u32, threads: usize, t: &Timing) {
     println!(
         "scene {} · {}x{} · {} frames · {} threads",
-        p.scene.name,
-        p.width,
-        p.height,
-        n,
-        rayon::current_num_threads()
+        p.scene.name, p.width, p.height, n, threads
     );
     println!("frame       min {:.3} ms  median {:.3} ms", t.frames[0], t.median());
     let s = &t.stages;
@@ -103,7 +121,7 @@ fn with_shading(prepared: &PreparedScene, per_fragment: bool) -> PreparedScene {
     p
 }
 
-/// A frame's colour as the oracle's 8-bit image.
+/// A frame's colour as the oracle's 8-bit image, top row first.
 fn rgba8(r: &Rendered) -> Rgba8Image {
     Rgba8Image {
         width: r.framebuffer.width(),
