@@ -133,7 +133,8 @@ fn compare(sampler: CubeSampler<'_>, level: SimdLevel, count: usize, seed: u64) 
     let size = sampler.map.size();
     for _ in 0..count / 4 {
         let dirs: [Vec3; 4] = std::array::from_fn(|_| adversarial(&mut rng, size));
-        let got = lanes.texture4(dirs);
+        let [a, b, c, d] = &dirs;
+        let got = lanes.texture4([a, b, c, d]);
         for l in 0..4 {
             let want = sampler.texture(dirs[l]);
             assert_eq!(
@@ -145,7 +146,7 @@ fn compare(sampler: CubeSampler<'_>, level: SimdLevel, count: usize, seed: u64) 
             );
         }
         let channel = (rng.next_u64() % 5) as usize;
-        let got = lanes.texture_channel4(dirs, channel);
+        let got = lanes.texture_channel4([a, b, c, d], channel);
         for l in 0..4 {
             let want = sampler.texture_channel(dirs[l], channel);
             assert_eq!(

@@ -106,10 +106,10 @@ impl Chromatic {
     /// [`fragment`](Self::fragment) for four fragments at once, each lookup four directions
     /// wide ([`SamplerCube::texture4`]): line for line the same shader, the same four results.
     pub fn fragment4(&self, env: &impl SamplerCube, v: [&ChromaticVaryings; 4]) -> [Vec4; 4] {
-        let refract_r = env.texture_channel4(v.map(|v| v.refract_r), 0); // refractColor.r = vec3(texture(Cubemap, RefractR)).r;
-        let refract_g = env.texture_channel4(v.map(|v| v.refract_g), 1); // refractColor.g = vec3(texture(Cubemap, RefractG)).g;
-        let refract_b = env.texture_channel4(v.map(|v| v.refract_b), 2); // refractColor.b = vec3(texture(Cubemap, RefractB)).b;
-        let reflect_color = env.texture4(v.map(|v| v.reflect)); // reflectColor = vec3(texture(Cubemap, Reflect));
+        let refract_r = env.texture_channel4(v.map(|v| &v.refract_r), 0); // refractColor.r = vec3(texture(Cubemap, RefractR)).r;
+        let refract_g = env.texture_channel4(v.map(|v| &v.refract_g), 1); // refractColor.g = vec3(texture(Cubemap, RefractG)).g;
+        let refract_b = env.texture_channel4(v.map(|v| &v.refract_b), 2); // refractColor.b = vec3(texture(Cubemap, RefractB)).b;
+        let reflect_color = env.texture4(v.map(|v| &v.reflect)); // reflectColor = vec3(texture(Cubemap, Reflect));
         std::array::from_fn(|l| {
             let refract_color = Vec3::new(refract_r[l], refract_g[l], refract_b[l]);
             let color = mix(refract_color, reflect_color[l].truncate(), v[l].ratio); // color = mix(refractColor, reflectColor, Ratio);

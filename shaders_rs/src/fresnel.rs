@@ -85,8 +85,8 @@ impl Fresnel {
     /// [`fragment`](Self::fragment) for four fragments at once, each lookup four directions
     /// wide ([`SamplerCube::texture4`]): line for line the same shader, the same four results.
     pub fn fragment4(&self, env: &impl SamplerCube, v: [&FresnelVaryings; 4]) -> [Vec4; 4] {
-        let refract_color = env.texture4(v.map(|v| v.refract)); // vec3 refractColor = vec3(texture(Cubemap, Refract));
-        let reflect_color = env.texture4(v.map(|v| v.reflect)); // vec3 reflectColor = vec3(texture(Cubemap, Reflect));
+        let refract_color = env.texture4(v.map(|v| &v.refract)); // vec3 refractColor = vec3(texture(Cubemap, Refract));
+        let reflect_color = env.texture4(v.map(|v| &v.reflect)); // vec3 reflectColor = vec3(texture(Cubemap, Reflect));
         std::array::from_fn(|l| {
             let color = mix(refract_color[l].truncate(), reflect_color[l].truncate(), v[l].ratio); // color = mix(refractColor, reflectColor, Ratio);
             color.extend(1.0) // gl_FragColor = vec4(color, 1.0);

@@ -17,8 +17,8 @@
 //! the order that reproduces `f32::clamp` on `±0`: tests compare the two paths over millions of
 //! adversarial directions at each level.
 //!
-//! This is the one module of the texture unit with `unsafe`: calling the `#[target_feature]`
-//! kernel, which the dispatch does only where the feature is present.
+//! This is the one module of the texture unit with `unsafe`: the SSE2 intrinsics, which every
+//! x86-64 CPU has (see the `sse2` module for why they are not in `#[target_feature]` functions).
 
 use glam::{Vec3, Vec4};
 
@@ -72,31 +72,37 @@ impl SimdLevel {
 
 impl CubeSampler<'_> {
     /// `texture` of four directions: the same four values as four calls.
-    #[inline]
-    pub(crate) fn texture_lanes(&self, dirs: [Vec3; 4]) -> [Vec4; 4] {
+    #[inline(always)]
+    pub(crate) fn texture_lanes(&self, dirs: [&Vec3; 4]) -> [Vec4; 4] {
         match self.level {
             #[cfg(target_arch = "x86_64")]
-            // SAFETY: SSE2 is part of the x86-64 baseline, so the kernel's target feature is
-            // present on every CPU this code runs on.
+            // SAFETY: the kernel uses SSE2 only, which every x86-64 CPU has.
             SimdLevel::Sse2 => unsafe { sse2::sample4(self, dirs) },
-            _ => dirs.map(|d| self.scalar_texture(d)),
+            _ => dirs.map(|d| self.scalar_texture(*d)),
         }
     }
 
     /// Channel `c` (0..4) of `texture` along four directions: the same four values as four calls
     /// of the scalar `texture_channel`.
-    #[inline]
-    pub(crate) fn texture_channel_lanes(&self, dirs: [Vec3; 4], c: usize) -> [f32; 4] {
+    #[inline(always)]
+    pub(crate) fn texture_channel_lanes(&self, dirs: [&Vec3; 4], c: usize) -> [f32; 4] {
         match self.level {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: as for `texture_lanes`, SSE2 is part of the x86-64 baseline.
             SimdLevel::Sse2 => unsafe { sse2::sample_channel4(self, dirs, c) },
-            _ => dirs.map(|d| self.scalar_texture(d).as_ref()[c & 3]),
+            _ => dirs.map(|d| self.scalar_texture(*d).as_ref()[c & 3]),
         }
     }
 }
 
+/// The SSE2 kernel. Its functions are `unsafe` only because the intrinsics are, and SSE2 is
+/// part of the x86-64 baseline, so calling them is always sound. They are plain functions
+/// rather than `#[target_feature]` ones so that they can be `#[inline(always)]`: inlined into
+/// a lane-wide shader, the four directions go from the shader's registers into the lanes,
+/// instead of through the stack (a `#[target_feature]` kernel, which cannot be forced inline,
+/// was slower than the scalar sampler although it ran 30 % fewer instructions).
 #[cfg(target_arch = "x86_64")]
+#[allow(unsafe_op_in_unsafe_fn)]
 mod sse2 {
     use std::arch::x86_64::*;
 
@@ -111,9 +117,8 @@ mod sse2 {
     }
 
     /// The four lanes of an `__m128i` as integers.
-    #[inline]
-    #[target_feature(enable = "sse2")]
-    fn ints(v: __m128i) -> [i32; 4] {
+    #[inline(always)]
+    unsafe fn ints(v: __m128i) -> [i32; 4] {
         let f = floats(_mm_castsi128_ps(v));
         [
             f[0].to_bits() as i32,
@@ -124,40 +129,35 @@ mod sse2 {
     }
 
     /// `mask ? a : b`, lane by lane.
-    #[inline]
-    #[target_feature(enable = "sse2")]
-    fn select(mask: __m128, a: __m128, b: __m128) -> __m128 {
+    #[inline(always)]
+    unsafe fn select(mask: __m128, a: __m128, b: __m128) -> __m128 {
         _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b))
     }
 
     /// `mask ? a : b` for integer lanes.
-    #[inline]
-    #[target_feature(enable = "sse2")]
-    fn select_i(mask: __m128, a: __m128i, b: __m128i) -> __m128i {
+    #[inline(always)]
+    unsafe fn select_i(mask: __m128, a: __m128i, b: __m128i) -> __m128i {
         let m = _mm_castps_si128(mask);
         _mm_or_si128(_mm_and_si128(m, a), _mm_andnot_si128(m, b))
     }
 
     /// All-ones in the lanes whose value is finite.
-    #[inline]
-    #[target_feature(enable = "sse2")]
-    fn finite(abs: __m128) -> __m128 {
+    #[inline(always)]
+    unsafe fn finite(abs: __m128) -> __m128 {
         _mm_castsi128_ps(_mm_cmplt_epi32(_mm_castps_si128(abs), _mm_set1_epi32(0x7f80_0000)))
     }
 
     /// `floor(u)` for `u` in `[-½, 2^22)`: truncation toward zero, one less where that rounded up.
-    #[inline]
-    #[target_feature(enable = "sse2")]
-    fn floor(u: __m128) -> __m128i {
+    #[inline(always)]
+    unsafe fn floor(u: __m128) -> __m128i {
         let i = _mm_cvttps_epi32(u);
         let above = _mm_castps_si128(_mm_cmpgt_ps(_mm_cvtepi32_ps(i), u));
         _mm_add_epi32(i, above)
     }
 
     /// The scalar `(x * size - 0.5)` split into `(floor, fraction)`.
-    #[inline]
-    #[target_feature(enable = "sse2")]
-    fn bilinear(s: __m128, size: __m128) -> (__m128i, __m128) {
+    #[inline(always)]
+    unsafe fn bilinear(s: __m128, size: __m128) -> (__m128i, __m128) {
         let u = _mm_sub_ps(_mm_mul_ps(s, size), _mm_set1_ps(0.5));
         let i0 = floor(u);
         (i0, _mm_sub_ps(u, _mm_cvtepi32_ps(i0)))
@@ -175,10 +175,9 @@ mod sse2 {
     }
 
     /// Face selection and coordinates of four directions.
-    #[inline]
-    #[target_feature(enable = "sse2")]
-    fn footprint(sampler: &CubeSampler<'_>, dirs: &[Vec3; 4]) -> Footprint {
-        let [d0, d1, d2, d3] = *dirs;
+    #[inline(always)]
+    unsafe fn footprint(sampler: &CubeSampler<'_>, dirs: [&Vec3; 4]) -> Footprint {
+        let [d0, d1, d2, d3] = dirs;
         let x = _mm_setr_ps(d0.x, d1.x, d2.x, d3.x);
         let y = _mm_setr_ps(d0.y, d1.y, d2.y, d3.y);
         let z = _mm_setr_ps(d0.z, d1.z, d2.z, d3.z);
@@ -259,7 +258,6 @@ mod sse2 {
         );
         let within = ints(within);
         let face_len = stride as usize * stride as usize;
-        // Written out: a closure through `array::map` is not inlined into a target-feature function.
         let at = |l: usize| face[l] as usize * face_len + within[l] as usize;
         let k = [at(0), at(1), at(2), at(3)];
         Footprint {
@@ -271,10 +269,9 @@ mod sse2 {
     }
 
     /// Four lookups of whole texels: the bilinear lerps per lane on RGBA, in the scalar order.
-    #[inline]
-    #[target_feature(enable = "sse2")]
-    pub(super) fn sample4(sampler: &CubeSampler<'_>, dirs: [Vec3; 4]) -> [Vec4; 4] {
-        let f = footprint(sampler, &dirs);
+    #[inline(always)]
+    pub(super) unsafe fn sample4(sampler: &CubeSampler<'_>, dirs: [&Vec3; 4]) -> [Vec4; 4] {
+        let f = footprint(sampler, dirs);
         let padded = sampler.map.padded(sampler.seamless);
         let (texels, row) = (&padded.texels[..], padded.stride);
         let mut out = [Vec4::ZERO; 4];
@@ -295,7 +292,7 @@ mod sse2 {
         if f.special != 0 {
             for l in 0..4 {
                 if f.special & (1 << l) != 0 {
-                    out[l] = sampler.scalar_texture(dirs[l]);
+                    out[l] = sampler.scalar_texture(*dirs[l]);
                 }
             }
         }
@@ -304,10 +301,9 @@ mod sse2 {
 
     /// Four lookups of channel `c` (0..4): the four texels of each lane's quad gathered into
     /// lanes, then one SIMD lerp for all four lookups, in the scalar order.
-    #[inline]
-    #[target_feature(enable = "sse2")]
-    pub(super) fn sample_channel4(sampler: &CubeSampler<'_>, dirs: [Vec3; 4], c: usize) -> [f32; 4] {
-        let f = footprint(sampler, &dirs);
+    #[inline(always)]
+    pub(super) unsafe fn sample_channel4(sampler: &CubeSampler<'_>, dirs: [&Vec3; 4], c: usize) -> [f32; 4] {
+        let f = footprint(sampler, dirs);
         let padded = sampler.map.padded(sampler.seamless);
         let (texels, row) = (&padded.texels[..], padded.stride);
         let c = c & 3;
@@ -324,7 +320,7 @@ mod sse2 {
                 texels.get(k2..k2 + row + 2),
                 texels.get(k3..k3 + row + 2),
             ) else {
-                return dirs.map(|d| sampler.scalar_texture(d).as_ref()[c]); // never: k is in range
+                return dirs.map(|d| sampler.scalar_texture(*d).as_ref()[c]); // never: k is in range
             };
             let (a0, a1, b0, b1) = (0, 1, row, row + 1);
             let t00 = _mm_setr_ps(
@@ -360,7 +356,7 @@ mod sse2 {
         if f.special != 0 {
             for l in 0..4 {
                 if f.special & (1 << l) != 0 {
-                    out[l] = sampler.scalar_texture(dirs[l]).as_ref()[c];
+                    out[l] = sampler.scalar_texture(*dirs[l]).as_ref()[c];
                 }
             }
         }
@@ -368,9 +364,8 @@ mod sse2 {
     }
 
     /// All lanes set.
-    #[inline]
-    #[target_feature(enable = "sse2")]
-    fn all_ones() -> __m128 {
+    #[inline(always)]
+    unsafe fn all_ones() -> __m128 {
         _mm_castsi128_ps(_mm_set1_epi32(-1))
     }
 }

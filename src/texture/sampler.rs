@@ -304,8 +304,8 @@ impl SamplerCube for CubeSampler<'_> {
     }
 
     /// Four lookups at once, at this sampler's [`SimdLevel`]: the same values as [`texture`](Self::texture).
-    #[inline]
-    fn texture4(&self, dirs: [Vec3; 4]) -> [Vec4; 4] {
+    #[inline(always)]
+    fn texture4(&self, dirs: [&Vec3; 4]) -> [Vec4; 4] {
         self.texture_lanes(dirs)
     }
 
@@ -322,8 +322,8 @@ impl SamplerCube for CubeSampler<'_> {
 
     /// Channel `channel` of [`texture4`](Self::texture4), filtering that channel only (the four
     /// lanes' lerps in one SIMD operation each); 0 for a channel past 3.
-    #[inline]
-    fn texture_channel4(&self, dirs: [Vec3; 4], channel: usize) -> [f32; 4] {
+    #[inline(always)]
+    fn texture_channel4(&self, dirs: [&Vec3; 4], channel: usize) -> [f32; 4] {
         if channel > 3 {
             return [0.0; 4];
         }

@@ -161,7 +161,10 @@ pub fn render_frame<D: DrawCall, S: SamplerCube + Sync>(
                     &[0, 1, 2],
                     |&ndc: &Vec2| (ndc.extend(0.0).extend(1.0), ndc),
                     |_, ndc: &Vec2| env.texture(sky.ray(*ndc)),
-                    |_, ndc: [&Vec2; 4]| env.texture4(ndc.map(|ndc| sky.ray(*ndc))),
+                    |_, ndc: [&Vec2; 4]| {
+                        let [a, b, c, d] = ndc.map(|ndc| sky.ray(*ndc));
+                        env.texture4([&a, &b, &c, &d])
+                    },
                 ),
             )
             .map_err(|error| RenderError::Draw {
