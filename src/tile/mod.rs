@@ -13,6 +13,8 @@
 //!   whole draw.
 //! - [`fast`]: the same steps compiled once per combination of what a draw can skip, and four
 //!   pixels at a time where they can be (see that module for what it does and what it saves).
+//! - [`gather`]: for programs with a four-lane fragment stage, every fragment of the tile
+//!   queued after its depth test and shaded four at a time, then stored in order.
 //!
 //! Tests draw the same scenes both ways and compare colour, depth and coverage bit for bit,
 //! and every count.
