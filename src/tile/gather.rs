@@ -223,8 +223,9 @@ impl<V: Varyings> Tile<'_, '_, V> {
     }
 }
 
-/// Whether a draw's fragments take the lane path: a lane-wide program that cannot discard or
-/// write depth, with the depth test (if any) before shading.
-pub(super) fn takes_lanes<V, FS: FragmentStage<V>>(early_z: bool, depth_test: bool) -> bool {
-    FS::LANES && !FS::Output::CAN_DISCARD && !FS::Output::WRITES_DEPTH && (early_z || !depth_test)
+/// Whether a draw's fragments take the lane path: those of a lane-wide program that cannot
+/// discard or write depth (known when the program's type is; the depth test, if any, must then
+/// come before shading).
+pub(super) const fn queues<V, FS: FragmentStage<V>>() -> bool {
+    FS::LANES && !FS::Output::CAN_DISCARD && !FS::Output::WRITES_DEPTH
 }

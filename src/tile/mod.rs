@@ -197,11 +197,15 @@ impl<V: Varyings> Tile<'_, '_, V> {
             };
         }
         let test = st.depth.test;
-        if gather::takes_lanes::<V, FS>(st.early_z, test) && self.traced.is_none() {
-            return match (test, less && test) {
-                (true, true) => self.gathered_spans::<C, FS, true, true>(color, list, setup, fragment),
-                (true, false) => self.gathered_spans::<C, FS, true, false>(color, list, setup, fragment),
-                (false, _) => self.gathered_spans::<C, FS, false, false>(color, list, setup, fragment),
+        if gather::queues::<V, FS>() {
+            // A lane-wide program that cannot discard or write depth: its fragments go through the
+            // queue, and only its rare late-tested draws (`early_z` off) through the reference
+            // path, so the quad loops are not compiled for it at all.
+            return match (test, less && test, early || !test) {
+                (_, _, false) => self.reference_triangles::<C, FS>(color, list, setup, fragment),
+                (true, true, true) => self.gathered_spans::<C, FS, true, true>(color, list, setup, fragment),
+                (true, false, true) => self.gathered_spans::<C, FS, true, false>(color, list, setup, fragment),
+                (false, _, true) => self.gathered_spans::<C, FS, false, false>(color, list, setup, fragment),
             };
         }
         if C::FIXED_POINT {
