@@ -143,9 +143,8 @@ fn cases() -> Vec<Case> {
         .collect()
 }
 
-/// The case's draw of the triangles on `path`, showing output `part`; also checks that the
-/// fragment shader ran exactly `fragments_shaded` times.
-fn draw_case(geo: &(Vec<Vec4>, Vec<u32>), case: Case, part: usize, path: ShadingPath) -> Leaves {
+/// The case's state and cleared framebuffer.
+fn target(case: Case) -> (State, Framebuffer) {
     // A depth range inside [0, 1]; the clipped triangles reach its ends.
     let state = State {
         depth: case.depth,
@@ -160,6 +159,13 @@ fn draw_case(geo: &(Vec<Vec4>, Vec<u32>), case: Case, part: usize, path: Shading
     // A mid-range clear so that every compare function passes somewhere.
     f.clear_depth(0.5);
     f.clear_color(Vec4::new(0.1, 0.2, 0.3, 0.4));
+    (state, f)
+}
+
+/// The case's draw of the triangles on `path`, showing output `part`; also checks that the
+/// fragment shader ran exactly `fragments_shaded` times.
+fn draw_case(geo: &(Vec<Vec4>, Vec<u32>), case: Case, part: usize, path: ShadingPath) -> Leaves {
+    let (state, mut f) = target(case);
     let calls = AtomicU64::new(0);
     let draw = Draw::new(
         &geo.0,
@@ -183,18 +189,7 @@ fn draw_case(geo: &(Vec<Vec4>, Vec<u32>), case: Case, part: usize, path: Shading
 /// the lane path (a tile's fragments shaded four at a time from a queue, late depth aside); one
 /// that can discard uses its four-lane form on whole quads only.
 fn draw_case_in_lanes(geo: &(Vec<Vec4>, Vec<u32>), case: Case, part: usize) -> Leaves {
-    let state = State {
-        depth: case.depth,
-        blend: case.blend,
-        depth_range: (0.2, 0.7),
-        ..State::default()
-    };
-    let mut f = fb(case.format);
-    if case.coverage {
-        f = f.with_coverage();
-    }
-    f.clear_depth(0.5);
-    f.clear_color(Vec4::new(0.1, 0.2, 0.3, 0.4));
+    let (state, mut f) = target(case);
     let groups = AtomicU64::new(0);
     let vs = |p: &Vec4| (*p, vary(p));
     let r = if case.discard {

@@ -147,33 +147,6 @@ mod tests {
         }
     }
 
-    /// The four-lane forms give each lane exactly what the scalar forms give.
-    #[test]
-    fn four_lanes_equal_four_calls() {
-        let shader = Fresnel::default();
-        let t = Transforms::default();
-        let vertices: [VertexIn; 4] = std::array::from_fn(|k| VertexIn {
-            position: Vec3::new(0.3 * k as f32 - 0.5, 0.2 - 0.1 * k as f32, -2.0 - k as f32),
-            normal: Vec3::new(0.1 * k as f32, 0.9, 0.4 - 0.3 * k as f32),
-        });
-        let varyings = vertices.map(|v| shader.vertex(&t, &v).1);
-        let [a, b, c, d] = &varyings;
-        let lanes = shader.fragment4(&DirectionColour, [a, b, c, d]);
-        for (l, v) in varyings.iter().enumerate() {
-            assert_eq!(lanes[l], shader.fragment(&DirectionColour, v), "lane {l}");
-        }
-        let surface = vertices.map(|v| shader.vertex_per_fragment(&t, &v).1);
-        let [a, b, c, d] = &surface;
-        let lanes = shader.fragment_per_fragment4(&t, &DirectionColour, [a, b, c, d]);
-        for (l, s) in surface.iter().enumerate() {
-            assert_eq!(
-                lanes[l],
-                shader.fragment_per_fragment(&t, &DirectionColour, s),
-                "lane {l}"
-            );
-        }
-    }
-
     #[test]
     fn ratio_is_f_at_normal_incidence() {
         let shader = Fresnel::default();

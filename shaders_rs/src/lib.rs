@@ -38,3 +38,60 @@ pub use materials::{Material, UnknownMaterial};
 pub use phong_refract::{Light, PhongMaterial, PhongRefract, PhongVaryings};
 pub use plain::Plain;
 pub use transforms::{PREAMBLE_WGSL, SurfaceVaryings, Transforms, VertexIn};
+
+#[cfg(test)]
+mod tests {
+    use glam::{Vec3, Vec4};
+
+    use super::*;
+
+    /// A sampler whose colour is the direction itself, mapped to `[0, 1]`.
+    struct DirectionColour;
+    impl SamplerCube for DirectionColour {
+        fn texture(&self, dir: Vec3) -> Vec4 {
+            (glsl::normalize(dir) * 0.5 + Vec3::splat(0.5)).extend(1.0)
+        }
+    }
+
+    /// Four vertices in front of the eye with different normals.
+    fn vertices() -> [VertexIn; 4] {
+        std::array::from_fn(|k| VertexIn {
+            position: Vec3::new(0.3 * k as f32 - 0.5, 0.2 - 0.1 * k as f32, -2.0 - k as f32),
+            normal: Vec3::new(0.1 * k as f32, 0.9, 0.4 - 0.3 * k as f32),
+        })
+    }
+
+    /// The four-lane forms give each lane exactly what the scalar forms give.
+    macro_rules! four_lanes_equal_four_calls {
+        ($shader:expr) => {{
+            let shader = $shader;
+            let t = Transforms::default();
+            let varyings = vertices().map(|v| shader.vertex(&t, &v).1);
+            let [a, b, c, d] = &varyings;
+            let lanes = shader.fragment4(&DirectionColour, [a, b, c, d]);
+            for (l, v) in varyings.iter().enumerate() {
+                assert_eq!(lanes[l], shader.fragment(&DirectionColour, v), "lane {l}");
+            }
+            let surface = vertices().map(|v| shader.vertex_per_fragment(&t, &v).1);
+            let [a, b, c, d] = &surface;
+            let lanes = shader.fragment_per_fragment4(&t, &DirectionColour, [a, b, c, d]);
+            for (l, s) in surface.iter().enumerate() {
+                assert_eq!(
+                    lanes[l],
+                    shader.fragment_per_fragment(&t, &DirectionColour, s),
+                    "lane {l}"
+                );
+            }
+        }};
+    }
+
+    #[test]
+    fn chromatic_four_lanes_equal_four_calls() {
+        four_lanes_equal_four_calls!(Chromatic::default());
+    }
+
+    #[test]
+    fn fresnel_four_lanes_equal_four_calls() {
+        four_lanes_equal_four_calls!(Fresnel::default());
+    }
+}

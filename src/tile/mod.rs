@@ -197,6 +197,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             };
         }
         let test = st.depth.test;
+        debug_assert!(self.traced.is_none(), "a traced draw takes the reference path");
         if gather::queues::<V, FS>() {
             // A lane-wide program that cannot discard or write depth: its fragments go through the
             // queue, and only its rare late-tested draws (`early_z` off) through the reference
@@ -232,8 +233,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
         }
     }
 
-    /// The fast path over the list's spans, with the traced pixel (if any) split out to the
-    /// reference path so that the untraced loop stays the fast one.
+    /// The fast path over the list's spans. (A traced draw never comes here: it takes the
+    /// reference path, the only one compiled for it.)
     fn fast_spans<C, FS, const DEPTH: bool, const EARLY_Z: bool, const LESS: bool, const PLAIN: bool>(
         &mut self,
         color: &mut C,
@@ -246,31 +247,12 @@ impl<V: Varyings> Tile<'_, '_, V> {
     {
         // Counted in locals (registers), not in `self.stats` (memory) once per span.
         let mut n = DrawStats::default();
-        let traced = self.traced;
         for &t in list {
             let tri = binned(setup, t);
             let lanes = tri.planes.to_lanes();
             spans(tri, self.rect, |y, x0, x1| {
                 n.fragments_covered += (x1 - x0) as u64;
-                let mut span = |x0: i32, x1: i32| {
-                    self.span::<C, FS, DEPTH, EARLY_Z, LESS, PLAIN>(color, tri, &lanes, (y, x0, x1), fragment)
-                };
-                match traced {
-                    Some((tx, ty)) if ty == y && (x0..x1).contains(&tx) => {
-                        n += span(x0, tx);
-                        let record = self.shade_pixel(color, tri, tx, ty, fragment);
-                        n += counts_of(&record);
-                        self.records.push(record);
-                        n += self.span::<C, FS, DEPTH, EARLY_Z, LESS, PLAIN>(
-                            color,
-                            tri,
-                            &lanes,
-                            (y, tx + 1, x1),
-                            fragment,
-                        );
-                    }
-                    _ => n += span(x0, x1),
-                }
+                n += self.span::<C, FS, DEPTH, EARLY_Z, LESS, PLAIN>(color, tri, &lanes, (y, x0, x1), fragment);
             });
         }
         self.stats += n;
