@@ -176,17 +176,28 @@ impl<C: ColorStore + ?Sized, V: Varyings> Span<'_, C, V> {
             .lanes()
             .quad::<V>(i4, Vec4::ONE / inv_w4, &mut self.quad);
         let (z4, inv_w4) = (z4.to_array(), inv_w4.to_array());
-        let varyings: [V; 4] = std::array::from_fn(|l| quad_pixel(&self.quad, l));
-        let inputs: [FragmentIn; 4] = std::array::from_fn(|l| FragmentIn {
+        let input = |l: usize| FragmentIn {
             frag_coord: Vec4::new(fx + l as f32, self.fy, z4[l], inv_w4[l]),
             front_facing: tri.front_facing,
-        });
-        let [v0, v1, v2, v3] = &varyings;
-        let out = fragment.shade4(&inputs, [v0, v1, v2, v3]);
+        };
         let (mut src, mut keep) = ([Vec4::ZERO; 4], [false; 4]);
-        for (l, o) in out.into_iter().enumerate() {
-            if let Some((s, _)) = o.resolve() {
-                (src[l], keep[l]) = (s, true);
+        if FS::LANES {
+            // A lane-wide fragment stage: the four at once.
+            let varyings: [V; 4] = std::array::from_fn(|l| quad_pixel(&self.quad, l));
+            let [v0, v1, v2, v3] = &varyings;
+            let out = fragment.shade4(&[input(0), input(1), input(2), input(3)], [v0, v1, v2, v3]);
+            for (l, o) in out.into_iter().enumerate() {
+                if let Some((s, _)) = o.resolve() {
+                    (src[l], keep[l]) = (s, true);
+                }
+            }
+        } else {
+            // One call a pixel in straight-line code, each reading its lane's components (an
+            // array of the four varyings first costs 13 varyings 12 % more instructions).
+            for l in 0..4 {
+                if let Some((s, _)) = fragment.shade(&input(l), &quad_pixel(&self.quad, l)).resolve() {
+                    (src[l], keep[l]) = (s, true);
+                }
             }
         }
         // The four results stored together (a shader that cannot discard keeps all).

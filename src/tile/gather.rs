@@ -24,7 +24,7 @@ use crate::depth::{clamp_to_range, clamp_to_range4, passes4};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
 use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings, fits_lanes, quad_pixel};
-use crate::raster::{TILE, binned, spans};
+use crate::raster::TILE;
 use crate::setup::SetupTriangle;
 use crate::state::CompareFunc;
 use crate::stats::DrawStats;
@@ -153,18 +153,11 @@ impl<V: Varyings> Tile<'_, '_, V> {
         C: ColorStore + ?Sized,
         FS: FragmentStage<V>,
     {
-        let mut n = DrawStats::default();
         let mut queue = Queue::new();
-        for &t in list {
-            let tri = binned(setup, t);
-            let lanes = tri.planes.to_lanes();
-            spans(tri, self.rect, |y, x0, x1| {
-                n.fragments_covered += (x1 - x0) as u64;
-                n += self.gathered_span::<C, FS, DEPTH, LESS>(color, &mut queue, (tri, &lanes), (y, x0, x1), fragment);
-            });
-        }
+        self.each_span(list, setup, |tile, tri, lanes, span| {
+            tile.gathered_span::<C, FS, DEPTH, LESS>(color, &mut queue, (tri, lanes), span, fragment)
+        });
         self.flush(color, &mut queue, fragment);
-        self.stats += n;
     }
 
     /// Adds one fragment to the queue, shading the queue when it is full.

@@ -27,7 +27,7 @@ use glam::Vec4;
 
 use crate::fragment::{FragmentOutput, FragmentStage};
 use crate::framebuffer::{ColorStore, ColorTile, TileMut};
-use crate::interpolate::Varyings;
+use crate::interpolate::{LanePlanes, Varyings};
 use crate::raster::{TileGrid, binned, spans};
 use crate::setup::SetupTriangle;
 use crate::state::{CompareFunc, State};
@@ -245,14 +245,28 @@ impl<V: Varyings> Tile<'_, '_, V> {
         C: ColorStore + ?Sized,
         FS: FragmentStage<V>,
     {
-        // Counted in locals (registers), not in `self.stats` (memory) once per span.
+        self.each_span(list, setup, |tile, tri, lanes, span| {
+            tile.span::<C, FS, DEPTH, EARLY_Z, LESS, PLAIN>(color, tri, lanes, span, fragment)
+        });
+    }
+
+    /// Every span of the list's triangles in order, through `span`: the covered fragments and
+    /// what `span` counts are added to the tile's counts, in locals (registers) until the end.
+    #[inline(always)]
+    fn each_span(
+        &mut self,
+        list: &[u32],
+        setup: &[Vec<SetupTriangle<V>>],
+        mut span: impl FnMut(&mut Self, &SetupTriangle<V>, &LanePlanes, (i32, i32, i32)) -> DrawStats,
+    ) {
         let mut n = DrawStats::default();
+        let rect = self.rect;
         for &t in list {
             let tri = binned(setup, t);
             let lanes = tri.planes.to_lanes();
-            spans(tri, self.rect, |y, x0, x1| {
+            spans(tri, rect, |y, x0, x1| {
                 n.fragments_covered += (x1 - x0) as u64;
-                n += self.span::<C, FS, DEPTH, EARLY_Z, LESS, PLAIN>(color, tri, &lanes, (y, x0, x1), fragment);
+                n += span(self, tri, &lanes, (y, x0, x1));
             });
         }
         self.stats += n;
