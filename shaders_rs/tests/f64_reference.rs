@@ -164,7 +164,9 @@ fn fresnel_and_schlick_against_f64() {
     );
     println!("Fresnel R with k > 1e-2: worst {:.2e}", fresnel_clear.error);
     println!("Schlick F: worst |f32 - f64| = {:.2e}", schlick_worst.error);
-    assert!(fresnel_worst.error < 6e-4, "{fresnel_worst:?}");
-    assert!(fresnel_clear.error < 5e-6, "{fresnel_clear:?}");
-    assert!(schlick_worst.error < 5e-7, "{schlick_worst:?}");
+    // Computed in f64 and rounded once (tests/exact_reference.rs measures them in ulps): half an
+    // f32 ulp of values up to 1, plus the f64 reference's own error near the critical angle.
+    assert!(fresnel_worst.error < 1e-7, "{fresnel_worst:?}");
+    assert!(fresnel_clear.error < 1e-7, "{fresnel_clear:?}");
+    assert!(schlick_worst.error < 1e-7, "{schlick_worst:?}");
 }
