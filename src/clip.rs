@@ -139,7 +139,7 @@ pub fn clip_triangle<V: Varyings>(
     out: &mut Vec<ClipVertex<V>>,
     scratch: &mut Vec<ClipVertex<V>>,
 ) -> ClipResult {
-    let any = codes[0] | codes[1] | codes[2];
+    let mut any = codes[0] | codes[1] | codes[2];
     if any == 0 {
         return ClipResult::Inside;
     }
@@ -159,6 +159,9 @@ pub fn clip_triangle<V: Varyings>(
             out.clear();
             break;
         }
+        // A new vertex may lie outside a later plane that no corner was outside (rounding, or
+        // an edge from w = 1e30): those planes are clipped too.
+        any |= out.iter().fold(0, |code, v| code | volume.outcode(v.clip));
     }
     ClipResult::Clipped
 }
@@ -195,9 +198,13 @@ fn clip_polygon_to_plane<V: Varyings>(
 /// the plane, with its varyings.
 #[inline]
 fn intersect<V: Varyings>(inside: &ClipVertex<V>, outside: &ClipVertex<V>, di: f64, dout: f64) -> ClipVertex<V> {
+    // Both ends weighted by quotients of distances: `inside + (outside - inside)·t` loses every
+    // digit of the near end when the far one is huge (from w = 1e30 to a point just behind the
+    // near plane it gave w = 0).
     let t = (di / (di - dout)).clamp(0.0, 1.0);
+    let s = (-dout / (di - dout)).clamp(0.0, 1.0);
     ClipVertex {
-        clip: inside.clip + (outside.clip - inside.clip) * t,
+        clip: inside.clip * s + outside.clip * t,
         varyings: V::lerp(&inside.varyings, &outside.varyings, t as f32),
     }
 }

@@ -204,3 +204,42 @@ fn trace_records_every_fragment_at_the_pixel() {
     assert_eq!(r.depth_test, DepthOutcome::Passed);
     assert_eq!(r.written, Some(f.color_at(120, 105)));
 }
+
+/// Found by fuzzing (`fuzz/fuzz_targets/pipeline.rs`): a clipped triangle with one vertex at
+/// `w = 1e30`, one far behind the near plane and one index repeated.
+#[test]
+fn fuzz_clipped_far_and_near_vertices() {
+    let p = Vec4::new;
+    let vertices = [
+        p(-7796.7764, -14391.959, -1601.9775, 1e30),
+        p(-2.5625, -1.0, 8705.423, 700.3679),
+        p(1.1754944e-38, -17229.418, -89121176.0, 31658.488),
+    ];
+    let state = State {
+        cull: CullMode::Front,
+        fill_rule: prism::state::FillRule::Gl,
+        ..State::default()
+    };
+    let mut f = prism::Framebuffer::new(55, 39, ColorFormat::Rgba8Unorm).unwrap();
+    let draw = Draw::new(&vertices, &[2, 0, 0], |&p: &Vec4| (p, ()), |_, _: &()| Vec4::ONE);
+    Pipeline::new().draw(&mut f, &state, &draw).unwrap();
+}
+
+/// Found by fuzzing: a viewport origin of `i32::MIN` (its absolute value overflowed) is refused.
+#[test]
+fn fuzz_viewport_at_i32_min_is_refused() {
+    let state = State {
+        viewport: Some(prism::state::Viewport {
+            x: i32::MIN,
+            y: 0,
+            width: 16,
+            height: 16,
+        }),
+        ..State::default()
+    };
+    let mut f = prism::Framebuffer::new(16, 16, ColorFormat::Rgba8Unorm).unwrap();
+    let tri = [Vec4::new(-1.0, -1.0, 0.0, 1.0), Vec4::new(1.0, -1.0, 0.0, 1.0), Vec4::new(0.0, 1.0, 0.0, 1.0)];
+    let draw = Draw::new(&tri, &[0, 1, 2], |&p: &Vec4| (p, ()), |_, _: &()| Vec4::ONE);
+    let e = Pipeline::new().draw(&mut f, &state, &draw).unwrap_err();
+    assert!(e.to_string().contains("viewport origin"), "{e}");
+}

@@ -226,7 +226,7 @@ fn prepare(fb: &Framebuffer, state: &State) -> Result<(ClipVolume, SetupParams, 
             crate::framebuffer::MAX_SIDE
         )));
     }
-    if vp.x.abs() > limit || vp.y.abs() > limit {
+    if vp.x.unsigned_abs() > limit.unsigned_abs() || vp.y.unsigned_abs() > limit.unsigned_abs() {
         return Err(DrawError::State(format!(
             "viewport origin ({}, {}) is beyond ±{limit}",
             vp.x, vp.y
