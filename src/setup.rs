@@ -236,6 +236,12 @@ pub fn setup_triangle<V: Varyings>(
     })
 }
 
+/// The largest clip `w` whose `1/w` goes into a triangle's planes as it is (see [`planes`]).
+const W_SCALED: f64 = 18_446_744_073_709_551_616.0; // 2^64
+
+/// The largest ratio of two clip `w` of one triangle that its planes keep (see [`planes`]).
+const W_RATIO: f64 = 1_048_576.0; // 2^20
+
 /// The vertices in window coordinates, snapped: `(x, y, z)`.
 type Snapped = [(i64, i64, f64); 3];
 
@@ -331,8 +337,20 @@ fn planes(unbiased: &[Edge; 3], v: &Snapped, w: &[f64; 3], bbox: [i32; 4], area:
         dy: dy as f32,
         c: c as f32,
     };
+    // The f32 planes of λ/w hold the perspective weights; two extremes would break them.
+    // - One vertex more than W_RATIO times farther than another (no projection with near and far
+    //   planes makes one; clipping near the guard band can): the far end's 1/w sinks below the
+    //   planes' rounding, 1/w evaluates to 0 or less there and the varyings to ∞. The nearer w
+    //   are raised to w_max/W_RATIO, which moves the weights only within 1/W_RATIO of the far
+    //   vertex.
+    // - Every w beyond 2^64: 1/w underflows (at w = 1e38 to zero, the varyings to 0/0). The w
+    //   are scaled by one power of two, which keeps the weights exact (only their ratios count)
+    //   and scales gl_FragCoord.w with them.
+    let w_max = w[0].max(w[1]).max(w[2]);
+    let w = w.map(|w| w.max(w_max / W_RATIO));
+    let scale = if w_max > W_SCALED { 2f64.powi(w_max.log2() as i32 - 64) } else { 1.0 };
     let q = std::array::from_fn(|m| {
-        let (l, inv_w) = (lambda[m], 1.0 / w[m]);
+        let (l, inv_w) = (lambda[m], scale / w[m]);
         Plane {
             dx: (l.0 * inv_w) as f32,
             dy: (l.1 * inv_w) as f32,

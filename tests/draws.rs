@@ -243,3 +243,59 @@ fn fuzz_viewport_at_i32_min_is_refused() {
     let e = Pipeline::new().draw(&mut f, &state, &draw).unwrap_err();
     assert!(e.to_string().contains("viewport origin"), "{e}");
 }
+
+/// Found by fuzzing: a triangle whose every `w` is near `f32::MAX` (after clipping) had `1/w`
+/// underflow to 0 in its planes, and its varyings became 0/0. They stay finite and in range.
+#[test]
+fn fuzz_huge_w_keeps_varyings_finite() {
+    let p = Vec4::new;
+    let big = f32::MAX;
+    let vertices = [p(-big, -big, 0.0, big), p(big, -big, 0.0, big), p(-big, big, 0.0, big)];
+    let colours = [p(1.0, 0.0, 0.0, 1.0), p(0.0, 1.0, 0.0, 1.0), p(0.0, 0.0, 1.0, 1.0)];
+    let mut f = prism::Framebuffer::new(16, 16, ColorFormat::Rgba32Float).unwrap();
+    let draw = Draw::new(
+        &[0usize, 1, 2],
+        &[0, 1, 2],
+        |&i: &usize| (vertices[i], colours[i]),
+        |frag, c: &Vec4| {
+            assert!(frag.frag_coord.is_finite() && frag.frag_coord.w > 0.0, "{frag:?}");
+            *c
+        },
+    );
+    let r = Pipeline::new().draw(&mut f, &State::default(), &draw).unwrap();
+    assert_eq!(r.stats.fragments_shaded, 120, "{:?}", r.stats);
+    for (x, y) in [(0, 0), (7, 7), (0, 14), (14, 0)] {
+        let c = f.color_at(x, y);
+        assert!(c.is_finite() && (c.x + c.y + c.z - 1.0).abs() < 1e-5, "{c} at ({x}, {y})");
+    }
+}
+
+/// Found by fuzzing: after clipping, one triangle's `w` ran from 3 to 1e30, so `1/w` at the far
+/// end was below the planes' rounding and evaluated to 0: infinite varyings. They stay finite,
+/// and near the vertices' values (this sliver's f32 planes still round by a few per cent there).
+#[test]
+fn fuzz_extreme_w_ratio_keeps_varyings_in_range() {
+    let p = Vec4::new;
+    let vertices = [
+        (p(-3.4028235e38, -6598365000.0, -1.0435324e19, 1e30), p(-1.28125, -1.3125, -0.234375, 0.859375)),
+        (p(1e30, 4.0385287e-38, 20344.86, 3.6875), p(0.90625, -0.96875, 0.734375, 1.765625)),
+        (p(1.0000001, -14934.434, 26786.057, -0.114046566), p(-1.109375, -0.15625, 1.578125, 1.390625)),
+    ];
+    let state = State {
+        cull: CullMode::Front,
+        ..State::default()
+    };
+    let mut f = prism::Framebuffer::new(64, 25, ColorFormat::Rgba32Float).unwrap();
+    let draw = Draw::new(
+        &vertices,
+        &[0, 1, 2],
+        |v: &(Vec4, Vec4)| *v,
+        |frag, c: &Vec4| {
+            assert!(frag.frag_coord.is_finite() && frag.frag_coord.w > 0.0, "{frag:?}");
+            assert!(c.abs().max_element() <= 2.0 * 1.766, "{c} at {frag:?}");
+            *c
+        },
+    );
+    let r = Pipeline::new().draw(&mut f, &state, &draw).unwrap();
+    assert!(r.stats.fragments_shaded > 0, "{:?}", r.stats);
+}
