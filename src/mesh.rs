@@ -1,11 +1,17 @@
-//! Triangle meshes: procedural primitives and Wavefront OBJ files.
+//! Triangle meshes: procedural primitives and Wavefront OBJ files (`mesh/obj.rs`).
 //!
 //! A [`Mesh`] is what a draw consumes: positions, normals and a counter-clockwise (outward
-//! facing) indexed triangle list. Not a GL stage; the vertex stage reads it.
+//! facing) indexed triangle list. Not a GL stage; the vertex stage reads it. Every builder's
+//! size can be counted before it is built ([`MeshSize`]), and an OBJ file's before it is parsed
+//! ([`ObjCounts`]), so that a caller can refuse what is too large first.
+
+mod obj;
+
+pub use obj::{MAX_MESH_TRIANGLES, MAX_MESH_VERTICES, MAX_OBJ_BYTES, ObjCounts};
 
 use std::f32::consts::{PI, TAU};
 use std::fmt;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use glam::Vec3;
 
@@ -16,6 +22,16 @@ pub struct Vertex {
     pub position: Vec3,
     /// Model-space unit normal.
     pub normal: Vec3,
+}
+
+/// How large a mesh is, or will be: counted before it is built, in `u128` so that no sizes
+/// overflow.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct MeshSize {
+    /// Vertices.
+    pub vertices: u128,
+    /// Triangles.
+    pub triangles: u128,
 }
 
 /// An indexed triangle mesh, counter-clockwise seen from outside.
@@ -33,20 +49,49 @@ impl Mesh {
         self.indices.len() / 3
     }
 
-    /// The triangles [`Mesh::uv_sphere`] makes for these sizes, counted without building it
-    /// (in `u128`: no overflow for any sizes).
-    pub fn uv_sphere_triangles(stacks: u32, slices: u32) -> u128 {
-        2 * u128::from(slices.max(3)) * (u128::from(stacks.max(2)) - 1)
+    /// The vertices and triangles [`Mesh::uv_sphere`] makes for these sizes, counted without
+    /// building it.
+    pub fn uv_sphere_size(stacks: u32, slices: u32) -> MeshSize {
+        let (stacks, slices) = (u128::from(stacks.max(2)), u128::from(slices.max(3)));
+        MeshSize {
+            vertices: (stacks + 1) * (slices + 1),
+            triangles: 2 * slices * (stacks - 1),
+        }
     }
 
-    /// The triangles [`Mesh::torus`] makes for these sizes, counted without building it.
-    pub fn torus_triangles(rings: u32, sides: u32) -> u128 {
-        2 * u128::from(rings.max(3)) * u128::from(sides.max(3))
+    /// The vertices and triangles [`Mesh::icosphere`] makes for `level`.
+    pub fn icosphere_size(level: u32) -> MeshSize {
+        let four = 4u128.pow(level.min(7));
+        MeshSize {
+            vertices: 10 * four + 2,
+            triangles: 20 * four,
+        }
     }
 
-    /// The triangles [`Mesh::plane`] makes for `n`, counted without building it.
-    pub fn plane_triangles(n: u32) -> u128 {
-        2 * u128::from(n.max(1)).pow(2)
+    /// The vertices and triangles [`Mesh::torus`] makes for these sizes.
+    pub fn torus_size(rings: u32, sides: u32) -> MeshSize {
+        let (rings, sides) = (u128::from(rings.max(3)), u128::from(sides.max(3)));
+        MeshSize {
+            vertices: (rings + 1) * (sides + 1),
+            triangles: 2 * rings * sides,
+        }
+    }
+
+    /// The vertices and triangles [`Mesh::cube`] makes.
+    pub fn cube_size() -> MeshSize {
+        MeshSize {
+            vertices: 24,
+            triangles: 12,
+        }
+    }
+
+    /// The vertices and triangles [`Mesh::plane`] makes for `n`.
+    pub fn plane_size(n: u32) -> MeshSize {
+        let n = u128::from(n.max(1));
+        MeshSize {
+            vertices: (n + 1) * (n + 1),
+            triangles: 2 * n * n,
+        }
     }
 
     /// A UV sphere of radius `r` with `stacks` rings and `slices` segments
@@ -256,54 +301,6 @@ impl Mesh {
         }
     }
 
-    /// Loads a Wavefront OBJ (all its models, merged), triangulated. Returns the mesh and whether
-    /// normals had to be computed because the file has none.
-    pub fn load_obj(path: &Path) -> Result<(Mesh, bool), MeshError> {
-        let opts = tobj::LoadOptions {
-            triangulate: true,
-            single_index: true,
-            ..Default::default()
-        };
-        let (models, _) = tobj::load_obj(path, &opts).map_err(|e| MeshError {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
-        let mut mesh = Mesh::default();
-        let mut missing_normals = false;
-        for m in &models {
-            let mm = &m.mesh;
-            let base = mesh.vertices.len() as u32;
-            let has_normals = mm.normals.len() == mm.positions.len();
-            missing_normals |= !has_normals;
-            for i in 0..mm.positions.len() / 3 {
-                let p = Vec3::new(mm.positions[3 * i], mm.positions[3 * i + 1], mm.positions[3 * i + 2]);
-                let n = if has_normals {
-                    Vec3::new(mm.normals[3 * i], mm.normals[3 * i + 1], mm.normals[3 * i + 2]).normalize_or_zero()
-                } else {
-                    Vec3::ZERO
-                };
-                if !p.is_finite() {
-                    return Err(MeshError {
-                        path: path.to_path_buf(),
-                        message: format!("vertex {} of '{}' is not finite: {p}", i + 1, m.name),
-                    });
-                }
-                mesh.vertices.push(Vertex { position: p, normal: n });
-            }
-            mesh.indices.extend(mm.indices.iter().map(|&i| base + i));
-        }
-        if mesh.indices.is_empty() {
-            return Err(MeshError {
-                path: path.to_path_buf(),
-                message: "no faces".into(),
-            });
-        }
-        if missing_normals {
-            mesh.compute_smooth_normals();
-        }
-        Ok((mesh, missing_normals))
-    }
-
     /// Writes the mesh as a Wavefront OBJ with normals.
     pub fn to_obj(&self) -> String {
         let mut s = String::from("# written by prism\n");
@@ -339,35 +336,36 @@ impl std::error::Error for MeshError {}
 
 #[cfg(test)]
 mod tests {
+    use super::*;
+
     #[test]
-    fn triangle_counts_are_what_the_builders_make() {
+    fn sizes_are_what_the_builders_make() {
+        let n = |m: Mesh| MeshSize {
+            vertices: m.vertices.len() as u128,
+            triangles: m.triangle_count() as u128,
+        };
         for a in [0, 1, 2, 3, 7] {
             for b in [0, 1, 2, 3, 5] {
-                let n = |m: Mesh| m.triangle_count() as u128;
                 assert_eq!(
-                    Mesh::uv_sphere_triangles(a, b),
+                    Mesh::uv_sphere_size(a, b),
                     n(Mesh::uv_sphere(1.0, a, b)),
                     "uv-sphere {a} {b}"
                 );
-                assert_eq!(
-                    Mesh::torus_triangles(a, b),
-                    n(Mesh::torus(1.0, 0.3, a, b)),
-                    "torus {a} {b}"
-                );
+                assert_eq!(Mesh::torus_size(a, b), n(Mesh::torus(1.0, 0.3, a, b)), "torus {a} {b}");
             }
+            assert_eq!(Mesh::plane_size(a), n(Mesh::plane(1.0, a)), "plane {a}");
             assert_eq!(
-                Mesh::plane_triangles(a),
-                Mesh::plane(1.0, a).triangle_count() as u128,
-                "plane {a}"
+                Mesh::icosphere_size(a.min(4)),
+                n(Mesh::icosphere(1.0, a.min(4))),
+                "icosphere {a}"
             );
         }
+        assert_eq!(Mesh::cube_size(), n(Mesh::cube(1.0)));
         assert_eq!(
-            Mesh::uv_sphere_triangles(u32::MAX, u32::MAX),
+            Mesh::uv_sphere_size(u32::MAX, u32::MAX).triangles,
             2 * (u32::MAX as u128) * (u32::MAX as u128 - 1)
         );
     }
-
-    use super::*;
 
     /// Every triangle's winding agrees with its outward normal, and the mesh is closed
     /// (every edge is shared by exactly two triangles, in opposite directions).

@@ -348,7 +348,11 @@ fn planes(unbiased: &[Edge; 3], v: &Snapped, w: &[f64; 3], bbox: [i32; 4], area:
     //   and scales gl_FragCoord.w with them.
     let w_max = w[0].max(w[1]).max(w[2]);
     let w = w.map(|w| w.max(w_max / W_RATIO));
-    let scale = if w_max > W_SCALED { 2f64.powi(w_max.log2() as i32 - 64) } else { 1.0 };
+    let scale = if w_max > W_SCALED {
+        2f64.powi(w_max.log2() as i32 - 64)
+    } else {
+        1.0
+    };
     let q = std::array::from_fn(|m| {
         let (l, inv_w) = (lambda[m], scale / w[m]);
         Plane {

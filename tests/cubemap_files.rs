@@ -173,3 +173,21 @@ fn default_faces_are_distinct_and_asymmetric() {
     // Out-of-range sizes are clamped, not refused.
     assert_eq!(default_environment(0).size(), 16);
 }
+
+/// Found by fuzzing: a decoder's message that ends in a newline (a truncated JPEG) made the
+/// error two lines. Every loading error is one line.
+#[test]
+fn fuzz_decoder_errors_are_one_line() {
+    let dir = std::env::temp_dir().join(format!("prism-one-line-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("face.png");
+    std::fs::write(&path, [0xFF, 0xD8, 0xFF]).unwrap(); // the start of a JPEG, then nothing
+    let e = prism::texture::CubeMap::from_files([&path, &path, &path, &path, &path, &path]).unwrap_err();
+    let text = e.to_string();
+    assert!(text.starts_with("cannot decode cube map face"), "{text}");
+    assert!(!text.contains('\n'), "{text:?}");
+    let e = prism::texture::CubeMap::from_image(&path, None, None)
+        .unwrap_err()
+        .to_string();
+    assert!(!e.contains('\n'), "{e:?}");
+}

@@ -238,7 +238,11 @@ fn fuzz_viewport_at_i32_min_is_refused() {
         ..State::default()
     };
     let mut f = prism::Framebuffer::new(16, 16, ColorFormat::Rgba8Unorm).unwrap();
-    let tri = [Vec4::new(-1.0, -1.0, 0.0, 1.0), Vec4::new(1.0, -1.0, 0.0, 1.0), Vec4::new(0.0, 1.0, 0.0, 1.0)];
+    let tri = [
+        Vec4::new(-1.0, -1.0, 0.0, 1.0),
+        Vec4::new(1.0, -1.0, 0.0, 1.0),
+        Vec4::new(0.0, 1.0, 0.0, 1.0),
+    ];
     let draw = Draw::new(&tri, &[0, 1, 2], |&p: &Vec4| (p, ()), |_, _: &()| Vec4::ONE);
     let e = Pipeline::new().draw(&mut f, &state, &draw).unwrap_err();
     assert!(e.to_string().contains("viewport origin"), "{e}");
@@ -266,7 +270,10 @@ fn fuzz_huge_w_keeps_varyings_finite() {
     assert_eq!(r.stats.fragments_shaded, 120, "{:?}", r.stats);
     for (x, y) in [(0, 0), (7, 7), (0, 14), (14, 0)] {
         let c = f.color_at(x, y);
-        assert!(c.is_finite() && (c.x + c.y + c.z - 1.0).abs() < 1e-5, "{c} at ({x}, {y})");
+        assert!(
+            c.is_finite() && (c.x + c.y + c.z - 1.0).abs() < 1e-5,
+            "{c} at ({x}, {y})"
+        );
     }
 }
 
@@ -277,9 +284,18 @@ fn fuzz_huge_w_keeps_varyings_finite() {
 fn fuzz_extreme_w_ratio_keeps_varyings_in_range() {
     let p = Vec4::new;
     let vertices = [
-        (p(-3.4028235e38, -6598365000.0, -1.0435324e19, 1e30), p(-1.28125, -1.3125, -0.234375, 0.859375)),
-        (p(1e30, 4.0385287e-38, 20344.86, 3.6875), p(0.90625, -0.96875, 0.734375, 1.765625)),
-        (p(1.0000001, -14934.434, 26786.057, -0.114046566), p(-1.109375, -0.15625, 1.578125, 1.390625)),
+        (
+            p(-3.4028235e38, -6598365000.0, -1.0435324e19, 1e30),
+            p(-1.28125, -1.3125, -0.234375, 0.859375),
+        ),
+        (
+            p(1e30, 4.0385287e-38, 20344.86, 3.6875),
+            p(0.90625, -0.96875, 0.734375, 1.765625),
+        ),
+        (
+            p(1.0000001, -14934.434, 26786.057, -0.114046566),
+            p(-1.109375, -0.15625, 1.578125, 1.390625),
+        ),
     ];
     let state = State {
         cull: CullMode::Front,

@@ -13,7 +13,7 @@ use prism_shaders::materials::AIR;
 use prism_shaders::{Material, PhongMaterial};
 use toml::Spanned;
 
-use prism::mesh::Mesh;
+use prism::mesh::{MAX_MESH_TRIANGLES, Mesh};
 use prism::texture::layout::MAX_RESAMPLED_SIZE;
 use prism::texture::{Filter, Layout};
 
@@ -21,9 +21,11 @@ use crate::file::{
     BackgroundFile, CameraFile, EnvironmentFile, LightFile, MeshFile, ObjectFile, PhongFile, PipelineFile, Scale,
     SceneFile, TransformFile,
 };
+use crate::limits::{MAX_LIGHTS, MAX_OBJECTS, MAX_THREADS};
 use crate::{
     Background, BlendMode, Camera, EnvironmentSource, LightKind, LightSpec, MeshSource, Object, Optics, Origin, Scene,
-    SceneError, Settings, ShaderName, check_size, default_tolerance, line_column, parse_cull, parse_fill_rule,
+    SceneError, Settings, ShaderName, Site, Sites, check_size, default_tolerance, line_column, parse_cull,
+    parse_fill_rule,
 };
 
 /// Validation context: the text (for spans), the file name and the folder paths are relative to.
@@ -56,6 +58,14 @@ impl Ctx<'_> {
         })
     }
 
+    /// The site of a value at `span` named `key`.
+    fn site(&self, span: Range<usize>, key: impl Into<String>) -> Site {
+        Site {
+            origin: self.origin(span),
+            key: key.into(),
+        }
+    }
+
     /// A path from the file, made relative to the scene's folder.
     fn path(&self, p: &Path) -> PathBuf {
         if p.is_absolute() {
@@ -86,6 +96,14 @@ pub(crate) fn convert(ctx: &Ctx, raw: SceneFile) -> Result<Scene, SceneError> {
     let environment = convert_environment(ctx, &raw.environment)?;
     let background = convert_background(&raw.background);
     let settings = convert_settings(ctx, &raw.pipeline)?;
+    check_counts(ctx, &raw)?;
+    let sites = Sites {
+        size: raw
+            .size
+            .as_ref()
+            .map_or_else(|| Site::file(ctx.file, "size"), |s| ctx.site(s.span(), "size")),
+        environment: environment_site(ctx, &raw.environment),
+    };
     let lights = raw
         .lights
         .iter()
@@ -112,7 +130,36 @@ pub(crate) fn convert(ctx: &Ctx, raw: SceneFile) -> Result<Scene, SceneError> {
         background,
         settings,
         tolerance: raw.tolerance.unwrap_or_else(default_tolerance),
+        sites,
     })
+}
+
+/// At most [`MAX_OBJECTS`] objects and [`MAX_LIGHTS`] lights; the error points at the first past
+/// the limit.
+fn check_counts(ctx: &Ctx, raw: &SceneFile) -> Result<(), SceneError> {
+    if let Some(o) = raw.objects.get(MAX_OBJECTS) {
+        let message = format!("{} objects; a scene has at most {MAX_OBJECTS}", raw.objects.len());
+        return ctx.err(o.mesh.span(), "objects", message);
+    }
+    if let Some(l) = raw.lights.get(MAX_LIGHTS) {
+        let message = format!("{} lights; a scene has at most {MAX_LIGHTS}", raw.lights.len());
+        return ctx.err(l.kind.span(), "lights", message);
+    }
+    Ok(())
+}
+
+/// The key that gives the environment's source, where it is in the file.
+fn environment_site(ctx: &Ctx, e: &EnvironmentFile) -> Site {
+    let spans = [
+        ("environment.image", e.image.as_ref().map(Spanned::span)),
+        ("environment.dir", e.dir.as_ref().map(Spanned::span)),
+        ("environment.faces", e.faces.as_ref().map(Spanned::span)),
+        ("environment.size", e.size.as_ref().map(Spanned::span)),
+    ];
+    match spans.into_iter().find_map(|(key, span)| span.map(|s| (key, s))) {
+        Some((key, span)) => ctx.site(span, key),
+        None => Site::file(ctx.file, "environment"),
+    }
 }
 
 /// `size`: the framebuffer, 512×512 by default, within the framebuffer limit.
@@ -267,7 +314,14 @@ fn convert_settings(ctx: &Ctx, p: &PipelineFile) -> Result<Settings, SceneError>
     }
     settings.seamless = p.seamless.unwrap_or(settings.seamless);
     settings.depth_test = p.depth_test.unwrap_or(settings.depth_test);
-    settings.threads = p.threads.filter(|&t| t > 0);
+    if let Some(t) = &p.threads {
+        let threads = *t.get_ref();
+        if threads > MAX_THREADS {
+            let message = format!("{threads} threads; at most {MAX_THREADS}");
+            return ctx.err(t.span(), "pipeline.threads", message);
+        }
+        settings.threads = Some(threads).filter(|&t| t > 0);
+    }
     Ok(settings)
 }
 
@@ -347,6 +401,7 @@ fn convert_objects(ctx: &Ctx, objects: Vec<ObjectFile>) -> Result<Vec<Object>, S
 /// `[[objects]]` entry `i`: mesh, model matrix, shader, optics, opacity and culling.
 fn convert_object(ctx: &Ctx, i: usize, o: ObjectFile) -> Result<Object, SceneError> {
     let key = |k: &str| format!("objects[{i}].{k}");
+    let site = ctx.site(o.mesh.span(), key("mesh"));
     let mesh = convert_mesh(ctx, i, o.mesh)?;
     let model = model_matrix(&o.transform);
     let shader = spanned_parse(ctx, &o.shader, &key("shader"), ShaderName::parse)?.unwrap_or(ShaderName::Fresnel);
@@ -366,6 +421,7 @@ fn convert_object(ctx: &Ctx, i: usize, o: ObjectFile) -> Result<Object, SceneErr
     Ok(Object {
         name: o.name.unwrap_or_else(|| format!("object {i}")),
         mesh,
+        site,
         model,
         shader,
         per_fragment: o.per_fragment.unwrap_or(false),
@@ -383,10 +439,11 @@ fn convert_object(ctx: &Ctx, i: usize, o: ObjectFile) -> Result<Object, SceneErr
     })
 }
 
-/// The most triangles a procedural mesh may have: 2^22 (about 4.2 million; the largest icosphere
-/// has 327,680). Counted in `u128` (no overflow for any `u32` sizes) before anything is allocated,
-/// so that absurd sizes are an error rather than a run without end.
-pub const MAX_PRIMITIVE_TRIANGLES: u64 = 1 << 22;
+/// The most triangles a procedural mesh may have: [`MAX_MESH_TRIANGLES`], 2^22 (about 4.2
+/// million; the largest icosphere has 327,680). Counted in `u128` (no overflow for any `u32`
+/// sizes) before anything is allocated, so that absurd sizes are an error rather than a run
+/// without end.
+pub const MAX_PRIMITIVE_TRIANGLES: u64 = MAX_MESH_TRIANGLES;
 
 /// `objects[i].mesh`: a file or a primitive with its defaults; the span covers the whole table.
 fn convert_mesh(ctx: &Ctx, i: usize, mesh: Spanned<MeshFile>) -> Result<MeshSource, SceneError> {
@@ -394,11 +451,12 @@ fn convert_mesh(ctx: &Ctx, i: usize, mesh: Spanned<MeshFile>) -> Result<MeshSour
     let source = primitive(ctx, i, span.clone(), mesh.into_inner())?;
     // The triangle count the mesh builders will make, counted before any is built.
     let (triangles, keys) = match &source {
-        MeshSource::UvSphere { stacks, slices, .. } => {
-            (Mesh::uv_sphere_triangles(*stacks, *slices), "2·slices·(stacks - 1)")
-        }
-        MeshSource::Torus { rings, sides, .. } => (Mesh::torus_triangles(*rings, *sides), "2·rings·sides"),
-        MeshSource::Plane { divisions, .. } => (Mesh::plane_triangles(*divisions), "2·divisions²"),
+        MeshSource::UvSphere { stacks, slices, .. } => (
+            Mesh::uv_sphere_size(*stacks, *slices).triangles,
+            "2·slices·(stacks - 1)",
+        ),
+        MeshSource::Torus { rings, sides, .. } => (Mesh::torus_size(*rings, *sides).triangles, "2·rings·sides"),
+        MeshSource::Plane { divisions, .. } => (Mesh::plane_size(*divisions).triangles, "2·divisions²"),
         _ => (0, ""),
     };
     if triangles > u128::from(MAX_PRIMITIVE_TRIANGLES) {

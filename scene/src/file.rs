@@ -84,7 +84,7 @@ pub struct PipelineFile {
     pub cull: Option<Spanned<String>>,
     pub depth_test: Option<bool>,
     pub blend: Option<Spanned<String>>,
-    pub threads: Option<usize>,
+    pub threads: Option<Spanned<usize>>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -35,11 +35,13 @@
 //! - `convert.rs`: the file checked, with its defaults filled in, into the model.
 //! - `model.rs`: the checked scene ([`Scene`], [`Camera`], [`Object`], [`LightSpec`], …).
 //! - `error.rs`: [`SceneError`] and its [`Origin`] (file, line, column).
+//! - `limits.rs`: what a scene may ask for, and the memory estimate checked before loading.
 //! - `render/`: the CPU render of a scene ([`render::prepare`], then [`render::render_prepared`]).
 
 mod convert;
 mod error;
 mod file;
+pub mod limits;
 mod model;
 pub mod render;
 
@@ -48,7 +50,7 @@ use std::path::Path;
 pub use error::{Origin, SceneError, line_column};
 pub use model::{
     Background, BlendMode, Camera, EnvironmentSource, LightKind, LightSpec, MeshSource, Object, Optics, Scene,
-    Settings, ShaderName, check_size, default_tolerance, parse_cull, parse_fill_rule,
+    Settings, ShaderName, Site, Sites, check_size, default_tolerance, parse_cull, parse_fill_rule,
 };
 
 use convert::{Ctx, convert};
@@ -63,15 +65,16 @@ impl Scene {
     /// Reads and checks a scene file; relative paths in it are relative to its folder.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+        let fault = |message: String| SceneError {
             origin: Origin {
                 file: file.clone(),
                 line: 0,
                 column: 0,
             },
             key: None,
-            message: format!("cannot read: {e}"),
-        })?;
+            message,
+        };
+        let text = limits::read_scene_file(path).map_err(fault)?;
         let base = path.parent().unwrap_or(Path::new("."));
         Scene::from_toml(&text, &file, base)
     }
@@ -84,6 +87,15 @@ impl Scene {
 
     /// Parses and checks scene text; `file` names it in errors, `base` resolves relative paths.
     pub fn from_toml(text: &str, file: &str, base: &Path) -> Result<Scene, SceneError> {
+        limits::check_scene_bytes(text.len() as u64).map_err(|message| SceneError {
+            origin: Origin {
+                file: file.to_string(),
+                line: 0,
+                column: 0,
+            },
+            key: None,
+            message,
+        })?;
         let raw: SceneFile = toml::from_str(text).map_err(|e| {
             let (line, column) = e.span().map_or((0, 0), |s| line_column(text, s.start));
             SceneError {

@@ -15,6 +15,8 @@ use prism::state::{CullMode, FillRule};
 use prism::texture::{Filter, Layout};
 use prism_oracle::{Check, Tolerance};
 
+use crate::{Origin, SceneError};
+
 /// The camera, with GL's conventions: `lookAt(eye, target, up)`, `perspective(fovy, aspect,
 /// near, far)` with the `-w ≤ z ≤ w` depth range.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -274,6 +276,55 @@ pub struct Optics {
     pub phong: prism_shaders::PhongMaterial,
 }
 
+/// Where a value of a scene was given: the file, line and column, and the key
+/// (`objects[2].mesh`), or the command line and its option (`--mesh`). The limits that need a
+/// file read (an OBJ's triangles, a face's size, the memory estimate) are checked after parsing,
+/// and their errors point here.
+#[derive(Clone, Debug, PartialEq, Eq, Default)]
+pub struct Site {
+    /// The file and position.
+    pub origin: Origin,
+    /// The key or option.
+    pub key: String,
+}
+
+impl Site {
+    /// A site in `file` at no particular line (a default, or the whole file).
+    pub fn file(file: &str, key: &str) -> Site {
+        Site {
+            origin: Origin {
+                file: file.to_string(),
+                line: 0,
+                column: 0,
+            },
+            key: key.to_string(),
+        }
+    }
+
+    /// A command-line option.
+    pub fn option(option: &str) -> Site {
+        Site::file("command line", option)
+    }
+
+    /// The error `message` at this site.
+    pub fn error(&self, message: impl Into<String>) -> SceneError {
+        SceneError {
+            origin: self.origin.clone(),
+            key: Some(self.key.clone()),
+            message: message.into(),
+        }
+    }
+}
+
+/// Where the scene's size and environment were given (see [`Site`]).
+#[derive(Clone, Debug, PartialEq, Eq, Default)]
+pub struct Sites {
+    /// `size`.
+    pub size: Site,
+    /// `[environment]`: the key that names its source (`environment.dir`, …).
+    pub environment: Site,
+}
+
 /// One object of a scene.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Object {
@@ -281,6 +332,8 @@ pub struct Object {
     pub name: String,
     /// The mesh.
     pub mesh: MeshSource,
+    /// Where the mesh was given.
+    pub site: Site,
     /// Model to world.
     pub model: Mat4,
     /// The shader.
@@ -363,6 +416,8 @@ pub struct Scene {
     pub settings: Settings,
     /// The CPU-vs-GPU tolerance.
     pub tolerance: Tolerance,
+    /// Where the size and the environment were given.
+    pub sites: Sites,
 }
 
 /// The default CPU-vs-GPU tolerance: wgpu's skybox example uses `Mean(0.015)` of FLIP.

@@ -206,6 +206,7 @@ fn face_bytes(size: u32) -> usize {
 
 /// Reads and decodes one face file, checking that it is square and of a valid size.
 fn load_face(path: &Path) -> Result<image::RgbaImage, CubeMapError> {
+    super::layout::check_face_file(path)?;
     let io_error = |source: io::Error| match source.kind() {
         io::ErrorKind::NotFound => CubeMapError::Missing {
             path: path.to_path_buf(),

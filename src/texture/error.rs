@@ -5,7 +5,14 @@ use std::io;
 use std::path::PathBuf;
 
 use super::Face;
-use super::layout::{Layout, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, MAX_RESAMPLED_SIZE};
+use super::layout::{
+    Layout, MAX_CUBE_MAP_BYTES, MAX_FACE_SIZE, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, MAX_RESAMPLED_SIZE, cube_map_bytes,
+};
+
+/// A decoder's or the system's message on one line: some end theirs with a newline.
+fn one_line(source: &dyn fmt::Display) -> String {
+    source.to_string().split_whitespace().collect::<Vec<_>>().join(" ")
+}
 
 /// An error building, loading or writing a [`CubeMap`](super::CubeMap).
 #[derive(Debug)]
@@ -62,6 +69,16 @@ pub enum CubeMapError {
         /// The size.
         size: u32,
     },
+    /// A face file larger than [`MAX_FACE_SIZE`] a side: six of it would take more than
+    /// [`MAX_CUBE_MAP_BYTES`]. Found from its header, before it is decoded.
+    FaceTooLarge {
+        /// The file.
+        path: PathBuf,
+        /// Its width in texels.
+        width: u32,
+        /// Its height in texels.
+        height: u32,
+    },
     /// Raw face data whose length is not `size·size·4` bytes.
     DataLength {
         /// The face.
@@ -116,10 +133,15 @@ impl fmt::Display for CubeMapError {
         match self {
             Missing { path } => write!(f, "cube map face {} does not exist", path.display()),
             Io { path, source } => {
-                write!(f, "cannot read cube map face {}: {source}", path.display())
+                write!(f, "cannot read cube map face {}: {}", path.display(), one_line(source))
             }
             Decode { path, source } => {
-                write!(f, "cannot decode cube map face {}: {source}", path.display())
+                write!(
+                    f,
+                    "cannot decode cube map face {}: {}",
+                    path.display(),
+                    one_line(source)
+                )
             }
             NotSquare { path, width, height } => write!(
                 f,
@@ -145,13 +167,28 @@ impl fmt::Display for CubeMapError {
                 origin.display(),
                 super::MAX_SIZE
             ),
+            FaceTooLarge { path, width, height } => {
+                let side = (*width).max(*height);
+                write!(
+                    f,
+                    "cube map face {} is {width}x{height}: six faces of {side} texels take {} bytes; a \
+                     cube map takes at most {MAX_CUBE_MAP_BYTES} (2 GiB, faces up to {MAX_FACE_SIZE})",
+                    path.display(),
+                    cube_map_bytes(side)
+                )
+            }
             DataLength { face, expected, actual } => write!(
                 f,
                 "cube map face {} has {actual} bytes of RGBA8 data, expected {expected}",
                 face.name()
             ),
             ReadDir { dir, source } => {
-                write!(f, "cannot list cube map directory {}: {source}", dir.display())
+                write!(
+                    f,
+                    "cannot list cube map directory {}: {}",
+                    dir.display(),
+                    one_line(source)
+                )
             }
             FaceNotFound { dir, face } => write!(
                 f,
@@ -170,7 +207,7 @@ impl fmt::Display for CubeMapError {
                 )
             }
             Encode { path, source } => {
-                write!(f, "cannot write cube map face {}: {source}", path.display())
+                write!(f, "cannot write cube map face {}: {}", path.display(), one_line(source))
             }
             Image { path, fault } => write!(f, "environment image {}: {fault}", path.display()),
         }
@@ -252,8 +289,8 @@ impl fmt::Display for ImageFault {
         use ImageFault::*;
         match self {
             Missing => write!(f, "does not exist"),
-            Io(source) => write!(f, "cannot read: {source}"),
-            Decode(source) => write!(f, "cannot decode: {source}"),
+            Io(source) => write!(f, "cannot read: {}", one_line(source)),
+            Decode(source) => write!(f, "cannot decode: {}", one_line(source)),
             Empty => write!(f, "has no texels"),
             TooLarge { width, height } => write!(
                 f,

@@ -51,7 +51,9 @@
 //! `image` crate's conversion); a panorama is filtered in `f32` first, on the unclamped values.
 //! Images with no alpha get alpha 1. Limits: [`MAX_IMAGE_SIDE`] texels a side and
 //! [`MAX_IMAGE_PIXELS`] in all for the decoded image (1 GiB as RGBA `f32`), and
-//! [`MAX_RESAMPLED_SIZE`] for a resampled face (6·4096² texels are 2 GiB in [`CubeMap`]).
+//! [`MAX_RESAMPLED_SIZE`] for a resampled face (6·4096² texels are 2 GiB in [`CubeMap`]). A cube
+//! map takes at most [`MAX_CUBE_MAP_BYTES`], so a face file may be [`MAX_FACE_SIZE`] texels a
+//! side: its header is read, and a larger one refused, before it is decoded.
 
 use std::io;
 use std::path::{Path, PathBuf};
@@ -74,6 +76,40 @@ pub const MAX_RESAMPLED_SIZE: u32 = 4096;
 
 /// The largest face size [`equirect_face_size`] picks by itself.
 pub const DEFAULT_RESAMPLED_CAP: u32 = 2048;
+
+/// The bytes one texel of a [`CubeMap`] takes: RGBA8 for upload and an RGBA `f32` for sampling.
+pub const CUBE_MAP_TEXEL_BYTES: u64 = 4 + 16;
+
+/// The most memory a cube map may take: 2 GiB, faces of up to [`MAX_FACE_SIZE`] texels. GL's
+/// [`MAX_SIZE`](super::MAX_SIZE) of 16384 would be 32 GB.
+pub const MAX_CUBE_MAP_BYTES: u64 = 2 << 30;
+
+/// The largest face size within [`MAX_CUBE_MAP_BYTES`]: 4230.
+pub const MAX_FACE_SIZE: u32 = (MAX_CUBE_MAP_BYTES / (6 * CUBE_MAP_TEXEL_BYTES)).isqrt() as u32;
+
+/// The bytes a cube map with faces of `size` texels takes: `6·size²·20`.
+pub const fn cube_map_bytes(size: u32) -> u64 {
+    6 * (size as u64) * (size as u64) * CUBE_MAP_TEXEL_BYTES
+}
+
+/// An image file's width and height from its header, without decoding it; `None` when the file
+/// cannot be opened or its header read (the decoder then says why).
+pub fn image_dimensions(path: &Path) -> Option<(u32, u32)> {
+    let reader = image::ImageReader::open(path).ok()?.with_guessed_format().ok()?;
+    reader.into_dimensions().ok()
+}
+
+/// Refuses a face file whose header gives a side past [`MAX_FACE_SIZE`], before it is decoded.
+pub(super) fn check_face_file(path: &Path) -> Result<(), CubeMapError> {
+    match image_dimensions(path) {
+        Some((width, height)) if width.max(height) > MAX_FACE_SIZE => Err(CubeMapError::FaceTooLarge {
+            path: path.to_path_buf(),
+            width,
+            height,
+        }),
+        _ => Ok(()),
+    }
+}
 
 /// How six cube faces are laid out in one image.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -17,7 +17,7 @@ use prism::state::State;
 use prism::texture::CubeSampler;
 
 use super::{PreparedObject, PreparedScene, PreparedShader, PreparedSky, RenderError, prepare};
-use crate::Scene;
+use crate::{Scene, limits};
 
 /// How to render.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -141,6 +141,8 @@ pub fn render_frame<D: DrawCall, S: SamplerCube + Sync>(
     options: &RenderOptions,
     env: &S,
 ) -> Result<Frame<D::Out>, RenderError> {
+    let framebuffer = limits::framebuffer_bytes(p.width, p.height, options.format, options.coverage);
+    p.memory.check(&p.scene, framebuffer).map_err(RenderError::Limit)?;
     let mut fb = Framebuffer::new(p.width, p.height, options.format).map_err(RenderError::Size)?;
     fb.clear_color(p.clear);
     fb.clear_depth(1.0);

@@ -46,6 +46,8 @@ use prism::mesh::MeshError;
 use prism::pipeline::DrawError;
 use prism::texture::CubeMapError;
 
+use crate::SceneError;
+
 pub use frame::{
     DrawCall, DrawRecord, Frame, RenderOptions, Rendered, pipeline, render_frame, render_prepared, render_scene,
     render_with,
@@ -78,6 +80,8 @@ pub enum RenderError {
     },
     /// The thread pool.
     Threads(String),
+    /// A limit ([`crate::limits`]): the file, line and key that asked, and the limit.
+    Limit(SceneError),
 }
 
 impl fmt::Display for RenderError {
@@ -89,6 +93,7 @@ impl fmt::Display for RenderError {
             RenderError::Scene(m) => f.write_str(m),
             RenderError::Draw { object, error } => write!(f, "drawing {object}: {error}"),
             RenderError::Threads(m) => write!(f, "thread pool: {m}"),
+            RenderError::Limit(e) => e.fmt(f),
         }
     }
 }

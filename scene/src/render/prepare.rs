@@ -7,11 +7,13 @@ use std::sync::Arc;
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use prism_shaders::{Light, Transforms};
 
+use prism::framebuffer::ColorFormat;
 use prism::mesh::{Mesh, MeshError};
 use prism::state::{BlendState, CullMode, DepthState, State};
 use prism::texture::{CubeMap, CubeMapError, Filter};
 
 use super::{PreparedShader, RenderError, resolve_shader};
+use crate::limits::{self, MemoryEstimate};
 use crate::{BlendMode, Camera, EnvironmentSource, LightKind, LightSpec, MeshSource, Object, Scene, Settings};
 
 /// One object, ready to draw on any backend.
@@ -91,21 +93,15 @@ pub struct PreparedScene {
     pub lights: Vec<Light>,
     /// Things worth telling the user (an OBJ without normals, more than 8 lights).
     pub warnings: Vec<String>,
+    /// What the scene takes in memory besides the framebuffer, estimated before it was loaded
+    /// (each frame checks it with its framebuffer against the budget, [`crate::limits`]).
+    pub memory: MemoryEstimate,
 }
 
 /// Loads one mesh; `true` when its normals had to be computed.
 pub fn load_mesh(source: &MeshSource) -> Result<(Mesh, bool), MeshError> {
     Ok(match *source {
-        MeshSource::Obj(ref path) => {
-            // tobj only says "open file failed": ask the OS why first.
-            if let Err(e) = std::fs::File::open(path) {
-                return Err(MeshError {
-                    path: path.clone(),
-                    message: e.to_string(),
-                });
-            }
-            return Mesh::load_obj(path);
-        }
+        MeshSource::Obj(ref path) => return Mesh::load_obj(path),
         MeshSource::UvSphere { radius, stacks, slices } => (Mesh::uv_sphere(radius, stacks, slices), false),
         MeshSource::Icosphere { radius, level } => (Mesh::icosphere(radius, level), false),
         MeshSource::Torus {
@@ -136,6 +132,10 @@ pub fn prepare(scene: &Scene) -> Result<PreparedScene, RenderError> {
         .camera
         .check()
         .map_err(|m| RenderError::Scene(format!("{}: camera: {m}", scene.file)))?;
+    // Every limit that needs a file read, and the memory estimate, before anything is loaded.
+    let memory = limits::estimate(scene)?;
+    let framebuffer = limits::framebuffer_bytes(scene.width, scene.height, ColorFormat::Rgba8Unorm, false);
+    memory.check(scene, framebuffer).map_err(RenderError::Limit)?;
     let mut warnings = Vec::new();
     let mut meshes = Vec::with_capacity(scene.objects.len());
     for o in &scene.objects {
@@ -173,6 +173,7 @@ pub fn prepare(scene: &Scene) -> Result<PreparedScene, RenderError> {
         sky: None,
         lights: Vec::new(),
         warnings,
+        memory,
     };
     prepared.place(meshes);
     Ok(prepared)
@@ -190,6 +191,10 @@ impl PreparedScene {
     /// Changes the framebuffer size (the projection's aspect follows).
     pub fn set_size(&mut self, width: u32, height: u32) -> Result<(), RenderError> {
         crate::check_size(width, height).map_err(RenderError::Scene)?;
+        let framebuffer = limits::framebuffer_bytes(width, height, ColorFormat::Rgba8Unorm, false);
+        self.memory
+            .check(&self.scene, framebuffer)
+            .map_err(RenderError::Limit)?;
         self.scene.width = width;
         self.scene.height = height;
         self.width = width;

@@ -1,0 +1,572 @@
+//! # What a scene may ask for
+//!
+//! Every number a scene file (or the command line) gives is bounded, so that no input makes
+//! prism allocate without end, run without end, or panic. Limits on the file's own values are
+//! checked as it is read and name the line that asks (`scene.toml:12:8: objects[3].mesh: …`).
+//! Those that need another file read first (an OBJ's counts, a face image's size) and the memory
+//! estimate are checked by [`crate::render::prepare`] before anything is loaded, and point at
+//! the same lines through each value's [`Site`](crate::Site); the framebuffer's share of the estimate is
+//! checked again before each frame is allocated, with its colour format.
+//!
+//! | what | limit |
+//! |---|---|
+//! | the scene file | [`MAX_SCENE_BYTES`] (1 MiB) |
+//! | objects, lights | [`MAX_OBJECTS`] (1024), [`MAX_LIGHTS`] (64; the light model uses 8) |
+//! | `size`, each side | [`MAX_SIDE`] (16384) |
+//! | `pipeline.threads` | [`MAX_THREADS`] (1024) |
+//! | a mesh's triangles (procedural or OBJ) | [`MAX_MESH_TRIANGLES`] (2^22) |
+//! | an OBJ file | [`MAX_OBJ_BYTES`] (256 MiB), [`MAX_MESH_VERTICES`] `v`, `vt`, `vn` lines |
+//! | a cube map | [`MAX_CUBE_MAP_BYTES`] (2 GiB): faces of [`MAX_FACE_SIZE`] (4230) texels |
+//! | everything together | [`MEMORY_BUDGET`] (8 GiB), estimated by [`estimate`] |
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+use prism::framebuffer::ColorFormat;
+use prism::mesh::{Mesh, MeshSize};
+use prism::raster::TILE;
+use prism::texture::environment::SIZE_RANGE;
+use prism::texture::layout::{cube_map_bytes, equirect_face_size, image_dimensions};
+use prism::texture::{CubeMapError, Face, Layout};
+
+pub use prism::framebuffer::MAX_SIDE;
+pub use prism::mesh::{MAX_MESH_TRIANGLES, MAX_MESH_VERTICES, MAX_OBJ_BYTES};
+pub use prism::texture::layout::{MAX_CUBE_MAP_BYTES, MAX_FACE_SIZE};
+
+use crate::render::RenderError;
+use crate::{EnvironmentSource, MeshSource, Scene, SceneError};
+
+/// The largest scene file read: 1 MiB (a thousand objects take about 300 KiB).
+pub const MAX_SCENE_BYTES: u64 = 1 << 20;
+
+/// The most objects a scene may have.
+pub const MAX_OBJECTS: usize = 1024;
+
+/// The most lights a scene may list. The light model sums the first
+/// [`prism_shaders::phong_refract::MAX_LIGHTS`] (8, GL's `GL_MAX_LIGHTS`); more are warned about.
+pub const MAX_LIGHTS: usize = 64;
+
+/// The most worker threads a scene (or `--threads`) may ask for.
+pub const MAX_THREADS: usize = 1024;
+
+/// The memory a scene may need in all, as [`estimate`] counts it: 8 GiB.
+pub const MEMORY_BUDGET: u64 = 8 << 30;
+
+/// Bytes a mesh vertex takes in the pipeline's per-draw buffers (clip position, varyings, window
+/// position), generously: the largest shader passes 13 floats.
+const WORKING_BYTES_PER_VERTEX: u64 = 128;
+
+/// Bytes a triangle takes in the per-draw buffers (its setup, with a plane per varying, and its
+/// bins), generously.
+const WORKING_BYTES_PER_TRIANGLE: u64 = 512;
+
+/// Reads a scene file, refusing one past [`MAX_SCENE_BYTES`] before reading it (and never reading
+/// more than one byte past it).
+pub(crate) fn read_scene_file(path: &Path) -> Result<String, String> {
+    let file = std::fs::File::open(path).map_err(|e| format!("cannot read: {e}"))?;
+    let meta = file.metadata().map_err(|e| format!("cannot read: {e}"))?;
+    if !meta.is_file() {
+        return Err("cannot read: not a regular file".into());
+    }
+    check_scene_bytes(meta.len())?;
+    let mut text = String::new();
+    file.take(MAX_SCENE_BYTES + 1)
+        .read_to_string(&mut text)
+        .map_err(|e| format!("cannot read: {e}"))?;
+    check_scene_bytes(text.len() as u64)?;
+    Ok(text)
+}
+
+/// A scene file of `bytes` must be at most [`MAX_SCENE_BYTES`].
+pub(crate) fn check_scene_bytes(bytes: u64) -> Result<(), String> {
+    if bytes > MAX_SCENE_BYTES {
+        return Err(format!(
+            "{bytes} bytes; a scene file has at most {MAX_SCENE_BYTES} (1 MiB)"
+        ));
+    }
+    Ok(())
+}
+
+/// What a scene needs in memory, by part, in bytes ([`estimate`]).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct MemoryEstimate {
+    /// The environment cube map, with the image it is decoded from.
+    pub environment: u64,
+    /// Each object's mesh, in file order, with what reading its OBJ file takes.
+    pub meshes: Vec<u64>,
+    /// The pipeline's per-draw buffers, sized for the largest mesh (reused from draw to draw).
+    pub working: u64,
+}
+
+impl MemoryEstimate {
+    /// Everything but the framebuffer.
+    pub fn assets(&self) -> u64 {
+        self.environment
+            .saturating_add(self.meshes.iter().fold(0, |a, &m| a.saturating_add(m)))
+            .saturating_add(self.working)
+    }
+
+    /// Checks the estimate with a framebuffer of `framebuffer` bytes against [`MEMORY_BUDGET`];
+    /// the error points at the largest part's site.
+    pub fn check(&self, scene: &Scene, framebuffer: u64) -> Result<(), SceneError> {
+        let total = self.assets().saturating_add(framebuffer);
+        if total <= MEMORY_BUDGET {
+            return Ok(());
+        }
+        let meshes = self.meshes.iter().fold(0u64, |a, &m| a.saturating_add(m));
+        // The first of the largest.
+        let largest_mesh = (0..self.meshes.len()).rev().max_by_key(|&i| self.meshes[i]);
+        let mesh_site = largest_mesh.map(|i| &scene.objects[i].site);
+        let parts = [
+            (framebuffer, Some(&scene.sites.size)),
+            (self.environment, Some(&scene.sites.environment)),
+            (meshes.saturating_add(self.working), mesh_site),
+        ];
+        let site = parts
+            .iter()
+            .filter_map(|&(bytes, site)| site.map(|s| (bytes, s)))
+            .max_by_key(|&(bytes, _)| bytes)
+            .map_or(&scene.sites.size, |(_, s)| s);
+        Err(site.error(format!(
+            "the scene needs about {} (framebuffer {}, environment {}, meshes {}, pipeline buffers {}); \
+             the memory budget is {}",
+            gib(total),
+            gib(framebuffer),
+            gib(self.environment),
+            gib(meshes),
+            gib(self.working),
+            gib(MEMORY_BUDGET)
+        )))
+    }
+}
+
+/// Bytes as GiB, one decimal.
+fn gib(bytes: u64) -> String {
+    format!("{:.1} GiB", bytes as f64 / (1u64 << 30) as f64)
+}
+
+/// The bytes a `width`×`height` framebuffer takes: colour (4 or 16 bytes), depth (4) and, when
+/// asked for, coverage (4) a pixel, in whole 128-pixel tiles, plus the image read back from it
+/// (as RGBA8 for PNG, or RGBA32F for EXR).
+pub fn framebuffer_bytes(width: u32, height: u32, format: ColorFormat, coverage: bool) -> u64 {
+    let tiles = u64::from(width.div_ceil(TILE as u32)) * u64::from(height.div_ceil(TILE as u32));
+    let color = match format {
+        ColorFormat::Rgba8Unorm => 4,
+        ColorFormat::Rgba32Float => 16,
+    };
+    let stored = tiles * (TILE * TILE) as u64 * (color + 4 + if coverage { 4 } else { 0 });
+    stored + u64::from(width) * u64::from(height) * color
+}
+
+/// The mesh's share of memory and of the per-draw buffers.
+fn mesh_bytes(size: MeshSize, transient: u64) -> (u64, u64) {
+    let (v, t) = (
+        size.vertices.min(u64::MAX as u128) as u64,
+        size.triangles.min(u64::MAX as u128) as u64,
+    );
+    let stored = v.saturating_mul(24).saturating_add(t.saturating_mul(12));
+    let working = v
+        .saturating_mul(WORKING_BYTES_PER_VERTEX)
+        .saturating_add(t.saturating_mul(WORKING_BYTES_PER_TRIANGLE));
+    (stored.saturating_add(transient), working)
+}
+
+/// What the scene's meshes and environment will take in memory, from the files' headers and
+/// counts, before any is loaded; checks the limits that need those files (an OBJ's counts, a
+/// face's size) on the way, each error at the value's [`Site`](crate::Site).
+pub fn estimate(scene: &Scene) -> Result<MemoryEstimate, RenderError> {
+    let mut meshes = Vec::with_capacity(scene.objects.len());
+    let mut working = 0;
+    for o in &scene.objects {
+        let (size, transient) = match &o.mesh {
+            MeshSource::Obj(path) => {
+                let counts = Mesh::obj_counts(path).map_err(|error| RenderError::Mesh {
+                    object: o.name.clone(),
+                    error,
+                })?;
+                counts
+                    .check()
+                    .map_err(|m| RenderError::Limit(o.site.error(format!("{}: {m}", path.display()))))?;
+                // The text, and tobj's lists of positions, texture coordinates and normals.
+                let lists = 12 * (counts.positions + counts.normals) + 8 * counts.texcoords + 12 * counts.triangles;
+                (counts.size(), counts.bytes + lists)
+            }
+            MeshSource::UvSphere { stacks, slices, .. } => (Mesh::uv_sphere_size(*stacks, *slices), 0),
+            MeshSource::Icosphere { level, .. } => (Mesh::icosphere_size(*level), 0),
+            MeshSource::Torus { rings, sides, .. } => (Mesh::torus_size(*rings, *sides), 0),
+            MeshSource::Cube { .. } => (Mesh::cube_size(), 0),
+            MeshSource::Plane { divisions, .. } => (Mesh::plane_size(*divisions), 0),
+        };
+        if size.triangles > u128::from(MAX_MESH_TRIANGLES) {
+            let message = format!("{} triangles; a mesh has at most {MAX_MESH_TRIANGLES}", size.triangles);
+            return Err(RenderError::Limit(o.site.error(message)));
+        }
+        let (stored, draw) = mesh_bytes(size, transient);
+        meshes.push(stored);
+        working = working.max(draw);
+    }
+    Ok(MemoryEstimate {
+        environment: environment_bytes(scene)?,
+        meshes,
+        working,
+    })
+}
+
+/// The environment's bytes: the cube map, and the largest image decoded on the way. Files whose
+/// header cannot be read count nothing here: loading them reports why.
+fn environment_bytes(scene: &Scene) -> Result<u64, RenderError> {
+    let site = &scene.sites.environment;
+    let faces = |paths: &[PathBuf]| -> Result<u64, RenderError> {
+        let mut side = 0;
+        for path in paths {
+            if let Some((width, height)) = image_dimensions(path) {
+                if width.max(height) > MAX_FACE_SIZE {
+                    let e = CubeMapError::FaceTooLarge {
+                        path: path.clone(),
+                        width,
+                        height,
+                    };
+                    return Err(RenderError::Limit(site.error(e.to_string())));
+                }
+                side = side.max(width.max(height));
+            }
+        }
+        Ok(cube_map_bytes(side) + 16 * u64::from(side) * u64::from(side))
+    };
+    match &scene.environment {
+        EnvironmentSource::Procedural { size } => Ok(cube_map_bytes((*size).min(SIZE_RANGE.1))),
+        EnvironmentSource::Faces(paths) => faces(&paths[..]),
+        EnvironmentSource::Dir(dir) => faces(&face_files(dir)),
+        EnvironmentSource::Image { path, layout, size } => {
+            let Some((width, height)) = image_dimensions(path) else {
+                return Ok(0);
+            };
+            let face = match layout.or_else(|| Layout::detect(width, height)) {
+                Some(Layout::Equirect) => size.unwrap_or_else(|| equirect_face_size(width)),
+                Some(cross) => cross.cells().map_or(0, |(columns, _)| width / columns),
+                None => 0,
+            };
+            // Decoded as RGBA32F at most (the decoder refuses images past 2^26 texels).
+            Ok(16 * u64::from(width) * u64::from(height) + cube_map_bytes(face))
+        }
+    }
+}
+
+/// The image files in `dir` named after a face (`px.png`, `nz.jpg`, …).
+fn face_files(dir: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            let stem = p.file_stem().and_then(|s| s.to_str());
+            Face::ALL.iter().any(|f| Some(f.name()) == stem)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::{self, RenderOptions};
+    use std::fmt::Write as _;
+
+    fn parse(text: &str) -> Result<Scene, SceneError> {
+        Scene::from_toml(text, "t.toml", Path::new("."))
+    }
+
+    /// A scene whose files are in `dir`.
+    fn parse_in(text: &str, dir: &Path) -> Result<Scene, SceneError> {
+        Scene::from_toml(text, "t.toml", dir)
+    }
+
+    const CUBE: &str = "[[objects]]\nmesh = { kind = \"cube\" }\n";
+
+    /// A folder of this test's own.
+    fn scratch(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("prism-limits-{}-{name}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    /// The limit error of preparing `scene`, as one line.
+    fn refusal(scene: &Scene) -> String {
+        match render::prepare(scene) {
+            Err(RenderError::Limit(e)) => e.to_string(),
+            Err(e) => panic!("not a limit: {e}"),
+            Ok(_) => panic!("accepted"),
+        }
+    }
+
+    #[test]
+    fn objects_past_the_limit_are_refused_at_the_first_too_many() {
+        let objects = |n: usize| CUBE.repeat(n);
+        assert_eq!(parse(&objects(MAX_OBJECTS)).unwrap().objects.len(), MAX_OBJECTS);
+        let e = parse(&objects(MAX_OBJECTS + 1)).unwrap_err().to_string();
+        let line = 2 * MAX_OBJECTS + 2;
+        assert!(
+            e.starts_with(&format!(
+                "t.toml:{line}:8: objects: 1025 objects; a scene has at most 1024"
+            )),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn lights_past_the_limit_are_refused() {
+        let lights = |n: usize| "[[lights]]\nkind = \"point\"\nposition = [0.0, 1.0, 0.0]\n".repeat(n) + CUBE;
+        assert_eq!(parse(&lights(MAX_LIGHTS)).unwrap().lights.len(), MAX_LIGHTS);
+        let e = parse(&lights(MAX_LIGHTS + 1)).unwrap_err().to_string();
+        let line = 3 * MAX_LIGHTS + 2;
+        assert!(
+            e.starts_with(&format!("t.toml:{line}:8: lights: 65 lights; a scene has at most 64")),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn threads_past_the_limit_are_refused() {
+        assert_eq!(
+            parse(&format!("[pipeline]\nthreads = 1024\n{CUBE}"))
+                .unwrap()
+                .settings
+                .threads,
+            Some(1024)
+        );
+        let e = parse(&format!("[pipeline]\nthreads = 1025\n{CUBE}"))
+            .unwrap_err()
+            .to_string();
+        assert_eq!(e, "t.toml:2:11: pipeline.threads: 1025 threads; at most 1024");
+    }
+
+    #[test]
+    fn sizes_past_the_limit_are_refused() {
+        let s = parse(&format!("size = [16384, 16384]\n{CUBE}")).unwrap();
+        assert_eq!((s.width, s.height), (MAX_SIDE, MAX_SIDE));
+        let e = parse(&format!("size = [16385, 1]\n{CUBE}")).unwrap_err().to_string();
+        assert!(
+            e.starts_with("t.toml:1:8: size: size 16385x1 is not allowed: each side must be 1 to 16384"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn scene_files_past_the_limit_are_refused_before_they_are_read() {
+        let padding = |n: usize| format!("{CUBE}#{}\n", "x".repeat(n));
+        let at = padding(MAX_SCENE_BYTES as usize - CUBE.len() - 2);
+        assert_eq!(at.len() as u64, MAX_SCENE_BYTES);
+        assert!(parse(&at).is_ok());
+        let e = parse(&padding(MAX_SCENE_BYTES as usize)).unwrap_err().to_string();
+        assert_eq!(e, "t.toml: 1048615 bytes; a scene file has at most 1048576 (1 MiB)");
+        // A huge file on disk (sparse: nothing is written) is refused from its size alone.
+        let path = scratch("scene-bytes").join("huge.toml");
+        std::fs::File::create(&path).unwrap().set_len(1 << 40).unwrap();
+        let e = Scene::load(&path).unwrap_err().to_string();
+        assert!(
+            e.ends_with("1099511627776 bytes; a scene file has at most 1048576 (1 MiB)"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn obj_files_past_the_limits_are_refused_before_they_are_parsed() {
+        let dir = scratch("obj");
+        let scene = |file: &str| {
+            let text = format!("size = [16, 16]\n\n[[objects]]\nmesh = {{ kind = \"obj\", path = \"{file}\" }}\n");
+            parse_in(&text, &dir).unwrap()
+        };
+        // Bytes: a sparse file one byte past the limit.
+        std::fs::File::create(dir.join("long.obj"))
+            .unwrap()
+            .set_len(MAX_OBJ_BYTES + 1)
+            .unwrap();
+        let e = refusal(&scene("long.obj"));
+        assert!(e.starts_with("t.toml:4:8: objects[0].mesh: "), "{e}");
+        assert!(
+            e.ends_with("long.obj: 268435457 bytes; an OBJ file has at most 268435456 (256 MiB)"),
+            "{e}"
+        );
+        // Triangles: one polygon of 2^22 + 3 corners is 2^22 + 1 triangles.
+        let mut text = String::from("v 0 0 0\nv 1 0 0\nv 0 1 0\nf");
+        for _ in 0..MAX_MESH_TRIANGLES + 3 {
+            text += " 1";
+        }
+        std::fs::write(dir.join("many.obj"), text + "\n").unwrap();
+        let e = refusal(&scene("many.obj"));
+        assert!(
+            e.ends_with("many.obj: 4194305 triangles; a mesh has at most 4194304"),
+            "{e}"
+        );
+        // The same limits through the loader itself.
+        let e = Mesh::load_obj(&dir.join("many.obj")).unwrap_err().to_string();
+        assert!(
+            e.ends_with("many.obj: 4194305 triangles; a mesh has at most 4194304"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn obj_counts_at_the_limits_pass() {
+        let at = prism::mesh::ObjCounts {
+            bytes: MAX_OBJ_BYTES,
+            positions: MAX_MESH_VERTICES,
+            texcoords: MAX_MESH_VERTICES,
+            normals: MAX_MESH_VERTICES,
+            triangles: MAX_MESH_TRIANGLES,
+        };
+        assert_eq!(at.check(), Ok(()));
+        let past = [
+            prism::mesh::ObjCounts {
+                positions: MAX_MESH_VERTICES + 1,
+                ..at
+            },
+            prism::mesh::ObjCounts {
+                texcoords: MAX_MESH_VERTICES + 1,
+                ..at
+            },
+            prism::mesh::ObjCounts {
+                normals: MAX_MESH_VERTICES + 1,
+                ..at
+            },
+            prism::mesh::ObjCounts {
+                triangles: MAX_MESH_TRIANGLES + 1,
+                ..at
+            },
+            prism::mesh::ObjCounts {
+                bytes: MAX_OBJ_BYTES + 1,
+                ..at
+            },
+        ];
+        for (counts, words) in past.iter().zip([
+            "positions (v)",
+            "texture coordinates (vt)",
+            "normals (vn)",
+            "triangles",
+            "bytes",
+        ]) {
+            let e = counts.check().unwrap_err();
+            assert!(e.contains(words), "{e}");
+        }
+    }
+
+    /// A PNG's signature and header only: the size of a face without its texels.
+    fn png_header(width: u32, height: u32) -> Vec<u8> {
+        let mut png = b"\x89PNG\r\n\x1a\n".to_vec();
+        let mut ihdr = b"IHDR".to_vec();
+        ihdr.extend(width.to_be_bytes());
+        ihdr.extend(height.to_be_bytes());
+        ihdr.extend([8, 6, 0, 0, 0]);
+        png.extend(13u32.to_be_bytes());
+        png.extend(&ihdr);
+        png.extend(crc32(&ihdr).to_be_bytes());
+        // An empty IDAT: decoders read the header up to the first one.
+        png.extend(0u32.to_be_bytes());
+        png.extend(b"IDAT");
+        png.extend(crc32(b"IDAT").to_be_bytes());
+        png
+    }
+
+    fn crc32(bytes: &[u8]) -> u32 {
+        let mut crc = !0u32;
+        for &b in bytes {
+            crc ^= u32::from(b);
+            for _ in 0..8 {
+                crc = if crc & 1 == 1 {
+                    (crc >> 1) ^ 0xEDB8_8320
+                } else {
+                    crc >> 1
+                };
+            }
+        }
+        !crc
+    }
+
+    #[test]
+    fn cube_faces_past_the_memory_limit_are_refused_before_they_are_decoded() {
+        assert_eq!(MAX_FACE_SIZE, 4230);
+        assert!(
+            cube_map_bytes(MAX_FACE_SIZE) <= MAX_CUBE_MAP_BYTES
+                && cube_map_bytes(MAX_FACE_SIZE + 1) > MAX_CUBE_MAP_BYTES
+        );
+        let dir = scratch("faces");
+        for (name, side) in [("big", MAX_FACE_SIZE + 1), ("edge", MAX_FACE_SIZE)] {
+            let sub = dir.join(name);
+            std::fs::create_dir_all(&sub).unwrap();
+            for face in Face::ALL {
+                std::fs::write(sub.join(format!("{}.png", face.name())), png_header(side, side)).unwrap();
+            }
+        }
+        let text = |name: &str| format!("size = [16, 16]\n\n[environment]\ndir = \"{name}\"\n{CUBE}");
+        let e = refusal(&parse_in(&text("big"), &dir).unwrap());
+        assert!(e.starts_with("t.toml:4:7: environment.dir: cube map face "), "{e}");
+        assert!(e.ends_with("is 4231x4231: six faces of 4231 texels take 2148163320 bytes; a cube map takes at most 2147483648 (2 GiB, faces up to 4230)"), "{e}");
+        // At the limit the size passes; these files have no texels, so decoding them fails.
+        match render::prepare(&parse_in(&text("edge"), &dir).unwrap()) {
+            Err(RenderError::Environment(e)) => assert!(e.to_string().contains("cannot decode"), "{e}"),
+            other => panic!("{:?}", other.map(|_| ())),
+        }
+        // The loader itself refuses the face from its header.
+        let e = prism::texture::CubeMap::from_dir(dir.join("big"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("faces up to 4230"), "{e}");
+    }
+
+    #[test]
+    fn the_memory_estimate_is_checked_before_anything_is_loaded() {
+        // 16384² (3 GiB as RGBA8), 4096² faces (1.9 GiB), and spheres of 4.2 million triangles
+        // (2.3 GiB of pipeline buffers, 0.1 GiB each): fits with 4, not with 12.
+        let spheres = |n: usize| {
+            let mut text = String::from("size = [16384, 16384]\n[environment]\nsize = 4096\n");
+            for _ in 0..n {
+                text += "[[objects]]\nmesh = { kind = \"uv-sphere\", stacks = 1024, slices = 2048 }\n";
+            }
+            parse(&text).unwrap()
+        };
+        let fits = spheres(4);
+        let e = estimate(&fits).unwrap();
+        let framebuffer = framebuffer_bytes(16384, 16384, ColorFormat::Rgba8Unorm, false);
+        assert_eq!(e.check(&fits, framebuffer), Ok(()));
+        let total = e.assets() + framebuffer;
+        assert!(total > 7 << 30 && total <= MEMORY_BUDGET, "{total}");
+        let e = refusal(&spheres(12));
+        assert!(
+            e.starts_with("t.toml:5:8: objects[0].mesh: the scene needs about 8."),
+            "{e}"
+        );
+        assert!(e.ends_with("the memory budget is 8.0 GiB"), "{e}");
+    }
+
+    #[test]
+    fn the_framebuffer_is_checked_with_its_format_before_it_is_allocated() {
+        // RGBA8 at 16384² fits; RGBA32F with coverage (10 GiB) does not.
+        let scene = parse(&format!("size = [16384, 16384]\n[environment]\nsize = 16\n{CUBE}")).unwrap();
+        let prepared = render::prepare(&scene).unwrap();
+        let options = RenderOptions {
+            format: ColorFormat::Rgba32Float,
+            coverage: true,
+            ..RenderOptions::default()
+        };
+        match render::render_prepared(&prepared, &options) {
+            Err(RenderError::Limit(e)) => {
+                let e = e.to_string();
+                assert!(
+                    e.starts_with("t.toml:1:8: size: the scene needs about 10.0 GiB (framebuffer 10.0 GiB"),
+                    "{e}"
+                );
+            }
+            other => panic!("{:?}", other.map(|_| ())),
+        }
+    }
+
+    #[test]
+    fn every_refusal_is_one_line() {
+        let mut text = String::new();
+        for _ in 0..2000 {
+            let _ = writeln!(text, "[[objects]]\nname = \"a\\nb\"\nmesh = {{ kind = \"cube\" }}");
+        }
+        let e = parse(&text).unwrap_err().to_string();
+        assert!(!e.contains('\n'), "{e}");
+    }
+}
