@@ -31,6 +31,42 @@ pub enum Command {
     Compare(CompareArgs),
     /// Time a scene's frames per stage, and weigh run time against error: per-vertex against per-fragment shading.
     Bench(BenchArgs),
+    /// Follow one pixel through the frame: every fragment that reached it, stage by stage.
+    Trace(TraceArgs),
+}
+
+/// `prism trace`.
+#[derive(Debug, Args)]
+pub struct TraceArgs {
+    /// The scene file (TOML) and the pixel: `[SCENE] X Y`; the built-in chromatic scene when
+    /// the scene is left out.
+    #[arg(value_name = "[SCENE] X Y", num_args = 2..=3, required = true, allow_negative_numbers = true)]
+    pub args: Vec<String>,
+    /// X Y are GL window coordinates (origin lower left) instead of image coordinates (top row first).
+    #[arg(long)]
+    pub gl: bool,
+    /// Write the trace as JSON to standard output (format in docs/cli.md).
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub overrides: Overrides,
+}
+
+impl TraceArgs {
+    /// The scene (if given) and the pixel's two coordinates, each a whole number.
+    pub fn scene_and_pixel(&self) -> Result<(Option<PathBuf>, i64, i64), String> {
+        let (scene, xy) = match self.args.as_slice() {
+            [s, x, y] => (Some(PathBuf::from(s)), [x, y]),
+            [x, y] => (None, [x, y]),
+            _ => return Err("expected [SCENE] X Y".into()),
+        };
+        let coord = |v: &String| {
+            v.trim()
+                .parse::<i64>()
+                .map_err(|_| format!("pixel coordinate {v:?} is not a whole number"))
+        };
+        Ok((scene, coord(xy[0])?, coord(xy[1])?))
+    }
 }
 
 /// `prism bench`.

@@ -1,4 +1,4 @@
-//! The `prism` command line: `render`, `info`, `materials`, `compare`, `bench` (docs/cli.md).
+//! The `prism` command line: `render`, `info`, `materials`, `compare`, `bench`, `trace` (docs/cli.md).
 //!
 //! One module per subcommand, in the order `prism --help` lists them, beside the shared input:
 //!
@@ -11,6 +11,7 @@
 //! | [`materials`] | `prism materials`: the index table |
 //! | [`compare`] | `prism compare`: the CPU against wgpu, against the scene's tolerance |
 //! | [`bench`] | `prism bench`: per-stage times, then run time against error; or the CPU against wgpu |
+//! | [`trace`] | `prism trace`: every fragment at one pixel, stage by stage, as text or JSON |
 //!
 //! Every failure is one line on stderr (`prism: error: FILE:LINE:COL: KEY: fault`) and exit
 //! status 1; clap's own usage errors exit with status 2. Nothing panics on bad input.
@@ -22,6 +23,7 @@ mod info;
 mod materials;
 mod render;
 mod scene_input;
+mod trace;
 
 use std::error::Error;
 use std::process::ExitCode;
@@ -56,6 +58,7 @@ fn run(cli: args::Cli) -> CliResult<()> {
         }
         Command::Compare(a) => compare::compare_command(a),
         Command::Bench(a) => bench::bench_command(a),
+        Command::Trace(a) => trace::trace_command(a),
     }
 }
 

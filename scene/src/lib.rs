@@ -36,12 +36,14 @@
 //! - `model.rs`: the checked scene ([`Scene`], [`Camera`], [`Object`], [`LightSpec`], …).
 //! - `error.rs`: [`SceneError`] and its [`Origin`] (file, line, column).
 //! - `render/`: the CPU render of a scene ([`render::prepare`], then [`render::render_prepared`]).
+//! - `trace.rs`: one pixel followed through the frame, fragment by fragment ([`trace::trace_pixel`]).
 
 mod convert;
 mod error;
 mod file;
 mod model;
 pub mod render;
+pub mod trace;
 
 use std::path::Path;
 

@@ -1,5 +1,5 @@
 //! The pixel-diff oracle for whole scenes: the same prepared scene on the CPU pipeline and on
-//! wgpu, compared, and the worst pixels explained.
+//! wgpu, compared, and the worst pixels explained (by prism-scene's tracer, [`trace_pixel`]).
 //!
 //! Like is compared with like: Vulkan and WebGPU cube maps are always seamless, so the CPU side
 //! samples seamlessly too (the report says so); the CPU fill rule is the one the backend uses
@@ -18,14 +18,12 @@
 //! assert!(c.report.passed());
 //! ```
 
-mod explain;
 mod gpu_scene;
 
 use std::path::Path;
 
 use serde::Serialize;
 
-pub use explain::{ExplainedFragment, Lookup, explain_pixel};
 pub use gpu_scene::{GpuObject, PLAIN_WGSL, SKY_WGSL, Unsupported, frame, gpu_objects};
 
 use crate::{Backend, GpuError, GpuRenderer};
@@ -33,6 +31,7 @@ use prism::framebuffer::ColorFormat;
 use prism::state::FillRule;
 use prism_oracle::{self, CompareError, CoverageImage, Options, Report, Rgba8Image, Tolerance};
 use prism_scene::render::{PreparedScene, RenderError, RenderOptions, render_with};
+use prism_scene::trace::{TracedFragment, trace_pixel};
 
 /// How to compare.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -73,7 +72,7 @@ pub struct PixelExplanation {
     /// The GPU's pixel.
     pub gpu: [u8; 4],
     /// What the CPU pipeline did there, fragment by fragment.
-    pub fragments: Vec<ExplainedFragment>,
+    pub fragments: Vec<TracedFragment>,
 }
 
 /// A scene compared on both sides.
@@ -261,7 +260,7 @@ fn explain_worst(
     for w in report.worst.iter().filter(|w| w.diff > 0).take(explain) {
         // The report's rows are top row first; GL's window origin is the lower left.
         let window = (w.x, p.height - 1 - w.y);
-        let fragments = explain_pixel(p, render_options, window).map_err(CompareSceneError::Render)?;
+        let (_, fragments) = trace_pixel(p, render_options, window).map_err(CompareSceneError::Render)?;
         explanations.push(PixelExplanation {
             x: w.x,
             y: w.y,

@@ -1,0 +1,394 @@
+//! Following one pixel through a scene's frame: every fragment that reached it, stage by stage.
+//!
+//! The frame is drawn again with every draw traced at the pixel ([`Pipeline::draw_traced`], the
+//! reference path: one fragment at a time), and the environment sampled through a recording
+//! sampler that logs the lookups of the traced fragments only (a thread-local flag armed around
+//! the fragment closure at that pixel). Each [`TracedFragment`] names the draw and the API
+//! triangle, the barycentrics, the vertex and interpolated varyings, the depths and the test,
+//! each cube-map lookup with its face, texels and weights, and the colour before and after the
+//! framebuffer. `prism trace` prints them; `prism compare` explains its worst pixels with them.
+
+use std::cell::Cell;
+use std::fmt;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use glam::{Vec3, Vec4};
+use prism_shaders::SamplerCube;
+use serde::Serialize;
+
+use prism::draw::{Draw, Program};
+use prism::fragment::FragmentIn;
+use prism::framebuffer::{Framebuffer, pack_unorm8};
+use prism::pipeline::{DrawError, DrawReport, Pipeline};
+use prism::state::State;
+use prism::texture::{CubeMap, CubeSampler, TexelLocation};
+use prism::trace::{DepthOutcome, FragmentRecord};
+
+use crate::render::{DrawCall, PreparedScene, RenderError, RenderOptions, pipeline, render_frame};
+
+/// One cube-map lookup a traced fragment made.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Lookup {
+    /// The direction looked up (as the shader passed it).
+    pub direction: [f32; 3],
+    /// The channel read (`texture_channel`), or `None` for all four.
+    pub channel: Option<usize>,
+    /// Where the direction lands, `None` for a zero or non-finite direction.
+    pub texel: Option<TexelHit>,
+    /// The filtered value returned (a one-channel lookup repeats its value four times).
+    pub value: [f32; 4],
+}
+
+/// Where a lookup lands on the cube map, and the texels it filters.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TexelHit {
+    /// The face chosen (`px` … `nz`).
+    pub face: &'static str,
+    /// Face coordinates `s, t` in [0, 1].
+    pub st: [f32; 2],
+    /// The upper-left texel `i0, j0` of the bilinear 2×2 footprint.
+    pub i0_j0: [i32; 2],
+    /// The bilinear weights `α, β` of column `i0 + 1` and row `j0 + 1`.
+    pub weights: [f32; 2],
+    /// The texel nearest filtering reads.
+    pub nearest: [u32; 2],
+    /// The four texels of the footprint: `(i0, j0)`, `(i0+1, j0)`, `(i0, j0+1)`, `(i0+1, j0+1)`;
+    /// `None` for one past the face's edge (seamless filtering reads it from the neighbour).
+    pub texels: [Option<[f32; 4]>; 4],
+}
+
+impl TexelHit {
+    /// The hit at `loc` on `map`.
+    fn new(map: &CubeMap, loc: &TexelLocation) -> TexelHit {
+        let at = |di: i32, dj: i32| {
+            let (i, j) = (loc.i0 + di, loc.j0 + dj);
+            if i < 0 || j < 0 {
+                return None;
+            }
+            map.texel(loc.face, i as u32, j as u32).map(|v| v.to_array())
+        };
+        TexelHit {
+            face: loc.face.name(),
+            st: [loc.s, loc.t],
+            i0_j0: [loc.i0, loc.j0],
+            weights: [loc.alpha, loc.beta],
+            nearest: [loc.i, loc.j],
+            texels: [at(0, 0), at(1, 0), at(0, 1), at(1, 1)],
+        }
+    }
+}
+
+/// One fragment at the traced pixel, stage by stage.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TracedFragment {
+    /// The draw (object name, or `sky`).
+    pub draw: String,
+    /// The API triangle.
+    pub primitive: u32,
+    /// `gl_FrontFacing`.
+    pub front_facing: bool,
+    /// Window-space barycentrics.
+    pub window_barycentrics: [f32; 3],
+    /// Perspective-corrected barycentrics.
+    pub perspective_barycentrics: [f32; 3],
+    /// The vertex shader's varyings at the triangle's three vertices, as Rust prints them.
+    pub vertex_varyings: [String; 3],
+    /// The interpolated varyings, as Rust prints them.
+    pub varyings: String,
+    /// Window depth (or the shader's).
+    pub depth: f32,
+    /// The stored depth before the test.
+    pub stored_depth: f32,
+    /// `passed`, `failed` or `disabled`.
+    pub depth_test: &'static str,
+    /// The cube-map lookups the fragment closure made, in order.
+    pub lookups: Vec<Lookup>,
+    /// The fragment closure's colour (float), `None` if discarded or not run.
+    pub shader_output: Option<[f32; 4]>,
+    /// The shader's colour as 8-bit unorm (GL's conversion), before blending.
+    pub shader_output_unorm8: Option<[u8; 4]>,
+    /// The colour stored (after blending and the framebuffer's conversion), if written.
+    pub written: Option<[f32; 4]>,
+    /// The stored colour as 8-bit unorm, as the PNG holds it.
+    pub written_unorm8: Option<[u8; 4]>,
+}
+
+impl TracedFragment {
+    /// The record of one fragment of draw `draw`, without its lookups.
+    fn new<V: fmt::Debug>(draw: &str, r: FragmentRecord<V>) -> TracedFragment {
+        TracedFragment {
+            draw: draw.to_string(),
+            primitive: r.primitive,
+            front_facing: r.front_facing,
+            window_barycentrics: r.barycentrics.window,
+            perspective_barycentrics: r.barycentrics.perspective,
+            vertex_varyings: r.vertex_varyings.map(|v| format!("{v:?}")),
+            varyings: format!("{:?}", r.varyings),
+            depth: r.depth,
+            stored_depth: r.stored_depth,
+            depth_test: match r.depth_test {
+                DepthOutcome::Disabled => "disabled",
+                DepthOutcome::Passed => "passed",
+                DepthOutcome::Failed => "failed",
+            },
+            lookups: Vec::new(),
+            shader_output: r.shader_output.map(|c| c.to_array()),
+            shader_output_unorm8: r.shader_output.map(pack_unorm8),
+            written: r.written.map(|c| c.to_array()),
+            written_unorm8: r.written.map(pack_unorm8),
+        }
+    }
+}
+
+/// Four numbers as `(a, b, c, d)` with `p` decimals.
+fn tuple(v: &[f32], p: usize) -> String {
+    let parts: Vec<String> = v.iter().map(|x| format!("{x:.p$}")).collect();
+    format!("({})", parts.join(", "))
+}
+
+impl fmt::Display for Lookup {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let ch = self
+            .channel
+            .map_or("rgba", |c| ["r", "g", "b", "a"].get(c).copied().unwrap_or("?"));
+        let value = match self.channel {
+            Some(_) => format!("{:.4}", self.value[0]),
+            None => tuple(&self.value, 4),
+        };
+        let dir = tuple(&self.direction, 4);
+        let Some(h) = &self.texel else {
+            return write!(
+                f,
+                "      texture      .{ch} dir {dir} → no face (zero or non-finite) = {value}"
+            );
+        };
+        writeln!(
+            f,
+            "      texture      .{ch} dir {dir} → face {} s,t {} = {value}",
+            h.face,
+            tuple(&h.st, 5)
+        )?;
+        let texels: Vec<String> = h
+            .texels
+            .iter()
+            .map(|t| t.map_or("past edge".to_string(), |t| tuple(&t, 3)))
+            .collect();
+        write!(
+            f,
+            "                   i0,j0 ({}, {}) α,β {} nearest ({}, {}) texels {}",
+            h.i0_j0[0],
+            h.i0_j0[1],
+            tuple(&h.weights, 4),
+            h.nearest[0],
+            h.nearest[1],
+            texels.join(" ")
+        )
+    }
+}
+
+impl fmt::Display for TracedFragment {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "    draw '{}', triangle {} ({} facing)",
+            self.draw,
+            self.primitive,
+            if self.front_facing { "front" } else { "back" }
+        )?;
+        writeln!(
+            f,
+            "      raster       barycentrics window {} perspective {}",
+            tuple(&self.window_barycentrics, 4),
+            tuple(&self.perspective_barycentrics, 4)
+        )?;
+        for (i, v) in self.vertex_varyings.iter().enumerate() {
+            let label = if i == 0 { "vertices" } else { "" };
+            writeln!(f, "      {label:<12} v{i} {v}")?;
+        }
+        writeln!(f, "      varyings     {}", self.varyings)?;
+        writeln!(
+            f,
+            "      depth        {:.7} vs stored {:.7}: {}",
+            self.depth, self.stored_depth, self.depth_test
+        )?;
+        for l in &self.lookups {
+            writeln!(f, "{l}")?;
+        }
+        match (self.shader_output, self.shader_output_unorm8) {
+            (Some(c), Some(u)) => writeln!(f, "      fragment     {} → unorm8 {u:?}", tuple(&c, 5))?,
+            _ => writeln!(f, "      fragment     not run or discarded")?,
+        }
+        match self.written_unorm8 {
+            Some(c) => write!(f, "      framebuffer  stored {c:?}"),
+            None => write!(f, "      framebuffer  not written"),
+        }
+    }
+}
+
+thread_local! {
+    /// Set while the fragment closure runs for the traced pixel, on this thread.
+    static ARMED: Cell<bool> = const { Cell::new(false) };
+}
+
+/// A sampler that logs the lookups made through `texture` and `texture_channel` while
+/// [`ARMED`] is set. Traced draws run on the reference path, which calls only those two; the
+/// four-lane methods keep their defaults (four scalar calls, so they would record too).
+struct Recording<'a> {
+    inner: CubeSampler<'a>,
+    map: &'a CubeMap,
+    log: Mutex<Vec<(usize, Lookup)>>,
+    /// Sequence number of the traced fragment being shaded (one per armed closure call).
+    fragment: AtomicUsize,
+}
+
+impl Recording<'_> {
+    fn record(&self, dir: Vec3, channel: Option<usize>, value: Vec4) {
+        if !ARMED.with(Cell::get) {
+            return;
+        }
+        let lookup = Lookup {
+            direction: dir.to_array(),
+            channel,
+            texel: self.inner.locate(dir).map(|l| TexelHit::new(self.map, &l)),
+            value: value.to_array(),
+        };
+        let n = self.fragment.load(Ordering::Relaxed);
+        self.log.lock().unwrap_or_else(|e| e.into_inner()).push((n, lookup));
+    }
+}
+
+impl SamplerCube for Recording<'_> {
+    fn texture(&self, dir: Vec3) -> Vec4 {
+        let v = self.inner.texture(dir);
+        self.record(dir, None, v);
+        v
+    }
+    fn texture_channel(&self, dir: Vec3, channel: usize) -> f32 {
+        let v = self.inner.texture_channel(dir, channel);
+        self.record(dir, Some(channel), Vec4::splat(v));
+        v
+    }
+}
+
+/// Draws with a trace at one pixel, arming the recording sampler around its fragments.
+struct Tracer<'a, 'b> {
+    pipeline: &'a Pipeline,
+    pixel: (u32, u32),
+    sampler: &'a Recording<'b>,
+}
+
+impl DrawCall for Tracer<'_, '_> {
+    /// Each fragment, with the sequence number its lookups carry (`None`: the closure did not run).
+    type Out = Vec<(TracedFragment, Option<usize>)>;
+
+    fn issue<A: Sync, P: Program<A>>(
+        &self,
+        fb: &mut Framebuffer,
+        state: &State,
+        draw: &Draw<'_, A, P>,
+    ) -> Result<Self::Out, DrawError>
+    where
+        P::Varyings: fmt::Debug,
+    {
+        let (px, py) = (self.pixel.0 as f32 + 0.5, self.pixel.1 as f32 + 0.5);
+        let first = self.sampler.fragment.load(Ordering::Relaxed);
+        let armed = |input: &FragmentIn, v: &P::Varyings| {
+            let here = input.frag_coord.x == px && input.frag_coord.y == py;
+            if here {
+                ARMED.with(|a| a.set(true));
+            }
+            let out = draw.program.fragment(input, v);
+            if here {
+                ARMED.with(|a| a.set(false));
+                self.sampler.fragment.fetch_add(1, Ordering::Relaxed);
+            }
+            out
+        };
+        let (_, trace): (DrawReport, _) = self.pipeline.draw_traced(
+            fb,
+            state,
+            &Draw::new(draw.vertices, draw.indices, |a: &A| draw.program.vertex(a), armed),
+            self.pixel,
+        )?;
+        let mut seq = first;
+        Ok(trace
+            .fragments
+            .into_iter()
+            .map(|r| {
+                // The closure ran unless the early depth test killed the fragment.
+                let ran = !(r.depth_test == DepthOutcome::Failed && r.shader_output.is_none());
+                let id = ran.then_some(seq);
+                seq += usize::from(ran);
+                (TracedFragment::new("", r), id)
+            })
+            .collect())
+    }
+}
+
+/// Every fragment the CPU pipeline produced at window pixel `(x, y)` (GL's origin, lower left)
+/// while drawing the scene, in draw order, with its lookups; and the frame drawn.
+pub fn trace_pixel(
+    p: &PreparedScene,
+    options: &RenderOptions,
+    pixel: (u32, u32),
+) -> Result<(Framebuffer, Vec<TracedFragment>), RenderError> {
+    let pipeline = pipeline(options.threads.or(p.scene.settings.threads))?;
+    let sampler = Recording {
+        inner: CubeSampler::new(&p.environment, p.filter, p.seamless),
+        map: &p.environment,
+        log: Mutex::new(Vec::new()),
+        fragment: AtomicUsize::new(0),
+    };
+    let tracer = Tracer {
+        pipeline: &pipeline,
+        pixel,
+        sampler: &sampler,
+    };
+    let (fb, draws) = render_frame(&tracer, p, options, &sampler)?;
+    let log = sampler.log.into_inner().unwrap_or_else(|e| e.into_inner());
+    let mut out = Vec::new();
+    for (name, fragments) in draws {
+        for (mut e, id) in fragments {
+            e.draw = name.clone();
+            e.lookups = log
+                .iter()
+                .filter(|(n, _)| Some(*n) == id)
+                .map(|(_, l)| l.clone())
+                .collect();
+            out.push(e);
+        }
+    }
+    Ok((fb, out))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Scene;
+    use crate::render::{prepare, render_prepared};
+
+    /// The last written fragment's stored value is the rendered image's pixel, at a pixel on the
+    /// glass sphere (its centre) and one of the sky (a corner).
+    #[test]
+    fn stored_value_is_the_rendered_pixel() {
+        let mut p = prepare(&Scene::builtin()).expect("prepare");
+        p.set_size(64, 64).expect("size");
+        let options = RenderOptions::default();
+        let image = render_prepared(&p, &options).expect("render").framebuffer;
+        for (x, y) in [(32, 32), (1, 62)] {
+            let (_, fragments) = trace_pixel(&p, &options, (x, y)).expect("trace");
+            let last = fragments.iter().rev().find_map(|f| f.written_unorm8).expect("a write");
+            assert_eq!(last, pack_unorm8(image.color_at(x, y)), "pixel ({x}, {y})");
+            assert_eq!(fragments[0].draw, "sky");
+            assert_eq!(fragments[0].lookups.len(), 1, "the sky looks up once");
+        }
+        let (_, centre) = trace_pixel(&p, &options, (32, 32)).expect("trace");
+        let glass = centre.iter().find(|f| f.draw == "glass sphere").expect("the sphere");
+        // The chromatic shader: three one-channel refraction lookups and one reflection.
+        assert_eq!(glass.lookups.len(), 4, "{glass:?}");
+        let hit = glass.lookups[0].texel.as_ref().expect("a face");
+        assert!(hit.weights.iter().all(|w| (0.0..1.0).contains(w)));
+        assert!(glass.written.is_some());
+    }
+}
