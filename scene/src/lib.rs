@@ -37,6 +37,7 @@
 //! - `error.rs`: [`SceneError`] and its [`Origin`] (file, line, column).
 //! - `limits.rs`: what a scene may ask for, and the memory estimate checked before loading.
 //! - `render/`: the CPU render of a scene ([`render::prepare`], then [`render::render_prepared`]).
+//! - `trace.rs`: one pixel followed through the frame, fragment by fragment ([`trace::trace_pixel`]).
 
 mod convert;
 mod error;
@@ -44,6 +45,7 @@ mod file;
 pub mod limits;
 mod model;
 pub mod render;
+pub mod trace;
 
 use std::path::Path;
 
