@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs every prism check: formatting, clippy (warnings are errors), then every test of every
 # crate: the CPU pipeline, the shaders, the scenes and their goldens, the CLI, and the
-# CPU-vs-GPU comparison on wgpu for real (lavapipe on a machine without a GPU).
+# CPU-vs-GPU comparison on wgpu for real (lavapipe on a machine without a GPU), then a short
+# fuzzing pass of every fuzz target.
 # Installs what it needs first (the software GPU drivers) when missing. Usage: scripts/test.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,3 +14,19 @@ export NODEVICE_SELECT=1
 cargo fmt --all --check
 cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace --no-fail-fast
+
+# Fuzzing smoke pass (docs/testing.md, "Fuzzing"): every target on its committed seeds, then 20 s
+# of new inputs each. Nightly, no sanitizer (safe Rust; overflow checks and debug assertions stay
+# on), one build for all five targets.
+if ! cargo fuzz --version >/dev/null 2>&1; then
+    cargo install cargo-fuzz --locked
+fi
+(
+    cd fuzz
+    cargo +nightly fuzz build -s none
+    for target in scene obj cube_faces pipeline shaders; do
+        mkdir -p "corpus/$target"
+        cargo +nightly fuzz run -s none "$target" "corpus/$target" "seeds/$target" -- \
+            -max_total_time=20 -timeout=10 -rss_limit_mb=4096
+    done
+)
