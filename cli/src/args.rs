@@ -7,7 +7,33 @@ use clap::{Args, Parser, Subcommand};
 use glam::{Vec3, Vec4};
 
 use prism::state::{CullMode, FillRule};
+use prism_scene::limits::MAX_THREADS;
 use prism_scene::{ShaderName, check_size, parse_cull, parse_fill_rule};
+
+/// The most frames `--turntable` renders: one every 0.1°.
+pub const MAX_TURNTABLE_FRAMES: u32 = 3600;
+
+/// The most frames `prism bench --frames` times.
+pub const MAX_BENCH_FRAMES: u32 = 10_000;
+
+/// The most pixels a turntable writes, or a bench renders, in all frames together: 2^32 (4096
+/// frames of 1024×1024, 16 of 16384×16384), checked once the size is known.
+pub const MAX_PIXELS_IN_ALL: u64 = 1 << 32;
+
+/// The most worst pixels `prism compare --explain` explains (each one a traced frame).
+pub const MAX_EXPLAIN: u32 = 64;
+
+/// `frames` frames of `width`×`height` must stay within [`MAX_PIXELS_IN_ALL`].
+pub fn check_frames(option: &str, frames: u32, width: u32, height: u32) -> Result<(), String> {
+    let pixels = u64::from(frames) * u64::from(width) * u64::from(height);
+    if pixels > MAX_PIXELS_IN_ALL {
+        return Err(format!(
+            "command line: {option}: {frames} frames of {width}x{height} are {pixels} pixels; at most \
+             {MAX_PIXELS_IN_ALL} (2^32) in all"
+        ));
+    }
+    Ok(())
+}
 
 /// prism: the OpenGL pipeline on the CPU. Renders the refraction lecture's scenes.
 #[derive(Debug, Parser)]
@@ -39,7 +65,7 @@ pub struct BenchArgs {
     /// The scene file (TOML); the built-in chromatic scene when left out.
     pub scene: Option<PathBuf>,
     /// Frames to time (the minimum and the median are reported).
-    #[arg(long, value_name = "N", default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    #[arg(long, value_name = "N", default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=MAX_BENCH_FRAMES as i64))]
     pub frames: u32,
     #[command(flatten)]
     pub overrides: Overrides,
@@ -59,9 +85,9 @@ pub struct CompareArgs {
     /// Write cpu.png, gpu.png, diff-difference.png, diff-flip.png and diff-coverage.png into DIR (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// How many of the worst pixels to explain stage by stage.
-    #[arg(long, value_name = "N", default_value_t = 3)]
-    pub explain: usize,
+    /// How many of the worst pixels to explain stage by stage (at most 64).
+    #[arg(long, value_name = "N", default_value_t = 3, value_parser = clap::value_parser!(u32).range(0..=MAX_EXPLAIN as i64))]
+    pub explain: u32,
     /// The CPU's fill rule (default: the rule measured for the backend).
     #[arg(long = "cpu-fill-rule", value_name = "gl|vulkan", value_parser = parse_fill_rule)]
     pub cpu_fill_rule: Option<FillRule>,
@@ -89,8 +115,8 @@ pub struct RenderArgs {
     /// Also write the colour as 32-bit float EXR (rendered into a float framebuffer).
     #[arg(long, value_name = "OUT.exr")]
     pub float: Option<PathBuf>,
-    /// Render N frames orbiting the camera around its target (about `up`).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    /// Render N frames orbiting the camera around its target (about `up`), at most 3600.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_TURNTABLE_FRAMES as i64))]
     pub turntable: Option<u32>,
     #[command(flatten)]
     pub overrides: Overrides,
@@ -163,8 +189,8 @@ pub struct Overrides {
     /// Shade every object per fragment instead of per vertex.
     #[arg(long)]
     pub per_fragment: bool,
-    /// Worker threads (the image is the same for any count).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1024))]
+    /// Worker threads, 1 to 1024 (the image is the same for any count).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_THREADS as i64))]
     pub threads: Option<u32>,
 }
 

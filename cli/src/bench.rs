@@ -33,6 +33,7 @@ impl Timing {
 /// `prism bench`: the scene's stage times, then run time against error.
 pub fn bench_command(a: BenchArgs) -> CliResult<()> {
     let prepared = load_prepared(a.scene.as_deref(), &a.overrides)?;
+    crate::args::check_frames("--frames", a.frames, prepared.width, prepared.height)?;
     let threads = a.overrides.threads.map(|t| t as usize);
     let pipeline = render::pipeline(threads.or(prepared.scene.settings.threads))?;
     let scene = time_frames(&pipeline, &prepared, a.frames)?;

@@ -18,7 +18,7 @@ pub fn compare_command(a: CompareArgs) -> CliResult<()> {
     let gpu = prism_gpu::GpuRenderer::new(a.backend)?;
     let options = CompareOptions {
         fill_rule: a.cpu_fill_rule,
-        explain: a.explain,
+        explain: a.explain as usize,
         threads: a.overrides.threads.map(|t| t as usize),
     };
     let c = compare_scene(&prepared, &gpu, &prepared.scene.tolerance, &options)?;

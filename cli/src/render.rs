@@ -26,6 +26,9 @@ pub fn render_command(a: RenderArgs) -> CliResult<()> {
         },
         ..RenderOptions::default()
     };
+    if let Some(n) = a.turntable {
+        crate::args::check_frames("--turntable", n, prepared.width, prepared.height)?;
+    }
     let pipeline = render::pipeline(prepared.scene.settings.threads)?;
     match a.turntable {
         None => render_one(&a, &pipeline, &prepared, &options),

@@ -10,7 +10,7 @@ use std::path::Path;
 
 use glam::Mat4;
 use prism_scene::render::{self, PreparedScene};
-use prism_scene::{EnvironmentSource, MeshSource, Object, Scene};
+use prism_scene::{EnvironmentSource, MeshSource, Object, Scene, Site};
 
 use crate::CliResult;
 use crate::args::Overrides;
@@ -40,10 +40,12 @@ fn apply_overrides(scene: &mut Scene, o: &Overrides) -> CliResult<()> {
     }
     if let Some(path) = &o.env {
         scene.environment = environment_at(path);
+        scene.sites.environment = Site::option("--env");
     }
     if let Some((w, h)) = o.size {
         scene.width = w;
         scene.height = h;
+        scene.sites.size = Site::option("--size");
     }
     override_camera(scene, o)?;
     override_objects(scene, o);
@@ -60,6 +62,7 @@ fn override_mesh(scene: &mut Scene, path: &Path) {
     scene.objects = vec![Object {
         name,
         mesh: MeshSource::Obj(path.to_path_buf()),
+        site: Site::option("--mesh"),
         model: Mat4::IDENTITY,
         opacity: 1.0,
         ..first

@@ -389,3 +389,44 @@ fn oversized_scene_is_refused_before_allocating() {
     let o = run_in(&dir, &["render", "huge.toml"]);
     assert_fails(&o, "huge.toml:1:8: size: size 16385x16385 is not allowed");
 }
+
+#[test]
+fn limits_are_refused_in_one_line() {
+    let dir = temp_dir("limits");
+    let cases: &[(&[&str], &str)] = &[
+        (&["render", "--turntable", "3601"], "3600"),
+        (&["render", "--threads", "1025"], "1024"),
+        (&["bench", "--frames", "10001"], "10000"),
+        (&["compare", "--explain", "65"], "64"),
+        (
+            &["render", "--size", "2048x2048", "--turntable", "3600"],
+            "command line: --turntable: 3600 frames of 2048x2048 are 15099494400 pixels; at most 4294967296 (2^32) in all",
+        ),
+        (
+            &["render", "--size", "16384x16384", "--float", "x.exr"],
+            "command line: --size: the scene needs about 9.0 GiB",
+        ),
+    ];
+    for (args, needle) in cases {
+        let o = run_in(&dir, args);
+        assert_fails(&o, needle);
+        assert_eq!(
+            stderr(&o).trim_end().lines().filter(|l| l.contains(needle)).count(),
+            1,
+            "{args:?}"
+        );
+    }
+    // A scene file asking for too much names its line and key.
+    std::fs::write(
+        dir.join("many.toml"),
+        "[[objects]]\nmesh = { kind = \"cube\" }\n".repeat(1025),
+    )
+    .unwrap();
+    let o = run_in(&dir, &["render", "many.toml"]);
+    assert_fails(
+        &o,
+        "prism: error: many.toml:2050:8: objects: 1025 objects; a scene has at most 1024",
+    );
+    assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
+    assert!(!dir.join("prism.png").exists());
+}

@@ -200,7 +200,6 @@ impl Mesh {
             single_index: true,
             ignore_points: true,
             ignore_lines: true,
-            ..Default::default()
         };
         let no_materials = |_: &Path| Err(tobj::LoadError::OpenFileFailed);
         let (models, _) =
