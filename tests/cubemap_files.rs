@@ -191,3 +191,18 @@ fn fuzz_decoder_errors_are_one_line() {
         .to_string();
     assert!(!e.contains('\n'), "{e:?}");
 }
+
+/// Found by fuzzing: the bytes of a face a header claims to be 2^31 - 1 texels wide overflowed
+/// u64 while the error was worded. They saturate.
+#[test]
+fn fuzz_huge_face_headers_are_refused_without_overflow() {
+    use prism::texture::layout::{MAX_CUBE_MAP_BYTES, cube_map_bytes};
+    assert_eq!(cube_map_bytes(u32::MAX), u64::MAX);
+    assert!(cube_map_bytes(i32::MAX as u32) > MAX_CUBE_MAP_BYTES);
+    let e = prism::texture::CubeMapError::FaceTooLarge {
+        path: "huge.png".into(),
+        width: i32::MAX as u32,
+        height: 1,
+    };
+    assert!(e.to_string().contains("faces up to 4230"), "{e}");
+}

@@ -154,8 +154,8 @@ pub fn framebuffer_bytes(width: u32, height: u32, format: ColorFormat, coverage:
         ColorFormat::Rgba8Unorm => 4,
         ColorFormat::Rgba32Float => 16,
     };
-    let stored = tiles * (TILE * TILE) as u64 * (color + 4 + if coverage { 4 } else { 0 });
-    stored + u64::from(width) * u64::from(height) * color
+    let stored = tiles.saturating_mul((TILE * TILE) as u64 * (color + 4 + if coverage { 4 } else { 0 }));
+    stored.saturating_add((u64::from(width) * u64::from(height)).saturating_mul(color))
 }
 
 /// The mesh's share of memory and of the per-draw buffers.
@@ -231,7 +231,7 @@ fn environment_bytes(scene: &Scene) -> Result<u64, RenderError> {
                 side = side.max(width.max(height));
             }
         }
-        Ok(cube_map_bytes(side) + 16 * u64::from(side) * u64::from(side))
+        Ok(cube_map_bytes(side).saturating_add(16 * u64::from(side) * u64::from(side)))
     };
     match &scene.environment {
         EnvironmentSource::Procedural { size } => Ok(cube_map_bytes((*size).min(SIZE_RANGE.1))),
@@ -247,7 +247,8 @@ fn environment_bytes(scene: &Scene) -> Result<u64, RenderError> {
                 None => 0,
             };
             // Decoded as RGBA32F at most (the decoder refuses images past 2^26 texels).
-            Ok(16 * u64::from(width) * u64::from(height) + cube_map_bytes(face))
+            let decoded = (u64::from(width) * u64::from(height)).saturating_mul(16);
+            Ok(decoded.saturating_add(cube_map_bytes(face)))
         }
     }
 }
@@ -558,6 +559,26 @@ mod tests {
             }
             other => panic!("{:?}", other.map(|_| ())),
         }
+    }
+
+    #[test]
+    fn estimates_saturate_instead_of_overflowing() {
+        assert_eq!(
+            framebuffer_bytes(u32::MAX, u32::MAX, ColorFormat::Rgba32Float, true),
+            u64::MAX
+        );
+        let path = scratch("huge-image").join("huge.png");
+        std::fs::write(&path, png_header(100_000, 100_000)).unwrap();
+        let scene = parse_in(
+            &format!("size = [16, 16]\n[environment]\nimage = \"huge.png\"\n{CUBE}"),
+            path.parent().unwrap(),
+        )
+        .unwrap();
+        let e = refusal(&scene);
+        assert!(
+            e.starts_with("t.toml:3:9: environment.image: the scene needs about"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -87,15 +87,18 @@ pub const MAX_CUBE_MAP_BYTES: u64 = 2 << 30;
 /// The largest face size within [`MAX_CUBE_MAP_BYTES`]: 4230.
 pub const MAX_FACE_SIZE: u32 = (MAX_CUBE_MAP_BYTES / (6 * CUBE_MAP_TEXEL_BYTES)).isqrt() as u32;
 
-/// The bytes a cube map with faces of `size` texels takes: `6·size²·20`.
+/// The bytes a cube map with faces of `size` texels takes: `6·size²·20` (`u64::MAX` past it).
 pub const fn cube_map_bytes(size: u32) -> u64 {
-    6 * (size as u64) * (size as u64) * CUBE_MAP_TEXEL_BYTES
+    ((size as u64) * (size as u64)).saturating_mul(6 * CUBE_MAP_TEXEL_BYTES)
 }
 
 /// An image file's width and height from its header, without decoding it; `None` when the file
 /// cannot be opened or its header read (the decoder then says why).
 pub fn image_dimensions(path: &Path) -> Option<(u32, u32)> {
-    let reader = image::ImageReader::open(path).ok()?.with_guessed_format().ok()?;
+    let mut reader = image::ImageReader::open(path).ok()?.with_guessed_format().ok()?;
+    // Only the header is read: the decoder's memory limit, which would refuse a huge image's
+    // header before saying its size, is not needed.
+    reader.no_limits();
     reader.into_dimensions().ok()
 }
 
