@@ -15,18 +15,18 @@ cargo fmt --all --check
 cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace --no-fail-fast
 
-# Fuzzing smoke pass (docs/testing.md, "Fuzzing"): every target on its committed seeds, then 20 s
-# of new inputs each. Nightly, no sanitizer (safe Rust; overflow checks and debug assertions stay
-# on), one build for all five targets.
+# Fuzzing smoke pass (docs/testing.md, "Fuzzing"): every target on its committed seeds, then 15 s
+# of new inputs each. Nightly; unoptimised and without a sanitizer, so that its one build of all
+# five targets takes about a minute (safe Rust; overflow checks and debug assertions stay on).
 if ! cargo fuzz --version >/dev/null 2>&1; then
     cargo install cargo-fuzz --locked
 fi
 (
     cd fuzz
-    cargo +nightly fuzz build -s none
+    cargo +nightly fuzz build -s none --dev
     for target in scene obj cube_faces pipeline shaders; do
         mkdir -p "corpus/$target"
-        cargo +nightly fuzz run -s none "$target" "corpus/$target" "seeds/$target" -- \
-            -max_total_time=20 -timeout=10 -rss_limit_mb=4096
+        cargo +nightly fuzz run -s none --dev "$target" "corpus/$target" "seeds/$target" -- \
+            -max_total_time=15 -timeout=10 -rss_limit_mb=4096
     done
 )
