@@ -38,6 +38,7 @@ impl Timing {
 /// CPU against wgpu.
 pub fn bench_command(a: BenchArgs) -> CliResult<()> {
     let prepared = load_prepared(a.scene.as_deref(), &a.overrides)?;
+    crate::args::check_frames("--frames", a.frames, prepared.width, prepared.height)?;
     let threads = a
         .overrides
         .threads
