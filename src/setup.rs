@@ -216,11 +216,19 @@ pub fn setup_triangle<V: Varyings>(
     };
     let bbox = [bbox[0], rows[0], bbox[2], rows[1]];
     // Step 6: the planes the per-pixel stages evaluate.
-    let (z, q) = planes(&unbiased, &v, &w, bbox, area);
-    let inv_w = Plane {
-        dx: q[0].dx + q[1].dx + q[2].dx,
-        dy: q[0].dy + q[1].dy + q[2].dy,
-        c: q[0].c + q[1].c + q[2].c,
+    let (z, q, affine) = planes(&unbiased, &v, &w, bbox, area);
+    let inv_w = match affine {
+        // Σ λk/w with one w: the constant 1/w, exactly.
+        Some(w) => Plane {
+            dx: 0.0,
+            dy: 0.0,
+            c: (1.0 / w) as f32,
+        },
+        None => Plane {
+            dx: q[0].dx + q[1].dx + q[2].dx,
+            dy: q[0].dy + q[1].dy + q[2].dy,
+            c: q[0].c + q[1].c + q[2].c,
+        },
     };
     let planes = VaryingPlanes::new(&varyings, q.map(|q| (q.c, q.dx, q.dy)));
     Ok(SetupTriangle {
@@ -315,7 +323,13 @@ fn with_fill_rule(e: Edge, rule: FillRule) -> Edge {
 /// Step 6: `λk = Ek / area` (without the bias) as planes over pixel offsets from the bbox
 /// origin, in f64; from them window depth (linear) and the three `λk/wk` planes.
 #[inline(always)]
-fn planes(unbiased: &[Edge; 3], v: &Snapped, w: &[f64; 3], bbox: [i32; 4], area: i64) -> (Plane, [Plane; 3]) {
+fn planes(
+    unbiased: &[Edge; 3],
+    v: &Snapped,
+    w: &[f64; 3],
+    bbox: [i32; 4],
+    area: i64,
+) -> (Plane, [Plane; 3], Option<f64>) {
     let (ox, oy) = (bbox[0] as i64 * ONE + HALF, bbox[1] as i64 * ONE + HALF);
     let inv_area = 1.0 / area as f64;
     let lambda = unbiased.map(|e| {
@@ -346,8 +360,20 @@ fn planes(unbiased: &[Edge; 3], v: &Snapped, w: &[f64; 3], bbox: [i32; 4], area:
     // - Every w beyond 2^64: 1/w underflows (at w = 1e38 to zero, the varyings to 0/0). The w
     //   are scaled by one power of two, which keeps the weights exact (only their ratios count)
     //   and scales gl_FragCoord.w with them.
+    // - A sliver whose λ reach far beyond [0, 1] at its bounding box's corner, with w that differ:
+    //   Σ λk/wk evaluated in f32 cancels there below its smallest true value, 1/w_max, and the
+    //   varyings blow up. Such a triangle is interpolated affinely (every w the largest, as with
+    //   GLSL's `noperspective`), which its planes evaluate to within their rounding.
     let w_max = w[0].max(w[1]).max(w[2]);
-    let w = w.map(|w| w.max(w_max / W_RATIO));
+    let mut w = w.map(|w| w.max(w_max / W_RATIO));
+    let (width, height) = (f64::from(bbox[2] - bbox[0]), f64::from(bbox[3] - bbox[1]));
+    let spread: f64 = (0..3)
+        .map(|m| (lambda[m].2.abs() + lambda[m].0.abs() * width + lambda[m].1.abs() * height) / w[m])
+        .sum();
+    let affine = (w[0] != w[1] || w[1] != w[2]) && 64.0 * f64::from(f32::EPSILON) * spread > 1.0 / w_max;
+    if affine {
+        w = [w_max; 3];
+    }
     let scale = if w_max > W_SCALED {
         2f64.powi(w_max.log2() as i32 - 64)
     } else {
@@ -361,7 +387,7 @@ fn planes(unbiased: &[Edge; 3], v: &Snapped, w: &[f64; 3], bbox: [i32; 4], area:
             c: (l.2 * inv_w) as f32,
         }
     });
-    (z, q)
+    (z, q, affine.then_some(w_max / scale))
 }
 
 #[cfg(test)]

@@ -315,3 +315,56 @@ fn fuzz_extreme_w_ratio_keeps_varyings_in_range() {
     let r = Pipeline::new().draw(&mut f, &state, &draw).unwrap();
     assert!(r.stats.fragments_shaded > 0, "{:?}", r.stats);
 }
+
+/// Found by fuzzing: a sliver from a vertex at `w = f32::MAX` to near ones, whose λ at its
+/// bounding box's corner are huge: `1/w` evaluated to 0 at the far vertex (infinite varyings).
+/// Such triangles are interpolated affinely; every fragment stays finite.
+#[test]
+fn fuzz_ill_conditioned_sliver_keeps_varyings_finite() {
+    let p = Vec4::new;
+    let inf = f32::INFINITY;
+    let positions = [
+        p(1.0000001, -29051.87, 6.5625, -341651900.0),
+        p(160.70415, 7.0625, 7505.474, -7.625),
+        p(-6.125, -inf, 0.5, 10734.874),
+        p(-6.441573e-35, 0.0, 0.0, 0.0),
+        p(1835.4359, 62134964000.0, 31400.78, -3.4028235e38),
+        p(6.75, 1e-40, 14605.063, 3.4028235e38),
+        p(4.5784886e-19, -2.8943748e22, 21593.05, -0.5),
+        p(-21492.121, -6.6492934e37, 1.5307188e-37, -2.75),
+        p(-2.7206598e31, 7.0625, -1.5625, 1.335049e-8),
+        p(-0.0, -6.625, 2.0, 26916.418),
+        p(-1.0803801e16, 1.0000001, 0.5, -3.4028235e38),
+        p(-3.4028235e38, -6598365000.0, 2.125, 3.5),
+        p(1.6875, -0.0058082067, 1e-40, -7.875),
+        p(32639.498, 19792.326, inf, 2.8235355e-24),
+        p(-5.6875, 1.1920929e-7, -7.875, 6.625),
+    ];
+    let indices = [
+        3, 0, 13, 12, 8, 6, 2, 5, 10, 8, 9, 10, 6, 6, 1, 1, 5, 12, 9, 9, 2, 5, 10, 6, 9, 3, 14, 2, 5, 13, 14, 2, 14, 7,
+        0, 6, 7, 10, 8, 8, 10, 14, 9, 2, 13,
+    ];
+    let state = State {
+        fill_rule: prism::state::FillRule::Gl,
+        depth: prism::state::DepthState {
+            test: true,
+            func: prism::state::CompareFunc::Equal,
+            write: false,
+        },
+        early_z: false,
+        ..State::default()
+    };
+    let mut f = prism::Framebuffer::new(41, 25, ColorFormat::Rgba32Float).unwrap();
+    f.clear_depth(0.5);
+    let draw = Draw::new(
+        &[0usize, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14],
+        &indices,
+        |&i: &usize| (positions[i], Vec4::splat(i as f32 / 8.0 - 1.0)),
+        |frag, c: &Vec4| {
+            assert!(frag.frag_coord.is_finite() && frag.frag_coord.w > 0.0, "{frag:?}");
+            assert!(c.is_finite() && c.abs().max_element() <= 2.0, "{c} at {frag:?}");
+            *c
+        },
+    );
+    Pipeline::new().draw(&mut f, &state, &draw).unwrap();
+}
