@@ -28,7 +28,6 @@ struct Vertex {
     varyings: (Vec4, f32),
 }
 
-
 /// The first fragment a fragment stage saw with a non-finite `gl_FragCoord` or varyings.
 static BAD_FRAGMENT: Mutex<Option<String>> = Mutex::new(None);
 
