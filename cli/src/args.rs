@@ -7,8 +7,9 @@ use clap::{Args, Parser, Subcommand};
 use glam::{Vec3, Vec4};
 
 use prism::state::{CullMode, FillRule};
+use prism::texture::FilterModel;
 use prism_scene::limits::MAX_THREADS;
-use prism_scene::{ShaderName, check_size, parse_cull, parse_fill_rule};
+use prism_scene::{ShaderName, check_size, parse_cull, parse_fill_rule, parse_filter_model};
 
 /// The most frames `--turntable` renders: one every 0.1°.
 pub const MAX_TURNTABLE_FRAMES: u32 = 3600;
@@ -220,6 +221,10 @@ pub struct Overrides {
     /// Seamless cube-map filtering (true/false).
     #[arg(long, value_name = "BOOL", value_parser = parse_bool)]
     pub seamless: Option<bool>,
+    /// Texture arithmetic: exact (the default), mesa-float (Mesa's float path) or fixed8 (8.8
+    /// fixed point); `compare` picks the backend's own unless this is given.
+    #[arg(long, value_name = "MODEL", value_parser = parse_filter_model)]
+    pub filter_model: Option<FilterModel>,
     /// The rule for pixel centres on an edge: gl or vulkan.
     #[arg(long, value_name = "RULE", value_parser = parse_fill_rule)]
     pub fill_rule: Option<FillRule>,

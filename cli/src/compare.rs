@@ -20,6 +20,7 @@ pub fn compare_command(a: CompareArgs) -> CliResult<()> {
         fill_rule: a.cpu_fill_rule,
         explain: a.explain as usize,
         threads: a.overrides.threads.map(|t| t as usize),
+        filter_model: a.overrides.filter_model,
     };
     let c = compare_scene(&prepared, &gpu, &prepared.scene.tolerance, &options)?;
     print!("{c}");

@@ -9,6 +9,7 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 use prism::framebuffer::pack_unorm8;
+use prism::texture::Filter;
 use prism_scene::render::RenderOptions;
 use prism_scene::trace::{TracedFragment, trace_pixel};
 
@@ -31,8 +32,21 @@ struct PixelTrace {
     window_pixel: [u32; 2],
     /// The pixel's final colour as the PNG holds it.
     stored: [u8; 4],
+    /// How the cube map is sampled.
+    sampler: SamplerModes,
     /// Every fragment that reached the pixel, in draw order.
     fragments: Vec<TracedFragment>,
+}
+
+/// The cube-map sampler's modes, as the trace reports them.
+#[derive(Debug, Serialize)]
+struct SamplerModes {
+    /// `linear` or `nearest`.
+    filter: &'static str,
+    /// `TEXTURE_CUBE_MAP_SEAMLESS`.
+    seamless: bool,
+    /// The texture arithmetic: `exact`, `mesa-float` or `fixed8`.
+    model: &'static str,
 }
 
 /// `prism trace`: the pixel's fragments, as text or JSON.
@@ -59,6 +73,14 @@ pub fn trace_command(a: TraceArgs) -> CliResult<()> {
         image_pixel: image,
         window_pixel: window,
         stored: pack_unorm8(fb.color_at(window[0], window[1])),
+        sampler: SamplerModes {
+            filter: match prepared.filter {
+                Filter::Linear => "linear",
+                Filter::Nearest => "nearest",
+            },
+            seamless: prepared.seamless,
+            model: prepared.filter_model.name(),
+        },
         fragments,
     };
     if a.json {
@@ -79,6 +101,9 @@ fn text(t: &PixelTrace) -> String {
         t.image_pixel[0], t.image_pixel[1], t.window_pixel[0], t.window_pixel[1]
     );
     let _ = writeln!(o, "stored      {:?} (the PNG's pixel)", t.stored);
+    let s = &t.sampler;
+    let seams = if s.seamless { "seamless" } else { "clamped to each face" };
+    let _ = writeln!(o, "sampler     {}, {seams}, filter model {}", s.filter, s.model);
     let n = t.fragments.len();
     let _ = writeln!(o, "fragments   {n}, in draw order");
     if n == 0 {

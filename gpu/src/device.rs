@@ -5,6 +5,8 @@
 //! (the one `PRISM_GPU_ADAPTER` names, or wgpu's default), the device with the adapter's own
 //! limits, a sink for errors that escape every error scope, and the shared layouts.
 
+use prism::texture::FilterModel;
+
 use super::shared::Shared;
 use super::{ADAPTER_ENV, Backend, GpuError};
 use std::collections::HashMap;
@@ -22,6 +24,10 @@ pub struct GpuRenderer {
     pub(super) adapter_info: String,
     pub(super) backend: Backend,
     pub(super) max_texture_size: u32,
+    /// The texture arithmetic of the adapter's sampler (see [`GpuRenderer::filter_model`]).
+    pub(super) filter_model: FilterModel,
+    /// Whether the adapter filters cube maps seamlessly (see [`GpuRenderer::seamless_cube_maps`]).
+    pub(super) seamless: bool,
     /// Unique in the process: a prepared frame names the renderer that made it (wgpu's handles
     /// of two instances can compare equal).
     pub(super) serial: u64,
@@ -53,6 +59,8 @@ impl GpuRenderer {
             adapter_info: describe(&info),
             backend,
             max_texture_size: limits.max_texture_dimension_2d,
+            filter_model: sampler_model(&info, filters_seamlessly(backend, &info)),
+            seamless: filters_seamlessly(backend, &info),
             serial: NEXT_SERIAL.fetch_add(1, Ordering::Relaxed),
             device,
             queue,
@@ -66,6 +74,21 @@ impl GpuRenderer {
     /// The adapter in words: name, driver, driver version, backend, device type.
     pub fn adapter_info(&self) -> String {
         self.adapter_info.clone()
+    }
+
+    /// The texture arithmetic prism models this adapter's sampler with: for llvmpipe and
+    /// lavapipe, Mesa's float path when cube maps are seamless and its 8.8 fixed-point path when
+    /// they are not (gallivm takes one or the other); 8-bit fixed-point weights for any other
+    /// adapter (the common hardware rule, not measured here).
+    pub fn filter_model(&self) -> FilterModel {
+        self.filter_model
+    }
+
+    /// Whether this adapter's cube maps are filtered seamlessly: always on Vulkan; on GL only in
+    /// an OpenGL ES context (where the spec requires it), since wgpu's GL backend (wgpu-hal
+    /// 30.0.2) never enables `TEXTURE_CUBE_MAP_SEAMLESS`, which a desktop context leaves off.
+    pub fn seamless_cube_maps(&self) -> bool {
+        self.seamless
     }
 
     /// The backend this renderer runs on.
@@ -164,6 +187,26 @@ fn collect_uncaptured(device: &wgpu::Device) -> Arc<Mutex<Vec<String>>> {
 }
 
 /// `name | driver driver_info | backend (device type)`.
+/// [`GpuRenderer::seamless_cube_maps`] for `backend` and the adapter `info` describes (on GL,
+/// `driver_info` is the context's version string: `4.5 (Core Profile) Mesa …` or `OpenGL ES …`).
+fn filters_seamlessly(backend: Backend, info: &wgpu::AdapterInfo) -> bool {
+    match backend {
+        Backend::Vulkan => true,
+        Backend::Gl => info.driver_info.trim_start().starts_with("OpenGL ES"),
+    }
+}
+
+/// [`GpuRenderer::filter_model`] for the adapter `info` describes, `seamless` or not.
+fn sampler_model(info: &wgpu::AdapterInfo, seamless: bool) -> FilterModel {
+    let words = format!("{} {}", info.name, info.driver).to_ascii_lowercase();
+    let mesa_cpu = ["llvmpipe", "lavapipe"].iter().any(|w| words.contains(w));
+    if mesa_cpu && seamless {
+        FilterModel::MesaFloat
+    } else {
+        FilterModel::Fixed8
+    }
+}
+
 fn describe(info: &wgpu::AdapterInfo) -> String {
     let driver = format!("{} {}", info.driver.trim(), info.driver_info.trim());
     format!(

@@ -8,6 +8,7 @@ use std::path::PathBuf;
 use std::sync::OnceLock;
 
 use prism::state::FillRule;
+use prism::texture::FilterModel;
 use prism_gpu::compare::{CompareOptions, compare_scene, frame, gpu_objects};
 use prism_gpu::{Backend, GpuError, GpuRenderer};
 use prism_scene::Scene;
@@ -289,4 +290,56 @@ fn worst_pixels_are_explained_stage_by_stage() {
     let json: serde_json::Value = serde_json::from_str(&c.to_json()).expect("JSON");
     assert!(json["report"]["channels"]["r"]["max"].is_number());
     assert!(json["explanations"][0]["fragments"][0]["lookups"].is_array());
+}
+
+/// The texture arithmetic `compare` picks for an adapter is the one that brings the CPU image
+/// closest to it, among the three models: on wgpu's GL backend (llvmpipe, cube maps clamped per
+/// face, gallivm's 8.8 fixed-point path) by far; on lavapipe (seamless, gallivm's float path)
+/// the float models differ in a few pixels only, so the chosen one must be within 0.01 % of
+/// the best.
+fn the_matched_model_is_the_closest(backend: Backend) {
+    if opted_out() {
+        return;
+    }
+    let gpu = renderer(backend);
+    let scene = Scene::builtin();
+    let prepared = prepare(&scene).expect("prepare");
+    let identical = |model| {
+        let options = CompareOptions {
+            explain: 0,
+            filter_model: Some(model),
+            ..CompareOptions::default()
+        };
+        let c = compare_scene(&prepared, gpu, &scene.tolerance, &options).expect("compare");
+        c.report.identical_fraction
+    };
+    let all: Vec<(FilterModel, f64)> = FilterModel::ALL.into_iter().map(|m| (m, identical(m))).collect();
+    let best = all.iter().map(|&(_, f)| f).fold(0.0, f64::max);
+    let chosen = all.iter().find(|(m, _)| *m == gpu.filter_model()).expect("chosen").1;
+    println!(
+        "{backend}: chosen {:?}, identical fractions {all:?}",
+        gpu.filter_model()
+    );
+    assert!(
+        chosen >= best - 1e-4,
+        "{backend}: {:?} gives {chosen}, the best {best}: {all:?}",
+        gpu.filter_model()
+    );
+    if backend == Backend::Gl {
+        let exact = all[0].1;
+        assert!(
+            chosen > exact + 0.05,
+            "GL: fixed8 {chosen} should clearly beat exact {exact}"
+        );
+    }
+}
+
+#[test]
+fn the_matched_model_is_the_closest_on_vulkan() {
+    the_matched_model_is_the_closest(Backend::Vulkan);
+}
+
+#[test]
+fn the_matched_model_is_the_closest_on_gl() {
+    the_matched_model_is_the_closest(Backend::Gl);
 }

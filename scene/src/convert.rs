@@ -25,7 +25,7 @@ use crate::limits::{MAX_LIGHTS, MAX_OBJECTS, MAX_THREADS};
 use crate::{
     Background, BlendMode, Camera, EnvironmentSource, LightKind, LightSpec, MeshSource, Object, Optics, Origin, Scene,
     SceneError, Settings, ShaderName, Site, Sites, check_size, default_tolerance, line_column, parse_cull,
-    parse_fill_rule,
+    parse_fill_rule, parse_filter_model,
 };
 
 /// Validation context: the text (for spans), the file name and the folder paths are relative to.
@@ -300,6 +300,9 @@ fn convert_settings(ctx: &Ctx, p: &PipelineFile) -> Result<Settings, SceneError>
         _ => Err(format!("unknown filter {s:?} (known: linear, nearest)")),
     })? {
         settings.filter = f;
+    }
+    if let Some(m) = spanned_parse(ctx, &p.filter_model, "pipeline.filter_model", parse_filter_model)? {
+        settings.filter_model = m;
     }
     if let Some(c) = spanned_parse(ctx, &p.cull, "pipeline.cull", parse_cull)? {
         settings.cull = c;

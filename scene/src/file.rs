@@ -81,6 +81,7 @@ pub struct PipelineFile {
     pub fill_rule: Option<Spanned<String>>,
     pub seamless: Option<bool>,
     pub filter: Option<Spanned<String>>,
+    pub filter_model: Option<Spanned<String>>,
     pub cull: Option<Spanned<String>>,
     pub depth_test: Option<bool>,
     pub blend: Option<Spanned<String>>,

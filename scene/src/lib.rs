@@ -52,7 +52,7 @@ use std::path::Path;
 pub use error::{Origin, SceneError, line_column};
 pub use model::{
     Background, BlendMode, Camera, EnvironmentSource, LightKind, LightSpec, MeshSource, Object, Optics, Scene,
-    Settings, ShaderName, Site, Sites, check_size, default_tolerance, parse_cull, parse_fill_rule,
+    Settings, ShaderName, Site, Sites, check_size, default_tolerance, parse_cull, parse_fill_rule, parse_filter_model,
 };
 
 use convert::{Ctx, convert};
@@ -157,6 +157,19 @@ mod tests {
         assert_eq!(e.origin.line, 3);
         assert_eq!(e.key.as_deref(), Some("objects[0].material"));
         assert!(e.message.contains("diamond"));
+    }
+
+    #[test]
+    fn filter_model_is_read_and_checked() {
+        let s = parse(&format!("[pipeline]\nfilter_model = \"fixed8\"\n{MINIMAL}")).unwrap();
+        assert_eq!(s.settings.filter_model, prism::texture::FilterModel::Fixed8);
+        assert_eq!(
+            parse(MINIMAL).unwrap().settings.filter_model,
+            prism::texture::FilterModel::Exact
+        );
+        let e = parse(&format!("[pipeline]\nfilter_model = \"float\"\n{MINIMAL}")).unwrap_err();
+        assert_eq!((e.origin.line, e.key.as_deref()), (2, Some("pipeline.filter_model")));
+        assert!(e.to_string().contains("known: exact, mesa-float, fixed8"), "{e}");
     }
 
     #[test]

@@ -12,7 +12,7 @@ use std::path::PathBuf;
 use glam::{Mat4, Quat, Vec3, Vec4};
 
 use prism::state::{CullMode, FillRule};
-use prism::texture::{Filter, Layout};
+use prism::texture::{Filter, FilterModel, Layout};
 use prism_oracle::{Check, Tolerance};
 
 use crate::{Origin, SceneError};
@@ -147,6 +147,8 @@ pub struct Settings {
     pub seamless: bool,
     /// Cube-map filter.
     pub filter: Filter,
+    /// The texture arithmetic (`exact`, `mesa-float`, `fixed8`).
+    pub filter_model: FilterModel,
     /// Face culling for objects that do not set their own.
     pub cull: CullMode,
     /// The depth test (`LESS`).
@@ -163,6 +165,7 @@ impl Default for Settings {
             fill_rule: FillRule::Vulkan,
             seamless: true,
             filter: Filter::Linear,
+            filter_model: FilterModel::Exact,
             cull: CullMode::Back,
             depth_test: true,
             blend: BlendMode::Auto,
@@ -451,6 +454,11 @@ pub fn parse_cull(s: &str) -> Result<CullMode, String> {
         "none" => Ok(CullMode::None),
         _ => Err(format!("unknown cull mode {s:?} (known: back, front, none)")),
     }
+}
+
+/// Parses a texture arithmetic model's name ([`FilterModel`]).
+pub fn parse_filter_model(s: &str) -> Result<FilterModel, String> {
+    FilterModel::parse(s).ok_or_else(|| format!("unknown filter model {s:?} (known: exact, mesa-float, fixed8)"))
 }
 
 /// Parses a fill rule name.

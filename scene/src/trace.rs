@@ -22,7 +22,7 @@ use prism::fragment::FragmentIn;
 use prism::framebuffer::{Framebuffer, pack_unorm8};
 use prism::pipeline::{DrawError, DrawReport, Pipeline};
 use prism::state::State;
-use prism::texture::{CubeMap, CubeSampler, TexelLocation};
+use prism::texture::{CubeMap, CubeSampler, FilterModel, TexelLocation, unorm8_times_reciprocal};
 use prism::trace::{DepthOutcome, FragmentRecord};
 
 use crate::render::{DrawCall, PreparedScene, RenderError, RenderOptions, pipeline, render_frame};
@@ -49,24 +49,30 @@ pub struct TexelHit {
     pub st: [f32; 2],
     /// The upper-left texel `i0, j0` of the bilinear 2×2 footprint.
     pub i0_j0: [i32; 2],
-    /// The bilinear weights `α, β` of column `i0 + 1` and row `j0 + 1`.
+    /// The bilinear weights `α, β` of column `i0 + 1` and row `j0 + 1` (in 256ths under the
+    /// `fixed8` model).
     pub weights: [f32; 2],
     /// The texel nearest filtering reads.
     pub nearest: [u32; 2],
     /// The four texels of the footprint: `(i0, j0)`, `(i0+1, j0)`, `(i0, j0+1)`, `(i0+1, j0+1)`;
     /// `None` for one past the face's edge (seamless filtering reads it from the neighbour).
+    /// Each as the filter model converts its bytes: `b / 255`, or `b · (1/255)`.
     pub texels: [Option<[f32; 4]>; 4],
 }
 
 impl TexelHit {
-    /// The hit at `loc` on `map`.
-    fn new(map: &CubeMap, loc: &TexelLocation) -> TexelHit {
+    /// The hit at `loc` on `map`, its texels converted as `model` does.
+    fn new(map: &CubeMap, loc: &TexelLocation, model: FilterModel) -> TexelHit {
         let at = |di: i32, dj: i32| {
             let (i, j) = (loc.i0 + di, loc.j0 + dj);
             if i < 0 || j < 0 {
                 return None;
             }
-            map.texel(loc.face, i as u32, j as u32).map(|v| v.to_array())
+            let (i, j) = (i as u32, j as u32);
+            match model {
+                FilterModel::Exact => map.texel(loc.face, i, j).map(|v| v.to_array()),
+                _ => map.texel_rgba8(loc.face, i, j).map(|b| b.map(unorm8_times_reciprocal)),
+            }
         };
         TexelHit {
             face: loc.face.name(),
@@ -250,7 +256,10 @@ impl Recording<'_> {
         let lookup = Lookup {
             direction: dir.to_array(),
             channel,
-            texel: self.inner.locate(dir).map(|l| TexelHit::new(self.map, &l)),
+            texel: self
+                .inner
+                .locate(dir)
+                .map(|l| TexelHit::new(self.map, &l, self.inner.model)),
             value: value.to_array(),
         };
         let n = self.fragment.load(Ordering::Relaxed);
@@ -335,7 +344,7 @@ pub fn trace_pixel(
 ) -> Result<(Framebuffer, Vec<TracedFragment>), RenderError> {
     let pipeline = pipeline(options.threads.or(p.scene.settings.threads))?;
     let sampler = Recording {
-        inner: CubeSampler::new(&p.environment, p.filter, p.seamless),
+        inner: p.sampler(),
         map: &p.environment,
         log: Mutex::new(Vec::new()),
         fragment: AtomicUsize::new(0),

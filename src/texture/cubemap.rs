@@ -177,6 +177,11 @@ impl CubeMap {
         (i < self.size && j < self.size).then(|| *self.texel_at(self.index(face, i as i32, j as i32)))
     }
 
+    /// Texel `(i, j)` of `face` as its RGBA8 bytes; `None` outside.
+    pub fn texel_rgba8(&self, face: Face, i: u32, j: u32) -> Option<[u8; 4]> {
+        (i < self.size && j < self.size).then(|| self.rgba8_at(self.index(face, i as i32, j as i32)))
+    }
+
     /// The flat index of texel `(i, j)` of `face`; `i, j` must be in `0..size`.
     #[inline]
     pub(crate) fn index(&self, face: Face, i: i32, j: i32) -> usize {
@@ -188,6 +193,16 @@ impl CubeMap {
     #[inline]
     pub(crate) fn texel_run(&self, start: usize, len: usize) -> &[Vec4] {
         self.texels.get(start..start + len).unwrap_or(&[])
+    }
+
+    /// The bytes of the texel at flat index `index` (from [`CubeMap::index`]); transparent
+    /// black past the end (never reached).
+    #[inline]
+    pub(crate) fn rgba8_at(&self, index: usize) -> [u8; 4] {
+        match self.rgba8.get(index * 4..index * 4 + 4) {
+            Some(&[r, g, b, a]) => [r, g, b, a],
+            _ => [0; 4],
+        }
     }
 
     /// The texel at a flat index (transparent black past the end: never reached).

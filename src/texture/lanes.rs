@@ -22,6 +22,7 @@
 
 use glam::{Vec3, Vec4};
 
+use super::model::FilterModel;
 use super::sampler::{CubeSampler, Filter};
 use super::select::FaceTie;
 
@@ -74,10 +75,10 @@ impl CubeSampler<'_> {
     /// `texture` of four directions: the same four values as four calls.
     #[inline(always)]
     pub(crate) fn texture_lanes(&self, dirs: [&Vec3; 4]) -> [Vec4; 4] {
-        match self.level {
+        match (self.level, self.model) {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: the kernel uses SSE2 only, which every x86-64 CPU has.
-            SimdLevel::Sse2 => unsafe { sse2::sample4(self, dirs) },
+            (SimdLevel::Sse2, FilterModel::Exact) => unsafe { sse2::sample4(self, dirs) },
             _ => dirs.map(|d| self.scalar_texture(*d)),
         }
     }
@@ -86,10 +87,10 @@ impl CubeSampler<'_> {
     /// of the scalar `texture_channel`.
     #[inline(always)]
     pub(crate) fn texture_channel_lanes(&self, dirs: [&Vec3; 4], c: usize) -> [f32; 4] {
-        match self.level {
+        match (self.level, self.model) {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: as for `texture_lanes`, SSE2 is part of the x86-64 baseline.
-            SimdLevel::Sse2 => unsafe { sse2::sample_channel4(self, dirs, c) },
+            (SimdLevel::Sse2, FilterModel::Exact) => unsafe { sse2::sample_channel4(self, dirs, c) },
             _ => dirs.map(|d| self.scalar_texture(*d).as_ref()[c & 3]),
         }
     }

@@ -21,6 +21,7 @@ use prism_shaders::SamplerCube;
 use super::Face;
 use super::cubemap::CubeMap;
 use super::lanes::SimdLevel;
+use super::model::{FilterModel, fixed8_coord};
 use super::seam::Edge;
 use super::select::{FaceCoords, FaceTie, face_direction, select_face};
 
@@ -73,7 +74,7 @@ fn floor_i32(x: f32) -> i32 {
 
 /// Bilinear coordinate of `s` on a face of `size` texels: `(i0, α)` with `u = s·W − ½`.
 #[inline]
-fn bilinear_coord(s: f32, size: f32) -> (i32, f32) {
+pub(super) fn bilinear_coord(s: f32, size: f32) -> (i32, f32) {
     let u = s * size - 0.5;
     let i0 = floor_i32(u);
     (i0, u - i0 as f32)
@@ -81,7 +82,7 @@ fn bilinear_coord(s: f32, size: f32) -> (i32, f32) {
 
 /// Nearest coordinate of `s` on a face of `size` texels: `min(floor(s·W), W−1)`.
 #[inline]
-fn nearest_coord(s: f32, size: u32) -> u32 {
+pub(super) fn nearest_coord(s: f32, size: u32) -> u32 {
     ((s * size as f32) as u32).min(size - 1)
 }
 
@@ -146,6 +147,8 @@ pub struct CubeSampler<'a> {
     pub zero: ZeroDirection,
     /// How four lookups at once are done (the results are the same at every level).
     pub level: SimdLevel,
+    /// The arithmetic of the weights, texels and lerps.
+    pub model: FilterModel,
 }
 
 /// What `texture(samplerCube, vec3(0))` returns. GL leaves it undefined; it happens in the
@@ -171,6 +174,7 @@ impl<'a> CubeSampler<'a> {
             tie: FaceTie::default(),
             zero: ZeroDirection::default(),
             level: SimdLevel::from_env(),
+            model: FilterModel::default(),
         }
     }
 
@@ -179,9 +183,14 @@ impl<'a> CubeSampler<'a> {
         CubeSampler { zero, ..self }
     }
 
+    /// This sampler with the texture arithmetic `model`.
+    pub fn with_model(self, model: FilterModel) -> Self {
+        CubeSampler { model, ..self }
+    }
+
     /// Face selection with this sampler's tie and zero-direction rules.
     #[inline]
-    fn select(&self, dir: Vec3) -> Option<FaceCoords> {
+    pub(super) fn select(&self, dir: Vec3) -> Option<FaceCoords> {
         match select_face(dir, self.tie) {
             Some(c) => Some(c),
             None if self.zero == ZeroDirection::FaceCentre && dir == Vec3::ZERO => {
@@ -211,20 +220,31 @@ impl<'a> CubeSampler<'a> {
         CubeSampler { tie, ..self }
     }
 
-    /// [`CubeMap::locate`] with this sampler's tie and zero-direction rules.
+    /// [`CubeMap::locate`] with this sampler's tie and zero-direction rules; under
+    /// [`FilterModel::Fixed8`] the quad and weights are the 8.8 fixed-point ones.
     pub fn locate(&self, dir: Vec3) -> Option<TexelLocation> {
-        match self.map.locate_with(dir, self.tie) {
-            Some(l) => Some(l),
+        let mut loc = match self.map.locate_with(dir, self.tie) {
+            Some(l) => l,
             None => self
                 .select(dir)
-                .and_then(|c| self.map.locate_with(face_direction(c.face, c.s, c.t), self.tie)),
+                .and_then(|c| self.map.locate_with(face_direction(c.face, c.s, c.t), self.tie))?,
+        };
+        if self.model == FilterModel::Fixed8 {
+            let size = self.map.size();
+            let ((i0, wx), (j0, wy)) = (fixed8_coord(loc.s, size), fixed8_coord(loc.t, size));
+            (loc.i0, loc.j0) = (i0, j0);
+            (loc.alpha, loc.beta) = (wx as f32 / 256.0, wy as f32 / 256.0);
         }
+        Some(loc)
     }
 
     /// One lookup on the scalar path: the readable reference the lanes are tested against.
     #[inline]
     pub(crate) fn scalar_texture(&self, dir: Vec3) -> Vec4 {
-        self.sample(dir, |texel| *texel)
+        match self.model {
+            FilterModel::Exact => self.sample(dir, |texel| *texel),
+            _ => self.sample_modelled(dir),
+        }
     }
 
     /// Filters `dir` with `get` reading the wanted part of each texel (all of it, or a channel).
@@ -317,7 +337,10 @@ impl SamplerCube for CubeSampler<'_> {
             return 0.0;
         }
         let c = channel & 3;
-        self.sample(dir, |texel| texel.as_ref()[c])
+        match self.model {
+            FilterModel::Exact => self.sample(dir, |texel| texel.as_ref()[c]),
+            _ => self.sample_modelled(dir).as_ref()[c],
+        }
     }
 
     /// Channel `channel` of [`texture4`](Self::texture4), filtering that channel only (the four

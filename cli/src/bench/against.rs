@@ -105,8 +105,8 @@ pub(super) fn against_command(
     threads: usize,
     backend: Backend,
 ) -> CliResult<()> {
-    let p = like_the_gpu(prepared, measured_fill_rule(backend));
     let gpu = GpuRenderer::new(backend)?;
+    let p = like_the_gpu(prepared, measured_fill_rule(backend), gpu.seamless_cube_maps());
     let objects = gpu_objects(&p)?;
     let mut prepared_gpu = gpu.prepare(&frame(&p, &objects))?;
     let run = run(pipeline, &p, &gpu, &mut prepared_gpu, a.frames)?;

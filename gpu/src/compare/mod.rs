@@ -29,6 +29,7 @@ pub use gpu_scene::{GpuObject, PLAIN_WGSL, SKY_WGSL, Unsupported, frame, gpu_obj
 use crate::{Backend, GpuError, GpuRenderer};
 use prism::framebuffer::ColorFormat;
 use prism::state::FillRule;
+use prism::texture::FilterModel;
 use prism_oracle::{self, CompareError, CoverageImage, Options, Report, Rgba8Image, Tolerance};
 use prism_scene::render::{PreparedScene, RenderError, RenderOptions, render_with};
 use prism_scene::trace::{TracedFragment, trace_pixel};
@@ -42,6 +43,9 @@ pub struct CompareOptions {
     pub explain: usize,
     /// CPU threads (`None`: rayon's default).
     pub threads: Option<usize>,
+    /// The CPU's texture arithmetic; `None` uses the one that models the adapter
+    /// ([`GpuRenderer::filter_model`]).
+    pub filter_model: Option<FilterModel>,
 }
 
 impl Default for CompareOptions {
@@ -50,6 +54,7 @@ impl Default for CompareOptions {
             fill_rule: None,
             explain: 3,
             threads: None,
+            filter_model: None,
         }
     }
 }
@@ -109,12 +114,14 @@ pub struct SceneComparison {
 /// The cube-map filtering each side used.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub struct CubeMapModes {
-    /// Always `seamless` (forced, to match the GPU).
+    /// `seamless` or `clamped per face`, forced to the GPU's.
     pub cpu: &'static str,
-    /// Always `seamless` (Vulkan and WebGPU cube maps are).
+    /// `seamless` (Vulkan, OpenGL ES) or `clamped per face` (wgpu on a desktop-GL context).
     pub gpu: &'static str,
     /// `linear` or `nearest`, both sides.
     pub filter: &'static str,
+    /// The CPU's texture arithmetic: `exact`, `mesa-float` or `fixed8`.
+    pub model: &'static str,
 }
 
 /// Why a comparison could not be made.
@@ -153,7 +160,8 @@ pub fn compare_scene(
 ) -> Result<SceneComparison, CompareSceneError> {
     let backend = gpu.backend();
     let rule = options.fill_rule.unwrap_or_else(|| measured_fill_rule(backend));
-    let p = like_the_gpu(p, rule);
+    let mut p = like_the_gpu(p, rule, gpu.seamless_cube_maps());
+    p.filter_model = options.filter_model.unwrap_or_else(|| gpu.filter_model());
     let render_options = RenderOptions {
         threads: options.threads,
         format: ColorFormat::Rgba8Unorm,
@@ -272,24 +280,28 @@ fn explain_worst(
     Ok(explanations)
 }
 
-/// Both sides sample seamlessly; the filter is the scene's.
+/// Both sides sample as the adapter does; the filter is the scene's, the CPU's arithmetic the
+/// one chosen.
 fn cube_map_modes(p: &PreparedScene) -> CubeMapModes {
+    let seams = if p.seamless { "seamless" } else { "clamped per face" };
     CubeMapModes {
-        cpu: "seamless",
-        gpu: "seamless",
+        cpu: seams,
+        gpu: seams,
         filter: if p.filter == prism::texture::Filter::Linear {
             "linear"
         } else {
             "nearest"
         },
+        model: p.filter_model.name(),
     }
 }
 
-/// The scene as the GPU will draw it: seamless cube maps, the backend's fill `rule` (see
+/// The scene as the GPU will draw it: cube maps `seamless` or not as the adapter filters them
+/// ([`GpuRenderer::seamless_cube_maps`]), the backend's fill `rule` (see
 /// [`measured_fill_rule`]). [`compare_scene`] renders this on the CPU.
-pub fn like_the_gpu(p: &PreparedScene, rule: FillRule) -> PreparedScene {
+pub fn like_the_gpu(p: &PreparedScene, rule: FillRule, seamless: bool) -> PreparedScene {
     let mut p = p.clone();
-    p.seamless = true;
+    p.seamless = seamless;
     for o in &mut p.objects {
         o.state.fill_rule = rule;
     }
@@ -341,8 +353,8 @@ impl std::fmt::Display for SceneComparison {
         )?;
         writeln!(
             f,
-            "cube maps: CPU {}, GPU {} ({} filtering); CPU fill rule {}",
-            self.cube_maps.cpu, self.cube_maps.gpu, self.cube_maps.filter, self.fill_rule
+            "cube maps: CPU {}, GPU {} ({} filtering); CPU texture arithmetic {}; CPU fill rule {}",
+            self.cube_maps.cpu, self.cube_maps.gpu, self.cube_maps.filter, self.cube_maps.model, self.fill_rule
         )?;
         write!(f, "{}", self.report)?;
         for e in &self.explanations {

@@ -14,7 +14,7 @@ use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::mesh::Vertex;
 use prism::pipeline::{DrawError, DrawReport, Pipeline};
 use prism::state::State;
-use prism::texture::{CubeSampler, SimdLevel};
+use prism::texture::SimdLevel;
 
 use super::{PreparedObject, PreparedScene, PreparedShader, PreparedSky, RenderError, prepare};
 use crate::{Scene, limits};
@@ -83,7 +83,7 @@ pub fn render_prepared(p: &PreparedScene, options: &RenderOptions) -> Result<Ren
 /// [`render_prepared`] on a given pipeline (reused across turntable frames).
 pub fn render_with(pipeline: &Pipeline, p: &PreparedScene, options: &RenderOptions) -> Result<Rendered, RenderError> {
     let start = Instant::now();
-    let mut env = CubeSampler::new(&p.environment, p.filter, p.seamless);
+    let mut env = p.sampler();
     if let Some(level) = options.simd {
         env = env.with_level(level);
     }

@@ -10,7 +10,7 @@ use prism_shaders::{Light, Transforms};
 use prism::framebuffer::ColorFormat;
 use prism::mesh::{Mesh, MeshError};
 use prism::state::{BlendState, CullMode, DepthState, State};
-use prism::texture::{CubeMap, CubeMapError, Filter};
+use prism::texture::{CubeMap, CubeMapError, CubeSampler, Filter, FilterModel};
 
 use super::{PreparedShader, RenderError, resolve_shader};
 use crate::limits::{self, MemoryEstimate};
@@ -85,6 +85,8 @@ pub struct PreparedScene {
     pub filter: Filter,
     /// `TEXTURE_CUBE_MAP_SEAMLESS`.
     pub seamless: bool,
+    /// The texture arithmetic.
+    pub filter_model: FilterModel,
     /// The clear colour.
     pub clear: Vec4,
     /// The sky box, when the background is the environment.
@@ -169,6 +171,7 @@ pub fn prepare(scene: &Scene) -> Result<PreparedScene, RenderError> {
         environment,
         filter: scene.settings.filter,
         seamless: scene.settings.seamless,
+        filter_model: scene.settings.filter_model,
         clear: scene.background.clear,
         sky: None,
         lights: Vec::new(),
@@ -180,6 +183,12 @@ pub fn prepare(scene: &Scene) -> Result<PreparedScene, RenderError> {
 }
 
 impl PreparedScene {
+    /// The environment as the shaders sample it: this scene's filter, seam mode and
+    /// arithmetic model.
+    pub fn sampler(&self) -> CubeSampler<'_> {
+        CubeSampler::new(&self.environment, self.filter, self.seamless).with_model(self.filter_model)
+    }
+
     /// Moves the camera (e.g. one turntable frame) and places everything again.
     pub fn set_camera(&mut self, camera: Camera) -> Result<(), RenderError> {
         camera.check().map_err(|m| RenderError::Scene(format!("camera: {m}")))?;
