@@ -29,6 +29,9 @@ pub struct FragmentIn {
     pub frag_coord: Vec4,
     /// `gl_FrontFacing`.
     pub front_facing: bool,
+    /// `gl_PrimitiveID`: the triangle's index in the draw, in API order (a clipped triangle's
+    /// pieces keep it).
+    pub primitive_id: u32,
 }
 
 impl FragmentIn {

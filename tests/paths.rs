@@ -78,6 +78,7 @@ struct Leaves {
     colors: Vec<u32>,
     depths: Vec<u32>,
     coverage: Option<Vec<u32>>,
+    primitives: Option<Vec<u32>>,
     stats: DrawStats,
 }
 
@@ -92,6 +93,7 @@ fn leaves(f: &Framebuffer, stats: DrawStats) -> Leaves {
         colors,
         depths,
         coverage: f.coverage_top_down(),
+        primitives: f.primitives_top_down(),
         stats,
     }
 }

@@ -418,3 +418,60 @@ fn kept_buffers_do_not_leak_between_draws() {
         assert!(a.to_rgba8() == b.to_rgba8());
     }
 }
+
+/// `gl_PrimitiveID` is the triangle's index in the draw: the fragment stage sees it, and the
+/// coverage buffer keeps it beside the draw's id, on every path; the pieces of a triangle cut
+/// by the near plane keep their triangle's id.
+#[test]
+fn primitive_ids_reach_the_fragment_stage_and_the_coverage_buffer() {
+    // A full-screen quad (triangles 0 and 1, split along the diagonal from (0, 0) to (W, H)),
+    // then triangle 2 crossing the near plane (one vertex in front of it), clipped in pieces.
+    let (mut vertices, mut indices) = quad(0.0, 0.0, W as f64, H as f64, 0.5);
+    let n = vertices.len() as u32;
+    vertices.extend([
+        Vec4::new(-0.5, -0.5, 0.0, 1.0),
+        Vec4::new(0.5, -0.5, 0.0, 1.0),
+        Vec4::new(0.0, 0.5, -2.0, 1.0),
+    ]);
+    indices.extend([n, n + 1, n + 2]);
+    let state = State {
+        object_id: 6,
+        cull: CullMode::None,
+        depth: DepthState {
+            test: false,
+            ..DepthState::default()
+        },
+        ..State::default()
+    };
+    for path in [prism::ShadingPath::Reference, prism::ShadingPath::Fast] {
+        let mut f = fb(ColorFormat::Rgba8Unorm).with_coverage();
+        let id_colour = |input: &prism::FragmentIn, _: &()| Vec4::new(input.primitive_id as f32 / 255.0, 0.0, 0.0, 1.0);
+        Pipeline::new()
+            .with_path(path)
+            .draw(
+                &mut f,
+                &state,
+                &Draw::new(&vertices, &indices, |&p: &Vec4| (p, ()), id_colour),
+            )
+            .unwrap();
+        let primitives = f.primitives_top_down().unwrap();
+        let objects = f.coverage_top_down().unwrap();
+        let rgba = f.to_rgba8();
+        let mut seen = [0usize; 3];
+        for (k, (&p, &o)) in primitives.iter().zip(&objects).enumerate() {
+            assert_eq!(o, 7, "{path:?}: pixel {k} covered by object {o}");
+            assert_eq!(
+                u32::from(rgba[4 * k]),
+                p,
+                "{path:?}: the shader saw another id at pixel {k}"
+            );
+            seen[p as usize] += 1;
+            // Image row r (top first) is window row H-1-r; below the diagonal is triangle 0.
+            let (x, y) = ((k as u32 % W) as f64 + 0.5, (H - 1 - k as u32 / W) as f64 + 0.5);
+            if p != 2 {
+                assert_eq!(p, u32::from(y * W as f64 > x * H as f64), "{path:?}: pixel ({x}, {y})");
+            }
+        }
+        assert!(seen.iter().all(|&c| c > 100), "{path:?}: {seen:?}");
+    }
+}

@@ -165,7 +165,8 @@ fn open_device(
 ) -> Result<(wgpu::Device, wgpu::Queue), GpuError> {
     pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
         label: Some("prism-gpu"),
-        required_features: wgpu::Features::empty(),
+        // Primitive indices, where the adapter has them, for the coverage pass's triangle ids.
+        required_features: adapter.features() & wgpu::Features::PRIMITIVE_INDEX,
         required_limits: limits.clone(),
         experimental_features: wgpu::ExperimentalFeatures::disabled(),
         memory_hints: wgpu::MemoryHints::Performance,

@@ -280,6 +280,10 @@ pub struct GpuImage {
     /// Per pixel, top row first: `object_id + 1` of the draw that covers it (module docs), or 0.
     /// Empty for a frame prepared without the coverage pass ([`GpuRenderer::prepare`]).
     pub coverage: Vec<u32>,
+    /// Per pixel, top row first: the index in its draw of the triangle that covers it
+    /// (`primitive_index`, GL's `gl_PrimitiveID`). Empty without the coverage pass, or where the
+    /// adapter lacks `Features::PRIMITIVE_INDEX`.
+    pub primitives: Vec<u32>,
     /// Adapter name, driver and backend, e.g. `llvmpipe (LLVM 15.0.6, 256 bits) | Mesa 22.3.6 | Vulkan`.
     pub adapter: String,
 }

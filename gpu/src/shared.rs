@@ -8,6 +8,10 @@ use super::render::{error_text, upload_cube};
 /// The coverage pass's own WGSL: writes `object_id + 1` into the `R32Uint` target.
 const COVERAGE_WGSL: &str = include_str!("coverage.wgsl");
 
+/// Its fragment stage where the adapter has primitive indices: the object id and the triangle's
+/// index into two `R32Uint` targets.
+const COVERAGE_PRIMITIVE_WGSL: &str = include_str!("coverage_primitive.wgsl");
+
 /// The layouts, shader and texture that do not depend on the frame.
 pub(crate) struct Shared {
     /// Group 0: uniforms, cube map, sampler (the shader contract).
@@ -20,6 +24,9 @@ pub(crate) struct Shared {
     pub(crate) coverage_pipeline_layout: wgpu::PipelineLayout,
     /// `coverage.wgsl`: `vs_clip` and `fs_id`.
     pub(crate) coverage_module: wgpu::ShaderModule,
+    /// `coverage_primitive.wgsl`'s `fs_id_primitive`, where the device has
+    /// `Features::PRIMITIVE_INDEX`.
+    pub(crate) primitive_module: Option<wgpu::ShaderModule>,
     /// The 1×1 black cube bound when a frame has no environment.
     pub(crate) black_cube: wgpu::TextureView,
 }
@@ -27,6 +34,12 @@ pub(crate) struct Shared {
 impl Shared {
     /// Creates them all in one validation scope; a failure is a [`GpuError::Device`].
     pub(crate) fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Shared, GpuError> {
+        let primitive_module = device.features().contains(wgpu::Features::PRIMITIVE_INDEX).then(|| {
+            device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("prism coverage_primitive.wgsl"),
+                source: wgpu::ShaderSource::Wgsl(COVERAGE_PRIMITIVE_WGSL.into()),
+            })
+        });
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let scene_layout = scene_layout(device);
         let coverage_layout = coverage_layout(device);
@@ -50,6 +63,7 @@ impl Shared {
             color_pipeline_layout,
             coverage_pipeline_layout,
             coverage_module,
+            primitive_module,
             black_cube,
         })
     }

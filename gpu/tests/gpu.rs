@@ -285,6 +285,26 @@ fn nearer_draw_wins_in_either_order() {
     });
 }
 
+/// The coverage pass reports each pixel's triangle (`primitive_index`) on both backends: the
+/// full-screen quad's triangle 0 below its diagonal, 1 above, as prism's `gl_PrimitiveID`.
+#[test]
+fn coverage_reports_the_triangle_of_each_pixel() {
+    on_every_backend(|backend, r| {
+        let q = quad(-1.0, -1.0, 1.0, 1.0, 0.5);
+        let u = uniforms(Mat4::IDENTITY, [1.0, 1.0, 1.0, 1.0]);
+        let (w, h) = (16u32, 12u32);
+        let img = render(backend, r, &frame(w, h, vec![draw(&q, &u, 3)]));
+        assert_eq!(img.primitives.len(), (w * h) as usize, "{backend}: no triangle ids");
+        for (k, &p) in img.primitives.iter().enumerate() {
+            // Image rows run top down; the diagonal runs from (-1, -1) to (1, 1) in NDC.
+            let (x, y) = ((k as u32 % w) as f32 + 0.5, (h - k as u32 / w) as f32 - 0.5);
+            let above = y * w as f32 > x * h as f32;
+            assert_eq!(p, u32::from(above), "{backend}: pixel {k} ({x}, {y})");
+            assert_eq!(img.coverage[k], 4, "{backend}: pixel {k}");
+        }
+    });
+}
+
 #[test]
 fn gl_projection_through_gl_to_wgpu_depth_orders_like_gl() {
     on_every_backend(|backend, r| {

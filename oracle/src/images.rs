@@ -96,6 +96,9 @@ pub struct CoverageImage {
     pub height: u32,
     /// `width * height` entries, top row first; 0 = not covered, else object id + 1.
     pub ids: Vec<u32>,
+    /// The triangle of that object covering each pixel (its index in the draw, GL's
+    /// `gl_PrimitiveID`), same layout; empty where the renderer does not report triangles.
+    pub primitives: Vec<u32>,
 }
 
 impl CoverageImage {
@@ -105,6 +108,7 @@ impl CoverageImage {
             width,
             height,
             ids: vec![0; width as usize * height as usize],
+            primitives: Vec::new(),
         }
     }
 
@@ -332,11 +336,13 @@ mod tests {
             width: 5,
             height: 1,
             ids: vec![0, 1, 0, 2, 3],
+            primitives: Vec::new(),
         };
         let b = CoverageImage {
             width: 5,
             height: 1,
             ids: vec![0, 0, 1, 2, 4],
+            primitives: Vec::new(),
         };
         use coverage_colors::*;
         assert_eq!(

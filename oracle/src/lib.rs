@@ -25,7 +25,10 @@
 //!   "psnr_db": 57.0,               // null when R, G, B are identical (PSNR is infinite)
 //!   "flip": { "mean": 0.0001, "p50": 0, "p90": 0, "p95": 0, "p99": 0, "max": 0.2 },
 //!   "coverage": null | { "mismatches": 12, "only_a": 4, "only_b": 4, "different_ids": 4,
-//!                        "examples": [ { "x": 2, "y": 3, "a": 1, "b": 0 }, .. ] },
+//!                        "examples": [ { "x": 2, "y": 3, "a": 1, "b": 0 }, .. ],
+//!                        "triangles": null | { "different": 3,    // same object, other triangle
+//!                                              "examples": [ { "x", "y", "a", "b" }, .. ],
+//!                                              "same_triangle": { "r": {..}, .. } } },
 //!   "histogram": [ { "min": 0, "max": 0, "count": 3071 }, { "min": 1, "max": 1, .. }, ..
 //!                  { "min": 128, "max": 255, "count": 0 } ],      // always 10 bins
 //!   "worst": [ { "x": 3, "y": 4, "a": [r,g,b,a], "b": [r,g,b,a], "diff": 10 }, .. ],
@@ -49,7 +52,7 @@ use std::fmt;
 pub use images::{CoverageImage, DIFF_AMPLIFY, DiffImages, Rgba8Image, WriteError, write_diff_images};
 pub use report::{
     ChannelStats, Channels, CoverageExample, CoverageStats, FlipStats, HISTOGRAM_BINS, HistogramBin, REPORT_VERSION,
-    Report, WorstPixel,
+    Report, TriangleStats, WorstPixel,
 };
 pub use tolerance::{Check, CheckResult, Tolerance, Verdict};
 
@@ -171,7 +174,11 @@ pub fn compare_with(
     let pixels = metrics::pixel_stats(a, b, options.worst);
     let mut flip_map = metrics::Flip::new(a, b);
     let flip = flip_map.as_mut().map(|f| f.stats()).unwrap_or_default();
-    let coverage = coverage.map(|(ca, cb)| metrics::coverage_stats(ca, cb, options.coverage_examples));
+    let coverage = coverage.map(|(ca, cb)| {
+        let mut stats = metrics::coverage_stats(ca, cb, options.coverage_examples);
+        stats.triangles = metrics::triangle_stats((a, ca), (b, cb), options.coverage_examples);
+        stats
+    });
 
     let pixel_count = a.width as u64 * a.height as u64;
     let identical_fraction = match pixel_count {

@@ -6,7 +6,8 @@
 
 use super::images::{CoverageImage, Rgba8Image};
 use super::report::{
-    ChannelStats, Channels, CoverageExample, CoverageStats, FlipStats, HISTOGRAM_BINS, HistogramBin, WorstPixel,
+    ChannelStats, Channels, CoverageExample, CoverageStats, FlipStats, HISTOGRAM_BINS, HistogramBin, TriangleStats,
+    WorstPixel,
 };
 
 /// What one pass over the colour pixels measures.
@@ -174,9 +175,85 @@ pub(crate) fn coverage_stats(a: &CoverageImage, b: &CoverageImage, example_count
     s
 }
 
+/// Where both coverage images report triangles: the pixels both cover with the same object but
+/// different triangles (the first `example_count` of them), and the per-channel differences of
+/// `a` and `b` over all other pixels. `None` when either lacks triangles.
+pub(crate) fn triangle_stats(
+    (a, ca): (&Rgba8Image, &CoverageImage),
+    (b, cb): (&Rgba8Image, &CoverageImage),
+    example_count: usize,
+) -> Option<TriangleStats> {
+    let n = ca.ids.len();
+    if ca.primitives.len() != n || cb.primitives.len() != n {
+        return None;
+    }
+    let mut t = TriangleStats::default();
+    let (mut max, mut sum, mut count) = ([0u8; 4], [0u64; 4], 0u64);
+    for i in 0..n {
+        let (pa, pb) = (ca.primitives[i], cb.primitives[i]);
+        if ca.ids[i] == cb.ids[i] && ca.ids[i] != 0 && pa != pb {
+            t.different += 1;
+            if t.examples.len() < example_count {
+                let (x, y) = ((i % ca.width as usize) as u32, (i / ca.width as usize) as u32);
+                t.examples.push(CoverageExample { x, y, a: pa, b: pb });
+            }
+            continue;
+        }
+        count += 1;
+        for c in 0..4 {
+            let d = a.data[4 * i + c].abs_diff(b.data[4 * i + c]);
+            max[c] = max[c].max(d);
+            sum[c] += u64::from(d);
+        }
+    }
+    let stats = |c: usize| ChannelStats {
+        max: max[c],
+        mean: if count == 0 { 0.0 } else { sum[c] as f64 / count as f64 },
+    };
+    t.same_triangle = Channels {
+        r: stats(0),
+        g: stats(1),
+        b: stats(2),
+        a: stats(3),
+    };
+    Some(t)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A pixel where the same object kept another triangle is counted apart, and left out of
+    /// the colour differences measured over the rest.
+    #[test]
+    fn triangle_stats_separate_other_triangles() {
+        let image = |data: Vec<u8>| Rgba8Image {
+            width: 2,
+            height: 2,
+            data,
+        };
+        let a = image(vec![10, 10, 10, 255, 20, 20, 20, 255, 0, 0, 0, 255, 5, 5, 5, 255]);
+        let b = image(vec![12, 10, 10, 255, 200, 20, 20, 255, 0, 0, 0, 255, 5, 5, 6, 255]);
+        let coverage = |primitives: Vec<u32>| CoverageImage {
+            width: 2,
+            height: 2,
+            ids: vec![1, 1, 0, 2],
+            primitives,
+        };
+        let (ca, cb) = (coverage(vec![4, 5, 0, 9]), coverage(vec![4, 6, 7, 9]));
+        let t = triangle_stats((&a, &ca), (&b, &cb), 8).expect("both report triangles");
+        // Pixel 1: the same object, triangles 5 and 6. Pixel 2 is uncovered on both sides (its
+        // triangle entries are meaningless there).
+        assert_eq!(t.different, 1);
+        assert_eq!(t.examples, vec![CoverageExample { x: 1, y: 0, a: 5, b: 6 }]);
+        assert_eq!((t.same_triangle.r.max, t.same_triangle.b.max), (2, 1));
+        assert!((t.same_triangle.r.mean - 2.0 / 3.0).abs() < 1e-12);
+        let without = CoverageImage {
+            primitives: Vec::new(),
+            ..ca.clone()
+        };
+        assert_eq!(triangle_stats((&a, &without), (&b, &cb), 8), None);
+    }
 
     #[test]
     fn histogram_bins_match_their_bounds() {

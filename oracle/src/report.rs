@@ -134,6 +134,22 @@ pub struct CoverageStats {
     pub different_ids: u64,
     /// The first few mismatches in row-major order.
     pub examples: Vec<CoverageExample>,
+    /// Where both sides report triangles: which pixels kept another triangle of the same
+    /// object, and the colour differences everywhere else. `None` (JSON `null`) otherwise.
+    #[serde(default)]
+    pub triangles: Option<TriangleStats>,
+}
+
+/// Pixels both sides cover with the same object, by triangle.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct TriangleStats {
+    /// Pixels covered by the same object on both sides, by different triangles of it (a depth
+    /// tie where an object overlaps itself, say): a difference of geometry, not of colour.
+    pub different: u64,
+    /// The first few of them in row-major order (`a`, `b`: the two triangles).
+    pub examples: Vec<CoverageExample>,
+    /// Per-channel max and mean over the other pixels (the mean over their count).
+    pub same_triangle: Channels,
 }
 
 /// One coverage mismatch.
@@ -237,6 +253,22 @@ impl fmt::Display for Report {
                 write!(f, " ({},{}):{}/{}", e.x, e.y, e.a, e.b)?;
             }
             writeln!(f)?;
+            if let Some(t) = &c.triangles {
+                let s = &t.same_triangle;
+                write!(
+                    f,
+                    "  triangles {} pixels kept another triangle of the same object",
+                    t.different
+                )?;
+                for e in &t.examples {
+                    write!(f, " ({},{}):{}/{}", e.x, e.y, e.a, e.b)?;
+                }
+                writeln!(
+                    f,
+                    "; elsewhere max {} {} {} {}, mean {:.4} {:.4} {:.4} {:.4}",
+                    s.r.max, s.g.max, s.b.max, s.a.max, s.r.mean, s.g.mean, s.b.mean, s.a.mean
+                )?;
+            }
         }
         write!(f, "  histogram")?;
         for bin in self.histogram.iter().filter(|b| b.count > 0) {

@@ -329,8 +329,10 @@ fn json_round_trip_has_the_documented_fields() {
     assert_eq!(keys(&v["flip"]), ["max", "mean", "p50", "p90", "p95", "p99"]);
     assert_eq!(
         keys(&v["coverage"]),
-        ["different_ids", "examples", "mismatches", "only_a", "only_b"]
+        ["different_ids", "examples", "mismatches", "only_a", "only_b", "triangles"]
     );
+    // These coverage images report no triangles.
+    assert!(v["coverage"]["triangles"].is_null());
     assert_eq!(keys(&v["coverage"]["examples"][0]), ["a", "b", "x", "y"]);
     assert_eq!(v["histogram"].as_array().unwrap().len(), 10);
     assert_eq!(keys(&v["histogram"][4]), ["count", "max", "min"]);

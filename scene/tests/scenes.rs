@@ -100,7 +100,8 @@ fn every_scene_draws_the_same_bits_on_both_per_pixel_paths_at_every_simd_level()
                     .map(f32::to_bits)
                     .collect();
                 let depths: Vec<u32> = (0..w * h).map(|i| f.depth_at(i % w, i / w).to_bits()).collect();
-                (colors, depths, f.coverage_top_down(), r.total.stats)
+                let coverage = f.coverage_top_down().zip(f.primitives_top_down());
+                (colors, depths, coverage, r.total.stats)
             };
             let reference = draw(ShadingPath::Reference, SimdLevel::Scalar);
             assert!(reference.3.fragments_written > 0, "{}: nothing drawn", file.display());

@@ -87,11 +87,21 @@ pub struct Framebuffer {
     format: ColorFormat,
     color: ColorBuffer,
     depth: Vec<f32>,
-    coverage: Option<Vec<u32>>,
+    coverage: Option<Vec<Coverage>>,
     /// Per tile, the clears recorded and not yet written.
     pending: Vec<Pending>,
     /// The values of those clears.
     clear_value: ClearValue,
+}
+
+/// What the coverage buffer holds per pixel: the draw and the triangle of the last fragment
+/// written there.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct Coverage {
+    /// The draw's `object_id + 1`; 0 where nothing was drawn.
+    pub object: u32,
+    /// The triangle's `gl_PrimitiveID` in that draw (0 where nothing was drawn).
+    pub primitive: u32,
 }
 
 /// The clears a tile is waiting for.
@@ -121,8 +131,8 @@ pub struct TileMut<'a> {
     pub color: ColorTile<'a>,
     /// Depth, same layout.
     pub depth: &'a mut [f32],
-    /// Coverage (`object_id + 1` of the last fragment written), when the framebuffer keeps it.
-    pub coverage: Option<&'a mut [u32]>,
+    /// Coverage (draw and triangle of the last fragment written), when the framebuffer keeps it.
+    pub coverage: Option<&'a mut [Coverage]>,
     pending: &'a mut Pending,
     clear_value: ClearValue,
 }
@@ -137,7 +147,7 @@ impl TileMut<'_> {
                 ColorTile::Rgba32F(b) => b.fill(v.color),
             }
             if let Some(cov) = &mut self.coverage {
-                cov.fill(0);
+                cov.fill(Coverage::default());
             }
         }
         if p.depth {
@@ -184,9 +194,10 @@ impl Framebuffer {
         })
     }
 
-    /// Also keep a coverage buffer: which draw (its `object_id + 1`) wrote each pixel last.
+    /// Also keep a coverage buffer: which draw (its `object_id + 1`) and which of its triangles
+    /// wrote each pixel last.
     pub fn with_coverage(mut self) -> Self {
-        self.coverage = Some(vec![0; self.depth.len()]);
+        self.coverage = Some(vec![Coverage::default(); self.depth.len()]);
         self
     }
 
@@ -265,10 +276,19 @@ impl Framebuffer {
 
     /// Coverage at window pixel `(x, y)`: 0 for none, else `object_id + 1`.
     pub fn coverage_at(&self, x: u32, y: u32) -> Option<u32> {
+        self.coverage_record_at(x, y).map(|c| c.object)
+    }
+
+    /// The coverage record at window pixel `(x, y)`: draw and triangle (all 0 for none).
+    pub fn coverage_record_at(&self, x: u32, y: u32) -> Option<Coverage> {
         let i = self.offset(x, y);
-        self.coverage
-            .as_ref()
-            .map(|c| if self.pending_at(i).color { 0 } else { c[i] })
+        self.coverage.as_ref().map(|c| {
+            if self.pending_at(i).color {
+                Coverage::default()
+            } else {
+                c[i]
+            }
+        })
     }
 
     /// The buffers split into tiles, for parallel drawing. Each tile's pending clears are
@@ -280,7 +300,7 @@ impl Framebuffer {
             ColorBuffer::Rgba32F(b) => Box::new(b.chunks_mut(n).map(ColorTile::Rgba32F)),
         };
         let depths = self.depth.chunks_mut(n);
-        let mut coverage: Box<dyn Iterator<Item = Option<&mut [u32]>>> = match &mut self.coverage {
+        let mut coverage: Box<dyn Iterator<Item = Option<&mut [Coverage]>>> = match &mut self.coverage {
             Some(c) => Box::new(c.chunks_mut(n).map(Some)),
             None => Box::new(std::iter::repeat_with(|| None)),
         };
@@ -327,15 +347,25 @@ impl Framebuffer {
         out
     }
 
-    /// Coverage, top row first, when kept.
+    /// Coverage (`object_id + 1`, 0 for none), top row first, when kept.
     pub fn coverage_top_down(&self) -> Option<Vec<u32>> {
+        Some(self.records_top_down()?.map(|c| c.object).collect())
+    }
+
+    /// The triangle (`gl_PrimitiveID`) that wrote each pixel last, top row first, when coverage
+    /// is kept (0 where nothing was drawn).
+    pub fn primitives_top_down(&self) -> Option<Vec<u32>> {
+        Some(self.records_top_down()?.map(|c| c.primitive).collect())
+    }
+
+    /// The coverage records, top row first.
+    fn records_top_down(&self) -> Option<impl Iterator<Item = Coverage> + '_> {
         self.coverage.as_ref()?;
         Some(
             (0..self.height)
                 .rev()
                 .flat_map(|y| (0..self.width).map(move |x| (x, y)))
-                .map(|(x, y)| self.coverage_at(x, y).unwrap_or(0))
-                .collect(),
+                .map(|(x, y)| self.coverage_record_at(x, y).unwrap_or_default()),
         )
     }
 
@@ -381,7 +411,10 @@ mod tests {
         for mut t in fb.tiles_mut() {
             t.apply_clears();
             t.depth.fill(0.25);
-            t.coverage.as_mut().unwrap().fill(7);
+            t.coverage.as_mut().unwrap().fill(Coverage {
+                object: 7,
+                primitive: 3,
+            });
             if let ColorTile::Rgba8(c) = t.color {
                 c.fill([9; 4]);
             }

@@ -30,7 +30,7 @@ use super::Tile;
 use crate::blend::blend;
 use crate::depth::{clamp_to_range, clamp_to_range4, passes4, test_and_write};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
-use crate::framebuffer::{ColorStore, store_kept};
+use crate::framebuffer::{ColorStore, Coverage, store_kept};
 use crate::interpolate::{LanePlanes, MAX_COMPONENTS, SpanRow, Varyings, fits_lanes, quad_pixel};
 use crate::raster::TILE;
 use crate::setup::SetupTriangle;
@@ -146,7 +146,7 @@ struct Span<'a, C: ?Sized, V> {
     fy: f32,
     depth: &'a mut [f32],
     color: &'a mut C,
-    coverage: Option<&'a mut [u32]>,
+    coverage: Option<&'a mut [Coverage]>,
     /// A quad's varyings, component-major (see the module's documentation).
     quad: [Vec4; MAX_COMPONENTS],
     /// Fragments discarded by the shader, and failed by the depth test.
@@ -179,6 +179,7 @@ impl<C: ColorStore + ?Sized, V: Varyings> Span<'_, C, V> {
         let input = |l: usize| FragmentIn {
             frag_coord: Vec4::new(fx + l as f32, self.fy, z4[l], inv_w4[l]),
             front_facing: tri.front_facing,
+            primitive_id: tri.primitive,
         };
         let (mut src, mut keep) = ([Vec4::ZERO; 4], [false; 4]);
         if FS::LANES {
@@ -212,9 +213,13 @@ impl<C: ColorStore + ?Sized, V: Varyings> Span<'_, C, V> {
         }
         self.color.store4(k, src, keep);
         if let Some(cov) = &mut self.coverage {
+            let written = Coverage {
+                object: self.object,
+                primitive: tri.primitive,
+            };
             for l in 0..4 {
                 if keep[l] {
-                    cov[k + l] = self.object;
+                    cov[k + l] = written;
                 }
             }
         }
@@ -249,6 +254,7 @@ impl<C: ColorStore + ?Sized, V: Varyings> Span<'_, C, V> {
         let input = FragmentIn {
             frag_coord: Vec4::new(fx, self.fy, z, inv_w),
             front_facing: tri.front_facing,
+            primitive_id: tri.primitive,
         };
         let Some((src, frag_depth)) = fragment.shade(&input, &varyings).resolve() else {
             self.discarded += 1;
@@ -269,7 +275,10 @@ impl<C: ColorStore + ?Sized, V: Varyings> Span<'_, C, V> {
             None => self.color.store(k, src),
         }
         if let Some(cov) = &mut self.coverage {
-            cov[k] = self.object;
+            cov[k] = Coverage {
+                object: self.object,
+                primitive: tri.primitive,
+            };
         }
     }
 }

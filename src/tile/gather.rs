@@ -22,7 +22,7 @@ use super::Tile;
 use crate::blend::blend;
 use crate::depth::{clamp_to_range, clamp_to_range4, passes4};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
-use crate::framebuffer::ColorStore;
+use crate::framebuffer::{ColorStore, Coverage};
 use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings, fits_lanes, quad_pixel};
 use crate::raster::TILE;
 use crate::setup::SetupTriangle;
@@ -43,6 +43,7 @@ impl<V: Varyings> Queue<V> {
         let none = FragmentIn {
             frag_coord: Vec4::ZERO,
             front_facing: true,
+            primitive_id: 0,
         };
         Queue {
             len: 0,
@@ -100,6 +101,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
                         let input = FragmentIn {
                             frag_coord: Vec4::new(fx + l as f32, fy, z4[l], inv_w4[l]),
                             front_facing: tri.front_facing,
+                            primitive_id: tri.primitive,
                         };
                         self.enqueue(color, queue, p + l, input, quad_pixel(&quad, l), fragment);
                     }
@@ -123,6 +125,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 let input = FragmentIn {
                     frag_coord: Vec4::new(fx, fy, z, inv_w),
                     front_facing: tri.front_facing,
+                    primitive_id: tri.primitive,
                 };
                 let varyings = tri.planes.span_pixel(&row, i, 1.0 / inv_w);
                 self.enqueue(color, queue, p, input, varyings, fragment);
@@ -200,7 +203,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let out = fragment.shade4(&queue.inputs, [v0, v1, v2, v3]);
         let st = self.ctx.state;
         let object = st.object_id.wrapping_add(1);
-        for (&p, o) in queue.pixel.iter().zip(out).take(len) {
+        for ((&p, input), o) in queue.pixel.iter().zip(&queue.inputs).zip(out).take(len) {
             let Some((src, _)) = o.resolve() else {
                 continue; // never: the lane path is taken only for shaders that cannot discard
             };
@@ -209,7 +212,10 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 None => color.store(p, src),
             }
             if let Some(cov) = self.coverage.as_deref_mut() {
-                cov[p] = object;
+                cov[p] = Coverage {
+                    object,
+                    primitive: input.primitive_id,
+                };
             }
         }
         queue.len = 0;

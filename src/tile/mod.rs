@@ -26,7 +26,7 @@ mod reference;
 use glam::Vec4;
 
 use crate::fragment::{FragmentOutput, FragmentStage};
-use crate::framebuffer::{ColorStore, ColorTile, TileMut};
+use crate::framebuffer::{ColorStore, ColorTile, Coverage, TileMut};
 use crate::interpolate::{LanePlanes, Varyings};
 use crate::raster::{TileGrid, binned, spans};
 use crate::setup::SetupTriangle;
@@ -113,7 +113,7 @@ struct Tile<'a, 'c, V> {
     /// The traced pixel, when it lies in this tile.
     traced: Option<(i32, i32)>,
     depth: &'a mut [f32],
-    coverage: Option<&'a mut [u32]>,
+    coverage: Option<&'a mut [Coverage]>,
     stats: DrawStats,
     records: Vec<FragmentRecord<V>>,
 }

@@ -11,7 +11,7 @@ use super::Tile;
 use crate::blend::blend;
 use crate::depth::{clamp_to_range, test_and_write};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
-use crate::framebuffer::ColorStore;
+use crate::framebuffer::{ColorStore, Coverage};
 use crate::interpolate::{Barycentrics, Varyings, perspective_weights};
 use crate::raster::TILE;
 use crate::setup::SetupTriangle;
@@ -52,6 +52,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let input = FragmentIn {
             frag_coord: Vec4::new(x as f32 + 0.5, y as f32 + 0.5, z, inv_w),
             front_facing: tri.front_facing,
+            primitive_id: tri.primitive,
         };
         let Some((src, frag_depth)) = fragment.shade(&input, &varyings).resolve() else {
             return r;
@@ -80,7 +81,10 @@ impl<V: Varyings> Tile<'_, '_, V> {
         };
         color.store(k, out);
         if let Some(cov) = self.coverage.as_deref_mut() {
-            cov[k] = st.object_id.wrapping_add(1);
+            cov[k] = Coverage {
+                object: st.object_id.wrapping_add(1),
+                primitive: tri.primitive,
+            };
         }
         r.written = Some(color.load(k));
         r

@@ -76,6 +76,9 @@ pub struct PixelExplanation {
     pub cpu: [u8; 4],
     /// The GPU's pixel.
     pub gpu: [u8; 4],
+    /// The triangle (index in its draw) each side kept here, `[cpu, gpu]`, where both cover
+    /// the pixel with the same object and the adapter reports triangles.
+    pub triangles: Option<[u32; 2]>,
     /// What the CPU pipeline did there, fragment by fragment.
     pub fragments: Vec<TracedFragment>,
 }
@@ -176,7 +179,13 @@ pub fn compare_scene(
         tolerance,
         options.explain,
     )?;
-    let explanations = explain_worst(&p, &render_options, &report, options.explain)?;
+    let explanations = explain_worst(
+        &p,
+        &render_options,
+        &report,
+        (&cpu_coverage, &gpu_coverage),
+        options.explain,
+    )?;
     Ok(SceneComparison {
         scene: p.scene.name.clone(),
         backend: match backend {
@@ -212,6 +221,7 @@ fn render_cpu(p: &PreparedScene, options: &RenderOptions) -> Result<(Rgba8Image,
         width: fb.width(),
         height: fb.height(),
         ids: fb.coverage_top_down().unwrap_or_default(),
+        primitives: fb.primitives_top_down().unwrap_or_default(),
     };
     Ok((image, coverage))
 }
@@ -222,15 +232,24 @@ fn render_gpu(p: &PreparedScene, gpu: &GpuRenderer) -> Result<(Rgba8Image, Cover
     let objects = gpu_objects(p).map_err(CompareSceneError::Unsupported)?;
     let image = gpu.render(&frame(p, &objects)).map_err(CompareSceneError::Gpu)?;
     let sky_id = p.sky.map(|s| s.state.object_id.wrapping_add(1));
-    let ids = image
+    let ids: Vec<u32> = image
         .coverage
         .iter()
         .map(|&id| if Some(id) == sky_id { 0 } else { id })
         .collect();
+    let primitives = match image.primitives.len() == ids.len() {
+        true => ids
+            .iter()
+            .zip(&image.primitives)
+            .map(|(&id, &p)| if id == 0 { 0 } else { p })
+            .collect(),
+        false => Vec::new(),
+    };
     let coverage = CoverageImage {
         width: image.width,
         height: image.height,
         ids,
+        primitives,
     };
     let image = Rgba8Image {
         width: image.width,
@@ -262,8 +281,15 @@ fn explain_worst(
     p: &PreparedScene,
     render_options: &RenderOptions,
     report: &Report,
+    (cpu, gpu): (&CoverageImage, &CoverageImage),
     explain: usize,
 ) -> Result<Vec<PixelExplanation>, CompareSceneError> {
+    let triangles = |x: u32, y: u32| {
+        let i = (y * cpu.width + x) as usize;
+        let same_object = cpu.ids.get(i).is_some_and(|&id| id != 0 && Some(&id) == gpu.ids.get(i));
+        let (&a, &b) = (cpu.primitives.get(i)?, gpu.primitives.get(i)?);
+        same_object.then_some([a, b])
+    };
     let mut explanations = Vec::new();
     for w in report.worst.iter().filter(|w| w.diff > 0).take(explain) {
         // The report's rows are top row first; GL's window origin is the lower left.
@@ -273,6 +299,7 @@ fn explain_worst(
             x: w.x,
             y: w.y,
             cpu: w.a,
+            triangles: triangles(w.x, w.y),
             gpu: w.b,
             fragments,
         });
@@ -363,6 +390,14 @@ impl std::fmt::Display for SceneComparison {
                 "\npixel ({}, {}) (image coordinates, top row first): CPU {:?} GPU {:?}",
                 e.x, e.y, e.cpu, e.gpu
             )?;
+            match e.triangles {
+                Some([a, b]) if a != b => writeln!(
+                    f,
+                    "    the two sides kept different triangles of the same object: CPU {a}, GPU {b} (geometry, not colour)"
+                )?,
+                Some([a, _]) => writeln!(f, "    both sides kept triangle {a}")?,
+                None => {}
+            }
             if e.fragments.is_empty() {
                 writeln!(f, "    no CPU fragment here: the CPU shows the clear colour")?;
             }

@@ -1,6 +1,7 @@
 //! The frame's targets and its passes. Each pass clears depth to 1.0 and draws every draw in
 //! order: the colour pass into `Rgba8Unorm` cleared to the frame's colour, then, when the frame
-//! has one, the coverage pass into `R32Uint` cleared to 0 (no draw) with group 1 bound as well.
+//! has one, the coverage pass into `R32Uint` cleared to 0 (no draw) with group 1 bound as well,
+//! and into a second `R32Uint` target of triangle ids where the adapter has primitive indices.
 
 use super::pipeline::DrawPipelines;
 use super::resources::DrawResources;
@@ -15,21 +16,31 @@ pub(super) struct Targets {
     color_view: wgpu::TextureView,
     /// Coverage ids, `R32Uint`, with its view; `None` for a colour-only frame.
     pub(super) coverage: Option<(wgpu::Texture, wgpu::TextureView)>,
+    /// The triangle ids (`primitive_index`), `R32Uint`, where the coverage pass writes them.
+    pub(super) primitives: Option<(wgpu::Texture, wgpu::TextureView)>,
     /// Depth, `Depth32Float`, shared by both passes (each clears it).
     _depth: wgpu::Texture,
     depth_view: wgpu::TextureView,
 }
 
 impl Targets {
-    /// Creates the colour and depth targets, and the coverage target when `with_coverage`.
-    pub(super) fn new(device: &wgpu::Device, width: u32, height: u32, with_coverage: bool) -> Targets {
+    /// Creates the colour and depth targets, the coverage target when `with_coverage`, and
+    /// the triangle-id target too when `with_primitives`.
+    pub(super) fn new(
+        device: &wgpu::Device,
+        (width, height): (u32, u32),
+        with_coverage: bool,
+        with_primitives: bool,
+    ) -> Targets {
         let target = |label, format| target(device, label, format, width, height);
         let color = target("prism colour", COLOR_FORMAT);
-        let coverage = with_coverage.then(|| {
-            let texture = target("prism coverage", COVERAGE_FORMAT);
+        let with_view = |texture: wgpu::Texture| {
             let view = texture.create_view(&Default::default());
             (texture, view)
-        });
+        };
+        let coverage = with_coverage.then(|| with_view(target("prism coverage", COVERAGE_FORMAT)));
+        let primitives =
+            (with_coverage && with_primitives).then(|| with_view(target("prism primitives", COVERAGE_FORMAT)));
         let depth = target("prism depth", DEPTH_FORMAT);
         Targets {
             width,
@@ -37,6 +48,7 @@ impl Targets {
             color_view: color.create_view(&Default::default()),
             color,
             coverage,
+            primitives,
             depth_view: depth.create_view(&Default::default()),
             _depth: depth,
         }
@@ -75,7 +87,7 @@ pub(super) fn record(
     let mut pass = begin(
         encoder,
         "prism colour pass",
-        &targets.color_view,
+        &[&targets.color_view],
         clear,
         &targets.depth_view,
     );
@@ -88,10 +100,13 @@ pub(super) fn record(
 
     let Some((_, view)) = &targets.coverage else { return };
     // R32Uint clears to 0: no draw.
+    let views: Vec<&wgpu::TextureView> = std::iter::once(view)
+        .chain(targets.primitives.as_ref().map(|(_, v)| v))
+        .collect();
     let mut pass = begin(
         encoder,
         "prism coverage pass",
-        view,
+        &views,
         wgpu::Color::TRANSPARENT,
         &targets.depth_view,
     );
@@ -104,25 +119,31 @@ pub(super) fn record(
     }
 }
 
-/// Begins a pass named `label` on `view`, clearing it to `clear` and `depth` to 1.0.
+/// Begins a pass named `label` on `views`, clearing them to `clear` and `depth` to 1.0.
 fn begin<'e>(
     encoder: &'e mut wgpu::CommandEncoder,
     label: &str,
-    view: &wgpu::TextureView,
+    views: &[&wgpu::TextureView],
     clear: wgpu::Color,
     depth: &wgpu::TextureView,
 ) -> wgpu::RenderPass<'e> {
+    let attachments: Vec<_> = views
+        .iter()
+        .map(|view| {
+            Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(clear),
+                    store: wgpu::StoreOp::Store,
+                },
+            })
+        })
+        .collect();
     encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some(label),
-        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-            view,
-            depth_slice: None,
-            resolve_target: None,
-            ops: wgpu::Operations {
-                load: wgpu::LoadOp::Clear(clear),
-                store: wgpu::StoreOp::Store,
-            },
-        })],
+        color_attachments: &attachments,
         depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
             view: depth,
             depth_ops: Some(wgpu::Operations {

@@ -138,7 +138,13 @@ impl GpuRenderer {
     /// Creates the pipeline of `draw` in `pass` from the draw's `module`; errors land in the
     /// caller's scope.
     fn build_pipeline(&self, module: &wgpu::ShaderModule, draw: &GpuDraw, pass: Pass) -> wgpu::RenderPipeline {
-        let targets = [Some(color_target(draw, pass))];
+        let target = Some(color_target(draw, pass));
+        let with_primitives = matches!(pass, Pass::Coverage(_)) && self.shared.primitive_module.is_some();
+        let targets = if with_primitives {
+            vec![target.clone(), target]
+        } else {
+            vec![target]
+        };
         self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("prism draw"),
             layout: Some(self.layout(pass)),
@@ -181,7 +187,8 @@ impl GpuRenderer {
         }
     }
 
-    /// The draw's own fragment stage for the colour pass, `fs_id` for the coverage pass.
+    /// The draw's own fragment stage for the colour pass, `fs_id` (or `fs_id_primitive`, with
+    /// the triangle ids) for the coverage pass.
     fn fragment_stage<'a>(
         &'a self,
         module: &'a wgpu::ShaderModule,
@@ -191,7 +198,10 @@ impl GpuRenderer {
     ) -> wgpu::FragmentState<'a> {
         let (module, entry) = match pass {
             Pass::Color => (module, draw.fs_entry),
-            Pass::Coverage(_) => (&self.shared.coverage_module, "fs_id"),
+            Pass::Coverage(_) => match &self.shared.primitive_module {
+                Some(m) => (m, "fs_id_primitive"),
+                None => (&self.shared.coverage_module, "fs_id"),
+            },
         };
         wgpu::FragmentState {
             module,

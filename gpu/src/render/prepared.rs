@@ -70,7 +70,13 @@ impl GpuRenderer {
                 .iter()
                 .map(|d| self.draw_resources(d, &environment, with_coverage))
                 .collect();
-            let targets = Targets::new(&self.device, frame.width, frame.height, with_coverage);
+            let with_primitives = self.shared.primitive_module.is_some();
+            let targets = Targets::new(
+                &self.device,
+                (frame.width, frame.height),
+                with_coverage,
+                with_primitives,
+            );
             let readback = Readback::new(&self.device, &targets);
             Ok(PreparedGpuFrame {
                 renderer: self.serial,
@@ -104,12 +110,13 @@ impl GpuRenderer {
             );
             frame.readback.record(&mut encoder, &frame.targets);
             self.queue.submit([encoder.finish()]);
-            let (rgba8, coverage) = frame.readback.read(&self.device)?;
+            let read = frame.readback.read(&self.device)?;
             Ok(GpuImage {
                 width: frame.width,
                 height: frame.height,
-                rgba8,
-                coverage,
+                rgba8: read.rgba8,
+                coverage: read.coverage,
+                primitives: read.primitives,
                 adapter: self.adapter_info.clone(),
             })
         })

@@ -1,15 +1,24 @@
 //! Reading the targets back: each is copied into a mappable buffer (made once with the frame)
 //! whose rows are padded to `COPY_BYTES_PER_ROW_ALIGNMENT` (256) bytes, the buffers are mapped,
 //! and the rows are unpadded, top row first, before the buffers are unmapped for the next
-//! frame. Both formats are 4 bytes a pixel; coverage words are native-endian `u32`s.
+//! frame. Every target is 4 bytes a pixel; coverage and triangle ids are native-endian `u32`s.
 
 use super::passes::Targets;
 use crate::GpuError;
+
+/// What a frame reads back: its colour, and its coverage and triangle ids (empty where the frame
+/// has none).
+pub(super) struct ReadBack {
+    pub(super) rgba8: Vec<u8>,
+    pub(super) coverage: Vec<u32>,
+    pub(super) primitives: Vec<u32>,
+}
 
 /// The readback buffers of a frame: colour, and coverage when the frame has it.
 pub(super) struct Readback {
     color: wgpu::Buffer,
     coverage: Option<wgpu::Buffer>,
+    primitives: Option<wgpu::Buffer>,
     /// Bytes of one image row.
     row_bytes: u32,
     /// Bytes of one buffer row, `row_bytes` rounded up to 256.
@@ -33,6 +42,7 @@ impl Readback {
         Readback {
             color: buffer(),
             coverage: targets.coverage.as_ref().map(|_| buffer()),
+            primitives: targets.primitives.as_ref().map(|_| buffer()),
             row_bytes,
             padded,
             height: targets.height,
@@ -49,26 +59,40 @@ impl Readback {
             targets.width,
             targets.height,
         );
-        if let (Some((texture, _)), Some(buffer)) = (&targets.coverage, &self.coverage) {
-            copy_out(encoder, texture, buffer, self.padded, targets.width, targets.height);
+        for (target, buffer) in [
+            (&targets.coverage, &self.coverage),
+            (&targets.primitives, &self.primitives),
+        ] {
+            if let (Some((texture, _)), Some(buffer)) = (target, buffer) {
+                copy_out(encoder, texture, buffer, self.padded, targets.width, targets.height);
+            }
         }
     }
 
-    /// Waits for the GPU, maps the buffers and returns the RGBA8 bytes and the coverage ids
-    /// (empty without the coverage pass); the buffers are unmapped again.
-    pub(super) fn read(&self, device: &wgpu::Device) -> Result<(Vec<u8>, Vec<u32>), GpuError> {
-        let buffers: Vec<&wgpu::Buffer> = std::iter::once(&self.color).chain(&self.coverage).collect();
+    /// Waits for the GPU, maps the buffers and returns the RGBA8 bytes, the coverage ids and
+    /// the triangle ids (each empty where the frame has none); the buffers are unmapped again.
+    pub(super) fn read(&self, device: &wgpu::Device) -> Result<ReadBack, GpuError> {
+        let buffers: Vec<&wgpu::Buffer> = std::iter::once(&self.color)
+            .chain(&self.coverage)
+            .chain(&self.primitives)
+            .collect();
         map(device, &buffers)?;
         let rgba8 = self.unpad(&self.color)?;
-        let coverage = match &self.coverage {
-            Some(buf) => self
-                .unpad(buf)?
-                .chunks_exact(4)
-                .map(|b| u32::from_ne_bytes([b[0], b[1], b[2], b[3]]))
-                .collect(),
-            None => Vec::new(),
+        let words = |buf: &Option<wgpu::Buffer>| -> Result<Vec<u32>, GpuError> {
+            Ok(match buf {
+                Some(buf) => self
+                    .unpad(buf)?
+                    .chunks_exact(4)
+                    .map(|b| u32::from_ne_bytes([b[0], b[1], b[2], b[3]]))
+                    .collect(),
+                None => Vec::new(),
+            })
         };
-        Ok((rgba8, coverage))
+        Ok(ReadBack {
+            rgba8,
+            coverage: words(&self.coverage)?,
+            primitives: words(&self.primitives)?,
+        })
     }
 
     /// The mapped `buf` without its row padding; unmaps it.
