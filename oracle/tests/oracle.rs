@@ -329,7 +329,14 @@ fn json_round_trip_has_the_documented_fields() {
     assert_eq!(keys(&v["flip"]), ["max", "mean", "p50", "p90", "p95", "p99"]);
     assert_eq!(
         keys(&v["coverage"]),
-        ["different_ids", "examples", "mismatches", "only_a", "only_b", "triangles"]
+        [
+            "different_ids",
+            "examples",
+            "mismatches",
+            "only_a",
+            "only_b",
+            "triangles"
+        ]
     );
     // These coverage images report no triangles.
     assert!(v["coverage"]["triangles"].is_null());
