@@ -59,6 +59,8 @@ pub enum Command {
     Bench(BenchArgs),
     /// Follow one pixel through the frame: every fragment that reached it, stage by stage.
     Trace(TraceArgs),
+    /// Render the analytic reference: exact surfaces, the slide shaders and cube-map rules in f64, supersampled.
+    Truth(crate::truth::TruthArgs),
 }
 
 /// `prism trace`.

@@ -1,4 +1,4 @@
-//! The `prism` command line: `render`, `info`, `materials`, `compare`, `bench`, `trace` (docs/cli.md).
+//! The `prism` command line: `render`, `info`, `materials`, `compare`, `bench`, `trace`, `truth` (docs/cli.md).
 //!
 //! One module per subcommand, in the order `prism --help` lists them, beside the shared input:
 //!
@@ -12,6 +12,7 @@
 //! | [`compare`] | `prism compare`: the CPU against wgpu, against the scene's tolerance |
 //! | [`bench`] | `prism bench`: per-stage times, then run time against error; or the CPU against wgpu |
 //! | [`trace`] | `prism trace`: every fragment at one pixel, stage by stage, as text or JSON |
+//! | [`truth`] | `prism truth`: the analytic reference image, its convergence, and prism against it |
 //!
 //! Every failure is one line on stderr (`prism: error: FILE:LINE:COL: KEY: fault`) and exit
 //! status 1; clap's own usage errors exit with status 2. Nothing panics on bad input.
@@ -24,6 +25,7 @@ mod materials;
 mod render;
 mod scene_input;
 mod trace;
+mod truth;
 
 use std::error::Error;
 use std::process::ExitCode;
@@ -59,6 +61,7 @@ fn run(cli: args::Cli) -> CliResult<()> {
         Command::Compare(a) => compare::compare_command(a),
         Command::Bench(a) => bench::bench_command(a),
         Command::Trace(a) => trace::trace_command(a),
+        Command::Truth(a) => truth::truth_command(a),
     }
 }
 

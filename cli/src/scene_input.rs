@@ -25,6 +25,14 @@ pub fn load_prepared(path: Option<&Path>, overrides: &Overrides) -> CliResult<Pr
     Ok(prepared)
 }
 
+/// The scene at `path` (or the built-in one) with the overrides applied, not prepared: for a
+/// renderer that loads what it needs itself (`prism truth`).
+pub fn load_with_overrides(path: Option<&Path>, overrides: &Overrides) -> CliResult<Scene> {
+    let mut scene = load_scene(path)?;
+    apply_overrides(&mut scene, overrides)?;
+    Ok(scene)
+}
+
 /// The scene file, or the built-in one.
 fn load_scene(path: Option<&Path>) -> CliResult<Scene> {
     Ok(match path {

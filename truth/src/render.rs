@@ -44,9 +44,8 @@ impl TruthScene {
 
     /// Every visible (in depth range, not culled) hit of object `k` along the eye ray `d`.
     fn fragments(&self, k: usize, o: &TruthObject, d: DVec3, out: &mut Vec<Fragment>) {
-        let origin = o.eye_to_object.transform_point3(DVec3::ZERO);
         let direction = o.eye_to_object.transform_vector3(d);
-        for hit in o.surface.hits(origin, direction).as_slice() {
+        for hit in o.surface.hits(o.eye_in_object, direction).as_slice() {
             if !(hit.t >= self.near && hit.t <= self.far) {
                 continue;
             }

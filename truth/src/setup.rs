@@ -43,6 +43,8 @@ pub struct TruthObject {
     pub surface: Surface,
     /// `MVMatrix⁻¹`: eye to object coordinates.
     pub eye_to_object: DMat4,
+    /// The eye (the eye-space origin) in object coordinates: where every ray starts.
+    pub eye_in_object: DVec3,
     /// `NormalMatrix`: the inverse-transpose of `MVMatrix`'s 3×3.
     pub normal_matrix: DMat3,
     /// `MVMatrix` mirrors (negative determinant): counter-clockwise faces become clockwise.
@@ -187,10 +189,12 @@ impl TruthScene {
             };
             let model_view = view * widen(o.model);
             let m3 = DMat3::from_mat4(model_view);
+            let eye_to_object = model_view.inverse();
             let object = TruthObject {
                 name: o.name.clone(),
                 surface: Surface::of(&o.mesh).unwrap_or(Surface::Sphere { radius: 0.0 }),
-                eye_to_object: model_view.inverse(),
+                eye_to_object,
+                eye_in_object: eye_to_object.transform_point3(DVec3::ZERO),
                 normal_matrix: m3.inverse().transpose(),
                 mirrored: m3.determinant() < 0.0,
                 shader: Shader64::from_prepared(&prepared, &lights, ga),
@@ -206,7 +210,7 @@ impl TruthScene {
             (true, true) => a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)),
             (x, _) => x.cmp(&!x),
         });
-        let tan_y = (c.fovy as f64).to_radians().mul_add(0.5, 0.0).tan();
+        let tan_y = (0.5 * (c.fovy as f64).to_radians()).tan();
         TruthScene {
             width: scene.width,
             height: scene.height,
