@@ -115,5 +115,12 @@ fn compare(truth: &TruthImage, other: &Rgba8Image, path: &Path) -> CliResult<()>
         report.flip.mean,
         100.0 * report.identical_fraction
     );
+    let near = truth.near_silhouette();
+    let (a, b) = (
+        TruthImage::from_rgba8(truth.width, truth.height, &reference.data),
+        TruthImage::from_rgba8(other.width, other.height, &other.data),
+    );
+    let interior = a.difference(&b, |k| !near[k]);
+    println!("  away from silhouettes:   {}", describe(&interior));
     Ok(())
 }

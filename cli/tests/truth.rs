@@ -133,3 +133,22 @@ fn absurd_samples_and_sizes_are_refused_before_rendering() {
     }
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
 }
+
+#[test]
+fn help_lists_the_options() {
+    let dir = temp_dir("help");
+    let o = run_in(&dir, &["truth", "--help"]);
+    assert!(o.status.success());
+    let out = text(&o.stdout);
+    for flag in [
+        "--spp",
+        "--converge",
+        "--against",
+        "--float",
+        "--output",
+        "--size",
+        "--eye",
+    ] {
+        assert!(out.contains(flag), "truth --help lacks {flag}");
+    }
+}

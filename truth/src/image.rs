@@ -48,6 +48,36 @@ impl TruthImage {
         }
     }
 
+    /// An 8-bit RGBA image (top row first) as unorm values `byte / 255`, no silhouettes.
+    pub fn from_rgba8(width: u32, height: u32, rgba: &[u8]) -> TruthImage {
+        let pixels: Vec<DVec4> = rgba
+            .chunks_exact(4)
+            .map(|p| DVec4::new(p[0] as f64, p[1] as f64, p[2] as f64, p[3] as f64) / 255.0)
+            .collect();
+        TruthImage {
+            width,
+            height,
+            silhouette: vec![false; pixels.len()],
+            pixels,
+        }
+    }
+
+    /// Whether each pixel is within one pixel (its 8 neighbours) of a silhouette pixel: the band
+    /// that "away from silhouettes" leaves out, wide enough for a tessellated silhouette too.
+    pub fn near_silhouette(&self) -> Vec<bool> {
+        let (w, h) = (self.width as usize, self.height as usize);
+        let mut near = vec![false; w * h];
+        for (k, _) in self.silhouette.iter().enumerate().filter(|(_, s)| **s) {
+            let (x, y) = (k % w, k / w);
+            for ny in y.saturating_sub(1)..(y + 2).min(h) {
+                for nx in x.saturating_sub(1)..(x + 2).min(w) {
+                    near[ny * w + nx] = true;
+                }
+            }
+        }
+        near
+    }
+
     /// 8-bit RGBA, top row first.
     pub fn to_rgba8(&self) -> Vec<u8> {
         self.pixels.iter().flat_map(|p| p.to_array().map(unorm8)).collect()
@@ -112,5 +142,16 @@ mod tests {
         assert!((d.psnr_db - 10.0 * 400f64.log10()).abs() < 1e-9, "{d:?}");
         assert!((d.max_abs - 0.1).abs() < 1e-15);
         assert_eq!(a.difference(&b, |k| k != 0).psnr_db, f64::INFINITY);
+    }
+
+    #[test]
+    fn the_silhouette_band_is_one_pixel_wide() {
+        let mut a = TruthImage::new(4, 3);
+        a.silhouette[4] = true; // (0, 1)
+        let near = a.near_silhouette();
+        let expect = [
+            true, true, false, false, true, true, false, false, true, true, false, false,
+        ];
+        assert_eq!(near, expect);
     }
 }

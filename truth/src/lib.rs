@@ -48,7 +48,8 @@ pub use setup::{MAX_PIXELS, MAX_SAMPLES, MAX_SPP, TruthError, TruthScene};
 pub struct Convergence {
     /// Over every pixel.
     pub all: Difference,
-    /// Over the pixels whose samples all saw the same object (away from silhouettes).
+    /// Away from silhouettes: over the pixels more than one pixel from any pixel whose samples
+    /// saw different objects ([`TruthImage::near_silhouette`]).
     pub interior: Difference,
     /// The 16×16 image.
     pub image: TruthImage,
@@ -59,7 +60,8 @@ pub fn converge(scene: &TruthScene) -> Result<Convergence, TruthError> {
     let coarse = scene.render(8)?;
     let fine = scene.render(16)?;
     let all = coarse.difference(&fine, |_| true);
-    let interior = coarse.difference(&fine, |k| !fine.silhouette[k] && !coarse.silhouette[k]);
+    let near = fine.near_silhouette();
+    let interior = coarse.difference(&fine, |k| !near[k]);
     Ok(Convergence {
         all,
         interior,
