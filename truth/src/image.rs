@@ -16,7 +16,8 @@ pub struct TruthImage {
     pub height: u32,
     /// RGBA, top row first.
     pub pixels: Vec<DVec4>,
-    /// Whether the pixel's samples saw more than one object (or an object and the background).
+    /// Whether the pixel is on a silhouette: its samples saw more than one object (or an object
+    /// and the background), or its first sample saw another than a neighbour's did.
     pub silhouette: Vec<bool>,
 }
 

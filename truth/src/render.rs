@@ -31,6 +31,13 @@ struct Fragment {
     object: usize,
 }
 
+/// One rendered pixel: its colour, whether its samples saw different objects, the first one's.
+struct Pixel {
+    color: DVec4,
+    mixed: bool,
+    first: u32,
+}
+
 /// What no object covers is `u32::MAX` in the coverage of a sample.
 const BACKGROUND: u32 = u32::MAX;
 
@@ -123,39 +130,59 @@ impl TruthScene {
         check_limits(self.width, self.height, spp)?;
         let env = CubeMap64::new(&self.environment, self.filter, self.seamless);
         let (w, h) = (self.width as usize, self.height as usize);
-        let n = spp as usize;
-        let rows: Vec<(Vec<DVec4>, Vec<bool>)> = (0..h)
+        let rows: Vec<Vec<Pixel>> = (0..h)
             .into_par_iter()
             .map(|row| {
                 let mut scratch = Vec::with_capacity(8);
-                let yw0 = (h - 1 - row) as f64;
-                let mut colors = Vec::with_capacity(w);
-                let mut edges = Vec::with_capacity(w);
-                for x in 0..w {
-                    let mut sum = DVec4::ZERO;
-                    let mut first = None;
-                    let mut mixed = false;
-                    for b in 0..n {
-                        for a in 0..n {
-                            let xw = x as f64 + (a as f64 + 0.5) / n as f64;
-                            let yw = yw0 + (b as f64 + 0.5) / n as f64;
-                            let (c, id) = self.sample(&env, self.eye_ray(xw, yw), &mut scratch);
-                            sum += c;
-                            mixed |= *first.get_or_insert(id) != id;
-                        }
-                    }
-                    colors.push(sum / (n * n) as f64);
-                    edges.push(mixed);
-                }
-                (colors, edges)
+                (0..w)
+                    .map(|x| self.pixel(&env, x, h - 1 - row, spp, &mut scratch))
+                    .collect()
             })
             .collect();
         let mut image = TruthImage::new(self.width, self.height);
-        for (row, (colors, edges)) in rows.into_iter().enumerate() {
-            image.pixels[row * w..(row + 1) * w].copy_from_slice(&colors);
-            image.silhouette[row * w..(row + 1) * w].copy_from_slice(&edges);
+        let mut first = vec![BACKGROUND; w * h];
+        for (k, p) in rows.into_iter().flatten().enumerate() {
+            image.pixels[k] = p.color;
+            image.silhouette[k] = p.mixed;
+            first[k] = p.first;
+        }
+        // A pixel whose neighbour's first sample saw another object is on a silhouette too (so
+        // one sample a pixel still has silhouettes).
+        for k in 0..w * h {
+            let (x, y) = (k % w, k / w);
+            let right = x + 1 < w && first[k + 1] != first[k];
+            let below = y + 1 < h && first[k + w] != first[k];
+            if right || below {
+                image.silhouette[k] = true;
+                image.silhouette[if right { k + 1 } else { k + w }] = true;
+            }
+            if right && below {
+                image.silhouette[k + w] = true;
+            }
         }
         Ok(image)
+    }
+
+    /// Pixel `x` of window row `yw`: the mean of `n`×`n` samples at the centres of its cells.
+    fn pixel(&self, env: &CubeMap64<'_>, x: usize, yw: usize, n: u32, scratch: &mut Vec<Fragment>) -> Pixel {
+        let mut sum = DVec4::ZERO;
+        let mut first = None;
+        let mut mixed = false;
+        let cell = 1.0 / n as f64;
+        for b in 0..n {
+            for a in 0..n {
+                let xw = x as f64 + (a as f64 + 0.5) * cell;
+                let yw = yw as f64 + (b as f64 + 0.5) * cell;
+                let (c, id) = self.sample(env, self.eye_ray(xw, yw), scratch);
+                sum += c;
+                mixed |= *first.get_or_insert(id) != id;
+            }
+        }
+        Pixel {
+            color: sum / (n * n) as f64,
+            mixed,
+            first: first.unwrap_or(BACKGROUND),
+        }
     }
 }
 
@@ -216,6 +243,19 @@ mod tests {
         let clipped = SPHERE.replace("fovy = 40", "fovy = 40\nnear = 3.5");
         let s = scene(&clipped);
         assert_eq!(s.sample(&env, DVec3::NEG_Z, &mut scratch).1, BACKGROUND);
+    }
+
+    #[test]
+    fn silhouettes_are_found_at_one_sample_a_pixel_too() {
+        let s = scene(SPHERE);
+        for spp in [1, 4] {
+            let image = s.render(spp).unwrap();
+            let row = 24 * 64; // the middle row: background, sphere, background
+            let marked: Vec<usize> = (0..64).filter(|&x| image.silhouette[row + x]).collect();
+            assert!(!marked.is_empty() && marked.len() <= 6, "spp {spp}: {marked:?}");
+            assert!(marked.iter().all(|&x| !(24..40).contains(&x)), "spp {spp}: {marked:?}");
+            assert!(!image.silhouette[row + 32] && !image.silhouette[row]);
+        }
     }
 
     #[test]
