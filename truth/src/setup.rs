@@ -168,7 +168,8 @@ impl TruthScene {
             ));
         }
         let memory = limits::estimate(scene).map_err(|e| TruthError(e.to_string()))?;
-        let image = u64::from(scene.width) * u64::from(scene.height) * 40;
+        // The image (f64 RGBA, the silhouettes) and the rows it is assembled from, per pixel.
+        let image = u64::from(scene.width) * u64::from(scene.height) * 80;
         memory.check(scene, image).map_err(|e| TruthError(e.to_string()))?;
         let environment = load_environment(&scene.environment).map_err(|e| fault(format!("environment: {e}")))?;
         Ok(TruthScene::place(scene, environment))
