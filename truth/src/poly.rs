@@ -46,6 +46,9 @@ fn derivative(c: &[f64]) -> ([f64; 4], usize) {
 /// The one root of `c` in `[lo, hi]`, where `c` is monotone and `c(lo)`, `c(hi)` differ in sign.
 fn bracketed(c: &[f64], dc: &[f64], mut lo: f64, mut hi: f64) -> f64 {
     let rising = eval(c, hi) > eval(c, lo);
+    // Steps below f64's rounding at the interval's scale end the search (a root at 0 has no
+    // relative precision to reach).
+    let tolerance = 2.0 * f64::EPSILON * hi.abs().max(lo.abs()).max(hi - lo);
     let mut x = 0.5 * (lo + hi);
     for _ in 0..100 {
         let fx = eval(c, x);
@@ -58,16 +61,13 @@ fn bracketed(c: &[f64], dc: &[f64], mut lo: f64, mut hi: f64) -> f64 {
             lo = x;
         }
         let step = fx / eval(dc, x);
-        if step.is_finite() && step.abs() <= 2.0 * f64::EPSILON * x.abs() {
-            return x; // Newton's next step is below x's own rounding
-        }
         let newton = x - step;
-        x = if newton > lo && newton < hi && step.is_finite() {
-            newton
-        } else {
-            0.5 * (lo + hi)
-        };
-        if hi - lo <= 2.0 * f64::EPSILON * hi.abs().max(lo.abs()) {
+        let inside = newton > lo && newton < hi && step.is_finite();
+        if step.abs() <= tolerance {
+            return if inside { newton } else { x }; // converged
+        }
+        x = if inside { newton } else { 0.5 * (lo + hi) };
+        if hi - lo <= tolerance {
             break;
         }
     }
@@ -91,7 +91,17 @@ pub fn roots_in(c: &[f64], lo: f64, hi: f64) -> Roots {
         return out;
     }
     let (d, n) = derivative(c);
-    let critical = roots_in(&d[..n], lo, hi);
+    let critical = if degree == 2 {
+        // The parabola's vertex, in closed form: the one critical point.
+        let mut vertex = Roots::default();
+        let x = -c[1] / (2.0 * c[2]);
+        if (lo..=hi).contains(&x) {
+            vertex.push(x);
+        }
+        vertex
+    } else {
+        roots_in(&d[..n], lo, hi)
+    };
     let mut ends = [lo; 6];
     ends[1..=critical.len].copy_from_slice(critical.as_slice());
     ends[critical.len + 1] = hi;
