@@ -119,9 +119,10 @@ pub struct BenchArgs {
 pub struct CompareArgs {
     /// The scene file (TOML); the built-in chromatic scene when left out.
     pub scene: Option<PathBuf>,
-    /// The wgpu backend: vulkan (lavapipe without a GPU) or gl (llvmpipe through EGL).
-    #[arg(long, value_name = "vulkan|gl", default_value = "vulkan", value_parser = parse_backend)]
-    pub backend: prism_gpu::Backend,
+    /// The peer: wgpu on vulkan (lavapipe without a GPU) or gl (llvmpipe through EGL), or glsl
+    /// (the slides' GLSL on desktop OpenGL through EGL).
+    #[arg(long, value_name = "vulkan|gl|glsl", default_value = "vulkan", value_parser = parse_compare_backend)]
+    pub backend: CompareBackend,
     /// Write the report as JSON (format in docs/oracle.md).
     #[arg(long, value_name = "REPORT.json")]
     pub json: Option<PathBuf>,
@@ -136,6 +137,25 @@ pub struct CompareArgs {
     pub cpu_fill_rule: Option<FillRule>,
     #[command(flatten)]
     pub overrides: Overrides,
+}
+
+/// What `prism compare` compares the CPU with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CompareBackend {
+    /// A wgpu backend, with the WGSL twins.
+    Wgpu(prism_gpu::Backend),
+    /// Desktop OpenGL with the slides' GLSL (prism-glsl).
+    Glsl,
+}
+
+/// `vulkan`, `gl` or `glsl`.
+fn parse_compare_backend(s: &str) -> Result<CompareBackend, String> {
+    if s.eq_ignore_ascii_case("glsl") {
+        return Ok(CompareBackend::Glsl);
+    }
+    parse_backend(s)
+        .map(CompareBackend::Wgpu)
+        .map_err(|_| format!("unknown backend {s:?} (expected vulkan, gl or glsl)"))
 }
 
 /// `vulkan` or `gl`.

@@ -1,27 +1,63 @@
-//! `prism compare`: the scene rendered on the CPU and on wgpu (lavapipe or llvmpipe without a
-//! GPU), the report printed with the worst pixels explained stage by stage, and the images and
-//! JSON report written when asked (docs/oracle.md). Exit status 1 when a tolerance of the scene
-//! is exceeded.
+//! `prism compare`: the scene rendered on the CPU and on a peer (wgpu on lavapipe or llvmpipe
+//! without a GPU, or the slides' GLSL on desktop OpenGL), the report printed with the worst
+//! pixels explained stage by stage, and the images and JSON report written when asked
+//! (docs/oracle.md). Exit status 1 when a tolerance of the scene is exceeded.
 
 use std::path::Path;
 
 use prism::output::write_atomically;
-use prism_gpu::compare::{CompareOptions, SceneComparison, compare_scene};
+use prism::state::FillRule;
+use prism_glsl::GlslRenderer;
+use prism_gpu::compare::{CompareOptions, CompareSceneError, Peer, SceneComparison, compare_with_peer};
+use prism_oracle::{CoverageImage, Rgba8Image};
+use prism_scene::render::PreparedScene;
 
 use crate::CliResult;
-use crate::args::CompareArgs;
+use crate::args::{CompareArgs, CompareBackend};
 use crate::scene_input::load_prepared;
+
+/// The GLSL backend as a comparison peer: GL cube maps follow the scene's `seamless`.
+struct GlslPeer(GlslRenderer);
+
+impl Peer for GlslPeer {
+    fn name(&self) -> &'static str {
+        "glsl"
+    }
+
+    fn adapter_info(&self) -> String {
+        self.0.info()
+    }
+
+    fn fill_rule(&self) -> FillRule {
+        prism_glsl::MEASURED_FILL_RULE
+    }
+
+    fn always_seamless(&self) -> bool {
+        false
+    }
+
+    fn render(&self, p: &PreparedScene) -> Result<(Rgba8Image, CoverageImage), CompareSceneError> {
+        let frame = self
+            .0
+            .render(p)
+            .map_err(|e| CompareSceneError::Peer("GLSL", e.to_string()))?;
+        Ok((frame.image, frame.coverage))
+    }
+}
 
 /// `prism compare`: exit status 1 when a tolerance of the scene is exceeded.
 pub fn compare_command(a: CompareArgs) -> CliResult<()> {
     let prepared = load_prepared(a.scene.as_deref(), &a.overrides)?;
-    let gpu = prism_gpu::GpuRenderer::new(a.backend)?;
+    let peer: Box<dyn Peer> = match a.backend {
+        CompareBackend::Wgpu(backend) => Box::new(prism_gpu::GpuRenderer::new(backend)?),
+        CompareBackend::Glsl => Box::new(GlslPeer(GlslRenderer::new()?)),
+    };
     let options = CompareOptions {
         fill_rule: a.cpu_fill_rule,
         explain: a.explain as usize,
         threads: a.overrides.threads.map(|t| t as usize),
     };
-    let c = compare_scene(&prepared, &gpu, &prepared.scene.tolerance, &options)?;
+    let c = compare_with_peer(&prepared, peer.as_ref(), &prepared.scene.tolerance, &options)?;
     print!("{c}");
     if let Some(dir) = &a.out {
         write_images(&c, dir)?;

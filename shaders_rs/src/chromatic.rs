@@ -3,7 +3,9 @@
 //!
 //! Per-vertex ([`Chromatic::vertex`], [`Chromatic::fragment`]) as on the slide, and per-fragment
 //! ([`Chromatic::vertex_per_fragment`], [`Chromatic::fragment_per_fragment`]) with the same
-//! constants. Its WGSL twin is [`WGSL`] (`chromatic.wgsl`), line for line.
+//! constants. Its WGSL twin is [`WGSL`] (`chromatic.wgsl`), line for line; the slide's own GLSL is
+//! [`GLSL_VERTEX`] and [`GLSL_FRAGMENT`] (`chromatic.vert`, `chromatic.frag`), which the `prism-glsl`
+//! backend runs on desktop OpenGL.
 
 use glam::{Vec3, Vec4};
 
@@ -14,6 +16,16 @@ use crate::transforms::{PACKED_TRANSFORMS_LEN, SurfaceVaryings, Transforms, Vert
 /// (entry points `vs_main`, `fs_main`, `vs_per_fragment`, `fs_per_fragment`; uniforms as
 /// [`Chromatic::uniforms`] packs them).
 pub const WGSL: &str = concat!(include_str!("preamble.wgsl"), include_str!("chromatic.wgsl"));
+
+/// The slide's vertex shader as written (`chromatic.vert`, GLSL 1.40): attributes `MCVertex`,
+/// `MCNormal`; uniforms `MVMatrix`, `MVPMatrix`, `NormalMatrix`, `TextureMatrix` and the
+/// shader's parameters by the slide's names, initialised to the slide's values (the
+/// [`Default`] here).
+pub const GLSL_VERTEX: &str = include_str!("chromatic.vert");
+
+/// The slide's fragment shader as written (`chromatic.frag`, GLSL 1.40): the environment is the
+/// `samplerCube Cubemap`, the colour `gl_FragColor`.
+pub const GLSL_FRAGMENT: &str = include_str!("chromatic.frag");
 
 /// The shader's uniforms, slide values by default.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,11 +1,13 @@
 //! The pixel-diff oracle for whole scenes: the same prepared scene on the CPU pipeline and on
-//! wgpu, compared, and the worst pixels explained (by prism-scene's tracer, [`trace_pixel`]).
+//! wgpu (or any other [`Peer`]), compared, and the worst pixels explained (by prism-scene's
+//! tracer, [`trace_pixel`]).
 //!
-//! Like is compared with like: Vulkan and WebGPU cube maps are always seamless, so the CPU side
-//! samples seamlessly too (the report says so); the CPU fill rule is the one the backend uses
-//! (the Vulkan top-left rule for both wgpu backends, established by comparing coverage with
-//! both rules, see the README); coverage comes from both rasterizers (an object-id buffer on
-//! each side), not from colours.
+//! Like is compared with like: Vulkan and WebGPU cube maps are always seamless, so against them
+//! the CPU side samples seamlessly too (the report says so), while a peer whose cube maps follow
+//! the scene's `seamless` (desktop GL) is compared in the scene's own mode; the CPU fill rule is
+//! the one the peer uses (the Vulkan top-left rule for both wgpu backends, established by
+//! comparing coverage with both rules, see the README); coverage comes from both rasterizers
+//! (an object-id buffer on each side), not from colours.
 //!
 //! ```no_run
 //! use prism_gpu::compare::{CompareOptions, compare_scene};
@@ -60,6 +62,48 @@ pub fn measured_fill_rule(_backend: Backend) -> FillRule {
     FillRule::Vulkan
 }
 
+/// A renderer the CPU pipeline is compared with: it draws a prepared scene at its size and
+/// hands back its RGBA8 image and its coverage (object id + 1, 0 where no object is), both top
+/// row first.
+pub trait Peer {
+    /// Its name in the report (`vulkan`, `gl`, ...).
+    fn name(&self) -> &'static str;
+    /// The adapter or driver, in words.
+    fn adapter_info(&self) -> String;
+    /// The fill rule it rasterizes with, as measured.
+    fn fill_rule(&self) -> FillRule;
+    /// Whether its cube maps are always seamless (Vulkan, WebGPU); otherwise it samples as the
+    /// scene's `seamless` says, and so does the CPU side.
+    fn always_seamless(&self) -> bool;
+    /// `p` drawn.
+    fn render(&self, p: &PreparedScene) -> Result<(Rgba8Image, CoverageImage), CompareSceneError>;
+}
+
+impl Peer for GpuRenderer {
+    fn name(&self) -> &'static str {
+        match self.backend() {
+            Backend::Vulkan => "vulkan",
+            Backend::Gl => "gl",
+        }
+    }
+
+    fn adapter_info(&self) -> String {
+        GpuRenderer::adapter_info(self)
+    }
+
+    fn fill_rule(&self) -> FillRule {
+        measured_fill_rule(self.backend())
+    }
+
+    fn always_seamless(&self) -> bool {
+        true
+    }
+
+    fn render(&self, p: &PreparedScene) -> Result<(Rgba8Image, CoverageImage), CompareSceneError> {
+        render_gpu(p, self)
+    }
+}
+
 /// One explained pixel.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PixelExplanation {
@@ -80,9 +124,9 @@ pub struct PixelExplanation {
 pub struct SceneComparison {
     /// The scene's name.
     pub scene: String,
-    /// `vulkan` or `gl`.
+    /// The peer's name: `vulkan`, `gl`, ...
     pub backend: &'static str,
-    /// The wgpu adapter (name, driver, backend).
+    /// The peer's adapter or driver (name, driver, backend).
     pub adapter: String,
     /// The cube-map mode each side used.
     pub cube_maps: CubeMapModes,
@@ -109,9 +153,9 @@ pub struct SceneComparison {
 /// The cube-map filtering each side used.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub struct CubeMapModes {
-    /// Always `seamless` (forced, to match the GPU).
+    /// `seamless` or `non-seamless`: the peer's mode.
     pub cpu: &'static str,
-    /// Always `seamless` (Vulkan and WebGPU cube maps are).
+    /// `seamless` (always, for Vulkan and WebGPU) or `non-seamless`.
     pub gpu: &'static str,
     /// `linear` or `nearest`, both sides.
     pub filter: &'static str,
@@ -126,6 +170,8 @@ pub enum CompareSceneError {
     Unsupported(Unsupported),
     /// The GPU render.
     Gpu(GpuError),
+    /// Another peer's render (its name, and what failed).
+    Peer(&'static str, String),
     /// The images.
     Compare(CompareError),
 }
@@ -136,6 +182,7 @@ impl std::fmt::Display for CompareSceneError {
             CompareSceneError::Render(e) => write!(f, "CPU render: {e}"),
             CompareSceneError::Unsupported(e) => e.fmt(f),
             CompareSceneError::Gpu(e) => write!(f, "GPU render: {e}"),
+            CompareSceneError::Peer(name, e) => write!(f, "{name} render: {e}"),
             CompareSceneError::Compare(e) => e.fmt(f),
         }
     }
@@ -151,9 +198,20 @@ pub fn compare_scene(
     tolerance: &Tolerance,
     options: &CompareOptions,
 ) -> Result<SceneComparison, CompareSceneError> {
-    let backend = gpu.backend();
-    let rule = options.fill_rule.unwrap_or_else(|| measured_fill_rule(backend));
-    let p = like_the_gpu(p, rule);
+    compare_with_peer(p, gpu, tolerance, options)
+}
+
+/// [`compare_scene`] against any [`Peer`].
+pub fn compare_with_peer(
+    p: &PreparedScene,
+    peer: &dyn Peer,
+    tolerance: &Tolerance,
+    options: &CompareOptions,
+) -> Result<SceneComparison, CompareSceneError> {
+    let rule = options.fill_rule.unwrap_or_else(|| peer.fill_rule());
+    // The CPU side of the comparison: the scene as the peer draws it. A CPU filter model
+    // matched to the peer's driver would be chosen here too.
+    let p = like_the_peer(p, rule, peer.always_seamless());
     let render_options = RenderOptions {
         threads: options.threads,
         format: ColorFormat::Rgba8Unorm,
@@ -161,7 +219,7 @@ pub fn compare_scene(
         ..RenderOptions::default()
     };
     let (cpu, cpu_coverage) = render_cpu(&p, &render_options)?;
-    let (gpu_image, gpu_coverage) = render_gpu(&p, gpu)?;
+    let (gpu_image, gpu_coverage) = peer.render(&p)?;
     let report = measure(
         (&cpu, &cpu_coverage),
         (&gpu_image, &gpu_coverage),
@@ -171,11 +229,8 @@ pub fn compare_scene(
     let explanations = explain_worst(&p, &render_options, &report, options.explain)?;
     Ok(SceneComparison {
         scene: p.scene.name.clone(),
-        backend: match backend {
-            Backend::Vulkan => "vulkan",
-            Backend::Gl => "gl",
-        },
-        adapter: gpu.adapter_info(),
+        backend: peer.name(),
+        adapter: peer.adapter_info(),
         cube_maps: cube_map_modes(&p),
         fill_rule: match rule {
             FillRule::Vulkan => "vulkan",
@@ -272,11 +327,12 @@ fn explain_worst(
     Ok(explanations)
 }
 
-/// Both sides sample seamlessly; the filter is the scene's.
+/// Both sides sample in `p`'s mode (seamless against wgpu); the filter is the scene's.
 fn cube_map_modes(p: &PreparedScene) -> CubeMapModes {
+    let mode = if p.seamless { "seamless" } else { "non-seamless" };
     CubeMapModes {
-        cpu: "seamless",
-        gpu: "seamless",
+        cpu: mode,
+        gpu: mode,
         filter: if p.filter == prism::texture::Filter::Linear {
             "linear"
         } else {
@@ -288,8 +344,14 @@ fn cube_map_modes(p: &PreparedScene) -> CubeMapModes {
 /// The scene as the GPU will draw it: seamless cube maps, the backend's fill `rule` (see
 /// [`measured_fill_rule`]). [`compare_scene`] renders this on the CPU.
 pub fn like_the_gpu(p: &PreparedScene, rule: FillRule) -> PreparedScene {
+    like_the_peer(p, rule, true)
+}
+
+/// The scene as a [`Peer`] will draw it: its fill `rule`, and seamless cube maps when the peer's
+/// always are (otherwise the scene's own mode).
+pub fn like_the_peer(p: &PreparedScene, rule: FillRule, always_seamless: bool) -> PreparedScene {
     let mut p = p.clone();
-    p.seamless = true;
+    p.seamless |= always_seamless;
     for o in &mut p.objects {
         o.state.fill_rule = rule;
     }

@@ -1,0 +1,127 @@
+//! The slides' GLSL on desktop OpenGL (llvmpipe without a GPU) against the CPU pipeline.
+//!
+//! These run wherever Mesa's EGL is installed (`scripts/install-gpu-deps.sh`); a machine where
+//! EGL does not open fails them with the reason, it does not skip them.
+
+use std::path::Path;
+
+use prism::framebuffer::ColorFormat;
+use prism_glsl::{GlslError, GlslRenderer, MEASURED_FILL_RULE};
+use prism_oracle::{CoverageImage, Options, Report, Rgba8Image};
+use prism_scene::Scene;
+use prism_scene::render::{PreparedScene, RenderOptions, prepare, render_with};
+
+fn renderer() -> GlslRenderer {
+    GlslRenderer::new().unwrap_or_else(|e| panic!("the GLSL backend needs EGL with desktop OpenGL: {e}"))
+}
+
+/// `assets/scenes/NAME.toml` prepared at `size`², in cube-map mode `seamless`, with the fill
+/// rule of GL drawing into a framebuffer object.
+fn scene(name: &str, size: u32, seamless: bool) -> PreparedScene {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../assets/scenes/{name}.toml"));
+    let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut p = prepare(&scene).expect("the scene prepares");
+    p.set_size(size, size).expect("a small size");
+    p.seamless = seamless;
+    for o in &mut p.objects {
+        o.state.fill_rule = MEASURED_FILL_RULE;
+    }
+    p
+}
+
+/// The CPU's image and coverage of `p`, top row first.
+fn cpu(p: &PreparedScene) -> (Rgba8Image, CoverageImage) {
+    let options = RenderOptions {
+        format: ColorFormat::Rgba8Unorm,
+        coverage: true,
+        ..RenderOptions::default()
+    };
+    let pipeline = prism_scene::render::pipeline(None).expect("a pipeline");
+    let frame = render_with(&pipeline, p, &options).expect("the CPU renders");
+    let fb = &frame.framebuffer;
+    let image = Rgba8Image {
+        width: fb.width(),
+        height: fb.height(),
+        data: fb.to_rgba8(),
+    };
+    let coverage = CoverageImage {
+        width: fb.width(),
+        height: fb.height(),
+        ids: fb.coverage_top_down().expect("coverage was kept"),
+    };
+    (image, coverage)
+}
+
+/// The CPU against the GLSL backend on `p`, under the scene's tolerance.
+fn compare(glsl: &GlslRenderer, p: &PreparedScene) -> Report {
+    let (image, coverage) = cpu(p);
+    let frame = glsl.render(p).unwrap_or_else(|e| panic!("{e}"));
+    prism_oracle::compare_with(
+        &image,
+        &frame.image,
+        Some((&coverage, &frame.coverage)),
+        &p.scene.tolerance,
+        &Options::default(),
+    )
+    .expect("same-sized images")
+}
+
+#[test]
+fn the_context_is_desktop_opengl() {
+    let info = renderer().info();
+    assert!(info.contains("OpenGL"), "{info}");
+    assert!(!info.contains("OpenGL ES"), "{info}");
+}
+
+#[test]
+fn chromatic_as_written_matches_the_cpu_in_both_cube_map_modes() {
+    let glsl = renderer();
+    for seamless in [true, false] {
+        let report = compare(&glsl, &scene("chromatic", 64, seamless));
+        let coverage = report.coverage.as_ref().expect("coverage compared");
+        println!("chromatic 64², seamless {seamless}: {report}");
+        assert_eq!(coverage.mismatches, 0, "seamless {seamless}: {report}");
+        assert!(report.passed(), "seamless {seamless}: {report}");
+    }
+}
+
+#[test]
+fn fresnel_as_written_matches_the_cpu() {
+    let glsl = renderer();
+    let report = compare(&glsl, &scene("fresnel", 64, false));
+    assert_eq!(report.coverage.as_ref().map(|c| c.mismatches), Some(0), "{report}");
+    assert!(report.passed(), "{report}");
+}
+
+#[test]
+fn seamless_filtering_changes_pixels_at_face_edges() {
+    let glsl = renderer();
+    let frame = |seamless| {
+        glsl.render(&scene("chromatic", 128, seamless))
+            .unwrap_or_else(|e| panic!("{e}"))
+    };
+    let (on, off) = (frame(true), frame(false));
+    assert_eq!(on.coverage, off.coverage, "the mode changes no coverage");
+    let differ = on
+        .image
+        .data
+        .chunks_exact(4)
+        .zip(off.image.data.chunks_exact(4))
+        .filter(|(a, b)| a != b)
+        .count();
+    // Only lookups within half a texel of a face edge read the neighbouring face; at 128² the
+    // sky and the sphere cross several edges.
+    assert!(differ > 0, "TEXTURE_CUBE_MAP_SEAMLESS changed no pixel");
+    assert!(differ < 128 * 128 / 4, "{differ} pixels changed: more than the edges");
+}
+
+#[test]
+fn a_shader_without_slide_glsl_is_refused_by_name() {
+    let glsl = renderer();
+    let mut p = scene("chromatic", 16, true);
+    p.objects[0].per_fragment = true;
+    match glsl.render(&p) {
+        Err(GlslError::Unsupported(m)) => assert!(m.contains("glass sphere"), "{m}"),
+        other => panic!("expected a refusal, got {other:?}"),
+    }
+}
