@@ -4,8 +4,13 @@
 //! EGL does not open fails them with the reason, it does not skip them.
 
 use std::path::Path;
+use std::sync::Arc;
 
+use glam::Vec3;
 use prism::framebuffer::ColorFormat;
+use prism::mesh::{Mesh, Vertex};
+use prism::state::{DepthState, FillRule, State};
+use prism_shaders::Transforms;
 use prism_glsl::{GlslError, GlslRenderer, MEASURED_FILL_RULE};
 use prism_oracle::{CoverageImage, Options, Report, Rgba8Image};
 use prism_scene::Scene;
@@ -124,4 +129,59 @@ fn a_shader_without_slide_glsl_is_refused_by_name() {
         Err(GlslError::Unsupported(m)) => assert!(m.contains("glass sphere"), "{m}"),
         other => panic!("expected a refusal, got {other:?}"),
     }
+}
+
+/// A 64² scene whose one object is a grid of quads with edges exactly through pixel centres
+/// (identity matrices: the positions are NDC), no sky, no culling, no depth test.
+fn centre_grid(rule: FillRule) -> PreparedScene {
+    const GRID: u32 = 64;
+    let ndc = |px: f64| (2.0 * px / f64::from(GRID) - 1.0) as f32;
+    let lines: Vec<f32> = (0..8).map(|k| ndc(4.5 + 8.0 * f64::from(k))).collect();
+    let mut vertices = Vec::new();
+    for y in &lines {
+        for x in &lines {
+            vertices.push(Vertex {
+                position: Vec3::new(*x, *y, 0.0),
+                normal: Vec3::Z,
+            });
+        }
+    }
+    let mut indices = Vec::new();
+    for j in 0..7u32 {
+        for i in 0..7u32 {
+            let (a, b, c, d) = (j * 8 + i, j * 8 + i + 1, (j + 1) * 8 + i + 1, (j + 1) * 8 + i);
+            indices.extend([a, b, c, a, c, d]);
+        }
+    }
+    let mut p = scene("chromatic", GRID, true);
+    p.sky = None;
+    let o = &mut p.objects[0];
+    o.mesh = Arc::new(Mesh { vertices, indices });
+    o.transforms = Transforms::default();
+    o.state = State {
+        fill_rule: rule,
+        depth: DepthState::DISABLED,
+        ..o.state
+    };
+    p
+}
+
+/// Which edge rule GL uses drawing into a framebuffer object is measured, not assumed: on the
+/// grid, the measured rule gives no coverage mismatch and the other one does.
+#[test]
+fn the_fill_rule_of_gl_into_a_framebuffer_object_is_established_by_comparison() {
+    let glsl = renderer();
+    let gl_coverage = glsl
+        .render(&centre_grid(MEASURED_FILL_RULE))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .coverage;
+    let mismatches = |rule| {
+        let (_, cpu) = cpu(&centre_grid(rule));
+        cpu.ids.iter().zip(&gl_coverage.ids).filter(|(a, b)| a != b).count()
+    };
+    let (gl, vulkan) = (mismatches(FillRule::Gl), mismatches(FillRule::Vulkan));
+    println!("coverage mismatches with the GL rule {gl}, with the Vulkan rule {vulkan}");
+    assert_eq!(MEASURED_FILL_RULE, FillRule::Gl);
+    assert_eq!(gl, 0, "with the GL rule");
+    assert!(vulkan > 0, "the Vulkan rule must differ on edges through pixel centres");
 }
