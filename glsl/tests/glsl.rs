@@ -98,26 +98,55 @@ fn fresnel_as_written_matches_the_cpu() {
     assert!(report.passed(), "{report}");
 }
 
+/// How far, in texels of a `size`² face, the lookup along `dir` lands from its face's nearest
+/// edge (GL's face selection, §8.13).
+fn texels_from_an_edge(dir: Vec3, size: u32) -> f32 {
+    let a = dir.abs();
+    let (ma, sc, tc) = if a.x >= a.y && a.x >= a.z {
+        (a.x, dir.z, dir.y)
+    } else if a.y >= a.z {
+        (a.y, dir.x, dir.z)
+    } else {
+        (a.z, dir.x, dir.y)
+    };
+    let (s, t) = ((sc / ma + 1.0) / 2.0, (tc / ma + 1.0) / 2.0);
+    s.min(1.0 - s).min(t).min(1.0 - t) * size as f32
+}
+
 #[test]
-fn seamless_filtering_changes_pixels_at_face_edges() {
+fn seamless_filtering_changes_the_sky_at_face_edges_only() {
     let glsl = renderer();
+    // The sky alone, wide enough (110°) to show the edges of five faces.
+    let mut p = scene("chromatic", 128, true);
+    let mut camera = p.scene.camera.clone();
+    camera.fovy = 110.0;
+    p.set_camera(camera).expect("a valid camera");
+    p.objects.clear();
     let frame = |seamless| {
-        glsl.render(&scene("chromatic", 128, seamless))
-            .unwrap_or_else(|e| panic!("{e}"))
+        let mut p = p.clone();
+        p.seamless = seamless;
+        glsl.render(&p).unwrap_or_else(|e| panic!("{e}")).image
     };
     let (on, off) = (frame(true), frame(false));
-    assert_eq!(on.coverage, off.coverage, "the mode changes no coverage");
-    let differ = on
-        .image
-        .data
-        .chunks_exact(4)
-        .zip(off.image.data.chunks_exact(4))
-        .filter(|(a, b)| a != b)
-        .count();
-    // Only lookups within half a texel of a face edge read the neighbouring face; at 128² the
-    // sky and the sphere cross several edges.
-    assert!(differ > 0, "TEXTURE_CUBE_MAP_SEAMLESS changed no pixel");
-    assert!(differ < 128 * 128 / 4, "{differ} pixels changed: more than the edges");
+    let sky = p.sky.expect("the scene has a sky");
+    let size = p.environment.size();
+    let mut differ = 0;
+    for (k, (a, b)) in on.data.chunks_exact(4).zip(off.data.chunks_exact(4)).enumerate() {
+        // Mesa filters 8-bit cube maps in 8.8 fixed point without seamless filtering and in
+        // f32 with it: one step apart anywhere. More than that is a neighbouring face's texel.
+        let step = a.iter().zip(b).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(0);
+        if step <= 1 {
+            continue;
+        }
+        differ += 1;
+        let (x, y) = ((k as u32 % p.width) as f32 + 0.5, (k as u32 / p.width) as f32 + 0.5);
+        let ndc = glam::Vec2::new(2.0 * x / p.width as f32 - 1.0, 1.0 - 2.0 * y / p.height as f32);
+        let d = texels_from_an_edge(sky.ray(ndc), size);
+        // Only a lookup within half a texel of an edge reads the neighbouring face.
+        assert!(d <= 0.5 + 1e-3, "pixel {k}: {d} texels from the edge, {a:?} vs {b:?}");
+    }
+    assert!(differ > 0, "TEXTURE_CUBE_MAP_SEAMLESS changed no pixel by more than a step");
+    println!("{differ} sky pixels differ by more than a step between the modes, all at face edges");
 }
 
 #[test]
