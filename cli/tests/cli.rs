@@ -680,3 +680,34 @@ fn limits_are_refused_in_one_line() {
     assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
     assert!(!dir.join("prism.png").exists());
 }
+
+#[test]
+fn compare_runs_the_slides_glsl_in_the_scenes_cube_map_mode() {
+    let dir = temp_dir("compare-glsl");
+    for (seamless, mode) in [("true", "seamless"), ("false", "non-seamless")] {
+        let args = [
+            "compare",
+            &scene("fresnel"),
+            "--backend",
+            "glsl",
+            "--size",
+            "48x48",
+            "--seamless",
+            seamless,
+            "--json",
+            "report.json",
+        ];
+        let o = run_in(&dir, &args);
+        assert_ok(&o);
+        let out = stdout(&o);
+        assert!(out.contains("backend glsl"), "{out}");
+        assert!(out.contains(&format!("cube maps: CPU {mode}, GPU {mode}")), "{out}");
+        let text = std::fs::read_to_string(dir.join("report.json")).unwrap();
+        let json: serde_json::Value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}: {text}"));
+        assert_eq!(json["backend"], "glsl");
+        assert_eq!(json["fill_rule"], "gl");
+        assert_eq!(json["report"]["coverage"]["mismatches"], 0, "{text}");
+    }
+    let o = run_in(&dir, &["compare", "--backend", "metal"]);
+    assert_fails(&o, "expected vulkan, gl or glsl");
+}

@@ -10,11 +10,11 @@ use glam::Vec3;
 use prism::framebuffer::ColorFormat;
 use prism::mesh::{Mesh, Vertex};
 use prism::state::{DepthState, FillRule, State};
-use prism_shaders::Transforms;
 use prism_glsl::{GlslError, GlslRenderer, MEASURED_FILL_RULE};
 use prism_oracle::{CoverageImage, Options, Report, Rgba8Image};
 use prism_scene::Scene;
 use prism_scene::render::{PreparedScene, RenderOptions, prepare, render_with};
+use prism_shaders::Transforms;
 
 fn renderer() -> GlslRenderer {
     GlslRenderer::new().unwrap_or_else(|e| panic!("the GLSL backend needs EGL with desktop OpenGL: {e}"))
@@ -118,7 +118,7 @@ fn seamless_filtering_changes_the_sky_at_face_edges_only() {
     let glsl = renderer();
     // The sky alone, wide enough (110°) to show the edges of five faces.
     let mut p = scene("chromatic", 128, true);
-    let mut camera = p.scene.camera.clone();
+    let mut camera = p.scene.camera;
     camera.fovy = 110.0;
     p.set_camera(camera).expect("a valid camera");
     p.objects.clear();
@@ -145,7 +145,10 @@ fn seamless_filtering_changes_the_sky_at_face_edges_only() {
         // Only a lookup within half a texel of an edge reads the neighbouring face.
         assert!(d <= 0.5 + 1e-3, "pixel {k}: {d} texels from the edge, {a:?} vs {b:?}");
     }
-    assert!(differ > 0, "TEXTURE_CUBE_MAP_SEAMLESS changed no pixel by more than a step");
+    assert!(
+        differ > 0,
+        "TEXTURE_CUBE_MAP_SEAMLESS changed no pixel by more than a step"
+    );
     println!("{differ} sky pixels differ by more than a step between the modes, all at face edges");
 }
 
