@@ -4,12 +4,12 @@
 //! index table in [`materials`]), and the slide shaders as plain functions that read like the
 //! slides, each beside its WGSL twin, with one shader for the objects that are not glass:
 //!
-//! | module | shader | WGSL twin |
-//! |---|---|---|
-//! | [`fresnel`] | reflection + refraction mixed by Schlick's Fresnel term | `fresnel.wgsl` |
-//! | [`chromatic`] | the same with one refraction per colour channel | `chromatic.wgsl` |
-//! | [`phong_refract`] | the local light model with a transmitted (refracted) term | `phong_refract.wgsl` |
-//! | [`plain`] | a constant colour under a headlight, both faces lit | `plain.wgsl` |
+//! | module | shader | WGSL twin | the slide's GLSL |
+//! |---|---|---|---|
+//! | [`fresnel`] | reflection + refraction mixed by Schlick's Fresnel term | `fresnel.wgsl` | `fresnel.vert`, `fresnel.frag` |
+//! | [`chromatic`] | the same with one refraction per colour channel | `chromatic.wgsl` | `chromatic.vert`, `chromatic.frag` |
+//! | [`phong_refract`] | the local light model with a transmitted (refracted) term | `phong_refract.wgsl` | |
+//! | [`plain`] | a constant colour under a headlight, both faces lit | `plain.wgsl` | |
 //!
 //! Each shader has a per-vertex form as on the slides (`vertex`, `fragment`) and a per-fragment
 //! form (`vertex_per_fragment`, `fragment_per_fragment`) over the shared [`SurfaceVaryings`].
@@ -18,7 +18,10 @@
 //!
 //! Every WGSL twin (each module's `WGSL`) is [`PREAMBLE_WGSL`] (`preamble.wgsl`, the twin of
 //! [`transforms`]: the bindings, `VertexIn`, `SurfaceVaryings` and its vertex stage) followed by
-//! the shader's own file, which defines its `Uniforms` and its entry points.
+//! the shader's own file, which defines its `Uniforms` and its entry points. The slides' own
+//! GLSL (`GLSL_VERTEX`, `GLSL_FRAGMENT` of [`fresnel`] and [`chromatic`]) is the Orange Book's
+//! text, run on desktop OpenGL by the `prism-glsl` crate; `tests/glsl_in_step.rs` keeps it in
+//! step with the Rust forms.
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
