@@ -378,32 +378,25 @@ impl Gl<'_> {
 
     /// The RGBA8 attachment, top row first.
     pub(crate) fn read_colour(&self, t: &Targets) -> Vec<u8> {
-        let mut data = vec![0u8; (t.width * t.height * 4) as usize];
-        self.read(t, glow::COLOR_ATTACHMENT0, glow::RGBA, glow::UNSIGNED_BYTE, &mut data);
+        let data = self.read(t, glow::COLOR_ATTACHMENT0, glow::RGBA, glow::UNSIGNED_BYTE);
         flip_rows(&data, t.width as usize * 4)
     }
 
     /// The R32UI attachment, top row first.
     pub(crate) fn read_coverage(&self, t: &Targets) -> Vec<u32> {
-        let mut data = vec![0u8; (t.width * t.height * 4) as usize];
-        self.read(
-            t,
-            glow::COLOR_ATTACHMENT1,
-            glow::RED_INTEGER,
-            glow::UNSIGNED_INT,
-            &mut data,
-        );
+        let data = self.read(t, glow::COLOR_ATTACHMENT1, glow::RED_INTEGER, glow::UNSIGNED_INT);
         flip_rows(&data, t.width as usize * 4)
             .chunks_exact(4)
             .map(|b| u32::from_ne_bytes([b[0], b[1], b[2], b[3]]))
             .collect()
     }
 
-    /// Reads `attachment` whole into `out` (4 bytes a pixel, bottom row first).
-    fn read(&self, t: &Targets, attachment: u32, format: u32, ty: u32, out: &mut [u8]) {
-        assert_eq!(out.len(), (t.width * t.height * 4) as usize, "4 bytes a pixel");
+    /// `attachment` read whole, 4 bytes a pixel (`format`, `ty`), bottom row first.
+    fn read(&self, t: &Targets, attachment: u32, format: u32, ty: u32) -> Vec<u8> {
+        let mut out = vec![0u8; t.width as usize * t.height as usize * 4];
         // SAFETY: the module invariant; `out` holds width·height pixels of 4 bytes, rows packed
-        // at alignment 4 (a multiple of 4 bytes each), what glReadPixels writes.
+        // at alignment 4 (a multiple of 4 bytes each), what glReadPixels writes for a format
+        // and type of 4 bytes a pixel, which both callers pass.
         unsafe {
             self.gl.bind_framebuffer(glow::READ_FRAMEBUFFER, Some(t.framebuffer));
             self.gl.read_buffer(attachment);
@@ -415,9 +408,10 @@ impl Gl<'_> {
                 t.height,
                 format,
                 ty,
-                glow::PixelPackData::Slice(Some(out)),
+                glow::PixelPackData::Slice(Some(&mut out)),
             );
         }
+        out
     }
 
     /// The first GL error since the last call, if any, as an error naming `what`.
