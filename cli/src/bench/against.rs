@@ -21,7 +21,7 @@ use serde::Serialize;
 
 use prism::output::write_atomically;
 use prism::pipeline::Pipeline;
-use prism_gpu::compare::{frame, gpu_objects, like_the_gpu, measured_fill_rule};
+use prism_gpu::compare::{frame, gpu_objects, like_the_peer, measured_fill_rule};
 use prism_gpu::{Backend, GpuImage, GpuRenderer, PreparedGpuFrame};
 use prism_oracle::{Check, Report, Rgba8Image, Tolerance};
 use prism_scene::render::{self, PreparedScene, RenderOptions, Rendered};
@@ -106,7 +106,7 @@ pub(super) fn against_command(
     backend: Backend,
 ) -> CliResult<()> {
     let gpu = GpuRenderer::new(backend)?;
-    let p = like_the_gpu(prepared, measured_fill_rule(backend), gpu.seamless_cube_maps());
+    let p = like_the_peer(prepared, measured_fill_rule(backend), gpu.seamless_cube_maps());
     let objects = gpu_objects(&p)?;
     let mut prepared_gpu = gpu.prepare(&frame(&p, &objects))?;
     let run = run(pipeline, &p, &gpu, &mut prepared_gpu, a.frames)?;

@@ -1,11 +1,13 @@
 //! The pixel-diff oracle for whole scenes: the same prepared scene on the CPU pipeline and on
-//! wgpu, compared, and the worst pixels explained (by prism-scene's tracer, [`trace_pixel`]).
+//! wgpu (or any other [`Peer`]), compared, and the worst pixels explained (by prism-scene's
+//! tracer, [`trace_pixel`]).
 //!
-//! Like is compared with like: Vulkan and WebGPU cube maps are always seamless, so the CPU side
-//! samples seamlessly too (the report says so); the CPU fill rule is the one the backend uses
-//! (the Vulkan top-left rule for both wgpu backends, established by comparing coverage with
-//! both rules, see the README); coverage comes from both rasterizers (an object-id buffer on
-//! each side), not from colours.
+//! Like is compared with like: Vulkan and WebGPU cube maps are always seamless, so against them
+//! the CPU side samples seamlessly too (the report says so), while a peer whose cube maps follow
+//! the scene's `seamless` (desktop GL) is compared in the scene's own mode; the CPU fill rule is
+//! the one the peer uses (the Vulkan top-left rule for both wgpu backends, established by
+//! comparing coverage with both rules, see the README); coverage comes from both rasterizers
+//! (an object-id buffer on each side), not from colours.
 //!
 //! ```no_run
 //! use prism_gpu::compare::{CompareOptions, compare_scene};
@@ -65,6 +67,55 @@ pub fn measured_fill_rule(_backend: Backend) -> FillRule {
     FillRule::Vulkan
 }
 
+/// A renderer the CPU pipeline is compared with: it draws a prepared scene at its size and
+/// hands back its RGBA8 image and its coverage (object id + 1, 0 where no object is), both top
+/// row first.
+pub trait Peer {
+    /// Its name in the report (`vulkan`, `gl`, ...).
+    fn name(&self) -> &'static str;
+    /// The adapter or driver, in words.
+    fn adapter_info(&self) -> String;
+    /// The fill rule it rasterizes with, as measured.
+    fn fill_rule(&self) -> FillRule;
+    /// Whether it filters the cube maps of a scene that asks for `scene_seamless` seamlessly
+    /// (the CPU side then samples the same way).
+    fn seamless(&self, scene_seamless: bool) -> bool;
+    /// The texture arithmetic that models its sampler, `seamless` or not.
+    fn filter_model(&self, seamless: bool) -> FilterModel;
+    /// `p` drawn.
+    fn render(&self, p: &PreparedScene) -> Result<(Rgba8Image, CoverageImage), CompareSceneError>;
+}
+
+impl Peer for GpuRenderer {
+    fn name(&self) -> &'static str {
+        match self.backend() {
+            Backend::Vulkan => "vulkan",
+            Backend::Gl => "gl",
+        }
+    }
+
+    fn adapter_info(&self) -> String {
+        GpuRenderer::adapter_info(self)
+    }
+
+    fn fill_rule(&self) -> FillRule {
+        measured_fill_rule(self.backend())
+    }
+
+    /// The adapter's own mode, whatever the scene asks: [`GpuRenderer::seamless_cube_maps`].
+    fn seamless(&self, _scene_seamless: bool) -> bool {
+        self.seamless_cube_maps()
+    }
+
+    fn filter_model(&self, _seamless: bool) -> FilterModel {
+        GpuRenderer::filter_model(self)
+    }
+
+    fn render(&self, p: &PreparedScene) -> Result<(Rgba8Image, CoverageImage), CompareSceneError> {
+        render_gpu(p, self)
+    }
+}
+
 /// One explained pixel.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PixelExplanation {
@@ -88,9 +139,9 @@ pub struct PixelExplanation {
 pub struct SceneComparison {
     /// The scene's name.
     pub scene: String,
-    /// `vulkan` or `gl`.
+    /// The peer's name: `vulkan`, `gl`, ...
     pub backend: &'static str,
-    /// The wgpu adapter (name, driver, backend).
+    /// The peer's adapter or driver (name, driver, backend).
     pub adapter: String,
     /// The cube-map mode each side used.
     pub cube_maps: CubeMapModes,
@@ -117,9 +168,10 @@ pub struct SceneComparison {
 /// The cube-map filtering each side used.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub struct CubeMapModes {
-    /// `seamless` or `clamped per face`, forced to the GPU's.
+    /// `seamless` or `clamped per face`: the peer's mode.
     pub cpu: &'static str,
-    /// `seamless` (Vulkan, OpenGL ES) or `clamped per face` (wgpu on a desktop-GL context).
+    /// `seamless` (Vulkan, OpenGL ES, the GLSL peer when the scene asks) or `clamped per face`
+    /// (wgpu on a desktop-GL context, the GLSL peer by GL's default).
     pub gpu: &'static str,
     /// `linear` or `nearest`, both sides.
     pub filter: &'static str,
@@ -136,6 +188,8 @@ pub enum CompareSceneError {
     Unsupported(Unsupported),
     /// The GPU render.
     Gpu(GpuError),
+    /// Another peer's render (its name, and what failed).
+    Peer(&'static str, String),
     /// The images.
     Compare(CompareError),
 }
@@ -146,6 +200,7 @@ impl std::fmt::Display for CompareSceneError {
             CompareSceneError::Render(e) => write!(f, "CPU render: {e}"),
             CompareSceneError::Unsupported(e) => e.fmt(f),
             CompareSceneError::Gpu(e) => write!(f, "GPU render: {e}"),
+            CompareSceneError::Peer(name, e) => write!(f, "{name} render: {e}"),
             CompareSceneError::Compare(e) => e.fmt(f),
         }
     }
@@ -161,10 +216,22 @@ pub fn compare_scene(
     tolerance: &Tolerance,
     options: &CompareOptions,
 ) -> Result<SceneComparison, CompareSceneError> {
-    let backend = gpu.backend();
-    let rule = options.fill_rule.unwrap_or_else(|| measured_fill_rule(backend));
-    let mut p = like_the_gpu(p, rule, gpu.seamless_cube_maps());
-    p.filter_model = options.filter_model.unwrap_or_else(|| gpu.filter_model());
+    compare_with_peer(p, gpu, tolerance, options)
+}
+
+/// [`compare_scene`] against any [`Peer`].
+pub fn compare_with_peer(
+    p: &PreparedScene,
+    peer: &dyn Peer,
+    tolerance: &Tolerance,
+    options: &CompareOptions,
+) -> Result<SceneComparison, CompareSceneError> {
+    let rule = options.fill_rule.unwrap_or_else(|| peer.fill_rule());
+    // The CPU side of the comparison: the scene as the peer draws it, its cube maps sampled
+    // with the peer's seams and a model of its driver's texture arithmetic.
+    let seamless = peer.seamless(p.seamless);
+    let mut p = like_the_peer(p, rule, seamless);
+    p.filter_model = options.filter_model.unwrap_or_else(|| peer.filter_model(seamless));
     let render_options = RenderOptions {
         threads: options.threads,
         format: ColorFormat::Rgba8Unorm,
@@ -172,7 +239,7 @@ pub fn compare_scene(
         ..RenderOptions::default()
     };
     let (cpu, cpu_coverage) = render_cpu(&p, &render_options)?;
-    let (gpu_image, gpu_coverage) = render_gpu(&p, gpu)?;
+    let (gpu_image, gpu_coverage) = peer.render(&p)?;
     let report = measure(
         (&cpu, &cpu_coverage),
         (&gpu_image, &gpu_coverage),
@@ -188,11 +255,8 @@ pub fn compare_scene(
     )?;
     Ok(SceneComparison {
         scene: p.scene.name.clone(),
-        backend: match backend {
-            Backend::Vulkan => "vulkan",
-            Backend::Gl => "gl",
-        },
-        adapter: gpu.adapter_info(),
+        backend: peer.name(),
+        adapter: peer.adapter_info(),
         cube_maps: cube_map_modes(&p),
         fill_rule: match rule {
             FillRule::Vulkan => "vulkan",
@@ -307,8 +371,8 @@ fn explain_worst(
     Ok(explanations)
 }
 
-/// Both sides sample as the adapter does; the filter is the scene's, the CPU's arithmetic the
-/// one chosen.
+/// Both sides sample as the peer does; the filter is the scene's, the CPU's arithmetic the one
+/// chosen.
 fn cube_map_modes(p: &PreparedScene) -> CubeMapModes {
     let seams = if p.seamless { "seamless" } else { "clamped per face" };
     CubeMapModes {
@@ -323,10 +387,9 @@ fn cube_map_modes(p: &PreparedScene) -> CubeMapModes {
     }
 }
 
-/// The scene as the GPU will draw it: cube maps `seamless` or not as the adapter filters them
-/// ([`GpuRenderer::seamless_cube_maps`]), the backend's fill `rule` (see
-/// [`measured_fill_rule`]). [`compare_scene`] renders this on the CPU.
-pub fn like_the_gpu(p: &PreparedScene, rule: FillRule, seamless: bool) -> PreparedScene {
+/// The scene as a [`Peer`] will draw it: its fill `rule`, and cube maps `seamless` or not as
+/// the peer samples them ([`Peer::seamless`]). [`compare_with_peer`] renders this on the CPU.
+pub fn like_the_peer(p: &PreparedScene, rule: FillRule, seamless: bool) -> PreparedScene {
     let mut p = p.clone();
     p.seamless = seamless;
     for o in &mut p.objects {
