@@ -9,6 +9,7 @@ use glam::{Vec3, Vec4};
 use prism::state::{CullMode, FillRule};
 use prism_scene::limits::MAX_THREADS;
 use prism_scene::{ShaderName, check_size, parse_cull, parse_fill_rule};
+use prism_shaders::materials::Material;
 
 /// The most frames `--turntable` renders: one every 0.1°.
 pub const MAX_TURNTABLE_FRAMES: u32 = 3600;
@@ -59,6 +60,49 @@ pub enum Command {
     Bench(BenchArgs),
     /// Follow one pixel through the frame: every fragment that reached it, stage by stage.
     Trace(TraceArgs),
+    /// Draw one of the lecture's figures to PNG, computed from the shaders' optics.
+    Diagram(DiagramArgs),
+}
+
+/// `prism diagram`.
+#[derive(Debug, Args)]
+pub struct DiagramArgs {
+    /// The figure: snell, refraction-vector, fresnel, critical, cube-faces or pipeline.
+    #[arg(value_name = "NAME")]
+    pub name: String,
+    /// The PNG to write (default: NAME.png).
+    #[arg(short, long, value_name = "OUT.png")]
+    pub output: Option<PathBuf>,
+    /// snell, refraction-vector, fresnel: the medium the light comes from (a material of the table).
+    #[arg(long, value_name = "MATERIAL", value_parser = parse_material)]
+    pub from: Option<Material>,
+    /// snell, refraction-vector: the medium the light enters (a material of the table).
+    #[arg(long, value_name = "MATERIAL", value_parser = parse_material)]
+    pub to: Option<Material>,
+    /// snell, refraction-vector: the angle of incidence, degrees from the normal (0 to 90).
+    #[arg(long, value_name = "DEG", value_parser = parse_incidence, allow_negative_numbers = true)]
+    pub angle: Option<f32>,
+    /// fresnel: one material's panel instead of one per material of the table.
+    #[arg(long, value_name = "MATERIAL", value_parser = parse_material)]
+    pub material: Option<Material>,
+    /// pipeline: the scene whose frame is counted (the built-in chromatic scene when left out).
+    #[arg(long, value_name = "SCENE")]
+    pub scene: Option<PathBuf>,
+}
+
+/// A material of the index table, by name.
+fn parse_material(s: &str) -> Result<Material, String> {
+    Material::by_name(s).map_err(|e| e.to_string())
+}
+
+/// Degrees from the normal, 0 to 90.
+fn parse_incidence(s: &str) -> Result<f32, String> {
+    let v = parse_f32(s)?;
+    if (0.0..=90.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("{v} must be 0 to 90 degrees"))
+    }
 }
 
 /// `prism trace`.

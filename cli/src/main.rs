@@ -1,4 +1,5 @@
-//! The `prism` command line: `render`, `info`, `materials`, `compare`, `bench`, `trace` (docs/cli.md).
+//! The `prism` command line: `render`, `info`, `materials`, `compare`, `bench`, `trace`, `diagram`
+//! (docs/cli.md).
 //!
 //! One module per subcommand, in the order `prism --help` lists them, beside the shared input:
 //!
@@ -12,6 +13,7 @@
 //! | [`compare`] | `prism compare`: the CPU against wgpu, against the scene's tolerance |
 //! | [`bench`] | `prism bench`: per-stage times, then run time against error; or the CPU against wgpu |
 //! | [`trace`] | `prism trace`: every fragment at one pixel, stage by stage, as text or JSON |
+//! | [`diagram`] | `prism diagram`: the lecture's figures, drawn by `prism-figures` |
 //!
 //! Every failure is one line on stderr (`prism: error: FILE:LINE:COL: KEY: fault`) and exit
 //! status 1; clap's own usage errors exit with status 2. Nothing panics on bad input.
@@ -19,6 +21,7 @@
 mod args;
 mod bench;
 mod compare;
+mod diagram;
 mod info;
 mod materials;
 mod render;
@@ -59,6 +62,7 @@ fn run(cli: args::Cli) -> CliResult<()> {
         Command::Compare(a) => compare::compare_command(a),
         Command::Bench(a) => bench::bench_command(a),
         Command::Trace(a) => trace::trace_command(a),
+        Command::Diagram(a) => diagram::diagram_command(a),
     }
 }
 
