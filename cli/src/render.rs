@@ -1,8 +1,14 @@
 //! `prism render`: a scene to PNG, and with `--float` to 32-bit float EXR rendered into a float
 //! framebuffer; with `--turntable N`, N frames orbiting the camera around its target, numbered
-//! `OUT_000.png`, `OUT_001.png`, … (docs/cli.md). Every file is written atomically: a failed
-//! write leaves no partial file.
+//! `OUT_000.png`, `OUT_001.png`, …, and the whole turn as one animated PNG, `OUT.apng`
+//! (docs/cli.md). Every file is written atomically: a failed write leaves no partial file.
+//!
+//! The animation is APNG rather than GIF: the `png` crate that encodes it is already in the build
+//! (it is `image`'s PNG codec), where GIF would add the `gif` and `color_quant` crates and cut
+//! every frame to 256 colours, banding the refraction's gradients. APNG keeps the frames' full
+//! 8-bit RGBA, and a viewer without APNG support shows the first frame.
 
+use std::fs::File;
 use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressStyle};
@@ -53,8 +59,11 @@ fn render_one(a: &RenderArgs, pipeline: &Pipeline, prepared: &PreparedScene, opt
     Ok(())
 }
 
-/// `n` frames, the camera orbited by a turn over `n` each, with a progress bar; then the first
-/// and last file names on stderr.
+/// The animation's frame rate: frames per second.
+const FRAMES_PER_SECOND: u16 = 25;
+
+/// `n` frames, the camera orbited by a turn over `n` each, with a progress bar: each to its own
+/// PNG and, as it is rendered, to the animation `OUT.apng`; then the file names on stderr.
 fn render_turntable(
     a: &RenderArgs,
     n: u32,
@@ -64,22 +73,43 @@ fn render_turntable(
 ) -> CliResult<()> {
     let bar = progress_bar(n)?;
     let camera = prepared.scene.camera;
-    for i in 0..n {
-        prepared.set_camera(camera.orbited(std::f32::consts::TAU * i as f32 / n as f32))?;
-        let r = render::render_with(pipeline, prepared, options)?;
-        write_png(&r, &frame_path(&a.output, i, n))?;
-        if let Some(exr) = &a.float {
-            write_exr(&r, &frame_path(exr, i, n))?;
+    let animation = a.output.with_extension("apng");
+    let (width, height) = (prepared.width, prepared.height);
+    write_atomically(&animation, |tmp| -> CliResult<()> {
+        let mut apng = animation_writer(tmp, width, height, n)?;
+        for i in 0..n {
+            prepared.set_camera(camera.orbited(std::f32::consts::TAU * i as f32 / n as f32))?;
+            let r = render::render_with(pipeline, prepared, options)?;
+            write_png(&r, &frame_path(&a.output, i, n))?;
+            if let Some(exr) = &a.float {
+                write_exr(&r, &frame_path(exr, i, n))?;
+            }
+            apng.write_image_data(&r.framebuffer.to_rgba8())?;
+            bar.inc(1);
         }
-        bar.inc(1);
-    }
+        apng.finish()?;
+        Ok(())
+    })
+    .map_err(|e| format!("cannot write {}: {e}", animation.display()))?;
     bar.finish();
     eprintln!(
-        "prism: wrote {} .. {}",
+        "prism: wrote {} .. {} and {} ({n} frames, {FRAMES_PER_SECOND} per second)",
         frame_path(&a.output, 0, n).display(),
-        frame_path(&a.output, n - 1, n).display()
+        frame_path(&a.output, n - 1, n).display(),
+        animation.display()
     );
     Ok(())
+}
+
+/// An APNG encoder writing `frames` RGBA frames of `width`×`height` to `path`, looping forever.
+/// Unbuffered: the encoder writes whole chunks, and every write error reaches the caller.
+fn animation_writer(path: &Path, width: u32, height: u32, frames: u32) -> CliResult<png::Writer<File>> {
+    let mut encoder = png::Encoder::new(File::create(path)?, width, height);
+    encoder.set_color(png::ColorType::Rgba);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_animated(frames, 0)?;
+    encoder.set_frame_delay(1, FRAMES_PER_SECOND)?;
+    Ok(encoder.write_header()?)
 }
 
 /// The turntable's progress bar: `turntable [====>   ] 3/36 frames, 2s left`.

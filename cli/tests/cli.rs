@@ -682,6 +682,37 @@ fn limits_are_refused_in_one_line() {
 }
 
 #[test]
+fn turntable_writes_an_animated_png_of_every_frame() {
+    let dir = temp_dir("turntable-apng");
+    let o = run_in(
+        &dir,
+        &["render", "--size", "16x12", "--turntable", "4", "-o", "spin.png"],
+    );
+    assert_ok(&o);
+    assert!(stderr(&o).contains("spin.apng"), "{}", stderr(&o));
+    let file = std::fs::File::open(dir.join("spin.apng")).unwrap();
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file)).read_info().unwrap();
+    let control = reader.info().animation_control.expect("an animated PNG");
+    assert_eq!((control.num_frames, control.num_plays), (4, 0));
+    let (w, h) = (reader.info().width, reader.info().height);
+    assert_eq!((w, h), (16, 12));
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    for i in 0..4 {
+        let info = reader.next_frame(&mut buf).unwrap_or_else(|e| panic!("frame {i}: {e}"));
+        // Each animation frame is the numbered PNG of the same frame.
+        let still = image::open(dir.join(format!("spin_{i:03}.png"))).unwrap().to_rgba8();
+        assert_eq!(&buf[..info.buffer_size()], still.as_raw().as_slice(), "frame {i}");
+    }
+    assert!(reader.next_frame(&mut buf).is_err(), "more than 4 frames");
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains("tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
+}
+
+#[test]
 fn diagram_writes_a_png() {
     let dir = temp_dir("diagram");
     let o = run_in(&dir, &["diagram", "snell", "-o", "x.png"]);
