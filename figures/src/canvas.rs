@@ -6,7 +6,9 @@
 //! by whole pixels and never anti-aliased. Every pixel is opaque (the background is white), so
 //! the premultiplied pixmap is its own straight-alpha image.
 
-use tiny_skia::{Color, FillRule, LineCap, Paint, PathBuilder, Pixmap, Rect, Stroke, StrokeDash, Transform};
+use tiny_skia::{
+    Color, FillRule, LineCap, Paint, PathBuilder, Pixmap, PremultipliedColorU8, Rect, Stroke, StrokeDash, Transform,
+};
 
 use crate::font;
 
@@ -139,6 +141,24 @@ impl Canvas {
         writer.write_image_data(&self.rgb())?;
         writer.finish()?;
         Ok(out)
+    }
+
+    /// Copies an RGB image of `w`×`h` pixels (top row first) with its top left corner at
+    /// pixel `(x, y)`; what falls outside the canvas is left out.
+    pub fn blit(&mut self, x: u32, y: u32, w: u32, h: u32, rgb: &[u8]) {
+        let width = self.width();
+        let height = self.height();
+        let pixels = self.pixmap.pixels_mut();
+        for row in 0..h.min(height.saturating_sub(y)) {
+            for col in 0..w.min(width.saturating_sub(x)) {
+                let i = 3 * (row * w + col) as usize;
+                let Some(p) = rgb.get(i..i + 3) else { return };
+                let opaque = PremultipliedColorU8::from_rgba(p[0], p[1], p[2], 255);
+                if let Some(c) = opaque {
+                    pixels[((y + row) * width + x + col) as usize] = c;
+                }
+            }
+        }
     }
 
     /// A straight line from `a` to `b`.
@@ -285,6 +305,16 @@ mod tests {
         // 'a' row 2 is 0x0E: pixels 1..=3 lit.
         assert_eq!(pixel(&c, 39 + 2, 18 + 4), [0, 0, 0]);
         assert_eq!(pixel(&c, 39, 18 + 4), [255, 255, 255]);
+    }
+
+    #[test]
+    fn blit_copies_pixels_and_clips() {
+        let mut c = Canvas::new(4, 3);
+        let rgb: Vec<u8> = (0..2 * 2 * 3).map(|v| v as u8).collect();
+        c.blit(3, 1, 2, 2, &rgb);
+        assert_eq!(pixel(&c, 3, 1), [0, 1, 2]);
+        assert_eq!(pixel(&c, 3, 2), [6, 7, 8]);
+        assert_eq!(pixel(&c, 2, 1), [255, 255, 255]);
     }
 
     #[test]

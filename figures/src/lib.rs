@@ -15,6 +15,9 @@
 //! | `cube-faces` | [`cube_faces`] | GL's cube-map face table (§8.13): major axis and the directions of `s` and `t` |
 //! | `pipeline` | [`pipeline`] | the pipeline's stages, annotated with one frame's counts |
 //!
+//! [`key`] frames a false-colour image with its colour bar and swatches (the debug views of
+//! `prism render --view`).
+//!
 //! A [`Figure`] is the image and the numbers it labels ([`Figure::numbers`]), so tests check the
 //! labels against the optics module rather than reading pixels.
 
@@ -23,6 +26,7 @@ pub mod critical;
 pub mod cube_faces;
 pub mod font;
 pub mod fresnel;
+pub mod key;
 pub mod pipeline;
 pub mod plot;
 pub mod refraction_vector;

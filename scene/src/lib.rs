@@ -38,6 +38,7 @@
 //! - `limits.rs`: what a scene may ask for, and the memory estimate checked before loading.
 //! - `render/`: the CPU render of a scene ([`render::prepare`], then [`render::render_prepared`]).
 //! - `trace.rs`: one pixel followed through the frame, fragment by fragment ([`trace::trace_pixel`]).
+//! - `views.rs`: debug views, each a fragment closure over the same pipeline ([`views::render_view`]).
 
 mod convert;
 mod error;
@@ -46,6 +47,7 @@ pub mod limits;
 mod model;
 pub mod render;
 pub mod trace;
+pub mod views;
 
 use std::path::Path;
 

@@ -1,0 +1,277 @@
+//! # Debug views: what the pipeline computed, per pixel, instead of the colour
+//!
+//! A view draws the prepared scene's objects through the same [`Pipeline`], with each object's
+//! transforms, culling and fill rule, but with a *view fragment closure* in place of the shader's
+//! colour: the closure returns the quantity the view shows, into a float framebuffer. The vertex
+//! stage is the one every shader opens with ([`SurfaceVaryings::vertex`]: the same
+//! `gl_Position`), plus the triangle's number as a flat varying. No view is a special path
+//! through the pipeline: clipping, culling, rasterization and the depth test are the frame's.
+//!
+//! Each pixel's value is a `Vec4` ([`ViewImage::values`]); alpha 0 means no geometry covers the
+//! pixel (the sky is not drawn), alpha ½ that the object's shader has no such quantity (`plain`
+//! and `phong-refract` have no Fresnel ratio). Colouring the values is left to the caller.
+//!
+//! | view | value (`x, y, z, w`) |
+//! |---|---|
+//! | `depth` | window depth `gl_FragCoord.z`, eye distance, –, 1 |
+//! | `normals` | the renormalized eye-space normal, 1 |
+//! | `facing` | 1 for `gl_FrontFacing`, 0 for back faces, –, –, 1 |
+//! | `triangles` | the triangle's number in its mesh (first triangle 0), the object's index, –, 1 |
+//! | `overdraw` | fragments rasterized at the pixel, all draws, depth test off (additive blending) |
+//! | `faces` | the cube face (0..5 = `+X -X +Y -Y +Z -Z`) the refraction lookup hits (the reflection's on TIR), `s`, `t`, 1 |
+//! | `ratio` | the shader's `Ratio` (Schlick), –, –, 1 |
+//! | `weights` | `Ratio` clamped to 0..1 (reflection's weight; refraction's is `1 - Ratio`), –, –, 1 |
+//! | `tir` | 1 where `refract` returns `vec3(0)` (total internal reflection), else 0, –, –, 1 |
+//!
+//! `faces`, `ratio`, `weights` and `tir` evaluate the object's shader per fragment, with its own
+//! parameters (its `varyings(i, n)`, the function its per-fragment variant calls), from the
+//! interpolated eye-space position and normal.
+//!
+//! Every mesh is drawn as separate triangles (three vertices each, no sharing), so the triangle
+//! number is the same at its three vertices; the image is the same as with shared vertices.
+
+use core::fmt;
+use core::str::FromStr;
+
+use glam::{Vec3, Vec4};
+use prism::draw::Draw;
+use prism::fragment::FragmentIn;
+use prism::framebuffer::{ColorFormat, Framebuffer};
+use prism::mesh::Vertex;
+use prism::pipeline::Pipeline;
+use prism::state::{BlendState, DepthState, State};
+use prism::texture::{FaceTie, select_face};
+use prism_shaders::{SurfaceVaryings, Transforms, VertexIn};
+
+use crate::render::{self, PreparedObject, PreparedScene, PreparedShader, RenderError};
+
+/// The debug views, by name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum View {
+    /// Window depth.
+    Depth,
+    /// Eye-space normals.
+    Normals,
+    /// Front or back facing.
+    Facing,
+    /// Triangle numbers.
+    Triangles,
+    /// Fragments per pixel.
+    Overdraw,
+    /// The cube face and `s, t` of the refraction lookup.
+    Faces,
+    /// The Fresnel ratio.
+    Ratio,
+    /// Reflection against refraction weight.
+    Weights,
+    /// Total internal reflection.
+    Tir,
+}
+
+impl View {
+    /// Every view.
+    pub const ALL: [View; 9] = [
+        View::Depth,
+        View::Normals,
+        View::Facing,
+        View::Triangles,
+        View::Overdraw,
+        View::Faces,
+        View::Ratio,
+        View::Weights,
+        View::Tir,
+    ];
+
+    /// The name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            View::Depth => "depth",
+            View::Normals => "normals",
+            View::Facing => "facing",
+            View::Triangles => "triangles",
+            View::Overdraw => "overdraw",
+            View::Faces => "faces",
+            View::Ratio => "ratio",
+            View::Weights => "weights",
+            View::Tir => "tir",
+        }
+    }
+}
+
+impl fmt::Display for View {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for View {
+    type Err = String;
+
+    /// The view named `s` (case ignored); the error lists the known names.
+    fn from_str(s: &str) -> Result<View, String> {
+        let wanted = s.trim().to_ascii_lowercase();
+        View::ALL.into_iter().find(|v| v.name() == wanted).ok_or_else(|| {
+            let known: Vec<&str> = View::ALL.iter().map(|v| v.name()).collect();
+            format!("unknown view {s:?} (known: {})", known.join(", "))
+        })
+    }
+}
+
+/// A rendered view: one value per pixel, top row first (see the module docs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ViewImage {
+    /// The view.
+    pub view: View,
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// The values, `width × height`, top row first.
+    pub values: Vec<Vec4>,
+}
+
+/// A vertex of a mesh drawn as separate triangles: the vertex and its triangle's number.
+#[derive(Clone, Copy, Debug)]
+struct Numbered {
+    vertex: Vertex,
+    triangle: f32,
+}
+
+/// The mesh's triangles as separate vertices, each with its triangle's number (exact in f32 up
+/// to 2^24 triangles, beyond the scene limits).
+fn numbered(o: &PreparedObject) -> Vec<Numbered> {
+    let (vertices, indices) = (&o.mesh.vertices, &o.mesh.indices);
+    indices
+        .chunks_exact(3)
+        .enumerate()
+        .flat_map(|(k, tri)| {
+            tri.iter().filter_map(move |&i| {
+                vertices.get(i as usize).map(|&vertex| Numbered {
+                    vertex,
+                    triangle: k as f32,
+                })
+            })
+        })
+        .collect()
+}
+
+/// The shader's `Ratio`, refraction and reflection directions at one fragment, per fragment;
+/// `None` for shaders without them.
+fn optics(shader: &PreparedShader, t: &Transforms, i: Vec3, n: Vec3) -> Option<(f32, Vec3, Vec3)> {
+    match shader {
+        PreparedShader::Fresnel(s) => {
+            let v = s.varyings(t, i, n);
+            Some((v.ratio, v.refract, v.reflect))
+        }
+        PreparedShader::Chromatic(s) => {
+            let v = s.varyings(t, i, n);
+            Some((v.ratio, v.refract_g, v.reflect))
+        }
+        PreparedShader::PhongRefract(_) | PreparedShader::Plain(_) => None,
+    }
+}
+
+/// The shader has no such quantity.
+const NONE: Vec4 = Vec4::new(0.0, 0.0, 0.0, 0.5);
+
+/// The view's value at one fragment of object `o`.
+fn value(view: View, o: &PreparedObject, f: &FragmentIn, s: &SurfaceVaryings, triangle: f32) -> Vec4 {
+    let (i, n) = s.view_and_normal();
+    let flag = |b: bool| if b { 1.0 } else { 0.0 };
+    match view {
+        View::Depth => Vec4::new(f.frag_coord.z, s.ec_position.length(), 0.0, 1.0),
+        View::Normals => n.extend(1.0),
+        View::Facing => Vec4::new(flag(f.front_facing), 0.0, 0.0, 1.0),
+        View::Triangles => Vec4::new(triangle.round(), o.index as f32, 0.0, 1.0),
+        View::Overdraw => Vec4::new(1.0, 0.0, 0.0, 1.0),
+        View::Ratio | View::Weights | View::Tir | View::Faces => {
+            let Some((ratio, refract, reflect)) = optics(&o.shader, &o.transforms, i, n) else {
+                return NONE;
+            };
+            match view {
+                View::Ratio => Vec4::new(ratio, 0.0, 0.0, 1.0),
+                View::Weights => Vec4::new(ratio.clamp(0.0, 1.0), 0.0, 0.0, 1.0),
+                View::Tir => Vec4::new(flag(refract == Vec3::ZERO), 0.0, 0.0, 1.0),
+                _ => {
+                    let dir = if refract == Vec3::ZERO { reflect } else { refract };
+                    match select_face(dir, FaceTie::default()) {
+                        Some(c) => Vec4::new(c.face as u8 as f32, c.s, c.t, 1.0),
+                        None => NONE,
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The object's state in a view: opaque, depth-tested and written (overdraw: no depth test,
+/// every fragment added), its culling, fill rule and viewport kept.
+fn view_state(view: View, o: &PreparedObject) -> State {
+    let mut state = o.state;
+    if view == View::Overdraw {
+        state.depth = DepthState::DISABLED;
+        state.blend = Some(BlendState::ADDITIVE);
+    } else {
+        state.depth = DepthState::LESS_WRITE;
+        state.blend = None;
+    }
+    state
+}
+
+/// Renders `view` of the prepared scene at its size.
+pub fn render_view(p: &PreparedScene, view: View) -> Result<ViewImage, RenderError> {
+    let pipeline: Pipeline = render::pipeline(p.scene.settings.threads)?;
+    let mut fb = Framebuffer::new(p.width, p.height, ColorFormat::Rgba32Float).map_err(RenderError::Size)?;
+    fb.clear_color(Vec4::ZERO);
+    fb.clear_depth(1.0);
+    for o in &p.objects {
+        let vertices = numbered(o);
+        let indices: Vec<u32> = (0..vertices.len() as u32).collect();
+        let t = &o.transforms;
+        let draw = Draw::new(
+            &vertices,
+            &indices,
+            |a: &Numbered| {
+                let (position, s) = SurfaceVaryings::vertex(
+                    t,
+                    &VertexIn {
+                        position: a.vertex.position,
+                        normal: a.vertex.normal,
+                    },
+                );
+                (position, (s, a.triangle))
+            },
+            |f: &FragmentIn, (s, triangle): &(SurfaceVaryings, f32)| value(view, o, f, s, *triangle),
+        );
+        pipeline
+            .draw(&mut fb, &view_state(view, o), &draw)
+            .map_err(|error| RenderError::Draw {
+                object: o.name.clone(),
+                error,
+            })?;
+    }
+    let values = fb.to_rgba32f().chunks_exact(4).map(Vec4::from_slice).collect();
+    Ok(ViewImage {
+        view,
+        width: p.width,
+        height: p.height,
+        values,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip() {
+        for v in View::ALL {
+            assert_eq!(v.name().parse::<View>(), Ok(v));
+        }
+        let err = "zbuffer".parse::<View>().unwrap_err();
+        assert!(
+            err.starts_with("unknown view \"zbuffer\" (known: depth, normals"),
+            "{err}"
+        );
+    }
+}

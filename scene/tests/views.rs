@@ -1,0 +1,175 @@
+//! The debug views against the frame they explain: the same pixels covered, the same depths, the
+//! same fragment counts, and the optics where the scenes pin them down.
+
+use glam::Vec4;
+use prism::framebuffer::Framebuffer;
+use prism_scene::Scene;
+use prism_scene::render::{self, PreparedScene, PreparedShader, RenderOptions};
+use prism_scene::views::{View, ViewImage, render_view};
+
+/// The workspace root, where `assets/` is.
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+
+fn prepared(name: &str, size: u32) -> PreparedScene {
+    let path = format!("{ROOT}/assets/scenes/{name}.toml");
+    let scene = Scene::load(path.as_ref()).unwrap_or_else(|e| panic!("{e}"));
+    let mut p = render::prepare(&scene).unwrap();
+    p.set_size(size, size).unwrap();
+    p
+}
+
+/// The view's value at image pixel `(x, row)` (top row first).
+fn at(v: &ViewImage, x: u32, row: u32) -> Vec4 {
+    v.values[(row * v.width + x) as usize]
+}
+
+/// The frame's depth and coverage at image pixel `(x, row)`.
+fn frame_at(fb: &Framebuffer, x: u32, row: u32) -> (f32, Option<u32>) {
+    let y = fb.height() - 1 - row;
+    (fb.depth_at(x, y), fb.coverage_at(x, y))
+}
+
+#[test]
+fn depth_view_is_the_frames_depth_buffer_on_the_frames_pixels() {
+    for scene in ["chromatic", "tir", "fresnel"] {
+        let p = prepared(scene, 64);
+        assert!(
+            p.objects.iter().all(|o| !o.translucent),
+            "{scene} has a translucent object"
+        );
+        let frame = render::render_prepared(
+            &p,
+            &RenderOptions {
+                coverage: true,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let view = render_view(&p, View::Depth).unwrap();
+        let mut covered = 0;
+        for row in 0..64 {
+            for x in 0..64 {
+                let (depth, coverage) = frame_at(&frame.framebuffer, x, row);
+                let v = at(&view, x, row);
+                assert_eq!(coverage.is_some_and(|c| c > 0), v.w == 1.0, "{scene} ({x}, {row})");
+                if v.w == 1.0 {
+                    assert_eq!(v.x, depth, "{scene} ({x}, {row})");
+                    covered += 1;
+                }
+            }
+        }
+        assert!(covered > 100, "{scene}: {covered} pixels covered");
+    }
+}
+
+#[test]
+fn overdraw_counts_every_fragment_the_frame_rasterized() {
+    for scene in ["transparency", "chromatic", "materials"] {
+        let p = prepared(scene, 64);
+        let frame = render::render_prepared(&p, &RenderOptions::default()).unwrap();
+        let objects: u64 = frame
+            .draws
+            .iter()
+            .filter(|d| d.name != "sky")
+            .map(|d| d.report.stats.fragments_covered)
+            .sum();
+        let view = render_view(&p, View::Overdraw).unwrap();
+        let counted: f64 = view.values.iter().map(|v| f64::from(v.x)).sum();
+        assert_eq!(counted, objects as f64, "{scene}");
+        if scene == "transparency" {
+            assert!(view.values.iter().any(|v| v.x >= 2.0), "overlapping objects overdraw");
+        }
+    }
+}
+
+#[test]
+fn facing_and_triangles_name_what_was_drawn() {
+    let p = prepared("chromatic", 64);
+    let facing = render_view(&p, View::Facing).unwrap();
+    // A closed sphere, back faces culled: every visible pixel is front facing.
+    assert!(facing.values.iter().filter(|v| v.w == 1.0).all(|v| v.x == 1.0));
+    let triangles = render_view(&p, View::Triangles).unwrap();
+    let count = (p.objects[0].mesh.indices.len() / 3) as f32;
+    let mut ids: Vec<u32> = triangles
+        .values
+        .iter()
+        .filter(|v| v.w == 1.0)
+        .map(|v| v.x as u32)
+        .collect();
+    assert!(ids.iter().all(|&k| (k as f32) < count));
+    assert!(
+        triangles
+            .values
+            .iter()
+            .filter(|v| v.w == 1.0)
+            .all(|v| v.x.fract() == 0.0)
+    );
+    ids.sort_unstable();
+    ids.dedup();
+    let frame = render::render_prepared(&p, &RenderOptions::default()).unwrap();
+    let rasterized = frame
+        .draws
+        .iter()
+        .find(|d| d.name != "sky")
+        .unwrap()
+        .report
+        .stats
+        .triangles_rasterized;
+    assert!(
+        ids.len() > 100 && ids.len() as u64 <= rasterized,
+        "{} of {rasterized}",
+        ids.len()
+    );
+}
+
+#[test]
+fn ratio_and_tir_follow_the_shaders_optics() {
+    // Entering glass (eta < 1): refraction always exists, and Ratio is at least F0. It passes 1
+    // only at the silhouette, where the interpolated normal turns away from the eye.
+    let p = prepared("fresnel", 64);
+    let PreparedShader::Fresnel(s) = &p.objects[0].shader else {
+        panic!("the fresnel scene's first object is drawn with fresnel")
+    };
+    let f0 = ((1.0 - s.eta) / (1.0 + s.eta)).powi(2);
+    let ratio = render_view(&p, View::Ratio).unwrap();
+    let tir = render_view(&p, View::Tir).unwrap();
+    let (mut front, mut above_one) = (0, 0);
+    for (r, t) in ratio.values.iter().zip(&tir.values) {
+        if r.w == 1.0 {
+            assert!(r.x >= f0 - 1e-6, "Ratio {} below F0 {f0}", r.x);
+            assert_eq!(t.x, 0.0);
+            front += 1;
+            above_one += usize::from(r.x > 1.0);
+        }
+    }
+    assert!(front > 100 && above_one * 20 < front, "{above_one} of {front} above 1");
+    // Seen from under water (eta > 1), part of the surface reflects totally.
+    let p = prepared("tir", 64);
+    let tir = render_view(&p, View::Tir).unwrap();
+    let total = tir.values.iter().filter(|v| v.w == 1.0 && v.x == 1.0).count();
+    let refracting = tir.values.iter().filter(|v| v.w == 1.0 && v.x == 0.0).count();
+    assert!(total > 100 && refracting > 100, "{total} TIR, {refracting} refracting");
+    // Where TIR, the faces view follows the reflected ray, and Schlick's weight is the ratio's.
+    let weights = render_view(&p, View::Weights).unwrap();
+    let ratio = render_view(&p, View::Ratio).unwrap();
+    for (w, r) in weights.values.iter().zip(&ratio.values) {
+        assert_eq!(w.x, r.x.clamp(0.0, 1.0));
+    }
+    let faces = render_view(&p, View::Faces).unwrap();
+    assert!(
+        faces
+            .values
+            .iter()
+            .filter(|v| v.w == 1.0)
+            .all(|v| v.x < 6.0 && (0.0..=1.0).contains(&v.y))
+    );
+}
+
+#[test]
+fn shaders_without_a_ratio_say_so() {
+    let p = prepared("phong-refract", 32);
+    let ratio = render_view(&p, View::Ratio).unwrap();
+    let covered: Vec<_> = ratio.values.iter().filter(|v| v.w > 0.0).collect();
+    assert!(!covered.is_empty());
+    assert!(covered.iter().all(|v| v.w == 0.5), "phong-refract has no Fresnel ratio");
+}
