@@ -8,6 +8,7 @@ use glam::{Vec3, Vec4};
 
 use prism::state::{CullMode, FillRule};
 use prism_scene::limits::MAX_THREADS;
+use prism_scene::views::View;
 use prism_scene::{ShaderName, check_size, parse_cull, parse_fill_rule};
 use prism_shaders::materials::Material;
 
@@ -205,8 +206,17 @@ pub struct RenderArgs {
     /// Render N frames orbiting the camera around its target (about `up`), at most 3600.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_TURNTABLE_FRAMES as i64))]
     pub turntable: Option<u32>,
+    /// A debug view instead of the colour, with its key: depth, normals, facing, triangles,
+    /// overdraw, faces, ratio, weights, tir.
+    #[arg(long, value_name = "NAME", value_parser = parse_view, conflicts_with_all = ["turntable", "float"])]
+    pub view: Option<View>,
     #[command(flatten)]
     pub overrides: Overrides,
+}
+
+/// A debug view, by name.
+fn parse_view(s: &str) -> Result<View, String> {
+    s.parse()
 }
 
 /// `prism info`.

@@ -8,6 +8,7 @@
 //! | [`args`] | the grammar (clap): subcommands, options, and the parsers of their values |
 //! | [`scene_input`] | the scene file or the built-in one, the command line's overrides, the warnings |
 //! | [`render`] | `prism render`: one frame or a turntable, to PNG and EXR |
+//! | [`view`] | `prism render --view`: a debug view coloured, with its key |
 //! | [`info`] | `prism info`: what a scene contains, then one frame's counts and times per stage |
 //! | [`materials`] | `prism materials`: the index table |
 //! | [`compare`] | `prism compare`: the CPU against wgpu, against the scene's tolerance |
@@ -27,6 +28,7 @@ mod materials;
 mod render;
 mod scene_input;
 mod trace;
+mod view;
 
 use std::error::Error;
 use std::process::ExitCode;

@@ -1,7 +1,7 @@
 //! `prism render`: a scene to PNG, and with `--float` to 32-bit float EXR rendered into a float
-//! framebuffer; with `--turntable N`, N frames orbiting the camera around its target, numbered
-//! `OUT_000.png`, `OUT_001.png`, …, and the whole turn as one animated PNG, `OUT.apng`
-//! (docs/cli.md). Every file is written atomically: a failed write leaves no partial file.
+//! framebuffer; with `--view NAME` a debug view instead (`view.rs`); with `--turntable N`, N
+//! frames orbiting the camera around its target, numbered `OUT_000.png`, `OUT_001.png`, …, and
+//! the whole turn as one animated PNG, `OUT.apng` (docs/cli.md). Every file is written atomically: a failed write leaves no partial file.
 //!
 //! The animation is APNG rather than GIF: the `png` crate that encodes it is already in the build
 //! (it is `image`'s PNG codec), where GIF would add the `gif` and `color_quant` crates and cut
@@ -34,6 +34,9 @@ pub fn render_command(a: RenderArgs) -> CliResult<()> {
     };
     if let Some(n) = a.turntable {
         crate::args::check_frames("--turntable", n, prepared.width, prepared.height)?;
+    }
+    if let Some(view) = a.view {
+        return crate::view::write_view(&prepared, view, &a.output);
     }
     let pipeline = render::pipeline(prepared.scene.settings.threads)?;
     match a.turntable {
