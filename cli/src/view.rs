@@ -68,10 +68,10 @@ fn triangle_colour(k: f32, o: f32) -> Rgb {
     Rgb(c(0), c(8), c(16))
 }
 
-/// The colour of one covered pixel's value, and the view's key.
-fn colour_of(view: View, v: Vec4, depth: (f64, f64), overdraw: (f64, f64)) -> Rgb {
+/// The colour of one covered pixel's value; `range` is the covered pixels' smallest and largest `x`.
+fn colour_of(view: View, v: Vec4, range: (f64, f64)) -> Rgb {
     match view {
-        View::Depth => ramp(unit(v.x, depth)),
+        View::Depth => ramp(unit(v.x, range)),
         View::Normals => {
             let c = |x: f32| ((x * 0.5 + 0.5).clamp(0.0, 1.0) * 255.0).round() as u8;
             Rgb(c(v.x), c(v.y), c(v.z))
@@ -84,7 +84,7 @@ fn colour_of(view: View, v: Vec4, depth: (f64, f64), overdraw: (f64, f64)) -> Rg
             }
         }
         View::Triangles => triangle_colour(v.x, v.y),
-        View::Overdraw => ramp(unit(v.x, (0.0, overdraw.1))),
+        View::Overdraw | View::VertexError => ramp(unit(v.x, (0.0, range.1))),
         View::Faces => {
             let base = FACE_COLOURS[(v.x as usize).min(5)];
             // A grid of eighths in s and t, so the face coordinates show.
@@ -116,7 +116,7 @@ fn colour_of(view: View, v: Vec4, depth: (f64, f64), overdraw: (f64, f64)) -> Rg
 /// The view's values in colour, framed with the title and the key.
 fn coloured(image: &ViewImage, scene: &str) -> prism_figures::canvas::Canvas {
     let view = image.view;
-    let (depth, overdraw) = (range(&image.values), range(&image.values));
+    let range = range(&image.values);
     let rgb: Vec<u8> = image
         .values
         .iter()
@@ -126,18 +126,18 @@ fn coloured(image: &ViewImage, scene: &str) -> prism_figures::canvas::Canvas {
             } else if v.w == 0.5 {
                 NO_QUANTITY
             } else {
-                colour_of(view, v, depth, overdraw)
+                colour_of(view, v, range)
             };
             [c.0, c.1, c.2]
         })
         .collect();
-    let key = key(view, depth, overdraw);
+    let key = key(view, range);
     let title = format!("{scene}: {view}");
     framed(&title, &rgb, image.width, image.height, &key)
 }
 
 /// What the colours of `view` mean.
-fn key(view: View, depth: (f64, f64), overdraw: (f64, f64)) -> Key<'static> {
+fn key(view: View, range: (f64, f64)) -> Key<'static> {
     let swatch = |s: &str, c: Rgb| (s.to_string(), c);
     let bar = |title, (min, max): (f64, f64), decimals, ramp| {
         Some(Bar {
@@ -150,8 +150,9 @@ fn key(view: View, depth: (f64, f64), overdraw: (f64, f64)) -> Key<'static> {
     };
     let mut swatches = vec![swatch("no geometry", BACKGROUND)];
     let bar = match view {
-        View::Depth => bar("window depth gl_FragCoord.z", depth, 4, ramp as fn(f64) -> Rgb),
-        View::Overdraw => bar("fragments per pixel", (0.0, overdraw.1), 0, ramp),
+        View::Depth => bar("window depth gl_FragCoord.z", range, 4, ramp as fn(f64) -> Rgb),
+        View::Overdraw => bar("fragments per pixel", (0.0, range.1), 0, ramp),
+        View::VertexError => bar("|per-vertex - per-fragment|", (0.0, range.1), 3, ramp),
         View::Ratio => {
             swatches.push(swatch("Ratio > 1", FLAG));
             bar("Ratio (Schlick)", (0.0, 1.0), 2, ramp)

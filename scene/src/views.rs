@@ -22,10 +22,15 @@
 //! | `ratio` | the shader's `Ratio` (Schlick), –, –, 1 |
 //! | `weights` | `Ratio` clamped to 0..1 (reflection's weight; refraction's is `1 - Ratio`), –, –, 1 |
 //! | `tir` | 1 where `refract` returns `vec3(0)` (total internal reflection), else 0, –, –, 1 |
+//! | `vertex-error` | the largest channel of `|per-vertex colour - per-fragment colour|`, –, –, 1 |
 //!
 //! `faces`, `ratio`, `weights` and `tir` evaluate the object's shader per fragment, with its own
 //! parameters (its `varyings(i, n)`, the function its per-fragment variant calls), from the
 //! interpolated eye-space position and normal.
+//!
+//! `vertex-error` runs both of the object's shader variants in one draw: the vertex closure
+//! hands the fragment closure the per-vertex shader's varyings and the surface varyings, and
+//! the fragment closure shades both ways and returns how far apart they are.
 //!
 //! Every mesh is drawn as separate triangles (three vertices each, no sharing), so the triangle
 //! number is the same at its three vertices; the image is the same as with shared vertices.
@@ -38,9 +43,10 @@ use prism::draw::Draw;
 use prism::fragment::FragmentIn;
 use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::mesh::Vertex;
-use prism::pipeline::Pipeline;
+use prism::pipeline::{DrawError, DrawReport, Pipeline};
 use prism::state::{BlendState, DepthState, State};
-use prism::texture::{FaceTie, select_face};
+use prism::texture::{CubeSampler, FaceTie, select_face};
+use prism_shaders::glsl::SamplerCube;
 use prism_shaders::{SurfaceVaryings, Transforms, VertexIn};
 
 use crate::render::{self, PreparedObject, PreparedScene, PreparedShader, RenderError};
@@ -66,11 +72,13 @@ pub enum View {
     Weights,
     /// Total internal reflection.
     Tir,
+    /// Per-vertex against per-fragment shading.
+    VertexError,
 }
 
 impl View {
     /// Every view.
-    pub const ALL: [View; 9] = [
+    pub const ALL: [View; 10] = [
         View::Depth,
         View::Normals,
         View::Facing,
@@ -80,6 +88,7 @@ impl View {
         View::Ratio,
         View::Weights,
         View::Tir,
+        View::VertexError,
     ];
 
     /// The name on the command line.
@@ -94,6 +103,7 @@ impl View {
             View::Ratio => "ratio",
             View::Weights => "weights",
             View::Tir => "tir",
+            View::VertexError => "vertex-error",
         }
     }
 }
@@ -184,6 +194,7 @@ fn value(view: View, o: &PreparedObject, f: &FragmentIn, s: &SurfaceVaryings, tr
         View::Facing => Vec4::new(flag(f.front_facing), 0.0, 0.0, 1.0),
         View::Triangles => Vec4::new(triangle.round(), o.index as f32, 0.0, 1.0),
         View::Overdraw => Vec4::new(1.0, 0.0, 0.0, 1.0),
+        View::VertexError => NONE, // drawn by `vertex_error`
         View::Ratio | View::Weights | View::Tir | View::Faces => {
             let Some((ratio, refract, reflect)) = optics(&o.shader, &o.transforms, i, n) else {
                 return NONE;
@@ -218,9 +229,57 @@ fn view_state(view: View, o: &PreparedObject) -> State {
     state
 }
 
+/// The `vertex-error` draw of one object: both shader variants in one program (module docs).
+fn vertex_error<S: SamplerCube + Sync>(
+    pipeline: &Pipeline,
+    fb: &mut Framebuffer,
+    state: &State,
+    o: &PreparedObject,
+    vertices: &[Numbered],
+    indices: &[u32],
+    env: &S,
+) -> Result<DrawReport, DrawError> {
+    let t = &o.transforms;
+    let input = |a: &Numbered| VertexIn {
+        position: a.vertex.position,
+        normal: a.vertex.normal,
+    };
+    let error = |a: Vec4, b: Vec4| {
+        let d = (a - b).abs();
+        Vec4::new(d.x.max(d.y).max(d.z), 0.0, 0.0, 1.0)
+    };
+    macro_rules! both {
+        ($vs:expr, $fs:expr, $fs_per_fragment:expr) => {
+            pipeline.draw(
+                fb,
+                state,
+                &Draw::new(
+                    vertices,
+                    indices,
+                    |a: &Numbered| {
+                        let (position, v) = $vs(&input(a));
+                        (position, (v, SurfaceVaryings::vertex(t, &input(a)).1))
+                    },
+                    |_: &FragmentIn, (v, s): &(_, SurfaceVaryings)| error($fs(v), $fs_per_fragment(s)),
+                ),
+            )
+        };
+    }
+    match &o.shader {
+        PreparedShader::Fresnel(s) => both!(|v| s.vertex(t, v), |v| s.fragment(env, v), |p| s
+            .fragment_per_fragment(t, env, p)),
+        PreparedShader::Chromatic(s) => both!(|v| s.vertex(t, v), |v| s.fragment(env, v), |p| s
+            .fragment_per_fragment(t, env, p)),
+        PreparedShader::PhongRefract(s) => both!(|v| s.vertex(t, v), |v| s.fragment(env, v), |p| s
+            .fragment_per_fragment(t, env, p)),
+        PreparedShader::Plain(s) => both!(|v| s.vertex(t, v), |v: &Vec4| *v, |p| s.fragment_per_fragment(p)),
+    }
+}
+
 /// Renders `view` of the prepared scene at its size.
 pub fn render_view(p: &PreparedScene, view: View) -> Result<ViewImage, RenderError> {
     let pipeline: Pipeline = render::pipeline(p.scene.settings.threads)?;
+    let env = CubeSampler::new(&p.environment, p.filter, p.seamless);
     let mut fb = Framebuffer::new(p.width, p.height, ColorFormat::Rgba32Float).map_err(RenderError::Size)?;
     fb.clear_color(Vec4::ZERO);
     fb.clear_depth(1.0);
@@ -228,27 +287,31 @@ pub fn render_view(p: &PreparedScene, view: View) -> Result<ViewImage, RenderErr
         let vertices = numbered(o);
         let indices: Vec<u32> = (0..vertices.len() as u32).collect();
         let t = &o.transforms;
-        let draw = Draw::new(
-            &vertices,
-            &indices,
-            |a: &Numbered| {
-                let (position, s) = SurfaceVaryings::vertex(
-                    t,
-                    &VertexIn {
-                        position: a.vertex.position,
-                        normal: a.vertex.normal,
-                    },
-                );
-                (position, (s, a.triangle))
-            },
-            |f: &FragmentIn, (s, triangle): &(SurfaceVaryings, f32)| value(view, o, f, s, *triangle),
-        );
-        pipeline
-            .draw(&mut fb, &view_state(view, o), &draw)
-            .map_err(|error| RenderError::Draw {
-                object: o.name.clone(),
-                error,
-            })?;
+        let state = view_state(view, o);
+        let drawn = if view == View::VertexError {
+            vertex_error(&pipeline, &mut fb, &state, o, &vertices, &indices, &env)
+        } else {
+            let draw = Draw::new(
+                &vertices,
+                &indices,
+                |a: &Numbered| {
+                    let (position, s) = SurfaceVaryings::vertex(
+                        t,
+                        &VertexIn {
+                            position: a.vertex.position,
+                            normal: a.vertex.normal,
+                        },
+                    );
+                    (position, (s, a.triangle))
+                },
+                |f: &FragmentIn, (s, triangle): &(SurfaceVaryings, f32)| value(view, o, f, s, *triangle),
+            );
+            pipeline.draw(&mut fb, &state, &draw)
+        };
+        drawn.map_err(|error| RenderError::Draw {
+            object: o.name.clone(),
+            error,
+        })?;
     }
     let values = fb.to_rgba32f().chunks_exact(4).map(Vec4::from_slice).collect();
     Ok(ViewImage {

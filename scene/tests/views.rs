@@ -173,3 +173,28 @@ fn shaders_without_a_ratio_say_so() {
     assert!(!covered.is_empty());
     assert!(covered.iter().all(|v| v.w == 0.5), "phong-refract has no Fresnel ratio");
 }
+
+#[test]
+fn vertex_error_is_zero_where_both_variants_agree() {
+    // Per fragment against itself: an object already shaded per fragment has no error; per
+    // vertex, the interpolated colour differs somewhere from the per-fragment one.
+    let mut p = prepared("phong-refract", 48);
+    let errors = |p: &PreparedScene| {
+        let v = render_view(p, View::VertexError).unwrap();
+        v.values
+            .iter()
+            .filter(|v| v.w == 1.0)
+            .map(|v| v.x)
+            .fold(0.0f32, f32::max)
+    };
+    let per_vertex = errors(&p);
+    assert!(
+        per_vertex > 0.01,
+        "per-vertex shading differs from per-fragment ({per_vertex})"
+    );
+    for o in &mut p.objects {
+        o.per_fragment = true;
+    }
+    // The view compares the shader's two variants, whatever the object's own setting.
+    assert_eq!(errors(&p), per_vertex);
+}
