@@ -12,6 +12,9 @@ use tiny_skia::{
 
 use crate::font;
 
+/// The largest side of a canvas: a 16384-pixel image (the largest `--size`) with its key.
+pub const MAX_SIDE: u32 = 20_000;
+
 /// A point in pixels.
 pub type Pt = (f32, f32);
 
@@ -100,11 +103,11 @@ pub struct Canvas {
 }
 
 impl Canvas {
-    /// A white canvas of `width`×`height` pixels (each side clamped to 1..=4096).
+    /// A white canvas of `width`×`height` pixels (each side clamped to 1..=[`MAX_SIDE`]).
     pub fn new(width: u32, height: u32) -> Canvas {
-        let (w, h) = (width.clamp(1, 4096), height.clamp(1, 4096));
-        // tiny-skia refuses only a zero side or more than i32::MAX / 4 bytes per row.
-        let mut pixmap = Pixmap::new(w, h).expect("a canvas of at most 4096x4096 pixels");
+        let (w, h) = (width.clamp(1, MAX_SIDE), height.clamp(1, MAX_SIDE));
+        // tiny-skia refuses only a zero side or a row of more than i32::MAX bytes.
+        let mut pixmap = Pixmap::new(w, h).expect("a canvas of at most MAX_SIDE pixels a side");
         pixmap.fill(Color::WHITE);
         Canvas { pixmap }
     }

@@ -49,6 +49,7 @@ use prism::texture::{CubeSampler, FaceTie, select_face};
 use prism_shaders::glsl::SamplerCube;
 use prism_shaders::{SurfaceVaryings, Transforms, VertexIn};
 
+use crate::limits;
 use crate::render::{self, PreparedObject, PreparedScene, PreparedShader, RenderError};
 
 /// The debug views, by name.
@@ -278,6 +279,11 @@ fn vertex_error<S: SamplerCube + Sync>(
 
 /// Renders `view` of the prepared scene at its size.
 pub fn render_view(p: &PreparedScene, view: View) -> Result<ViewImage, RenderError> {
+    // The float framebuffer, and as much again for the values handed back and their colouring.
+    let framebuffer = limits::framebuffer_bytes(p.width, p.height, ColorFormat::Rgba32Float, false);
+    p.memory
+        .check(&p.scene, framebuffer.saturating_mul(2))
+        .map_err(RenderError::Limit)?;
     let pipeline: Pipeline = render::pipeline(p.scene.settings.threads)?;
     let env = CubeSampler::new(&p.environment, p.filter, p.seamless);
     let mut fb = Framebuffer::new(p.width, p.height, ColorFormat::Rgba32Float).map_err(RenderError::Size)?;
