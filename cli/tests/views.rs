@@ -88,6 +88,10 @@ fn views_refuse_bad_names_and_other_outputs() {
         ),
         (&["render", "--view", "depth", "--turntable", "3"][..], "--turntable"),
         (&["render", "--view", "depth", "--float", "x.exr"][..], "--float"),
+        (
+            &["render", "--view", "depth", "--size", "16384x16384", "-o", "x.png"][..],
+            "the memory budget is 8.0 GiB",
+        ),
     ] {
         let o = Command::new(BIN).args(args).current_dir(&dir).output().unwrap();
         let err = String::from_utf8_lossy(&o.stderr);

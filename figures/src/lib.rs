@@ -21,6 +21,8 @@
 //! A [`Figure`] is the image and the numbers it labels ([`Figure::numbers`]), so tests check the
 //! labels against the optics module rather than reading pixels.
 
+#![warn(missing_docs)]
+
 pub mod canvas;
 pub mod critical;
 pub mod cube_faces;
