@@ -103,7 +103,7 @@ fn colour_of(view: View, v: Vec4, range: (f64, f64)) -> Rgb {
             }
         }
         View::Weights => refraction_to_reflection(f64::from(v.x)),
-        View::Tir => {
+        View::Tir | View::Clipped => {
             if v.x == 1.0 {
                 FLAG
             } else {
@@ -177,6 +177,11 @@ fn key(view: View, range: (f64, f64)) -> Key<'static> {
             for (name, c) in FACE_NAMES.iter().zip(FACE_COLOURS) {
                 swatches.push(swatch(&format!("{name} face (grid: s, t in eighths)"), c));
             }
+            None
+        }
+        View::Clipped => {
+            swatches.push(swatch("cut by clipping (pieces)", FLAG));
+            swatches.push(swatch("drawn whole", Rgb::PALE_BLUE));
             None
         }
         View::Tir => {

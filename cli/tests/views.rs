@@ -13,7 +13,7 @@ const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 const CRATE: &str = env!("CARGO_MANIFEST_DIR");
 
 /// Each view, the scene that shows it best, and any overrides.
-const CASES: [(&str, &str, &[&str]); 10] = [
+const CASES: [(&str, &str, &[&str]); 11] = [
     ("depth", "chromatic", &[]),
     ("normals", "chromatic", &[]),
     ("facing", "transparency", &["--cull", "none"]),
@@ -23,6 +23,7 @@ const CASES: [(&str, &str, &[&str]); 10] = [
     ("ratio", "fresnel", &[]),
     ("weights", "fresnel", &[]),
     ("tir", "tir", &[]),
+    ("clipped", "near-plane", &[]),
     ("vertex-error", "phong-refract", &[]),
 ];
 

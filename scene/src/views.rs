@@ -22,6 +22,7 @@
 //! | `ratio` | the shader's `Ratio` (Schlick), –, –, 1 |
 //! | `weights` | `Ratio` clamped to 0..1 (reflection's weight; refraction's is `1 - Ratio`), –, –, 1 |
 //! | `tir` | 1 where `refract` returns `vec3(0)` (total internal reflection), else 0, –, –, 1 |
+//! | `clipped` | 1 on the pieces of triangles that clipping cut, 0 on triangles drawn whole, the triangle's number, –, 1 |
 //! | `vertex-error` | the largest channel of `|per-vertex colour - per-fragment colour|`, –, –, 1 |
 //!
 //! `faces`, `ratio`, `weights` and `tir` evaluate the object's shader per fragment, with its own
@@ -33,18 +34,23 @@
 //! the fragment closure shades both ways and returns how far apart they are.
 //!
 //! Every mesh is drawn as separate triangles (three vertices each, no sharing), so the triangle
-//! number is the same at its three vertices; the image is the same as with shared vertices.
+//! number is the same at its three vertices; the image is the same as with shared vertices. A
+//! triangle's vertices also carry whether clipping will cut it, found as the clipping stage
+//! finds it: the outcodes of its clip-space corners against the draw's [`ClipVolume`] (near,
+//! far, `w > 0` and the guard band), some corner outside a plane and not all outside one.
 
 use core::fmt;
 use core::str::FromStr;
 
 use glam::{Vec3, Vec4};
+use prism::clip::ClipVolume;
 use prism::draw::Draw;
 use prism::fragment::FragmentIn;
 use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::mesh::Vertex;
 use prism::pipeline::{DrawError, DrawReport, Pipeline};
-use prism::state::{BlendState, DepthState, State};
+use prism::setup::GUARD_BAND_PIXELS;
+use prism::state::{BlendState, DepthState, State, Viewport};
 use prism::texture::{CubeSampler, FaceTie, select_face};
 use prism_shaders::glsl::SamplerCube;
 use prism_shaders::{SurfaceVaryings, Transforms, VertexIn};
@@ -73,13 +79,15 @@ pub enum View {
     Weights,
     /// Total internal reflection.
     Tir,
+    /// Triangles cut by clipping.
+    Clipped,
     /// Per-vertex against per-fragment shading.
     VertexError,
 }
 
 impl View {
     /// Every view.
-    pub const ALL: [View; 10] = [
+    pub const ALL: [View; 11] = [
         View::Depth,
         View::Normals,
         View::Facing,
@@ -89,6 +97,7 @@ impl View {
         View::Ratio,
         View::Weights,
         View::Tir,
+        View::Clipped,
         View::VertexError,
     ];
 
@@ -104,6 +113,7 @@ impl View {
             View::Ratio => "ratio",
             View::Weights => "weights",
             View::Tir => "tir",
+            View::Clipped => "clipped",
             View::VertexError => "vertex-error",
         }
     }
@@ -141,29 +151,49 @@ pub struct ViewImage {
     pub values: Vec<Vec4>,
 }
 
-/// A vertex of a mesh drawn as separate triangles: the vertex and its triangle's number.
+/// A vertex of a mesh drawn as separate triangles: the vertex, its triangle's number, and 1 if
+/// clipping cuts that triangle (else 0).
 #[derive(Clone, Copy, Debug)]
 struct Numbered {
     vertex: Vertex,
     triangle: f32,
+    clipped: f32,
+}
+
+/// The clip volume of a draw with `state` on a `width`×`height` framebuffer, as the pipeline
+/// builds it: the depth convention and the guard band around the viewport.
+fn clip_volume(state: &State, width: u32, height: u32) -> ClipVolume {
+    let vp = state.viewport.unwrap_or(Viewport::full(width, height));
+    let half = (f64::from(vp.width) / 2.0, f64::from(vp.height) / 2.0);
+    ClipVolume {
+        depth: state.clip_depth,
+        guard_x: GUARD_BAND_PIXELS / 2.0 / half.0,
+        guard_y: GUARD_BAND_PIXELS / 2.0 / half.1,
+    }
 }
 
 /// The mesh's triangles as separate vertices, each with its triangle's number (exact in f32 up
-/// to 2^24 triangles, beyond the scene limits).
-fn numbered(o: &PreparedObject) -> Vec<Numbered> {
+/// to 2^24 triangles, beyond the scene limits) and whether clipping against `volume` cuts it.
+fn numbered(o: &PreparedObject, volume: &ClipVolume) -> Vec<Numbered> {
     let (vertices, indices) = (&o.mesh.vertices, &o.mesh.indices);
-    indices
-        .chunks_exact(3)
-        .enumerate()
-        .flat_map(|(k, tri)| {
-            tri.iter().filter_map(move |&i| {
-                vertices.get(i as usize).map(|&vertex| Numbered {
-                    vertex,
-                    triangle: k as f32,
-                })
-            })
-        })
-        .collect()
+    let mvp = o.transforms.mvp();
+    let mut out = Vec::with_capacity(indices.len());
+    for (k, tri) in indices.chunks_exact(3).enumerate() {
+        let corners: Option<Vec<Vertex>> = tri.iter().map(|&i| vertices.get(i as usize).copied()).collect();
+        let Some(corners) = corners else { continue };
+        // The clipping stage's test: some corner outside a plane, not all outside the same one.
+        let codes: Vec<u8> = corners
+            .iter()
+            .map(|v| volume.outcode((mvp * v.position.extend(1.0)).as_dvec4()))
+            .collect();
+        let cut = (codes[0] | codes[1] | codes[2]) != 0 && (codes[0] & codes[1] & codes[2]) == 0;
+        out.extend(corners.into_iter().map(|vertex| Numbered {
+            vertex,
+            triangle: k as f32,
+            clipped: if cut { 1.0 } else { 0.0 },
+        }));
+    }
+    out
 }
 
 /// The shader's `Ratio`, refraction and reflection directions at one fragment, per fragment;
@@ -186,7 +216,8 @@ fn optics(shader: &PreparedShader, t: &Transforms, i: Vec3, n: Vec3) -> Option<(
 const NONE: Vec4 = Vec4::new(0.0, 0.0, 0.0, 0.5);
 
 /// The view's value at one fragment of object `o`.
-fn value(view: View, o: &PreparedObject, f: &FragmentIn, s: &SurfaceVaryings, triangle: f32) -> Vec4 {
+fn value(view: View, o: &PreparedObject, f: &FragmentIn, s: &SurfaceVaryings, numbers: [f32; 2]) -> Vec4 {
+    let [triangle, clipped] = numbers;
     let (i, n) = s.view_and_normal();
     let flag = |b: bool| if b { 1.0 } else { 0.0 };
     match view {
@@ -195,6 +226,7 @@ fn value(view: View, o: &PreparedObject, f: &FragmentIn, s: &SurfaceVaryings, tr
         View::Facing => Vec4::new(flag(f.front_facing), 0.0, 0.0, 1.0),
         View::Triangles => Vec4::new(triangle.round(), o.index as f32, 0.0, 1.0),
         View::Overdraw => Vec4::new(1.0, 0.0, 0.0, 1.0),
+        View::Clipped => Vec4::new(clipped.round(), triangle.round(), 0.0, 1.0),
         View::VertexError => NONE, // drawn by `vertex_error`
         View::Ratio | View::Weights | View::Tir | View::Faces => {
             let Some((ratio, refract, reflect)) = optics(&o.shader, &o.transforms, i, n) else {
@@ -290,7 +322,7 @@ pub fn render_view(p: &PreparedScene, view: View) -> Result<ViewImage, RenderErr
     fb.clear_color(Vec4::ZERO);
     fb.clear_depth(1.0);
     for o in &p.objects {
-        let vertices = numbered(o);
+        let vertices = numbered(o, &clip_volume(&o.state, p.width, p.height));
         let indices: Vec<u32> = (0..vertices.len() as u32).collect();
         let t = &o.transforms;
         let state = view_state(view, o);
@@ -308,9 +340,9 @@ pub fn render_view(p: &PreparedScene, view: View) -> Result<ViewImage, RenderErr
                             normal: a.vertex.normal,
                         },
                     );
-                    (position, (s, a.triangle))
+                    (position, (s, [a.triangle, a.clipped]))
                 },
-                |f: &FragmentIn, (s, triangle): &(SurfaceVaryings, f32)| value(view, o, f, s, *triangle),
+                |f: &FragmentIn, (s, numbers): &(SurfaceVaryings, [f32; 2])| value(view, o, f, s, *numbers),
             );
             pipeline.draw(&mut fb, &state, &draw)
         };
@@ -331,6 +363,26 @@ pub fn render_view(p: &PreparedScene, view: View) -> Result<ViewImage, RenderErr
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn clipped_triangles_are_the_ones_the_clipping_stage_cuts() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/scenes/near-plane.toml");
+        let mut p = render::prepare(&crate::Scene::load(path.as_ref()).unwrap()).unwrap();
+        p.set_size(64, 48).unwrap();
+        let frame = render::render_prepared(&p, &render::RenderOptions::default()).unwrap();
+        for (o, d) in p.objects.iter().zip(frame.draws.iter().filter(|d| d.name != "sky")) {
+            let flagged = numbered(o, &clip_volume(&o.state, p.width, p.height))
+                .iter()
+                .filter(|v| v.clipped == 1.0)
+                .count()
+                / 3;
+            assert_eq!(flagged as u64, d.report.stats.triangles_clipped, "{}", o.name);
+        }
+        let total: u64 = frame.draws.iter().map(|d| d.report.stats.triangles_clipped).sum();
+        assert!(total > 0, "the near-plane scene clips");
+        let view = render_view(&p, View::Clipped).unwrap();
+        assert!(view.values.iter().any(|v| v.w == 1.0 && v.x == 1.0));
+    }
 
     #[test]
     fn names_round_trip() {
