@@ -9,7 +9,9 @@ use glam::{Vec3, Vec4};
 use prism::state::{CullMode, FillRule};
 use prism::texture::FilterModel;
 use prism_scene::limits::MAX_THREADS;
+use prism_scene::views::View;
 use prism_scene::{ShaderName, check_size, parse_cull, parse_fill_rule, parse_filter_model};
+use prism_shaders::materials::Material;
 
 /// The most frames `--turntable` renders: one every 0.1°.
 pub const MAX_TURNTABLE_FRAMES: u32 = 3600;
@@ -62,6 +64,49 @@ pub enum Command {
     Trace(TraceArgs),
     /// Render the analytic reference: exact surfaces, the slide shaders and cube-map rules in f64, supersampled.
     Truth(crate::truth::TruthArgs),
+    /// Draw one of the lecture's figures to PNG, computed from the shaders' optics.
+    Diagram(DiagramArgs),
+}
+
+/// `prism diagram`.
+#[derive(Debug, Args)]
+pub struct DiagramArgs {
+    /// The figure: snell, refraction-vector, fresnel, critical, cube-faces or pipeline.
+    #[arg(value_name = "NAME")]
+    pub name: String,
+    /// The PNG to write (default: NAME.png).
+    #[arg(short, long, value_name = "OUT.png")]
+    pub output: Option<PathBuf>,
+    /// snell, refraction-vector, fresnel: the medium the light comes from (a material of the table).
+    #[arg(long, value_name = "MATERIAL", value_parser = parse_material)]
+    pub from: Option<Material>,
+    /// snell, refraction-vector: the medium the light enters (a material of the table).
+    #[arg(long, value_name = "MATERIAL", value_parser = parse_material)]
+    pub to: Option<Material>,
+    /// snell, refraction-vector: the angle of incidence, degrees from the normal (0 to 90).
+    #[arg(long, value_name = "DEG", value_parser = parse_incidence, allow_negative_numbers = true)]
+    pub angle: Option<f32>,
+    /// fresnel: one material's panel instead of one per material of the table.
+    #[arg(long, value_name = "MATERIAL", value_parser = parse_material)]
+    pub material: Option<Material>,
+    /// pipeline: the scene whose frame is counted (the built-in chromatic scene when left out).
+    #[arg(long, value_name = "SCENE")]
+    pub scene: Option<PathBuf>,
+}
+
+/// A material of the index table, by name.
+fn parse_material(s: &str) -> Result<Material, String> {
+    Material::by_name(s).map_err(|e| e.to_string())
+}
+
+/// Degrees from the normal, 0 to 90.
+fn parse_incidence(s: &str) -> Result<f32, String> {
+    let v = parse_f32(s)?;
+    if (0.0..=90.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("{v} must be 0 to 90 degrees"))
+    }
 }
 
 /// `prism trace`.
@@ -184,8 +229,17 @@ pub struct RenderArgs {
     /// Render N frames orbiting the camera around its target (about `up`), at most 3600.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_TURNTABLE_FRAMES as i64))]
     pub turntable: Option<u32>,
+    /// A debug view instead of the colour, with its key: depth, normals, facing, triangles,
+    /// overdraw, faces, ratio, weights, tir, clipped, vertex-error.
+    #[arg(long, value_name = "NAME", value_parser = parse_view, conflicts_with_all = ["turntable", "float"])]
+    pub view: Option<View>,
     #[command(flatten)]
     pub overrides: Overrides,
+}
+
+/// A debug view, by name.
+fn parse_view(s: &str) -> Result<View, String> {
+    s.parse()
 }
 
 /// `prism info`.

@@ -1,4 +1,5 @@
-//! The `prism` command line: `render`, `info`, `materials`, `compare`, `bench`, `trace`, `truth` (docs/cli.md).
+//! The `prism` command line: `render`, `info`, `materials`, `compare`, `bench`, `trace`, `truth`,
+//! `diagram` (docs/cli.md).
 //!
 //! One module per subcommand, in the order `prism --help` lists them, beside the shared input:
 //!
@@ -7,12 +8,14 @@
 //! | [`args`] | the grammar (clap): subcommands, options, and the parsers of their values |
 //! | [`scene_input`] | the scene file or the built-in one, the command line's overrides, the warnings |
 //! | [`render`] | `prism render`: one frame or a turntable, to PNG and EXR |
+//! | [`view`] | `prism render --view`: a debug view coloured, with its key |
 //! | [`info`] | `prism info`: what a scene contains, then one frame's counts and times per stage |
 //! | [`materials`] | `prism materials`: the index table |
 //! | [`compare`] | `prism compare`: the CPU against wgpu, against the scene's tolerance |
 //! | [`bench`] | `prism bench`: per-stage times, then run time against error; or the CPU against wgpu |
 //! | [`trace`] | `prism trace`: every fragment at one pixel, stage by stage, as text or JSON |
 //! | [`truth`] | `prism truth`: the analytic reference image, its convergence, and prism against it |
+//! | [`diagram`] | `prism diagram`: the lecture's figures, drawn by `prism-figures` |
 //!
 //! Every failure is one line on stderr (`prism: error: FILE:LINE:COL: KEY: fault`) and exit
 //! status 1; clap's own usage errors exit with status 2. Nothing panics on bad input.
@@ -20,12 +23,14 @@
 mod args;
 mod bench;
 mod compare;
+mod diagram;
 mod info;
 mod materials;
 mod render;
 mod scene_input;
 mod trace;
 mod truth;
+mod view;
 
 use std::error::Error;
 use std::process::ExitCode;
@@ -62,6 +67,7 @@ fn run(cli: args::Cli) -> CliResult<()> {
         Command::Bench(a) => bench::bench_command(a),
         Command::Trace(a) => trace::trace_command(a),
         Command::Truth(a) => truth::truth_command(a),
+        Command::Diagram(a) => diagram::diagram_command(a),
     }
 }
 

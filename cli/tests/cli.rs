@@ -686,7 +686,7 @@ fn limits_are_refused_in_one_line() {
 #[test]
 fn compare_runs_the_slides_glsl_in_the_scenes_cube_map_mode() {
     let dir = temp_dir("compare-glsl");
-    for (seamless, mode) in [("true", "seamless"), ("false", "non-seamless")] {
+    for (seamless, mode) in [("true", "seamless"), ("false", "clamped per face")] {
         let args = [
             "compare",
             &scene("fresnel"),
@@ -712,4 +712,113 @@ fn compare_runs_the_slides_glsl_in_the_scenes_cube_map_mode() {
     }
     let o = run_in(&dir, &["compare", "--backend", "metal"]);
     assert_fails(&o, "expected vulkan, gl or glsl");
+}
+
+#[test]
+fn turntable_writes_an_animated_png_of_every_frame() {
+    let dir = temp_dir("turntable-apng");
+    let o = run_in(
+        &dir,
+        &["render", "--size", "16x12", "--turntable", "4", "-o", "spin.png"],
+    );
+    assert_ok(&o);
+    assert!(stderr(&o).contains("spin.apng"), "{}", stderr(&o));
+    let file = std::fs::File::open(dir.join("spin.apng")).unwrap();
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file)).read_info().unwrap();
+    let control = reader.info().animation_control.expect("an animated PNG");
+    assert_eq!((control.num_frames, control.num_plays), (4, 0));
+    let (w, h) = (reader.info().width, reader.info().height);
+    assert_eq!((w, h), (16, 12));
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    for i in 0..4 {
+        let info = reader.next_frame(&mut buf).unwrap_or_else(|e| panic!("frame {i}: {e}"));
+        // Each animation frame is the numbered PNG of the same frame.
+        let still = image::open(dir.join(format!("spin_{i:03}.png"))).unwrap().to_rgba8();
+        assert_eq!(&buf[..info.buffer_size()], still.as_raw().as_slice(), "frame {i}");
+    }
+    assert!(reader.next_frame(&mut buf).is_err(), "more than 4 frames");
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains("tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
+}
+
+#[test]
+fn diagram_writes_a_png() {
+    let dir = temp_dir("diagram");
+    let o = run_in(&dir, &["diagram", "snell", "-o", "x.png"]);
+    assert_ok(&o);
+    assert_eq!(png_size(&dir.join("x.png")), (800, 600));
+    let o = run_in(
+        &dir,
+        &[
+            "diagram",
+            "snell",
+            "--from",
+            "crown glass",
+            "--to",
+            "air",
+            "--angle",
+            "60",
+            "-o",
+            "tir.png",
+        ],
+    );
+    assert_ok(&o);
+    assert!(std::fs::read(dir.join("x.png")).unwrap() != std::fs::read(dir.join("tir.png")).unwrap());
+    // The default name is the figure's.
+    let o = run_in(&dir, &["diagram", "critical"]);
+    assert_ok(&o);
+    assert_eq!(png_size(&dir.join("critical.png")), (900, 560));
+}
+
+#[test]
+fn diagram_pipeline_counts_a_scene() {
+    let dir = temp_dir("diagram-pipeline");
+    let o = run_in(&dir, &["diagram", "pipeline", "--scene", &scene("tir"), "-o", "p.png"]);
+    assert_ok(&o);
+    let (w, _) = png_size(&dir.join("p.png"));
+    assert_eq!(w, 900);
+}
+
+#[test]
+fn diagram_errors_are_one_line_and_write_nothing() {
+    let dir = temp_dir("diagram-errors");
+    let o = run_in(&dir, &["diagram", "prism", "-o", "x.png"]);
+    assert_fails(
+        &o,
+        "unknown diagram \"prism\" (known: snell, refraction-vector, fresnel, critical, cube-faces, pipeline)",
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
+    assert!(!dir.join("x.png").exists());
+    for (args, needle) in [
+        (
+            &["diagram", "critical", "--angle", "30", "-o", "x.png"][..],
+            "--angle does not apply to critical",
+        ),
+        (
+            &["diagram", "fresnel", "--material", "diamond", "-o", "x.png"][..],
+            "unknown material \"diamond\"",
+        ),
+        (
+            &["diagram", "snell", "--angle", "91", "-o", "x.png"][..],
+            "91 must be 0 to 90 degrees",
+        ),
+        (
+            &["diagram", "snell", "--angle", "-1", "-o", "x.png"][..],
+            "must be 0 to 90 degrees",
+        ),
+        (
+            &["diagram", "pipeline", "--scene", "missing.toml", "-o", "x.png"][..],
+            "missing.toml",
+        ),
+    ] {
+        let o = run_in(&dir, args);
+        assert_fails(&o, needle);
+        assert!(!dir.join("x.png").exists(), "{args:?} wrote a file");
+    }
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
 }
