@@ -203,6 +203,38 @@ pub struct BlendState {
     pub dst_alpha: BlendFactor,
     /// The equation, for all four channels.
     pub equation: BlendEquation,
+    /// How the blend is computed on a fixed-point (RGBA8) colour buffer.
+    pub arithmetic: BlendArithmetic,
+}
+
+/// How a blend is computed on a fixed-point (RGBA8) colour buffer; a float buffer always
+/// blends in f32. GL leaves the precision to the implementation (§17.3.6).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum BlendArithmetic {
+    /// In f32 on the unorm values, rounded once when stored: prism's reference.
+    #[default]
+    Float,
+    /// In 8-bit integers, as Mesa's llvmpipe and lavapipe blend an RGBA8 target: the source
+    /// rounded to a byte first, each product `a·b/255` rounded to nearest, sums saturated.
+    Unorm8,
+}
+
+impl BlendArithmetic {
+    /// Both, the default first.
+    pub const ALL: [BlendArithmetic; 2] = [BlendArithmetic::Float, BlendArithmetic::Unorm8];
+
+    /// The name scene files and `--blend-arithmetic` use.
+    pub const fn name(self) -> &'static str {
+        match self {
+            BlendArithmetic::Float => "float",
+            BlendArithmetic::Unorm8 => "unorm8",
+        }
+    }
+
+    /// The arithmetic named `name`, if any.
+    pub fn parse(name: &str) -> Option<BlendArithmetic> {
+        BlendArithmetic::ALL.into_iter().find(|a| a.name() == name)
+    }
 }
 
 impl BlendState {
@@ -213,6 +245,7 @@ impl BlendState {
         src_alpha: BlendFactor::SrcAlpha,
         dst_alpha: BlendFactor::OneMinusSrcAlpha,
         equation: BlendEquation::Add,
+        arithmetic: BlendArithmetic::Float,
     };
     /// `glBlendFunc(GL_ONE, GL_ONE)`: additive.
     pub const ADDITIVE: BlendState = BlendState {
@@ -221,6 +254,7 @@ impl BlendState {
         src_alpha: BlendFactor::One,
         dst_alpha: BlendFactor::One,
         equation: BlendEquation::Add,
+        arithmetic: BlendArithmetic::Float,
     };
 }
 

@@ -14,7 +14,7 @@ use common::Rng;
 use glam::{DVec4, Mat4, Vec2, Vec3, Vec3A, Vec4};
 use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::mesh::{Mesh, Vertex};
-use prism::state::{BlendState, CompareFunc, CullMode, DepthState, State};
+use prism::state::{BlendArithmetic, BlendState, CompareFunc, CullMode, DepthState, State};
 use prism::stats::DrawStats;
 use prism::{Draw, FragmentIn, Pipeline, ShadingPath, Varyings, WithDepth};
 
@@ -132,6 +132,12 @@ fn cases() -> Vec<Case> {
     c.push((DepthState::LESS_WRITE, None, true, true));
     c.push((DepthState::DISABLED, None, false, true));
     c.push((DepthState::DISABLED, Some(BlendState::ADDITIVE), true, false));
+    let unorm8 = |b: BlendState| BlendState {
+        arithmetic: BlendArithmetic::Unorm8,
+        ..b
+    };
+    c.push((DepthState::LESS_WRITE, Some(unorm8(BlendState::ALPHA)), true, false));
+    c.push((DepthState::DISABLED, Some(unorm8(BlendState::ADDITIVE)), false, true));
     c.into_iter()
         .flat_map(|(depth, blend, coverage, discard)| {
             [ColorFormat::Rgba32Float, ColorFormat::Rgba8Unorm].map(|format| Case {

@@ -6,11 +6,11 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 use glam::{Vec3, Vec4};
 
-use prism::state::{CullMode, FillRule};
+use prism::state::{BlendArithmetic, CullMode, FillRule};
 use prism::texture::FilterModel;
 use prism_scene::limits::MAX_THREADS;
 use prism_scene::views::View;
-use prism_scene::{ShaderName, check_size, parse_cull, parse_fill_rule, parse_filter_model};
+use prism_scene::{ShaderName, check_size, parse_blend_arithmetic, parse_cull, parse_fill_rule, parse_filter_model};
 use prism_shaders::materials::Material;
 
 /// The most frames `--turntable` renders: one every 0.1°.
@@ -301,6 +301,10 @@ pub struct Overrides {
     /// fixed point); `compare` picks the backend's own unless this is given.
     #[arg(long, value_name = "MODEL", value_parser = parse_filter_model)]
     pub filter_model: Option<FilterModel>,
+    /// Blend arithmetic on RGBA8: float (the default) or unorm8 (8-bit integers, as Mesa's
+    /// drivers); `compare` picks the peer's own unless this is given.
+    #[arg(long, value_name = "ARITHMETIC", value_parser = parse_blend_arithmetic)]
+    pub blend_arithmetic: Option<BlendArithmetic>,
     /// The rule for pixel centres on an edge: gl or vulkan.
     #[arg(long, value_name = "RULE", value_parser = parse_fill_rule)]
     pub fill_rule: Option<FillRule>,

@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use prism::output::write_atomically;
-use prism::state::FillRule;
+use prism::state::{BlendArithmetic, FillRule};
 use prism::texture::FilterModel;
 use prism_glsl::GlslRenderer;
 use prism_gpu::compare::{CompareOptions, CompareSceneError, Peer, SceneComparison, compare_with_peer};
@@ -35,6 +35,14 @@ impl Peer for GlslPeer {
 
     fn seamless(&self, scene_seamless: bool) -> bool {
         scene_seamless
+    }
+
+    /// llvmpipe blends RGBA8 in 8-bit integers.
+    fn blend_arithmetic(&self) -> BlendArithmetic {
+        match self.0.info().to_ascii_lowercase().contains("llvmpipe") {
+            true => BlendArithmetic::Unorm8,
+            false => BlendArithmetic::Float,
+        }
     }
 
     /// llvmpipe filters seamless cube maps on gallivm's float path and the others in 8.8 fixed
@@ -69,6 +77,7 @@ pub fn compare_command(a: CompareArgs) -> CliResult<()> {
         explain: a.explain as usize,
         threads: a.overrides.threads.map(|t| t as usize),
         filter_model: a.overrides.filter_model,
+        blend_arithmetic: a.overrides.blend_arithmetic,
     };
     let c = compare_with_peer(&prepared, peer.as_ref(), &prepared.scene.tolerance, &options)?;
     print!("{c}");

@@ -15,8 +15,8 @@ use glam::Vec4;
 use libfuzzer_sys::fuzz_target;
 use prism::fragment::FragmentOutput;
 use prism::state::{
-    BlendEquation, BlendFactor, BlendState, ClipDepth, CompareFunc, CullMode, DepthState, FillRule, FrontFace, Scissor,
-    Viewport,
+    BlendArithmetic, BlendEquation, BlendFactor, BlendState, ClipDepth, CompareFunc, CullMode, DepthState, FillRule,
+    FrontFace, Scissor, Viewport,
 };
 use prism::{ColorFormat, Draw, FragmentIn, Framebuffer, Pipeline, ShadingPath, State, WithDepth};
 use prism_fuzz::{Bytes, check_framebuffer, framebuffer_bytes};
@@ -101,6 +101,7 @@ fn state(b: &mut Bytes, object_id: u32) -> State {
             src_alpha: FACTORS[b.choose(FACTORS.len())],
             dst_alpha: FACTORS[b.choose(FACTORS.len())],
             equation: EQUATIONS[b.choose(EQUATIONS.len())],
+            arithmetic: BlendArithmetic::ALL[b.choose(BlendArithmetic::ALL.len())],
         });
     }
     if b.u8() % 4 == 0 {

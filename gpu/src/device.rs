@@ -5,6 +5,7 @@
 //! (the one `PRISM_GPU_ADAPTER` names, or wgpu's default), the device with the adapter's own
 //! limits, a sink for errors that escape every error scope, and the shared layouts.
 
+use prism::state::BlendArithmetic;
 use prism::texture::FilterModel;
 
 use super::shared::Shared;
@@ -28,6 +29,8 @@ pub struct GpuRenderer {
     pub(super) filter_model: FilterModel,
     /// Whether the adapter filters cube maps seamlessly (see [`GpuRenderer::seamless_cube_maps`]).
     pub(super) seamless: bool,
+    /// Whether it is Mesa's llvmpipe or lavapipe.
+    pub(super) mesa_cpu: bool,
     /// Unique in the process: a prepared frame names the renderer that made it (wgpu's handles
     /// of two instances can compare equal).
     pub(super) serial: u64,
@@ -61,6 +64,7 @@ impl GpuRenderer {
             max_texture_size: limits.max_texture_dimension_2d,
             filter_model: sampler_model(&info, filters_seamlessly(backend, &info)),
             seamless: filters_seamlessly(backend, &info),
+            mesa_cpu: is_mesa_cpu(&info),
             serial: NEXT_SERIAL.fetch_add(1, Ordering::Relaxed),
             device,
             queue,
@@ -82,6 +86,17 @@ impl GpuRenderer {
     /// adapter (the common hardware rule, not measured here).
     pub fn filter_model(&self) -> FilterModel {
         self.filter_model
+    }
+
+    /// How this adapter blends into an RGBA8 target: in 8-bit integers for llvmpipe and
+    /// lavapipe (measured: on `transparency.toml` the float blend leaves 15 % of the pixels a
+    /// step off, the integer one 2.7 %), in f32 for any other (not measured here).
+    pub fn blend_arithmetic(&self) -> BlendArithmetic {
+        if self.mesa_cpu {
+            BlendArithmetic::Unorm8
+        } else {
+            BlendArithmetic::Float
+        }
     }
 
     /// Whether this adapter's cube maps are filtered seamlessly: always on Vulkan; on GL only in
@@ -199,13 +214,17 @@ fn filters_seamlessly(backend: Backend, info: &wgpu::AdapterInfo) -> bool {
 
 /// [`GpuRenderer::filter_model`] for the adapter `info` describes, `seamless` or not.
 fn sampler_model(info: &wgpu::AdapterInfo, seamless: bool) -> FilterModel {
-    let words = format!("{} {}", info.name, info.driver).to_ascii_lowercase();
-    let mesa_cpu = ["llvmpipe", "lavapipe"].iter().any(|w| words.contains(w));
-    if mesa_cpu && seamless {
+    if is_mesa_cpu(info) && seamless {
         FilterModel::MesaFloat
     } else {
         FilterModel::Fixed8
     }
+}
+
+/// Whether the adapter `info` describes is Mesa's llvmpipe or lavapipe.
+fn is_mesa_cpu(info: &wgpu::AdapterInfo) -> bool {
+    let words = format!("{} {}", info.name, info.driver).to_ascii_lowercase();
+    ["llvmpipe", "lavapipe"].iter().any(|w| words.contains(w))
 }
 
 fn describe(info: &wgpu::AdapterInfo) -> String {

@@ -7,7 +7,7 @@
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-use prism::state::FillRule;
+use prism::state::{BlendArithmetic, FillRule};
 use prism::texture::FilterModel;
 use prism_gpu::compare::{CompareOptions, compare_scene, frame, gpu_objects};
 use prism_gpu::{Backend, GpuError, GpuRenderer};
@@ -342,4 +342,33 @@ fn the_matched_model_is_the_closest_on_vulkan() {
 #[test]
 fn the_matched_model_is_the_closest_on_gl() {
     the_matched_model_is_the_closest(Backend::Gl);
+}
+
+/// Blending on an RGBA8 target: lavapipe and llvmpipe blend in 8-bit integers, which
+/// `compare` models ([`GpuRenderer::blend_arithmetic`]); on the transparency scene the
+/// modelled blend leaves a fifth of the float blend's mean difference.
+#[test]
+fn blending_is_compared_in_the_drivers_arithmetic() {
+    if opted_out() {
+        return;
+    }
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/scenes/transparency.toml");
+    let scene = Scene::load(std::path::Path::new(path)).expect("transparency.toml");
+    let prepared = prepare(&scene).expect("prepare");
+    for backend in [Backend::Vulkan, Backend::Gl] {
+        let gpu = renderer(backend);
+        assert_eq!(gpu.blend_arithmetic(), BlendArithmetic::Unorm8, "{backend}");
+        let mean = |arithmetic| {
+            let options = CompareOptions {
+                explain: 0,
+                blend_arithmetic: arithmetic,
+                ..CompareOptions::default()
+            };
+            let c = compare_scene(&prepared, gpu, &scene.tolerance, &options).expect("compare");
+            c.report.channels.max_mean()
+        };
+        let (chosen, float) = (mean(None), mean(Some(BlendArithmetic::Float)));
+        println!("{backend}: mean {chosen:.4} (unorm8) against {float:.4} (float)");
+        assert!(chosen < 0.02 && float > 0.05, "{backend}: unorm8 {chosen}, float {float}");
+    }
 }

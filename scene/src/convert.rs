@@ -24,8 +24,8 @@ use crate::file::{
 use crate::limits::{MAX_LIGHTS, MAX_OBJECTS, MAX_THREADS};
 use crate::{
     Background, BlendMode, Camera, EnvironmentSource, LightKind, LightSpec, MeshSource, Object, Optics, Origin, Scene,
-    SceneError, Settings, ShaderName, Site, Sites, check_size, default_tolerance, line_column, parse_cull,
-    parse_fill_rule, parse_filter_model,
+    SceneError, Settings, ShaderName, Site, Sites, check_size, default_tolerance, line_column, parse_blend_arithmetic,
+    parse_cull, parse_fill_rule, parse_filter_model,
 };
 
 /// Validation context: the text (for spans), the file name and the folder paths are relative to.
@@ -314,6 +314,14 @@ fn convert_settings(ctx: &Ctx, p: &PipelineFile) -> Result<Settings, SceneError>
         _ => Err(format!("unknown blend mode {s:?} (known: auto, alpha, additive, none)")),
     })? {
         settings.blend = b;
+    }
+    if let Some(a) = spanned_parse(
+        ctx,
+        &p.blend_arithmetic,
+        "pipeline.blend_arithmetic",
+        parse_blend_arithmetic,
+    )? {
+        settings.blend_arithmetic = a;
     }
     settings.seamless = p.seamless.unwrap_or(settings.seamless);
     settings.depth_test = p.depth_test.unwrap_or(settings.depth_test);

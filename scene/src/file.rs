@@ -85,6 +85,7 @@ pub struct PipelineFile {
     pub cull: Option<Spanned<String>>,
     pub depth_test: Option<bool>,
     pub blend: Option<Spanned<String>>,
+    pub blend_arithmetic: Option<Spanned<String>>,
     pub threads: Option<Spanned<usize>>,
 }
 

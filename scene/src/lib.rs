@@ -54,7 +54,8 @@ use std::path::Path;
 pub use error::{Origin, SceneError, line_column};
 pub use model::{
     Background, BlendMode, Camera, EnvironmentSource, LightKind, LightSpec, MeshSource, Object, Optics, Scene,
-    Settings, ShaderName, Site, Sites, check_size, default_tolerance, parse_cull, parse_fill_rule, parse_filter_model,
+    Settings, ShaderName, Site, Sites, check_size, default_tolerance, parse_blend_arithmetic, parse_cull,
+    parse_fill_rule, parse_filter_model,
 };
 
 use convert::{Ctx, convert};

@@ -11,7 +11,7 @@ use std::path::PathBuf;
 
 use glam::{Mat4, Quat, Vec3, Vec4};
 
-use prism::state::{CullMode, FillRule};
+use prism::state::{BlendArithmetic, CullMode, FillRule};
 use prism::texture::{Filter, FilterModel, Layout};
 use prism_oracle::{Check, Tolerance};
 
@@ -155,6 +155,8 @@ pub struct Settings {
     pub depth_test: bool,
     /// Blending.
     pub blend: BlendMode,
+    /// How blends are computed on an RGBA8 framebuffer (`float`, `unorm8`).
+    pub blend_arithmetic: BlendArithmetic,
     /// Worker threads; `None` for rayon's default.
     pub threads: Option<usize>,
 }
@@ -169,6 +171,7 @@ impl Default for Settings {
             cull: CullMode::Back,
             depth_test: true,
             blend: BlendMode::Auto,
+            blend_arithmetic: BlendArithmetic::Float,
             threads: None,
         }
     }
@@ -454,6 +457,11 @@ pub fn parse_cull(s: &str) -> Result<CullMode, String> {
         "none" => Ok(CullMode::None),
         _ => Err(format!("unknown cull mode {s:?} (known: back, front, none)")),
     }
+}
+
+/// Parses a blend arithmetic's name ([`BlendArithmetic`]).
+pub fn parse_blend_arithmetic(s: &str) -> Result<BlendArithmetic, String> {
+    BlendArithmetic::parse(s).ok_or_else(|| format!("unknown blend arithmetic {s:?} (known: float, unorm8)"))
 }
 
 /// Parses a texture arithmetic model's name ([`FilterModel`]).

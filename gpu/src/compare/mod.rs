@@ -30,7 +30,7 @@ pub use gpu_scene::{GpuObject, PLAIN_WGSL, SKY_WGSL, Unsupported, frame, gpu_obj
 
 use crate::{Backend, GpuError, GpuRenderer};
 use prism::framebuffer::ColorFormat;
-use prism::state::FillRule;
+use prism::state::{BlendArithmetic, FillRule};
 use prism::texture::FilterModel;
 use prism_oracle::{self, CompareError, CoverageImage, Options, Report, Rgba8Image, Tolerance};
 use prism_scene::render::{PreparedScene, RenderError, RenderOptions, render_with};
@@ -48,6 +48,8 @@ pub struct CompareOptions {
     /// The CPU's texture arithmetic; `None` uses the one that models the adapter
     /// ([`GpuRenderer::filter_model`]).
     pub filter_model: Option<FilterModel>,
+    /// The CPU's blend arithmetic; `None` uses the peer's ([`Peer::blend_arithmetic`]).
+    pub blend_arithmetic: Option<BlendArithmetic>,
 }
 
 impl Default for CompareOptions {
@@ -57,6 +59,7 @@ impl Default for CompareOptions {
             explain: 3,
             threads: None,
             filter_model: None,
+            blend_arithmetic: None,
         }
     }
 }
@@ -82,6 +85,8 @@ pub trait Peer {
     fn seamless(&self, scene_seamless: bool) -> bool;
     /// The texture arithmetic that models its sampler, `seamless` or not.
     fn filter_model(&self, seamless: bool) -> FilterModel;
+    /// How it blends into an RGBA8 target.
+    fn blend_arithmetic(&self) -> BlendArithmetic;
     /// `p` drawn.
     fn render(&self, p: &PreparedScene) -> Result<(Rgba8Image, CoverageImage), CompareSceneError>;
 }
@@ -109,6 +114,10 @@ impl Peer for GpuRenderer {
 
     fn filter_model(&self, _seamless: bool) -> FilterModel {
         GpuRenderer::filter_model(self)
+    }
+
+    fn blend_arithmetic(&self) -> BlendArithmetic {
+        GpuRenderer::blend_arithmetic(self)
     }
 
     fn render(&self, p: &PreparedScene) -> Result<(Rgba8Image, CoverageImage), CompareSceneError> {
@@ -232,6 +241,12 @@ pub fn compare_with_peer(
     let seamless = peer.seamless(p.seamless);
     let mut p = like_the_peer(p, rule, seamless);
     p.filter_model = options.filter_model.unwrap_or_else(|| peer.filter_model(seamless));
+    let arithmetic = options.blend_arithmetic.unwrap_or_else(|| peer.blend_arithmetic());
+    for o in &mut p.objects {
+        if let Some(b) = &mut o.state.blend {
+            b.arithmetic = arithmetic;
+        }
+    }
     let render_options = RenderOptions {
         threads: options.threads,
         format: ColorFormat::Rgba8Unorm,

@@ -330,7 +330,11 @@ fn object_state(settings: &Settings, o: &Object, index: usize, translucent: bool
         (false, _) | (true, BlendMode::None) => None,
         (true, BlendMode::Auto) => Some(BlendState::ALPHA),
         (true, BlendMode::Additive) => Some(BlendState::ADDITIVE),
-    };
+    }
+    .map(|b| BlendState {
+        arithmetic: settings.blend_arithmetic,
+        ..b
+    });
     State {
         fill_rule: settings.fill_rule,
         cull: o.cull.unwrap_or(settings.cull),
