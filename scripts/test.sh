@@ -7,21 +7,28 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-bash scripts/install-gpu-deps.sh
+# Each step's wall time goes to stderr, for the CI log.
+step() {
+    local start=$SECONDS
+    "$@"
+    echo "test.sh: $* took $((SECONDS - start)) s" >&2
+}
+
+step bash scripts/install-gpu-deps.sh
 # Mesa's device-select layer is noise on a headless machine.
 export NODEVICE_SELECT=1
 
-cargo fmt --all --check
-cargo clippy --workspace --all-targets -- -D warnings
-cargo test --workspace --no-fail-fast
+step cargo fmt --all --check
+step cargo clippy --workspace --all-targets -- -D warnings
+step cargo test --workspace --no-fail-fast
 
 # Fuzzing smoke pass (docs/testing.md, "Fuzzing"): every target on its committed seeds, then 15 s
 # of new inputs each. Nightly; unoptimised and without a sanitizer, so that its one build of all
 # five targets takes about a minute (safe Rust; overflow checks and debug assertions stay on).
 if ! cargo fuzz --version >/dev/null 2>&1; then
-    cargo install cargo-fuzz --locked
+    step cargo install cargo-fuzz --locked
 fi
-(
+fuzz_smoke() (
     cd fuzz
     cargo +nightly fuzz build -s none --dev
     for target in scene obj cube_faces pipeline shaders; do
@@ -30,3 +37,4 @@ fi
             -max_total_time=15 -timeout=10 -rss_limit_mb=4096
     done
 )
+step fuzz_smoke
