@@ -369,6 +369,9 @@ fn blending_is_compared_in_the_drivers_arithmetic() {
         };
         let (chosen, float) = (mean(None), mean(Some(BlendArithmetic::Float)));
         println!("{backend}: mean {chosen:.4} (unorm8) against {float:.4} (float)");
-        assert!(chosen < 0.02 && float > 0.05, "{backend}: unorm8 {chosen}, float {float}");
+        assert!(
+            chosen < 0.02 && float > 0.05,
+            "{backend}: unorm8 {chosen}, float {float}"
+        );
     }
 }
