@@ -2,12 +2,13 @@
 //! wgpu (or any other [`Peer`]), compared, and the worst pixels explained (by prism-scene's
 //! tracer, [`trace_pixel`]).
 //!
-//! Like is compared with like: Vulkan and WebGPU cube maps are always seamless, so against them
-//! the CPU side samples seamlessly too (the report says so), while a peer whose cube maps follow
-//! the scene's `seamless` (desktop GL) is compared in the scene's own mode; the CPU fill rule is
-//! the one the peer uses (the Vulkan top-left rule for both wgpu backends, established by
-//! comparing coverage with both rules, see the README); coverage comes from both rasterizers
-//! (an object-id buffer on each side), not from colours.
+//! Like is compared with like, and the report says how: the CPU side samples cube maps with the
+//! peer's seams ([`Peer::seamless`]: Vulkan's always are; wgpu's desktop-GL backend never
+//! enables them; the GLSL peer follows the scene) and a model of its driver's texture arithmetic
+//! ([`Peer::filter_model`]), blends in its arithmetic ([`Peer::blend_arithmetic`]), and uses its
+//! fill rule (the Vulkan top-left rule for both wgpu backends, established by comparing coverage
+//! with both rules). Coverage comes from both rasterizers (an object-id buffer on each side, and
+//! the triangle of each pixel where the peer reports it), not from colours.
 //!
 //! ```no_run
 //! use prism_gpu::compare::{CompareOptions, compare_scene};
