@@ -43,18 +43,8 @@ fn cpu(p: &PreparedScene) -> (Rgba8Image, CoverageImage) {
     };
     let pipeline = prism_scene::render::pipeline(None).expect("a pipeline");
     let frame = render_with(&pipeline, p, &options).expect("the CPU renders");
-    let fb = &frame.framebuffer;
-    let image = Rgba8Image {
-        width: fb.width(),
-        height: fb.height(),
-        data: fb.to_rgba8(),
-    };
-    let coverage = CoverageImage {
-        width: fb.width(),
-        height: fb.height(),
-        ids: fb.coverage_top_down().expect("coverage was kept"),
-        primitives: Vec::new(),
-    };
+    let (image, coverage) = frame.oracle_images();
+    assert!(!coverage.ids.is_empty(), "coverage was kept");
     (image, coverage)
 }
 

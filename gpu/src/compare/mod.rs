@@ -291,19 +291,7 @@ pub fn compare_with_peer(
 fn render_cpu(p: &PreparedScene, options: &RenderOptions) -> Result<(Rgba8Image, CoverageImage), CompareSceneError> {
     let pipeline = prism_scene::render::pipeline(options.threads).map_err(CompareSceneError::Render)?;
     let cpu = render_with(&pipeline, p, options).map_err(CompareSceneError::Render)?;
-    let fb = &cpu.framebuffer;
-    let image = Rgba8Image {
-        width: fb.width(),
-        height: fb.height(),
-        data: fb.to_rgba8(),
-    };
-    let coverage = CoverageImage {
-        width: fb.width(),
-        height: fb.height(),
-        ids: fb.coverage_top_down().unwrap_or_default(),
-        primitives: fb.primitives_top_down().unwrap_or_default(),
-    };
-    Ok((image, coverage))
+    Ok(cpu.oracle_images())
 }
 
 /// The GPU side: `p` as a wgpu frame on `gpu`, its image and its coverage, with the sky's id

@@ -15,6 +15,7 @@ use prism::mesh::Vertex;
 use prism::pipeline::{DrawError, DrawReport, Pipeline};
 use prism::state::State;
 use prism::texture::SimdLevel;
+use prism_oracle::{CoverageImage, Rgba8Image};
 
 use super::{PreparedObject, PreparedScene, PreparedShader, PreparedSky, RenderError, prepare};
 use crate::{Scene, limits};
@@ -55,6 +56,27 @@ pub struct Rendered {
     pub total: DrawReport,
     /// Wall time of the whole frame, clearing included.
     pub elapsed: Duration,
+}
+
+impl Rendered {
+    /// The frame as the oracle compares it: the RGBA8 image and the coverage (object ids, and
+    /// each pixel's triangle), both top row first; the coverage is empty when it was not kept.
+    pub fn oracle_images(&self) -> (Rgba8Image, CoverageImage) {
+        let fb = &self.framebuffer;
+        let (width, height) = (fb.width(), fb.height());
+        let image = Rgba8Image {
+            width,
+            height,
+            data: fb.to_rgba8(),
+        };
+        let coverage = CoverageImage {
+            width,
+            height,
+            ids: fb.coverage_top_down().unwrap_or_default(),
+            primitives: fb.primitives_top_down().unwrap_or_default(),
+        };
+        (image, coverage)
+    }
 }
 
 /// Prepares and renders a scene.
