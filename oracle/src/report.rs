@@ -210,6 +210,38 @@ impl Report {
     }
 }
 
+/// The report's coverage lines: mismatches, then the triangles where both sides report them.
+impl fmt::Display for CoverageStats {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "  coverage  {} mismatches (only a {}, only b {}, different ids {})",
+            self.mismatches, self.only_a, self.only_b, self.different_ids
+        )?;
+        for e in &self.examples {
+            write!(f, " ({},{}):{}/{}", e.x, e.y, e.a, e.b)?;
+        }
+        writeln!(f)?;
+        if let Some(t) = &self.triangles {
+            let s = &t.same_triangle;
+            write!(
+                f,
+                "  triangles {} pixels kept another triangle of the same object",
+                t.different
+            )?;
+            for e in &t.examples {
+                write!(f, " ({},{}):{}/{}", e.x, e.y, e.a, e.b)?;
+            }
+            writeln!(
+                f,
+                "; elsewhere max {} {} {} {}, mean {:.4} {:.4} {:.4} {:.4}",
+                s.r.max, s.g.max, s.b.max, s.a.max, s.r.mean, s.g.mean, s.b.mean, s.a.mean
+            )?;
+        }
+        Ok(())
+    }
+}
+
 impl fmt::Display for Report {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let verdict = if self.passed() { "PASS" } else { "FAIL" };
@@ -244,31 +276,7 @@ impl fmt::Display for Report {
             fl.mean, fl.p50, fl.p90, fl.p95, fl.p99, fl.max
         )?;
         if let Some(c) = &self.coverage {
-            write!(
-                f,
-                "  coverage  {} mismatches (only a {}, only b {}, different ids {})",
-                c.mismatches, c.only_a, c.only_b, c.different_ids
-            )?;
-            for e in &c.examples {
-                write!(f, " ({},{}):{}/{}", e.x, e.y, e.a, e.b)?;
-            }
-            writeln!(f)?;
-            if let Some(t) = &c.triangles {
-                let s = &t.same_triangle;
-                write!(
-                    f,
-                    "  triangles {} pixels kept another triangle of the same object",
-                    t.different
-                )?;
-                for e in &t.examples {
-                    write!(f, " ({},{}):{}/{}", e.x, e.y, e.a, e.b)?;
-                }
-                writeln!(
-                    f,
-                    "; elsewhere max {} {} {} {}, mean {:.4} {:.4} {:.4} {:.4}",
-                    s.r.max, s.g.max, s.b.max, s.a.max, s.r.mean, s.g.mean, s.b.mean, s.a.mean
-                )?;
-            }
+            write!(f, "{c}")?;
         }
         write!(f, "  histogram")?;
         for bin in self.histogram.iter().filter(|b| b.count > 0) {
