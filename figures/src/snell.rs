@@ -57,11 +57,31 @@ pub fn draw(from: Material, to: Material, angle_deg: f32) -> Figure {
     let terms = optics::fresnel_exact(n1, n2, theta_i.to_radians());
 
     let mut fig = Figure::new(Canvas::new(SIZE.0, SIZE.1));
-    let (c, numbers) = (&mut fig.canvas, &mut fig.numbers);
-    // The denser medium is shaded.
-    if n2 > n1 {
+    media(&mut fig.canvas, from, to);
+    if let Some(tc) = critical {
+        critical_ray(&mut fig.canvas, tc);
+    }
+    rays(&mut fig.canvas, (n1, n2), theta_i, refracted, critical, &terms);
+
+    let numbers = &mut fig.numbers;
+    numbers.record("theta_i", f64::from(theta_i));
+    numbers.record("theta_r", f64::from(theta_i));
+    if let Some(theta_t) = refracted {
+        numbers.record("theta_t", f64::from(theta_t));
+    }
+    if let Some(tc) = critical {
+        numbers.record("critical angle", f64::from(tc));
+    }
+    numbers.record("R", f64::from(terms.r));
+    numbers.record("T", f64::from(terms.t));
+    fig
+}
+
+/// The two media (the denser one shaded), the interface, the normal and the title.
+fn media(c: &mut Canvas, from: Material, to: Material) {
+    if to.index > from.index {
         c.fill_rect(0.0, HIT.1, SIZE.0 as f32, SIZE.1 as f32 - HIT.1, Rgb::PALE_BLUE);
-    } else if n1 > n2 {
+    } else if from.index > to.index {
         c.fill_rect(0.0, 0.0, SIZE.0 as f32, HIT.1, Rgb::PALE_BLUE);
     }
     c.line((0.0, HIT.1), (SIZE.0 as f32, HIT.1), Pen::solid(Rgb::BLACK, 2.0));
@@ -82,24 +102,34 @@ pub fn draw(from: Material, to: Material, angle_deg: f32) -> Figure {
     let bottom = format!("{}  n2 = {}", to.name, to.index);
     c.text((20.0, HIT.1 - 14.0), &top, 2, Rgb::BLACK, Anchor(0.0, 1.0));
     c.text((20.0, HIT.1 + 14.0), &bottom, 2, Rgb::BLACK, Anchor::TOP_LEFT);
+}
 
-    // The critical angle, where there is one: the incidence beyond which all light reflects.
-    if let Some(tc) = critical {
-        c.line(
-            along(90.0 + tc, 0.0),
-            along(90.0 + tc, RAY),
-            Pen::dashed(Rgb::RED, 1.0, 4.0, 4.0),
-        );
-        c.text(
-            along(90.0 + tc, RAY + 8.0),
-            &format!("θc = {tc:.1}°"),
-            2,
-            Rgb::RED,
-            Anchor::RIGHT,
-        );
-    }
+/// The critical angle `tc` (degrees): the incidence beyond which all light reflects.
+fn critical_ray(c: &mut Canvas, tc: f32) {
+    c.line(
+        along(90.0 + tc, 0.0),
+        along(90.0 + tc, RAY),
+        Pen::dashed(Rgb::RED, 1.0, 4.0, 4.0),
+    );
+    c.text(
+        along(90.0 + tc, RAY + 8.0),
+        &format!("θc = {tc:.1}°"),
+        2,
+        Rgb::RED,
+        Anchor::RIGHT,
+    );
+}
 
-    // Incident, reflected and (unless TIR) refracted rays, with their angles from the normal.
+/// Incident, reflected and (unless TIR) refracted rays, with their angles from the normal, the
+/// equation or the TIR line at the bottom, and the legend with `R` and `T`.
+fn rays(
+    c: &mut Canvas,
+    (n1, n2): (f32, f32),
+    theta_i: f32,
+    refracted: Option<f32>,
+    critical: Option<f32>,
+    terms: &optics::FresnelTerms,
+) {
     let (incident, reflected) = (Rgb::BLUE, if refracted.is_some() { Rgb::ORANGE } else { Rgb::RED });
     c.arrow(along(90.0 + theta_i, RAY), HIT, Pen::solid(incident, 3.0));
     c.arrow(HIT, along(90.0 - theta_i, RAY), Pen::solid(reflected, 3.0));
@@ -140,16 +170,4 @@ pub fn draw(from: Material, to: Material, angle_deg: f32) -> Figure {
         entries.push((t_label.as_str(), Pen::solid(Rgb::GREEN, 3.0)));
     }
     legend(c, (20.0, 360.0), 2, &entries);
-
-    numbers.record("theta_i", f64::from(theta_i));
-    numbers.record("theta_r", f64::from(theta_i));
-    if let Some(theta_t) = refracted {
-        numbers.record("theta_t", f64::from(theta_t));
-    }
-    if let Some(tc) = critical {
-        numbers.record("critical angle", f64::from(tc));
-    }
-    numbers.record("R", f64::from(terms.r));
-    numbers.record("T", f64::from(terms.t));
-    fig
 }
