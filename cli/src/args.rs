@@ -165,8 +165,13 @@ pub struct BenchArgs {
 /// `prism compare`.
 #[derive(Debug, Args)]
 pub struct CompareArgs {
-    /// The scene file (TOML); the built-in chromatic scene when left out.
+    /// The scene file (TOML); the built-in chromatic scene when left out. With --all, the folder
+    /// of scenes (default assets/scenes).
     pub scene: Option<PathBuf>,
+    /// Every scene of the folder, on every peer (vulkan, gl, glsl), under every texture
+    /// arithmetic model, as one Markdown table (the peer's own model starred).
+    #[arg(long)]
+    pub all: bool,
     /// The peer: wgpu on vulkan (lavapipe without a GPU) or gl (llvmpipe through EGL), or glsl
     /// (the slides' GLSL on desktop OpenGL through EGL).
     #[arg(long, value_name = "vulkan|gl|glsl", default_value = "vulkan", value_parser = parse_compare_backend)]

@@ -18,7 +18,7 @@ use crate::args::{CompareArgs, CompareBackend};
 use crate::scene_input::load_prepared;
 
 /// The GLSL backend as a comparison peer: GL cube maps follow the scene's `seamless`.
-struct GlslPeer(GlslRenderer);
+pub(crate) struct GlslPeer(pub(crate) GlslRenderer);
 
 impl Peer for GlslPeer {
     fn name(&self) -> &'static str {
@@ -67,6 +67,12 @@ impl Peer for GlslPeer {
 
 /// `prism compare`: exit status 1 when a tolerance of the scene is exceeded.
 pub fn compare_command(a: CompareArgs) -> CliResult<()> {
+    if a.all {
+        if a.json.is_some() || a.out.is_some() {
+            return Err("command line: --all prints one table; it takes neither --json nor --out".into());
+        }
+        return crate::compare_all::compare_all_command(&a);
+    }
     let prepared = load_prepared(a.scene.as_deref(), &a.overrides)?;
     let peer: Box<dyn Peer> = match a.backend {
         CompareBackend::Wgpu(backend) => Box::new(prism_gpu::GpuRenderer::new(backend)?),

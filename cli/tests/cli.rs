@@ -822,3 +822,41 @@ fn diagram_errors_are_one_line_and_write_nothing() {
     }
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
 }
+
+/// `compare --all`: one Markdown table, a row per scene, peer and texture model, exactly one
+/// model starred (the peer's own) wherever a peer draws a scene, and 0 coverage mismatches on
+/// the wgpu peers; refusals are one line.
+#[test]
+fn compare_all_prints_every_scene_peer_and_model() {
+    let dir = temp_dir("compare-all");
+    let scenes = format!("{ROOT}/assets/scenes");
+    let o = run_in(&dir, &["compare", "--all", &scenes, "--size", "16x16"]);
+    assert_ok(&o);
+    let out = stdout(&o);
+    let rows: Vec<Vec<&str>> = out
+        .lines()
+        .skip(2)
+        .map(|l| l.trim_matches('|').split('|').map(str::trim).collect())
+        .collect();
+    let scene_count = std::fs::read_dir(&scenes)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "toml"))
+        .count();
+    for peer in ["vulkan", "gl"] {
+        let drawn: Vec<&Vec<&str>> = rows.iter().filter(|r| r[1] == peer).collect();
+        assert_eq!(drawn.len(), 3 * scene_count, "{peer}: {out}");
+        assert!(drawn.iter().all(|r| r[6] == "0"), "{peer}: coverage mismatches\n{out}");
+        assert_eq!(
+            drawn.iter().filter(|r| r[2].ends_with('*')).count(),
+            scene_count,
+            "{out}"
+        );
+    }
+    assert!(rows.iter().any(|r| r[1] == "glsl" && r[2] == "mesa-float *"), "{out}");
+    let empty = temp_dir("compare-all-empty");
+    let o = run_in(&dir, &["compare", "--all", empty.to_str().unwrap()]);
+    assert_fails(&o, "no scene files (*.toml) to compare");
+    let o = run_in(&dir, &["compare", "--all", &scenes, "--json", "x.json"]);
+    assert_fails(&o, "--all prints one table");
+    assert!(!dir.join("x.json").exists());
+}
