@@ -9,7 +9,9 @@ use prism::output::write_atomically;
 use prism::state::{BlendArithmetic, FillRule};
 use prism::texture::FilterModel;
 use prism_glsl::GlslRenderer;
-use prism_gpu::compare::{CompareOptions, CompareSceneError, Peer, SceneComparison, compare_with_peer};
+use prism_gpu::compare::{
+    CompareOptions, CompareSceneError, Peer, SceneComparison, compare_with_peer, driver_arithmetic,
+};
 use prism_oracle::{CoverageImage, Rgba8Image};
 use prism_scene::render::PreparedScene;
 
@@ -37,23 +39,12 @@ impl Peer for GlslPeer {
         scene_seamless
     }
 
-    /// llvmpipe blends RGBA8 in 8-bit integers.
     fn blend_arithmetic(&self) -> BlendArithmetic {
-        match self.0.info().to_ascii_lowercase().contains("llvmpipe") {
-            true => BlendArithmetic::Unorm8,
-            false => BlendArithmetic::Float,
-        }
+        driver_arithmetic(&self.0.info(), true).1
     }
 
-    /// llvmpipe filters seamless cube maps on gallivm's float path and the others in 8.8 fixed
-    /// point; any other driver is modelled by 8-bit weights.
     fn filter_model(&self, seamless: bool) -> FilterModel {
-        let llvmpipe = self.0.info().to_ascii_lowercase().contains("llvmpipe");
-        if llvmpipe && seamless {
-            FilterModel::MesaFloat
-        } else {
-            FilterModel::Fixed8
-        }
+        driver_arithmetic(&self.0.info(), seamless).0
     }
 
     fn render(&self, p: &PreparedScene) -> Result<(Rgba8Image, CoverageImage), CompareSceneError> {
@@ -78,14 +69,7 @@ pub fn compare_command(a: CompareArgs) -> CliResult<()> {
         CompareBackend::Wgpu(backend) => Box::new(prism_gpu::GpuRenderer::new(backend)?),
         CompareBackend::Glsl => Box::new(GlslPeer(GlslRenderer::new()?)),
     };
-    let options = CompareOptions {
-        fill_rule: a.cpu_fill_rule,
-        explain: a.explain as usize,
-        threads: a.overrides.threads.map(|t| t as usize),
-        filter_model: a.overrides.filter_model,
-        blend_arithmetic: a.overrides.blend_arithmetic,
-    };
-    let c = compare_with_peer(&prepared, peer.as_ref(), &prepared.scene.tolerance, &options)?;
+    let c = compare_with_peer(&prepared, peer.as_ref(), &prepared.scene.tolerance, &options(&a))?;
     print!("{c}");
     if let Some(dir) = &a.out {
         write_images(&c, dir)?;
@@ -101,6 +85,17 @@ pub fn compare_command(a: CompareArgs) -> CliResult<()> {
             c.scene
         )
         .into())
+    }
+}
+
+/// The comparison the command line asks for.
+pub(crate) fn options(a: &CompareArgs) -> CompareOptions {
+    CompareOptions {
+        fill_rule: a.cpu_fill_rule,
+        explain: a.explain as usize,
+        threads: a.overrides.threads.map(|t| t as usize),
+        filter_model: a.overrides.filter_model,
+        blend_arithmetic: a.overrides.blend_arithmetic,
     }
 }
 

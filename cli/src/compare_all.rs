@@ -11,7 +11,7 @@ use prism_gpu::compare::{CompareOptions, Peer, SceneComparison, compare_with_pee
 
 use crate::CliResult;
 use crate::args::CompareArgs;
-use crate::compare::GlslPeer;
+use crate::compare::{GlslPeer, options};
 use crate::scene_input::load_prepared;
 
 /// The folder `--all` reads when none is given.
@@ -42,11 +42,9 @@ pub fn compare_all_command(a: &CompareArgs) -> CliResult<()> {
             let matched = peer.filter_model(peer.seamless(prepared.seamless));
             for model in FilterModel::ALL {
                 let options = CompareOptions {
-                    fill_rule: a.cpu_fill_rule,
                     explain: 0,
-                    threads: a.overrides.threads.map(|t| t as usize),
                     filter_model: Some(model),
-                    blend_arithmetic: a.overrides.blend_arithmetic,
+                    ..options(a)
                 };
                 match compare_with_peer(&prepared, peer, &prepared.scene.tolerance, &options) {
                     Ok(c) => println!("{}", row(&name, peer_name, model, model == matched, &c)),

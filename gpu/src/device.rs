@@ -8,6 +8,7 @@
 use prism::state::BlendArithmetic;
 use prism::texture::FilterModel;
 
+use super::compare::driver_arithmetic;
 use super::shared::Shared;
 use super::{ADAPTER_ENV, Backend, GpuError};
 use std::collections::HashMap;
@@ -29,8 +30,8 @@ pub struct GpuRenderer {
     pub(super) filter_model: FilterModel,
     /// Whether the adapter filters cube maps seamlessly (see [`GpuRenderer::seamless_cube_maps`]).
     pub(super) seamless: bool,
-    /// Whether it is Mesa's llvmpipe or lavapipe.
-    pub(super) mesa_cpu: bool,
+    /// How it blends into RGBA8 (see [`GpuRenderer::blend_arithmetic`]).
+    pub(super) blend_arithmetic: BlendArithmetic,
     /// Unique in the process: a prepared frame names the renderer that made it (wgpu's handles
     /// of two instances can compare equal).
     pub(super) serial: u64,
@@ -56,15 +57,18 @@ impl GpuRenderer {
         let info = adapter.get_info();
         let limits = adapter.limits();
         let (device, queue) = open_device(&adapter, &limits, &info)?;
+        let seamless = filters_seamlessly(backend, &info);
+        let names = format!("{} {}", info.name, info.driver);
+        let (filter_model, blend_arithmetic) = driver_arithmetic(&names, seamless);
         let uncaptured = collect_uncaptured(&device);
         let shared = Shared::new(&device, &queue)?;
         Ok(GpuRenderer {
             adapter_info: describe(&info),
             backend,
             max_texture_size: limits.max_texture_dimension_2d,
-            filter_model: sampler_model(&info, filters_seamlessly(backend, &info)),
-            seamless: filters_seamlessly(backend, &info),
-            mesa_cpu: is_mesa_cpu(&info),
+            filter_model,
+            seamless,
+            blend_arithmetic,
             serial: NEXT_SERIAL.fetch_add(1, Ordering::Relaxed),
             device,
             queue,
@@ -92,11 +96,7 @@ impl GpuRenderer {
     /// lavapipe (measured: on `transparency.toml` the float blend leaves 15 % of the pixels a
     /// step off, the integer one 2.7 %), in f32 for any other (not measured here).
     pub fn blend_arithmetic(&self) -> BlendArithmetic {
-        if self.mesa_cpu {
-            BlendArithmetic::Unorm8
-        } else {
-            BlendArithmetic::Float
-        }
+        self.blend_arithmetic
     }
 
     /// Whether this adapter's cube maps are filtered seamlessly: always on Vulkan; on GL only in
@@ -202,7 +202,6 @@ fn collect_uncaptured(device: &wgpu::Device) -> Arc<Mutex<Vec<String>>> {
     uncaptured
 }
 
-/// `name | driver driver_info | backend (device type)`.
 /// [`GpuRenderer::seamless_cube_maps`] for `backend` and the adapter `info` describes (on GL,
 /// `driver_info` is the context's version string: `4.5 (Core Profile) Mesa …` or `OpenGL ES …`).
 fn filters_seamlessly(backend: Backend, info: &wgpu::AdapterInfo) -> bool {
@@ -212,21 +211,7 @@ fn filters_seamlessly(backend: Backend, info: &wgpu::AdapterInfo) -> bool {
     }
 }
 
-/// [`GpuRenderer::filter_model`] for the adapter `info` describes, `seamless` or not.
-fn sampler_model(info: &wgpu::AdapterInfo, seamless: bool) -> FilterModel {
-    if is_mesa_cpu(info) && seamless {
-        FilterModel::MesaFloat
-    } else {
-        FilterModel::Fixed8
-    }
-}
-
-/// Whether the adapter `info` describes is Mesa's llvmpipe or lavapipe.
-fn is_mesa_cpu(info: &wgpu::AdapterInfo) -> bool {
-    let words = format!("{} {}", info.name, info.driver).to_ascii_lowercase();
-    ["llvmpipe", "lavapipe"].iter().any(|w| words.contains(w))
-}
-
+/// `name | driver driver_info | backend (device type)`.
 fn describe(info: &wgpu::AdapterInfo) -> String {
     let driver = format!("{} {}", info.driver.trim(), info.driver_info.trim());
     format!(

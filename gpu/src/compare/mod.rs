@@ -126,6 +126,21 @@ impl Peer for GpuRenderer {
     }
 }
 
+/// The arithmetic that models a driver's sampler and blender, from its names (adapter and
+/// driver, in any case), for cube maps `seamless` or not: Mesa's llvmpipe and lavapipe filter
+/// seamless cube maps on gallivm's float path and the others on its 8.8 fixed-point path, and
+/// blend RGBA8 in 8-bit integers; any other driver gets 8-bit weights and a float blend (the
+/// common hardware rule, not measured here).
+pub fn driver_arithmetic(driver: &str, seamless: bool) -> (FilterModel, BlendArithmetic) {
+    let driver = driver.to_ascii_lowercase();
+    let mesa_cpu = ["llvmpipe", "lavapipe"].iter().any(|w| driver.contains(w));
+    match (mesa_cpu, seamless) {
+        (true, true) => (FilterModel::MesaFloat, BlendArithmetic::Unorm8),
+        (true, false) => (FilterModel::Fixed8, BlendArithmetic::Unorm8),
+        (false, _) => (FilterModel::Fixed8, BlendArithmetic::Float),
+    }
+}
+
 /// One explained pixel.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PixelExplanation {
