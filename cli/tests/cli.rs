@@ -1,67 +1,12 @@
 //! The `prism` binary, run as a user runs it: defaults, every override, bad files and bad values
 //! (each with its message, exit status non-zero, no panic), atomic output.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-const BIN: &str = env!("CARGO_BIN_EXE_prism");
-/// The workspace root, where `assets/` is.
-const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+use std::path::Path;
+use std::process::Command;
 
-/// A fresh, empty folder for one test.
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli").join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-/// Runs the binary in `dir` with `args`, without a backtrace in its environment.
-fn run_in(dir: &Path, args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .current_dir(dir)
-        .env_remove("RUST_BACKTRACE")
-        .output()
-        .unwrap()
-}
-
-/// The command's stderr, as text.
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// The command's stdout, as text.
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-/// The command failed cleanly: non-zero status, `needle` in stderr, no panic.
-fn assert_fails(o: &Output, needle: &str) {
-    let err = stderr(o);
-    assert!(
-        !o.status.success(),
-        "expected failure ({needle:?}), got success; stderr: {err}"
-    );
-    assert!(!err.contains("panicked") && !err.contains("backtrace"), "panic: {err}");
-    assert!(err.contains(needle), "stderr lacks {needle:?}:\n{err}");
-}
-
-/// The command succeeded; otherwise its stderr and stdout are shown.
-fn assert_ok(o: &Output) {
-    assert!(o.status.success(), "failed: {}\n{}", stderr(o), stdout(o));
-}
-
-/// An image file's width and height.
-fn png_size(path: &Path) -> (u32, u32) {
-    let img = image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    (img.width(), img.height())
-}
-
-/// The path of a scene in `assets/scenes/`.
-fn scene(name: &str) -> String {
-    format!("{ROOT}/assets/scenes/{name}.toml")
-}
+use common::{BIN, ROOT, assert_fails, assert_ok, png_size, run_in, scene, stderr, stdout, temp_dir};
 
 #[test]
 fn render_with_no_arguments_draws_the_builtin_scene_anywhere() {

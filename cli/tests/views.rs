@@ -3,12 +3,13 @@
 //! `PRISM_BLESS=1 cargo test -p prism-cli --test views` writes the missing or differing ones. On
 //! a mismatch the actual image is left in the test's temporary folder and its path printed.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const BIN: &str = env!("CARGO_BIN_EXE_prism");
-/// The workspace root, where `assets/` is.
-const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+use common::{BIN, ROOT};
+
 /// This crate, where `tests/golden/` is.
 const CRATE: &str = env!("CARGO_MANIFEST_DIR");
 
