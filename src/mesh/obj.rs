@@ -129,6 +129,45 @@ fn read_text(path: &Path) -> Result<ObjText, MeshError> {
     text_of(bytes).map(ObjText::Text).map_err(fault)
 }
 
+/// Checks every corner of every face (`f` or `l` line) the way tobj resolves it: `v`, `v/vt`,
+/// `v//vn` or `v/vt/vn`, each index from 1 up to the count listed so far, or from −1 down to minus
+/// that count (relative to the end). tobj itself turns an index past the lists into an overflow or
+/// a wrong vertex; here it is an error naming the line and the corner.
+fn check_corners(text: &str) -> Result<(), String> {
+    const LISTS: [&str; 3] = ["position (v)", "texture coordinate (vt)", "normal (vn)"];
+    let mut counts = [0i64; 3];
+    for (n, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("v") => counts[0] += 1,
+            Some("vt") => counts[1] += 1,
+            Some("vn") => counts[2] += 1,
+            Some("f" | "l") => {
+                for corner in words {
+                    let fault = |why: String| format!("line {}: face corner '{corner}': {why}", n + 1);
+                    let parts: Vec<&str> = corner.split('/').collect();
+                    if parts.len() > 3 || parts[0].is_empty() {
+                        return Err(fault("not v, v/vt, v//vn or v/vt/vn".into()));
+                    }
+                    for (k, part) in parts.iter().enumerate().filter(|(_, p)| !p.is_empty()) {
+                        let (what, count) = (LISTS[k], counts[k]);
+                        let index: i64 = part
+                            .parse()
+                            .map_err(|_| fault(format!("{what} index '{part}' is not an integer")))?;
+                        if index == 0 || index > count || index < -count {
+                            return Err(fault(format!(
+                                "{what} index {index} is out of range: {count} listed before this line"
+                            )));
+                        }
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
 /// The byte limit's message for a file of `bytes`.
 fn too_long(bytes: u64) -> String {
     let counts = ObjCounts {
@@ -195,6 +234,7 @@ impl Mesh {
             message,
         };
         ObjCounts::of(text).check().map_err(fault)?;
+        check_corners(text).map_err(fault)?;
         let opts = tobj::LoadOptions {
             triangulate: true,
             single_index: true,
@@ -232,5 +272,58 @@ impl Mesh {
             mesh.compute_smooth_normals();
         }
         Ok((mesh, missing_normals))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const CUBE_CORNERS: &str = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\nvn 0 0 -1\n";
+
+    fn load(faces: &str) -> Result<(Mesh, bool), String> {
+        let text = format!("{CUBE_CORNERS}{faces}");
+        Mesh::from_obj_bytes(text.as_bytes(), "t.obj".as_ref()).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn absolute_and_relative_corners_load() {
+        let (m, computed) = load("f 1/1/1 2/1/1 3/1/2\nf -3/-1/-2 -2/-1/-1 -1/-1/-1\n").unwrap();
+        assert_eq!(m.indices.len(), 6);
+        assert!(!computed);
+    }
+
+    /// Each index past its list, which tobj turns into an overflow or a wrong vertex, is an error of
+    /// one line naming the file, the line and the corner.
+    #[test]
+    fn corners_out_of_range_name_the_line_and_corner() {
+        let cases = [
+            ("f 1 2 4\n", "'4'", "position (v) index 4"),
+            ("f 1 2 -4\n", "'-4'", "position (v) index -4"),
+            ("f 0 1 2\n", "'0'", "position (v) index 0"),
+            ("f 1/1/-11 2/1/1 3/1/1\n", "'1/1/-11'", "normal (vn) index -11"),
+            ("f 1/2 2/1 3/1\n", "'1/2'", "texture coordinate (vt) index 2"),
+            ("f 1//9223372036854775807 2 3\n", "9223372036854775807", "normal (vn)"),
+            ("f 1//99999999999999999999 2 3\n", "not an integer", "normal (vn)"),
+            ("f 1/x 2 3\n", "'x' is not an integer", "texture coordinate"),
+            ("f 1/1/1/1 2 3\n", "not v, v/vt, v//vn or v/vt/vn", "'1/1/1/1'"),
+            ("f /1 2 3\n", "not v, v/vt", "'/1'"),
+        ];
+        for (faces, a, b) in cases {
+            let e = load(faces).unwrap_err();
+            assert!(e.starts_with("t.obj: line 7: face corner"), "{faces:?}: {e}");
+            assert!(e.contains(a) && e.contains(b), "{faces:?}: {e}");
+            assert!(!e.contains('\n'));
+        }
+    }
+
+    /// A relative index counts back from what is listed before its line, not from the file's end.
+    #[test]
+    fn relative_indices_count_from_their_line() {
+        let text = "v 0 0 0\nv 1 0 0\nf -2 -1 -3\nv 0 1 0\n";
+        let e = Mesh::from_obj_bytes(text.as_bytes(), "t.obj".as_ref())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 3") && e.contains("index -3"), "{e}");
     }
 }
