@@ -178,6 +178,20 @@ mod sse2 {
     /// Face selection and coordinates of four directions.
     #[inline(always)]
     unsafe fn footprint(sampler: &CubeSampler<'_>, dirs: [&Vec3; 4]) -> Footprint {
+        let (face, s, t, special) = face_and_coords(sampler, dirs);
+        let (k, a, b) = texels(sampler, face, s, t);
+        Footprint {
+            k,
+            a,
+            b,
+            special: _mm_movemask_ps(special),
+        }
+    }
+
+    /// Step 1, face selection: the face (as 0..6) of each direction, its `s, t` in `[0, 1]` and
+    /// the lanes the scalar sampler takes instead (all ones).
+    #[inline(always)]
+    unsafe fn face_and_coords(sampler: &CubeSampler<'_>, dirs: [&Vec3; 4]) -> (__m128i, __m128, __m128, __m128) {
         let [d0, d1, d2, d3] = dirs;
         let x = _mm_setr_ps(d0.x, d1.x, d2.x, d3.x);
         let y = _mm_setr_ps(d0.y, d1.y, d2.y, d3.y);
@@ -186,7 +200,7 @@ mod sse2 {
         let (ax, ay, az) = (_mm_andnot_ps(sign, x), _mm_andnot_ps(sign, y), _mm_andnot_ps(sign, z));
         let all_finite = _mm_and_ps(_mm_and_ps(finite(ax), finite(ay)), finite(az));
 
-        // 1. The major axis under the tie rule (only finite lanes are kept, so no NaN here).
+        // The major axis under the tie rule (only finite lanes are kept, so no NaN here).
         let (is_x, is_y) = match sampler.tie {
             FaceTie::PreferZ => {
                 let is_z = _mm_cmpge_ps(az, _mm_max_ps(ax, ay));
@@ -231,8 +245,14 @@ mod sse2 {
         // Special lanes are sampled by the scalar sampler; here they read texel (0, 0).
         let s = _mm_andnot_ps(special, clamp(_mm_add_ps(_mm_mul_ps(sc, half_inv), half)));
         let t = _mm_andnot_ps(special, clamp(_mm_add_ps(_mm_mul_ps(tc, half_inv), half)));
+        (face, s, t, special)
+    }
 
-        // 2. Texel coordinates, and the padded index face·stride² + (j + 1)·stride + i + 1.
+    /// Step 2, texel coordinates: each lane's padded index face·stride² + (j + 1)·stride + i + 1
+    /// of its footprint's first texel, and the bilinear weights (zero for `NEAREST`).
+    #[inline(always)]
+    unsafe fn texels(sampler: &CubeSampler<'_>, face: __m128i, s: __m128, t: __m128) -> ([usize; 4], __m128, __m128) {
+        let zero = _mm_setzero_ps();
         let size = sampler.map.size() as i32;
         let n = _mm_set1_ps(size as f32);
         let stride = size + 2;
@@ -260,13 +280,7 @@ mod sse2 {
         let within = ints(within);
         let face_len = stride as usize * stride as usize;
         let at = |l: usize| face[l] as usize * face_len + within[l] as usize;
-        let k = [at(0), at(1), at(2), at(3)];
-        Footprint {
-            k,
-            a,
-            b,
-            special: _mm_movemask_ps(special),
-        }
+        ([at(0), at(1), at(2), at(3)], a, b)
     }
 
     /// Four lookups of whole texels: the bilinear lerps per lane on RGBA, in the scalar order.

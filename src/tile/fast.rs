@@ -107,22 +107,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             next_i += 1.0;
             next_fx += 1.0;
         }
-        // Only the fragments that leave early are counted; the rest follow. An early test
-        // fails fragments before shading, a late one after.
-        let (discarded, failed) = (s.discarded, s.failed);
-        let shaded = if DEPTH && EARLY_Z { n as u64 - failed } else { n as u64 };
-        let written = if DEPTH && EARLY_Z {
-            shaded - discarded
-        } else {
-            shaded - discarded - failed
-        };
-        DrawStats {
-            fragments_shaded: shaded,
-            fragments_discarded: discarded,
-            fragments_depth_failed: failed,
-            fragments_written: written,
-            ..DrawStats::default()
-        }
+        s.stats::<DEPTH, EARLY_Z>(n)
     }
 }
 
@@ -155,6 +140,25 @@ struct Span<'a, C: ?Sized, V> {
 }
 
 impl<C: ColorStore + ?Sized, V: Varyings> Span<'_, C, V> {
+    /// The counts of a span of `n` pixels. Only the fragments that leave early are counted; the
+    /// rest follow. An early test fails fragments before shading, a late one after.
+    fn stats<const DEPTH: bool, const EARLY_Z: bool>(&self, n: usize) -> DrawStats {
+        let (discarded, failed) = (self.discarded, self.failed);
+        let shaded = if DEPTH && EARLY_Z { n as u64 - failed } else { n as u64 };
+        let written = if DEPTH && EARLY_Z {
+            shaded - discarded
+        } else {
+            shaded - discarded - failed
+        };
+        DrawStats {
+            fragments_shaded: shaded,
+            fragments_discarded: discarded,
+            fragments_depth_failed: failed,
+            fragments_written: written,
+            ..DrawStats::default()
+        }
+    }
+
     /// Pixels `k..k + 4` (offsets `i..i + 4` from the triangle's origin, window x from `fx`) if
     /// all four pass the (early) depth test: their varyings interpolated component-major, four
     /// pixels to a SIMD operation, the closure called on each in straight-line code, and the

@@ -134,14 +134,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             }
             (k, i, fx) = (k + 1, i + 1.0, fx + 1.0);
         }
-        // Nothing is discarded on this path; a failed fragment is never shaded.
-        let shaded = n as u64 - failed;
-        DrawStats {
-            fragments_shaded: shaded,
-            fragments_depth_failed: failed,
-            fragments_written: shaded,
-            ..DrawStats::default()
-        }
+        early_tested(n as u64, failed)
     }
 
     /// The lane path over the list's spans; the tile's last group is flushed at the end.
@@ -227,4 +220,15 @@ impl<V: Varyings> Tile<'_, '_, V> {
 /// come before shading).
 pub(super) const fn queues<V, FS: FragmentStage<V>>() -> bool {
     FS::LANES && !FS::Output::CAN_DISCARD && !FS::Output::WRITES_DEPTH
+}
+
+/// The counts of `n` fragments depth tested before shading, `failed` of them failing: nothing is
+/// discarded on the lane path, and a failed fragment is never shaded.
+fn early_tested(n: u64, failed: u64) -> DrawStats {
+    DrawStats {
+        fragments_shaded: n - failed,
+        fragments_depth_failed: failed,
+        fragments_written: n - failed,
+        ..DrawStats::default()
+    }
 }

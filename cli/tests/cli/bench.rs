@@ -1,0 +1,124 @@
+//! `prism bench`: the stage times, and `--against` a wgpu adapter with its JSON.
+
+use super::*;
+
+/// The GPU tests' loud opt-out (docs/testing.md), which the test script never sets.
+fn gpu_opted_out() -> bool {
+    let out = std::env::var("PRISM_SKIP_GPU").is_ok_and(|v| v == "1");
+    if out {
+        eprintln!("\n!!!!!!!! PRISM_SKIP_GPU=1: `prism bench --against vulkan` did NOT run !!!!!!!!\n");
+    }
+    out
+}
+
+/// `key` of `json`, a finite number above 0.
+fn positive(json: &serde_json::Value, key: &str) -> f64 {
+    let v = json[key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{key} is not a number: {json}"));
+    assert!(v.is_finite() && v > 0.0, "{key} = {v}");
+    v
+}
+
+#[test]
+fn bench_times_stages_and_shading_without_against() {
+    let dir = temp_dir("bench");
+    let o = run_in(&dir, &["bench", "--frames", "1", "--size", "32x32", "--threads", "2"]);
+    assert_ok(&o);
+    let out = stdout(&o);
+    for needle in ["32x32 · 1 frames · 2 threads", "stages", "run time against error"] {
+        assert!(out.contains(needle), "lacks {needle:?}:\n{out}");
+    }
+    assert!(!out.contains("wgpu"), "{out}");
+}
+
+#[test]
+fn bench_against_vulkan_times_both_sides_and_writes_json() {
+    if gpu_opted_out() {
+        return;
+    }
+    let dir = temp_dir("bench-against");
+    let args = [
+        "bench",
+        "--against",
+        "vulkan",
+        "--frames",
+        "2",
+        "--size",
+        "64x48",
+        "--threads",
+        "2",
+        "--json",
+        "out.json",
+    ];
+    let o = run_in(&dir, &args);
+    assert_ok(&o);
+    let out = stdout(&o);
+    for needle in [
+        "64x48",
+        "2 threads",
+        "min ms",
+        "median ms",
+        "wgpu/CPU",
+        "FLIP mean",
+        "wrote out.json",
+    ] {
+        assert!(out.contains(needle), "lacks {needle:?}:\n{out}");
+    }
+    let text = std::fs::read_to_string(dir.join("out.json")).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}: {text}"));
+    assert_eq!(json["scene"], "chromatic");
+    assert_eq!((json["width"].as_u64(), json["height"].as_u64()), (Some(64), Some(48)));
+    assert_eq!(json["threads"], 2);
+    assert_eq!(json["backend"], "vulkan");
+    assert_eq!(json["frames"], 2);
+    let adapter = json["adapter"].as_str().unwrap_or_default();
+    assert!(adapter.contains("Vulkan"), "adapter {adapter:?}");
+    for side in ["cpu", "wgpu"] {
+        let (min, median) = (positive(&json[side], "min_ms"), positive(&json[side], "median_ms"));
+        assert!(min <= median, "{side}: min {min} > median {median}");
+    }
+    let ratio = positive(&json, "ratio");
+    let want = json["wgpu"]["median_ms"].as_f64().unwrap() / json["cpu"]["median_ms"].as_f64().unwrap();
+    assert!(
+        (ratio - want).abs() <= 1e-9 * want,
+        "ratio {ratio}, medians give {want}"
+    );
+    positive(&json, "ratio_min");
+    // Both sides drew the same image.
+    let images = &json["images"];
+    assert_eq!(images["within_tolerance"], true, "{text}");
+    assert!(images["flip_mean"].as_f64().unwrap() < 0.015, "{text}");
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .filter(|n| n.to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}
+
+#[test]
+fn bench_against_refuses_unknown_backends_and_missing_adapters() {
+    let dir = temp_dir("bench-against-errors");
+    let base = ["bench", "--frames", "1", "--size", "8x8"];
+    let o = run_in(&dir, &[&base[..], &["--against", "dx12"]].concat());
+    assert_fails(&o, "unknown backend \"dx12\" (expected vulkan or gl)");
+    assert_eq!(o.status.code(), Some(2), "a usage error");
+    let o = run_in(&dir, &[&base[..], &["--json", "out.json"]].concat());
+    assert_fails(&o, "--against");
+    assert_eq!(o.status.code(), Some(2), "--json needs --against");
+    // No adapter of that name: one line saying so, status 1, nothing written. (Mesa's
+    // device-select layer has its own complaints on a headless machine: kept out.)
+    let o = Command::new(BIN)
+        .args([&base[..], &["--against", "vulkan", "--json", "out.json"]].concat())
+        .current_dir(&dir)
+        .env_remove("RUST_BACKTRACE")
+        .env("NODEVICE_SELECT", "1")
+        .env("PRISM_GPU_ADAPTER", "no-such-adapter")
+        .output()
+        .unwrap();
+    assert_fails(&o, "no wgpu Vulkan adapter found");
+    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(stderr(&o).trim().lines().count(), 1, "{}", stderr(&o));
+    assert!(!dir.join("out.json").exists());
+}

@@ -1,0 +1,72 @@
+//! `prism compare`: the slides' GLSL peer, and `--all` as one table.
+
+use super::*;
+
+#[test]
+fn compare_runs_the_slides_glsl_in_the_scenes_cube_map_mode() {
+    let dir = temp_dir("compare-glsl");
+    for (seamless, mode) in [("true", "seamless"), ("false", "clamped per face")] {
+        let args = [
+            "compare",
+            &scene("fresnel"),
+            "--backend",
+            "glsl",
+            "--size",
+            "48x48",
+            "--seamless",
+            seamless,
+            "--json",
+            "report.json",
+        ];
+        let o = run_in(&dir, &args);
+        assert_ok(&o);
+        let out = stdout(&o);
+        assert!(out.contains("backend glsl"), "{out}");
+        assert!(out.contains(&format!("cube maps: CPU {mode}, GPU {mode}")), "{out}");
+        let text = std::fs::read_to_string(dir.join("report.json")).unwrap();
+        let json: serde_json::Value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}: {text}"));
+        assert_eq!(json["backend"], "glsl");
+        assert_eq!(json["fill_rule"], "gl");
+        assert_eq!(json["report"]["coverage"]["mismatches"], 0, "{text}");
+    }
+    let o = run_in(&dir, &["compare", "--backend", "metal"]);
+    assert_fails(&o, "expected vulkan, gl or glsl");
+}
+
+/// `compare --all`: one Markdown table, a row per scene, peer and texture model, exactly one
+/// model starred (the peer's own) wherever a peer draws a scene, and 0 coverage mismatches on
+/// the wgpu peers; refusals are one line.
+#[test]
+fn compare_all_prints_every_scene_peer_and_model() {
+    let dir = temp_dir("compare-all");
+    let scenes = format!("{ROOT}/assets/scenes");
+    let o = run_in(&dir, &["compare", "--all", &scenes, "--size", "16x16"]);
+    assert_ok(&o);
+    let out = stdout(&o);
+    let rows: Vec<Vec<&str>> = out
+        .lines()
+        .skip(2)
+        .map(|l| l.trim_matches('|').split('|').map(str::trim).collect())
+        .collect();
+    let scene_count = std::fs::read_dir(&scenes)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "toml"))
+        .count();
+    for peer in ["vulkan", "gl"] {
+        let drawn: Vec<&Vec<&str>> = rows.iter().filter(|r| r[1] == peer).collect();
+        assert_eq!(drawn.len(), 3 * scene_count, "{peer}: {out}");
+        assert!(drawn.iter().all(|r| r[6] == "0"), "{peer}: coverage mismatches\n{out}");
+        assert_eq!(
+            drawn.iter().filter(|r| r[2].ends_with('*')).count(),
+            scene_count,
+            "{out}"
+        );
+    }
+    assert!(rows.iter().any(|r| r[1] == "glsl" && r[2] == "mesa-float *"), "{out}");
+    let empty = temp_dir("compare-all-empty");
+    let o = run_in(&dir, &["compare", "--all", empty.to_str().unwrap()]);
+    assert_fails(&o, "no scene files (*.toml) to compare");
+    let o = run_in(&dir, &["compare", "--all", &scenes, "--json", "x.json"]);
+    assert_fails(&o, "--all prints one table");
+    assert!(!dir.join("x.json").exists());
+}
