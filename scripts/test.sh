@@ -19,19 +19,20 @@ step bash scripts/install-gpu-deps.sh
 export NODEVICE_SELECT=1
 
 step cargo fmt --all --check
+(cd fuzz && step cargo fmt --check)
 step cargo clippy --workspace --all-targets -- -D warnings
 step cargo test --workspace --no-fail-fast
 
 # Fuzzing smoke pass (docs/testing.md, "Fuzzing"): every target on its committed seeds, then 15 s
 # of new inputs each. Nightly; unoptimised and without a sanitizer, so that its one build of all
-# five targets takes about a minute (safe Rust; overflow checks and debug assertions stay on).
+# six targets takes about a minute (safe Rust; overflow checks and debug assertions stay on).
 if ! cargo fuzz --version >/dev/null 2>&1; then
     step cargo install cargo-fuzz --locked
 fi
 fuzz_smoke() (
     cd fuzz
     cargo +nightly fuzz build -s none --dev
-    for target in scene obj cube_faces pipeline shaders; do
+    for target in scene obj cube_faces pipeline shaders cli; do
         mkdir -p "corpus/$target"
         cargo +nightly fuzz run -s none --dev "$target" "corpus/$target" "seeds/$target" -- \
             -max_total_time=15 -timeout=10 -rss_limit_mb=4096

@@ -66,7 +66,7 @@ pub fn compare_command(a: CompareArgs) -> CliResult<()> {
     }
     let prepared = load_prepared(a.scene.as_deref(), &a.overrides)?;
     let peer: Box<dyn Peer> = match a.backend {
-        CompareBackend::Wgpu(backend) => Box::new(prism_gpu::GpuRenderer::new(backend)?),
+        CompareBackend::Wgpu(backend) => Box::new(prism_gpu::GpuRenderer::new(crate::wgpu_backend(backend))?),
         CompareBackend::Glsl => Box::new(GlslPeer(GlslRenderer::new()?)),
     };
     let c = compare_with_peer(&prepared, peer.as_ref(), &prepared.scene.tolerance, &options(&a))?;

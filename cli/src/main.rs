@@ -5,8 +5,7 @@
 //!
 //! | module | what it holds |
 //! |---|---|
-//! | [`args`] | the grammar (clap): subcommands, options, and the parsers of their values |
-//! | [`scene_input`] | the scene file or the built-in one, the command line's overrides, the warnings |
+//! | `args` (crate `prism-args`) | the grammar (clap): subcommands, options, the parsers of their values, and the scene a command starts from (`scene_input`) |
 //! | [`render`] | `prism render`: one frame or a turntable, to PNG and EXR |
 //! | [`view`] | `prism render --view`: a debug view coloured, with its key |
 //! | [`info`] | `prism info`: what a scene contains, then one frame's counts and times per stage |
@@ -21,7 +20,6 @@
 //! Every failure is one line on stderr (`prism: error: FILE:LINE:COL: KEY: fault`) and exit
 //! status 1; clap's own usage errors exit with status 2. Nothing panics on bad input.
 
-mod args;
 mod bench;
 mod compare;
 mod compare_all;
@@ -29,20 +27,17 @@ mod diagram;
 mod info;
 mod materials;
 mod render;
-mod scene_input;
 mod trace;
 mod truth;
 mod view;
 
-use std::error::Error;
 use std::process::ExitCode;
 use std::time::Duration;
 
-use args::Command;
 use clap::Parser;
-
-/// A failure, already worded for the user.
-pub type CliResult<T> = Result<T, Box<dyn Error>>;
+use prism_args as args;
+use prism_args::scene_input;
+use prism_args::{CliResult, Command};
 
 /// Parses the command line, runs it, and turns a failure into its one line and exit status 1.
 fn main() -> ExitCode {
@@ -76,4 +71,12 @@ fn run(cli: args::Cli) -> CliResult<()> {
 /// A duration in milliseconds, the unit every report prints.
 fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3
+}
+
+/// The wgpu backend a command line names.
+fn wgpu_backend(b: args::Backend) -> prism_gpu::Backend {
+    match b {
+        args::Backend::Vulkan => prism_gpu::Backend::Vulkan,
+        args::Backend::Gl => prism_gpu::Backend::Gl,
+    }
 }

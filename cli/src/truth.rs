@@ -3,41 +3,15 @@
 //! 16×16 samples a pixel and prints how far apart they are; `--against IMAGE.png` (repeatable)
 //! compares an image (prism's render of the same scene) with the reference through the oracle.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
-use clap::Args;
 use prism_oracle::{Rgba8Image, Tolerance};
 use prism_truth::{Difference, TruthImage, TruthScene};
 
 use crate::CliResult;
-use crate::args::Overrides;
+use crate::args::TruthArgs;
 use crate::scene_input::load_with_overrides;
-
-/// `prism truth`.
-#[derive(Debug, Args)]
-pub struct TruthArgs {
-    /// The scene file (TOML); the built-in chromatic scene when left out.
-    pub scene: Option<PathBuf>,
-    /// The PNG to write (8-bit, GL's unorm rounding).
-    #[arg(short, long, value_name = "OUT.png", default_value = "truth.png")]
-    pub output: PathBuf,
-    /// Also write the image as 32-bit float EXR.
-    #[arg(long, value_name = "OUT.exr")]
-    pub float: Option<PathBuf>,
-    /// Samples a pixel: N×N on a regular grid of cell centres (1: the pixel centre), N from 1 to 64.
-    #[arg(long, value_name = "N", default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=prism_truth::MAX_SPP as i64))]
-    pub spp: u32,
-    /// Render at 8×8 and 16×16 samples a pixel, print the PSNR between them, and write the 16×16 image.
-    #[arg(long, conflicts_with = "spp")]
-    pub converge: bool,
-    /// Compare IMAGE.png (say, `prism render`'s of the same scene) with the reference: PSNR, FLIP,
-    /// differences. May be given more than once.
-    #[arg(long, value_name = "IMAGE.png")]
-    pub against: Vec<PathBuf>,
-    #[command(flatten)]
-    pub overrides: Overrides,
-}
 
 /// `prism truth`: the reference, then the convergence and the comparison when asked for.
 pub fn truth_command(a: TruthArgs) -> CliResult<()> {

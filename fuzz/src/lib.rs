@@ -1,8 +1,11 @@
-//! What the fuzz targets share: a reader that turns the fuzzer's bytes into values, and the
-//! checks every framebuffer must pass after a draw.
+//! What the fuzz targets share: a reader that turns the fuzzer's bytes into values, the caps
+//! that keep a fuzzed scene small, and the checks every error and framebuffer must pass.
 
 use glam::{Vec3, Vec4};
 use prism::framebuffer::{ColorFormat, Framebuffer};
+use prism_scene::limits;
+use prism_scene::render::{self, RenderOptions};
+use prism_scene::{EnvironmentSource, MeshSource, Scene};
 
 /// Reads values from the fuzzer's bytes, front to back; past the end every read gives zeros.
 pub struct Bytes<'a> {
@@ -145,4 +148,59 @@ pub fn framebuffer_bytes(fb: &Framebuffer) -> Vec<u8> {
         }
     }
     out
+}
+
+/// Caps a fuzzed scene's costs before anything is built: faces of at most 64 texels, procedural
+/// meshes of at most 64 segments a side (icospheres of level 3), 8 objects, a 32×32 frame, the
+/// default thread count. The limits themselves have their own tests.
+pub fn shrink(scene: &mut Scene) {
+    scene.objects.truncate(8);
+    if let EnvironmentSource::Procedural { size } = &mut scene.environment {
+        *size = (*size).min(64);
+    }
+    for o in &mut scene.objects {
+        match &mut o.mesh {
+            MeshSource::UvSphere { stacks, slices, .. } => (*stacks, *slices) = ((*stacks).min(64), (*slices).min(64)),
+            MeshSource::Torus { rings, sides, .. } => (*rings, *sides) = ((*rings).min(64), (*sides).min(64)),
+            MeshSource::Plane { divisions, .. } => *divisions = (*divisions).min(64),
+            MeshSource::Icosphere { level, .. } => *level = (*level).min(3),
+            MeshSource::Cube { .. } | MeshSource::Obj(_) => {}
+        }
+    }
+    scene.settings.threads = None;
+    (scene.width, scene.height) = (scene.width.min(32), scene.height.min(32));
+}
+
+/// Panics when an error's message is more than one line.
+pub fn one_line(e: &dyn std::fmt::Display) {
+    let text = e.to_string();
+    assert!(!text.contains('\n'), "an error of more than one line: {text:?}");
+}
+
+/// Whether fuzzed text names a device or a kernel file, which are not for reading (a FIFO or
+/// `/dev/zero` never ends).
+pub fn names_a_device(text: &str) -> bool {
+    ["/dev", "/proc", "/sys"].iter().any(|d| text.contains(d))
+}
+
+/// Checks the scene's memory estimate as asked for, then [`shrink`]s it, prepares it and draws one
+/// frame. Oracles: every error is one line and every pixel of the frame is in range
+/// ([`check_framebuffer`]).
+pub fn draw_small(mut scene: Scene) {
+    if let Err(e) = limits::estimate(&scene) {
+        return one_line(&e);
+    }
+    shrink(&mut scene);
+    let prepared = match render::prepare(&scene) {
+        Ok(p) => p,
+        Err(e) => return one_line(&e),
+    };
+    match render::render_prepared(&prepared, &RenderOptions::default()) {
+        Ok(frame) => {
+            if let Err(e) = check_framebuffer(&frame.framebuffer) {
+                panic!("{e}");
+            }
+        }
+        Err(e) => one_line(&e),
+    }
 }

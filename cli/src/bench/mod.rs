@@ -46,6 +46,7 @@ pub fn bench_command(a: BenchArgs) -> CliResult<()> {
         .or(prepared.scene.settings.threads);
     let pipeline = render::pipeline(threads)?;
     if let Some(backend) = a.against {
+        let backend = crate::wgpu_backend(backend);
         return against::against_command(&a, &prepared, &pipeline, thread_count(threads), backend);
     }
     let scene = time_frames(&pipeline, &prepared, a.frames)?;

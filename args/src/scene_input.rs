@@ -12,8 +12,7 @@ use glam::Mat4;
 use prism_scene::render::{self, PreparedScene};
 use prism_scene::{EnvironmentSource, MeshSource, Object, Scene, Site};
 
-use crate::CliResult;
-use crate::args::Overrides;
+use crate::{CliResult, Overrides};
 
 /// The scene at `path` (or the built-in one) with the overrides applied, prepared for drawing
 /// (`PreparedScene::scene` keeps the scene itself); the preparation's warnings go to stderr.

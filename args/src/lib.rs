@@ -1,6 +1,14 @@
-//! The command line's grammar (clap): subcommands, options, and the parsers of their values.
-//! Every value is checked here, so a bad one gets clap's one-line message naming the option.
+//! The `prism` command line's grammar (clap): subcommands, options, and the parsers of their
+//! values; and the scene a command starts from ([`scene_input`]). Every value is checked here, so
+//! a bad one gets clap's one-line message naming the option.
+//!
+//! A crate of its own, apart from the commands (crate `prism-cli`), so that what a command line
+//! asks for can be parsed and checked against every limit without the GPU stack: the `cli` fuzz
+//! target does that to arbitrary argument lists.
 
+pub mod scene_input;
+
+use std::error::Error;
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
@@ -12,6 +20,9 @@ use prism_scene::limits::MAX_THREADS;
 use prism_scene::views::View;
 use prism_scene::{ShaderName, check_size, parse_blend_arithmetic, parse_cull, parse_fill_rule, parse_filter_model};
 use prism_shaders::materials::Material;
+
+/// A failure, already worded for the user.
+pub type CliResult<T> = Result<T, Box<dyn Error>>;
 
 /// The most frames `--turntable` renders: one every 0.1°.
 pub const MAX_TURNTABLE_FRAMES: u32 = 3600;
@@ -63,7 +74,7 @@ pub enum Command {
     /// Follow one pixel through the frame: every fragment that reached it, stage by stage.
     Trace(TraceArgs),
     /// Render the analytic reference: exact surfaces, the slide shaders and cube-map rules in f64, supersampled.
-    Truth(crate::truth::TruthArgs),
+    Truth(TruthArgs),
     /// Draw one of the lecture's figures to PNG, computed from the shaders' optics.
     Diagram(DiagramArgs),
 }
@@ -154,7 +165,7 @@ pub struct BenchArgs {
     /// Time the CPU frame against the same scene on wgpu, frame by frame in turn: vulkan
     /// (lavapipe without a GPU) or gl (llvmpipe through EGL).
     #[arg(long, value_name = "vulkan|gl", value_parser = parse_backend)]
-    pub against: Option<prism_gpu::Backend>,
+    pub against: Option<Backend>,
     /// With --against: also write the timings as JSON (format in docs/performance.md).
     #[arg(long, value_name = "OUT.json", requires = "against")]
     pub json: Option<PathBuf>,
@@ -196,7 +207,7 @@ pub struct CompareArgs {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CompareBackend {
     /// A wgpu backend, with the WGSL twins.
-    Wgpu(prism_gpu::Backend),
+    Wgpu(Backend),
     /// Desktop OpenGL with the slides' GLSL (prism-glsl).
     Glsl,
 }
@@ -211,13 +222,47 @@ fn parse_compare_backend(s: &str) -> Result<CompareBackend, String> {
         .map_err(|_| format!("unknown backend {s:?} (expected vulkan, gl or glsl)"))
 }
 
+/// A wgpu backend, by name: what `--against` and `compare --backend` ask for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Backend {
+    /// Vulkan (lavapipe without a GPU).
+    Vulkan,
+    /// OpenGL ES through EGL (llvmpipe without a GPU).
+    Gl,
+}
+
 /// `vulkan` or `gl`.
-fn parse_backend(s: &str) -> Result<prism_gpu::Backend, String> {
+fn parse_backend(s: &str) -> Result<Backend, String> {
     match s.to_ascii_lowercase().as_str() {
-        "vulkan" | "vk" => Ok(prism_gpu::Backend::Vulkan),
-        "gl" | "gles" | "opengl" => Ok(prism_gpu::Backend::Gl),
+        "vulkan" | "vk" => Ok(Backend::Vulkan),
+        "gl" | "gles" | "opengl" => Ok(Backend::Gl),
         _ => Err(format!("unknown backend {s:?} (expected vulkan or gl)")),
     }
+}
+
+/// `prism truth`.
+#[derive(Debug, Args)]
+pub struct TruthArgs {
+    /// The scene file (TOML); the built-in chromatic scene when left out.
+    pub scene: Option<PathBuf>,
+    /// The PNG to write (8-bit, GL's unorm rounding).
+    #[arg(short, long, value_name = "OUT.png", default_value = "truth.png")]
+    pub output: PathBuf,
+    /// Also write the image as 32-bit float EXR.
+    #[arg(long, value_name = "OUT.exr")]
+    pub float: Option<PathBuf>,
+    /// Samples a pixel: N×N on a regular grid of cell centres (1: the pixel centre), N from 1 to 64.
+    #[arg(long, value_name = "N", default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=prism_truth::MAX_SPP as i64))]
+    pub spp: u32,
+    /// Render at 8×8 and 16×16 samples a pixel, print the PSNR between them, and write the 16×16 image.
+    #[arg(long, conflicts_with = "spp")]
+    pub converge: bool,
+    /// Compare IMAGE.png (say, `prism render`'s of the same scene) with the reference: PSNR, FLIP,
+    /// differences. May be given more than once.
+    #[arg(long, value_name = "IMAGE.png")]
+    pub against: Vec<PathBuf>,
+    #[command(flatten)]
+    pub overrides: Overrides,
 }
 
 /// `prism render`.
