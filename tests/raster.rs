@@ -326,3 +326,50 @@ fn triangle_through_the_camera_draws_its_visible_part() {
     // The bottom row below the camera is covered (the triangle runs under the camera).
     assert_eq!(counts[(W / 2) as usize], 1);
 }
+
+/// `Pipeline::bin_counts` is the draw's binning: a tile with a covered pixel lists the triangle,
+/// counts add over triangles, the setup counts are the draw's, and nothing is written.
+#[test]
+fn bin_counts_are_the_draws_binning() {
+    use prism::framebuffer::{ColorFormat, Framebuffer};
+    use prism::{Draw, Pipeline};
+    let (w, h) = (300u32, 260u32);
+    let pipeline = Pipeline::new();
+    let mut rng = Rng(7);
+    let mut all = Vec::new();
+    let mut summed = vec![0u32; 9];
+    for _ in 0..40 {
+        // Clip-space corners, some behind the eye (w < 0) so that clipping cuts them.
+        let tri: Vec<Vec4> = (0..3)
+            .map(|_| {
+                let w = rng.range(-0.3, 2.0) as f32;
+                Vec4::new(rng.range(-1.5, 1.5) as f32, rng.range(-1.5, 1.5) as f32, 0.0, w)
+            })
+            .collect();
+        let mut fb = Framebuffer::new(w, h, ColorFormat::Rgba8Unorm).unwrap();
+        let draw = Draw::new(&tri, &[0, 1, 2], |&p: &Vec4| (p, ()), |_, _: &()| Vec4::ONE);
+        let (binned, counts) = pipeline.bin_counts(&fb, &State::default(), &draw).unwrap();
+        assert_eq!(counts.len(), 9);
+        assert!(
+            fb.to_rgba8().iter().all(|&b| b == 0),
+            "bin_counts wrote the framebuffer"
+        );
+        let drawn = pipeline.draw(&mut fb, &State::default(), &draw).unwrap();
+        assert_eq!(binned.stats.triangles_clipped, drawn.stats.triangles_clipped);
+        assert_eq!(binned.stats.clip_pieces, drawn.stats.clip_pieces);
+        assert_eq!(binned.stats.triangles_culled, drawn.stats.triangles_culled);
+        for (t, &n) in counts.iter().enumerate() {
+            let [x0, y0, x1, y1] = fb.grid().rect(t).map(|v| v as u32);
+            let covered = (y0..y1.min(h)).any(|y| (x0..x1.min(w)).any(|x| fb.color_at(x, y).w > 0.0));
+            assert!(!covered || n > 0, "tile {t} has pixels of a triangle it does not list");
+            summed[t] += n;
+        }
+        all.extend(tri);
+    }
+    let indices: Vec<u32> = (0..all.len() as u32).collect();
+    let fb = Framebuffer::new(w, h, ColorFormat::Rgba8Unorm).unwrap();
+    let draw = Draw::new(&all, &indices, |&p: &Vec4| (p, ()), |_, _: &()| Vec4::ONE);
+    let (_, counts) = pipeline.bin_counts(&fb, &State::default(), &draw).unwrap();
+    assert_eq!(counts, summed);
+    assert!(counts.iter().all(|&n| n > 0), "{counts:?}");
+}

@@ -22,6 +22,8 @@ const BACKGROUND: Rgb = Rgb(255, 255, 255);
 const NO_QUANTITY: Rgb = Rgb(200, 200, 200);
 /// Flagged values: `Ratio` above 1, total internal reflection, back faces.
 const FLAG: Rgb = Rgb(230, 0, 160);
+/// The edges of the rasterizer's tiles.
+const TILE_EDGE: Rgb = Rgb(60, 60, 60);
 /// The six cube faces, `+X -X +Y -Y +Z -Z`.
 const FACE_COLOURS: [Rgb; 6] = [
     Rgb(214, 39, 40),
@@ -85,6 +87,16 @@ fn colour_of(view: View, v: Vec4, range: (f64, f64)) -> Rgb {
         }
         View::Triangles => triangle_colour(v.x, v.y),
         View::Overdraw | View::VertexError => ramp(unit(v.x, (0.0, range.1))),
+        View::Tiles => {
+            let c = ramp(unit(v.x, (0.0, range.1)));
+            if v.z == 1.0 {
+                TILE_EDGE
+            } else if v.y == 1.0 {
+                Rgb(c.0 / 4 * 3, c.1 / 4 * 3, c.2 / 4 * 3) // the geometry, a shade darker
+            } else {
+                c
+            }
+        }
         View::Faces => {
             let base = FACE_COLOURS[(v.x as usize).min(5)];
             // A grid of eighths in s and t, so the face coordinates show.
@@ -152,6 +164,13 @@ fn key(view: View, range: (f64, f64)) -> Key<'static> {
     let bar = match view {
         View::Depth => bar("window depth gl_FragCoord.z", range, 4, ramp as fn(f64) -> Rgb),
         View::Overdraw => bar("fragments per pixel", (0.0, range.1), 0, ramp),
+        View::Tiles => {
+            swatches = vec![
+                swatch("tile edges (128 x 128)", TILE_EDGE),
+                swatch("geometry: a shade darker", Rgb(96, 96, 96)),
+            ];
+            bar("triangles binned per tile", (0.0, range.1), 0, ramp)
+        }
         View::VertexError => bar("|per-vertex - per-fragment|", (0.0, range.1), 3, ramp),
         View::Ratio => {
             swatches.push(swatch("Ratio > 1", FLAG));

@@ -14,12 +14,13 @@ use common::{BIN, ROOT};
 const CRATE: &str = env!("CARGO_MANIFEST_DIR");
 
 /// Each view, the scene that shows it best, and any overrides.
-const CASES: [(&str, &str, &[&str]); 11] = [
+const CASES: [(&str, &str, &[&str]); 12] = [
     ("depth", "chromatic", &[]),
     ("normals", "chromatic", &[]),
     ("facing", "transparency", &["--cull", "none"]),
     ("triangles", "chromatic", &[]),
     ("overdraw", "transparency", &[]),
+    ("tiles", "materials", &["--size", "300x260"]),
     ("faces", "tir", &[]),
     ("ratio", "fresnel", &[]),
     ("weights", "fresnel", &[]),
@@ -47,8 +48,10 @@ fn every_view_matches_its_golden() {
     for (view, scene, extra) in CASES {
         let out = dir.join(format!("{view}-actual.png"));
         let scene_path = format!("{ROOT}/assets/scenes/{scene}.toml");
-        let mut args = vec!["render", &scene_path, "--view", view, "--size", "128x128", "-o"];
-        args.push(out.to_str().unwrap());
+        let mut args = vec!["render", &scene_path, "--view", view, "-o", out.to_str().unwrap()];
+        if !extra.contains(&"--size") {
+            args.extend(["--size", "128x128"]);
+        }
         args.extend_from_slice(extra);
         let o = Command::new(BIN).args(&args).output().unwrap();
         assert!(o.status.success(), "{view}: {}", String::from_utf8_lossy(&o.stderr));

@@ -18,6 +18,7 @@
 //! | `facing` | 1 for `gl_FrontFacing`, 0 for back faces, –, –, 1 |
 //! | `triangles` | the triangle's number in its mesh (first triangle 0), the object's index, –, 1 |
 //! | `overdraw` | fragments rasterized at the pixel, all draws, depth test off (additive blending) |
+//! | `tiles` | the triangles binned to the pixel's 128×128 tile, all draws ([`Pipeline::bin_counts`]); 1 where geometry covers the pixel, else 0; 1 on the tile's first row and column, else 0; 1 (every pixel) |
 //! | `faces` | the cube face (0..5 = `+X -X +Y -Y +Z -Z`) the refraction lookup hits (the reflection's on TIR), `s`, `t`, 1 |
 //! | `ratio` | the shader's `Ratio` (Schlick), –, –, 1 |
 //! | `weights` | `Ratio` clamped to 0..1 (reflection's weight; refraction's is `1 - Ratio`), –, –, 1 |
@@ -49,6 +50,7 @@ use prism::fragment::FragmentIn;
 use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::mesh::Vertex;
 use prism::pipeline::{DrawError, DrawReport, Pipeline};
+use prism::raster::TILE;
 use prism::setup::GUARD_BAND_PIXELS;
 use prism::state::{BlendState, DepthState, State, Viewport};
 use prism::texture::{CubeSampler, FaceTie, select_face};
@@ -71,6 +73,8 @@ pub enum View {
     Triangles,
     /// Fragments per pixel.
     Overdraw,
+    /// Triangles binned per tile.
+    Tiles,
     /// The cube face and `s, t` of the refraction lookup.
     Faces,
     /// The Fresnel ratio.
@@ -87,12 +91,13 @@ pub enum View {
 
 impl View {
     /// Every view.
-    pub const ALL: [View; 11] = [
+    pub const ALL: [View; 12] = [
         View::Depth,
         View::Normals,
         View::Facing,
         View::Triangles,
         View::Overdraw,
+        View::Tiles,
         View::Faces,
         View::Ratio,
         View::Weights,
@@ -109,6 +114,7 @@ impl View {
             View::Facing => "facing",
             View::Triangles => "triangles",
             View::Overdraw => "overdraw",
+            View::Tiles => "tiles",
             View::Faces => "faces",
             View::Ratio => "ratio",
             View::Weights => "weights",
@@ -226,6 +232,7 @@ fn value(view: View, o: &PreparedObject, f: &FragmentIn, s: &SurfaceVaryings, nu
         View::Facing => Vec4::new(flag(f.front_facing), 0.0, 0.0, 1.0),
         View::Triangles => Vec4::new(triangle.round(), o.index as f32, 0.0, 1.0),
         View::Overdraw => Vec4::new(1.0, 0.0, 0.0, 1.0),
+        View::Tiles => Vec4::new(0.0, 1.0, 0.0, 1.0), // covered; the counts are added by `tiles`
         View::Clipped => Vec4::new(clipped.round(), triangle.round(), 0.0, 1.0),
         View::VertexError => NONE, // drawn by `vertex_error`
         View::Ratio | View::Weights | View::Tir | View::Faces => {
@@ -309,6 +316,21 @@ fn vertex_error<S: SamplerCube + Sync>(
     }
 }
 
+/// The `tiles` view's values (module docs) from the covered pixels (`y = 1`) and each tile's
+/// binned triangles; `values` is top row first, the tile grid from the lower left.
+fn tiles(values: &mut [Vec4], fb: &Framebuffer, binned: &[u32]) {
+    let (w, h) = (fb.width() as usize, fb.height() as usize);
+    let grid = fb.grid();
+    let cols = w.div_ceil(TILE);
+    for (k, v) in values.iter_mut().enumerate() {
+        let (x, y) = (k % w, h - 1 - k / w); // window coordinates
+        let t = (y / TILE) * cols + x / TILE;
+        debug_assert_eq!(grid.rect(t)[..2], [(x - x % TILE) as i32, (y - y % TILE) as i32]);
+        let edge = x % TILE == 0 || y % TILE == 0;
+        *v = Vec4::new(binned[t] as f32, v.y, if edge { 1.0 } else { 0.0 }, 1.0);
+    }
+}
+
 /// Renders `view` of the prepared scene at its size.
 pub fn render_view(p: &PreparedScene, view: View) -> Result<ViewImage, RenderError> {
     // The float framebuffer, and as much again for the values handed back and their colouring.
@@ -321,6 +343,7 @@ pub fn render_view(p: &PreparedScene, view: View) -> Result<ViewImage, RenderErr
     let mut fb = Framebuffer::new(p.width, p.height, ColorFormat::Rgba32Float).map_err(RenderError::Size)?;
     fb.clear_color(Vec4::ZERO);
     fb.clear_depth(1.0);
+    let mut binned = vec![0u32; fb.grid().len()];
     for o in &p.objects {
         let vertices = numbered(o, &clip_volume(&o.state, p.width, p.height));
         let indices: Vec<u32> = (0..vertices.len() as u32).collect();
@@ -344,6 +367,15 @@ pub fn render_view(p: &PreparedScene, view: View) -> Result<ViewImage, RenderErr
                 },
                 |f: &FragmentIn, (s, numbers): &(SurfaceVaryings, [f32; 2])| value(view, o, f, s, *numbers),
             );
+            if view == View::Tiles {
+                let counts = pipeline
+                    .bin_counts(&fb, &state, &draw)
+                    .map_err(|error| RenderError::Draw {
+                        object: o.name.clone(),
+                        error,
+                    })?;
+                binned.iter_mut().zip(counts.1).for_each(|(a, b)| *a += b);
+            }
             pipeline.draw(&mut fb, &state, &draw)
         };
         drawn.map_err(|error| RenderError::Draw {
@@ -351,7 +383,10 @@ pub fn render_view(p: &PreparedScene, view: View) -> Result<ViewImage, RenderErr
             error,
         })?;
     }
-    let values = fb.to_rgba32f().chunks_exact(4).map(Vec4::from_slice).collect();
+    let mut values: Vec<Vec4> = fb.to_rgba32f().chunks_exact(4).map(Vec4::from_slice).collect();
+    if view == View::Tiles {
+        tiles(&mut values, &fb, &binned);
+    }
     Ok(ViewImage {
         view,
         width: p.width,

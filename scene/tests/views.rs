@@ -62,6 +62,46 @@ fn depth_view_is_the_frames_depth_buffer_on_the_frames_pixels() {
     }
 }
 
+/// The tiles view: its covered pixels are the depth view's, every covered pixel's tile lists
+/// triangles, each tile's count is one value over the tile with its edges marked, and every
+/// triangle the frame rasterized is counted in some tile.
+#[test]
+fn tiles_view_counts_the_binned_triangles_of_each_tile() {
+    let p = prepared("materials", 300);
+    let depth = render_view(&p, View::Depth).unwrap();
+    let tiles = render_view(&p, View::Tiles).unwrap();
+    let mut per_tile = std::collections::HashMap::new();
+    for row in 0..300 {
+        for x in 0..300 {
+            let (d, t) = (at(&depth, x, row), at(&tiles, x, row));
+            assert_eq!(t.w, 1.0);
+            assert_eq!(t.y == 1.0, d.w == 1.0, "({x}, {row})");
+            assert!(
+                d.w != 1.0 || t.x >= 1.0,
+                "({x}, {row}) is covered in a tile without triangles"
+            );
+            let window_row = 299 - row;
+            let tile = (x / 128, window_row / 128);
+            assert_eq!(t.z == 1.0, x % 128 == 0 || window_row % 128 == 0);
+            assert_eq!(*per_tile.entry(tile).or_insert(t.x), t.x, "tile {tile:?} has one count");
+        }
+    }
+    assert_eq!(per_tile.len(), 9);
+    // Every triangle the frame rasterized was binned to one tile at least.
+    let frame = render::render_prepared(&p, &RenderOptions::default()).unwrap();
+    let rasterized: u64 = frame
+        .draws
+        .iter()
+        .filter(|d| d.name != "sky")
+        .map(|d| d.report.stats.triangles_rasterized)
+        .sum();
+    let binned: f64 = per_tile.values().map(|&n| f64::from(n)).sum();
+    assert!(
+        rasterized > 100 && binned >= rasterized as f64,
+        "{binned} binned, {rasterized} rasterized"
+    );
+}
+
 #[test]
 fn overdraw_counts_every_fragment_the_frame_rasterized() {
     for scene in ["transparency", "chromatic", "materials"] {

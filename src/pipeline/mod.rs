@@ -181,8 +181,25 @@ impl Pipeline {
         state: &State,
         draw: &Draw<'_, A, P>,
     ) -> Result<DrawReport, DrawError> {
-        self.run(|| draw_impl::<A, P, false>(self, fb, state, draw, None))
+        self.run(|| draw_impl::<A, P, false>(self, Target::Draw(fb), state, draw, None))
             .map(|(r, _)| r)
+    }
+
+    /// The binning of [`Pipeline::draw`] without the drawing: how many triangles the draw bins
+    /// to each tile of `fb`'s grid ([`Framebuffer::grid`]; a triangle cut by clipping counts once
+    /// per piece). Vertex shading, clipping, setup and binning run as in the draw, with the same
+    /// counts in the report; nothing is rasterized and `fb` is not written.
+    pub fn bin_counts<A: Sync, P: Program<A>>(
+        &self,
+        fb: &Framebuffer,
+        state: &State,
+        draw: &Draw<'_, A, P>,
+    ) -> Result<(DrawReport, Vec<u32>), DrawError> {
+        let mut counts = Vec::new();
+        let (report, _) =
+            self.run(|| draw_impl::<A, P, false>(self, Target::Bins(fb, &mut counts), state, draw, None))?;
+        counts.resize(fb.grid().len(), 0);
+        Ok((report, counts))
     }
 
     /// [`Pipeline::draw`], also recording every fragment at window pixel `(x, y)` (origin lower
@@ -195,7 +212,7 @@ impl Pipeline {
         draw: &Draw<'_, A, P>,
         pixel: (u32, u32),
     ) -> Result<(DrawReport, PixelTrace<P::Varyings>), DrawError> {
-        let (report, trace) = self.run(|| draw_impl::<A, P, true>(self, fb, state, draw, Some(pixel)))?;
+        let (report, trace) = self.run(|| draw_impl::<A, P, true>(self, Target::Draw(fb), state, draw, Some(pixel)))?;
         Ok((
             report,
             trace.unwrap_or(PixelTrace {
@@ -282,17 +299,28 @@ fn prepare(fb: &Framebuffer, state: &State) -> Result<(ClipVolume, SetupParams, 
 
 type Traced<V> = Option<PixelTrace<V>>;
 
+/// What a draw ends in: the tiles drawn into the framebuffer, or only each tile's count of
+/// binned triangles ([`Pipeline::bin_counts`]).
+enum Target<'a> {
+    Draw(&'a mut Framebuffer),
+    Bins(&'a Framebuffer, &'a mut Vec<u32>),
+}
+
 /// A draw, stage by stage: assembly, vertex shading, clipping and setup (each setup job
 /// binning its own triangles), each tile's list, then the tiles in parallel. A `TRACED` draw
 /// takes the reference path whatever the pipeline's, so that only that path is compiled for
 /// traced draws.
 fn draw_impl<A: Sync, P: Program<A>, const TRACED: bool>(
     pipeline: &Pipeline,
-    fb: &mut Framebuffer,
+    target: Target<'_>,
     state: &State,
     draw: &Draw<'_, A, P>,
     trace: Option<(u32, u32)>,
 ) -> Result<(DrawReport, Traced<P::Varyings>), DrawError> {
+    let fb: &Framebuffer = match &target {
+        Target::Draw(fb) => fb,
+        Target::Bins(fb, _) => fb,
+    };
     let (volume, params, depth_bounds) = prepare(fb, state)?;
     if draw.indices.len() / 3 > MAX_TRIANGLES {
         return Err(DrawError::TooManyTriangles(draw.indices.len() / 3));
@@ -330,6 +358,21 @@ fn draw_impl<A: Sync, P: Program<A>, const TRACED: bool>(
     let chunk_bins = &scratch.chunk_bins[..chunks];
     scratch.bins.gather(grid.len(), chunk_bins);
     let t3 = Instant::now();
+    let fb = match target {
+        Target::Draw(fb) => fb,
+        Target::Bins(_, counts) => {
+            counts.clear();
+            counts.extend((0..grid.len()).map(|t| scratch.bins.count(t, chunk_bins) as u32));
+            scratch.typed.insert(TypeId::of::<P::Varyings>(), typed);
+            report.times = StageTimes {
+                vertex: t1 - t0,
+                setup: t2 - t1,
+                binning: t3 - t2,
+                raster: Default::default(),
+            };
+            return Ok((report, None));
+        }
+    };
     let ctx = TileContext {
         state,
         grid,

@@ -187,6 +187,11 @@ impl TileBins {
         self.starts[t] == self.starts[t + 1]
     }
 
+    /// How many triangles tile `t` lists.
+    pub fn count(&self, t: usize, chunks: &[ChunkBins]) -> usize {
+        self.list(t, chunks).map(<[u32]>::len).sum()
+    }
+
     /// Tile `t`'s triangles, as runs of ids for [`binned`], in API order.
     #[inline]
     pub fn list<'a>(&'a self, t: usize, chunks: &'a [ChunkBins]) -> impl Iterator<Item = &'a [u32]> + 'a {
