@@ -6,10 +6,12 @@
 #   libegl1              the EGL dispatch library wgpu dlopens (libEGL.so.1)    -> Backend::Gl
 #   libegl-mesa0         Mesa's EGL vendor library (EGL_MESA_platform_surfaceless)
 #   libgl1-mesa-dri      Mesa's DRI drivers, llvmpipe among them
-# Debian 12 / Ubuntu, as root (or with sudo). Usage: scripts/install-gpu-deps.sh
+# and the packages named on the command line (the test script adds `chromium`, the browser the
+# HTML report's test loads the page in).
+# Debian 12 / Ubuntu, as root (or with sudo). Usage: scripts/install-gpu-deps.sh [PACKAGE...]
 set -euo pipefail
 
-packages=(mesa-vulkan-drivers libvulkan1 libegl1 libegl-mesa0 libgl1-mesa-dri)
+packages=(mesa-vulkan-drivers libvulkan1 libegl1 libegl-mesa0 libgl1-mesa-dri "$@")
 
 missing=()
 for p in "${packages[@]}"; do

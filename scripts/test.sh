@@ -3,7 +3,7 @@
 # crate: the CPU pipeline, the shaders, the scenes and their goldens, the CLI, and the
 # CPU-vs-GPU comparison on wgpu for real (lavapipe on a machine without a GPU), then a short
 # fuzzing pass of every fuzz target.
-# Installs what it needs first (the software GPU drivers) when missing. Usage: scripts/test.sh
+# Installs what it needs first (the software GPU drivers, Chromium) when missing. Usage: scripts/test.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -14,7 +14,8 @@ step() {
     echo "test.sh: $* took $((SECONDS - start)) s" >&2
 }
 
-step bash scripts/install-gpu-deps.sh
+# The software GPU drivers, and Chromium for the HTML report's browser test.
+step bash scripts/install-gpu-deps.sh chromium
 # Mesa's device-select layer is noise on a headless machine.
 export NODEVICE_SELECT=1
 

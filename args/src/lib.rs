@@ -193,6 +193,10 @@ pub struct CompareArgs {
     /// Write cpu.png, gpu.png, diff-difference.png, diff-flip.png and diff-coverage.png into DIR (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Write DIR/index.html (created if missing): one self-contained page with both images in a
+    /// viewer (toggle, swipe, difference), the heatmaps, the report and the worst pixels' traces.
+    #[arg(long, value_name = "DIR")]
+    pub html: Option<PathBuf>,
     /// How many of the worst pixels to explain stage by stage (at most 64).
     #[arg(long, value_name = "N", default_value_t = 3, value_parser = clap::value_parser!(u32).range(0..=MAX_EXPLAIN as i64))]
     pub explain: u32,

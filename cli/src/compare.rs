@@ -59,8 +59,8 @@ impl Peer for GlslPeer {
 /// `prism compare`: exit status 1 when a tolerance of the scene is exceeded.
 pub fn compare_command(a: CompareArgs) -> CliResult<()> {
     if a.all {
-        if a.json.is_some() || a.out.is_some() {
-            return Err("command line: --all prints one table; it takes neither --json nor --out".into());
+        if a.json.is_some() || a.out.is_some() || a.html.is_some() {
+            return Err("command line: --all prints one table; it takes no --json, --out or --html".into());
         }
         return crate::compare_all::compare_all_command(&a);
     }
@@ -76,6 +76,10 @@ pub fn compare_command(a: CompareArgs) -> CliResult<()> {
     }
     if let Some(path) = &a.json {
         write_json(&c, path)?;
+    }
+    if let Some(dir) = &a.html {
+        let page = crate::html::write_compare_page(&c, dir)?;
+        println!("wrote {}", page.display());
     }
     if c.report.passed() {
         Ok(())

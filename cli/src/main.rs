@@ -11,6 +11,7 @@
 //! | [`info`] | `prism info`: what a scene contains, then one frame's counts and times per stage |
 //! | [`materials`] | `prism materials`: the index table |
 //! | [`compare`] | `prism compare`: the CPU against wgpu, against the scene's tolerance |
+//! | [`html`] | `prism compare --html`: the comparison as one self-contained page |
 //! | [`compare_all`] | `prism compare --all`: every scene, peer and texture model as one table |
 //! | [`bench`] | `prism bench`: per-stage times, then run time against error; or the CPU against wgpu |
 //! | [`trace`] | `prism trace`: every fragment at one pixel, stage by stage, as text or JSON |
@@ -24,6 +25,7 @@ mod bench;
 mod compare;
 mod compare_all;
 mod diagram;
+mod html;
 mod info;
 mod materials;
 mod render;

@@ -70,3 +70,73 @@ fn compare_all_prints_every_scene_peer_and_model() {
     assert_fails(&o, "--all prints one table");
     assert!(!dir.join("x.json").exists());
 }
+
+/// `compare --html`: one self-contained page that headless Chromium (Debian's `chromium`, which
+/// the test script installs; `PRISM_CHROMIUM` names another) loads offline, runs without a
+/// console message other than the page's own "ready", and draws with the images in it.
+#[test]
+fn compare_html_is_one_page_that_chromium_loads_without_errors() {
+    let dir = temp_dir("compare-html");
+    let o = run_in(
+        &dir,
+        &[
+            "compare",
+            &scene("chromatic"),
+            "--size",
+            "64x64",
+            "--explain",
+            "2",
+            "--html",
+            "report",
+        ],
+    );
+    assert_ok(&o);
+    let page = dir.join("report/index.html");
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert_eq!(
+        html.matches("src=\"data:image/png;base64,").count(),
+        5,
+        "cpu, peer, difference, FLIP, coverage"
+    );
+    assert!(
+        !html.contains("http://") && !html.contains("https://"),
+        "the page names a network address"
+    );
+    assert_eq!(
+        html.matches("class=\"marker\"").count(),
+        2,
+        "the two explained pixels circled"
+    );
+
+    let chromium = std::env::var("PRISM_CHROMIUM").unwrap_or_else(|_| "chromium".into());
+    let shot = dir.join("shot.png");
+    let run = Command::new(&chromium)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--enable-logging=stderr",
+            "--v=0",
+        ])
+        .arg(format!("--screenshot={}", shot.display()))
+        .args(["--window-size=1000,1200", &format!("file://{}", page.display())])
+        .output()
+        .unwrap_or_else(|e| {
+            panic!("{chromium}: {e}: install Debian's chromium (scripts/test.sh does) or set PRISM_CHROMIUM")
+        });
+    let log = String::from_utf8_lossy(&run.stderr);
+    let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
+    assert!(
+        console.len() == 1 && console[0].contains("\"prism-report: ready\""),
+        "console messages (an error, or the script did not run): {console:?}"
+    );
+    let shot = image::open(&shot)
+        .unwrap_or_else(|e| panic!("no screenshot: {e}\n{log}"))
+        .to_rgb8();
+    let colours: std::collections::HashSet<[u8; 3]> = shot.pixels().map(|p| p.0).collect();
+    assert!(
+        colours.len() > 500,
+        "{} colours: the images are not drawn",
+        colours.len()
+    );
+}

@@ -467,25 +467,34 @@ impl std::fmt::Display for SceneComparison {
         )?;
         write!(f, "{}", self.report)?;
         for e in &self.explanations {
-            writeln!(
+            write!(f, "\n{e}")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::fmt::Display for PixelExplanation {
+    /// The pixel, both sides' colours, the triangles each kept, and the CPU's fragments.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let e = self;
+        writeln!(
+            f,
+            "pixel ({}, {}) (image coordinates, top row first): CPU {:?} GPU {:?}",
+            e.x, e.y, e.cpu, e.gpu
+        )?;
+        match e.triangles {
+            Some([a, b]) if a != b => writeln!(
                 f,
-                "\npixel ({}, {}) (image coordinates, top row first): CPU {:?} GPU {:?}",
-                e.x, e.y, e.cpu, e.gpu
-            )?;
-            match e.triangles {
-                Some([a, b]) if a != b => writeln!(
-                    f,
-                    "    the two sides kept different triangles of the same object: CPU {a}, GPU {b} (geometry, not colour)"
-                )?,
-                Some([a, _]) => writeln!(f, "    both sides kept triangle {a}")?,
-                None => {}
-            }
-            if e.fragments.is_empty() {
-                writeln!(f, "    no CPU fragment here: the CPU shows the clear colour")?;
-            }
-            for fr in &e.fragments {
-                writeln!(f, "{fr}")?;
-            }
+                "    the two sides kept different triangles of the same object: CPU {a}, GPU {b} (geometry, not colour)"
+            )?,
+            Some([a, _]) => writeln!(f, "    both sides kept triangle {a}")?,
+            None => {}
+        }
+        if e.fragments.is_empty() {
+            writeln!(f, "    no CPU fragment here: the CPU shows the clear colour")?;
+        }
+        for fr in &e.fragments {
+            writeln!(f, "{fr}")?;
         }
         Ok(())
     }

@@ -1,0 +1,209 @@
+//! `prism compare --html DIR`: the comparison as one self-contained page, `DIR/index.html`
+//! (every image inlined as a `data:` URL, the style and the script inline: it opens offline, from
+//! anywhere). The CPU and peer images in one viewer (toggle, swipe, or the amplified
+//! difference), the worst pixels circled on it; the FLIP and coverage heatmaps; the report; and
+//! each worst pixel's trace. The PNGs of `--out` are written beside it.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use prism::output::write_atomically;
+use prism_gpu::compare::SceneComparison;
+
+use crate::CliResult;
+
+/// Writes the images and `index.html` into `dir` (created if missing); the page's path.
+pub fn write_compare_page(c: &SceneComparison, dir: &Path) -> CliResult<PathBuf> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let written = c.write_images(dir)?;
+    let inline = |name: &str| -> CliResult<Option<String>> {
+        let Some(path) = written.iter().find(|p| p.file_name().is_some_and(|n| n == name)) else {
+            return Ok(None);
+        };
+        let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok(Some(format!("data:image/png;base64,{}", base64(&bytes))))
+    };
+    let images = Images {
+        cpu: inline("cpu.png")?.unwrap_or_default(),
+        gpu: inline("gpu.png")?.unwrap_or_default(),
+        difference: inline("diff-difference.png")?.unwrap_or_default(),
+        flip: inline("diff-flip.png")?.unwrap_or_default(),
+        coverage: inline("diff-coverage.png")?,
+    };
+    let page = page(c, &images);
+    let path = dir.join("index.html");
+    write_atomically(&path, |tmp| std::fs::write(tmp, &page)).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(path)
+}
+
+/// The page's images, as `data:` URLs.
+struct Images {
+    cpu: String,
+    gpu: String,
+    difference: String,
+    flip: String,
+    coverage: Option<String>,
+}
+
+/// The whole page.
+fn page(c: &SceneComparison, img: &Images) -> String {
+    let (w, h) = (c.cpu.width, c.cpu.height);
+    let title = format!("prism compare: {} on {}", c.scene, c.backend);
+    let mut markers = String::new();
+    for (k, e) in c.explanations.iter().enumerate() {
+        let (x, y) = (
+            (f64::from(e.x) + 0.5) / f64::from(w) * 100.0,
+            (f64::from(e.y) + 0.5) / f64::from(h) * 100.0,
+        );
+        let _ = write!(
+            markers,
+            r##"<a class="marker" href="#pixel{k}" style="left:{x:.3}%;top:{y:.3}%" title="pixel ({}, {})">{}</a>"##,
+            e.x,
+            e.y,
+            k + 1
+        );
+    }
+    let mut heatmaps = figure(&img.flip, "FLIP error (perceptual, 0 black to 1 yellow)");
+    if let Some(coverage) = &img.coverage {
+        heatmaps += &figure(coverage, "coverage: where the two sides covered different objects");
+    }
+    let mut pixels = String::new();
+    for (k, e) in c.explanations.iter().enumerate() {
+        let _ = write!(
+            pixels,
+            "<details id=\"pixel{k}\" open><summary>{}. pixel ({}, {}): CPU {:?}, peer {:?}</summary><pre>{}</pre></details>",
+            k + 1,
+            e.x,
+            e.y,
+            e.cpu,
+            e.gpu,
+            escape(&e.to_string())
+        );
+    }
+    if pixels.is_empty() {
+        pixels = "<p>No pixel was explained (<code>--explain 0</code>, or the images are the same).</p>".into();
+    }
+    let meta = format!(
+        "{}<br>cube maps: CPU {}, peer {} ({} filtering); CPU texture arithmetic {}; CPU fill rule {}",
+        escape(&c.adapter),
+        c.cube_maps.cpu,
+        c.cube_maps.gpu,
+        c.cube_maps.filter,
+        c.cube_maps.model,
+        c.fill_rule
+    );
+    format!(
+        r#"<!doctype html>
+<html lang="en"><head><meta charset="utf-8"><title>{title}</title><style>{STYLE}</style></head>
+<body>
+<h1>{title}</h1>
+<p class="meta">{meta}</p>
+<h2>CPU and peer</h2>
+<div class="controls">
+<button data-mode="cpu">CPU</button><button data-mode="gpu">peer</button><button data-mode="swipe" class="on">swipe</button><button data-mode="difference">difference (amplified)</button>
+<input id="swipe" type="range" min="0" max="100" value="50" aria-label="swipe position">
+</div>
+<div id="viewer" class="viewer" style="aspect-ratio:{w}/{h}" data-mode="swipe">
+<img id="cpu" src="{cpu}" alt="CPU image">
+<img id="gpu" class="over" src="{gpu}" alt="peer image">
+<img id="difference" class="over" src="{difference}" alt="amplified difference">
+<div id="line" class="line"></div>
+{markers}
+</div>
+<p class="note">{w}×{h}. Left of the swipe line the CPU, right of it the peer. Circled: the worst pixels, explained below.</p>
+<h2>Heatmaps</h2>
+<div class="row">{heatmaps}</div>
+<h2>Report</h2>
+<pre>{report}</pre>
+<h2>Worst pixels</h2>
+{pixels}
+<script>{SCRIPT}</script>
+</body></html>
+"#,
+        cpu = img.cpu,
+        gpu = img.gpu,
+        difference = img.difference,
+        report = escape(&c.report.to_string()),
+    )
+}
+
+/// One captioned image.
+fn figure(src: &str, caption: &str) -> String {
+    format!("<figure><img src=\"{src}\" alt=\"{caption}\"><figcaption>{caption}</figcaption></figure>")
+}
+
+const STYLE: &str = "body{font:15px/1.45 system-ui,sans-serif;margin:24px auto;max-width:1100px;padding:0 16px;color:#222}\
+h1{font-size:22px}h2{font-size:18px;margin-top:28px}.meta,.note{color:#555}\
+.viewer{position:relative;width:min(100%,768px);background:#000}\
+.viewer img{position:absolute;inset:0;width:100%;height:100%;image-rendering:pixelated}\
+.viewer[data-mode=cpu] .over,.viewer[data-mode=gpu] #difference,.viewer[data-mode=swipe] #difference,\
+.viewer[data-mode=difference] #gpu,.viewer:not([data-mode=swipe]) .line{display:none}\
+.line{position:absolute;top:0;bottom:0;width:0;border-left:2px solid #fff;box-shadow:0 0 2px #000}\
+.marker{position:absolute;width:22px;height:22px;margin:-11px 0 0 -11px;border:2px solid #f0f;border-radius:50%;\
+color:#f0f;font-size:11px;text-align:center;line-height:22px;text-decoration:none;font-weight:bold}\
+.controls{margin:8px 0}.controls button{margin-right:4px}.controls button.on{font-weight:bold}\
+.row{display:flex;gap:16px;flex-wrap:wrap}figure{margin:0;width:min(100%,360px)}\
+figure img{width:100%;image-rendering:pixelated}pre{background:#f5f5f5;padding:8px;overflow-x:auto}";
+
+const SCRIPT: &str = "const viewer=document.getElementById('viewer'),gpu=document.getElementById('gpu'),\
+swipe=document.getElementById('swipe'),line=document.getElementById('line');\
+function clip(){gpu.style.clipPath=viewer.dataset.mode==='swipe'?'inset(0 0 0 '+swipe.value+'%)':'none';\
+line.style.left=swipe.value+'%';}\
+for(const b of document.querySelectorAll('button[data-mode]')){b.addEventListener('click',()=>{\
+viewer.dataset.mode=b.dataset.mode;for(const o of document.querySelectorAll('button[data-mode]'))\
+o.classList.toggle('on',o===b);clip();});}\
+swipe.addEventListener('input',()=>{viewer.dataset.mode='swipe';clip();});clip();\
+console.log('prism-report: ready');";
+
+/// `s` with `&`, `<`, `>` and `"` escaped for HTML text and attributes.
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// Standard base64 with padding (RFC 4648 §4).
+fn base64(bytes: &[u8]) -> String {
+    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
+        let n = u32::from(b[0]) << 16 | u32::from(b[1]) << 8 | u32::from(b[2]);
+        for k in 0..4 {
+            if k <= chunk.len() {
+                out.push(ALPHABET[(n >> (18 - 6 * k) & 63) as usize] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn base64_is_rfc_4648() {
+        // RFC 4648 §10's test vectors.
+        let cases = [
+            ("", ""),
+            ("f", "Zg=="),
+            ("fo", "Zm8="),
+            ("foo", "Zm9v"),
+            ("foob", "Zm9vYg=="),
+            ("fooba", "Zm9vYmE="),
+            ("foobar", "Zm9vYmFy"),
+        ];
+        for (plain, encoded) in cases {
+            assert_eq!(base64(plain.as_bytes()), encoded);
+        }
+    }
+
+    #[test]
+    fn text_is_escaped() {
+        assert_eq!(escape("a < b && \"c\" > d"), "a &lt; b &amp;&amp; &quot;c&quot; &gt; d");
+    }
+}
