@@ -133,6 +133,10 @@ pub struct TraceArgs {
     /// Write the trace as JSON to standard output (format in docs/cli.md).
     #[arg(long)]
     pub json: bool,
+    /// Also write OUT.html: one self-contained page with the frame, the pixel circled and
+    /// enlarged, and the trace.
+    #[arg(long, value_name = "OUT.html")]
+    pub html: Option<std::path::PathBuf>,
     #[command(flatten)]
     pub overrides: Overrides,
 }

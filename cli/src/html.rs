@@ -1,8 +1,12 @@
-//! `prism compare --html DIR`: the comparison as one self-contained page, `DIR/index.html`
-//! (every image inlined as a `data:` URL, the style and the script inline: it opens offline, from
-//! anywhere). The CPU and peer images in one viewer (toggle, swipe, or the amplified
-//! difference), the worst pixels circled on it; the FLIP and coverage heatmaps; the report; and
-//! each worst pixel's trace. The PNGs of `--out` are written beside it.
+//! Self-contained HTML pages (every image inlined as a `data:` URL, the style and the script
+//! inline: they open offline, from anywhere).
+//!
+//! - `prism compare --html DIR`: `DIR/index.html`, the CPU and peer images in one viewer
+//!   (toggle, swipe, or the amplified difference) with the worst pixels circled; the FLIP and
+//!   coverage heatmaps; the report; and each worst pixel's trace. The PNGs of `--out` are written
+//!   beside it.
+//! - `prism trace --html OUT.html`: the frame with the traced pixel circled, the pixel's
+//!   neighbourhood enlarged, and the trace.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -125,6 +129,63 @@ fn page(c: &SceneComparison, img: &Images) -> String {
         difference = img.difference,
         report = escape(&c.report.to_string()),
     )
+}
+
+/// Writes the trace page to `path`: the frame (top row first) with image pixel `(x, y)` circled,
+/// its 15×15 neighbourhood enlarged, and the trace's text.
+pub fn write_trace_page(
+    path: &Path,
+    title: &str,
+    frame: &image::RgbaImage,
+    (x, y): (u32, u32),
+    trace: &str,
+) -> CliResult<()> {
+    let (w, h) = frame.dimensions();
+    let crop = image::RgbaImage::from_fn(15 * 12, 15 * 12, |i, j| {
+        let edge = |k: u32| k % 12 == 0 || k % 12 == 11;
+        if i / 12 == 7 && j / 12 == 7 && (edge(i) || edge(j)) {
+            return image::Rgba([255, 0, 255, 255]); // the traced pixel's outline
+        }
+        let (u, v) = ((x + i / 12).checked_sub(7), (y + j / 12).checked_sub(7));
+        match (u, v) {
+            (Some(u), Some(v)) if u < w && v < h => *frame.get_pixel(u, v),
+            _ => image::Rgba([255, 255, 255, 255]),
+        }
+    });
+    let (mx, my) = (
+        (f64::from(x) + 0.5) / f64::from(w) * 100.0,
+        (f64::from(y) + 0.5) / f64::from(h) * 100.0,
+    );
+    let title = escape(title);
+    let page = format!(
+        r#"<!doctype html>
+<html lang="en"><head><meta charset="utf-8"><title>{title}</title><style>{STYLE}</style></head>
+<body>
+<h1>{title}</h1>
+<div class="row">
+<div class="viewer" style="aspect-ratio:{w}/{h};width:min(100%,512px)"><img src="{frame}" alt="the frame"><span class="marker" style="left:{mx:.3}%;top:{my:.3}%"></span></div>
+<figure><img src="{crop}" alt="the pixel's neighbourhood"><figcaption>15×15 pixels around ({x}, {y}), the traced one outlined</figcaption></figure>
+</div>
+<h2>Trace</h2>
+<pre>{text}</pre>
+<script>console.log('prism-report: ready');</script>
+</body></html>
+"#,
+        frame = png_data_url(frame)?,
+        crop = png_data_url(&crop)?,
+        text = escape(trace),
+    );
+    write_atomically(path, |tmp| std::fs::write(tmp, &page)).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(())
+}
+
+/// An image as a PNG `data:` URL.
+fn png_data_url(image: &image::RgbaImage) -> CliResult<String> {
+    let mut png = std::io::Cursor::new(Vec::new());
+    image
+        .write_to(&mut png, image::ImageFormat::Png)
+        .map_err(|e| format!("cannot encode a PNG: {e}"))?;
+    Ok(format!("data:image/png;base64,{}", base64(png.get_ref())))
 }
 
 /// One captioned image.

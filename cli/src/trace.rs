@@ -88,6 +88,11 @@ pub fn trace_command(a: TraceArgs) -> CliResult<()> {
     } else {
         print!("{}", text(&trace));
     }
+    if let Some(path) = &a.html {
+        let title = format!("prism trace: {} at ({}, {})", trace.scene, image[0], image[1]);
+        crate::html::write_trace_page(path, &title, &fb.to_image(), (image[0], image[1]), &text(&trace))?;
+        eprintln!("prism: wrote {}", path.display());
+    }
     Ok(())
 }
 

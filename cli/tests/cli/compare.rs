@@ -71,9 +71,48 @@ fn compare_all_prints_every_scene_peer_and_model() {
     assert!(!dir.join("x.json").exists());
 }
 
-/// `compare --html`: one self-contained page that headless Chromium (Debian's `chromium`, which
-/// the test script installs; `PRISM_CHROMIUM` names another) loads offline, runs without a
-/// console message other than the page's own "ready", and draws with the images in it.
+/// Loads `page` in headless Chromium (Debian's `chromium`, which the test script installs;
+/// `PRISM_CHROMIUM` names another) and checks it: its console shows only the page's own "ready"
+/// line (so the script ran, and nothing failed to load or threw), and its screenshot has at
+/// least `colours` colours (the images are drawn).
+fn assert_chromium_draws(page: &Path, colours: usize) {
+    let chromium = std::env::var("PRISM_CHROMIUM").unwrap_or_else(|_| "chromium".into());
+    let shot = page.with_extension("png");
+    let run = Command::new(&chromium)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--enable-logging=stderr",
+            "--v=0",
+        ])
+        .arg(format!("--screenshot={}", shot.display()))
+        .args(["--window-size=1000,1200", &format!("file://{}", page.display())])
+        .output()
+        .unwrap_or_else(|e| {
+            panic!("{chromium}: {e}: install Debian's chromium (scripts/test.sh does) or set PRISM_CHROMIUM")
+        });
+    let log = String::from_utf8_lossy(&run.stderr);
+    let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
+    assert!(
+        console.len() == 1 && console[0].contains("\"prism-report: ready\""),
+        "{}: console messages (an error, or the script did not run): {console:?}",
+        page.display()
+    );
+    let shot = image::open(&shot)
+        .unwrap_or_else(|e| panic!("no screenshot: {e}\n{log}"))
+        .to_rgb8();
+    let seen: std::collections::HashSet<[u8; 3]> = shot.pixels().map(|p| p.0).collect();
+    assert!(
+        seen.len() > colours,
+        "{}: {} colours: the images are not drawn",
+        page.display(),
+        seen.len()
+    );
+}
+
+/// `compare --html`: one self-contained page with every image inlined, which Chromium loads
+/// offline and draws without a console error.
 #[test]
 fn compare_html_is_one_page_that_chromium_loads_without_errors() {
     let dir = temp_dir("compare-html");
@@ -107,36 +146,25 @@ fn compare_html_is_one_page_that_chromium_loads_without_errors() {
         2,
         "the two explained pixels circled"
     );
+    assert_chromium_draws(&page, 500);
+}
 
-    let chromium = std::env::var("PRISM_CHROMIUM").unwrap_or_else(|_| "chromium".into());
-    let shot = dir.join("shot.png");
-    let run = Command::new(&chromium)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--enable-logging=stderr",
-            "--v=0",
-        ])
-        .arg(format!("--screenshot={}", shot.display()))
-        .args(["--window-size=1000,1200", &format!("file://{}", page.display())])
-        .output()
-        .unwrap_or_else(|e| {
-            panic!("{chromium}: {e}: install Debian's chromium (scripts/test.sh does) or set PRISM_CHROMIUM")
-        });
-    let log = String::from_utf8_lossy(&run.stderr);
-    let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
-    assert!(
-        console.len() == 1 && console[0].contains("\"prism-report: ready\""),
-        "console messages (an error, or the script did not run): {console:?}"
+/// `trace --html`: the frame, the pixel enlarged and the trace on one page.
+#[test]
+fn trace_html_is_one_page_that_chromium_loads_without_errors() {
+    let dir = temp_dir("trace-html");
+    let o = run_in(&dir, &["trace", "--size", "64x64", "32", "30", "--html", "trace.html"]);
+    assert_ok(&o);
+    let page = dir.join("trace.html");
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert_eq!(
+        html.matches("src=\"data:image/png;base64,").count(),
+        2,
+        "the frame and the enlargement"
     );
-    let shot = image::open(&shot)
-        .unwrap_or_else(|e| panic!("no screenshot: {e}\n{log}"))
-        .to_rgb8();
-    let colours: std::collections::HashSet<[u8; 3]> = shot.pixels().map(|p| p.0).collect();
     assert!(
-        colours.len() > 500,
-        "{} colours: the images are not drawn",
-        colours.len()
+        html.contains("fragment 1 of") && html.contains("pixel       image (32, 30)"),
+        "the trace's text"
     );
+    assert_chromium_draws(&page, 200);
 }
