@@ -142,7 +142,7 @@ pub fn write_trace_page(
 ) -> CliResult<()> {
     let (w, h) = frame.dimensions();
     let crop = image::RgbaImage::from_fn(15 * 12, 15 * 12, |i, j| {
-        let edge = |k: u32| k % 12 == 0 || k % 12 == 11;
+        let edge = |k: u32| k.is_multiple_of(12) || k % 12 == 11;
         if i / 12 == 7 && j / 12 == 7 && (edge(i) || edge(j)) {
             return image::Rgba([255, 0, 255, 255]); // the traced pixel's outline
         }
