@@ -170,8 +170,16 @@ pub struct BenchArgs {
     /// (lavapipe without a GPU) or gl (llvmpipe through EGL).
     #[arg(long, value_name = "vulkan|gl", value_parser = parse_backend)]
     pub against: Option<Backend>,
-    /// With --against: also write the timings as JSON (format in docs/performance.md).
-    #[arg(long, value_name = "OUT.json", requires = "against")]
+    /// Sweep tessellation, per-vertex against per-fragment shading and supersampling, each point's
+    /// time against its error measured against the truth (`prism truth`; the scene's objects must
+    /// be analytic). Best at a modest --size.
+    #[arg(long, conflicts_with = "against")]
+    pub sweep: bool,
+    /// With --sweep: draw the points, time against PSNR, to OUT.png.
+    #[arg(long, value_name = "OUT.png", requires = "sweep")]
+    pub plot: Option<PathBuf>,
+    /// With --against or --sweep: also write the timings as JSON (formats in docs/performance.md).
+    #[arg(long, value_name = "OUT.json")]
     pub json: Option<PathBuf>,
     #[command(flatten)]
     pub overrides: Overrides,

@@ -8,14 +8,16 @@
 //! With `--against vulkan|gl` it times the CPU frame against wgpu's instead ([`against`]).
 
 mod against;
+mod sweep;
 
 use prism::pipeline::Pipeline;
 use prism_oracle::{Report, Rgba8Image, Tolerance};
 use prism_scene::render::{self, PreparedScene, RenderOptions, Rendered};
 
 use crate::args::BenchArgs;
-use crate::scene_input::load_prepared;
+use crate::scene_input::{load_prepared, load_with_overrides};
 use crate::{CliResult, ms};
+use prism::output::write_atomically;
 
 /// The frames of one scene, timed.
 struct Timing {
@@ -37,6 +39,12 @@ impl Timing {
 /// `prism bench`: the scene's stage times, then run time against error; with `--against`, the
 /// CPU against wgpu.
 pub fn bench_command(a: BenchArgs) -> CliResult<()> {
+    if a.json.is_some() && a.against.is_none() && !a.sweep {
+        return Err("command line: --json needs --against or --sweep".into());
+    }
+    if a.sweep {
+        return sweep_command(&a);
+    }
     let prepared = load_prepared(a.scene.as_deref(), &a.overrides)?;
     crate::args::check_frames("--frames", a.frames, prepared.width, prepared.height)?;
     let threads = a
@@ -59,6 +67,40 @@ pub fn bench_command(a: BenchArgs) -> CliResult<()> {
         &Tolerance::new(Vec::new()),
     )?;
     print_run_time_against_error(&per_vertex, &per_fragment, &error);
+    Ok(())
+}
+
+/// `prism bench --sweep`: the table, then `--json` and `--plot` when asked.
+fn sweep_command(a: &BenchArgs) -> CliResult<()> {
+    let scene = load_with_overrides(a.scene.as_deref(), &a.overrides)?;
+    let threads = a.overrides.threads.map(|t| t as usize).or(scene.settings.threads);
+    let pipeline = render::pipeline(threads)?;
+    println!(
+        "scene {} · {}x{} · {} threads · each point the minimum of {} frames, against the truth at 8x8 samples a pixel",
+        scene.name,
+        scene.width,
+        scene.height,
+        thread_count(threads),
+        sweep::FRAMES
+    );
+    let points = sweep::sweep(&scene, &pipeline)?;
+    print!("{}", sweep::table(&points));
+    if let Some(path) = &a.json {
+        let json = serde_json::to_string_pretty(&points)?;
+        write_atomically(path, |tmp| std::fs::write(tmp, &json)).map_err(|e| format!("{}: {e}", path.display()))?;
+        println!("wrote {}", path.display());
+    }
+    if let Some(path) = &a.plot {
+        let title = format!(
+            "{}: run time against error ({}x{})",
+            scene.name, scene.width, scene.height
+        );
+        let png = sweep::plot(&points, &title)
+            .png()
+            .map_err(|e| format!("cannot encode the plot: {e}"))?;
+        write_atomically(path, |tmp| std::fs::write(tmp, &png)).map_err(|e| format!("{}: {e}", path.display()))?;
+        println!("wrote {}", path.display());
+    }
     Ok(())
 }
 

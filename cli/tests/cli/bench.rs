@@ -122,3 +122,40 @@ fn bench_against_refuses_unknown_backends_and_missing_adapters() {
     assert_eq!(stderr(&o).trim().lines().count(), 1, "{}", stderr(&o));
     assert!(!dir.join("out.json").exists());
 }
+
+/// `bench --sweep`: every point timed and measured against the truth, the front marked, the
+/// JSON and the plot written; supersampling brings a fine sphere closer to the truth.
+#[test]
+fn bench_sweep_measures_every_point_against_the_truth() {
+    let dir = temp_dir("bench-sweep");
+    let sphere = format!("{ROOT}/benches/fresnel-sphere.toml");
+    let args = [
+        "bench", &sphere, "--sweep", "--size", "32x32", "--json", "s.json", "--plot", "s.png",
+    ];
+    let o = run_in(&dir, &args);
+    assert_ok(&o);
+    let out = stdout(&o);
+    assert_eq!(out.lines().filter(|l| l.contains(" per ")).count(), 36, "{out}");
+    let text = std::fs::read_to_string(dir.join("s.json")).unwrap();
+    let points: Vec<serde_json::Value> = serde_json::from_str(&text).unwrap();
+    assert_eq!(points.len(), 36);
+    assert!(points.iter().any(|p| p["pareto"] == true));
+    for p in &points {
+        positive(p, "ms");
+        positive(p, "psnr");
+    }
+    let psnr = |ss: u64| {
+        points
+            .iter()
+            .find(|p| p["tessellation"][0] == 256 && p["per_fragment"] == true && p["supersampling"] == ss)
+            .and_then(|p| p["psnr"].as_f64())
+            .unwrap()
+    };
+    assert!(
+        psnr(4) > psnr(1) + 5.0,
+        "supersampling: {} against {} dB",
+        psnr(4),
+        psnr(1)
+    );
+    assert_eq!(png_size(&dir.join("s.png")), (800, 500));
+}

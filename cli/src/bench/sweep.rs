@@ -1,0 +1,321 @@
+//! `prism bench SCENE --sweep`: run time against error, the error measured against the truth
+//! (`prism-truth`, the analytic reference at 8×8 samples a pixel). Every point of the sweep is
+//! the scene with one set of choices:
+//!
+//! - **tessellation**: every UV sphere at 16×8 … 512×256 segments, every icosphere at the level
+//!   with about as many triangles, every torus at as many segments around the ring and tube;
+//! - **shading**: per vertex or per fragment;
+//! - **supersampling**: the frame drawn at 1, 2 or 4 times the width and height and box-filtered
+//!   down (the 8-bit samples averaged, then rounded), the simplest anti-aliasing.
+//!
+//! Each point's time is the minimum over [`FRAMES`] frames (the box filter included), its error
+//! the PSNR, max, mean and FLIP of its image against the truth's 8-bit image, and the PSNR away
+//! from silhouettes. The table marks the Pareto front: the points no other point beats on both
+//! time and PSNR. `--json OUT` writes every point; `--plot OUT.png` draws time against PSNR.
+
+use std::time::Instant;
+
+use prism::pipeline::Pipeline;
+use prism_oracle::{Rgba8Image, Tolerance};
+use prism_scene::render::{self, RenderOptions};
+use prism_scene::{MeshSource, Scene};
+use prism_truth::{TruthImage, TruthScene};
+use serde::Serialize;
+
+use prism_figures::canvas::{Anchor, Canvas, Pen, Rgb};
+use prism_figures::plot::{Axes, Ticks, legend};
+
+use crate::{CliResult, ms};
+
+/// Frames timed at each point.
+pub const FRAMES: u32 = 3;
+
+/// The tessellations: UV sphere slices × stacks.
+const TESSELLATIONS: [(u32, u32); 6] = [(16, 8), (32, 16), (64, 32), (128, 64), (256, 128), (512, 256)];
+
+/// The supersampling factors (per side).
+const SUPERSAMPLING: [u32; 3] = [1, 2, 4];
+
+/// One point of the sweep: its settings, time and error.
+#[derive(Clone, Debug, Serialize)]
+pub struct Point {
+    /// UV sphere slices × stacks (other meshes follow, see the module docs).
+    pub tessellation: [u32; 2],
+    /// Per-fragment shading (else per vertex).
+    pub per_fragment: bool,
+    /// Supersampling per side: 1, 2 or 4.
+    pub supersampling: u32,
+    /// The frame's minimum time in ms, box filter included.
+    pub ms: f64,
+    /// PSNR against the truth, dB, over R, G, B.
+    pub psnr: f64,
+    /// PSNR away from silhouettes.
+    pub psnr_interior: f64,
+    /// Largest difference of a channel, in 1/255 steps.
+    pub max: u8,
+    /// Largest channel mean difference, in 1/255 steps.
+    pub mean: f64,
+    /// FLIP mean.
+    pub flip: f64,
+    /// On the Pareto front: no other point is both faster and closer to the truth.
+    pub pareto: bool,
+}
+
+/// The sweep of `scene` on `pipeline`: every point, the front marked.
+pub fn sweep(scene: &Scene, pipeline: &Pipeline) -> CliResult<Vec<Point>> {
+    let truth = TruthScene::new(scene)?.render(8)?;
+    let reference = Rgba8Image {
+        width: truth.width,
+        height: truth.height,
+        data: truth.to_rgba8(),
+    };
+    let near = truth.near_silhouette();
+    let reference_image = TruthImage::from_rgba8(truth.width, truth.height, &reference.data);
+    let mut points = Vec::new();
+    for &tessellation in &TESSELLATIONS {
+        for per_fragment in [false, true] {
+            for &k in &SUPERSAMPLING {
+                let (ms, image) = timed(&variant(scene, tessellation, per_fragment, k), pipeline, k)?;
+                let report = prism_oracle::compare(&reference, &image, &Tolerance::exact())?;
+                let interior = reference_image
+                    .difference(&TruthImage::from_rgba8(image.width, image.height, &image.data), |p| {
+                        !near[p]
+                    });
+                points.push(Point {
+                    tessellation: [tessellation.0, tessellation.1],
+                    per_fragment,
+                    supersampling: k,
+                    ms,
+                    psnr: report.psnr_db.unwrap_or(f64::INFINITY),
+                    psnr_interior: interior.psnr_db,
+                    max: report.channels.max(),
+                    mean: report.channels.max_mean(),
+                    flip: f64::from(report.flip.mean),
+                    pareto: false,
+                });
+            }
+        }
+    }
+    mark_front(&mut points);
+    Ok(points)
+}
+
+/// The scene with the point's tessellation and shading, at `k` times its size.
+fn variant(scene: &Scene, (slices, stacks): (u32, u32), per_fragment: bool, k: u32) -> Scene {
+    let mut s = scene.clone();
+    (s.width, s.height) = (scene.width * k, scene.height * k);
+    for o in &mut s.objects {
+        o.per_fragment = per_fragment;
+        match &mut o.mesh {
+            MeshSource::UvSphere {
+                stacks: a, slices: b, ..
+            } => (*a, *b) = (stacks, slices),
+            // 20·4^level triangles against a UV sphere's 2·slices·stacks.
+            MeshSource::Icosphere { level, .. } => {
+                let triangles = f64::from(2 * slices * stacks);
+                *level = ((triangles / 20.0).log(4.0).round() as u32).min(7);
+            }
+            MeshSource::Torus { rings, sides, .. } => (*rings, *sides) = (slices, stacks),
+            MeshSource::Cube { .. } | MeshSource::Plane { .. } | MeshSource::Obj(_) => {}
+        }
+    }
+    s
+}
+
+/// The minimum time of [`FRAMES`] frames of `scene` (drawn, then box-filtered by `k`) and the
+/// last frame's filtered image.
+fn timed(scene: &Scene, pipeline: &Pipeline, k: u32) -> CliResult<(f64, Rgba8Image)> {
+    let prepared = render::prepare(scene)?;
+    let mut best = f64::INFINITY;
+    let mut image = None;
+    for _ in 0..FRAMES {
+        let start = Instant::now();
+        let frame = render::render_with(pipeline, &prepared, &RenderOptions::default())?;
+        let filtered = box_filter(&frame.framebuffer.to_rgba8(), scene.width, scene.height, k);
+        best = best.min(ms(start.elapsed()));
+        image = Some(filtered);
+    }
+    Ok((best, image.ok_or("no frame")?))
+}
+
+/// `rgba` (`w`×`h`, top row first) averaged over `k`×`k` blocks, rounded to 8 bits.
+pub fn box_filter(rgba: &[u8], w: u32, h: u32, k: u32) -> Rgba8Image {
+    let (ow, oh) = (w / k, h / k);
+    let mut data = Vec::with_capacity((ow * oh * 4) as usize);
+    for y in 0..oh {
+        for x in 0..ow {
+            for c in 0..4 {
+                let mut sum = 0u32;
+                for j in 0..k {
+                    for i in 0..k {
+                        sum += u32::from(rgba[(((y * k + j) * w + x * k + i) * 4 + c) as usize]);
+                    }
+                }
+                data.push(((sum as f64) / f64::from(k * k)).round() as u8);
+            }
+        }
+    }
+    Rgba8Image {
+        width: ow,
+        height: oh,
+        data,
+    }
+}
+
+/// Marks the points no other point dominates: none is at least as fast and as close to the
+/// truth, and better in one of the two.
+fn mark_front(points: &mut [Point]) {
+    let dominates = |q: &Point, p: &Point| q.ms <= p.ms && q.psnr >= p.psnr && (q.ms < p.ms || q.psnr > p.psnr);
+    let beaten = |p: &Point, all: &[Point]| all.iter().any(|q| dominates(q, p));
+    let flags: Vec<bool> = points.iter().map(|p| !beaten(p, points)).collect();
+    for (p, f) in points.iter_mut().zip(flags) {
+        p.pareto = f;
+    }
+}
+
+/// The table, one row a point, the front starred.
+pub fn table(points: &[Point]) -> String {
+    let mut out =
+        String::from("tessellation  shading       ss  time ms   PSNR dB  interior dB  max  mean   FLIP     front\n");
+    for p in points {
+        out += &format!(
+            "{:>4}x{:<4}     {:<12}  {}  {:8.2}  {:7.2}  {:11.2}  {:3}  {:.3}  {:.5}  {}\n",
+            p.tessellation[0],
+            p.tessellation[1],
+            if p.per_fragment { "per fragment" } else { "per vertex" },
+            p.supersampling,
+            p.ms,
+            p.psnr,
+            p.psnr_interior,
+            p.max,
+            p.mean,
+            p.flip,
+            if p.pareto { "*" } else { "" }
+        );
+    }
+    out
+}
+
+/// Time (log scale) against PSNR, a dot a point (per vertex orange, per fragment blue, larger
+/// with more supersampling), the Pareto front dashed.
+pub fn plot(points: &[Point], title: &str) -> Canvas {
+    let mut c = Canvas::new(800, 500);
+    let finite: Vec<&Point> = points.iter().filter(|p| p.psnr.is_finite() && p.ms > 0.0).collect();
+    let lo_hi =
+        |v: &mut dyn Iterator<Item = f64>| v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+    let (t0, t1) = lo_hi(&mut finite.iter().map(|p| p.ms.log10()));
+    let (p0, p1) = lo_hi(&mut finite.iter().map(|p| p.psnr));
+    let x = (t0.floor(), t1.ceil().max(t0.floor() + 1.0));
+    let y = (
+        (p0 / 5.0).floor() * 5.0,
+        ((p1 / 5.0).ceil() * 5.0).max((p0 / 5.0).floor() * 5.0 + 5.0),
+    );
+    let axes = Axes {
+        area: (70.0, 50.0, 600.0, 440.0),
+        x,
+        y,
+    };
+    let decades: Vec<f64> = (x.0 as i32..=x.1 as i32).map(f64::from).collect();
+    let levels: Vec<f64> = (0..)
+        .map(|k| y.0 + 5.0 * f64::from(k))
+        .take_while(|v| *v <= y.1)
+        .collect();
+    let no_labels = Ticks {
+        values: &decades,
+        decimals: 0,
+        suffix: "",
+    };
+    let db = Ticks {
+        values: &levels,
+        decimals: 0,
+        suffix: "",
+    };
+    axes.draw(
+        &mut c,
+        &no_labels,
+        &db,
+        "frame time, ms (log scale)",
+        "PSNR against the truth, dB",
+    );
+    // The x labels drawn over the log values' own: 10^d as a number.
+    for &d in &decades {
+        let (px, py) = axes.point(d, y.0);
+        c.fill_rect(px - 20.0, py + 4.0, 40.0, 12.0, Rgb(255, 255, 255));
+        let label = format!("{}", 10f64.powf(d));
+        c.text((px, py + 6.0), &label, 1, Rgb::BLACK, Anchor::TOP);
+    }
+    let mut front: Vec<&&Point> = finite.iter().filter(|p| p.pareto).collect();
+    front.sort_by(|a, b| a.ms.total_cmp(&b.ms));
+    axes.curve(
+        &mut c,
+        front.iter().map(|p| (p.ms.log10(), p.psnr)),
+        Pen::dashed(Rgb::BLACK, 1.5, 6.0, 4.0),
+    );
+    for p in &finite {
+        let colour = if p.per_fragment { Rgb::BLUE } else { Rgb::ORANGE };
+        c.dot(axes.point(p.ms.log10(), p.psnr), 2.0 + p.supersampling as f32, colour);
+    }
+    c.text((70.0, 14.0), title, 2, Rgb::BLACK, Anchor::TOP_LEFT);
+    let entries = [
+        ("per vertex", Pen::solid(Rgb::ORANGE, 5.0)),
+        ("per fragment", Pen::solid(Rgb::BLUE, 5.0)),
+        ("Pareto front", Pen::dashed(Rgb::BLACK, 1.5, 6.0, 4.0)),
+    ];
+    legend(&mut c, (615.0, 50.0), 1, &entries);
+    c.text(
+        (615.0, 130.0),
+        "dot size: supersampling",
+        1,
+        Rgb::BLACK,
+        Anchor::TOP_LEFT,
+    );
+    c.text((615.0, 144.0), "1, 2 or 4 per side", 1, Rgb::BLACK, Anchor::TOP_LEFT);
+    c
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn point(ms: f64, psnr: f64) -> Point {
+        Point {
+            tessellation: [16, 8],
+            per_fragment: false,
+            supersampling: 1,
+            ms,
+            psnr,
+            psnr_interior: psnr,
+            max: 0,
+            mean: 0.0,
+            flip: 0.0,
+            pareto: false,
+        }
+    }
+
+    #[test]
+    fn the_front_is_what_nothing_beats_on_both() {
+        let mut p = vec![
+            point(1.0, 30.0),
+            point(2.0, 29.0),
+            point(3.0, 35.0),
+            point(4.0, 35.0),
+            point(0.5, 20.0),
+        ];
+        mark_front(&mut p);
+        let front: Vec<bool> = p.iter().map(|p| p.pareto).collect();
+        assert_eq!(front, [true, false, true, false, true]);
+        // The plot of these points: the canvas, a front of three drawn.
+        let canvas = plot(&p, "t");
+        assert_eq!((canvas.width(), canvas.height()), (800, 500));
+    }
+
+    #[test]
+    fn the_box_filter_averages_and_rounds() {
+        // 2×2 pixels of one channel value each, filtered by 2: (0 + 1 + 2 + 2) / 4 = 1.25 → 1.
+        let px = |v: u8| [v, v, v, 255];
+        let rgba: Vec<u8> = [px(0), px(1), px(2), px(2)].concat();
+        let out = box_filter(&rgba, 2, 2, 2);
+        assert_eq!((out.width, out.height, out.data), (1, 1, vec![1, 1, 1, 255]));
+        assert_eq!(box_filter(&rgba, 2, 2, 1).data, rgba);
+    }
+}
