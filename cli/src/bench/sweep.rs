@@ -41,6 +41,8 @@ const SUPERSAMPLING: [u32; 3] = [1, 2, 4];
 pub struct Point {
     /// UV sphere slices × stacks (other meshes follow, see the module docs).
     pub tessellation: [u32; 2],
+    /// The triangles of the scene's objects at this tessellation.
+    pub triangles: usize,
     /// Per-fragment shading (else per vertex).
     pub per_fragment: bool,
     /// Supersampling per side: 1, 2 or 4.
@@ -75,7 +77,7 @@ pub fn sweep(scene: &Scene, pipeline: &Pipeline) -> CliResult<Vec<Point>> {
     for &tessellation in &TESSELLATIONS {
         for per_fragment in [false, true] {
             for &k in &SUPERSAMPLING {
-                let (ms, image) = timed(&variant(scene, tessellation, per_fragment, k), pipeline, k)?;
+                let (ms, image, triangles) = timed(&variant(scene, tessellation, per_fragment, k), pipeline, k)?;
                 let report = prism_oracle::compare(&reference, &image, &Tolerance::exact())?;
                 let interior = reference_image
                     .difference(&TruthImage::from_rgba8(image.width, image.height, &image.data), |p| {
@@ -83,6 +85,7 @@ pub fn sweep(scene: &Scene, pipeline: &Pipeline) -> CliResult<Vec<Point>> {
                     });
                 points.push(Point {
                     tessellation: [tessellation.0, tessellation.1],
+                    triangles,
                     per_fragment,
                     supersampling: k,
                     ms,
@@ -122,10 +125,11 @@ fn variant(scene: &Scene, (slices, stacks): (u32, u32), per_fragment: bool, k: u
     s
 }
 
-/// The minimum time of [`FRAMES`] frames of `scene` (drawn, then box-filtered by `k`) and the
-/// last frame's filtered image.
-fn timed(scene: &Scene, pipeline: &Pipeline, k: u32) -> CliResult<(f64, Rgba8Image)> {
+/// The minimum time of [`FRAMES`] frames of `scene` (drawn, then box-filtered by `k`), the
+/// last frame's filtered image, and the objects' triangles.
+fn timed(scene: &Scene, pipeline: &Pipeline, k: u32) -> CliResult<(f64, Rgba8Image, usize)> {
     let prepared = render::prepare(scene)?;
+    let triangles = prepared.objects.iter().map(|o| o.mesh.indices.len() / 3).sum();
     let mut best = f64::INFINITY;
     let mut image = None;
     for _ in 0..FRAMES {
@@ -135,7 +139,7 @@ fn timed(scene: &Scene, pipeline: &Pipeline, k: u32) -> CliResult<(f64, Rgba8Ima
         best = best.min(ms(start.elapsed()));
         image = Some(filtered);
     }
-    Ok((best, image.ok_or("no frame")?))
+    Ok((best, image.ok_or("no frame")?, triangles))
 }
 
 /// `rgba` (`w`×`h`, top row first) averaged over `k`×`k` blocks, rounded to 8 bits.
@@ -175,13 +179,15 @@ fn mark_front(points: &mut [Point]) {
 
 /// The table, one row a point, the front starred.
 pub fn table(points: &[Point]) -> String {
-    let mut out =
-        String::from("tessellation  shading       ss  time ms   PSNR dB  interior dB  max  mean   FLIP     front\n");
+    let mut out = String::from(
+        "tessellation  triangles  shading       ss  time ms   PSNR dB  interior dB  max  mean   FLIP     front\n",
+    );
     for p in points {
         out += &format!(
-            "{:>4}x{:<4}     {:<12}  {}  {:8.2}  {:7.2}  {:11.2}  {:3}  {:.3}  {:.5}  {}\n",
+            "{:>4}x{:<4}     {:>9}  {:<12}  {}  {:8.2}  {:7.2}  {:11.2}  {:3}  {:.3}  {:.5}  {}\n",
             p.tessellation[0],
             p.tessellation[1],
+            p.triangles,
             if p.per_fragment { "per fragment" } else { "per vertex" },
             p.supersampling,
             p.ms,
@@ -280,6 +286,7 @@ mod tests {
     fn point(ms: f64, psnr: f64) -> Point {
         Point {
             tessellation: [16, 8],
+            triangles: 256,
             per_fragment: false,
             supersampling: 1,
             ms,
