@@ -175,6 +175,11 @@ pub struct BenchArgs {
     /// be analytic). Best at a modest --size.
     #[arg(long, conflicts_with = "against")]
     pub sweep: bool,
+    /// The error budget against the truth: the share of the squared error that goes with each
+    /// source (tessellation, shading rate, coverage and aliasing, 8-bit output), each taken away
+    /// alone. The scene's objects must be analytic.
+    #[arg(long, conflicts_with_all = ["against", "sweep"])]
+    pub budget: bool,
     /// With --sweep: draw the points, time against PSNR, to OUT.png.
     #[arg(long, value_name = "OUT.png", requires = "sweep")]
     pub plot: Option<PathBuf>,

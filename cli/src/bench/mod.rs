@@ -8,6 +8,7 @@
 //! With `--against vulkan|gl` it times the CPU frame against wgpu's instead ([`against`]).
 
 mod against;
+mod budget;
 mod sweep;
 
 use prism::pipeline::Pipeline;
@@ -44,6 +45,16 @@ pub fn bench_command(a: BenchArgs) -> CliResult<()> {
     }
     if a.sweep {
         return sweep_command(&a);
+    }
+    if a.budget {
+        let scene = load_with_overrides(a.scene.as_deref(), &a.overrides)?;
+        let pipeline = render::pipeline(a.overrides.threads.map(|t| t as usize).or(scene.settings.threads))?;
+        println!(
+            "scene {} · {}x{} · error budget against the truth at 8x8 samples a pixel",
+            scene.name, scene.width, scene.height
+        );
+        print!("{}", budget::table(&budget::budget(&scene, &pipeline)?));
+        return Ok(());
     }
     let prepared = load_prepared(a.scene.as_deref(), &a.overrides)?;
     crate::args::check_frames("--frames", a.frames, prepared.width, prepared.height)?;

@@ -104,11 +104,20 @@ pub fn sweep(scene: &Scene, pipeline: &Pipeline) -> CliResult<Vec<Point>> {
 }
 
 /// The scene with the point's tessellation and shading, at `k` times its size.
-fn variant(scene: &Scene, (slices, stacks): (u32, u32), per_fragment: bool, k: u32) -> Scene {
-    let mut s = scene.clone();
+fn variant(scene: &Scene, tessellation: (u32, u32), per_fragment: bool, k: u32) -> Scene {
+    let mut s = tessellated(scene, tessellation);
     (s.width, s.height) = (scene.width * k, scene.height * k);
     for o in &mut s.objects {
         o.per_fragment = per_fragment;
+    }
+    s
+}
+
+/// The scene with every UV sphere at `slices × stacks`, every icosphere at the level with about
+/// as many triangles, every torus at `slices` rings of `stacks` sides.
+pub fn tessellated(scene: &Scene, (slices, stacks): (u32, u32)) -> Scene {
+    let mut s = scene.clone();
+    for o in &mut s.objects {
         match &mut o.mesh {
             MeshSource::UvSphere {
                 stacks: a, slices: b, ..
@@ -124,6 +133,9 @@ fn variant(scene: &Scene, (slices, stacks): (u32, u32), per_fragment: bool, k: u
     }
     s
 }
+
+/// The finest tessellation of the sweep.
+pub const FINEST: (u32, u32) = TESSELLATIONS[TESSELLATIONS.len() - 1];
 
 /// The minimum time of [`FRAMES`] frames of `scene` (drawn, then box-filtered by `k`), the
 /// last frame's filtered image, and the objects' triangles.

@@ -159,3 +159,39 @@ fn bench_sweep_measures_every_point_against_the_truth() {
     );
     assert_eq!(png_size(&dir.join("s.png")), (800, 500));
 }
+
+/// `bench --budget`: each source of error taken away alone, then all at once, which brings the
+/// image closest to the truth.
+#[test]
+fn bench_budget_takes_each_source_away() {
+    let dir = temp_dir("bench-budget");
+    let sphere = format!("{ROOT}/benches/fresnel-sphere.toml");
+    let o = run_in(&dir, &["bench", &sphere, "--budget", "--size", "48x48"]);
+    assert_ok(&o);
+    let out = stdout(&o);
+    let rows: Vec<(String, f64, f64)> = out
+        .lines()
+        .skip(2)
+        .map(|l| {
+            let (name, rest) = l.split_at(26);
+            let v: Vec<f64> = rest.split_whitespace().filter_map(|w| w.parse().ok()).collect();
+            (name.trim().to_string(), v[0], v[1])
+        })
+        .collect();
+    let names: Vec<&str> = rows.iter().map(|r| r.0.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "none",
+            "tessellation",
+            "shading rate",
+            "coverage and aliasing",
+            "8-bit output",
+            "all"
+        ],
+        "{out}"
+    );
+    let all = &rows[5];
+    assert!(rows.iter().all(|r| r.1 <= all.1 && r.2 <= 100.0), "{out}");
+    assert!(all.1 > rows[0].1 + 10.0 && all.2 > 90.0, "{out}");
+}
