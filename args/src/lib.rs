@@ -172,8 +172,9 @@ pub struct BenchArgs {
     pub against: Option<Backend>,
     /// Sweep tessellation, per-vertex against per-fragment shading and supersampling, each point's
     /// time against its error measured against the truth (`prism truth`; the scene's objects must
-    /// be analytic). Best at a modest --size.
-    #[arg(long, conflicts_with = "against")]
+    /// be analytic). Best at a modest --size. With --against, also the peer's point, and prism's
+    /// fastest point at least as close to the truth timed in turn with it.
+    #[arg(long)]
     pub sweep: bool,
     /// The error budget against the truth: the share of the squared error that goes with each
     /// source (tessellation, shading rate, coverage and aliasing, 8-bit output), each taken away

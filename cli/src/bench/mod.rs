@@ -94,10 +94,45 @@ fn sweep_command(a: &BenchArgs) -> CliResult<()> {
         thread_count(threads),
         sweep::FRAMES
     );
-    let points = sweep::sweep(&scene, &pipeline)?;
+    let reference = sweep::reference(&scene)?;
+    let points = sweep::sweep(&scene, &pipeline, &reference)?;
     print!("{}", sweep::table(&points));
+    let peer = match a.against {
+        Some(backend) => {
+            let q = sweep::peer_point(&scene, &pipeline, &points, &reference.0, crate::wgpu_backend(backend))?;
+            println!(
+                "{} ({}): {:.2} ms, PSNR {:.2} dB; prism at least as close ({}x{}, {}, {}x{} samples): {:.2} ms, PSNR {:.2} dB, timed in turn; {} / prism {:.2}",
+                q.backend,
+                q.adapter,
+                q.ms,
+                q.psnr,
+                q.prism.tessellation[0],
+                q.prism.tessellation[1],
+                if q.prism.per_fragment {
+                    "per fragment"
+                } else {
+                    "per vertex"
+                },
+                q.prism.supersampling,
+                q.prism.supersampling,
+                q.prism.ms,
+                q.prism.psnr,
+                q.backend,
+                q.ratio
+            );
+            Some(q)
+        }
+        None => None,
+    };
     if let Some(path) = &a.json {
-        let json = serde_json::to_string_pretty(&points)?;
+        let document = serde_json::json!({
+            "scene": scene.name,
+            "width": scene.width,
+            "height": scene.height,
+            "points": points,
+            "peer": peer,
+        });
+        let json = serde_json::to_string_pretty(&document)?;
         write_atomically(path, |tmp| std::fs::write(tmp, &json)).map_err(|e| format!("{}: {e}", path.display()))?;
         println!("wrote {}", path.display());
     }
@@ -106,7 +141,7 @@ fn sweep_command(a: &BenchArgs) -> CliResult<()> {
             "{}: run time against error ({}x{})",
             scene.name, scene.width, scene.height
         );
-        let png = sweep::plot(&points, &title)
+        let png = sweep::plot(&points, peer.as_ref(), &title)
             .png()
             .map_err(|e| format!("cannot encode the plot: {e}"))?;
         write_atomically(path, |tmp| std::fs::write(tmp, &png)).map_err(|e| format!("{}: {e}", path.display()))?;

@@ -16,6 +16,8 @@
 use std::time::Instant;
 
 use prism::pipeline::Pipeline;
+use prism_gpu::compare::{frame, gpu_objects, like_the_peer, measured_fill_rule};
+use prism_gpu::{Backend, GpuRenderer};
 use prism_oracle::{Rgba8Image, Tolerance};
 use prism_scene::render::{self, RenderOptions};
 use prism_scene::{MeshSource, Scene};
@@ -63,22 +65,119 @@ pub struct Point {
     pub pareto: bool,
 }
 
-/// The sweep of `scene` on `pipeline`: every point, the front marked.
-pub fn sweep(scene: &Scene, pipeline: &Pipeline) -> CliResult<Vec<Point>> {
+/// The peer's point: the scene as it is on wgpu, and prism's fastest point at least as close to
+/// the truth, the two timed in turn in one run.
+#[derive(Clone, Debug, Serialize)]
+pub struct PeerPoint {
+    /// `vulkan` or `gl`.
+    pub backend: &'static str,
+    /// The adapter.
+    pub adapter: String,
+    /// The peer's minimum frame time in ms (colour pass and readback, prepared once).
+    pub ms: f64,
+    /// The peer's PSNR against the truth.
+    pub psnr: f64,
+    /// prism's fastest point with at least the peer's PSNR (else its closest), its `ms` the
+    /// minimum of the frames timed in turn with the peer's.
+    pub prism: Point,
+    /// The peer's time over prism's: above 1, prism is faster at the peer's error or better.
+    pub ratio: f64,
+}
+
+/// Frames of each side timed in turn for the peer's point, after three untimed ones each.
+const PEER_FRAMES: u32 = 10;
+
+/// The truth's 8-bit image of `scene`, and which pixels are near a silhouette.
+pub fn reference(scene: &Scene) -> CliResult<(Rgba8Image, Vec<bool>)> {
     let truth = TruthScene::new(scene)?.render(8)?;
-    let reference = Rgba8Image {
+    let image = Rgba8Image {
         width: truth.width,
         height: truth.height,
         data: truth.to_rgba8(),
     };
-    let near = truth.near_silhouette();
-    let reference_image = TruthImage::from_rgba8(truth.width, truth.height, &reference.data);
+    Ok((image, truth.near_silhouette()))
+}
+
+/// The peer's point of the sweep (see [`PeerPoint`]).
+pub fn peer_point(
+    scene: &Scene,
+    pipeline: &Pipeline,
+    points: &[Point],
+    reference: &Rgba8Image,
+    backend: Backend,
+) -> CliResult<PeerPoint> {
+    let prepared = render::prepare(scene)?;
+    let gpu = GpuRenderer::new(backend)?;
+    let p = like_the_peer(&prepared, measured_fill_rule(backend), gpu.seamless_cube_maps());
+    let objects = gpu_objects(&p)?;
+    let mut prepared_gpu = gpu.prepare(&frame(&p, &objects))?;
+    let image = gpu.render_prepared(&mut prepared_gpu)?;
+    let peer_image = Rgba8Image {
+        width: image.width,
+        height: image.height,
+        data: image.rgba8,
+    };
+    let psnr = prism_oracle::compare(reference, &peer_image, &Tolerance::exact())?
+        .psnr_db
+        .unwrap_or(f64::INFINITY);
+    let chosen = points
+        .iter()
+        .filter(|q| q.psnr >= psnr)
+        .min_by(|a, b| a.ms.total_cmp(&b.ms))
+        .or_else(|| points.iter().max_by(|a, b| a.psnr.total_cmp(&b.psnr)))
+        .ok_or("no point")?
+        .clone();
+    let k = chosen.supersampling;
+    let tessellation = (chosen.tessellation[0], chosen.tessellation[1]);
+    let ours = render::prepare(&variant(scene, tessellation, chosen.per_fragment, k))?;
+    let (mut cpu_ms, mut gpu_ms) = (f64::INFINITY, f64::INFINITY);
+    for i in 0..3 + PEER_FRAMES {
+        let cpu = || -> CliResult<f64> {
+            let start = Instant::now();
+            let frame = render::render_with(pipeline, &ours, &RenderOptions::default())?;
+            box_filter(&frame.framebuffer.to_rgba8(), scene.width * k, scene.height * k, k);
+            Ok(ms(start.elapsed()))
+        };
+        let mut peer = || -> CliResult<f64> {
+            let start = Instant::now();
+            gpu.render_prepared(&mut prepared_gpu)?;
+            Ok(ms(start.elapsed()))
+        };
+        let (c, g) = if i % 2 == 0 {
+            let c = cpu()?;
+            (c, peer()?)
+        } else {
+            let g = peer()?;
+            (cpu()?, g)
+        };
+        if i >= 3 {
+            (cpu_ms, gpu_ms) = (cpu_ms.min(c), gpu_ms.min(g));
+        }
+    }
+    Ok(PeerPoint {
+        backend: match backend {
+            Backend::Vulkan => "vulkan",
+            Backend::Gl => "gl",
+        },
+        adapter: gpu.adapter_info(),
+        ms: gpu_ms,
+        psnr,
+        prism: Point { ms: cpu_ms, ..chosen },
+        ratio: gpu_ms / cpu_ms,
+    })
+}
+
+/// The sweep of `scene` on `pipeline` against the truth's `reference` image: every point, the
+/// front marked.
+pub fn sweep(scene: &Scene, pipeline: &Pipeline, (reference, near): &(Rgba8Image, Vec<bool>)) -> CliResult<Vec<Point>> {
+    let truth = TruthImage::from_rgba8(reference.width, reference.height, &reference.data);
+    let reference_image = truth;
     let mut points = Vec::new();
     for &tessellation in &TESSELLATIONS {
         for per_fragment in [false, true] {
             for &k in &SUPERSAMPLING {
                 let (ms, image, triangles) = timed(&variant(scene, tessellation, per_fragment, k), pipeline, k)?;
-                let report = prism_oracle::compare(&reference, &image, &Tolerance::exact())?;
+                let report = prism_oracle::compare(reference, &image, &Tolerance::exact())?;
                 let interior = reference_image
                     .difference(&TruthImage::from_rgba8(image.width, image.height, &image.data), |p| {
                         !near[p]
@@ -215,14 +314,17 @@ pub fn table(points: &[Point]) -> String {
 }
 
 /// Time (log scale) against PSNR, a dot a point (per vertex orange, per fragment blue, larger
-/// with more supersampling), the Pareto front dashed.
-pub fn plot(points: &[Point], title: &str) -> Canvas {
+/// with more supersampling), the Pareto front dashed, the peer's point a red square.
+pub fn plot(points: &[Point], peer: Option<&PeerPoint>, title: &str) -> Canvas {
     let mut c = Canvas::new(800, 500);
     let finite: Vec<&Point> = points.iter().filter(|p| p.psnr.is_finite() && p.ms > 0.0).collect();
     let lo_hi =
         |v: &mut dyn Iterator<Item = f64>| v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
-    let (t0, t1) = lo_hi(&mut finite.iter().map(|p| p.ms.log10()));
-    let (p0, p1) = lo_hi(&mut finite.iter().map(|p| p.psnr));
+    let peer_xy = peer
+        .filter(|q| q.psnr.is_finite() && q.ms > 0.0)
+        .map(|q| (q.ms.log10(), q.psnr));
+    let (t0, t1) = lo_hi(&mut finite.iter().map(|p| p.ms.log10()).chain(peer_xy.map(|q| q.0)));
+    let (p0, p1) = lo_hi(&mut finite.iter().map(|p| p.psnr).chain(peer_xy.map(|q| q.1)));
     let x = (t0.floor(), t1.ceil().max(t0.floor() + 1.0));
     let y = (
         (p0 / 5.0).floor() * 5.0,
@@ -273,11 +375,17 @@ pub fn plot(points: &[Point], title: &str) -> Canvas {
         let colour = if p.per_fragment { Rgb::BLUE } else { Rgb::ORANGE };
         c.dot(axes.point(p.ms.log10(), p.psnr), 2.0 + p.supersampling as f32, colour);
     }
+    if let (Some((x, y)), Some(q)) = (peer_xy, peer) {
+        let (px, py) = axes.point(x, y);
+        c.fill_rect(px - 5.0, py - 5.0, 10.0, 10.0, Rgb::RED);
+        c.text((px + 8.0, py), q.backend, 1, Rgb::RED, Anchor::LEFT);
+    }
     c.text((70.0, 14.0), title, 2, Rgb::BLACK, Anchor::TOP_LEFT);
     let entries = [
         ("per vertex", Pen::solid(Rgb::ORANGE, 5.0)),
         ("per fragment", Pen::solid(Rgb::BLUE, 5.0)),
         ("Pareto front", Pen::dashed(Rgb::BLACK, 1.5, 6.0, 4.0)),
+        ("wgpu peer (square)", Pen::solid(Rgb::RED, 5.0)),
     ];
     legend(&mut c, (615.0, 50.0), 1, &entries);
     c.text(
@@ -324,7 +432,7 @@ mod tests {
         let front: Vec<bool> = p.iter().map(|p| p.pareto).collect();
         assert_eq!(front, [true, false, true, false, true]);
         // The plot of these points: the canvas, a front of three drawn.
-        let canvas = plot(&p, "t");
+        let canvas = plot(&p, None, "t");
         assert_eq!((canvas.width(), canvas.height()), (800, 500));
     }
 

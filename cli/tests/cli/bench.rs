@@ -137,10 +137,12 @@ fn bench_sweep_measures_every_point_against_the_truth() {
     let out = stdout(&o);
     assert_eq!(out.lines().filter(|l| l.contains(" per ")).count(), 36, "{out}");
     let text = std::fs::read_to_string(dir.join("s.json")).unwrap();
-    let points: Vec<serde_json::Value> = serde_json::from_str(&text).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(json["peer"], serde_json::Value::Null);
+    let points = json["points"].as_array().unwrap();
     assert_eq!(points.len(), 36);
     assert!(points.iter().any(|p| p["pareto"] == true));
-    for p in &points {
+    for p in points {
         positive(p, "ms");
         positive(p, "psnr");
     }
@@ -194,4 +196,46 @@ fn bench_budget_takes_each_source_away() {
     let all = &rows[5];
     assert!(rows.iter().all(|r| r.1 <= all.1 && r.2 <= 100.0), "{out}");
     assert!(all.1 > rows[0].1 + 10.0 && all.2 > 90.0, "{out}");
+}
+
+/// `bench --sweep --against vulkan`: lavapipe's point against the same truth, and prism's fastest
+/// point at least as close timed in turn with it.
+#[test]
+fn bench_sweep_against_vulkan_places_the_peer() {
+    if gpu_opted_out() {
+        return;
+    }
+    let dir = temp_dir("bench-sweep-against");
+    let sphere = format!("{ROOT}/benches/fresnel-sphere.toml");
+    let args = [
+        "bench",
+        &sphere,
+        "--sweep",
+        "--against",
+        "vulkan",
+        "--size",
+        "32x32",
+        "--json",
+        "s.json",
+    ];
+    let o = run_in(&dir, &args);
+    assert_ok(&o);
+    assert!(stdout(&o).contains("timed in turn; vulkan / prism"), "{}", stdout(&o));
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("s.json")).unwrap()).unwrap();
+    let peer = &json["peer"];
+    assert_eq!(peer["backend"], "vulkan");
+    let (psnr, ratio) = (positive(peer, "psnr"), positive(peer, "ratio"));
+    positive(peer, "ms");
+    let ours = &peer["prism"];
+    assert!(
+        positive(ours, "psnr") >= psnr
+            || ours["psnr"]
+                == json["points"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|p| p["psnr"].as_f64().unwrap())
+                    .fold(0.0, f64::max)
+    );
+    assert!(ratio.is_finite());
 }
