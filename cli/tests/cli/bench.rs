@@ -89,12 +89,7 @@ fn bench_against_vulkan_times_both_sides_and_writes_json() {
     let images = &json["images"];
     assert_eq!(images["within_tolerance"], true, "{text}");
     assert!(images["flip_mean"].as_f64().unwrap() < 0.015, "{text}");
-    let leftovers: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .filter(|n| n.to_string_lossy().ends_with(".tmp"))
-        .collect();
-    assert!(leftovers.is_empty(), "{leftovers:?}");
+    assert_no_temporaries(&dir);
 }
 
 #[test]

@@ -14,7 +14,9 @@ mod trace;
 use std::path::Path;
 use std::process::Command;
 
-use common::{BIN, ROOT, assert_fails, assert_ok, png_size, run_in, scene, stderr, stdout, temp_dir};
+use common::{
+    BIN, ROOT, assert_fails, assert_no_temporaries, assert_ok, png_size, run_in, scene, stderr, stdout, temp_dir,
+};
 
 #[test]
 fn help_exists_for_every_subcommand() {

@@ -12,12 +12,7 @@ fn render_with_no_arguments_draws_the_builtin_scene_anywhere() {
     let o = run_in(&dir, &["render", &scene("chromatic"), "-o", "file.png"]);
     assert_ok(&o);
     assert!(std::fs::read(dir.join("prism.png")).unwrap() == std::fs::read(dir.join("file.png")).unwrap());
-    let leftovers: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .filter(|n| n.to_string_lossy().ends_with(".tmp"))
-        .collect();
-    assert!(leftovers.is_empty(), "{leftovers:?}");
+    assert_no_temporaries(&dir);
 }
 
 #[test]

@@ -63,3 +63,13 @@ pub fn png_size(path: &Path) -> (u32, u32) {
 pub fn scene(name: &str) -> String {
     format!("{ROOT}/assets/scenes/{name}.toml")
 }
+
+/// Asserts that no temporary file of an atomic write (`*.tmp`) is left in `dir`.
+pub fn assert_no_temporaries(dir: &Path) {
+    let leftovers: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .filter(|n| n.to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}
