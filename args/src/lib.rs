@@ -160,6 +160,7 @@ impl TraceArgs {
 
 /// `prism bench`.
 #[derive(Debug, Args)]
+#[command(group(clap::ArgGroup::new("timings").args(["against", "sweep"]).multiple(true)))]
 pub struct BenchArgs {
     /// The scene file (TOML); the built-in chromatic scene when left out.
     pub scene: Option<PathBuf>,
@@ -185,7 +186,7 @@ pub struct BenchArgs {
     #[arg(long, value_name = "OUT.png", requires = "sweep")]
     pub plot: Option<PathBuf>,
     /// With --against or --sweep: also write the timings as JSON (formats in docs/performance.md).
-    #[arg(long, value_name = "OUT.json")]
+    #[arg(long, value_name = "OUT.json", requires = "timings")]
     pub json: Option<PathBuf>,
     #[command(flatten)]
     pub overrides: Overrides,

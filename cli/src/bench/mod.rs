@@ -40,9 +40,6 @@ impl Timing {
 /// `prism bench`: the scene's stage times, then run time against error; with `--against`, the
 /// CPU against wgpu.
 pub fn bench_command(a: BenchArgs) -> CliResult<()> {
-    if a.json.is_some() && a.against.is_none() && !a.sweep {
-        return Err("command line: --json needs --against or --sweep".into());
-    }
     if a.sweep {
         return sweep_command(&a);
     }
