@@ -364,12 +364,7 @@ fn draw_impl<A: Sync, P: Program<A>, const TRACED: bool>(
             counts.clear();
             counts.extend((0..grid.len()).map(|t| scratch.bins.count(t, chunk_bins) as u32));
             scratch.typed.insert(TypeId::of::<P::Varyings>(), typed);
-            report.times = StageTimes {
-                vertex: t1 - t0,
-                setup: t2 - t1,
-                binning: t3 - t2,
-                raster: Default::default(),
-            };
+            report.times = stage_times([t0, t1, t2, t3, t3]);
             return Ok((report, None));
         }
     };
@@ -392,13 +387,18 @@ fn draw_impl<A: Sync, P: Program<A>, const TRACED: bool>(
     }
     let t4 = Instant::now();
     scratch.typed.insert(TypeId::of::<P::Varyings>(), typed);
-    report.times = StageTimes {
+    report.times = stage_times([t0, t1, t2, t3, t4]);
+    Ok((report, traced))
+}
+
+/// The stages' times from the instants between them: vertex, setup, binning, raster.
+fn stage_times([t0, t1, t2, t3, t4]: [Instant; 5]) -> StageTimes {
+    StageTimes {
         vertex: t1 - t0,
         setup: t2 - t1,
         binning: t3 - t2,
         raster: t4 - t3,
-    };
-    Ok((report, traced))
+    }
 }
 
 impl Scratch {

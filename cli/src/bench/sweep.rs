@@ -313,6 +313,21 @@ pub fn table(points: &[Point]) -> String {
     out
 }
 
+/// The x labels of a log axis, drawn over the log values' own: `10^d` as a number.
+fn decade_labels(c: &mut Canvas, axes: &Axes, decades: &[f64]) {
+    for &d in decades {
+        let (px, py) = axes.point(d, axes.y.0);
+        c.fill_rect(px - 20.0, py + 4.0, 40.0, 12.0, Rgb(255, 255, 255));
+        c.text(
+            (px, py + 6.0),
+            &format!("{}", 10f64.powf(d)),
+            1,
+            Rgb::BLACK,
+            Anchor::TOP,
+        );
+    }
+}
+
 /// Time (log scale) against PSNR, a dot a point (per vertex orange, per fragment blue, larger
 /// with more supersampling), the Pareto front dashed, the peer's point a red square.
 pub fn plot(points: &[Point], peer: Option<&PeerPoint>, title: &str) -> Canvas {
@@ -357,13 +372,7 @@ pub fn plot(points: &[Point], peer: Option<&PeerPoint>, title: &str) -> Canvas {
         "frame time, ms (log scale)",
         "PSNR against the truth, dB",
     );
-    // The x labels drawn over the log values' own: 10^d as a number.
-    for &d in &decades {
-        let (px, py) = axes.point(d, y.0);
-        c.fill_rect(px - 20.0, py + 4.0, 40.0, 12.0, Rgb(255, 255, 255));
-        let label = format!("{}", 10f64.powf(d));
-        c.text((px, py + 6.0), &label, 1, Rgb::BLACK, Anchor::TOP);
-    }
+    decade_labels(&mut c, &axes, &decades);
     let mut front: Vec<&&Point> = finite.iter().filter(|p| p.pareto).collect();
     front.sort_by(|a, b| a.ms.total_cmp(&b.ms));
     axes.curve(
