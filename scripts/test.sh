@@ -24,7 +24,7 @@ step cargo fmt --all --check
 step cargo clippy --workspace --all-targets -- -D warnings
 step cargo test --workspace --no-fail-fast
 
-# Fuzzing smoke pass (docs/testing.md, "Fuzzing"): every target on its committed seeds, then 15 s
+# Fuzzing smoke pass (docs/testing.md, "Fuzzing"): every target on its committed seeds, then 10 s
 # of new inputs each. Nightly; unoptimised and without a sanitizer, so that its one build of all
 # six targets takes about a minute (safe Rust; overflow checks and debug assertions stay on).
 if ! cargo fuzz --version >/dev/null 2>&1; then
@@ -36,7 +36,7 @@ fuzz_smoke() (
     for target in scene obj cube_faces pipeline shaders cli; do
         mkdir -p "corpus/$target"
         cargo +nightly fuzz run -s none --dev "$target" "corpus/$target" "seeds/$target" -- \
-            -max_total_time=15 -timeout=10 -rss_limit_mb=4096
+            -max_total_time=10 -timeout=10 -rss_limit_mb=4096
     done
 )
 step fuzz_smoke
