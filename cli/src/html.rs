@@ -3,7 +3,8 @@
 //!
 //! - `prism compare --html DIR`: `DIR/index.html`, the CPU and peer images in one viewer
 //!   (toggle, swipe, or the amplified difference) with the worst pixels circled; the FLIP and
-//!   coverage heatmaps; the report; and each worst pixel's trace. The PNGs of `--out` are written
+//!   coverage heatmaps; the report's figures as a table, then its text; and each worst pixel's
+//!   trace. The PNGs of `--out` are written
 //!   beside it.
 //! - `prism trace --html OUT.html`: the frame with the traced pixel circled, the pixel's
 //!   neighbourhood enlarged, and the trace.
@@ -118,6 +119,7 @@ fn page(c: &SceneComparison, img: &Images) -> String {
 <h2>Heatmaps</h2>
 <div class="row">{heatmaps}</div>
 <h2>Report</h2>
+{figures}
 <pre>{report}</pre>
 <h2>Worst pixels</h2>
 {pixels}
@@ -128,7 +130,55 @@ fn page(c: &SceneComparison, img: &Images) -> String {
         gpu = img.gpu,
         difference = img.difference,
         report = escape(&c.report.to_string()),
+        figures = figures(&c.report),
     )
+}
+
+/// The report's figures as a table: per channel max and mean (1/255 steps), FLIP, PSNR,
+/// identical pixels, coverage, and the verdict against the scene's tolerance.
+fn figures(r: &prism_oracle::Report) -> String {
+    let ch = r.channels.all();
+    let cell = |k: usize| format!("{} / {:.3}", ch[k].max, ch[k].mean);
+    let psnr = r.psnr_db.map_or("identical".to_string(), |p| format!("{p:.2} dB"));
+    let coverage = r.coverage.as_ref().map_or("not compared".to_string(), |c| {
+        format!(
+            "{} mismatches ({} only CPU, {} only peer, {} other object)",
+            c.mismatches, c.only_a, c.only_b, c.different_ids
+        )
+    });
+    let rows = [
+        ("max / mean, red", cell(0)),
+        ("max / mean, green", cell(1)),
+        ("max / mean, blue", cell(2)),
+        ("max / mean, alpha", cell(3)),
+        (
+            "FLIP mean, median, 90th, 95th percentile",
+            format!(
+                "{:.4}, {:.4}, {:.4}, {:.4}",
+                r.flip.mean, r.flip.p50, r.flip.p90, r.flip.p95
+            ),
+        ),
+        ("PSNR", psnr),
+        (
+            "identical pixels",
+            format!(
+                "{} of {} ({:.2} %)",
+                r.identical_pixels,
+                r.pixel_count,
+                100.0 * r.identical_fraction
+            ),
+        ),
+        ("coverage", coverage),
+        (
+            "within the scene's tolerance",
+            if r.passed() { "yes" } else { "no" }.to_string(),
+        ),
+    ];
+    let mut t = String::from("<table class=\"figures\">");
+    for (name, value) in rows {
+        let _ = write!(t, "<tr><th>{name}</th><td>{}</td></tr>", escape(&value));
+    }
+    t + "</table>"
 }
 
 /// Writes the trace page to `path`: the frame (top row first) with image pixel `(x, y)` circled,
@@ -204,7 +254,8 @@ h1{font-size:22px}h2{font-size:18px;margin-top:28px}.meta,.note{color:#555}\
 color:#f0f;font-size:11px;text-align:center;line-height:22px;text-decoration:none;font-weight:bold}\
 .controls{margin:8px 0}.controls button{margin-right:4px}.controls button.on{font-weight:bold}\
 .row{display:flex;gap:16px;flex-wrap:wrap}figure{margin:0;width:min(100%,360px)}\
-figure img{width:100%;image-rendering:pixelated}pre{background:#f5f5f5;padding:8px;overflow-x:auto}";
+figure img{width:100%;image-rendering:pixelated}.figures{border-collapse:collapse;margin-bottom:12px}\
+.figures th,.figures td{border:1px solid #ccc;padding:3px 8px;text-align:left;font-weight:normal}.figures th{background:#f5f5f5}pre{background:#f5f5f5;padding:8px;overflow-x:auto}";
 
 const SCRIPT: &str = "const viewer=document.getElementById('viewer'),gpu=document.getElementById('gpu'),\
 swipe=document.getElementById('swipe'),line=document.getElementById('line');\

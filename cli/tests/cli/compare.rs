@@ -146,6 +146,10 @@ fn compare_html_is_one_page_that_chromium_loads_without_errors() {
         2,
         "the two explained pixels circled"
     );
+    assert!(
+        html.contains("<table class=\"figures\">") && html.contains("<th>PSNR</th>"),
+        "the figures table"
+    );
     assert_chromium_draws(&page, 500);
 }
 
