@@ -4,8 +4,7 @@
 //! - `prism compare --html DIR`: `DIR/index.html`, the CPU and peer images in one viewer
 //!   (toggle, swipe, or the amplified difference) with the worst pixels circled; the FLIP and
 //!   coverage heatmaps; the report's figures as a table, then its text; and each worst pixel's
-//!   trace. The PNGs of `--out` are written
-//!   beside it.
+//!   trace. The PNGs of `--out` are written beside it.
 //! - `prism trace --html OUT.html`: the frame with the traced pixel circled, the pixel's
 //!   neighbourhood enlarged, and the trace.
 
