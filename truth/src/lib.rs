@@ -40,7 +40,7 @@ mod render;
 pub mod setup;
 pub mod shaders;
 
-pub use image::{Difference, TruthImage, unorm8};
+pub use image::{Difference, TruthImage};
 pub use setup::{MAX_PIXELS, MAX_SAMPLES, MAX_SPP, TruthError, TruthScene};
 
 /// How converged the reference is: 8×8 against 16×16 samples a pixel.

@@ -18,9 +18,9 @@ use prism::framebuffer::ColorFormat;
 use prism::pipeline::Pipeline;
 use prism_scene::Scene;
 use prism_scene::render::{self, RenderOptions};
-use prism_truth::{TruthImage, TruthScene, unorm8};
+use prism_truth::{TruthImage, TruthScene};
 
-use super::sweep::{FINEST, tessellated};
+use super::sweep::{FINEST, box_average, box_filter, tessellated};
 use crate::CliResult;
 
 /// One row of the budget.
@@ -127,31 +127,23 @@ fn frame(scene: &Scene, pipeline: &Pipeline, w: Without) -> CliResult<TruthImage
         ..Default::default()
     };
     let fb = render::render_with(pipeline, &render::prepare(&s)?, &options)?.framebuffer;
-    let samples: Vec<f64> = match format {
-        ColorFormat::Rgba32Float => fb.to_rgba32f().into_iter().map(f64::from).collect(),
-        ColorFormat::Rgba8Unorm => fb.to_rgba8().into_iter().map(|b| f64::from(b) / 255.0).collect(),
-    };
-    // Box-filtered by k, then (for 8-bit output) stored as 8 bits again, as a resolve does.
-    let (sw, w8) = (s.width as usize, !w.quantization);
-    let mut image = TruthImage::new(scene.width, scene.height);
-    for (p, px) in image.pixels.iter_mut().enumerate() {
-        let (x, y) = (p % scene.width as usize, p / scene.width as usize);
-        let mut sum = [0.0f64; 4];
-        for j in 0..k as usize {
-            for i in 0..k as usize {
-                let q = ((y * k as usize + j) * sw + x * k as usize + i) * 4;
-                (0..4).for_each(|c| sum[c] += samples[q + c]);
-            }
+    // Box-filtered by k, and for 8-bit output stored as 8 bits again, as a resolve does.
+    let (w, h) = (s.width, s.height);
+    Ok(match format {
+        ColorFormat::Rgba8Unorm => {
+            let resolved = box_filter(&fb.to_rgba8(), w, h, k);
+            TruthImage::from_rgba8(resolved.width, resolved.height, &resolved.data)
         }
-        let mean = sum.map(|v| v / f64::from(k * k));
-        let stored = if w8 {
-            mean.map(|v| f64::from(unorm8(v)) / 255.0)
-        } else {
-            mean
-        };
-        *px = glam::DVec4::from_array(stored);
-    }
-    Ok(image)
+        ColorFormat::Rgba32Float => {
+            let samples: Vec<f64> = fb.to_rgba32f().into_iter().map(f64::from).collect();
+            let mut image = TruthImage::new(scene.width, scene.height);
+            let averaged = box_average(&samples, w, h, k);
+            for (px, v) in image.pixels.iter_mut().zip(averaged.chunks_exact(4)) {
+                *px = glam::DVec4::from_slice(v);
+            }
+            image
+        }
+    })
 }
 
 /// The budget as a table.

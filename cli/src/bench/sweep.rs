@@ -255,26 +255,35 @@ fn timed(scene: &Scene, pipeline: &Pipeline, k: u32) -> CliResult<(f64, Rgba8Ima
 
 /// `rgba` (`w`×`h`, top row first) averaged over `k`×`k` blocks, rounded to 8 bits.
 pub fn box_filter(rgba: &[u8], w: u32, h: u32, k: u32) -> Rgba8Image {
+    let samples: Vec<f64> = rgba.iter().map(|&b| f64::from(b)).collect();
+    Rgba8Image {
+        width: w / k,
+        height: h / k,
+        data: box_average(&samples, w, h, k)
+            .into_iter()
+            .map(|v| v.round() as u8)
+            .collect(),
+    }
+}
+
+/// RGBA `samples` (`w`×`h`, top row first) averaged over `k`×`k` blocks.
+pub fn box_average(samples: &[f64], w: u32, h: u32, k: u32) -> Vec<f64> {
     let (ow, oh) = (w / k, h / k);
-    let mut data = Vec::with_capacity((ow * oh * 4) as usize);
+    let mut out = Vec::with_capacity((ow * oh * 4) as usize);
     for y in 0..oh {
         for x in 0..ow {
             for c in 0..4 {
-                let mut sum = 0u32;
+                let mut sum = 0.0;
                 for j in 0..k {
                     for i in 0..k {
-                        sum += u32::from(rgba[(((y * k + j) * w + x * k + i) * 4 + c) as usize]);
+                        sum += samples[(((y * k + j) * w + x * k + i) * 4 + c) as usize];
                     }
                 }
-                data.push(((sum as f64) / f64::from(k * k)).round() as u8);
+                out.push(sum / f64::from(k * k));
             }
         }
     }
-    Rgba8Image {
-        width: ow,
-        height: oh,
-        data,
-    }
+    out
 }
 
 /// Marks the points no other point dominates: none is at least as fast and as close to the
