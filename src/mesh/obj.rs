@@ -43,21 +43,33 @@ pub struct ObjCounts {
 impl ObjCounts {
     /// The counts of `text`, which is `bytes` long.
     pub fn of(text: &str) -> ObjCounts {
+        ObjCounts::scan(text, false).0
+    }
+
+    /// The counts of `text` in one pass and, when `corners` is set, the first face corner that
+    /// names no listed vertex data ([`check_corners`]), as its message.
+    fn scan(text: &str, corners: bool) -> (ObjCounts, Option<String>) {
         let mut c = ObjCounts {
             bytes: text.len() as u64,
             ..ObjCounts::default()
         };
-        for line in text.lines() {
+        let mut fault = None;
+        for (n, line) in text.lines().enumerate() {
             let mut words = line.split_whitespace();
             match words.next() {
                 Some("v") => c.positions += 1,
                 Some("vt") => c.texcoords += 1,
                 Some("vn") => c.normals += 1,
-                Some("f" | "l") => c.triangles += (words.count() as u64).saturating_sub(2),
+                Some("f" | "l") => {
+                    if corners && fault.is_none() {
+                        fault = check_corners(n + 1, words.clone(), [c.positions, c.texcoords, c.normals]).err();
+                    }
+                    c.triangles += (words.count() as u64).saturating_sub(2);
+                }
                 _ => {}
             }
         }
-        c
+        (c, fault)
     }
 
     /// The mesh these counts make, at most: one vertex per distinct corner, no more than three a
@@ -129,40 +141,29 @@ fn read_text(path: &Path) -> Result<ObjText, MeshError> {
     text_of(bytes).map(ObjText::Text).map_err(fault)
 }
 
-/// Checks every corner of every face (`f` or `l` line) the way tobj resolves it: `v`, `v/vt`,
-/// `v//vn` or `v/vt/vn`, each index from 1 up to the count listed so far, or from −1 down to minus
-/// that count (relative to the end). tobj itself turns an index past the lists into an overflow or
-/// a wrong vertex; here it is an error naming the line and the corner.
-fn check_corners(text: &str) -> Result<(), String> {
+/// Checks the corners of the face (`f` or `l` line) on line `line` the way tobj resolves them:
+/// `v`, `v/vt`, `v//vn` or `v/vt/vn`, each index from 1 up to the count of its list before the
+/// line (`listed`: positions, texture coordinates, normals), or from −1 down to minus that count
+/// (relative to the end). tobj itself turns an index past the lists into an overflow or a wrong
+/// vertex; here it is an error naming the line and the corner.
+fn check_corners<'a>(line: usize, corners: impl Iterator<Item = &'a str>, listed: [u64; 3]) -> Result<(), String> {
     const LISTS: [&str; 3] = ["position (v)", "texture coordinate (vt)", "normal (vn)"];
-    let mut counts = [0i64; 3];
-    for (n, line) in text.lines().enumerate() {
-        let mut words = line.split_whitespace();
-        match words.next() {
-            Some("v") => counts[0] += 1,
-            Some("vt") => counts[1] += 1,
-            Some("vn") => counts[2] += 1,
-            Some("f" | "l") => {
-                for corner in words {
-                    let fault = |why: String| format!("line {}: face corner '{corner}': {why}", n + 1);
-                    let parts: Vec<&str> = corner.split('/').collect();
-                    if parts.len() > 3 || parts[0].is_empty() {
-                        return Err(fault("not v, v/vt, v//vn or v/vt/vn".into()));
-                    }
-                    for (k, part) in parts.iter().enumerate().filter(|(_, p)| !p.is_empty()) {
-                        let (what, count) = (LISTS[k], counts[k]);
-                        let index: i64 = part
-                            .parse()
-                            .map_err(|_| fault(format!("{what} index '{part}' is not an integer")))?;
-                        if index == 0 || index > count || index < -count {
-                            return Err(fault(format!(
-                                "{what} index {index} is out of range: {count} listed before this line"
-                            )));
-                        }
-                    }
-                }
+    for corner in corners {
+        let fault = |why: String| format!("line {line}: face corner '{corner}': {why}");
+        let parts: Vec<&str> = corner.split('/').collect();
+        if parts.len() > 3 || parts[0].is_empty() {
+            return Err(fault("not v, v/vt, v//vn or v/vt/vn".into()));
+        }
+        for (k, part) in parts.iter().enumerate().filter(|(_, p)| !p.is_empty()) {
+            let (what, count) = (LISTS[k], listed[k] as i64);
+            let index: i64 = part
+                .parse()
+                .map_err(|_| fault(format!("{what} index '{part}' is not an integer")))?;
+            if index == 0 || index > count || index < -count {
+                return Err(fault(format!(
+                    "{what} index {index} is out of range: {count} listed before this line"
+                )));
             }
-            _ => {}
         }
     }
     Ok(())
@@ -233,8 +234,12 @@ impl Mesh {
             path: path.to_path_buf(),
             message,
         };
-        ObjCounts::of(text).check().map_err(fault)?;
-        check_corners(text).map_err(fault)?;
+        // One pass: the limits are checked first, then the first bad face corner is reported.
+        let (counts, corner_fault) = ObjCounts::scan(text, true);
+        counts.check().map_err(fault)?;
+        if let Some(message) = corner_fault {
+            return Err(fault(message));
+        }
         let opts = tobj::LoadOptions {
             triangulate: true,
             single_index: true,
