@@ -82,10 +82,12 @@ fn every_scene_draws_the_same_bits_on_both_per_pixel_paths_at_every_simd_level()
         let mut prepared = render::prepare(&scene).unwrap();
         let (w, h) = golden_size(scene.width, scene.height);
         prepared.set_size(w, h).unwrap();
-        for format in [ColorFormat::Rgba8Unorm, ColorFormat::Rgba32Float] {
+        // With coverage ids, and without (where the lane path stores four neighbours at once).
+        let cases = [ColorFormat::Rgba8Unorm, ColorFormat::Rgba32Float].map(|f| [(f, true), (f, false)]);
+        for (format, coverage) in cases.into_iter().flatten() {
             let options = RenderOptions {
                 format,
-                coverage: true,
+                coverage,
                 ..Default::default()
             };
             let draw = |path: ShadingPath, simd: SimdLevel| {
@@ -93,7 +95,8 @@ fn every_scene_draws_the_same_bits_on_both_per_pixel_paths_at_every_simd_level()
                     simd: Some(simd),
                     ..options
                 };
-                let r = render::render_with(&Pipeline::new().with_path(path), &prepared, &options).unwrap();
+                let pipeline = Pipeline::new().with_path(path).with_simd(simd);
+                let r = render::render_with(&pipeline, &prepared, &options).unwrap();
                 let f = &r.framebuffer;
                 let colors: Vec<u32> = (0..w * h)
                     .flat_map(|i| f.color_at(i % w, i / w).to_array())
@@ -109,7 +112,7 @@ fn every_scene_draws_the_same_bits_on_both_per_pixel_paths_at_every_simd_level()
                 let fast = draw(ShadingPath::Fast, simd);
                 assert!(
                     fast == reference,
-                    "{} ({format:?}, {simd:?}): the paths differ",
+                    "{} ({format:?}, coverage {coverage}, {simd:?}): the paths differ",
                     file.display()
                 );
             }

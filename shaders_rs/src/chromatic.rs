@@ -117,6 +117,7 @@ impl Chromatic {
 
     /// [`fragment`](Self::fragment) for four fragments at once, each lookup four directions
     /// wide ([`SamplerCube::texture4`]): line for line the same shader, the same four results.
+    #[inline(always)]
     pub fn fragment4(&self, env: &impl SamplerCube, v: [&ChromaticVaryings; 4]) -> [Vec4; 4] {
         let refract_r = env.texture_channel4(v.map(|v| &v.refract_r), 0); // refractColor.r = vec3(texture(Cubemap, RefractR)).r;
         let refract_g = env.texture_channel4(v.map(|v| &v.refract_g), 1); // refractColor.g = vec3(texture(Cubemap, RefractG)).g;
@@ -142,6 +143,7 @@ impl Chromatic {
     }
 
     /// [`fragment_per_fragment`](Self::fragment_per_fragment) for four fragments at once.
+    #[inline(always)]
     pub fn fragment_per_fragment4(
         &self,
         t: &Transforms,

@@ -96,6 +96,7 @@ impl Fresnel {
 
     /// [`fragment`](Self::fragment) for four fragments at once, each lookup four directions
     /// wide ([`SamplerCube::texture4`]): line for line the same shader, the same four results.
+    #[inline(always)]
     pub fn fragment4(&self, env: &impl SamplerCube, v: [&FresnelVaryings; 4]) -> [Vec4; 4] {
         let refract_color = env.texture4(v.map(|v| &v.refract)); // vec3 refractColor = vec3(texture(Cubemap, Refract));
         let reflect_color = env.texture4(v.map(|v| &v.reflect)); // vec3 reflectColor = vec3(texture(Cubemap, Reflect));
@@ -118,6 +119,7 @@ impl Fresnel {
     }
 
     /// [`fragment_per_fragment`](Self::fragment_per_fragment) for four fragments at once.
+    #[inline(always)]
     pub fn fragment_per_fragment4(
         &self,
         t: &Transforms,

@@ -22,58 +22,105 @@ pub use bins::{CHUNK_BITS, ChunkBins, TILE, TileBins, TileGrid, bin_chunk, bin_i
 use crate::setup::{Edge, HALF, ONE, SUBPIXEL_BITS, SetupTriangle};
 
 /// Calls `span(y, x0, x1)` for every row of `rect` the triangle covers, with `[x0, x1)` its
-/// covered pixels in that row, bottom row first.
+/// covered pixels in that row, bottom row first: the rows of [`Spans`].
+#[inline]
+pub fn spans<V>(tri: &SetupTriangle<V>, rect: [i32; 4], mut span: impl FnMut(i32, i32, i32)) {
+    for (y, x0, x1) in Spans::new(tri, rect) {
+        span(y, x0, x1);
+    }
+}
+
+/// The rows of `rect` a triangle covers, as `(y, x0, x1)` with `[x0, x1)` the covered pixels
+/// of row `y`, bottom row first (rows with none are skipped).
 ///
 /// Below the middle vertex the two-edge side is bounded by its lower edge, above it by its upper
 /// one (see [`RowWalk`]), so each row steps two edge walks, not one per edge.
-#[inline]
-pub fn spans<V>(tri: &SetupTriangle<V>, rect: [i32; 4], mut span: impl FnMut(i32, i32, i32)) {
-    let x_lo = tri.bbox[0].max(rect[0]) as i64;
-    let x_hi = tri.bbox[2].min(rect[2]) as i64;
-    let y_lo = tri.bbox[1].max(rect[1]);
-    let y_hi = tri.bbox[3].min(rect[3]);
-    if x_lo >= x_hi || y_lo >= y_hi {
-        return;
-    }
-    let w = &tri.walk;
-    let mut sides = w.sides;
-    // The walks start at the triangle's first row; a tile above it starts further up. The lower
-    // edge is needed up to the split row (inclusive: that row is bounded by both); above it,
-    // the upper edge starts at the split row.
-    if y_lo > tri.bbox[1] {
-        let rows = (y_lo - tri.bbox[1]) as i64;
-        sides[1 - w.two].advance(rows);
-        if y_lo <= w.split {
-            sides[w.two].advance(rows);
+pub struct Spans<'a> {
+    walk: &'a RowWalk,
+    sides: [EdgeWalk; 2],
+    upper: EdgeWalk,
+    /// The next row, and the end of the rows.
+    y: i32,
+    y_hi: i32,
+    /// The columns of `rect` within the triangle's box.
+    x_lo: i64,
+    x_hi: i64,
+}
+
+impl<'a> Spans<'a> {
+    /// The spans of `tri` within `rect`.
+    #[inline(always)]
+    pub fn new<V>(tri: &'a SetupTriangle<V>, rect: [i32; 4]) -> Spans<'a> {
+        let x_lo = tri.bbox[0].max(rect[0]) as i64;
+        let x_hi = tri.bbox[2].min(rect[2]) as i64;
+        let y_lo = tri.bbox[1].max(rect[1]);
+        let mut y_hi = tri.bbox[3].min(rect[3]);
+        if x_lo >= x_hi {
+            y_hi = y_lo; // no column: no row either
+        }
+        let w = &tri.walk;
+        let mut sides = w.sides;
+        let mut upper = w.upper;
+        if y_lo < y_hi {
+            // The walks start at the triangle's first row; a tile above it starts further up. The
+            // lower edge is needed up to the split row (inclusive: that row is bounded by both);
+            // above it, the upper edge starts at the split row.
+            if y_lo > tri.bbox[1] {
+                let rows = (y_lo - tri.bbox[1]) as i64;
+                sides[1 - w.two].advance(rows);
+                if y_lo <= w.split {
+                    sides[w.two].advance(rows);
+                }
+            }
+            if y_lo > w.split {
+                upper.advance((y_lo - w.split) as i64);
+                sides[w.two] = upper;
+            }
+        }
+        Spans {
+            walk: w,
+            sides,
+            upper,
+            y: y_lo,
+            y_hi,
+            x_lo,
+            x_hi,
         }
     }
-    let mut upper = w.upper;
-    if y_lo > w.split {
-        upper.advance((y_lo - w.split) as i64);
-        sides[w.two] = upper;
-    }
-    for y in y_lo..y_hi {
-        let (mut lo, mut hi) = (x_lo, x_hi);
-        if y == w.split {
-            // The upper edge takes over; this row is bounded by both (a centre exactly on the
-            // middle vertex needs both fill-rule biases). Taken once per triangle.
-            let lower = sides[w.two].q;
-            (lo, hi) = if w.two == 0 {
-                (lo.max(-lower), hi)
-            } else {
-                (lo, hi.min(lower + 1))
-            };
-            sides[w.two] = upper;
+}
+
+impl Iterator for Spans<'_> {
+    type Item = (i32, i32, i32);
+
+    #[inline(always)]
+    fn next(&mut self) -> Option<(i32, i32, i32)> {
+        let w = self.walk;
+        while self.y < self.y_hi {
+            let y = self.y;
+            self.y += 1;
+            let (mut lo, mut hi) = (self.x_lo, self.x_hi);
+            if y == w.split {
+                // The upper edge takes over; this row is bounded by both (a centre exactly on the
+                // middle vertex needs both fill-rule biases). Taken once per triangle.
+                let lower = self.sides[w.two].q;
+                (lo, hi) = if w.two == 0 {
+                    (lo.max(-lower), hi)
+                } else {
+                    (lo, hi.min(lower + 1))
+                };
+                self.sides[w.two] = self.upper;
+            }
+            // Branch-free: one edge bounds each side.
+            let [l, r] = &mut self.sides;
+            let lo = lo.max(-l.q);
+            let hi = hi.min(r.q + 1);
+            l.step();
+            r.step();
+            if lo < hi {
+                return Some((y, lo as i32, hi as i32));
+            }
         }
-        // Branch-free: one edge bounds each side.
-        let [l, r] = &mut sides;
-        let lo = lo.max(-l.q);
-        let hi = hi.min(r.q + 1);
-        l.step();
-        r.step();
-        if lo < hi {
-            span(y, lo as i32, hi as i32);
-        }
+        None
     }
 }
 

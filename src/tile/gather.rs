@@ -24,7 +24,7 @@ use crate::depth::{clamp_to_range, clamp_to_range4, passes4};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::{ColorStore, Coverage};
 use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings, fits_lanes, quad_pixel};
-use crate::raster::TILE;
+use crate::raster::{Spans, TILE, binned};
 use crate::setup::SetupTriangle;
 use crate::state::CompareFunc;
 use crate::stats::DrawStats;
@@ -139,7 +139,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
 
     /// The lane path over the list's spans; the tile's last group is flushed at the end.
     /// (A traced draw never comes here: it takes the reference path.)
-    pub(super) fn gathered_spans<C, FS, const DEPTH: bool, const LESS: bool>(
+    #[inline(always)]
+    pub(super) fn gathered_spans<C, FS, const DEPTH: bool, const LESS: bool, const AVX2: bool>(
         &mut self,
         color: &mut C,
         list: &[u32],
@@ -150,9 +151,19 @@ impl<V: Varyings> Tile<'_, '_, V> {
         FS: FragmentStage<V>,
     {
         let mut queue = Queue::new();
-        self.each_span(list, setup, |tile, tri, lanes, span| {
-            tile.gathered_span::<C, FS, DEPTH, LESS>(color, &mut queue, (tri, lanes), span, fragment)
-        });
+        // The loop of `each_span` written out: without closures it inlines whole into the
+        // draw's entry, which is what `AVX2`'s compilation needs (see `draw_tile`).
+        let mut n = DrawStats::default();
+        let rect = self.rect;
+        for &t in list {
+            let tri = binned(setup, t);
+            let lanes = tri.planes.to_lanes();
+            for (y, x0, x1) in Spans::new(tri, rect) {
+                n.fragments_covered += (x1 - x0) as u64;
+                n += self.gathered_span::<C, FS, DEPTH, LESS>(color, &mut queue, (tri, &lanes), (y, x0, x1), fragment);
+            }
+        }
+        self.stats += n;
         self.flush(color, &mut queue, fragment);
     }
 
@@ -180,6 +191,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
 
     /// Shades the waiting fragments (padding a partial group with copies of its last) and
     /// stores them in order: blending, the colour store in the format, the coverage id.
+    #[inline(always)]
     pub(super) fn flush<C, FS>(&mut self, color: &mut C, queue: &mut Queue<V>, fragment: &FS)
     where
         C: ColorStore + ?Sized,
@@ -196,6 +208,15 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let out = fragment.shade4(&queue.inputs, [v0, v1, v2, v3]);
         let st = self.ctx.state;
         let object = st.object_id.wrapping_add(1);
+        let [p0, p1, p2, p3] = queue.pixel;
+        if len == 4 && st.blend.is_none() && self.coverage.is_none() && [p1, p2, p3] == [p0 + 1, p0 + 2, p0 + 3] {
+            // Four neighbours (a quad that passed whole, the common case): stored together, as the
+            // fast path stores its quads.
+            let src = out.map(|o| o.resolve().map_or(Vec4::ZERO, |(s, _)| s));
+            color.store4(p0, src, [true; 4]);
+            queue.len = 0;
+            return;
+        }
         for ((&p, input), o) in queue.pixel.iter().zip(&queue.inputs).zip(out).take(len) {
             let Some((src, _)) = o.resolve() else {
                 continue; // never: the lane path is taken only for shaders that cannot discard

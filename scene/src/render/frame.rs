@@ -5,7 +5,7 @@
 use std::fmt;
 use std::time::{Duration, Instant};
 
-use glam::{Vec2, Vec4};
+use glam::Vec4;
 use prism_shaders::glsl::SamplerCube;
 use prism_shaders::{SurfaceVaryings, VertexIn};
 
@@ -17,6 +17,7 @@ use prism::state::State;
 use prism::texture::SimdLevel;
 use prism_oracle::{CoverageImage, Rgba8Image};
 
+use super::lanes::{LaneProgram, PerFragment, SkyProgram};
 use super::{PreparedObject, PreparedScene, PreparedShader, PreparedSky, RenderError, prepare};
 use crate::{Scene, limits};
 
@@ -180,16 +181,7 @@ pub fn render_frame<D: DrawCall, S: SamplerCube + Sync>(
             .issue(
                 &mut fb,
                 &sky.state,
-                &Draw::with_lanes(
-                    &PreparedSky::TRIANGLE,
-                    &[0, 1, 2],
-                    |&ndc: &Vec2| (ndc.extend(0.0).extend(1.0), ndc),
-                    |_, ndc: &Vec2| env.texture(sky.ray(*ndc)),
-                    |_, ndc: [&Vec2; 4]| {
-                        let [a, b, c, d] = ndc.map(|ndc| sky.ray(*ndc));
-                        env.texture4([&a, &b, &c, &d])
-                    },
-                ),
+                &Draw::with_program(&PreparedSky::TRIANGLE, &[0, 1, 2], SkyProgram { sky, env }),
             )
             .map_err(|error| RenderError::Draw {
                 object: "sky".into(),
@@ -231,19 +223,15 @@ fn draw_object<D: DrawCall, S: SamplerCube + Sync>(
     let alpha = o.opacity;
     let out = move |c: Vec4| c.truncate().extend(c.w * alpha);
     macro_rules! draw {
-        ($vs:expr, $fs:expr, $fs4:expr) => {
-            calls.issue(
-                fb,
-                state,
-                &Draw::with_lanes(
-                    vertices,
-                    indices,
-                    |v: &Vertex| $vs(&attributes(v)),
-                    |_, v: &_| out($fs(v)),
-                    |_, v: [&_; 4]| $fs4(v).map(out),
-                ),
-            )
-        };
+        (lanes $shader:expr) => {{
+            let program = LaneProgram {
+                shader: $shader,
+                transforms: t,
+                env,
+                opacity: alpha,
+            };
+            calls.issue(fb, state, &Draw::with_program(vertices, indices, program))
+        }};
         ($vs:expr, $fs:expr) => {
             calls.issue(
                 fb,
@@ -258,22 +246,10 @@ fn draw_object<D: DrawCall, S: SamplerCube + Sync>(
         };
     }
     match (&o.shader, o.per_fragment) {
-        (PreparedShader::Fresnel(s), false) => {
-            draw!(|v| s.vertex(t, v), |v| s.fragment(env, v), |v| s.fragment4(env, v))
-        }
-        (PreparedShader::Fresnel(s), true) => draw!(
-            |v| s.vertex_per_fragment(t, v),
-            |v| s.fragment_per_fragment(t, env, v),
-            |v| s.fragment_per_fragment4(t, env, v)
-        ),
-        (PreparedShader::Chromatic(s), false) => {
-            draw!(|v| s.vertex(t, v), |v| s.fragment(env, v), |v| s.fragment4(env, v))
-        }
-        (PreparedShader::Chromatic(s), true) => draw!(
-            |v| s.vertex_per_fragment(t, v),
-            |v| s.fragment_per_fragment(t, env, v),
-            |v| s.fragment_per_fragment4(t, env, v)
-        ),
+        (PreparedShader::Fresnel(s), false) => draw!(lanes * s),
+        (PreparedShader::Fresnel(s), true) => draw!(lanes PerFragment(s)),
+        (PreparedShader::Chromatic(s), false) => draw!(lanes * s),
+        (PreparedShader::Chromatic(s), true) => draw!(lanes PerFragment(s)),
         (PreparedShader::PhongRefract(s), false) => {
             draw!(|v| s.vertex(t, v), |v| s.fragment(env, v))
         }

@@ -36,6 +36,7 @@
 //! [`Pipeline::draw`]: prism::pipeline::Pipeline::draw
 
 mod frame;
+mod lanes;
 mod prepare;
 mod shader;
 

@@ -1,0 +1,168 @@
+//! The programs of the shaders that have a four-lane fragment stage (Fresnel and chromatic, per
+//! vertex and per fragment, and the sky box) as types rather than closures.
+//!
+//! The pipeline compiles its lane path once per instruction set (`prism::texture::SimdLevel`)
+//! and runs the one the CPU has: everything the lane path inlines, down to the shader's
+//! `fragment4` and the sampler's kernel, is then compiled for that set. A closure's body cannot
+//! be marked `#[inline(always)]`, and one that holds a whole inlined shader is too large for
+//! LLVM to inline on its own, so it would stay a function compiled for the baseline. A
+//! [`Program`] implementation's methods can be marked, so these inline all the way down.
+
+use glam::{Vec2, Vec4};
+use prism::draw::Program;
+use prism::fragment::FragmentIn;
+use prism::mesh::Vertex;
+use prism_shaders::glsl::SamplerCube;
+use prism_shaders::{Chromatic, ChromaticVaryings, Fresnel, FresnelVaryings, SurfaceVaryings, Transforms, VertexIn};
+
+use super::PreparedSky;
+
+/// A shader with a four-lane fragment stage, in one of its two forms: its varyings, its
+/// vertex stage, and its fragment stage one and four fragments at a time.
+pub(super) trait LaneShader: Sync {
+    /// What its vertex stage hands its fragment stage.
+    type Varyings: prism::Varyings + std::fmt::Debug;
+    /// The vertex stage.
+    fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, Self::Varyings);
+    /// The fragment stage.
+    fn fragment(&self, t: &Transforms, env: &impl SamplerCube, v: &Self::Varyings) -> Vec4;
+    /// The fragment stage of four fragments: the same four results as four calls.
+    fn fragment4(&self, t: &Transforms, env: &impl SamplerCube, v: [&Self::Varyings; 4]) -> [Vec4; 4];
+}
+
+/// A shader's per-fragment form (the vertex shader's quantities computed per fragment).
+pub(super) struct PerFragment<'a, S>(pub &'a S);
+
+impl LaneShader for Fresnel {
+    type Varyings = FresnelVaryings;
+    #[inline(always)]
+    fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, FresnelVaryings) {
+        Fresnel::vertex(self, t, v)
+    }
+    #[inline(always)]
+    fn fragment(&self, _: &Transforms, env: &impl SamplerCube, v: &FresnelVaryings) -> Vec4 {
+        Fresnel::fragment(self, env, v)
+    }
+    #[inline(always)]
+    fn fragment4(&self, _: &Transforms, env: &impl SamplerCube, v: [&FresnelVaryings; 4]) -> [Vec4; 4] {
+        Fresnel::fragment4(self, env, v)
+    }
+}
+
+impl LaneShader for Chromatic {
+    type Varyings = ChromaticVaryings;
+    #[inline(always)]
+    fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, ChromaticVaryings) {
+        Chromatic::vertex(self, t, v)
+    }
+    #[inline(always)]
+    fn fragment(&self, _: &Transforms, env: &impl SamplerCube, v: &ChromaticVaryings) -> Vec4 {
+        Chromatic::fragment(self, env, v)
+    }
+    #[inline(always)]
+    fn fragment4(&self, _: &Transforms, env: &impl SamplerCube, v: [&ChromaticVaryings; 4]) -> [Vec4; 4] {
+        Chromatic::fragment4(self, env, v)
+    }
+}
+
+impl LaneShader for PerFragment<'_, Fresnel> {
+    type Varyings = SurfaceVaryings;
+    #[inline(always)]
+    fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, SurfaceVaryings) {
+        self.0.vertex_per_fragment(t, v)
+    }
+    #[inline(always)]
+    fn fragment(&self, t: &Transforms, env: &impl SamplerCube, v: &SurfaceVaryings) -> Vec4 {
+        self.0.fragment_per_fragment(t, env, v)
+    }
+    #[inline(always)]
+    fn fragment4(&self, t: &Transforms, env: &impl SamplerCube, v: [&SurfaceVaryings; 4]) -> [Vec4; 4] {
+        self.0.fragment_per_fragment4(t, env, v)
+    }
+}
+
+impl LaneShader for PerFragment<'_, Chromatic> {
+    type Varyings = SurfaceVaryings;
+    #[inline(always)]
+    fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, SurfaceVaryings) {
+        self.0.vertex_per_fragment(t, v)
+    }
+    #[inline(always)]
+    fn fragment(&self, t: &Transforms, env: &impl SamplerCube, v: &SurfaceVaryings) -> Vec4 {
+        self.0.fragment_per_fragment(t, env, v)
+    }
+    #[inline(always)]
+    fn fragment4(&self, t: &Transforms, env: &impl SamplerCube, v: [&SurfaceVaryings; 4]) -> [Vec4; 4] {
+        self.0.fragment_per_fragment4(t, env, v)
+    }
+}
+
+/// An object drawn with a [`LaneShader`]: its transforms, the environment, and its opacity
+/// (the shader's alpha times it).
+pub(super) struct LaneProgram<'a, Sh, S> {
+    pub shader: Sh,
+    pub transforms: &'a Transforms,
+    pub env: &'a S,
+    pub opacity: f32,
+}
+
+impl<Sh: LaneShader, S: SamplerCube + Sync> LaneProgram<'_, Sh, S> {
+    #[inline(always)]
+    fn out(&self, c: Vec4) -> Vec4 {
+        c.truncate().extend(c.w * self.opacity)
+    }
+}
+
+impl<Sh: LaneShader, S: SamplerCube + Sync> Program<Vertex> for LaneProgram<'_, Sh, S> {
+    type Varyings = Sh::Varyings;
+    type Output = Vec4;
+    const LANES: bool = true;
+
+    #[inline(always)]
+    fn vertex(&self, v: &Vertex) -> (Vec4, Sh::Varyings) {
+        let attributes = VertexIn {
+            position: v.position,
+            normal: v.normal,
+        };
+        self.shader.vertex(self.transforms, &attributes)
+    }
+
+    #[inline(always)]
+    fn fragment(&self, _: &FragmentIn, v: &Sh::Varyings) -> Vec4 {
+        self.out(self.shader.fragment(self.transforms, self.env, v))
+    }
+
+    #[inline(always)]
+    fn fragment4(&self, _: &[FragmentIn; 4], v: [&Sh::Varyings; 4]) -> [Vec4; 4] {
+        self.shader.fragment4(self.transforms, self.env, v).map(|c| self.out(c))
+    }
+}
+
+/// The sky box's program: the full-screen triangle's NDC as its varying, the environment
+/// along the eye ray through it.
+pub(super) struct SkyProgram<'a, S> {
+    pub sky: &'a PreparedSky,
+    pub env: &'a S,
+}
+
+impl<S: SamplerCube + Sync> Program<Vec2> for SkyProgram<'_, S> {
+    type Varyings = Vec2;
+    type Output = Vec4;
+    const LANES: bool = true;
+
+    #[inline(always)]
+    fn vertex(&self, &ndc: &Vec2) -> (Vec4, Vec2) {
+        (ndc.extend(0.0).extend(1.0), ndc)
+    }
+
+    #[inline(always)]
+    fn fragment(&self, _: &FragmentIn, ndc: &Vec2) -> Vec4 {
+        self.env.texture(self.sky.ray(*ndc))
+    }
+
+    #[inline(always)]
+    fn fragment4(&self, _: &[FragmentIn; 4], ndc: [&Vec2; 4]) -> [Vec4; 4] {
+        let [a, b, c, d] = ndc.map(|ndc| self.sky.ray(*ndc));
+        self.env.texture4([&a, &b, &c, &d])
+    }
+}
