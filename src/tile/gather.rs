@@ -29,13 +29,21 @@ use crate::setup::SetupTriangle;
 use crate::state::CompareFunc;
 use crate::stats::DrawStats;
 
-/// Up to four fragments waiting to be shaded: their tile pixels, built-ins and varyings.
+/// The fragments waiting to be shaded, a ring of eight: their tile pixels, built-ins and
+/// varyings. A span adds one fragment or a quad at a time and shades a group as soon as four
+/// are waiting, so at most seven wait: the group is shaded from one place in the loop, so the
+/// shader is inlined once there.
 pub(super) struct Queue<V> {
+    /// The oldest waiting fragment's slot, and how many wait.
+    head: usize,
     len: usize,
-    pixel: [usize; 4],
-    inputs: [FragmentIn; 4],
-    varyings: [V; 4],
+    pixel: [usize; RING],
+    inputs: [FragmentIn; RING],
+    varyings: [V; RING],
 }
+
+/// The queue's slots.
+const RING: usize = 8;
 
 impl<V: Varyings> Queue<V> {
     /// An empty queue.
@@ -46,11 +54,26 @@ impl<V: Varyings> Queue<V> {
             primitive_id: 0,
         };
         Queue {
+            head: 0,
             len: 0,
-            pixel: [0; 4],
-            inputs: [none; 4],
-            varyings: [V::from_components(&[0.0; MAX_COMPONENTS]); 4],
+            pixel: [0; RING],
+            inputs: [none; RING],
+            varyings: [V::from_components(&[0.0; MAX_COMPONENTS]); RING],
         }
+    }
+
+    /// Adds one fragment (the ring never holds more than seven before a push).
+    #[inline(always)]
+    fn push(&mut self, pixel: usize, input: FragmentIn, varyings: V) {
+        let slot = (self.head + self.len) % RING;
+        (self.pixel[slot], self.inputs[slot], self.varyings[slot]) = (pixel, input, varyings);
+        self.len += 1;
+    }
+
+    /// The slot of the `l`-th waiting fragment.
+    #[inline(always)]
+    fn slot(&self, l: usize) -> usize {
+        (self.head + l) % RING
     }
 }
 
@@ -87,6 +110,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let mut k = 0;
         while k < n {
             let p = first + k;
+            let mut step = 1;
+            let mut whole_quad = false;
             if fits_lanes::<V>() && k + 4 <= n {
                 let i4 = Vec4::splat(i) + Vec4::new(0.0, 1.0, 2.0, 3.0);
                 let z4 = clamp_to_range4(Vec4::splat(tri.z.dx) * i4 + Vec4::splat(z_row), lo, hi);
@@ -103,36 +128,39 @@ impl<V: Varyings> Tile<'_, '_, V> {
                             front_facing: tri.front_facing,
                             primitive_id: tri.primitive,
                         };
-                        self.enqueue(color, queue, p + l, input, quad_pixel(&quad, l), fragment);
+                        queue.push(p + l, input, quad_pixel(&quad, l));
                     }
-                    (k, i, fx) = (k + 4, i + 4.0, fx + 4.0);
-                    continue;
+                    (step, whole_quad) = (4, true);
                 }
             }
-            // One pixel: the fast path's arithmetic for it.
-            let z = clamp_to_range(tri.z.dx * i + z_row, lo, hi);
-            let passes = !DEPTH
-                || if LESS {
-                    z < self.depth[p]
+            if !whole_quad {
+                // One pixel: the fast path's arithmetic for it.
+                let z = clamp_to_range(tri.z.dx * i + z_row, lo, hi);
+                let passes = !DEPTH
+                    || if LESS {
+                        z < self.depth[p]
+                    } else {
+                        func.passes(z, self.depth[p])
+                    };
+                if passes {
+                    if DEPTH && write_depth {
+                        self.depth[p] = z;
+                    }
+                    let inv_w = tri.inv_w.dx * i + inv_w_row;
+                    let input = FragmentIn {
+                        frag_coord: Vec4::new(fx, fy, z, inv_w),
+                        front_facing: tri.front_facing,
+                        primitive_id: tri.primitive,
+                    };
+                    queue.push(p, input, tri.planes.span_pixel(&row, i, 1.0 / inv_w));
                 } else {
-                    func.passes(z, self.depth[p])
-                };
-            if passes {
-                if DEPTH && write_depth {
-                    self.depth[p] = z;
+                    failed += 1;
                 }
-                let inv_w = tri.inv_w.dx * i + inv_w_row;
-                let input = FragmentIn {
-                    frag_coord: Vec4::new(fx, fy, z, inv_w),
-                    front_facing: tri.front_facing,
-                    primitive_id: tri.primitive,
-                };
-                let varyings = tri.planes.span_pixel(&row, i, 1.0 / inv_w);
-                self.enqueue(color, queue, p, input, varyings, fragment);
-            } else {
-                failed += 1;
             }
-            (k, i, fx) = (k + 1, i + 1.0, fx + 1.0);
+            if queue.len >= 4 {
+                self.flush(color, queue, fragment);
+            }
+            (k, i, fx) = (k + step, i + step as f32, fx + step as f32);
         }
         early_tested(n as u64, failed)
     }
@@ -152,7 +180,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
     {
         let mut queue = Queue::new();
         // The loop of `each_span` written out: without closures it inlines whole into the
-        // draw's entry, which is what `AVX2`'s compilation needs (see `draw_tile`).
+        // draw's entry, which is what the AVX2 compilation needs (see `draw_tile`).
         let mut n = DrawStats::default();
         let rect = self.rect;
         for &t in list {
@@ -164,35 +192,13 @@ impl<V: Varyings> Tile<'_, '_, V> {
             }
         }
         self.stats += n;
-        self.flush(color, &mut queue, fragment);
+        self.flush_last(color, &mut queue, fragment);
     }
 
-    /// Adds one fragment to the queue, shading the queue when it is full.
-    #[inline(always)]
-    fn enqueue<C, FS>(
-        &mut self,
-        color: &mut C,
-        queue: &mut Queue<V>,
-        pixel: usize,
-        input: FragmentIn,
-        varyings: V,
-        fragment: &FS,
-    ) where
-        C: ColorStore + ?Sized,
-        FS: FragmentStage<V>,
-    {
-        let l = queue.len;
-        (queue.pixel[l], queue.inputs[l], queue.varyings[l]) = (pixel, input, varyings);
-        queue.len += 1;
-        if queue.len == 4 {
-            self.flush(color, queue, fragment);
-        }
-    }
-
-    /// Shades the waiting fragments (padding a partial group with copies of its last) and
-    /// stores them in order: blending, the colour store in the format, the coverage id.
-    #[inline(always)]
-    pub(super) fn flush<C, FS>(&mut self, color: &mut C, queue: &mut Queue<V>, fragment: &FS)
+    /// Shades the tile's last one to three fragments, padded with copies of the last (whose
+    /// results are dropped). Once a tile, so not inlined: the shader is inlined once, in the loop.
+    #[inline(never)]
+    fn flush_last<C, FS>(&mut self, color: &mut C, queue: &mut Queue<V>, fragment: &FS)
     where
         C: ColorStore + ?Sized,
         FS: FragmentStage<V>,
@@ -201,38 +207,64 @@ impl<V: Varyings> Tile<'_, '_, V> {
         if len == 0 {
             return;
         }
+        let last = queue.slot(len - 1);
         for l in len..4 {
-            (queue.inputs[l], queue.varyings[l]) = (queue.inputs[len - 1], queue.varyings[len - 1]);
+            let s = queue.slot(l);
+            (queue.pixel[s], queue.inputs[s], queue.varyings[s]) =
+                (queue.pixel[last], queue.inputs[last], queue.varyings[last]);
         }
-        let [v0, v1, v2, v3] = &queue.varyings;
-        let out = fragment.shade4(&queue.inputs, [v0, v1, v2, v3]);
+        queue.len = 4;
+        self.flush_group(color, queue, fragment, len);
+    }
+
+    /// Shades the four oldest waiting fragments and stores them in order.
+    #[inline(always)]
+    fn flush<C, FS>(&mut self, color: &mut C, queue: &mut Queue<V>, fragment: &FS)
+    where
+        C: ColorStore + ?Sized,
+        FS: FragmentStage<V>,
+    {
+        self.flush_group(color, queue, fragment, 4);
+    }
+
+    /// Shades the four oldest waiting fragments and stores the first `keep` of them in order:
+    /// blending, the colour store in the format, the coverage id.
+    #[inline(always)]
+    fn flush_group<C, FS>(&mut self, color: &mut C, queue: &mut Queue<V>, fragment: &FS, keep: usize)
+    where
+        C: ColorStore + ?Sized,
+        FS: FragmentStage<V>,
+    {
+        let slots: [usize; 4] = std::array::from_fn(|l| queue.slot(l));
+        let inputs = slots.map(|s| queue.inputs[s]);
+        let [v0, v1, v2, v3] = slots.map(|s| &queue.varyings[s]);
+        let out = fragment.shade4(&inputs, [v0, v1, v2, v3]);
+        // The lane path is taken only for shaders that cannot discard: every output has a colour.
+        let src = out.map(|o| o.resolve().map_or(Vec4::ZERO, |(s, _)| s));
+        let pixels = slots.map(|s| queue.pixel[s]);
+        (queue.head, queue.len) = ((queue.head + 4) % RING, queue.len - 4);
         let st = self.ctx.state;
-        let object = st.object_id.wrapping_add(1);
-        let [p0, p1, p2, p3] = queue.pixel;
-        if len == 4 && st.blend.is_none() && self.coverage.is_none() && [p1, p2, p3] == [p0 + 1, p0 + 2, p0 + 3] {
+        let [p0, p1, p2, p3] = pixels;
+        if keep == 4 && st.blend.is_none() && self.coverage.is_none() && [p1, p2, p3] == [p0 + 1, p0 + 2, p0 + 3] {
             // Four neighbours (a quad that passed whole, the common case): stored together, as the
             // fast path stores its quads.
-            let src = out.map(|o| o.resolve().map_or(Vec4::ZERO, |(s, _)| s));
             color.store4(p0, src, [true; 4]);
-            queue.len = 0;
             return;
         }
-        for ((&p, input), o) in queue.pixel.iter().zip(&queue.inputs).zip(out).take(len) {
-            let Some((src, _)) = o.resolve() else {
-                continue; // never: the lane path is taken only for shaders that cannot discard
-            };
+        let object = st.object_id.wrapping_add(1);
+        for l in 0..keep {
+            let p = pixels[l];
             match &st.blend {
-                Some(b) => color.store(p, blend(b, src, color.load(p), C::FIXED_POINT)),
-                None => color.store(p, src),
+                Some(b) => color.store(p, blend(b, src[l], color.load(p), C::FIXED_POINT)),
+                None => color.store(p, src[l]),
             }
             if let Some(cov) = self.coverage.as_deref_mut() {
                 cov[p] = Coverage {
                     object,
-                    primitive: input.primitive_id,
+                    primitive: inputs[l].primitive_id,
                 };
             }
         }
-        queue.len = 0;
     }
 }
 

@@ -151,7 +151,8 @@ where
     };
     match color {
         ColorTile::Rgba8(c) => t.triangles::<[[u8; 4]], FS, REFERENCE, AVX2>(c, list, setup, fragment),
-        ColorTile::Rgba32F(c) => t.triangles::<[Vec4], FS, REFERENCE, AVX2>(c, list, setup, fragment),
+        // Float colour (EXR output, rarely drawn in bulk) has one compilation, the baseline's.
+        ColorTile::Rgba32F(c) => t.triangles::<[Vec4], FS, REFERENCE, false>(c, list, setup, fragment),
     }
     let trace = traced.map(|(x, y)| PixelTrace {
         x: x as u32,
@@ -192,7 +193,10 @@ impl<V: Varyings> Tile<'_, '_, V> {
         } else {
             match self.ctx.path {
                 ShadingPath::Reference => self.reference_triangles::<C, FS>(color, list, setup, fragment),
-                ShadingPath::Fast => self.fast_triangles::<C, FS, AVX2>(color, list, setup, fragment),
+                ShadingPath::Fast if gather::queues::<V, FS>() => {
+                    self.lane_triangles::<C, FS, AVX2>(color, list, setup, fragment)
+                }
+                ShadingPath::Fast => self.fast_triangles::<C, FS>(color, list, setup, fragment),
             }
         }
     }
@@ -232,15 +236,36 @@ impl<V: Varyings> Tile<'_, '_, V> {
         }
     }
 
-    /// Picks the fast span loop compiled for this draw's depth mode, then draws.
+    /// The lane path of a lane-wide program that cannot discard or write depth: its fragments
+    /// go through the queue, and only its rare late-tested draws (`early_z` off) through the
+    /// reference path, so the quad loops are not compiled for it at all. Inlined all the way
+    /// down, so that its AVX2 compilation is whole (see [`draw_tile`]).
     #[inline(always)]
-    fn fast_triangles<C, FS, const AVX2: bool>(
+    fn lane_triangles<C, FS, const AVX2: bool>(
         &mut self,
         color: &mut C,
         list: &[u32],
         setup: &[Vec<SetupTriangle<V>>],
         fragment: &FS,
     ) where
+        C: ColorStore + ?Sized,
+        FS: FragmentStage<V>,
+    {
+        let st = self.ctx.state;
+        let early = st.early_z && !FS::Output::WRITES_DEPTH;
+        let (test, less) = (st.depth.test, st.depth.func == CompareFunc::Less);
+        debug_assert!(self.traced.is_none(), "a traced draw takes the reference path");
+        match (test, less && test, early || !test) {
+            (_, _, false) => self.reference_triangles::<C, FS>(color, list, setup, fragment),
+            (true, true, true) => self.gathered_spans::<C, FS, true, true, AVX2>(color, list, setup, fragment),
+            (true, false, true) => self.gathered_spans::<C, FS, true, false, AVX2>(color, list, setup, fragment),
+            (false, _, true) => self.gathered_spans::<C, FS, false, false, AVX2>(color, list, setup, fragment),
+        }
+    }
+
+    /// Picks the fast span loop compiled for this draw's depth mode, then draws.
+    fn fast_triangles<C, FS>(&mut self, color: &mut C, list: &[u32], setup: &[Vec<SetupTriangle<V>>], fragment: &FS)
+    where
         C: ColorStore + ?Sized,
         FS: FragmentStage<V>,
     {
@@ -261,17 +286,6 @@ impl<V: Varyings> Tile<'_, '_, V> {
         }
         let test = st.depth.test;
         debug_assert!(self.traced.is_none(), "a traced draw takes the reference path");
-        if gather::queues::<V, FS>() {
-            // A lane-wide program that cannot discard or write depth: its fragments go through the
-            // queue, and only its rare late-tested draws (`early_z` off) through the reference
-            // path, so the quad loops are not compiled for it at all.
-            return match (test, less && test, early || !test) {
-                (_, _, false) => self.reference_triangles::<C, FS>(color, list, setup, fragment),
-                (true, true, true) => self.gathered_spans::<C, FS, true, true, AVX2>(color, list, setup, fragment),
-                (true, false, true) => self.gathered_spans::<C, FS, true, false, AVX2>(color, list, setup, fragment),
-                (false, _, true) => self.gathered_spans::<C, FS, false, false, AVX2>(color, list, setup, fragment),
-            };
-        }
         if C::FIXED_POINT {
             go!((test, early && test, less && test, plain);
                 false false false true
