@@ -27,7 +27,6 @@ bench=("$prism" bench --against "$backend" --frames "$frames" --threads 2)
 echo "| workload | size | prism min / median | wgpu ($backend) min / median | wgpu/CPU min / median |"
 echo "|---|---|---|---|---|"
 row "chromatic sphere, 20k triangles" "${bench[@]}" benches/chromatic-sphere-20k.toml
-row "ablation: SSE2 lane path (PRISM_SIMD=sse2)" PRISM_SIMD=sse2 "${bench[@]}" benches/chromatic-sphere-20k.toml
 row "ablation: scalar sampler (PRISM_SIMD=scalar)" PRISM_SIMD=scalar "${bench[@]}" benches/chromatic-sphere-20k.toml
 row "ablation: reference path (PRISM_SHADING=reference)" PRISM_SHADING=reference "${bench[@]}" benches/chromatic-sphere-20k.toml
 row "Fresnel torus scene" "${bench[@]}" assets/scenes/fresnel.toml --size 1024x1024

@@ -125,32 +125,12 @@ fn bits(v: Vec4) -> [u32; 4] {
     v.to_array().map(f32::to_bits)
 }
 
-/// `texture_each`, `texture_channel_each`, `texture4` and `texture_channel4` at `level` against
-/// the scalar `texture` and `texture_channel`, each for `count` directions; returns the number
-/// of lookups compared by the four-lane calls.
+/// `texture4` and `texture_channel4` at `level` against the scalar `texture` and
+/// `texture_channel` for `count` directions; returns the number of lookups compared.
 fn compare(sampler: CubeSampler<'_>, level: SimdLevel, count: usize, seed: u64) -> usize {
     let lanes = sampler.with_level(level);
     let mut rng = Rng(seed);
     let size = sampler.map.size();
-    // Many at once, compiled for the level as the pipeline's lane path is.
-    let many: Vec<Vec3> = (0..count).map(|_| adversarial(&mut rng, size)).collect();
-    let channel = (rng.next_u64() % 4) as usize;
-    let (got, got_channel) = (lanes.texture_each(&many), lanes.texture_channel_each(&many, channel));
-    assert_eq!((got.len(), got_channel.len()), (count, count));
-    for ((d, v), c) in many.iter().zip(&got).zip(&got_channel) {
-        let want = sampler.texture(*d);
-        assert_eq!(
-            bits(*v),
-            bits(want),
-            "{level:?} {sampler:?} texture_each of {d:?}: {v} vs scalar {want}"
-        );
-        let want = sampler.texture_channel(*d, channel);
-        assert_eq!(
-            c.to_bits(),
-            want.to_bits(),
-            "{level:?} texture_channel_each {channel} of {d:?}"
-        );
-    }
     for _ in 0..count / 4 {
         let dirs: [Vec3; 4] = std::array::from_fn(|_| adversarial(&mut rng, size));
         let [a, b, c, d] = &dirs;

@@ -95,8 +95,7 @@ fn every_scene_draws_the_same_bits_on_both_per_pixel_paths_at_every_simd_level()
                     simd: Some(simd),
                     ..options
                 };
-                let pipeline = Pipeline::new().with_path(path).with_simd(simd);
-                let r = render::render_with(&pipeline, &prepared, &options).unwrap();
+                let r = render::render_with(&Pipeline::new().with_path(path), &prepared, &options).unwrap();
                 let f = &r.framebuffer;
                 let colors: Vec<u32> = (0..w * h)
                     .flat_map(|i| f.color_at(i % w, i / w).to_array())

@@ -30,7 +30,6 @@ use crate::raster::{ChunkBins, TileBins};
 use crate::setup::{GUARD_BAND_PIXELS, SetupParams, SetupTriangle, WindowTransform, WindowVertex};
 use crate::state::{ClipDepth, CullMode, State};
 use crate::stats::{DrawStats, StageTimes};
-use crate::texture::SimdLevel;
 use crate::tile::{ShadingPath, TileContext};
 use crate::trace::PixelTrace;
 use crate::vertex::{ShadedVertex, shade_vertices_into};
@@ -83,8 +82,6 @@ pub struct Pipeline {
     scratch: Mutex<Scratch>,
     /// The per-pixel path its draws take.
     path: ShadingPath,
-    /// The instruction set the lane path is compiled for.
-    simd: SimdLevel,
 }
 
 /// The per-draw buffers. Measured on the benchmark sphere: allocating them afresh for each
@@ -148,7 +145,6 @@ impl Pipeline {
             pool: None,
             scratch: Mutex::default(),
             path: ShadingPath::from_env(),
-            simd: SimdLevel::from_env(),
         }
     }
 
@@ -169,23 +165,6 @@ impl Pipeline {
     /// The per-pixel path this pipeline's draws take.
     pub fn path(&self) -> ShadingPath {
         self.path
-    }
-
-    /// This pipeline with its lane path (programs with a four-lane fragment stage) compiled for
-    /// `level`, one of [`SimdLevel::available`] (the image is the same at every level; by
-    /// default the level `PRISM_SIMD` names, else the best the CPU has).
-    pub fn with_simd(self, level: SimdLevel) -> Self {
-        let simd = if SimdLevel::available().contains(&level) {
-            level
-        } else {
-            SimdLevel::best()
-        };
-        Pipeline { simd, ..self }
-    }
-
-    /// The instruction set this pipeline's lane path is compiled for.
-    pub fn simd(&self) -> SimdLevel {
-        self.simd
     }
 
     fn run<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
@@ -395,7 +374,6 @@ fn draw_impl<A: Sync, P: Program<A>, const TRACED: bool>(
         trace,
         depth_bounds,
         path: pipeline.path,
-        simd: pipeline.simd,
     };
     let fragment = FragmentsOf::new(&draw.program);
     let (stats, mut traced) =

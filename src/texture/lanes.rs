@@ -26,54 +26,38 @@ use super::model::FilterModel;
 use super::sampler::{CubeSampler, Filter};
 use super::select::FaceTie;
 
-/// Which implementation of four-lane lookups a sampler uses, and which instruction set the
-/// pipeline's lane path is compiled for ([`SimdLevel::run`]). All give the same bits.
+/// Which implementation of four-lane lookups a sampler uses. All give the same bits.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum SimdLevel {
     /// Four calls of the scalar sampler.
     Scalar,
     /// SSE2 lanes (x86-64 only).
     Sse2,
-    /// The SSE2 kernel with the lane path compiled for AVX2, 256-bit lanes where they pay
-    /// (x86-64 CPUs that have AVX2, found at run time).
-    Avx2,
 }
 
 impl SimdLevel {
     /// The best level this CPU has.
     pub fn best() -> SimdLevel {
-        if avx2_detected() {
-            SimdLevel::Avx2
-        } else if cfg!(target_arch = "x86_64") {
+        if cfg!(target_arch = "x86_64") {
             SimdLevel::Sse2
         } else {
             SimdLevel::Scalar
         }
     }
 
-    /// The level `PRISM_SIMD` names (`scalar`, `sse2` or `avx2`), if this CPU has it; else the best.
+    /// The level `PRISM_SIMD` names (`scalar` or `sse2`), if this CPU has it; else the best.
     pub fn from_env() -> SimdLevel {
-        let named = match std::env::var("PRISM_SIMD").as_deref() {
+        match std::env::var("PRISM_SIMD").as_deref() {
             Ok("scalar") => SimdLevel::Scalar,
-            Ok("sse2") => SimdLevel::Sse2,
-            Ok("avx2") => SimdLevel::Avx2,
-            _ => return SimdLevel::best(),
-        };
-        if SimdLevel::available().contains(&named) {
-            named
-        } else {
-            SimdLevel::best()
+            _ => SimdLevel::best(),
         }
     }
 
     /// Every level this CPU has, the scalar one first.
     pub fn available() -> Vec<SimdLevel> {
         let mut levels = vec![SimdLevel::Scalar];
-        if cfg!(target_arch = "x86_64") {
+        if SimdLevel::best() == SimdLevel::Sse2 {
             levels.push(SimdLevel::Sse2);
-        }
-        if avx2_detected() {
-            levels.push(SimdLevel::Avx2);
         }
         levels
     }
@@ -83,61 +67,7 @@ impl SimdLevel {
         match self {
             SimdLevel::Scalar => "scalar",
             SimdLevel::Sse2 => "sse2",
-            SimdLevel::Avx2 => "avx2",
         }
-    }
-
-    /// Does `work`, compiled for this level's instruction set: at [`SimdLevel::Avx2`] inside a
-    /// function with AVX2 enabled, so that whatever `work` inlines (the lane path, the shader,
-    /// the sampler's kernel) is compiled with AVX2's three-operand instructions; at the other
-    /// levels as it is. The same bits either way: enabling AVX2 adds no fused multiply-add (a
-    /// separate feature, never enabled here) and changes no rounding.
-    #[inline(always)]
-    pub(crate) fn run<W: LevelWork>(self, work: W) -> W::Output {
-        match self {
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: `Avx2` is only ever chosen where `avx2_detected` found AVX2 on this CPU
-            // (`best`, `from_env`, `available`), and is tested again here.
-            SimdLevel::Avx2 if avx2_detected() => unsafe { avx2::run(work) },
-            _ => work.run(),
-        }
-    }
-}
-
-/// Work that [`SimdLevel::run`] compiles per level. Its `run` must be `#[inline(always)]`, and
-/// so must what it calls down to the kernels: only what is inlined into the level's entry is
-/// compiled for the level (a closure cannot be marked so, and a large one is not inlined).
-pub(crate) trait LevelWork {
-    /// What the work returns.
-    type Output;
-    /// Does the work.
-    fn run(self) -> Self::Output;
-}
-
-/// Whether this CPU has AVX2 (cached by the standard library after the first test).
-#[inline]
-fn avx2_detected() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
-}
-
-/// The AVX2 entry: its body is compiled with AVX2 enabled, and so is everything LLVM inlines
-/// into it.
-#[cfg(target_arch = "x86_64")]
-mod avx2 {
-    /// Does `work` with AVX2 enabled.
-    ///
-    /// # Safety
-    /// The CPU must have AVX2.
-    #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn run<W: super::LevelWork>(work: W) -> W::Output {
-        work.run()
     }
 }
 
@@ -148,7 +78,7 @@ impl CubeSampler<'_> {
         match (self.level, self.model) {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: the kernel uses SSE2 only, which every x86-64 CPU has.
-            (SimdLevel::Sse2 | SimdLevel::Avx2, FilterModel::Exact) => unsafe { sse2::sample4(self, dirs) },
+            (SimdLevel::Sse2, FilterModel::Exact) => unsafe { sse2::sample4(self, dirs) },
             _ => dirs.map(|d| self.scalar_texture(*d)),
         }
     }
@@ -160,64 +90,9 @@ impl CubeSampler<'_> {
         match (self.level, self.model) {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: as for `texture_lanes`, SSE2 is part of the x86-64 baseline.
-            (SimdLevel::Sse2 | SimdLevel::Avx2, FilterModel::Exact) => unsafe { sse2::sample_channel4(self, dirs, c) },
+            (SimdLevel::Sse2, FilterModel::Exact) => unsafe { sse2::sample_channel4(self, dirs, c) },
             _ => dirs.map(|d| self.scalar_texture(*d).as_ref()[c & 3]),
         }
-    }
-}
-
-impl CubeSampler<'_> {
-    /// [`texture`](prism_shaders::SamplerCube::texture) along each of `dirs`, four at a time in
-    /// this sampler's lanes and compiled for its [`SimdLevel`] as the pipeline's lane path is
-    /// ([`SimdLevel::run`]): the same values as one call each.
-    pub fn texture_each(&self, dirs: &[Vec3]) -> Vec<Vec4> {
-        self.level.run(Lookups {
-            sampler: self,
-            dirs,
-            channel: None,
-        })
-    }
-
-    /// Channel `c` (0..4) of [`texture_each`](Self::texture_each): the same values as one call
-    /// of the scalar `texture_channel` each (in `x`; the other components zero).
-    pub fn texture_channel_each(&self, dirs: &[Vec3], c: usize) -> Vec<f32> {
-        let lookups = Lookups {
-            sampler: self,
-            dirs,
-            channel: Some(c & 3),
-        };
-        self.level.run(lookups).into_iter().map(|v| v.x).collect()
-    }
-}
-
-/// Lookups of many directions as work for [`SimdLevel::run`].
-struct Lookups<'a, 's> {
-    sampler: &'a CubeSampler<'s>,
-    dirs: &'a [Vec3],
-    /// One channel, or all four.
-    channel: Option<usize>,
-}
-
-impl LevelWork for Lookups<'_, '_> {
-    type Output = Vec<Vec4>;
-
-    #[inline(always)]
-    fn run(self) -> Vec<Vec4> {
-        let mut out = Vec::with_capacity(self.dirs.len());
-        for group in self.dirs.chunks(4) {
-            // A last group of one to three is padded with its last direction.
-            let d = |l: usize| &group[l.min(group.len() - 1)];
-            let dirs = [d(0), d(1), d(2), d(3)];
-            let values = match self.channel {
-                None => self.sampler.texture_lanes(dirs),
-                Some(c) => self
-                    .sampler
-                    .texture_channel_lanes(dirs, c)
-                    .map(|v| Vec4::new(v, 0.0, 0.0, 0.0)),
-            };
-            out.extend_from_slice(&values[..group.len()]);
-        }
-        out
     }
 }
 
@@ -373,15 +248,15 @@ mod sse2 {
         (face, s, t, special)
     }
 
-    /// Step 2, texel coordinates: each lane's index within its padded face,
-    /// (j + 1)·stride + i + 1, of its footprint's first texel, and the bilinear weights (zero for
-    /// `NEAREST`).
+    /// Step 2, texel coordinates: each lane's padded index face·stride² + (j + 1)·stride + i + 1
+    /// of its footprint's first texel, and the bilinear weights (zero for `NEAREST`).
     #[inline(always)]
-    unsafe fn within_face(sampler: &CubeSampler<'_>, s: __m128, t: __m128) -> (__m128i, __m128, __m128) {
+    unsafe fn texels(sampler: &CubeSampler<'_>, face: __m128i, s: __m128, t: __m128) -> ([usize; 4], __m128, __m128) {
         let zero = _mm_setzero_ps();
         let size = sampler.map.size() as i32;
         let n = _mm_set1_ps(size as f32);
         let stride = size + 2;
+        let face = ints(face);
         let (i, j, a, b) = if sampler.filter == Filter::Nearest {
             // min(trunc(s·W), W − 1).
             let last = _mm_set1_epi32(size - 1);
@@ -402,16 +277,9 @@ mod sse2 {
             _mm_madd_epi16(_mm_add_epi32(j, ones), _mm_set1_epi32(stride)),
             _mm_add_epi32(i, ones),
         );
-        (within, a, b)
-    }
-
-    /// Step 2 with the face: each lane's padded index face·stride² + (j + 1)·stride + i + 1.
-    #[inline(always)]
-    unsafe fn texels(sampler: &CubeSampler<'_>, face: __m128i, s: __m128, t: __m128) -> ([usize; 4], __m128, __m128) {
-        let (within, a, b) = within_face(sampler, s, t);
-        let stride = sampler.map.size() as usize + 2;
-        let (face, within) = (ints(face), ints(within));
-        let at = |l: usize| face[l] as usize * stride * stride + within[l] as usize;
+        let within = ints(within);
+        let face_len = stride as usize * stride as usize;
+        let at = |l: usize| face[l] as usize * face_len + within[l] as usize;
         ([at(0), at(1), at(2), at(3)], a, b)
     }
 

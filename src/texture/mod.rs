@@ -29,7 +29,6 @@ mod select;
 
 pub use cubemap::{CubeMap, MAX_SIZE};
 pub use error::{CubeMapError, ImageFault};
-pub(crate) use lanes::LevelWork;
 pub use lanes::SimdLevel;
 pub use layout::Layout;
 pub use model::{FilterModel, unorm8_times_reciprocal};

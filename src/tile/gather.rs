@@ -168,7 +168,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
     /// The lane path over the list's spans; the tile's last group is flushed at the end.
     /// (A traced draw never comes here: it takes the reference path.)
     #[inline(always)]
-    pub(super) fn gathered_spans<C, FS, const DEPTH: bool, const LESS: bool, const AVX2: bool>(
+    pub(super) fn gathered_spans<C, FS, const DEPTH: bool, const LESS: bool>(
         &mut self,
         color: &mut C,
         list: &[u32],
@@ -179,8 +179,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         FS: FragmentStage<V>,
     {
         let mut queue = Queue::new();
-        // The loop of `each_span` written out: without closures it inlines whole into the
-        // draw's entry, which is what the AVX2 compilation needs (see `draw_tile`).
+        // The loop of `each_span`, written out so that the span loop is not in a closure.
         let mut n = DrawStats::default();
         let rect = self.rect;
         for &t in list {

@@ -32,7 +32,6 @@ use crate::raster::{TileGrid, binned, spans};
 use crate::setup::SetupTriangle;
 use crate::state::{CompareFunc, State};
 use crate::stats::DrawStats;
-use crate::texture::{LevelWork, SimdLevel};
 use crate::trace::{FragmentRecord, PixelTrace};
 
 /// Which per-pixel path a pipeline's draws take. Both give the same image bit for bit.
@@ -57,66 +56,11 @@ pub(crate) struct TileContext<'a> {
     pub depth_bounds: (f32, f32),
     /// Which per-pixel path to take.
     pub path: ShadingPath,
-    /// The instruction set the lane path runs in.
-    pub simd: SimdLevel,
 }
 
 /// Draws the triangles `list` (indices into `setup`) into one tile; on the reference path
-/// where `REFERENCE` (only that path is then compiled), else on the context's. The lane path
-/// ([`gather`]) is compiled a second time for AVX2 and runs there at [`SimdLevel::Avx2`].
+/// where `REFERENCE` (only that path is then compiled), else on the context's.
 pub(crate) fn draw_tile<V, FS, const REFERENCE: bool>(
-    ctx: &TileContext<'_>,
-    tile: TileMut<'_>,
-    list: &[u32],
-    setup: &[Vec<SetupTriangle<V>>],
-    fragment: &FS,
-) -> (DrawStats, Option<PixelTrace<V>>)
-where
-    V: Varyings,
-    FS: FragmentStage<V>,
-{
-    if const { !REFERENCE && gather::queues::<V, FS>() }
-        && ctx.path == ShadingPath::Fast
-        && ctx.simd == SimdLevel::Avx2
-        && ctx.trace.is_none()
-    {
-        ctx.simd.run(TileWork {
-            ctx,
-            tile,
-            list,
-            setup,
-            fragment,
-        })
-    } else {
-        draw_tile_inlined::<V, FS, REFERENCE, false>(ctx, tile, list, setup, fragment)
-    }
-}
-
-/// One tile's lane path as work for [`SimdLevel::run`].
-struct TileWork<'a, 'c, V, FS> {
-    ctx: &'a TileContext<'c>,
-    tile: TileMut<'a>,
-    list: &'a [u32],
-    setup: &'a [Vec<SetupTriangle<V>>],
-    fragment: &'a FS,
-}
-
-impl<V: Varyings, FS: FragmentStage<V>> LevelWork for TileWork<'_, '_, V, FS> {
-    type Output = (DrawStats, Option<PixelTrace<V>>);
-
-    #[inline(always)]
-    fn run(self) -> Self::Output {
-        draw_tile_inlined::<V, FS, false, true>(self.ctx, self.tile, self.list, self.setup, self.fragment)
-    }
-}
-
-/// [`draw_tile`]'s work, inlined into its caller, so that under [`SimdLevel::run`] the whole
-/// per-pixel loop, down to the shader and the sampler, is compiled for the level. `AVX2` makes
-/// that compilation a monomorphization of its own: the loop's closures are then each called
-/// from one place, which is what lets LLVM inline them (a closure cannot be marked
-/// `#[inline(always)]`).
-#[inline(always)]
-fn draw_tile_inlined<V, FS, const REFERENCE: bool, const AVX2: bool>(
     ctx: &TileContext<'_>,
     mut tile: TileMut<'_>,
     list: &[u32],
@@ -150,9 +94,8 @@ where
         records: Vec::new(),
     };
     match color {
-        ColorTile::Rgba8(c) => t.triangles::<[[u8; 4]], FS, REFERENCE, AVX2>(c, list, setup, fragment),
-        // Float colour (EXR output, rarely drawn in bulk) has one compilation, the baseline's.
-        ColorTile::Rgba32F(c) => t.triangles::<[Vec4], FS, REFERENCE, false>(c, list, setup, fragment),
+        ColorTile::Rgba8(c) => t.triangles::<[[u8; 4]], FS, REFERENCE>(c, list, setup, fragment),
+        ColorTile::Rgba32F(c) => t.triangles::<[Vec4], FS, REFERENCE>(c, list, setup, fragment),
     }
     let trace = traced.map(|(x, y)| PixelTrace {
         x: x as u32,
@@ -177,8 +120,7 @@ struct Tile<'a, 'c, V> {
 
 impl<V: Varyings> Tile<'_, '_, V> {
     /// Every triangle of the list, in order, on the draw's path.
-    #[inline(always)]
-    fn triangles<C, FS, const REFERENCE: bool, const AVX2: bool>(
+    fn triangles<C, FS, const REFERENCE: bool>(
         &mut self,
         color: &mut C,
         list: &[u32],
@@ -194,7 +136,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             match self.ctx.path {
                 ShadingPath::Reference => self.reference_triangles::<C, FS>(color, list, setup, fragment),
                 ShadingPath::Fast if gather::queues::<V, FS>() => {
-                    self.lane_triangles::<C, FS, AVX2>(color, list, setup, fragment)
+                    self.lane_triangles::<C, FS>(color, list, setup, fragment)
                 }
                 ShadingPath::Fast => self.fast_triangles::<C, FS>(color, list, setup, fragment),
             }
@@ -238,16 +180,9 @@ impl<V: Varyings> Tile<'_, '_, V> {
 
     /// The lane path of a lane-wide program that cannot discard or write depth: its fragments
     /// go through the queue, and only its rare late-tested draws (`early_z` off) through the
-    /// reference path, so the quad loops are not compiled for it at all. Inlined all the way
-    /// down, so that its AVX2 compilation is whole (see [`draw_tile`]).
-    #[inline(always)]
-    fn lane_triangles<C, FS, const AVX2: bool>(
-        &mut self,
-        color: &mut C,
-        list: &[u32],
-        setup: &[Vec<SetupTriangle<V>>],
-        fragment: &FS,
-    ) where
+    /// reference path, so the quad loops are not compiled for it at all.
+    fn lane_triangles<C, FS>(&mut self, color: &mut C, list: &[u32], setup: &[Vec<SetupTriangle<V>>], fragment: &FS)
+    where
         C: ColorStore + ?Sized,
         FS: FragmentStage<V>,
     {
@@ -257,9 +192,9 @@ impl<V: Varyings> Tile<'_, '_, V> {
         debug_assert!(self.traced.is_none(), "a traced draw takes the reference path");
         match (test, less && test, early || !test) {
             (_, _, false) => self.reference_triangles::<C, FS>(color, list, setup, fragment),
-            (true, true, true) => self.gathered_spans::<C, FS, true, true, AVX2>(color, list, setup, fragment),
-            (true, false, true) => self.gathered_spans::<C, FS, true, false, AVX2>(color, list, setup, fragment),
-            (false, _, true) => self.gathered_spans::<C, FS, false, false, AVX2>(color, list, setup, fragment),
+            (true, true, true) => self.gathered_spans::<C, FS, true, true>(color, list, setup, fragment),
+            (true, false, true) => self.gathered_spans::<C, FS, true, false>(color, list, setup, fragment),
+            (false, _, true) => self.gathered_spans::<C, FS, false, false>(color, list, setup, fragment),
         }
     }
 

@@ -1,12 +1,12 @@
 //! The programs of the shaders that have a four-lane fragment stage (Fresnel and chromatic, per
 //! vertex and per fragment, and the sky box) as types rather than closures.
 //!
-//! The pipeline compiles its lane path once per instruction set (`prism::texture::SimdLevel`)
-//! and runs the one the CPU has: everything the lane path inlines, down to the shader's
-//! `fragment4` and the sampler's kernel, is then compiled for that set. A closure's body cannot
-//! be marked `#[inline(always)]`, and one that holds a whole inlined shader is too large for
-//! LLVM to inline on its own, so it would stay a function compiled for the baseline. A
-//! [`Program`] implementation's methods can be marked, so these inline all the way down.
+//! The pipeline's lane path (`prism`'s `tile/gather.rs`) calls a program's `fragment4` from one
+//! place in its span loop. As a [`Program`] implementation whose methods are
+//! `#[inline(always)]`, the shader's lane form and the sampler's SSE2 kernel are inlined there,
+//! into the loop; a closure's body cannot be so marked, and one that holds a whole inlined
+//! shader is too large for LLVM to inline on its own, so it stayed a call of its own (with the
+//! four fragments' varyings passed through memory).
 
 use glam::{Vec2, Vec4};
 use prism::draw::Program;
