@@ -33,69 +33,52 @@ pub(super) trait LaneShader: Sync {
 /// A shader's per-fragment form (the vertex shader's quantities computed per fragment).
 pub(super) struct PerFragment<'a, S>(pub &'a S);
 
-impl LaneShader for Fresnel {
-    type Varyings = FresnelVaryings;
-    #[inline(always)]
-    fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, FresnelVaryings) {
-        Fresnel::vertex(self, t, v)
-    }
-    #[inline(always)]
-    fn fragment(&self, _: &Transforms, env: &impl SamplerCube, v: &FresnelVaryings) -> Vec4 {
-        Fresnel::fragment(self, env, v)
-    }
-    #[inline(always)]
-    fn fragment4(&self, _: &Transforms, env: &impl SamplerCube, v: [&FresnelVaryings; 4]) -> [Vec4; 4] {
-        Fresnel::fragment4(self, env, v)
-    }
+/// The per-vertex form of a shader: the slide's vertex and fragment shaders as they are.
+macro_rules! per_vertex {
+    ($shader:ident, $varyings:ident) => {
+        impl LaneShader for $shader {
+            type Varyings = $varyings;
+            #[inline(always)]
+            fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, $varyings) {
+                $shader::vertex(self, t, v)
+            }
+            #[inline(always)]
+            fn fragment(&self, _: &Transforms, env: &impl SamplerCube, v: &$varyings) -> Vec4 {
+                $shader::fragment(self, env, v)
+            }
+            #[inline(always)]
+            fn fragment4(&self, _: &Transforms, env: &impl SamplerCube, v: [&$varyings; 4]) -> [Vec4; 4] {
+                $shader::fragment4(self, env, v)
+            }
+        }
+    };
 }
 
-impl LaneShader for Chromatic {
-    type Varyings = ChromaticVaryings;
-    #[inline(always)]
-    fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, ChromaticVaryings) {
-        Chromatic::vertex(self, t, v)
-    }
-    #[inline(always)]
-    fn fragment(&self, _: &Transforms, env: &impl SamplerCube, v: &ChromaticVaryings) -> Vec4 {
-        Chromatic::fragment(self, env, v)
-    }
-    #[inline(always)]
-    fn fragment4(&self, _: &Transforms, env: &impl SamplerCube, v: [&ChromaticVaryings; 4]) -> [Vec4; 4] {
-        Chromatic::fragment4(self, env, v)
-    }
+/// The per-fragment form of a shader: position and normal interpolated, the rest per fragment.
+macro_rules! per_fragment {
+    ($shader:ident) => {
+        impl LaneShader for PerFragment<'_, $shader> {
+            type Varyings = SurfaceVaryings;
+            #[inline(always)]
+            fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, SurfaceVaryings) {
+                self.0.vertex_per_fragment(t, v)
+            }
+            #[inline(always)]
+            fn fragment(&self, t: &Transforms, env: &impl SamplerCube, v: &SurfaceVaryings) -> Vec4 {
+                self.0.fragment_per_fragment(t, env, v)
+            }
+            #[inline(always)]
+            fn fragment4(&self, t: &Transforms, env: &impl SamplerCube, v: [&SurfaceVaryings; 4]) -> [Vec4; 4] {
+                self.0.fragment_per_fragment4(t, env, v)
+            }
+        }
+    };
 }
 
-impl LaneShader for PerFragment<'_, Fresnel> {
-    type Varyings = SurfaceVaryings;
-    #[inline(always)]
-    fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, SurfaceVaryings) {
-        self.0.vertex_per_fragment(t, v)
-    }
-    #[inline(always)]
-    fn fragment(&self, t: &Transforms, env: &impl SamplerCube, v: &SurfaceVaryings) -> Vec4 {
-        self.0.fragment_per_fragment(t, env, v)
-    }
-    #[inline(always)]
-    fn fragment4(&self, t: &Transforms, env: &impl SamplerCube, v: [&SurfaceVaryings; 4]) -> [Vec4; 4] {
-        self.0.fragment_per_fragment4(t, env, v)
-    }
-}
-
-impl LaneShader for PerFragment<'_, Chromatic> {
-    type Varyings = SurfaceVaryings;
-    #[inline(always)]
-    fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, SurfaceVaryings) {
-        self.0.vertex_per_fragment(t, v)
-    }
-    #[inline(always)]
-    fn fragment(&self, t: &Transforms, env: &impl SamplerCube, v: &SurfaceVaryings) -> Vec4 {
-        self.0.fragment_per_fragment(t, env, v)
-    }
-    #[inline(always)]
-    fn fragment4(&self, t: &Transforms, env: &impl SamplerCube, v: [&SurfaceVaryings; 4]) -> [Vec4; 4] {
-        self.0.fragment_per_fragment4(t, env, v)
-    }
-}
+per_vertex!(Fresnel, FresnelVaryings);
+per_vertex!(Chromatic, ChromaticVaryings);
+per_fragment!(Fresnel);
+per_fragment!(Chromatic);
 
 /// An object drawn with a [`LaneShader`]: its transforms, the environment, and its opacity
 /// (the shader's alpha times it).
