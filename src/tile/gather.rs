@@ -65,6 +65,7 @@ impl<V: Varyings> Queue<V> {
     /// Adds one fragment (the ring never holds more than seven before a push).
     #[inline(always)]
     fn push(&mut self, pixel: usize, input: FragmentIn, varyings: V) {
+        debug_assert!(self.len < RING, "a group is shaded as soon as four wait");
         let slot = (self.head + self.len) % RING;
         (self.pixel[slot], self.inputs[slot], self.varyings[slot]) = (pixel, input, varyings);
         self.len += 1;
