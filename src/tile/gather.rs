@@ -180,7 +180,9 @@ impl<V: Varyings> Tile<'_, '_, V> {
         FS: FragmentStage<V>,
     {
         let mut queue = Queue::new();
-        // The loop of `each_span`, written out so that the span loop is not in a closure.
+        // The loop of `each_span`, written out so that the span loop is not in a closure: through
+        // `each_span` the chromatic sphere's tiles take 35.0–36.1 ms instead of 33.0–34.6 ms
+        // (one thread, alternated).
         let mut n = DrawStats::default();
         let rect = self.rect;
         for &t in list {

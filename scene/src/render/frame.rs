@@ -204,11 +204,17 @@ pub fn render_frame<D: DrawCall, S: SamplerCube + Sync>(
 
 /// The vertex attributes as the shaders name them.
 #[inline(always)]
-fn attributes(v: &Vertex) -> VertexIn {
+pub(super) fn attributes(v: &Vertex) -> VertexIn {
     VertexIn {
         position: v.position,
         normal: v.normal,
     }
+}
+
+/// A shader's colour with its alpha times the object's opacity.
+#[inline(always)]
+pub(super) fn with_opacity(c: Vec4, opacity: f32) -> Vec4 {
+    c.truncate().extend(c.w * opacity)
 }
 
 /// One object's draw: the shader's vertex and fragment stages as the pipeline's closures.
@@ -221,7 +227,7 @@ fn draw_object<D: DrawCall, S: SamplerCube + Sync>(
     let t = &o.transforms;
     let (vertices, indices, state) = (&o.mesh.vertices[..], &o.mesh.indices[..], &o.state);
     let alpha = o.opacity;
-    let out = move |c: Vec4| c.truncate().extend(c.w * alpha);
+    let out = move |c: Vec4| with_opacity(c, alpha);
     macro_rules! draw {
         (lanes $shader:expr) => {{
             let program = LaneProgram {

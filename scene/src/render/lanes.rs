@@ -16,6 +16,7 @@ use prism_shaders::glsl::SamplerCube;
 use prism_shaders::{Chromatic, ChromaticVaryings, Fresnel, FresnelVaryings, SurfaceVaryings, Transforms, VertexIn};
 
 use super::PreparedSky;
+use super::frame::{attributes, with_opacity};
 
 /// A shader with a four-lane fragment stage, in one of its two forms: its varyings, its
 /// vertex stage, and its fragment stage one and four fragments at a time.
@@ -89,13 +90,6 @@ pub(super) struct LaneProgram<'a, Sh, S> {
     pub opacity: f32,
 }
 
-impl<Sh: LaneShader, S: SamplerCube + Sync> LaneProgram<'_, Sh, S> {
-    #[inline(always)]
-    fn out(&self, c: Vec4) -> Vec4 {
-        c.truncate().extend(c.w * self.opacity)
-    }
-}
-
 impl<Sh: LaneShader, S: SamplerCube + Sync> Program<Vertex> for LaneProgram<'_, Sh, S> {
     type Varyings = Sh::Varyings;
     type Output = Vec4;
@@ -103,21 +97,19 @@ impl<Sh: LaneShader, S: SamplerCube + Sync> Program<Vertex> for LaneProgram<'_, 
 
     #[inline(always)]
     fn vertex(&self, v: &Vertex) -> (Vec4, Sh::Varyings) {
-        let attributes = VertexIn {
-            position: v.position,
-            normal: v.normal,
-        };
-        self.shader.vertex(self.transforms, &attributes)
+        self.shader.vertex(self.transforms, &attributes(v))
     }
 
     #[inline(always)]
     fn fragment(&self, _: &FragmentIn, v: &Sh::Varyings) -> Vec4 {
-        self.out(self.shader.fragment(self.transforms, self.env, v))
+        with_opacity(self.shader.fragment(self.transforms, self.env, v), self.opacity)
     }
 
     #[inline(always)]
     fn fragment4(&self, _: &[FragmentIn; 4], v: [&Sh::Varyings; 4]) -> [Vec4; 4] {
-        self.shader.fragment4(self.transforms, self.env, v).map(|c| self.out(c))
+        self.shader
+            .fragment4(self.transforms, self.env, v)
+            .map(|c| with_opacity(c, self.opacity))
     }
 }
 
