@@ -307,7 +307,8 @@ pub struct RenderArgs {
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_TURNTABLE_FRAMES as i64))]
     pub turntable: Option<u32>,
     /// A debug view instead of the colour, with its key: depth, normals, facing, triangles,
-    /// overdraw, tiles, faces, ratio, weights, tir, clipped, vertex-error.
+    /// overdraw, tiles, faces, faces-refract, faces-refract-r, faces-refract-g, faces-refract-b,
+    /// faces-reflect, ratio, weights, tir, clipped, vertex-error.
     #[arg(long, value_name = "NAME", value_parser = parse_view, conflicts_with_all = ["turntable", "float"])]
     pub view: Option<View>,
     #[command(flatten)]

@@ -97,7 +97,8 @@ fn colour_of(view: View, v: Vec4, range: (f64, f64)) -> Rgb {
                 c
             }
         }
-        View::Faces => {
+        View::Faces(_) if v.x >= 6.0 => FLAG,
+        View::Faces(_) => {
             let base = FACE_COLOURS[(v.x as usize).min(5)];
             // A grid of eighths in s and t, so the face coordinates show.
             let line = |u: f32| (u * 8.0).fract() < 0.08;
@@ -192,9 +193,12 @@ fn key(view: View, range: (f64, f64)) -> Key<'static> {
             swatches.push(swatch("one colour per triangle", triangle_colour(0.0, 0.0)));
             None
         }
-        View::Faces => {
+        View::Faces(lookup) => {
             for (name, c) in FACE_NAMES.iter().zip(FACE_COLOURS) {
                 swatches.push(swatch(&format!("{name} face (grid: s, t in eighths)"), c));
+            }
+            if lookup.is_some() {
+                swatches.push(swatch("zero direction (TIR): no face", FLAG));
             }
             None
         }
@@ -209,7 +213,7 @@ fn key(view: View, range: (f64, f64)) -> Key<'static> {
             None
         }
     };
-    if matches!(view, View::Faces | View::Ratio | View::Weights | View::Tir) {
+    if matches!(view, View::Faces(_) | View::Ratio | View::Weights | View::Tir) {
         swatches.push(swatch("shader without it", NO_QUANTITY));
     }
     Key { bar, swatches }

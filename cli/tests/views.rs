@@ -14,7 +14,7 @@ use common::{BIN, ROOT};
 const CRATE: &str = env!("CARGO_MANIFEST_DIR");
 
 /// Each view, the scene that shows it best, and any overrides.
-const CASES: [(&str, &str, &[&str]); 12] = [
+const CASES: [(&str, &str, &[&str]); 17] = [
     ("depth", "chromatic", &[]),
     ("normals", "chromatic", &[]),
     ("facing", "transparency", &["--cull", "none"]),
@@ -22,6 +22,11 @@ const CASES: [(&str, &str, &[&str]); 12] = [
     ("overdraw", "transparency", &[]),
     ("tiles", "materials", &["--size", "300x260"]),
     ("faces", "tir", &[]),
+    ("faces-refract", "tir", &[]),
+    ("faces-refract-r", "chromatic", &[]),
+    ("faces-refract-g", "chromatic", &[]),
+    ("faces-refract-b", "chromatic", &[]),
+    ("faces-reflect", "fresnel", &[]),
     ("ratio", "fresnel", &[]),
     ("weights", "fresnel", &[]),
     ("tir", "tir", &[]),

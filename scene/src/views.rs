@@ -19,16 +19,22 @@
 //! | `triangles` | the triangle's number in its mesh (first triangle 0), the object's index, –, 1 |
 //! | `overdraw` | fragments rasterized at the pixel, all draws, depth test off (additive blending) |
 //! | `tiles` | the triangles binned to the pixel's 128×128 tile, all draws ([`Pipeline::bin_counts`]); 1 where geometry covers the pixel, else 0; 1 on the tile's first row and column, else 0; 1 (every pixel) |
-//! | `faces` | the cube face (0..5 = `+X -X +Y -Y +Z -Z`) the refraction lookup hits (the reflection's on TIR), `s`, `t`, 1 |
+//! | `faces` | the cube face (0..5 = `+X -X +Y -Y +Z -Z`) the refraction lookup hits (`RefractG` for `chromatic`; `Reflect` where the refraction is total internal reflection), `s`, `t`, 1 |
+//! | `faces-refract`, `faces-refract-r`, `-g`, `-b`, `faces-reflect` | the same for the lookup of that varying (`Refract`, `RefractR`, `RefractG`, `RefractB`, `Reflect`); face 6 where its direction is zero (GL leaves the face undefined) |
 //! | `ratio` | the shader's `Ratio` (Schlick), –, –, 1 |
 //! | `weights` | `Ratio` clamped to 0..1 (reflection's weight; refraction's is `1 - Ratio`), –, –, 1 |
 //! | `tir` | 1 where `refract` returns `vec3(0)` (total internal reflection), else 0, –, –, 1 |
 //! | `clipped` | 1 on the pieces of triangles that clipping cut, 0 on triangles drawn whole, the triangle's number, –, 1 |
 //! | `vertex-error` | the largest channel of `|per-vertex colour - per-fragment colour|`, –, –, 1 |
 //!
-//! `faces`, `ratio`, `weights` and `tir` evaluate the object's shader per fragment, with its own
+//! `ratio`, `weights` and `tir` evaluate the object's shader per fragment, with its own
 //! parameters (its `varyings(i, n)`, the function its per-fragment variant calls), from the
 //! interpolated eye-space position and normal.
+//!
+//! The `faces` views show the lookups the object's shader makes as it is drawn: per fragment,
+//! the directions `varyings(i, n)` computes; per vertex, the vertex shader's directions as the
+//! pipeline interpolates them (not renormalized, as the shader hands them to `texture`). The
+//! face is chosen by the scene's sampler, with its tie rule.
 //!
 //! `vertex-error` runs both of the object's shader variants in one draw: the vertex closure
 //! hands the fragment closure the per-vertex shader's varyings and the surface varyings, and
@@ -53,9 +59,9 @@ use prism::pipeline::{DrawError, DrawReport, Pipeline};
 use prism::raster::TILE;
 use prism::setup::GUARD_BAND_PIXELS;
 use prism::state::{BlendState, DepthState, State, Viewport};
-use prism::texture::{CubeSampler, FaceTie, select_face};
+use prism::texture::{FaceTie, select_face};
 use prism_shaders::glsl::SamplerCube;
-use prism_shaders::{SurfaceVaryings, Transforms, VertexIn};
+use prism_shaders::{ChromaticVaryings, FresnelVaryings, SurfaceVaryings, Transforms, VertexIn};
 
 use crate::limits;
 use crate::render::{self, PreparedObject, PreparedScene, PreparedShader, RenderError};
@@ -75,8 +81,9 @@ pub enum View {
     Overdraw,
     /// Triangles binned per tile.
     Tiles,
-    /// The cube face and `s, t` of the refraction lookup.
-    Faces,
+    /// The cube face and `s, t` of a lookup: the one named, or (`None`) the refraction, the
+    /// reflection on total internal reflection.
+    Faces(Option<Lookup>),
     /// The Fresnel ratio.
     Ratio,
     /// Reflection against refraction weight.
@@ -91,14 +98,19 @@ pub enum View {
 
 impl View {
     /// Every view.
-    pub const ALL: [View; 12] = [
+    pub const ALL: [View; 17] = [
         View::Depth,
         View::Normals,
         View::Facing,
         View::Triangles,
         View::Overdraw,
         View::Tiles,
-        View::Faces,
+        View::Faces(None),
+        View::Faces(Some(Lookup::Refract)),
+        View::Faces(Some(Lookup::RefractR)),
+        View::Faces(Some(Lookup::RefractG)),
+        View::Faces(Some(Lookup::RefractB)),
+        View::Faces(Some(Lookup::Reflect)),
         View::Ratio,
         View::Weights,
         View::Tir,
@@ -115,7 +127,12 @@ impl View {
             View::Triangles => "triangles",
             View::Overdraw => "overdraw",
             View::Tiles => "tiles",
-            View::Faces => "faces",
+            View::Faces(None) => "faces",
+            View::Faces(Some(Lookup::Refract)) => "faces-refract",
+            View::Faces(Some(Lookup::RefractR)) => "faces-refract-r",
+            View::Faces(Some(Lookup::RefractG)) => "faces-refract-g",
+            View::Faces(Some(Lookup::RefractB)) => "faces-refract-b",
+            View::Faces(Some(Lookup::Reflect)) => "faces-reflect",
             View::Ratio => "ratio",
             View::Weights => "weights",
             View::Tir => "tir",
@@ -141,6 +158,62 @@ impl FromStr for View {
             let known: Vec<&str> = View::ALL.iter().map(|v| v.name()).collect();
             format!("unknown view {s:?} (known: {})", known.join(", "))
         })
+    }
+}
+
+/// A cube-map lookup of the slide shaders, by the varying that holds its direction.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Lookup {
+    /// `Refract` (`fresnel`).
+    Refract,
+    /// `RefractR` (`chromatic`).
+    RefractR,
+    /// `RefractG` (`chromatic`).
+    RefractG,
+    /// `RefractB` (`chromatic`).
+    RefractB,
+    /// `Reflect` (both).
+    Reflect,
+}
+
+/// The lookup directions of a shader's varyings.
+trait Lookups {
+    /// The direction of `lookup`, `None` if the shader has no such varying; `lookup` `None`
+    /// is the refraction, or the reflection where the refraction is `vec3(0)`.
+    fn direction(&self, lookup: Option<Lookup>) -> Option<Vec3>;
+}
+
+impl Lookups for FresnelVaryings {
+    fn direction(&self, lookup: Option<Lookup>) -> Option<Vec3> {
+        match lookup {
+            None if self.refract == Vec3::ZERO => Some(self.reflect),
+            None | Some(Lookup::Refract) => Some(self.refract),
+            Some(Lookup::Reflect) => Some(self.reflect),
+            Some(Lookup::RefractR | Lookup::RefractG | Lookup::RefractB) => None,
+        }
+    }
+}
+
+impl Lookups for ChromaticVaryings {
+    fn direction(&self, lookup: Option<Lookup>) -> Option<Vec3> {
+        match lookup {
+            None if self.refract_g == Vec3::ZERO => Some(self.reflect),
+            None | Some(Lookup::RefractG) => Some(self.refract_g),
+            Some(Lookup::RefractR) => Some(self.refract_r),
+            Some(Lookup::RefractB) => Some(self.refract_b),
+            Some(Lookup::Reflect) => Some(self.reflect),
+            Some(Lookup::Refract) => None,
+        }
+    }
+}
+
+/// The `faces` value of a lookup direction: face, `s`, `t`, 1; face 6 for a direction that
+/// selects none (zero, NaN or infinite); [`NONE`] for a shader without the lookup.
+fn face_value(dir: Option<Vec3>, tie: FaceTie) -> Vec4 {
+    match dir.map(|d| select_face(d, tie)) {
+        None => NONE,
+        Some(Some(c)) => Vec4::new(c.face as u8 as f32, c.s, c.t, 1.0),
+        Some(None) => Vec4::new(6.0, 0.0, 0.0, 1.0),
     }
 }
 
@@ -202,17 +275,17 @@ fn numbered(o: &PreparedObject, volume: &ClipVolume) -> Vec<Numbered> {
     out
 }
 
-/// The shader's `Ratio`, refraction and reflection directions at one fragment, per fragment;
-/// `None` for shaders without them.
-fn optics(shader: &PreparedShader, t: &Transforms, i: Vec3, n: Vec3) -> Option<(f32, Vec3, Vec3)> {
+/// The shader's `Ratio` and refraction direction at one fragment, per fragment; `None` for
+/// shaders without them.
+fn optics(shader: &PreparedShader, t: &Transforms, i: Vec3, n: Vec3) -> Option<(f32, Vec3)> {
     match shader {
         PreparedShader::Fresnel(s) => {
             let v = s.varyings(t, i, n);
-            Some((v.ratio, v.refract, v.reflect))
+            Some((v.ratio, v.refract))
         }
         PreparedShader::Chromatic(s) => {
             let v = s.varyings(t, i, n);
-            Some((v.ratio, v.refract_g, v.reflect))
+            Some((v.ratio, v.refract_g))
         }
         PreparedShader::PhongRefract(_) | PreparedShader::Plain(_) => None,
     }
@@ -235,24 +308,27 @@ fn value(view: View, o: &PreparedObject, f: &FragmentIn, s: &SurfaceVaryings, nu
         View::Tiles => Vec4::new(0.0, 1.0, 0.0, 1.0), // covered; the counts are added by `tiles`
         View::Clipped => Vec4::new(clipped.round(), triangle.round(), 0.0, 1.0),
         View::VertexError => NONE, // drawn by `vertex_error`
-        View::Ratio | View::Weights | View::Tir | View::Faces => {
-            let Some((ratio, refract, reflect)) = optics(&o.shader, &o.transforms, i, n) else {
+        View::Faces(_) => NONE,    // drawn by `faces`
+        View::Ratio | View::Weights | View::Tir => {
+            let Some((ratio, refract)) = optics(&o.shader, &o.transforms, i, n) else {
                 return NONE;
             };
             match view {
                 View::Ratio => Vec4::new(ratio, 0.0, 0.0, 1.0),
                 View::Weights => Vec4::new(ratio.clamp(0.0, 1.0), 0.0, 0.0, 1.0),
-                View::Tir => Vec4::new(flag(refract == Vec3::ZERO), 0.0, 0.0, 1.0),
-                _ => {
-                    let dir = if refract == Vec3::ZERO { reflect } else { refract };
-                    match select_face(dir, FaceTie::default()) {
-                        Some(c) => Vec4::new(c.face as u8 as f32, c.s, c.t, 1.0),
-                        None => NONE,
-                    }
-                }
+                _ => Vec4::new(flag(refract == Vec3::ZERO), 0.0, 0.0, 1.0),
             }
         }
     }
+}
+
+/// One object's draw in a view: the object, its state in the view, and its triangles as
+/// separate numbered vertices.
+struct ViewDraw<'a> {
+    object: &'a PreparedObject,
+    state: State,
+    vertices: Vec<Numbered>,
+    indices: Vec<u32>,
 }
 
 /// The object's state in a view: opaque, depth-tested and written (overdraw: no depth test,
@@ -273,12 +349,10 @@ fn view_state(view: View, o: &PreparedObject) -> State {
 fn vertex_error<S: SamplerCube + Sync>(
     pipeline: &Pipeline,
     fb: &mut Framebuffer,
-    state: &State,
-    o: &PreparedObject,
-    vertices: &[Numbered],
-    indices: &[u32],
+    d: &ViewDraw,
     env: &S,
 ) -> Result<DrawReport, DrawError> {
+    let (o, state, vertices, indices) = (d.object, &d.state, &d.vertices[..], &d.indices[..]);
     let t = &o.transforms;
     let input = |a: &Numbered| VertexIn {
         position: a.vertex.position,
@@ -316,6 +390,54 @@ fn vertex_error<S: SamplerCube + Sync>(
     }
 }
 
+/// A `faces` view's draw of one object: its shader's lookup directions as it is drawn, per
+/// vertex or per fragment (module docs).
+fn faces(
+    pipeline: &Pipeline,
+    fb: &mut Framebuffer,
+    d: &ViewDraw,
+    lookup: Option<Lookup>,
+    tie: FaceTie,
+) -> Result<DrawReport, DrawError> {
+    let (o, state, vertices, indices) = (d.object, &d.state, &d.vertices[..], &d.indices[..]);
+    let t = &o.transforms;
+    let input = |a: &Numbered| VertexIn {
+        position: a.vertex.position,
+        normal: a.vertex.normal,
+    };
+    macro_rules! lookups {
+        ($vs:expr, $varyings:expr) => {
+            if o.per_fragment {
+                let vertex = |a: &Numbered| SurfaceVaryings::vertex(t, &input(a));
+                let fragment = |_: &FragmentIn, s: &SurfaceVaryings| {
+                    let (i, n) = s.view_and_normal();
+                    face_value($varyings(i, n).direction(lookup), tie)
+                };
+                pipeline.draw(fb, state, &Draw::new(vertices, indices, vertex, fragment))
+            } else {
+                let fragment = |_: &FragmentIn, v: &_| face_value(Lookups::direction(v, lookup), tie);
+                pipeline.draw(
+                    fb,
+                    state,
+                    &Draw::new(vertices, indices, |a| $vs(&input(a)), fragment),
+                )
+            }
+        };
+    }
+    match &o.shader {
+        PreparedShader::Fresnel(s) => lookups!(|v| s.vertex(t, v), |i, n| s.varyings(t, i, n)),
+        PreparedShader::Chromatic(s) => lookups!(|v| s.vertex(t, v), |i, n| s.varyings(t, i, n)),
+        PreparedShader::PhongRefract(_) | PreparedShader::Plain(_) => {
+            let vertex = |a: &Numbered| SurfaceVaryings::vertex(t, &input(a));
+            pipeline.draw(
+                fb,
+                state,
+                &Draw::new(vertices, indices, vertex, |_: &FragmentIn, _: &SurfaceVaryings| NONE),
+            )
+        }
+    }
+}
+
 /// The `tiles` view's values (module docs) from the covered pixels (`y = 1`) and each tile's
 /// binned triangles; `values` is top row first, the tile grid from the lower left.
 fn tiles(values: &mut [Vec4], fb: &Framebuffer, binned: &[u32]) {
@@ -339,22 +461,28 @@ pub fn render_view(p: &PreparedScene, view: View) -> Result<ViewImage, RenderErr
         .check(&p.scene, framebuffer.saturating_mul(2))
         .map_err(RenderError::Limit)?;
     let pipeline: Pipeline = render::pipeline(p.scene.settings.threads)?;
-    let env = CubeSampler::new(&p.environment, p.filter, p.seamless);
+    let env = p.sampler();
     let mut fb = Framebuffer::new(p.width, p.height, ColorFormat::Rgba32Float).map_err(RenderError::Size)?;
     fb.clear_color(Vec4::ZERO);
     fb.clear_depth(1.0);
     let mut binned = vec![0u32; fb.grid().len()];
     for o in &p.objects {
         let vertices = numbered(o, &clip_volume(&o.state, p.width, p.height));
-        let indices: Vec<u32> = (0..vertices.len() as u32).collect();
-        let t = &o.transforms;
-        let state = view_state(view, o);
+        let d = ViewDraw {
+            object: o,
+            state: view_state(view, o),
+            indices: (0..vertices.len() as u32).collect(),
+            vertices,
+        };
+        let (t, state, vertices, indices) = (&o.transforms, &d.state, &d.vertices, &d.indices);
         let drawn = if view == View::VertexError {
-            vertex_error(&pipeline, &mut fb, &state, o, &vertices, &indices, &env)
+            vertex_error(&pipeline, &mut fb, &d, &env)
+        } else if let View::Faces(lookup) = view {
+            faces(&pipeline, &mut fb, &d, lookup, env.tie)
         } else {
             let draw = Draw::new(
-                &vertices,
-                &indices,
+                vertices,
+                indices,
                 |a: &Numbered| {
                     let (position, s) = SurfaceVaryings::vertex(
                         t,
@@ -369,14 +497,14 @@ pub fn render_view(p: &PreparedScene, view: View) -> Result<ViewImage, RenderErr
             );
             if view == View::Tiles {
                 let counts = pipeline
-                    .bin_counts(&fb, &state, &draw)
+                    .bin_counts(&fb, state, &draw)
                     .map_err(|error| RenderError::Draw {
                         object: o.name.clone(),
                         error,
                     })?;
                 binned.iter_mut().zip(counts.1).for_each(|(a, b)| *a += b);
             }
-            pipeline.draw(&mut fb, &state, &draw)
+            pipeline.draw(&mut fb, state, &draw)
         };
         drawn.map_err(|error| RenderError::Draw {
             object: o.name.clone(),

@@ -5,7 +5,8 @@ use glam::Vec4;
 use prism::framebuffer::Framebuffer;
 use prism_scene::Scene;
 use prism_scene::render::{self, PreparedScene, PreparedShader, RenderOptions};
-use prism_scene::views::{View, ViewImage, render_view};
+use prism_scene::trace::trace_pixel;
+use prism_scene::views::{Lookup, View, ViewImage, render_view};
 
 /// The workspace root, where `assets/` is.
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
@@ -195,7 +196,7 @@ fn ratio_and_tir_follow_the_shaders_optics() {
     for (w, r) in weights.values.iter().zip(&ratio.values) {
         assert_eq!(w.x, r.x.clamp(0.0, 1.0));
     }
-    let faces = render_view(&p, View::Faces).unwrap();
+    let faces = render_view(&p, View::Faces(None)).unwrap();
     assert!(
         faces
             .values
@@ -237,4 +238,77 @@ fn vertex_error_is_zero_where_both_variants_agree() {
     }
     // The view compares the shader's two variants, whatever the object's own setting.
     assert_eq!(errors(&p), per_vertex);
+}
+
+#[test]
+fn faces_views_are_the_lookups_the_shaders_make() {
+    // Each faces view against the trace's record of the same lookup, in the shader's order: per
+    // vertex (chromatic, fresnel) and per fragment with total internal reflection (tir).
+    use Lookup::*;
+    const FACES: [&str; 6] = ["px", "nx", "py", "ny", "pz", "nz"];
+    for (scene, order, absent) in [
+        ("chromatic", &[RefractR, RefractG, RefractB, Reflect][..], Refract),
+        ("fresnel", &[Refract, Reflect][..], RefractG),
+        ("tir", &[Refract, Reflect][..], RefractR),
+    ] {
+        let p = prepared(scene, 40);
+        let views: Vec<ViewImage> = order
+            .iter()
+            .map(|&l| render_view(&p, View::Faces(Some(l))).unwrap())
+            .collect();
+        let (mut checked, mut zero) = (0, 0);
+        for row in (0..40).step_by(3) {
+            for x in (0..40).step_by(3) {
+                let (_, fragments) = trace_pixel(&p, &RenderOptions::default(), (x, 39 - row)).unwrap();
+                let Some(f) = fragments
+                    .iter()
+                    .rev()
+                    .find(|f| f.draw != "sky" && f.depth_test != "failed")
+                else {
+                    assert!(
+                        views.iter().all(|v| at(v, x, row).w == 0.0),
+                        "{scene} ({x}, {row}): not covered"
+                    );
+                    continue;
+                };
+                assert_eq!(f.lookups.len(), order.len(), "{scene}: {f:?}");
+                for ((v, lookup), name) in views.iter().zip(&f.lookups).zip(order) {
+                    let got = at(v, x, row);
+                    // A zero direction selects no face; the sampler's zero rule then reads a texel
+                    // of its own choosing, which the trace records.
+                    let dir = glam::Vec3::from_array(lookup.direction);
+                    match &lookup.texel {
+                        Some(hit) if dir != glam::Vec3::ZERO => assert_eq!(
+                            (FACES.get(got.x as usize).copied().unwrap_or("none"), got.y, got.z),
+                            (hit.face, hit.st[0], hit.st[1]),
+                            "{scene} {name:?} ({x}, {row}) {lookup:?}"
+                        ),
+                        _ => {
+                            assert_eq!(got, Vec4::new(6.0, 0.0, 0.0, 1.0), "{scene} {name:?} ({x}, {row})");
+                            zero += 1;
+                        }
+                    }
+                }
+                checked += 1;
+            }
+        }
+        assert!(checked > 30, "{scene}: {checked} pixels checked");
+        assert_eq!(zero > 0, scene == "tir", "{scene}: {zero} zero directions");
+        // `faces` is the refraction, the reflection where the refraction is zero.
+        let faces = render_view(&p, View::Faces(None)).unwrap();
+        let refract = &views[order.iter().position(|&l| l == Refract || l == RefractG).unwrap()];
+        let reflect = views.last().unwrap();
+        for k in 0..faces.values.len() {
+            let expected = if refract.values[k].x == 6.0 {
+                reflect.values[k]
+            } else {
+                refract.values[k]
+            };
+            assert_eq!(faces.values[k], expected, "{scene} pixel {k}");
+        }
+        // A lookup the shader does not make: "shader without it" on every covered pixel.
+        let none = render_view(&p, View::Faces(Some(absent))).unwrap();
+        assert!(none.values.iter().all(|v| v.w == 0.0 || v.w == 0.5));
+        assert!(none.values.iter().any(|v| v.w == 0.5));
+    }
 }
