@@ -216,8 +216,9 @@ pub struct CompareArgs {
     /// Write cpu.png, gpu.png, diff-difference.png, diff-flip.png and diff-coverage.png into DIR (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Write DIR/index.html (created if missing): one self-contained page with both images in a
-    /// viewer (toggle, swipe, difference), the heatmaps, the report and the worst pixels' traces.
+    /// Write DIR/index.html (created if missing): one self-contained page with the CPU, peer and
+    /// difference images side by side and in a viewer (toggle, swipe), the heatmaps, the report
+    /// and the worst pixels' traces.
     #[arg(long, value_name = "DIR")]
     pub html: Option<PathBuf>,
     /// How many of the worst pixels to explain stage by stage (at most 64).

@@ -1,8 +1,9 @@
 //! Self-contained HTML pages (every image inlined as a `data:` URL, the style and the script
 //! inline: they open offline, from anywhere).
 //!
-//! - `prism compare --html DIR`: `DIR/index.html`, the CPU and peer images in one viewer
-//!   (toggle, swipe, or the amplified difference) with the worst pixels circled; the FLIP and
+//! - `prism compare --html DIR`: `DIR/index.html`, the CPU, peer and amplified difference images
+//!   side by side, then in one viewer (toggle, swipe, or the difference), the worst pixels
+//!   circled on each; the FLIP and
 //!   coverage heatmaps; the report's figures as a table, then its text; and each worst pixel's
 //!   trace. The PNGs of `--out` are written beside it.
 //! - `prism trace --html OUT.html`: the frame with the traced pixel circled, the pixel's
@@ -103,6 +104,10 @@ fn page(c: &SceneComparison, img: &Images) -> String {
 <h1>{title}</h1>
 <p class="meta">{meta}</p>
 <h2>CPU and peer</h2>
+<div class="row">
+{side_by_side}
+</div>
+<p class="note">Side by side: the CPU, the peer and their difference (amplified). Click one to show it in the viewer below.</p>
 <div class="controls">
 <button data-mode="cpu">CPU</button><button data-mode="gpu">peer</button><button data-mode="swipe" class="on">swipe</button><button data-mode="difference">difference (amplified)</button>
 <input id="swipe" type="range" min="0" max="100" value="50" aria-label="swipe position">
@@ -125,6 +130,15 @@ fn page(c: &SceneComparison, img: &Images) -> String {
 <script>{SCRIPT}</script>
 </body></html>
 "#,
+        side_by_side = [
+            ("cpu", "CPU (prism)"),
+            ("gpu", &format!("peer ({})", c.backend)),
+            ("difference", "difference (amplified)")
+        ]
+        .map(|(id, caption)| format!(
+            r#"<figure class="pane"><div class="frame" style="aspect-ratio:{w}/{h}" data-mode="{id}"><img data-copy="{id}" alt="{caption}">{markers}</div><figcaption>{caption}</figcaption></figure>"#
+        ))
+        .concat(),
         cpu = img.cpu,
         gpu = img.gpu,
         difference = img.difference,
@@ -253,6 +267,7 @@ h1{font-size:22px}h2{font-size:18px;margin-top:28px}.meta,.note{color:#555}\
 color:#f0f;font-size:11px;text-align:center;line-height:22px;text-decoration:none;font-weight:bold}\
 .controls{margin:8px 0}.controls button{margin-right:4px}.controls button.on{font-weight:bold}\
 .row{display:flex;gap:16px;flex-wrap:wrap}figure{margin:0;width:min(100%,360px)}\
+figure.pane{width:calc((100% - 32px) / 3);min-width:220px}.frame{position:relative;background:#000;cursor:pointer}.frame img{position:absolute;inset:0;width:100%;height:100%;image-rendering:pixelated}\
 figure img{width:100%;image-rendering:pixelated}.figures{border-collapse:collapse;margin-bottom:12px}\
 .figures th,.figures td{border:1px solid #ccc;padding:3px 8px;text-align:left;font-weight:normal}.figures th{background:#f5f5f5}pre{background:#f5f5f5;padding:8px;overflow-x:auto}";
 
@@ -264,7 +279,12 @@ for(const b of document.querySelectorAll('button[data-mode]')){b.addEventListene
 viewer.dataset.mode=b.dataset.mode;for(const o of document.querySelectorAll('button[data-mode]'))\
 o.classList.toggle('on',o===b);clip();});}\
 swipe.addEventListener('input',()=>{viewer.dataset.mode='swipe';clip();});clip();\
-console.log('prism-report: ready');";
+for(const f of document.querySelectorAll('.frame')){f.addEventListener('click',e=>{if(e.target.closest('.marker'))return;\
+document.querySelector('button[data-mode='+f.dataset.mode+']').click();viewer.scrollIntoView();});}\
+const copies=[...document.querySelectorAll('img[data-copy]')];\
+for(const i of copies){i.src=document.getElementById(i.dataset.copy).src;}\
+Promise.all(copies.map(i=>i.decode())).then(()=>console.log('prism-report: ready, '+copies.length+' side by side'),\
+e=>console.error('prism-report: a side-by-side image did not decode: '+e));";
 
 /// `s` with `&`, `<`, `>` and `"` escaped for HTML text and attributes.
 fn escape(s: &str) -> String {

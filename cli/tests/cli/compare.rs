@@ -73,9 +73,9 @@ fn compare_all_prints_every_scene_peer_and_model() {
 
 /// Loads `page` in headless Chromium (Debian's `chromium`, which the test script installs;
 /// `PRISM_CHROMIUM` names another) and checks it: its console shows only the page's own "ready"
-/// line (so the script ran, and nothing failed to load or threw), and its screenshot has at
-/// least `colours` colours (the images are drawn).
-fn assert_chromium_draws(page: &Path, colours: usize) {
+/// line, `ready` (so the script ran to its end, and nothing failed to load, decode or threw),
+/// and its screenshot has at least `colours` colours (the images are drawn).
+fn assert_chromium_draws(page: &Path, colours: usize, ready: &str) {
     let chromium = std::env::var("PRISM_CHROMIUM").unwrap_or_else(|_| "chromium".into());
     let shot = page.with_extension("png");
     let run = Command::new(&chromium)
@@ -95,7 +95,7 @@ fn assert_chromium_draws(page: &Path, colours: usize) {
     let log = String::from_utf8_lossy(&run.stderr);
     let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
     assert!(
-        console.len() == 1 && console[0].contains("\"prism-report: ready\""),
+        console.len() == 1 && console[0].contains(&format!("\"{ready}\"")),
         "{}: console messages (an error, or the script did not run): {console:?}",
         page.display()
     );
@@ -143,14 +143,19 @@ fn compare_html_is_one_page_that_chromium_loads_without_errors() {
     );
     assert_eq!(
         html.matches("class=\"marker\"").count(),
-        2,
-        "the two explained pixels circled"
+        2 * 4,
+        "the two explained pixels circled in the viewer and on each side-by-side image"
     );
     assert!(
         html.contains("<table class=\"figures\">") && html.contains("<th>PSNR</th>"),
         "the figures table"
     );
-    assert_chromium_draws(&page, 500);
+    assert_eq!(
+        html.matches("<img data-copy=").count(),
+        3,
+        "CPU, peer and difference side by side"
+    );
+    assert_chromium_draws(&page, 500, "prism-report: ready, 3 side by side");
 }
 
 /// `trace --html`: the frame, the pixel enlarged and the trace on one page.
@@ -170,5 +175,5 @@ fn trace_html_is_one_page_that_chromium_loads_without_errors() {
         html.contains("fragment 1 of") && html.contains("pixel       image (32, 30)"),
         "the trace's text"
     );
-    assert_chromium_draws(&page, 200);
+    assert_chromium_draws(&page, 200, "prism-report: ready");
 }
