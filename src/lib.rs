@@ -46,6 +46,7 @@ pub mod fragment;
 pub mod framebuffer;
 pub mod interpolate;
 pub mod mesh;
+pub mod multisample;
 pub mod output;
 pub mod pipeline;
 pub mod raster;

@@ -104,7 +104,9 @@ pub struct SetupTriangle<V> {
     /// Pixel bounding box, `[x0, x1) × [y0, y1)`, already cut to the scissor rectangle and to
     /// the rows its horizontal edges allow.
     pub bbox: [i32; 4],
-    /// The edges as the rasterizer walks them, from row `bbox[1]`.
+    /// The edges as the rasterizer walks them, from row `bbox[1]` ([`RowWalk::EMPTY`] in a
+    /// multisampled draw, whose samples are tested against the edges [`setup_multisampled`]
+    /// returns).
     pub walk: RowWalk,
     /// Window depth, linear in window space.
     pub z: Plane,
@@ -200,16 +202,7 @@ pub fn setup_triangle<V: Varyings>(
     // Step 4: facing and culling; every triangle goes on counter-clockwise.
     let (front_facing, v, w, varyings, area) = face(window, varyings, params)?;
     let bbox = centre_bbox(&v, params.scissor).ok_or(Rejected::NoPixels)?;
-    // Step 5: edge k runs from vertex k+1 to vertex k+2; the inside is on its left.
-    let unbiased: [Edge; 3] = std::array::from_fn(|k| {
-        let (p, q) = (v[(k + 1) % 3], v[(k + 2) % 3]);
-        let (a, b) = (p.1 - q.1, q.0 - p.0);
-        Edge {
-            a,
-            b,
-            c: -(a * p.0 + b * p.1),
-        }
-    });
+    let unbiased = edges(&v);
     let edges = unbiased.map(|e| with_fill_rule(e, params.fill_rule));
     let Some((walk, rows)) = RowWalk::new(&edges, v.map(|v| v.1), [bbox[1], bbox[3]]) else {
         return Err(Rejected::NoPixels);
@@ -217,19 +210,7 @@ pub fn setup_triangle<V: Varyings>(
     let bbox = [bbox[0], rows[0], bbox[2], rows[1]];
     // Step 6: the planes the per-pixel stages evaluate.
     let (z, q, affine) = planes(&unbiased, &v, &w, bbox, area);
-    let inv_w = match affine {
-        // Σ λk/w with one w: the constant 1/w, exactly.
-        Some(w) => Plane {
-            dx: 0.0,
-            dy: 0.0,
-            c: (1.0 / w) as f32,
-        },
-        None => Plane {
-            dx: q[0].dx + q[1].dx + q[2].dx,
-            dy: q[0].dy + q[1].dy + q[2].dy,
-            c: q[0].c + q[1].c + q[2].c,
-        },
-    };
+    let inv_w = inv_w_plane(&q, affine);
     let planes = VaryingPlanes::new(&varyings, q.map(|q| (q.c, q.dx, q.dy)));
     Ok(SetupTriangle {
         bbox,
@@ -242,6 +223,83 @@ pub fn setup_triangle<V: Varyings>(
         front_facing,
         primitive,
     })
+}
+
+/// Sets up one triangle of a multisampled draw: as [`setup_triangle`], but its box holds every
+/// pixel whose square the triangle's bounding box overlaps (a sample anywhere inside it may be
+/// covered), its walk is [`RowWalk::EMPTY`], and its fill-rule biased edges come back beside it
+/// for the per-sample test ([`crate::multisample::covered`]).
+#[inline(always)]
+pub fn setup_multisampled<V: Varyings>(
+    window: [&WindowVertex; 3],
+    varyings: [&V; 3],
+    primitive: u32,
+    params: &SetupParams,
+) -> Result<(SetupTriangle<V>, [Edge; 3]), Rejected> {
+    let (front_facing, v, w, varyings, area) = face(window, varyings, params)?;
+    let bbox = square_bbox(&v, params.scissor).ok_or(Rejected::NoPixels)?;
+    let unbiased = edges(&v);
+    let (z, q, affine) = planes(&unbiased, &v, &w, bbox, area);
+    let inv_w = inv_w_plane(&q, affine);
+    let planes = VaryingPlanes::new(&varyings, q.map(|q| (q.c, q.dx, q.dy)));
+    let tri = SetupTriangle {
+        bbox,
+        walk: RowWalk::EMPTY,
+        z,
+        q,
+        w: w.map(|w| w as f32),
+        inv_w,
+        planes,
+        front_facing,
+        primitive,
+    };
+    Ok((tri, unbiased.map(|e| with_fill_rule(e, params.fill_rule))))
+}
+
+/// The pixels `[x0, y0, x1, y1)` whose squares overlap the snapped vertices' bounding box, cut
+/// to the scissor; `None` when none is left.
+#[inline(always)]
+fn square_bbox(v: &Snapped, s: [i32; 4]) -> Option<[i32; 4]> {
+    let (xmin, xmax) = (v[0].0.min(v[1].0).min(v[2].0), v[0].0.max(v[1].0).max(v[2].0));
+    let (ymin, ymax) = (v[0].1.min(v[1].1).min(v[2].1), v[0].1.max(v[1].1).max(v[2].1));
+    let bbox = [
+        (xmin >> SUBPIXEL_BITS).max(s[0] as i64) as i32,
+        (ymin >> SUBPIXEL_BITS).max(s[1] as i64) as i32,
+        ((xmax + ONE - 1) >> SUBPIXEL_BITS).min(s[2] as i64) as i32,
+        ((ymax + ONE - 1) >> SUBPIXEL_BITS).min(s[3] as i64) as i32,
+    ];
+    (bbox[0] < bbox[2] && bbox[1] < bbox[3]).then_some(bbox)
+}
+
+/// Step 5: edge `k` runs from vertex `k+1` to vertex `k+2`; the inside is on its left.
+#[inline(always)]
+fn edges(v: &Snapped) -> [Edge; 3] {
+    std::array::from_fn(|k| {
+        let (p, q) = (v[(k + 1) % 3], v[(k + 2) % 3]);
+        let (a, b) = (p.1 - q.1, q.0 - p.0);
+        Edge {
+            a,
+            b,
+            c: -(a * p.0 + b * p.1),
+        }
+    })
+}
+
+/// `Σ λk/wk`, that is `1/w`, as a plane; with one `w` (affine) the constant `1/w`, exactly.
+#[inline(always)]
+fn inv_w_plane(q: &[Plane; 3], affine: Option<f64>) -> Plane {
+    match affine {
+        Some(w) => Plane {
+            dx: 0.0,
+            dy: 0.0,
+            c: (1.0 / w) as f32,
+        },
+        None => Plane {
+            dx: q[0].dx + q[1].dx + q[2].dx,
+            dy: q[0].dy + q[1].dy + q[2].dy,
+            c: q[0].c + q[1].c + q[2].c,
+        },
+    }
 }
 
 /// The largest clip `w` whose `1/w` goes into a triangle's planes as it is (see [`planes`]).

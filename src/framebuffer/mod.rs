@@ -1,7 +1,10 @@
 //! The framebuffer (GL 4.6 §9, §17.4): colour, depth and coverage, and reading them back.
 //!
 //! Storage is tiled: tile after tile (see [`crate::raster::TILE`]), each tile row-major, rows
-//! bottom-up as in GL's window coordinates. Tiles are contiguous, so the parallel stages hand each
+//! bottom-up as in GL's window coordinates. A multisampled framebuffer (GL 4.6 §14.3.1,
+//! [`Framebuffer::with_samples`]) keeps each tile's samples as planes one after the other: sample
+//! `s` of a tile's pixel `k` is at `s·TILE² + k` in the tile's block; read-back resolves them
+//! ([`crate::multisample::resolve_unorm8`]). Tiles are contiguous, so the parallel stages hand each
 //! thread its own tiles as plain disjoint slices, and a tile's pixels share cache lines.
 //! Read-back converts to an image with the top row first, the one place where rows are flipped.
 //!
@@ -85,6 +88,8 @@ pub struct Framebuffer {
     height: u32,
     grid: TileGrid,
     format: ColorFormat,
+    /// Samples per pixel: 1, 4 or 8.
+    samples: usize,
     color: ColorBuffer,
     depth: Vec<f32>,
     coverage: Option<Vec<Coverage>>,
@@ -127,12 +132,14 @@ struct ClearValue {
 pub struct TileMut<'a> {
     /// Tile index.
     pub index: usize,
-    /// Colour, `TILE·TILE`, row-major, bottom row first.
+    /// Colour, `TILE·TILE` per sample, row-major, bottom row first, sample after sample.
     pub color: ColorTile<'a>,
     /// Depth, same layout.
     pub depth: &'a mut [f32],
     /// Coverage (draw and triangle of the last fragment written), when the framebuffer keeps it.
     pub coverage: Option<&'a mut [Coverage]>,
+    /// Samples per pixel.
+    pub samples: usize,
     pending: &'a mut Pending,
     clear_value: ClearValue,
 }
@@ -186,6 +193,7 @@ impl Framebuffer {
             height,
             grid,
             format,
+            samples: 1,
             color,
             depth: vec![0.0; n],
             coverage: None,
@@ -195,10 +203,43 @@ impl Framebuffer {
     }
 
     /// Also keep a coverage buffer: which draw (its `object_id + 1`) and which of its triangles
-    /// wrote each pixel last.
+    /// wrote each pixel (each sample) last.
     pub fn with_coverage(mut self) -> Self {
         self.coverage = Some(vec![Coverage::default(); self.depth.len()]);
         self
+    }
+
+    /// This framebuffer with `samples` samples per pixel (1, 4 or 8, at the standard positions
+    /// of [`crate::multisample::positions`]), its contents cleared as [`Framebuffer::new`]
+    /// leaves them; `None` for another count.
+    pub fn with_samples(mut self, samples: usize) -> Option<Self> {
+        crate::multisample::positions(samples)?;
+        let n = self.grid.len() * TILE * TILE * samples;
+        self.color = match self.format {
+            ColorFormat::Rgba8Unorm => ColorBuffer::Rgba8(vec![[0; 4]; n]),
+            ColorFormat::Rgba32Float => ColorBuffer::Rgba32F(vec![Vec4::ZERO; n]),
+        };
+        self.depth = vec![0.0; n];
+        if self.coverage.is_some() {
+            self.coverage = Some(vec![Coverage::default(); n]);
+        }
+        self.pending.iter_mut().for_each(|p| {
+            *p = Pending {
+                color: true,
+                depth: true,
+            }
+        });
+        self.clear_value = ClearValue {
+            color: Vec4::ZERO,
+            depth: 1.0,
+        };
+        self.samples = samples;
+        Some(self)
+    }
+
+    /// Samples per pixel.
+    pub fn samples(&self) -> usize {
+        self.samples
     }
 
     /// Width in pixels.
@@ -241,20 +282,28 @@ impl Framebuffer {
     /// The clears pixel `i` of the tiled storage is waiting for.
     #[inline(always)]
     fn pending_at(&self, i: usize) -> Pending {
-        self.pending[i / (TILE * TILE)]
+        self.pending[i / (TILE * TILE * self.samples)]
     }
 
-    /// Index of window pixel `(x, y)` (origin lower left) in the tiled storage.
+    /// Index of sample 0 of window pixel `(x, y)` (origin lower left) in the tiled storage;
+    /// sample `s` is `s·TILE²` further.
     #[inline(always)]
     fn offset(&self, x: u32, y: u32) -> usize {
         let (x, y) = (x as usize, y as usize);
         let tile = (y / TILE) * self.grid.cols + x / TILE;
-        tile * TILE * TILE + (y % TILE) * TILE + x % TILE
+        tile * TILE * TILE * self.samples + (y % TILE) * TILE + x % TILE
     }
 
-    /// Colour at window pixel `(x, y)`, origin lower left.
-    pub fn color_at(&self, x: u32, y: u32) -> Vec4 {
-        let i = self.offset(x, y);
+    /// Index of sample `s` of window pixel `(x, y)`.
+    #[inline(always)]
+    fn sample_offset(&self, x: u32, y: u32, s: usize) -> usize {
+        debug_assert!(s < self.samples);
+        self.offset(x, y) + s * TILE * TILE
+    }
+
+    /// Colour of sample `s` at window pixel `(x, y)`, origin lower left.
+    pub fn sample_color_at(&self, x: u32, y: u32, s: usize) -> Vec4 {
+        let i = self.sample_offset(x, y, s);
         if self.pending_at(i).color {
             return self.clear_value.color;
         }
@@ -264,9 +313,41 @@ impl Framebuffer {
         }
     }
 
-    /// Depth at window pixel `(x, y)`, origin lower left.
-    pub fn depth_at(&self, x: u32, y: u32) -> f32 {
+    /// Colour at window pixel `(x, y)`, origin lower left; multisampled, its samples resolved
+    /// (as [`Framebuffer::to_rgba8`] or [`Framebuffer::to_rgba32f`] does, by the format).
+    pub fn color_at(&self, x: u32, y: u32) -> Vec4 {
+        if self.samples == 1 {
+            return self.sample_color_at(x, y, 0);
+        }
+        match &self.color {
+            ColorBuffer::Rgba8(_) => unpack_unorm8(self.resolved_rgba8(x, y)),
+            ColorBuffer::Rgba32F(_) => {
+                crate::multisample::resolve_f32((0..self.samples).map(|s| self.sample_color_at(x, y, s)))
+            }
+        }
+    }
+
+    /// Pixel `(x, y)`'s samples resolved to 8 bits ([`crate::multisample::resolve_unorm8`]).
+    fn resolved_rgba8(&self, x: u32, y: u32) -> [u8; 4] {
         let i = self.offset(x, y);
+        match &self.color {
+            _ if self.pending_at(i).color => pack_unorm8(self.clear_value.color),
+            ColorBuffer::Rgba8(b) if self.samples == 1 => b[i],
+            ColorBuffer::Rgba8(b) => {
+                crate::multisample::resolve_unorm8((0..self.samples).map(|s| b[i + s * TILE * TILE]))
+            }
+            ColorBuffer::Rgba32F(_) => pack_unorm8(self.color_at(x, y)),
+        }
+    }
+
+    /// Depth at window pixel `(x, y)`, origin lower left (multisampled: of sample 0).
+    pub fn depth_at(&self, x: u32, y: u32) -> f32 {
+        self.sample_depth_at(x, y, 0)
+    }
+
+    /// Depth of sample `s` at window pixel `(x, y)`.
+    pub fn sample_depth_at(&self, x: u32, y: u32, s: usize) -> f32 {
+        let i = self.sample_offset(x, y, s);
         if self.pending_at(i).depth {
             self.clear_value.depth
         } else {
@@ -274,14 +355,21 @@ impl Framebuffer {
         }
     }
 
-    /// Coverage at window pixel `(x, y)`: 0 for none, else `object_id + 1`.
+    /// Coverage at window pixel `(x, y)`: 0 for none, else `object_id + 1` (multisampled: of
+    /// sample 0; [`Framebuffer::sample_coverage_top_down`] has every sample).
     pub fn coverage_at(&self, x: u32, y: u32) -> Option<u32> {
         self.coverage_record_at(x, y).map(|c| c.object)
     }
 
-    /// The coverage record at window pixel `(x, y)`: draw and triangle (all 0 for none).
+    /// The coverage record at window pixel `(x, y)`: draw and triangle (all 0 for none);
+    /// multisampled, of sample 0.
     pub fn coverage_record_at(&self, x: u32, y: u32) -> Option<Coverage> {
-        let i = self.offset(x, y);
+        self.sample_coverage_record_at(x, y, 0)
+    }
+
+    /// The coverage record of sample `s` at window pixel `(x, y)`.
+    pub fn sample_coverage_record_at(&self, x: u32, y: u32, s: usize) -> Option<Coverage> {
+        let i = self.sample_offset(x, y, s);
         self.coverage.as_ref().map(|c| {
             if self.pending_at(i).color {
                 Coverage::default()
@@ -294,7 +382,7 @@ impl Framebuffer {
     /// The buffers split into tiles, for parallel drawing. Each tile's pending clears are
     /// written by [`TileMut::apply_clears`], which drawing calls first.
     pub fn tiles_mut(&mut self) -> Vec<TileMut<'_>> {
-        let n = TILE * TILE;
+        let n = TILE * TILE * self.samples;
         let colors: Box<dyn Iterator<Item = ColorTile<'_>>> = match &mut self.color {
             ColorBuffer::Rgba8(b) => Box::new(b.chunks_mut(n).map(ColorTile::Rgba8)),
             ColorBuffer::Rgba32F(b) => Box::new(b.chunks_mut(n).map(ColorTile::Rgba32F)),
@@ -304,7 +392,7 @@ impl Framebuffer {
             Some(c) => Box::new(c.chunks_mut(n).map(Some)),
             None => Box::new(std::iter::repeat_with(|| None)),
         };
-        let clear_value = self.clear_value;
+        let (clear_value, samples) = (self.clear_value, self.samples);
         colors
             .zip(depths)
             .zip(self.pending.iter_mut())
@@ -314,29 +402,27 @@ impl Framebuffer {
                 color,
                 depth,
                 coverage: coverage.next().flatten(),
+                samples,
                 pending,
                 clear_value,
             })
             .collect()
     }
 
-    /// Colour as 8-bit RGBA, top row first (GL's conversion, then the one row flip).
+    /// Colour as 8-bit RGBA, top row first (GL's conversion, then the one row flip);
+    /// multisampled, resolved: an RGBA8 buffer's samples by
+    /// [`crate::multisample::resolve_unorm8`], a float buffer's averaged, then converted.
     pub fn to_rgba8(&self) -> Vec<u8> {
         let mut out = Vec::with_capacity(self.width as usize * self.height as usize * 4);
         for y in (0..self.height).rev() {
             for x in 0..self.width {
-                let i = self.offset(x, y);
-                out.extend_from_slice(&match &self.color {
-                    _ if self.pending_at(i).color => pack_unorm8(self.clear_value.color),
-                    ColorBuffer::Rgba8(b) => b[i],
-                    ColorBuffer::Rgba32F(b) => pack_unorm8(b[i]),
-                });
+                out.extend_from_slice(&self.resolved_rgba8(x, y));
             }
         }
         out
     }
 
-    /// Colour as f32 RGBA, top row first.
+    /// Colour as f32 RGBA, top row first (multisampled: resolved, as [`Framebuffer::color_at`]).
     pub fn to_rgba32f(&self) -> Vec<f32> {
         let mut out = Vec::with_capacity(self.width as usize * self.height as usize * 4);
         for y in (0..self.height).rev() {
@@ -358,7 +444,21 @@ impl Framebuffer {
         Some(self.records_top_down()?.map(|c| c.primitive).collect())
     }
 
-    /// The coverage records, top row first.
+    /// Coverage of every sample (`object_id + 1`, 0 for none), top row first, each pixel's
+    /// samples in order (`width·height·samples` values), when kept.
+    pub fn sample_coverage_top_down(&self) -> Option<Vec<u32>> {
+        self.coverage.as_ref()?;
+        Some(
+            (0..self.height)
+                .rev()
+                .flat_map(|y| (0..self.width).map(move |x| (x, y)))
+                .flat_map(|(x, y)| (0..self.samples).map(move |s| (x, y, s)))
+                .map(|(x, y, s)| self.sample_coverage_record_at(x, y, s).unwrap_or_default().object)
+                .collect(),
+        )
+    }
+
+    /// The coverage records (multisampled: of sample 0), top row first.
     fn records_top_down(&self) -> Option<impl Iterator<Item = Coverage> + '_> {
         self.coverage.as_ref()?;
         Some(

@@ -27,7 +27,7 @@ use crate::draw::{Draw, FragmentsOf, Program};
 use crate::framebuffer::Framebuffer;
 use crate::interpolate::Varyings;
 use crate::raster::{ChunkBins, TileBins};
-use crate::setup::{GUARD_BAND_PIXELS, SetupParams, SetupTriangle, WindowTransform, WindowVertex};
+use crate::setup::{Edge, GUARD_BAND_PIXELS, SetupParams, SetupTriangle, WindowTransform, WindowVertex};
 use crate::state::{ClipDepth, CullMode, State};
 use crate::stats::{DrawStats, StageTimes};
 use crate::tile::{ShadingPath, TileContext};
@@ -95,6 +95,8 @@ struct Scratch {
     chunk_bins: Vec<ChunkBins>,
     /// Per tile: its triangles, gathered from `chunk_bins`.
     bins: TileBins,
+    /// Per setup chunk, a multisampled draw's edges of its triangles (empty otherwise).
+    edges: Vec<Vec<[Edge; 3]>>,
     /// The buffers whose type depends on the varyings: a [`Typed<V>`] per varyings type drawn.
     typed: HashMap<TypeId, Box<dyn Any + Send>>,
 }
@@ -351,6 +353,7 @@ fn draw_impl<A: Sync, P: Program<A>, const TRACED: bool>(
         triangles,
         (&volume, &params, &grid),
         &mut typed.setup,
+        (&mut scratch.edges, fb.samples() > 1),
         &mut scratch.chunk_bins,
     );
     let t2 = Instant::now();
@@ -376,8 +379,14 @@ fn draw_impl<A: Sync, P: Program<A>, const TRACED: bool>(
         path: pipeline.path,
     };
     let fragment = FragmentsOf::new(&draw.program);
-    let (stats, mut traced) =
-        draw_tiles::<_, _, TRACED>(fb, &ctx, (&scratch.bins, chunk_bins), &typed.setup, &fragment);
+    let (stats, mut traced) = draw_tiles::<_, _, TRACED>(
+        fb,
+        &ctx,
+        (&scratch.bins, chunk_bins),
+        &typed.setup,
+        &scratch.edges,
+        &fragment,
+    );
     report.stats += stats;
     // The trace names API triangles: attach their vertices' varyings.
     if let Some(t) = &mut traced {

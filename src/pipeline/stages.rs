@@ -10,7 +10,9 @@ use crate::fragment::FragmentStage;
 use crate::framebuffer::Framebuffer;
 use crate::interpolate::Varyings;
 use crate::raster::{ChunkBins, TileBins, TileGrid, bin_chunk};
-use crate::setup::{Rejected, SetupParams, SetupTriangle, WindowVertex, setup_triangle, to_window};
+use crate::setup::{
+    Edge, Rejected, SetupParams, SetupTriangle, WindowVertex, setup_multisampled, setup_triangle, to_window,
+};
 use crate::stats::DrawStats;
 use crate::tile::{TileContext, draw_tile};
 use crate::trace::PixelTrace;
@@ -52,20 +54,26 @@ pub(super) fn setup_and_bin<V: Varyings>(
     triangles: &[[u32; 3]],
     (volume, params, grid): (&ClipVolume, &SetupParams, &TileGrid),
     setup: &mut Vec<Vec<SetupTriangle<V>>>,
+    (edges, multisampled): (&mut Vec<Vec<[Edge; 3]>>, bool),
     chunk_bins: &mut Vec<ChunkBins>,
 ) -> DrawStats {
     let chunks = triangles.len().div_ceil(SETUP_CHUNK);
     setup.resize_with(chunks, Vec::new);
     chunk_bins.resize_with(chunks, ChunkBins::default);
+    // Empty vectors (no allocation) where the draw is single-sampled.
+    edges.resize_with(chunks, Vec::new);
     setup
         .par_iter_mut()
         .zip(chunk_bins.par_iter_mut())
+        .zip(edges.par_iter_mut())
         .zip(triangles.par_chunks(SETUP_CHUNK))
         .enumerate()
         .map_init(
             || vec![0; grid.len()],
-            |counts, (c, ((out, bins), chunk))| {
-                let stats = setup_chunk(shaded, window, chunk, (c * SETUP_CHUNK) as u32, volume, params, out);
+            |counts, (c, (((out, bins), edges), chunk))| {
+                let first = (c * SETUP_CHUNK) as u32;
+                let edges = multisampled.then_some(edges);
+                let stats = setup_chunk(shaded, window, chunk, first, volume, params, out, edges);
                 bin_chunk(grid, c, out, counts, bins);
                 stats
             },
@@ -83,6 +91,7 @@ pub(super) fn draw_tiles<V: Varyings, FS: FragmentStage<V>, const TRACED: bool>(
     ctx: &TileContext<'_>,
     (bins, chunk_bins): (&TileBins, &[ChunkBins]),
     setup: &[Vec<SetupTriangle<V>>],
+    edges: &[Vec<[Edge; 3]>],
     fragment: &FS,
 ) -> (DrawStats, Traced<V>) {
     let results: Vec<(DrawStats, Traced<V>)> = fb
@@ -95,7 +104,7 @@ pub(super) fn draw_tiles<V: Varyings, FS: FragmentStage<V>, const TRACED: bool>(
             list.clear();
             bins.list(tile.index, chunk_bins)
                 .for_each(|run| list.extend_from_slice(run));
-            draw_tile::<V, FS, TRACED>(ctx, tile, list, setup, fragment)
+            draw_tile::<V, FS, TRACED>(ctx, tile, list, (setup, edges), fragment)
         })
         .collect();
     let mut stats = DrawStats::default();
@@ -116,8 +125,9 @@ pub(super) fn draw_tiles<V: Varyings, FS: FragmentStage<V>, const TRACED: bool>(
 /// The outcode of a vertex with a NaN or infinite coordinate.
 const NONFINITE: u8 = 0x80;
 
-/// Sets up one triangle into `out`, or counts why it draws nothing. Inlined at each call (a
-/// closure called from three places was not, and paid a call per triangle).
+/// Sets up one triangle into `out` (multisampled, with its edges into `edges`), or counts why
+/// it draws nothing. Inlined at each call (a closure called from three places was not, and
+/// paid a call per triangle).
 #[inline(always)]
 fn emit_triangle<V: Varyings>(
     w: [&WindowVertex; 3],
@@ -125,9 +135,16 @@ fn emit_triangle<V: Varyings>(
     primitive: u32,
     params: &SetupParams,
     stats: &mut DrawStats,
-    out: &mut Vec<SetupTriangle<V>>,
+    (out, edges): (&mut Vec<SetupTriangle<V>>, &mut Option<&mut Vec<[Edge; 3]>>),
 ) {
-    match setup_triangle(w, v, primitive, params) {
+    let set_up = match edges {
+        None => setup_triangle(w, v, primitive, params),
+        Some(edges) => setup_multisampled(w, v, primitive, params).map(|(t, e)| {
+            edges.push(e);
+            t
+        }),
+    };
+    match set_up {
         Ok(t) => {
             stats.triangles_rasterized += 1;
             out.push(t);
@@ -138,7 +155,8 @@ fn emit_triangle<V: Varyings>(
     }
 }
 
-/// Clips and sets up one chunk of triangles, in order, into `out`.
+/// Clips and sets up one chunk of triangles, in order, into `out` (multisampled: their edges
+/// into `edges`, in the same order).
 #[allow(clippy::too_many_arguments)]
 fn setup_chunk<V: Varyings>(
     shaded: &[ShadedVertex<V>],
@@ -148,12 +166,16 @@ fn setup_chunk<V: Varyings>(
     volume: &ClipVolume,
     params: &SetupParams,
     out: &mut Vec<SetupTriangle<V>>,
+    mut edges: Option<&mut Vec<[Edge; 3]>>,
 ) -> DrawStats {
     out.clear();
+    if let Some(e) = edges.as_deref_mut() {
+        e.clear();
+    }
     let mut stats = DrawStats::default();
     let (mut poly, mut scratch, mut win) = (Vec::new(), Vec::new(), Vec::new());
     let mut emit = |w: [&WindowVertex; 3], v: [&V; 3], primitive: u32, stats: &mut DrawStats| {
-        emit_triangle(w, v, primitive, params, stats, out)
+        emit_triangle(w, v, primitive, params, stats, (out, &mut edges))
     };
     for (k, idx) in chunk.iter().enumerate() {
         let primitive = first_primitive + k as u32;

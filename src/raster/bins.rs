@@ -210,5 +210,12 @@ pub fn bin_id(c: usize, i: usize) -> u32 {
 /// The triangle a bin's id names.
 #[inline(always)]
 pub fn binned<V>(chunks: &[Vec<SetupTriangle<V>>], id: u32) -> &SetupTriangle<V> {
+    binned_in(chunks, id)
+}
+
+/// What a bin's id names in per-chunk vectors kept beside the triangles (a multisampled
+/// draw's edges).
+#[inline(always)]
+pub fn binned_in<T>(chunks: &[Vec<T>], id: u32) -> &T {
     &chunks[(id >> CHUNK_BITS) as usize][(id & ((1 << CHUNK_BITS) - 1)) as usize]
 }

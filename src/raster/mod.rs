@@ -17,7 +17,7 @@ mod bins;
 #[cfg(test)]
 mod tests;
 
-pub use bins::{CHUNK_BITS, ChunkBins, TILE, TileBins, TileGrid, bin_chunk, bin_id, binned};
+pub use bins::{CHUNK_BITS, ChunkBins, TILE, TileBins, TileGrid, bin_chunk, bin_id, binned, binned_in};
 
 use crate::setup::{Edge, HALF, ONE, SUBPIXEL_BITS, SetupTriangle};
 
@@ -240,6 +240,21 @@ pub struct RowWalk {
 }
 
 impl RowWalk {
+    /// A walk that covers no pixel centre: a multisampled triangle's, whose samples are tested
+    /// against its edges instead ([`crate::multisample::covered`]).
+    pub const EMPTY: RowWalk = RowWalk {
+        sides: [
+            EdgeWalk {
+                q: -(1 << 40),
+                ..EdgeWalk::NONE
+            },
+            EdgeWalk::NONE,
+        ],
+        two: 0,
+        upper: EdgeWalk::NONE,
+        split: i32::MAX,
+    };
+
     /// Prepares the walk of a triangle's `edges` over the pixel rows `bbox[1] .. bbox[3]`, first
     /// cutting those rows to the ones a horizontal edge allows (`b·cy + c ≥ 0`). Edge `k` runs
     /// between vertices `k+1` and `k+2` (mod 3), whose snapped `y` are `ys`. Returns the walk

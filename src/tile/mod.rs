@@ -16,11 +16,15 @@
 //! - [`gather`]: for programs with a four-lane fragment stage, every fragment of the tile
 //!   queued after its depth test and shaded four at a time, then stored in order.
 //!
+//! A multisampled framebuffer takes [`multisample`], the reference path's steps per pixel with
+//! coverage, depth and the store per sample ([`crate::multisample`]), on either path.
+//!
 //! Tests draw the same scenes both ways and compare colour, depth and coverage bit for bit,
 //! and every count.
 
 mod fast;
 mod gather;
+mod multisample;
 mod reference;
 
 use glam::Vec4;
@@ -29,7 +33,7 @@ use crate::fragment::{FragmentOutput, FragmentStage};
 use crate::framebuffer::{ColorStore, ColorTile, Coverage, TileMut};
 use crate::interpolate::{LanePlanes, Varyings};
 use crate::raster::{TileGrid, binned, spans};
-use crate::setup::SetupTriangle;
+use crate::setup::{Edge, SetupTriangle};
 use crate::state::{CompareFunc, State};
 use crate::stats::DrawStats;
 use crate::trace::{FragmentRecord, PixelTrace};
@@ -64,7 +68,7 @@ pub(crate) fn draw_tile<V, FS, const REFERENCE: bool>(
     ctx: &TileContext<'_>,
     mut tile: TileMut<'_>,
     list: &[u32],
-    setup: &[Vec<SetupTriangle<V>>],
+    (setup, edges): (&[Vec<SetupTriangle<V>>], &[Vec<[Edge; 3]>]),
     fragment: &FS,
 ) -> (DrawStats, Option<PixelTrace<V>>)
 where
@@ -77,6 +81,7 @@ where
         color,
         depth,
         coverage,
+        samples,
         ..
     } = tile;
     let rect = ctx.grid.rect(index);
@@ -93,9 +98,15 @@ where
         stats: DrawStats::default(),
         records: Vec::new(),
     };
-    match color {
-        ColorTile::Rgba8(c) => t.triangles::<[[u8; 4]], FS, REFERENCE>(c, list, setup, fragment),
-        ColorTile::Rgba32F(c) => t.triangles::<[Vec4], FS, REFERENCE>(c, list, setup, fragment),
+    match (color, crate::multisample::positions(samples)) {
+        (ColorTile::Rgba8(c), Some(p)) if samples > 1 => {
+            t.multisampled::<[[u8; 4]], FS>(c, list, (setup, edges), p, fragment)
+        }
+        (ColorTile::Rgba32F(c), Some(p)) if samples > 1 => {
+            t.multisampled::<[Vec4], FS>(c, list, (setup, edges), p, fragment)
+        }
+        (ColorTile::Rgba8(c), _) => t.triangles::<[[u8; 4]], FS, REFERENCE>(c, list, setup, fragment),
+        (ColorTile::Rgba32F(c), _) => t.triangles::<[Vec4], FS, REFERENCE>(c, list, setup, fragment),
     }
     let trace = traced.map(|(x, y)| PixelTrace {
         x: x as u32,

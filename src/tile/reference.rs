@@ -92,7 +92,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
 }
 
 /// A fragment's record before its tests: where it is, what it interpolated, what was stored.
-fn record<V: Varyings>(
+pub(super) fn record<V: Varyings>(
     tri: &SetupTriangle<V>,
     varyings: V,
     (i, j): (f32, f32),

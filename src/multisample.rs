@@ -1,0 +1,140 @@
+//! Multisampling (GL 4.6 §14.3.1): coverage and depth per sample, the colour shaded once per
+//! pixel, and the resolve.
+//!
+//! A multisampled framebuffer ([`crate::Framebuffer::with_samples`]) has 4 or 8 samples per
+//! pixel at the standard positions of Vulkan and Direct3D ([`positions`]), the ones wgpu's
+//! drivers use. A triangle covers a sample when the sample's position satisfies its three edge
+//! functions, the same exact integer test and fill rule as a pixel centre in single-sample
+//! rasterization (the positions are multiples of 1/16 pixel, exact in the 1/256 sub-pixel grid).
+//!
+//! Per pixel with at least one covered sample, in the tile's order:
+//! 1. depth is the triangle's depth plane at each covered sample's position;
+//! 2. the early depth test runs per sample; the fragment is shaded only if some sample passed;
+//! 3. the fragment shader runs once, at the pixel centre (GL's interpolation without the
+//!    `centroid` qualifier, which evaluates the varyings there even where the centre itself is
+//!    outside the triangle);
+//! 4. its colour is blended into and stored at each covered sample that passed, with its depth
+//!    and coverage id.
+//!
+//! The image read back is the resolve: per pixel the mean of its samples ([`resolve_unorm8`],
+//! [`resolve_f32`]).
+
+use glam::Vec4;
+
+use crate::setup::{Edge, ONE, SUBPIXEL_BITS};
+
+/// The standard 4-sample positions in sixteenths of a pixel, `(x, y)` in GL's window
+/// orientation (y up): Vulkan's `(0.375, 0.125), (0.875, 0.375), (0.125, 0.625),
+/// (0.625, 0.875)` are given from the top of the pixel (its framebuffer rows run down), so
+/// `y` here is `16 - 16·y_vulkan`, the same points once the image is read top row first.
+pub const POSITIONS_4: [[u8; 2]; 4] = [[6, 14], [14, 10], [2, 6], [10, 2]];
+
+/// The standard 8-sample positions, as [`POSITIONS_4`]: Vulkan's `(9,5), (7,11), (13,9),
+/// (5,3), (3,13), (1,7), (11,15), (15,1)` sixteenths with `y` flipped.
+pub const POSITIONS_8: [[u8; 2]; 8] = [[9, 11], [7, 5], [13, 7], [5, 13], [3, 3], [1, 9], [11, 1], [15, 15]];
+
+/// The pixel centre, the one "sample" of a single-sampled framebuffer.
+pub const POSITIONS_1: [[u8; 2]; 1] = [[8, 8]];
+
+/// The sample positions of `samples` samples per pixel (1, 4 or 8); `None` for another count.
+pub fn positions(samples: usize) -> Option<&'static [[u8; 2]]> {
+    match samples {
+        1 => Some(&POSITIONS_1),
+        4 => Some(&POSITIONS_4),
+        8 => Some(&POSITIONS_8),
+        _ => None,
+    }
+}
+
+/// A position's offset from the pixel centre in pixels, exactly (`(p - 8) / 16`).
+#[inline]
+pub fn offset_from_centre([x, y]: [u8; 2]) -> (f32, f32) {
+    ((f32::from(x) - 8.0) / 16.0, (f32::from(y) - 8.0) / 16.0)
+}
+
+/// The samples of window pixel `(x, y)` inside the triangle with (fill-rule biased) `edges`,
+/// as a bit mask (bit `s` for `positions[s]`): `E(p) ≥ 0` for all three edges at each position
+/// `p`, in the snapped sub-pixel grid, exactly.
+#[inline]
+pub fn covered(edges: &[Edge; 3], x: i32, y: i32, positions: &[[u8; 2]]) -> u32 {
+    const SIXTEENTH: i64 = ONE / 16;
+    let (px, py) = (i64::from(x) << SUBPIXEL_BITS, i64::from(y) << SUBPIXEL_BITS);
+    let mut mask = 0;
+    for (s, &[sx, sy]) in positions.iter().enumerate() {
+        let (qx, qy) = (px + i64::from(sx) * SIXTEENTH, py + i64::from(sy) * SIXTEENTH);
+        if edges.iter().all(|e| e.at(qx, qy) >= 0) {
+            mask |= 1 << s;
+        }
+    }
+    mask
+}
+
+/// The resolve of one RGBA8 pixel's samples: per channel the mean of the stored bytes,
+/// rounded to nearest with halves up, `(Σ b + n/2) / n` in integers (the samples' unorm
+/// values averaged and converted back by GL's rule, without the float round trip).
+pub fn resolve_unorm8(samples: impl Iterator<Item = [u8; 4]>) -> [u8; 4] {
+    let (mut sum, mut n) = ([0u32; 4], 0u32);
+    for b in samples {
+        for (s, b) in sum.iter_mut().zip(b) {
+            *s += u32::from(b);
+        }
+        n += 1;
+    }
+    sum.map(|s| ((s + n / 2) / n.max(1)) as u8)
+}
+
+/// The resolve of one float pixel's samples: their mean, summed in sample order.
+pub fn resolve_f32(samples: impl Iterator<Item = Vec4>) -> Vec4 {
+    let (mut sum, mut n) = (Vec4::ZERO, 0u32);
+    for v in samples {
+        sum += v;
+        n += 1;
+    }
+    sum / n.max(1) as f32
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn positions_are_distinct_inside_the_pixel_and_centred_on_average() {
+        for n in [1, 4, 8] {
+            let p = positions(n).unwrap();
+            assert_eq!(p.len(), n);
+            let mut seen = std::collections::HashSet::new();
+            for &[x, y] in p {
+                assert!((1..16).contains(&x) && (1..16).contains(&y));
+                assert!(seen.insert((x, y)));
+            }
+            // Each standard pattern has its mean at the centre.
+            let mean = p
+                .iter()
+                .fold((0u32, 0u32), |a, &[x, y]| (a.0 + u32::from(x), a.1 + u32::from(y)));
+            assert_eq!((mean.0, mean.1), (8 * n as u32, 8 * n as u32));
+            // One sample per row and per column of the pattern's grid (n-rooks).
+            let xs: std::collections::HashSet<u8> = p.iter().map(|q| q[0]).collect();
+            let ys: std::collections::HashSet<u8> = p.iter().map(|q| q[1]).collect();
+            assert_eq!((xs.len(), ys.len()), (n, n));
+        }
+        assert!(positions(2).is_none() && positions(0).is_none() && positions(16).is_none());
+    }
+
+    #[test]
+    fn resolve_is_the_rounded_mean() {
+        assert_eq!(resolve_unorm8([[0, 0, 0, 255]; 4].into_iter()), [0, 0, 0, 255]);
+        assert_eq!(
+            resolve_unorm8([[255, 1, 2, 7], [0, 0, 1, 7], [0, 1, 2, 7], [0, 0, 1, 7]].into_iter()),
+            [64, 1, 2, 7]
+        );
+        // 0.5 rounds up; 0.25 down.
+        assert_eq!(
+            resolve_unorm8([[1, 1, 0, 0], [1, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]].into_iter())[..2],
+            [1, 0]
+        );
+        assert_eq!(
+            resolve_f32([Vec4::ONE, Vec4::ZERO, Vec4::ZERO, Vec4::ZERO].into_iter()),
+            Vec4::splat(0.25)
+        );
+    }
+}

@@ -1,0 +1,345 @@
+//! Multisampling (GL 4.6 §14.3.1): per-sample coverage against independent references (exact
+//! f64 point-in-triangle tests, and the single-sample rasterizer on the triangle moved by the
+//! sample's offset), watertight fans, depth per sample, one shading per pixel, and the resolve.
+
+mod common;
+
+use common::{Rng, ndc};
+use glam::{DVec2, Vec4};
+use prism::multisample::{positions, resolve_unorm8};
+use prism::state::{BlendState, DepthState, FillRule, State};
+use prism::{ColorFormat, Draw, Framebuffer, Pipeline};
+
+const W: u32 = 64;
+const H: u32 = 48;
+
+/// Draws `clip` with additive blending into a float framebuffer of `samples` samples: each
+/// sample's red counts the triangles covering it. Returns the framebuffer and the report.
+fn count_samples(samples: usize, clip: &[Vec4], indices: &[u32], rule: FillRule) -> (Framebuffer, prism::DrawReport) {
+    let mut fb = Framebuffer::new(W, H, ColorFormat::Rgba32Float)
+        .unwrap()
+        .with_samples(samples)
+        .unwrap();
+    let state = State {
+        blend: Some(BlendState::ADDITIVE),
+        depth: DepthState::DISABLED,
+        fill_rule: rule,
+        ..State::default()
+    };
+    let draw = Draw::new(
+        clip,
+        indices,
+        |&p: &Vec4| (p, ()),
+        |_, _: &()| Vec4::new(1.0, 0.0, 0.0, 0.0),
+    );
+    let report = Pipeline::new().draw(&mut fb, &state, &draw).unwrap();
+    (fb, report)
+}
+
+/// Sample `s`'s position of window pixel `(x, y)`, in pixels.
+fn sample_point(x: u32, y: u32, p: [u8; 2]) -> DVec2 {
+    DVec2::new(
+        f64::from(x) + f64::from(p[0]) / 16.0,
+        f64::from(y) + f64::from(p[1]) / 16.0,
+    )
+}
+
+/// Strictly inside the counter-clockwise triangle `t`, and the smallest distance to its edges.
+fn inside(t: [DVec2; 3], p: DVec2) -> (bool, f64) {
+    let mut dist = f64::INFINITY;
+    let mut inside = true;
+    for k in 0..3 {
+        let (a, b) = (t[k], t[(k + 1) % 3]);
+        let s = (b - a).perp_dot(p - a) / (b - a).length();
+        inside &= s > 0.0;
+        dist = dist.min(s.abs());
+    }
+    (inside, dist)
+}
+
+/// The signed distances of `p` to the edge lines of the counter-clockwise triangle `t`.
+fn signed(t: [DVec2; 3], p: DVec2) -> [f64; 3] {
+    std::array::from_fn(|k| {
+        let (a, b) = (t[k], t[(k + 1) % 3]);
+        (b - a).perp_dot(p - a) / (b - a).length()
+    })
+}
+
+#[test]
+fn each_sample_is_covered_where_its_position_is_inside() {
+    let mut rng = Rng(11);
+    let mut checked = 0;
+    for _ in 0..200 {
+        let t: [DVec2; 3] = std::array::from_fn(|_| DVec2::new(rng.range(-8.0, 72.0), rng.range(-8.0, 56.0)));
+        let area = (t[1] - t[0]).perp_dot(t[2] - t[0]);
+        if area.abs() < 1.0 {
+            continue;
+        }
+        let t = if area > 0.0 { t } else { [t[0], t[2], t[1]] };
+        // The positions prism snaps to (1/256 pixel), so the f64 test sees the same triangle.
+        let t = t.map(|p| (p * 256.0).round() / 256.0);
+        let clip: Vec<Vec4> = t
+            .iter()
+            .map(|p| {
+                let (x, y) = ndc(p.x, p.y, W, H);
+                Vec4::new(x, y, 0.0, 1.0)
+            })
+            .collect();
+        for samples in [4, 8] {
+            let (fb, _) = count_samples(samples, &clip, &[0, 1, 2], FillRule::Vulkan);
+            for y in 0..H {
+                for x in 0..W {
+                    for (s, &p) in positions(samples).unwrap().iter().enumerate() {
+                        let (expected, dist) = inside(t, sample_point(x, y, p));
+                        if dist < 1e-6 {
+                            continue; // on an edge: the fill rule's, tested below
+                        }
+                        let got = fb.sample_color_at(x, y, s).x;
+                        assert_eq!(
+                            got,
+                            f32::from(u8::from(expected)),
+                            "({x}, {y}) sample {s} of {samples}: {t:?}"
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert!(checked > 1_000_000, "{checked}");
+}
+
+#[test]
+fn fans_through_sample_positions_cover_every_inner_sample_exactly_once() {
+    for rule in [FillRule::Vulkan, FillRule::Gl] {
+        let mut rng = Rng(5);
+        for fan in 0..40 {
+            let samples = if fan % 2 == 0 { 4 } else { 8 };
+            let pattern = positions(samples).unwrap();
+            // The centre and the outer points on sample positions, so spokes run through samples.
+            let on_sample = |p: DVec2, rng: &mut Rng| {
+                let q = pattern[(rng.next_u64() % samples as u64) as usize];
+                sample_point(p.x.floor() as u32, p.y.floor() as u32, q)
+            };
+            let centre = on_sample(DVec2::new(rng.range(24.0, 40.0), rng.range(18.0, 30.0)), &mut rng);
+            let n = 5 + (rng.next_u64() % 20) as usize;
+            let r = rng.range(8.0, 16.0);
+            let outer: Vec<DVec2> = (0..n)
+                .map(|i| {
+                    let a = (i as f64 + 0.4 * rng.f64()) / n as f64 * std::f64::consts::TAU;
+                    on_sample(centre + r * DVec2::new(a.cos(), a.sin()), &mut rng)
+                })
+                .collect();
+            if (0..n).any(|i| (outer[i] - centre).perp_dot(outer[(i + 1) % n] - centre) <= 0.0) {
+                continue;
+            }
+            let clip: Vec<Vec4> = std::iter::once(centre)
+                .chain(outer.iter().copied())
+                .map(|p| {
+                    let (x, y) = ndc(p.x, p.y, W, H);
+                    Vec4::new(x, y, 0.0, 1.0)
+                })
+                .collect();
+            let m = n as u32;
+            let indices: Vec<u32> = (0..m).flat_map(|i| [0, 1 + i, 1 + (i + 1) % m]).collect();
+            let (fb, _) = count_samples(samples, &clip, &indices, rule);
+            for y in 0..H {
+                for x in 0..W {
+                    for (s, &p) in pattern.iter().enumerate() {
+                        let q = sample_point(x, y, p);
+                        // Signed distances to each triangle's edge lines (positive inside).
+                        let tris = (0..n).map(|i| [centre, outer[i], outer[(i + 1) % n]]);
+                        let closed = tris
+                            .clone()
+                            .filter(|&t| signed(t, q).iter().all(|&d| d > -1e-9))
+                            .count();
+                        let strictly = tris.filter(|&t| signed(t, q).iter().all(|&d| d > 1e-9)).count();
+                        let on_outline = (0..n).any(|i| {
+                            let (a, b) = (outer[i], outer[(i + 1) % n]);
+                            ((b - a).perp_dot(q - a) / (b - a).length()).abs() < 1e-9
+                        });
+                        let got = fb.sample_color_at(x, y, s).x;
+                        if strictly == 1 || (closed > 0 && !on_outline) {
+                            // Inside, or on a spoke or the centre inside: exactly one triangle owns it.
+                            assert_eq!(got, 1.0, "{rule:?} fan {fan}: ({x}, {y}) sample {s}");
+                        } else if closed == 0 {
+                            assert_eq!(got, 0.0, "{rule:?} fan {fan}: outside at ({x}, {y}) sample {s}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn sample_coverage_is_the_single_sample_coverage_of_the_moved_triangle() {
+    // Sample s of pixel (x, y) is at (x + sx, y + sy); the pixel centre of the triangle moved by
+    // (½ - sx, ½ - sy) is at the same place relative to it. Positions in 1/256 and offsets in
+    // 1/16 pixel are exact in the window transform, so the two must agree everywhere.
+    let mut rng = Rng(3);
+    for _ in 0..60 {
+        let t: Vec<DVec2> = (0..3)
+            .map(|_| DVec2::new(rng.range(0.0, 64.0), rng.range(0.0, 48.0)))
+            .map(|p| (p * 256.0).round() / 256.0)
+            .collect();
+        let clip_of = |d: DVec2| -> Vec<Vec4> {
+            t.iter()
+                .map(|&p| {
+                    let (x, y) = ndc(p.x + d.x, p.y + d.y, W, H);
+                    Vec4::new(x, y, 0.0, 1.0)
+                })
+                .collect()
+        };
+        let (ms, _) = count_samples(8, &clip_of(DVec2::ZERO), &[0, 1, 2], FillRule::Gl);
+        for (s, &p) in positions(8).unwrap().iter().enumerate() {
+            let d = DVec2::new(0.5 - f64::from(p[0]) / 16.0, 0.5 - f64::from(p[1]) / 16.0);
+            let (single, _) = count_samples(1, &clip_of(d), &[0, 1, 2], FillRule::Gl);
+            for y in 0..H {
+                for x in 0..W {
+                    assert_eq!(
+                        ms.sample_color_at(x, y, s).x,
+                        single.color_at(x, y).x,
+                        "({x}, {y}) sample {s}: {t:?}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn the_fragment_is_shaded_once_per_pixel_and_resolved() {
+    // One triangle in constant colour: a shading per pixel with any sample covered; inside, the
+    // resolve is the colour; at the edges, the colour weighted by the covered share.
+    let t = [DVec2::new(3.3, 2.1), DVec2::new(60.7, 9.9), DVec2::new(20.2, 45.6)].map(|p| (p * 256.0).round() / 256.0);
+    let clip: Vec<Vec4> = t
+        .iter()
+        .map(|p| {
+            let (x, y) = ndc(p.x, p.y, W, H);
+            Vec4::new(x, y, 0.0, 1.0)
+        })
+        .collect();
+    let colour = Vec4::new(1.0, 0.5, 0.2, 1.0);
+    for samples in [4, 8] {
+        let mut fb = Framebuffer::new(W, H, ColorFormat::Rgba8Unorm)
+            .unwrap()
+            .with_samples(samples)
+            .unwrap();
+        fb.clear_color(Vec4::new(0.0, 0.0, 0.0, 1.0));
+        let draw = Draw::new(&clip, &[0, 1, 2], |&p: &Vec4| (p, ()), |_, _: &()| colour);
+        let report = Pipeline::new().draw(&mut fb, &State::default(), &draw).unwrap();
+        let pattern = positions(samples).unwrap();
+        let (mut touched, mut partial) = (0, 0);
+        let image = fb.to_rgba8();
+        for y in 0..H {
+            for x in 0..W {
+                let inside: Vec<bool> = pattern.iter().map(|&p| inside(t, sample_point(x, y, p)).0).collect();
+                let n = inside.iter().filter(|&&b| b).count();
+                touched += usize::from(n > 0);
+                let stored: Vec<[u8; 4]> = (0..samples)
+                    .map(|s| prism::framebuffer::pack_unorm8(fb.sample_color_at(x, y, s)))
+                    .collect();
+                let row = (H - 1 - y) as usize;
+                let px = &image[(row * W as usize + x as usize) * 4..][..4];
+                assert_eq!(px, resolve_unorm8(stored.iter().copied()), "({x}, {y})");
+                if n == samples {
+                    assert_eq!(px, [255, 128, 51, 255]);
+                } else if n > 0 {
+                    partial += 1;
+                    let expect = (255.0 * n as f64 / samples as f64).round() as u8;
+                    assert!(px[0].abs_diff(expect) <= 1, "({x}, {y}): {px:?}, {n} of {samples}");
+                }
+            }
+        }
+        assert_eq!(report.stats.fragments_shaded, touched as u64);
+        assert_eq!(report.stats.fragments_covered, touched as u64);
+        assert!(partial > 50, "{partial} edge pixels");
+    }
+}
+
+#[test]
+fn depth_is_tested_per_sample() {
+    // Two quads whose depths cross along a slanted line: each sample keeps the one nearer at its
+    // own position, so the crossing is resolved at sample, not pixel, resolution.
+    let quad = |z_left: f32, z_right: f32| -> Vec<Vec4> {
+        [
+            (-1.0, -1.0, z_left),
+            (1.0, -1.0, z_right),
+            (1.0, 1.0, z_right),
+            (-1.0, 1.0, z_left),
+        ]
+        .map(|(x, y, z)| Vec4::new(x, y, z, 1.0))
+        .to_vec()
+    };
+    let (a, b) = (quad(-0.5, 0.5), quad(0.37, -0.41));
+    let mut fb = Framebuffer::new(W, H, ColorFormat::Rgba8Unorm)
+        .unwrap()
+        .with_coverage()
+        .with_samples(4)
+        .unwrap();
+    fb.clear_depth(1.0);
+    let pipeline = Pipeline::new();
+    for (k, v) in [(0, &a), (1, &b)] {
+        let state = State {
+            depth: DepthState::LESS_WRITE,
+            object_id: k,
+            ..State::default()
+        };
+        let draw = Draw::new(v, &[0, 1, 2, 0, 2, 3], |&p: &Vec4| (p, ()), |_, _: &()| Vec4::ONE);
+        pipeline.draw(&mut fb, &state, &draw).unwrap();
+    }
+    let coverage = fb.sample_coverage_top_down().unwrap();
+    let mut mixed = 0;
+    for row in 0..H {
+        for x in 0..W {
+            let y = H - 1 - row;
+            let ids: Vec<u32> = (0..4).map(|s| coverage[((row * W + x) * 4) as usize + s]).collect();
+            for (s, &p) in positions(4).unwrap().iter().enumerate() {
+                let u = (f64::from(x) + f64::from(p[0]) / 16.0) / f64::from(W); // 0..1 across
+                let (za, zb) = (-0.5 + u, 0.37 - 0.78 * u);
+                if (za - zb).abs() < 1e-4 {
+                    continue;
+                }
+                let nearer = if zb < za { 2 } else { 1 };
+                assert_eq!(ids[s], nearer, "({x}, {y}) sample {s}");
+            }
+            mixed += usize::from(ids.iter().any(|&i| i != ids[0]));
+        }
+    }
+    assert!(mixed >= H as usize, "{mixed} pixels with both quads");
+}
+
+#[test]
+fn multisampled_images_are_the_same_on_any_thread_count() {
+    let mut rng = Rng(9);
+    let clip: Vec<Vec4> = (0..300)
+        .map(|_| {
+            Vec4::new(
+                rng.range(-1.2, 1.2) as f32,
+                rng.range(-1.2, 1.2) as f32,
+                rng.range(-0.9, 0.9) as f32,
+                1.0,
+            )
+        })
+        .collect();
+    let indices: Vec<u32> = (0..300).collect();
+    let draw = |threads: usize| {
+        let mut fb = Framebuffer::new(W, H, ColorFormat::Rgba8Unorm)
+            .unwrap()
+            .with_coverage()
+            .with_samples(8)
+            .unwrap();
+        let state = State {
+            depth: DepthState::LESS_WRITE,
+            ..State::default()
+        };
+        let d = Draw::new(&clip, &indices, |&p: &Vec4| (p, p), |_, p: &Vec4| *p * 0.5 + 0.5);
+        Pipeline::with_threads(threads)
+            .unwrap()
+            .draw(&mut fb, &state, &d)
+            .unwrap();
+        (fb.to_rgba8(), fb.sample_coverage_top_down())
+    };
+    assert_eq!(draw(1), draw(2));
+}
