@@ -62,13 +62,17 @@ pub(crate) struct TileContext<'a> {
     pub path: ShadingPath,
 }
 
+/// A draw's set-up triangles per setup chunk, and beside them (multisampled draws only) their
+/// edges.
+pub(crate) type SetUp<'a, V> = (&'a [Vec<SetupTriangle<V>>], &'a [Vec<[Edge; 3]>]);
+
 /// Draws the triangles `list` (indices into `setup`) into one tile; on the reference path
 /// where `REFERENCE` (only that path is then compiled), else on the context's.
 pub(crate) fn draw_tile<V, FS, const REFERENCE: bool>(
     ctx: &TileContext<'_>,
     mut tile: TileMut<'_>,
     list: &[u32],
-    (setup, edges): (&[Vec<SetupTriangle<V>>], &[Vec<[Edge; 3]>]),
+    (setup, edges): SetUp<'_, V>,
     fragment: &FS,
 ) -> (DrawStats, Option<PixelTrace<V>>)
 where

@@ -5,7 +5,7 @@
 use glam::Vec4;
 
 use super::reference::record;
-use super::{Tile, counts_of};
+use super::{SetUp, Tile, counts_of};
 use crate::blend::blend;
 use crate::depth::{clamp_to_range, test_and_write};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
@@ -13,7 +13,7 @@ use crate::framebuffer::{ColorStore, Coverage};
 use crate::interpolate::Varyings;
 use crate::multisample::{covered, offset_from_centre};
 use crate::raster::{TILE, binned, binned_in};
-use crate::setup::{Edge, SetupTriangle};
+use crate::setup::SetupTriangle;
 use crate::trace::{DepthOutcome, FragmentRecord};
 
 impl<V: Varyings> Tile<'_, '_, V> {
@@ -23,7 +23,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         &mut self,
         color: &mut C,
         list: &[u32],
-        (setup, edges): (&[Vec<SetupTriangle<V>>], &[Vec<[Edge; 3]>]),
+        (setup, edges): SetUp<'_, V>,
         positions: &[[u8; 2]],
         fragment: &FS,
     ) where
