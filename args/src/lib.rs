@@ -316,6 +316,14 @@ pub struct RenderArgs {
     pub overrides: Overrides,
 }
 
+/// A sample count: 1, 4 or 8.
+fn parse_samples(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(n) if prism::multisample::positions(n).is_some() => Ok(n),
+        _ => Err(format!("{s:?} samples per pixel; prism draws 1, 4 or 8")),
+    }
+}
+
 /// A debug view, by name.
 fn parse_view(s: &str) -> Result<View, String> {
     s.parse()
@@ -373,6 +381,10 @@ pub struct Overrides {
     /// Schlick's exponent (FresnelPower, >= 0).
     #[arg(long, value_name = "P", value_parser = parse_non_negative, allow_negative_numbers = true)]
     pub fresnel_power: Option<f32>,
+    /// Samples per pixel: 1, 4 or 8 (multisampling: coverage and depth per sample, one shading
+    /// per pixel, the samples averaged).
+    #[arg(long, value_name = "N", value_parser = parse_samples)]
+    pub samples: Option<usize>,
     /// Seamless cube-map filtering (true/false).
     #[arg(long, value_name = "BOOL", value_parser = parse_bool)]
     pub seamless: Option<bool>,

@@ -320,6 +320,14 @@ fn convert_settings(ctx: &Ctx, p: &PipelineFile) -> Result<Settings, SceneError>
     )? {
         settings.blend_arithmetic = a;
     }
+    if let Some(n) = &p.samples {
+        let samples = *n.get_ref();
+        if prism::multisample::positions(samples).is_none() {
+            let message = format!("{samples} samples per pixel; prism draws 1, 4 or 8");
+            return ctx.err(n.span(), "pipeline.samples", message);
+        }
+        settings.samples = samples;
+    }
     settings.seamless = p.seamless.unwrap_or(settings.seamless);
     settings.depth_test = p.depth_test.unwrap_or(settings.depth_test);
     if let Some(t) = &p.threads {

@@ -87,6 +87,7 @@ pub struct PipelineFile {
     pub blend: Option<Spanned<String>>,
     pub blend_arithmetic: Option<Spanned<String>>,
     pub threads: Option<Spanned<usize>>,
+    pub samples: Option<Spanned<usize>>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -176,6 +176,17 @@ mod tests {
     }
 
     #[test]
+    fn samples_are_read_and_checked() {
+        let s = parse(&format!("[pipeline]\nsamples = 8\n{MINIMAL}")).unwrap();
+        assert_eq!((s.settings.samples, parse(MINIMAL).unwrap().settings.samples), (8, 1));
+        for bad in ["2", "16", "0"] {
+            let e = parse(&format!("[pipeline]\nsamples = {bad}\n{MINIMAL}")).unwrap_err();
+            assert_eq!((e.origin.line, e.key.as_deref()), (2, Some("pipeline.samples")));
+            assert!(e.to_string().contains("prism draws 1, 4 or 8"), "{e}");
+        }
+    }
+
+    #[test]
     fn oversized_framebuffer_is_refused() {
         let e = parse(&format!("size = [20000, 10]\n{MINIMAL}")).unwrap_err();
         assert_eq!((e.origin.line, e.key.as_deref()), (1, Some("size")));

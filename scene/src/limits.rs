@@ -148,13 +148,14 @@ fn gib(bytes: u64) -> String {
 /// The bytes a `width`×`height` framebuffer takes: colour (4 or 16 bytes), depth (4) and, when
 /// asked for, coverage (4) a pixel, in whole 128-pixel tiles, plus the image read back from it
 /// (as RGBA8 for PNG, or RGBA32F for EXR).
-pub fn framebuffer_bytes(width: u32, height: u32, format: ColorFormat, coverage: bool) -> u64 {
+pub fn framebuffer_bytes(width: u32, height: u32, format: ColorFormat, coverage: bool, samples: usize) -> u64 {
     let tiles = u64::from(width.div_ceil(TILE as u32)) * u64::from(height.div_ceil(TILE as u32));
     let color = match format {
         ColorFormat::Rgba8Unorm => 4,
         ColorFormat::Rgba32Float => 16,
     };
-    let stored = tiles.saturating_mul((TILE * TILE) as u64 * (color + 4 + if coverage { 4 } else { 0 }));
+    let per_sample = color + 4 + if coverage { 4 } else { 0 };
+    let stored = tiles.saturating_mul((TILE * TILE) as u64 * per_sample * samples as u64);
     stored.saturating_add((u64::from(width) * u64::from(height)).saturating_mul(color))
 }
 

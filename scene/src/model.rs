@@ -159,6 +159,8 @@ pub struct Settings {
     pub blend_arithmetic: BlendArithmetic,
     /// Worker threads; `None` for rayon's default.
     pub threads: Option<usize>,
+    /// Samples per pixel: 1, 4 or 8 (GL 4.6 §14.3.1, [`prism::multisample`]).
+    pub samples: usize,
 }
 
 impl Default for Settings {
@@ -173,6 +175,7 @@ impl Default for Settings {
             blend: BlendMode::Auto,
             blend_arithmetic: BlendArithmetic::Float,
             threads: None,
+            samples: 1,
         }
     }
 }

@@ -456,7 +456,7 @@ fn tiles(values: &mut [Vec4], fb: &Framebuffer, binned: &[u32]) {
 /// Renders `view` of the prepared scene at its size.
 pub fn render_view(p: &PreparedScene, view: View) -> Result<ViewImage, RenderError> {
     // The float framebuffer, and as much again for the values handed back and their colouring.
-    let framebuffer = limits::framebuffer_bytes(p.width, p.height, ColorFormat::Rgba32Float, false);
+    let framebuffer = limits::framebuffer_bytes(p.width, p.height, ColorFormat::Rgba32Float, false, 1);
     p.memory
         .check(&p.scene, framebuffer.saturating_mul(2))
         .map_err(RenderError::Limit)?;

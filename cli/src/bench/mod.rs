@@ -98,7 +98,7 @@ fn sweep_command(a: &BenchArgs) -> CliResult<()> {
         Some(backend) => {
             let q = sweep::peer_point(&scene, &pipeline, &points, &reference.0, crate::wgpu_backend(backend))?;
             println!(
-                "{} ({}): {:.2} ms, PSNR {:.2} dB; prism at least as close ({}x{}, {}, {}x{} samples): {:.2} ms, PSNR {:.2} dB, timed in turn; {} / prism {:.2}",
+                "{} ({}): {:.2} ms, PSNR {:.2} dB; prism at least as close ({}x{}, {}, anti-aliasing {}): {:.2} ms, PSNR {:.2} dB, timed in turn; {} / prism {:.2}",
                 q.backend,
                 q.adapter,
                 q.ms,
@@ -110,8 +110,7 @@ fn sweep_command(a: &BenchArgs) -> CliResult<()> {
                 } else {
                     "per vertex"
                 },
-                q.prism.supersampling,
-                q.prism.supersampling,
+                q.prism.anti_aliasing(),
                 q.prism.ms,
                 q.prism.psnr,
                 q.backend,

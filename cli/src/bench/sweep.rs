@@ -5,8 +5,10 @@
 //! - **tessellation**: every UV sphere at 16×8 … 512×256 segments, every icosphere at the level
 //!   with about as many triangles, every torus at as many segments around the ring and tube;
 //! - **shading**: per vertex or per fragment;
-//! - **supersampling**: the frame drawn at 1, 2 or 4 times the width and height and box-filtered
-//!   down (the 8-bit samples averaged, then rounded), the simplest anti-aliasing.
+//! - **anti-aliasing**: none; multisampling at 4 or 8 samples a pixel (coverage and depth per
+//!   sample, one shading a pixel, [`prism::multisample`]); or supersampling, the frame drawn at
+//!   2 or 4 times the width and height and box-filtered down (the 8-bit samples averaged, then
+//!   rounded).
 //!
 //! Each point's time is the minimum over [`FRAMES`] frames (the box filter included), its error
 //! the PSNR, max, mean and FLIP of its image against the truth's 8-bit image, and the PSNR away
@@ -35,8 +37,8 @@ pub const FRAMES: u32 = 3;
 /// The tessellations: UV sphere slices × stacks.
 const TESSELLATIONS: [(u32, u32); 6] = [(16, 8), (32, 16), (64, 32), (128, 64), (256, 128), (512, 256)];
 
-/// The supersampling factors (per side).
-const SUPERSAMPLING: [u32; 3] = [1, 2, 4];
+/// The anti-aliasing of the points: supersampling per side and samples per pixel.
+const ANTI_ALIASING: [(u32, usize); 5] = [(1, 1), (1, 4), (1, 8), (2, 1), (4, 1)];
 
 /// One point of the sweep: its settings, time and error.
 #[derive(Clone, Debug, Serialize)]
@@ -49,6 +51,8 @@ pub struct Point {
     pub per_fragment: bool,
     /// Supersampling per side: 1, 2 or 4.
     pub supersampling: u32,
+    /// Samples per pixel (multisampling): 1, 4 or 8.
+    pub samples: usize,
     /// The frame's minimum time in ms, box filter included.
     pub ms: f64,
     /// PSNR against the truth, dB, over R, G, B.
@@ -129,7 +133,7 @@ pub fn peer_point(
         .clone();
     let k = chosen.supersampling;
     let tessellation = (chosen.tessellation[0], chosen.tessellation[1]);
-    let ours = render::prepare(&variant(scene, tessellation, chosen.per_fragment, k))?;
+    let ours = render::prepare(&variant(scene, tessellation, chosen.per_fragment, (k, chosen.samples)))?;
     let (mut cpu_ms, mut gpu_ms) = (f64::INFINITY, f64::INFINITY);
     for i in 0..3 + PEER_FRAMES {
         let cpu = || -> CliResult<f64> {
@@ -175,8 +179,9 @@ pub fn sweep(scene: &Scene, pipeline: &Pipeline, (reference, near): &(Rgba8Image
     let mut points = Vec::new();
     for &tessellation in &TESSELLATIONS {
         for per_fragment in [false, true] {
-            for &k in &SUPERSAMPLING {
-                let (ms, image, triangles) = timed(&variant(scene, tessellation, per_fragment, k), pipeline, k)?;
+            for &(k, samples) in &ANTI_ALIASING {
+                let chosen = variant(scene, tessellation, per_fragment, (k, samples));
+                let (ms, image, triangles) = timed(&chosen, pipeline, k)?;
                 let report = prism_oracle::compare(reference, &image, &Tolerance::exact())?;
                 let interior = reference_image
                     .difference(&TruthImage::from_rgba8(image.width, image.height, &image.data), |p| {
@@ -187,6 +192,7 @@ pub fn sweep(scene: &Scene, pipeline: &Pipeline, (reference, near): &(Rgba8Image
                     triangles,
                     per_fragment,
                     supersampling: k,
+                    samples,
                     ms,
                     psnr: report.psnr_db.unwrap_or(f64::INFINITY),
                     psnr_interior: interior.psnr_db,
@@ -202,10 +208,12 @@ pub fn sweep(scene: &Scene, pipeline: &Pipeline, (reference, near): &(Rgba8Image
     Ok(points)
 }
 
-/// The scene with the point's tessellation and shading, at `k` times its size.
-fn variant(scene: &Scene, tessellation: (u32, u32), per_fragment: bool, k: u32) -> Scene {
+/// The scene with the point's tessellation and shading, at `k` times its size, `samples`
+/// samples a pixel.
+fn variant(scene: &Scene, tessellation: (u32, u32), per_fragment: bool, (k, samples): (u32, usize)) -> Scene {
     let mut s = tessellated(scene, tessellation);
     (s.width, s.height) = (scene.width * k, scene.height * k);
+    s.settings.samples = samples;
     for o in &mut s.objects {
         o.per_fragment = per_fragment;
     }
@@ -300,16 +308,16 @@ fn mark_front(points: &mut [Point]) {
 /// The table, one row a point, the front starred.
 pub fn table(points: &[Point]) -> String {
     let mut out = String::from(
-        "tessellation  triangles  shading       ss  time ms   PSNR dB  interior dB  max  mean   FLIP     front\n",
+        "tessellation  triangles  shading       AA       time ms   PSNR dB  interior dB  max  mean   FLIP     front\n",
     );
     for p in points {
         out += &format!(
-            "{:>4}x{:<4}     {:>9}  {:<12}  {}  {:8.2}  {:7.2}  {:11.2}  {:3}  {:.3}  {:.5}  {}\n",
+            "{:>4}x{:<4}     {:>9}  {:<12}  {:<7}  {:8.2}  {:7.2}  {:11.2}  {:3}  {:.3}  {:.5}  {}\n",
             p.tessellation[0],
             p.tessellation[1],
             p.triangles,
             if p.per_fragment { "per fragment" } else { "per vertex" },
-            p.supersampling,
+            p.anti_aliasing(),
             p.ms,
             p.psnr,
             p.psnr_interior,
@@ -320,6 +328,18 @@ pub fn table(points: &[Point]) -> String {
         );
     }
     out
+}
+
+impl Point {
+    /// Its anti-aliasing in words: `none`, `MSAA 4`, `SS 2x2`.
+    pub fn anti_aliasing(&self) -> String {
+        match (self.supersampling, self.samples) {
+            (1, 1) => "none".into(),
+            (1, n) => format!("MSAA {n}"),
+            (k, 1) => format!("SS {k}x{k}"),
+            (k, n) => format!("SS {k}x{k} MSAA {n}"),
+        }
+    }
 }
 
 /// The x labels of a log axis, drawn over the log values' own: `10^d` as a number.
@@ -338,7 +358,8 @@ fn decade_labels(c: &mut Canvas, axes: &Axes, decades: &[f64]) {
 }
 
 /// Time (log scale) against PSNR, a dot a point (per vertex orange, per fragment blue, larger
-/// with more supersampling), the Pareto front dashed, the peer's point a red square.
+/// with more supersampling, ringed where multisampled), the Pareto front dashed, the peer's
+/// point a red square.
 pub fn plot(points: &[Point], peer: Option<&PeerPoint>, title: &str) -> Canvas {
     let mut c = Canvas::new(800, 500);
     let finite: Vec<&Point> = points.iter().filter(|p| p.psnr.is_finite() && p.ms > 0.0).collect();
@@ -391,7 +412,12 @@ pub fn plot(points: &[Point], peer: Option<&PeerPoint>, title: &str) -> Canvas {
     );
     for p in &finite {
         let colour = if p.per_fragment { Rgb::BLUE } else { Rgb::ORANGE };
-        c.dot(axes.point(p.ms.log10(), p.psnr), 2.0 + p.supersampling as f32, colour);
+        let at = axes.point(p.ms.log10(), p.psnr);
+        if p.samples > 1 {
+            c.dot(at, 3.0 + p.samples as f32 / 2.0, Rgb::BLACK);
+            c.dot(at, 2.0 + p.samples as f32 / 2.0, Rgb(255, 255, 255));
+        }
+        c.dot(at, 2.0 + p.supersampling as f32, colour);
     }
     if let (Some((x, y)), Some(q)) = (peer_xy, peer) {
         let (px, py) = axes.point(x, y);
@@ -414,6 +440,7 @@ pub fn plot(points: &[Point], peer: Option<&PeerPoint>, title: &str) -> Canvas {
         Anchor::TOP_LEFT,
     );
     c.text((615.0, 144.0), "1, 2 or 4 per side", 1, Rgb::BLACK, Anchor::TOP_LEFT);
+    c.text((615.0, 164.0), "ringed: MSAA 4 or 8", 1, Rgb::BLACK, Anchor::TOP_LEFT);
     c
 }
 
@@ -427,6 +454,7 @@ mod tests {
             triangles: 256,
             per_fragment: false,
             supersampling: 1,
+            samples: 1,
             ms,
             psnr,
             psnr_interior: psnr,

@@ -119,7 +119,8 @@ fn bench_against_refuses_unknown_backends_and_missing_adapters() {
 }
 
 /// `bench --sweep`: every point timed and measured against the truth, the front marked, the
-/// JSON and the plot written; supersampling brings a fine sphere closer to the truth.
+/// JSON and the plot written; supersampling and multisampling bring a fine sphere closer to
+/// the truth.
 #[test]
 fn bench_sweep_measures_every_point_against_the_truth() {
     let dir = temp_dir("bench-sweep");
@@ -130,29 +131,43 @@ fn bench_sweep_measures_every_point_against_the_truth() {
     let o = run_in(&dir, &args);
     assert_ok(&o);
     let out = stdout(&o);
-    assert_eq!(out.lines().filter(|l| l.contains(" per ")).count(), 36, "{out}");
+    assert_eq!(out.lines().filter(|l| l.contains(" per ")).count(), 60, "{out}");
     let text = std::fs::read_to_string(dir.join("s.json")).unwrap();
     let json: serde_json::Value = serde_json::from_str(&text).unwrap();
     assert_eq!(json["peer"], serde_json::Value::Null);
     let points = json["points"].as_array().unwrap();
-    assert_eq!(points.len(), 36);
+    assert_eq!(points.len(), 60);
     assert!(points.iter().any(|p| p["pareto"] == true));
     for p in points {
         positive(p, "ms");
         positive(p, "psnr");
     }
-    let psnr = |ss: u64| {
+    let psnr = |ss: u64, samples: u64| {
         points
             .iter()
-            .find(|p| p["tessellation"][0] == 256 && p["per_fragment"] == true && p["supersampling"] == ss)
+            .find(|p| {
+                p["tessellation"][0] == 256
+                    && p["per_fragment"] == true
+                    && p["supersampling"] == ss
+                    && p["samples"] == samples
+            })
             .and_then(|p| p["psnr"].as_f64())
             .unwrap()
     };
     assert!(
-        psnr(4) > psnr(1) + 5.0,
+        psnr(4, 1) > psnr(1, 1) + 5.0,
         "supersampling: {} against {} dB",
-        psnr(4),
-        psnr(1)
+        psnr(4, 1),
+        psnr(1, 1)
+    );
+    // Multisampling smooths the silhouette only (at 32x32 most of the error is the inside's
+    // aliasing, which one shading a pixel keeps): closer, and closer with more samples.
+    assert!(
+        psnr(1, 4) > psnr(1, 1) + 0.3 && psnr(1, 8) > psnr(1, 4),
+        "multisampling: 1, 4, 8 samples {} {} {} dB",
+        psnr(1, 1),
+        psnr(1, 4),
+        psnr(1, 8)
     );
     assert_eq!(png_size(&dir.join("s.png")), (800, 500));
 }

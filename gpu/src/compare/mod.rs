@@ -251,6 +251,15 @@ pub fn compare_with_peer(
     tolerance: &Tolerance,
     options: &CompareOptions,
 ) -> Result<SceneComparison, CompareSceneError> {
+    if p.scene.settings.samples > 1 {
+        return Err(CompareSceneError::Peer(
+            peer.name(),
+            format!(
+                "{} samples per pixel: the peers draw one sample a pixel",
+                p.scene.settings.samples
+            ),
+        ));
+    }
     let rule = options.fill_rule.unwrap_or_else(|| peer.fill_rule());
     // The CPU side of the comparison: the scene as the peer draws it, its cube maps sampled
     // with the peer's seams and a model of its driver's texture arithmetic.

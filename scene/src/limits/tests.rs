@@ -255,7 +255,7 @@ fn the_memory_estimate_is_checked_before_anything_is_loaded() {
     };
     let fits = spheres(4);
     let e = estimate(&fits).unwrap();
-    let framebuffer = framebuffer_bytes(16384, 16384, ColorFormat::Rgba8Unorm, false);
+    let framebuffer = framebuffer_bytes(16384, 16384, ColorFormat::Rgba8Unorm, false, 1);
     assert_eq!(e.check(&fits, framebuffer), Ok(()));
     let total = e.assets() + framebuffer;
     assert!(total > 7 << 30 && total <= MEMORY_BUDGET, "{total}");
@@ -292,7 +292,7 @@ fn the_framebuffer_is_checked_with_its_format_before_it_is_allocated() {
 #[test]
 fn estimates_saturate_instead_of_overflowing() {
     assert_eq!(
-        framebuffer_bytes(u32::MAX, u32::MAX, ColorFormat::Rgba32Float, true),
+        framebuffer_bytes(u32::MAX, u32::MAX, ColorFormat::Rgba32Float, true, 8),
         u64::MAX
     );
     let path = scratch("huge-image").join("huge.png");

@@ -170,9 +170,14 @@ pub fn render_frame<D: DrawCall, S: SamplerCube + Sync>(
     options: &RenderOptions,
     env: &S,
 ) -> Result<Frame<D::Out>, RenderError> {
-    let framebuffer = limits::framebuffer_bytes(p.width, p.height, options.format, options.coverage);
+    let samples = p.scene.settings.samples;
+    let framebuffer = limits::framebuffer_bytes(p.width, p.height, options.format, options.coverage, samples);
     p.memory.check(&p.scene, framebuffer).map_err(RenderError::Limit)?;
     let mut fb = Framebuffer::new(p.width, p.height, options.format).map_err(RenderError::Size)?;
+    // The scene's checks allow only counts the framebuffer takes.
+    fb = fb
+        .with_samples(samples)
+        .ok_or_else(|| RenderError::Scene(format!("{samples} samples per pixel; prism draws 1, 4 or 8")))?;
     fb.clear_color(p.clear);
     fb.clear_depth(1.0);
     let mut draws = Vec::new();

@@ -136,7 +136,8 @@ pub fn prepare(scene: &Scene) -> Result<PreparedScene, RenderError> {
         .map_err(|m| RenderError::Scene(format!("{}: camera: {m}", scene.file)))?;
     // Every limit that needs a file read, and the memory estimate, before anything is loaded.
     let memory = limits::estimate(scene)?;
-    let framebuffer = limits::framebuffer_bytes(scene.width, scene.height, ColorFormat::Rgba8Unorm, false);
+    let samples = scene.settings.samples;
+    let framebuffer = limits::framebuffer_bytes(scene.width, scene.height, ColorFormat::Rgba8Unorm, false, samples);
     memory.check(scene, framebuffer).map_err(RenderError::Limit)?;
     let mut warnings = Vec::new();
     let mut meshes = Vec::with_capacity(scene.objects.len());
@@ -200,7 +201,8 @@ impl PreparedScene {
     /// Changes the framebuffer size (the projection's aspect follows).
     pub fn set_size(&mut self, width: u32, height: u32) -> Result<(), RenderError> {
         crate::check_size(width, height).map_err(RenderError::Scene)?;
-        let framebuffer = limits::framebuffer_bytes(width, height, ColorFormat::Rgba8Unorm, false);
+        let samples = self.scene.settings.samples;
+        let framebuffer = limits::framebuffer_bytes(width, height, ColorFormat::Rgba8Unorm, false, samples);
         self.memory
             .check(&self.scene, framebuffer)
             .map_err(RenderError::Limit)?;
