@@ -66,6 +66,12 @@ pub(crate) fn render(gl: &Gl, p: &PreparedScene) -> Result<GlslImage, GlslError>
             p.width, p.height
         )));
     }
+    if p.scene.settings.samples > 1 {
+        return Err(GlslError::Unsupported(format!(
+            "{} samples per pixel: the GLSL backend draws one sample a pixel",
+            p.scene.settings.samples
+        )));
+    }
     let draws = draws(p)?;
     let mut programs = HashMap::new();
     for d in &draws {
@@ -112,6 +118,7 @@ pub(crate) fn render(gl: &Gl, p: &PreparedScene) -> Result<GlslImage, GlslError>
         ids: gl.read_coverage(&targets),
         // The coverage pass writes object ids only (gl_PrimitiveID is not read back here).
         primitives: Vec::new(),
+        samples: Vec::new(),
     };
     gl.check("reading the frame back")?;
     Ok(GlslImage { image, coverage })

@@ -72,6 +72,7 @@ fn main() {
             ms(t)
         );
         let f = GpuFrame {
+            samples: 1,
             width: 1024,
             height: 1024,
             clear: [0.0, 0.0, 0.0, 1.0],

@@ -26,6 +26,10 @@ pub struct GpuRenderer {
     pub(super) adapter_info: String,
     pub(super) backend: Backend,
     pub(super) max_texture_size: u32,
+    /// The largest storage buffer a binding may hold (the per-sample coverage's).
+    pub(super) max_storage_binding: u64,
+    /// The sample counts above 1 it multisamples every target at ([`sample_counts`]).
+    pub(super) sample_counts: Vec<u32>,
     /// The texture arithmetic of the adapter's sampler (see [`GpuRenderer::filter_model`]).
     pub(super) filter_model: FilterModel,
     /// Whether the adapter filters cube maps seamlessly (see [`GpuRenderer::seamless_cube_maps`]).
@@ -62,10 +66,19 @@ impl GpuRenderer {
         let (filter_model, blend_arithmetic) = driver_arithmetic(&names, seamless);
         let uncaptured = collect_uncaptured(&device);
         let shared = Shared::new(&device, &queue)?;
+        // Multisampled coverage is read back by a compute pass. On wgpu's GL backend a
+        // multisampled frame read back blank (llvmpipe, Mesa 22.3.6: every colour and coverage
+        // value 0), so it draws one sample a pixel.
+        let sample_counts = match (&shared.unpack, backend) {
+            (Some(_), Backend::Vulkan) => sample_counts(&adapter),
+            _ => Vec::new(),
+        };
         Ok(GpuRenderer {
             adapter_info: describe(&info),
             backend,
             max_texture_size: limits.max_texture_dimension_2d,
+            max_storage_binding: limits.max_storage_buffer_binding_size,
+            sample_counts,
             filter_model,
             seamless,
             blend_arithmetic,
@@ -104,6 +117,12 @@ impl GpuRenderer {
     /// 30.0.2) never enables `TEXTURE_CUBE_MAP_SEAMLESS`, which a desktop context leaves off.
     pub fn seamless_cube_maps(&self) -> bool {
         self.seamless
+    }
+
+    /// The sample counts above 1 this adapter multisamples every target at (colour, depth and
+    /// the coverage ids): of 4 and 8, those its format features report.
+    pub fn sample_counts(&self) -> &[u32] {
+        &self.sample_counts
     }
 
     /// The backend this renderer runs on.
@@ -181,13 +200,36 @@ fn open_device(
     pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
         label: Some("prism-gpu"),
         // Primitive indices, where the adapter has them, for the coverage pass's triangle ids.
-        required_features: adapter.features() & wgpu::Features::PRIMITIVE_INDEX,
+        // The adapter's own format capabilities, where it reports them: 8 samples, and
+        // multisampled `R32Uint` coverage, are beyond WebGPU's guarantees.
+        required_features: adapter.features()
+            & (wgpu::Features::PRIMITIVE_INDEX | wgpu::Features::TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES),
         required_limits: limits.clone(),
         experimental_features: wgpu::ExperimentalFeatures::disabled(),
         memory_hints: wgpu::MemoryHints::Performance,
         trace: wgpu::Trace::Off,
     }))
     .map_err(|e| GpuError::Device(format!("{e} (adapter {})", describe(info))))
+}
+
+/// The sample counts above 1 (of 4 and 8) at which the adapter multisamples all three target
+/// formats: colour, depth and the `R32Uint` coverage ids.
+fn sample_counts(adapter: &wgpu::Adapter) -> Vec<u32> {
+    use super::render::{COLOR_FORMAT, COVERAGE_FORMAT, DEPTH_FORMAT};
+    let adapter_specific = adapter
+        .features()
+        .contains(wgpu::Features::TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES);
+    [4, 8]
+        .into_iter()
+        .filter(|&n| {
+            [COLOR_FORMAT, DEPTH_FORMAT, COVERAGE_FORMAT].iter().all(|&f| {
+                let flags = adapter.get_texture_format_features(f).flags;
+                // Without the feature wgpu holds the device to WebGPU's table (4 samples for
+                // colour and depth, none for R32Uint).
+                adapter_specific && flags.sample_count_supported(n)
+            })
+        })
+        .collect()
 }
 
 /// Collects the errors no error scope caught, in words, instead of letting wgpu panic on them.

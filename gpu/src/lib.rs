@@ -255,6 +255,9 @@ pub struct GpuFrame<'a> {
     pub environment: Option<GpuCubeMap<'a>>,
     /// Draws, in order.
     pub draws: Vec<GpuDraw<'a>>,
+    /// Samples per pixel: 1, or 4 or 8 where the adapter multisamples (the colour resolved,
+    /// the coverage read back per sample: [`GpuImage::sample_coverage`]).
+    pub samples: u32,
 }
 
 /// Where the coverage pass takes its vertex positions from.
@@ -284,6 +287,10 @@ pub struct GpuImage {
     /// (`primitive_index`, GL's `gl_PrimitiveID`). Empty without the coverage pass, or where the
     /// adapter lacks `Features::PRIMITIVE_INDEX`.
     pub primitives: Vec<u32>,
+    /// Multisampled: per pixel, top row first, each sample's coverage in sample order
+    /// (`width·height·samples`; [`GpuImage::coverage`] is then sample 0's, as
+    /// [`GpuImage::primitives`] is). Empty for one sample or without the coverage pass.
+    pub sample_coverage: Vec<u32>,
     /// Adapter name, driver and backend, e.g. `llvmpipe (LLVM 15.0.6, 256 bits) | Mesa 22.3.6 | Vulkan`.
     pub adapter: String,
 }

@@ -1,6 +1,7 @@
 //! What every frame shares, made once with the device: the bind group layouts of the shader
 //! binding contract (group 0) and of the coverage pass (group 1), the two pipeline layouts,
-//! the coverage shader and the 1×1 black cube bound when a frame has no environment.
+//! the coverage shader, the per-sample readback's compute pipeline and the 1×1 black cube
+//! bound when a frame has no environment.
 
 use super::GpuError;
 use super::render::{error_text, upload_cube};
@@ -11,6 +12,9 @@ const COVERAGE_WGSL: &str = include_str!("coverage.wgsl");
 /// Its fragment stage where the adapter has primitive indices: the object id and the triangle's
 /// index into two `R32Uint` targets.
 const COVERAGE_PRIMITIVE_WGSL: &str = include_str!("coverage_primitive.wgsl");
+
+/// The per-sample readback of a multisampled `R32Uint` target into a storage buffer.
+const SAMPLES_WGSL: &str = include_str!("samples.wgsl");
 
 /// The layouts, shader and texture that do not depend on the frame.
 pub(crate) struct Shared {
@@ -29,6 +33,10 @@ pub(crate) struct Shared {
     pub(crate) primitive_module: Option<wgpu::ShaderModule>,
     /// The 1×1 black cube bound when a frame has no environment.
     pub(crate) black_cube: wgpu::TextureView,
+    /// `samples.wgsl`'s `unpack` and its layout: a multisampled `R32Uint` texture (binding 0)
+    /// into a storage buffer (binding 1), per sample; `None` where the device has no compute
+    /// shaders (it then draws one sample a pixel only).
+    pub(crate) unpack: Option<(wgpu::BindGroupLayout, wgpu::ComputePipeline)>,
 }
 
 impl Shared {
@@ -51,6 +59,7 @@ impl Shared {
             source: wgpu::ShaderSource::Wgsl(COVERAGE_WGSL.into()),
         });
         let black_cube = upload_cube(device, queue, 1, &[&[0, 0, 0, 255][..]; 6]);
+
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(GpuError::Device(format!(
                 "setting up the device failed: {}",
@@ -65,8 +74,53 @@ impl Shared {
             coverage_module,
             primitive_module,
             black_cube,
+            unpack: unpack_pipeline(device),
         })
     }
+}
+
+/// The per-sample readback's layout and compute pipeline, in an error scope of their own:
+/// `None` where the device refuses them.
+fn unpack_pipeline(device: &wgpu::Device) -> Option<(wgpu::BindGroupLayout, wgpu::ComputePipeline)> {
+    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("prism sample unpack group"),
+        entries: &[
+            wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::COMPUTE,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Uint,
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: true,
+                },
+                count: None,
+            },
+            wgpu::BindGroupLayoutEntry {
+                binding: 1,
+                visibility: wgpu::ShaderStages::COMPUTE,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Storage { read_only: false },
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            },
+        ],
+    });
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("prism samples.wgsl"),
+        source: wgpu::ShaderSource::Wgsl(SAMPLES_WGSL.into()),
+    });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some("prism sample unpack"),
+        layout: Some(&pipeline_layout(device, "prism sample unpack", &[Some(&layout)])),
+        module: &module,
+        entry_point: Some("unpack"),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    pollster::block_on(scope.pop()).is_none().then_some((layout, pipeline))
 }
 
 /// Both stages see every binding.

@@ -176,6 +176,7 @@ fn gpu_grid_coverage(backend: Backend, positions: &[[f32; 3]], indices: &[u32]) 
     let mut uniforms: Vec<f32> = [Mat4::IDENTITY; 4].iter().flat_map(|m| m.to_cols_array()).collect();
     uniforms.extend([1.0, 1.0, 1.0, 1.0]);
     let frame = GpuFrame {
+        samples: 1,
         width: GRID,
         height: GRID,
         clear: [0.0; 4],
@@ -374,4 +375,47 @@ fn blending_is_compared_in_the_drivers_arithmetic() {
             "{backend}: unorm8 {chosen}, float {float}"
         );
     }
+}
+
+/// Multisampled at 4 samples on Vulkan (lavapipe): every scene's coverage agrees sample for
+/// sample (wgpu's per-sample ids against the CPU's), and the backend refuses what it cannot draw.
+#[test]
+fn multisampled_coverage_matches_sample_for_sample() {
+    if opted_out() {
+        return;
+    }
+    let gpu = renderer(Backend::Vulkan);
+    assert!(gpu.sample_counts().contains(&4), "lavapipe multisamples at 4");
+    for path in scenes() {
+        let mut scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        scene.settings.samples = 4;
+        (scene.width, scene.height) = (160, 120);
+        let prepared = prepare(&scene).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let options = CompareOptions {
+            explain: 0,
+            ..CompareOptions::default()
+        };
+        let c = compare_scene(&prepared, gpu, &scene.tolerance, &options).unwrap_or_else(|e| panic!("{e}"));
+        let cov = c.report.coverage.as_ref().expect("both sides give coverage");
+        assert_eq!(cov.samples, 4, "{}: counted per sample", path.display());
+        assert_eq!(cov.mismatches, 0, "{}: {cov}", path.display());
+        // The resolve: most pixels agree to a step (the silhouettes' extrapolated shading aside).
+        assert!(c.report.identical_fraction > 0.5, "{}: {}", path.display(), c.report);
+    }
+    // 8 samples, or multisampling on GL, are refused in words.
+    let mut scene = Scene::builtin();
+    scene.settings.samples = 8;
+    let prepared = prepare(&scene).unwrap();
+    if !gpu.sample_counts().contains(&8) {
+        let e = compare_scene(&prepared, gpu, &scene.tolerance, &CompareOptions::default()).unwrap_err();
+        assert!(e.to_string().contains("8 samples per pixel"), "{e}");
+    }
+    let e = compare_scene(
+        &prepared,
+        renderer(Backend::Gl),
+        &scene.tolerance,
+        &CompareOptions::default(),
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("samples per pixel"), "{e}");
 }

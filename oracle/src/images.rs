@@ -99,6 +99,9 @@ pub struct CoverageImage {
     /// The triangle of that object covering each pixel (its index in the draw, GL's
     /// `gl_PrimitiveID`), same layout; empty where the renderer does not report triangles.
     pub primitives: Vec<u32>,
+    /// A multisampled image's ids of every sample: per pixel, top row first, its samples in
+    /// order (`width * height * n`); `ids` are then sample 0's. Empty for one sample a pixel.
+    pub samples: Vec<u32>,
 }
 
 impl CoverageImage {
@@ -109,6 +112,7 @@ impl CoverageImage {
             height,
             ids: vec![0; width as usize * height as usize],
             primitives: Vec::new(),
+            samples: Vec::new(),
         }
     }
 
@@ -337,12 +341,14 @@ mod tests {
             height: 1,
             ids: vec![0, 1, 0, 2, 3],
             primitives: Vec::new(),
+            samples: Vec::new(),
         };
         let b = CoverageImage {
             width: 5,
             height: 1,
             ids: vec![0, 0, 1, 2, 4],
             primitives: Vec::new(),
+            samples: Vec::new(),
         };
         use coverage_colors::*;
         assert_eq!(

@@ -153,11 +153,27 @@ impl Flip {
     }
 }
 
-/// Coverage mismatches: pixels covered in only one image, or by different objects; the first
-/// `example_count` of them in row-major order.
+/// Coverage mismatches: pixels (samples, where both images have the same samples a pixel)
+/// covered in only one image, or by different objects; the first `example_count` of them in
+/// row-major order, at their pixels.
 pub(crate) fn coverage_stats(a: &CoverageImage, b: &CoverageImage, example_count: usize) -> CoverageStats {
-    let mut s = CoverageStats::default();
-    for (i, (&ia, &ib)) in a.ids.iter().zip(&b.ids).enumerate() {
+    let mut s = CoverageStats {
+        samples: 1,
+        ..CoverageStats::default()
+    };
+    let pixels = a.ids.len().max(1);
+    let per_sample =
+        !a.samples.is_empty() && a.samples.len() == b.samples.len() && a.samples.len().is_multiple_of(pixels);
+    let (ids_a, ids_b) = match per_sample {
+        true => {
+            s.samples = (a.samples.len() / pixels) as u32;
+            (&a.samples, &b.samples)
+        }
+        false => (&a.ids, &b.ids),
+    };
+    let n = s.samples as usize;
+    for (k, (&ia, &ib)) in ids_a.iter().zip(ids_b).enumerate() {
+        let i = k / n;
         if ia == ib {
             continue;
         }
@@ -223,6 +239,27 @@ pub(crate) fn triangle_stats(
 mod tests {
     use super::*;
 
+    #[test]
+    fn multisampled_coverage_is_counted_per_sample() {
+        // Two pixels of 4 samples: pixel 0 agrees at sample 0 (its `ids`) but not at samples 2
+        // and 3; pixel 1 differs at sample 1 only.
+        let image = |ids: Vec<u32>, samples: Vec<u32>| CoverageImage {
+            width: 2,
+            height: 1,
+            ids,
+            primitives: Vec::new(),
+            samples,
+        };
+        let a = image(vec![1, 2], vec![1, 1, 1, 1, 2, 2, 2, 2]);
+        let b = image(vec![1, 2], vec![1, 1, 0, 3, 2, 0, 2, 2]);
+        let s = coverage_stats(&a, &b, 8);
+        assert_eq!((s.samples, s.mismatches, s.only_a, s.different_ids), (4, 3, 2, 1));
+        assert_eq!(s.examples.iter().map(|e| e.x).collect::<Vec<_>>(), [0, 0, 1]);
+        // Without samples on one side, pixels are counted.
+        let s = coverage_stats(&a, &image(vec![1, 2], Vec::new()), 8);
+        assert_eq!((s.samples, s.mismatches), (1, 0));
+    }
+
     /// A pixel where the same object kept another triangle is counted apart, and left out of
     /// the colour differences measured over the rest.
     #[test]
@@ -239,6 +276,7 @@ mod tests {
             height: 2,
             ids: vec![1, 1, 0, 2],
             primitives,
+            samples: Vec::new(),
         };
         let (ca, cb) = (coverage(vec![4, 5, 0, 9]), coverage(vec![4, 6, 7, 9]));
         let t = triangle_stats((&a, &ca), (&b, &cb), 8).expect("both report triangles");

@@ -126,12 +126,16 @@ pub struct FlipStats {
 pub struct CoverageStats {
     /// `only_a + only_b + different_ids`.
     pub mismatches: u64,
-    /// Pixels covered in `a` and not in `b`.
+    /// Pixels (samples, see `samples`) covered in `a` and not in `b`.
     pub only_a: u64,
-    /// Pixels covered in `b` and not in `a`.
+    /// Pixels (samples) covered in `b` and not in `a`.
     pub only_b: u64,
-    /// Pixels covered in both, by different objects.
+    /// Pixels (samples) covered in both, by different objects.
     pub different_ids: u64,
+    /// What was counted: 1, pixels; 4 or 8, the samples of multisampled images (both sides
+    /// have them).
+    #[serde(default = "one")]
+    pub samples: u32,
     /// The first few mismatches in row-major order.
     pub examples: Vec<CoverageExample>,
     /// Where both sides report triangles: which pixels kept another triangle of the same
@@ -150,6 +154,11 @@ pub struct TriangleStats {
     pub examples: Vec<CoverageExample>,
     /// Per-channel max and mean over the other pixels (the mean over their count).
     pub same_triangle: Channels,
+}
+
+/// The serde default of [`CoverageStats::samples`]: reports without it counted pixels.
+fn one() -> u32 {
+    1
 }
 
 /// One coverage mismatch.
@@ -213,9 +222,14 @@ impl Report {
 /// The report's coverage lines: mismatches, then the triangles where both sides report them.
 impl fmt::Display for CoverageStats {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let counted = if self.samples > 1 {
+            format!(" in samples ({} a pixel)", self.samples)
+        } else {
+            String::new()
+        };
         write!(
             f,
-            "  coverage  {} mismatches (only a {}, only b {}, different ids {})",
+            "  coverage  {} mismatches{counted} (only a {}, only b {}, different ids {})",
             self.mismatches, self.only_a, self.only_b, self.different_ids
         )?;
         for e in &self.examples {

@@ -68,6 +68,7 @@ pub fn gpu_objects(p: &PreparedScene) -> Result<Vec<GpuObject>, Unsupported> {
 pub fn frame<'a>(p: &'a PreparedScene, objects: &'a [GpuObject]) -> GpuFrame<'a> {
     let env = &p.environment;
     GpuFrame {
+        samples: p.scene.settings.samples as u32,
         width: p.width,
         height: p.height,
         clear: p.clear.to_array(),

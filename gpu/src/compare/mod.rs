@@ -251,15 +251,6 @@ pub fn compare_with_peer(
     tolerance: &Tolerance,
     options: &CompareOptions,
 ) -> Result<SceneComparison, CompareSceneError> {
-    if p.scene.settings.samples > 1 {
-        return Err(CompareSceneError::Peer(
-            peer.name(),
-            format!(
-                "{} samples per pixel: the peers draw one sample a pixel",
-                p.scene.settings.samples
-            ),
-        ));
-    }
     let rule = options.fill_rule.unwrap_or_else(|| peer.fill_rule());
     // The CPU side of the comparison: the scene as the peer draws it, its cube maps sampled
     // with the peer's seams and a model of its driver's texture arithmetic.
@@ -324,11 +315,9 @@ fn render_gpu(p: &PreparedScene, gpu: &GpuRenderer) -> Result<(Rgba8Image, Cover
     let objects = gpu_objects(p).map_err(CompareSceneError::Unsupported)?;
     let image = gpu.render(&frame(p, &objects)).map_err(CompareSceneError::Gpu)?;
     let sky_id = p.sky.map(|s| s.state.object_id.wrapping_add(1));
-    let ids: Vec<u32> = image
-        .coverage
-        .iter()
-        .map(|&id| if Some(id) == sky_id { 0 } else { id })
-        .collect();
+    let without_sky =
+        |ids: &[u32]| -> Vec<u32> { ids.iter().map(|&id| if Some(id) == sky_id { 0 } else { id }).collect() };
+    let ids = without_sky(&image.coverage);
     let primitives = match image.primitives.len() == ids.len() {
         true => ids
             .iter()
@@ -342,6 +331,7 @@ fn render_gpu(p: &PreparedScene, gpu: &GpuRenderer) -> Result<(Rgba8Image, Cover
         height: image.height,
         ids,
         primitives,
+        samples: without_sky(&image.sample_coverage),
     };
     let image = Rgba8Image {
         width: image.width,

@@ -2,6 +2,8 @@
 //! order: the colour pass into `Rgba8Unorm` cleared to the frame's colour, then, when the frame
 //! has one, the coverage pass into `R32Uint` cleared to 0 (no draw) with group 1 bound as well,
 //! and into a second `R32Uint` target of triangle ids where the adapter has primitive indices.
+//! A multisampled frame draws colour into a multisampled target resolved into the one read
+//! back, and keeps its coverage targets multisampled (read back per sample by `readback`).
 
 use super::pipeline::DrawPipelines;
 use super::resources::DrawResources;
@@ -11,9 +13,13 @@ use super::{COLOR_FORMAT, COVERAGE_FORMAT, DEPTH_FORMAT};
 pub(super) struct Targets {
     pub(super) width: u32,
     pub(super) height: u32,
-    /// Colour, `Rgba8Unorm`.
+    /// Samples per pixel.
+    pub(super) samples: u32,
+    /// Colour, `Rgba8Unorm`, one sample: what is read back.
     pub(super) color: wgpu::Texture,
     color_view: wgpu::TextureView,
+    /// Multisampled: the colour drawn, resolved into `color` at the end of the pass.
+    multisampled_color: Option<(wgpu::Texture, wgpu::TextureView)>,
     /// Coverage ids, `R32Uint`, with its view; `None` for a colour-only frame.
     pub(super) coverage: Option<(wgpu::Texture, wgpu::TextureView)>,
     /// The triangle ids (`primitive_index`), `R32Uint`, where the coverage pass writes them.
@@ -25,28 +31,38 @@ pub(super) struct Targets {
 
 impl Targets {
     /// Creates the colour and depth targets, the coverage target when `with_coverage`, and
-    /// the triangle-id target too when `with_primitives`.
+    /// the triangle-id target too when `with_primitives`, at `samples` samples a pixel.
     pub(super) fn new(
         device: &wgpu::Device,
-        (width, height): (u32, u32),
+        (width, height, samples): (u32, u32, u32),
         with_coverage: bool,
         with_primitives: bool,
     ) -> Targets {
-        let target = |label, format| target(device, label, format, width, height);
-        let color = target("prism colour", COLOR_FORMAT);
+        // A multisampled target is read by the resolve or the per-sample compute pass, not
+        // copied.
+        let read = match samples {
+            1 => wgpu::TextureUsages::COPY_SRC,
+            _ => wgpu::TextureUsages::TEXTURE_BINDING,
+        };
+        let target = |label, format, n| target(device, label, format, (width, height, n), read);
+        let color = target("prism colour", COLOR_FORMAT, 1);
         let with_view = |texture: wgpu::Texture| {
             let view = texture.create_view(&Default::default());
             (texture, view)
         };
-        let coverage = with_coverage.then(|| with_view(target("prism coverage", COVERAGE_FORMAT)));
+        let multisampled_color =
+            (samples > 1).then(|| with_view(target("prism multisampled colour", COLOR_FORMAT, samples)));
+        let coverage = with_coverage.then(|| with_view(target("prism coverage", COVERAGE_FORMAT, samples)));
         let primitives =
-            (with_coverage && with_primitives).then(|| with_view(target("prism primitives", COVERAGE_FORMAT)));
-        let depth = target("prism depth", DEPTH_FORMAT);
+            (with_coverage && with_primitives).then(|| with_view(target("prism primitives", COVERAGE_FORMAT, samples)));
+        let depth = target("prism depth", DEPTH_FORMAT, samples);
         Targets {
             width,
             height,
+            samples,
             color_view: color.create_view(&Default::default()),
             color,
+            multisampled_color,
             coverage,
             primitives,
             depth_view: depth.create_view(&Default::default()),
@@ -55,8 +71,20 @@ impl Targets {
     }
 }
 
-/// A 2D render target that can also be copied from.
-fn target(device: &wgpu::Device, label: &str, format: wgpu::TextureFormat, width: u32, height: u32) -> wgpu::Texture {
+/// A 2D render target of `samples` samples a pixel that can also be read as `read` says
+/// (copied, or bound; a single-sampled one is always copyable).
+fn target(
+    device: &wgpu::Device,
+    label: &str,
+    format: wgpu::TextureFormat,
+    (width, height, samples): (u32, u32, u32),
+    read: wgpu::TextureUsages,
+) -> wgpu::Texture {
+    let read = if samples == 1 {
+        wgpu::TextureUsages::COPY_SRC
+    } else {
+        read
+    };
     device.create_texture(&wgpu::TextureDescriptor {
         label: Some(label),
         size: wgpu::Extent3d {
@@ -65,10 +93,10 @@ fn target(device: &wgpu::Device, label: &str, format: wgpu::TextureFormat, width
             depth_or_array_layers: 1,
         },
         mip_level_count: 1,
-        sample_count: 1,
+        sample_count: samples,
         dimension: wgpu::TextureDimension::D2,
         format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | read,
         view_formats: &[],
     })
 }
@@ -84,13 +112,12 @@ pub(super) fn record(
 ) {
     let [r, g, b, a] = clear.map(f64::from);
     let clear = wgpu::Color { r, g, b, a };
-    let mut pass = begin(
-        encoder,
-        "prism colour pass",
-        &[&targets.color_view],
-        clear,
-        &targets.depth_view,
-    );
+    // Multisampled, the colour is drawn into its own target and resolved into the one read.
+    let color = match &targets.multisampled_color {
+        Some((_, view)) => (view, Some(&targets.color_view)),
+        None => (&targets.color_view, None),
+    };
+    let mut pass = begin(encoder, "prism colour pass", &[color], clear, &targets.depth_view);
     for (res, pipelines) in draws.iter().zip(pipelines) {
         if let Some(res) = res {
             draw(&mut pass, &pipelines.color, &[&res.scene], res);
@@ -100,8 +127,9 @@ pub(super) fn record(
 
     let Some((_, view)) = &targets.coverage else { return };
     // R32Uint clears to 0: no draw.
-    let views: Vec<&wgpu::TextureView> = std::iter::once(view)
+    let views: Vec<_> = std::iter::once(view)
         .chain(targets.primitives.as_ref().map(|(_, v)| v))
+        .map(|v| (v, None))
         .collect();
     let mut pass = begin(
         encoder,
@@ -119,21 +147,22 @@ pub(super) fn record(
     }
 }
 
-/// Begins a pass named `label` on `views`, clearing them to `clear` and `depth` to 1.0.
+/// Begins a pass named `label` on `views` (each with the target it resolves into, if any),
+/// clearing them to `clear` and `depth` to 1.0.
 fn begin<'e>(
     encoder: &'e mut wgpu::CommandEncoder,
     label: &str,
-    views: &[&wgpu::TextureView],
+    views: &[(&wgpu::TextureView, Option<&wgpu::TextureView>)],
     clear: wgpu::Color,
     depth: &wgpu::TextureView,
 ) -> wgpu::RenderPass<'e> {
     let attachments: Vec<_> = views
         .iter()
-        .map(|view| {
+        .map(|&(view, resolve_target)| {
             Some(wgpu::RenderPassColorAttachment {
                 view,
                 depth_slice: None,
-                resolve_target: None,
+                resolve_target,
                 ops: wgpu::Operations {
                     load: wgpu::LoadOp::Clear(clear),
                     store: wgpu::StoreOp::Store,

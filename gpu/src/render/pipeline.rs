@@ -30,11 +30,12 @@ pub(crate) struct PipelineKey {
     depth_write: bool,
     blend: Option<GpuBlend>,
     pass: Pass,
+    samples: u32,
 }
 
 impl PipelineKey {
-    /// The key of `draw` in `pass`.
-    fn new(draw: &GpuDraw, pass: Pass) -> PipelineKey {
+    /// The key of `draw` in `pass` at `samples` samples a pixel.
+    fn new(draw: &GpuDraw, pass: Pass, samples: u32) -> PipelineKey {
         PipelineKey {
             wgsl: draw.wgsl.to_owned(),
             vs_entry: draw.vs_entry.to_owned(),
@@ -44,6 +45,7 @@ impl PipelineKey {
             depth_write: draw.depth_write,
             blend: draw.blend,
             pass,
+            samples,
         }
     }
 }
@@ -81,9 +83,9 @@ impl GpuRenderer {
         let mut pipelines = Vec::with_capacity(frame.draws.len());
         for (i, draw) in frame.draws.iter().enumerate() {
             pipelines.push(DrawPipelines {
-                color: self.pipeline(i, draw, Pass::Color)?,
+                color: self.pipeline(i, draw, Pass::Color, frame.samples)?,
                 coverage: match coverage {
-                    Some(source) => Some(self.pipeline(i, draw, Pass::Coverage(source))?),
+                    Some(source) => Some(self.pipeline(i, draw, Pass::Coverage(source), frame.samples)?),
                     None => None,
                 },
             });
@@ -93,8 +95,14 @@ impl GpuRenderer {
 
     /// The cached (or newly built) pipeline for draw `index` in `pass`; its errors are
     /// [`GpuError::Shader`] of that draw.
-    fn pipeline(&self, index: usize, draw: &GpuDraw, pass: Pass) -> Result<wgpu::RenderPipeline, GpuError> {
-        let key = PipelineKey::new(draw, pass);
+    fn pipeline(
+        &self,
+        index: usize,
+        draw: &GpuDraw,
+        pass: Pass,
+        samples: u32,
+    ) -> Result<wgpu::RenderPipeline, GpuError> {
+        let key = PipelineKey::new(draw, pass, samples);
         let poisoned = |_| GpuError::Validation("pipeline cache poisoned".into());
         if let Some(p) = self.pipelines.lock().map_err(poisoned)?.get(&key) {
             return Ok(p.clone());
@@ -105,7 +113,7 @@ impl GpuRenderer {
             other => other,
         })?;
         let scopes = Scopes::push(&self.device);
-        let pipeline = self.build_pipeline(&module, draw, pass);
+        let pipeline = self.build_pipeline(&module, draw, pass, samples);
         if let Some(e) = scopes.pop() {
             return Err(shader_error(e));
         }
@@ -137,7 +145,13 @@ impl GpuRenderer {
 
     /// Creates the pipeline of `draw` in `pass` from the draw's `module`; errors land in the
     /// caller's scope.
-    fn build_pipeline(&self, module: &wgpu::ShaderModule, draw: &GpuDraw, pass: Pass) -> wgpu::RenderPipeline {
+    fn build_pipeline(
+        &self,
+        module: &wgpu::ShaderModule,
+        draw: &GpuDraw,
+        pass: Pass,
+        samples: u32,
+    ) -> wgpu::RenderPipeline {
         let target = Some(color_target(draw, pass));
         let with_primitives = matches!(pass, Pass::Coverage(_)) && self.shared.primitive_module.is_some();
         let targets = if with_primitives {
@@ -151,7 +165,11 @@ impl GpuRenderer {
             vertex: self.vertex_stage(module, draw, pass),
             primitive: primitive_state(draw.cull),
             depth_stencil: Some(depth_state(draw)),
-            multisample: wgpu::MultisampleState::default(),
+            multisample: wgpu::MultisampleState {
+                count: samples,
+                mask: !0,
+                alpha_to_coverage_enabled: false,
+            },
             fragment: Some(self.fragment_stage(module, draw, pass, &targets)),
             multiview_mask: None,
             cache: None,

@@ -59,7 +59,7 @@ impl GpuRenderer {
         frame: &GpuFrame,
         coverage: Option<CoverageSource>,
     ) -> Result<PreparedGpuFrame, GpuError> {
-        validate::validate(frame, self.max_texture_size)?;
+        validate::validate(frame, self)?;
         let pipelines = self.draw_pipelines(frame, coverage)?;
         self.take_uncaptured()?;
         self.scoped(|| {
@@ -73,11 +73,11 @@ impl GpuRenderer {
             let with_primitives = self.shared.primitive_module.is_some();
             let targets = Targets::new(
                 &self.device,
-                (frame.width, frame.height),
+                (frame.width, frame.height, frame.samples),
                 with_coverage,
                 with_primitives,
             );
-            let readback = Readback::new(&self.device, &targets);
+            let readback = Readback::new(self, &targets);
             Ok(PreparedGpuFrame {
                 renderer: self.serial,
                 width: frame.width,
@@ -117,6 +117,7 @@ impl GpuRenderer {
                 rgba8: read.rgba8,
                 coverage: read.coverage,
                 primitives: read.primitives,
+                sample_coverage: read.sample_coverage,
                 adapter: self.adapter_info.clone(),
             })
         })

@@ -1,16 +1,40 @@
 //! The frame checked before wgpu sees it: what wgpu would otherwise reject (or read out of
 //! bounds) with a vaguer message is a [`GpuError::InvalidFrame`] that says what is wrong.
 
+use crate::device::GpuRenderer;
 use crate::{GpuCubeMap, GpuDraw, GpuError, GpuFrame};
 
-/// Checks the frame's size, its cube map's faces and each draw's mesh and object id.
-pub(super) fn validate(frame: &GpuFrame, max_size: u32) -> Result<(), GpuError> {
+/// Checks the frame's size and samples, its cube map's faces and each draw's mesh and object
+/// id.
+pub(super) fn validate(frame: &GpuFrame, r: &GpuRenderer) -> Result<(), GpuError> {
+    let max_size = r.max_texture_size;
     check_size(frame, max_size)?;
+    check_samples(frame, r)?;
     if let Some(env) = &frame.environment {
         check_cube(env, max_size)?;
     }
     for (i, d) in frame.draws.iter().enumerate() {
         check_draw(i, d)?;
+    }
+    Ok(())
+}
+
+/// One sample, or a count the adapter multisamples at, with the per-sample coverage within
+/// one storage binding.
+fn check_samples(frame: &GpuFrame, r: &GpuRenderer) -> Result<(), GpuError> {
+    let n = frame.samples;
+    if n != 1 && !r.sample_counts.contains(&n) {
+        return bad(format!(
+            "{n} samples per pixel: the adapter multisamples at {:?} (and 1)",
+            r.sample_counts
+        ));
+    }
+    let bytes = u64::from(frame.width) * u64::from(frame.height) * u64::from(n) * 4;
+    if n > 1 && bytes > r.max_storage_binding {
+        return bad(format!(
+            "{}×{} at {n} samples: the per-sample coverage ({bytes} bytes) exceeds the adapter's {}-byte storage binding",
+            frame.width, frame.height, r.max_storage_binding
+        ));
     }
     Ok(())
 }

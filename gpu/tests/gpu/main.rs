@@ -124,6 +124,7 @@ fn draw<'a>(mesh: &'a GpuMesh, u: &'a [f32], object_id: u32) -> GpuDraw<'a> {
 
 fn frame<'a>(width: u32, height: u32, draws: Vec<GpuDraw<'a>>) -> GpuFrame<'a> {
     GpuFrame {
+        samples: 1,
         width,
         height,
         clear: [0.0, 0.0, 0.0, 1.0],

@@ -75,6 +75,10 @@ impl Rendered {
             height,
             ids: fb.coverage_top_down().unwrap_or_default(),
             primitives: fb.primitives_top_down().unwrap_or_default(),
+            samples: match fb.samples() {
+                1 => Vec::new(),
+                _ => fb.sample_coverage_top_down().unwrap_or_default(),
+            },
         };
         (image, coverage)
     }
