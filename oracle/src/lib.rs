@@ -25,6 +25,7 @@
 //!   "psnr_db": 57.0,               // null when R, G, B are identical (PSNR is infinite)
 //!   "flip": { "mean": 0.0001, "p50": 0, "p90": 0, "p95": 0, "p99": 0, "max": 0.2 },
 //!   "coverage": null | { "mismatches": 12, "only_a": 4, "only_b": 4, "different_ids": 4,
+//!                        "samples": 1,     // what was counted: 1 pixels, 4 or 8 samples
 //!                        "examples": [ { "x": 2, "y": 3, "a": 1, "b": 0 }, .. ],
 //!                        "triangles": null | { "different": 3,    // same object, other triangle
 //!                                              "examples": [ { "x", "y", "a", "b" }, .. ],

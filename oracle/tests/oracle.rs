@@ -335,9 +335,11 @@ fn json_round_trip_has_the_documented_fields() {
             "mismatches",
             "only_a",
             "only_b",
+            "samples",
             "triangles"
         ]
     );
+    assert_eq!(v["coverage"]["samples"], 1, "single-sampled images count pixels");
     // These coverage images report no triangles.
     assert!(v["coverage"]["triangles"].is_null());
     assert_eq!(keys(&v["coverage"]["examples"][0]), ["a", "b", "x", "y"]);
