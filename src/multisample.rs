@@ -69,6 +69,33 @@ pub fn covered(edges: &[Edge; 3], x: i32, y: i32, positions: &[[u8; 2]]) -> u32 
     mask
 }
 
+/// Per sample `s`, the pixels `[lo, hi)` of row `y` within `[x0, x1)` whose sample `s` the
+/// triangle with `edges` covers: [`covered`]'s test solved for `x`, one exact floor division
+/// per edge and sample (a row's samples at one height cut a convex triangle in one interval).
+/// Pixel `x` of the row has sample `s` covered exactly when `lo ≤ x < hi`.
+#[inline]
+pub fn row_spans(edges: &[Edge; 3], y: i32, (x0, x1): (i32, i32), positions: &[[u8; 2]]) -> [(i32, i32); 8] {
+    const SIXTEENTH: i64 = ONE / 16;
+    let mut out = [(0, 0); 8];
+    for (span, &[sx, sy]) in out.iter_mut().zip(positions) {
+        let qy = (i64::from(y) << SUBPIXEL_BITS) + i64::from(sy) * SIXTEENTH;
+        let (mut lo, mut hi) = (i64::from(x0), i64::from(x1));
+        for e in edges {
+            // E = a·ONE·x + r ≥ 0 at the sample of pixel x.
+            let r = e.b * qy + e.c + e.a * i64::from(sx) * SIXTEENTH;
+            let d = e.a * ONE;
+            match d.signum() {
+                1 => lo = lo.max(-r.div_euclid(d)),
+                -1 => hi = hi.min(r.div_euclid(-d) + 1),
+                _ if r < 0 => hi = lo,
+                _ => {}
+            }
+        }
+        *span = (lo as i32, hi.max(lo) as i32);
+    }
+    out
+}
+
 /// The resolve of one RGBA8 pixel's samples: per channel the mean of the stored bytes,
 /// rounded to nearest with halves up, `(Σ b + n/2) / n` in integers (the samples' unorm
 /// values averaged and converted back by GL's rule, without the float round trip).

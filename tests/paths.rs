@@ -83,16 +83,19 @@ struct Leaves {
 }
 
 fn leaves(f: &Framebuffer, stats: DrawStats) -> Leaves {
-    // Both formats through `color_at` (an RGBA8 pixel as its exact k/255).
-    let colors = (0..W * H)
-        .flat_map(|i| f.color_at(i % W, i / W).to_array())
+    // Both formats through `sample_color_at` (an RGBA8 sample as its exact k/255), every sample.
+    let samples = || (0..W * H * f.samples() as u32).map(|i| (i % W, i / W % H, (i / (W * H)) as usize));
+    let colors = samples()
+        .flat_map(|(x, y, s)| f.sample_color_at(x, y, s).to_array())
         .map(f32::to_bits)
         .collect();
-    let depths = (0..W * H).map(|i| f.depth_at(i % W, i / W).to_bits()).collect();
+    let depths = samples()
+        .map(|(x, y, s)| f.sample_depth_at(x, y, s).to_bits())
+        .collect();
     Leaves {
         colors,
         depths,
-        coverage: f.coverage_top_down(),
+        coverage: f.sample_coverage_top_down(),
         primitives: f.primitives_top_down(),
         stats,
     }
@@ -106,6 +109,8 @@ struct Case {
     coverage: bool,
     discard: bool,
     format: ColorFormat,
+    /// Samples per pixel.
+    samples: usize,
 }
 
 /// Every compare function with writes on and off, blending, coverage ids, discards, no depth
@@ -146,6 +151,7 @@ fn cases() -> Vec<Case> {
                 coverage,
                 discard,
                 format,
+                samples: 1,
             })
         })
         .collect()
@@ -164,6 +170,7 @@ fn target(case: Case) -> (State, Framebuffer) {
     if case.coverage {
         f = f.with_coverage();
     }
+    let mut f = f.with_samples(case.samples).unwrap();
     // A mid-range clear so that every compare function passes somewhere.
     f.clear_depth(0.5);
     f.clear_color(Vec4::new(0.1, 0.2, 0.3, 0.4));
@@ -234,6 +241,25 @@ fn lane_wide_programs_shade_exactly_like_the_reference() {
             let reference = draw_case(&geo, case, part, ShadingPath::Reference);
             assert!(lanes.colors == reference.colors, "colour differs: {case:?} part {part}");
             assert!(lanes.depths == reference.depths, "depth differs: {case:?} part {part}");
+            assert_eq!(lanes.coverage, reference.coverage, "coverage differs: {case:?}");
+            assert_eq!(lanes.stats, reference.stats, "counts differ: {case:?}");
+        }
+    }
+}
+
+#[test]
+fn multisampled_lane_programs_shade_exactly_like_the_reference() {
+    // At 4 and 8 samples: the lane path's groups of four pixels (each sample depth tested, then
+    // blended and stored in order) against the reference steps, in every fixed-function case
+    // (a program that can discard takes the reference steps when multisampled).
+    let geo = random_triangles();
+    for samples in [4, 8] {
+        for case in cases().into_iter().filter(|c| !c.discard) {
+            let case = Case { samples, ..case };
+            let lanes = draw_case_in_lanes(&geo, case, 0);
+            let reference = draw_case(&geo, case, 0, ShadingPath::Reference);
+            assert!(lanes.colors == reference.colors, "colour differs: {case:?}");
+            assert!(lanes.depths == reference.depths, "depth differs: {case:?}");
             assert_eq!(lanes.coverage, reference.coverage, "coverage differs: {case:?}");
             assert_eq!(lanes.stats, reference.stats, "counts differ: {case:?}");
         }

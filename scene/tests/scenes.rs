@@ -120,6 +120,55 @@ fn every_scene_draws_the_same_bits_on_both_per_pixel_paths_at_every_simd_level()
 }
 
 #[test]
+fn every_scene_multisamples_the_same_bits_on_both_per_pixel_paths() {
+    // 4 and 8 samples: the lane path's groups against the reference steps, every sample's
+    // colour, depth and coverage, and the counts.
+    for file in scene_files() {
+        let mut scene = Scene::load(&file).unwrap_or_else(|e| panic!("{e}"));
+        for samples in [4, 8] {
+            scene.settings.samples = samples;
+            let mut prepared = render::prepare(&scene).unwrap();
+            let (w, h) = golden_size(scene.width, scene.height);
+            prepared.set_size(w / 2, h / 2).unwrap();
+            let (w, h) = (w / 2, h / 2);
+            for format in [ColorFormat::Rgba8Unorm, ColorFormat::Rgba32Float] {
+                let options = RenderOptions {
+                    format,
+                    coverage: true,
+                    ..Default::default()
+                };
+                let draw = |path: ShadingPath, simd: SimdLevel| {
+                    let options = RenderOptions {
+                        simd: Some(simd),
+                        ..options
+                    };
+                    let r = render::render_with(&Pipeline::new().with_path(path), &prepared, &options).unwrap();
+                    let f = &r.framebuffer;
+                    let each = |s: usize| (0..w * h).map(move |i| (i % w, i / w, s));
+                    let all = (0..samples).flat_map(each);
+                    let samples: Vec<([u32; 4], u32)> = all
+                        .map(|(x, y, s)| {
+                            let c = f.sample_color_at(x, y, s).to_array().map(f32::to_bits);
+                            (c, f.sample_depth_at(x, y, s).to_bits())
+                        })
+                        .collect();
+                    (samples, f.sample_coverage_top_down(), f.to_rgba8(), r.total.stats)
+                };
+                let reference = draw(ShadingPath::Reference, SimdLevel::Scalar);
+                assert!(reference.3.fragments_written > 0, "{}: nothing drawn", file.display());
+                for simd in SimdLevel::available() {
+                    assert!(
+                        draw(ShadingPath::Fast, simd) == reference,
+                        "{} ({samples} samples, {format:?}, {simd:?}): the paths differ",
+                        file.display()
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
 fn every_scene_matches_its_golden() {
     let tolerances = tolerances();
     let mut failures = Vec::new();

@@ -104,10 +104,10 @@ where
     };
     match (color, crate::multisample::positions(samples)) {
         (ColorTile::Rgba8(c), Some(p)) if samples > 1 => {
-            t.multisampled::<[[u8; 4]], FS>(c, list, (setup, edges), p, fragment)
+            t.multisampled::<[[u8; 4]], FS, REFERENCE>(c, list, (setup, edges), p, fragment)
         }
         (ColorTile::Rgba32F(c), Some(p)) if samples > 1 => {
-            t.multisampled::<[Vec4], FS>(c, list, (setup, edges), p, fragment)
+            t.multisampled::<[Vec4], FS, REFERENCE>(c, list, (setup, edges), p, fragment)
         }
         (ColorTile::Rgba8(c), _) => t.triangles::<[[u8; 4]], FS, REFERENCE>(c, list, setup, fragment),
         (ColorTile::Rgba32F(c), _) => t.triangles::<[Vec4], FS, REFERENCE>(c, list, setup, fragment),

@@ -1,25 +1,67 @@
 //! The per-pixel stage of a multisampled draw (GL 4.6 §14.3.1, [`crate::multisample`]): the
 //! reference path's steps in the same order, with coverage, depth, blending and the store per
-//! sample, and the fragment shaded once per pixel.
+//! sample, and the fragment shaded once per pixel ([`Tile::shade_samples`], the path to read
+//! and to trace).
+//!
+//! A lane-wide program that cannot discard or write depth, with the depth test early or off,
+//! takes the same steps four pixels at a time ([`Tile::multisampled_lanes`]): each pixel's
+//! samples are depth tested and written as it comes (its shading cannot change them), its
+//! shading is queued, and four queued pixels are shaded with one `shade4`, then blended and
+//! stored sample by sample in the order they came. A pixel already waiting is shaded before the
+//! same pixel is queued again, so each pixel still sees its fragments in API order: the same
+//! bits as the reference steps, which tests check.
 
 use glam::Vec4;
 
 use super::reference::record;
-use super::{SetUp, Tile, counts_of};
+use super::{SetUp, ShadingPath, Tile, counts_of, gather};
 use crate::blend::blend;
 use crate::depth::{clamp_to_range, test_and_write};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::{ColorStore, Coverage};
 use crate::interpolate::Varyings;
-use crate::multisample::{covered, offset_from_centre};
+use crate::multisample::{covered, offset_from_centre, row_spans};
 use crate::raster::{TILE, binned, binned_in};
 use crate::setup::SetupTriangle;
+use crate::stats::DrawStats;
 use crate::trace::{DepthOutcome, FragmentRecord};
 
+/// Pixels waiting to be shaded four at a time: tile pixel, live samples, built-ins, varyings.
+struct Waiting<V> {
+    len: usize,
+    pixel: [usize; 4],
+    live: [u32; 4],
+    inputs: [FragmentIn; 4],
+    varyings: [V; 4],
+    primitive: [u32; 4],
+}
+
 impl<V: Varyings> Tile<'_, '_, V> {
+    /// A multisampled draw's triangles: four pixels at a time where the program allows
+    /// (module docs), else one at a time on the reference steps (and always when `REFERENCE`).
+    pub(super) fn multisampled<C, FS, const REFERENCE: bool>(
+        &mut self,
+        color: &mut C,
+        list: &[u32],
+        set_up: SetUp<'_, V>,
+        positions: &[[u8; 2]],
+        fragment: &FS,
+    ) where
+        C: ColorStore + ?Sized,
+        FS: FragmentStage<V>,
+    {
+        let st = self.ctx.state;
+        let early = st.early_z || !st.depth.test;
+        if !REFERENCE && self.ctx.path == ShadingPath::Fast && gather::queues::<V, FS>() && early {
+            self.multisampled_lanes::<C, FS>(color, list, set_up, positions, fragment);
+        } else {
+            self.multisampled_reference::<C, FS>(color, list, set_up, positions, fragment);
+        }
+    }
+
     /// Every pixel of the list's triangles with a covered sample, triangle after triangle in
     /// API order, each triangle's pixels row by row from the bottom.
-    pub(super) fn multisampled<C, FS>(
+    fn multisampled_reference<C, FS>(
         &mut self,
         color: &mut C,
         list: &[u32],
@@ -138,5 +180,139 @@ impl<V: Varyings> Tile<'_, '_, V> {
             r.depth_test = DepthOutcome::Failed;
         }
         r
+    }
+}
+
+impl<V: Varyings> Tile<'_, '_, V> {
+    /// [`Tile::multisampled_reference`] four pixels at a time (module docs).
+    fn multisampled_lanes<C, FS>(
+        &mut self,
+        color: &mut C,
+        list: &[u32],
+        (setup, edges): SetUp<'_, V>,
+        positions: &[[u8; 2]],
+        fragment: &FS,
+    ) where
+        C: ColorStore + ?Sized,
+        FS: FragmentStage<V>,
+    {
+        let st = self.ctx.state;
+        let (lo, hi) = self.ctx.depth_bounds;
+        let none = FragmentIn {
+            frag_coord: Vec4::ZERO,
+            front_facing: true,
+            primitive_id: 0,
+        };
+        let mut w = Waiting {
+            len: 0,
+            pixel: [usize::MAX; 4],
+            live: [0; 4],
+            inputs: [none; 4],
+            varyings: [V::from_components(&[0.0; crate::interpolate::MAX_COMPONENTS]); 4],
+            primitive: [0; 4],
+        };
+        let mut n = DrawStats::default();
+        for &t in list {
+            let (tri, e) = (binned(setup, t), binned_in(edges, t));
+            let (b, r) = (tri.bbox, self.rect);
+            for y in b[1].max(r[1])..b[3].min(r[3]) {
+                let j = (y - tri.bbox[1]) as f32;
+                // Each sample's covered pixels in this row, and the pixels any sample covers.
+                let spans = row_spans(e, y, (b[0].max(r[0]), b[2].min(r[2])), positions);
+                let spans = &spans[..positions.len()];
+                let from = spans.iter().map(|s| s.0).min().unwrap_or(0);
+                let to = spans.iter().map(|s| s.1).max().unwrap_or(0);
+                for x in from..to {
+                    let mask =
+                        (0..spans.len()).fold(0u32, |m, s| m | (u32::from(spans[s].0 <= x && x < spans[s].1) << s));
+                    if mask == 0 {
+                        continue;
+                    }
+                    n.fragments_covered += 1;
+                    let k = (y - self.rect[1]) as usize * TILE + (x - self.rect[0]) as usize;
+                    let i = (x - tri.bbox[0]) as f32;
+                    // 1.–3. as in `shade_samples`: depth at the centre and per sample, the early
+                    //    test per sample, and (the shading cannot change it) the write now.
+                    let z = clamp_to_range(tri.z.along_row(tri.z.row_start(j), i), lo, hi);
+                    let mut live = mask;
+                    if st.depth.test {
+                        for s in (0..positions.len()).filter(|s| mask & (1 << s) != 0) {
+                            let (dx, dy) = offset_from_centre(positions[s]);
+                            let zs = clamp_to_range(tri.z.along_row(tri.z.row_start(j + dy), i + dx), lo, hi);
+                            let p = s * TILE * TILE + k;
+                            if !st.depth.func.passes(zs, self.depth[p]) {
+                                live &= !(1 << s);
+                            } else if st.depth.write {
+                                self.depth[p] = zs;
+                            }
+                        }
+                        if live == 0 {
+                            n.fragments_depth_failed += 1;
+                            continue;
+                        }
+                    }
+                    if w.pixel[..w.len].contains(&k) {
+                        self.shade_waiting(color, &mut w, fragment);
+                    }
+                    let inv_w = tri.inv_w.along_row(tri.inv_w.row_start(j), i);
+                    let slot = w.len;
+                    w.varyings[slot] = tri.planes.pixel(&tri.planes.row_start(j), i, 1.0 / inv_w);
+                    w.inputs[slot] = FragmentIn {
+                        frag_coord: Vec4::new(x as f32 + 0.5, y as f32 + 0.5, z, inv_w),
+                        front_facing: tri.front_facing,
+                        primitive_id: tri.primitive,
+                    };
+                    (w.pixel[slot], w.live[slot], w.primitive[slot]) = (k, live, tri.primitive);
+                    w.len += 1;
+                    n.fragments_shaded += 1;
+                    n.fragments_written += 1;
+                    if w.len == 4 {
+                        self.shade_waiting(color, &mut w, fragment);
+                    }
+                }
+            }
+        }
+        if w.len > 0 {
+            self.shade_waiting(color, &mut w, fragment);
+        }
+        self.stats += n;
+    }
+
+    /// Shades the waiting pixels with one `shade4` (a partial group padded with its last
+    /// pixel, whose copies are dropped), then blends and stores each one's live samples in
+    /// order, with the coverage id.
+    #[inline(never)]
+    fn shade_waiting<C, FS>(&mut self, color: &mut C, w: &mut Waiting<V>, fragment: &FS)
+    where
+        C: ColorStore + ?Sized,
+        FS: FragmentStage<V>,
+    {
+        let st = self.ctx.state;
+        let last = w.len - 1;
+        let pick = |l: usize| l.min(last);
+        let inputs = [0, 1, 2, 3].map(|l| w.inputs[pick(l)]);
+        let out = fragment.shade4(&inputs, [0, 1, 2, 3].map(|l| &w.varyings[pick(l)]));
+        for (l, out) in out.into_iter().enumerate().take(w.len) {
+            let Some((src, _)) = out.resolve() else {
+                unreachable!("the lane path takes programs that cannot discard");
+            };
+            let (k, live) = (w.pixel[l], w.live[l]);
+            for s in (0..32).filter(|s| live & (1 << s) != 0) {
+                let p = s * TILE * TILE + k;
+                let stored = match &st.blend {
+                    Some(b) => blend(b, src, color.load(p), C::FIXED_POINT),
+                    None => src,
+                };
+                color.store(p, stored);
+                if let Some(cov) = self.coverage.as_deref_mut() {
+                    cov[p] = Coverage {
+                        object: st.object_id.wrapping_add(1),
+                        primitive: w.primitive[l],
+                    };
+                }
+            }
+        }
+        w.len = 0;
+        w.pixel = [usize::MAX; 4];
     }
 }
