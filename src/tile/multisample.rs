@@ -15,10 +15,9 @@ use glam::Vec4;
 
 use super::reference::record;
 use super::{SetUp, ShadingPath, Tile, counts_of, gather};
-use crate::blend::blend;
 use crate::depth::{clamp_to_range, test_and_write};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
-use crate::framebuffer::{ColorStore, Coverage};
+use crate::framebuffer::ColorStore;
 use crate::interpolate::Varyings;
 use crate::multisample::{covered, offset_from_centre, row_spans};
 use crate::raster::{TILE, binned, binned_in};
@@ -163,17 +162,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
                     continue;
                 }
             }
-            let out = match &st.blend {
-                Some(b) => blend(b, src, color.load(p), C::FIXED_POINT),
-                None => src,
-            };
-            color.store(p, out);
-            if let Some(cov) = self.coverage.as_deref_mut() {
-                cov[p] = Coverage {
-                    object: st.object_id.wrapping_add(1),
-                    primitive: tri.primitive,
-                };
-            }
+            self.blend_and_store(color, p, src, tri.primitive);
             r.written.get_or_insert(color.load(p));
         }
         if r.written.is_none() {
@@ -287,7 +276,6 @@ impl<V: Varyings> Tile<'_, '_, V> {
         C: ColorStore + ?Sized,
         FS: FragmentStage<V>,
     {
-        let st = self.ctx.state;
         let last = w.len - 1;
         let pick = |l: usize| l.min(last);
         let inputs = [0, 1, 2, 3].map(|l| w.inputs[pick(l)]);
@@ -298,18 +286,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             };
             let (k, live) = (w.pixel[l], w.live[l]);
             for s in (0..32).filter(|s| live & (1 << s) != 0) {
-                let p = s * TILE * TILE + k;
-                let stored = match &st.blend {
-                    Some(b) => blend(b, src, color.load(p), C::FIXED_POINT),
-                    None => src,
-                };
-                color.store(p, stored);
-                if let Some(cov) = self.coverage.as_deref_mut() {
-                    cov[p] = Coverage {
-                        object: st.object_id.wrapping_add(1),
-                        primitive: w.primitive[l],
-                    };
-                }
+                self.blend_and_store(color, s * TILE * TILE + k, src, w.primitive[l]);
             }
         }
         w.len = 0;

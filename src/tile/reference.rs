@@ -18,6 +18,31 @@ use crate::setup::SetupTriangle;
 use crate::trace::{DepthOutcome, FragmentRecord};
 
 impl<V: Varyings> Tile<'_, '_, V> {
+    /// Steps 6 and 7 of a fragment that passed, at tile index `p` (a pixel, or one of its
+    /// samples): `src` blended with the stored colour (§17.3.6), stored in the framebuffer's
+    /// format (§17.4), and the coverage id of triangle `primitive`.
+    #[inline(always)]
+    pub(super) fn blend_and_store<C: ColorStore + ?Sized>(
+        &mut self,
+        color: &mut C,
+        p: usize,
+        src: Vec4,
+        primitive: u32,
+    ) {
+        let st = self.ctx.state;
+        let out = match &st.blend {
+            Some(b) => blend(b, src, color.load(p), C::FIXED_POINT),
+            None => src,
+        };
+        color.store(p, out);
+        if let Some(cov) = self.coverage.as_deref_mut() {
+            cov[p] = Coverage {
+                object: st.object_id.wrapping_add(1),
+                primitive,
+            };
+        }
+    }
+
     /// Shades window pixel `(x, y)`, covered by `tri`, and returns what each step did.
     pub(super) fn shade_pixel<C, FS>(
         &mut self,
@@ -75,17 +100,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         }
         // 6. Blending (§17.3.6), 7. the store in the framebuffer's format (§17.4), and the
         //    coverage id.
-        let out = match &st.blend {
-            Some(b) => blend(b, src, color.load(k), C::FIXED_POINT),
-            None => src,
-        };
-        color.store(k, out);
-        if let Some(cov) = self.coverage.as_deref_mut() {
-            cov[k] = Coverage {
-                object: st.object_id.wrapping_add(1),
-                primitive: tri.primitive,
-            };
-        }
+        self.blend_and_store(color, k, src, tri.primitive);
         r.written = Some(color.load(k));
         r
     }
