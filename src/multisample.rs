@@ -10,9 +10,10 @@
 //! Per pixel with at least one covered sample, in the tile's order:
 //! 1. depth is the triangle's depth plane at each covered sample's position;
 //! 2. the early depth test runs per sample; the fragment is shaded only if some sample passed;
-//! 3. the fragment shader runs once, at the pixel centre (GL's interpolation without the
-//!    `centroid` qualifier, which evaluates the varyings there even where the centre itself is
-//!    outside the triangle);
+//! 3. the fragment shader runs once, with the varyings at the pixel centre (GL's interpolation
+//!    without the `centroid` qualifier, which evaluates them there even where the centre itself
+//!    is outside the triangle), or with [`crate::State::centroid`] at the first covered sample
+//!    of a pixel not fully covered ([`interpolation_offset`]);
 //! 4. its colour is blended into and stored at each covered sample that passed, with its depth
 //!    and coverage id.
 //!
@@ -50,6 +51,19 @@ pub fn positions(samples: usize) -> Option<&'static [[u8; 2]]> {
 #[inline]
 pub fn offset_from_centre([x, y]: [u8; 2]) -> (f32, f32) {
     ((f32::from(x) - 8.0) / 16.0, (f32::from(y) - 8.0) / 16.0)
+}
+
+/// Where a pixel's varyings are interpolated, as an offset from its centre in pixels: `(0, 0)`,
+/// or with `centroid` (GLSL's qualifier) and the pixel not fully covered (`mask` short of all
+/// of `positions`), its first covered sample. GL asks only for a point inside both the pixel
+/// and the triangle; this is the rule Mesa's llvmpipe and lavapipe follow (measured against
+/// lavapipe: docs/oracle.md). Exact: the positions are sixteenths.
+#[inline]
+pub fn interpolation_offset(centroid: bool, (mask, positions): (u32, &[[u8; 2]])) -> (f32, f32) {
+    if !centroid || mask == (1 << positions.len()) - 1 {
+        return (0.0, 0.0);
+    }
+    offset_from_centre(positions[mask.trailing_zeros() as usize])
 }
 
 /// The samples of window pixel `(x, y)` inside the triangle with (fill-rule biased) `edges`,

@@ -298,6 +298,11 @@ pub struct State {
     /// The value written to the framebuffer's coverage buffer (when it has one) by this draw's
     /// fragments: `object_id + 1`, so 0 means "no geometry".
     pub object_id: u32,
+    /// Every varying interpolated as GLSL's `centroid` qualifier asks: in a multisampled draw,
+    /// in a pixel the triangle does not fully cover, at its first covered sample (in sample
+    /// order) instead of the centre. Off by default (GLSL's default); `gl_FragCoord` stays the
+    /// centre's either way, and single-sampled draws are not affected.
+    pub centroid: bool,
 }
 
 impl Default for State {
@@ -314,6 +319,7 @@ impl Default for State {
             scissor: None,
             early_z: true,
             object_id: 0,
+            centroid: false,
         }
     }
 }

@@ -343,3 +343,62 @@ fn multisampled_images_are_the_same_on_any_thread_count() {
     };
     assert_eq!(draw(1), draw(2));
 }
+
+#[test]
+fn centroid_interpolates_at_the_first_covered_sample_of_a_partly_covered_pixel() {
+    // A varying equal to window x: at the centre it reads x + 0.5; with `centroid`, in a pixel
+    // not fully covered, it reads the first covered sample's x (exactly: positions are
+    // sixteenths and the plane is exact for x).
+    let t = [DVec2::new(2.0, 2.0), DVec2::new(60.0, 5.0), DVec2::new(9.0, 44.0)];
+    let clip: Vec<Vec4> = t
+        .iter()
+        .map(|p| {
+            let (x, y) = ndc(p.x, p.y, W, H);
+            Vec4::new(x, y, 0.0, 1.0)
+        })
+        .collect();
+    let pattern = positions(4).unwrap();
+    for centroid in [false, true] {
+        let mut fb = Framebuffer::new(W, H, ColorFormat::Rgba32Float)
+            .unwrap()
+            .with_samples(4)
+            .unwrap();
+        let state = State {
+            centroid,
+            ..State::default()
+        };
+        let window_x = |p: &Vec4| (p.x + 1.0) * W as f32 / 2.0;
+        let draw = Draw::new(
+            &clip,
+            &[0, 1, 2],
+            |p: &Vec4| (*p, window_x(p)),
+            |_, x: &f32| Vec4::new(*x, 0.0, 0.0, 1.0),
+        );
+        Pipeline::new().draw(&mut fb, &state, &draw).unwrap();
+        let mut moved = 0;
+        for y in 0..H {
+            for x in 0..W {
+                let inside: Vec<(bool, f64)> = pattern.iter().map(|&p| inside(t, sample_point(x, y, p))).collect();
+                if inside.iter().any(|s| s.1 < 1e-3) {
+                    continue; // a sample on an edge: the fill rule's
+                }
+                let Some(first) = inside.iter().position(|s| s.0) else {
+                    continue;
+                };
+                let partial = inside.iter().any(|s| !s.0);
+                let expected = if centroid && partial {
+                    moved += 1;
+                    f64::from(x) + f64::from(pattern[first][0]) / 16.0
+                } else {
+                    f64::from(x) + 0.5
+                };
+                let got = fb.sample_color_at(x, y, first).x;
+                assert!(
+                    (f64::from(got) - expected).abs() < 1e-4,
+                    "centroid {centroid}: ({x}, {y}) {got} against {expected}"
+                );
+            }
+        }
+        assert_eq!(moved > 20, centroid, "{moved} pixels interpolated off the centre");
+    }
+}

@@ -111,6 +111,8 @@ struct Case {
     format: ColorFormat,
     /// Samples per pixel.
     samples: usize,
+    /// `State::centroid`.
+    centroid: bool,
 }
 
 /// Every compare function with writes on and off, blending, coverage ids, discards, no depth
@@ -152,6 +154,7 @@ fn cases() -> Vec<Case> {
                 discard,
                 format,
                 samples: 1,
+                centroid: false,
             })
         })
         .collect()
@@ -164,6 +167,7 @@ fn target(case: Case) -> (State, Framebuffer) {
         depth: case.depth,
         blend: case.blend,
         depth_range: (0.2, 0.7),
+        centroid: case.centroid,
         ..State::default()
     };
     let mut f = fb(case.format);
@@ -253,9 +257,13 @@ fn multisampled_lane_programs_shade_exactly_like_the_reference() {
     // blended and stored in order) against the reference steps, in every fixed-function case
     // (a program that can discard takes the reference steps when multisampled).
     let geo = random_triangles();
-    for samples in [4, 8] {
+    for (samples, centroid) in [(4, false), (8, false), (4, true)] {
         for case in cases().into_iter().filter(|c| !c.discard) {
-            let case = Case { samples, ..case };
+            let case = Case {
+                samples,
+                centroid,
+                ..case
+            };
             let lanes = draw_case_in_lanes(&geo, case, 0);
             let reference = draw_case(&geo, case, 0, ShadingPath::Reference);
             assert!(lanes.colors == reference.colors, "colour differs: {case:?}");

@@ -408,6 +408,10 @@ pub struct Overrides {
     /// Shade every object per fragment instead of per vertex.
     #[arg(long)]
     pub per_fragment: bool,
+    /// Interpolate the varyings as GLSL's `centroid` qualifier does: multisampled, at the first
+    /// covered sample where the pixel centre is outside the triangle.
+    #[arg(long)]
+    pub centroid: bool,
     /// Worker threads, 1 to 1024 (the image is the same for any count).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_THREADS as i64))]
     pub threads: Option<u32>,

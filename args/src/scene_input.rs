@@ -132,6 +132,7 @@ fn override_objects(scene: &mut Scene, o: &Overrides) {
 fn override_settings(scene: &mut Scene, o: &Overrides) {
     let s = &mut scene.settings;
     s.samples = o.samples.unwrap_or(s.samples);
+    s.centroid |= o.centroid;
     s.seamless = o.seamless.unwrap_or(s.seamless);
     s.filter_model = o.filter_model.unwrap_or(s.filter_model);
     s.blend_arithmetic = o.blend_arithmetic.unwrap_or(s.blend_arithmetic);

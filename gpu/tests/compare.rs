@@ -402,6 +402,30 @@ fn multisampled_coverage_matches_sample_for_sample() {
         // The resolve: most pixels agree to a step (the silhouettes' extrapolated shading aside).
         assert!(c.report.identical_fraction > 0.5, "{}: {}", path.display(), c.report);
     }
+    // GLSL's `centroid` (WGSL's `@interpolate(perspective, centroid)` on the peer): where a
+    // pixel is partly covered both sides interpolate at its first covered sample, which brings
+    // the chromatic sphere's silhouette closer than the centre's extrapolation does.
+    let path = format!("{}/../assets/scenes/chromatic.toml", env!("CARGO_MANIFEST_DIR"));
+    let mut scene = Scene::load(path.as_ref()).unwrap();
+    (scene.width, scene.height, scene.settings.samples) = (256, 256, 4);
+    let max = |centroid: bool| {
+        let mut scene = scene.clone();
+        scene.settings.centroid = centroid;
+        let c = compare_scene(
+            &prepare(&scene).unwrap(),
+            gpu,
+            &scene.tolerance,
+            &CompareOptions::default(),
+        )
+        .unwrap();
+        assert_eq!(c.report.coverage.as_ref().unwrap().mismatches, 0);
+        c.report.channels.max()
+    };
+    let (centre, centroid) = (max(false), max(true));
+    assert!(
+        centroid < centre,
+        "centroid max {centroid} against the centre's {centre}"
+    );
     // 8 samples, or multisampling on GL, are refused in words.
     let mut scene = Scene::builtin();
     scene.settings.samples = 8;

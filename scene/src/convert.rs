@@ -328,6 +328,7 @@ fn convert_settings(ctx: &Ctx, p: &PipelineFile) -> Result<Settings, SceneError>
         }
         settings.samples = samples;
     }
+    settings.centroid = p.centroid.unwrap_or(settings.centroid);
     settings.seamless = p.seamless.unwrap_or(settings.seamless);
     settings.depth_test = p.depth_test.unwrap_or(settings.depth_test);
     if let Some(t) = &p.threads {

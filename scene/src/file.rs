@@ -88,6 +88,7 @@ pub struct PipelineFile {
     pub blend_arithmetic: Option<Spanned<String>>,
     pub threads: Option<Spanned<usize>>,
     pub samples: Option<Spanned<usize>>,
+    pub centroid: Option<bool>,
 }
 
 #[derive(Debug, Deserialize)]

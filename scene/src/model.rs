@@ -161,6 +161,8 @@ pub struct Settings {
     pub threads: Option<usize>,
     /// Samples per pixel: 1, 4 or 8 (GL 4.6 §14.3.1, [`prism::multisample`]).
     pub samples: usize,
+    /// The objects' varyings qualified `centroid` ([`prism::State::centroid`]).
+    pub centroid: bool,
 }
 
 impl Default for Settings {
@@ -176,6 +178,7 @@ impl Default for Settings {
             blend_arithmetic: BlendArithmetic::Float,
             threads: None,
             samples: 1,
+            centroid: false,
         }
     }
 }

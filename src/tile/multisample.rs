@@ -19,11 +19,21 @@ use crate::depth::{clamp_to_range, test_and_write};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
 use crate::interpolate::Varyings;
-use crate::multisample::{covered, offset_from_centre, row_spans};
+use crate::multisample::{covered, interpolation_offset, offset_from_centre, row_spans};
 use crate::raster::{TILE, binned, binned_in};
 use crate::setup::SetupTriangle;
 use crate::stats::DrawStats;
 use crate::trace::{DepthOutcome, FragmentRecord};
+
+/// The varyings of pixel `(i, j)` (offsets from the triangle's origin pixel) interpolated at
+/// offset `at` from its centre: its own `1/w` there divides them. At `(0, 0)` exactly the
+/// single-sample interpolation.
+#[inline(always)]
+fn interpolated<V: Varyings>(tri: &SetupTriangle<V>, (i, j): (f32, f32), (dx, dy): (f32, f32)) -> V {
+    let (i, j) = (i + dx, j + dy);
+    let inv_w = tri.inv_w.along_row(tri.inv_w.row_start(j), i);
+    tri.planes.pixel(&tri.planes.row_start(j), i, 1.0 / inv_w)
+}
 
 /// Pixels waiting to be shaded four at a time: tile pixel, live samples, built-ins, varyings.
 struct Waiting<V> {
@@ -81,7 +91,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
                         continue;
                     }
                     self.stats.fragments_covered += 1;
-                    let record = self.shade_samples(color, tri, (x, y), (mask, positions), fragment);
+                    let at = interpolation_offset(self.ctx.state.centroid, (mask, positions));
+                    let record = self.shade_samples(color, tri, (x, y, at), (mask, positions), fragment);
                     self.stats += counts_of(&record);
                     if self.traced == Some((x, y)) {
                         self.records.push(record);
@@ -92,12 +103,13 @@ impl<V: Varyings> Tile<'_, '_, V> {
     }
 
     /// Shades window pixel `(x, y)`, whose samples `mask` (bit `s` for `positions[s]`) `tri`
-    /// covers, and returns what each step did (the stored colour of its first sample written).
+    /// covers, with its varyings interpolated at offset `at` from its centre, and returns what
+    /// each step did (the stored colour of its first sample written).
     fn shade_samples<C, FS>(
         &mut self,
         color: &mut C,
         tri: &SetupTriangle<V>,
-        (x, y): (i32, i32),
+        (x, y, at): (i32, i32, (f32, f32)),
         (mask, positions): (u32, &[[u8; 2]]),
         fragment: &FS,
     ) -> FragmentRecord<V>
@@ -108,7 +120,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let st = self.ctx.state;
         let k = (y - self.rect[1]) as usize * TILE + (x - self.rect[0]) as usize;
         // Sample `s` of the pixel, in the tile's planes.
-        let at = |s: usize| s * TILE * TILE + k;
+        let plane = |s: usize| s * TILE * TILE + k;
         let samples = || (0..positions.len()).filter(move |s| mask & (1 << s) != 0);
         let (i, j) = ((x - tri.bbox[0]) as f32, (y - tri.bbox[1]) as f32);
         // 1. Window depth, at the centre (gl_FragCoord.z) and at each sample's position.
@@ -118,17 +130,24 @@ impl<V: Varyings> Tile<'_, '_, V> {
             let (dx, dy) = offset_from_centre(positions[s]);
             clamp_to_range(tri.z.along_row(tri.z.row_start(j + dy), i + dx), lo, hi)
         };
-        // 2. 1/w and the varyings, at the pixel centre whether or not it is covered.
+        // 2. 1/w (gl_FragCoord.w, at the centre) and the varyings: at the pixel centre whether
+        //    or not it is covered, or (centroid) at the first covered sample.
         let inv_w = tri.inv_w.along_row(tri.inv_w.row_start(j), i);
-        let varyings = tri.planes.pixel(&tri.planes.row_start(j), i, 1.0 / inv_w);
+        let varyings = interpolated(tri, (i, j), at);
         let first = mask.trailing_zeros() as usize;
-        let mut r = record(tri, varyings, (i, j), z, st.depth.test.then(|| self.depth[at(first)]));
+        let mut r = record(
+            tri,
+            varyings,
+            (i, j),
+            z,
+            st.depth.test.then(|| self.depth[plane(first)]),
+        );
         // 3. The early depth test, per covered sample; no sample left, no shading.
         let early = st.early_z && !FS::Output::WRITES_DEPTH;
         let mut live = mask;
         if st.depth.test && early {
             for s in samples() {
-                if !st.depth.func.passes(z_at(s), self.depth[at(s)]) {
+                if !st.depth.func.passes(z_at(s), self.depth[plane(s)]) {
                     live &= !(1 << s);
                 }
             }
@@ -151,7 +170,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         // 5.–7. Per sample still live: the depth test and write, blending, the store and the
         //    coverage id.
         for s in samples().filter(|s| live & (1 << s) != 0) {
-            let p = at(s);
+            let p = plane(s);
             if st.depth.test {
                 let zs = frag_depth.unwrap_or_else(|| z_at(s));
                 if early {
@@ -245,7 +264,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
                     }
                     let inv_w = tri.inv_w.along_row(tri.inv_w.row_start(j), i);
                     let slot = w.len;
-                    w.varyings[slot] = tri.planes.pixel(&tri.planes.row_start(j), i, 1.0 / inv_w);
+                    let at = interpolation_offset(st.centroid, (mask, positions));
+                    w.varyings[slot] = interpolated(tri, (i, j), at);
                     w.inputs[slot] = FragmentIn {
                         frag_coord: Vec4::new(x as f32 + 0.5, y as f32 + 0.5, z, inv_w),
                         front_facing: tri.front_facing,

@@ -1,6 +1,8 @@
 //! A prepared scene as a wgpu frame: the same meshes, matrices, faces and shaders (their WGSL
 //! twins), with GL's clip depth remapped to wgpu's `0 ≤ z ≤ w`.
 
+use std::borrow::Cow;
+
 use glam::{Mat4, Vec4};
 use prism_shaders::{Plain, Transforms};
 
@@ -21,7 +23,7 @@ pub struct GpuObject {
     /// Geometry.
     pub mesh: GpuMesh,
     /// WGSL source.
-    pub wgsl: &'static str,
+    pub wgsl: Cow<'static, str>,
     /// Entry points.
     pub entries: (&'static str, &'static str),
     /// Packed uniforms.
@@ -81,7 +83,7 @@ pub fn frame<'a>(p: &'a PreparedScene, objects: &'a [GpuObject]) -> GpuFrame<'a>
             .iter()
             .map(|o| GpuDraw {
                 mesh: &o.mesh,
-                wgsl: o.wgsl,
+                wgsl: &o.wgsl,
                 vs_entry: o.entries.0,
                 fs_entry: o.entries.1,
                 uniforms: &o.uniforms,
@@ -104,7 +106,7 @@ fn sky_object(sky: &PreparedSky, id: u32) -> GpuObject {
             normals: Vec::new(),
             indices: vec![0, 1, 2],
         },
-        wgsl: SKY_WGSL,
+        wgsl: Cow::Borrowed(SKY_WGSL),
         entries: ("vs_main", "fs_main"),
         uniforms: sky.inverse_projection.to_cols_array().to_vec(),
         clip_from_object: Mat4::IDENTITY,
@@ -151,6 +153,11 @@ fn object(o: &PreparedObject) -> Result<GpuObject, Unsupported> {
         None => None,
         Some(b) => Some(gpu_blend(&b).ok_or_else(|| fault(&format!("blending {b:?}")))?),
     };
+    // GLSL's `centroid` qualifier is WGSL's `@interpolate(perspective, centroid)`.
+    let wgsl = match st.centroid {
+        true => Cow::Owned(centroid_wgsl(wgsl)),
+        false => Cow::Borrowed(wgsl),
+    };
     Ok(GpuObject {
         name: o.name.clone(),
         mesh: GpuMesh {
@@ -174,6 +181,32 @@ fn object(o: &PreparedObject) -> Result<GpuObject, Unsupported> {
     })
 }
 
+/// `wgsl` with every member at a `@location` of a struct named `…Varyings` (the vertex
+/// stage's outputs, the fragment stage's inputs) interpolated at the centroid.
+pub fn centroid_wgsl(wgsl: &str) -> String {
+    let mut varyings = false;
+    let mut out = String::with_capacity(wgsl.len() + 512);
+    for line in wgsl.lines() {
+        let t = line.trim_start();
+        if let Some(name) = t.strip_prefix("struct ") {
+            varyings = name.split_whitespace().next().is_some_and(|n| n.ends_with("Varyings"));
+        } else if t.starts_with('}') {
+            varyings = false;
+        }
+        match (varyings, t.starts_with("@location(")) {
+            (true, true) => {
+                let end = line.find(')').map_or(line.len(), |i| i + 1);
+                out.push_str(&line[..end]);
+                out.push_str(" @interpolate(perspective, centroid)");
+                out.push_str(&line[end..]);
+            }
+            _ => out.push_str(line),
+        }
+        out.push('\n');
+    }
+    out
+}
+
 /// GL blend state as the wgpu backend's (same factors for colour and alpha, add).
 fn gpu_blend(b: &BlendState) -> Option<GpuBlend> {
     if b.src_rgb != b.src_alpha || b.dst_rgb != b.dst_alpha || b.equation != prism::state::BlendEquation::Add {
@@ -195,4 +228,26 @@ fn gpu_blend(b: &BlendState) -> Option<GpuBlend> {
         src: f(b.src_rgb),
         dst: f(b.dst_rgb),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn centroid_qualifies_the_varyings_only() {
+        let wgsl = centroid_wgsl(prism_shaders::chromatic::WGSL);
+        let qualified: Vec<&str> = wgsl
+            .lines()
+            .filter(|l| l.contains("@interpolate(perspective, centroid)"))
+            .collect();
+        // ChromaticVaryings' five and SurfaceVaryings' two; not VertexIn's, not the outputs.
+        assert_eq!(qualified.len(), 7, "{qualified:#?}");
+        assert!(qualified.iter().all(|l| l.trim_start().starts_with("@location(")));
+        assert!(
+            !qualified
+                .iter()
+                .any(|l| l.contains("// MCVertex") || l.contains("// MCNormal"))
+        );
+    }
 }

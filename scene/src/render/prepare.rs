@@ -343,6 +343,7 @@ fn object_state(settings: &Settings, o: &Object, index: usize, translucent: bool
         depth,
         blend,
         object_id: index as u32,
+        centroid: settings.centroid,
         ..State::default()
     }
 }
