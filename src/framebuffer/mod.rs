@@ -294,10 +294,15 @@ impl Framebuffer {
         tile * TILE * TILE * self.samples + (y % TILE) * TILE + x % TILE
     }
 
-    /// Index of sample `s` of window pixel `(x, y)`.
+    /// Index of sample `s` of window pixel `(x, y)`; panics for a sample the framebuffer does not
+    /// have (it would read another tile's pixel).
     #[inline(always)]
     fn sample_offset(&self, x: u32, y: u32, s: usize) -> usize {
-        debug_assert!(s < self.samples);
+        assert!(
+            s < self.samples,
+            "sample {s} of a framebuffer with {} a pixel",
+            self.samples
+        );
         self.offset(x, y) + s * TILE * TILE
     }
 

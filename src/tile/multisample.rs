@@ -25,6 +25,14 @@ use crate::setup::SetupTriangle;
 use crate::stats::DrawStats;
 use crate::trace::{DepthOutcome, FragmentRecord};
 
+/// The window depth of pixel `(i, j)` (offsets from the triangle's origin pixel) at offset
+/// `(dx, dy)` from its centre (a sample's position), clamped to the depth range `[lo, hi]`. At
+/// `(0, 0)` exactly the single-sample depth.
+#[inline(always)]
+fn depth_at<V>(tri: &SetupTriangle<V>, (i, j): (f32, f32), (dx, dy): (f32, f32), (lo, hi): (f32, f32)) -> f32 {
+    clamp_to_range(tri.z.along_row(tri.z.row_start(j + dy), i + dx), lo, hi)
+}
+
 /// The varyings of pixel `(i, j)` (offsets from the triangle's origin pixel) interpolated at
 /// offset `at` from its centre: its own `1/w` there divides them. At `(0, 0)` exactly the
 /// single-sample interpolation.
@@ -125,11 +133,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let (i, j) = ((x - tri.bbox[0]) as f32, (y - tri.bbox[1]) as f32);
         // 1. Window depth, at the centre (gl_FragCoord.z) and at each sample's position.
         let (lo, hi) = self.ctx.depth_bounds;
-        let z = clamp_to_range(tri.z.along_row(tri.z.row_start(j), i), lo, hi);
-        let z_at = |s: usize| {
-            let (dx, dy) = offset_from_centre(positions[s]);
-            clamp_to_range(tri.z.along_row(tri.z.row_start(j + dy), i + dx), lo, hi)
-        };
+        let z = depth_at(tri, (i, j), (0.0, 0.0), (lo, hi));
+        let z_at = |s: usize| depth_at(tri, (i, j), offset_from_centre(positions[s]), (lo, hi));
         // 2. 1/w (gl_FragCoord.w, at the centre) and the varyings: at the pixel centre whether
         //    or not it is covered, or (centroid) at the first covered sample.
         let inv_w = tri.inv_w.along_row(tri.inv_w.row_start(j), i);
@@ -241,12 +246,11 @@ impl<V: Varyings> Tile<'_, '_, V> {
                     let i = (x - tri.bbox[0]) as f32;
                     // 1.–3. as in `shade_samples`: depth at the centre and per sample, the early
                     //    test per sample, and (the shading cannot change it) the write now.
-                    let z = clamp_to_range(tri.z.along_row(tri.z.row_start(j), i), lo, hi);
+                    let z = depth_at(tri, (i, j), (0.0, 0.0), (lo, hi));
                     let mut live = mask;
                     if st.depth.test {
                         for s in (0..positions.len()).filter(|s| mask & (1 << s) != 0) {
-                            let (dx, dy) = offset_from_centre(positions[s]);
-                            let zs = clamp_to_range(tri.z.along_row(tri.z.row_start(j + dy), i + dx), lo, hi);
+                            let zs = depth_at(tri, (i, j), offset_from_centre(positions[s]), (lo, hi));
                             let p = s * TILE * TILE + k;
                             if !st.depth.func.passes(zs, self.depth[p]) {
                                 live &= !(1 << s);
