@@ -44,17 +44,24 @@ fn sample_point(x: u32, y: u32, p: [u8; 2]) -> DVec2 {
     )
 }
 
+/// Window positions (pixels) as clip-space vertices of the `W`×`H` viewport, `w = 1`.
+fn clip(points: impl IntoIterator<Item = DVec2>) -> Vec<Vec4> {
+    points
+        .into_iter()
+        .map(|p| {
+            let (x, y) = ndc(p.x, p.y, W, H);
+            Vec4::new(x, y, 0.0, 1.0)
+        })
+        .collect()
+}
+
 /// Strictly inside the counter-clockwise triangle `t`, and the smallest distance to its edges.
 fn inside(t: [DVec2; 3], p: DVec2) -> (bool, f64) {
-    let mut dist = f64::INFINITY;
-    let mut inside = true;
-    for k in 0..3 {
-        let (a, b) = (t[k], t[(k + 1) % 3]);
-        let s = (b - a).perp_dot(p - a) / (b - a).length();
-        inside &= s > 0.0;
-        dist = dist.min(s.abs());
-    }
-    (inside, dist)
+    let d = signed(t, p);
+    (
+        d.iter().all(|&d| d > 0.0),
+        d.iter().fold(f64::INFINITY, |m, d| m.min(d.abs())),
+    )
 }
 
 /// The signed distances of `p` to the edge lines of the counter-clockwise triangle `t`.
@@ -78,13 +85,7 @@ fn each_sample_is_covered_where_its_position_is_inside() {
         let t = if area > 0.0 { t } else { [t[0], t[2], t[1]] };
         // The positions prism snaps to (1/256 pixel), so the f64 test sees the same triangle.
         let t = t.map(|p| (p * 256.0).round() / 256.0);
-        let clip: Vec<Vec4> = t
-            .iter()
-            .map(|p| {
-                let (x, y) = ndc(p.x, p.y, W, H);
-                Vec4::new(x, y, 0.0, 1.0)
-            })
-            .collect();
+        let clip = clip(t);
         for samples in [4, 8] {
             let (fb, _) = count_samples(samples, &clip, &[0, 1, 2], FillRule::Vulkan);
             for y in 0..H {
@@ -133,13 +134,7 @@ fn fans_through_sample_positions_cover_every_inner_sample_exactly_once() {
             if (0..n).any(|i| (outer[i] - centre).perp_dot(outer[(i + 1) % n] - centre) <= 0.0) {
                 continue;
             }
-            let clip: Vec<Vec4> = std::iter::once(centre)
-                .chain(outer.iter().copied())
-                .map(|p| {
-                    let (x, y) = ndc(p.x, p.y, W, H);
-                    Vec4::new(x, y, 0.0, 1.0)
-                })
-                .collect();
+            let clip = clip(std::iter::once(centre).chain(outer.iter().copied()));
             let m = n as u32;
             let indices: Vec<u32> = (0..m).flat_map(|i| [0, 1 + i, 1 + (i + 1) % m]).collect();
             let (fb, _) = count_samples(samples, &clip, &indices, rule);
@@ -183,14 +178,7 @@ fn sample_coverage_is_the_single_sample_coverage_of_the_moved_triangle() {
             .map(|_| DVec2::new(rng.range(0.0, 64.0), rng.range(0.0, 48.0)))
             .map(|p| (p * 256.0).round() / 256.0)
             .collect();
-        let clip_of = |d: DVec2| -> Vec<Vec4> {
-            t.iter()
-                .map(|&p| {
-                    let (x, y) = ndc(p.x + d.x, p.y + d.y, W, H);
-                    Vec4::new(x, y, 0.0, 1.0)
-                })
-                .collect()
-        };
+        let clip_of = |d: DVec2| clip(t.iter().map(|&p| p + d));
         let (ms, _) = count_samples(8, &clip_of(DVec2::ZERO), &[0, 1, 2], FillRule::Gl);
         for (s, &p) in positions(8).unwrap().iter().enumerate() {
             let d = DVec2::new(0.5 - f64::from(p[0]) / 16.0, 0.5 - f64::from(p[1]) / 16.0);
@@ -213,13 +201,7 @@ fn the_fragment_is_shaded_once_per_pixel_and_resolved() {
     // One triangle in constant colour: a shading per pixel with any sample covered; inside, the
     // resolve is the colour; at the edges, the colour weighted by the covered share.
     let t = [DVec2::new(3.3, 2.1), DVec2::new(60.7, 9.9), DVec2::new(20.2, 45.6)].map(|p| (p * 256.0).round() / 256.0);
-    let clip: Vec<Vec4> = t
-        .iter()
-        .map(|p| {
-            let (x, y) = ndc(p.x, p.y, W, H);
-            Vec4::new(x, y, 0.0, 1.0)
-        })
-        .collect();
+    let clip = clip(t);
     let colour = Vec4::new(1.0, 0.5, 0.2, 1.0);
     for samples in [4, 8] {
         let mut fb = Framebuffer::new(W, H, ColorFormat::Rgba8Unorm)
@@ -350,13 +332,7 @@ fn centroid_interpolates_at_the_first_covered_sample_of_a_partly_covered_pixel()
     // not fully covered, it reads the first covered sample's x (exactly: positions are
     // sixteenths and the plane is exact for x).
     let t = [DVec2::new(2.0, 2.0), DVec2::new(60.0, 5.0), DVec2::new(9.0, 44.0)];
-    let clip: Vec<Vec4> = t
-        .iter()
-        .map(|p| {
-            let (x, y) = ndc(p.x, p.y, W, H);
-            Vec4::new(x, y, 0.0, 1.0)
-        })
-        .collect();
+    let clip = clip(t);
     let pattern = positions(4).unwrap();
     for centroid in [false, true] {
         let mut fb = Framebuffer::new(W, H, ColorFormat::Rgba32Float)
