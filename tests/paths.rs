@@ -183,7 +183,7 @@ fn target(case: Case) -> (State, Framebuffer) {
 
 /// The case's draw of the triangles on `path`, showing output `part`; also checks that the
 /// fragment shader ran exactly `fragments_shaded` times.
-fn draw_case(geo: &(Vec<Vec4>, Vec<u32>), case: Case, part: usize, path: ShadingPath) -> Leaves {
+fn draw_case(geo: &(Vec<Vec4>, Vec<u32>), case: Case, part: usize, path: Path) -> Leaves {
     let (state, mut f) = target(case);
     let calls = AtomicU64::new(0);
     let draw = Draw::new(
@@ -195,13 +195,26 @@ fn draw_case(geo: &(Vec<Vec4>, Vec<u32>), case: Case, part: usize, path: Shading
             (!(case.discard && v[3] > 0.8)).then(|| show(frag, v, part))
         },
     );
-    let r = Pipeline::new().with_path(path).draw(&mut f, &state, &draw).unwrap();
+    let r = match path {
+        Path::Pipeline(path) => Pipeline::new().with_path(path).draw(&mut f, &state, &draw),
+        // The reference steps on a pipeline whose own path is the fast one.
+        Path::DrawReference => Pipeline::new().draw_reference(&mut f, &state, &draw),
+    }
+    .unwrap();
     assert_eq!(
         calls.load(Ordering::Relaxed),
         r.stats.fragments_shaded,
         "{case:?} {path:?}"
     );
     leaves(&f, r.stats)
+}
+
+/// How [`draw_case`] draws: `Pipeline::draw` on a pipeline of that path, or
+/// `Pipeline::draw_reference`.
+#[derive(Clone, Copy, Debug)]
+enum Path {
+    Pipeline(ShadingPath),
+    DrawReference,
 }
 
 /// The case's draw with a lane-wide program (`Draw::with_lanes`): one that cannot discard takes
@@ -242,7 +255,7 @@ fn lane_wide_programs_shade_exactly_like_the_reference() {
     for case in cases() {
         for part in [0, 3] {
             let lanes = draw_case_in_lanes(&geo, case, part);
-            let reference = draw_case(&geo, case, part, ShadingPath::Reference);
+            let reference = draw_case(&geo, case, part, Path::Pipeline(ShadingPath::Reference));
             assert!(lanes.colors == reference.colors, "colour differs: {case:?} part {part}");
             assert!(lanes.depths == reference.depths, "depth differs: {case:?} part {part}");
             assert_eq!(lanes.coverage, reference.coverage, "coverage differs: {case:?}");
@@ -265,7 +278,7 @@ fn multisampled_lane_programs_shade_exactly_like_the_reference() {
                 ..case
             };
             let lanes = draw_case_in_lanes(&geo, case, 0);
-            let reference = draw_case(&geo, case, 0, ShadingPath::Reference);
+            let reference = draw_case(&geo, case, 0, Path::Pipeline(ShadingPath::Reference));
             assert!(lanes.colors == reference.colors, "colour differs: {case:?}");
             assert!(lanes.depths == reference.depths, "depth differs: {case:?}");
             assert_eq!(lanes.coverage, reference.coverage, "coverage differs: {case:?}");
@@ -275,12 +288,37 @@ fn multisampled_lane_programs_shade_exactly_like_the_reference() {
 }
 
 #[test]
+fn draw_reference_draws_exactly_like_a_reference_pipeline() {
+    let geo = random_triangles();
+    for case in cases() {
+        let only = draw_case(&geo, case, 0, Path::DrawReference);
+        let reference = draw_case(&geo, case, 0, Path::Pipeline(ShadingPath::Reference));
+        assert!(only.colors == reference.colors, "colour differs: {case:?}");
+        assert!(only.depths == reference.depths, "depth differs: {case:?}");
+        assert_eq!(only.coverage, reference.coverage, "coverage differs: {case:?}");
+        assert_eq!(only.stats, reference.stats, "counts differ: {case:?}");
+    }
+    // It takes the reference steps: a lane-wide program's four-lane form never runs.
+    let (state, mut f) = target(cases()[0]);
+    let groups = AtomicU64::new(0);
+    let fs = |frag: &FragmentIn, v: &[f32; 13]| show(frag, v, 0);
+    let fs4 = |frag: &[FragmentIn; 4], v: [&[f32; 13]; 4]| {
+        groups.fetch_add(1, Ordering::Relaxed);
+        [0, 1, 2, 3].map(|l| fs(&frag[l], v[l]))
+    };
+    let draw = Draw::with_lanes(&geo.0, &geo.1, |p: &Vec4| (*p, vary(p)), fs, fs4);
+    let r = Pipeline::new().draw_reference(&mut f, &state, &draw).unwrap();
+    assert!(r.stats.fragments_shaded > 1000);
+    assert_eq!(groups.load(Ordering::Relaxed), 0, "draw_reference shaded in lanes");
+}
+
+#[test]
 fn fast_path_shades_exactly_like_the_reference() {
     let geo = random_triangles();
     for case in cases() {
         for part in 0..5 {
-            let fast = draw_case(&geo, case, part, ShadingPath::Fast);
-            let reference = draw_case(&geo, case, part, ShadingPath::Reference);
+            let fast = draw_case(&geo, case, part, Path::Pipeline(ShadingPath::Fast));
+            let reference = draw_case(&geo, case, part, Path::Pipeline(ShadingPath::Reference));
             let s = fast.stats;
             assert!(
                 s.fragments_written > 1000 || matches!(case.depth.func, CompareFunc::Never | CompareFunc::Equal),

@@ -6,6 +6,9 @@
 //! stage is the one every shader opens with ([`SurfaceVaryings::vertex`]: the same
 //! `gl_Position`), plus the triangle's number as a flat varying. No view is a special path
 //! through the pipeline: clipping, culling, rasterization and the depth test are the frame's.
+//! Views draw on the reference per-pixel path ([`Pipeline::draw_reference`]), the one traces
+//! describe; it gives the same image as the fast paths, and only it is compiled for the views'
+//! closures.
 //!
 //! Each pixel's value is a `Vec4` ([`ViewImage::values`]); alpha 0 means no geometry covers the
 //! pixel (the sky is not drawn), alpha ½ that the object's shader has no such quantity (`plain`
@@ -364,7 +367,7 @@ fn vertex_error<S: SamplerCube + Sync>(
     };
     macro_rules! both {
         ($vs:expr, $fs:expr, $fs_per_fragment:expr) => {
-            pipeline.draw(
+            pipeline.draw_reference(
                 fb,
                 state,
                 &Draw::new(
@@ -413,10 +416,10 @@ fn faces(
                     let (i, n) = s.view_and_normal();
                     face_value($varyings(i, n).direction(lookup), tie)
                 };
-                pipeline.draw(fb, state, &Draw::new(vertices, indices, vertex, fragment))
+                pipeline.draw_reference(fb, state, &Draw::new(vertices, indices, vertex, fragment))
             } else {
                 let fragment = |_: &FragmentIn, v: &_| face_value(Lookups::direction(v, lookup), tie);
-                pipeline.draw(
+                pipeline.draw_reference(
                     fb,
                     state,
                     &Draw::new(vertices, indices, |a| $vs(&input(a)), fragment),
@@ -429,7 +432,7 @@ fn faces(
         PreparedShader::Chromatic(s) => lookups!(|v| s.vertex(t, v), |i, n| s.varyings(t, i, n)),
         PreparedShader::PhongRefract(_) | PreparedShader::Plain(_) => {
             let vertex = |a: &Numbered| SurfaceVaryings::vertex(t, &input(a));
-            pipeline.draw(
+            pipeline.draw_reference(
                 fb,
                 state,
                 &Draw::new(vertices, indices, vertex, |_: &FragmentIn, _: &SurfaceVaryings| NONE),
@@ -504,7 +507,7 @@ pub fn render_view(p: &PreparedScene, view: View) -> Result<ViewImage, RenderErr
                     })?;
                 binned.iter_mut().zip(counts.1).for_each(|(a, b)| *a += b);
             }
-            pipeline.draw(&mut fb, state, &draw)
+            pipeline.draw_reference(&mut fb, state, &draw)
         };
         drawn.map_err(|error| RenderError::Draw {
             object: o.name.clone(),

@@ -187,6 +187,19 @@ impl Pipeline {
             .map(|(r, _)| r)
     }
 
+    /// [`Pipeline::draw`] on [`ShadingPath::Reference`] whatever the pipeline's path, compiling
+    /// only that path for the program (the same image): for draws whose speed does not matter,
+    /// such as the debug views, which would otherwise instantiate every fast loop once more.
+    pub fn draw_reference<A: Sync, P: Program<A>>(
+        &self,
+        fb: &mut Framebuffer,
+        state: &State,
+        draw: &Draw<'_, A, P>,
+    ) -> Result<DrawReport, DrawError> {
+        self.run(|| draw_impl::<A, P, true>(self, Target::Draw(fb), state, draw, None))
+            .map(|(r, _)| r)
+    }
+
     /// The binning of [`Pipeline::draw`] without the drawing: how many triangles the draw bins
     /// to each tile of `fb`'s grid ([`Framebuffer::grid`]; a triangle cut by clipping counts once
     /// per piece). Vertex shading, clipping, setup and binning run as in the draw, with the same
@@ -199,7 +212,7 @@ impl Pipeline {
     ) -> Result<(DrawReport, Vec<u32>), DrawError> {
         let mut counts = Vec::new();
         let (report, _) =
-            self.run(|| draw_impl::<A, P, false>(self, Target::Bins(fb, &mut counts), state, draw, None))?;
+            self.run(|| draw_impl::<A, P, true>(self, Target::Bins(fb, &mut counts), state, draw, None))?;
         counts.resize(fb.grid().len(), 0);
         Ok((report, counts))
     }
@@ -309,10 +322,10 @@ enum Target<'a> {
 }
 
 /// A draw, stage by stage: assembly, vertex shading, clipping and setup (each setup job
-/// binning its own triangles), each tile's list, then the tiles in parallel. A `TRACED` draw
+/// binning its own triangles), each tile's list, then the tiles in parallel. A `REFERENCE` draw
 /// takes the reference path whatever the pipeline's, so that only that path is compiled for
-/// traced draws.
-fn draw_impl<A: Sync, P: Program<A>, const TRACED: bool>(
+/// traced and reference draws (and for the binning alone, which draws no tile).
+fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool>(
     pipeline: &Pipeline,
     target: Target<'_>,
     state: &State,
@@ -379,7 +392,7 @@ fn draw_impl<A: Sync, P: Program<A>, const TRACED: bool>(
         path: pipeline.path,
     };
     let fragment = FragmentsOf::new(&draw.program);
-    let (stats, mut traced) = draw_tiles::<_, _, TRACED>(
+    let (stats, mut traced) = draw_tiles::<_, _, REFERENCE>(
         fb,
         &ctx,
         (&scratch.bins, chunk_bins),

@@ -86,7 +86,7 @@ pub(super) fn setup_and_bin<V: Varyings>(
 
 /// The tiles with triangles, in parallel, each its list in API order. Returns the counts and
 /// the traced pixel's fragments.
-pub(super) fn draw_tiles<V: Varyings, FS: FragmentStage<V>, const TRACED: bool>(
+pub(super) fn draw_tiles<V: Varyings, FS: FragmentStage<V>, const REFERENCE: bool>(
     fb: &mut Framebuffer,
     ctx: &TileContext<'_>,
     (bins, chunk_bins): (&TileBins, &[ChunkBins]),
@@ -104,7 +104,7 @@ pub(super) fn draw_tiles<V: Varyings, FS: FragmentStage<V>, const TRACED: bool>(
             list.clear();
             bins.list(tile.index, chunk_bins)
                 .for_each(|run| list.extend_from_slice(run));
-            draw_tile::<V, FS, TRACED>(ctx, tile, list, (setup, edges), fragment)
+            draw_tile::<V, FS, REFERENCE>(ctx, tile, list, (setup, edges), fragment)
         })
         .collect();
     let mut stats = DrawStats::default();

@@ -150,7 +150,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         } else {
             match self.ctx.path {
                 ShadingPath::Reference => self.reference_triangles::<C, FS>(color, list, setup, fragment),
-                ShadingPath::Fast if gather::queues::<V, FS>() => {
+                ShadingPath::Fast if const { gather::queues::<V, FS>() } => {
                     self.lane_triangles::<C, FS>(color, list, setup, fragment)
                 }
                 ShadingPath::Fast => self.fast_triangles::<C, FS>(color, list, setup, fragment),

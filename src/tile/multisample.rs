@@ -69,7 +69,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
     {
         let st = self.ctx.state;
         let early = st.early_z || !st.depth.test;
-        if !REFERENCE && self.ctx.path == ShadingPath::Fast && gather::queues::<V, FS>() && early {
+        if !REFERENCE && const { gather::queues::<V, FS>() } && self.ctx.path == ShadingPath::Fast && early {
             self.multisampled_lanes::<C, FS>(color, list, set_up, positions, fragment);
         } else {
             self.multisampled_reference::<C, FS>(color, list, set_up, positions, fragment);
