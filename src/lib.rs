@@ -48,6 +48,7 @@ pub mod interpolate;
 pub mod mesh;
 pub mod multisample;
 pub mod output;
+mod parallel;
 pub mod pipeline;
 pub mod raster;
 pub mod setup;

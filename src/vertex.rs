@@ -6,10 +6,8 @@
 //! it (GL's post-transform vertex cache, made total); vertices are shaded in parallel, and the
 //! result does not depend on how the work is split.
 
-use glam::Vec4;
-use rayon::prelude::*;
-
 use crate::interpolate::Varyings;
+use glam::Vec4;
 
 /// A vertex after the vertex shader.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -50,7 +48,22 @@ where
         out.clear();
         out.extend(vertices.iter().map(shade));
     } else {
-        vertices.par_iter().with_min_len(CHUNK).map(shade).collect_into_vec(out);
+        // Each chunk of vertices shades into its own part of `out`. Only what `out` lacks is
+        // filled first, with a placeholder (the varyings whose components are all zero): a
+        // buffer kept from the last draw of the same size is overwritten in place (filling all
+        // of it was 4 ms a frame of a million triangles).
+        let placeholder = ShadedVertex {
+            clip: Vec4::ZERO,
+            varyings: V::from_components(&vec![0.0; V::COMPONENTS]),
+        };
+        out.truncate(vertices.len());
+        out.resize(vertices.len(), placeholder);
+        let chunks: Vec<_> = out.chunks_mut(CHUNK).zip(vertices.chunks(CHUNK)).collect();
+        crate::parallel::map_items(chunks, |(out, vertices)| {
+            for (o, a) in out.iter_mut().zip(vertices) {
+                *o = shade(a);
+            }
+        });
     }
 }
 

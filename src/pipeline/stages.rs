@@ -2,13 +2,12 @@
 //! positions per vertex, clipping and setup with binning per chunk of triangles, and the tiles
 //! in parallel.
 
-use rayon::prelude::*;
-
 use super::{SETUP_CHUNK, Traced};
 use crate::clip::{ClipResult, ClipVertex, ClipVolume, clip_triangle};
 use crate::fragment::FragmentStage;
 use crate::framebuffer::Framebuffer;
 use crate::interpolate::Varyings;
+use crate::parallel::map_items;
 use crate::raster::{ChunkBins, TileBins, TileGrid, bin_chunk};
 use crate::setup::{
     Edge, Rejected, SetupParams, SetupTriangle, WindowVertex, setup_multisampled, setup_triangle, to_window,
@@ -25,25 +24,30 @@ pub(super) fn window_positions<V: Varyings>(
     params: &SetupParams,
     out: &mut Vec<(u8, WindowVertex)>,
 ) {
-    shaded
-        .par_iter()
-        .with_min_len(SETUP_CHUNK)
-        .map(|v| {
+    let outside = WindowVertex {
+        x: 0,
+        y: 0,
+        z: 0.0,
+        w: 1.0,
+    };
+    // Every entry is overwritten: only what `out` lacks is filled first.
+    out.truncate(shaded.len());
+    out.resize(shaded.len(), (0, outside));
+    let chunks: Vec<_> = out.chunks_mut(SETUP_CHUNK).zip(shaded.chunks(SETUP_CHUNK)).collect();
+    map_items(chunks, |(out, shaded)| {
+        for (o, v) in out.iter_mut().zip(shaded) {
             let p = v.clip.as_dvec4();
             let code = if p.is_finite() { volume.outcode(p) } else { NONFINITE };
-            let wv = if code == 0 {
-                to_window(p, &params.window)
-            } else {
-                WindowVertex {
-                    x: 0,
-                    y: 0,
-                    z: 0.0,
-                    w: 1.0,
-                }
-            };
-            (code, wv)
-        })
-        .collect_into_vec(out);
+            *o = (
+                code,
+                if code == 0 {
+                    to_window(p, &params.window)
+                } else {
+                    outside
+                },
+            );
+        }
+    });
 }
 
 /// Clipping and setup in parallel chunks of triangles, each job binning its own chunk (a
@@ -62,26 +66,21 @@ pub(super) fn setup_and_bin<V: Varyings>(
     chunk_bins.resize_with(chunks, ChunkBins::default);
     // Empty vectors (no allocation) where the draw is single-sampled.
     edges.resize_with(chunks, Vec::new);
-    setup
-        .par_iter_mut()
-        .zip(chunk_bins.par_iter_mut())
-        .zip(edges.par_iter_mut())
-        .zip(triangles.par_chunks(SETUP_CHUNK))
+    let jobs: Vec<_> = (setup.iter_mut().zip(chunk_bins.iter_mut()))
+        .zip(edges.iter_mut().zip(triangles.chunks(SETUP_CHUNK)))
         .enumerate()
-        .map_init(
-            || vec![0; grid.len()],
-            |counts, (c, (((out, bins), edges), chunk))| {
-                let first = (c * SETUP_CHUNK) as u32;
-                let edges = multisampled.then_some(edges);
-                let stats = setup_chunk(shaded, window, chunk, first, volume, params, out, edges);
-                bin_chunk(grid, c, out, counts, bins);
-                stats
-            },
-        )
-        .reduce(DrawStats::default, |mut a, b| {
-            a += b;
-            a
-        })
+        .collect();
+    let stats = map_items(jobs, |(c, ((out, bins), (edges, chunk)))| {
+        let first = (c * SETUP_CHUNK) as u32;
+        let edges = multisampled.then_some(edges);
+        let stats = setup_chunk(shaded, window, chunk, first, volume, params, out, edges);
+        bin_chunk(grid, c, out, &mut vec![0; grid.len()], bins);
+        stats
+    });
+    stats.into_iter().fold(DrawStats::default(), |mut a, b| {
+        a += b;
+        a
+    })
 }
 
 /// The tiles with triangles, in parallel, each its list in API order. Returns the counts and
@@ -94,19 +93,16 @@ pub(super) fn draw_tiles<V: Varyings, FS: FragmentStage<V>, const REFERENCE: boo
     edges: &[Vec<[Edge; 3]>],
     fragment: &FS,
 ) -> (DrawStats, Traced<V>) {
-    let results: Vec<(DrawStats, Traced<V>)> = fb
-        .tiles_mut()
-        .into_par_iter()
-        .filter(|tile| !bins.is_empty(tile.index))
-        .map_init(Vec::new, |list, tile| {
-            // The tile's runs in one array: a nested loop over runs in the tile's triangle loop
-            // cost ~9 instructions a span in the 13-varying draw (registers).
-            list.clear();
-            bins.list(tile.index, chunk_bins)
-                .for_each(|run| list.extend_from_slice(run));
-            draw_tile::<V, FS, REFERENCE>(ctx, tile, list, (setup, edges), fragment)
-        })
-        .collect();
+    let mut tiles = fb.tiles_mut();
+    tiles.retain(|tile| !bins.is_empty(tile.index));
+    let results = map_items(tiles, |tile| {
+        // The tile's runs in one array: a nested loop over runs in the tile's triangle loop
+        // cost ~9 instructions a span in the 13-varying draw (registers).
+        let mut list = Vec::new();
+        bins.list(tile.index, chunk_bins)
+            .for_each(|run| list.extend_from_slice(run));
+        draw_tile::<V, FS, REFERENCE>(ctx, tile, &list, (setup, edges), fragment)
+    });
     let mut stats = DrawStats::default();
     let mut traced = ctx.trace.map(|(x, y)| PixelTrace {
         x,
