@@ -370,34 +370,3 @@ pub fn trace_pixel(
     }
     Ok((fb, out))
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::Scene;
-    use crate::render::{prepare, render_prepared};
-
-    /// The last written fragment's stored value is the rendered image's pixel, at a pixel on the
-    /// glass sphere (its centre) and one of the sky (a corner).
-    #[test]
-    fn stored_value_is_the_rendered_pixel() {
-        let mut p = prepare(&Scene::builtin()).expect("prepare");
-        p.set_size(64, 64).expect("size");
-        let options = RenderOptions::default();
-        let image = render_prepared(&p, &options).expect("render").framebuffer;
-        for (x, y) in [(32, 32), (1, 62)] {
-            let (_, fragments) = trace_pixel(&p, &options, (x, y)).expect("trace");
-            let last = fragments.iter().rev().find_map(|f| f.written_unorm8).expect("a write");
-            assert_eq!(last, pack_unorm8(image.color_at(x, y)), "pixel ({x}, {y})");
-            assert_eq!(fragments[0].draw, "sky");
-            assert_eq!(fragments[0].lookups.len(), 1, "the sky looks up once");
-        }
-        let (_, centre) = trace_pixel(&p, &options, (32, 32)).expect("trace");
-        let glass = centre.iter().find(|f| f.draw == "glass sphere").expect("the sphere");
-        // The chromatic shader: three one-channel refraction lookups and one reflection.
-        assert_eq!(glass.lookups.len(), 4, "{glass:?}");
-        let hit = glass.lookups[0].texel.as_ref().expect("a face");
-        assert!(hit.weights.iter().all(|w| (0.0..1.0).contains(w)));
-        assert!(glass.written.is_some());
-    }
-}

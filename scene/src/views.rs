@@ -456,6 +456,17 @@ fn tiles(values: &mut [Vec4], fb: &Framebuffer, binned: &[u32]) {
     }
 }
 
+/// How many of the object's triangles the `clipped` view flags on a `width`×`height`
+/// framebuffer: those that clipping cuts, by the view's own test of each triangle against the
+/// clip volume (the frame's `triangles_clipped` count checks it).
+pub fn clipped_triangles(o: &PreparedObject, width: u32, height: u32) -> u64 {
+    let flagged = numbered(o, &clip_volume(&o.state, width, height))
+        .iter()
+        .filter(|v| v.clipped == 1.0)
+        .count();
+    flagged as u64 / 3
+}
+
 /// Renders `view` of the prepared scene at its size.
 pub fn render_view(p: &PreparedScene, view: View) -> Result<ViewImage, RenderError> {
     // The float framebuffer, and as much again for the values handed back and their colouring.
@@ -529,26 +540,6 @@ pub fn render_view(p: &PreparedScene, view: View) -> Result<ViewImage, RenderErr
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn clipped_triangles_are_the_ones_the_clipping_stage_cuts() {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/scenes/near-plane.toml");
-        let mut p = render::prepare(&crate::Scene::load(path.as_ref()).unwrap()).unwrap();
-        p.set_size(64, 48).unwrap();
-        let frame = render::render_prepared(&p, &render::RenderOptions::default()).unwrap();
-        for (o, d) in p.objects.iter().zip(frame.draws.iter().filter(|d| d.name != "sky")) {
-            let flagged = numbered(o, &clip_volume(&o.state, p.width, p.height))
-                .iter()
-                .filter(|v| v.clipped == 1.0)
-                .count()
-                / 3;
-            assert_eq!(flagged as u64, d.report.stats.triangles_clipped, "{}", o.name);
-        }
-        let total: u64 = frame.draws.iter().map(|d| d.report.stats.triangles_clipped).sum();
-        assert!(total > 0, "the near-plane scene clips");
-        let view = render_view(&p, View::Clipped).unwrap();
-        assert!(view.values.iter().any(|v| v.w == 1.0 && v.x == 1.0));
-    }
 
     #[test]
     fn names_round_trip() {

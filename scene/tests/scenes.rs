@@ -357,3 +357,54 @@ fn missing_mesh_names_the_file() {
     let e = render::prepare(&scene).unwrap_err().to_string();
     assert!(e.contains("nope.obj"), "{e}");
 }
+
+/// The last written fragment's stored value is the rendered image's pixel, at a pixel on the
+/// glass sphere (its centre) and one of the sky (a corner).
+#[test]
+fn traced_stored_value_is_the_rendered_pixel() {
+    let mut p = render::prepare(&Scene::builtin()).expect("prepare");
+    p.set_size(64, 64).expect("size");
+    let options = RenderOptions::default();
+    let image = render::render_prepared(&p, &options).expect("render").framebuffer;
+    for (x, y) in [(32, 32), (1, 62)] {
+        let (_, fragments) = prism_scene::trace::trace_pixel(&p, &options, (x, y)).expect("trace");
+        let last = fragments.iter().rev().find_map(|f| f.written_unorm8).expect("a write");
+        assert_eq!(
+            last,
+            prism::framebuffer::pack_unorm8(image.color_at(x, y)),
+            "pixel ({x}, {y})"
+        );
+        assert_eq!(fragments[0].draw, "sky");
+        assert_eq!(fragments[0].lookups.len(), 1, "the sky looks up once");
+    }
+    let (_, centre) = prism_scene::trace::trace_pixel(&p, &options, (32, 32)).expect("trace");
+    let glass = centre.iter().find(|f| f.draw == "glass sphere").expect("the sphere");
+    // The chromatic shader: three one-channel refraction lookups and one reflection.
+    assert_eq!(glass.lookups.len(), 4, "{glass:?}");
+    let hit = glass.lookups[0].texel.as_ref().expect("a face");
+    assert!(hit.weights.iter().all(|w| (0.0..1.0).contains(w)));
+    assert!(glass.written.is_some());
+}
+
+#[test]
+fn the_framebuffer_is_checked_with_its_format_before_it_is_allocated() {
+    // RGBA8 at 16384² fits; RGBA32F with coverage (10 GiB) does not.
+    let text = "size = [16384, 16384]\n[environment]\nsize = 16\n[[objects]]\nmesh = { kind = \"cube\" }\n";
+    let scene = Scene::from_toml(text, "t.toml", Path::new(".")).unwrap();
+    let prepared = render::prepare(&scene).unwrap();
+    let options = RenderOptions {
+        format: ColorFormat::Rgba32Float,
+        coverage: true,
+        ..RenderOptions::default()
+    };
+    match render::render_prepared(&prepared, &options) {
+        Err(render::RenderError::Limit(e)) => {
+            let e = e.to_string();
+            assert!(
+                e.starts_with("t.toml:1:8: size: the scene needs about 10.0 GiB (framebuffer 10.0 GiB"),
+                "{e}"
+            );
+        }
+        other => panic!("{:?}", other.map(|_| ())),
+    }
+}

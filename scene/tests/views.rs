@@ -312,3 +312,18 @@ fn faces_views_are_the_lookups_the_shaders_make() {
         assert!(none.values.iter().any(|v| v.w == 0.5));
     }
 }
+
+#[test]
+fn clipped_triangles_are_the_ones_the_clipping_stage_cuts() {
+    let mut p = prepared("near-plane", 64);
+    p.set_size(64, 48).unwrap();
+    let frame = render::render_prepared(&p, &RenderOptions::default()).unwrap();
+    for (o, d) in p.objects.iter().zip(frame.draws.iter().filter(|d| d.name != "sky")) {
+        let flagged = prism_scene::views::clipped_triangles(o, p.width, p.height);
+        assert_eq!(flagged, d.report.stats.triangles_clipped, "{}", o.name);
+    }
+    let total: u64 = frame.draws.iter().map(|d| d.report.stats.triangles_clipped).sum();
+    assert!(total > 0, "the near-plane scene clips");
+    let view = render_view(&p, View::Clipped).unwrap();
+    assert!(view.values.iter().any(|v| v.w == 1.0 && v.x == 1.0));
+}

@@ -1,5 +1,5 @@
 use super::*;
-use crate::render::{self, RenderOptions};
+use crate::render;
 use std::fmt::Write as _;
 
 fn parse(text: &str) -> Result<Scene, SceneError> {
@@ -265,28 +265,6 @@ fn the_memory_estimate_is_checked_before_anything_is_loaded() {
         "{e}"
     );
     assert!(e.ends_with("the memory budget is 8.0 GiB"), "{e}");
-}
-
-#[test]
-fn the_framebuffer_is_checked_with_its_format_before_it_is_allocated() {
-    // RGBA8 at 16384² fits; RGBA32F with coverage (10 GiB) does not.
-    let scene = parse(&format!("size = [16384, 16384]\n[environment]\nsize = 16\n{CUBE}")).unwrap();
-    let prepared = render::prepare(&scene).unwrap();
-    let options = RenderOptions {
-        format: ColorFormat::Rgba32Float,
-        coverage: true,
-        ..RenderOptions::default()
-    };
-    match render::render_prepared(&prepared, &options) {
-        Err(RenderError::Limit(e)) => {
-            let e = e.to_string();
-            assert!(
-                e.starts_with("t.toml:1:8: size: the scene needs about 10.0 GiB (framebuffer 10.0 GiB"),
-                "{e}"
-            );
-        }
-        other => panic!("{:?}", other.map(|_| ())),
-    }
 }
 
 #[test]
