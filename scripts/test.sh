@@ -18,6 +18,8 @@ step() {
 step bash scripts/install-gpu-deps.sh chromium
 # Mesa's device-select layer is noise on a headless machine.
 export NODEVICE_SELECT=1
+# One build from scratch, never edited in place: incremental state would only cost time and disk.
+export CARGO_INCREMENTAL=0
 
 step cargo fmt --all --check
 (cd fuzz && step cargo fmt --check)
