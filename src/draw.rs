@@ -153,6 +153,32 @@ impl<'a, A, VS, FS> Draw<'a, A, (VS, FS)> {
     }
 }
 
+/// A program of two trait objects: the vertex stage and the fragment stage ([`Draw::dynamic`]).
+pub type DynProgram<'a, A, V, O> = (
+    &'a (dyn Fn(&A) -> (Vec4, V) + Sync),
+    &'a (dyn Fn(&FragmentIn, &V) -> O + Sync),
+);
+
+impl<'a, A, V: Varyings, O: FragmentOutput> Draw<'a, A, DynProgram<'a, A, V, O>> {
+    /// [`Draw::new`] with the two closures behind references to trait objects. The pipeline is
+    /// generic over its program, so every closure type compiles the stages once more; through
+    /// this, draws whose speed does not matter (debug views, traces) compile them once per
+    /// attribute, varyings and output type instead, for one indirect call a vertex and a
+    /// fragment. The arithmetic, and so the image, is the same.
+    pub fn dynamic(
+        vertices: &'a [A],
+        indices: &'a [u32],
+        vertex: &'a (dyn Fn(&A) -> (Vec4, V) + Sync),
+        fragment: &'a (dyn Fn(&FragmentIn, &V) -> O + Sync),
+    ) -> Self {
+        Draw {
+            vertices,
+            indices,
+            program: (vertex, fragment),
+        }
+    }
+}
+
 impl<'a, A, VS, FS, FS4> Draw<'a, A, (VS, FS, FS4)> {
     /// A draw whose program is a vertex closure, a fragment closure, and the fragment closure's
     /// four-lane form, which must give the same results as four calls of `fragment`.

@@ -186,19 +186,21 @@ fn target(case: Case) -> (State, Framebuffer) {
 fn draw_case(geo: &(Vec<Vec4>, Vec<u32>), case: Case, part: usize, path: Path) -> Leaves {
     let (state, mut f) = target(case);
     let calls = AtomicU64::new(0);
-    let draw = Draw::new(
-        &geo.0,
-        &geo.1,
-        |p: &Vec4| (*p, vary(p)),
-        |frag, v: &[f32; 13]| {
-            calls.fetch_add(1, Ordering::Relaxed);
-            (!(case.discard && v[3] > 0.8)).then(|| show(frag, v, part))
-        },
-    );
+    let vs = |p: &Vec4| (*p, vary(p));
+    let fs = |frag: &FragmentIn, v: &[f32; 13]| {
+        calls.fetch_add(1, Ordering::Relaxed);
+        (!(case.discard && v[3] > 0.8)).then(|| show(frag, v, part))
+    };
+    let draw = Draw::new(&geo.0, &geo.1, vs, fs);
     let r = match path {
         Path::Pipeline(path) => Pipeline::new().with_path(path).draw(&mut f, &state, &draw),
         // The reference steps on a pipeline whose own path is the fast one.
         Path::DrawReference => Pipeline::new().draw_reference(&mut f, &state, &draw),
+        Path::Dynamic(path) => {
+            Pipeline::new()
+                .with_path(path)
+                .draw(&mut f, &state, &Draw::dynamic(&geo.0, &geo.1, &vs, &fs))
+        }
     }
     .unwrap();
     assert_eq!(
@@ -210,11 +212,12 @@ fn draw_case(geo: &(Vec<Vec4>, Vec<u32>), case: Case, part: usize, path: Path) -
 }
 
 /// How [`draw_case`] draws: `Pipeline::draw` on a pipeline of that path, or
-/// `Pipeline::draw_reference`.
+/// `Pipeline::draw_reference`, or the same closures as trait objects (`Draw::dynamic`).
 #[derive(Clone, Copy, Debug)]
 enum Path {
     Pipeline(ShadingPath),
     DrawReference,
+    Dynamic(ShadingPath),
 }
 
 /// The case's draw with a lane-wide program (`Draw::with_lanes`): one that cannot discard takes
@@ -310,6 +313,21 @@ fn draw_reference_draws_exactly_like_a_reference_pipeline() {
     let r = Pipeline::new().draw_reference(&mut f, &state, &draw).unwrap();
     assert!(r.stats.fragments_shaded > 1000);
     assert_eq!(groups.load(Ordering::Relaxed), 0, "draw_reference shaded in lanes");
+}
+
+#[test]
+fn a_draw_of_trait_objects_draws_exactly_like_its_closures() {
+    let geo = random_triangles();
+    for case in cases() {
+        for path in [ShadingPath::Reference, ShadingPath::Fast] {
+            let dynamic = draw_case(&geo, case, 1, Path::Dynamic(path));
+            let closures = draw_case(&geo, case, 1, Path::Pipeline(path));
+            assert!(dynamic.colors == closures.colors, "colour differs: {case:?} {path:?}");
+            assert!(dynamic.depths == closures.depths, "depth differs: {case:?} {path:?}");
+            assert_eq!(dynamic.coverage, closures.coverage, "coverage differs: {case:?}");
+            assert_eq!(dynamic.stats, closures.stats, "counts differ: {case:?}");
+        }
+    }
 }
 
 #[test]

@@ -317,7 +317,7 @@ impl DrawCall for Tracer<'_, '_> {
         let (_, trace): (DrawReport, _) = self.pipeline.draw_traced(
             fb,
             state,
-            &Draw::new(draw.vertices, draw.indices, |a: &A| draw.program.vertex(a), armed),
+            &Draw::dynamic(draw.vertices, draw.indices, &|a: &A| draw.program.vertex(a), &armed),
             self.pixel,
         )?;
         let mut seq = first;

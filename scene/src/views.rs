@@ -370,14 +370,14 @@ fn vertex_error<S: SamplerCube + Sync>(
             pipeline.draw_reference(
                 fb,
                 state,
-                &Draw::new(
+                &Draw::dynamic(
                     vertices,
                     indices,
-                    |a: &Numbered| {
+                    &|a: &Numbered| {
                         let (position, v) = $vs(&input(a));
                         (position, (v, SurfaceVaryings::vertex(t, &input(a)).1))
                     },
-                    |_: &FragmentIn, (v, s): &(_, SurfaceVaryings)| error($fs(v), $fs_per_fragment(s)),
+                    &|_: &FragmentIn, (v, s): &(_, SurfaceVaryings)| error($fs(v), $fs_per_fragment(s)),
                 ),
             )
         };
@@ -416,13 +416,13 @@ fn faces(
                     let (i, n) = s.view_and_normal();
                     face_value($varyings(i, n).direction(lookup), tie)
                 };
-                pipeline.draw_reference(fb, state, &Draw::new(vertices, indices, vertex, fragment))
+                pipeline.draw_reference(fb, state, &Draw::dynamic(vertices, indices, &vertex, &fragment))
             } else {
                 let fragment = |_: &FragmentIn, v: &_| face_value(Lookups::direction(v, lookup), tie);
                 pipeline.draw_reference(
                     fb,
                     state,
-                    &Draw::new(vertices, indices, |a| $vs(&input(a)), fragment),
+                    &Draw::dynamic(vertices, indices, &|a: &Numbered| $vs(&input(a)), &fragment),
                 )
             }
         };
@@ -435,7 +435,7 @@ fn faces(
             pipeline.draw_reference(
                 fb,
                 state,
-                &Draw::new(vertices, indices, vertex, |_: &FragmentIn, _: &SurfaceVaryings| NONE),
+                &Draw::dynamic(vertices, indices, &vertex, &|_: &FragmentIn, _: &SurfaceVaryings| NONE),
             )
         }
     }
