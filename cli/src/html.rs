@@ -50,10 +50,8 @@ struct Images {
     coverage: Option<String>,
 }
 
-/// The whole page.
-fn page(c: &SceneComparison, img: &Images) -> String {
-    let (w, h) = (c.cpu.width, c.cpu.height);
-    let title = format!("prism compare: {} on {}", c.scene, c.backend);
+/// The explained pixels' numbered markers over the images, placed in percent of the image.
+fn markers(c: &SceneComparison, w: u32, h: u32) -> String {
     let mut markers = String::new();
     for (k, e) in c.explanations.iter().enumerate() {
         let (x, y) = (
@@ -68,10 +66,11 @@ fn page(c: &SceneComparison, img: &Images) -> String {
             k + 1
         );
     }
-    let mut heatmaps = figure(&img.flip, "FLIP error (perceptual, 0 black to 1 yellow)");
-    if let Some(coverage) = &img.coverage {
-        heatmaps += &figure(coverage, "coverage: where the two sides covered different objects");
-    }
+    markers
+}
+
+/// The explained pixels, each a `<details>` with its explanation.
+fn worst_pixels(c: &SceneComparison) -> String {
     let mut pixels = String::new();
     for (k, e) in c.explanations.iter().enumerate() {
         let _ = write!(
@@ -88,6 +87,19 @@ fn page(c: &SceneComparison, img: &Images) -> String {
     if pixels.is_empty() {
         pixels = "<p>No pixel was explained (<code>--explain 0</code>, or the images are the same).</p>".into();
     }
+    pixels
+}
+
+/// The whole page.
+fn page(c: &SceneComparison, img: &Images) -> String {
+    let (w, h) = (c.cpu.width, c.cpu.height);
+    let title = format!("prism compare: {} on {}", c.scene, c.backend);
+    let markers = markers(c, w, h);
+    let mut heatmaps = figure(&img.flip, "FLIP error (perceptual, 0 black to 1 yellow)");
+    if let Some(coverage) = &img.coverage {
+        heatmaps += &figure(coverage, "coverage: where the two sides covered different objects");
+    }
+    let pixels = worst_pixels(c);
     let meta = format!(
         "{}<br>cube maps: CPU {}, peer {} ({} filtering); CPU texture arithmetic {}; CPU fill rule {}",
         escape(&c.adapter),

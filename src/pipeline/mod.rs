@@ -337,13 +337,7 @@ fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool>(
         Target::Bins(fb, _) => fb,
     };
     let (volume, params, depth_bounds) = prepare(fb, state)?;
-    if draw.indices.len() / 3 > MAX_TRIANGLES {
-        return Err(DrawError::TooManyTriangles(draw.indices.len() / 3));
-    }
-    let (triangles, leftover) = assemble_triangles(draw.indices, draw.vertices.len()).map_err(DrawError::Index)?;
-    let mut report = DrawReport::default();
-    report.stats.triangles_in = triangles.len() as u64;
-    report.stats.indices_ignored = leftover as u64;
+    let (triangles, mut report) = assemble(draw)?;
     if triangles.is_empty() {
         return Ok((report, None));
     }
@@ -401,16 +395,33 @@ fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool>(
         &fragment,
     );
     report.stats += stats;
-    // The trace names API triangles: attach their vertices' varyings.
     if let Some(t) = &mut traced {
-        for r in &mut t.fragments {
-            r.vertex_varyings = triangles[r.primitive as usize].map(|i| shaded[i as usize].varyings);
-        }
+        attach_vertex_varyings(t, triangles, shaded);
     }
     let t4 = Instant::now();
     scratch.typed.insert(TypeId::of::<P::Varyings>(), typed);
     report.times = stage_times([t0, t1, t2, t3, t4]);
     Ok((report, traced))
+}
+
+/// Primitive assembly with its checks (the triangle limit, every index in range): the API
+/// triangles, and the report with the input's counts.
+fn assemble<'a, A, P>(draw: &Draw<'a, A, P>) -> Result<(&'a [[u32; 3]], DrawReport), DrawError> {
+    if draw.indices.len() / 3 > MAX_TRIANGLES {
+        return Err(DrawError::TooManyTriangles(draw.indices.len() / 3));
+    }
+    let (triangles, leftover) = assemble_triangles(draw.indices, draw.vertices.len()).map_err(DrawError::Index)?;
+    let mut report = DrawReport::default();
+    report.stats.triangles_in = triangles.len() as u64;
+    report.stats.indices_ignored = leftover as u64;
+    Ok((triangles, report))
+}
+
+/// A trace names API triangles: each traced fragment gets its triangle's vertices' varyings.
+fn attach_vertex_varyings<V: Varyings>(trace: &mut PixelTrace<V>, triangles: &[[u32; 3]], shaded: &[ShadedVertex<V>]) {
+    for r in &mut trace.fragments {
+        r.vertex_varyings = triangles[r.primitive as usize].map(|i| shaded[i as usize].varyings);
+    }
 }
 
 /// The stages' times from the instants between them: vertex, setup, binning, raster.

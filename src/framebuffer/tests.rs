@@ -1,0 +1,71 @@
+//! The framebuffer's own invariants: row order on readback, deferred clears, size checks.
+
+use super::*;
+
+#[test]
+fn readback_flips_rows_once() {
+    let mut fb = Framebuffer::new(70, 3, ColorFormat::Rgba32Float).unwrap();
+    let i = fb.offset(69, 0);
+    if let ColorBuffer::Rgba32F(b) = &mut fb.color {
+        b[i] = Vec4::new(1.0, 0.0, 0.0, 1.0); // bottom-right in GL
+    }
+    let img = fb.to_rgba8();
+    let last_row = 2 * 70 * 4;
+    assert_eq!(&img[last_row + 69 * 4..last_row + 70 * 4], &[255, 0, 0, 255]);
+}
+
+/// A deferred clear reads back as written, on tiles drawn since and on tiles never touched,
+/// and a tile's old contents never show through.
+#[test]
+fn deferred_clears_read_back_as_clears() {
+    // Two tiles across, two up; the right and top ones partly outside the image.
+    let t = TILE as u32;
+    let (w, h) = (t + 36, t + 6);
+    let mut fb = Framebuffer::new(w, h, ColorFormat::Rgba8Unorm).unwrap().with_coverage();
+    assert_eq!(fb.depth_at(w - 1, h - 1), 1.0);
+    // Scribble on every tile, then clear: nothing of the scribble may be seen.
+    for mut t in fb.tiles_mut() {
+        t.apply_clears();
+        t.depth.fill(0.25);
+        t.coverage.as_mut().unwrap().fill(Coverage {
+            object: 7,
+            primitive: 3,
+        });
+        if let ColorTile::Rgba8(c) = t.color {
+            c.fill([9; 4]);
+        }
+    }
+    fb.clear_color(Vec4::new(0.2, 0.4, 0.6, 1.0));
+    fb.clear_depth(0.75);
+    // Draw one pixel into tile 1 only (its bottom-left pixel, at x = TILE, y = 0).
+    for mut t in fb.tiles_mut().into_iter().filter(|t| t.index == 1) {
+        t.apply_clears();
+        t.depth[0] = 0.5;
+        if let ColorTile::Rgba8(c) = t.color {
+            c[0] = [255, 0, 0, 255];
+        }
+    }
+    let clear = quantize_unorm8(Vec4::new(0.2, 0.4, 0.6, 1.0));
+    assert_eq!(
+        (fb.color_at(t, 0), fb.depth_at(t, 0)),
+        (Vec4::new(1.0, 0.0, 0.0, 1.0), 0.5)
+    );
+    for (x, y) in [(t + 1, 0), (0, 0), (w - 1, h - 1), (10, t + 1)] {
+        assert_eq!(
+            (fb.color_at(x, y), fb.depth_at(x, y), fb.coverage_at(x, y)),
+            (clear, 0.75, Some(0)),
+            "pixel {x},{y}"
+        );
+    }
+    let rgba = fb.to_rgba8();
+    assert_eq!(&rgba[..4], &pack_unorm8(clear));
+    // Row 0 is the image's last row.
+    assert_eq!(&rgba[(((h - 1) * w + t) * 4) as usize..][..4], &[255, 0, 0, 255]);
+}
+
+#[test]
+fn sizes_are_checked() {
+    assert!(Framebuffer::new(0, 5, ColorFormat::default()).is_err());
+    assert!(Framebuffer::new(MAX_SIDE + 1, 5, ColorFormat::default()).is_err());
+    assert!(Framebuffer::new(MAX_SIDE, 1, ColorFormat::default()).is_ok());
+}
