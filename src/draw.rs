@@ -171,11 +171,7 @@ impl<'a, A, V: Varyings, O: FragmentOutput> Draw<'a, A, DynProgram<'a, A, V, O>>
         vertex: &'a (dyn Fn(&A) -> (Vec4, V) + Sync),
         fragment: &'a (dyn Fn(&FragmentIn, &V) -> O + Sync),
     ) -> Self {
-        Draw {
-            vertices,
-            indices,
-            program: (vertex, fragment),
-        }
+        Draw::new(vertices, indices, vertex, fragment)
     }
 }
 
