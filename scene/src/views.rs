@@ -62,7 +62,7 @@ use prism::pipeline::Pipeline;
 use prism::raster::TILE;
 use prism::setup::GUARD_BAND_PIXELS;
 use prism::state::{BlendState, DepthState, State, Viewport};
-use prism_shaders::{SurfaceVaryings, Transforms, VertexIn};
+use prism_shaders::{SurfaceVaryings, Transforms};
 
 mod shaders;
 
@@ -364,13 +364,7 @@ pub fn render_view(p: &PreparedScene, view: View) -> Result<ViewImage, RenderErr
                 vertices,
                 indices,
                 |a: &Numbered| {
-                    let (position, s) = SurfaceVaryings::vertex(
-                        t,
-                        &VertexIn {
-                            position: a.vertex.position,
-                            normal: a.vertex.normal,
-                        },
-                    );
+                    let (position, s) = SurfaceVaryings::vertex(t, &render::attributes(&a.vertex));
                     (position, (s, [a.triangle, a.clipped]))
                 },
                 |f: &FragmentIn, (s, numbers): &(SurfaceVaryings, [f32; 2])| value(view, o, f, s, *numbers),

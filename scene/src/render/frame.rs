@@ -213,7 +213,7 @@ pub fn render_frame<D: DrawCall, S: SamplerCube + Sync>(
 
 /// The vertex attributes as the shaders name them.
 #[inline(always)]
-pub(super) fn attributes(v: &Vertex) -> VertexIn {
+pub(crate) fn attributes(v: &Vertex) -> VertexIn {
     VertexIn {
         position: v.position,
         normal: v.normal,

@@ -49,6 +49,7 @@ use prism::texture::CubeMapError;
 
 use crate::SceneError;
 
+pub(crate) use frame::attributes;
 pub use frame::{
     DrawCall, DrawRecord, Frame, RenderOptions, Rendered, pipeline, render_frame, render_prepared, render_scene,
     render_with,

@@ -9,10 +9,10 @@ use prism::framebuffer::Framebuffer;
 use prism::pipeline::{DrawError, DrawReport, Pipeline};
 use prism::texture::{FaceTie, select_face};
 use prism_shaders::glsl::SamplerCube;
-use prism_shaders::{ChromaticVaryings, FresnelVaryings, SurfaceVaryings, VertexIn};
+use prism_shaders::{ChromaticVaryings, FresnelVaryings, SurfaceVaryings};
 
 use super::{Lookup, NONE, Numbered, ViewDraw};
-use crate::render::PreparedShader;
+use crate::render::{PreparedShader, attributes};
 
 /// The lookup directions of a shader's varyings.
 trait Lookups {
@@ -64,10 +64,7 @@ pub(super) fn vertex_error<S: SamplerCube + Sync>(
 ) -> Result<DrawReport, DrawError> {
     let (o, state, vertices, indices) = (d.object, &d.state, &d.vertices[..], &d.indices[..]);
     let t = &o.transforms;
-    let input = |a: &Numbered| VertexIn {
-        position: a.vertex.position,
-        normal: a.vertex.normal,
-    };
+    let input = |a: &Numbered| attributes(&a.vertex);
     let error = |a: Vec4, b: Vec4| {
         let d = (a - b).abs();
         Vec4::new(d.x.max(d.y).max(d.z), 0.0, 0.0, 1.0)
@@ -111,10 +108,7 @@ pub(super) fn faces(
 ) -> Result<DrawReport, DrawError> {
     let (o, state, vertices, indices) = (d.object, &d.state, &d.vertices[..], &d.indices[..]);
     let t = &o.transforms;
-    let input = |a: &Numbered| VertexIn {
-        position: a.vertex.position,
-        normal: a.vertex.normal,
-    };
+    let input = |a: &Numbered| attributes(&a.vertex);
     macro_rules! lookups {
         ($vs:expr, $varyings:expr) => {
             if o.per_fragment {
