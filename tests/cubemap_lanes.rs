@@ -169,7 +169,8 @@ fn lanes_equal_the_scalar_sampler_on_a_million_adversarial_directions() {
             for (k, sampler) in samplers(map).into_iter().enumerate() {
                 // The 256² map, which scenes use, gets the most directions.
                 let count = if map.size() == 256 { 65_536 } else { 8_192 };
-                compared += compare(sampler, level, count, (m * 100 + k) as u64);
+                // Inside `run`, so that at AVX2 the lookups are compiled as the tiles' are.
+                compared += level.run(|| compare(sampler, level, count, (m * 100 + k) as u64));
             }
         }
     }
@@ -183,6 +184,11 @@ fn every_level_is_listed_and_named() {
     assert!(levels.contains(&SimdLevel::best()));
     if cfg!(target_arch = "x86_64") {
         assert!(levels.contains(&SimdLevel::Sse2), "SSE2 is part of x86-64");
+        assert_eq!(
+            levels.contains(&SimdLevel::Avx2),
+            std::is_x86_feature_detected!("avx2"),
+            "AVX2 is listed where the CPU has it"
+        );
     }
     for l in levels {
         assert!(!l.name().is_empty());

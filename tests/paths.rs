@@ -16,6 +16,7 @@ use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::mesh::{Mesh, Vertex};
 use prism::state::{BlendArithmetic, BlendState, CompareFunc, CullMode, DepthState, State};
 use prism::stats::DrawStats;
+use prism::texture::SimdLevel;
 use prism::{Draw, FragmentIn, Pipeline, ShadingPath, Varyings, WithDepth};
 
 const W: u32 = 160;
@@ -223,7 +224,7 @@ enum Path {
 /// The case's draw with a lane-wide program (`Draw::with_lanes`): one that cannot discard takes
 /// the lane path (a tile's fragments shaded four at a time from a queue, late depth aside); one
 /// that can discard uses its four-lane form on whole quads only.
-fn draw_case_in_lanes(geo: &(Vec<Vec4>, Vec<u32>), case: Case, part: usize) -> Leaves {
+fn draw_case_in_lanes(geo: &(Vec<Vec4>, Vec<u32>), case: Case, part: usize, simd: SimdLevel) -> Leaves {
     let (state, mut f) = target(case);
     let groups = AtomicU64::new(0);
     let vs = |p: &Vec4| (*p, vary(p));
@@ -234,7 +235,7 @@ fn draw_case_in_lanes(geo: &(Vec<Vec4>, Vec<u32>), case: Case, part: usize) -> L
             [0, 1, 2, 3].map(|l| fs(&frag[l], v[l]))
         };
         let draw = Draw::with_lanes(&geo.0, &geo.1, vs, fs, fs4);
-        Pipeline::new().draw(&mut f, &state, &draw).unwrap()
+        Pipeline::new().with_simd(simd).draw(&mut f, &state, &draw).unwrap()
     } else {
         let fs = |frag: &FragmentIn, v: &[f32; 13]| show(frag, v, part);
         let fs4 = |frag: &[FragmentIn; 4], v: [&[f32; 13]; 4]| {
@@ -242,7 +243,7 @@ fn draw_case_in_lanes(geo: &(Vec<Vec4>, Vec<u32>), case: Case, part: usize) -> L
             [0, 1, 2, 3].map(|l| fs(&frag[l], v[l]))
         };
         let draw = Draw::with_lanes(&geo.0, &geo.1, vs, fs, fs4);
-        Pipeline::new().draw(&mut f, &state, &draw).unwrap()
+        Pipeline::new().with_simd(simd).draw(&mut f, &state, &draw).unwrap()
     };
     let groups = groups.load(Ordering::Relaxed);
     assert!(
@@ -257,12 +258,16 @@ fn lane_wide_programs_shade_exactly_like_the_reference() {
     let geo = random_triangles();
     for case in cases() {
         for part in [0, 3] {
-            let lanes = draw_case_in_lanes(&geo, case, part);
             let reference = draw_case(&geo, case, part, Path::Pipeline(ShadingPath::Reference));
-            assert!(lanes.colors == reference.colors, "colour differs: {case:?} part {part}");
-            assert!(lanes.depths == reference.depths, "depth differs: {case:?} part {part}");
-            assert_eq!(lanes.coverage, reference.coverage, "coverage differs: {case:?}");
-            assert_eq!(lanes.stats, reference.stats, "counts differ: {case:?}");
+            // At every SIMD level: the lane loop and the shader inlined into it are compiled for it.
+            for simd in SimdLevel::available() {
+                let lanes = draw_case_in_lanes(&geo, case, part, simd);
+                let at = format!("{case:?} part {part} {simd:?}");
+                assert!(lanes.colors == reference.colors, "colour differs: {at}");
+                assert!(lanes.depths == reference.depths, "depth differs: {at}");
+                assert_eq!(lanes.coverage, reference.coverage, "coverage differs: {at}");
+                assert_eq!(lanes.stats, reference.stats, "counts differ: {at}");
+            }
         }
     }
 }
@@ -280,12 +285,15 @@ fn multisampled_lane_programs_shade_exactly_like_the_reference() {
                 centroid,
                 ..case
             };
-            let lanes = draw_case_in_lanes(&geo, case, 0);
             let reference = draw_case(&geo, case, 0, Path::Pipeline(ShadingPath::Reference));
-            assert!(lanes.colors == reference.colors, "colour differs: {case:?}");
-            assert!(lanes.depths == reference.depths, "depth differs: {case:?}");
-            assert_eq!(lanes.coverage, reference.coverage, "coverage differs: {case:?}");
-            assert_eq!(lanes.stats, reference.stats, "counts differ: {case:?}");
+            for simd in SimdLevel::available() {
+                let lanes = draw_case_in_lanes(&geo, case, 0, simd);
+                let at = format!("{case:?} {simd:?}");
+                assert!(lanes.colors == reference.colors, "colour differs: {at}");
+                assert!(lanes.depths == reference.depths, "depth differs: {at}");
+                assert_eq!(lanes.coverage, reference.coverage, "coverage differs: {at}");
+                assert_eq!(lanes.stats, reference.stats, "counts differ: {at}");
+            }
         }
     }
 }

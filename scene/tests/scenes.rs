@@ -95,7 +95,8 @@ fn every_scene_draws_the_same_bits_on_both_per_pixel_paths_at_every_simd_level()
                     simd: Some(simd),
                     ..options
                 };
-                let r = render::render_with(&Pipeline::new().with_path(path), &prepared, &options).unwrap();
+                let r =
+                    render::render_with(&Pipeline::new().with_path(path).with_simd(simd), &prepared, &options).unwrap();
                 let f = &r.framebuffer;
                 let colors: Vec<u32> = (0..w * h)
                     .flat_map(|i| f.color_at(i % w, i / w).to_array())
@@ -142,7 +143,8 @@ fn every_scene_multisamples_the_same_bits_on_both_per_pixel_paths() {
                         simd: Some(simd),
                         ..options
                     };
-                    let r = render::render_with(&Pipeline::new().with_path(path), &prepared, &options).unwrap();
+                    let r = render::render_with(&Pipeline::new().with_path(path).with_simd(simd), &prepared, &options)
+                        .unwrap();
                     let f = &r.framebuffer;
                     let each = |s: usize| (0..w * h).map(move |i| (i % w, i / w, s));
                     let all = (0..samples).flat_map(each);

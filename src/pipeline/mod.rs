@@ -30,6 +30,7 @@ use crate::raster::{ChunkBins, TileBins};
 use crate::setup::{Edge, GUARD_BAND_PIXELS, SetupParams, SetupTriangle, WindowTransform, WindowVertex};
 use crate::state::{ClipDepth, CullMode, State};
 use crate::stats::{DrawStats, StageTimes};
+use crate::texture::SimdLevel;
 use crate::tile::{ShadingPath, TileContext};
 use crate::trace::PixelTrace;
 use crate::vertex::{ShadedVertex, shade_vertices_into};
@@ -82,6 +83,8 @@ pub struct Pipeline {
     scratch: Mutex<Scratch>,
     /// The per-pixel path its draws take.
     path: ShadingPath,
+    /// The instruction set of its lane loops.
+    simd: SimdLevel,
 }
 
 /// The per-draw buffers. Measured on the benchmark sphere: allocating them afresh for each
@@ -141,12 +144,14 @@ impl Default for Pipeline {
 }
 
 impl Pipeline {
-    /// A pipeline on rayon's global thread pool, on the path [`ShadingPath::from_env`] names.
+    /// A pipeline on rayon's global thread pool, on the path [`ShadingPath::from_env`] names
+    /// and at the SIMD level [`SimdLevel::from_env`] names.
     pub fn new() -> Self {
         Pipeline {
             pool: None,
             scratch: Mutex::default(),
             path: ShadingPath::from_env(),
+            simd: SimdLevel::from_env(),
         }
     }
 
@@ -167,6 +172,17 @@ impl Pipeline {
     /// The per-pixel path this pipeline's draws take.
     pub fn path(&self) -> ShadingPath {
         self.path
+    }
+
+    /// This pipeline with the lane loops of its draws compiled for `level` (the image is the
+    /// same at every level; a level this CPU lacks runs the baseline code).
+    pub fn with_simd(self, simd: SimdLevel) -> Self {
+        Pipeline { simd, ..self }
+    }
+
+    /// The SIMD level of this pipeline's lane loops.
+    pub fn simd(&self) -> SimdLevel {
+        self.simd
     }
 
     fn run<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
@@ -384,6 +400,7 @@ fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool>(
         trace,
         depth_bounds,
         path: pipeline.path,
+        simd: pipeline.simd,
     };
     let fragment = FragmentsOf::new(&draw.program);
     let (stats, mut traced) = draw_tiles::<_, _, REFERENCE>(

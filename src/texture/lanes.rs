@@ -17,8 +17,15 @@
 //! the order that reproduces `f32::clamp` on `±0`: tests compare the two paths over millions of
 //! adversarial directions at each level.
 //!
+//! The AVX2 level is the same kernel compiled for AVX2 where the CPU has it (found at run
+//! time): [`SimdLevel::run`] enters a function with AVX2 enabled, and what is inlined into it
+//! (the tile's lane loop, the shader, these lookups) is compiled with the VEX encoding and the
+//! later SSE instructions. The lanes stay four wide: AVX2 is not asked to fuse (`fma` is not
+//! enabled, and Rust never contracts `a * b + c`), so the bits are those of the SSE2 level.
+//!
 //! This is the one module of the texture unit with `unsafe`: the SSE2 intrinsics, which every
-//! x86-64 CPU has (see the `sse2` module for why they are not in `#[target_feature]` functions).
+//! x86-64 CPU has (see the `sse2` module for why they are not in `#[target_feature]` functions),
+//! and the call into the AVX2 entry, made only after the CPU is seen to have AVX2.
 
 use glam::{Vec3, Vec4};
 
@@ -26,38 +33,48 @@ use super::model::FilterModel;
 use super::sampler::{CubeSampler, Filter};
 use super::select::FaceTie;
 
-/// Which implementation of four-lane lookups a sampler uses. All give the same bits.
+/// Which instruction set four-lane lookups (and the tile loops that call them) use. All give
+/// the same bits.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum SimdLevel {
     /// Four calls of the scalar sampler.
     Scalar,
     /// SSE2 lanes (x86-64 only).
     Sse2,
+    /// The SSE2 lanes in code compiled for AVX2 (x86-64 CPUs that have it).
+    Avx2,
 }
 
 impl SimdLevel {
     /// The best level this CPU has.
     pub fn best() -> SimdLevel {
-        if cfg!(target_arch = "x86_64") {
+        if has_avx2() {
+            SimdLevel::Avx2
+        } else if cfg!(target_arch = "x86_64") {
             SimdLevel::Sse2
         } else {
             SimdLevel::Scalar
         }
     }
 
-    /// The level `PRISM_SIMD` names (`scalar` or `sse2`), if this CPU has it; else the best.
+    /// The level `PRISM_SIMD` names (`scalar`, `sse2` or `avx2`), if this CPU has it; else the
+    /// best.
     pub fn from_env() -> SimdLevel {
-        match std::env::var("PRISM_SIMD").as_deref() {
-            Ok("scalar") => SimdLevel::Scalar,
-            _ => SimdLevel::best(),
-        }
+        let named = std::env::var("PRISM_SIMD").ok();
+        SimdLevel::available()
+            .into_iter()
+            .find(|l| named.as_deref() == Some(l.name()))
+            .unwrap_or_else(SimdLevel::best)
     }
 
     /// Every level this CPU has, the scalar one first.
     pub fn available() -> Vec<SimdLevel> {
         let mut levels = vec![SimdLevel::Scalar];
-        if SimdLevel::best() == SimdLevel::Sse2 {
+        if cfg!(target_arch = "x86_64") {
             levels.push(SimdLevel::Sse2);
+        }
+        if has_avx2() {
+            levels.push(SimdLevel::Avx2);
         }
         levels
     }
@@ -67,7 +84,40 @@ impl SimdLevel {
         match self {
             SimdLevel::Scalar => "scalar",
             SimdLevel::Sse2 => "sse2",
+            SimdLevel::Avx2 => "avx2",
         }
+    }
+
+    /// Calls `f`, compiled for this level where it asks for more than the baseline and the CPU
+    /// has it: at `Avx2`, `f` (with what it inlines) is compiled with AVX2 enabled. A CPU
+    /// without AVX2 runs the baseline code; the bits are the same either way.
+    #[inline(always)]
+    pub fn run<R>(self, f: impl FnOnce() -> R) -> R {
+        #[cfg(target_arch = "x86_64")]
+        if self == SimdLevel::Avx2 && has_avx2() {
+            // SAFETY: the CPU has AVX2 (tested just above), the one feature `avx2::run` enables.
+            return unsafe { avx2::run(f) };
+        }
+        f()
+    }
+}
+
+/// Whether this CPU has AVX2 (always false off x86-64).
+fn has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    return std::is_x86_feature_detected!("avx2");
+    #[cfg(not(target_arch = "x86_64"))]
+    false
+}
+
+/// The AVX2 entry.
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    /// Calls `f` in a function compiled with AVX2, so that `f`, inlined here, is too. Unsafe to
+    /// call on a CPU without AVX2.
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn run<R>(f: impl FnOnce() -> R) -> R {
+        f()
     }
 }
 
@@ -78,7 +128,7 @@ impl CubeSampler<'_> {
         match (self.level, self.model) {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: the kernel uses SSE2 only, which every x86-64 CPU has.
-            (SimdLevel::Sse2, FilterModel::Exact) => unsafe { sse2::sample4(self, dirs) },
+            (SimdLevel::Sse2 | SimdLevel::Avx2, FilterModel::Exact) => unsafe { sse2::sample4(self, dirs) },
             _ => dirs.map(|d| self.scalar_texture(*d)),
         }
     }
@@ -90,7 +140,7 @@ impl CubeSampler<'_> {
         match (self.level, self.model) {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: as for `texture_lanes`, SSE2 is part of the x86-64 baseline.
-            (SimdLevel::Sse2, FilterModel::Exact) => unsafe { sse2::sample_channel4(self, dirs, c) },
+            (SimdLevel::Sse2 | SimdLevel::Avx2, FilterModel::Exact) => unsafe { sse2::sample_channel4(self, dirs, c) },
             _ => dirs.map(|d| self.scalar_texture(*d).as_ref()[c & 3]),
         }
     }

@@ -36,6 +36,7 @@ use crate::raster::{TileGrid, binned, spans};
 use crate::setup::{Edge, SetupTriangle};
 use crate::state::{CompareFunc, State};
 use crate::stats::DrawStats;
+use crate::texture::SimdLevel;
 use crate::trace::{FragmentRecord, PixelTrace};
 
 /// Which per-pixel path a pipeline's draws take. Both give the same image bit for bit.
@@ -60,6 +61,8 @@ pub(crate) struct TileContext<'a> {
     pub depth_bounds: (f32, f32),
     /// Which per-pixel path to take.
     pub path: ShadingPath,
+    /// The instruction set the lane loops run at.
+    pub simd: SimdLevel,
 }
 
 /// A draw's set-up triangles per setup chunk, and beside them (multisampled draws only) their
@@ -205,11 +208,22 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let early = st.early_z && !FS::Output::WRITES_DEPTH;
         let (test, less) = (st.depth.test, st.depth.func == CompareFunc::Less);
         debug_assert!(self.traced.is_none(), "a traced draw takes the reference path");
+        // The lane loop, shader and lookups inlined into one function compiled for the level.
+        let simd = self.ctx.simd;
         match (test, less && test, early || !test) {
             (_, _, false) => self.reference_triangles::<C, FS>(color, list, setup, fragment),
-            (true, true, true) => self.gathered_spans::<C, FS, true, true>(color, list, setup, fragment),
-            (true, false, true) => self.gathered_spans::<C, FS, true, false>(color, list, setup, fragment),
-            (false, _, true) => self.gathered_spans::<C, FS, false, false>(color, list, setup, fragment),
+            (true, true, true) => simd.run(
+                #[inline(always)]
+                || self.gathered_spans::<C, FS, true, true>(color, list, setup, fragment),
+            ),
+            (true, false, true) => simd.run(
+                #[inline(always)]
+                || self.gathered_spans::<C, FS, true, false>(color, list, setup, fragment),
+            ),
+            (false, _, true) => simd.run(
+                #[inline(always)]
+                || self.gathered_spans::<C, FS, false, false>(color, list, setup, fragment),
+            ),
         }
     }
 

@@ -72,6 +72,8 @@ struct AgainstReport {
     height: u32,
     /// The CPU pipeline's worker threads.
     threads: usize,
+    /// The SIMD level of its lane loops (`PRISM_SIMD`).
+    simd: &'static str,
     /// `vulkan` or `gl`.
     backend: &'static str,
     /// The wgpu adapter: name, driver, backend, device type.
@@ -117,6 +119,7 @@ pub(super) fn against_command(
         width: p.width,
         height: p.height,
         threads,
+        simd: pipeline.simd().name(),
         backend: match backend {
             Backend::Vulkan => "vulkan",
             Backend::Gl => "gl",
@@ -209,7 +212,7 @@ fn print_report(r: &AgainstReport) {
         "scene {} · {}x{} · {} frames of each side, in turn, after {} warm-up frames",
         r.scene, r.width, r.height, r.frames, r.warm_up
     );
-    println!("prism     CPU, {} threads", r.threads);
+    println!("prism     CPU, {} threads, {} lanes", r.threads, r.simd);
     println!("wgpu      {}", r.adapter);
     println!("              min ms   median ms");
     println!("prism     {:9.3}   {:9.3}", r.cpu.min_ms, r.cpu.median_ms);

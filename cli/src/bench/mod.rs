@@ -66,7 +66,12 @@ pub fn bench_command(a: BenchArgs) -> CliResult<()> {
         return against::against_command(&a, &prepared, &pipeline, thread_count(threads), backend);
     }
     let scene = time_frames(&pipeline, &prepared, a.frames)?;
-    print_stages(&prepared, a.frames, thread_count(threads), &scene);
+    print_stages(
+        &prepared,
+        a.frames,
+        (thread_count(threads), pipeline.simd().name()),
+        &scene,
+    );
     let per_vertex = time_frames(&pipeline, &with_shading(&prepared, false), a.frames)?;
     let per_fragment = time_frames(&pipeline, &with_shading(&prepared, true), a.frames)?;
     let error = prism_oracle::compare(
@@ -180,10 +185,10 @@ fn time_frames(pipeline: &Pipeline, p: &PreparedScene, n: u32) -> CliResult<Timi
 }
 
 /// The scene, its frame times, its stage minima and its fragment counts.
-fn print_stages(p: &PreparedScene, n: u32, threads: usize, t: &Timing) {
+fn print_stages(p: &PreparedScene, n: u32, (threads, simd): (usize, &str), t: &Timing) {
     println!(
-        "scene {} · {}x{} · {} frames · {} threads",
-        p.scene.name, p.width, p.height, n, threads
+        "scene {} · {}x{} · {} frames · {} threads · {} lanes",
+        p.scene.name, p.width, p.height, n, threads, simd
     );
     println!("frame       min {:.3} ms  median {:.3} ms", t.frames[0], t.median());
     let s = &t.stages;

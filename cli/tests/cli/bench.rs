@@ -26,7 +26,12 @@ fn bench_times_stages_and_shading_without_against() {
     let o = run_in(&dir, &["bench", "--frames", "1", "--size", "32x32", "--threads", "2"]);
     assert_ok(&o);
     let out = stdout(&o);
-    for needle in ["32x32 · 1 frames · 2 threads", "stages", "run time against error"] {
+    for needle in [
+        "32x32 · 1 frames · 2 threads · ",
+        " lanes",
+        "stages",
+        "run time against error",
+    ] {
         assert!(out.contains(needle), "lacks {needle:?}:\n{out}");
     }
     assert!(!out.contains("wgpu"), "{out}");
@@ -70,6 +75,8 @@ fn bench_against_vulkan_times_both_sides_and_writes_json() {
     assert_eq!(json["scene"], "chromatic");
     assert_eq!((json["width"].as_u64(), json["height"].as_u64()), (Some(64), Some(48)));
     assert_eq!(json["threads"], 2);
+    let simd = json["simd"].as_str().unwrap_or_default();
+    assert!(["scalar", "sse2", "avx2"].contains(&simd), "simd {simd:?}");
     assert_eq!(json["backend"], "vulkan");
     assert_eq!(json["frames"], 2);
     let adapter = json["adapter"].as_str().unwrap_or_default();

@@ -33,7 +33,8 @@ pub struct RenderOptions {
     /// Keep a coverage buffer (`object_id + 1` per pixel; the sky writes none).
     pub coverage: bool,
     /// The SIMD level of four-lane cube-map lookups (the image is the same at every level);
-    /// `None` takes `PRISM_SIMD`, else the best this CPU has.
+    /// `None` takes `PRISM_SIMD`, else the best this CPU has. (The pipeline's own level, that of
+    /// its lane loops, is the pipeline's: [`Pipeline::with_simd`].)
     pub simd: Option<SimdLevel>,
 }
 
