@@ -2,8 +2,9 @@
 # The speed table and its ablation: each workload as one `prism bench --against` run (CPU and
 # wgpu frames in turn in one process), printing wgpu/CPU for the minima and the medians.
 #   scripts/against.sh [vulkan|gl] [FRAMES]
-# Rows marked "ablation" switch one thing off in prism (an environment variable or a flag) and
-# are compared with the row above them through the ratio to the same wgpu scene.
+# Rows marked "ablation" switch one thing off in prism (an environment variable, or a skip that
+# `--ablate` turns off: the same image, with the work the skip saves done anyway) and are compared
+# with the workload above them through the ratio to the same wgpu scene.
 set -euo pipefail
 backend=${1:-vulkan}
 frames=${2:-20}
@@ -27,8 +28,12 @@ bench=("$prism" bench --against "$backend" --frames "$frames" --threads 2)
 echo "| workload | size | prism min / median | wgpu ($backend) min / median | wgpu/CPU min / median |"
 echo "|---|---|---|---|---|"
 row "chromatic sphere, 20k triangles" "${bench[@]}" benches/chromatic-sphere-20k.toml
+row "ablation: SSE2 code, not AVX2 (PRISM_SIMD=sse2)" PRISM_SIMD=sse2 "${bench[@]}" benches/chromatic-sphere-20k.toml
 row "ablation: scalar sampler (PRISM_SIMD=scalar)" PRISM_SIMD=scalar "${bench[@]}" benches/chromatic-sphere-20k.toml
 row "ablation: reference path (PRISM_SHADING=reference)" PRISM_SHADING=reference "${bench[@]}" benches/chromatic-sphere-20k.toml
+for skip in channel-lookups early-z blending coverage-ids; do
+  row "ablation: --ablate $skip" "${bench[@]}" benches/chromatic-sphere-20k.toml --ablate "$skip"
+done
 row "Fresnel torus scene" "${bench[@]}" assets/scenes/fresnel.toml --size 1024x1024
 row "default scene, sky box" "${bench[@]}" --size 1024x1024
 row "ablation: sky off (--clear)" "${bench[@]}" --size 1024x1024 --clear 0,0,0,1

@@ -247,6 +247,16 @@ impl BlendState {
         equation: BlendEquation::Add,
         arithmetic: BlendArithmetic::Float,
     };
+    /// `glBlendFunc(GL_ONE, GL_ZERO)`: the source as it is, through the blending unit (the
+    /// image of no blending, at blending's cost).
+    pub const REPLACE: BlendState = BlendState {
+        src_rgb: BlendFactor::One,
+        dst_rgb: BlendFactor::Zero,
+        src_alpha: BlendFactor::One,
+        dst_alpha: BlendFactor::Zero,
+        equation: BlendEquation::Add,
+        arithmetic: BlendArithmetic::Float,
+    };
     /// `glBlendFunc(GL_ONE, GL_ONE)`: additive.
     pub const ADDITIVE: BlendState = BlendState {
         src_rgb: BlendFactor::One,

@@ -147,14 +147,25 @@ fn compare(sampler: CubeSampler<'_>, level: SimdLevel, count: usize, seed: u64) 
         }
         let channel = (rng.next_u64() % 5) as usize;
         let got = lanes.texture_channel4([a, b, c, d], channel);
+        // The same channel from whole-texel lookups (`--ablate channel-lookups`).
+        let whole = lanes
+            .with_channel_lookups(false)
+            .texture_channel4([a, b, c, d], channel);
         for l in 0..4 {
             let want = sampler.texture_channel(dirs[l], channel);
-            assert_eq!(
-                got[l].to_bits(),
-                want.to_bits(),
-                "{level:?} channel {channel} of {:?}",
-                dirs[l]
-            );
+            let whole_scalar = sampler.with_channel_lookups(false).texture_channel(dirs[l], channel);
+            for (value, what) in [
+                (got[l], "lanes"),
+                (whole[l], "whole-texel lanes"),
+                (whole_scalar, "whole texel"),
+            ] {
+                assert_eq!(
+                    value.to_bits(),
+                    want.to_bits(),
+                    "{level:?} {what} channel {channel} of {:?}",
+                    dirs[l]
+                );
+            }
         }
     }
     count / 4 * 4

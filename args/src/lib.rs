@@ -21,6 +21,7 @@ use glam::{Vec3, Vec4};
 use prism::state::{BlendArithmetic, CullMode, FillRule};
 use prism::texture::FilterModel;
 use prism_scene::limits::MAX_THREADS;
+use prism_scene::render::Ablation;
 use prism_scene::views::View;
 use prism_scene::{ShaderName, parse_blend_arithmetic, parse_cull, parse_fill_rule, parse_filter_model};
 use prism_shaders::materials::Material;
@@ -189,6 +190,13 @@ pub struct BenchArgs {
     /// With --sweep: draw the points, time against PSNR, to OUT.png.
     #[arg(long, value_name = "OUT.png", requires = "sweep")]
     pub plot: Option<PathBuf>,
+    /// Turn off one of prism's skips (comma-separated, or repeated): the frame does that work
+    /// although the scene does not need it, with the same image, so the time it adds is what
+    /// the skip saves. channel-lookups: single-channel lookups filter whole texels; early-z:
+    /// the depth test after shading; blending: opaque draws blended (ONE, ZERO); coverage-ids:
+    /// a coverage buffer written. (The sky: --clear.)
+    #[arg(long, value_name = "SKIP", value_delimiter = ',', value_parser = Ablation::parse, conflicts_with_all = ["sweep", "budget"])]
+    pub ablate: Vec<Ablation>,
     /// With --against or --sweep: also write the timings as JSON (formats in docs/performance.md).
     #[arg(long, value_name = "OUT.json", requires = "timings")]
     pub json: Option<PathBuf>,

@@ -14,7 +14,7 @@ use prism::texture::SimdLevel;
 use prism::{ColorFormat, Pipeline, ShadingPath};
 use prism_oracle::{Rgba8Image, Tolerance, compare, write_diff_images};
 use prism_scene::Scene;
-use prism_scene::render::{self, RenderOptions};
+use prism_scene::render::{self, Ablation, RenderOptions};
 use serde::Deserialize;
 
 /// The workspace root, where `assets/` is.
@@ -409,4 +409,42 @@ fn the_framebuffer_is_checked_with_its_format_before_it_is_allocated() {
         }
         other => panic!("{:?}", other.map(|_| ())),
     }
+}
+
+#[test]
+fn every_ablation_leaves_every_scene_the_same() {
+    // `prism bench --ablate` times work the skips leave out; it must not change the image.
+    for file in scene_files() {
+        let scene = Scene::load(&file).unwrap_or_else(|e| panic!("{e}"));
+        let mut prepared = render::prepare(&scene).unwrap();
+        let (w, h) = golden_size(scene.width, scene.height);
+        prepared.set_size(w / 2, h / 2).unwrap();
+        let draw = |p: &render::PreparedScene, options: &RenderOptions| {
+            let r = render::render_prepared(p, options).unwrap();
+            let f = &r.framebuffer;
+            (f.to_rgba8(), r.total.stats.fragments_written)
+        };
+        let plain = draw(&prepared, &RenderOptions::default());
+        for ablation in Ablation::ALL {
+            let (mut p, mut options) = (prepared.clone(), RenderOptions::default());
+            ablation.apply(&mut p, &mut options);
+            assert_ne!(
+                (&p.objects.iter().map(|o| o.state).collect::<Vec<_>>(), options),
+                (
+                    &prepared.objects.iter().map(|o| o.state).collect::<Vec<_>>(),
+                    RenderOptions::default()
+                ),
+                "{ablation:?} changed nothing"
+            );
+            let ablated = draw(&p, &options);
+            assert!(
+                ablated.0 == plain.0,
+                "{}: {ablation:?} changed the image",
+                file.display()
+            );
+            assert_eq!(ablated.1, plain.1, "{}: {ablation:?}", file.display());
+            assert_eq!(Ablation::parse(ablation.name()), Ok(ablation));
+        }
+    }
+    assert!(Ablation::parse("sky").unwrap_err().contains("channel-lookups"));
 }

@@ -149,6 +149,10 @@ pub struct CubeSampler<'a> {
     pub level: SimdLevel,
     /// The arithmetic of the weights, texels and lerps.
     pub model: FilterModel,
+    /// Whether a single-channel lookup filters that channel only (on by default). Off, it
+    /// filters the whole texel and takes the channel: the same value, at the cost of a full
+    /// lookup (what the skip saves, measured by `prism bench --ablate channel-lookups`).
+    pub channel_lookups: bool,
 }
 
 /// What `texture(samplerCube, vec3(0))` returns. GL leaves it undefined; it happens in the
@@ -175,6 +179,16 @@ impl<'a> CubeSampler<'a> {
             zero: ZeroDirection::default(),
             level: SimdLevel::from_env(),
             model: FilterModel::default(),
+            channel_lookups: true,
+        }
+    }
+
+    /// This sampler with single-channel lookups filtering one channel (`true`, the default) or
+    /// the whole texel.
+    pub fn with_channel_lookups(self, channel_lookups: bool) -> Self {
+        CubeSampler {
+            channel_lookups,
+            ..self
         }
     }
 
@@ -338,7 +352,8 @@ impl SamplerCube for CubeSampler<'_> {
         }
         let c = channel & 3;
         match self.model {
-            FilterModel::Exact => self.sample(dir, |texel| texel.as_ref()[c]),
+            FilterModel::Exact if self.channel_lookups => self.sample(dir, |texel| texel.as_ref()[c]),
+            FilterModel::Exact => self.scalar_texture(dir).as_ref()[c],
             _ => self.sample_modelled(dir).as_ref()[c],
         }
     }
@@ -349,6 +364,9 @@ impl SamplerCube for CubeSampler<'_> {
     fn texture_channel4(&self, dirs: [&Vec3; 4], channel: usize) -> [f32; 4] {
         if channel > 3 {
             return [0.0; 4];
+        }
+        if !self.channel_lookups {
+            return self.texture_lanes(dirs).map(|t| t.as_ref()[channel]);
         }
         self.texture_channel_lanes(dirs, channel)
     }

@@ -74,6 +74,8 @@ struct AgainstReport {
     threads: usize,
     /// The SIMD level of its lane loops (`PRISM_SIMD`).
     simd: &'static str,
+    /// The skips turned off on the CPU side (`--ablate`).
+    ablated: Vec<&'static str>,
     /// `vulkan` or `gl`.
     backend: &'static str,
     /// The wgpu adapter: name, driver, backend, device type.
@@ -111,7 +113,10 @@ pub(super) fn against_command(
     let p = like_the_peer(prepared, measured_fill_rule(backend), gpu.seamless_cube_maps());
     let objects = gpu_objects(&p)?;
     let mut prepared_gpu = gpu.prepare(&frame(&p, &objects))?;
-    let run = run(pipeline, &p, &gpu, &mut prepared_gpu, a.frames)?;
+    // The skips turned off on the CPU side only; wgpu draws the scene as it is.
+    let (cpu_scene, options) = super::ablated(&p, &a.ablate);
+    super::print_ablated(&a.ablate);
+    let run = run(pipeline, (&cpu_scene, &options), &gpu, &mut prepared_gpu, a.frames)?;
     let difference = compare(&run, &p.scene.tolerance)?;
     let (cpu, wgpu) = (Side::of(run.cpu), Side::of(run.wgpu));
     let report = AgainstReport {
@@ -120,6 +125,7 @@ pub(super) fn against_command(
         height: p.height,
         threads,
         simd: pipeline.simd().name(),
+        ablated: a.ablate.iter().map(|a| a.name()).collect(),
         backend: match backend {
             Backend::Vulkan => "vulkan",
             Backend::Gl => "gl",
@@ -143,15 +149,14 @@ pub(super) fn against_command(
 /// [`WARM_UP`] untimed frames of each side, then `n` timed frames of each, in turn.
 fn run(
     pipeline: &Pipeline,
-    p: &PreparedScene,
+    (p, options): (&PreparedScene, &RenderOptions),
     gpu: &GpuRenderer,
     prepared_gpu: &mut PreparedGpuFrame,
     n: u32,
 ) -> CliResult<Run> {
-    let options = RenderOptions::default();
     let cpu_frame = || -> CliResult<(f64, Rendered)> {
         let start = Instant::now();
-        let r = render::render_with(pipeline, p, &options)?;
+        let r = render::render_with(pipeline, p, options)?;
         Ok((ms(start.elapsed()), r))
     };
     let mut wgpu_frame = || -> CliResult<(f64, GpuImage)> {

@@ -13,7 +13,7 @@ mod sweep;
 
 use prism::pipeline::Pipeline;
 use prism_oracle::{Report, Rgba8Image, Tolerance};
-use prism_scene::render::{self, PreparedScene, RenderOptions, Rendered};
+use prism_scene::render::{self, Ablation, PreparedScene, RenderOptions, Rendered};
 
 use crate::args::BenchArgs;
 use crate::scene_input::{load_prepared, load_with_overrides};
@@ -65,15 +65,13 @@ pub fn bench_command(a: BenchArgs) -> CliResult<()> {
         let backend = crate::wgpu_backend(backend);
         return against::against_command(&a, &prepared, &pipeline, thread_count(threads), backend);
     }
-    let scene = time_frames(&pipeline, &prepared, a.frames)?;
-    print_stages(
-        &prepared,
-        a.frames,
-        (thread_count(threads), pipeline.simd().name()),
-        &scene,
-    );
-    let per_vertex = time_frames(&pipeline, &with_shading(&prepared, false), a.frames)?;
-    let per_fragment = time_frames(&pipeline, &with_shading(&prepared, true), a.frames)?;
+    let (prepared, options) = ablated(&prepared, &a.ablate);
+    let scene = time_frames(&pipeline, &prepared, &options, a.frames)?;
+    let lanes = pipeline.simd().name();
+    print_stages(&prepared, a.frames, (thread_count(threads), lanes), &scene);
+    print_ablated(&a.ablate);
+    let per_vertex = time_frames(&pipeline, &with_shading(&prepared, false), &options, a.frames)?;
+    let per_fragment = time_frames(&pipeline, &with_shading(&prepared, true), &options, a.frames)?;
     let error = prism_oracle::compare(
         &rgba8(&per_fragment.last),
         &rgba8(&per_vertex.last),
@@ -162,13 +160,12 @@ fn median(sorted: &[f64]) -> f64 {
 }
 
 /// Renders `n` frames of `p` and keeps their times.
-fn time_frames(pipeline: &Pipeline, p: &PreparedScene, n: u32) -> CliResult<Timing> {
-    let options = RenderOptions::default();
+fn time_frames(pipeline: &Pipeline, p: &PreparedScene, options: &RenderOptions, n: u32) -> CliResult<Timing> {
     let mut frames = Vec::new();
     let mut stages = [f64::INFINITY; 4];
     let mut last = None;
     for _ in 0..n {
-        let r = render::render_with(pipeline, p, &options)?;
+        let r = render::render_with(pipeline, p, options)?;
         let t = &r.total.times;
         for (m, v) in stages.iter_mut().zip([t.vertex, t.setup, t.binning, t.raster]) {
             *m = m.min(ms(v));
@@ -201,6 +198,28 @@ fn print_stages(p: &PreparedScene, n: u32, (threads, simd): (usize, &str), t: &T
         "fragments   {} shaded, {} covered",
         stats.fragments_shaded, stats.fragments_covered
     );
+}
+
+/// The scene and the frame's options with the `--ablate` skips turned off: the same image,
+/// with the work each skip saves done anyway.
+fn ablated(prepared: &PreparedScene, ablate: &[Ablation]) -> (PreparedScene, RenderOptions) {
+    let mut p = prepared.clone();
+    let mut options = RenderOptions::default();
+    for a in ablate {
+        a.apply(&mut p, &mut options);
+    }
+    (p, options)
+}
+
+/// The skips turned off, if any.
+fn print_ablated(ablate: &[Ablation]) {
+    if !ablate.is_empty() {
+        let names: Vec<&str> = ablate.iter().map(|a| a.name()).collect();
+        println!(
+            "ablated     {} (the work these skips save done anyway)",
+            names.join(", ")
+        );
+    }
 }
 
 /// The scene with every object shaded per fragment or per vertex.

@@ -38,6 +38,31 @@ fn bench_times_stages_and_shading_without_against() {
 }
 
 #[test]
+fn bench_ablations_are_named_and_refused_when_unknown() {
+    let dir = temp_dir("bench-ablate");
+    let args = [
+        "bench",
+        "--frames",
+        "1",
+        "--size",
+        "32x32",
+        "--ablate",
+        "early-z,coverage-ids",
+    ];
+    let o = run_in(&dir, &args);
+    assert_ok(&o);
+    let out = stdout(&o);
+    assert!(out.contains("ablated     early-z, coverage-ids"), "{out}");
+    let o = run_in(&dir, &["bench", "--frames", "1", "--size", "32x32", "--ablate", "sky"]);
+    assert_fails(
+        &o,
+        "unknown skip \"sky\" (known: channel-lookups, early-z, blending, coverage-ids)",
+    );
+    let o = run_in(&dir, &["bench", "--sweep", "--ablate", "early-z"]);
+    assert_fails(&o, "cannot be used with");
+}
+
+#[test]
 fn bench_against_vulkan_times_both_sides_and_writes_json() {
     if gpu_opted_out() {
         return;
@@ -75,6 +100,7 @@ fn bench_against_vulkan_times_both_sides_and_writes_json() {
     assert_eq!(json["scene"], "chromatic");
     assert_eq!((json["width"].as_u64(), json["height"].as_u64()), (Some(64), Some(48)));
     assert_eq!(json["threads"], 2);
+    assert_eq!(json["ablated"], serde_json::json!([]));
     let simd = json["simd"].as_str().unwrap_or_default();
     assert!(["scalar", "sse2", "avx2"].contains(&simd), "simd {simd:?}");
     assert_eq!(json["backend"], "vulkan");

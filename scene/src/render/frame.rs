@@ -36,6 +36,8 @@ pub struct RenderOptions {
     /// `None` takes `PRISM_SIMD`, else the best this CPU has. (The pipeline's own level, that of
     /// its lane loops, is the pipeline's: [`Pipeline::with_simd`].)
     pub simd: Option<SimdLevel>,
+    /// Single-channel lookups filter the whole texel (the same image, a full lookup's cost).
+    pub whole_texel_lookups: bool,
 }
 
 /// One draw's report.
@@ -114,6 +116,9 @@ pub fn render_with(pipeline: &Pipeline, p: &PreparedScene, options: &RenderOptio
     let mut env = p.sampler();
     if let Some(level) = options.simd {
         env = env.with_level(level);
+    }
+    if options.whole_texel_lookups {
+        env = env.with_channel_lookups(false);
     }
     let (framebuffer, results) = render_frame(pipeline, p, options, &env)?;
     let draws: Vec<DrawRecord> = results

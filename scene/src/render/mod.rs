@@ -35,6 +35,7 @@
 //! [`State`]: prism::state::State
 //! [`Pipeline::draw`]: prism::pipeline::Pipeline::draw
 
+mod ablation;
 mod frame;
 mod lanes;
 mod prepare;
@@ -49,6 +50,7 @@ use prism::texture::CubeMapError;
 
 use crate::SceneError;
 
+pub use ablation::Ablation;
 pub(crate) use frame::attributes;
 pub use frame::{
     DrawCall, DrawRecord, Frame, RenderOptions, Rendered, pipeline, render_frame, render_prepared, render_scene,
