@@ -208,22 +208,23 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let early = st.early_z && !FS::Output::WRITES_DEPTH;
         let (test, less) = (st.depth.test, st.depth.func == CompareFunc::Less);
         debug_assert!(self.traced.is_none(), "a traced draw takes the reference path");
-        // The lane loop, shader and lookups inlined into one function compiled for the level.
+        // The lane loop, shader and lookups inlined into one function compiled for the level;
+        // that second copy only for RGBA8 in the depth modes of opaque, translucent and sky
+        // draws (each copy compiles the loop and the shader again).
         let simd = self.ctx.simd;
         match (test, less && test, early || !test) {
             (_, _, false) => self.reference_triangles::<C, FS>(color, list, setup, fragment),
-            (true, true, true) => simd.run(
+            (true, true, true) if C::FIXED_POINT => simd.run(
                 #[inline(always)]
                 || self.gathered_spans::<C, FS, true, true>(color, list, setup, fragment),
             ),
-            (true, false, true) => simd.run(
-                #[inline(always)]
-                || self.gathered_spans::<C, FS, true, false>(color, list, setup, fragment),
-            ),
-            (false, _, true) => simd.run(
+            (true, true, true) => self.gathered_spans::<C, FS, true, true>(color, list, setup, fragment),
+            (true, false, true) => self.gathered_spans::<C, FS, true, false>(color, list, setup, fragment),
+            (false, _, true) if C::FIXED_POINT => simd.run(
                 #[inline(always)]
                 || self.gathered_spans::<C, FS, false, false>(color, list, setup, fragment),
             ),
+            (false, _, true) => self.gathered_spans::<C, FS, false, false>(color, list, setup, fragment),
         }
     }
 

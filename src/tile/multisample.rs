@@ -70,11 +70,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let st = self.ctx.state;
         let early = st.early_z || !st.depth.test;
         if !REFERENCE && const { gather::queues::<V, FS>() } && self.ctx.path == ShadingPath::Fast && early {
-            let simd = self.ctx.simd;
-            simd.run(
-                #[inline(always)]
-                || self.multisampled_lanes::<C, FS>(color, list, set_up, positions, fragment),
-            );
+            self.multisampled_lanes::<C, FS>(color, list, set_up, positions, fragment);
         } else {
             self.multisampled_reference::<C, FS>(color, list, set_up, positions, fragment);
         }
@@ -202,7 +198,6 @@ impl<V: Varyings> Tile<'_, '_, V> {
 
 impl<V: Varyings> Tile<'_, '_, V> {
     /// [`Tile::multisampled_reference`] four pixels at a time (module docs).
-    #[inline(always)]
     fn multisampled_lanes<C, FS>(
         &mut self,
         color: &mut C,
