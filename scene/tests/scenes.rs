@@ -91,10 +91,6 @@ fn every_scene_draws_the_same_bits_on_both_per_pixel_paths_at_every_simd_level()
                 ..Default::default()
             };
             let draw = |path: ShadingPath, simd: SimdLevel| {
-                let options = RenderOptions {
-                    simd: Some(simd),
-                    ..options
-                };
                 let r =
                     render::render_with(&Pipeline::new().with_path(path).with_simd(simd), &prepared, &options).unwrap();
                 let f = &r.framebuffer;
@@ -139,10 +135,6 @@ fn every_scene_multisamples_the_same_bits_on_both_per_pixel_paths() {
                     ..Default::default()
                 };
                 let draw = |path: ShadingPath, simd: SimdLevel| {
-                    let options = RenderOptions {
-                        simd: Some(simd),
-                        ..options
-                    };
                     let r = render::render_with(&Pipeline::new().with_path(path).with_simd(simd), &prepared, &options)
                         .unwrap();
                     let f = &r.framebuffer;

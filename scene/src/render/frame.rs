@@ -14,7 +14,6 @@ use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::mesh::Vertex;
 use prism::pipeline::{DrawError, DrawReport, Pipeline};
 use prism::state::State;
-use prism::texture::SimdLevel;
 use prism_oracle::{CoverageImage, Rgba8Image};
 
 use super::lanes::{LaneProgram, PerFragment, SkyProgram};
@@ -32,10 +31,6 @@ pub struct RenderOptions {
     pub format: ColorFormat,
     /// Keep a coverage buffer (`object_id + 1` per pixel; the sky writes none).
     pub coverage: bool,
-    /// The SIMD level of four-lane cube-map lookups (the image is the same at every level);
-    /// `None` takes `PRISM_SIMD`, else the best this CPU has. (The pipeline's own level, that of
-    /// its lane loops, is the pipeline's: [`Pipeline::with_simd`].)
-    pub simd: Option<SimdLevel>,
     /// Single-channel lookups filter the whole texel (the same image, a full lookup's cost).
     pub whole_texel_lookups: bool,
 }
@@ -113,10 +108,8 @@ pub fn render_prepared(p: &PreparedScene, options: &RenderOptions) -> Result<Ren
 /// [`render_prepared`] on a given pipeline (reused across turntable frames).
 pub fn render_with(pipeline: &Pipeline, p: &PreparedScene, options: &RenderOptions) -> Result<Rendered, RenderError> {
     let start = Instant::now();
-    let mut env = p.sampler();
-    if let Some(level) = options.simd {
-        env = env.with_level(level);
-    }
+    // The lookups at the pipeline's SIMD level ([`Pipeline::with_simd`]), as its lane loops.
+    let mut env = p.sampler().with_level(pipeline.simd());
     if options.whole_texel_lookups {
         env = env.with_channel_lookups(false);
     }
