@@ -418,10 +418,33 @@ impl Framebuffer {
     /// multisampled, resolved: an RGBA8 buffer's samples by
     /// [`crate::multisample::resolve_unorm8`], a float buffer's averaged, then converted.
     pub fn to_rgba8(&self) -> Vec<u8> {
+        if let (ColorBuffer::Rgba8(b), 1) = (&self.color, self.samples) {
+            return self.rows_rgba8(b);
+        }
         let mut out = Vec::with_capacity(self.width as usize * self.height as usize * 4);
         for y in (0..self.height).rev() {
             for x in 0..self.width {
                 out.extend_from_slice(&self.resolved_rgba8(x, y));
+            }
+        }
+        out
+    }
+
+    /// [`Framebuffer::to_rgba8`] of a single-sampled RGBA8 buffer `b`: each tile's row copied
+    /// whole (a tile waiting for its colour clear, filled with the clear value), the same bytes
+    /// as reading pixel by pixel.
+    fn rows_rgba8(&self, b: &[[u8; 4]]) -> Vec<u8> {
+        let (w, h) = (self.width as usize, self.height as usize);
+        let clear = pack_unorm8(self.clear_value.color);
+        let mut out = vec![0; w * h * 4];
+        for (row, y) in out.chunks_exact_mut(w * 4).zip((0..h).rev()) {
+            for (x0, span) in (0..w).step_by(TILE).zip(row.chunks_mut(TILE * 4)) {
+                let i = self.offset(x0 as u32, y as u32);
+                let texels = &b[i..i + span.len() / 4];
+                let pending = self.pending_at(i).color;
+                for (out, texel) in span.chunks_exact_mut(4).zip(texels) {
+                    out.copy_from_slice(if pending { &clear } else { texel });
+                }
             }
         }
         out

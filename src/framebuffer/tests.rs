@@ -69,3 +69,31 @@ fn sizes_are_checked() {
     assert!(Framebuffer::new(MAX_SIDE + 1, 5, ColorFormat::default()).is_err());
     assert!(Framebuffer::new(MAX_SIDE, 1, ColorFormat::default()).is_ok());
 }
+
+/// The single-sampled RGBA8 readback copies tile rows; it must give the bytes that reading
+/// each pixel gives, on partial tiles at the right and top and on tiles still waiting for
+/// their clear.
+#[test]
+fn row_readback_is_the_pixel_readback() {
+    let t = TILE as u32;
+    for (w, h) in [(1, 1), (t, t), (2 * t + 5, t + 3), (t - 1, 2 * t + 1)] {
+        let mut fb = Framebuffer::new(w, h, ColorFormat::Rgba8Unorm).unwrap();
+        fb.clear_color(Vec4::new(0.1, 0.2, 0.3, 0.4));
+        // Draw into every other tile; the rest keep their pending clear.
+        for mut tile in fb.tiles_mut().into_iter().filter(|t| t.index % 2 == 0) {
+            tile.apply_clears();
+            if let ColorTile::Rgba8(c) = tile.color {
+                for (k, px) in c.iter_mut().enumerate() {
+                    *px = [k as u8, (k >> 8) as u8, tile.index as u8, 255];
+                }
+            }
+        }
+        let mut expected = Vec::new();
+        for y in (0..h).rev() {
+            for x in 0..w {
+                expected.extend_from_slice(&fb.resolved_rgba8(x, y));
+            }
+        }
+        assert_eq!(fb.to_rgba8(), expected, "{w}x{h}");
+    }
+}

@@ -131,7 +131,7 @@ fn frame(scene: &Scene, pipeline: &Pipeline, w: Without) -> CliResult<TruthImage
     let (w, h) = (s.width, s.height);
     Ok(match format {
         ColorFormat::Rgba8Unorm => {
-            let resolved = box_filter(&fb.to_rgba8(), w, h, k);
+            let resolved = box_filter(fb.to_rgba8(), w, h, k);
             TruthImage::from_rgba8(resolved.width, resolved.height, &resolved.data)
         }
         ColorFormat::Rgba32Float => {

@@ -139,7 +139,7 @@ pub fn peer_point(
         let cpu = || -> CliResult<f64> {
             let start = Instant::now();
             let frame = render::render_with(pipeline, &ours, &RenderOptions::default())?;
-            box_filter(&frame.framebuffer.to_rgba8(), scene.width * k, scene.height * k, k);
+            box_filter(frame.framebuffer.to_rgba8(), scene.width * k, scene.height * k, k);
             Ok(ms(start.elapsed()))
         };
         let mut peer = || -> CliResult<f64> {
@@ -254,23 +254,42 @@ fn timed(scene: &Scene, pipeline: &Pipeline, k: u32) -> CliResult<(f64, Rgba8Ima
     for _ in 0..FRAMES {
         let start = Instant::now();
         let frame = render::render_with(pipeline, &prepared, &RenderOptions::default())?;
-        let filtered = box_filter(&frame.framebuffer.to_rgba8(), scene.width, scene.height, k);
+        let filtered = box_filter(frame.framebuffer.to_rgba8(), scene.width, scene.height, k);
         best = best.min(ms(start.elapsed()));
         image = Some(filtered);
     }
     Ok((best, image.ok_or("no frame")?, triangles))
 }
 
-/// `rgba` (`w`×`h`, top row first) averaged over `k`×`k` blocks, rounded to 8 bits.
-pub fn box_filter(rgba: &[u8], w: u32, h: u32, k: u32) -> Rgba8Image {
-    let samples: Vec<f64> = rgba.iter().map(|&b| f64::from(b)).collect();
+/// `rgba` (`w`×`h`, top row first) averaged over `k`×`k` blocks, rounded to 8 bits (half up,
+/// as rounding [`box_average`]'s mean); `k = 1` hands the image back as it is.
+pub fn box_filter(rgba: Vec<u8>, w: u32, h: u32, k: u32) -> Rgba8Image {
+    let (ow, oh) = (w / k, h / k);
+    if k == 1 {
+        return Rgba8Image {
+            width: w,
+            height: h,
+            data: rgba,
+        };
+    }
+    let n = k * k;
+    let mut data = Vec::with_capacity((ow * oh * 4) as usize);
+    for y in 0..oh {
+        for x in 0..ow {
+            let mut sum = [0u32; 4];
+            for j in 0..k {
+                let row = (((y * k + j) * w + x * k) * 4) as usize;
+                for px in rgba[row..row + (4 * k) as usize].chunks_exact(4) {
+                    sum.iter_mut().zip(px).for_each(|(s, &v)| *s += u32::from(v));
+                }
+            }
+            data.extend(sum.map(|s| ((2 * s + n) / (2 * n)) as u8));
+        }
+    }
     Rgba8Image {
-        width: w / k,
-        height: h / k,
-        data: box_average(&samples, w, h, k)
-            .into_iter()
-            .map(|v| v.round() as u8)
-            .collect(),
+        width: ow,
+        height: oh,
+        data,
     }
 }
 
@@ -487,8 +506,23 @@ mod tests {
         // 2×2 pixels of one channel value each, filtered by 2: (0 + 1 + 2 + 2) / 4 = 1.25 → 1.
         let px = |v: u8| [v, v, v, 255];
         let rgba: Vec<u8> = [px(0), px(1), px(2), px(2)].concat();
-        let out = box_filter(&rgba, 2, 2, 2);
+        let out = box_filter(rgba.clone(), 2, 2, 2);
         assert_eq!((out.width, out.height, out.data), (1, 1, vec![1, 1, 1, 255]));
-        assert_eq!(box_filter(&rgba, 2, 2, 1).data, rgba);
+        assert_eq!(box_filter(rgba.clone(), 2, 2, 1).data, rgba);
+    }
+
+    /// The 8-bit filter's integer rounding is the rounded mean of [`box_average`], for every
+    /// block size the sweep and the budget use and sums that end in exactly one half.
+    #[test]
+    fn the_box_filter_is_the_rounded_average() {
+        for k in 1..=4u32 {
+            let (w, h) = (3 * k, 2 * k);
+            let rgba: Vec<u8> = (0..w * h * 4).map(|i| (i * 37 % 256) as u8).collect();
+            let samples: Vec<f64> = rgba.iter().map(|&b| f64::from(b)).collect();
+            let rounded: Vec<u8> = box_average(&samples, w, h, k).iter().map(|v| v.round() as u8).collect();
+            assert_eq!(box_filter(rgba, w, h, k).data, rounded, "k = {k}");
+        }
+        let halves: Vec<u8> = [[1, 2, 3, 255], [2, 3, 4, 255], [1, 2, 3, 255], [2, 3, 4, 255]].concat();
+        assert_eq!(box_filter(halves, 2, 2, 2).data, [2, 3, 4, 255]);
     }
 }
