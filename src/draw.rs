@@ -46,6 +46,53 @@ pub trait Program<A>: Sync {
     fn fragment4(&self, fragments: &[FragmentIn; 4], varyings: [&Self::Varyings; 4]) -> [Self::Output; 4] {
         std::array::from_fn(|l| self.fragment(&fragments[l], varyings[l]))
     }
+
+    /// Whether the fragment stage takes derivatives across a 2×2 quad (`dFdx`, `dFdy`, the
+    /// level of detail of a mipmapped lookup: GL 4.6 §8.14.1, §15.2.2). Then every path shades
+    /// whole quads through [`fragment4`](Self::fragment4), its lanes always one quad in
+    /// [`QUAD_ORDER`], helper lanes included: see [`Draw::with_quads`].
+    const QUADS: bool = false;
+}
+
+/// The lanes of a quad program's [`Program::fragment4`]: the pixel offsets `(dx, dy)` from the
+/// quad's lower-left pixel (window coordinates, `y` up), so that `dFdx = lane 1 − lane 0` and
+/// `dFdy = lane 2 − lane 0` (the quad's coarse derivatives).
+pub const QUAD_ORDER: [(i32, i32); 4] = [(0, 0), (1, 0), (0, 1), (1, 1)];
+
+/// The program of [`Draw::with_quads`]: a vertex closure and a quad's fragment closure.
+#[derive(Clone, Copy, Debug)]
+pub struct Quads<VS, FS4>(pub VS, pub FS4);
+
+/// A vertex closure and a quad's fragment closure are a program shaded by quads.
+impl<A, V, O, VS, FS4> Program<A> for Quads<VS, FS4>
+where
+    V: Varyings,
+    O: FragmentOutput,
+    VS: Fn(&A) -> (Vec4, V) + Sync,
+    FS4: Fn(&[FragmentIn; 4], [&V; 4]) -> [O; 4] + Sync,
+{
+    type Varyings = V;
+    type Output = O;
+    const LANES: bool = true;
+    const QUADS: bool = true;
+
+    #[inline(always)]
+    fn vertex(&self, attributes: &A) -> (Vec4, V) {
+        (self.0)(attributes)
+    }
+
+    /// One fragment alone: a quad of four copies of it, whose derivatives are zero (no
+    /// pipeline path calls this for a quad program).
+    #[inline(always)]
+    fn fragment(&self, fragment: &FragmentIn, varyings: &V) -> O {
+        let [first, ..] = (self.1)(&[*fragment; 4], [varyings; 4]);
+        first
+    }
+
+    #[inline(always)]
+    fn fragment4(&self, fragments: &[FragmentIn; 4], varyings: [&V; 4]) -> [O; 4] {
+        (self.1)(fragments, varyings)
+    }
 }
 
 /// A vertex closure and a fragment closure are a program.
@@ -113,6 +160,7 @@ impl<'p, A, P: Program<A>> FragmentsOf<'p, A, P> {
 impl<A, P: Program<A>> FragmentStage<P::Varyings> for FragmentsOf<'_, A, P> {
     type Output = P::Output;
     const LANES: bool = P::LANES;
+    const QUADS: bool = P::QUADS;
 
     #[inline(always)]
     fn shade(&self, fragment: &FragmentIn, varyings: &P::Varyings) -> P::Output {
@@ -190,6 +238,28 @@ impl<'a, A, VS, FS, FS4> Draw<'a, A, (VS, FS, FS4)> {
             vertices,
             indices,
             program: (vertex, fragment, lanes),
+        }
+    }
+}
+
+impl<'a, A, VS, FS4> Draw<'a, A, Quads<VS, FS4>> {
+    /// A draw whose fragment stage takes derivatives: `quad` shades one 2×2 quad of pixels, its
+    /// lanes in [`QUAD_ORDER`], so that a lookup can take its level of detail from the
+    /// differences between lanes, as a GPU does. The pipeline hands it every quad that has at
+    /// least one fragment to shade; its other lanes are **helpers** (pixels not covered, or
+    /// failing an early depth test), interpolated at their own centres like the rest and
+    /// shaded, their results dropped. Draws single-sampled.
+    pub fn with_quads<V, O>(vertices: &'a [A], indices: &'a [u32], vertex: VS, quad: FS4) -> Self
+    where
+        V: Varyings,
+        O: FragmentOutput,
+        VS: Fn(&A) -> (Vec4, V) + Sync,
+        FS4: Fn(&[FragmentIn; 4], [&V; 4]) -> [O; 4] + Sync,
+    {
+        Draw {
+            vertices,
+            indices,
+            program: Quads(vertex, quad),
         }
     }
 }

@@ -16,6 +16,9 @@ pub(crate) trait FragmentStage<V>: Sync {
     type Output: FragmentOutput;
     /// Whether [`shade4`](Self::shade4) is a lane-wide form, worth gathering fragments for.
     const LANES: bool;
+    /// Whether [`shade4`](Self::shade4) must be given whole 2×2 quads
+    /// ([`crate::Program::QUADS`]).
+    const QUADS: bool;
     /// Shades one fragment.
     fn shade(&self, fragment: &FragmentIn, varyings: &V) -> Self::Output;
     /// Shades four fragments: the same four results as four calls of [`shade`](Self::shade).

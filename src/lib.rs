@@ -59,7 +59,7 @@ mod tile;
 pub mod trace;
 pub mod vertex;
 
-pub use draw::{Draw, Program};
+pub use draw::{Draw, Program, QUAD_ORDER, Quads};
 pub use fragment::{FragmentIn, FragmentOutput, WithDepth};
 pub use framebuffer::{ColorFormat, Framebuffer};
 pub use interpolate::Varyings;

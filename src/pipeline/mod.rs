@@ -353,6 +353,12 @@ fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool>(
         Target::Bins(fb, _) => fb,
     };
     let (volume, params, depth_bounds) = prepare(fb, state)?;
+    if P::QUADS && fb.samples() > 1 {
+        return Err(DrawError::State(format!(
+            "a program shaded by quads (derivatives, mipmapped lookups) draws single-sampled, not at {} samples",
+            fb.samples()
+        )));
+    }
     let (triangles, mut report) = assemble(draw)?;
     if triangles.is_empty() {
         return Ok((report, None));

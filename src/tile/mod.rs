@@ -16,6 +16,9 @@
 //! - [`gather`]: for programs with a four-lane fragment stage, every fragment of the tile
 //!   queued after its depth test and shaded four at a time, then stored in order.
 //!
+//! - [`quads`]: for programs that take derivatives, 2×2 quads of pixels shaded at once on
+//!   either path, helper lanes included.
+//!
 //! A multisampled framebuffer takes [`multisample`], the reference path's steps per pixel with
 //! coverage, depth and the store per sample ([`crate::multisample`]), on either path.
 //!
@@ -25,6 +28,7 @@
 mod fast;
 mod gather;
 mod multisample;
+mod quads;
 mod reference;
 
 use glam::Vec4;
@@ -148,7 +152,9 @@ impl<V: Varyings> Tile<'_, '_, V> {
         C: ColorStore + ?Sized,
         FS: FragmentStage<V>,
     {
-        if REFERENCE {
+        if FS::QUADS {
+            self.quad_triangles::<C, FS>(color, list, setup, fragment);
+        } else if REFERENCE {
             self.reference_triangles::<C, FS>(color, list, setup, fragment);
         } else {
             match self.ctx.path {

@@ -5,11 +5,12 @@
 //! for every compare function, depth writes on and off, blending, coverage ids, discards, both
 //! colour formats, shader-written depth, and varyings of every layout; and lane-wide programs
 //! (`Draw::with_lanes`), whose fragments are shaded four at a time, against the reference.
-//! Varyings of every layout: [`layouts`].
+//! Varyings of every layout: [`layouts`]; programs shaded by quads: [`quads`].
 
 #[path = "../common/mod.rs"]
 mod common;
 mod layouts;
+mod quads;
 
 use std::sync::atomic::{AtomicU64, Ordering};
 

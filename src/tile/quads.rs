@@ -1,0 +1,209 @@
+//! The quad path: a program that takes derivatives ([`crate::Program::QUADS`]) shaded one 2×2
+//! quad of pixels at a time, on every path, the fragment stage seeing the whole quad.
+//!
+//! GL defines `dFdx`, `dFdy` and a lookup's implicit level of detail over the 2×2 quads of
+//! fragments that GPUs shade together (GL 4.6 §8.14.1, §15.2.2). Here a triangle's spans are
+//! taken two rows at a time, `y = 2m` and `2m + 1`, and every quad `x = 2k, 2k + 1` of those
+//! rows that has a covered pixel is shaded as one call of [`FragmentStage::shade4`], its lanes
+//! in [`crate::draw::QUAD_ORDER`]. A lane whose pixel the triangle does not cover, or whose
+//! fragment fails the early depth test, is a **helper**: its varyings are interpolated at its
+//! own centre (the triangle's planes extended past its edges) and it is shaded, so that its
+//! neighbours' differences exist, but nothing of it is tested, written or counted. The other
+//! lanes then go through the reference path's steps 5–7 (`reference.rs`) one by one.
+//!
+//! There is one quad path, not a reference and a fast one: the quad is the unit the
+//! derivatives are defined over, so both [`super::ShadingPath`]s draw quad programs here, and
+//! a traced pixel is recorded here with what its quad gave it.
+
+use glam::Vec4;
+
+use super::Tile;
+use super::reference::record;
+use crate::depth::{clamp_to_range, test_and_write};
+use crate::draw::QUAD_ORDER;
+use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
+use crate::framebuffer::ColorStore;
+use crate::interpolate::Varyings;
+use crate::raster::{TILE, binned, spans};
+use crate::setup::SetupTriangle;
+use crate::trace::DepthOutcome;
+
+/// The covered pixels `[x0, x1)` of one row of a quad row (empty where the row has none).
+type Span = (i32, i32);
+
+impl<V: Varyings> Tile<'_, '_, V> {
+    /// Every triangle of the list, in order, shaded by quads.
+    pub(super) fn quad_triangles<C, FS>(
+        &mut self,
+        color: &mut C,
+        list: &[u32],
+        setup: &[Vec<SetupTriangle<V>>],
+        fragment: &FS,
+    ) where
+        C: ColorStore + ?Sized,
+        FS: FragmentStage<V>,
+    {
+        for &t in list {
+            let tri = binned(setup, t);
+            // The lower row of a quad row, waiting for the row above it.
+            let mut lower: Option<(i32, Span)> = None;
+            spans(tri, self.rect, |y, x0, x1| {
+                self.stats.fragments_covered += (x1 - x0) as u64;
+                let y0 = y & !1;
+                if let Some((ly, span)) = lower.take() {
+                    if ly == y0 {
+                        self.quad_row(color, tri, y0, [span, (x0, x1)], fragment);
+                        return;
+                    }
+                    self.quad_row(color, tri, ly, [span, (0, 0)], fragment);
+                }
+                if y == y0 {
+                    lower = Some((y0, (x0, x1)));
+                } else {
+                    self.quad_row(color, tri, y0, [(0, 0), (x0, x1)], fragment);
+                }
+            });
+            if let Some((ly, span)) = lower {
+                self.quad_row(color, tri, ly, [span, (0, 0)], fragment);
+            }
+        }
+    }
+
+    /// The quads of rows `y0` and `y0 + 1` of `tri` whose spans are `rows` (lower, upper).
+    fn quad_row<C, FS>(&mut self, color: &mut C, tri: &SetupTriangle<V>, y0: i32, rows: [Span; 2], fragment: &FS)
+    where
+        C: ColorStore + ?Sized,
+        FS: FragmentStage<V>,
+    {
+        let covered_rows = rows.iter().filter(|(a, b)| a < b);
+        let lo = covered_rows.clone().map(|s| s.0).min().unwrap_or(0) & !1;
+        let hi = covered_rows.map(|s| s.1).max().unwrap_or(0);
+        for qx in (lo..hi).step_by(2) {
+            let covered = QUAD_ORDER.map(|(dx, dy)| {
+                let (a, b) = rows[dy as usize];
+                (a..b).contains(&(qx + dx))
+            });
+            if covered.contains(&true) {
+                self.shade_quad(color, tri, (qx, y0), covered, fragment);
+            }
+        }
+    }
+
+    /// Shades the quad whose lower-left pixel is `(qx, qy)`, `covered` saying which of its
+    /// lanes the triangle covers, and writes the lanes that are not helpers.
+    fn shade_quad<C, FS>(
+        &mut self,
+        color: &mut C,
+        tri: &SetupTriangle<V>,
+        (qx, qy): (i32, i32),
+        covered: [bool; 4],
+        fragment: &FS,
+    ) where
+        C: ColorStore + ?Sized,
+        FS: FragmentStage<V>,
+    {
+        let st = self.ctx.state;
+        let (lo, hi) = self.ctx.depth_bounds;
+        let early = st.early_z && !FS::Output::WRITES_DEPTH;
+        let pixel = |l: usize| (qx + QUAD_ORDER[l].0, qy + QUAD_ORDER[l].1);
+        let rect = self.rect;
+        let tile_index = move |(x, y): (i32, i32)| (y - rect[1]) as usize * TILE + (x - rect[0]) as usize;
+        // 1–2. Every lane's window depth, 1/w and varyings, helpers included.
+        let inputs: [(FragmentIn, V); 4] = std::array::from_fn(|l| {
+            let (x, y) = pixel(l);
+            let (i, j) = ((x - tri.bbox[0]) as f32, (y - tri.bbox[1]) as f32);
+            let z = clamp_to_range(tri.z.along_row(tri.z.row_start(j), i), lo, hi);
+            let inv_w = tri.inv_w.along_row(tri.inv_w.row_start(j), i);
+            let varyings = tri.planes.pixel(&tri.planes.row_start(j), i, 1.0 / inv_w);
+            let input = FragmentIn {
+                frag_coord: Vec4::new(x as f32 + 0.5, y as f32 + 0.5, z, inv_w),
+                front_facing: tri.front_facing,
+                primitive_id: tri.primitive,
+            };
+            (input, varyings)
+        });
+        // 3. The early depth test of each covered lane: a lane that fails becomes a helper.
+        let live: [bool; 4] = std::array::from_fn(|l| {
+            covered[l]
+                && !(st.depth.test
+                    && early
+                    && !st
+                        .depth
+                        .func
+                        .passes(inputs[l].0.frag_coord.z, self.depth[tile_index(pixel(l))]))
+        });
+        let failed_early = (0..4).filter(|&l| covered[l] && !live[l]).count() as u64;
+        self.stats.fragments_depth_failed += failed_early;
+        for l in (0..4).filter(|&l| covered[l] && !live[l]) {
+            self.trace_failed_early(tri, pixel(l), &inputs[l]);
+        }
+        if !live.contains(&true) {
+            return;
+        }
+        // 4. The quad's shading, its four lanes at once.
+        let outputs = fragment.shade4(
+            &[inputs[0].0, inputs[1].0, inputs[2].0, inputs[3].0],
+            [&inputs[0].1, &inputs[1].1, &inputs[2].1, &inputs[3].1],
+        );
+        for (l, output) in outputs.into_iter().enumerate().filter(|&(l, _)| live[l]) {
+            let (x, y) = pixel(l);
+            let k = tile_index((x, y));
+            let (input, varyings) = &inputs[l];
+            let z = input.frag_coord.z;
+            let traced = self.traced == Some((x, y));
+            let mut r = traced.then(|| {
+                let (i, j) = ((x - tri.bbox[0]) as f32, (y - tri.bbox[1]) as f32);
+                record(tri, *varyings, (i, j), z, st.depth.test.then(|| self.depth[k]))
+            });
+            self.stats.fragments_shaded += 1;
+            let Some((src, frag_depth)) = output.resolve() else {
+                self.stats.fragments_discarded += 1;
+                self.records.extend(r);
+                continue;
+            };
+            if let Some(r) = r.as_mut() {
+                r.shader_output = Some(src);
+            }
+            // 5. The depth write after an early test, or the late test with the shader's depth.
+            if st.depth.test {
+                if early {
+                    if st.depth.write {
+                        self.depth[k] = z;
+                    }
+                } else {
+                    let depth = frag_depth.unwrap_or(z);
+                    if let Some(r) = r.as_mut() {
+                        r.depth = depth;
+                    }
+                    if !test_and_write(&st.depth, depth, &mut self.depth[k]) {
+                        self.stats.fragments_depth_failed += 1;
+                        if let Some(mut r) = r {
+                            r.depth_test = DepthOutcome::Failed;
+                            self.records.push(r);
+                        }
+                        continue;
+                    }
+                }
+            }
+            // 6–7. Blending, the store and the coverage id.
+            self.blend_and_store(color, k, src, tri.primitive);
+            self.stats.fragments_written += 1;
+            if let Some(mut r) = r {
+                r.written = Some(color.load(k));
+                self.records.push(r);
+            }
+        }
+    }
+
+    /// The record of a traced fragment that failed the early depth test (a helper of its quad).
+    fn trace_failed_early(&mut self, tri: &SetupTriangle<V>, (x, y): (i32, i32), (input, varyings): &(FragmentIn, V)) {
+        if self.traced != Some((x, y)) {
+            return;
+        }
+        let k = (y - self.rect[1]) as usize * TILE + (x - self.rect[0]) as usize;
+        let (i, j) = ((x - tri.bbox[0]) as f32, (y - tri.bbox[1]) as f32);
+        let mut r = record(tri, *varyings, (i, j), input.frag_coord.z, Some(self.depth[k]));
+        r.depth_test = DepthOutcome::Failed;
+        self.records.push(r);
+    }
+}
