@@ -1,0 +1,220 @@
+//! Mipmapped cube maps (GL 4.6 §8.14): the levels, the level of detail of a quad's lookups, and
+//! `LINEAR_MIPMAP_LINEAR` filtering.
+//!
+//! 1. **Levels** ([`MipLevels`]): level `k + 1` is level `k` halved, each texel the rounded
+//!    mean of the 2×2 texels it covers (`(a + b + c + d + 2) / 4` per 8-bit channel), each face
+//!    on its own, down to 1×1: `glGenerateMipmap`'s box filter (an odd size drops its last row
+//!    and column). The same bytes are uploaded to the GPU peer, so both sides filter the same
+//!    texels.
+//! 2. **Level of detail** ([`quad_lod`], §8.14.1): the derivatives of a lookup are the
+//!    differences across its 2×2 quad, taken coarsely as GPUs do (`dFdx = lane 1 − lane 0`,
+//!    `dFdy = lane 2 − lane 0`, [`crate::QUAD_ORDER`]), one level of detail for the whole quad.
+//!    For a cube map they are the derivatives of the face coordinates after projection onto
+//!    the face that the quad's first lookup selects, by the quotient rule:
+//!    `ds = (dsc − (sc/|ma|)·d|ma|) / (2|ma|)`, the same for `t`; then
+//!    `ρ = size · max(‖(ds/dx, dt/dx)‖, ‖(ds/dy, dt/dy)‖)` and `λ = log2 ρ` (the spec's
+//!    exact scale factor, not its cheaper bounds).
+//! 3. **Filtering** ([`MipSampler`], §8.14.2–3): `λ ≤ 0` magnifies: the base level. Else levels
+//!    `d1 = ⌊λ⌋` and `d1 + 1`, each filtered as the base sampler filters (bilinear, seamless or
+//!    not, in its arithmetic model), blended `(1 − f)·τ1 + f·τ2` with `f = λ − ⌊λ⌋`; past the
+//!    last level `q`, level `q` alone.
+//!
+//! A lookup outside a quad ([`SamplerCube::texture`]: one fragment alone, a vertex shader)
+//! has no derivatives and reads the base level. The four-lane forms
+//! ([`SamplerCube::texture4`]) are the quad forms: they must be given one quad's lanes, which
+//! is what a program shaded by quads ([`crate::Draw::with_quads`]) gets.
+
+use glam::{Vec3, Vec4};
+use prism_shaders::SamplerCube;
+
+use super::Face;
+use super::cubemap::CubeMap;
+use super::sampler::CubeSampler;
+use super::select::{FaceTie, face_table};
+
+/// The levels of a cube map below its base: level 1 (half the size) down to 1×1.
+#[derive(Clone, Debug)]
+pub struct MipLevels {
+    /// Levels 1..=q, each half the one before.
+    levels: Vec<CubeMap>,
+}
+
+impl MipLevels {
+    /// The levels of `base`, each the box filter of the one before.
+    pub fn new(base: &CubeMap) -> MipLevels {
+        let mut levels: Vec<CubeMap> = Vec::new();
+        let mut size = base.size();
+        while size > 1 {
+            let above = levels.last().unwrap_or(base);
+            let half = size / 2;
+            let mut rgba8 = Vec::with_capacity(6 * (half * half * 4) as usize);
+            for face in Face::ALL {
+                rgba8.extend(halved(above.face_rgba8(face), size));
+            }
+            levels.push(CubeMap::build(half, rgba8));
+            size = half;
+        }
+        MipLevels { levels }
+    }
+
+    /// The number of levels below the base (`q`, the last level's number).
+    pub fn count(&self) -> usize {
+        self.levels.len()
+    }
+
+    /// Level `k` (1..=[`count`](Self::count)); `None` past the last.
+    pub fn level(&self, k: usize) -> Option<&CubeMap> {
+        k.checked_sub(1).and_then(|i| self.levels.get(i))
+    }
+}
+
+/// One face of `size`² RGBA8 texels halved: each texel of the result the rounded mean of the
+/// 2×2 texels it covers.
+fn halved(face: &[u8], size: u32) -> impl Iterator<Item = u8> + '_ {
+    let (n, half) = (size as usize, (size / 2) as usize);
+    (0..half * half * 4).map(move |k| {
+        let (c, texel) = (k % 4, k / 4);
+        let (i, j) = (2 * (texel % half), 2 * (texel / half));
+        let at = |i: usize, j: usize| u32::from(face[(j * n + i) * 4 + c]);
+        ((at(i, j) + at(i + 1, j) + at(i, j + 1) + at(i + 1, j + 1) + 2) / 4) as u8
+    })
+}
+
+/// The components of `v` in the frame of `face`: `(sc, tc, m)` with `m` along the face's
+/// outward axis (GL 4.6 Table 8.19; for the direction that selected the face, `m = |ma|`).
+#[inline]
+fn face_frame(face: Face, v: Vec3) -> (f32, f32, f32) {
+    match face {
+        Face::PosX => (-v.z, -v.y, v.x),
+        Face::NegX => (v.z, -v.y, -v.x),
+        Face::PosY => (v.x, v.z, v.y),
+        Face::NegY => (v.x, -v.z, -v.y),
+        Face::PosZ => (v.x, -v.y, v.z),
+        Face::NegZ => (-v.x, -v.y, -v.z),
+    }
+}
+
+/// The level of detail `λ` of one quad's lookups `dirs` (lanes in [`crate::QUAD_ORDER`]) on a
+/// cube map of `size` texels a side, under the tie rule `tie`: see the module's rule. The
+/// zero, NaN or infinite direction, and NaN derivatives, give 0 (the base level); no change
+/// across the quad gives `-∞` (magnification).
+pub fn quad_lod(dirs: [&Vec3; 4], size: u32, tie: FaceTie) -> f32 {
+    let p = *dirs[0];
+    if !p.is_finite() {
+        return 0.0;
+    }
+    let (face, sc, tc, m) = face_table(p, tie);
+    if m == 0.0 {
+        return 0.0;
+    }
+    let (s_over, t_over, half_inv) = (sc / m, tc / m, 0.5 / m);
+    // The face coordinates' change along one screen axis, from the direction's change `d`.
+    let along = |d: Vec3| {
+        let (dsc, dtc, dm) = face_frame(face, d);
+        let (ds, dt) = ((dsc - s_over * dm) * half_inv, (dtc - t_over * dm) * half_inv);
+        (ds * ds + dt * dt).sqrt()
+    };
+    let (x, y) = (along(*dirs[1] - p), along(*dirs[2] - p));
+    if x.is_nan() || y.is_nan() {
+        return 0.0;
+    }
+    (size as f32 * x.max(y)).log2()
+}
+
+/// The levels `(d1, d2)` and the weight `f` of `d2` that `LINEAR_MIPMAP_LINEAR` blends at `λ`
+/// with `q` levels below the base (§8.14.3); `λ ≤ 0` is the base level alone.
+#[inline]
+pub fn levels_at(lambda: f32, q: usize) -> (usize, usize, f32) {
+    if !(lambda > 0.0) {
+        return (0, 0, 0.0);
+    }
+    if lambda >= q as f32 {
+        return (q, q, 0.0);
+    }
+    let d1 = lambda.floor();
+    (d1 as usize, d1 as usize + 1, lambda - d1)
+}
+
+/// A mipmapped `samplerCube` (`LINEAR_MIPMAP_LINEAR` with a linear base filter): the base
+/// sampler's filtering on each level, the levels blended by the quad's level of detail.
+#[derive(Clone, Copy, Debug)]
+pub struct MipSampler<'a> {
+    /// The base level's sampler; each level is filtered as it filters.
+    pub base: CubeSampler<'a>,
+    /// The levels below the base.
+    pub levels: &'a MipLevels,
+}
+
+impl<'a> MipSampler<'a> {
+    /// `base` with the levels `levels` below it (built from `base.map`).
+    pub fn new(base: CubeSampler<'a>, levels: &'a MipLevels) -> Self {
+        MipSampler { base, levels }
+    }
+
+    /// The sampler of level `k`: the base sampler's settings on that level's texels.
+    #[inline]
+    fn at(&self, k: usize) -> CubeSampler<'a> {
+        match self.levels.level(k) {
+            Some(map) => CubeSampler { map, ..self.base },
+            None => self.base,
+        }
+    }
+
+    /// The levels and weight of one quad's lookups `dirs`.
+    #[inline]
+    pub fn quad_levels(&self, dirs: [&Vec3; 4]) -> (usize, usize, f32) {
+        let lambda = quad_lod(dirs, self.base.map.size(), self.base.tie);
+        levels_at(lambda, self.levels.count())
+    }
+
+    /// One quad's lookups on the scalar path, each level's lookups one at a time: the
+    /// readable reference the four-lane form ([`SamplerCube::texture4`]) is tested against.
+    pub fn texture_quad(&self, dirs: [&Vec3; 4]) -> [Vec4; 4] {
+        let (d1, d2, f) = self.quad_levels(dirs);
+        let first = dirs.map(|d| self.at(d1).scalar_texture(*d));
+        if f == 0.0 {
+            return first;
+        }
+        let second = dirs.map(|d| self.at(d2).scalar_texture(*d));
+        std::array::from_fn(|l| first[l] * (1.0 - f) + second[l] * f)
+    }
+}
+
+impl SamplerCube for MipSampler<'_> {
+    /// One lookup outside a quad: no derivatives, the base level.
+    #[inline]
+    fn texture(&self, dir: Vec3) -> Vec4 {
+        self.base.texture(dir)
+    }
+
+    /// One channel of a lookup outside a quad: the base level.
+    #[inline]
+    fn texture_channel(&self, dir: Vec3, channel: usize) -> f32 {
+        self.base.texture_channel(dir, channel)
+    }
+
+    /// One quad's lookups (lanes in [`crate::QUAD_ORDER`]), each level four lanes at once:
+    /// the same values as [`MipSampler::texture_quad`].
+    #[inline(always)]
+    fn texture4(&self, dirs: [&Vec3; 4]) -> [Vec4; 4] {
+        let (d1, d2, f) = self.quad_levels(dirs);
+        let first = self.at(d1).texture4(dirs);
+        if f == 0.0 {
+            return first;
+        }
+        let second = self.at(d2).texture4(dirs);
+        std::array::from_fn(|l| first[l] * (1.0 - f) + second[l] * f)
+    }
+
+    /// Channel `channel` of [`texture4`](Self::texture4), each level filtering that channel.
+    #[inline(always)]
+    fn texture_channel4(&self, dirs: [&Vec3; 4], channel: usize) -> [f32; 4] {
+        let (d1, d2, f) = self.quad_levels(dirs);
+        let first = self.at(d1).texture_channel4(dirs, channel);
+        if f == 0.0 {
+            return first;
+        }
+        let second = self.at(d2).texture_channel4(dirs, channel);
+        std::array::from_fn(|l| first[l] * (1.0 - f) + second[l] * f)
+    }
+}

@@ -1,0 +1,276 @@
+//! Mipmapped cube maps: the levels (the box filter, exactly), the level of detail of a quad
+//! against closed forms and an f64 numerical derivative, the level blend, and the four-lane
+//! quad lookups bit for bit against the scalar ones at every SIMD level.
+
+use glam::{DVec3, Vec3, Vec4};
+use prism::texture::{
+    CubeMap, CubeSampler, Face, FaceTie, Filter, FilterModel, MipLevels, MipSampler, SimdLevel, face_direction,
+    levels_at, quad_lod,
+};
+use prism_shaders::SamplerCube;
+
+mod common;
+use common::Rng;
+
+fn random_map(size: u32, seed: u64) -> CubeMap {
+    let mut rng = Rng(seed);
+    let faces: Vec<Vec<u8>> = (0..6)
+        .map(|_| (0..size * size * 4).map(|_| rng.next_u64() as u8).collect())
+        .collect();
+    CubeMap::from_rgba8(size, std::array::from_fn(|f| faces[f].as_slice())).unwrap()
+}
+
+#[test]
+fn each_level_is_the_rounded_mean_of_the_four_texels_above_it() {
+    for size in [1, 2, 5, 8, 64] {
+        let base = random_map(size, u64::from(size));
+        let levels = MipLevels::new(&base);
+        // Sizes halve (rounding down) to 1×1.
+        let mut expected = Vec::new();
+        let mut n = size;
+        while n > 1 {
+            n /= 2;
+            expected.push(n);
+        }
+        let sizes: Vec<u32> = (1..=levels.count()).map(|k| levels.level(k).unwrap().size()).collect();
+        assert_eq!(sizes, expected, "base {size}");
+        assert!(levels.level(0).is_none() && levels.level(levels.count() + 1).is_none());
+        for k in 1..=levels.count() {
+            let (above, level) = (
+                if k == 1 { &base } else { levels.level(k - 1).unwrap() },
+                levels.level(k).unwrap(),
+            );
+            for face in Face::ALL {
+                for j in 0..level.size() {
+                    for i in 0..level.size() {
+                        let t = |di, dj| above.texel_rgba8(face, 2 * i + di, 2 * j + dj).unwrap().map(u32::from);
+                        let [a, b, c, d] = [t(0, 0), t(1, 0), t(0, 1), t(1, 1)];
+                        let mean: [u8; 4] = std::array::from_fn(|ch| ((a[ch] + b[ch] + c[ch] + d[ch] + 2) / 4) as u8);
+                        assert_eq!(
+                            level.texel_rgba8(face, i, j).unwrap(),
+                            mean,
+                            "level {k} {face:?} {i},{j}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// A quad whose directions step `delta` in `s` along x and in `t` along y on `face`, from
+/// `(s, t)`, each lane scaled by `scale`.
+fn face_quad(face: Face, (s, t): (f32, f32), delta: f32, scale: f32) -> [Vec3; 4] {
+    prism::QUAD_ORDER.map(|(dx, dy)| face_direction(face, s + delta * dx as f32, t + delta * dy as f32) * scale)
+}
+
+fn refs(q: &[Vec3; 4]) -> [&Vec3; 4] {
+    [&q[0], &q[1], &q[2], &q[3]]
+}
+
+#[test]
+fn the_level_of_detail_is_log2_of_the_texels_a_pixel_steps() {
+    // On the face's plane (|ma| = 1 in every lane) s and t change by exactly `delta` a pixel:
+    // ρ = size·delta. Scaling every lane by one factor changes nothing.
+    for face in Face::ALL {
+        for (size, delta) in [
+            (256, 1.0 / 256.0),
+            (256, 4.0 / 256.0),
+            (64, 0.1),
+            (1024, 1e-5),
+            (16, 0.01),
+        ] {
+            for scale in [1.0, 3.7, 1e-3, 250.0] {
+                let q = face_quad(face, (0.3, 0.6), delta, scale);
+                let lambda = quad_lod(refs(&q), size, FaceTie::PreferZ);
+                let exact = (f64::from(size) * f64::from(delta)).log2();
+                // The f32 lanes hold `delta` to about 1.2e-7 (s near 1/2, |sc| < 1).
+                let allowed = 2e-3 + 2.0 * 1.2e-7 / f64::from(delta) / std::f64::consts::LN_2;
+                assert!(
+                    (f64::from(lambda) - exact).abs() < allowed,
+                    "{face:?} size {size} delta {delta} scale {scale}: {lambda} vs {exact}"
+                );
+            }
+        }
+    }
+    // No change across the quad magnifies; the zero, NaN and infinite first lane read the base.
+    let same = [Vec3::new(0.2, 0.3, 1.0); 4];
+    assert_eq!(quad_lod(refs(&same), 256, FaceTie::PreferZ), f32::NEG_INFINITY);
+    for first in [Vec3::ZERO, Vec3::NAN, Vec3::new(f32::INFINITY, 0.0, 1.0)] {
+        let q = [first, Vec3::X, Vec3::Y, Vec3::Z];
+        assert_eq!(quad_lod(refs(&q), 256, FaceTie::PreferZ), 0.0, "{first}");
+    }
+    let q = [Vec3::Z, Vec3::NAN, Vec3::Z, Vec3::Z];
+    assert_eq!(quad_lod(refs(&q), 256, FaceTie::PreferZ), 0.0);
+}
+
+/// Face coordinates `(s, t)` of `d` on `face` in f64, as GL 4.6 §8.13 writes them.
+fn face_st(face: Face, d: DVec3) -> (f64, f64) {
+    let (sc, tc, m) = match face {
+        Face::PosX => (-d.z, -d.y, d.x),
+        Face::NegX => (d.z, -d.y, -d.x),
+        Face::PosY => (d.x, d.z, d.y),
+        Face::NegY => (d.x, -d.z, -d.y),
+        Face::PosZ => (d.x, -d.y, d.z),
+        Face::NegZ => (-d.x, -d.y, -d.z),
+    };
+    ((sc / m + 1.0) / 2.0, (tc / m + 1.0) / 2.0)
+}
+
+#[test]
+fn the_level_of_detail_is_the_derivative_of_the_face_coordinates() {
+    // Random directions and small random changes: λ from the quotient rule in f32 against the
+    // face coordinates' derivative taken numerically in f64 (central differences on the first
+    // lane's face), so a wrong sign or a missing term shows.
+    let mut rng = Rng(99);
+    let mut worst = 0.0f64;
+    for _ in 0..20_000 {
+        let p = Vec3::new(
+            rng.range(-1.0, 1.0) as f32,
+            rng.range(-1.0, 1.0) as f32,
+            rng.range(-1.0, 1.0) as f32,
+        );
+        if p.abs().max_element() < 0.05 {
+            continue;
+        }
+        let step = 10f64.powf(rng.range(-5.0, -2.0)) as f32;
+        let dx = Vec3::new(
+            rng.range(-1.0, 1.0) as f32,
+            rng.range(-1.0, 1.0) as f32,
+            rng.range(-1.0, 1.0) as f32,
+        ) * step;
+        let dy = Vec3::new(
+            rng.range(-1.0, 1.0) as f32,
+            rng.range(-1.0, 1.0) as f32,
+            rng.range(-1.0, 1.0) as f32,
+        ) * step;
+        let q = [p, p + dx, p + dy, p + dx + dy];
+        let face = prism::texture::select_face(p, FaceTie::PreferZ).unwrap().face;
+        let size = 512;
+        let got = quad_lod(refs(&q), size, FaceTie::PreferZ);
+        // Along the lanes' differences as f32 holds them.
+        let derivative = |d: Vec3| {
+            let (p, d) = (p.as_dvec3(), d.as_dvec3());
+            let h = 1e-6;
+            let (a, b) = (face_st(face, p + d * h), face_st(face, p - d * h));
+            (((a.0 - b.0) / (2.0 * h)).powi(2) + ((a.1 - b.1) / (2.0 * h)).powi(2)).sqrt()
+        };
+        let exact = (f64::from(size) * derivative(q[1] - q[0]).max(derivative(q[2] - q[0]))).log2();
+        // f32 differences of lanes `step` apart carry ~1e-7/step of relative error.
+        let allowed = 1e-3 + 4.0 * 1.2e-7 / f64::from(step) / std::f64::consts::LN_2;
+        let err = (f64::from(got) - exact).abs();
+        assert!(err < allowed, "{p} {dx} {dy}: {got} vs {exact}");
+        worst = worst.max(err);
+    }
+    assert!(worst > 0.0);
+}
+
+#[test]
+fn the_levels_blended_follow_lambda() {
+    assert_eq!(levels_at(f32::NEG_INFINITY, 8), (0, 0, 0.0));
+    assert_eq!(levels_at(-0.5, 8), (0, 0, 0.0));
+    assert_eq!(levels_at(0.0, 8), (0, 0, 0.0));
+    assert_eq!(levels_at(f32::NAN, 8), (0, 0, 0.0));
+    assert_eq!(levels_at(0.25, 8), (0, 1, 0.25));
+    assert_eq!(levels_at(2.0, 8), (2, 3, 0.0));
+    assert_eq!(levels_at(7.75, 8), (7, 8, 0.75));
+    assert_eq!(levels_at(8.0, 8), (8, 8, 0.0));
+    assert_eq!(levels_at(f32::INFINITY, 8), (8, 8, 0.0));
+    assert_eq!(levels_at(3.0, 0), (0, 0, 0.0));
+}
+
+#[test]
+fn a_quad_between_two_levels_blends_their_lookups() {
+    // Independently of MipSampler: the two levels' own samplers, mixed by hand.
+    let base = random_map(64, 7);
+    let levels = MipLevels::new(&base);
+    let sampler = CubeSampler::new(&base, Filter::Linear, true);
+    let mip = MipSampler::new(sampler, &levels);
+    // λ = log2(64·delta) = 2.5: levels 2 and 3, half each.
+    let delta = 2f32.powf(2.5) / 64.0;
+    let q = face_quad(Face::NegY, (0.41, 0.27), delta, 1.0);
+    let (d1, d2, f) = mip.quad_levels(refs(&q));
+    assert_eq!((d1, d2), (2, 3));
+    assert!((f - 0.5).abs() < 1e-3, "{f}");
+    let at = |k: usize| CubeSampler::new(levels.level(k).unwrap(), Filter::Linear, true);
+    let got = mip.texture_quad(refs(&q));
+    for l in 0..4 {
+        let want = at(2).texture(q[l]) * (1.0 - f) + at(3).texture(q[l]) * f;
+        assert_eq!(got[l], want, "lane {l}");
+    }
+    // Past the last level, the 1×1 level: the mean of each face, rounded at each halving.
+    let q = face_quad(Face::PosZ, (0.5, 0.5), 2.0, 1.0);
+    let last = levels.level(levels.count()).unwrap().texel(Face::PosZ, 0, 0).unwrap();
+    assert_eq!(mip.texture_quad(refs(&q))[0], last);
+    // A lookup outside a quad reads the base level.
+    assert_eq!(mip.texture(q[0]), sampler.texture(q[0]));
+}
+
+/// A quad of lookups: a base direction (ordinary, at a face edge or corner, or special) and
+/// lanes stepped from it by a change anywhere from a millionth of a texel to many faces.
+fn adversarial_quad(rng: &mut Rng) -> [Vec3; 4] {
+    let uniform = |rng: &mut Rng| rng.range(-1.0, 1.0) as f32;
+    let p = match rng.next_u64() % 5 {
+        0 => {
+            let face = Face::ALL[(rng.next_u64() % 6) as usize];
+            let edge = |rng: &mut Rng| [0.0, 1.0, 0.5, 1e-7, 1.0 - 1e-7][(rng.next_u64() % 5) as usize];
+            face_direction(face, edge(rng), edge(rng))
+        }
+        1 => [
+            Vec3::ZERO,
+            -Vec3::ZERO,
+            Vec3::NAN,
+            Vec3::splat(1.0),
+            Vec3::new(1e-40, 0.0, -1e-40),
+        ][(rng.next_u64() % 5) as usize],
+        _ => Vec3::new(uniform(rng), uniform(rng), uniform(rng)),
+    };
+    let step = 10f32.powf(rng.range(-8.0, 1.5) as f32);
+    let mut q = prism::QUAD_ORDER.map(|(dx, dy)| {
+        let d = Vec3::new(uniform(rng), uniform(rng), uniform(rng)) * step;
+        if (dx, dy) == (0, 0) { p } else { p + d }
+    });
+    if rng.next_u64() % 16 == 0 {
+        q[(rng.next_u64() % 4) as usize] = Vec3::NAN;
+    }
+    q
+}
+
+#[test]
+fn quad_lanes_equal_the_scalar_quad_lookups_at_every_level() {
+    let maps = [1, 3, 64, 256].map(|size| random_map(size, u64::from(size) + 11));
+    let mut compared = 0usize;
+    for level in SimdLevel::available() {
+        for map in &maps {
+            let levels = MipLevels::new(map);
+            for filter in [Filter::Linear, Filter::Nearest] {
+                for seamless in [false, true] {
+                    for model in [FilterModel::Exact, FilterModel::MesaFloat, FilterModel::Fixed8] {
+                        let sampler = CubeSampler::new(map, filter, seamless).with_model(model);
+                        let mip = MipSampler::new(sampler.with_level(level), &levels);
+                        let reference = MipSampler::new(sampler.with_level(SimdLevel::Scalar), &levels);
+                        let mut rng = Rng(u64::from(map.size()) * 31 + seamless as u64);
+                        compared += level.run(|| {
+                            for _ in 0..2_000 {
+                                let q = adversarial_quad(&mut rng);
+                                let want = reference.texture_quad(refs(&q));
+                                let got = mip.texture4(refs(&q));
+                                let bits = |v: &[Vec4; 4]| v.map(|t| t.to_array().map(f32::to_bits));
+                                assert_eq!(bits(&got), bits(&want), "{level:?} {sampler:?} {q:?}");
+                                let channel = (rng.next_u64() % 4) as usize;
+                                let got = mip.texture_channel4(refs(&q), channel);
+                                assert_eq!(
+                                    got.map(f32::to_bits),
+                                    want.map(|t| t[channel].to_bits()),
+                                    "{level:?} {q:?} channel {channel}"
+                                );
+                            }
+                            2_000
+                        });
+                    }
+                }
+            }
+        }
+    }
+    assert!(compared >= 96_000, "{compared}");
+}
