@@ -125,7 +125,7 @@ pub fn quad_lod(dirs: [&Vec3; 4], size: u32, tie: FaceTie) -> f32 {
 /// with `q` levels below the base (§8.14.3); `λ ≤ 0` is the base level alone.
 #[inline]
 pub fn levels_at(lambda: f32, q: usize) -> (usize, usize, f32) {
-    if !(lambda > 0.0) {
+    if lambda.is_nan() || lambda <= 0.0 {
         return (0, 0, 0.0);
     }
     if lambda >= q as f32 {
