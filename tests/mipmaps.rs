@@ -230,7 +230,7 @@ fn adversarial_quad(rng: &mut Rng) -> [Vec3; 4] {
         let d = Vec3::new(uniform(rng), uniform(rng), uniform(rng)) * step;
         if (dx, dy) == (0, 0) { p } else { p + d }
     });
-    if rng.next_u64() % 16 == 0 {
+    if rng.next_u64().is_multiple_of(16) {
         q[(rng.next_u64() % 4) as usize] = Vec3::NAN;
     }
     q
