@@ -35,6 +35,11 @@ pub struct FragmentIn {
     /// `gl_PrimitiveID`: the triangle's index in the draw, in API order (a clipped triangle's
     /// pieces keep it).
     pub primitive_id: u32,
+    /// `gl_HelperInvocation`: a lane of a quad shaded only so that its neighbours have
+    /// derivatives (a pixel the triangle does not cover, or that failed the early depth test);
+    /// its output is dropped. Only a program shaded by quads ([`crate::Draw::with_quads`]) sees
+    /// one.
+    pub helper: bool,
 }
 
 impl FragmentIn {

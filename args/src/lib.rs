@@ -396,6 +396,10 @@ pub struct Overrides {
     /// Seamless cube-map filtering (true/false).
     #[arg(long, value_name = "BOOL", value_parser = parse_bool)]
     pub seamless: Option<bool>,
+    /// Mipmapped cube-map lookups (true/false): LINEAR_MIPMAP_LINEAR, each 2×2 quad's level
+    /// of detail from its lookups' derivatives; single-sampled only.
+    #[arg(long, value_name = "BOOL", value_parser = parse_bool)]
+    pub mipmaps: Option<bool>,
     /// Texture arithmetic: exact (the default), mesa-float (Mesa's float path) or fixed8 (8.8
     /// fixed point); `compare` picks the backend's own unless this is given.
     #[arg(long, value_name = "MODEL", value_parser = parse_filter_model)]

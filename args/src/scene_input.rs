@@ -127,13 +127,14 @@ fn override_objects(scene: &mut Scene, o: &Overrides) {
     }
 }
 
-/// `--samples`, `--seamless`, `--filter-model`, `--blend-arithmetic`, `--fill-rule`, `--cull`,
+/// `--samples`, `--seamless`, `--mipmaps`, `--filter-model`, `--blend-arithmetic`, `--fill-rule`, `--cull`,
 /// `--threads`, and `--clear` (which replaces a sky box).
 fn override_settings(scene: &mut Scene, o: &Overrides) {
     let s = &mut scene.settings;
     s.samples = o.samples.unwrap_or(s.samples);
     s.centroid |= o.centroid;
     s.seamless = o.seamless.unwrap_or(s.seamless);
+    s.mipmaps = o.mipmaps.unwrap_or(s.mipmaps);
     s.filter_model = o.filter_model.unwrap_or(s.filter_model);
     s.blend_arithmetic = o.blend_arithmetic.unwrap_or(s.blend_arithmetic);
     s.fill_rule = o.fill_rule.unwrap_or(s.fill_rule);

@@ -67,7 +67,7 @@
 //! ```wgsl
 //! @group(0) @binding(0) var<uniform> u: Uniforms;          // GpuDraw::uniforms, as bytes
 //! @group(0) @binding(1) var env: texture_cube<f32>;        // GpuFrame::environment, or 1×1 black
-//! @group(0) @binding(2) var env_sampler: sampler;          // clamp-to-edge, no mipmaps
+//! @group(0) @binding(2) var env_sampler: sampler;          // clamp-to-edge, mipmaps if given
 //! // vertex inputs: @location(0) position: vec3<f32>, @location(1) normal: vec3<f32>
 //! //   (two separate vertex buffers, slot 0 and slot 1)
 //! // fragment output: @location(0) vec4<f32>
@@ -232,7 +232,7 @@ pub struct GpuDraw<'a> {
 }
 
 /// A cube map: six square RGBA8 faces.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct GpuCubeMap<'a> {
     /// Width and height of each face, in texels.
     pub size: u32,
@@ -240,6 +240,10 @@ pub struct GpuCubeMap<'a> {
     pub faces: [&'a [u8]; 6],
     /// Bilinear (`true`) or nearest (`false`) for both minification and magnification.
     pub linear: bool,
+    /// The mipmap levels below the base, level 1 first (each half the one before, down to
+    /// 1×1; faces as in `faces`): empty for no mipmaps. With levels the sampler blends two
+    /// levels (`mipmap_filter` linear: `LINEAR_MIPMAP_LINEAR` with a linear base filter).
+    pub levels: Vec<[&'a [u8]; 6]>,
 }
 
 /// Everything one image needs.

@@ -58,7 +58,7 @@ impl Shared {
             label: Some("prism coverage.wgsl"),
             source: wgpu::ShaderSource::Wgsl(COVERAGE_WGSL.into()),
         });
-        let black_cube = upload_cube(device, queue, 1, &[&[0, 0, 0, 255][..]; 6]);
+        let black_cube = upload_cube(device, queue, 1, &[&[&[0, 0, 0, 255][..]; 6]]);
 
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(GpuError::Device(format!(

@@ -89,6 +89,7 @@ pub struct PipelineFile {
     pub threads: Option<Spanned<usize>>,
     pub samples: Option<Spanned<usize>>,
     pub centroid: Option<bool>,
+    pub mipmaps: Option<Spanned<bool>>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -213,10 +213,16 @@ pub fn estimate(scene: &Scene) -> Result<MemoryEstimate, RenderError> {
     })
 }
 
-/// The environment's bytes: the cube map, and the largest image decoded on the way. Files whose
+/// The environment's bytes: the cube map (with its mipmap levels), and the largest image
+/// decoded on the way. Files whose
 /// header cannot be read count nothing here: loading them reports why.
 fn environment_bytes(scene: &Scene) -> Result<u64, RenderError> {
     let site = &scene.sites.environment;
+    // With mipmaps, the levels below the base: less than a third more.
+    let cube_map_bytes = |side: u32| {
+        let base = cube_map_bytes(side);
+        base.saturating_add(if scene.settings.mipmaps { base / 3 } else { 0 })
+    };
     let faces = |paths: &[PathBuf]| -> Result<u64, RenderError> {
         let mut side = 0;
         for path in paths {

@@ -163,6 +163,9 @@ pub struct Settings {
     pub samples: usize,
     /// The objects' varyings qualified `centroid` ([`prism::State::centroid`]).
     pub centroid: bool,
+    /// Mipmapped environment lookups (`LINEAR_MIPMAP_LINEAR`, levels of detail from each 2×2
+    /// quad: [`prism::texture::MipSampler`]).
+    pub mipmaps: bool,
 }
 
 impl Default for Settings {
@@ -179,6 +182,7 @@ impl Default for Settings {
             threads: None,
             samples: 1,
             centroid: false,
+            mipmaps: false,
         }
     }
 }

@@ -22,7 +22,9 @@ use prism::fragment::FragmentIn;
 use prism::framebuffer::{Framebuffer, pack_unorm8};
 use prism::pipeline::{DrawError, DrawReport, Pipeline};
 use prism::state::State;
-use prism::texture::{CubeMap, CubeSampler, FilterModel, TexelLocation, unorm8_times_reciprocal};
+use prism::texture::{
+    CubeMap, CubeSampler, FilterModel, MipLevels, MipSampler, TexelLocation, quad_lod, unorm8_times_reciprocal,
+};
 use prism::trace::{DepthOutcome, FragmentRecord};
 
 use crate::render::{DrawCall, PreparedScene, RenderError, RenderOptions, pipeline, render_frame};
@@ -34,10 +36,24 @@ pub struct Lookup {
     pub direction: [f32; 3],
     /// The channel read (`texture_channel`), or `None` for all four.
     pub channel: Option<usize>,
-    /// Where the direction lands, `None` for a zero or non-finite direction.
+    /// Where the direction lands (mipmapped: on the first level blended), `None` for a zero
+    /// or non-finite direction.
     pub texel: Option<TexelHit>,
+    /// Mipmapped: the quad's level of detail and the levels it blends.
+    pub mip: Option<MipHit>,
     /// The filtered value returned (a one-channel lookup repeats its value four times).
     pub value: [f32; 4],
+}
+
+/// The level of detail of a mipmapped lookup's quad and what it blends.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct MipHit {
+    /// `λ = log2 ρ` of the quad (GL 4.6 §8.14.1).
+    pub lambda: f32,
+    /// The two levels blended (the same one twice when only one is read).
+    pub levels: [usize; 2],
+    /// The second level's weight.
+    pub weight: f32,
 }
 
 /// Where a lookup lands on the cube map, and the texels it filters.
@@ -163,6 +179,13 @@ impl fmt::Display for Lookup {
             None => tuple(&self.value, 4),
         };
         let dir = tuple(&self.direction, 4);
+        if let Some(m) = &self.mip {
+            writeln!(
+                f,
+                "      lod          λ {:.4} → levels {} and {}, weight {:.4} on the second",
+                m.lambda, m.levels[0], m.levels[1], m.weight
+            )?;
+        }
         let Some(h) = &self.texel else {
             return write!(
                 f,
@@ -233,61 +256,115 @@ impl fmt::Display for TracedFragment {
 }
 
 thread_local! {
-    /// Set while the fragment closure runs for the traced pixel, on this thread.
-    static ARMED: Cell<bool> = const { Cell::new(false) };
+    /// Set while the fragment stage runs for the traced pixel, on this thread: `Some(lane)`,
+    /// the pixel's lane in the four-lane lookups of a quad (0 for a single fragment).
+    static ARMED: Cell<Option<usize>> = const { Cell::new(None) };
 }
 
-/// A sampler that logs the lookups made through `texture` and `texture_channel` while
-/// [`ARMED`] is set. Traced draws run on the reference path, which calls only those two; the
-/// four-lane methods keep their defaults (four scalar calls, so they would record too).
-struct Recording<'a> {
+/// A sampler that logs the lookups of the traced fragment while [`ARMED`] is set. A single
+/// fragment's draws run on the reference path, which calls `texture` and `texture_channel`;
+/// a program shaded by quads (`QUADS`, the mipmapped environment) calls the four-lane forms
+/// with its quad, and the traced lane's lookups are logged with their level of detail.
+struct Recording<'a, const QUADS: bool> {
     inner: CubeSampler<'a>,
+    /// The mipmap levels, for `QUADS`.
+    levels: Option<&'a MipLevels>,
     map: &'a CubeMap,
     log: Mutex<Vec<(usize, Lookup)>>,
     /// Sequence number of the traced fragment being shaded (one per armed closure call).
     fragment: AtomicUsize,
 }
 
-impl Recording<'_> {
-    fn record(&self, dir: Vec3, channel: Option<usize>, value: Vec4) {
-        if !ARMED.with(Cell::get) {
+impl<const QUADS: bool> Recording<'_, QUADS> {
+    fn record(&self, dir: Vec3, channel: Option<usize>, value: Vec4, mip: Option<MipHit>) {
+        if ARMED.with(Cell::get).is_none() {
             return;
         }
+        // A mipmapped lookup's texels are those of the first level it blends.
+        let level = mip.and_then(|m| self.levels?.level(m.levels[0]));
+        let (map, sampler) = match level {
+            Some(map) => (map, CubeSampler { map, ..self.inner }),
+            None => (self.map, self.inner),
+        };
         let lookup = Lookup {
             direction: dir.to_array(),
             channel,
-            texel: self
-                .inner
-                .locate(dir)
-                .map(|l| TexelHit::new(self.map, &l, self.inner.model)),
+            texel: sampler.locate(dir).map(|l| TexelHit::new(map, &l, self.inner.model)),
+            mip,
             value: value.to_array(),
         };
         let n = self.fragment.load(Ordering::Relaxed);
         self.log.lock().unwrap_or_else(|e| e.into_inner()).push((n, lookup));
     }
+
+    /// A quad's lookups through the mipmapped sampler's scalar reference, the traced lane's
+    /// logged.
+    fn quad(&self, dirs: [&Vec3; 4], channel: Option<usize>) -> [Vec4; 4] {
+        let Some(levels) = self.levels else {
+            return dirs.map(|d| self.inner.texture(*d));
+        };
+        let mip = MipSampler::new(self.inner, levels);
+        let values = mip.texture_quad(dirs);
+        if let Some(lane) = ARMED.with(Cell::get) {
+            let (d1, d2, weight) = mip.quad_levels(dirs);
+            let hit = MipHit {
+                lambda: quad_lod(dirs, self.inner.map.size(), self.inner.tie),
+                levels: [d1, d2],
+                weight,
+            };
+            let value = match channel {
+                Some(c) => Vec4::splat(values[lane][c & 3]),
+                None => values[lane],
+            };
+            self.record(*dirs[lane], channel, value, Some(hit));
+        }
+        values
+    }
 }
 
-impl SamplerCube for Recording<'_> {
+impl<const QUADS: bool> crate::render::Environment for Recording<'_, QUADS> {
+    const QUADS: bool = QUADS;
+}
+
+impl<const QUADS: bool> SamplerCube for Recording<'_, QUADS> {
     fn texture(&self, dir: Vec3) -> Vec4 {
         let v = self.inner.texture(dir);
-        self.record(dir, None, v);
+        self.record(dir, None, v, None);
         v
     }
     fn texture_channel(&self, dir: Vec3, channel: usize) -> f32 {
         let v = self.inner.texture_channel(dir, channel);
-        self.record(dir, Some(channel), Vec4::splat(v));
+        self.record(dir, Some(channel), Vec4::splat(v), None);
         v
+    }
+    fn texture4(&self, dirs: [&Vec3; 4]) -> [Vec4; 4] {
+        if QUADS {
+            return self.quad(dirs, None);
+        }
+        dirs.map(|d| self.texture(*d))
+    }
+    fn texture_channel4(&self, dirs: [&Vec3; 4], channel: usize) -> [f32; 4] {
+        if QUADS {
+            if channel > 3 {
+                return [0.0; 4];
+            }
+            return self.quad(dirs, Some(channel)).map(|v| v[channel]);
+        }
+        dirs.map(|d| self.texture_channel(*d, channel))
     }
 }
 
+/// A quad's fragment stage as a trait object (one traced draw compiled per varyings type).
+type QuadStage<'a, V, O> = dyn Fn(&[FragmentIn; 4], [&V; 4]) -> [O; 4] + Sync + 'a;
+
 /// Draws with a trace at one pixel, arming the recording sampler around its fragments.
-struct Tracer<'a, 'b> {
+struct Tracer<'a, 'b, const QUADS: bool> {
     pipeline: &'a Pipeline,
     pixel: (u32, u32),
-    sampler: &'a Recording<'b>,
+    sampler: &'a Recording<'b, QUADS>,
 }
 
-impl DrawCall for Tracer<'_, '_> {
+impl<const QUADS: bool> DrawCall for Tracer<'_, '_, QUADS> {
     /// Each fragment, with the sequence number its lookups carry (`None`: the closure did not run).
     type Out = Vec<(TracedFragment, Option<usize>)>;
 
@@ -302,24 +379,40 @@ impl DrawCall for Tracer<'_, '_> {
     {
         let (px, py) = (self.pixel.0 as f32 + 0.5, self.pixel.1 as f32 + 0.5);
         let first = self.sampler.fragment.load(Ordering::Relaxed);
-        let armed = |input: &FragmentIn, v: &P::Varyings| {
-            let here = input.frag_coord.x == px && input.frag_coord.y == py;
-            if here {
-                ARMED.with(|a| a.set(true));
-            }
-            let out = draw.program.fragment(input, v);
-            if here {
-                ARMED.with(|a| a.set(false));
+        let here = |input: &FragmentIn| !input.helper && input.frag_coord.x == px && input.frag_coord.y == py;
+        // The recording sampler armed while the traced pixel (`Some(its lane)`) is shaded.
+        let arm = |lane: Option<usize>| ARMED.with(|a| a.set(lane));
+        let disarm = |lane: Option<usize>| {
+            if lane.is_some() {
+                ARMED.with(|a| a.set(None));
                 self.sampler.fragment.fetch_add(1, Ordering::Relaxed);
             }
-            out
         };
-        let (_, trace): (DrawReport, _) = self.pipeline.draw_traced(
-            fb,
-            state,
-            &Draw::dynamic(draw.vertices, draw.indices, &|a: &A| draw.program.vertex(a), &armed),
-            self.pixel,
-        )?;
+        let vertex = |a: &A| draw.program.vertex(a);
+        let (_, trace): (DrawReport, _) = if P::QUADS {
+            // A program shaded by quads: the traced pixel's lane armed, never a helper's.
+            let quad = |inputs: &[FragmentIn; 4], v: [&P::Varyings; 4]| {
+                let lane = (0..4).find(|&l| here(&inputs[l]));
+                arm(lane);
+                let out = draw.program.fragment4(inputs, v);
+                disarm(lane);
+                out
+            };
+            let quad: &QuadStage<'_, P::Varyings, P::Output> = &quad;
+            let vertex: &(dyn Fn(&A) -> (Vec4, P::Varyings) + Sync) = &vertex;
+            let draw = Draw::with_quads(draw.vertices, draw.indices, vertex, quad);
+            self.pipeline.draw_traced(fb, state, &draw, self.pixel)?
+        } else {
+            let one = |input: &FragmentIn, v: &P::Varyings| {
+                let lane = here(input).then_some(0);
+                arm(lane);
+                let out = draw.program.fragment(input, v);
+                disarm(lane);
+                out
+            };
+            let draw = Draw::dynamic(draw.vertices, draw.indices, &vertex, &one);
+            self.pipeline.draw_traced(fb, state, &draw, self.pixel)?
+        };
         let mut seq = first;
         Ok(trace
             .fragments
@@ -343,14 +436,30 @@ pub fn trace_pixel(
     pixel: (u32, u32),
 ) -> Result<(Framebuffer, Vec<TracedFragment>), RenderError> {
     let pipeline = pipeline(options.threads.or(p.scene.settings.threads))?;
-    let sampler = Recording {
+    match p.mip_levels.as_deref() {
+        Some(levels) => traced::<true>(&pipeline, p, options, pixel, Some(levels)),
+        None => traced::<false>(&pipeline, p, options, pixel, None),
+    }
+}
+
+/// [`trace_pixel`] with the environment's lookups single (`QUADS` false) or by quads through
+/// the mipmap `levels`.
+fn traced<const QUADS: bool>(
+    pipeline: &Pipeline,
+    p: &PreparedScene,
+    options: &RenderOptions,
+    pixel: (u32, u32),
+    levels: Option<&MipLevels>,
+) -> Result<(Framebuffer, Vec<TracedFragment>), RenderError> {
+    let sampler = Recording::<QUADS> {
         inner: p.sampler(),
+        levels,
         map: &p.environment,
         log: Mutex::new(Vec::new()),
         fragment: AtomicUsize::new(0),
     };
     let tracer = Tracer {
-        pipeline: &pipeline,
+        pipeline,
         pixel,
         sampler: &sampler,
     };

@@ -184,6 +184,7 @@ impl<C: ColorStore + ?Sized, V: Varyings> Span<'_, C, V> {
             frag_coord: Vec4::new(fx + l as f32, self.fy, z4[l], inv_w4[l]),
             front_facing: tri.front_facing,
             primitive_id: tri.primitive,
+            helper: false,
         };
         let (mut src, mut keep) = ([Vec4::ZERO; 4], [false; 4]);
         if FS::LANES {
@@ -259,6 +260,7 @@ impl<C: ColorStore + ?Sized, V: Varyings> Span<'_, C, V> {
             frag_coord: Vec4::new(fx, self.fy, z, inv_w),
             front_facing: tri.front_facing,
             primitive_id: tri.primitive,
+            helper: false,
         };
         let Some((src, frag_depth)) = fragment.shade(&input, &varyings).resolve() else {
             self.discarded += 1;

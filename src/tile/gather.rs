@@ -52,6 +52,7 @@ impl<V: Varyings> Queue<V> {
             frag_coord: Vec4::ZERO,
             front_facing: true,
             primitive_id: 0,
+            helper: false,
         };
         Queue {
             head: 0,
@@ -128,6 +129,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
                             frag_coord: Vec4::new(fx + l as f32, fy, z4[l], inv_w4[l]),
                             front_facing: tri.front_facing,
                             primitive_id: tri.primitive,
+                            helper: false,
                         };
                         queue.push(p + l, input, quad_pixel(&quad, l));
                     }
@@ -152,6 +154,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
                         frag_coord: Vec4::new(fx, fy, z, inv_w),
                         front_facing: tri.front_facing,
                         primitive_id: tri.primitive,
+                        helper: false,
                     };
                     queue.push(p, input, tri.planes.span_pixel(&row, i, 1.0 / inv_w));
                 } else {

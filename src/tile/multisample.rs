@@ -166,6 +166,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             frag_coord: Vec4::new(x as f32 + 0.5, y as f32 + 0.5, z, inv_w),
             front_facing: tri.front_facing,
             primitive_id: tri.primitive,
+            helper: false,
         };
         let Some((src, frag_depth)) = fragment.shade(&input, &varyings).resolve() else {
             return r;
@@ -215,6 +216,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             frag_coord: Vec4::ZERO,
             front_facing: true,
             primitive_id: 0,
+            helper: false,
         };
         let mut w = Waiting {
             len: 0,
@@ -274,6 +276,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
                         frag_coord: Vec4::new(x as f32 + 0.5, y as f32 + 0.5, z, inv_w),
                         front_facing: tri.front_facing,
                         primitive_id: tri.primitive,
+                        helper: false,
                     };
                     (w.pixel[slot], w.live[slot], w.primitive[slot]) = (k, live, tri.primitive);
                     w.len += 1;

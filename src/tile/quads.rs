@@ -108,8 +108,9 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let pixel = |l: usize| (qx + QUAD_ORDER[l].0, qy + QUAD_ORDER[l].1);
         let rect = self.rect;
         let tile_index = move |(x, y): (i32, i32)| (y - rect[1]) as usize * TILE + (x - rect[0]) as usize;
-        // 1–2. Every lane's window depth, 1/w and varyings, helpers included.
-        let inputs: [(FragmentIn, V); 4] = std::array::from_fn(|l| {
+        // 1–2. Every lane's window depth, 1/w and varyings, helpers included (each a helper
+        //      until the early test has passed it).
+        let mut inputs: [(FragmentIn, V); 4] = std::array::from_fn(|l| {
             let (x, y) = pixel(l);
             let (i, j) = ((x - tri.bbox[0]) as f32, (y - tri.bbox[1]) as f32);
             let z = clamp_to_range(tri.z.along_row(tri.z.row_start(j), i), lo, hi);
@@ -119,6 +120,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 frag_coord: Vec4::new(x as f32 + 0.5, y as f32 + 0.5, z, inv_w),
                 front_facing: tri.front_facing,
                 primitive_id: tri.primitive,
+                helper: true,
             };
             (input, varyings)
         });
@@ -139,6 +141,9 @@ impl<V: Varyings> Tile<'_, '_, V> {
         }
         if !live.contains(&true) {
             return;
+        }
+        for (input, live) in inputs.iter_mut().zip(live) {
+            input.0.helper = !live;
         }
         // 4. The quad's shading, its four lanes at once.
         let outputs = fragment.shade4(

@@ -78,6 +78,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             frag_coord: Vec4::new(x as f32 + 0.5, y as f32 + 0.5, z, inv_w),
             front_facing: tri.front_facing,
             primitive_id: tri.primitive,
+            helper: false,
         };
         let Some((src, frag_depth)) = fragment.shade(&input, &varyings).resolve() else {
             return r;

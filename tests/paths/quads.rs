@@ -15,10 +15,11 @@ use super::{Leaves, Path, cases, draw_case, leaves, random_triangles, show, targ
 /// The case's draw with a quad program whose lanes do not look at each other.
 fn draw_case_by_quads(geo: &(Vec<Vec4>, Vec<u32>), case: super::Case, part: usize, path: ShadingPath) -> Leaves {
     let (state, mut f) = target(case);
-    let quads = AtomicU64::new(0);
+    let (quads, lanes) = (AtomicU64::new(0), AtomicU64::new(0));
     let fs = |frag: &FragmentIn, v: &[f32; 13]| (!(case.discard && v[3] > 0.8)).then(|| show(frag, v, part));
     let quad = |frag: &[FragmentIn; 4], v: [&[f32; 13]; 4]| {
         quads.fetch_add(1, Ordering::Relaxed);
+        lanes.fetch_add(frag.iter().filter(|f| !f.helper).count() as u64, Ordering::Relaxed);
         [0, 1, 2, 3].map(|l| fs(&frag[l], v[l]))
     };
     let draw = Draw::with_quads(&geo.0, &geo.1, |p: &Vec4| (*p, vary(p)), quad);

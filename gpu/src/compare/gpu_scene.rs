@@ -78,6 +78,12 @@ pub fn frame<'a>(p: &'a PreparedScene, objects: &'a [GpuObject]) -> GpuFrame<'a>
             size: env.size(),
             faces: Face::ALL.map(|f| env.face_rgba8(f)),
             linear: p.filter == Filter::Linear,
+            levels: p.mip_levels.as_ref().map_or_else(Vec::new, |levels| {
+                (1..=levels.count())
+                    .filter_map(|k| levels.level(k))
+                    .map(|level| Face::ALL.map(|f| level.face_rgba8(f)))
+                    .collect()
+            }),
         }),
         draws: objects
             .iter()

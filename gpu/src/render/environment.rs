@@ -1,6 +1,6 @@
-//! The frame's cube map at bindings 1 and 2: six RGBA8 faces uploaded as a cube texture (or the
-//! shared 1×1 black cube), sampled clamp-to-edge with no mipmaps, bilinear or nearest as the
-//! frame asks.
+//! The frame's cube map at bindings 1 and 2: six RGBA8 faces uploaded as a cube texture with
+//! the mipmap levels it is given (or the shared 1×1 black cube), sampled clamp-to-edge,
+//! bilinear or nearest as the frame asks, the levels blended linearly.
 
 use super::COLOR_FORMAT;
 use crate::GpuCubeMap;
@@ -18,22 +18,32 @@ impl GpuRenderer {
     /// Uploads `cube` (or takes the black cube) and makes its sampler.
     pub(super) fn environment(&self, cube: Option<&GpuCubeMap>) -> Environment {
         let view = match cube {
-            Some(env) => upload_cube(&self.device, &self.queue, env.size, &env.faces),
+            Some(env) => {
+                let levels: Vec<&[&[u8]; 6]> = std::iter::once(&env.faces).chain(&env.levels).collect();
+                upload_cube(&self.device, &self.queue, env.size, &levels)
+            }
             None => self.shared.black_cube.clone(),
         };
         let filter = match cube {
             Some(GpuCubeMap { linear: true, .. }) => wgpu::FilterMode::Linear,
             _ => wgpu::FilterMode::Nearest,
         };
+        let mipmapped = cube.is_some_and(|c| !c.levels.is_empty());
         Environment {
             view,
-            sampler: sampler(&self.device, filter),
+            sampler: sampler(&self.device, filter, mipmapped),
         }
     }
 }
 
-/// Clamp-to-edge on all three axes, `filter` both ways, level 0 only.
-fn sampler(device: &wgpu::Device, filter: wgpu::FilterMode) -> wgpu::Sampler {
+/// Clamp-to-edge on all three axes, `filter` both ways; level 0 only, or with `mipmapped`
+/// every level, two blended linearly.
+fn sampler(device: &wgpu::Device, filter: wgpu::FilterMode, mipmapped: bool) -> wgpu::Sampler {
+    let (mipmap_filter, lod_max_clamp) = if mipmapped {
+        (wgpu::MipmapFilterMode::Linear, 32.0)
+    } else {
+        (wgpu::MipmapFilterMode::Nearest, 0.0)
+    };
     device.create_sampler(&wgpu::SamplerDescriptor {
         label: Some("prism env sampler"),
         address_mode_u: wgpu::AddressMode::ClampToEdge,
@@ -41,21 +51,22 @@ fn sampler(device: &wgpu::Device, filter: wgpu::FilterMode) -> wgpu::Sampler {
         address_mode_w: wgpu::AddressMode::ClampToEdge,
         mag_filter: filter,
         min_filter: filter,
-        mipmap_filter: wgpu::MipmapFilterMode::Nearest,
+        mipmap_filter,
         lod_min_clamp: 0.0,
-        lod_max_clamp: 0.0,
+        lod_max_clamp,
         ..Default::default()
     })
 }
 
-/// Uploads six RGBA8 faces (GL order, top row first) as a cube texture and returns its view.
-/// Vulkan/WebGPU number cube layers +X −X +Y −Y +Z −Z like GL and put row 0 at `t = 0`, so
-/// the faces go in as they are.
+/// Uploads a cube texture of `size` texels a side from its levels (each six RGBA8 faces in GL
+/// order, top row first; level `k` is `size >> k` a side) and returns its view. Vulkan/WebGPU
+/// number cube layers +X −X +Y −Y +Z −Z like GL and put row 0 at `t = 0`, so the faces go in
+/// as they are.
 pub(crate) fn upload_cube(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     size: u32,
-    faces: &[&[u8]; 6],
+    levels: &[&[&[u8]; 6]],
 ) -> wgpu::TextureView {
     let texture = device.create_texture(&wgpu::TextureDescriptor {
         label: Some("prism cube"),
@@ -64,15 +75,18 @@ pub(crate) fn upload_cube(
             height: size,
             depth_or_array_layers: 6,
         },
-        mip_level_count: 1,
+        mip_level_count: levels.len() as u32,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
         format: COLOR_FORMAT,
         usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
         view_formats: &[],
     });
-    for (layer, face) in faces.iter().enumerate() {
-        write_face(queue, &texture, layer as u32, size, face);
+    for (level, faces) in levels.iter().enumerate() {
+        let side = (size >> level).max(1);
+        for (layer, face) in faces.iter().enumerate() {
+            write_face(queue, &texture, (level as u32, layer as u32), side, face);
+        }
     }
     texture.create_view(&wgpu::TextureViewDescriptor {
         label: Some("prism cube view"),
@@ -81,12 +95,13 @@ pub(crate) fn upload_cube(
     })
 }
 
-/// Writes one `size × size` RGBA8 face into array layer `layer` of `texture`.
-fn write_face(queue: &wgpu::Queue, texture: &wgpu::Texture, layer: u32, size: u32, face: &[u8]) {
+/// Writes one `size × size` RGBA8 face into mip level `level`, array layer `layer` of
+/// `texture`.
+fn write_face(queue: &wgpu::Queue, texture: &wgpu::Texture, (level, layer): (u32, u32), size: u32, face: &[u8]) {
     queue.write_texture(
         wgpu::TexelCopyTextureInfo {
             texture,
-            mip_level: 0,
+            mip_level: level,
             origin: wgpu::Origin3d { x: 0, y: 0, z: layer },
             aspect: wgpu::TextureAspect::All,
         },

@@ -53,6 +53,7 @@ fn cube_map_faces_land_in_gl_order_and_orientation() {
             size: 2,
             faces: std::array::from_fn(|i| faces[i].as_slice()),
             linear: false,
+            levels: Vec::new(),
         });
         let img = render(backend, r, &f);
         for (k, ((face, i, j), want)) in expected.iter().enumerate() {
@@ -78,6 +79,7 @@ fn cube_map_faces_land_in_gl_order_and_orientation() {
             size: 4,
             faces: std::array::from_fn(|i| flat[i].as_slice()),
             linear: true,
+            levels: Vec::new(),
         });
         let img = render(backend, r, &f);
         for k in 0..6 {

@@ -15,6 +15,7 @@ fn busy_frame<'a>(meshes: &'a [GpuMesh; 3], u: &'a [Vec<f32>; 3], faces: &'a [Ve
         size: 2,
         faces: std::array::from_fn(|i| faces[i].as_slice()),
         linear: true,
+        levels: Vec::new(),
     });
     f
 }

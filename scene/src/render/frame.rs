@@ -6,7 +6,6 @@ use std::fmt;
 use std::time::{Duration, Instant};
 
 use glam::Vec4;
-use prism_shaders::glsl::SamplerCube;
 use prism_shaders::{SurfaceVaryings, VertexIn};
 
 use prism::draw::{Draw, Program};
@@ -14,9 +13,10 @@ use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::mesh::Vertex;
 use prism::pipeline::{DrawError, DrawReport, Pipeline};
 use prism::state::State;
+use prism::texture::MipSampler;
 use prism_oracle::{CoverageImage, Rgba8Image};
 
-use super::lanes::{LaneProgram, PerFragment, SkyProgram};
+use super::lanes::{Environment, LaneProgram, PerFragment, SkyProgram};
 use super::{PreparedObject, PreparedScene, PreparedShader, PreparedSky, RenderError, prepare};
 use crate::{Scene, limits};
 
@@ -113,7 +113,11 @@ pub fn render_with(pipeline: &Pipeline, p: &PreparedScene, options: &RenderOptio
     if options.whole_texel_lookups {
         env = env.with_channel_lookups(false);
     }
-    let (framebuffer, results) = render_frame(pipeline, p, options, &env)?;
+    // Mipmapped: the same lookups on every level, each quad's level of detail from its lanes.
+    let (framebuffer, results) = match &p.mip_levels {
+        Some(levels) => render_frame(pipeline, p, options, &MipSampler::new(env, levels))?,
+        None => render_frame(pipeline, p, options, &env)?,
+    };
     let draws: Vec<DrawRecord> = results
         .into_iter()
         .map(|(name, report)| DrawRecord { name, report })
@@ -167,7 +171,7 @@ pub type Frame<Out> = (Framebuffer, Vec<(String, Out)>);
 
 /// Draws a frame: clear, the sky box, the objects in order, each through `calls`, sampling the
 /// environment through `env`. Returns the framebuffer and each draw's name and result.
-pub fn render_frame<D: DrawCall, S: SamplerCube + Sync>(
+pub fn render_frame<D: DrawCall, S: Environment>(
     calls: &D,
     p: &PreparedScene,
     options: &RenderOptions,
@@ -226,7 +230,7 @@ pub(super) fn with_opacity(c: Vec4, opacity: f32) -> Vec4 {
 }
 
 /// One object's draw: the shader's vertex and fragment stages as the pipeline's closures.
-fn draw_object<D: DrawCall, S: SamplerCube + Sync>(
+fn draw_object<D: DrawCall, S: Environment>(
     calls: &D,
     fb: &mut Framebuffer,
     o: &PreparedObject,

@@ -18,6 +18,20 @@ use prism_shaders::{Chromatic, ChromaticVaryings, Fresnel, FresnelVaryings, Surf
 use super::PreparedSky;
 use super::frame::{attributes, with_opacity};
 
+/// The environment as the frame's programs sample it, and whether its four-lane lookups take
+/// a level of detail from their lanes: then the lanes must be one 2×2 quad, and the programs
+/// that use them are shaded by quads ([`Program::QUADS`]).
+pub trait Environment: SamplerCube + Sync {
+    /// Whether the four-lane lookups are quad lookups (a mipmapped sampler).
+    const QUADS: bool = false;
+}
+
+impl Environment for prism::texture::CubeSampler<'_> {}
+
+impl Environment for prism::texture::MipSampler<'_> {
+    const QUADS: bool = true;
+}
+
 /// A shader with a four-lane fragment stage, in one of its two forms: its varyings, its
 /// vertex stage, and its fragment stage one and four fragments at a time.
 pub(super) trait LaneShader: Sync {
@@ -90,10 +104,11 @@ pub(super) struct LaneProgram<'a, Sh, S> {
     pub opacity: f32,
 }
 
-impl<Sh: LaneShader, S: SamplerCube + Sync> Program<Vertex> for LaneProgram<'_, Sh, S> {
+impl<Sh: LaneShader, S: Environment> Program<Vertex> for LaneProgram<'_, Sh, S> {
     type Varyings = Sh::Varyings;
     type Output = Vec4;
     const LANES: bool = true;
+    const QUADS: bool = S::QUADS;
 
     #[inline(always)]
     fn vertex(&self, v: &Vertex) -> (Vec4, Sh::Varyings) {
@@ -120,10 +135,11 @@ pub(super) struct SkyProgram<'a, S> {
     pub env: &'a S,
 }
 
-impl<S: SamplerCube + Sync> Program<Vec2> for SkyProgram<'_, S> {
+impl<S: Environment> Program<Vec2> for SkyProgram<'_, S> {
     type Varyings = Vec2;
     type Output = Vec4;
     const LANES: bool = true;
+    const QUADS: bool = S::QUADS;
 
     #[inline(always)]
     fn vertex(&self, &ndc: &Vec2) -> (Vec4, Vec2) {

@@ -56,6 +56,7 @@ pub use frame::{
     DrawCall, DrawRecord, Frame, RenderOptions, Rendered, pipeline, render_frame, render_prepared, render_scene,
     render_with,
 };
+pub use lanes::Environment;
 pub use prepare::{PreparedObject, PreparedScene, PreparedSky, load_environment, load_mesh, prepare};
 pub use shader::{Plain, PreparedShader, resolve_shader};
 

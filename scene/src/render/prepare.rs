@@ -10,7 +10,7 @@ use prism_shaders::{Light, Transforms};
 use prism::framebuffer::ColorFormat;
 use prism::mesh::{Mesh, MeshError};
 use prism::state::{BlendState, CullMode, DepthState, State};
-use prism::texture::{CubeMap, CubeMapError, CubeSampler, Filter, FilterModel};
+use prism::texture::{CubeMap, CubeMapError, CubeSampler, Filter, FilterModel, MipLevels};
 
 use super::{PreparedShader, RenderError, resolve_shader};
 use crate::limits::{self, MemoryEstimate};
@@ -81,6 +81,8 @@ pub struct PreparedScene {
     pub objects: Vec<PreparedObject>,
     /// The environment cube map.
     pub environment: CubeMap,
+    /// Its mipmap levels, built once, when the scene mipmaps its lookups.
+    pub mip_levels: Option<Arc<MipLevels>>,
     /// The cube-map filter.
     pub filter: Filter,
     /// `TEXTURE_CUBE_MAP_SEAMLESS`.
@@ -169,6 +171,7 @@ pub fn prepare(scene: &Scene) -> Result<PreparedScene, RenderError> {
         view: Mat4::IDENTITY,
         projection: Mat4::IDENTITY,
         objects: Vec::new(),
+        mip_levels: scene.settings.mipmaps.then(|| Arc::new(MipLevels::new(&environment))),
         environment,
         filter: scene.settings.filter,
         seamless: scene.settings.seamless,

@@ -1,0 +1,142 @@
+//! Scenes with mipmapped environment lookups (`[pipeline] mipmaps = true`): the same bits on
+//! both per-pixel paths at every SIMD level, unchanged where no lookup is minified, changed
+//! where it is, traced as drawn, and refused with multisampling.
+
+use std::path::{Path, PathBuf};
+
+use prism::texture::SimdLevel;
+use prism::{ColorFormat, Pipeline, ShadingPath};
+use prism_scene::Scene;
+use prism_scene::render::{self, RenderOptions};
+
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+
+fn scene_files() -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(Path::new(ROOT).join("assets/scenes"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    files
+}
+
+fn mipmapped(mut scene: Scene) -> Scene {
+    scene.settings.mipmaps = true;
+    scene
+}
+
+#[test]
+fn every_scene_mipmapped_draws_the_same_bits_on_both_paths_at_every_simd_level() {
+    for file in scene_files() {
+        let scene = mipmapped(Scene::load(&file).unwrap_or_else(|e| panic!("{e}")));
+        let mut prepared = render::prepare(&scene).unwrap();
+        prepared.set_size(96, 80).unwrap();
+        for format in [ColorFormat::Rgba8Unorm, ColorFormat::Rgba32Float] {
+            let options = RenderOptions {
+                format,
+                coverage: true,
+                ..Default::default()
+            };
+            let draw = |path: ShadingPath, simd: SimdLevel| {
+                let pipeline = Pipeline::new().with_path(path).with_simd(simd);
+                let r = render::render_with(&pipeline, &prepared, &options).unwrap();
+                let f = &r.framebuffer;
+                let colors: Vec<u32> = (0..96 * 80)
+                    .flat_map(|i| f.color_at(i % 96, i / 96).to_array())
+                    .map(f32::to_bits)
+                    .collect();
+                (colors, f.coverage_top_down(), r.total.stats)
+            };
+            let reference = draw(ShadingPath::Reference, SimdLevel::Scalar);
+            assert!(reference.2.fragments_written > 0, "{}: nothing drawn", file.display());
+            for simd in SimdLevel::available() {
+                assert!(
+                    draw(ShadingPath::Fast, simd) == reference,
+                    "{} ({format:?}, {simd:?}): the paths differ",
+                    file.display()
+                );
+            }
+        }
+    }
+}
+
+/// The chromatic scene's image and the one with mipmaps, at `size`².
+fn both(size: u32) -> (Vec<u8>, Vec<u8>) {
+    let draw = |scene: Scene| {
+        let mut p = render::prepare(&scene).unwrap();
+        p.set_size(size, size).unwrap();
+        render::render_prepared(&p, &RenderOptions::default())
+            .unwrap()
+            .framebuffer
+            .to_rgba8()
+    };
+    (draw(Scene::builtin()), draw(mipmapped(Scene::builtin())))
+}
+
+#[test]
+fn mipmaps_change_minified_lookups_only() {
+    // At 512² the sky is magnified (about 0.2 texels a pixel on the 256² environment): its
+    // corners are the same bytes with and without mipmaps. The sphere minifies what it
+    // refracts, so there the images differ.
+    let (plain, mip) = both(512);
+    let at = |img: &[u8], x: usize, y: usize| img[(y * 512 + x) * 4..][..4].to_vec();
+    for (x, y) in [(5, 5), (506, 5), (5, 506), (506, 506), (40, 256)] {
+        assert_eq!(at(&plain, x, y), at(&mip, x, y), "sky pixel {x},{y}");
+    }
+    let differ = plain.chunks(4).zip(mip.chunks(4)).filter(|(a, b)| a != b).count();
+    assert!(differ > 1000, "only {differ} pixels changed");
+    // At 48² the sky is minified as well (about 1.8 texels a pixel): it changes too.
+    let (plain, mip) = both(48);
+    assert_ne!(plain[..4 * 48], mip[..4 * 48], "the top row");
+}
+
+#[test]
+fn a_mipmapped_pixel_is_traced_as_drawn() {
+    let mut p = render::prepare(&mipmapped(Scene::builtin())).unwrap();
+    p.set_size(64, 64).unwrap();
+    let options = RenderOptions::default();
+    let image = render::render_prepared(&p, &options).unwrap().framebuffer;
+    for (x, y) in [(32, 32), (30, 37), (1, 62)] {
+        let (_, fragments) = prism_scene::trace::trace_pixel(&p, &options, (x, y)).unwrap();
+        let last = fragments.iter().rev().find_map(|f| f.written_unorm8).expect("a write");
+        assert_eq!(
+            last,
+            prism::framebuffer::pack_unorm8(image.color_at(x, y)),
+            "pixel ({x}, {y})"
+        );
+        for f in &fragments {
+            assert!(!f.lookups.is_empty(), "{f:?}");
+            for l in &f.lookups {
+                let mip = l.mip.expect("a mipmapped lookup has its level of detail");
+                assert!(
+                    mip.levels[0] <= mip.levels[1] && (0.0..1.0).contains(&mip.weight),
+                    "{l:?}"
+                );
+            }
+        }
+    }
+    let (_, centre) = prism_scene::trace::trace_pixel(&p, &options, (32, 32)).unwrap();
+    let glass = centre.iter().find(|f| f.draw == "glass sphere").expect("the sphere");
+    assert_eq!(glass.lookups.len(), 4, "{glass:?}");
+    // Through the sphere, the refracted lookups are minified at 64².
+    assert!(glass.lookups.iter().any(|l| l.mip.unwrap().lambda > 0.0), "{glass:?}");
+}
+
+#[test]
+fn mipmaps_with_multisampling_are_refused_where_they_are_set() {
+    let dir = std::env::temp_dir().join(format!("prism-mip-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("m.toml");
+    std::fs::write(
+        &file,
+        "size = [16, 16]\n[pipeline]\nsamples = 4\nmipmaps = true\n[[objects]]\nmesh = { kind = \"cube\" }\n",
+    )
+    .unwrap();
+    let e = Scene::load(&file).unwrap_err().to_string();
+    assert!(
+        e.contains("m.toml:4:11: pipeline.mipmaps: mipmapped lookups are drawn single-sampled"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
