@@ -443,3 +443,58 @@ fn multisampled_coverage_matches_sample_for_sample() {
     .unwrap_err();
     assert!(e.to_string().contains("samples per pixel"), "{e}");
 }
+
+/// Mipmapped lookups on Vulkan (lavapipe): the CPU's levels uploaded and blended by the GPU's
+/// own levels of detail. Every scene with no coverage mismatch, and within its tolerance but
+/// for `tir`, whose total internal reflection looks up the zero direction (`refract`'s
+/// `vec3(0)`): lavapipe's mipmapped lookup of it is not the +Z centre its plain one is (nor
+/// that of any one level), while prism keeps that rule; there it is asserted to stay as far
+/// off as it was measured, so a change either way shows. At a size where the environment is
+/// minified the GPU's mipmapped image is not its plain one, and is nearer the CPU's mipmapped
+/// image than the CPU's plain one is.
+#[test]
+fn mipmapped_scenes_match_on_vulkan() {
+    if opted_out() {
+        return;
+    }
+    let gpu = renderer(Backend::Vulkan);
+    let options = CompareOptions {
+        explain: 0,
+        ..CompareOptions::default()
+    };
+    for path in scenes() {
+        let mut scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        (scene.width, scene.height, scene.settings.mipmaps) = (160, 120, true);
+        let prepared = prepare(&scene).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let c = compare_scene(&prepared, gpu, &scene.tolerance, &options).unwrap_or_else(|e| panic!("{e}"));
+        let cov = c.report.coverage.as_ref().expect("both sides give coverage");
+        assert_eq!(cov.mismatches, 0, "{}: {cov}", path.display());
+        if scene.name == "tir" {
+            let mean = c.report.channels.max_mean();
+            assert!(
+                (3.0..6.0).contains(&mean),
+                "tir mipmapped: mean {mean}, measured 4.44: {c}"
+            );
+        } else {
+            assert!(c.report.passed(), "{}: {c}", path.display());
+        }
+    }
+    let mut scene = Scene::builtin();
+    (scene.width, scene.height) = (64, 64);
+    let run = |mipmaps: bool| {
+        let mut scene = scene.clone();
+        scene.settings.mipmaps = mipmaps;
+        compare_scene(&prepare(&scene).unwrap(), gpu, &scene.tolerance, &options).unwrap()
+    };
+    let (plain, mip) = (run(false), run(true));
+    assert_ne!(plain.gpu.data, mip.gpu.data, "the GPU did not mipmap");
+    let mean = |a: &prism_oracle::Rgba8Image, b: &prism_oracle::Rgba8Image| {
+        let r = prism_oracle::compare(a, b, &prism_oracle::Tolerance::exact()).unwrap();
+        r.channels.r.mean + r.channels.g.mean + r.channels.b.mean
+    };
+    let (same, crossed) = (mean(&mip.cpu, &mip.gpu), mean(&plain.cpu, &mip.gpu));
+    assert!(
+        same < crossed,
+        "mipmapped CPU {same} against plain CPU {crossed} from the mipmapped GPU"
+    );
+}

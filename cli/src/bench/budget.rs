@@ -8,11 +8,14 @@
 //! | tessellation | every mesh at the sweep's finest (512×256 segments, icosphere level 7) |
 //! | shading rate | every object shaded per fragment |
 //! | coverage and aliasing | 4×4 samples a pixel, box-filtered (the truth's own is 8×8) |
+//! | texture filtering | mipmapped lookups: each pixel's footprint on the environment prefiltered |
 //! | 8-bit output | a float framebuffer compared with the truth's float image |
 //!
 //! The shares need not add up to the whole: the sources interact (a finer mesh shows more of the
-//! silhouette's aliasing). The last row takes every source away at once; what remains is the
-//! error of the CPU's arithmetic and the truth's own sampling.
+//! silhouette's aliasing; supersampling takes much of the texture's aliasing away too). The
+//! last row takes every source away at once, the texture's footprint by the 4×4 supersampling
+//! (mipmapped lookups on top of it would blur it twice); what remains is the error of the CPU's
+//! arithmetic and the truth's own sampling.
 
 use prism::framebuffer::ColorFormat;
 use prism::pipeline::Pipeline;
@@ -39,6 +42,7 @@ struct Without {
     tessellation: bool,
     shading: bool,
     aliasing: bool,
+    filtering: bool,
     quantization: bool,
 }
 
@@ -77,6 +81,13 @@ pub fn budget(scene: &Scene, pipeline: &Pipeline) -> CliResult<Vec<Line>> {
             },
         ),
         (
+            "texture filtering",
+            Without {
+                filtering: true,
+                ..Default::default()
+            },
+        ),
+        (
             "8-bit output",
             Without {
                 quantization: true,
@@ -89,6 +100,9 @@ pub fn budget(scene: &Scene, pipeline: &Pipeline) -> CliResult<Vec<Line>> {
                 tessellation: true,
                 shading: true,
                 aliasing: true,
+                // 4×4 supersampling integrates each pixel's footprint on the texture as well;
+                // mipmapped lookups on top of it would blur it twice.
+                filtering: false,
                 quantization: true,
             },
         ),
@@ -115,6 +129,7 @@ fn frame(scene: &Scene, pipeline: &Pipeline, w: Without) -> CliResult<TruthImage
     if w.shading {
         s.objects.iter_mut().for_each(|o| o.per_fragment = true);
     }
+    s.settings.mipmaps |= w.filtering;
     let k = if w.aliasing { 4 } else { 1 };
     (s.width, s.height) = (scene.width * k, scene.height * k);
     let format = if w.quantization {

@@ -8,7 +8,10 @@
 //! - **anti-aliasing**: none; multisampling at 4 or 8 samples a pixel (coverage and depth per
 //!   sample, one shading a pixel, [`prism::multisample`]); or supersampling, the frame drawn at
 //!   2 or 4 times the width and height and box-filtered down (the 8-bit samples averaged, then
-//!   rounded).
+//!   rounded);
+//! - **mipmaps**: off or on (`LINEAR_MIPMAP_LINEAR`, each 2×2 quad's level of detail,
+//!   [`prism::texture::MipSampler`]), for every point that is not multisampled (prism mipmaps
+//!   single-sampled draws only).
 //!
 //! Each point's time is the minimum over [`FRAMES`] frames (the box filter included), its error
 //! the PSNR, max, mean and FLIP of its image against the truth's 8-bit image, and the PSNR away
@@ -53,6 +56,8 @@ pub struct Point {
     pub supersampling: u32,
     /// Samples per pixel (multisampling): 1, 4 or 8.
     pub samples: usize,
+    /// Mipmapped environment lookups.
+    pub mipmaps: bool,
     /// The frame's minimum time in ms, box filter included.
     pub ms: f64,
     /// PSNR against the truth, dB, over R, G, B.
@@ -133,7 +138,8 @@ pub fn peer_point(
         .clone();
     let k = chosen.supersampling;
     let tessellation = (chosen.tessellation[0], chosen.tessellation[1]);
-    let ours = render::prepare(&variant(scene, tessellation, chosen.per_fragment, (k, chosen.samples)))?;
+    let aa = (k, chosen.samples, chosen.mipmaps);
+    let ours = render::prepare(&variant(scene, tessellation, chosen.per_fragment, aa))?;
     let (mut cpu_ms, mut gpu_ms) = (f64::INFINITY, f64::INFINITY);
     for i in 0..3 + PEER_FRAMES {
         let cpu = || -> CliResult<f64> {
@@ -179,8 +185,12 @@ pub fn sweep(scene: &Scene, pipeline: &Pipeline, (reference, near): &(Rgba8Image
     let mut points = Vec::new();
     for &tessellation in &TESSELLATIONS {
         for per_fragment in [false, true] {
-            for &(k, samples) in &ANTI_ALIASING {
-                let chosen = variant(scene, tessellation, per_fragment, (k, samples));
+            let filtering = ANTI_ALIASING
+                .iter()
+                .flat_map(|&(k, samples)| [(k, samples, false), (k, samples, true)])
+                .filter(|&(_, samples, mipmaps)| samples == 1 || !mipmaps);
+            for (k, samples, mipmaps) in filtering {
+                let chosen = variant(scene, tessellation, per_fragment, (k, samples, mipmaps));
                 let (ms, image, triangles) = timed(&chosen, pipeline, k)?;
                 let report = prism_oracle::compare(reference, &image, &Tolerance::exact())?;
                 let interior = reference_image
@@ -193,6 +203,7 @@ pub fn sweep(scene: &Scene, pipeline: &Pipeline, (reference, near): &(Rgba8Image
                     per_fragment,
                     supersampling: k,
                     samples,
+                    mipmaps,
                     ms,
                     psnr: report.psnr_db.unwrap_or(f64::INFINITY),
                     psnr_interior: interior.psnr_db,
@@ -209,11 +220,17 @@ pub fn sweep(scene: &Scene, pipeline: &Pipeline, (reference, near): &(Rgba8Image
 }
 
 /// The scene with the point's tessellation and shading, at `k` times its size, `samples`
-/// samples a pixel.
-fn variant(scene: &Scene, tessellation: (u32, u32), per_fragment: bool, (k, samples): (u32, usize)) -> Scene {
+/// samples a pixel, mipmapped or not.
+fn variant(
+    scene: &Scene,
+    tessellation: (u32, u32),
+    per_fragment: bool,
+    (k, samples, mipmaps): (u32, usize, bool),
+) -> Scene {
     let mut s = tessellated(scene, tessellation);
     (s.width, s.height) = (scene.width * k, scene.height * k);
     s.settings.samples = samples;
+    s.settings.mipmaps = mipmaps;
     for o in &mut s.objects {
         o.per_fragment = per_fragment;
     }
@@ -327,11 +344,11 @@ fn mark_front(points: &mut [Point]) {
 /// The table, one row a point, the front starred.
 pub fn table(points: &[Point]) -> String {
     let mut out = String::from(
-        "tessellation  triangles  shading       AA       time ms   PSNR dB  interior dB  max  mean   FLIP     front\n",
+        "tessellation  triangles  shading       AA          time ms   PSNR dB  interior dB  max  mean   FLIP     front\n",
     );
     for p in points {
         out += &format!(
-            "{:>4}x{:<4}     {:>9}  {:<12}  {:<7}  {:8.2}  {:7.2}  {:11.2}  {:3}  {:.3}  {:.5}  {}\n",
+            "{:>4}x{:<4}     {:>9}  {:<12}  {:<10}  {:8.2}  {:7.2}  {:11.2}  {:3}  {:.3}  {:.5}  {}\n",
             p.tessellation[0],
             p.tessellation[1],
             p.triangles,
@@ -350,13 +367,18 @@ pub fn table(points: &[Point]) -> String {
 }
 
 impl Point {
-    /// Its anti-aliasing in words: `none`, `MSAA 4`, `SS 2x2`.
+    /// Its anti-aliasing and filtering in words: `none`, `MSAA 4`, `SS 2x2`, `SS 2x2 mip`.
     pub fn anti_aliasing(&self) -> String {
-        match (self.supersampling, self.samples) {
+        let aa = match (self.supersampling, self.samples) {
             (1, 1) => "none".into(),
             (1, n) => format!("MSAA {n}"),
             (k, 1) => format!("SS {k}x{k}"),
             (k, n) => format!("SS {k}x{k} MSAA {n}"),
+        };
+        match (self.mipmaps, self.supersampling, self.samples) {
+            (true, 1, 1) => "mip".into(),
+            (true, ..) => format!("{aa} mip"),
+            (false, ..) => aa,
         }
     }
 }
@@ -377,8 +399,8 @@ fn decade_labels(c: &mut Canvas, axes: &Axes, decades: &[f64]) {
 }
 
 /// Time (log scale) against PSNR, a dot a point (per vertex orange, per fragment blue, larger
-/// with more supersampling, ringed where multisampled), the Pareto front dashed, the peer's
-/// point a red square.
+/// with more supersampling, ringed where multisampled, with a black centre where mipmapped),
+/// the Pareto front dashed, the peer's point a red square.
 pub fn plot(points: &[Point], peer: Option<&PeerPoint>, title: &str) -> Canvas {
     let mut c = Canvas::new(800, 500);
     let finite: Vec<&Point> = points.iter().filter(|p| p.psnr.is_finite() && p.ms > 0.0).collect();
@@ -437,6 +459,9 @@ pub fn plot(points: &[Point], peer: Option<&PeerPoint>, title: &str) -> Canvas {
             c.dot(at, 2.0 + p.samples as f32 / 2.0, Rgb(255, 255, 255));
         }
         c.dot(at, 2.0 + p.supersampling as f32, colour);
+        if p.mipmaps {
+            c.dot(at, 1.5, Rgb::BLACK);
+        }
     }
     if let (Some((x, y)), Some(q)) = (peer_xy, peer) {
         let (px, py) = axes.point(x, y);
@@ -460,6 +485,13 @@ pub fn plot(points: &[Point], peer: Option<&PeerPoint>, title: &str) -> Canvas {
     );
     c.text((615.0, 144.0), "1, 2 or 4 per side", 1, Rgb::BLACK, Anchor::TOP_LEFT);
     c.text((615.0, 164.0), "ringed: MSAA 4 or 8", 1, Rgb::BLACK, Anchor::TOP_LEFT);
+    c.text(
+        (615.0, 178.0),
+        "black centre: mipmapped",
+        1,
+        Rgb::BLACK,
+        Anchor::TOP_LEFT,
+    );
     c
 }
 
@@ -474,6 +506,7 @@ mod tests {
             per_fragment: false,
             supersampling: 1,
             samples: 1,
+            mipmaps: false,
             ms,
             psnr,
             psnr_interior: psnr,

@@ -153,7 +153,7 @@ fn bench_against_refuses_unknown_backends_and_missing_adapters() {
 
 /// `bench --sweep`: every point timed and measured against the truth, the front marked, the
 /// JSON and the plot written; supersampling and multisampling bring a fine sphere closer to
-/// the truth.
+/// the truth, and mipmaps the coarse one (whose minified refractions alias most).
 #[test]
 fn bench_sweep_measures_every_point_against_the_truth() {
     let dir = temp_dir("bench-sweep");
@@ -164,29 +164,33 @@ fn bench_sweep_measures_every_point_against_the_truth() {
     let o = run_in(&dir, &args);
     assert_ok(&o);
     let out = stdout(&o);
-    assert_eq!(out.lines().filter(|l| l.contains(" per ")).count(), 60, "{out}");
+    // 6 tessellations, 2 shading rates, 5 anti-aliasings, the 3 single-sampled ones mipmapped too.
+    assert_eq!(out.lines().filter(|l| l.contains(" per ")).count(), 96, "{out}");
     let text = std::fs::read_to_string(dir.join("s.json")).unwrap();
     let json: serde_json::Value = serde_json::from_str(&text).unwrap();
     assert_eq!(json["peer"], serde_json::Value::Null);
     let points = json["points"].as_array().unwrap();
-    assert_eq!(points.len(), 60);
+    assert_eq!(points.len(), 96);
+    assert!(points.iter().all(|p| p["mipmaps"] == false || p["samples"] == 1));
     assert!(points.iter().any(|p| p["pareto"] == true));
     for p in points {
         positive(p, "ms");
         positive(p, "psnr");
     }
-    let psnr = |ss: u64, samples: u64| {
+    let point = |slices: u64, ss: u64, samples: u64, mipmaps: bool| {
         points
             .iter()
             .find(|p| {
-                p["tessellation"][0] == 256
+                p["tessellation"][0] == slices
                     && p["per_fragment"] == true
                     && p["supersampling"] == ss
                     && p["samples"] == samples
+                    && p["mipmaps"] == mipmaps
             })
             .and_then(|p| p["psnr"].as_f64())
             .unwrap()
     };
+    let psnr = |ss: u64, samples: u64| point(256, ss, samples, false);
     assert!(
         psnr(4, 1) > psnr(1, 1) + 5.0,
         "supersampling: {} against {} dB",
@@ -202,6 +206,8 @@ fn bench_sweep_measures_every_point_against_the_truth() {
         psnr(1, 4),
         psnr(1, 8)
     );
+    let (plain, mip) = (point(64, 1, 1, false), point(64, 1, 1, true));
+    assert!(mip > plain, "mipmaps: {mip} against {plain} dB");
     assert_eq!(png_size(&dir.join("s.png")), (800, 500));
 }
 
@@ -231,12 +237,13 @@ fn bench_budget_takes_each_source_away() {
             "tessellation",
             "shading rate",
             "coverage and aliasing",
+            "texture filtering",
             "8-bit output",
             "all"
         ],
         "{out}"
     );
-    let all = &rows[5];
+    let all = &rows[6];
     assert!(rows.iter().all(|r| r.1 <= all.1 && r.2 <= 100.0), "{out}");
     assert!(all.1 > rows[0].1 + 10.0 && all.2 > 90.0, "{out}");
 }
