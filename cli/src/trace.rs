@@ -47,6 +47,8 @@ struct SamplerModes {
     seamless: bool,
     /// The texture arithmetic: `exact`, `mesa-float` or `fixed8`.
     model: &'static str,
+    /// Mipmapped lookups (`LINEAR_MIPMAP_LINEAR`, each quad's level of detail).
+    mipmaps: bool,
 }
 
 /// `prism trace`: the pixel's fragments, as text or JSON.
@@ -80,6 +82,7 @@ pub fn trace_command(a: TraceArgs) -> CliResult<()> {
             },
             seamless: prepared.seamless,
             model: prepared.filter_model.name(),
+            mipmaps: prepared.mip_levels.is_some(),
         },
         fragments,
     };
@@ -108,7 +111,8 @@ fn text(t: &PixelTrace) -> String {
     let _ = writeln!(o, "stored      {:?} (the PNG's pixel)", t.stored);
     let s = &t.sampler;
     let seams = if s.seamless { "seamless" } else { "clamped to each face" };
-    let _ = writeln!(o, "sampler     {}, {seams}, filter model {}", s.filter, s.model);
+    let mip = if s.mipmaps { ", mipmapped (each quad's level of detail)" } else { "" };
+    let _ = writeln!(o, "sampler     {}, {seams}, filter model {}{mip}", s.filter, s.model);
     let n = t.fragments.len();
     let _ = writeln!(o, "fragments   {n}, in draw order");
     if n == 0 {
