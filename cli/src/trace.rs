@@ -111,7 +111,11 @@ fn text(t: &PixelTrace) -> String {
     let _ = writeln!(o, "stored      {:?} (the PNG's pixel)", t.stored);
     let s = &t.sampler;
     let seams = if s.seamless { "seamless" } else { "clamped to each face" };
-    let mip = if s.mipmaps { ", mipmapped (each quad's level of detail)" } else { "" };
+    let mip = if s.mipmaps {
+        ", mipmapped (each quad's level of detail)"
+    } else {
+        ""
+    };
     let _ = writeln!(o, "sampler     {}, {seams}, filter model {}{mip}", s.filter, s.model);
     let n = t.fragments.len();
     let _ = writeln!(o, "fragments   {n}, in draw order");

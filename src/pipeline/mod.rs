@@ -353,12 +353,7 @@ fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool>(
         Target::Bins(fb, _) => fb,
     };
     let (volume, params, depth_bounds) = prepare(fb, state)?;
-    if P::QUADS && fb.samples() > 1 {
-        return Err(DrawError::State(format!(
-            "a program shaded by quads (derivatives, mipmapped lookups) draws single-sampled, not at {} samples",
-            fb.samples()
-        )));
-    }
+    check_quads::<A, P>(fb)?;
     let (triangles, mut report) = assemble(draw)?;
     if triangles.is_empty() {
         return Ok((report, None));
@@ -425,6 +420,17 @@ fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool>(
     scratch.typed.insert(TypeId::of::<P::Varyings>(), typed);
     report.times = stage_times([t0, t1, t2, t3, t4]);
     Ok((report, traced))
+}
+
+/// A program shaded by quads draws single-sampled only.
+fn check_quads<A, P: Program<A>>(fb: &Framebuffer) -> Result<(), DrawError> {
+    if P::QUADS && fb.samples() > 1 {
+        return Err(DrawError::State(format!(
+            "a program shaded by quads (derivatives, mipmapped lookups) draws single-sampled, not at {} samples",
+            fb.samples()
+        )));
+    }
+    Ok(())
 }
 
 /// Primitive assembly with its checks (the triangle limit, every index in range): the API

@@ -103,40 +103,17 @@ impl<V: Varyings> Tile<'_, '_, V> {
         FS: FragmentStage<V>,
     {
         let st = self.ctx.state;
-        let (lo, hi) = self.ctx.depth_bounds;
         let early = st.early_z && !FS::Output::WRITES_DEPTH;
         let pixel = |l: usize| (qx + QUAD_ORDER[l].0, qy + QUAD_ORDER[l].1);
-        let rect = self.rect;
-        let tile_index = move |(x, y): (i32, i32)| (y - rect[1]) as usize * TILE + (x - rect[0]) as usize;
-        // 1–2. Every lane's window depth, 1/w and varyings, helpers included (each a helper
-        //      until the early test has passed it).
-        let mut inputs: [(FragmentIn, V); 4] = std::array::from_fn(|l| {
-            let (x, y) = pixel(l);
-            let (i, j) = ((x - tri.bbox[0]) as f32, (y - tri.bbox[1]) as f32);
-            let z = clamp_to_range(tri.z.along_row(tri.z.row_start(j), i), lo, hi);
-            let inv_w = tri.inv_w.along_row(tri.inv_w.row_start(j), i);
-            let varyings = tri.planes.pixel(&tri.planes.row_start(j), i, 1.0 / inv_w);
-            let input = FragmentIn {
-                frag_coord: Vec4::new(x as f32 + 0.5, y as f32 + 0.5, z, inv_w),
-                front_facing: tri.front_facing,
-                primitive_id: tri.primitive,
-                helper: true,
-            };
-            (input, varyings)
-        });
+        // 1–2. Every lane's window depth, 1/w and varyings, helpers included.
+        let mut inputs = self.quad_inputs(tri, pixel);
         // 3. The early depth test of each covered lane: a lane that fails becomes a helper.
         let live: [bool; 4] = std::array::from_fn(|l| {
-            covered[l]
-                && !(st.depth.test
-                    && early
-                    && !st
-                        .depth
-                        .func
-                        .passes(inputs[l].0.frag_coord.z, self.depth[tile_index(pixel(l))]))
+            let z = inputs[l].0.frag_coord.z;
+            covered[l] && !(st.depth.test && early && !st.depth.func.passes(z, self.depth[self.index(pixel(l))]))
         });
-        let failed_early = (0..4).filter(|&l| covered[l] && !live[l]).count() as u64;
-        self.stats.fragments_depth_failed += failed_early;
         for l in (0..4).filter(|&l| covered[l] && !live[l]) {
+            self.stats.fragments_depth_failed += 1;
             self.trace_failed_early(tri, pixel(l), &inputs[l]);
         }
         if !live.contains(&true) {
@@ -151,52 +128,93 @@ impl<V: Varyings> Tile<'_, '_, V> {
             [&inputs[0].1, &inputs[1].1, &inputs[2].1, &inputs[3].1],
         );
         for (l, output) in outputs.into_iter().enumerate().filter(|&(l, _)| live[l]) {
+            self.finish_lane(color, tri, pixel(l), &inputs[l], output, early);
+        }
+    }
+
+    /// The tile index of window pixel `(x, y)`.
+    #[inline(always)]
+    fn index(&self, (x, y): (i32, i32)) -> usize {
+        (y - self.rect[1]) as usize * TILE + (x - self.rect[0]) as usize
+    }
+
+    /// Steps 1–2 for the quad's four pixels `pixel(lane)`: window depth, 1/w and the varyings,
+    /// each lane a helper until the early test has passed it.
+    fn quad_inputs(&self, tri: &SetupTriangle<V>, pixel: impl Fn(usize) -> (i32, i32)) -> [(FragmentIn, V); 4] {
+        let (lo, hi) = self.ctx.depth_bounds;
+        std::array::from_fn(|l| {
             let (x, y) = pixel(l);
-            let k = tile_index((x, y));
-            let (input, varyings) = &inputs[l];
-            let z = input.frag_coord.z;
-            let traced = self.traced == Some((x, y));
-            let mut r = traced.then(|| {
-                let (i, j) = ((x - tri.bbox[0]) as f32, (y - tri.bbox[1]) as f32);
-                record(tri, *varyings, (i, j), z, st.depth.test.then(|| self.depth[k]))
-            });
-            self.stats.fragments_shaded += 1;
-            let Some((src, frag_depth)) = output.resolve() else {
-                self.stats.fragments_discarded += 1;
-                self.records.extend(r);
-                continue;
+            let (i, j) = ((x - tri.bbox[0]) as f32, (y - tri.bbox[1]) as f32);
+            let z = clamp_to_range(tri.z.along_row(tri.z.row_start(j), i), lo, hi);
+            let inv_w = tri.inv_w.along_row(tri.inv_w.row_start(j), i);
+            let varyings = tri.planes.pixel(&tri.planes.row_start(j), i, 1.0 / inv_w);
+            let input = FragmentIn {
+                frag_coord: Vec4::new(x as f32 + 0.5, y as f32 + 0.5, z, inv_w),
+                front_facing: tri.front_facing,
+                primitive_id: tri.primitive,
+                helper: true,
             };
-            if let Some(r) = r.as_mut() {
-                r.shader_output = Some(src);
-            }
-            // 5. The depth write after an early test, or the late test with the shader's depth.
-            if st.depth.test {
-                if early {
-                    if st.depth.write {
-                        self.depth[k] = z;
+            (input, varyings)
+        })
+    }
+
+    /// Steps 5–7 of one lane that is not a helper, at window pixel `(x, y)`, from its shading
+    /// `output`: the depth write after an early test or the late test, blending, the store and
+    /// the coverage id; counted, and recorded when it is the traced pixel.
+    fn finish_lane<C, O>(
+        &mut self,
+        color: &mut C,
+        tri: &SetupTriangle<V>,
+        (x, y): (i32, i32),
+        (input, varyings): &(FragmentIn, V),
+        output: O,
+        early: bool,
+    ) where
+        C: ColorStore + ?Sized,
+        O: FragmentOutput,
+    {
+        let st = self.ctx.state;
+        let (k, z) = (self.index((x, y)), input.frag_coord.z);
+        let mut r = (self.traced == Some((x, y))).then(|| {
+            let (i, j) = ((x - tri.bbox[0]) as f32, (y - tri.bbox[1]) as f32);
+            record(tri, *varyings, (i, j), z, st.depth.test.then(|| self.depth[k]))
+        });
+        self.stats.fragments_shaded += 1;
+        let Some((src, frag_depth)) = output.resolve() else {
+            self.stats.fragments_discarded += 1;
+            self.records.extend(r);
+            return;
+        };
+        if let Some(r) = r.as_mut() {
+            r.shader_output = Some(src);
+        }
+        // 5. The depth write after an early test, or the late test with the shader's depth.
+        if st.depth.test {
+            if early {
+                if st.depth.write {
+                    self.depth[k] = z;
+                }
+            } else {
+                let depth = frag_depth.unwrap_or(z);
+                if let Some(r) = r.as_mut() {
+                    r.depth = depth;
+                }
+                if !test_and_write(&st.depth, depth, &mut self.depth[k]) {
+                    self.stats.fragments_depth_failed += 1;
+                    if let Some(mut r) = r {
+                        r.depth_test = DepthOutcome::Failed;
+                        self.records.push(r);
                     }
-                } else {
-                    let depth = frag_depth.unwrap_or(z);
-                    if let Some(r) = r.as_mut() {
-                        r.depth = depth;
-                    }
-                    if !test_and_write(&st.depth, depth, &mut self.depth[k]) {
-                        self.stats.fragments_depth_failed += 1;
-                        if let Some(mut r) = r {
-                            r.depth_test = DepthOutcome::Failed;
-                            self.records.push(r);
-                        }
-                        continue;
-                    }
+                    return;
                 }
             }
-            // 6–7. Blending, the store and the coverage id.
-            self.blend_and_store(color, k, src, tri.primitive);
-            self.stats.fragments_written += 1;
-            if let Some(mut r) = r {
-                r.written = Some(color.load(k));
-                self.records.push(r);
-            }
+        }
+        // 6–7. Blending, the store and the coverage id.
+        self.blend_and_store(color, k, src, tri.primitive);
+        self.stats.fragments_written += 1;
+        if let Some(mut r) = r {
+            r.written = Some(color.load(k));
+            self.records.push(r);
         }
     }
 
@@ -205,7 +223,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         if self.traced != Some((x, y)) {
             return;
         }
-        let k = (y - self.rect[1]) as usize * TILE + (x - self.rect[0]) as usize;
+        let k = self.index((x, y));
         let (i, j) = ((x - tri.bbox[0]) as f32, (y - tri.bbox[1]) as f32);
         let mut r = record(tri, *varyings, (i, j), input.frag_coord.z, Some(self.depth[k]));
         r.depth_test = DepthOutcome::Failed;

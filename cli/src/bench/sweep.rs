@@ -476,22 +476,15 @@ pub fn plot(points: &[Point], peer: Option<&PeerPoint>, title: &str) -> Canvas {
         ("wgpu peer (square)", Pen::solid(Rgb::RED, 5.0)),
     ];
     legend(&mut c, (615.0, 50.0), 1, &entries);
-    c.text(
-        (615.0, 130.0),
-        "dot size: supersampling",
-        1,
-        Rgb::BLACK,
-        Anchor::TOP_LEFT,
-    );
-    c.text((615.0, 144.0), "1, 2 or 4 per side", 1, Rgb::BLACK, Anchor::TOP_LEFT);
-    c.text((615.0, 164.0), "ringed: MSAA 4 or 8", 1, Rgb::BLACK, Anchor::TOP_LEFT);
-    c.text(
-        (615.0, 178.0),
-        "black centre: mipmapped",
-        1,
-        Rgb::BLACK,
-        Anchor::TOP_LEFT,
-    );
+    let notes = [
+        (130.0, "dot size: supersampling"),
+        (144.0, "1, 2 or 4 per side"),
+        (164.0, "ringed: MSAA 4 or 8"),
+        (178.0, "black centre: mipmapped"),
+    ];
+    for (y, note) in notes {
+        c.text((615.0, y), note, 1, Rgb::BLACK, Anchor::TOP_LEFT);
+    }
     c
 }
 
