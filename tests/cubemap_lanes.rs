@@ -8,16 +8,7 @@ use prism::texture::{CubeMap, CubeSampler, FaceTie, Filter, SimdLevel, ZeroDirec
 use prism_shaders::SamplerCube;
 
 mod common;
-use common::Rng;
-
-/// A map of pseudo-random texels, so a wrong texel or weight shows.
-fn random_map(size: u32, seed: u64) -> CubeMap {
-    let mut rng = Rng(seed);
-    let faces: Vec<Vec<u8>> = (0..6)
-        .map(|_| (0..size * size * 4).map(|_| rng.next_u64() as u8).collect())
-        .collect();
-    CubeMap::from_rgba8(size, std::array::from_fn(|f| faces[f].as_slice())).unwrap()
-}
+use common::{Rng, random_map};
 
 /// Components chosen to hit every special case of the scalar sampler.
 const SPECIAL: [f32; 22] = [

@@ -4,21 +4,13 @@
 
 use glam::{DVec3, Vec3, Vec4};
 use prism::texture::{
-    CubeMap, CubeSampler, Face, FaceTie, Filter, FilterModel, MipLevels, MipSampler, SimdLevel, face_direction,
-    levels_at, quad_lod,
+    CubeSampler, Face, FaceTie, Filter, FilterModel, MipLevels, MipSampler, SimdLevel, face_direction, levels_at,
+    quad_lod,
 };
 use prism_shaders::SamplerCube;
 
 mod common;
-use common::Rng;
-
-fn random_map(size: u32, seed: u64) -> CubeMap {
-    let mut rng = Rng(seed);
-    let faces: Vec<Vec<u8>> = (0..6)
-        .map(|_| (0..size * size * 4).map(|_| rng.next_u64() as u8).collect())
-        .collect();
-    CubeMap::from_rgba8(size, std::array::from_fn(|f| faces[f].as_slice())).unwrap()
-}
+use common::{Rng, random_map};
 
 #[test]
 fn each_level_is_the_rounded_mean_of_the_four_texels_above_it() {

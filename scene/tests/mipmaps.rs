@@ -2,24 +2,13 @@
 //! both per-pixel paths at every SIMD level, unchanged where no lookup is minified, changed
 //! where it is, traced as drawn, and refused with multisampling.
 
-use std::path::{Path, PathBuf};
-
 use prism::texture::SimdLevel;
 use prism::{ColorFormat, Pipeline, ShadingPath};
 use prism_scene::Scene;
 use prism_scene::render::{self, RenderOptions};
 
-const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
-
-fn scene_files() -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(Path::new(ROOT).join("assets/scenes"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    files.sort();
-    files
-}
+mod common;
+use common::scene_files;
 
 fn mipmapped(mut scene: Scene) -> Scene {
     scene.settings.mipmaps = true;

@@ -17,23 +17,14 @@ use prism_scene::Scene;
 use prism_scene::render::{self, Ablation, RenderOptions};
 use serde::Deserialize;
 
-/// The workspace root, where `assets/` is.
-const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+mod common;
+use common::{ROOT, scene_files};
+
 /// This crate, where `tests/golden/` is.
 const CRATE: &str = env!("CARGO_MANIFEST_DIR");
 
 fn bless() -> bool {
     std::env::var_os("PRISM_BLESS").is_some_and(|v| v == "1")
-}
-
-fn scene_files() -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(Path::new(ROOT).join("assets/scenes"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    files.sort();
-    files
 }
 
 /// The golden size: the scene's aspect, scaled down to about 256×256 pixels of area.

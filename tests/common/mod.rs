@@ -26,6 +26,16 @@ impl Rng {
     }
 }
 
+/// A cube map of pseudo-random texels (`size` a side, from `seed`), so a wrong texel or
+/// weight shows.
+pub fn random_map(size: u32, seed: u64) -> prism::texture::CubeMap {
+    let mut rng = Rng(seed);
+    let faces: Vec<Vec<u8>> = (0..6)
+        .map(|_| (0..size * size * 4).map(|_| rng.next_u64() as u8).collect())
+        .collect();
+    prism::texture::CubeMap::from_rgba8(size, std::array::from_fn(|f| faces[f].as_slice())).unwrap()
+}
+
 /// NDC for a window position on a `w`×`h` viewport.
 pub fn ndc(x: f64, y: f64, w: u32, h: u32) -> (f32, f32) {
     ((2.0 * x / w as f64 - 1.0) as f32, (2.0 * y / h as f64 - 1.0) as f32)
