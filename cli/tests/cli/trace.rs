@@ -87,8 +87,10 @@ fn trace_json_has_the_documented_fields() {
             "written_unorm8",
         ]
     );
+    assert_eq!(keys(&v["sampler"]), ["filter", "mipmaps", "model", "seamless"]);
     let lookup = &glass["lookups"][0];
-    assert_eq!(keys(lookup), ["channel", "direction", "texel", "value"]);
+    assert_eq!(keys(lookup), ["channel", "direction", "mip", "texel", "value"]);
+    assert!(lookup["mip"].is_null(), "{lookup}");
     assert_eq!(
         keys(&lookup["texel"]),
         ["face", "i0_j0", "nearest", "st", "texels", "weights"]
@@ -126,4 +128,21 @@ fn trace_refuses_a_pixel_outside_the_image() {
     }
     assert_fails(&run_in(&dir, &["trace", "x", "5"]), "is not a whole number");
     assert_fails(&run_in(&dir, &["trace", "missing.toml", "1", "5"]), "missing.toml");
+}
+
+/// A mipmapped trace: each lookup with its quad's level of detail, in the text and the JSON.
+#[test]
+fn a_mipmapped_trace_gives_each_lookup_its_level_of_detail() {
+    let dir = temp_dir("trace-mip");
+    let text = trace(&dir, &["--mipmaps", "true", "64", "64"]);
+    assert!(text.contains("mipmapped (each quad's level of detail)"), "{text}");
+    assert!(text.contains("      lod          λ "), "{text}");
+    let v: serde_json::Value =
+        serde_json::from_str(&trace(&dir, &["--mipmaps", "true", "--json", "64", "64"])).unwrap();
+    assert_eq!(v["sampler"]["mipmaps"], true);
+    for f in v["fragments"].as_array().unwrap() {
+        for l in f["lookups"].as_array().unwrap() {
+            assert_eq!(keys(&l["mip"]), ["lambda", "levels", "weight"], "{l}");
+        }
+    }
 }
