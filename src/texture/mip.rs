@@ -3,8 +3,8 @@
 //!
 //! 1. **Levels** ([`MipLevels`]): level `k + 1` is level `k` halved, each texel the rounded
 //!    mean of the 2×2 texels it covers (`(a + b + c + d + 2) / 4` per 8-bit channel), each face
-//!    on its own, down to 1×1: `glGenerateMipmap`'s box filter (an odd size drops its last row
-//!    and column). The same bytes are uploaded to the GPU peer, so both sides filter the same
+//!    on its own, down to 1×1: a box filter, the usual `glGenerateMipmap` (GL leaves its filter
+//!    to the implementation; an odd size drops its last row and column). The same bytes are uploaded to the GPU peer, so both sides filter the same
 //!    texels.
 //! 2. **Level of detail** ([`quad_lod`], §8.14.1): the derivatives of a lookup are the
 //!    differences across its 2×2 quad, taken coarsely as GPUs do (`dFdx = lane 1 − lane 0`,
