@@ -19,7 +19,7 @@ use glam::Vec4;
 
 use super::Tile;
 use super::reference::record;
-use crate::depth::{clamp_to_range, test_and_write};
+use crate::depth::clamp_to_range;
 use crate::draw::QUAD_ORDER;
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
@@ -189,25 +189,17 @@ impl<V: Varyings> Tile<'_, '_, V> {
             r.shader_output = Some(src);
         }
         // 5. The depth write after an early test, or the late test with the shader's depth.
-        if st.depth.test {
-            if early {
-                if st.depth.write {
-                    self.depth[k] = z;
-                }
-            } else {
-                let depth = frag_depth.unwrap_or(z);
-                if let Some(r) = r.as_mut() {
-                    r.depth = depth;
-                }
-                if !test_and_write(&st.depth, depth, &mut self.depth[k]) {
-                    self.stats.fragments_depth_failed += 1;
-                    if let Some(mut r) = r {
-                        r.depth_test = DepthOutcome::Failed;
-                        self.records.push(r);
-                    }
-                    return;
-                }
+        let (passed, late) = self.depth_step(k, z, frag_depth, early);
+        if let (Some(r), Some(depth)) = (r.as_mut(), late) {
+            r.depth = depth;
+        }
+        if !passed {
+            self.stats.fragments_depth_failed += 1;
+            if let Some(mut r) = r {
+                r.depth_test = DepthOutcome::Failed;
+                self.records.push(r);
             }
+            return;
         }
         // 6–7. Blending, the store and the coverage id.
         self.blend_and_store(color, k, src, tri.primitive);

@@ -43,6 +43,25 @@ impl<V: Varyings> Tile<'_, '_, V> {
         }
     }
 
+    /// Step 5 of a shaded fragment at tile index `k`, window depth `z` (§17.3.4): after an early
+    /// test only the write is left; a late test uses the shader's depth `frag_depth` where it
+    /// wrote one. Whether the fragment passed, and the depth a late test used.
+    #[inline(always)]
+    pub(super) fn depth_step(&mut self, k: usize, z: f32, frag_depth: Option<f32>, early: bool) -> (bool, Option<f32>) {
+        let st = self.ctx.state;
+        if !st.depth.test {
+            return (true, None);
+        }
+        if early {
+            if st.depth.write {
+                self.depth[k] = z;
+            }
+            return (true, None);
+        }
+        let depth = frag_depth.unwrap_or(z);
+        (test_and_write(&st.depth, depth, &mut self.depth[k]), Some(depth))
+    }
+
     /// Shades window pixel `(x, y)`, covered by `tri`, and returns what each step did.
     pub(super) fn shade_pixel<C, FS>(
         &mut self,
@@ -84,20 +103,14 @@ impl<V: Varyings> Tile<'_, '_, V> {
             return r;
         };
         r.shader_output = Some(src);
-        // 5. The depth test and write (§17.3.4): after an early test only the write is left;
-        //    a late test uses the shader's depth where it wrote one.
-        if st.depth.test {
-            if early {
-                if st.depth.write {
-                    self.depth[k] = z;
-                }
-            } else {
-                r.depth = frag_depth.unwrap_or(z);
-                if !test_and_write(&st.depth, r.depth, &mut self.depth[k]) {
-                    r.depth_test = DepthOutcome::Failed;
-                    return r;
-                }
-            }
+        // 5. The depth test and write (§17.3.4).
+        let (passed, late) = self.depth_step(k, z, frag_depth, early);
+        if let Some(depth) = late {
+            r.depth = depth;
+        }
+        if !passed {
+            r.depth_test = DepthOutcome::Failed;
+            return r;
         }
         // 6. Blending (§17.3.6), 7. the store in the framebuffer's format (§17.4), and the
         //    coverage id.
