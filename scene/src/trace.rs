@@ -324,6 +324,11 @@ impl<const QUADS: bool> Recording<'_, QUADS> {
 
 impl<const QUADS: bool> crate::render::Environment for Recording<'_, QUADS> {
     const QUADS: bool = QUADS;
+    // Its single lookups are logged too.
+    type Single = Self;
+    fn single(&self) -> &Self {
+        self
+    }
 }
 
 impl<const QUADS: bool> SamplerCube for Recording<'_, QUADS> {

@@ -67,6 +67,10 @@ impl<V: Varyings> Tile<'_, '_, V> {
         C: ColorStore + ?Sized,
         FS: FragmentStage<V>,
     {
+        if FS::QUADS {
+            // Refused before any drawing (`DrawError::State`); not compiled for such programs.
+            unreachable!("a quad program on a multisampled framebuffer");
+        }
         let st = self.ctx.state;
         let early = st.early_z || !st.depth.test;
         if !REFERENCE && const { gather::queues::<V, FS>() } && self.ctx.path == ShadingPath::Fast && early {

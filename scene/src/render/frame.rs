@@ -6,6 +6,7 @@ use std::fmt;
 use std::time::{Duration, Instant};
 
 use glam::Vec4;
+use prism_shaders::glsl::SamplerCube;
 use prism_shaders::{SurfaceVaryings, VertexIn};
 
 use prism::draw::{Draw, Program};
@@ -236,20 +237,39 @@ fn draw_object<D: DrawCall, S: Environment>(
     o: &PreparedObject,
     env: &S,
 ) -> Result<D::Out, DrawError> {
+    let (vertices, indices, state) = (&o.mesh.vertices[..], &o.mesh.indices[..], &o.state);
+    macro_rules! lanes {
+        ($shader:expr) => {{
+            let program = LaneProgram {
+                shader: $shader,
+                transforms: &o.transforms,
+                env,
+                opacity: o.opacity,
+            };
+            calls.issue(fb, state, &Draw::with_program(vertices, indices, program))
+        }};
+    }
+    match (&o.shader, o.per_fragment) {
+        (PreparedShader::Fresnel(s), false) => lanes!(*s),
+        (PreparedShader::Fresnel(s), true) => lanes!(PerFragment(s)),
+        (PreparedShader::Chromatic(s), false) => lanes!(*s),
+        (PreparedShader::Chromatic(s), true) => lanes!(PerFragment(s)),
+        (PreparedShader::PhongRefract(_) | PreparedShader::Plain(_), _) => draw_single(calls, fb, o, env.single()),
+    }
+}
+
+/// The draw of an object whose shader has no four-lane form, one fragment at a time.
+fn draw_single<D: DrawCall, S: SamplerCube + Sync>(
+    calls: &D,
+    fb: &mut Framebuffer,
+    o: &PreparedObject,
+    env: &S,
+) -> Result<D::Out, DrawError> {
     let t = &o.transforms;
     let (vertices, indices, state) = (&o.mesh.vertices[..], &o.mesh.indices[..], &o.state);
     let alpha = o.opacity;
     let out = move |c: Vec4| with_opacity(c, alpha);
     macro_rules! draw {
-        (lanes $shader:expr) => {{
-            let program = LaneProgram {
-                shader: $shader,
-                transforms: t,
-                env,
-                opacity: alpha,
-            };
-            calls.issue(fb, state, &Draw::with_program(vertices, indices, program))
-        }};
         ($vs:expr, $fs:expr) => {
             calls.issue(
                 fb,
@@ -264,10 +284,6 @@ fn draw_object<D: DrawCall, S: Environment>(
         };
     }
     match (&o.shader, o.per_fragment) {
-        (PreparedShader::Fresnel(s), false) => draw!(lanes * s),
-        (PreparedShader::Fresnel(s), true) => draw!(lanes PerFragment(s)),
-        (PreparedShader::Chromatic(s), false) => draw!(lanes * s),
-        (PreparedShader::Chromatic(s), true) => draw!(lanes PerFragment(s)),
         (PreparedShader::PhongRefract(s), false) => {
             draw!(|v| s.vertex(t, v), |v| s.fragment(env, v))
         }
@@ -276,5 +292,8 @@ fn draw_object<D: DrawCall, S: Environment>(
         }
         (PreparedShader::Plain(s), false) => draw!(|v| s.vertex(t, v), |v: &Vec4| *v),
         (PreparedShader::Plain(s), true) => draw!(|v| SurfaceVaryings::vertex(t, v), |v| s.fragment_per_fragment(v)),
+        (PreparedShader::Fresnel(_) | PreparedShader::Chromatic(_), _) => {
+            unreachable!("lane shaders are drawn by draw_object")
+        }
     }
 }

@@ -24,12 +24,27 @@ use super::frame::{attributes, with_opacity};
 pub trait Environment: SamplerCube + Sync {
     /// Whether the four-lane lookups are quad lookups (a mipmapped sampler).
     const QUADS: bool = false;
+    /// What a program shaded one fragment at a time samples: the same values as `self` outside
+    /// a quad (a mipmapped sampler's base level).
+    type Single: SamplerCube + Sync;
+    /// The sampler of single lookups. Such programs are compiled once per `Single` type, not
+    /// once per environment.
+    fn single(&self) -> &Self::Single;
 }
 
-impl Environment for prism::texture::CubeSampler<'_> {}
+impl<'a> Environment for prism::texture::CubeSampler<'a> {
+    type Single = Self;
+    fn single(&self) -> &Self {
+        self
+    }
+}
 
-impl Environment for prism::texture::MipSampler<'_> {
+impl<'a> Environment for prism::texture::MipSampler<'a> {
     const QUADS: bool = true;
+    type Single = prism::texture::CubeSampler<'a>;
+    fn single(&self) -> &Self::Single {
+        &self.base
+    }
 }
 
 /// A shader with a four-lane fragment stage, in one of its two forms: its varyings, its
