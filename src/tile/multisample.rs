@@ -53,6 +53,26 @@ struct Waiting<V> {
     primitive: [u32; 4],
 }
 
+impl<V: Varyings> Waiting<V> {
+    /// No pixel waiting.
+    fn empty() -> Self {
+        let none = FragmentIn {
+            frag_coord: Vec4::ZERO,
+            front_facing: true,
+            primitive_id: 0,
+            helper: false,
+        };
+        Waiting {
+            len: 0,
+            pixel: [usize::MAX; 4],
+            live: [0; 4],
+            inputs: [none; 4],
+            varyings: [V::from_components(&[0.0; crate::interpolate::MAX_COMPONENTS]); 4],
+            primitive: [0; 4],
+        }
+    }
+}
+
 impl<V: Varyings> Tile<'_, '_, V> {
     /// A multisampled draw's triangles: four pixels at a time where the program allows
     /// (module docs), else one at a time on the reference steps (and always when `REFERENCE`).
@@ -155,11 +175,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let early = st.early_z && !FS::Output::WRITES_DEPTH;
         let mut live = mask;
         if st.depth.test && early {
-            for s in samples() {
-                if !st.depth.func.passes(z_at(s), self.depth[plane(s)]) {
-                    live &= !(1 << s);
-                }
-            }
+            live = self.samples_passing(tri, (i, j), k, (mask, positions), false);
             if live == 0 {
                 r.depth_test = DepthOutcome::Failed;
                 return r;
@@ -214,28 +230,12 @@ impl<V: Varyings> Tile<'_, '_, V> {
         C: ColorStore + ?Sized,
         FS: FragmentStage<V>,
     {
-        let st = self.ctx.state;
-        let (lo, hi) = self.ctx.depth_bounds;
-        let none = FragmentIn {
-            frag_coord: Vec4::ZERO,
-            front_facing: true,
-            primitive_id: 0,
-            helper: false,
-        };
-        let mut w = Waiting {
-            len: 0,
-            pixel: [usize::MAX; 4],
-            live: [0; 4],
-            inputs: [none; 4],
-            varyings: [V::from_components(&[0.0; crate::interpolate::MAX_COMPONENTS]); 4],
-            primitive: [0; 4],
-        };
+        let mut w = Waiting::empty();
         let mut n = DrawStats::default();
         for &t in list {
             let (tri, e) = (binned(setup, t), binned_in(edges, t));
             let (b, r) = (tri.bbox, self.rect);
             for y in b[1].max(r[1])..b[3].min(r[3]) {
-                let j = (y - tri.bbox[1]) as f32;
                 // Each sample's covered pixels in this row, and the pixels any sample covers.
                 let spans = row_spans(e, y, (b[0].max(r[0]), b[2].min(r[2])), positions);
                 let spans = &spans[..positions.len()];
@@ -244,50 +244,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 for x in from..to {
                     let mask =
                         (0..spans.len()).fold(0u32, |m, s| m | (u32::from(spans[s].0 <= x && x < spans[s].1) << s));
-                    if mask == 0 {
-                        continue;
-                    }
-                    n.fragments_covered += 1;
-                    let k = (y - self.rect[1]) as usize * TILE + (x - self.rect[0]) as usize;
-                    let i = (x - tri.bbox[0]) as f32;
-                    // 1.–3. as in `shade_samples`: depth at the centre and per sample, the early
-                    //    test per sample, and (the shading cannot change it) the write now.
-                    let z = depth_at(tri, (i, j), (0.0, 0.0), (lo, hi));
-                    let mut live = mask;
-                    if st.depth.test {
-                        for s in (0..positions.len()).filter(|s| mask & (1 << s) != 0) {
-                            let zs = depth_at(tri, (i, j), offset_from_centre(positions[s]), (lo, hi));
-                            let p = s * TILE * TILE + k;
-                            if !st.depth.func.passes(zs, self.depth[p]) {
-                                live &= !(1 << s);
-                            } else if st.depth.write {
-                                self.depth[p] = zs;
-                            }
-                        }
-                        if live == 0 {
-                            n.fragments_depth_failed += 1;
-                            continue;
-                        }
-                    }
-                    if w.pixel[..w.len].contains(&k) {
-                        self.shade_waiting(color, &mut w, fragment);
-                    }
-                    let inv_w = tri.inv_w.along_row(tri.inv_w.row_start(j), i);
-                    let slot = w.len;
-                    let at = interpolation_offset(st.centroid, (mask, positions));
-                    w.varyings[slot] = interpolated(tri, (i, j), at);
-                    w.inputs[slot] = FragmentIn {
-                        frag_coord: Vec4::new(x as f32 + 0.5, y as f32 + 0.5, z, inv_w),
-                        front_facing: tri.front_facing,
-                        primitive_id: tri.primitive,
-                        helper: false,
-                    };
-                    (w.pixel[slot], w.live[slot], w.primitive[slot]) = (k, live, tri.primitive);
-                    w.len += 1;
-                    n.fragments_shaded += 1;
-                    n.fragments_written += 1;
-                    if w.len == 4 {
-                        self.shade_waiting(color, &mut w, fragment);
+                    if mask != 0 {
+                        self.lane_pixel(color, tri, (x, y), (mask, positions), (&mut w, &mut n), fragment);
                     }
                 }
             }
@@ -296,6 +254,84 @@ impl<V: Varyings> Tile<'_, '_, V> {
             self.shade_waiting(color, &mut w, fragment);
         }
         self.stats += n;
+    }
+
+    /// One pixel of [`Tile::multisampled_lanes`], whose samples `mask` `tri` covers: 1.–3. as in
+    /// [`Tile::shade_samples`] (depth at the centre and per sample, the early test per sample,
+    /// and, since the shading cannot change it, the depth write now), then into the waiting
+    /// group, shaded when it is full or when this pixel is already in it.
+    #[inline(always)]
+    fn lane_pixel<C, FS>(
+        &mut self,
+        color: &mut C,
+        tri: &SetupTriangle<V>,
+        (x, y): (i32, i32),
+        (mask, positions): (u32, &[[u8; 2]]),
+        (w, n): (&mut Waiting<V>, &mut DrawStats),
+        fragment: &FS,
+    ) where
+        C: ColorStore + ?Sized,
+        FS: FragmentStage<V>,
+    {
+        let st = self.ctx.state;
+        n.fragments_covered += 1;
+        let k = (y - self.rect[1]) as usize * TILE + (x - self.rect[0]) as usize;
+        let (i, j) = ((x - tri.bbox[0]) as f32, (y - tri.bbox[1]) as f32);
+        let z = depth_at(tri, (i, j), (0.0, 0.0), self.ctx.depth_bounds);
+        let mut live = mask;
+        if st.depth.test {
+            live = self.samples_passing(tri, (i, j), k, (mask, positions), st.depth.write);
+            if live == 0 {
+                n.fragments_depth_failed += 1;
+                return;
+            }
+        }
+        if w.pixel[..w.len].contains(&k) {
+            self.shade_waiting(color, w, fragment);
+        }
+        let inv_w = tri.inv_w.along_row(tri.inv_w.row_start(j), i);
+        let slot = w.len;
+        let at = interpolation_offset(st.centroid, (mask, positions));
+        w.varyings[slot] = interpolated(tri, (i, j), at);
+        w.inputs[slot] = FragmentIn {
+            frag_coord: Vec4::new(x as f32 + 0.5, y as f32 + 0.5, z, inv_w),
+            front_facing: tri.front_facing,
+            primitive_id: tri.primitive,
+            helper: false,
+        };
+        (w.pixel[slot], w.live[slot], w.primitive[slot]) = (k, live, tri.primitive);
+        w.len += 1;
+        n.fragments_shaded += 1;
+        n.fragments_written += 1;
+        if w.len == 4 {
+            self.shade_waiting(color, w, fragment);
+        }
+    }
+
+    /// The samples of `mask` (bit `s` for `positions[s]`) of the pixel at tile index `k` that
+    /// pass the depth test at their own depth, writing each passing sample's depth where
+    /// `write`.
+    #[inline(always)]
+    fn samples_passing(
+        &mut self,
+        tri: &SetupTriangle<V>,
+        (i, j): (f32, f32),
+        k: usize,
+        (mask, positions): (u32, &[[u8; 2]]),
+        write: bool,
+    ) -> u32 {
+        let func = self.ctx.state.depth.func;
+        let mut live = mask;
+        for s in (0..positions.len()).filter(|s| mask & (1 << s) != 0) {
+            let zs = depth_at(tri, (i, j), offset_from_centre(positions[s]), self.ctx.depth_bounds);
+            let p = s * TILE * TILE + k;
+            if !func.passes(zs, self.depth[p]) {
+                live &= !(1 << s);
+            } else if write {
+                self.depth[p] = zs;
+            }
+        }
+        live
     }
 
     /// Shades the waiting pixels with one `shade4` (a partial group padded with its last
