@@ -16,6 +16,7 @@
 //! Pipeline::new().draw(&mut fb, &State::default(), &draw).unwrap();
 //! ```
 
+use prism_shaders::lanes::from_fn4;
 use std::marker::PhantomData;
 
 use glam::Vec4;
@@ -44,7 +45,7 @@ pub trait Program<A>: Sync {
     /// [`fragment`](Self::fragment) return, which is what the default does.
     #[inline(always)]
     fn fragment4(&self, fragments: &[FragmentIn; 4], varyings: [&Self::Varyings; 4]) -> [Self::Output; 4] {
-        std::array::from_fn(|l| self.fragment(&fragments[l], varyings[l]))
+        from_fn4(|l| self.fragment(&fragments[l], varyings[l]))
     }
 
     /// Whether the fragment stage takes derivatives across a 2×2 quad (`dFdx`, `dFdy`, the

@@ -7,6 +7,7 @@
 //! [`GLSL_VERTEX`] and [`GLSL_FRAGMENT`] (`chromatic.vert`, `chromatic.frag`), which the `prism-glsl`
 //! backend runs on desktop OpenGL.
 
+use crate::lanes::{from_fn4, map4};
 use glam::{Vec3, Vec4};
 
 use crate::glsl::{SamplerCube, dot, mix, normalize, pow, reflect, refract};
@@ -119,11 +120,11 @@ impl Chromatic {
     /// wide ([`SamplerCube::texture4`]): line for line the same shader, the same four results.
     #[inline(always)]
     pub fn fragment4(&self, env: &impl SamplerCube, v: [&ChromaticVaryings; 4]) -> [Vec4; 4] {
-        let refract_r = env.texture_channel4(v.map(|v| &v.refract_r), 0); // refractColor.r = vec3(texture(Cubemap, RefractR)).r;
-        let refract_g = env.texture_channel4(v.map(|v| &v.refract_g), 1); // refractColor.g = vec3(texture(Cubemap, RefractG)).g;
-        let refract_b = env.texture_channel4(v.map(|v| &v.refract_b), 2); // refractColor.b = vec3(texture(Cubemap, RefractB)).b;
-        let reflect_color = env.texture4(v.map(|v| &v.reflect)); // reflectColor = vec3(texture(Cubemap, Reflect));
-        std::array::from_fn(|l| {
+        let refract_r = env.texture_channel4(map4(v, |v| &v.refract_r), 0); // refractColor.r = vec3(texture(Cubemap, RefractR)).r;
+        let refract_g = env.texture_channel4(map4(v, |v| &v.refract_g), 1); // refractColor.g = vec3(texture(Cubemap, RefractG)).g;
+        let refract_b = env.texture_channel4(map4(v, |v| &v.refract_b), 2); // refractColor.b = vec3(texture(Cubemap, RefractB)).b;
+        let reflect_color = env.texture4(map4(v, |v| &v.reflect)); // reflectColor = vec3(texture(Cubemap, Reflect));
+        from_fn4(|l| {
             let refract_color = Vec3::new(refract_r[l], refract_g[l], refract_b[l]);
             let color = mix(refract_color, reflect_color[l].truncate(), v[l].ratio); // color = mix(refractColor, reflectColor, Ratio);
             color.extend(1.0) // gl_FragColor = vec4(color, 1.0);

@@ -7,6 +7,7 @@
 //! [`GLSL_VERTEX`] and [`GLSL_FRAGMENT`] (`fresnel.vert`, `fresnel.frag`), which the `prism-glsl`
 //! backend runs on desktop OpenGL.
 
+use crate::lanes::{from_fn4, map4};
 use glam::{Vec3, Vec4};
 
 use crate::glsl::{SamplerCube, dot, mix, normalize, pow, reflect, refract};
@@ -98,9 +99,9 @@ impl Fresnel {
     /// wide ([`SamplerCube::texture4`]): line for line the same shader, the same four results.
     #[inline(always)]
     pub fn fragment4(&self, env: &impl SamplerCube, v: [&FresnelVaryings; 4]) -> [Vec4; 4] {
-        let refract_color = env.texture4(v.map(|v| &v.refract)); // vec3 refractColor = vec3(texture(Cubemap, Refract));
-        let reflect_color = env.texture4(v.map(|v| &v.reflect)); // vec3 reflectColor = vec3(texture(Cubemap, Reflect));
-        std::array::from_fn(|l| {
+        let refract_color = env.texture4(map4(v, |v| &v.refract)); // vec3 refractColor = vec3(texture(Cubemap, Refract));
+        let reflect_color = env.texture4(map4(v, |v| &v.reflect)); // vec3 reflectColor = vec3(texture(Cubemap, Reflect));
+        from_fn4(|l| {
             let color = mix(refract_color[l].truncate(), reflect_color[l].truncate(), v[l].ratio); // color = mix(refractColor, reflectColor, Ratio);
             color.extend(1.0) // gl_FragColor = vec4(color, 1.0);
         })

@@ -28,14 +28,14 @@ pub trait SamplerCube {
     /// calls; this is what the default does.
     #[inline]
     fn texture4(&self, dirs: [&Vec3; 4]) -> [Vec4; 4] {
-        dirs.map(|d| self.texture(*d))
+        crate::lanes::map4(dirs, |d| self.texture(*d))
     }
 
     /// Channel `channel` of [`texture4`](Self::texture4): exactly four
     /// [`texture_channel`](Self::texture_channel) calls.
     #[inline]
     fn texture_channel4(&self, dirs: [&Vec3; 4], channel: usize) -> [f32; 4] {
-        dirs.map(|d| self.texture_channel(*d, channel))
+        crate::lanes::map4(dirs, |d| self.texture_channel(*d, channel))
     }
 }
 

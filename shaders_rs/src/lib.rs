@@ -28,6 +28,7 @@
 pub mod chromatic;
 pub mod fresnel;
 pub mod glsl;
+pub mod lanes;
 pub mod materials;
 pub mod optics;
 pub mod phong_refract;

@@ -28,6 +28,7 @@
 //! and the call into the AVX2 entry, made only after the CPU is seen to have AVX2.
 
 use glam::{Vec3, Vec4};
+use prism_shaders::lanes::map4;
 
 use super::model::FilterModel;
 use super::sampler::{CubeSampler, Filter};
@@ -129,7 +130,7 @@ impl CubeSampler<'_> {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: the kernel uses SSE2 only, which every x86-64 CPU has.
             (SimdLevel::Sse2 | SimdLevel::Avx2, FilterModel::Exact) => unsafe { sse2::sample4(self, dirs) },
-            _ => dirs.map(|d| self.scalar_texture(*d)),
+            _ => map4(dirs, |d| self.scalar_texture(*d)),
         }
     }
 
@@ -141,7 +142,7 @@ impl CubeSampler<'_> {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: as for `texture_lanes`, SSE2 is part of the x86-64 baseline.
             (SimdLevel::Sse2 | SimdLevel::Avx2, FilterModel::Exact) => unsafe { sse2::sample_channel4(self, dirs, c) },
-            _ => dirs.map(|d| self.scalar_texture(*d).as_ref()[c & 3]),
+            _ => map4(dirs, |d| self.scalar_texture(*d).as_ref()[c & 3]),
         }
     }
 }
@@ -158,6 +159,7 @@ mod sse2 {
     use std::arch::x86_64::*;
 
     use glam::{Vec3, Vec4};
+    use prism_shaders::lanes::map4;
 
     use super::{CubeSampler, FaceTie, Filter};
 
@@ -385,7 +387,7 @@ mod sse2 {
                 texels.get(k2..k2 + row + 2),
                 texels.get(k3..k3 + row + 2),
             ) else {
-                return dirs.map(|d| sampler.scalar_texture(*d).as_ref()[c]); // never: k is in range
+                return map4(dirs, |d| sampler.scalar_texture(*d).as_ref()[c]); // never: k is in range
             };
             let (a0, a1, b0, b1) = (0, 1, row, row + 1);
             let t00 = _mm_setr_ps(

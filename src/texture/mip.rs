@@ -26,6 +26,7 @@
 
 use glam::{Vec3, Vec4};
 use prism_shaders::SamplerCube;
+use prism_shaders::lanes::{from_fn4, map4};
 
 use super::Face;
 use super::cubemap::CubeMap;
@@ -171,12 +172,12 @@ impl<'a> MipSampler<'a> {
     /// readable reference the four-lane form ([`SamplerCube::texture4`]) is tested against.
     pub fn texture_quad(&self, dirs: [&Vec3; 4]) -> [Vec4; 4] {
         let (d1, d2, f) = self.quad_levels(dirs);
-        let first = dirs.map(|d| self.at(d1).scalar_texture(*d));
+        let first = map4(dirs, |d| self.at(d1).scalar_texture(*d));
         if f == 0.0 {
             return first;
         }
-        let second = dirs.map(|d| self.at(d2).scalar_texture(*d));
-        std::array::from_fn(|l| first[l] * (1.0 - f) + second[l] * f)
+        let second = map4(dirs, |d| self.at(d2).scalar_texture(*d));
+        from_fn4(|l| first[l] * (1.0 - f) + second[l] * f)
     }
 }
 
@@ -203,7 +204,7 @@ impl SamplerCube for MipSampler<'_> {
             return first;
         }
         let second = self.at(d2).texture4(dirs);
-        std::array::from_fn(|l| first[l] * (1.0 - f) + second[l] * f)
+        from_fn4(|l| first[l] * (1.0 - f) + second[l] * f)
     }
 
     /// Channel `channel` of [`texture4`](Self::texture4), each level filtering that channel.
@@ -215,6 +216,6 @@ impl SamplerCube for MipSampler<'_> {
             return first;
         }
         let second = self.at(d2).texture_channel4(dirs, channel);
-        std::array::from_fn(|l| first[l] * (1.0 - f) + second[l] * f)
+        from_fn4(|l| first[l] * (1.0 - f) + second[l] * f)
     }
 }

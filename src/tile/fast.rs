@@ -25,6 +25,7 @@
 //! 56 instructions (callgrind); stored together, 2.12 to 1.94 ms.
 
 use glam::Vec4;
+use prism_shaders::lanes::from_fn4;
 
 use super::Tile;
 use crate::blend::blend;
@@ -189,7 +190,7 @@ impl<C: ColorStore + ?Sized, V: Varyings> Span<'_, C, V> {
         let (mut src, mut keep) = ([Vec4::ZERO; 4], [false; 4]);
         if FS::LANES {
             // A lane-wide fragment stage: the four at once.
-            let varyings: [V; 4] = std::array::from_fn(|l| quad_pixel(&self.quad, l));
+            let varyings: [V; 4] = from_fn4(|l| quad_pixel(&self.quad, l));
             let [v0, v1, v2, v3] = &varyings;
             let out = fragment.shade4(&[input(0), input(1), input(2), input(3)], [v0, v1, v2, v3]);
             for (l, o) in out.into_iter().enumerate() {

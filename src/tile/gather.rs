@@ -17,6 +17,7 @@
 //! flush in the fragments' order, which for any one pixel is API order.
 
 use glam::Vec4;
+use prism_shaders::lanes::{from_fn4, map4};
 
 use super::Tile;
 use crate::blend::blend;
@@ -240,13 +241,13 @@ impl<V: Varyings> Tile<'_, '_, V> {
         C: ColorStore + ?Sized,
         FS: FragmentStage<V>,
     {
-        let slots: [usize; 4] = std::array::from_fn(|l| queue.slot(l));
-        let inputs = slots.map(|s| queue.inputs[s]);
-        let [v0, v1, v2, v3] = slots.map(|s| &queue.varyings[s]);
+        let slots: [usize; 4] = from_fn4(|l| queue.slot(l));
+        let inputs = map4(slots, |s| queue.inputs[s]);
+        let [v0, v1, v2, v3] = map4(slots, |s| &queue.varyings[s]);
         let out = fragment.shade4(&inputs, [v0, v1, v2, v3]);
         // The lane path is taken only for shaders that cannot discard: every output has a colour.
-        let src = out.map(|o| o.resolve().map_or(Vec4::ZERO, |(s, _)| s));
-        let pixels = slots.map(|s| queue.pixel[s]);
+        let src = map4(out, |o| o.resolve().map_or(Vec4::ZERO, |(s, _)| s));
+        let pixels = map4(slots, |s| queue.pixel[s]);
         (queue.head, queue.len) = ((queue.head + 4) % RING, queue.len - 4);
         let st = self.ctx.state;
         let [p0, p1, p2, p3] = pixels;

@@ -12,6 +12,7 @@
 //! bits as the reference steps, which tests check.
 
 use glam::Vec4;
+use prism_shaders::lanes::from_fn4;
 
 use super::reference::record;
 use super::{SetUp, ShadingPath, Tile, counts_of, gather};
@@ -345,8 +346,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
     {
         let last = w.len - 1;
         let pick = |l: usize| l.min(last);
-        let inputs = [0, 1, 2, 3].map(|l| w.inputs[pick(l)]);
-        let out = fragment.shade4(&inputs, [0, 1, 2, 3].map(|l| &w.varyings[pick(l)]));
+        let inputs = from_fn4(|l| w.inputs[pick(l)]);
+        let out = fragment.shade4(&inputs, from_fn4(|l| &w.varyings[pick(l)]));
         for (l, out) in out.into_iter().enumerate().take(w.len) {
             let Some((src, _)) = out.resolve() else {
                 unreachable!("the lane path takes programs that cannot discard");

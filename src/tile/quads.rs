@@ -16,6 +16,7 @@
 //! a traced pixel is recorded here with what its quad gave it.
 
 use glam::Vec4;
+use prism_shaders::lanes::{from_fn4, map4};
 
 use super::Tile;
 use super::reference::record;
@@ -79,7 +80,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let lo = covered_rows.clone().map(|s| s.0).min().unwrap_or(0) & !1;
         let hi = covered_rows.map(|s| s.1).max().unwrap_or(0);
         for qx in (lo..hi).step_by(2) {
-            let covered = QUAD_ORDER.map(|(dx, dy)| {
+            let covered = map4(QUAD_ORDER, |(dx, dy)| {
                 let (a, b) = rows[dy as usize];
                 (a..b).contains(&(qx + dx))
             });
@@ -108,7 +109,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         // 1–2. Every lane's window depth, 1/w and varyings, helpers included.
         let mut inputs = self.quad_inputs(tri, pixel);
         // 3. The early depth test of each covered lane: a lane that fails becomes a helper.
-        let live: [bool; 4] = std::array::from_fn(|l| {
+        let live: [bool; 4] = from_fn4(|l| {
             let z = inputs[l].0.frag_coord.z;
             covered[l] && !(st.depth.test && early && !st.depth.func.passes(z, self.depth[self.index(pixel(l))]))
         });
@@ -142,7 +143,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
     /// each lane a helper until the early test has passed it.
     fn quad_inputs(&self, tri: &SetupTriangle<V>, pixel: impl Fn(usize) -> (i32, i32)) -> [(FragmentIn, V); 4] {
         let (lo, hi) = self.ctx.depth_bounds;
-        std::array::from_fn(|l| {
+        from_fn4(|l| {
             let (x, y) = pixel(l);
             let (i, j) = ((x - tri.bbox[0]) as f32, (y - tri.bbox[1]) as f32);
             let z = clamp_to_range(tri.z.along_row(tri.z.row_start(j), i), lo, hi);

@@ -13,6 +13,7 @@ use prism::draw::Program;
 use prism::fragment::FragmentIn;
 use prism::mesh::Vertex;
 use prism_shaders::glsl::SamplerCube;
+use prism_shaders::lanes::map4;
 use prism_shaders::{Chromatic, ChromaticVaryings, Fresnel, FresnelVaryings, SurfaceVaryings, Transforms, VertexIn};
 
 use super::PreparedSky;
@@ -137,9 +138,9 @@ impl<Sh: LaneShader, S: Environment> Program<Vertex> for LaneProgram<'_, Sh, S> 
 
     #[inline(always)]
     fn fragment4(&self, _: &[FragmentIn; 4], v: [&Sh::Varyings; 4]) -> [Vec4; 4] {
-        self.shader
-            .fragment4(self.transforms, self.env, v)
-            .map(|c| with_opacity(c, self.opacity))
+        map4(self.shader.fragment4(self.transforms, self.env, v), |c| {
+            with_opacity(c, self.opacity)
+        })
     }
 }
 
@@ -168,7 +169,7 @@ impl<S: Environment> Program<Vec2> for SkyProgram<'_, S> {
 
     #[inline(always)]
     fn fragment4(&self, _: &[FragmentIn; 4], ndc: [&Vec2; 4]) -> [Vec4; 4] {
-        let [a, b, c, d] = ndc.map(|ndc| self.sky.ray(*ndc));
+        let [a, b, c, d] = map4(ndc, |ndc| self.sky.ray(*ndc));
         self.env.texture4([&a, &b, &c, &d])
     }
 }
