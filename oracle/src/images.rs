@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 use image::ImageEncoder;
 use image::codecs::png::PngEncoder;
 
+use super::flip::magma_rgb8;
 use super::metrics::flip_error_map;
 use super::{CompareError, check_inputs};
 
@@ -236,7 +237,7 @@ pub fn write_diff_images(
 
     let flip = dir.join(format!("{name}-flip.png"));
     let heat = match flip_error_map(a, b) {
-        Some(map) => map.apply_color_lut(&nv_flip::magma_lut()).to_vec(),
+        Some(map) => magma_rgb8(&map),
         None => Vec::new(), // zero-sized image
     };
     write_png_atomic(&flip, w, h, &heat)?;

@@ -6,7 +6,8 @@
 //!
 //! - [`images`]: the inputs ([`Rgba8Image`], [`CoverageImage`]) and the diff PNGs
 //!   ([`write_diff_images`]).
-//! - [`metrics`]: per-pixel differences, NVIDIA FLIP (via `nv-flip`), coverage mismatches.
+//! - [`metrics`]: per-pixel differences, NVIDIA FLIP (the oracle's own port of NVIDIA's reference
+//!   implementation, checked to give its numbers), coverage mismatches.
 //! - [`tolerance`]: the checks a comparison must pass, and their TOML format.
 //! - [`report`]: the [`Report`], its JSON and its table.
 //!
@@ -43,6 +44,7 @@
 //! differing pixels. `measured` is `null` for a check that could not be measured (a
 //! `coverage-mismatches` check without coverage images), and such a check fails.
 
+mod flip;
 pub mod images;
 pub mod metrics;
 pub mod report;
@@ -173,8 +175,8 @@ pub fn compare_with(
 ) -> Result<Report, CompareError> {
     check_inputs(a, b, coverage)?;
     let pixels = metrics::pixel_stats(a, b, options.worst);
-    let mut flip_map = metrics::Flip::new(a, b);
-    let flip = flip_map.as_mut().map(|f| f.stats()).unwrap_or_default();
+    let flip_map = metrics::Flip::new(a, b);
+    let flip = flip_map.as_ref().map(|f| f.stats()).unwrap_or_default();
     let coverage = coverage.map(|(ca, cb)| {
         let mut stats = metrics::coverage_stats(ca, cb, options.coverage_examples);
         stats.triangles = metrics::triangle_stats((a, ca), (b, cb), options.coverage_examples);
@@ -189,7 +191,7 @@ pub fn compare_with(
     let verdict = Verdict::evaluate(tolerance, |check| match *check {
         Check::FlipMean(_) => Some(flip.mean as f64),
         Check::FlipPercentile { percentile, .. } => {
-            Some(flip_map.as_mut().map_or(0.0, |f| f.percentile(percentile)) as f64)
+            Some(flip_map.as_ref().map_or(0.0, |f| f.percentile(percentile)) as f64)
         }
         Check::MaxDiff(_) => Some(pixels.channels.max() as f64),
         Check::MeanDiff(_) => Some(pixels.channels.max_mean()),

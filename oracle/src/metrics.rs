@@ -4,6 +4,7 @@
 //! Differences are in 1/255 steps of the stored 8-bit values; a pixel's *difference* is the
 //! largest of its four channel differences.
 
+use super::flip;
 use super::images::{CoverageImage, Rgba8Image};
 use super::report::{
     ChannelStats, Channels, CoverageExample, CoverageStats, FlipStats, HISTOGRAM_BINS, HistogramBin, TriangleStats,
@@ -104,43 +105,40 @@ pub(crate) fn pixel_stats(a: &Rgba8Image, b: &Rgba8Image, worst_count: usize) ->
     }
 }
 
-/// The FLIP error map of `b` (test) against `a` (reference), RGB only; `None` for an empty
-/// image (the C++ library is not asked about zero-sized images).
-pub(crate) fn flip_error_map(a: &Rgba8Image, b: &Rgba8Image) -> Option<nv_flip::FlipImageFloat> {
+/// The FLIP error map of `b` (test) against `a` (reference), RGB only, one error a pixel in
+/// row-major order; `None` for an empty image.
+pub(crate) fn flip_error_map(a: &Rgba8Image, b: &Rgba8Image) -> Option<Vec<f32>> {
     if a.width == 0 || a.height == 0 {
         return None;
     }
-    let reference = nv_flip::FlipImageRgb8::with_data(a.width, a.height, &a.to_rgb());
-    let test = nv_flip::FlipImageRgb8::with_data(b.width, b.height, &b.to_rgb());
-    Some(nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE))
+    let (w, h, ppd) = (a.width as usize, a.height as usize, flip::DEFAULT_PIXELS_PER_DEGREE);
+    Some(flip::error_map(&a.to_rgb(), &b.to_rgb(), w, h, ppd))
 }
 
-/// FLIP's error map of `b` against `a`, and nv-flip's pool (a 100-bucket weighted histogram)
-/// of it for the percentiles.
+/// FLIP's error map of `b` against `a`, and its weighted percentiles.
 pub(crate) struct Flip {
     values: Vec<f32>,
-    pool: nv_flip::FlipPool,
+    percentiles: flip::WeightedPercentiles,
 }
 
 impl Flip {
     /// Runs FLIP; `None` for an empty image.
     pub(crate) fn new(a: &Rgba8Image, b: &Rgba8Image) -> Option<Self> {
-        let map = flip_error_map(a, b)?;
+        let values = flip_error_map(a, b)?;
         Some(Self {
-            pool: nv_flip::FlipPool::from_image(&map),
-            values: map.to_vec(),
+            percentiles: flip::WeightedPercentiles::new(&values),
+            values,
         })
     }
 
-    /// The weighted percentile `p` (0..=1), as wgpu's image tests and the FLIP tool read it
-    /// (bucketed: resolves to about 0.01).
-    pub(crate) fn percentile(&mut self, p: f32) -> f32 {
-        self.pool.get_percentile(p, true)
+    /// The weighted percentile `p` (0..=1), as wgpu's image tests and the FLIP tool read it:
+    /// the error at which the errors, smallest first, sum past the fraction `p` of their total.
+    pub(crate) fn percentile(&self, p: f32) -> f32 {
+        self.percentiles.get(p)
     }
 
-    /// Mean, percentiles and max. Mean and max come from the error map itself: the pool's
-    /// max of an all-zero map is `f32::MIN_POSITIVE`, not 0.
-    pub(crate) fn stats(&mut self) -> FlipStats {
+    /// Mean, percentiles and max, the mean summed in `f64`.
+    pub(crate) fn stats(&self) -> FlipStats {
         let sum: f64 = self.values.iter().map(|&v| v as f64).sum();
         FlipStats {
             mean: (sum / self.values.len() as f64) as f32,

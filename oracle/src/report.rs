@@ -103,8 +103,9 @@ impl Channels {
 
 /// FLIP error statistics (0 = identical, 1 = as different as can be).
 ///
-/// Percentiles are nv-flip's weighted ones (what wgpu's image tests and the FLIP tool use),
-/// read from a 100-bucket histogram, so they resolve to about 0.01.
+/// Computed by the oracle's own port of NVIDIA's reference implementation, checked to give its
+/// numbers. Percentiles are FLIP's weighted ones (what wgpu's image tests and the FLIP tool
+/// use): the error at which the errors, smallest first, sum past that fraction of their total.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct FlipStats {
     /// Mean FLIP error.
