@@ -327,7 +327,7 @@ mod tests {
         let bytes = c.png().unwrap();
         let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
         let mut reader = decoder.read_info().unwrap();
-        let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+        let mut buf = vec![0; reader.output_buffer_size()];
         let info = reader.next_frame(&mut buf).unwrap();
         assert_eq!((info.width, info.height), (7, 3));
         assert_eq!(&buf[..info.buffer_size()], &c.rgb()[..]);

@@ -86,7 +86,7 @@ fn cases() -> Vec<(&'static str, Diagram, Options)> {
 fn load_rgb(path: &Path) -> Option<(u32, u32, Vec<u8>)> {
     let file = std::fs::File::open(path).ok()?;
     let mut reader = png::Decoder::new(std::io::BufReader::new(file)).read_info().ok()?;
-    let mut buf = vec![0; reader.output_buffer_size()?];
+    let mut buf = vec![0; reader.output_buffer_size()];
     let info = reader.next_frame(&mut buf).ok()?;
     if info.color_type != png::ColorType::Rgb || info.bit_depth != png::BitDepth::Eight {
         return None;

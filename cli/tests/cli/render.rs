@@ -155,7 +155,7 @@ fn turntable_writes_an_animated_png_of_every_frame() {
     assert_eq!((control.num_frames, control.num_plays), (4, 0));
     let (w, h) = (reader.info().width, reader.info().height);
     assert_eq!((w, h), (16, 12));
-    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let mut buf = vec![0; reader.output_buffer_size()];
     for i in 0..4 {
         let info = reader.next_frame(&mut buf).unwrap_or_else(|e| panic!("frame {i}: {e}"));
         // Each animation frame is the numbered PNG of the same frame.
