@@ -40,12 +40,9 @@ fn degenerate_triangles_are_handled_and_counted() {
             .draw(
                 &mut f,
                 &State::default(),
-                &Draw::new(
-                    &t[..],
-                    &[0, 1, 2],
-                    |&p: &Vec4| (p, p),
-                    |frag, v: &Vec4| Vec4::new(frag.frag_coord.z, v.x, v.y, 1.0),
-                ),
+                &Draw::dynamic(&t[..], &[0, 1, 2], &|&p: &Vec4| (p, p), &|frag, v: &Vec4| {
+                    Vec4::new(frag.frag_coord.z, v.x, v.y, 1.0)
+                }),
             )
             .unwrap();
         let s = r.stats;
@@ -83,7 +80,7 @@ fn out_of_range_index_is_an_error_and_draws_nothing() {
         .draw(
             &mut f,
             &State::default(),
-            &Draw::new(&q.0, &[0, 1, 9], |&p: &Vec4| (p, ()), |_, _: &()| Vec4::ONE),
+            &Draw::dynamic(&q.0, &[0, 1, 9], &|&p: &Vec4| (p, ()), &|_, _: &()| Vec4::ONE),
         )
         .unwrap_err();
     assert!(err.to_string().contains("index 9"), "{err}");
@@ -103,7 +100,7 @@ fn a_draw_past_the_triangle_limit_is_an_error_and_draws_nothing() {
         .draw(
             &mut f,
             &State::default(),
-            &Draw::new(&q.0, &indices, |&p: &Vec4| (p, ()), |_, _: &()| Vec4::ONE),
+            &Draw::dynamic(&q.0, &indices, &|&p: &Vec4| (p, ()), &|_, _: &()| Vec4::ONE),
         )
         .unwrap_err();
     assert_eq!(err, DrawError::TooManyTriangles(n));
@@ -125,11 +122,11 @@ fn stats_add_up() {
         .draw(
             &mut f,
             &state,
-            &Draw::new(
+            &Draw::dynamic(
                 &mesh.vertices,
                 &mesh.indices,
-                |v: &Vertex| (mvp * v.position.extend(1.0), ()),
-                |_, _: &()| Vec4::ONE,
+                &|v: &Vertex| (mvp * v.position.extend(1.0), ()),
+                &|_, _: &()| Vec4::ONE,
             ),
         )
         .unwrap();
@@ -171,10 +168,15 @@ fn trace_records_every_fragment_at_the_pixel() {
     let p = Pipeline::new();
     let vs = |&p: &Vec4| (p, p.z);
     let fs = |_: &prism::FragmentIn, z: &f32| Vec4::new(*z * 0.5 + 0.5, 0.0, 0.0, 1.0);
-    p.draw(&mut f, &State::default(), &Draw::new(&near.0, &near.1, vs, fs))
+    p.draw(&mut f, &State::default(), &Draw::dynamic(&near.0, &near.1, &vs, &fs))
         .unwrap();
     let (_, trace) = p
-        .draw_traced(&mut f, &State::default(), &Draw::new(&far.0, &far.1, vs, fs), (50, 50))
+        .draw_traced(
+            &mut f,
+            &State::default(),
+            &Draw::dynamic(&far.0, &far.1, &vs, &fs),
+            (50, 50),
+        )
         .unwrap();
     assert_eq!((trace.x, trace.y), (50, 50));
     assert_eq!(
@@ -190,13 +192,13 @@ fn trace_records_every_fragment_at_the_pixel() {
     assert_eq!(r.written, None);
     // Where the far quad is visible, the record shows the shader output and the stored colour.
     let mut f = fb(ColorFormat::Rgba8Unorm);
-    p.draw(&mut f, &State::default(), &Draw::new(&near.0, &near.1, vs, fs))
+    p.draw(&mut f, &State::default(), &Draw::dynamic(&near.0, &near.1, &vs, &fs))
         .unwrap();
     let (_, trace) = p
         .draw_traced(
             &mut f,
             &State::default(),
-            &Draw::new(&far.0, &far.1, vs, fs),
+            &Draw::dynamic(&far.0, &far.1, &vs, &fs),
             (120, 105),
         )
         .unwrap();
@@ -221,7 +223,7 @@ fn fuzz_clipped_far_and_near_vertices() {
         ..State::default()
     };
     let mut f = prism::Framebuffer::new(55, 39, ColorFormat::Rgba8Unorm).unwrap();
-    let draw = Draw::new(&vertices, &[2, 0, 0], |&p: &Vec4| (p, ()), |_, _: &()| Vec4::ONE);
+    let draw = Draw::dynamic(&vertices, &[2, 0, 0], &|&p: &Vec4| (p, ()), &|_, _: &()| Vec4::ONE);
     Pipeline::new().draw(&mut f, &state, &draw).unwrap();
 }
 
@@ -243,7 +245,7 @@ fn fuzz_viewport_at_i32_min_is_refused() {
         Vec4::new(1.0, -1.0, 0.0, 1.0),
         Vec4::new(0.0, 1.0, 0.0, 1.0),
     ];
-    let draw = Draw::new(&tri, &[0, 1, 2], |&p: &Vec4| (p, ()), |_, _: &()| Vec4::ONE);
+    let draw = Draw::dynamic(&tri, &[0, 1, 2], &|&p: &Vec4| (p, ()), &|_, _: &()| Vec4::ONE);
     let e = Pipeline::new().draw(&mut f, &state, &draw).unwrap_err();
     assert!(e.to_string().contains("viewport origin"), "{e}");
 }
@@ -257,15 +259,11 @@ fn fuzz_huge_w_keeps_varyings_finite() {
     let vertices = [p(-big, -big, 0.0, big), p(big, -big, 0.0, big), p(-big, big, 0.0, big)];
     let colours = [p(1.0, 0.0, 0.0, 1.0), p(0.0, 1.0, 0.0, 1.0), p(0.0, 0.0, 1.0, 1.0)];
     let mut f = prism::Framebuffer::new(16, 16, ColorFormat::Rgba32Float).unwrap();
-    let draw = Draw::new(
-        &[0usize, 1, 2],
-        &[0, 1, 2],
-        |&i: &usize| (vertices[i], colours[i]),
-        |frag, c: &Vec4| {
-            assert!(frag.frag_coord.is_finite() && frag.frag_coord.w > 0.0, "{frag:?}");
-            *c
-        },
-    );
+    let vertex = |&i: &usize| (vertices[i], colours[i]);
+    let draw = Draw::dynamic(&[0usize, 1, 2], &[0, 1, 2], &vertex, &|frag, c: &Vec4| {
+        assert!(frag.frag_coord.is_finite() && frag.frag_coord.w > 0.0, "{frag:?}");
+        *c
+    });
     let r = Pipeline::new().draw(&mut f, &State::default(), &draw).unwrap();
     assert_eq!(r.stats.fragments_shaded, 120, "{:?}", r.stats);
     for (x, y) in [(0, 0), (7, 7), (0, 14), (14, 0)] {
@@ -302,16 +300,11 @@ fn fuzz_extreme_w_ratio_keeps_varyings_in_range() {
         ..State::default()
     };
     let mut f = prism::Framebuffer::new(64, 25, ColorFormat::Rgba32Float).unwrap();
-    let draw = Draw::new(
-        &vertices,
-        &[0, 1, 2],
-        |v: &(Vec4, Vec4)| *v,
-        |frag, c: &Vec4| {
-            assert!(frag.frag_coord.is_finite() && frag.frag_coord.w > 0.0, "{frag:?}");
-            assert!(c.abs().max_element() <= 2.0 * 1.766, "{c} at {frag:?}");
-            *c
-        },
-    );
+    let draw = Draw::dynamic(&vertices, &[0, 1, 2], &|v: &(Vec4, Vec4)| *v, &|frag, c: &Vec4| {
+        assert!(frag.frag_coord.is_finite() && frag.frag_coord.w > 0.0, "{frag:?}");
+        assert!(c.abs().max_element() <= 2.0 * 1.766, "{c} at {frag:?}");
+        *c
+    });
     let r = Pipeline::new().draw(&mut f, &state, &draw).unwrap();
     assert!(r.stats.fragments_shaded > 0, "{:?}", r.stats);
 }
@@ -356,11 +349,12 @@ fn fuzz_ill_conditioned_sliver_keeps_varyings_finite() {
     };
     let mut f = prism::Framebuffer::new(41, 25, ColorFormat::Rgba32Float).unwrap();
     f.clear_depth(0.5);
-    let draw = Draw::new(
+    let vertex = |&i: &usize| (positions[i], Vec4::splat(i as f32 / 8.0 - 1.0));
+    let draw = Draw::dynamic(
         &[0usize, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14],
         &indices,
-        |&i: &usize| (positions[i], Vec4::splat(i as f32 / 8.0 - 1.0)),
-        |frag, c: &Vec4| {
+        &vertex,
+        &|frag, c: &Vec4| {
             assert!(frag.frag_coord.is_finite() && frag.frag_coord.w > 0.0, "{frag:?}");
             assert!(c.is_finite() && c.abs().max_element() <= 2.0, "{c} at {frag:?}");
             *c

@@ -26,12 +26,9 @@ fn count_samples(samples: usize, clip: &[Vec4], indices: &[u32], rule: FillRule)
         fill_rule: rule,
         ..State::default()
     };
-    let draw = Draw::new(
-        clip,
-        indices,
-        |&p: &Vec4| (p, ()),
-        |_, _: &()| Vec4::new(1.0, 0.0, 0.0, 0.0),
-    );
+    let draw = Draw::dynamic(clip, indices, &|&p: &Vec4| (p, ()), &|_, _: &()| {
+        Vec4::new(1.0, 0.0, 0.0, 0.0)
+    });
     let report = Pipeline::new().draw(&mut fb, &state, &draw).unwrap();
     (fb, report)
 }
@@ -209,7 +206,8 @@ fn the_fragment_is_shaded_once_per_pixel_and_resolved() {
             .with_samples(samples)
             .unwrap();
         fb.clear_color(Vec4::new(0.0, 0.0, 0.0, 1.0));
-        let draw = Draw::new(&clip, &[0, 1, 2], |&p: &Vec4| (p, ()), |_, _: &()| colour);
+        let fragment = |_: &prism::fragment::FragmentIn, _: &()| colour;
+        let draw = Draw::dynamic(&clip, &[0, 1, 2], &|&p: &Vec4| (p, ()), &fragment);
         let report = Pipeline::new().draw(&mut fb, &State::default(), &draw).unwrap();
         let pattern = positions(samples).unwrap();
         let (mut touched, mut partial) = (0, 0);
@@ -268,7 +266,7 @@ fn depth_is_tested_per_sample() {
             object_id: k,
             ..State::default()
         };
-        let draw = Draw::new(v, &[0, 1, 2, 0, 2, 3], |&p: &Vec4| (p, ()), |_, _: &()| Vec4::ONE);
+        let draw = Draw::dynamic(v, &[0, 1, 2, 0, 2, 3], &|&p: &Vec4| (p, ()), &|_, _: &()| Vec4::ONE);
         pipeline.draw(&mut fb, &state, &draw).unwrap();
     }
     let coverage = fb.sample_coverage_top_down().unwrap();
@@ -316,7 +314,7 @@ fn multisampled_images_are_the_same_on_any_thread_count() {
             depth: DepthState::LESS_WRITE,
             ..State::default()
         };
-        let d = Draw::new(&clip, &indices, |&p: &Vec4| (p, p), |_, p: &Vec4| *p * 0.5 + 0.5);
+        let d = Draw::dynamic(&clip, &indices, &|&p: &Vec4| (p, p), &|_, p: &Vec4| *p * 0.5 + 0.5);
         Pipeline::with_threads(threads)
             .unwrap()
             .draw(&mut fb, &state, &d)
@@ -343,13 +341,8 @@ fn centroid_interpolates_at_the_first_covered_sample_of_a_partly_covered_pixel()
             centroid,
             ..State::default()
         };
-        let window_x = |p: &Vec4| (p.x + 1.0) * W as f32 / 2.0;
-        let draw = Draw::new(
-            &clip,
-            &[0, 1, 2],
-            |p: &Vec4| (*p, window_x(p)),
-            |_, x: &f32| Vec4::new(*x, 0.0, 0.0, 1.0),
-        );
+        let vertex = |p: &Vec4| (*p, (p.x + 1.0) * W as f32 / 2.0);
+        let draw = Draw::dynamic(&clip, &[0, 1, 2], &vertex, &|_, x: &f32| Vec4::new(*x, 0.0, 0.0, 1.0));
         Pipeline::new().draw(&mut fb, &state, &draw).unwrap();
         let mut moved = 0;
         for y in 0..H {

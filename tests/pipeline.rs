@@ -15,7 +15,7 @@ fn solid(fb: &mut Framebuffer, state: &State, geo: &(Vec<Vec4>, Vec<u32>), color
         .draw(
             fb,
             state,
-            &Draw::new(&geo.0, &geo.1, |&p: &Vec4| (p, ()), |_, _: &()| color),
+            &Draw::dynamic(&geo.0, &geo.1, &|&p: &Vec4| (p, ()), &|_, _: &()| color),
         )
         .unwrap()
 }
@@ -34,11 +34,11 @@ fn varyings_are_perspective_correct() {
         .draw(
             &mut f,
             &state,
-            &Draw::new(
+            &Draw::dynamic(
                 &plane.vertices,
                 &plane.indices,
-                |v: &Vertex| (mvp * v.position.extend(1.0), v.position),
-                |_, &p: &Vec3| p.extend(1.0),
+                &|v: &Vertex| (mvp * v.position.extend(1.0), v.position),
+                &|_, &p: &Vec3| p.extend(1.0),
             ),
         )
         .unwrap();
@@ -89,12 +89,9 @@ fn window_depth_is_linear_in_screen_space() {
         .draw(
             &mut f,
             &State::default(),
-            &Draw::new(
-                &v,
-                &[0, 1, 2, 0, 2, 3],
-                |&p: &Vec4| (p, ()),
-                |frag, _: &()| Vec4::new(frag.frag_coord.z, 0.0, 0.0, 1.0),
-            ),
+            &Draw::dynamic(&v, &[0, 1, 2, 0, 2, 3], &|&p: &Vec4| (p, ()), &|frag, _: &()| {
+                Vec4::new(frag.frag_coord.z, 0.0, 0.0, 1.0)
+            }),
         )
         .unwrap();
     for x in 11..149 {
@@ -186,18 +183,13 @@ fn culling_follows_winding_and_front_face() {
                 .draw(
                     &mut f,
                     &state,
-                    &Draw::new(
-                        &ccw,
-                        indices,
-                        |&p: &Vec4| (p, ()),
-                        |frag, _: &()| {
-                            if frag.front_facing {
-                                Vec4::ONE
-                            } else {
-                                Vec4::new(0.0, 1.0, 0.0, 1.0)
-                            }
-                        },
-                    ),
+                    &Draw::dynamic(&ccw, indices, &|&p: &Vec4| (p, ()), &|frag, _: &()| {
+                        if frag.front_facing {
+                            Vec4::ONE
+                        } else {
+                            Vec4::new(0.0, 1.0, 0.0, 1.0)
+                        }
+                    }),
                 )
                 .unwrap();
             assert_eq!(r.stats.fragments_written > 0, expect, "{cull:?} {front_face:?}");
@@ -265,11 +257,11 @@ fn early_depth_test_never_changes_the_image() {
             .draw(
                 &mut f,
                 &state,
-                &Draw::new(
+                &Draw::dynamic(
                     &mesh.vertices,
                     &mesh.indices,
-                    |v: &Vertex| (mvp * v.position.extend(1.0), v.normal),
-                    |_, n: &Vec3| {
+                    &|v: &Vertex| (mvp * v.position.extend(1.0), v.normal),
+                    &|_, n: &Vec3| {
                         let c = (n.normalize_or_zero() * 0.5 + 0.5).extend(1.0);
                         if discard && (n.x * 8.0).sin() > 0.5 {
                             None
@@ -302,15 +294,10 @@ fn shader_written_depth_is_tested_late() {
         .draw(
             &mut f,
             &State::default(),
-            &Draw::new(
-                &q.0,
-                &q.1,
-                |&p: &Vec4| (p, ()),
-                |_, _: &()| WithDepth {
-                    color: Vec4::ONE,
-                    depth: 0.1,
-                },
-            ),
+            &Draw::dynamic(&q.0, &q.1, &|&p: &Vec4| (p, ()), &|_, _: &()| WithDepth {
+                color: Vec4::ONE,
+                depth: 0.1,
+            }),
         )
         .unwrap();
     assert_eq!(f.color_at(50, 50), Vec4::ONE);
@@ -358,7 +345,7 @@ fn output_is_identical_for_any_thread_count_and_equals_sequential_draws() {
                 .draw(
                     &mut f,
                     &state,
-                    &Draw::new(&clip, c, |&(p, c): &(Vec4, Vec4)| (p, c), |_, c: &Vec4| *c),
+                    &Draw::dynamic(&clip, c, &|&(p, c): &(Vec4, Vec4)| (p, c), &|_, c: &Vec4| *c),
                 )
                 .unwrap();
         }
@@ -388,21 +375,21 @@ fn kept_buffers_do_not_leak_between_draws() {
             0 => p.draw(
                 f,
                 &state,
-                &Draw::new(
+                &Draw::dynamic(
                     &m.vertices,
                     &m.indices,
-                    |v: &Vertex| (mvp * v.position.extend(1.0), v.normal),
-                    |_, n: &Vec3| (*n * 0.5 + 0.5).extend(1.0),
+                    &|v: &Vertex| (mvp * v.position.extend(1.0), v.normal),
+                    &|_, n: &Vec3| (*n * 0.5 + 0.5).extend(1.0),
                 ),
             ),
             _ => p.draw(
                 f,
                 &state,
-                &Draw::new(
+                &Draw::dynamic(
                     &m.vertices,
                     &m.indices,
-                    |v: &Vertex| (mvp * v.position.extend(1.0), v.position.x),
-                    |_, x: &f32| Vec4::new(*x, 0.5, 0.0, 1.0),
+                    &|v: &Vertex| (mvp * v.position.extend(1.0), v.position.x),
+                    &|_, x: &f32| Vec4::new(*x, 0.5, 0.0, 1.0),
                 ),
             ),
         }
@@ -451,7 +438,7 @@ fn primitive_ids_reach_the_fragment_stage_and_the_coverage_buffer() {
             .draw(
                 &mut f,
                 &state,
-                &Draw::new(&vertices, &indices, |&p: &Vec4| (p, ()), id_colour),
+                &Draw::dynamic(&vertices, &indices, &|&p: &Vec4| (p, ()), &id_colour),
             )
             .unwrap();
         let primitives = f.primitives_top_down().unwrap();

@@ -347,7 +347,7 @@ fn bin_counts_are_the_draws_binning() {
             })
             .collect();
         let mut fb = Framebuffer::new(w, h, ColorFormat::Rgba8Unorm).unwrap();
-        let draw = Draw::new(&tri, &[0, 1, 2], |&p: &Vec4| (p, ()), |_, _: &()| Vec4::ONE);
+        let draw = Draw::dynamic(&tri, &[0, 1, 2], &|&p: &Vec4| (p, ()), &|_, _: &()| Vec4::ONE);
         let (binned, counts) = pipeline.bin_counts(&fb, &State::default(), &draw).unwrap();
         assert_eq!(counts.len(), 9);
         assert!(
@@ -368,7 +368,7 @@ fn bin_counts_are_the_draws_binning() {
     }
     let indices: Vec<u32> = (0..all.len() as u32).collect();
     let fb = Framebuffer::new(w, h, ColorFormat::Rgba8Unorm).unwrap();
-    let draw = Draw::new(&all, &indices, |&p: &Vec4| (p, ()), |_, _: &()| Vec4::ONE);
+    let draw = Draw::dynamic(&all, &indices, &|&p: &Vec4| (p, ()), &|_, _: &()| Vec4::ONE);
     let (_, counts) = pipeline.bin_counts(&fb, &State::default(), &draw).unwrap();
     assert_eq!(counts, summed);
     assert!(counts.iter().all(|&n| n > 0), "{counts:?}");
