@@ -2,9 +2,7 @@
 //! f64 point-in-triangle tests, and the single-sample rasterizer on the triangle moved by the
 //! sample's offset), watertight fans, depth per sample, one shading per pixel, and the resolve.
 
-mod common;
-
-use common::{Rng, ndc};
+use crate::common::{Rng, ndc};
 use glam::{DVec2, Vec4};
 use prism::multisample::{positions, resolve_unorm8};
 use prism::state::{BlendState, DepthState, FillRule, State};

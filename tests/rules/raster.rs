@@ -1,9 +1,7 @@
 //! Rasterization and clipping: watertightness under both fill rules, and clipped coverage
 //! against a straightforward f64 reference.
 
-mod common;
-
-use common::{Rng, coverage_counts, ndc};
+use crate::common::{Rng, coverage_counts, ndc};
 use glam::{DVec2, DVec4, Vec4};
 use prism::state::{ClipDepth, FillRule, State};
 

@@ -1,9 +1,7 @@
 //! The per-fragment stages and the draw as a whole: interpolation, depth, culling, blending,
 //! early-z, determinism across thread counts, and degenerate input.
 
-mod common;
-
-use common::{H, Rng, W, fb, ndc, quad};
+use crate::common::{H, Rng, W, fb, ndc, quad};
 use glam::{DVec3, DVec4, Mat4, Vec3, Vec4};
 use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::mesh::{Mesh, Vertex};

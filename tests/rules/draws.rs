@@ -1,8 +1,6 @@
 //! A draw as a whole: degenerate input, errors that draw nothing, the counts, and the trace.
 
-mod common;
-
-use common::{H, W, coverage_counts, fb, quad};
+use crate::common::{H, W, coverage_counts, fb, quad};
 use glam::{Mat4, Vec3, Vec4};
 use prism::framebuffer::ColorFormat;
 use prism::mesh::{Mesh, Vertex};

@@ -7,14 +7,12 @@
 //! (`Draw::with_lanes`), whose fragments are shaded four at a time, against the reference.
 //! Varyings of every layout: [`layouts`]; programs shaded by quads: [`quads`].
 
-#[path = "../common/mod.rs"]
-mod common;
 mod layouts;
 mod quads;
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use common::Rng;
+use crate::common::Rng;
 use glam::{DVec4, Vec4};
 use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::state::{BlendArithmetic, BlendState, CompareFunc, DepthState, State};
