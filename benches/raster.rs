@@ -108,5 +108,9 @@ fn time<R>(name: &str, mut f: impl FnMut() -> R) {
         })
         .collect();
     us.sort_by(f64::total_cmp);
-    println!("{name:<32} min {:>10.1} µs  median {:>10.1} µs", us[0], us[us.len() / 2]);
+    println!(
+        "{name:<32} min {:>10.1} µs  median {:>10.1} µs",
+        us[0],
+        us[us.len() / 2]
+    );
 }

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Compares two builds of `examples/profile` on a shared, noisy machine: runs them alternately
+# Compares two builds of `benches/profile.rs` on a shared, noisy machine: runs them alternately
 # six times (each run is already the minimum of 50 frames) and prints each one's minima.
 #   scripts/ab-profile.sh OLD_BINARY NEW_BINARY [ENV=VALUE ...]
-# e.g. scripts/ab-profile.sh /tmp/profile-old target/release/examples/profile THREADS=2 VARYINGS=1
+# e.g. scripts/ab-profile.sh /tmp/profile-old target/release/deps/profile-HASH THREADS=2 VARYINGS=1
+# (`cargo bench -p prism --bench profile --no-run` prints the binary's path)
 set -euo pipefail
 a=$1 b=$2
 shift 2

@@ -145,7 +145,7 @@ fn each_pair<V>(grid: &TileGrid, c: usize, chunk: &[SetupTriangle<V>], mut f: im
 /// chunk order. Memory and time are linear in the number of runs (at most the number of
 /// `(tile, triangle)` pairs), whatever the number of chunks and tiles: per-chunk lists for
 /// every tile cost chunks × tiles (2^22 copies of one triangle binned in 105 ms at 4096², in
-/// 1958 ms with a 4.3 GB peak at 16384²; now under 1 ms: `examples/binning.rs`).
+/// 1958 ms with a 4.3 GB peak at 16384²; now under 1 ms: `benches/binning.rs`).
 #[derive(Debug, Default)]
 pub struct TileBins {
     /// Tile `t`'s runs are `runs[starts[t]..starts[t + 1]]`.

@@ -7,8 +7,7 @@ use glam::{Vec3, Vec4};
 use prism::texture::{CubeMap, CubeSampler, FaceTie, Filter, SimdLevel, ZeroDirection, face_direction};
 use prism_shaders::SamplerCube;
 
-mod common;
-use common::{Rng, random_map};
+use crate::common::{Rng, random_map};
 
 /// Components chosen to hit every special case of the scalar sampler.
 const SPECIAL: [f32; 22] = [

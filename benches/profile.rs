@@ -1,5 +1,5 @@
 //! Per-stage times of the benchmark scene (20k-triangle sphere, 1024², constant colour), the
-//! minimum over 50 frames (`FRAMES=n` for more): `THREADS=1 cargo run --release --example profile`;
+//! minimum over 50 frames (`FRAMES=n` for more): `THREADS=1 cargo bench -p prism --bench profile`;
 //! `VARYINGS=1` for the 13-varying draw.
 use glam::{Mat4, Vec3, Vec4};
 use prism::framebuffer::{ColorFormat, Framebuffer};

@@ -1,7 +1,7 @@
 //! Binning at scale: 2^22 small triangles (8192 setup chunks) over a 4096² framebuffer (1024
 //! tiles; `SIDE=16384` for 16384 tiles), scattered, or with `SAME=1` one triangle drawn 2^22
 //! times (one tile). Prints per-stage minima over 5 draws and the peak resident memory:
-//! `SAME=1 SIDE=16384 cargo run --release --example binning`.
+//! `SAME=1 SIDE=16384 cargo bench -p prism --bench binning`.
 use glam::Vec4;
 use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::state::State;

@@ -9,8 +9,7 @@ use prism::texture::{
 };
 use prism_shaders::SamplerCube;
 
-mod common;
-use common::{Rng, random_map};
+use crate::common::{Rng, random_map};
 
 #[test]
 fn each_level_is_the_rounded_mean_of_the_four_texels_above_it() {
