@@ -6,8 +6,9 @@
 //! stage is the one every shader opens with ([`SurfaceVaryings::vertex`]: the same
 //! `gl_Position`), plus the triangle's number as a flat varying. No view is a special path
 //! through the pipeline: clipping, culling, rasterization and the depth test are the frame's.
-//! Views draw on the reference per-pixel path ([`Pipeline::draw_reference`]), the one traces
-//! describe; it gives the same image as the fast paths, and only it is compiled for the views'
+//! Views draw on the reference per-pixel path into their float framebuffer
+//! ([`Pipeline::draw_reference_float`]): the path traces describe, which gives the same image as
+//! the fast paths, and only it, for that one framebuffer kind, is compiled for the views'
 //! closures.
 //!
 //! Each pixel's value is a `Vec4` ([`ViewImage::values`]); alpha 0 means no geometry covers the
@@ -378,7 +379,7 @@ pub fn render_view(p: &PreparedScene, view: View) -> Result<ViewImage, RenderErr
                     })?;
                 binned.iter_mut().zip(counts.1).for_each(|(a, b)| *a += b);
             }
-            pipeline.draw_reference(&mut fb, state, &draw)
+            pipeline.draw_reference_float(&mut fb, state, &draw)
         };
         drawn.map_err(|error| RenderError::Draw {
             object: o.name.clone(),

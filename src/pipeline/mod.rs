@@ -24,7 +24,7 @@ use std::time::Instant;
 use crate::assembly::{IndexOutOfRange, assemble_triangles};
 use crate::clip::ClipVolume;
 use crate::draw::{Draw, FragmentsOf, Program};
-use crate::framebuffer::Framebuffer;
+use crate::framebuffer::{ColorFormat, Framebuffer};
 use crate::interpolate::Varyings;
 use crate::raster::{ChunkBins, TileBins};
 use crate::setup::{Edge, GUARD_BAND_PIXELS, SetupParams, SetupTriangle, WindowTransform, WindowVertex};
@@ -199,7 +199,7 @@ impl Pipeline {
         state: &State,
         draw: &Draw<'_, A, P>,
     ) -> Result<DrawReport, DrawError> {
-        self.run(|| draw_impl::<A, P, false>(self, Target::Draw(fb), state, draw, None))
+        self.run(|| draw_impl::<A, P, false, false>(self, Target::Draw(fb), state, draw, None))
             .map(|(r, _)| r)
     }
 
@@ -212,7 +212,28 @@ impl Pipeline {
         state: &State,
         draw: &Draw<'_, A, P>,
     ) -> Result<DrawReport, DrawError> {
-        self.run(|| draw_impl::<A, P, true>(self, Target::Draw(fb), state, draw, None))
+        self.run(|| draw_impl::<A, P, true, false>(self, Target::Draw(fb), state, draw, None))
+            .map(|(r, _)| r)
+    }
+
+    /// [`Pipeline::draw_reference`] into a single-sampled RGBA32F framebuffer, compiling the
+    /// tile loops for that framebuffer only (another is a [`DrawError::State`]): for draws that
+    /// always target one, such as the debug views, whose programs would otherwise compile the
+    /// loops of every colour format and sample count.
+    pub fn draw_reference_float<A: Sync, P: Program<A>>(
+        &self,
+        fb: &mut Framebuffer,
+        state: &State,
+        draw: &Draw<'_, A, P>,
+    ) -> Result<DrawReport, DrawError> {
+        if fb.format() != ColorFormat::Rgba32Float || fb.samples() > 1 {
+            return Err(DrawError::State(format!(
+                "draw_reference_float draws into a single-sampled RGBA32F framebuffer, not {:?} at {} samples",
+                fb.format(),
+                fb.samples()
+            )));
+        }
+        self.run(|| draw_impl::<A, P, true, true>(self, Target::Draw(fb), state, draw, None))
             .map(|(r, _)| r)
     }
 
@@ -227,8 +248,10 @@ impl Pipeline {
         draw: &Draw<'_, A, P>,
     ) -> Result<(DrawReport, Vec<u32>), DrawError> {
         let mut counts = Vec::new();
+        // No tile is drawn, so the fewest tile loops are compiled: the reference path's, for
+        // one framebuffer kind (`FLOAT`, whatever `fb` is).
         let (report, _) =
-            self.run(|| draw_impl::<A, P, true>(self, Target::Bins(fb, &mut counts), state, draw, None))?;
+            self.run(|| draw_impl::<A, P, true, true>(self, Target::Bins(fb, &mut counts), state, draw, None))?;
         counts.resize(fb.grid().len(), 0);
         Ok((report, counts))
     }
@@ -243,7 +266,8 @@ impl Pipeline {
         draw: &Draw<'_, A, P>,
         pixel: (u32, u32),
     ) -> Result<(DrawReport, PixelTrace<P::Varyings>), DrawError> {
-        let (report, trace) = self.run(|| draw_impl::<A, P, true>(self, Target::Draw(fb), state, draw, Some(pixel)))?;
+        let (report, trace) =
+            self.run(|| draw_impl::<A, P, true, false>(self, Target::Draw(fb), state, draw, Some(pixel)))?;
         Ok((
             report,
             trace.unwrap_or(PixelTrace {
@@ -340,8 +364,10 @@ enum Target<'a> {
 /// A draw, stage by stage: assembly, vertex shading, clipping and setup (each setup job
 /// binning its own triangles), each tile's list, then the tiles in parallel. A `REFERENCE` draw
 /// takes the reference path whatever the pipeline's, so that only that path is compiled for
-/// traced and reference draws (and for the binning alone, which draws no tile).
-fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool>(
+/// traced and reference draws (and for the binning alone, which draws no tile). A `FLOAT` draw's
+/// framebuffer is single-sampled RGBA32F (its caller checks), and only that one's loops are
+/// compiled.
+fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool, const FLOAT: bool>(
     pipeline: &Pipeline,
     target: Target<'_>,
     state: &State,
@@ -404,7 +430,7 @@ fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool>(
         simd: pipeline.simd,
     };
     let fragment = FragmentsOf::new(&draw.program);
-    let (stats, mut traced) = draw_tiles::<_, _, REFERENCE>(
+    let (stats, mut traced) = draw_tiles::<_, _, REFERENCE, FLOAT>(
         fb,
         &ctx,
         (&scratch.bins, chunk_bins),

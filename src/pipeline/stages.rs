@@ -85,7 +85,7 @@ pub(super) fn setup_and_bin<V: Varyings>(
 
 /// The tiles with triangles, in parallel, each its list in API order. Returns the counts and
 /// the traced pixel's fragments.
-pub(super) fn draw_tiles<V: Varyings, FS: FragmentStage<V>, const REFERENCE: bool>(
+pub(super) fn draw_tiles<V: Varyings, FS: FragmentStage<V>, const REFERENCE: bool, const FLOAT: bool>(
     fb: &mut Framebuffer,
     ctx: &TileContext<'_>,
     (bins, chunk_bins): (&TileBins, &[ChunkBins]),
@@ -101,7 +101,7 @@ pub(super) fn draw_tiles<V: Varyings, FS: FragmentStage<V>, const REFERENCE: boo
         let mut list = Vec::new();
         bins.list(tile.index, chunk_bins)
             .for_each(|run| list.extend_from_slice(run));
-        draw_tile::<V, FS, REFERENCE>(ctx, tile, &list, (setup, edges), fragment)
+        draw_tile::<V, FS, REFERENCE, FLOAT>(ctx, tile, &list, (setup, edges), fragment)
     });
     let mut stats = DrawStats::default();
     let mut traced = ctx.trace.map(|(x, y)| PixelTrace {

@@ -110,6 +110,12 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let (mut i, mut fx) = ((x0 - tri.bbox[0]) as f32, x0 as f32 + 0.5);
         let mut failed = 0u64;
         let mut quad = [Vec4::ZERO; MAX_COMPONENTS];
+        let input = |frag_coord| FragmentIn {
+            frag_coord,
+            front_facing: tri.front_facing,
+            primitive_id: tri.primitive,
+            helper: false,
+        };
         let mut k = 0;
         while k < n {
             let p = first + k;
@@ -126,13 +132,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
                     row.lanes().quad::<V>(i4, Vec4::ONE / inv_w4, &mut quad);
                     let (z4, inv_w4) = (z4.to_array(), inv_w4.to_array());
                     for l in 0..4 {
-                        let input = FragmentIn {
-                            frag_coord: Vec4::new(fx + l as f32, fy, z4[l], inv_w4[l]),
-                            front_facing: tri.front_facing,
-                            primitive_id: tri.primitive,
-                            helper: false,
-                        };
-                        queue.push(p + l, input, quad_pixel(&quad, l));
+                        let frag_coord = Vec4::new(fx + l as f32, fy, z4[l], inv_w4[l]);
+                        queue.push(p + l, input(frag_coord), quad_pixel(&quad, l));
                     }
                     (step, whole_quad) = (4, true);
                 }
@@ -151,13 +152,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
                         self.depth[p] = z;
                     }
                     let inv_w = tri.inv_w.dx * i + inv_w_row;
-                    let input = FragmentIn {
-                        frag_coord: Vec4::new(fx, fy, z, inv_w),
-                        front_facing: tri.front_facing,
-                        primitive_id: tri.primitive,
-                        helper: false,
-                    };
-                    queue.push(p, input, tri.planes.span_pixel(&row, i, 1.0 / inv_w));
+                    let frag_coord = Vec4::new(fx, fy, z, inv_w);
+                    queue.push(p, input(frag_coord), tri.planes.span_pixel(&row, i, 1.0 / inv_w));
                 } else {
                     failed += 1;
                 }

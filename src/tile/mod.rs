@@ -74,8 +74,9 @@ pub(crate) struct TileContext<'a> {
 pub(crate) type SetUp<'a, V> = (&'a [Vec<SetupTriangle<V>>], &'a [Vec<[Edge; 3]>]);
 
 /// Draws the triangles `list` (indices into `setup`) into one tile; on the reference path
-/// where `REFERENCE` (only that path is then compiled), else on the context's.
-pub(crate) fn draw_tile<V, FS, const REFERENCE: bool>(
+/// where `REFERENCE` (only that path is then compiled), else on the context's. Where `FLOAT`,
+/// the framebuffer is single-sampled RGBA32F, and only its loops are compiled.
+pub(crate) fn draw_tile<V, FS, const REFERENCE: bool, const FLOAT: bool>(
     ctx: &TileContext<'_>,
     mut tile: TileMut<'_>,
     list: &[u32],
@@ -110,6 +111,10 @@ where
         records: Vec::new(),
     };
     match (color, crate::multisample::positions(samples)) {
+        (ColorTile::Rgba32F(c), _) if FLOAT => t.triangles::<[Vec4], FS, REFERENCE>(c, list, setup, fragment),
+        _ if FLOAT => {
+            unreachable!("a float-only draw's framebuffer is single-sampled RGBA32F (checked before the draw)")
+        }
         (ColorTile::Rgba8(c), Some(p)) if samples > 1 => {
             t.multisampled::<[[u8; 4]], FS, REFERENCE>(c, list, (setup, edges), p, fragment)
         }

@@ -24,7 +24,7 @@ use prism::pipeline::Pipeline;
 use prism_gpu::compare::{frame, gpu_objects, like_the_peer, measured_fill_rule};
 use prism_gpu::{Backend, GpuRenderer};
 use prism_oracle::{Rgba8Image, Tolerance};
-use prism_scene::render::{self, RenderOptions};
+use prism_scene::render::{self, PreparedScene, RenderOptions};
 use prism_scene::{MeshSource, Scene};
 use prism_truth::{TruthImage, TruthScene};
 use serde::Serialize;
@@ -183,6 +183,8 @@ pub fn sweep(scene: &Scene, pipeline: &Pipeline, (reference, near): &(Rgba8Image
     let truth = TruthImage::from_rgba8(reference.width, reference.height, &reference.data);
     let reference_image = truth;
     let mut points = Vec::new();
+    // The environment is loaded once, and its mipmap levels built once, for every point.
+    let mut loaded: Option<PreparedScene> = None;
     for &tessellation in &TESSELLATIONS {
         for per_fragment in [false, true] {
             let filtering = ANTI_ALIASING
@@ -191,7 +193,17 @@ pub fn sweep(scene: &Scene, pipeline: &Pipeline, (reference, near): &(Rgba8Image
                 .filter(|&(_, samples, mipmaps)| samples == 1 || !mipmaps);
             for (k, samples, mipmaps) in filtering {
                 let chosen = variant(scene, tessellation, per_fragment, (k, samples, mipmaps));
-                let (ms, image, triangles) = timed(&chosen, pipeline, k)?;
+                let prepared = match &loaded {
+                    Some(l) => render::prepare_like(&chosen, l)?,
+                    None => render::prepare(&chosen)?,
+                };
+                let (ms, image, triangles) = timed(&prepared, pipeline, k)?;
+                if loaded
+                    .as_ref()
+                    .is_none_or(|l| l.mip_levels.is_none() && prepared.mip_levels.is_some())
+                {
+                    loaded = Some(prepared);
+                }
                 let report = prism_oracle::compare(reference, &image, &Tolerance::exact())?;
                 let interior = reference_image
                     .difference(&TruthImage::from_rgba8(image.width, image.height, &image.data), |p| {
@@ -261,16 +273,16 @@ pub fn tessellated(scene: &Scene, (slices, stacks): (u32, u32)) -> Scene {
 /// The finest tessellation of the sweep.
 pub const FINEST: (u32, u32) = TESSELLATIONS[TESSELLATIONS.len() - 1];
 
-/// The minimum time of [`FRAMES`] frames of `scene` (drawn, then box-filtered by `k`), the
+/// The minimum time of [`FRAMES`] frames of `prepared` (drawn, then box-filtered by `k`), the
 /// last frame's filtered image, and the objects' triangles.
-fn timed(scene: &Scene, pipeline: &Pipeline, k: u32) -> CliResult<(f64, Rgba8Image, usize)> {
-    let prepared = render::prepare(scene)?;
+fn timed(prepared: &PreparedScene, pipeline: &Pipeline, k: u32) -> CliResult<(f64, Rgba8Image, usize)> {
+    let scene = &prepared.scene;
     let triangles = prepared.objects.iter().map(|o| o.mesh.indices.len() / 3).sum();
     let mut best = f64::INFINITY;
     let mut image = None;
     for _ in 0..FRAMES {
         let start = Instant::now();
-        let frame = render::render_with(pipeline, &prepared, &RenderOptions::default())?;
+        let frame = render::render_with(pipeline, prepared, &RenderOptions::default())?;
         let filtered = box_filter(frame.framebuffer.to_rgba8(), scene.width, scene.height, k);
         best = best.min(ms(start.elapsed()));
         image = Some(filtered);

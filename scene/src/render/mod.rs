@@ -57,7 +57,7 @@ pub use frame::{
     render_with,
 };
 pub use lanes::Environment;
-pub use prepare::{PreparedObject, PreparedScene, PreparedSky, load_environment, load_mesh, prepare};
+pub use prepare::{PreparedObject, PreparedScene, PreparedSky, load_environment, load_mesh, prepare, prepare_like};
 pub use shader::{Plain, PreparedShader, resolve_shader};
 
 /// Why a scene could not be rendered; one line, naming the file or object at fault.

@@ -131,6 +131,18 @@ pub fn load_environment(source: &EnvironmentSource) -> Result<CubeMap, CubeMapEr
 
 /// Loads the scene's meshes and environment and places everything for its camera and size.
 pub fn prepare(scene: &Scene) -> Result<PreparedScene, RenderError> {
+    prepare_with(scene, None)
+}
+
+/// [`prepare`], with the environment (and its mipmap levels, where both mipmap) taken from
+/// `loaded` when that scene's environment comes from the same source: what a sweep over many
+/// variants of one scene loads once. The environment is loaded as usual otherwise.
+pub fn prepare_like(scene: &Scene, loaded: &PreparedScene) -> Result<PreparedScene, RenderError> {
+    prepare_with(scene, Some(loaded).filter(|l| l.scene.environment == scene.environment))
+}
+
+/// [`prepare`], the environment taken from `loaded` where given.
+fn prepare_with(scene: &Scene, loaded: Option<&PreparedScene>) -> Result<PreparedScene, RenderError> {
     crate::check_size(scene.width, scene.height).map_err(RenderError::Scene)?;
     scene
         .camera
@@ -163,7 +175,15 @@ pub fn prepare(scene: &Scene) -> Result<PreparedScene, RenderError> {
             prism_shaders::phong_refract::MAX_LIGHTS
         ));
     }
-    let environment = load_environment(&scene.environment).map_err(RenderError::Environment)?;
+    let environment = match loaded {
+        Some(l) => l.environment.clone(),
+        None => load_environment(&scene.environment).map_err(RenderError::Environment)?,
+    };
+    let mip_levels = scene.settings.mipmaps.then(|| {
+        loaded
+            .and_then(|l| l.mip_levels.clone())
+            .unwrap_or_else(|| Arc::new(MipLevels::new(&environment)))
+    });
     let mut prepared = PreparedScene {
         scene: scene.clone(),
         width: scene.width,
@@ -171,7 +191,7 @@ pub fn prepare(scene: &Scene) -> Result<PreparedScene, RenderError> {
         view: Mat4::IDENTITY,
         projection: Mat4::IDENTITY,
         objects: Vec::new(),
-        mip_levels: scene.settings.mipmaps.then(|| Arc::new(MipLevels::new(&environment))),
+        mip_levels,
         environment,
         filter: scene.settings.filter,
         seamless: scene.settings.seamless,

@@ -71,7 +71,7 @@ pub(super) fn vertex_error<S: SamplerCube + Sync>(
     };
     macro_rules! both {
         ($vs:expr, $fs:expr, $fs_per_fragment:expr) => {
-            pipeline.draw_reference(
+            pipeline.draw_reference_float(
                 fb,
                 state,
                 &Draw::dynamic(
@@ -117,10 +117,10 @@ pub(super) fn faces(
                     let (i, n) = s.view_and_normal();
                     face_value($varyings(i, n).direction(lookup), tie)
                 };
-                pipeline.draw_reference(fb, state, &Draw::dynamic(vertices, indices, &vertex, &fragment))
+                pipeline.draw_reference_float(fb, state, &Draw::dynamic(vertices, indices, &vertex, &fragment))
             } else {
                 let fragment = |_: &FragmentIn, v: &_| face_value(Lookups::direction(v, lookup), tie);
-                pipeline.draw_reference(
+                pipeline.draw_reference_float(
                     fb,
                     state,
                     &Draw::dynamic(vertices, indices, &|a: &Numbered| $vs(&input(a)), &fragment),
@@ -133,7 +133,7 @@ pub(super) fn faces(
         PreparedShader::Chromatic(s) => lookups!(|v| s.vertex(t, v), |i, n| s.varyings(t, i, n)),
         PreparedShader::PhongRefract(_) | PreparedShader::Plain(_) => {
             let vertex = |a: &Numbered| SurfaceVaryings::vertex(t, &input(a));
-            pipeline.draw_reference(
+            pipeline.draw_reference_float(
                 fb,
                 state,
                 &Draw::dynamic(vertices, indices, &vertex, &|_: &FragmentIn, _: &SurfaceVaryings| NONE),

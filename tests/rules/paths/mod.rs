@@ -274,27 +274,39 @@ fn lane_wide_programs_shade_exactly_like_the_reference() {
 }
 
 #[test]
-fn multisampled_lane_programs_shade_exactly_like_the_reference() {
-    // At 4 and 8 samples: the lane path's groups of four pixels (each sample depth tested, then
-    // blended and stored in order) against the reference steps, in every fixed-function case
-    // (a program that can discard takes the reference steps when multisampled).
+fn multisampled_lane_programs_shade_exactly_like_the_reference_at_4_samples() {
+    multisampled_lanes_against_the_reference(4, false);
+}
+
+#[test]
+fn multisampled_lane_programs_shade_exactly_like_the_reference_at_8_samples() {
+    multisampled_lanes_against_the_reference(8, false);
+}
+
+#[test]
+fn multisampled_centroid_lane_programs_shade_exactly_like_the_reference() {
+    multisampled_lanes_against_the_reference(4, true);
+}
+
+/// At `samples` samples: the lane path's groups of four pixels (each sample depth tested, then
+/// blended and stored in order) against the reference steps, in every fixed-function case (a
+/// program that can discard takes the reference steps when multisampled).
+fn multisampled_lanes_against_the_reference(samples: usize, centroid: bool) {
     let geo = random_triangles();
-    for (samples, centroid) in [(4, false), (8, false), (4, true)] {
-        for case in cases().into_iter().filter(|c| !c.discard) {
-            let case = Case {
-                samples,
-                centroid,
-                ..case
-            };
-            let reference = draw_case(&geo, case, 0, Path::Pipeline(ShadingPath::Reference));
-            for simd in SimdLevel::available() {
-                let lanes = draw_case_in_lanes(&geo, case, 0, simd);
-                let at = format!("{case:?} {simd:?}");
-                assert!(lanes.colors == reference.colors, "colour differs: {at}");
-                assert!(lanes.depths == reference.depths, "depth differs: {at}");
-                assert_eq!(lanes.coverage, reference.coverage, "coverage differs: {at}");
-                assert_eq!(lanes.stats, reference.stats, "counts differ: {at}");
-            }
+    for case in cases().into_iter().filter(|c| !c.discard) {
+        let case = Case {
+            samples,
+            centroid,
+            ..case
+        };
+        let reference = draw_case(&geo, case, 0, Path::Pipeline(ShadingPath::Reference));
+        for simd in SimdLevel::available() {
+            let lanes = draw_case_in_lanes(&geo, case, 0, simd);
+            let at = format!("{case:?} {simd:?}");
+            assert!(lanes.colors == reference.colors, "colour differs: {at}");
+            assert!(lanes.depths == reference.depths, "depth differs: {at}");
+            assert_eq!(lanes.coverage, reference.coverage, "coverage differs: {at}");
+            assert_eq!(lanes.stats, reference.stats, "counts differ: {at}");
         }
     }
 }
