@@ -18,7 +18,7 @@ use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::state::{BlendArithmetic, BlendState, CompareFunc, DepthState, State};
 use prism::stats::DrawStats;
 use prism::texture::SimdLevel;
-use prism::{Draw, FragmentIn, Pipeline, ShadingPath, WithDepth};
+use prism::{Draw, DrawError, FragmentIn, Pipeline, ShadingPath, WithDepth};
 
 const W: u32 = 160;
 const H: u32 = 120;
@@ -198,6 +198,7 @@ fn draw_case(geo: &(Vec<Vec4>, Vec<u32>), case: Case, part: usize, path: Path) -
         Path::Pipeline(path) => Pipeline::new().with_path(path).draw(&mut f, &state, &draw),
         // The reference steps on a pipeline whose own path is the fast one.
         Path::DrawReference => Pipeline::new().draw_reference(&mut f, &state, &draw),
+        Path::DrawReferenceFloat => Pipeline::new().draw_reference_float(&mut f, &state, &draw),
         Path::Dynamic(path) => {
             Pipeline::new()
                 .with_path(path)
@@ -214,11 +215,13 @@ fn draw_case(geo: &(Vec<Vec4>, Vec<u32>), case: Case, part: usize, path: Path) -
 }
 
 /// How [`draw_case`] draws: `Pipeline::draw` on a pipeline of that path, or
-/// `Pipeline::draw_reference`, or the same closures as trait objects (`Draw::dynamic`).
+/// `Pipeline::draw_reference` (`draw_reference_float`: single-sampled RGBA32F only), or the
+/// same closures as trait objects (`Draw::dynamic`).
 #[derive(Clone, Copy, Debug)]
 enum Path {
     Pipeline(ShadingPath),
     DrawReference,
+    DrawReferenceFloat,
     Dynamic(ShadingPath),
 }
 
@@ -334,6 +337,31 @@ fn draw_reference_draws_exactly_like_a_reference_pipeline() {
     let r = Pipeline::new().draw_reference(&mut f, &state, &draw).unwrap();
     assert!(r.stats.fragments_shaded > 1000);
     assert_eq!(groups.load(Ordering::Relaxed), 0, "draw_reference shaded in lanes");
+}
+
+#[test]
+fn draw_reference_float_draws_exactly_like_draw_reference_and_refuses_other_framebuffers() {
+    let geo = random_triangles();
+    for case in cases().into_iter().filter(|c| c.format == ColorFormat::Rgba32Float) {
+        let float = draw_case(&geo, case, 0, Path::DrawReferenceFloat);
+        let reference = draw_case(&geo, case, 0, Path::DrawReference);
+        assert!(float.colors == reference.colors, "colour differs: {case:?}");
+        assert!(float.depths == reference.depths, "depth differs: {case:?}");
+        assert_eq!(float.coverage, reference.coverage, "coverage differs: {case:?}");
+        assert_eq!(float.stats, reference.stats, "counts differ: {case:?}");
+    }
+    let draw = Draw::new(&geo.0, &geo.1, |p: &Vec4| (*p, ()), |_: &FragmentIn, _: &()| Vec4::ONE);
+    let rgba8 = Framebuffer::new(W, H, ColorFormat::Rgba8Unorm).unwrap();
+    let multisampled = Framebuffer::new(W, H, ColorFormat::Rgba32Float)
+        .unwrap()
+        .with_samples(4)
+        .unwrap();
+    for mut fb in [rgba8, multisampled] {
+        let before = fb.to_rgba32f();
+        let e = Pipeline::new().draw_reference_float(&mut fb, &State::default(), &draw);
+        assert!(matches!(e, Err(DrawError::State(_))), "{e:?}");
+        assert_eq!(fb.to_rgba32f(), before, "a refused draw drew");
+    }
 }
 
 #[test]
