@@ -431,3 +431,38 @@ fn every_ablation_leaves_every_scene_the_same() {
     }
     assert!(Ablation::parse("sky").unwrap_err().contains("channel-lookups"));
 }
+
+/// A scene prepared with another's environment (`prepare_like`, as the sweep prepares its
+/// variants) draws exactly what it draws prepared alone, mipmapped or not, and one whose
+/// environment comes from elsewhere loads its own.
+#[test]
+fn prepare_like_draws_what_prepare_draws() {
+    let scene = Scene::load(&Path::new(ROOT).join("assets/scenes/chromatic.toml")).unwrap();
+    let small = |mut s: Scene, mipmaps: bool| {
+        (s.width, s.height) = (64, 48);
+        s.settings.mipmaps = mipmaps;
+        s
+    };
+    let pipeline = Pipeline::new();
+    let draw = |p: &render::PreparedScene| {
+        render::render_with(&pipeline, p, &RenderOptions::default())
+            .unwrap()
+            .framebuffer
+            .to_rgba8()
+    };
+    let loaded = render::prepare(&small(scene.clone(), true)).unwrap();
+    for mipmaps in [false, true] {
+        let variant = small(scene.clone(), mipmaps);
+        let like = render::prepare_like(&variant, &loaded).unwrap();
+        assert_eq!(like.mip_levels.is_some(), mipmaps);
+        assert!(
+            draw(&like) == draw(&render::prepare(&variant).unwrap()),
+            "mipmaps {mipmaps}"
+        );
+    }
+    let mut elsewhere = small(scene.clone(), false);
+    elsewhere.environment = prism_scene::EnvironmentSource::Procedural { size: 32 };
+    let like = render::prepare_like(&elsewhere, &loaded).unwrap();
+    assert_eq!(like.environment.size(), 32, "the other scene's environment was taken");
+    assert!(draw(&like) == draw(&render::prepare(&elsewhere).unwrap()));
+}
