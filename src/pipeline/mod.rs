@@ -216,10 +216,9 @@ impl Pipeline {
             .map(|(r, _)| r)
     }
 
-    /// [`Pipeline::draw_reference`] into a single-sampled RGBA32F framebuffer, compiling the
-    /// tile loops for that framebuffer only (another is a [`DrawError::State`]): for draws that
-    /// always target one, such as the debug views, whose programs would otherwise compile the
-    /// loops of every colour format and sample count.
+    /// [`Pipeline::draw_reference`] into a single-sampled RGBA32F framebuffer (another is a
+    /// [`DrawError::State`]), compiling the tile loops for that one only: for draws that always
+    /// target one, such as the debug views.
     pub fn draw_reference_float<A: Sync, P: Program<A>>(
         &self,
         fb: &mut Framebuffer,
@@ -475,7 +474,8 @@ fn assemble<'a, A, P>(draw: &Draw<'a, A, P>) -> Result<(&'a [[u32; 3]], DrawRepo
 /// A trace names API triangles: each traced fragment gets its triangle's vertices' varyings.
 fn attach_vertex_varyings<V: Varyings>(trace: &mut PixelTrace<V>, triangles: &[[u32; 3]], shaded: &[ShadedVertex<V>]) {
     for r in &mut trace.fragments {
-        r.vertex_varyings = triangles[r.primitive as usize].map(|i| shaded[i as usize].varyings);
+        let v = |k: usize| shaded[triangles[r.primitive as usize][k] as usize].varyings;
+        r.vertex_varyings = [v(0), v(1), v(2)];
     }
 }
 

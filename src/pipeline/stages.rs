@@ -175,7 +175,7 @@ fn setup_chunk<V: Varyings>(
     };
     for (k, idx) in chunk.iter().enumerate() {
         let primitive = first_primitive + k as u32;
-        let [a, b, c] = idx.map(|i| i as usize);
+        let [a, b, c] = [idx[0] as usize, idx[1] as usize, idx[2] as usize];
         let codes = [window[a].0, window[b].0, window[c].0];
         // NaN and infinite positions have no defined place on screen: the triangle is dropped.
         if (codes[0] | codes[1] | codes[2]) & NONFINITE != 0 {
