@@ -203,21 +203,21 @@ pub fn setup_triangle<V: Varyings>(
     let (front_facing, v, w, varyings, area) = face(window, varyings, params)?;
     let bbox = centre_bbox(&v, params.scissor).ok_or(Rejected::NoPixels)?;
     let unbiased = edges(&v);
-    let edges = with_fill_rule(&unbiased, params.fill_rule);
-    let Some((walk, rows)) = RowWalk::new(&edges, [v[0].1, v[1].1, v[2].1], [bbox[1], bbox[3]]) else {
+    let edges = unbiased.map(|e| with_fill_rule(e, params.fill_rule));
+    let Some((walk, rows)) = RowWalk::new(&edges, v.map(|v| v.1), [bbox[1], bbox[3]]) else {
         return Err(Rejected::NoPixels);
     };
     let bbox = [bbox[0], rows[0], bbox[2], rows[1]];
     // Step 6: the planes the per-pixel stages evaluate.
     let (z, q, affine) = planes(&unbiased, &v, &w, bbox, area);
     let inv_w = inv_w_plane(&q, affine);
-    let planes = VaryingPlanes::new(&varyings, lambda_planes(&q));
+    let planes = VaryingPlanes::new(&varyings, q.map(|q| (q.c, q.dx, q.dy)));
     Ok(SetupTriangle {
         bbox,
         walk,
         z,
         q,
-        w: [w[0] as f32, w[1] as f32, w[2] as f32],
+        w: w.map(|w| w as f32),
         inv_w,
         planes,
         front_facing,
@@ -241,19 +241,19 @@ pub fn setup_multisampled<V: Varyings>(
     let unbiased = edges(&v);
     let (z, q, affine) = planes(&unbiased, &v, &w, bbox, area);
     let inv_w = inv_w_plane(&q, affine);
-    let planes = VaryingPlanes::new(&varyings, lambda_planes(&q));
+    let planes = VaryingPlanes::new(&varyings, q.map(|q| (q.c, q.dx, q.dy)));
     let tri = SetupTriangle {
         bbox,
         walk: RowWalk::EMPTY,
         z,
         q,
-        w: [w[0] as f32, w[1] as f32, w[2] as f32],
+        w: w.map(|w| w as f32),
         inv_w,
         planes,
         front_facing,
         primitive,
     };
-    Ok((tri, with_fill_rule(&unbiased, params.fill_rule)))
+    Ok((tri, unbiased.map(|e| with_fill_rule(e, params.fill_rule))))
 }
 
 /// The pixels `[x0, y0, x1, y1)` whose squares overlap the snapped vertices' bounding box, cut
@@ -335,11 +335,10 @@ fn face<V: Varyings>(
     } else {
         ([a, c, b], [*varyings[0], *varyings[2], *varyings[1]])
     };
-    let [p, q, r] = order;
     Ok((
         front_facing,
-        [(p.x, p.y, p.z), (q.x, q.y, q.z), (r.x, r.y, r.z)],
-        [p.w, q.w, r.w],
+        order.map(|v| (v.x, v.y, v.z)),
+        order.map(|v| v.w),
         varyings,
         area.abs(),
     ))
@@ -364,33 +363,19 @@ fn centre_bbox(v: &Snapped, s: [i32; 4]) -> Option<[i32; 4]> {
     (bbox[0] < bbox[2] && bbox[1] < bbox[3]).then_some(bbox)
 }
 
-/// The edges with the fill rule's bias: a centre exactly on one is inside only if that edge owns
-/// it (an edge's direction is `(dx, dy) = (b, -a)`). (Here and below, arrays are written out
-/// rather than mapped: a closure in the generic setup would be compiled once per varyings type.)
+/// The edge with the fill rule's bias: a centre exactly on it is inside only if the edge owns
+/// it (the edge's direction is `(dx, dy) = (b, -a)`).
 #[inline(always)]
-fn with_fill_rule(edges: &[Edge; 3], rule: FillRule) -> [Edge; 3] {
-    let biased = |e: Edge| {
-        let (dx, dy) = (e.b, -e.a);
-        let owns_centres_on_it = match rule {
-            FillRule::Vulkan => dy < 0 || (dy == 0 && dx < 0),
-            FillRule::Gl => dy < 0 || (dy == 0 && dx > 0),
-        };
-        Edge {
-            c: e.c - i64::from(!owns_centres_on_it),
-            ..e
-        }
+fn with_fill_rule(e: Edge, rule: FillRule) -> Edge {
+    let (dx, dy) = (e.b, -e.a);
+    let owns_centres_on_it = match rule {
+        FillRule::Vulkan => dy < 0 || (dy == 0 && dx < 0),
+        FillRule::Gl => dy < 0 || (dy == 0 && dx > 0),
     };
-    [biased(edges[0]), biased(edges[1]), biased(edges[2])]
-}
-
-/// The `λk` planes as `(c, dx, dy)`, for the varyings' planes.
-#[inline(always)]
-fn lambda_planes(q: &[Plane; 3]) -> [(f32, f32, f32); 3] {
-    [
-        (q[0].c, q[0].dx, q[0].dy),
-        (q[1].c, q[1].dx, q[1].dy),
-        (q[2].c, q[2].dx, q[2].dy),
-    ]
+    Edge {
+        c: e.c - i64::from(!owns_centres_on_it),
+        ..e
+    }
 }
 
 /// Step 6: `λk = Ek / area` (without the bias) as planes over pixel offsets from the bbox
