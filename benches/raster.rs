@@ -13,84 +13,25 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use glam::{Mat4, Vec3, Vec4};
-use prism::framebuffer::{ColorFormat, Framebuffer};
-use prism::mesh::{Mesh, Vertex};
-use prism::state::{CullMode, State};
-use prism::{Draw, FragmentIn, Pipeline};
+mod common;
 
-const SIZE: u32 = 1024;
-
-fn scene() -> (Mesh, Mat4) {
-    let mesh = Mesh::uv_sphere_with_triangles(1.0, 20_000);
-    let proj = Mat4::perspective_rh_gl(45f32.to_radians(), 1.0, 0.1, 100.0);
-    let view = Mat4::look_at_rh(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO, Vec3::Y);
-    (mesh, proj * view)
-}
+use prism::Pipeline;
 
 fn main() {
-    let (mesh, mvp) = scene();
-    let state = State {
-        cull: CullMode::Back,
-        ..State::default()
-    };
+    let mut bench = common::Bench::new();
     let threads = [1, std::thread::available_parallelism().map_or(1, |n| n.get())];
-    let mut fb = Framebuffer::new(SIZE, SIZE, ColorFormat::Rgba8Unorm).unwrap();
-
+    let size = common::SIZE;
     for &t in &threads {
         let p = Pipeline::with_threads(t).unwrap();
-        time(&format!("sphere20k_1024/constant/{t}"), || {
-            fb.clear_depth(1.0);
-            p.draw(
-                &mut fb,
-                &state,
-                &Draw::new(
-                    &mesh.vertices,
-                    &mesh.indices,
-                    |v: &Vertex| (mvp * v.position.extend(1.0), ()),
-                    |_, _: &()| Vec4::new(1.0, 0.5, 0.25, 1.0),
-                ),
-            )
-            .unwrap()
+        time(&format!("sphere20k_{size}/constant/{t}"), || {
+            bench.draw(&p, false).unwrap()
         });
-        time(&format!("sphere20k_1024/varyings13/{t}"), || {
-            fb.clear_depth(1.0);
-            p.draw(
-                &mut fb,
-                &state,
-                &Draw::new(
-                    &mesh.vertices,
-                    &mesh.indices,
-                    |v: &Vertex| {
-                        let (p, n) = (v.position, v.normal);
-                        let vary: [f32; 13] = [
-                            p.x,
-                            p.y,
-                            p.z,
-                            n.x,
-                            n.y,
-                            n.z,
-                            p.x * n.y,
-                            p.y * n.z,
-                            p.z * n.x,
-                            1.0,
-                            0.5,
-                            p.x + n.x,
-                            p.y - n.y,
-                        ];
-                        (mvp * p.extend(1.0), vary)
-                    },
-                    |_: &FragmentIn, v: &[f32; 13]| {
-                        let s: f32 = v.iter().sum();
-                        Vec4::new(v[0] * 0.5 + 0.5, v[4] * 0.5 + 0.5, s * 0.05, 1.0)
-                    },
-                ),
-            )
-            .unwrap()
+        time(&format!("sphere20k_{size}/varyings13/{t}"), || {
+            bench.draw(&p, true).unwrap()
         });
-        time(&format!("sphere20k_1024/clear/{t}"), || {
-            fb.clear_color(Vec4::ZERO);
-            fb.clear_depth(1.0);
+        time(&format!("sphere20k_{size}/clear/{t}"), || {
+            bench.fb.clear_color(glam::Vec4::ZERO);
+            bench.fb.clear_depth(1.0);
         });
     }
 }
