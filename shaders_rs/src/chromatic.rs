@@ -151,7 +151,7 @@ impl Chromatic {
         env: &impl SamplerCube,
         s: [&SurfaceVaryings; 4],
     ) -> [Vec4; 4] {
-        let varyings = s.map(|s| {
+        let varyings = map4(s, |s| {
             let (i, n) = s.view_and_normal();
             self.varyings(t, i, n)
         });
