@@ -219,6 +219,14 @@ mod sse2 {
     /// Where four lookups read: steps 1 and 2 of the module's documentation.
     struct Footprint {
         /// Per lane, the padded index of the nearest texel or of the bilinear quad's origin.
+        ///
+        /// A bilinear footprint lies in the padded faces: `k + stride + 1 < 6·stride²`. The face
+        /// is 0..6 (its index is built from the axis masks), and `s, t` are in `[0, 1]` (the
+        /// clamp; a special lane's are 0, and a finite `sc·(½/|ma|)` cannot be NaN since
+        /// `|sc| ≤ |ma|`), so `u = s·W − ½` is in `[−½, W − ½]` (both ends exact for
+        /// `W ≤ MAX_SIZE`) and the quad's origin `i, j` in `[−1, W − 1]`. Then `k + stride + 1`
+        /// is at most `5·stride² + W·stride + W + stride + 1 = 6·stride² − 1`, with
+        /// `stride = W + 2`.
         k: [usize; 4],
         /// The bilinear weights `α`, `β` (unused for `NEAREST`).
         a: __m128,
@@ -349,11 +357,10 @@ mod sse2 {
         } else {
             let (a, b) = (floats(f.a), floats(f.b));
             for l in 0..4 {
-                if let Some(q) = texels.get(f.k[l]..f.k[l] + row + 2) {
-                    let (t00, t10, t01, t11) = (q[0], q[1], q[row], q[row + 1]);
-                    let (a, b) = (a[l], b[l]);
-                    out[l] = (t00 * (1.0 - a) + t10 * a) * (1.0 - b) + (t01 * (1.0 - a) + t11 * a) * b;
-                }
+                // SAFETY: a bilinear footprint lies in the padded faces (`Footprint::k`).
+                let [&t00, &t10, &t01, &t11] = quad(texels, f.k[l], row);
+                let (a, b) = (a[l], b[l]);
+                out[l] = (t00 * (1.0 - a) + t10 * a) * (1.0 - b) + (t01 * (1.0 - a) + t11 * a) * b;
             }
         }
         if f.special != 0 {
@@ -380,40 +387,17 @@ mod sse2 {
                 *o = texels.get(k).map_or(0.0, |t| t.as_ref()[c]);
             }
         } else {
-            let [k0, k1, k2, k3] = f.k;
-            let (Some(q0), Some(q1), Some(q2), Some(q3)) = (
-                texels.get(k0..k0 + row + 2),
-                texels.get(k1..k1 + row + 2),
-                texels.get(k2..k2 + row + 2),
-                texels.get(k3..k3 + row + 2),
-            ) else {
-                return map4(dirs, |d| sampler.scalar_texture(*d).as_ref()[c]); // never: k is in range
+            // SAFETY: a bilinear footprint lies in the padded faces (`Footprint::k`).
+            let [q0, q1, q2, q3] = map4(f.k, |k| quad(texels, k, row));
+            let lanes = |t: usize| {
+                _mm_setr_ps(
+                    q0[t].as_ref()[c],
+                    q1[t].as_ref()[c],
+                    q2[t].as_ref()[c],
+                    q3[t].as_ref()[c],
+                )
             };
-            let (a0, a1, b0, b1) = (0, 1, row, row + 1);
-            let t00 = _mm_setr_ps(
-                q0[a0].as_ref()[c],
-                q1[a0].as_ref()[c],
-                q2[a0].as_ref()[c],
-                q3[a0].as_ref()[c],
-            );
-            let t10 = _mm_setr_ps(
-                q0[a1].as_ref()[c],
-                q1[a1].as_ref()[c],
-                q2[a1].as_ref()[c],
-                q3[a1].as_ref()[c],
-            );
-            let t01 = _mm_setr_ps(
-                q0[b0].as_ref()[c],
-                q1[b0].as_ref()[c],
-                q2[b0].as_ref()[c],
-                q3[b0].as_ref()[c],
-            );
-            let t11 = _mm_setr_ps(
-                q0[b1].as_ref()[c],
-                q1[b1].as_ref()[c],
-                q2[b1].as_ref()[c],
-                q3[b1].as_ref()[c],
-            );
+            let (t00, t10, t01, t11) = (lanes(0), lanes(1), lanes(2), lanes(3));
             let one = _mm_set1_ps(1.0);
             let (ca, cb) = (_mm_sub_ps(one, f.a), _mm_sub_ps(one, f.b));
             let top = _mm_add_ps(_mm_mul_ps(t00, ca), _mm_mul_ps(t10, f.a));
@@ -428,6 +412,35 @@ mod sse2 {
             }
         }
         out
+    }
+
+    /// The 2×2 footprint whose first texel is at `k`: texels `k`, `k + 1`, `k + row` and
+    /// `k + row + 1`, read without bounds checks. The checked reads were a measured cost: the
+    /// chromatic sphere's tiles ran 251.1 M instructions with them and 219.0 M without
+    /// (callgrind, one thread, 1024²), and its frame took 20.7–22.5 ms against 18.1–18.2 ms
+    /// (alternated, two threads, three runs each), the same image.
+    ///
+    /// # Safety
+    /// `k + row + 1 < texels.len()`, which holds for every bilinear footprint (see
+    /// [`Footprint::k`]).
+    #[inline(always)]
+    unsafe fn quad(texels: &[Vec4], k: usize, row: usize) -> [&Vec4; 4] {
+        debug_assert!(
+            k + row + 1 < texels.len(),
+            "a bilinear footprint lies in the padded faces"
+        );
+        // SAFETY: the four indices are at most `k + row + 1`, in range by the caller's contract.
+        // (The texels are addressed from the footprint's first, which leaves `row`'s offset to
+        // the addressing modes: fewer instructions than indexing `texels` four times.)
+        unsafe {
+            let q = texels.get_unchecked(k..k + row + 2);
+            [
+                q.get_unchecked(0),
+                q.get_unchecked(1),
+                q.get_unchecked(row),
+                q.get_unchecked(row + 1),
+            ]
+        }
     }
 
     /// All lanes set.
