@@ -4,7 +4,7 @@
 //! `cargo run --release --example gpu_timing [frames]`
 
 use glam::{Mat4, Vec3};
-use prism_gpu::{Backend, GpuCull, GpuDraw, GpuFrame, GpuMesh, GpuRenderer, gl_to_wgpu_depth};
+use prism_gpu::{Backend, GpuCull, GpuDepthFunc, GpuDraw, GpuFrame, GpuMesh, GpuRenderer, gl_to_wgpu_depth};
 use std::time::Instant;
 
 const WGSL: &str = r#"
@@ -86,6 +86,7 @@ fn main() {
                 clip_from_object: mvp,
                 cull: GpuCull::Back,
                 depth_test: true,
+                depth_func: GpuDepthFunc::Less,
                 depth_write: true,
                 blend: None,
                 object_id: 0,

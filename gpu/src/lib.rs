@@ -150,6 +150,17 @@ pub struct GpuMesh {
     pub indices: Vec<u32>,
 }
 
+/// The depth test's comparison, as `glDepthFunc`: `LESS` for the objects, `LEQUAL` for the sky
+/// box drawn behind them on the far plane.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum GpuDepthFunc {
+    /// `GL_LESS`.
+    #[default]
+    Less,
+    /// `GL_LEQUAL`.
+    LessEqual,
+}
+
 /// Face culling, as `glCullFace` (front faces are counter-clockwise).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum GpuCull {
@@ -221,8 +232,10 @@ pub struct GpuDraw<'a> {
     pub clip_from_object: Mat4,
     /// Face culling.
     pub cull: GpuCull,
-    /// `glEnable(GL_DEPTH_TEST)` with `LESS`.
+    /// `glEnable(GL_DEPTH_TEST)`, with [`depth_func`](Self::depth_func).
     pub depth_test: bool,
+    /// `glDepthFunc`, when the test is on.
+    pub depth_func: GpuDepthFunc,
     /// `glDepthMask`; ignored when `depth_test` is off (GL writes no depth then).
     pub depth_write: bool,
     /// Blending, or `None` to replace.

@@ -167,7 +167,7 @@ fn centre_grid() -> (Vec<[f32; 3]>, Vec<u32>) {
 fn gpu_grid_coverage(backend: Backend, positions: &[[f32; 3]], indices: &[u32]) -> Vec<u32> {
     use glam::Mat4;
     use prism_gpu::compare::PLAIN_WGSL;
-    use prism_gpu::{GpuCull, GpuDraw, GpuFrame, GpuMesh};
+    use prism_gpu::{GpuCull, GpuDepthFunc, GpuDraw, GpuFrame, GpuMesh};
     let mesh = GpuMesh {
         positions: positions.to_vec(),
         normals: vec![[0.0, 0.0, 1.0]; positions.len()],
@@ -190,6 +190,7 @@ fn gpu_grid_coverage(backend: Backend, positions: &[[f32; 3]], indices: &[u32]) 
             clip_from_object: Mat4::IDENTITY,
             cull: GpuCull::None,
             depth_test: false,
+            depth_func: GpuDepthFunc::Less,
             depth_write: false,
             blend: None,
             object_id: 0,
@@ -277,9 +278,12 @@ fn worst_pixels_are_explained_stage_by_stage() {
     let e = &c.explanations[0];
     assert!(!e.fragments.is_empty(), "an explained pixel has fragments: {e:?}");
     let glass = e.fragments.iter().find(|f| f.draw != "sky");
-    let sky = &e.fragments[0];
-    assert_eq!(sky.draw, "sky", "the sky is drawn first");
-    assert_eq!(sky.lookups.len(), 1, "the sky looks up the environment once");
+    // The glass is opaque, so the sky is drawn last, behind it: where the glass covers the
+    // pixel the sky fails the depth test unshaded, elsewhere it looks up the environment once.
+    let sky = e.fragments.last().expect("fragments");
+    assert_eq!(sky.draw, "sky", "the sky is drawn last");
+    let lookups = if glass.is_some() { 0 } else { 1 };
+    assert_eq!(sky.lookups.len(), lookups, "{sky:?}");
     if let Some(g) = glass {
         // The chromatic shader: three one-channel refraction lookups and one reflection.
         assert_eq!(g.lookups.len(), 4, "{g:?}");

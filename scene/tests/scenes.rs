@@ -359,8 +359,13 @@ fn traced_stored_value_is_the_rendered_pixel() {
             prism::framebuffer::pack_unorm8(image.color_at(x, y)),
             "pixel ({x}, {y})"
         );
-        assert_eq!(fragments[0].draw, "sky");
-        assert_eq!(fragments[0].lookups.len(), 1, "the sky looks up once");
+        // Every object is opaque, so the sky is drawn last, behind the sphere: shaded (one
+        // lookup) where the background shows, failed by the depth test unshaded where not.
+        let sky = fragments.last().expect("fragments");
+        assert_eq!(sky.draw, "sky");
+        let behind_the_glass = (x, y) == (32, 32);
+        assert_eq!(sky.depth_test == "failed", behind_the_glass, "{sky:?}");
+        assert_eq!(sky.lookups.len(), usize::from(!behind_the_glass), "{sky:?}");
     }
     let (_, centre) = prism_scene::trace::trace_pixel(&p, &options, (32, 32)).expect("trace");
     let glass = centre.iter().find(|f| f.draw == "glass sphere").expect("the sphere");
@@ -425,11 +430,56 @@ fn every_ablation_leaves_every_scene_the_same() {
                 "{}: {ablation:?} changed the image",
                 file.display()
             );
-            assert_eq!(ablated.1, plain.1, "{}: {ablation:?}", file.display());
+            // The sky drawn first also writes the samples the objects then cover.
+            if ablation == Ablation::SkyLast && prepared.sky_behind() {
+                assert!(ablated.1 > plain.1, "{}: {ablation:?}", file.display());
+            } else {
+                assert_eq!(ablated.1, plain.1, "{}: {ablation:?}", file.display());
+            }
             assert_eq!(Ablation::parse(ablation.name()), Ok(ablation));
         }
     }
     assert!(Ablation::parse("sky").unwrap_err().contains("channel-lookups"));
+}
+
+/// The sky box drawn behind opaque objects (last, `LEQUAL` on the far plane) draws the image and
+/// the coverage that it draws first, single-sampled, multisampled and mipmapped, and it is
+/// shaded only where the objects left the background.
+#[test]
+fn the_sky_behind_the_objects_draws_what_the_sky_first_draws() {
+    let mut behind = 0;
+    for file in scene_files() {
+        let scene = Scene::load(&file).unwrap_or_else(|e| panic!("{e}"));
+        let (w, h) = golden_size(scene.width, scene.height);
+        for (samples, mipmaps) in [(1, false), (4, false), (1, true)] {
+            let mut s = scene.clone();
+            (s.settings.samples, s.settings.mipmaps) = (samples, mipmaps);
+            let mut p = render::prepare(&s).unwrap();
+            p.set_size(w / 2, h / 2).unwrap();
+            let draw = |sky_first| {
+                let options = RenderOptions {
+                    coverage: true,
+                    sky_first,
+                    ..Default::default()
+                };
+                let r = render::render_prepared(&p, &options).unwrap();
+                let sky = r.draws.iter().position(|d| d.name == "sky");
+                let shaded = sky.map(|k| r.draws[k].report.stats.fragments_shaded);
+                (r.oracle_images(), sky, shaded, r.draws.len())
+            };
+            let (first, last) = (draw(true), draw(false));
+            let case = format!("{} ({samples} samples, mipmaps {mipmaps})", file.display());
+            assert!(first.0 == last.0, "{case}: the image or coverage differs");
+            if p.sky_behind() {
+                behind += 1;
+                assert_eq!((first.1, last.1), (Some(0), Some(last.3 - 1)), "{case}: draw order");
+                assert!(last.2 < first.2, "{case}: the sky shaded under the objects");
+            } else {
+                assert_eq!(first.1, last.1, "{case}");
+            }
+        }
+    }
+    assert!(behind >= 3, "the sky went behind in only {behind} cases");
 }
 
 /// A scene prepared with another's environment (`prepare_like`, as the sweep prepares its

@@ -271,6 +271,24 @@ impl Framebuffer {
         self.pending.iter_mut().for_each(|p| p.color = true);
     }
 
+    /// Runs `f` with the coverage buffer set aside, so that what it draws writes no coverage (as
+    /// if none were kept), then puts the buffer back. A colour clear the buffer's tiles are
+    /// waiting for resets their coverage first, as it would have when they were drawn.
+    pub fn without_coverage<R>(&mut self, f: impl FnOnce(&mut Framebuffer) -> R) -> R {
+        let Some(mut kept) = self.coverage.take() else {
+            return f(self);
+        };
+        let per_tile = TILE * TILE * self.samples;
+        for (tile, pending) in kept.chunks_mut(per_tile).zip(&self.pending) {
+            if pending.color {
+                tile.fill(Coverage::default());
+            }
+        }
+        let out = f(self);
+        self.coverage = Some(kept);
+        out
+    }
+
     /// `glClearDepth` + `glClear(GL_DEPTH_BUFFER_BIT)`; the value is clamped to [0, 1] as in GL.
     /// Deferred: see [`Framebuffer`].
     pub fn clear_depth(&mut self, d: f32) {

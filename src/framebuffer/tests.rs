@@ -63,6 +63,42 @@ fn deferred_clears_read_back_as_clears() {
     assert_eq!(&rgba[(((h - 1) * w + t) * 4) as usize..][..4], &[255, 0, 0, 255]);
 }
 
+/// What is drawn with the coverage set aside writes none, and the buffer comes back as it was,
+/// with the reset of a colour clear its tiles were still waiting for.
+#[test]
+fn coverage_set_aside_is_kept_as_it_was() {
+    let t = TILE as u32;
+    let mut fb = Framebuffer::new(2 * t, t, ColorFormat::Rgba8Unorm)
+        .unwrap()
+        .with_coverage();
+    let mark = Coverage {
+        object: 7,
+        primitive: 3,
+    };
+    for mut tile in fb.tiles_mut() {
+        tile.apply_clears();
+        tile.coverage.as_mut().unwrap().fill(mark);
+    }
+    // Nothing pending: set aside and back, unchanged.
+    fb.without_coverage(|_| ());
+    assert_eq!(fb.coverage_record_at(0, 0), Some(mark));
+    // A clear tile 0 is still waiting for when the buffer is set aside; tile 1 drawn since.
+    fb.clear_color(Vec4::ZERO);
+    for mut tile in fb.tiles_mut().into_iter().filter(|t| t.index == 1) {
+        tile.apply_clears();
+        tile.coverage.as_mut().unwrap().fill(mark);
+    }
+    fb.without_coverage(|fb| {
+        for mut tile in fb.tiles_mut() {
+            assert!(tile.coverage.is_none());
+            tile.apply_clears();
+        }
+        assert_eq!(fb.coverage_at(0, 0), None);
+    });
+    assert_eq!(fb.coverage_at(0, 0), Some(0), "the clear's reset");
+    assert_eq!(fb.coverage_record_at(t, 0), Some(mark));
+}
+
 #[test]
 fn sizes_are_checked() {
     assert!(Framebuffer::new(0, 5, ColorFormat::default()).is_err());

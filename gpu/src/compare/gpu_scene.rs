@@ -6,7 +6,9 @@ use std::borrow::Cow;
 use glam::{Mat4, Vec4};
 use prism_shaders::{Plain, Transforms};
 
-use crate::{GpuBlend, GpuBlendFactor, GpuCubeMap, GpuCull, GpuDraw, GpuFrame, GpuMesh, gl_to_wgpu_depth};
+use crate::{
+    GpuBlend, GpuBlendFactor, GpuCubeMap, GpuCull, GpuDepthFunc, GpuDraw, GpuFrame, GpuMesh, gl_to_wgpu_depth,
+};
 use prism::state::{BlendFactor, BlendState, CompareFunc, CullMode, FrontFace};
 use prism::texture::{Face, Filter};
 use prism_scene::render::{PreparedObject, PreparedScene, PreparedShader, PreparedSky};
@@ -32,8 +34,10 @@ pub struct GpuObject {
     pub clip_from_object: Mat4,
     /// Fixed-function state as wgpu takes it.
     pub cull: GpuCull,
-    /// Depth test (LESS) on.
+    /// Depth test on.
     pub depth_test: bool,
+    /// Its comparison.
+    pub depth_func: GpuDepthFunc,
     /// Depth writes on.
     pub depth_write: bool,
     /// Blending.
@@ -54,15 +58,18 @@ impl std::fmt::Display for Unsupported {
 
 impl std::error::Error for Unsupported {}
 
-/// All the draws of a scene, in the CPU's draw order (sky first).
+/// All the draws of a scene, in the CPU's draw order: the sky first, or last, behind the
+/// objects, where [`PreparedScene::sky_behind`] allows it. (The sky's coverage id is read as
+/// background, so its place does not change the coverage either.)
 pub fn gpu_objects(p: &PreparedScene) -> Result<Vec<GpuObject>, Unsupported> {
     let mut out = Vec::with_capacity(p.objects.len() + 1);
-    if let Some(sky) = &p.sky {
-        out.push(sky_object(sky, p.objects.len() as u32));
-    }
+    let behind = p.sky_behind();
+    let sky = |sky: &PreparedSky| sky_object(sky, p.objects.len() as u32, behind);
+    out.extend(p.sky.as_ref().filter(|_| !behind).map(sky));
     for o in &p.objects {
         out.push(object(o)?);
     }
+    out.extend(p.sky.as_ref().filter(|_| behind).map(sky));
     Ok(out)
 }
 
@@ -96,6 +103,7 @@ pub fn frame<'a>(p: &'a PreparedScene, objects: &'a [GpuObject]) -> GpuFrame<'a>
                 clip_from_object: o.clip_from_object,
                 cull: o.cull,
                 depth_test: o.depth_test,
+                depth_func: o.depth_func,
                 depth_write: o.depth_write,
                 blend: o.blend,
                 object_id: o.object_id,
@@ -104,11 +112,13 @@ pub fn frame<'a>(p: &'a PreparedScene, objects: &'a [GpuObject]) -> GpuFrame<'a>
     }
 }
 
-fn sky_object(sky: &PreparedSky, id: u32) -> GpuObject {
+/// The sky box's draw: first without a depth test, or `behind` the objects, `LEQUAL` on the far
+/// plane without writes (its vertex stage puts it at `z = w`).
+fn sky_object(sky: &PreparedSky, id: u32, behind: bool) -> GpuObject {
     GpuObject {
         name: "sky".into(),
         mesh: GpuMesh {
-            positions: PreparedSky::TRIANGLE.iter().map(|v| [v.x, v.y, 0.0]).collect(),
+            positions: PreparedSky::TRIANGLE.iter().map(|v| [v.x, v.y, 1.0]).collect(),
             normals: Vec::new(),
             indices: vec![0, 1, 2],
         },
@@ -117,7 +127,8 @@ fn sky_object(sky: &PreparedSky, id: u32) -> GpuObject {
         uniforms: sky.inverse_projection.to_cols_array().to_vec(),
         clip_from_object: Mat4::IDENTITY,
         cull: GpuCull::None,
-        depth_test: false,
+        depth_test: behind,
+        depth_func: GpuDepthFunc::LessEqual,
         depth_write: false,
         blend: None,
         object_id: id,
@@ -181,6 +192,7 @@ fn object(o: &PreparedObject) -> Result<GpuObject, Unsupported> {
             CullMode::Back => GpuCull::Back,
         },
         depth_test: st.depth.test,
+        depth_func: GpuDepthFunc::Less,
         depth_write: st.depth.write,
         blend,
         object_id: st.object_id,

@@ -10,7 +10,7 @@ use super::scopes::Scopes;
 use super::state::{blend_state, depth_state, primitive_state};
 use super::{COLOR_FORMAT, COVERAGE_FORMAT};
 use crate::device::GpuRenderer;
-use crate::{CoverageSource, GpuBlend, GpuCull, GpuDraw, GpuError, GpuFrame};
+use crate::{CoverageSource, GpuBlend, GpuCull, GpuDepthFunc, GpuDraw, GpuError, GpuFrame};
 
 /// Which pass a pipeline belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -27,6 +27,7 @@ pub(crate) struct PipelineKey {
     fs_entry: String,
     cull: GpuCull,
     depth_test: bool,
+    depth_func: GpuDepthFunc,
     depth_write: bool,
     blend: Option<GpuBlend>,
     pass: Pass,
@@ -42,6 +43,7 @@ impl PipelineKey {
             fs_entry: draw.fs_entry.to_owned(),
             cull: draw.cull,
             depth_test: draw.depth_test,
+            depth_func: draw.depth_func,
             depth_write: draw.depth_write,
             blend: draw.blend,
             pass,

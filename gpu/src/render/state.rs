@@ -1,9 +1,9 @@
 //! GL's fixed-function state in wgpu's words: triangle assembly with counter-clockwise front
-//! faces and `glCullFace`, the depth test (`LESS`, and no writes when the test is off), and
+//! faces and `glCullFace`, the depth test (`LESS` or `LEQUAL`, and no writes when the test is off), and
 //! `glBlendFunc` with `FUNC_ADD`.
 
 use super::DEPTH_FORMAT;
-use crate::{GpuBlend, GpuBlendFactor, GpuCull, GpuDraw};
+use crate::{GpuBlend, GpuBlendFactor, GpuCull, GpuDepthFunc, GpuDraw};
 
 /// Filled triangle lists, `glFrontFace(GL_CCW)`, culling as `cull`.
 pub(super) fn primitive_state(cull: GpuCull) -> wgpu::PrimitiveState {
@@ -29,7 +29,10 @@ pub(super) fn depth_state(draw: &GpuDraw) -> wgpu::DepthStencilState {
         // GL 4.6 §17.3.4: with the depth test disabled there are no depth writes either.
         depth_write_enabled: Some(draw.depth_test && draw.depth_write),
         depth_compare: Some(if draw.depth_test {
-            wgpu::CompareFunction::Less
+            match draw.depth_func {
+                GpuDepthFunc::Less => wgpu::CompareFunction::Less,
+                GpuDepthFunc::LessEqual => wgpu::CompareFunction::LessEqual,
+            }
         } else {
             wgpu::CompareFunction::Always
         }),

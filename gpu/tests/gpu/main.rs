@@ -14,8 +14,8 @@ mod raster;
 
 use glam::{Mat4, Vec3};
 use prism_gpu::{
-    Backend, CoverageSource, GpuBlend, GpuCubeMap, GpuCull, GpuDraw, GpuError, GpuFrame, GpuImage, GpuMesh,
-    GpuRenderer, gl_to_wgpu_depth,
+    Backend, CoverageSource, GpuBlend, GpuCubeMap, GpuCull, GpuDepthFunc, GpuDraw, GpuError, GpuFrame, GpuImage,
+    GpuMesh, GpuRenderer, gl_to_wgpu_depth,
 };
 use std::sync::OnceLock;
 
@@ -116,6 +116,7 @@ fn draw<'a>(mesh: &'a GpuMesh, u: &'a [f32], object_id: u32) -> GpuDraw<'a> {
         clip_from_object: Mat4::IDENTITY,
         cull: GpuCull::None,
         depth_test: true,
+        depth_func: GpuDepthFunc::Less,
         depth_write: true,
         blend: None,
         object_id,

@@ -18,15 +18,18 @@ pub enum Ablation {
     Blending,
     /// The frame keeps a coverage buffer (each pixel's object and primitive).
     CoverageIds,
+    /// The sky box is drawn first, under opaque objects, not after them.
+    SkyLast,
 }
 
 impl Ablation {
     /// Every ablation.
-    pub const ALL: [Ablation; 4] = [
+    pub const ALL: [Ablation; 5] = [
         Ablation::ChannelLookups,
         Ablation::EarlyZ,
         Ablation::Blending,
         Ablation::CoverageIds,
+        Ablation::SkyLast,
     ];
 
     /// The name `--ablate` takes.
@@ -36,6 +39,7 @@ impl Ablation {
             Ablation::EarlyZ => "early-z",
             Ablation::Blending => "blending",
             Ablation::CoverageIds => "coverage-ids",
+            Ablation::SkyLast => "sky-last",
         }
     }
 
@@ -56,6 +60,7 @@ impl Ablation {
         match self {
             Ablation::ChannelLookups => options.whole_texel_lookups = true,
             Ablation::CoverageIds => options.coverage = true,
+            Ablation::SkyLast => options.sky_first = true,
             Ablation::EarlyZ => states(p, &|s| s.early_z = false),
             Ablation::Blending => states(p, &|s| s.blend = s.blend.or(Some(BlendState::REPLACE))),
         }

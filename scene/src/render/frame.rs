@@ -1,5 +1,7 @@
 //! The draws of one frame on the CPU pipeline: clear, the sky box, then each prepared object with
-//! its shader's vertex and fragment stages as the pipeline's two closures. The frame is written
+//! its shader's vertex and fragment stages as the pipeline's two closures; or, where every
+//! object is opaque, the objects and then the sky box behind them, shaded only where they left
+//! the background. The frame is written
 //! once against [`DrawCall`], so the same code draws plainly ([`Pipeline`]) or traces a pixel.
 
 use std::fmt;
@@ -34,6 +36,9 @@ pub struct RenderOptions {
     pub coverage: bool,
     /// Single-channel lookups filter the whole texel (the same image, a full lookup's cost).
     pub whole_texel_lookups: bool,
+    /// Draw the sky box first even where it could go behind the objects
+    /// ([`PreparedScene::sky_behind`]): the same image, the sky shaded under them too.
+    pub sky_first: bool,
 }
 
 /// One draw's report.
@@ -170,7 +175,8 @@ impl DrawCall for Pipeline {
 /// A drawn frame: the framebuffer and, in draw order, each draw's name and what its call returned.
 pub type Frame<Out> = (Framebuffer, Vec<(String, Out)>);
 
-/// Draws a frame: clear, the sky box, the objects in order, each through `calls`, sampling the
+/// Draws a frame: clear, the sky box, the objects in order (or the sky box last, behind them,
+/// where [`PreparedScene::sky_behind`] allows it), each through `calls`, sampling the
 /// environment through `env`. Returns the framebuffer and each draw's name and result.
 pub fn render_frame<D: DrawCall, S: Environment>(
     calls: &D,
@@ -189,18 +195,10 @@ pub fn render_frame<D: DrawCall, S: Environment>(
     fb.clear_color(p.clear);
     fb.clear_depth(1.0);
     let mut draws = Vec::new();
-    if let Some(sky) = &p.sky {
-        let out = calls
-            .issue(
-                &mut fb,
-                &sky.state,
-                &Draw::with_program(&PreparedSky::TRIANGLE, &[0, 1, 2], SkyProgram { sky, env }),
-            )
-            .map_err(|error| RenderError::Draw {
-                object: "sky".into(),
-                error,
-            })?;
-        draws.push(("sky".to_string(), out));
+    // Behind the objects (after them) where that is the same image.
+    let behind = p.sky_behind() && !options.sky_first;
+    if !behind {
+        draws.extend(draw_sky(calls, &mut fb, p, env, |sky| sky.state)?);
     }
     if options.coverage {
         fb = fb.with_coverage();
@@ -212,7 +210,30 @@ pub fn render_frame<D: DrawCall, S: Environment>(
         })?;
         draws.push((o.name.clone(), out));
     }
+    if behind {
+        // The sky writes no coverage id, drawn first (before the buffer is kept) or behind.
+        draws.extend(fb.without_coverage(|fb| draw_sky(calls, fb, p, env, PreparedSky::behind))?);
+    }
     Ok((fb, draws))
+}
+
+/// The sky box's draw, if the scene has one, in the state `state` gives it.
+fn draw_sky<D: DrawCall, S: Environment>(
+    calls: &D,
+    fb: &mut Framebuffer,
+    p: &PreparedScene,
+    env: &S,
+    state: impl Fn(&PreparedSky) -> State,
+) -> Result<Option<(String, D::Out)>, RenderError> {
+    let Some(sky) = &p.sky else {
+        return Ok(None);
+    };
+    let draw = Draw::with_program(&PreparedSky::TRIANGLE, &[0, 1, 2], SkyProgram { sky, env });
+    let out = calls.issue(fb, &state(sky), &draw).map_err(|error| RenderError::Draw {
+        object: "sky".into(),
+        error,
+    })?;
+    Ok(Some(("sky".to_string(), out)))
 }
 
 /// The vertex attributes as the shaders name them.

@@ -159,7 +159,8 @@ impl<S: Environment> Program<Vec2> for SkyProgram<'_, S> {
 
     #[inline(always)]
     fn vertex(&self, &ndc: &Vec2) -> (Vec4, Vec2) {
-        (ndc.extend(0.0).extend(1.0), ndc)
+        // On the far plane (window depth 1), where it is drawn behind the objects.
+        (ndc.extend(1.0).extend(1.0), ndc)
     }
 
     #[inline(always)]

@@ -9,7 +9,7 @@ use prism_shaders::{Light, Transforms};
 
 use prism::framebuffer::ColorFormat;
 use prism::mesh::{Mesh, MeshError};
-use prism::state::{BlendState, CullMode, DepthState, State};
+use prism::state::{BlendState, CompareFunc, CullMode, DepthState, State};
 use prism::texture::{CubeMap, CubeMapError, CubeSampler, Filter, FilterModel, MipLevels};
 
 use super::{PreparedShader, RenderError, resolve_shader};
@@ -48,13 +48,27 @@ pub struct PreparedObject {
 pub struct PreparedSky {
     /// `ProjectionMatrix⁻¹`: NDC to eye space.
     pub inverse_projection: Mat4,
-    /// Its state: no depth test, no culling, no blending.
+    /// Its state: no depth test, no culling, no blending. Drawn behind the objects
+    /// ([`PreparedScene::sky_behind`]), it tests `LEQUAL` against the far plane, without writes.
     pub state: State,
 }
 
 impl PreparedSky {
-    /// The full-screen triangle, in NDC (`z = 0, w = 1`).
+    /// The full-screen triangle, in NDC (drawn at `z = w = 1`, the far plane).
     pub const TRIANGLE: [Vec2; 3] = [Vec2::new(-1.0, -1.0), Vec2::new(3.0, -1.0), Vec2::new(-1.0, 3.0)];
+
+    /// Its state when it is drawn after the objects: `LEQUAL` against the far plane, so it
+    /// reaches exactly the samples no object covered, and writes no depth.
+    pub fn behind(&self) -> State {
+        State {
+            depth: DepthState {
+                test: true,
+                func: CompareFunc::LessEqual,
+                write: false,
+            },
+            ..self.state
+        }
+    }
 
     /// The eye-space ray through NDC point `ndc` (not normalized).
     #[inline]
@@ -207,6 +221,19 @@ fn prepare_with(scene: &Scene, loaded: Option<&PreparedScene>) -> Result<Prepare
 }
 
 impl PreparedScene {
+    /// Whether the sky box can be drawn after the objects, behind them, with the same image:
+    /// when every object is opaque (no blending, or `ONE, ZERO`, which replaces a finite
+    /// colour) and depth-tested `LESS` with writes against the cleared depth of 1. Then each sample an object covered holds that object's colour
+    /// and a depth below 1 whichever comes first, and the sky, tested `LEQUAL` at depth 1,
+    /// reaches exactly the others. Drawn first, the sky would be shaded under every object too
+    /// (GL's sky-box-last idiom; `prism bench --ablate sky-last` measures what it saves).
+    pub fn sky_behind(&self) -> bool {
+        self.sky.is_some()
+            && self.objects.iter().all(|o| {
+                o.state.blend.is_none_or(|b| b == BlendState::REPLACE) && o.state.depth == DepthState::LESS_WRITE
+            })
+    }
+
     /// The environment as the shaders sample it: this scene's filter, seam mode and
     /// arithmetic model.
     pub fn sampler(&self) -> CubeSampler<'_> {
