@@ -36,6 +36,7 @@ for skip in channel-lookups early-z blending coverage-ids; do
 done
 row "Fresnel torus scene" "${bench[@]}" assets/scenes/fresnel.toml --size 1024x1024
 row "default scene, sky box" "${bench[@]}" --size 1024x1024
+row "ablation: --ablate sky-last" "${bench[@]}" --size 1024x1024 --ablate sky-last
 row "ablation: sky off (--clear)" "${bench[@]}" --size 1024x1024 --clear 0,0,0,1
 row "chromatic sphere, 1M triangles" "${bench[@]}" benches/chromatic-sphere-1m.toml
 row "chromatic sphere at 4096²" "${bench[@]}" benches/chromatic-sphere-20k.toml --size 4096x4096

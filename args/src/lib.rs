@@ -194,7 +194,8 @@ pub struct BenchArgs {
     /// although the scene does not need it, with the same image, so the time it adds is what
     /// the skip saves. channel-lookups: single-channel lookups filter whole texels; early-z:
     /// the depth test after shading; blending: opaque draws blended (ONE, ZERO); coverage-ids:
-    /// a coverage buffer written. (The sky: --clear.)
+    /// a coverage buffer written; sky-last: the sky box drawn first, shaded under opaque
+    /// objects too. (No sky at all: --clear.)
     #[arg(long, value_name = "SKIP", value_delimiter = ',', value_parser = Ablation::parse, conflicts_with_all = ["sweep", "budget"])]
     pub ablate: Vec<Ablation>,
     /// With --against or --sweep: also write the timings as JSON (formats in docs/performance.md).

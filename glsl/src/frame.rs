@@ -124,7 +124,8 @@ pub(crate) fn render(gl: &Gl, p: &PreparedScene) -> Result<GlslImage, GlslError>
     Ok(GlslImage { image, coverage })
 }
 
-/// Every draw of `p` in the CPU's order (sky first), or why one cannot be drawn as written.
+/// Every draw of `p`, the sky first (the CPU draws it last, behind opaque objects, with the same
+/// image), or why one cannot be drawn as written.
 fn draws(p: &PreparedScene) -> Result<Vec<Draw>, GlslError> {
     let mut out = Vec::with_capacity(p.objects.len() + 1);
     if let Some(sky) = &p.sky {

@@ -25,7 +25,9 @@
 //!
 //! This is the one module of the texture unit with `unsafe`: the SSE2 intrinsics, which every
 //! x86-64 CPU has (see the `sse2` module for why they are not in `#[target_feature]` functions),
-//! and the call into the AVX2 entry, made only after the CPU is seen to have AVX2.
+//! the call into the AVX2 entry, made only after the CPU is seen to have AVX2, and the bilinear
+//! footprint's four reads without bounds checks, whose range is proved once (`Footprint::k`)
+//! and checked in debug builds.
 
 use glam::{Vec3, Vec4};
 use prism_shaders::lanes::map4;

@@ -56,7 +56,7 @@ fn bench_ablations_are_named_and_refused_when_unknown() {
     let o = run_in(&dir, &["bench", "--frames", "1", "--size", "32x32", "--ablate", "sky"]);
     assert_fails(
         &o,
-        "unknown skip \"sky\" (known: channel-lookups, early-z, blending, coverage-ids)",
+        "unknown skip \"sky\" (known: channel-lookups, early-z, blending, coverage-ids, sky-last)",
     );
     let o = run_in(&dir, &["bench", "--sweep", "--ablate", "early-z"]);
     assert_fails(&o, "cannot be used with");

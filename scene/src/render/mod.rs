@@ -14,10 +14,12 @@
 //! The slide shaders look up eye-space directions (`Reflect`, `Refract`) through an identity
 //! `TextureMatrix`, so the environment turns with the camera. The sky must agree: each pixel
 //! shows `texture(env, d)` with `d` the eye-space ray through the pixel. It is one full-screen
-//! triangle in clip space (`(-1,-1) (3,-1) (-1,3)`, `z = 0, w = 1`) whose varying is its NDC
-//! position; the fragment stage turns NDC into the ray with the inverse projection,
-//! `d = (P⁻¹·(x, y, 1, 1)).xyz / w`. It is drawn first with the depth test off, so every object
-//! covers it; it writes no coverage (the coverage buffer, when asked for, is added after it).
+//! triangle in clip space (`(-1,-1) (3,-1) (-1,3)`, `z = w = 1`, the far plane) whose varying
+//! is its NDC position; the fragment stage turns NDC into the ray with the inverse projection,
+//! `d = (P⁻¹·(x, y, 1, 1)).xyz / w`. Where every object is opaque it is drawn last, behind them:
+//! depth test `LEQUAL` against the cleared 1, no depth writes, so it is shaded only where no
+//! object is (`PreparedScene::sky_behind`). Otherwise it is drawn first with the depth test
+//! off, and every object covers it. Either way it writes no coverage.
 //!
 //! ## Transparency
 //! Objects with `opacity < 1` (or a plain colour with alpha below 1) are translucent: drawn after
