@@ -23,7 +23,7 @@ use prism::framebuffer::{Framebuffer, pack_unorm8};
 use prism::pipeline::{DrawError, DrawReport, Pipeline};
 use prism::state::State;
 use prism::texture::{
-    CubeMap, CubeSampler, FilterModel, MipLevels, MipSampler, TexelLocation, quad_lod, unorm8_times_reciprocal,
+    CubeMap, CubeSampler, FilterModel, MipLevels, MipSampler, TexelLocation, unorm8_times_reciprocal,
 };
 use prism::trace::{DepthOutcome, FragmentRecord};
 
@@ -308,7 +308,7 @@ impl<const QUADS: bool> Recording<'_, QUADS> {
         if let Some(lane) = ARMED.with(Cell::get) {
             let (d1, d2, weight) = mip.quad_levels(dirs);
             let hit = MipHit {
-                lambda: quad_lod(dirs, self.inner.map.size(), self.inner.tie),
+                lambda: mip.quad_lambda(dirs),
                 levels: [d1, d2],
                 weight,
             };

@@ -94,7 +94,9 @@ fn a_mipmapped_pixel_is_traced_as_drawn() {
             prism::framebuffer::pack_unorm8(image.color_at(x, y)),
             "pixel ({x}, {y})"
         );
-        for f in &fragments {
+        // Every shaded fragment looks up (the sky, drawn behind the sphere, is not shaded
+        // where the sphere covers the pixel).
+        for f in fragments.iter().filter(|f| f.shader_output.is_some()) {
             assert!(!f.lookups.is_empty(), "{f:?}");
             for l in &f.lookups {
                 let mip = l.mip.expect("a mipmapped lookup has its level of detail");

@@ -18,6 +18,15 @@
 //!    `d1 = ⌊λ⌋` and `d1 + 1`, each filtered as the base sampler filters (bilinear, seamless or
 //!    not, in its arithmetic model), blended `(1 − f)·τ1 + f·τ2` with `f = λ − ⌊λ⌋`; past the
 //!    last level `q`, level `q` alone.
+//! 4. **Mesa's level of detail** ([`quad_lod_gallivm`]): under [`FilterModel::MesaFloat`] the
+//!    sampler computes `λ` as lavapipe does by default (gallivm's `lp_build_cube_lookup` with
+//!    derivatives, `lp_build_rho` without its approximation, `lp_build_lod_selector` without
+//!    brilinear filtering): the same quotient rule, but at the quad's first pixel in the GPU's
+//!    order (its top-left, with its right and lower neighbours: lanes 2, 3 and 0 here, whose y
+//!    points up) on that pixel's own face, `ρ² = W²·max(ds_x² + dt_x², ds_y² + dt_y²)` (an
+//!    infinite or NaN `ρ²` is 0), then `λ = ½·log2ᶠ(ρ²)` with gallivm's piecewise-linear
+//!    `log2ᶠ(m·2ᵉ) = e − 1 + m` (exact at powers of two, at most 0.086 low); and the levels
+//!    blended `fma(f, τ2 − τ1, τ1)`, as its float lerps are.
 //!
 //! A lookup outside a quad ([`SamplerCube::texture`]: one fragment alone, a vertex shader)
 //! has no derivatives and reads the base level. The four-lane forms
@@ -30,6 +39,7 @@ use prism_shaders::lanes::{from_fn4, map4};
 
 use super::Face;
 use super::cubemap::CubeMap;
+use super::model::{FilterModel, fused_lerp};
 use super::sampler::CubeSampler;
 use super::select::{FaceTie, face_table};
 
@@ -122,6 +132,63 @@ pub fn quad_lod(dirs: [&Vec3; 4], size: u32, tie: FaceTie) -> f32 {
     (size as f32 * x.max(y)).log2()
 }
 
+/// The level of detail of one quad's lookups `dirs` (lanes in [`crate::QUAD_ORDER`]) on a
+/// cube map of `size` texels a side as Mesa's gallivm computes it by default: rule 4 of the
+/// module's documentation, step by step in gallivm's order of operations. The face tie rule
+/// is gallivm's own (`z` on a tie with the largest, then `y` over `x`).
+pub fn quad_lod_gallivm(dirs: [&Vec3; 4], size: u32) -> f32 {
+    // The GPU's first pixel is the quad's top-left; lane 0 here is its bottom-left.
+    let (p, right, below) = (*dirs[2], *dirs[3], *dirs[0]);
+    let a = p.abs();
+    let (z_major, x_major) = (a.z >= a.x.max(a.y), a.x > a.y);
+    let major = |v: Vec3| {
+        if z_major {
+            v.z
+        } else if x_major {
+            v.x
+        } else {
+            v.y
+        }
+    };
+    let ma = major(p);
+    // The minor coordinates mirrored by the face (GL's table), by the sign bit of `ma`.
+    let signed = |v: f32| if ma.is_sign_negative() { -v } else { v };
+    let minor = |v: Vec3| {
+        if z_major {
+            (signed(v.x), -v.y)
+        } else if x_major {
+            (signed(-v.z), -v.y)
+        } else {
+            (v.x, signed(v.z))
+        }
+    };
+    let ima = 1.0 / ma;
+    let imahalf = 0.5 * ima;
+    let (sc, tc) = minor(p);
+    let w = size as f32;
+    // The squared length of `(ds, dt)·W` along one screen axis, from the direction's change.
+    let squared = |d: Vec3| {
+        let (dsc, dtc) = minor(d);
+        let madivma = major(d) * ima;
+        let ds = (dsc - madivma * sc) * imahalf * w;
+        let dt = (dtc - madivma * tc) * imahalf * w;
+        ds * ds + dt * dt
+    };
+    let (x, y) = (squared(right - p), squared(below - p));
+    let rho2 = if x > y { x } else { y };
+    let rho2 = if rho2.is_finite() { rho2 } else { 0.0 };
+    0.5 * fast_log2(rho2)
+}
+
+/// gallivm's `lp_build_fast_log2`: `x = m·2ᵉ` (`m` in `[1, 2)`, read from the bits) gives
+/// `e − 1 + m`, piecewise linear between the powers of two, where it is exact.
+pub fn fast_log2(x: f32) -> f32 {
+    let bits = x.to_bits();
+    let e = ((bits >> 23) & 0xff) as i32 - 127 - 1;
+    let m = f32::from_bits(bits & 0x007f_ffff | 0x3f80_0000);
+    e as f32 + m
+}
+
 /// The levels `(d1, d2)` and the weight `f` of `d2` that `LINEAR_MIPMAP_LINEAR` blends at `λ`
 /// with `q` levels below the base (§8.14.3); `λ ≤ 0` is the base level alone.
 #[inline]
@@ -161,11 +228,40 @@ impl<'a> MipSampler<'a> {
         }
     }
 
+    /// The level of detail of one quad's lookups `dirs`: gallivm's under
+    /// [`FilterModel::MesaFloat`], else the spec's ([`quad_lod`]).
+    #[inline]
+    pub fn quad_lambda(&self, dirs: [&Vec3; 4]) -> f32 {
+        let size = self.base.map.size();
+        match self.base.model {
+            FilterModel::MesaFloat => quad_lod_gallivm(dirs, size),
+            _ => quad_lod(dirs, size, self.base.tie),
+        }
+    }
+
     /// The levels and weight of one quad's lookups `dirs`.
     #[inline]
     pub fn quad_levels(&self, dirs: [&Vec3; 4]) -> (usize, usize, f32) {
-        let lambda = quad_lod(dirs, self.base.map.size(), self.base.tie);
-        levels_at(lambda, self.levels.count())
+        levels_at(self.quad_lambda(dirs), self.levels.count())
+    }
+
+    /// The two levels' values blended with weight `f` on the second: `(1 − f)·a + f·b`, or
+    /// gallivm's fused `fma(f, b − a, a)` under [`FilterModel::MesaFloat`].
+    #[inline(always)]
+    fn blend(&self, f: f32, a: Vec4, b: Vec4) -> Vec4 {
+        match self.base.model {
+            FilterModel::MesaFloat => fused_lerp(f, a, b),
+            _ => a * (1.0 - f) + b * f,
+        }
+    }
+
+    /// [`blend`](Self::blend) of one channel.
+    #[inline(always)]
+    fn blend_channel(&self, f: f32, a: f32, b: f32) -> f32 {
+        match self.base.model {
+            FilterModel::MesaFloat => f.mul_add(b - a, a),
+            _ => a * (1.0 - f) + b * f,
+        }
     }
 
     /// One quad's lookups on the scalar path, each level's lookups one at a time: the
@@ -177,7 +273,7 @@ impl<'a> MipSampler<'a> {
             return first;
         }
         let second = map4(dirs, |d| self.at(d2).scalar_texture(*d));
-        from_fn4(|l| first[l] * (1.0 - f) + second[l] * f)
+        from_fn4(|l| self.blend(f, first[l], second[l]))
     }
 }
 
@@ -204,7 +300,7 @@ impl SamplerCube for MipSampler<'_> {
             return first;
         }
         let second = self.at(d2).texture4(dirs);
-        from_fn4(|l| first[l] * (1.0 - f) + second[l] * f)
+        from_fn4(|l| self.blend(f, first[l], second[l]))
     }
 
     /// Channel `channel` of [`texture4`](Self::texture4), each level filtering that channel.
@@ -216,6 +312,6 @@ impl SamplerCube for MipSampler<'_> {
             return first;
         }
         let second = self.at(d2).texture_channel4(dirs, channel);
-        from_fn4(|l| first[l] * (1.0 - f) + second[l] * f)
+        from_fn4(|l| self.blend_channel(f, first[l], second[l]))
     }
 }

@@ -70,7 +70,7 @@ pub fn unorm8_times_reciprocal(b: u8) -> f32 {
 
 /// gallivm's float lerp, `v0 + w·(v1 − v0)` with one rounding for the multiply-add.
 #[inline]
-fn fused_lerp(w: f32, v0: Vec4, v1: Vec4) -> Vec4 {
+pub(super) fn fused_lerp(w: f32, v0: Vec4, v1: Vec4) -> Vec4 {
     let d = v1 - v0;
     Vec4::new(
         w.mul_add(d.x, v0.x),

@@ -1,11 +1,12 @@
 //! Mipmapped cube maps: the levels (the box filter, exactly), the level of detail of a quad
-//! against closed forms and an f64 numerical derivative, the level blend, and the four-lane
-//! quad lookups bit for bit against the scalar ones at every SIMD level.
+//! against closed forms and an f64 numerical derivative (the spec's, and Mesa gallivm's), the
+//! level blend, and the four-lane quad lookups bit for bit against the scalar ones at every
+//! SIMD level.
 
 use glam::{DVec3, Vec3, Vec4};
 use prism::texture::{
-    CubeSampler, Face, FaceTie, Filter, FilterModel, MipLevels, MipSampler, SimdLevel, face_direction, levels_at,
-    quad_lod,
+    CubeSampler, Face, FaceTie, Filter, FilterModel, MipLevels, MipSampler, SimdLevel, face_direction, fast_log2,
+    levels_at, quad_lod, quad_lod_gallivm,
 };
 use prism_shaders::SamplerCube;
 
@@ -154,6 +155,93 @@ fn the_level_of_detail_is_the_derivative_of_the_face_coordinates() {
         worst = worst.max(err);
     }
     assert!(worst > 0.0);
+}
+
+#[test]
+fn gallivm_log2_is_linear_between_the_powers_of_two() {
+    // Exact at powers of two; `m·2ᵉ` gives `e + m − 1`; at most 0.0861 below log2.
+    for e in -20..20 {
+        let p = 2f32.powi(e);
+        assert_eq!(fast_log2(p), e as f32);
+        assert_eq!(fast_log2(1.5 * p), e as f32 + 0.5);
+        assert_eq!(fast_log2(1.25 * p), e as f32 + 0.25);
+    }
+    let mut worst = 0.0f64;
+    for k in 0..10_000 {
+        let x = 1.0 + k as f32 / 10_000.0;
+        let err = f64::from(x).log2() - f64::from(fast_log2(x));
+        assert!((0.0..0.0861).contains(&err), "{x}: {err}");
+        worst = worst.max(err);
+    }
+    // The largest gap, at m = 1/ln 2: 1 − (1 + ln ln 2)/ln 2 = 0.08607.
+    assert!((worst - 0.08607).abs() < 1e-4, "{worst}");
+    // Zero is far below any level: magnification.
+    assert!(fast_log2(0.0) < -100.0);
+}
+
+#[test]
+fn gallivm_level_of_detail_is_half_its_log2_of_rho_squared() {
+    // On the face's plane s changes by exactly `delta` a pixel along x and t along y:
+    // ρ² = (size·delta)², so λ = ½·log2ᶠ((size·delta)²), from the GPU's first pixel.
+    for face in Face::ALL {
+        for (size, delta) in [(256, 1.0 / 256.0), (256, 4.0 / 256.0), (64, 0.1), (16, 0.01)] {
+            for scale in [1.0, 3.7, 250.0] {
+                let q = face_quad(face, (0.3, 0.6), delta, scale);
+                let got = quad_lod_gallivm(refs(&q), size);
+                let rho = f64::from(size) * f64::from(delta);
+                let expected = 0.5 * f64::from(fast_log2((rho * rho) as f32));
+                assert!(
+                    (f64::from(got) - expected).abs() < 1e-3,
+                    "{face:?} size {size} delta {delta} scale {scale}: {got} vs {expected}"
+                );
+                // Within gallivm's log2 error (halved) of the spec's λ, whose ρ is the longer
+                // of the two axes' lengths, here equal.
+                let spec = f64::from(quad_lod(refs(&q), size, FaceTie::PreferZ));
+                assert!(
+                    (spec - f64::from(got)).abs() < 0.044,
+                    "{face:?}: {got} vs the spec's {spec}"
+                );
+            }
+        }
+    }
+    // The first pixel is the top-left: lane 2 in QUAD_ORDER (y up), with lanes 3 and 0 as its
+    // neighbours. A change in lane 1 alone (the bottom-right) changes nothing.
+    let mut q = face_quad(Face::PosZ, (0.4, 0.4), 1.0 / 64.0, 1.0);
+    let before = quad_lod_gallivm(refs(&q), 256);
+    q[1] = face_direction(Face::PosZ, 0.9, 0.1);
+    assert_eq!(quad_lod_gallivm(refs(&q), 256), before);
+    // An infinite or NaN ρ² is 0 (magnified); no change across the quad too.
+    let same = [Vec3::new(0.2, 0.3, 1.0); 4];
+    assert!(quad_lod_gallivm(refs(&same), 256) < -60.0);
+    let q = [Vec3::Z, Vec3::Z, Vec3::Z, Vec3::new(f32::NAN, 0.0, 1.0)];
+    assert!(quad_lod_gallivm(refs(&q), 256) < -60.0);
+}
+
+#[test]
+fn under_mesa_float_the_sampler_takes_gallivm_level_and_fused_blend() {
+    let map = random_map(64, 5);
+    let levels = MipLevels::new(&map);
+    let q = face_quad(Face::NegX, (0.35, 0.55), 3.0 / 64.0, 1.0);
+    for model in FilterModel::ALL {
+        let sampler = MipSampler::new(CubeSampler::wgpu(&map).with_model(model), &levels);
+        let expected = match model {
+            FilterModel::MesaFloat => quad_lod_gallivm(refs(&q), 64),
+            _ => quad_lod(refs(&q), 64, FaceTie::PreferZ),
+        };
+        assert_eq!(sampler.quad_lambda(refs(&q)), expected, "{model:?}");
+        let (d1, d2, f) = sampler.quad_levels(refs(&q));
+        assert!(d2 == d1 + 1 && f > 0.0, "{model:?}: between two levels");
+        let at = |k: usize| {
+            let base = CubeSampler::wgpu(levels.level(k).unwrap_or(&map)).with_model(model);
+            base.texture(q[3])
+        };
+        let (a, b) = (at(d1), at(d2));
+        let blended = match model {
+            FilterModel::MesaFloat => Vec4::from_array(std::array::from_fn(|c| f.mul_add(b[c] - a[c], a[c]))),
+            _ => a * (1.0 - f) + b * f,
+        };
+        assert_eq!(sampler.texture_quad(refs(&q))[3], blended, "{model:?}");
+    }
 }
 
 #[test]
