@@ -62,7 +62,12 @@ fn trace_json_has_the_documented_fields() {
     assert_eq!(v["image_pixel"], serde_json::json!([64, 64]));
     assert_eq!(v["window_pixel"], serde_json::json!([64, 63]));
     let fragments = v["fragments"].as_array().expect("fragments");
-    assert_eq!(fragments[0]["draw"], "sky");
+    // The glass is opaque: the sky is drawn last, behind it, and fails the depth test here.
+    let sky = fragments.last().expect("fragments");
+    assert_eq!(
+        (&sky["draw"], &sky["depth_test"]),
+        (&serde_json::json!("sky"), &serde_json::json!("failed"))
+    );
     let glass = fragments
         .iter()
         .find(|f| f["draw"] == "glass sphere")
