@@ -1,8 +1,8 @@
 //! The draws of one frame on the CPU pipeline: clear, the sky box, then each prepared object with
 //! its shader's vertex and fragment stages as the pipeline's two closures; or, where every
 //! object is opaque, the objects and then the sky box behind them, shaded only where they left
-//! the background. The frame is written
-//! once against [`DrawCall`], so the same code draws plainly ([`Pipeline`]) or traces a pixel.
+//! the background. The frame is written once against [`DrawCall`], so the same code draws
+//! plainly ([`Pipeline`]) or traces a pixel.
 
 use std::fmt;
 use std::time::{Duration, Instant};
