@@ -74,6 +74,7 @@ pub const UNIFORMS_LEN: usize = PACKED_TRANSFORMS_LEN + 4;
 
 impl Chromatic {
     /// The vertex shader, per vertex as on the slide.
+    #[inline]
     pub fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, ChromaticVaryings) {
         let (gl_position, s) = SurfaceVaryings::vertex(t, v); // vec4 ecPosition = MVMatrix * MCVertex; gl_Position = MVPMatrix * MCVertex;
         let i = normalize(s.ec_position); // vec3 i = normalize(ecPosition.xyz / ecPosition.w);
@@ -82,6 +83,7 @@ impl Chromatic {
     }
 
     /// `Ratio`, `RefractR/G/B` and `Reflect` from the unit view direction `i` and normal `n`.
+    #[inline]
     pub fn varyings(&self, t: &Transforms, i: Vec3, n: Vec3) -> ChromaticVaryings {
         let eta_g = self.eta_g;
         let f = ((1.0 - eta_g) * (1.0 - eta_g)) / ((1.0 + eta_g) * (1.0 + eta_g)); // const float F = ((1.0-EtaG) * (1.0-EtaG)) / ((1.0+EtaG) * (1.0+EtaG));

@@ -64,6 +64,7 @@ pub const UNIFORMS_LEN: usize = PACKED_TRANSFORMS_LEN + 4;
 
 impl Fresnel {
     /// The vertex shader, per vertex as on the slide.
+    #[inline]
     pub fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, FresnelVaryings) {
         let (gl_position, s) = SurfaceVaryings::vertex(t, v); // vec4 ecPosition = MVMatrix * MCVertex; gl_Position = MVPMatrix * MCVertex;
         let i = normalize(s.ec_position); // vec3 i = normalize(ecPosition.xyz / ecPosition.w);
@@ -72,6 +73,7 @@ impl Fresnel {
     }
 
     /// `Ratio`, `Refract` and `Reflect` from the unit view direction `i` and normal `n`.
+    #[inline]
     pub fn varyings(&self, t: &Transforms, i: Vec3, n: Vec3) -> FresnelVaryings {
         let eta = self.eta;
         let f = ((1.0 - eta) * (1.0 - eta)) / ((1.0 + eta) * (1.0 + eta)); // const float F = ((1.0-Eta) * (1.0-Eta)) / ((1.0+Eta) * (1.0+Eta));

@@ -256,6 +256,7 @@ impl PhongRefract {
     }
 
     /// The vertex shader (Gouraud): the light model at the vertex.
+    #[inline]
     pub fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, PhongVaryings) {
         let (gl_position, s) = SurfaceVaryings::vertex(t, v); // vec4 ecPosition = MVMatrix * MCVertex; gl_Position = MVPMatrix * MCVertex;
         let p = s.ec_position; // vec3 p = ecPosition.xyz / ecPosition.w;

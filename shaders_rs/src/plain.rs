@@ -34,6 +34,7 @@ impl Plain {
     }
 
     /// Per vertex: the shaded colour is the varying.
+    #[inline]
     pub fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, Vec4) {
         let (gl_position, s) = SurfaceVaryings::vertex(t, v);
         let (i, n) = s.view_and_normal();

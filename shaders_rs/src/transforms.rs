@@ -58,6 +58,7 @@ impl Transforms {
     }
 
     /// `MVPMatrix = ProjectionMatrix·MVMatrix`.
+    #[inline]
     pub fn mvp(&self) -> Mat4 {
         self.projection * self.model_view
     }
@@ -115,6 +116,7 @@ impl SurfaceVaryings {
     /// The lines every vertex shader opens and ends with, and the per-fragment variants' whole
     /// vertex stage: `ecPosition = MVMatrix·MCVertex`, `normal = normalize(NormalMatrix·MCNormal)`,
     /// `gl_Position = MVPMatrix·MCVertex`.
+    #[inline]
     pub fn vertex(t: &Transforms, v: &VertexIn) -> (Vec4, SurfaceVaryings) {
         let mc_vertex = v.position.extend(1.0);
         let ec_position = t.model_view * mc_vertex; // vec4 ecPosition = MVMatrix * MCVertex;
