@@ -84,6 +84,18 @@ struct Leaves {
     stats: DrawStats,
 }
 
+impl Leaves {
+    /// Asserts that this draw left exactly what `want` did, naming the case `at`: colour and
+    /// depth bit for bit (without printing either), coverage, primitives and counts.
+    fn assert_same_as(&self, want: &Leaves, at: &str) {
+        assert!(self.colors == want.colors, "colour differs: {at}");
+        assert!(self.depths == want.depths, "depth differs: {at}");
+        assert_eq!(self.coverage, want.coverage, "coverage differs: {at}");
+        assert_eq!(self.primitives, want.primitives, "primitives differ: {at}");
+        assert_eq!(self.stats, want.stats, "counts differ: {at}");
+    }
+}
+
 fn leaves(f: &Framebuffer, stats: DrawStats) -> Leaves {
     // Both formats through `sample_color_at` (an RGBA8 sample as its exact k/255), every sample.
     let samples = || (0..W * H * f.samples() as u32).map(|i| (i % W, i / W % H, (i / (W * H)) as usize));
@@ -267,10 +279,7 @@ fn lane_wide_programs_shade_exactly_like_the_reference() {
             for simd in SimdLevel::available() {
                 let lanes = draw_case_in_lanes(&geo, case, part, simd);
                 let at = format!("{case:?} part {part} {simd:?}");
-                assert!(lanes.colors == reference.colors, "colour differs: {at}");
-                assert!(lanes.depths == reference.depths, "depth differs: {at}");
-                assert_eq!(lanes.coverage, reference.coverage, "coverage differs: {at}");
-                assert_eq!(lanes.stats, reference.stats, "counts differ: {at}");
+                lanes.assert_same_as(&reference, &at);
             }
         }
     }
@@ -306,10 +315,7 @@ fn multisampled_lanes_against_the_reference(samples: usize, centroid: bool) {
         for simd in SimdLevel::available() {
             let lanes = draw_case_in_lanes(&geo, case, 0, simd);
             let at = format!("{case:?} {simd:?}");
-            assert!(lanes.colors == reference.colors, "colour differs: {at}");
-            assert!(lanes.depths == reference.depths, "depth differs: {at}");
-            assert_eq!(lanes.coverage, reference.coverage, "coverage differs: {at}");
-            assert_eq!(lanes.stats, reference.stats, "counts differ: {at}");
+            lanes.assert_same_as(&reference, &at);
         }
     }
 }
@@ -320,10 +326,7 @@ fn draw_reference_draws_exactly_like_a_reference_pipeline() {
     for case in cases() {
         let only = draw_case(&geo, case, 0, Path::DrawReference);
         let reference = draw_case(&geo, case, 0, Path::Pipeline(ShadingPath::Reference));
-        assert!(only.colors == reference.colors, "colour differs: {case:?}");
-        assert!(only.depths == reference.depths, "depth differs: {case:?}");
-        assert_eq!(only.coverage, reference.coverage, "coverage differs: {case:?}");
-        assert_eq!(only.stats, reference.stats, "counts differ: {case:?}");
+        only.assert_same_as(&reference, &format!("{case:?}"));
     }
     // It takes the reference steps: a lane-wide program's four-lane form never runs.
     let (state, mut f) = target(cases()[0]);
@@ -345,10 +348,7 @@ fn draw_reference_float_draws_exactly_like_draw_reference_and_refuses_other_fram
     for case in cases().into_iter().filter(|c| c.format == ColorFormat::Rgba32Float) {
         let float = draw_case(&geo, case, 0, Path::DrawReferenceFloat);
         let reference = draw_case(&geo, case, 0, Path::DrawReference);
-        assert!(float.colors == reference.colors, "colour differs: {case:?}");
-        assert!(float.depths == reference.depths, "depth differs: {case:?}");
-        assert_eq!(float.coverage, reference.coverage, "coverage differs: {case:?}");
-        assert_eq!(float.stats, reference.stats, "counts differ: {case:?}");
+        float.assert_same_as(&reference, &format!("{case:?}"));
     }
     let draw = Draw::new(&geo.0, &geo.1, |p: &Vec4| (*p, ()), |_: &FragmentIn, _: &()| Vec4::ONE);
     let rgba8 = Framebuffer::new(W, H, ColorFormat::Rgba8Unorm).unwrap();
@@ -371,10 +371,7 @@ fn a_draw_of_trait_objects_draws_exactly_like_its_closures() {
         for path in [ShadingPath::Reference, ShadingPath::Fast] {
             let dynamic = draw_case(&geo, case, 1, Path::Dynamic(path));
             let closures = draw_case(&geo, case, 1, Path::Pipeline(path));
-            assert!(dynamic.colors == closures.colors, "colour differs: {case:?} {path:?}");
-            assert!(dynamic.depths == closures.depths, "depth differs: {case:?} {path:?}");
-            assert_eq!(dynamic.coverage, closures.coverage, "coverage differs: {case:?}");
-            assert_eq!(dynamic.stats, closures.stats, "counts differ: {case:?}");
+            dynamic.assert_same_as(&closures, &format!("{case:?} {path:?}"));
         }
     }
 }
@@ -392,10 +389,7 @@ fn fast_path_shades_exactly_like_the_reference() {
                 "{case:?}: only {} fragments written",
                 s.fragments_written
             );
-            assert!(fast.colors == reference.colors, "colour differs: {case:?} part {part}");
-            assert!(fast.depths == reference.depths, "depth differs: {case:?} part {part}");
-            assert_eq!(fast.coverage, reference.coverage, "coverage differs: {case:?}");
-            assert_eq!(fast.stats, reference.stats, "counts differ: {case:?}");
+            fast.assert_same_as(&reference, &format!("{case:?} part {part}"));
         }
     }
 }

@@ -41,11 +41,7 @@ fn quad_programs_draw_exactly_like_the_reference() {
         for path in [ShadingPath::Fast, ShadingPath::Reference] {
             let by_quads = draw_case_by_quads(&geo, case, 0, path);
             let at = format!("{case:?} {path:?}");
-            assert!(by_quads.colors == reference.colors, "colour differs: {at}");
-            assert!(by_quads.depths == reference.depths, "depth differs: {at}");
-            assert_eq!(by_quads.coverage, reference.coverage, "coverage differs: {at}");
-            assert_eq!(by_quads.primitives, reference.primitives, "primitives differ: {at}");
-            assert_eq!(by_quads.stats, reference.stats, "counts differ: {at}");
+            by_quads.assert_same_as(&reference, &at);
         }
     }
 }
