@@ -148,7 +148,7 @@ pub fn peer_point(
         let k = chosen.supersampling;
         let tessellation = (chosen.tessellation[0], chosen.tessellation[1]);
         let aa = (k, chosen.samples, chosen.mipmaps);
-        let ours = render::prepare(&variant(scene, tessellation, chosen.per_fragment, aa))?;
+        let ours = render::prepare_like(&variant(scene, tessellation, chosen.per_fragment, aa), &prepared)?;
         let cpu = || -> CliResult<f64> {
             let start = Instant::now();
             let frame = render::render_with(pipeline, &ours, &RenderOptions::default())?;
