@@ -19,6 +19,7 @@
 //! The integer range: the clip stage keeps window coordinates within ±2^20 pixels, so snapped
 //! coordinates fit in 29 bits and every product and sum below fits in an `i64`.
 
+use crate::interpolate::driver::{DriverFrame, DriverSetup, evaluate};
 use crate::interpolate::{VaryingPlanes, Varyings};
 use crate::raster::RowWalk;
 use crate::state::{FillRule, FrontFace};
@@ -150,6 +151,9 @@ pub struct SetupParams {
     pub cull_back: bool,
     /// The pixel rectangle that can be written: viewport ∩ scissor ∩ framebuffer, `[x0, x1) × [y0, y1)`.
     pub scissor: [i32; 4],
+    /// A driver's interpolation arithmetic, when the draw models one (its triangles' planes
+    /// are then in the driver's form; [`crate::interpolate::driver`]).
+    pub driver: Option<DriverSetup>,
 }
 
 /// A vertex in window coordinates: snapped `X, Y`, window depth, and clip `w`.
@@ -198,7 +202,9 @@ pub fn setup_triangle<V: Varyings>(
     varyings: [&V; 3],
     primitive: u32,
     params: &SetupParams,
+    driver: Option<[[f32; 4]; 3]>,
 ) -> Result<SetupTriangle<V>, Rejected> {
+    let api = (window, varyings);
     // Step 4: facing and culling; every triangle goes on counter-clockwise.
     let (front_facing, v, w, varyings, area) = face(window, varyings, params)?;
     let bbox = centre_bbox(&v, params.scissor).ok_or(Rejected::NoPixels)?;
@@ -212,6 +218,7 @@ pub fn setup_triangle<V: Varyings>(
     let (z, q, affine) = planes(&unbiased, &v, &w, bbox, area);
     let inv_w = inv_w_plane(&q, affine);
     let planes = VaryingPlanes::new(&varyings, q.map(|q| (q.c, q.dx, q.dy)));
+    let (z, inv_w, planes) = driver_planes(params, api, driver).unwrap_or((z, inv_w, planes));
     Ok(SetupTriangle {
         bbox,
         walk,
@@ -235,13 +242,16 @@ pub fn setup_multisampled<V: Varyings>(
     varyings: [&V; 3],
     primitive: u32,
     params: &SetupParams,
+    driver: Option<[[f32; 4]; 3]>,
 ) -> Result<(SetupTriangle<V>, [Edge; 3]), Rejected> {
+    let api = (window, varyings);
     let (front_facing, v, w, varyings, area) = face(window, varyings, params)?;
     let bbox = square_bbox(&v, params.scissor).ok_or(Rejected::NoPixels)?;
     let unbiased = edges(&v);
     let (z, q, affine) = planes(&unbiased, &v, &w, bbox, area);
     let inv_w = inv_w_plane(&q, affine);
     let planes = VaryingPlanes::new(&varyings, q.map(|q| (q.c, q.dx, q.dy)));
+    let (z, inv_w, planes) = driver_planes(params, api, driver).unwrap_or((z, inv_w, planes));
     let tri = SetupTriangle {
         bbox,
         walk: RowWalk::EMPTY,
@@ -254,6 +264,87 @@ pub fn setup_multisampled<V: Varyings>(
         primitive,
     };
     Ok((tri, unbiased.map(|e| with_fill_rule(e, params.fill_rule))))
+}
+
+/// The depth, `1/w` and varyings planes in the driver's form, for a draw that models one and
+/// the triangle's driver window positions `driver` (API order, as `window` and `varyings`).
+#[allow(clippy::type_complexity)]
+#[inline(always)]
+fn driver_planes<V: Varyings>(
+    params: &SetupParams,
+    (window, varyings): ([&WindowVertex; 3], [&V; 3]),
+    driver: Option<[[f32; 4]; 3]>,
+) -> Option<(Plane, Plane, VaryingPlanes<V>)> {
+    let (setup, p) = (params.driver?, driver?);
+    let [a, b, c] = window;
+    let ccw = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y) > 0;
+    setup.planes(p, varyings, ccw)
+}
+
+impl<V: Varyings> SetupTriangle<V> {
+    /// Pixel `(x, y)`'s offset from the triangle's origin pixel, where prism's planes are
+    /// anchored.
+    #[inline(always)]
+    pub fn offset(&self, (x, y): (i32, i32)) -> (f32, f32) {
+        ((x - self.bbox[0]) as f32, (y - self.bbox[1]) as f32)
+    }
+
+    /// Window depth at pixel `(x, y)`, at offset `(dx, dy)` from its centre (a sample's
+    /// position; `(0, 0)` is the centre), before the depth-range clamp: on prism's planes, or
+    /// on the driver's in its `frame`.
+    #[inline(always)]
+    pub fn depth_at(&self, pixel: (i32, i32), (dx, dy): (f32, f32), frame: Option<&DriverFrame>) -> f32 {
+        match frame {
+            None => {
+                let (i, j) = self.offset(pixel);
+                self.z.along_row(self.z.row_start(j + dy), i + dx)
+            }
+            Some(f) => evaluate(&self.z, f.point(pixel, (dx, dy))),
+        }
+    }
+
+    /// `1/w` (`gl_FragCoord.w`) there.
+    #[inline(always)]
+    pub fn inv_w_at(&self, pixel: (i32, i32), (dx, dy): (f32, f32), frame: Option<&DriverFrame>) -> f32 {
+        match frame {
+            None => {
+                let (i, j) = self.offset(pixel);
+                self.inv_w.along_row(self.inv_w.row_start(j + dy), i + dx)
+            }
+            Some(f) => evaluate(&self.inv_w, f.point(pixel, (dx, dy))),
+        }
+    }
+
+    /// The varyings there, divided by their own `1/w`.
+    #[inline(always)]
+    pub fn varyings_at(&self, pixel: (i32, i32), (dx, dy): (f32, f32), frame: Option<&DriverFrame>) -> V {
+        match frame {
+            None => {
+                let (i, j) = self.offset(pixel);
+                let (i, j) = (i + dx, j + dy);
+                let inv_w = self.inv_w.along_row(self.inv_w.row_start(j), i);
+                self.planes.pixel(&self.planes.row_start(j), i, 1.0 / inv_w)
+            }
+            Some(f) => {
+                let at = f.point(pixel, (dx, dy));
+                let oow = 1.0 / evaluate(&self.inv_w, at);
+                let n = V::COMPONENTS;
+                let mut planes = [[0.0; crate::interpolate::MAX_COMPONENTS]; 3];
+                self.planes.c.write_components(&mut planes[0][..n]);
+                self.planes.dx.write_components(&mut planes[1][..n]);
+                self.planes.dy.write_components(&mut planes[2][..n]);
+                let values: [f32; crate::interpolate::MAX_COMPONENTS] = std::array::from_fn(|k| {
+                    let p = Plane {
+                        c: planes[0][k],
+                        dx: planes[1][k],
+                        dy: planes[2][k],
+                    };
+                    evaluate(&p, at) * oow
+                });
+                V::from_components(&values[..n])
+            }
+        }
+    }
 }
 
 /// The pixels `[x0, y0, x1, y1)` whose squares overlap the snapped vertices' bounding box, cut

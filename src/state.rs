@@ -268,6 +268,58 @@ impl BlendState {
     };
 }
 
+/// The arithmetic that interpolates window depth, `1/w` and the varyings across a triangle.
+/// GL defines the values (§14.6.1, equations 14.9 and 14.10), not their rounding; in a shader
+/// that amplifies a lookup direction, an ulp of a varying can move a texel.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Interpolation {
+    /// prism's: planes of `λk/wk` from the snapped vertices, computed in f64 and anchored at the
+    /// triangle's first pixel, evaluated in f32 without fused operations.
+    #[default]
+    Exact,
+    /// Mesa's llvmpipe and lavapipe (gallivm), in a y-down framebuffer: plane coefficients in
+    /// f32 from the unsnapped window positions, anchored at the framebuffer's origin, evaluated
+    /// with fused multiply-adds ([`crate::interpolate::driver`]). Such draws take the
+    /// reference path.
+    Llvmpipe {
+        /// Which vertex of a clockwise triangle the driver puts first: with the first-vertex
+        /// provoking convention (Vulkan's, `true`) the triangle `a, b, c` is set up as
+        /// `a, c, b`; with the last-vertex one (GL's default) as `b, a, c`.
+        first_vertex_convention: bool,
+    },
+}
+
+impl Interpolation {
+    /// Every model, the default first.
+    pub const ALL: [Interpolation; 3] = [
+        Interpolation::Exact,
+        Interpolation::Llvmpipe {
+            first_vertex_convention: true,
+        },
+        Interpolation::Llvmpipe {
+            first_vertex_convention: false,
+        },
+    ];
+
+    /// The name scene files and `--interpolation` use.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Interpolation::Exact => "exact",
+            Interpolation::Llvmpipe {
+                first_vertex_convention: true,
+            } => "llvmpipe",
+            Interpolation::Llvmpipe {
+                first_vertex_convention: false,
+            } => "llvmpipe-last-vertex",
+        }
+    }
+
+    /// The model named `name`, if any.
+    pub fn parse(name: &str) -> Option<Interpolation> {
+        Interpolation::ALL.into_iter().find(|m| m.name() == name)
+    }
+}
+
 /// A scissor rectangle in window pixels, origin lower left (`glScissor`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Scissor {
@@ -313,6 +365,9 @@ pub struct State {
     /// order) instead of the centre. Off by default (GLSL's default); `gl_FragCoord` stays the
     /// centre's either way, and single-sampled draws are not affected.
     pub centroid: bool,
+    /// The arithmetic of interpolation: prism's own (the default), or a driver's, to compare
+    /// with that driver.
+    pub interpolation: Interpolation,
 }
 
 impl Default for State {
@@ -328,6 +383,7 @@ impl Default for State {
             blend: None,
             scissor: None,
             early_z: true,
+            interpolation: Interpolation::Exact,
             object_id: 0,
             centroid: false,
         }

@@ -18,12 +18,14 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 use glam::{Vec3, Vec4};
 
-use prism::state::{BlendArithmetic, CullMode, FillRule};
+use prism::state::{BlendArithmetic, CullMode, FillRule, Interpolation};
 use prism::texture::FilterModel;
 use prism_scene::limits::MAX_THREADS;
 use prism_scene::render::Ablation;
 use prism_scene::views::View;
-use prism_scene::{ShaderName, parse_blend_arithmetic, parse_cull, parse_fill_rule, parse_filter_model};
+use prism_scene::{
+    ShaderName, parse_blend_arithmetic, parse_cull, parse_fill_rule, parse_filter_model, parse_interpolation,
+};
 use prism_shaders::materials::Material;
 
 /// A failure, already worded for the user.
@@ -409,6 +411,11 @@ pub struct Overrides {
     /// drivers); `compare` picks the peer's own unless this is given.
     #[arg(long, value_name = "ARITHMETIC", value_parser = parse_blend_arithmetic)]
     pub blend_arithmetic: Option<BlendArithmetic>,
+    /// Interpolation arithmetic: exact (the default), llvmpipe (Mesa's llvmpipe and lavapipe)
+    /// or llvmpipe-last-vertex (the same with GL's provoking-vertex order); `compare` picks
+    /// the peer's own unless this is given.
+    #[arg(long, value_name = "MODEL", value_parser = parse_interpolation)]
+    pub interpolation: Option<Interpolation>,
     /// The rule for pixel centres on an edge: gl or vulkan.
     #[arg(long, value_name = "RULE", value_parser = parse_fill_rule)]
     pub fill_rule: Option<FillRule>,

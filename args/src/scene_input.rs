@@ -137,6 +137,7 @@ fn override_settings(scene: &mut Scene, o: &Overrides) {
     s.mipmaps = o.mipmaps.unwrap_or(s.mipmaps);
     s.filter_model = o.filter_model.unwrap_or(s.filter_model);
     s.blend_arithmetic = o.blend_arithmetic.unwrap_or(s.blend_arithmetic);
+    s.interpolation = o.interpolation.unwrap_or(s.interpolation);
     s.fill_rule = o.fill_rule.unwrap_or(s.fill_rule);
     if let Some(cull) = o.cull {
         s.cull = cull;

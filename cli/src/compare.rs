@@ -6,11 +6,12 @@
 use std::path::Path;
 
 use prism::output::write_atomically;
-use prism::state::{BlendArithmetic, FillRule};
+use prism::state::{BlendArithmetic, FillRule, Interpolation};
 use prism::texture::FilterModel;
 use prism_glsl::GlslRenderer;
 use prism_gpu::compare::{
     CompareOptions, CompareSceneError, Peer, SceneComparison, compare_with_peer, driver_arithmetic,
+    driver_interpolation,
 };
 use prism_oracle::{CoverageImage, Rgba8Image};
 use prism_scene::render::PreparedScene;
@@ -45,6 +46,11 @@ impl Peer for GlslPeer {
 
     fn filter_model(&self, seamless: bool) -> FilterModel {
         driver_arithmetic(&self.0.info(), seamless).0
+    }
+
+    /// GL's default provoking-vertex convention: the last vertex.
+    fn interpolation(&self) -> Interpolation {
+        driver_interpolation(&self.0.info(), false)
     }
 
     fn render(&self, p: &PreparedScene) -> Result<(Rgba8Image, CoverageImage), CompareSceneError> {
@@ -100,6 +106,7 @@ pub(crate) fn options(a: &CompareArgs) -> CompareOptions {
         threads: a.overrides.threads.map(|t| t as usize),
         filter_model: a.overrides.filter_model,
         blend_arithmetic: a.overrides.blend_arithmetic,
+        interpolation: a.overrides.interpolation,
     }
 }
 

@@ -21,7 +21,7 @@ use crate::limits::{MAX_LIGHTS, MAX_OBJECTS, MAX_THREADS};
 use crate::{
     Background, BlendMode, Camera, EnvironmentSource, LightKind, LightSpec, Origin, Scene, SceneError, Settings, Site,
     Sites, check_size, default_tolerance, line_column, parse_blend_arithmetic, parse_cull, parse_fill_rule,
-    parse_filter_model,
+    parse_filter_model, parse_interpolation,
 };
 use objects::convert_objects;
 
@@ -319,6 +319,9 @@ fn convert_settings(ctx: &Ctx, p: &PipelineFile) -> Result<Settings, SceneError>
         parse_blend_arithmetic,
     )? {
         settings.blend_arithmetic = a;
+    }
+    if let Some(m) = spanned_parse(ctx, &p.interpolation, "pipeline.interpolation", parse_interpolation)? {
+        settings.interpolation = m;
     }
     if let Some(n) = &p.samples {
         let samples = *n.get_ref();

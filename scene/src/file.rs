@@ -86,6 +86,7 @@ pub struct PipelineFile {
     pub depth_test: Option<bool>,
     pub blend: Option<Spanned<String>>,
     pub blend_arithmetic: Option<Spanned<String>>,
+    pub interpolation: Option<Spanned<String>>,
     pub threads: Option<Spanned<usize>>,
     pub samples: Option<Spanned<usize>>,
     pub centroid: Option<bool>,

@@ -55,7 +55,7 @@ pub use error::{Origin, SceneError, line_column};
 pub use model::{
     Background, BlendMode, Camera, EnvironmentSource, LightKind, LightSpec, MeshSource, Object, Optics, Scene,
     Settings, ShaderName, Site, Sites, check_size, default_tolerance, parse_blend_arithmetic, parse_cull,
-    parse_fill_rule, parse_filter_model,
+    parse_fill_rule, parse_filter_model, parse_interpolation,
 };
 
 use convert::{Ctx, convert};

@@ -11,7 +11,7 @@ use std::path::PathBuf;
 
 use glam::{Mat4, Quat, Vec3, Vec4};
 
-use prism::state::{BlendArithmetic, CullMode, FillRule};
+use prism::state::{BlendArithmetic, CullMode, FillRule, Interpolation};
 use prism::texture::{Filter, FilterModel, Layout};
 use prism_oracle::{Check, Tolerance};
 
@@ -157,6 +157,8 @@ pub struct Settings {
     pub blend: BlendMode,
     /// How blends are computed on an RGBA8 framebuffer (`float`, `unorm8`).
     pub blend_arithmetic: BlendArithmetic,
+    /// The arithmetic of interpolation (`exact`, `llvmpipe`, `llvmpipe-last-vertex`).
+    pub interpolation: Interpolation,
     /// Worker threads; `None` for rayon's default.
     pub threads: Option<usize>,
     /// Samples per pixel: 1, 4 or 8 (GL 4.6 §14.3.1, [`prism::multisample`]).
@@ -179,6 +181,7 @@ impl Default for Settings {
             depth_test: true,
             blend: BlendMode::Auto,
             blend_arithmetic: BlendArithmetic::Float,
+            interpolation: Interpolation::Exact,
             threads: None,
             samples: 1,
             centroid: false,
@@ -467,6 +470,12 @@ pub fn parse_cull(s: &str) -> Result<CullMode, String> {
         "none" => Ok(CullMode::None),
         _ => Err(format!("unknown cull mode {s:?} (known: back, front, none)")),
     }
+}
+
+/// Parses an interpolation model's name ([`Interpolation`]).
+pub fn parse_interpolation(s: &str) -> Result<Interpolation, String> {
+    Interpolation::parse(s)
+        .ok_or_else(|| format!("unknown interpolation {s:?} (known: exact, llvmpipe, llvmpipe-last-vertex)"))
 }
 
 /// Parses a blend arithmetic's name ([`BlendArithmetic`]).

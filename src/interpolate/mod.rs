@@ -23,6 +23,7 @@
 //! same bits (tested); only the layout differs. Measured on the 13-varying benchmark (one
 //! thread, alternated runs): raster 6.30 → 6.00 ms with the lanes.
 
+pub mod driver;
 mod planes;
 
 pub use planes::{LanePlanes, LaneRow, SpanRow, VaryingPlanes, fits_lanes, quad_pixel};

@@ -25,10 +25,12 @@ use crate::assembly::{IndexOutOfRange, assemble_triangles};
 use crate::clip::ClipVolume;
 use crate::draw::{Draw, FragmentsOf, Program};
 use crate::framebuffer::{ColorFormat, Framebuffer};
+use crate::interpolate::MAX_COMPONENTS;
 use crate::interpolate::Varyings;
+use crate::interpolate::driver::{DriverFrame, DriverSetup};
 use crate::raster::{ChunkBins, TileBins};
 use crate::setup::{Edge, GUARD_BAND_PIXELS, SetupParams, SetupTriangle, WindowTransform, WindowVertex};
-use crate::state::{ClipDepth, CullMode, State};
+use crate::state::{ClipDepth, CullMode, Interpolation, State};
 use crate::stats::{DrawStats, StageTimes};
 use crate::texture::SimdLevel;
 use crate::tile::{ShadingPath, TileContext};
@@ -347,6 +349,17 @@ fn prepare(fb: &Framebuffer, state: &State) -> Result<(ClipVolume, SetupParams, 
         cull_front: state.cull == CullMode::Front,
         cull_back: state.cull == CullMode::Back,
         scissor: rect,
+        driver: match state.interpolation {
+            Interpolation::Exact => None,
+            Interpolation::Llvmpipe {
+                first_vertex_convention,
+            } => Some(DriverSetup::new(
+                &window,
+                fb.height(),
+                fb.samples(),
+                first_vertex_convention,
+            )),
+        },
     };
     Ok((volume, params, (n.min(f) as f32, n.max(f) as f32)))
 }
@@ -379,6 +392,13 @@ fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool, const FLOAT: bool>(
     };
     let (volume, params, depth_bounds) = prepare(fb, state)?;
     check_quads::<A, P>(fb)?;
+    if params.driver.is_some() && P::Varyings::COMPONENTS > MAX_COMPONENTS {
+        return Err(DrawError::State(format!(
+            "the {} interpolation model takes varyings of at most {MAX_COMPONENTS} components, not {}",
+            state.interpolation.name(),
+            P::Varyings::COMPONENTS
+        )));
+    }
     let (triangles, mut report) = assemble(draw)?;
     if triangles.is_empty() {
         return Ok((report, None));
@@ -425,8 +445,16 @@ fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool, const FLOAT: bool>(
         grid,
         trace,
         depth_bounds,
-        path: pipeline.path,
+        // A driver's interpolation is modelled on the reference path only.
+        path: match params.driver {
+            None => pipeline.path,
+            Some(_) => ShadingPath::Reference,
+        },
         simd: pipeline.simd,
+        driver: params.driver.map(|d| DriverFrame {
+            height: fb.height() as i32,
+            anchor: d.anchor,
+        }),
     };
     let fragment = FragmentsOf::new(&draw.program);
     let (stats, mut traced) = draw_tiles::<_, _, REFERENCE, FLOAT>(

@@ -2,6 +2,8 @@
 //! positions per vertex, clipping and setup with binning per chunk of triangles, and the tiles
 //! in parallel.
 
+use glam::{DVec4, Vec4};
+
 use super::{SETUP_CHUNK, Traced};
 use crate::clip::{ClipResult, ClipVertex, ClipVolume, clip_triangle};
 use crate::fragment::FragmentStage;
@@ -126,7 +128,7 @@ const NONFINITE: u8 = 0x80;
 /// paid a call per triangle).
 #[inline(always)]
 fn emit_triangle<V: Varyings>(
-    w: [&WindowVertex; 3],
+    (w, driver): ([&WindowVertex; 3], Option<[[f32; 4]; 3]>),
     v: [&V; 3],
     primitive: u32,
     params: &SetupParams,
@@ -134,8 +136,8 @@ fn emit_triangle<V: Varyings>(
     (out, edges): (&mut Vec<SetupTriangle<V>>, &mut Option<&mut Vec<[Edge; 3]>>),
 ) {
     let set_up = match edges {
-        None => setup_triangle(w, v, primitive, params),
-        Some(edges) => setup_multisampled(w, v, primitive, params).map(|(t, e)| {
+        None => setup_triangle(w, v, primitive, params, driver),
+        Some(edges) => setup_multisampled(w, v, primitive, params, driver).map(|(t, e)| {
             edges.push(e);
             t
         }),
@@ -170,9 +172,14 @@ fn setup_chunk<V: Varyings>(
     }
     let mut stats = DrawStats::default();
     let (mut poly, mut scratch, mut win) = (Vec::new(), Vec::new(), Vec::new());
-    let mut emit = |w: [&WindowVertex; 3], v: [&V; 3], primitive: u32, stats: &mut DrawStats| {
-        emit_triangle(w, v, primitive, params, stats, (out, &mut edges))
-    };
+    let mut emit =
+        |w: ([&WindowVertex; 3], Option<[[f32; 4]; 3]>), v: [&V; 3], primitive: u32, stats: &mut DrawStats| {
+            emit_triangle(w, v, primitive, params, stats, (out, &mut edges))
+        };
+    // A driver's window positions (a draw that models one), from clip positions.
+    let driver = params.driver;
+    let driver_of = |clip: [Vec4; 3]| driver.map(|d| clip.map(|c| d.window(c)));
+    let driver_of_f64 = |clip: [DVec4; 3]| driver.map(|d| clip.map(|c| d.window_f64(c)));
     for (k, idx) in chunk.iter().enumerate() {
         let primitive = first_primitive + k as u32;
         let [a, b, c] = [idx[0] as usize, idx[1] as usize, idx[2] as usize];
@@ -185,7 +192,10 @@ fn setup_chunk<V: Varyings>(
         // The common case: inside every plane, window positions already computed per vertex.
         if codes == [0, 0, 0] {
             emit(
-                [&window[a].1, &window[b].1, &window[c].1],
+                (
+                    [&window[a].1, &window[b].1, &window[c].1],
+                    driver_of([shaded[a].clip, shaded[b].clip, shaded[c].clip]),
+                ),
                 [&shaded[a].varyings, &shaded[b].varyings, &shaded[c].varyings],
                 primitive,
                 &mut stats,
@@ -198,7 +208,7 @@ fn setup_chunk<V: Varyings>(
             ClipResult::Inside => {
                 let w = v.map(|v| to_window(v.clip, &params.window));
                 emit(
-                    [&w[0], &w[1], &w[2]],
+                    ([&w[0], &w[1], &w[2]], driver_of_f64(v.map(|v| v.clip))),
                     [&v[0].varyings, &v[1].varyings, &v[2].varyings],
                     primitive,
                     &mut stats,
@@ -213,7 +223,10 @@ fn setup_chunk<V: Varyings>(
                 for i in 1..poly.len().saturating_sub(1) {
                     stats.clip_pieces += 1;
                     emit(
-                        [&win[0], &win[i], &win[i + 1]],
+                        (
+                            [&win[0], &win[i], &win[i + 1]],
+                            driver_of_f64([poly[0].clip, poly[i].clip, poly[i + 1].clip]),
+                        ),
                         [&poly[0].varyings, &poly[i].varyings, &poly[i + 1].varyings],
                         primitive,
                         &mut stats,

@@ -15,6 +15,7 @@ fn params(rule: FillRule) -> SetupParams {
         cull_front: false,
         cull_back: true,
         scissor: [0, 0, 8, 8],
+        driver: None,
     }
 }
 
@@ -27,7 +28,7 @@ fn at(x: f64, y: f64) -> WindowVertex {
 }
 
 fn setup(t: [WindowVertex; 3], p: &SetupParams) -> Result<SetupTriangle<()>, Rejected> {
-    setup_triangle([&t[0], &t[1], &t[2]], [&(); 3], 0, p)
+    setup_triangle([&t[0], &t[1], &t[2]], [&(); 3], 0, p, None)
 }
 
 #[test]

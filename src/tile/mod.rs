@@ -35,6 +35,7 @@ use glam::Vec4;
 
 use crate::fragment::{FragmentOutput, FragmentStage};
 use crate::framebuffer::{ColorStore, ColorTile, Coverage, TileMut};
+use crate::interpolate::driver::DriverFrame;
 use crate::interpolate::{LanePlanes, Varyings};
 use crate::raster::{TileGrid, binned, spans};
 use crate::setup::{Edge, SetupTriangle};
@@ -67,6 +68,8 @@ pub(crate) struct TileContext<'a> {
     pub path: ShadingPath,
     /// The instruction set the lane loops run at.
     pub simd: SimdLevel,
+    /// Where a pixel is in the frame of the driver whose interpolation the draw models, if any.
+    pub driver: Option<DriverFrame>,
 }
 
 /// A draw's set-up triangles per setup chunk, and beside them (multisampled draws only) their

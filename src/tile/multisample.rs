@@ -20,28 +20,25 @@ use crate::depth::{clamp_to_range, test_and_write};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
 use crate::interpolate::Varyings;
+use crate::interpolate::driver::DriverFrame;
 use crate::multisample::{covered, interpolation_offset, offset_from_centre, row_spans};
 use crate::raster::{TILE, binned, binned_in};
 use crate::setup::SetupTriangle;
 use crate::stats::DrawStats;
 use crate::trace::{DepthOutcome, FragmentRecord};
 
-/// The window depth of pixel `(i, j)` (offsets from the triangle's origin pixel) at offset
-/// `(dx, dy)` from its centre (a sample's position), clamped to the depth range `[lo, hi]`. At
-/// `(0, 0)` exactly the single-sample depth.
+/// The window depth of pixel `(x, y)` at offset `(dx, dy)` from its centre (a sample's
+/// position), clamped to the depth range `[lo, hi]`. At `(0, 0)` exactly the single-sample
+/// depth.
 #[inline(always)]
-fn depth_at<V>(tri: &SetupTriangle<V>, (i, j): (f32, f32), (dx, dy): (f32, f32), (lo, hi): (f32, f32)) -> f32 {
-    clamp_to_range(tri.z.along_row(tri.z.row_start(j + dy), i + dx), lo, hi)
-}
-
-/// The varyings of pixel `(i, j)` (offsets from the triangle's origin pixel) interpolated at
-/// offset `at` from its centre: its own `1/w` there divides them. At `(0, 0)` exactly the
-/// single-sample interpolation.
-#[inline(always)]
-fn interpolated<V: Varyings>(tri: &SetupTriangle<V>, (i, j): (f32, f32), (dx, dy): (f32, f32)) -> V {
-    let (i, j) = (i + dx, j + dy);
-    let inv_w = tri.inv_w.along_row(tri.inv_w.row_start(j), i);
-    tri.planes.pixel(&tri.planes.row_start(j), i, 1.0 / inv_w)
+fn depth_at<V: Varyings>(
+    tri: &SetupTriangle<V>,
+    pixel: (i32, i32),
+    at: (f32, f32),
+    (lo, hi): (f32, f32),
+    driver: Option<&DriverFrame>,
+) -> f32 {
+    clamp_to_range(tri.depth_at(pixel, at, driver), lo, hi)
 }
 
 /// Pixels waiting to be shaded four at a time: tile pixel, live samples, built-ins, varyings.
@@ -155,15 +152,17 @@ impl<V: Varyings> Tile<'_, '_, V> {
         // Sample `s` of the pixel, in the tile's planes.
         let plane = |s: usize| s * TILE * TILE + k;
         let samples = || (0..positions.len()).filter(move |s| mask & (1 << s) != 0);
-        let (i, j) = ((x - tri.bbox[0]) as f32, (y - tri.bbox[1]) as f32);
+        let (i, j) = tri.offset((x, y));
+        let driver = self.ctx.driver;
+        let driver = driver.as_ref();
         // 1. Window depth, at the centre (gl_FragCoord.z) and at each sample's position.
         let (lo, hi) = self.ctx.depth_bounds;
-        let z = depth_at(tri, (i, j), (0.0, 0.0), (lo, hi));
-        let z_at = |s: usize| depth_at(tri, (i, j), offset_from_centre(positions[s]), (lo, hi));
+        let z = depth_at(tri, (x, y), (0.0, 0.0), (lo, hi), driver);
+        let z_at = |s: usize| depth_at(tri, (x, y), offset_from_centre(positions[s]), (lo, hi), driver);
         // 2. 1/w (gl_FragCoord.w, at the centre) and the varyings: at the pixel centre whether
         //    or not it is covered, or (centroid) at the first covered sample.
-        let inv_w = tri.inv_w.along_row(tri.inv_w.row_start(j), i);
-        let varyings = interpolated(tri, (i, j), at);
+        let inv_w = tri.inv_w_at((x, y), (0.0, 0.0), driver);
+        let varyings = tri.varyings_at((x, y), at, driver);
         let first = mask.trailing_zeros() as usize;
         let mut r = record(
             tri,
@@ -176,7 +175,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let early = st.early_z && !FS::Output::WRITES_DEPTH;
         let mut live = mask;
         if st.depth.test && early {
-            live = self.samples_passing(tri, (i, j), k, (mask, positions), false);
+            live = self.samples_passing(tri, (x, y), k, (mask, positions), false);
             if live == 0 {
                 r.depth_test = DepthOutcome::Failed;
                 return r;
@@ -277,11 +276,12 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let st = self.ctx.state;
         n.fragments_covered += 1;
         let k = (y - self.rect[1]) as usize * TILE + (x - self.rect[0]) as usize;
-        let (i, j) = ((x - tri.bbox[0]) as f32, (y - tri.bbox[1]) as f32);
-        let z = depth_at(tri, (i, j), (0.0, 0.0), self.ctx.depth_bounds);
+        let driver = self.ctx.driver;
+        let driver = driver.as_ref();
+        let z = depth_at(tri, (x, y), (0.0, 0.0), self.ctx.depth_bounds, driver);
         let mut live = mask;
         if st.depth.test {
-            live = self.samples_passing(tri, (i, j), k, (mask, positions), st.depth.write);
+            live = self.samples_passing(tri, (x, y), k, (mask, positions), st.depth.write);
             if live == 0 {
                 n.fragments_depth_failed += 1;
                 return;
@@ -290,10 +290,10 @@ impl<V: Varyings> Tile<'_, '_, V> {
         if w.pixel[..w.len].contains(&k) {
             self.shade_waiting(color, w, fragment);
         }
-        let inv_w = tri.inv_w.along_row(tri.inv_w.row_start(j), i);
+        let inv_w = tri.inv_w_at((x, y), (0.0, 0.0), driver);
         let slot = w.len;
         let at = interpolation_offset(st.centroid, (mask, positions));
-        w.varyings[slot] = interpolated(tri, (i, j), at);
+        w.varyings[slot] = tri.varyings_at((x, y), at, driver);
         w.inputs[slot] = FragmentIn {
             frag_coord: Vec4::new(x as f32 + 0.5, y as f32 + 0.5, z, inv_w),
             front_facing: tri.front_facing,
@@ -316,15 +316,22 @@ impl<V: Varyings> Tile<'_, '_, V> {
     fn samples_passing(
         &mut self,
         tri: &SetupTriangle<V>,
-        (i, j): (f32, f32),
+        pixel: (i32, i32),
         k: usize,
         (mask, positions): (u32, &[[u8; 2]]),
         write: bool,
     ) -> u32 {
         let func = self.ctx.state.depth.func;
+        let driver = self.ctx.driver;
         let mut live = mask;
         for s in (0..positions.len()).filter(|s| mask & (1 << s) != 0) {
-            let zs = depth_at(tri, (i, j), offset_from_centre(positions[s]), self.ctx.depth_bounds);
+            let zs = depth_at(
+                tri,
+                pixel,
+                offset_from_centre(positions[s]),
+                self.ctx.depth_bounds,
+                driver.as_ref(),
+            );
             let p = s * TILE * TILE + k;
             if !func.passes(zs, self.depth[p]) {
                 live &= !(1 << s);

@@ -145,10 +145,10 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let (lo, hi) = self.ctx.depth_bounds;
         from_fn4(|l| {
             let (x, y) = pixel(l);
-            let (i, j) = ((x - tri.bbox[0]) as f32, (y - tri.bbox[1]) as f32);
-            let z = clamp_to_range(tri.z.along_row(tri.z.row_start(j), i), lo, hi);
-            let inv_w = tri.inv_w.along_row(tri.inv_w.row_start(j), i);
-            let varyings = tri.planes.pixel(&tri.planes.row_start(j), i, 1.0 / inv_w);
+            let (centre, driver) = ((0.0, 0.0), self.ctx.driver.as_ref());
+            let z = clamp_to_range(tri.depth_at((x, y), centre, driver), lo, hi);
+            let inv_w = tri.inv_w_at((x, y), centre, driver);
+            let varyings = tri.varyings_at((x, y), centre, driver);
             let input = FragmentIn {
                 frag_coord: Vec4::new(x as f32 + 0.5, y as f32 + 0.5, z, inv_w),
                 front_facing: tri.front_facing,

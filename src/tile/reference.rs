@@ -78,13 +78,14 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let st = self.ctx.state;
         let k = (y - self.rect[1]) as usize * TILE + (x - self.rect[0]) as usize;
         // The pixel's offset from the triangle's origin pixel, where its planes are anchored.
-        let (i, j) = ((x - tri.bbox[0]) as f32, (y - tri.bbox[1]) as f32);
+        let (i, j) = tri.offset((x, y));
+        let (centre, driver) = ((0.0, 0.0), self.ctx.driver.as_ref());
         // 1. Window depth: linear in window space, clamped to the depth range (GL 4.6 §13.8.1).
         let (lo, hi) = self.ctx.depth_bounds;
-        let z = clamp_to_range(tri.z.along_row(tri.z.row_start(j), i), lo, hi);
+        let z = clamp_to_range(tri.depth_at((x, y), centre, driver), lo, hi);
         // 2. 1/w, the denominator of perspective-correct interpolation, and the varyings (§14.6.1).
-        let inv_w = tri.inv_w.along_row(tri.inv_w.row_start(j), i);
-        let varyings = tri.planes.pixel(&tri.planes.row_start(j), i, 1.0 / inv_w);
+        let inv_w = tri.inv_w_at((x, y), centre, driver);
+        let varyings = tri.varyings_at((x, y), centre, driver);
         let mut r = record(tri, varyings, (i, j), z, st.depth.test.then(|| self.depth[k]));
         // 3. The early depth test, before shading, where the shader does not write depth (§14.9).
         let early = st.early_z && !FS::Output::WRITES_DEPTH;

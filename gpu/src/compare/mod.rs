@@ -31,7 +31,7 @@ pub use gpu_scene::{GpuObject, PLAIN_WGSL, SKY_WGSL, Unsupported, frame, gpu_obj
 
 use crate::{Backend, GpuError, GpuRenderer};
 use prism::framebuffer::ColorFormat;
-use prism::state::{BlendArithmetic, FillRule};
+use prism::state::{BlendArithmetic, FillRule, Interpolation};
 use prism::texture::FilterModel;
 use prism_oracle::{self, CompareError, CoverageImage, Options, Report, Rgba8Image, Tolerance};
 use prism_scene::render::{PreparedScene, RenderError, RenderOptions, render_with};
@@ -51,6 +51,8 @@ pub struct CompareOptions {
     pub filter_model: Option<FilterModel>,
     /// The CPU's blend arithmetic; `None` uses the peer's ([`Peer::blend_arithmetic`]).
     pub blend_arithmetic: Option<BlendArithmetic>,
+    /// The CPU's interpolation arithmetic; `None` uses the peer's ([`Peer::interpolation`]).
+    pub interpolation: Option<Interpolation>,
 }
 
 impl Default for CompareOptions {
@@ -61,6 +63,7 @@ impl Default for CompareOptions {
             threads: None,
             filter_model: None,
             blend_arithmetic: None,
+            interpolation: None,
         }
     }
 }
@@ -88,6 +91,8 @@ pub trait Peer {
     fn filter_model(&self, seamless: bool) -> FilterModel;
     /// How it blends into an RGBA8 target.
     fn blend_arithmetic(&self) -> BlendArithmetic;
+    /// How it interpolates across a triangle.
+    fn interpolation(&self) -> Interpolation;
     /// `p` drawn.
     fn render(&self, p: &PreparedScene) -> Result<(Rgba8Image, CoverageImage), CompareSceneError>;
 }
@@ -121,6 +126,10 @@ impl Peer for GpuRenderer {
         GpuRenderer::blend_arithmetic(self)
     }
 
+    fn interpolation(&self) -> Interpolation {
+        driver_interpolation(&self.adapter_info(), self.backend() == Backend::Vulkan)
+    }
+
     fn render(&self, p: &PreparedScene) -> Result<(Rgba8Image, CoverageImage), CompareSceneError> {
         render_gpu(p, self)
     }
@@ -138,6 +147,21 @@ pub fn driver_arithmetic(driver: &str, seamless: bool) -> (FilterModel, BlendAri
         (true, true) => (FilterModel::MesaFloat, BlendArithmetic::Unorm8),
         (true, false) => (FilterModel::Fixed8, BlendArithmetic::Unorm8),
         (false, _) => (FilterModel::Fixed8, BlendArithmetic::Float),
+    }
+}
+
+/// The arithmetic that models a driver's interpolation, from its names (adapter and driver, in
+/// any case): Mesa's llvmpipe and lavapipe interpolate in gallivm's form, with the vertex
+/// order of the API's provoking-vertex convention (`first_vertex_convention`: Vulkan's; GL's
+/// default is the last vertex); any other driver gets prism's own.
+pub fn driver_interpolation(driver: &str, first_vertex_convention: bool) -> Interpolation {
+    let driver = driver.to_ascii_lowercase();
+    if ["llvmpipe", "lavapipe"].iter().any(|w| driver.contains(w)) {
+        Interpolation::Llvmpipe {
+            first_vertex_convention,
+        }
+    } else {
+        Interpolation::Exact
     }
 }
 
@@ -172,6 +196,8 @@ pub struct SceneComparison {
     pub cube_maps: CubeMapModes,
     /// The CPU's fill rule.
     pub fill_rule: &'static str,
+    /// The CPU's interpolation arithmetic.
+    pub interpolation: &'static str,
     /// The measurements and the tolerance verdict.
     pub report: Report,
     /// The worst pixels, explained.
@@ -258,6 +284,15 @@ pub fn compare_with_peer(
     let mut p = like_the_peer(p, rule, seamless);
     p.filter_model = options.filter_model.unwrap_or_else(|| peer.filter_model(seamless));
     let arithmetic = options.blend_arithmetic.unwrap_or_else(|| peer.blend_arithmetic());
+    let interpolation = options.interpolation.unwrap_or_else(|| peer.interpolation());
+    for state in p
+        .objects
+        .iter_mut()
+        .map(|o| &mut o.state)
+        .chain(p.sky.iter_mut().map(|s| &mut s.state))
+    {
+        state.interpolation = interpolation;
+    }
     for o in &mut p.objects {
         if let Some(b) = &mut o.state.blend {
             b.arithmetic = arithmetic;
@@ -293,6 +328,7 @@ pub fn compare_with_peer(
             FillRule::Vulkan => "vulkan",
             FillRule::Gl => "gl",
         },
+        interpolation: interpolation.name(),
         report,
         explanations,
         cpu,
@@ -461,8 +497,13 @@ impl std::fmt::Display for SceneComparison {
         )?;
         writeln!(
             f,
-            "cube maps: CPU {}, GPU {} ({} filtering); CPU texture arithmetic {}; CPU fill rule {}",
-            self.cube_maps.cpu, self.cube_maps.gpu, self.cube_maps.filter, self.cube_maps.model, self.fill_rule
+            "cube maps: CPU {}, GPU {} ({} filtering); CPU texture arithmetic {}; CPU fill rule {}; CPU interpolation {}",
+            self.cube_maps.cpu,
+            self.cube_maps.gpu,
+            self.cube_maps.filter,
+            self.cube_maps.model,
+            self.fill_rule,
+            self.interpolation
         )?;
         write!(f, "{}", self.report)?;
         for e in &self.explanations {

@@ -394,6 +394,7 @@ fn object_state(settings: &Settings, o: &Object, index: usize, translucent: bool
         blend,
         object_id: index as u32,
         centroid: settings.centroid,
+        interpolation: settings.interpolation,
         ..State::default()
     }
 }
@@ -417,6 +418,7 @@ fn place_sky(scene: &Scene, projection: Mat4) -> Option<PreparedSky> {
         depth: DepthState::DISABLED,
         blend: None,
         object_id: scene.objects.len() as u32,
+        interpolation: scene.settings.interpolation,
         ..State::default()
     };
     scene.background.sky.then(|| PreparedSky {
