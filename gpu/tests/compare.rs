@@ -7,7 +7,7 @@
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-use prism::state::{BlendArithmetic, FillRule};
+use prism::state::{BlendArithmetic, FillRule, Interpolation};
 use prism::texture::FilterModel;
 use prism_gpu::compare::{CompareOptions, compare_scene, frame, gpu_objects};
 use prism_gpu::{Backend, GpuError, GpuRenderer};
@@ -80,6 +80,28 @@ fn compare_all(backend: Backend) {
         if !r.passed() {
             failures.push(format!("{}\n{c}", path.display()));
         }
+        // In the driver's own arithmetic (interpolation, texture filtering, blending), the
+        // lecture's scenes agree to a step but for one pixel at most (the Fresnel torus's
+        // silhouette pixel (171, 99), where `Ratio` 1.50 extrapolates a lookup on a black and
+        // white texel edge), and to 0.05/255 on average.
+        let over_two = r.worst.iter().filter(|w| w.diff > 2).count();
+        let means = [
+            r.channels.r.mean,
+            r.channels.g.mean,
+            r.channels.b.mean,
+            r.channels.a.mean,
+        ];
+        if c.interpolation != "llvmpipe" && c.interpolation != "llvmpipe-last-vertex" {
+            failures.push(format!(
+                "{}: interpolation {}, not llvmpipe's",
+                c.scene, c.interpolation
+            ));
+        } else if over_two > 1 || means.iter().any(|&m| m > 0.05) || cov.mismatches != 0 {
+            failures.push(format!(
+                "{}: {over_two} pixels over 2 steps, means {means:?}, coverage mismatches {}\n{c}",
+                c.scene, cov.mismatches
+            ));
+        }
     }
     assert!(
         failures.is_empty(),
@@ -87,6 +109,63 @@ fn compare_all(backend: Backend) {
         failures.len(),
         failures.join("\n")
     );
+}
+
+/// The interpolation `compare` picks for llvmpipe and lavapipe (gallivm's arithmetic) is far
+/// closer to them than prism's own: on the Fresnel torus, whose silhouette amplifies an ulp of
+/// a varying into texels.
+fn the_driver_interpolation_is_the_closer(backend: Backend) {
+    if opted_out() {
+        return;
+    }
+    let gpu = renderer(backend);
+    let path = scenes()
+        .into_iter()
+        .find(|p| p.ends_with("fresnel.toml"))
+        .expect("fresnel.toml");
+    let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let prepared = prepare(&scene).expect("prepare");
+    let compare = |interpolation| {
+        let options = CompareOptions {
+            explain: 0,
+            interpolation,
+            ..CompareOptions::default()
+        };
+        compare_scene(&prepared, gpu, &scene.tolerance, &options).expect("compare")
+    };
+    let (driver, own) = (compare(None), compare(Some(Interpolation::Exact)));
+    let max = |c: &prism_gpu::compare::SceneComparison| c.report.worst.first().map_or(0, |w| w.diff);
+    println!(
+        "{backend}: {} identical {:.5} max {}; exact identical {:.5} max {}",
+        driver.interpolation,
+        driver.report.identical_fraction,
+        max(&driver),
+        own.report.identical_fraction,
+        max(&own)
+    );
+    assert!(driver.interpolation.starts_with("llvmpipe"), "{}", driver.interpolation);
+    assert!(
+        driver.report.identical_fraction > own.report.identical_fraction + 0.01,
+        "{backend}: llvmpipe's {} against prism's {}",
+        driver.report.identical_fraction,
+        own.report.identical_fraction
+    );
+    assert!(
+        max(&driver) < max(&own) / 4,
+        "{backend}: max {} against {}",
+        max(&driver),
+        max(&own)
+    );
+}
+
+#[test]
+fn the_driver_interpolation_is_the_closer_on_vulkan() {
+    the_driver_interpolation_is_the_closer(Backend::Vulkan);
+}
+
+#[test]
+fn the_driver_interpolation_is_the_closer_on_gl() {
+    the_driver_interpolation_is_the_closer(Backend::Gl);
 }
 
 #[test]

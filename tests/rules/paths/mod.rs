@@ -15,7 +15,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use crate::common::Rng;
 use glam::{DVec4, Vec4};
 use prism::framebuffer::{ColorFormat, Framebuffer};
-use prism::state::{BlendArithmetic, BlendState, CompareFunc, DepthState, State};
+use prism::state::{BlendArithmetic, BlendState, CompareFunc, DepthState, Interpolation, State};
 use prism::stats::DrawStats;
 use prism::texture::SimdLevel;
 use prism::{Draw, DrawError, FragmentIn, Pipeline, ShadingPath, WithDepth};
@@ -127,6 +127,8 @@ struct Case {
     samples: usize,
     /// `State::centroid`.
     centroid: bool,
+    /// `State::interpolation`.
+    interpolation: Interpolation,
 }
 
 /// Every compare function with writes on and off, blending, coverage ids, discards, no depth
@@ -169,6 +171,7 @@ fn cases() -> Vec<Case> {
                 format,
                 samples: 1,
                 centroid: false,
+                interpolation: Interpolation::Exact,
             })
         })
         .collect()
@@ -182,6 +185,7 @@ fn target(case: Case) -> (State, Framebuffer) {
         blend: case.blend,
         depth_range: (0.2, 0.7),
         centroid: case.centroid,
+        interpolation: case.interpolation,
         ..State::default()
     };
     let mut f = fb(case.format);
@@ -262,8 +266,10 @@ fn draw_case_in_lanes(geo: &(Vec<Vec4>, Vec<u32>), case: Case, part: usize, simd
         Pipeline::new().with_simd(simd).draw(&mut f, &state, &draw).unwrap()
     };
     let groups = groups.load(Ordering::Relaxed);
+    // A driver's interpolation takes the reference steps, one fragment at a time.
+    let lanes = case.interpolation == Interpolation::Exact;
     assert!(
-        groups > 0 || r.stats.fragments_shaded < 4,
+        groups > 0 || r.stats.fragments_shaded < 4 || !lanes,
         "{case:?}: the four-lane form never ran"
     );
     leaves(&f, r.stats)
@@ -318,6 +324,63 @@ fn multisampled_lanes_against_the_reference(samples: usize, centroid: bool) {
             lanes.assert_same_as(&reference, &at);
         }
     }
+}
+
+/// A draw that models a driver's interpolation (llvmpipe's) takes the reference path whatever
+/// the pipeline's: the fast pipeline and the lane programs give the reference's bits at every
+/// SIMD level, single-sampled and at 4 samples (centroid too); and the image is not prism's own.
+#[test]
+fn a_driver_interpolation_draws_the_same_on_every_path() {
+    let geo = random_triangles();
+    let llvmpipe = Interpolation::Llvmpipe {
+        first_vertex_convention: true,
+    };
+    for (samples, centroid) in [(1, false), (4, false), (4, true)] {
+        // Multisampled, every fourth case (the sample loops are the exact draws' own).
+        let step = if samples == 1 { 1 } else { 4 };
+        for case in cases().into_iter().filter(|c| samples == 1 || !c.discard).step_by(step) {
+            let case = Case {
+                samples,
+                centroid,
+                interpolation: llvmpipe,
+                ..case
+            };
+            let reference = draw_case(&geo, case, 0, Path::Pipeline(ShadingPath::Reference));
+            let fast = draw_case(&geo, case, 0, Path::Pipeline(ShadingPath::Fast));
+            fast.assert_same_as(&reference, &format!("{case:?}"));
+            for simd in SimdLevel::available() {
+                let lanes = draw_case_in_lanes(&geo, case, 0, simd);
+                lanes.assert_same_as(&reference, &format!("{case:?} {simd:?}"));
+            }
+        }
+    }
+    let case = Case {
+        interpolation: llvmpipe,
+        ..cases()[0]
+    };
+    let exact = Case {
+        interpolation: Interpolation::Exact,
+        ..case
+    };
+    let (driver, own) = (
+        draw_case(&geo, case, 0, Path::Pipeline(ShadingPath::Reference)),
+        draw_case(&geo, exact, 0, Path::Pipeline(ShadingPath::Reference)),
+    );
+    // The same values to f32 rounding, rounded differently: every value within 1 % (the
+    // largest gap here is 0.2 %, the median 2·10⁻⁶: planes anchored at the framebuffer's
+    // origin lose bits), and not all bits equal.
+    let values = |l: &Leaves| l.colors.iter().map(|&b| f32::from_bits(b)).collect::<Vec<_>>();
+    let (a, b) = (values(&driver), values(&own));
+    let mut gap: Vec<f32> = a
+        .iter()
+        .zip(&b)
+        .map(|(a, b)| (a - b).abs() / a.abs().max(1.0))
+        .collect();
+    gap.sort_by(f32::total_cmp);
+    assert!(gap[gap.len() - 1] < 1e-2, "largest relative gap {}", gap[gap.len() - 1]);
+    assert!(gap[gap.len() / 2] < 1e-5, "median relative gap {}", gap[gap.len() / 2]);
+    let equal = a.iter().zip(&b).filter(|(a, b)| a.to_bits() == b.to_bits()).count();
+    assert!(equal < a.len(), "the driver's interpolation drew prism's own bits");
 }
 
 #[test]

@@ -7,7 +7,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use glam::{Vec2, Vec4};
 use prism::framebuffer::{ColorFormat, Framebuffer};
-use prism::state::State;
+use prism::state::{Interpolation, State};
 use prism::{Draw, DrawError, FragmentIn, Pipeline, QUAD_ORDER, ShadingPath};
 
 use super::{Leaves, Path, cases, draw_case, leaves, random_triangles, show, target, vary};
@@ -36,7 +36,14 @@ fn draw_case_by_quads(geo: &(Vec<Vec4>, Vec<u32>), case: super::Case, part: usiz
 #[test]
 fn quad_programs_draw_exactly_like_the_reference() {
     let geo = random_triangles();
-    for case in cases() {
+    let llvmpipe = Interpolation::Llvmpipe {
+        first_vertex_convention: false,
+    };
+    let driver = cases().into_iter().map(|c| super::Case {
+        interpolation: llvmpipe,
+        ..c
+    });
+    for case in cases().into_iter().chain(driver) {
         let reference = draw_case(&geo, case, 0, Path::Pipeline(ShadingPath::Reference));
         for path in [ShadingPath::Fast, ShadingPath::Reference] {
             let by_quads = draw_case_by_quads(&geo, case, 0, path);
