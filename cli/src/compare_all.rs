@@ -1,10 +1,13 @@
 //! `prism compare --all [DIR]`: every scene of a folder (the lecture's, `assets/scenes`, by
-//! default) against every peer (wgpu on Vulkan and GL, the slides' GLSL), under every texture
-//! arithmetic model, as one Markdown table. The model that `compare` picks for the peer is
-//! starred; a peer that cannot open, or cannot draw a scene as written, gets one row saying why.
+//! default) against every peer (wgpu on Vulkan and GL, the slides' GLSL), as one Markdown
+//! table: under every texture arithmetic model with the peer's interpolation, then under the
+//! peer's texture model with prism's own (`exact`) interpolation. The models that `compare`
+//! picks for the peer are starred; a peer that cannot open, or cannot draw a scene as written,
+//! gets one row saying why.
 
 use std::path::{Path, PathBuf};
 
+use prism::state::Interpolation;
 use prism::texture::FilterModel;
 use prism_glsl::GlslRenderer;
 use prism_gpu::compare::{CompareOptions, Peer, SceneComparison, compare_with_peer};
@@ -23,7 +26,7 @@ pub fn compare_all_command(a: &CompareArgs) -> CliResult<()> {
     let scenes = scene_files(&dir)?;
     let peers = peers();
     println!(
-        "| scene | peer | CPU model | identical | max r,g,b | mean (largest) | coverage mismatches | other triangle |"
+        "| scene | peer | CPU texture · interpolation | identical | max r,g,b | mean (largest) | coverage mismatches | other triangle |"
     );
     println!("|---|---|---|---|---|---|---|---|");
     for path in &scenes {
@@ -40,14 +43,18 @@ pub fn compare_all_command(a: &CompareArgs) -> CliResult<()> {
                 }
             };
             let matched = peer.filter_model(peer.seamless(prepared.seamless));
-            for model in FilterModel::ALL {
+            let own = peer.interpolation();
+            let models = FilterModel::ALL.into_iter().map(|m| (m, own));
+            for (model, interpolation) in models.chain([(matched, Interpolation::Exact)]) {
                 let options = CompareOptions {
                     explain: 0,
                     filter_model: Some(model),
+                    interpolation: Some(interpolation),
                     ..options(a)
                 };
+                let stars = (model == matched, interpolation == own);
                 match compare_with_peer(&prepared, peer, &prepared.scene.tolerance, &options) {
-                    Ok(c) => println!("{}", row(&name, peer_name, model, model == matched, &c)),
+                    Ok(c) => println!("{}", row(&name, peer_name, (model, interpolation), stars, &c)),
                     Err(e) => {
                         println!("| {name} | {peer_name} | — | not drawn: {e} | | | | |");
                         break;
@@ -60,18 +67,27 @@ pub fn compare_all_command(a: &CompareArgs) -> CliResult<()> {
 }
 
 /// One table row.
-fn row(scene: &str, peer: &str, model: FilterModel, matched: bool, c: &SceneComparison) -> String {
+fn row(
+    scene: &str,
+    peer: &str,
+    (model, interpolation): (FilterModel, Interpolation),
+    matched: (bool, bool),
+    c: &SceneComparison,
+) -> String {
     let r = &c.report;
     let ch = &r.channels;
-    let star = if matched { " *" } else { "" };
+    let star = |m: bool| if m { " *" } else { "" };
     let coverage = r.coverage.as_ref();
     let mismatches = coverage.map_or("—".to_owned(), |s| s.mismatches.to_string());
     let triangles = coverage
         .and_then(|s| s.triangles.as_ref())
         .map_or("—".to_owned(), |t| t.different.to_string());
     format!(
-        "| {scene} | {peer} | {}{star} | {:.2} % | {},{},{} | {:.4} | {mismatches} | {triangles} |",
+        "| {scene} | {peer} | {}{} · {}{} | {:.2} % | {},{},{} | {:.4} | {mismatches} | {triangles} |",
         model.name(),
+        star(matched.0),
+        interpolation.name(),
+        star(matched.1),
         100.0 * r.identical_fraction,
         ch.r.max,
         ch.g.max,

@@ -34,6 +34,8 @@ struct PixelTrace {
     stored: [u8; 4],
     /// How the cube map is sampled.
     sampler: SamplerModes,
+    /// The arithmetic of interpolation (`exact`, `llvmpipe`, ...).
+    interpolation: &'static str,
     /// Every fragment that reached the pixel, in draw order.
     fragments: Vec<TracedFragment>,
 }
@@ -84,6 +86,7 @@ pub fn trace_command(a: TraceArgs) -> CliResult<()> {
             model: prepared.filter_model.name(),
             mipmaps: prepared.mip_levels.is_some(),
         },
+        interpolation: prepared.scene.settings.interpolation.name(),
         fragments,
     };
     if a.json {
@@ -117,6 +120,7 @@ fn text(t: &PixelTrace) -> String {
         ""
     };
     let _ = writeln!(o, "sampler     {}, {seams}, filter model {}{mip}", s.filter, s.model);
+    let _ = writeln!(o, "interpolation {}", t.interpolation);
     let n = t.fragments.len();
     let _ = writeln!(o, "fragments   {n}, in draw order");
     if n == 0 {

@@ -7,7 +7,9 @@
 //!
 //! 1. the vertex's window position (`draw_llvm.c`, `generate_viewport`): `oow = 1/w`, then
 //!    `x·oow` times the viewport's scale plus its translation in one fused multiply-add, in a
-//!    y-down framebuffer (wgpu's viewport flips y);
+//!    y-down framebuffer (wgpu's viewport flips y); the rasterizer snaps that f32 position less
+//!    ½, times 256, to nearest even (`lp_setup_tri.c`), which decides which of two triangles
+//!    sharing an edge gets a pixel centre on it;
 //! 2. the plane coefficients (`lp_state_setup.c`, `init_args` and `calc_coef4`), from those
 //!    unsnapped positions, vertex 0 first:
 //!    `ooa = 1/(dx01·dy20 − dy01·dx20)`,
@@ -27,7 +29,7 @@
 use glam::{DVec4, Vec4};
 
 use super::{MAX_COMPONENTS, VaryingPlanes, Varyings};
-use crate::setup::{Plane, WindowTransform};
+use crate::setup::{HALF, ONE, Plane, WindowTransform};
 
 /// A draw's driver interpolation, for setup.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -43,6 +45,8 @@ pub struct DriverSetup {
     ///
     /// [`Interpolation::Llvmpipe`]: crate::state::Interpolation::Llvmpipe
     pub first_vertex_convention: bool,
+    /// The framebuffer's height in pixels, which turns the driver's y down into prism's y up.
+    pub height: u32,
 }
 
 /// A draw's driver interpolation, for the per-pixel stages: where a pixel is in the driver's
@@ -69,7 +73,19 @@ impl DriverSetup {
             ],
             anchor: if samples > 1 { 0.0 } else { 0.5 },
             first_vertex_convention,
+            height,
         }
+    }
+
+    /// The driver's snapped position of a vertex (`lp_setup_tri.c`, `calc_fixed_position`), in
+    /// prism's snapped units and y-up window: the f32 window position less ½ (pixel centres at
+    /// integers), times 256, rounded to nearest even; turned back to prism's frame exactly.
+    #[inline]
+    pub fn snapped(&self, clip: Vec4) -> (i64, i64) {
+        let [x, y, _, _] = self.window(clip);
+        // Exact in f32 for |v| < 2^22, beyond the guard band; the cast saturates beyond.
+        let snap = |v: f32| ((v - 0.5) * ONE as f32).round_ties_even() as i64 + HALF;
+        (snap(x), i64::from(self.height) * ONE - snap(y))
     }
 
     /// Step 1: the window position `(x, y, z, 1/w)` of clip-space position `clip`.

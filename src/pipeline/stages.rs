@@ -40,16 +40,23 @@ pub(super) fn window_positions<V: Varyings>(
         for (o, v) in out.iter_mut().zip(shaded) {
             let p = v.clip.as_dvec4();
             let code = if p.is_finite() { volume.outcode(p) } else { NONFINITE };
-            *o = (
-                code,
-                if code == 0 {
-                    to_window(p, &params.window)
-                } else {
-                    outside
-                },
-            );
+            *o = (code, if code == 0 { window_vertex(p, params) } else { outside });
         }
     });
+}
+
+/// A clip-space position's window vertex: snapped where the draw's driver snaps it, when it
+/// models one ([`DriverSetup::snapped`](crate::interpolate::driver::DriverSetup::snapped)).
+#[inline(always)]
+fn window_vertex(p: DVec4, params: &SetupParams) -> WindowVertex {
+    let v = to_window(p, &params.window);
+    match &params.driver {
+        None => v,
+        Some(d) => {
+            let (x, y) = d.snapped(p.as_vec4());
+            WindowVertex { x, y, ..v }
+        }
+    }
 }
 
 /// Clipping and setup in parallel chunks of triangles, each job binning its own chunk (a
@@ -206,7 +213,7 @@ fn setup_chunk<V: Varyings>(
         match clip_triangle(volume, [&v[0], &v[1], &v[2]], codes, &mut poly, &mut scratch) {
             // Not reached (some outcode is set), but harmless: draw the triangle as it is.
             ClipResult::Inside => {
-                let w = v.map(|v| to_window(v.clip, &params.window));
+                let w = v.map(|v| window_vertex(v.clip, params));
                 emit(
                     ([&w[0], &w[1], &w[2]], driver_of_f64(v.map(|v| v.clip))),
                     [&v[0].varyings, &v[1].varyings, &v[2].varyings],
@@ -218,7 +225,7 @@ fn setup_chunk<V: Varyings>(
             ClipResult::Clipped => {
                 stats.triangles_clipped += 1;
                 win.clear();
-                win.extend(poly.iter().map(|v| to_window(v.clip, &params.window)));
+                win.extend(poly.iter().map(|v| window_vertex(v.clip, params)));
                 // The clipped polygon is convex: fan it from its first vertex.
                 for i in 1..poly.len().saturating_sub(1) {
                     stats.clip_pieces += 1;

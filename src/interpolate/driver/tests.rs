@@ -138,3 +138,30 @@ fn planes_plane(p: &VaryingPlanes<f32>) -> Plane {
         dy: p.dy,
     }
 }
+
+#[test]
+fn the_driver_snaps_its_f32_position_to_nearest_even() {
+    let t = WindowTransform {
+        half_size: (32.0, 16.0),
+        centre: (32.0, 16.0),
+        depth_scale: 1.0,
+        depth_offset: 0.0,
+    };
+    let d = DriverSetup::new(&t, 32, 1, true);
+    // Window x = 10.5 + 1/512: (x − ½)·256 = 2560.5 goes to the even 2560, where prism's own
+    // snapping (half away from zero) takes 2689 − 128.
+    let x_ndc = (10.5 + 1.0 / 512.0 - 32.0) / 32.0;
+    let (x, _) = d.snapped(Vec4::new(x_ndc, 0.0, 0.0, 1.0));
+    assert_eq!(x, 2560 + HALF);
+    let own = crate::setup::to_window(DVec4::new(x_ndc as f64, 0.0, 0.0, 1.0), &t);
+    assert_eq!(own.x, 2689);
+    // Elsewhere the two agree, and y comes back up: the driver's row 0 is prism's top row.
+    for (xn, yn) in [(0.1f32, 0.7f32), (-0.93, -0.25), (0.5, 0.0)] {
+        let (x, y) = d.snapped(Vec4::new(xn, yn, 0.0, 1.0));
+        let own = crate::setup::to_window(DVec4::new(xn as f64, yn as f64, 0.0, 1.0), &t);
+        assert!(
+            (x - own.x).abs() <= 1 && (y - own.y).abs() <= 1,
+            "{xn}, {yn}: {x}, {y} against {own:?}"
+        );
+    }
+}
