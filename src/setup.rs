@@ -315,7 +315,7 @@ impl<V: Varyings> SetupTriangle<V> {
         }
     }
 
-    /// The varyings there, divided by their own `1/w`.
+    /// The varyings there, divided by their own `1/w` (the driver's: by the centre's).
     #[inline(always)]
     pub fn varyings_at(&self, pixel: (i32, i32), (dx, dy): (f32, f32), frame: Option<&DriverFrame>) -> V {
         match frame {
@@ -326,8 +326,10 @@ impl<V: Varyings> SetupTriangle<V> {
                 self.planes.pixel(&self.planes.row_start(j), i, 1.0 / inv_w)
             }
             Some(f) => {
+                // gallivm divides by the `1/w` of the pixel's centre (the position's, which
+                // is interpolated there), also where the varyings are taken at a sample.
                 let at = f.point(pixel, (dx, dy));
-                let oow = 1.0 / evaluate(&self.inv_w, at);
+                let oow = 1.0 / evaluate(&self.inv_w, f.point(pixel, (0.0, 0.0)));
                 let n = V::COMPONENTS;
                 let mut planes = [[0.0; crate::interpolate::MAX_COMPONENTS]; 3];
                 self.planes.c.write_components(&mut planes[0][..n]);

@@ -482,12 +482,12 @@ fn multisampled_coverage_matches_sample_for_sample() {
         let cov = c.report.coverage.as_ref().expect("both sides give coverage");
         assert_eq!(cov.samples, 4, "{}: counted per sample", path.display());
         assert_eq!(cov.mismatches, 0, "{}: {cov}", path.display());
-        // The resolve: most pixels agree to a step (the silhouettes' extrapolated shading aside).
-        assert!(c.report.identical_fraction > 0.5, "{}: {}", path.display(), c.report);
+        // The resolve: in the driver's interpolation nearly every pixel is identical.
+        assert!(c.report.identical_fraction > 0.95, "{}: {}", path.display(), c.report);
     }
     // GLSL's `centroid` (WGSL's `@interpolate(perspective, centroid)` on the peer): where a
-    // pixel is partly covered both sides interpolate at its first covered sample, which brings
-    // the chromatic sphere's silhouette closer than the centre's extrapolation does.
+    // pixel is partly covered both sides interpolate at its first covered sample (gallivm
+    // divides by the centre's `1/w` even there); on the chromatic sphere, both within a step.
     let path = format!("{}/../assets/scenes/chromatic.toml", env!("CARGO_MANIFEST_DIR"));
     let mut scene = Scene::load(path.as_ref()).unwrap();
     (scene.width, scene.height, scene.settings.samples) = (256, 256, 4);
@@ -506,8 +506,8 @@ fn multisampled_coverage_matches_sample_for_sample() {
     };
     let (centre, centroid) = (max(false), max(true));
     assert!(
-        centroid < centre,
-        "centroid max {centroid} against the centre's {centre}"
+        centroid <= 1 && centre <= 1,
+        "centroid max {centroid}, the centre's {centre}"
     );
     // 8 samples, or multisampling on GL, are refused in words.
     let mut scene = Scene::builtin();
