@@ -84,7 +84,7 @@ fn compare_all(backend: Backend) {
         // lecture's scenes agree to a step but for one pixel at most (the Fresnel torus's
         // silhouette pixel (171, 99), where `Ratio` 1.50 extrapolates a lookup on a black and
         // white texel edge), and to 0.05/255 on average.
-        let over_two = r.worst.iter().filter(|w| w.diff > 2).count();
+        let over_two = r.histogram.iter().filter(|b| b.min > 2).map(|b| b.count).sum::<u64>();
         let means = [
             r.channels.r.mean,
             r.channels.g.mean,
@@ -166,6 +166,59 @@ fn the_driver_interpolation_is_the_closer_on_vulkan() {
 #[test]
 fn the_driver_interpolation_is_the_closer_on_gl() {
     the_driver_interpolation_is_the_closer(Backend::Gl);
+}
+
+/// The stress scenes (`assets/scenes/stress`: back faces with `Ratio` ≈ 23 through the near
+/// plane, a torus edge on, 1×1, 16×16 clamped and 4096² faces), both backends, in the
+/// driver's arithmetic: no coverage mismatch, mean ≤ 0.05/255, and within 2 steps everywhere
+/// but the near-plane Fresnel torus on GL, whose 8.8 fixed-point lookups a `Ratio` of 23
+/// amplifies (one texel step of a lookup there is 23 steps of colour) in a few pixels.
+#[test]
+fn the_stress_scenes_match_in_the_drivers_arithmetic() {
+    if opted_out() {
+        return;
+    }
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/scenes/stress");
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
+        .expect("assets/scenes/stress")
+        .map(|e| e.expect("dir entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    paths.sort();
+    assert!(paths.len() >= 5, "the stress scenes: {paths:?}");
+    let mut failures = Vec::new();
+    for path in &paths {
+        // Prepared once for both backends (the 4096² environment is most of the test's time).
+        let scene = Scene::load(path).unwrap_or_else(|e| panic!("{e}"));
+        let prepared = prepare(&scene).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        for backend in [Backend::Vulkan, Backend::Gl] {
+            let options = CompareOptions {
+                explain: 0,
+                ..CompareOptions::default()
+            };
+            let c = compare_scene(&prepared, renderer(backend), &scene.tolerance, &options)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            let r = &c.report;
+            let over_two = r.histogram.iter().filter(|b| b.min > 2).map(|b| b.count).sum::<u64>();
+            println!(
+                "{:<20} {backend}: identical {:.5} max {} mean {:.4} over 2: {over_two}",
+                c.scene,
+                r.identical_fraction,
+                r.channels.max(),
+                r.channels.max_mean()
+            );
+            let allowed = if c.scene == "near-plane-fresnel" && backend == Backend::Gl {
+                16
+            } else {
+                0
+            };
+            let cov = r.coverage.as_ref().map_or(u64::MAX, |c| c.mismatches as u64);
+            if cov != 0 || r.channels.max_mean() > 0.05 || over_two > allowed {
+                failures.push(format!("{} on {backend}:\n{c}", path.display()));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 #[test]
