@@ -275,61 +275,101 @@ fn driver_planes<V: Varyings>(
     (window, varyings): ([&WindowVertex; 3], [&V; 3]),
     driver: Option<[[f32; 4]; 3]>,
 ) -> Option<(Plane, Plane, VaryingPlanes<V>)> {
-    let (setup, p) = (params.driver?, driver?);
+    let (p, setup) = (driver?, params.driver?);
     let [a, b, c] = window;
     let ccw = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y) > 0;
     setup.planes(p, varyings, ccw)
 }
 
+/// A pixel of a triangle where its planes are evaluated: the pixel in the window, and its offset
+/// from the triangle's origin pixel, where prism's planes are anchored (computed once a pixel).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrianglePixel {
+    /// Window pixel `(x, y)`.
+    pub pixel: (i32, i32),
+    /// Its offset `(i, j)` from the triangle's origin pixel.
+    pub offset: (f32, f32),
+}
+
 impl<V: Varyings> SetupTriangle<V> {
-    /// Pixel `(x, y)`'s offset from the triangle's origin pixel, where prism's planes are
-    /// anchored.
+    /// Window pixel `(x, y)` of this triangle.
     #[inline(always)]
-    pub fn offset(&self, (x, y): (i32, i32)) -> (f32, f32) {
-        ((x - self.bbox[0]) as f32, (y - self.bbox[1]) as f32)
+    pub fn pixel(&self, (x, y): (i32, i32)) -> TrianglePixel {
+        TrianglePixel {
+            pixel: (x, y),
+            offset: ((x - self.bbox[0]) as f32, (y - self.bbox[1]) as f32),
+        }
     }
 
-    /// Window depth at pixel `(x, y)`, at offset `(dx, dy)` from its centre (a sample's
-    /// position; `(0, 0)` is the centre), before the depth-range clamp: on prism's planes, or
-    /// on the driver's in its `frame`.
+    /// Window depth at pixel `p`, at offset `(dx, dy)` from its centre (a sample's position;
+    /// `(0, 0)` is the centre), before the depth-range clamp: on prism's planes, or on the
+    /// driver's in its `frame`.
     #[inline(always)]
-    pub fn depth_at(&self, pixel: (i32, i32), (dx, dy): (f32, f32), frame: Option<&DriverFrame>) -> f32 {
+    pub fn depth_at(&self, p: TrianglePixel, (dx, dy): (f32, f32), frame: Option<&DriverFrame>) -> f32 {
         match frame {
             None => {
-                let (i, j) = self.offset(pixel);
+                let (i, j) = p.offset;
                 self.z.along_row(self.z.row_start(j + dy), i + dx)
             }
-            Some(f) => evaluate(&self.z, f.point(pixel, (dx, dy))),
+            Some(f) => evaluate(&self.z, f.point(p.pixel, (dx, dy))),
+        }
+    }
+
+    /// [`depth_at`](Self::depth_at) the pixel's centre.
+    #[inline(always)]
+    pub fn depth_at_centre(&self, p: TrianglePixel, frame: Option<&DriverFrame>) -> f32 {
+        match frame {
+            None => {
+                let (i, j) = p.offset;
+                self.z.along_row(self.z.row_start(j), i)
+            }
+            Some(f) => evaluate(&self.z, f.point(p.pixel, (0.0, 0.0))),
+        }
+    }
+
+    /// `1/w` and the varyings at the pixel's centre: [`inv_w_at`](Self::inv_w_at) and
+    /// [`varyings_at`](Self::varyings_at) there, sharing the division.
+    #[inline(always)]
+    pub fn interpolate_at_centre(&self, p: TrianglePixel, frame: Option<&DriverFrame>) -> (f32, V) {
+        match frame {
+            None => {
+                let (i, j) = p.offset;
+                let inv_w = self.inv_w.along_row(self.inv_w.row_start(j), i);
+                (inv_w, self.planes.pixel(&self.planes.row_start(j), i, 1.0 / inv_w))
+            }
+            Some(_) => (
+                self.inv_w_at(p, (0.0, 0.0), frame),
+                self.varyings_at(p, (0.0, 0.0), frame),
+            ),
         }
     }
 
     /// `1/w` (`gl_FragCoord.w`) there.
     #[inline(always)]
-    pub fn inv_w_at(&self, pixel: (i32, i32), (dx, dy): (f32, f32), frame: Option<&DriverFrame>) -> f32 {
+    pub fn inv_w_at(&self, p: TrianglePixel, (dx, dy): (f32, f32), frame: Option<&DriverFrame>) -> f32 {
         match frame {
             None => {
-                let (i, j) = self.offset(pixel);
+                let (i, j) = p.offset;
                 self.inv_w.along_row(self.inv_w.row_start(j + dy), i + dx)
             }
-            Some(f) => evaluate(&self.inv_w, f.point(pixel, (dx, dy))),
+            Some(f) => evaluate(&self.inv_w, f.point(p.pixel, (dx, dy))),
         }
     }
 
     /// The varyings there, divided by their own `1/w` (the driver's: by the centre's).
     #[inline(always)]
-    pub fn varyings_at(&self, pixel: (i32, i32), (dx, dy): (f32, f32), frame: Option<&DriverFrame>) -> V {
+    pub fn varyings_at(&self, p: TrianglePixel, (dx, dy): (f32, f32), frame: Option<&DriverFrame>) -> V {
         match frame {
             None => {
-                let (i, j) = self.offset(pixel);
-                let (i, j) = (i + dx, j + dy);
+                let (i, j) = (p.offset.0 + dx, p.offset.1 + dy);
                 let inv_w = self.inv_w.along_row(self.inv_w.row_start(j), i);
                 self.planes.pixel(&self.planes.row_start(j), i, 1.0 / inv_w)
             }
             Some(f) => {
                 // gallivm divides by the `1/w` of the pixel's centre (the position's, which
                 // is interpolated there), also where the varyings are taken at a sample.
-                let at = f.point(pixel, (dx, dy));
-                let oow = 1.0 / evaluate(&self.inv_w, f.point(pixel, (0.0, 0.0)));
+                let at = f.point(p.pixel, (dx, dy));
+                let oow = 1.0 / evaluate(&self.inv_w, f.point(p.pixel, (0.0, 0.0)));
                 let n = V::COMPONENTS;
                 let mut planes = [[0.0; crate::interpolate::MAX_COMPONENTS]; 3];
                 self.planes.c.write_components(&mut planes[0][..n]);
@@ -483,13 +523,16 @@ fn planes(
 ) -> (Plane, [Plane; 3], Option<f64>) {
     let (ox, oy) = (bbox[0] as i64 * ONE + HALF, bbox[1] as i64 * ONE + HALF);
     let inv_area = 1.0 / area as f64;
-    let lambda = unbiased.map(|e| {
+    let plane = |e: &Edge| {
         (
             (e.a * ONE) as f64 * inv_area,
             (e.b * ONE) as f64 * inv_area,
             e.at(ox, oy) as f64 * inv_area,
         )
-    });
+    };
+    // Written out: as `unbiased.map(plane)` it was compiled out of line (~70 instructions a
+    // triangle more, callgrind on the 1M-triangle sphere).
+    let lambda = [plane(&unbiased[0]), plane(&unbiased[1]), plane(&unbiased[2])];
     let (mut dx, mut dy, mut c) = (0.0, 0.0, 0.0);
     for (k, l) in lambda.iter().enumerate() {
         let s = v[k].2;

@@ -212,7 +212,7 @@ fn the_stress_scenes_match_in_the_drivers_arithmetic() {
             } else {
                 0
             };
-            let cov = r.coverage.as_ref().map_or(u64::MAX, |c| c.mismatches as u64);
+            let cov = r.coverage.as_ref().map_or(u64::MAX, |c| c.mismatches);
             if cov != 0 || r.channels.max_mean() > 0.05 || over_two > allowed {
                 failures.push(format!("{} on {backend}:\n{c}", path.display()));
             }

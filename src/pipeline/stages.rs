@@ -2,7 +2,7 @@
 //! positions per vertex, clipping and setup with binning per chunk of triangles, and the tiles
 //! in parallel.
 
-use glam::{DVec4, Vec4};
+use glam::DVec4;
 
 use super::{SETUP_CHUNK, Traced};
 use crate::clip::{ClipResult, ClipVertex, ClipVolume, clip_triangle};
@@ -36,27 +36,50 @@ pub(super) fn window_positions<V: Varyings>(
     out.truncate(shaded.len());
     out.resize(shaded.len(), (0, outside));
     let chunks: Vec<_> = out.chunks_mut(SETUP_CHUNK).zip(shaded.chunks(SETUP_CHUNK)).collect();
+    let driver = params.driver.is_some();
     map_items(chunks, |(out, shaded)| {
-        for (o, v) in out.iter_mut().zip(shaded) {
-            let p = v.clip.as_dvec4();
-            let code = if p.is_finite() { volume.outcode(p) } else { NONFINITE };
-            *o = (code, if code == 0 { window_vertex(p, params) } else { outside });
+        // The driver model's test hoisted out of the loop: prism's own draws do not pay it.
+        if driver {
+            window_chunk::<V, true>(out, shaded, volume, params, outside);
+        } else {
+            window_chunk::<V, false>(out, shaded, volume, params, outside);
         }
     });
 }
 
-/// A clip-space position's window vertex: snapped where the draw's driver snaps it, when it
-/// models one ([`DriverSetup::snapped`](crate::interpolate::driver::DriverSetup::snapped)).
+/// One chunk of [`window_positions`]; `DRIVER`: snapped as the draw's driver snaps.
 #[inline(always)]
-fn window_vertex(p: DVec4, params: &SetupParams) -> WindowVertex {
-    let v = to_window(p, &params.window);
-    match &params.driver {
-        None => v,
-        Some(d) => {
-            let (x, y) = d.snapped(p.as_vec4());
-            WindowVertex { x, y, ..v }
-        }
+fn window_chunk<V: Varyings, const DRIVER: bool>(
+    out: &mut [(u8, WindowVertex)],
+    shaded: &[ShadedVertex<V>],
+    volume: &ClipVolume,
+    params: &SetupParams,
+    outside: WindowVertex,
+) {
+    for (o, v) in out.iter_mut().zip(shaded) {
+        let p = v.clip.as_dvec4();
+        let code = if p.is_finite() { volume.outcode(p) } else { NONFINITE };
+        *o = (
+            code,
+            if code == 0 {
+                window_vertex::<DRIVER>(p, params)
+            } else {
+                outside
+            },
+        );
     }
+}
+
+/// A clip-space position's window vertex; `DRIVER`: snapped where the draw's driver snaps it
+/// ([`DriverSetup::snapped`](crate::interpolate::driver::DriverSetup::snapped)).
+#[inline(always)]
+fn window_vertex<const DRIVER: bool>(p: DVec4, params: &SetupParams) -> WindowVertex {
+    let v = to_window(p, &params.window);
+    if DRIVER && let Some(d) = &params.driver {
+        let (x, y) = d.snapped(p.as_vec4());
+        return WindowVertex { x, y, ..v };
+    }
+    v
 }
 
 /// Clipping and setup in parallel chunks of triangles, each job binning its own chunk (a
@@ -82,7 +105,11 @@ pub(super) fn setup_and_bin<V: Varyings>(
     let stats = map_items(jobs, |(c, ((out, bins), (edges, chunk)))| {
         let first = (c * SETUP_CHUNK) as u32;
         let edges = multisampled.then_some(edges);
-        let stats = setup_chunk(shaded, window, chunk, first, volume, params, out, edges);
+        let stats = if params.driver.is_some() {
+            setup_chunk::<V, true>(shaded, window, chunk, first, volume, params, out, edges)
+        } else {
+            setup_chunk::<V, false>(shaded, window, chunk, first, volume, params, out, edges)
+        };
         bin_chunk(grid, c, out, &mut vec![0; grid.len()], bins);
         stats
     });
@@ -163,7 +190,7 @@ fn emit_triangle<V: Varyings>(
 /// Clips and sets up one chunk of triangles, in order, into `out` (multisampled: their edges
 /// into `edges`, in the same order).
 #[allow(clippy::too_many_arguments)]
-fn setup_chunk<V: Varyings>(
+fn setup_chunk<V: Varyings, const DRIVER: bool>(
     shaded: &[ShadedVertex<V>],
     window: &[(u8, WindowVertex)],
     chunk: &[[u32; 3]],
@@ -179,13 +206,10 @@ fn setup_chunk<V: Varyings>(
     }
     let mut stats = DrawStats::default();
     let (mut poly, mut scratch, mut win) = (Vec::new(), Vec::new(), Vec::new());
-    let mut emit =
-        |w: ([&WindowVertex; 3], Option<[[f32; 4]; 3]>), v: [&V; 3], primitive: u32, stats: &mut DrawStats| {
-            emit_triangle(w, v, primitive, params, stats, (out, &mut edges))
-        };
     // A driver's window positions (a draw that models one), from clip positions.
-    let driver = params.driver;
-    let driver_of = |clip: [Vec4; 3]| driver.map(|d| clip.map(|c| d.window(c)));
+    // `None` at compile time for prism's own draws: they build no driver positions.
+    let driver = if DRIVER { params.driver } else { None };
+    let driver_of = |v: [usize; 3]| driver.map(|d| v.map(|i| d.window(shaded[i].clip)));
     let driver_of_f64 = |clip: [DVec4; 3]| driver.map(|d| clip.map(|c| d.window_f64(c)));
     for (k, idx) in chunk.iter().enumerate() {
         let primitive = first_primitive + k as u32;
@@ -198,14 +222,13 @@ fn setup_chunk<V: Varyings>(
         }
         // The common case: inside every plane, window positions already computed per vertex.
         if codes == [0, 0, 0] {
-            emit(
-                (
-                    [&window[a].1, &window[b].1, &window[c].1],
-                    driver_of([shaded[a].clip, shaded[b].clip, shaded[c].clip]),
-                ),
+            emit_triangle(
+                ([&window[a].1, &window[b].1, &window[c].1], driver_of([a, b, c])),
                 [&shaded[a].varyings, &shaded[b].varyings, &shaded[c].varyings],
                 primitive,
+                params,
                 &mut stats,
+                (out, &mut edges),
             );
             continue;
         }
@@ -213,30 +236,34 @@ fn setup_chunk<V: Varyings>(
         match clip_triangle(volume, [&v[0], &v[1], &v[2]], codes, &mut poly, &mut scratch) {
             // Not reached (some outcode is set), but harmless: draw the triangle as it is.
             ClipResult::Inside => {
-                let w = v.map(|v| window_vertex(v.clip, params));
-                emit(
+                let w = v.map(|v| window_vertex::<DRIVER>(v.clip, params));
+                emit_triangle(
                     ([&w[0], &w[1], &w[2]], driver_of_f64(v.map(|v| v.clip))),
                     [&v[0].varyings, &v[1].varyings, &v[2].varyings],
                     primitive,
+                    params,
                     &mut stats,
+                    (out, &mut edges),
                 );
             }
             ClipResult::Outside => stats.triangles_outside += 1,
             ClipResult::Clipped => {
                 stats.triangles_clipped += 1;
                 win.clear();
-                win.extend(poly.iter().map(|v| window_vertex(v.clip, params)));
+                win.extend(poly.iter().map(|v| window_vertex::<DRIVER>(v.clip, params)));
                 // The clipped polygon is convex: fan it from its first vertex.
                 for i in 1..poly.len().saturating_sub(1) {
                     stats.clip_pieces += 1;
-                    emit(
+                    emit_triangle(
                         (
                             [&win[0], &win[i], &win[i + 1]],
                             driver_of_f64([poly[0].clip, poly[i].clip, poly[i + 1].clip]),
                         ),
                         [&poly[0].varyings, &poly[i].varyings, &poly[i + 1].varyings],
                         primitive,
+                        params,
                         &mut stats,
+                        (out, &mut edges),
                     );
                 }
             }

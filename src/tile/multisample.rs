@@ -23,17 +23,17 @@ use crate::interpolate::Varyings;
 use crate::interpolate::driver::DriverFrame;
 use crate::multisample::{covered, interpolation_offset, offset_from_centre, row_spans};
 use crate::raster::{TILE, binned, binned_in};
-use crate::setup::SetupTriangle;
+use crate::setup::{SetupTriangle, TrianglePixel};
 use crate::stats::DrawStats;
 use crate::trace::{DepthOutcome, FragmentRecord};
 
-/// The window depth of pixel `(x, y)` at offset `(dx, dy)` from its centre (a sample's
+/// The window depth of pixel `pixel` at offset `(dx, dy)` from its centre (a sample's
 /// position), clamped to the depth range `[lo, hi]`. At `(0, 0)` exactly the single-sample
 /// depth.
 #[inline(always)]
 fn depth_at<V: Varyings>(
     tri: &SetupTriangle<V>,
-    pixel: (i32, i32),
+    pixel: TrianglePixel,
     at: (f32, f32),
     (lo, hi): (f32, f32),
     driver: Option<&DriverFrame>,
@@ -152,17 +152,18 @@ impl<V: Varyings> Tile<'_, '_, V> {
         // Sample `s` of the pixel, in the tile's planes.
         let plane = |s: usize| s * TILE * TILE + k;
         let samples = || (0..positions.len()).filter(move |s| mask & (1 << s) != 0);
-        let (i, j) = tri.offset((x, y));
+        let px = tri.pixel((x, y));
+        let (i, j) = px.offset;
         let driver = self.ctx.driver;
         let driver = driver.as_ref();
         // 1. Window depth, at the centre (gl_FragCoord.z) and at each sample's position.
         let (lo, hi) = self.ctx.depth_bounds;
-        let z = depth_at(tri, (x, y), (0.0, 0.0), (lo, hi), driver);
-        let z_at = |s: usize| depth_at(tri, (x, y), offset_from_centre(positions[s]), (lo, hi), driver);
+        let z = depth_at(tri, px, (0.0, 0.0), (lo, hi), driver);
+        let z_at = |s: usize| depth_at(tri, px, offset_from_centre(positions[s]), (lo, hi), driver);
         // 2. 1/w (gl_FragCoord.w, at the centre) and the varyings: at the pixel centre whether
         //    or not it is covered, or (centroid) at the first covered sample.
-        let inv_w = tri.inv_w_at((x, y), (0.0, 0.0), driver);
-        let varyings = tri.varyings_at((x, y), at, driver);
+        let inv_w = tri.inv_w_at(px, (0.0, 0.0), driver);
+        let varyings = tri.varyings_at(px, at, driver);
         let first = mask.trailing_zeros() as usize;
         let mut r = record(
             tri,
@@ -175,7 +176,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let early = st.early_z && !FS::Output::WRITES_DEPTH;
         let mut live = mask;
         if st.depth.test && early {
-            live = self.samples_passing(tri, (x, y), k, (mask, positions), false);
+            live = self.samples_passing(tri, (px, driver), k, (mask, positions), false);
             if live == 0 {
                 r.depth_test = DepthOutcome::Failed;
                 return r;
@@ -276,12 +277,14 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let st = self.ctx.state;
         n.fragments_covered += 1;
         let k = (y - self.rect[1]) as usize * TILE + (x - self.rect[0]) as usize;
-        let driver = self.ctx.driver;
-        let driver = driver.as_ref();
-        let z = depth_at(tri, (x, y), (0.0, 0.0), self.ctx.depth_bounds, driver);
+        // The lanes draw prism's own interpolation only: a driver's takes the reference steps.
+        debug_assert!(self.ctx.driver.is_none(), "a driver's interpolation in the lanes");
+        let driver = None;
+        let px = tri.pixel((x, y));
+        let z = depth_at(tri, px, (0.0, 0.0), self.ctx.depth_bounds, driver);
         let mut live = mask;
         if st.depth.test {
-            live = self.samples_passing(tri, (x, y), k, (mask, positions), st.depth.write);
+            live = self.samples_passing(tri, (px, driver), k, (mask, positions), st.depth.write);
             if live == 0 {
                 n.fragments_depth_failed += 1;
                 return;
@@ -290,10 +293,10 @@ impl<V: Varyings> Tile<'_, '_, V> {
         if w.pixel[..w.len].contains(&k) {
             self.shade_waiting(color, w, fragment);
         }
-        let inv_w = tri.inv_w_at((x, y), (0.0, 0.0), driver);
+        let inv_w = tri.inv_w_at(px, (0.0, 0.0), driver);
         let slot = w.len;
         let at = interpolation_offset(st.centroid, (mask, positions));
-        w.varyings[slot] = tri.varyings_at((x, y), at, driver);
+        w.varyings[slot] = tri.varyings_at(px, at, driver);
         w.inputs[slot] = FragmentIn {
             frag_coord: Vec4::new(x as f32 + 0.5, y as f32 + 0.5, z, inv_w),
             front_facing: tri.front_facing,
@@ -316,13 +319,12 @@ impl<V: Varyings> Tile<'_, '_, V> {
     fn samples_passing(
         &mut self,
         tri: &SetupTriangle<V>,
-        pixel: (i32, i32),
+        (pixel, driver): (TrianglePixel, Option<&DriverFrame>),
         k: usize,
         (mask, positions): (u32, &[[u8; 2]]),
         write: bool,
     ) -> u32 {
         let func = self.ctx.state.depth.func;
-        let driver = self.ctx.driver;
         let mut live = mask;
         for s in (0..positions.len()).filter(|s| mask & (1 << s) != 0) {
             let zs = depth_at(
@@ -330,7 +332,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 pixel,
                 offset_from_centre(positions[s]),
                 self.ctx.depth_bounds,
-                driver.as_ref(),
+                driver,
             );
             let p = s * TILE * TILE + k;
             if !func.passes(zs, self.depth[p]) {

@@ -25,6 +25,7 @@ use crate::draw::QUAD_ORDER;
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
 use crate::interpolate::Varyings;
+use crate::interpolate::driver::DriverFrame;
 use crate::raster::{TILE, binned, spans};
 use crate::setup::SetupTriangle;
 use crate::trace::DepthOutcome;
@@ -142,13 +143,30 @@ impl<V: Varyings> Tile<'_, '_, V> {
     /// Steps 1–2 for the quad's four pixels `pixel(lane)`: window depth, 1/w and the varyings,
     /// each lane a helper until the early test has passed it.
     fn quad_inputs(&self, tri: &SetupTriangle<V>, pixel: impl Fn(usize) -> (i32, i32)) -> [(FragmentIn, V); 4] {
+        // Decided once a quad, so that prism's own interpolation compiles without the driver's.
+        match self.ctx.driver.as_ref() {
+            None => self.quad_inputs_in::<false>(tri, pixel, None),
+            driver => self.quad_inputs_in::<true>(tri, pixel, driver),
+        }
+    }
+
+    /// [`quad_inputs`](Self::quad_inputs) in the driver's frame (`DRIVER`; otherwise `None` at
+    /// compile time).
+    #[inline(always)]
+    fn quad_inputs_in<const DRIVER: bool>(
+        &self,
+        tri: &SetupTriangle<V>,
+        pixel: impl Fn(usize) -> (i32, i32),
+        driver: Option<&DriverFrame>,
+    ) -> [(FragmentIn, V); 4] {
         let (lo, hi) = self.ctx.depth_bounds;
         from_fn4(|l| {
+            // Inside the lane's closure: out of line, it is then compiled once for each.
+            let driver = if DRIVER { driver } else { None };
             let (x, y) = pixel(l);
-            let (centre, driver) = ((0.0, 0.0), self.ctx.driver.as_ref());
-            let z = clamp_to_range(tri.depth_at((x, y), centre, driver), lo, hi);
-            let inv_w = tri.inv_w_at((x, y), centre, driver);
-            let varyings = tri.varyings_at((x, y), centre, driver);
+            let px = tri.pixel((x, y));
+            let z = clamp_to_range(tri.depth_at_centre(px, driver), lo, hi);
+            let (inv_w, varyings) = tri.interpolate_at_centre(px, driver);
             let input = FragmentIn {
                 frag_coord: Vec4::new(x as f32 + 0.5, y as f32 + 0.5, z, inv_w),
                 front_facing: tri.front_facing,

@@ -78,14 +78,14 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let st = self.ctx.state;
         let k = (y - self.rect[1]) as usize * TILE + (x - self.rect[0]) as usize;
         // The pixel's offset from the triangle's origin pixel, where its planes are anchored.
-        let (i, j) = tri.offset((x, y));
-        let (centre, driver) = ((0.0, 0.0), self.ctx.driver.as_ref());
+        let px = tri.pixel((x, y));
+        let (i, j) = px.offset;
+        let driver = self.ctx.driver.as_ref();
         // 1. Window depth: linear in window space, clamped to the depth range (GL 4.6 §13.8.1).
         let (lo, hi) = self.ctx.depth_bounds;
-        let z = clamp_to_range(tri.depth_at((x, y), centre, driver), lo, hi);
+        let z = clamp_to_range(tri.depth_at_centre(px, driver), lo, hi);
         // 2. 1/w, the denominator of perspective-correct interpolation, and the varyings (§14.6.1).
-        let inv_w = tri.inv_w_at((x, y), centre, driver);
-        let varyings = tri.varyings_at((x, y), centre, driver);
+        let (inv_w, varyings) = tri.interpolate_at_centre(px, driver);
         let mut r = record(tri, varyings, (i, j), z, st.depth.test.then(|| self.depth[k]));
         // 3. The early depth test, before shading, where the shader does not write depth (§14.9).
         let early = st.early_z && !FS::Output::WRITES_DEPTH;

@@ -85,21 +85,32 @@ pub fn bench_command(a: BenchArgs) -> CliResult<()> {
 fn sweep_command(a: &BenchArgs) -> CliResult<()> {
     let scene = load_with_overrides(a.scene.as_deref(), &a.overrides)?;
     let threads = a.overrides.threads.map(|t| t as usize).or(scene.settings.threads);
-    let pipeline = render::pipeline(threads)?;
+    let count = thread_count(threads);
+    // Each configuration on the command's thread count, then on one thread.
+    let mut pipelines = vec![(count, render::pipeline(threads)?)];
+    if count > 1 {
+        pipelines.push((1, render::pipeline(Some(1))?));
+    }
     println!(
-        "scene {} · {}x{} · {} threads · each point the minimum of {} frames, against the truth at 8x8 samples a pixel",
+        "scene {} · {}x{} · timed on {} threads · each point the minimum of {} frames, against the truth at 8x8 samples a pixel",
         scene.name,
         scene.width,
         scene.height,
-        thread_count(threads),
+        pipelines
+            .iter()
+            .map(|(n, _)| n.to_string())
+            .collect::<Vec<_>>()
+            .join(" and "),
         sweep::FRAMES
     );
     let reference = sweep::reference(&scene)?;
-    let points = sweep::sweep(&scene, &pipeline, &reference)?;
+    let points = sweep::sweep(&scene, &pipelines, &reference)?;
+    let pipeline = &pipelines[0].1;
     print!("{}", sweep::table(&points));
     let peer = match a.against {
         Some(backend) => {
-            let q = sweep::peer_point(&scene, &pipeline, &points, &reference.0, crate::wgpu_backend(backend))?;
+            let backend = crate::wgpu_backend(backend);
+            let q = sweep::peer_point(&scene, (pipeline, count), &points, &reference.0, backend)?;
             println!(
                 "{} ({}): {:.2} ms, PSNR {:.2} dB; prism at least as close ({}x{}, {}, anti-aliasing {}): {:.2} ms, PSNR {:.2} dB, timed in turn; {} / prism {:.2}",
                 q.backend,

@@ -11,7 +11,9 @@
 //!   rounded);
 //! - **mipmaps**: off or on (`LINEAR_MIPMAP_LINEAR`, each 2×2 quad's level of detail,
 //!   [`prism::texture::MipSampler`]), for every point that is not multisampled (prism mipmaps
-//!   single-sampled draws only).
+//!   single-sampled draws only);
+//! - **threads**: each of these timed on one thread and on the command's thread count (the
+//!   image is the same for any count, so its error is measured once).
 //!
 //! Each point's time is the minimum over [`FRAMES`] frames (the box filter included), its error
 //! the PSNR, max, mean and FLIP of its image against the truth's 8-bit image, and the PSNR away
@@ -58,6 +60,8 @@ pub struct Point {
     pub samples: usize,
     /// Mipmapped environment lookups.
     pub mipmaps: bool,
+    /// Worker threads it was timed on.
+    pub threads: usize,
     /// The frame's minimum time in ms, box filter included.
     pub ms: f64,
     /// PSNR against the truth, dB, over R, G, B.
@@ -113,10 +117,11 @@ pub fn reference(scene: &Scene) -> CliResult<(Rgba8Image, Vec<bool>)> {
     Ok((image, truth.near_silhouette()))
 }
 
-/// The peer's point of the sweep (see [`PeerPoint`]).
+/// The peer's point of the sweep (see [`PeerPoint`]), prism's side on `pipeline` of `threads`
+/// threads, among the points timed on as many.
 pub fn peer_point(
     scene: &Scene,
-    pipeline: &Pipeline,
+    (pipeline, threads): (&Pipeline, usize),
     points: &[Point],
     reference: &Rgba8Image,
     backend: Backend,
@@ -137,11 +142,12 @@ pub fn peer_point(
         .unwrap_or(f64::INFINITY);
     // The sweep's own times are single runs of noisy frames, so its fastest point at least as
     // close may not be the fastest: the few fastest are each timed in turn with the peer.
-    let mut candidates: Vec<&Point> = points.iter().filter(|q| q.psnr >= psnr).collect();
+    let points: Vec<&Point> = points.iter().filter(|q| q.threads == threads).collect();
+    let mut candidates: Vec<&Point> = points.iter().copied().filter(|q| q.psnr >= psnr).collect();
     candidates.sort_by(|a, b| a.ms.total_cmp(&b.ms));
     candidates.truncate(PEER_CANDIDATES);
     if candidates.is_empty() {
-        candidates.extend(points.iter().max_by(|a, b| a.psnr.total_cmp(&b.psnr)));
+        candidates.extend(points.iter().copied().max_by(|a, b| a.psnr.total_cmp(&b.psnr)));
     }
     let (mut best, mut gpu_ms): (Option<Point>, f64) = (None, f64::INFINITY);
     for chosen in candidates {
@@ -203,9 +209,15 @@ fn in_turn(cpu: impl Fn() -> CliResult<f64>, peer: &mut impl FnMut() -> CliResul
     Ok((cpu_ms, peer_ms))
 }
 
-/// The sweep of `scene` on `pipeline` against the truth's `reference` image: every point, the
-/// front marked.
-pub fn sweep(scene: &Scene, pipeline: &Pipeline, (reference, near): &(Rgba8Image, Vec<bool>)) -> CliResult<Vec<Point>> {
+/// The sweep of `scene` against the truth's `reference` image, each configuration drawn on the
+/// first of `pipelines` (with their thread counts) and timed on each: every point, the front
+/// marked.
+pub fn sweep(
+    scene: &Scene,
+    pipelines: &[(usize, Pipeline)],
+    (reference, near): &(Rgba8Image, Vec<bool>),
+) -> CliResult<Vec<Point>> {
+    let ((threads, pipeline), others) = pipelines.split_first().ok_or("no pipeline")?;
     let truth = TruthImage::from_rgba8(reference.width, reference.height, &reference.data);
     let reference_image = truth;
     let mut points = Vec::new();
@@ -224,6 +236,10 @@ pub fn sweep(scene: &Scene, pipeline: &Pipeline, (reference, near): &(Rgba8Image
                     None => render::prepare(&chosen)?,
                 };
                 let (ms, image, triangles) = timed(&prepared, pipeline, k)?;
+                let mut times = vec![(*threads, ms)];
+                for (n, other) in others {
+                    times.push((*n, timed(&prepared, other, k)?.0));
+                }
                 if loaded
                     .as_ref()
                     .is_none_or(|l| l.mip_levels.is_none() && prepared.mip_levels.is_some())
@@ -235,13 +251,14 @@ pub fn sweep(scene: &Scene, pipeline: &Pipeline, (reference, near): &(Rgba8Image
                     .difference(&TruthImage::from_rgba8(image.width, image.height, &image.data), |p| {
                         !near[p]
                     });
-                points.push(Point {
+                points.extend(times.into_iter().map(|(threads, ms)| Point {
                     tessellation: [tessellation.0, tessellation.1],
                     triangles,
                     per_fragment,
                     supersampling: k,
                     samples,
                     mipmaps,
+                    threads,
                     ms,
                     psnr: report.psnr_db.unwrap_or(f64::INFINITY),
                     psnr_interior: interior.psnr_db,
@@ -249,7 +266,7 @@ pub fn sweep(scene: &Scene, pipeline: &Pipeline, (reference, near): &(Rgba8Image
                     mean: report.channels.max_mean(),
                     flip: f64::from(report.flip.mean),
                     pareto: false,
-                });
+                }));
             }
         }
     }
@@ -382,16 +399,17 @@ fn mark_front(points: &mut [Point]) {
 /// The table, one row a point, the front starred.
 pub fn table(points: &[Point]) -> String {
     let mut out = String::from(
-        "tessellation  triangles  shading       AA          time ms   PSNR dB  interior dB  max  mean   FLIP     front\n",
+        "tessellation  triangles  shading       AA          threads  time ms   PSNR dB  interior dB  max  mean   FLIP     front\n",
     );
     for p in points {
         out += &format!(
-            "{:>4}x{:<4}     {:>9}  {:<12}  {:<10}  {:8.2}  {:7.2}  {:11.2}  {:3}  {:.3}  {:.5}  {}\n",
+            "{:>4}x{:<4}     {:>9}  {:<12}  {:<10}  {:>7}  {:8.2}  {:7.2}  {:11.2}  {:3}  {:.3}  {:.5}  {}\n",
             p.tessellation[0],
             p.tessellation[1],
             p.triangles,
             if p.per_fragment { "per fragment" } else { "per vertex" },
             p.anti_aliasing(),
+            p.threads,
             p.ms,
             p.psnr,
             p.psnr_interior,
@@ -433,6 +451,7 @@ mod tests {
             supersampling: 1,
             samples: 1,
             mipmaps: false,
+            threads: 1,
             ms,
             psnr,
             psnr_interior: psnr,

@@ -159,18 +159,34 @@ fn bench_sweep_measures_every_point_against_the_truth() {
     let dir = temp_dir("bench-sweep");
     let sphere = format!("{ROOT}/benches/fresnel-sphere.toml");
     let args = [
-        "bench", &sphere, "--sweep", "--size", "32x32", "--json", "s.json", "--plot", "s.png",
+        "bench",
+        &sphere,
+        "--sweep",
+        "--size",
+        "32x32",
+        "--threads",
+        "2",
+        "--json",
+        "s.json",
+        "--plot",
+        "s.png",
     ];
     let o = run_in(&dir, &args);
     assert_ok(&o);
     let out = stdout(&o);
-    // 6 tessellations, 2 shading rates, 5 anti-aliasings, the 3 single-sampled ones mipmapped too.
-    assert_eq!(out.lines().filter(|l| l.contains(" per ")).count(), 96, "{out}");
+    // 6 tessellations, 2 shading rates, 5 anti-aliasings, the 3 single-sampled ones mipmapped
+    // too, each timed on 2 threads and on 1.
+    assert_eq!(out.lines().filter(|l| l.contains(" per ")).count(), 192, "{out}");
     let text = std::fs::read_to_string(dir.join("s.json")).unwrap();
     let json: serde_json::Value = serde_json::from_str(&text).unwrap();
     assert_eq!(json["peer"], serde_json::Value::Null);
     let points = json["points"].as_array().unwrap();
-    assert_eq!(points.len(), 96);
+    assert_eq!(points.len(), 192);
+    // The same image, so the same error, on either thread count.
+    for pair in points.chunks(2) {
+        assert_eq!((&pair[0]["threads"], &pair[1]["threads"]), (&2.into(), &1.into()));
+        assert_eq!(pair[0]["psnr"], pair[1]["psnr"]);
+    }
     assert!(points.iter().all(|p| p["mipmaps"] == false || p["samples"] == 1));
     assert!(points.iter().any(|p| p["pareto"] == true));
     for p in points {
@@ -182,6 +198,7 @@ fn bench_sweep_measures_every_point_against_the_truth() {
             .iter()
             .find(|p| {
                 p["tessellation"][0] == slices
+                    && p["threads"] == 2
                     && p["per_fragment"] == true
                     && p["supersampling"] == ss
                     && p["samples"] == samples

@@ -21,9 +21,10 @@ fn decade_labels(c: &mut Canvas, axes: &Axes, decades: &[f64]) {
     }
 }
 
-/// Time (log scale) against PSNR, a dot a point (per vertex orange, per fragment blue, larger
-/// with more supersampling, ringed where multisampled, with a black centre where mipmapped),
-/// the Pareto front dashed, the peer's point a red square.
+/// Time (log scale) against PSNR, a dot a point (per vertex orange, per fragment blue, pale on
+/// one thread where the sweep also timed more, larger with more supersampling, ringed where
+/// multisampled, with a black centre where mipmapped), the Pareto front dashed, the peer's
+/// point a red square.
 pub fn plot(points: &[Point], peer: Option<&PeerPoint>, title: &str) -> Canvas {
     let mut c = Canvas::new(800, 500);
     let finite: Vec<&Point> = points.iter().filter(|p| p.psnr.is_finite() && p.ms > 0.0).collect();
@@ -81,8 +82,14 @@ fn draw_points(c: &mut Canvas, axes: &Axes, finite: &[&Point], peer: Option<((f6
         front.iter().map(|p| (p.ms.log10(), p.psnr)),
         Pen::dashed(Rgb::BLACK, 1.5, 6.0, 4.0),
     );
+    let more_threads = finite.iter().any(|p| p.threads > 1);
     for p in finite {
-        let colour = if p.per_fragment { Rgb::BLUE } else { Rgb::ORANGE };
+        let colour = match (p.per_fragment, more_threads && p.threads == 1) {
+            (true, false) => Rgb::BLUE,
+            (false, false) => Rgb::ORANGE,
+            (true, true) => Rgb(160, 190, 240),
+            (false, true) => Rgb(250, 205, 150),
+        };
         let at = axes.point(p.ms.log10(), p.psnr);
         if p.samples > 1 {
             c.dot(at, 3.0 + p.samples as f32 / 2.0, Rgb::BLACK);
@@ -115,6 +122,7 @@ fn key(c: &mut Canvas, title: &str) {
         (144.0, "1, 2 or 4 per side"),
         (164.0, "ringed: MSAA 4 or 8"),
         (178.0, "black centre: mipmapped"),
+        (198.0, "pale: one thread"),
     ];
     for (y, note) in notes {
         c.text((615.0, y), note, 1, Rgb::BLACK, Anchor::TOP_LEFT);
