@@ -9,7 +9,7 @@ use std::sync::Arc;
 use glam::Vec3;
 use prism::framebuffer::ColorFormat;
 use prism::mesh::{Mesh, Vertex};
-use prism::state::{DepthState, FillRule, State};
+use prism::state::{DepthState, FillRule, Interpolation, State};
 use prism_glsl::{GlslError, GlslRenderer, MEASURED_FILL_RULE};
 use prism_oracle::{CoverageImage, Options, Report, Rgba8Image};
 use prism_scene::Scene;
@@ -87,6 +87,34 @@ fn fresnel_as_written_matches_the_cpu() {
     let report = compare(&glsl, &scene("fresnel", 64, false));
     assert_eq!(report.coverage.as_ref().map(|c| c.mismatches), Some(0), "{report}");
     assert!(report.passed(), "{report}");
+}
+
+/// In llvmpipe's own arithmetic (its interpolation and, seamless, its float texture path), the
+/// slides' shaders as written agree to two steps, the silhouettes included: with prism's own
+/// interpolation the Fresnel torus's silhouette was over a hundred steps apart.
+#[test]
+fn the_slides_shaders_match_in_the_drivers_arithmetic() {
+    let glsl = renderer();
+    for name in ["chromatic", "fresnel"] {
+        let mut p = scene(name, 512, true);
+        p.filter_model = prism::texture::FilterModel::MesaFloat;
+        for o in &mut p.objects {
+            o.state.interpolation = Interpolation::Llvmpipe {
+                first_vertex_convention: false,
+            };
+            if let Some(b) = &mut o.state.blend {
+                b.arithmetic = prism::state::BlendArithmetic::Unorm8;
+            }
+        }
+        if let Some(sky) = &mut p.sky {
+            sky.state.interpolation = p.objects[0].state.interpolation;
+            sky.state.fill_rule = MEASURED_FILL_RULE;
+        }
+        let report = compare(&glsl, &p);
+        println!("{name} 512², llvmpipe's arithmetic: {report}");
+        assert_eq!(report.coverage.as_ref().map(|c| c.mismatches), Some(0), "{report}");
+        assert!(report.channels.max() <= 2, "{name}: {report}");
+    }
 }
 
 /// How far, in texels of a `size`² face, the lookup along `dir` lands from its face's nearest
