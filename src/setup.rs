@@ -305,14 +305,8 @@ impl<V: Varyings> SetupTriangle<V> {
     /// `(0, 0)` is the centre), before the depth-range clamp: on prism's planes, or on the
     /// driver's in its `frame`.
     #[inline(always)]
-    pub fn depth_at(&self, p: TrianglePixel, (dx, dy): (f32, f32), frame: Option<&DriverFrame>) -> f32 {
-        match frame {
-            None => {
-                let (i, j) = p.offset;
-                self.z.along_row(self.z.row_start(j + dy), i + dx)
-            }
-            Some(f) => evaluate(&self.z, f.point(p.pixel, (dx, dy))),
-        }
+    pub fn depth_at(&self, p: TrianglePixel, at: (f32, f32), frame: Option<&DriverFrame>) -> f32 {
+        plane_at(&self.z, p, at, frame)
     }
 
     /// [`depth_at`](Self::depth_at) the pixel's centre.
@@ -346,14 +340,8 @@ impl<V: Varyings> SetupTriangle<V> {
 
     /// `1/w` (`gl_FragCoord.w`) there.
     #[inline(always)]
-    pub fn inv_w_at(&self, p: TrianglePixel, (dx, dy): (f32, f32), frame: Option<&DriverFrame>) -> f32 {
-        match frame {
-            None => {
-                let (i, j) = p.offset;
-                self.inv_w.along_row(self.inv_w.row_start(j + dy), i + dx)
-            }
-            Some(f) => evaluate(&self.inv_w, f.point(p.pixel, (dx, dy))),
-        }
+    pub fn inv_w_at(&self, p: TrianglePixel, at: (f32, f32), frame: Option<&DriverFrame>) -> f32 {
+        plane_at(&self.inv_w, p, at, frame)
     }
 
     /// The varyings there, divided by their own `1/w` (the driver's: by the centre's).
@@ -386,6 +374,19 @@ impl<V: Varyings> SetupTriangle<V> {
                 V::from_components(&values[..n])
             }
         }
+    }
+}
+
+/// Plane `plane` of a triangle at pixel `p`, offset `(dx, dy)` from its centre: prism's form,
+/// row first, or the driver's in its `frame`.
+#[inline(always)]
+fn plane_at(plane: &Plane, p: TrianglePixel, (dx, dy): (f32, f32), frame: Option<&DriverFrame>) -> f32 {
+    match frame {
+        None => {
+            let (i, j) = p.offset;
+            plane.along_row(plane.row_start(j + dy), i + dx)
+        }
+        Some(f) => evaluate(plane, f.point(p.pixel, (dx, dy))),
     }
 }
 

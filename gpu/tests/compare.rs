@@ -33,13 +33,19 @@ fn renderer(backend: Backend) -> &'static GpuRenderer {
 }
 
 fn scenes() -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/scenes"))
-        .expect("assets/scenes")
+    let v = toml_files(concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/scenes"));
+    assert!(v.len() >= 7, "expected the lecture's scenes, found {v:?}");
+    v
+}
+
+/// The scene files of folder `dir`, sorted.
+fn toml_files(dir: &str) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap_or_else(|e| panic!("{dir}: {e}"))
         .map(|e| e.expect("dir entry").path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .collect();
     v.sort();
-    assert!(v.len() >= 7, "expected the lecture's scenes, found {v:?}");
     v
 }
 
@@ -178,13 +184,7 @@ fn the_stress_scenes_match_in_the_drivers_arithmetic() {
     if opted_out() {
         return;
     }
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/scenes/stress");
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
-        .expect("assets/scenes/stress")
-        .map(|e| e.expect("dir entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    paths.sort();
+    let paths = toml_files(concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/scenes/stress"));
     assert!(paths.len() >= 5, "the stress scenes: {paths:?}");
     let mut failures = Vec::new();
     for path in &paths {
