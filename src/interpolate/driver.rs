@@ -77,6 +77,14 @@ impl DriverSetup {
         }
     }
 
+    /// Where the per-pixel stages find a pixel in this driver's frame.
+    pub fn frame(&self) -> DriverFrame {
+        DriverFrame {
+            height: self.height as i32,
+            anchor: self.anchor,
+        }
+    }
+
     /// The driver's snapped position of a vertex (`lp_setup_tri.c`, `calc_fixed_position`), in
     /// prism's snapped units and y-up window: the f32 window position less ½ (pixel centres at
     /// integers), times 256, rounded to nearest even; turned back to prism's frame exactly.

@@ -27,7 +27,7 @@ use crate::draw::{Draw, FragmentsOf, Program};
 use crate::framebuffer::{ColorFormat, Framebuffer};
 use crate::interpolate::MAX_COMPONENTS;
 use crate::interpolate::Varyings;
-use crate::interpolate::driver::{DriverFrame, DriverSetup};
+use crate::interpolate::driver::DriverSetup;
 use crate::raster::{ChunkBins, TileBins};
 use crate::setup::{Edge, GUARD_BAND_PIXELS, SetupParams, SetupTriangle, WindowTransform, WindowVertex};
 use crate::state::{ClipDepth, CullMode, Interpolation, State};
@@ -451,10 +451,7 @@ fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool, const FLOAT: bool>(
             Some(_) => ShadingPath::Reference,
         },
         simd: pipeline.simd,
-        driver: params.driver.map(|d| DriverFrame {
-            height: fb.height() as i32,
-            anchor: d.anchor,
-        }),
+        driver: params.driver.map(|d| d.frame()),
     };
     let fragment = FragmentsOf::new(&draw.program);
     let (stats, mut traced) = draw_tiles::<_, _, REFERENCE, FLOAT>(
