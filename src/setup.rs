@@ -19,7 +19,7 @@
 //! The integer range: the clip stage keeps window coordinates within ±2^20 pixels, so snapped
 //! coordinates fit in 29 bits and every product and sum below fits in an `i64`.
 
-use crate::interpolate::driver::{DriverFrame, DriverSetup, evaluate};
+use crate::interpolate::driver::DriverSetup;
 use crate::interpolate::{VaryingPlanes, Varyings};
 use crate::raster::RowWalk;
 use crate::state::{FillRule, FrontFace};
@@ -281,115 +281,6 @@ fn driver_planes<V: Varyings>(
     setup.planes(p, varyings, ccw)
 }
 
-/// A pixel of a triangle where its planes are evaluated: the pixel in the window, and its offset
-/// from the triangle's origin pixel, where prism's planes are anchored (computed once a pixel).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TrianglePixel {
-    /// Window pixel `(x, y)`.
-    pub pixel: (i32, i32),
-    /// Its offset `(i, j)` from the triangle's origin pixel.
-    pub offset: (f32, f32),
-}
-
-impl<V: Varyings> SetupTriangle<V> {
-    /// Window pixel `(x, y)` of this triangle.
-    #[inline(always)]
-    pub fn pixel(&self, (x, y): (i32, i32)) -> TrianglePixel {
-        TrianglePixel {
-            pixel: (x, y),
-            offset: ((x - self.bbox[0]) as f32, (y - self.bbox[1]) as f32),
-        }
-    }
-
-    /// Window depth at pixel `p`, at offset `(dx, dy)` from its centre (a sample's position;
-    /// `(0, 0)` is the centre), before the depth-range clamp: on prism's planes, or on the
-    /// driver's in its `frame`.
-    #[inline(always)]
-    pub fn depth_at(&self, p: TrianglePixel, at: (f32, f32), frame: Option<&DriverFrame>) -> f32 {
-        plane_at(&self.z, p, at, frame)
-    }
-
-    /// [`depth_at`](Self::depth_at) the pixel's centre.
-    #[inline(always)]
-    pub fn depth_at_centre(&self, p: TrianglePixel, frame: Option<&DriverFrame>) -> f32 {
-        match frame {
-            None => {
-                let (i, j) = p.offset;
-                self.z.along_row(self.z.row_start(j), i)
-            }
-            Some(f) => evaluate(&self.z, f.point(p.pixel, (0.0, 0.0))),
-        }
-    }
-
-    /// `1/w` and the varyings at the pixel's centre: [`inv_w_at`](Self::inv_w_at) and
-    /// [`varyings_at`](Self::varyings_at) there, sharing the division.
-    #[inline(always)]
-    pub fn interpolate_at_centre(&self, p: TrianglePixel, frame: Option<&DriverFrame>) -> (f32, V) {
-        match frame {
-            None => {
-                let (i, j) = p.offset;
-                let inv_w = self.inv_w.along_row(self.inv_w.row_start(j), i);
-                (inv_w, self.planes.pixel(&self.planes.row_start(j), i, 1.0 / inv_w))
-            }
-            Some(_) => (
-                self.inv_w_at(p, (0.0, 0.0), frame),
-                self.varyings_at(p, (0.0, 0.0), frame),
-            ),
-        }
-    }
-
-    /// `1/w` (`gl_FragCoord.w`) there.
-    #[inline(always)]
-    pub fn inv_w_at(&self, p: TrianglePixel, at: (f32, f32), frame: Option<&DriverFrame>) -> f32 {
-        plane_at(&self.inv_w, p, at, frame)
-    }
-
-    /// The varyings there, divided by their own `1/w` (the driver's: by the centre's).
-    #[inline(always)]
-    pub fn varyings_at(&self, p: TrianglePixel, (dx, dy): (f32, f32), frame: Option<&DriverFrame>) -> V {
-        match frame {
-            None => {
-                let (i, j) = (p.offset.0 + dx, p.offset.1 + dy);
-                let inv_w = self.inv_w.along_row(self.inv_w.row_start(j), i);
-                self.planes.pixel(&self.planes.row_start(j), i, 1.0 / inv_w)
-            }
-            Some(f) => {
-                // gallivm divides by the `1/w` of the pixel's centre (the position's, which
-                // is interpolated there), also where the varyings are taken at a sample.
-                let at = f.point(p.pixel, (dx, dy));
-                let oow = 1.0 / evaluate(&self.inv_w, f.point(p.pixel, (0.0, 0.0)));
-                let n = V::COMPONENTS;
-                let mut planes = [[0.0; crate::interpolate::MAX_COMPONENTS]; 3];
-                self.planes.c.write_components(&mut planes[0][..n]);
-                self.planes.dx.write_components(&mut planes[1][..n]);
-                self.planes.dy.write_components(&mut planes[2][..n]);
-                let values: [f32; crate::interpolate::MAX_COMPONENTS] = std::array::from_fn(|k| {
-                    let p = Plane {
-                        c: planes[0][k],
-                        dx: planes[1][k],
-                        dy: planes[2][k],
-                    };
-                    evaluate(&p, at) * oow
-                });
-                V::from_components(&values[..n])
-            }
-        }
-    }
-}
-
-/// Plane `plane` of a triangle at pixel `p`, offset `(dx, dy)` from its centre: prism's form,
-/// row first, or the driver's in its `frame`.
-#[inline(always)]
-fn plane_at(plane: &Plane, p: TrianglePixel, (dx, dy): (f32, f32), frame: Option<&DriverFrame>) -> f32 {
-    match frame {
-        None => {
-            let (i, j) = p.offset;
-            plane.along_row(plane.row_start(j + dy), i + dx)
-        }
-        Some(f) => evaluate(plane, f.point(p.pixel, (dx, dy))),
-    }
-}
-
 /// The pixels `[x0, y0, x1, y1)` whose squares overlap the snapped vertices' bounding box, cut
 /// to the scissor; `None` when none is left.
 #[inline(always)]
@@ -585,5 +476,8 @@ fn planes(
     (z, q, affine.then_some(w_max / scale))
 }
 
+mod at;
 #[cfg(test)]
 mod tests;
+
+pub use at::TrianglePixel;
