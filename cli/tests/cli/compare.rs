@@ -33,9 +33,10 @@ fn compare_runs_the_slides_glsl_in_the_scenes_cube_map_mode() {
     assert_fails(&o, "expected vulkan, gl or glsl");
 }
 
-/// `compare --all`: one Markdown table, a row per scene, peer and texture model, exactly one
-/// model starred (the peer's own) wherever a peer draws a scene, and 0 coverage mismatches on
-/// the wgpu peers; refusals are one line.
+/// `compare --all`: one Markdown table, a row per scene, peer and texture model with the peer's
+/// interpolation and one with prism's, the peer's own texture model starred in two of them and
+/// its interpolation in three wherever a peer draws a scene, and 0 coverage mismatches on the
+/// wgpu peers; refusals are one line.
 #[test]
 fn compare_all_prints_every_scene_peer_and_model() {
     let dir = temp_dir("compare-all");
@@ -54,15 +55,23 @@ fn compare_all_prints_every_scene_peer_and_model() {
         .count();
     for peer in ["vulkan", "gl"] {
         let drawn: Vec<&Vec<&str>> = rows.iter().filter(|r| r[1] == peer).collect();
-        assert_eq!(drawn.len(), 3 * scene_count, "{peer}: {out}");
+        assert_eq!(drawn.len(), 4 * scene_count, "{peer}: {out}");
         assert!(drawn.iter().all(|r| r[6] == "0"), "{peer}: coverage mismatches\n{out}");
-        assert_eq!(
-            drawn.iter().filter(|r| r[2].ends_with('*')).count(),
-            scene_count,
-            "{out}"
-        );
+        // Which of a row's two models are starred: its texture model, its interpolation.
+        let starred = |r: &&Vec<&str>| {
+            let (t, i) = r[2].split_once(" · ").expect("texture · interpolation");
+            (t.ends_with('*'), i.ends_with('*'))
+        };
+        let count = |f: fn((bool, bool)) -> bool| drawn.iter().filter(|r| f(starred(r))).count();
+        assert_eq!(count(|s| s.0), 2 * scene_count, "{out}");
+        assert_eq!(count(|s| s.1), 3 * scene_count, "{out}");
+        assert_eq!(count(|s| s.0 && s.1), scene_count, "{out}");
     }
-    assert!(rows.iter().any(|r| r[1] == "glsl" && r[2] == "mesa-float *"), "{out}");
+    assert!(
+        rows.iter()
+            .any(|r| r[1] == "glsl" && r[2] == "mesa-float * · llvmpipe-last-vertex *"),
+        "{out}"
+    );
     let empty = temp_dir("compare-all-empty");
     let o = run_in(&dir, &["compare", "--all", empty.to_str().unwrap()]);
     assert_fails(&o, "no scene files (*.toml) to compare");
@@ -125,6 +134,10 @@ fn compare_html_is_one_page_that_chromium_loads_without_errors() {
             "64x64",
             "--explain",
             "2",
+            // prism's own interpolation, so that there are pixels to explain (in the driver's
+            // this small image is identical).
+            "--interpolation",
+            "exact",
             "--html",
             "report",
         ],
