@@ -52,6 +52,7 @@ fn trace_json_has_the_documented_fields() {
             "file",
             "fragments",
             "image_pixel",
+            "interpolation",
             "sampler",
             "scene",
             "size",
@@ -60,6 +61,7 @@ fn trace_json_has_the_documented_fields() {
         ]
     );
     assert_eq!(v["image_pixel"], serde_json::json!([64, 64]));
+    assert_eq!(v["interpolation"], "exact");
     assert_eq!(v["window_pixel"], serde_json::json!([64, 63]));
     let fragments = v["fragments"].as_array().expect("fragments");
     // The glass is opaque: the sky is drawn last, behind it, and fails the depth test here.
