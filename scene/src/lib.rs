@@ -176,6 +176,26 @@ mod tests {
     }
 
     #[test]
+    fn interpolation_is_read_checked_and_reaches_every_draw() {
+        use prism::state::Interpolation;
+        let s = parse(&format!("[pipeline]\ninterpolation = \"llvmpipe\"\n{MINIMAL}")).unwrap();
+        let llvmpipe = Interpolation::Llvmpipe {
+            first_vertex_convention: true,
+        };
+        assert_eq!(s.settings.interpolation, llvmpipe);
+        assert_eq!(parse(MINIMAL).unwrap().settings.interpolation, Interpolation::Exact);
+        let p = crate::render::prepare(&s).unwrap();
+        assert!(p.objects.iter().all(|o| o.state.interpolation == llvmpipe));
+        assert!(p.sky.iter().all(|sky| sky.state.interpolation == llvmpipe));
+        let e = parse(&format!("[pipeline]\ninterpolation = \"gallium\"\n{MINIMAL}")).unwrap_err();
+        assert_eq!((e.origin.line, e.key.as_deref()), (2, Some("pipeline.interpolation")));
+        assert!(
+            e.to_string().contains("known: exact, llvmpipe, llvmpipe-last-vertex"),
+            "{e}"
+        );
+    }
+
+    #[test]
     fn samples_are_read_and_checked() {
         let s = parse(&format!("[pipeline]\nsamples = 8\n{MINIMAL}")).unwrap();
         assert_eq!((s.settings.samples, parse(MINIMAL).unwrap().settings.samples), (8, 1));
