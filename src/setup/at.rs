@@ -41,7 +41,7 @@ impl<V: Varyings> SetupTriangle<V> {
                 let (i, j) = p.offset;
                 self.z.along_row(self.z.row_start(j), i)
             }
-            Some(f) => evaluate(&self.z, f.point(p.pixel, (0.0, 0.0))),
+            Some(_) => self.depth_at(p, (0.0, 0.0), frame),
         }
     }
 

@@ -141,9 +141,7 @@ impl Peer for GpuRenderer {
 /// blend RGBA8 in 8-bit integers; any other driver gets 8-bit weights and a float blend (the
 /// common hardware rule, not measured here).
 pub fn driver_arithmetic(driver: &str, seamless: bool) -> (FilterModel, BlendArithmetic) {
-    let driver = driver.to_ascii_lowercase();
-    let mesa_cpu = ["llvmpipe", "lavapipe"].iter().any(|w| driver.contains(w));
-    match (mesa_cpu, seamless) {
+    match (mesa_cpu(driver), seamless) {
         (true, true) => (FilterModel::MesaFloat, BlendArithmetic::Unorm8),
         (true, false) => (FilterModel::Fixed8, BlendArithmetic::Unorm8),
         (false, _) => (FilterModel::Fixed8, BlendArithmetic::Float),
@@ -155,14 +153,19 @@ pub fn driver_arithmetic(driver: &str, seamless: bool) -> (FilterModel, BlendAri
 /// order of the API's provoking-vertex convention (`first_vertex_convention`: Vulkan's; GL's
 /// default is the last vertex); any other driver gets prism's own.
 pub fn driver_interpolation(driver: &str, first_vertex_convention: bool) -> Interpolation {
-    let driver = driver.to_ascii_lowercase();
-    if ["llvmpipe", "lavapipe"].iter().any(|w| driver.contains(w)) {
+    if mesa_cpu(driver) {
         Interpolation::Llvmpipe {
             first_vertex_convention,
         }
     } else {
         Interpolation::Exact
     }
+}
+
+/// Whether a driver's names (in any case) are Mesa's CPU drivers, llvmpipe or lavapipe.
+fn mesa_cpu(driver: &str) -> bool {
+    let driver = driver.to_ascii_lowercase();
+    ["llvmpipe", "lavapipe"].iter().any(|w| driver.contains(w))
 }
 
 /// One explained pixel.
