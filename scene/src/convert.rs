@@ -332,16 +332,7 @@ fn convert_settings(ctx: &Ctx, p: &PipelineFile) -> Result<Settings, SceneError>
         settings.samples = samples;
     }
     settings.centroid = p.centroid.unwrap_or(settings.centroid);
-    if let Some(m) = &p.mipmaps {
-        settings.mipmaps = *m.get_ref();
-        if settings.mipmaps && settings.samples > 1 {
-            let message = format!(
-                "mipmapped lookups are drawn single-sampled; this scene has samples = {}",
-                settings.samples
-            );
-            return ctx.err(m.span(), "pipeline.mipmaps", message);
-        }
-    }
+    settings.mipmaps = p.mipmaps.as_ref().map_or(settings.mipmaps, |m| *m.get_ref());
     settings.seamless = p.seamless.unwrap_or(settings.seamless);
     settings.depth_test = p.depth_test.unwrap_or(settings.depth_test);
     if let Some(t) = &p.threads {

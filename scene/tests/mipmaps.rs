@@ -1,6 +1,6 @@
 //! Scenes with mipmapped environment lookups (`[pipeline] mipmaps = true`): the same bits on
 //! both per-pixel paths at every SIMD level, unchanged where no lookup is minified, changed
-//! where it is, traced as drawn, and refused with multisampling.
+//! where it is, traced as drawn, and multisampled too.
 
 use prism::texture::SimdLevel;
 use prism::{ColorFormat, Pipeline, ShadingPath};
@@ -115,7 +115,7 @@ fn a_mipmapped_pixel_is_traced_as_drawn() {
 }
 
 #[test]
-fn mipmaps_with_multisampling_are_refused_where_they_are_set() {
+fn mipmaps_with_multisampling_are_read_and_drawn() {
     let dir = std::env::temp_dir().join(format!("prism-mip-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("m.toml");
@@ -124,10 +124,67 @@ fn mipmaps_with_multisampling_are_refused_where_they_are_set() {
         "size = [16, 16]\n[pipeline]\nsamples = 4\nmipmaps = true\n[[objects]]\nmesh = { kind = \"cube\" }\n",
     )
     .unwrap();
-    let e = Scene::load(&file).unwrap_err().to_string();
+    let scene = Scene::load(&file).unwrap_or_else(|e| panic!("{e}"));
     assert!(
-        e.contains("m.toml:4:11: pipeline.mipmaps: mipmapped lookups are drawn single-sampled"),
-        "{e}"
+        scene.settings.mipmaps && scene.settings.samples == 4,
+        "{:?}",
+        scene.settings
     );
+    let r = render::render_prepared(&render::prepare(&scene).unwrap(), &RenderOptions::default()).unwrap();
+    assert!(r.total.stats.fragments_written > 0, "{:?}", r.total.stats);
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The built-in scene at `size`², at `samples` samples, mipmapped or not, drawn on `path` at
+/// `simd`: its resolved bytes.
+fn drawn(size: u32, samples: usize, mipmaps: bool, (path, simd): (ShadingPath, SimdLevel)) -> Vec<u8> {
+    let mut scene = Scene::builtin();
+    (scene.settings.samples, scene.settings.mipmaps) = (samples, mipmaps);
+    let mut p = render::prepare(&scene).unwrap();
+    p.set_size(size, size).unwrap();
+    let pipeline = Pipeline::new().with_path(path).with_simd(simd);
+    render::render_with(&pipeline, &p, &RenderOptions::default())
+        .unwrap()
+        .framebuffer
+        .to_rgba8()
+}
+
+/// Multisampled, the quads are still of pixels, each shaded once: the same bits on both paths
+/// at every SIMD level; mipmaps change the minified lookups as they do single-sampled; and the
+/// image differs from the single-sampled one only by the antialiasing of edges (a small mean).
+#[test]
+fn multisampled_mipmapped_draws_agree_with_the_single_sampled_ones() {
+    let fast = (ShadingPath::Fast, SimdLevel::best());
+    for samples in [4, 8] {
+        let reference = drawn(48, samples, true, (ShadingPath::Reference, SimdLevel::Scalar));
+        for simd in SimdLevel::available() {
+            assert!(
+                drawn(48, samples, true, (ShadingPath::Fast, simd)) == reference,
+                "{samples} samples, {simd:?}: the paths differ"
+            );
+        }
+        // At 48² the sky is minified (about 1.8 texels a pixel): its top row changes with mipmaps.
+        let plain = drawn(48, samples, false, fast);
+        assert_ne!(plain[..4 * 48], reference[..4 * 48], "{samples} samples: the top row");
+        let single = drawn(48, 1, true, fast);
+        let mean = single
+            .iter()
+            .zip(&reference)
+            .map(|(a, b)| a.abs_diff(*b) as f64)
+            .sum::<f64>()
+            / single.len() as f64;
+        let differ = single
+            .chunks(4)
+            .zip(reference.chunks(4))
+            .filter(|(a, b)| a != b)
+            .count();
+        assert!(
+            mean > 0.0 && mean < 2.0,
+            "{samples} samples: mean {mean} against single-sampled"
+        );
+        assert!(
+            differ < 48 * 48 / 2,
+            "{samples} samples: {differ} pixels differ from single-sampled"
+        );
+    }
 }

@@ -391,7 +391,6 @@ fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool, const FLOAT: bool>(
         Target::Bins(fb, _) => fb,
     };
     let (volume, params, depth_bounds) = prepare(fb, state)?;
-    check_quads::<A, P>(fb)?;
     if params.driver.is_some() && P::Varyings::COMPONENTS > MAX_COMPONENTS {
         return Err(DrawError::State(format!(
             "the {} interpolation model takes varyings of at most {MAX_COMPONENTS} components, not {}",
@@ -470,17 +469,6 @@ fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool, const FLOAT: bool>(
     scratch.typed.insert(TypeId::of::<P::Varyings>(), typed);
     report.times = stage_times([t0, t1, t2, t3, t4]);
     Ok((report, traced))
-}
-
-/// A program shaded by quads draws single-sampled only.
-fn check_quads<A, P: Program<A>>(fb: &Framebuffer) -> Result<(), DrawError> {
-    if P::QUADS && fb.samples() > 1 {
-        return Err(DrawError::State(format!(
-            "a program shaded by quads (derivatives, mipmapped lookups) draws single-sampled, not at {} samples",
-            fb.samples()
-        )));
-    }
-    Ok(())
 }
 
 /// Primitive assembly with its checks (the triangle limit, every index in range): the API

@@ -28,6 +28,7 @@
 mod fast;
 mod gather;
 mod multisample;
+mod multisample_quads;
 mod quads;
 mod reference;
 

@@ -86,8 +86,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
         FS: FragmentStage<V>,
     {
         if FS::QUADS {
-            // Refused before any drawing (`DrawError::State`); not compiled for such programs.
-            unreachable!("a quad program on a multisampled framebuffer");
+            self.multisampled_quads::<C, FS>(color, list, set_up, positions, fragment);
+            return;
         }
         let st = self.ctx.state;
         let early = st.early_z || !st.depth.test;
@@ -148,58 +148,83 @@ impl<V: Varyings> Tile<'_, '_, V> {
         FS: FragmentStage<V>,
     {
         let st = self.ctx.state;
-        let k = (y - self.rect[1]) as usize * TILE + (x - self.rect[0]) as usize;
-        // Sample `s` of the pixel, in the tile's planes.
-        let plane = |s: usize| s * TILE * TILE + k;
-        let samples = || (0..positions.len()).filter(move |s| mask & (1 << s) != 0);
-        let px = tri.pixel((x, y));
-        let (i, j) = px.offset;
-        let driver = self.ctx.driver;
-        let driver = driver.as_ref();
-        // 1. Window depth, at the centre (gl_FragCoord.z) and at each sample's position.
-        let (lo, hi) = self.ctx.depth_bounds;
-        let z = depth_at(tri, px, (0.0, 0.0), (lo, hi), driver);
-        let z_at = |s: usize| depth_at(tri, px, offset_from_centre(positions[s]), (lo, hi), driver);
-        // 2. 1/w (gl_FragCoord.w, at the centre) and the varyings: at the pixel centre whether
-        //    or not it is covered, or (centroid) at the first covered sample.
-        let inv_w = tri.inv_w_at(px, (0.0, 0.0), driver);
-        let varyings = tri.varyings_at(px, at, driver);
+        let (px, k, input, varyings) = self.pixel_inputs(tri, (x, y, at));
         let first = mask.trailing_zeros() as usize;
-        let mut r = record(
-            tri,
-            varyings,
-            (i, j),
-            z,
-            st.depth.test.then(|| self.depth[plane(first)]),
-        );
+        let stored = st.depth.test.then(|| self.depth[first * TILE * TILE + k]);
+        let mut r = record(tri, varyings, px.offset, input.frag_coord.z, stored);
+        let driver = self.ctx.driver;
         // 3. The early depth test, per covered sample; no sample left, no shading.
         let early = st.early_z && !FS::Output::WRITES_DEPTH;
         let mut live = mask;
         if st.depth.test && early {
-            live = self.samples_passing(tri, (px, driver), k, (mask, positions), false);
+            live = self.samples_passing(tri, (px, driver.as_ref()), k, (mask, positions), false);
             if live == 0 {
                 r.depth_test = DepthOutcome::Failed;
                 return r;
             }
         }
         // 4. Fragment shading, once for the pixel (§15).
+        let Some((src, frag_depth)) = fragment.shade(&input, &varyings).resolve() else {
+            return r;
+        };
+        r.shader_output = Some(src);
+        r.depth = frag_depth.unwrap_or(input.frag_coord.z);
+        self.finish_samples(color, tri, (px, k), (live, positions), (src, frag_depth, early), &mut r);
+        r
+    }
+
+    /// Steps 1.–2. of window pixel `(x, y)` of `tri`: its place in the triangle and its tile
+    /// index; the fragment's built-ins, with the window depth (`gl_FragCoord.z`; each sample's
+    /// own comes in step 5) and 1/w (`gl_FragCoord.w`) at the centre; and its varyings,
+    /// interpolated at offset `at` from the centre (the centre whether or not it is covered, or
+    /// with `centroid` the first covered sample).
+    pub(super) fn pixel_inputs(
+        &self,
+        tri: &SetupTriangle<V>,
+        (x, y, at): (i32, i32, (f32, f32)),
+    ) -> (TrianglePixel, usize, FragmentIn, V) {
+        let k = (y - self.rect[1]) as usize * TILE + (x - self.rect[0]) as usize;
+        let px = tri.pixel((x, y));
+        let driver = self.ctx.driver;
+        let driver = driver.as_ref();
+        let z = depth_at(tri, px, (0.0, 0.0), self.ctx.depth_bounds, driver);
+        let inv_w = tri.inv_w_at(px, (0.0, 0.0), driver);
         let input = FragmentIn {
             frag_coord: Vec4::new(x as f32 + 0.5, y as f32 + 0.5, z, inv_w),
             front_facing: tri.front_facing,
             primitive_id: tri.primitive,
             helper: false,
         };
-        let Some((src, frag_depth)) = fragment.shade(&input, &varyings).resolve() else {
-            return r;
-        };
-        r.shader_output = Some(src);
-        r.depth = frag_depth.unwrap_or(z);
-        // 5.–7. Per sample still live: the depth test and write, blending, the store and the
-        //    coverage id.
-        for s in samples().filter(|s| live & (1 << s) != 0) {
-            let p = plane(s);
+        (px, k, input, tri.varyings_at(px, at, driver))
+    }
+
+    /// Steps 5.–7. of a shaded pixel `px` (tile index `k`) for each sample of `live` (bit `s`
+    /// for `positions[s]`): the depth write after an `early` test or the late test (at the
+    /// shader's depth, or the sample's own), blending, the store and the coverage id; recorded
+    /// in `r`, whose test is failed when no sample was written.
+    pub(super) fn finish_samples<C: ColorStore + ?Sized>(
+        &mut self,
+        color: &mut C,
+        tri: &SetupTriangle<V>,
+        (px, k): (TrianglePixel, usize),
+        (live, positions): (u32, &[[u8; 2]]),
+        (src, frag_depth, early): (Vec4, Option<f32>, bool),
+        r: &mut FragmentRecord<V>,
+    ) {
+        let st = self.ctx.state;
+        let driver = self.ctx.driver;
+        for s in (0..positions.len()).filter(|s| live & (1 << s) != 0) {
+            let p = s * TILE * TILE + k;
             if st.depth.test {
-                let zs = frag_depth.unwrap_or_else(|| z_at(s));
+                let zs = frag_depth.unwrap_or_else(|| {
+                    depth_at(
+                        tri,
+                        px,
+                        offset_from_centre(positions[s]),
+                        self.ctx.depth_bounds,
+                        driver.as_ref(),
+                    )
+                });
                 if early {
                     if st.depth.write {
                         self.depth[p] = zs;
@@ -214,7 +239,6 @@ impl<V: Varyings> Tile<'_, '_, V> {
         if r.written.is_none() {
             r.depth_test = DepthOutcome::Failed;
         }
-        r
     }
 }
 
@@ -316,7 +340,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
     /// pass the depth test at their own depth, writing each passing sample's depth where
     /// `write`.
     #[inline(always)]
-    fn samples_passing(
+    pub(super) fn samples_passing(
         &mut self,
         tri: &SetupTriangle<V>,
         (pixel, driver): (TrianglePixel, Option<&DriverFrame>),

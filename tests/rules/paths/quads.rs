@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use glam::{Vec2, Vec4};
 use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::state::{Interpolation, State};
-use prism::{Draw, DrawError, FragmentIn, Pipeline, QUAD_ORDER, ShadingPath};
+use prism::{Draw, FragmentIn, Pipeline, QUAD_ORDER, ShadingPath};
 
 use super::{Leaves, Path, cases, draw_case, leaves, random_triangles, show, target, vary};
 
@@ -60,6 +60,14 @@ fn quad_programs_draw_exactly_like_the_reference() {
 /// be 1 off).
 #[test]
 fn quads_are_aligned_and_helpers_interpolate_at_their_centres() {
+    for samples in [1, 4, 8] {
+        quads_as_gl_at(samples);
+    }
+}
+
+/// The quads of [`quads_are_aligned_and_helpers_interpolate_at_their_centres`] at `samples`
+/// samples a pixel: multisampled, a quad is still four pixels, each interpolated at its centre.
+fn quads_as_gl_at(samples: usize) {
     let (w, h) = (64u32, 48u32);
     let mut clip = Vec::new();
     for k in 0..40 {
@@ -88,34 +96,52 @@ fn quads_are_aligned_and_helpers_interpolate_at_their_centres() {
         [Vec4::ONE; 4]
     };
     let draw = Draw::with_quads(&clip, &indices, |p: &Vec4| (*p, window(p)), quad);
-    let mut f = Framebuffer::new(w, h, ColorFormat::Rgba8Unorm).unwrap();
+    let mut f = Framebuffer::new(w, h, ColorFormat::Rgba8Unorm)
+        .unwrap()
+        .with_samples(samples)
+        .unwrap();
     let state = State::default();
     let r = Pipeline::new().draw(&mut f, &state, &draw).unwrap();
-    assert!(r.stats.fragments_written > 200, "{:?}", r.stats);
+    assert!(r.stats.fragments_written > 200, "{samples} samples: {:?}", r.stats);
     let wrong = wrong.into_inner().unwrap();
-    assert!(wrong.is_empty(), "quads not as GL's at {wrong:?}");
+    assert!(wrong.is_empty(), "{samples} samples: quads not as GL's at {wrong:?}");
 }
 
+/// Multisampled, a quad program's lanes are pixels shaded once each, their covered samples
+/// then tested and stored as the reference steps do: with lanes that ignore each other, the
+/// reference path's bits at 4 and 8 samples, centroid too, and under a driver's interpolation.
 #[test]
-fn a_quad_program_refuses_a_multisampled_framebuffer() {
-    let clip = [
-        Vec4::new(-1.0, -1.0, 0.0, 1.0),
-        Vec4::new(3.0, -1.0, 0.0, 1.0),
-        Vec4::new(-1.0, 3.0, 0.0, 1.0),
+fn multisampled_quad_programs_draw_exactly_like_the_reference() {
+    let geo = random_triangles();
+    let llvmpipe = Interpolation::Llvmpipe {
+        first_vertex_convention: false,
+    };
+    // Every case at 4 samples on both paths; the other settings on every third case (a quad
+    // program takes the same quad loop on either path).
+    let settings = [
+        (4, false, Interpolation::Exact, 1),
+        (8, false, Interpolation::Exact, 3),
+        (4, true, Interpolation::Exact, 3),
+        (4, true, llvmpipe, 3),
     ];
-    let mut f = Framebuffer::new(8, 8, ColorFormat::Rgba8Unorm)
-        .unwrap()
-        .with_samples(4)
-        .unwrap();
-    let draw = Draw::with_quads(
-        &clip,
-        &[0, 1, 2],
-        |p: &Vec4| (*p, ()),
-        |_: &[FragmentIn; 4], _: [&(); 4]| [Vec4::ONE; 4],
-    );
-    let err = Pipeline::new().draw(&mut f, &State::default(), &draw).unwrap_err();
-    assert!(
-        matches!(err, DrawError::State(ref s) if s.contains("single-sampled")),
-        "{err}"
-    );
+    for (samples, centroid, interpolation, step) in settings {
+        for case in cases().into_iter().step_by(step) {
+            let case = super::Case {
+                samples,
+                centroid,
+                interpolation,
+                ..case
+            };
+            let reference = draw_case(&geo, case, 0, Path::Pipeline(ShadingPath::Reference));
+            let paths: &[ShadingPath] = if step == 1 {
+                &[ShadingPath::Fast, ShadingPath::Reference]
+            } else {
+                &[ShadingPath::Fast]
+            };
+            for &path in paths {
+                let by_quads = draw_case_by_quads(&geo, case, 0, path);
+                by_quads.assert_same_as(&reference, &format!("{case:?} {path:?}"));
+            }
+        }
+    }
 }
