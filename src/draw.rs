@@ -249,7 +249,8 @@ impl<'a, A, VS, FS4> Draw<'a, A, Quads<VS, FS4>> {
     /// differences between lanes, as a GPU does. The pipeline hands it every quad that has at
     /// least one fragment to shade; its other lanes are **helpers** (pixels not covered, or
     /// failing an early depth test), interpolated at their own centres like the rest and
-    /// shaded, their results dropped. Draws single-sampled.
+    /// shaded, their results dropped. Multisampled, a quad is still four pixels, each shaded
+    /// once for its covered samples.
     pub fn with_quads<V, O>(vertices: &'a [A], indices: &'a [u32], vertex: VS, quad: FS4) -> Self
     where
         V: Varyings,

@@ -400,7 +400,7 @@ pub struct Overrides {
     #[arg(long, value_name = "BOOL", value_parser = parse_bool)]
     pub seamless: Option<bool>,
     /// Mipmapped cube-map lookups (true/false): LINEAR_MIPMAP_LINEAR, each 2×2 quad's level
-    /// of detail from its lookups' derivatives; single-sampled only.
+    /// of detail from its lookups' derivatives (multisampled too).
     #[arg(long, value_name = "BOOL", value_parser = parse_bool)]
     pub mipmaps: Option<bool>,
     /// Texture arithmetic: exact (the default), mesa-float (Mesa's float path) or fixed8 (8.8

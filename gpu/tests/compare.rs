@@ -514,7 +514,8 @@ fn blending_is_compared_in_the_drivers_arithmetic() {
 }
 
 /// Multisampled at 4 samples on Vulkan (lavapipe): every scene's coverage agrees sample for
-/// sample (wgpu's per-sample ids against the CPU's), and the backend refuses what it cannot draw.
+/// sample (wgpu's per-sample ids against the CPU's), mipmapped too, and the backend refuses
+/// what it cannot draw.
 #[test]
 fn multisampled_coverage_matches_sample_for_sample() {
     if opted_out() {
@@ -523,20 +524,29 @@ fn multisampled_coverage_matches_sample_for_sample() {
     let gpu = renderer(Backend::Vulkan);
     assert!(gpu.sample_counts().contains(&4), "lavapipe multisamples at 4");
     for path in scenes() {
-        let mut scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
-        scene.settings.samples = 4;
-        (scene.width, scene.height) = (160, 120);
-        let prepared = prepare(&scene).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        let options = CompareOptions {
-            explain: 0,
-            ..CompareOptions::default()
-        };
-        let c = compare_scene(&prepared, gpu, &scene.tolerance, &options).unwrap_or_else(|e| panic!("{e}"));
-        let cov = c.report.coverage.as_ref().expect("both sides give coverage");
-        assert_eq!(cov.samples, 4, "{}: counted per sample", path.display());
-        assert_eq!(cov.mismatches, 0, "{}: {cov}", path.display());
-        // The resolve: in the driver's interpolation nearly every pixel is identical.
-        assert!(c.report.identical_fraction > 0.95, "{}: {}", path.display(), c.report);
+        for mipmaps in [false, true] {
+            let mut scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+            (scene.settings.samples, scene.settings.mipmaps) = (4, mipmaps);
+            (scene.width, scene.height) = (160, 120);
+            let prepared = prepare(&scene).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            let options = CompareOptions {
+                explain: 0,
+                ..CompareOptions::default()
+            };
+            let c = compare_scene(&prepared, gpu, &scene.tolerance, &options).unwrap_or_else(|e| panic!("{e}"));
+            let at = format!("{} (mipmaps {mipmaps})", path.display());
+            let cov = c.report.coverage.as_ref().expect("both sides give coverage");
+            assert_eq!(cov.samples, 4, "{at}: counted per sample");
+            assert_eq!(cov.mismatches, 0, "{at}: {cov}");
+            // The resolve: in the driver's interpolation nearly every pixel is identical. Mipmapped,
+            // it is within the scene's tolerances, as single-sampled (`tir` aside: lavapipe's level
+            // of detail where `refract` gives the zero direction is not modelled).
+            if !mipmaps {
+                assert!(c.report.identical_fraction > 0.95, "{at}: {}", c.report);
+            } else if !path.ends_with("tir.toml") {
+                assert!(c.report.passed(), "{at}: {}", c.report);
+            }
+        }
     }
     // GLSL's `centroid` (WGSL's `@interpolate(perspective, centroid)` on the peer): where a
     // pixel is partly covered both sides interpolate at its first covered sample (gallivm

@@ -20,7 +20,8 @@
 //!   either path, helper lanes included.
 //!
 //! A multisampled framebuffer takes [`multisample`], the reference path's steps per pixel with
-//! coverage, depth and the store per sample ([`crate::multisample`]), on either path.
+//! coverage, depth and the store per sample ([`crate::multisample`]), on either path, and
+//! for programs that take derivatives [`multisample_quads`], quads of pixels with their samples.
 //!
 //! Tests draw the same scenes both ways and compare colour, depth and coverage bit for bit,
 //! and every count.

@@ -10,8 +10,7 @@
 //!   2 or 4 times the width and height and box-filtered down (the 8-bit samples averaged, then
 //!   rounded);
 //! - **mipmaps**: off or on (`LINEAR_MIPMAP_LINEAR`, each 2×2 quad's level of detail,
-//!   [`prism::texture::MipSampler`]), for every point that is not multisampled (prism mipmaps
-//!   single-sampled draws only);
+//!   [`prism::texture::MipSampler`]), for every point;
 //! - **threads**: each of these timed on one thread and on the command's thread count (the
 //!   image is the same for any count, so its error is measured once).
 //!
@@ -227,8 +226,7 @@ pub fn sweep(
         for per_fragment in [false, true] {
             let filtering = ANTI_ALIASING
                 .iter()
-                .flat_map(|&(k, samples)| [(k, samples, false), (k, samples, true)])
-                .filter(|&(_, samples, mipmaps)| samples == 1 || !mipmaps);
+                .flat_map(|&(k, samples)| [(k, samples, false), (k, samples, true)]);
             for (k, samples, mipmaps) in filtering {
                 let chosen = variant(scene, tessellation, per_fragment, (k, samples, mipmaps));
                 let prepared = match &loaded {

@@ -174,20 +174,20 @@ fn bench_sweep_measures_every_point_against_the_truth() {
     let o = run_in(&dir, &args);
     assert_ok(&o);
     let out = stdout(&o);
-    // 6 tessellations, 2 shading rates, 5 anti-aliasings, the 3 single-sampled ones mipmapped
-    // too, each timed on 2 threads and on 1.
-    assert_eq!(out.lines().filter(|l| l.contains(" per ")).count(), 192, "{out}");
+    // 6 tessellations, 2 shading rates, 5 anti-aliasings, each mipmapped or not, each timed on
+    // 2 threads and on 1.
+    assert_eq!(out.lines().filter(|l| l.contains(" per ")).count(), 240, "{out}");
     let text = std::fs::read_to_string(dir.join("s.json")).unwrap();
     let json: serde_json::Value = serde_json::from_str(&text).unwrap();
     assert_eq!(json["peer"], serde_json::Value::Null);
     let points = json["points"].as_array().unwrap();
-    assert_eq!(points.len(), 192);
+    assert_eq!(points.len(), 240);
     // The same image, so the same error, on either thread count.
     for pair in points.chunks(2) {
         assert_eq!((&pair[0]["threads"], &pair[1]["threads"]), (&2.into(), &1.into()));
         assert_eq!(pair[0]["psnr"], pair[1]["psnr"]);
     }
-    assert!(points.iter().all(|p| p["mipmaps"] == false || p["samples"] == 1));
+    assert!(points.iter().any(|p| p["mipmaps"] == true && p["samples"] == 4));
     assert!(points.iter().any(|p| p["pareto"] == true));
     for p in points {
         positive(p, "ms");
