@@ -7,12 +7,15 @@
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-use prism::state::{BlendArithmetic, FillRule, Interpolation};
+use prism::state::{BlendArithmetic, Interpolation};
 use prism::texture::FilterModel;
 use prism_gpu::compare::{CompareOptions, compare_scene, frame, gpu_objects};
 use prism_gpu::{Backend, GpuError, GpuRenderer};
 use prism_scene::Scene;
 use prism_scene::render::prepare;
+
+mod fill_rule;
+mod sampling;
 
 fn opted_out() -> bool {
     let out = std::env::var("PRISM_SKIP_GPU").is_ok_and(|v| v == "1");
@@ -271,121 +274,6 @@ fn prepared_scenes_draw_the_one_shot_colour_on_gl() {
     prepared_scenes_draw_the_one_shot_colour(Backend::Gl);
 }
 
-/// The size of the fill-rule grid's image.
-const GRID: u32 = 64;
-
-/// 7×7 quads on an 8×8 grid of corners whose columns and rows lie at x, y = 4.5, 12.5, …
-/// (pixel centres, exact in f32): positions and a triangle list.
-fn centre_grid() -> (Vec<[f32; 3]>, Vec<u32>) {
-    let ndc = |px: f64| (2.0 * px / GRID as f64 - 1.0) as f32;
-    let lines: Vec<f32> = (0..8).map(|k| ndc(4.5 + 8.0 * k as f64)).collect();
-    let mut positions = Vec::new();
-    for y in &lines {
-        for x in &lines {
-            positions.push([*x, *y, 0.0]);
-        }
-    }
-    let mut indices = Vec::new();
-    for j in 0..7u32 {
-        for i in 0..7u32 {
-            let (a, b, c, d) = (j * 8 + i, j * 8 + i + 1, (j + 1) * 8 + i + 1, (j + 1) * 8 + i);
-            indices.extend([a, b, c, a, c, d]);
-        }
-    }
-    (positions, indices)
-}
-
-/// The grid's coverage on `backend`: the plain shader, identity matrices, no cull, no depth.
-fn gpu_grid_coverage(backend: Backend, positions: &[[f32; 3]], indices: &[u32]) -> Vec<u32> {
-    use glam::Mat4;
-    use prism_gpu::compare::PLAIN_WGSL;
-    use prism_gpu::{GpuCull, GpuDepthFunc, GpuDraw, GpuFrame, GpuMesh};
-    let mesh = GpuMesh {
-        positions: positions.to_vec(),
-        normals: vec![[0.0, 0.0, 1.0]; positions.len()],
-        indices: indices.to_vec(),
-    };
-    let mut uniforms: Vec<f32> = [Mat4::IDENTITY; 4].iter().flat_map(|m| m.to_cols_array()).collect();
-    uniforms.extend([1.0, 1.0, 1.0, 1.0]);
-    let frame = GpuFrame {
-        samples: 1,
-        width: GRID,
-        height: GRID,
-        clear: [0.0; 4],
-        environment: None,
-        draws: vec![GpuDraw {
-            mesh: &mesh,
-            wgsl: PLAIN_WGSL,
-            vs_entry: "vs_main",
-            fs_entry: "fs_main",
-            uniforms: &uniforms,
-            clip_from_object: Mat4::IDENTITY,
-            cull: GpuCull::None,
-            depth_test: false,
-            depth_func: GpuDepthFunc::Less,
-            depth_write: false,
-            blend: None,
-            object_id: 0,
-        }],
-    };
-    renderer(backend).render(&frame).expect("GPU render").coverage
-}
-
-/// The grid's coverage on the CPU under `rule`, top row first, with the depth test off.
-fn cpu_grid_coverage(rule: FillRule, positions: &[[f32; 3]], indices: &[u32]) -> Vec<u32> {
-    use glam::Vec4;
-    use prism::framebuffer::{ColorFormat, Framebuffer};
-    use prism::state::{DepthState, State};
-    use prism::{Draw, Pipeline};
-    let mut fb = Framebuffer::new(GRID, GRID, ColorFormat::Rgba8Unorm)
-        .unwrap()
-        .with_coverage();
-    let state = State {
-        fill_rule: rule,
-        depth: DepthState::DISABLED,
-        ..State::default()
-    };
-    Pipeline::new()
-        .draw(
-            &mut fb,
-            &state,
-            &Draw::new(
-                positions,
-                indices,
-                |p: &[f32; 3]| (Vec4::new(p[0], p[1], p[2], 1.0), ()),
-                |_, _: &()| Vec4::ONE,
-            ),
-        )
-        .unwrap();
-    fb.coverage_top_down().unwrap()
-}
-
-/// Which fill rule each backend uses is measured, not assumed: a grid of quads whose horizontal
-/// and vertical edges run exactly through pixel centres, drawn on the GPU and on the CPU under
-/// both rules; the measured rule gives no coverage mismatch, the other one does.
-#[test]
-fn the_fill_rule_of_each_backend_is_established_by_comparison() {
-    if opted_out() {
-        return;
-    }
-    let (positions, indices) = centre_grid();
-    for backend in [Backend::Vulkan, Backend::Gl] {
-        let gpu = gpu_grid_coverage(backend, &positions, &indices);
-        let mismatches = |rule| {
-            let cpu = cpu_grid_coverage(rule, &positions, &indices);
-            cpu.iter().zip(&gpu).filter(|(a, b)| a != b).count()
-        };
-        let (vulkan, gl) = (mismatches(FillRule::Vulkan), mismatches(FillRule::Gl));
-        println!("{backend:?}: coverage mismatches with the Vulkan rule {vulkan}, with the GL rule {gl}");
-        assert_eq!(prism_gpu::compare::measured_fill_rule(backend), FillRule::Vulkan);
-        assert_eq!(vulkan, 0, "{backend:?} with the Vulkan rule");
-        assert!(
-            gl > 0,
-            "{backend:?}: the GL rule must differ on edges through pixel centres"
-        );
-    }
-}
-
 /// The explanation names what the CPU did at a differing pixel, stage by stage.
 #[test]
 fn worst_pixels_are_explained_stage_by_stage() {
@@ -511,136 +399,4 @@ fn blending_is_compared_in_the_drivers_arithmetic() {
             "{backend}: unorm8 {chosen}, float {float}"
         );
     }
-}
-
-/// Multisampled at 4 samples on Vulkan (lavapipe): every scene's coverage agrees sample for
-/// sample (wgpu's per-sample ids against the CPU's), mipmapped too, and the backend refuses
-/// what it cannot draw.
-#[test]
-fn multisampled_coverage_matches_sample_for_sample() {
-    if opted_out() {
-        return;
-    }
-    let gpu = renderer(Backend::Vulkan);
-    assert!(gpu.sample_counts().contains(&4), "lavapipe multisamples at 4");
-    for path in scenes() {
-        for mipmaps in [false, true] {
-            let mut scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
-            (scene.settings.samples, scene.settings.mipmaps) = (4, mipmaps);
-            (scene.width, scene.height) = (160, 120);
-            let prepared = prepare(&scene).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-            let options = CompareOptions {
-                explain: 0,
-                ..CompareOptions::default()
-            };
-            let c = compare_scene(&prepared, gpu, &scene.tolerance, &options).unwrap_or_else(|e| panic!("{e}"));
-            let at = format!("{} (mipmaps {mipmaps})", path.display());
-            let cov = c.report.coverage.as_ref().expect("both sides give coverage");
-            assert_eq!(cov.samples, 4, "{at}: counted per sample");
-            assert_eq!(cov.mismatches, 0, "{at}: {cov}");
-            // The resolve: in the driver's interpolation nearly every pixel is identical. Mipmapped,
-            // it is within the scene's tolerances, as single-sampled (`tir` aside: lavapipe's level
-            // of detail where `refract` gives the zero direction is not modelled).
-            if !mipmaps {
-                assert!(c.report.identical_fraction > 0.95, "{at}: {}", c.report);
-            } else if !path.ends_with("tir.toml") {
-                assert!(c.report.passed(), "{at}: {}", c.report);
-            }
-        }
-    }
-    // GLSL's `centroid` (WGSL's `@interpolate(perspective, centroid)` on the peer): where a
-    // pixel is partly covered both sides interpolate at its first covered sample (gallivm
-    // divides by the centre's `1/w` even there); on the chromatic sphere, both within a step.
-    let path = format!("{}/../assets/scenes/chromatic.toml", env!("CARGO_MANIFEST_DIR"));
-    let mut scene = Scene::load(path.as_ref()).unwrap();
-    (scene.width, scene.height, scene.settings.samples) = (256, 256, 4);
-    let max = |centroid: bool| {
-        let mut scene = scene.clone();
-        scene.settings.centroid = centroid;
-        let c = compare_scene(
-            &prepare(&scene).unwrap(),
-            gpu,
-            &scene.tolerance,
-            &CompareOptions::default(),
-        )
-        .unwrap();
-        assert_eq!(c.report.coverage.as_ref().unwrap().mismatches, 0);
-        c.report.channels.max()
-    };
-    let (centre, centroid) = (max(false), max(true));
-    assert!(
-        centroid <= 1 && centre <= 1,
-        "centroid max {centroid}, the centre's {centre}"
-    );
-    // 8 samples, or multisampling on GL, are refused in words.
-    let mut scene = Scene::builtin();
-    scene.settings.samples = 8;
-    let prepared = prepare(&scene).unwrap();
-    if !gpu.sample_counts().contains(&8) {
-        let e = compare_scene(&prepared, gpu, &scene.tolerance, &CompareOptions::default()).unwrap_err();
-        assert!(e.to_string().contains("8 samples per pixel"), "{e}");
-    }
-    let e = compare_scene(
-        &prepared,
-        renderer(Backend::Gl),
-        &scene.tolerance,
-        &CompareOptions::default(),
-    )
-    .unwrap_err();
-    assert!(e.to_string().contains("samples per pixel"), "{e}");
-}
-
-/// Mipmapped lookups on Vulkan (lavapipe): the CPU's levels uploaded and blended by the GPU's
-/// own levels of detail. Every scene with no coverage mismatch, and within its tolerance but
-/// for `tir`, whose total internal reflection looks up the zero direction (`refract`'s
-/// `vec3(0)`): lavapipe's mipmapped lookup of it is not the +Z centre its plain one is (nor
-/// that of any one level), while prism keeps that rule; there it is asserted to stay as far
-/// off as it was measured, so a change either way shows. At a size where the environment is
-/// minified the GPU's mipmapped image is not its plain one, and is nearer the CPU's mipmapped
-/// image than the CPU's plain one is.
-#[test]
-fn mipmapped_scenes_match_on_vulkan() {
-    if opted_out() {
-        return;
-    }
-    let gpu = renderer(Backend::Vulkan);
-    let options = CompareOptions {
-        explain: 0,
-        ..CompareOptions::default()
-    };
-    for path in scenes() {
-        let mut scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
-        (scene.width, scene.height, scene.settings.mipmaps) = (160, 120, true);
-        let prepared = prepare(&scene).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        let c = compare_scene(&prepared, gpu, &scene.tolerance, &options).unwrap_or_else(|e| panic!("{e}"));
-        let cov = c.report.coverage.as_ref().expect("both sides give coverage");
-        assert_eq!(cov.mismatches, 0, "{}: {cov}", path.display());
-        if scene.name == "tir" {
-            let mean = c.report.channels.max_mean();
-            assert!(
-                (3.0..6.0).contains(&mean),
-                "tir mipmapped: mean {mean}, measured 4.44: {c}"
-            );
-        } else {
-            assert!(c.report.passed(), "{}: {c}", path.display());
-        }
-    }
-    let mut scene = Scene::builtin();
-    (scene.width, scene.height) = (64, 64);
-    let run = |mipmaps: bool| {
-        let mut scene = scene.clone();
-        scene.settings.mipmaps = mipmaps;
-        compare_scene(&prepare(&scene).unwrap(), gpu, &scene.tolerance, &options).unwrap()
-    };
-    let (plain, mip) = (run(false), run(true));
-    assert_ne!(plain.gpu.data, mip.gpu.data, "the GPU did not mipmap");
-    let mean = |a: &prism_oracle::Rgba8Image, b: &prism_oracle::Rgba8Image| {
-        let r = prism_oracle::compare(a, b, &prism_oracle::Tolerance::exact()).unwrap();
-        r.channels.r.mean + r.channels.g.mean + r.channels.b.mean
-    };
-    let (same, crossed) = (mean(&mip.cpu, &mip.gpu), mean(&plain.cpu, &mip.gpu));
-    assert!(
-        same < crossed,
-        "mipmapped CPU {same} against plain CPU {crossed} from the mipmapped GPU"
-    );
 }
