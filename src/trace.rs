@@ -40,8 +40,26 @@ pub struct FragmentRecord<V> {
     pub depth_test: DepthOutcome,
     /// The closure's colour, `None` if it discarded (or was not run after a failed early test).
     pub shader_output: Option<Vec4>,
-    /// The colour stored after blending and the framebuffer's conversion, if written.
+    /// The colour stored after blending and the framebuffer's conversion, if written (of its
+    /// first sample written, multisampled).
     pub written: Option<Vec4>,
+    /// Multisampled, what happened to each of the pixel's samples; `None` single-sampled.
+    pub samples: Option<SampleMasks>,
+}
+
+/// A multisampled fragment's samples (bit `s` for sample `s` in the sample-position order,
+/// [`crate::multisample::positions`]): which the triangle covers, which of those pass the depth
+/// test at their own depth (all of them with the test off), and which are written.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SampleMasks {
+    /// Samples a pixel.
+    pub count: u32,
+    /// Covered by the triangle (GL §14.3.1).
+    pub covered: u32,
+    /// Of those, passing the depth test, early or late.
+    pub passed: u32,
+    /// Of those, written (none when the shader discarded, or an early test failed them all).
+    pub written: u32,
 }
 
 /// All fragments one draw produced at one pixel, in the order they were processed.

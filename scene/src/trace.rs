@@ -25,7 +25,7 @@ use prism::state::State;
 use prism::texture::{
     CubeMap, CubeSampler, FilterModel, MipLevels, MipSampler, TexelLocation, unorm8_times_reciprocal,
 };
-use prism::trace::{DepthOutcome, FragmentRecord};
+use prism::trace::{DepthOutcome, FragmentRecord, SampleMasks};
 
 use crate::render::{DrawCall, PreparedScene, RenderError, RenderOptions, pipeline, render_frame};
 
@@ -134,6 +134,51 @@ pub struct TracedFragment {
     pub written: Option<[f32; 4]>,
     /// The stored colour as 8-bit unorm, as the PNG holds it.
     pub written_unorm8: Option<[u8; 4]>,
+    /// Multisampled, the pixel's samples this fragment covered, passed the depth test at and
+    /// wrote; `None` single-sampled.
+    pub samples: Option<TracedSamples>,
+}
+
+/// A multisampled fragment's samples, by index in the sample-position order.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct TracedSamples {
+    /// Samples a pixel.
+    pub count: u32,
+    /// The samples the triangle covers.
+    pub covered: Vec<u32>,
+    /// Of those, the ones the depth test did not fail (all with the test off).
+    pub depth_passed: Vec<u32>,
+    /// Of those, the ones written.
+    pub written: Vec<u32>,
+}
+
+impl TracedSamples {
+    fn new(m: SampleMasks) -> TracedSamples {
+        let bits = |mask: u32| (0..m.count).filter(|s| mask & (1 << s) != 0).collect();
+        TracedSamples {
+            count: m.count,
+            covered: bits(m.covered),
+            depth_passed: bits(m.passed),
+            written: bits(m.written),
+        }
+    }
+}
+
+impl fmt::Display for TracedSamples {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let list = |v: &[u32]| match v {
+            [] => "none".to_string(),
+            _ => v.iter().map(u32::to_string).collect::<Vec<_>>().join(" "),
+        };
+        write!(
+            f,
+            "      samples      of {}: covered {}, depth passed {}, written {}",
+            self.count,
+            list(&self.covered),
+            list(&self.depth_passed),
+            list(&self.written)
+        )
+    }
 }
 
 impl TracedFragment {
@@ -159,6 +204,7 @@ impl TracedFragment {
             shader_output_unorm8: r.shader_output.map(pack_unorm8),
             written: r.written.map(|c| c.to_array()),
             written_unorm8: r.written.map(pack_unorm8),
+            samples: r.samples.map(TracedSamples::new),
         }
     }
 }
@@ -241,6 +287,9 @@ impl fmt::Display for TracedFragment {
             "      depth        {:.7} vs stored {:.7}: {}",
             self.depth, self.stored_depth, self.depth_test
         )?;
+        if let Some(s) = &self.samples {
+            writeln!(f, "{s}")?;
+        }
         for l in &self.lookups {
             writeln!(f, "{l}")?;
         }

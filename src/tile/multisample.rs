@@ -25,7 +25,7 @@ use crate::multisample::{covered, interpolation_offset, offset_from_centre, row_
 use crate::raster::{TILE, binned, binned_in};
 use crate::setup::{SetupTriangle, TrianglePixel};
 use crate::stats::DrawStats;
-use crate::trace::{DepthOutcome, FragmentRecord};
+use crate::trace::{DepthOutcome, FragmentRecord, SampleMasks};
 
 /// The window depth of pixel `pixel` at offset `(dx, dy)` from its centre (a sample's
 /// position), clamped to the depth range `[lo, hi]`. At `(0, 0)` exactly the single-sample
@@ -152,12 +152,14 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let first = mask.trailing_zeros() as usize;
         let stored = st.depth.test.then(|| self.depth[first * TILE * TILE + k]);
         let mut r = record(tri, varyings, px.offset, input.frag_coord.z, stored);
+        r.samples = Some(sample_masks(mask, positions));
         let driver = self.ctx.driver;
         // 3. The early depth test, per covered sample; no sample left, no shading.
         let early = st.early_z && !FS::Output::WRITES_DEPTH;
         let mut live = mask;
         if st.depth.test && early {
             live = self.samples_passing(tri, (px, driver.as_ref()), k, (mask, positions), false);
+            r.samples = r.samples.map(|m| SampleMasks { passed: live, ..m });
             if live == 0 {
                 r.depth_test = DepthOutcome::Failed;
                 return r;
@@ -230,11 +232,17 @@ impl<V: Varyings> Tile<'_, '_, V> {
                         self.depth[p] = zs;
                     }
                 } else if !test_and_write(&st.depth, zs, &mut self.depth[p]) {
+                    if let Some(m) = r.samples.as_mut() {
+                        m.passed &= !(1 << s);
+                    }
                     continue;
                 }
             }
             self.blend_and_store(color, p, src, tri.primitive);
             r.written.get_or_insert(color.load(p));
+            if let Some(m) = r.samples.as_mut() {
+                m.written |= 1 << s;
+            }
         }
         if r.written.is_none() {
             r.depth_test = DepthOutcome::Failed;
@@ -392,5 +400,15 @@ impl<V: Varyings> Tile<'_, '_, V> {
         }
         w.len = 0;
         w.pixel = [usize::MAX; 4];
+    }
+}
+
+/// A multisampled fragment's masks before its tests: `mask` covered, none failed or written yet.
+pub(super) fn sample_masks(mask: u32, positions: &[[u8; 2]]) -> SampleMasks {
+    SampleMasks {
+        count: positions.len() as u32,
+        covered: mask,
+        passed: mask,
+        written: 0,
     }
 }

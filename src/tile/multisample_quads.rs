@@ -16,6 +16,7 @@
 
 use prism_shaders::lanes::from_fn4;
 
+use super::multisample::sample_masks;
 use super::reference::record;
 use super::{SetUp, Tile, counts_of};
 use crate::draw::QUAD_ORDER;
@@ -25,7 +26,7 @@ use crate::interpolate::Varyings;
 use crate::multisample::{covered, interpolation_offset};
 use crate::raster::{TILE, binned, binned_in};
 use crate::setup::SetupTriangle;
-use crate::trace::DepthOutcome;
+use crate::trace::{DepthOutcome, SampleMasks};
 
 impl<V: Varyings> Tile<'_, '_, V> {
     /// Every quad of the list's triangles with a covered sample, triangle after triangle.
@@ -95,7 +96,9 @@ impl<V: Varyings> Tile<'_, '_, V> {
             let first = masks[l].trailing_zeros() as usize;
             (masks[l] != 0).then(|| {
                 let stored = st.depth.test.then(|| self.depth[first * TILE * TILE + k]);
-                record(tri, *varyings, px.offset, input.frag_coord.z, stored)
+                let mut r = record(tri, *varyings, px.offset, input.frag_coord.z, stored);
+                r.samples = Some(sample_masks(masks[l], positions));
+                r
             })
         });
         let mut live = masks;
@@ -106,8 +109,11 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 live[l] = self.samples_passing(tri, (px, driver.as_ref()), k, (masks[l], positions), false);
             }
             lanes[l].2.helper = live[l] == 0;
-            if let (0, Some(r)) = (live[l], records[l].as_mut()) {
-                r.depth_test = DepthOutcome::Failed;
+            if let Some(r) = records[l].as_mut() {
+                r.samples = r.samples.map(|m| SampleMasks { passed: live[l], ..m });
+                if live[l] == 0 {
+                    r.depth_test = DepthOutcome::Failed;
+                }
             }
         }
         // 4. The quad's shading, its four lanes at once, unless all are helpers.

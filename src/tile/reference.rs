@@ -148,6 +148,7 @@ pub(super) fn record<V: Varyings>(
             DepthOutcome::Disabled
         },
         shader_output: None,
+        samples: None,
         written: None,
     }
 }

@@ -369,3 +369,85 @@ fn centroid_interpolates_at_the_first_covered_sample_of_a_partly_covered_pixel()
         assert_eq!(moved > 20, centroid, "{moved} pixels interpolated off the centre");
     }
 }
+
+/// A trace of a multisampled pixel says what each fragment did to each sample: its covered,
+/// depth-passed and written samples nest, and each sample's coverage record is that of the last
+/// fragment that wrote it (none where no fragment did). Single-sampled traces have no masks.
+#[test]
+fn traces_say_what_happened_to_each_sample() {
+    let mut rng = Rng(31);
+    let clip: Vec<Vec4> = (0..120)
+        .map(|_| {
+            Vec4::new(
+                rng.range(-1.1, 1.1) as f32,
+                rng.range(-1.1, 1.1) as f32,
+                rng.range(-0.9, 0.9) as f32,
+                1.0,
+            )
+        })
+        .collect();
+    let indices: Vec<u32> = (0..clip.len() as u32).collect();
+    let state = State {
+        depth: DepthState::LESS_WRITE,
+        cull: prism::state::CullMode::None,
+        ..State::default()
+    };
+    let fs = |_: &prism::FragmentIn, _: &()| Vec4::ONE;
+    let pixels: Vec<(u32, u32)> = (0..40).map(|k| ((k * 23 + 5) % W, (k * 17 + 3) % H)).collect();
+    for samples in [1, 4, 8] {
+        let mut partial = 0;
+        for (quads, &(x, y)) in [false, true].iter().flat_map(|q| pixels.iter().map(move |p| (*q, p))) {
+            let mut fb = Framebuffer::new(W, H, ColorFormat::Rgba8Unorm)
+                .unwrap()
+                .with_coverage()
+                .with_samples(samples)
+                .unwrap();
+            fb.clear_depth(1.0);
+            let pipeline = Pipeline::new();
+            let trace = if quads {
+                let quad = |f: &[prism::FragmentIn; 4], v: [&(); 4]| [0, 1, 2, 3].map(|l| fs(&f[l], v[l]));
+                let draw = Draw::with_quads(&clip, &indices, |&p: &Vec4| (p, ()), quad);
+                pipeline.draw_traced(&mut fb, &state, &draw, (x, y)).unwrap().1
+            } else {
+                let draw = Draw::dynamic(&clip, &indices, &|&p: &Vec4| (p, ()), &fs);
+                pipeline.draw_traced(&mut fb, &state, &draw, (x, y)).unwrap().1
+            };
+            if samples == 1 {
+                assert!(trace.fragments.iter().all(|f| f.samples.is_none()));
+                continue;
+            }
+            for f in &trace.fragments {
+                let m = f.samples.expect("a multisampled fragment has its masks");
+                assert_eq!(m.count, samples as u32);
+                assert!(m.covered != 0, "({x}, {y}): a fragment covers a sample");
+                assert_eq!(m.passed & !m.covered, 0, "({x}, {y}) {m:?}");
+                assert_eq!(m.written & !m.passed, 0, "({x}, {y}) {m:?}");
+                assert_eq!(f.written.is_some(), m.written != 0, "({x}, {y}) {m:?}");
+                partial += usize::from(m.covered != (1 << samples) - 1);
+            }
+            for s in 0..samples {
+                let last = trace
+                    .fragments
+                    .iter()
+                    .rev()
+                    .find(|f| f.samples.unwrap().written & (1 << s) != 0);
+                let record = fb.sample_coverage_record_at(x, y, s).unwrap();
+                let expected = last.map_or(0, |f| f.primitive);
+                assert_eq!(
+                    (record.object != 0, record.primitive),
+                    (last.is_some(), expected),
+                    "({x}, {y}) sample {s} of {samples}, quads {quads}: {:?}",
+                    trace
+                        .fragments
+                        .iter()
+                        .map(|f| (f.primitive, f.samples))
+                        .collect::<Vec<_>>()
+                );
+            }
+        }
+        assert!(
+            samples == 1 || partial > 5,
+            "{samples} samples: only {partial} partly covered fragments"
+        );
+    }
+}

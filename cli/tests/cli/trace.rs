@@ -84,6 +84,7 @@ fn trace_json_has_the_documented_fields() {
             "lookups",
             "perspective_barycentrics",
             "primitive",
+            "samples",
             "shader_output",
             "shader_output_unorm8",
             "stored_depth",
@@ -109,6 +110,51 @@ fn trace_json_has_the_documented_fields() {
         .find(|f| !f["written_unorm8"].is_null())
         .expect("a write");
     assert_eq!(last["written_unorm8"], v["stored"]);
+}
+
+/// Multisampled, each fragment says which samples it covered, passed the depth test at and
+/// wrote, in the text and in the JSON; at the sphere's silhouette some fragment covers only
+/// part of the pixel, and the last write of every sample is the glass or the sky.
+#[test]
+fn a_multisampled_trace_names_each_fragments_samples() {
+    let dir = temp_dir("trace-samples");
+    // Row 64 crosses the silhouette: find a pixel there whose glass fragment is partial.
+    let partial = (0..128).find_map(|x| {
+        let x = x.to_string();
+        let v: serde_json::Value =
+            serde_json::from_str(&trace(&dir, &["--samples", "4", "--json", &x, "64"])).expect("JSON");
+        let fragments = v["fragments"].as_array().expect("fragments").clone();
+        let glass = fragments.iter().find(|f| f["draw"] == "glass sphere")?.clone();
+        (glass["samples"]["covered"].as_array()?.len() < 4).then_some((x, fragments, glass))
+    });
+    let (x, fragments, glass) = partial.expect("a partly covered pixel on row 64");
+    assert_eq!(keys(&glass["samples"]), ["count", "covered", "depth_passed", "written"]);
+    assert_eq!(glass["samples"]["count"], 4);
+    // Every sample is written by some fragment: the sky behind, or the glass.
+    let mut written: Vec<u64> = fragments
+        .iter()
+        .flat_map(|f| {
+            f["samples"]["written"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|s| s.as_u64().unwrap())
+        })
+        .collect();
+    written.sort();
+    written.dedup();
+    assert_eq!(written, [0, 1, 2, 3], "{fragments:?}");
+    let text = trace(&dir, &["--samples", "4", &x, "64"]);
+    assert!(text.contains("samples      of 4: covered "), "{text}");
+    // Single-sampled, no masks.
+    let v: serde_json::Value = serde_json::from_str(&trace(&dir, &["--json", &x, "64"])).expect("JSON");
+    assert!(
+        v["fragments"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|f| f["samples"].is_null())
+    );
 }
 
 /// `--gl` counts rows from the bottom: the same fragments as the flipped image row.
