@@ -288,19 +288,19 @@ fn depth_is_tested_per_sample() {
     assert!(mixed >= H as usize, "{mixed} pixels with both quads");
 }
 
+/// `n` random clip-space vertices at `w = 1`: `x, y` within `±reach`, `z` within ±0.9.
+fn random_clip(mut rng: Rng, n: usize, reach: f64) -> Vec<Vec4> {
+    (0..n)
+        .map(|_| {
+            let (x, y) = (rng.range(-reach, reach), rng.range(-reach, reach));
+            Vec4::new(x as f32, y as f32, rng.range(-0.9, 0.9) as f32, 1.0)
+        })
+        .collect()
+}
+
 #[test]
 fn multisampled_images_are_the_same_on_any_thread_count() {
-    let mut rng = Rng(9);
-    let clip: Vec<Vec4> = (0..300)
-        .map(|_| {
-            Vec4::new(
-                rng.range(-1.2, 1.2) as f32,
-                rng.range(-1.2, 1.2) as f32,
-                rng.range(-0.9, 0.9) as f32,
-                1.0,
-            )
-        })
-        .collect();
+    let clip = random_clip(Rng(9), 300, 1.2);
     let indices: Vec<u32> = (0..300).collect();
     let draw = |threads: usize| {
         let mut fb = Framebuffer::new(W, H, ColorFormat::Rgba8Unorm)
@@ -375,17 +375,7 @@ fn centroid_interpolates_at_the_first_covered_sample_of_a_partly_covered_pixel()
 /// fragment that wrote it (none where no fragment did). Single-sampled traces have no masks.
 #[test]
 fn traces_say_what_happened_to_each_sample() {
-    let mut rng = Rng(31);
-    let clip: Vec<Vec4> = (0..120)
-        .map(|_| {
-            Vec4::new(
-                rng.range(-1.1, 1.1) as f32,
-                rng.range(-1.1, 1.1) as f32,
-                rng.range(-0.9, 0.9) as f32,
-                1.0,
-            )
-        })
-        .collect();
+    let clip = random_clip(Rng(31), 120, 1.1);
     let indices: Vec<u32> = (0..clip.len() as u32).collect();
     let state = State {
         depth: DepthState::LESS_WRITE,
