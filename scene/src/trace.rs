@@ -318,7 +318,6 @@ struct Recording<'a, const QUADS: bool> {
     inner: CubeSampler<'a>,
     /// The mipmap levels, for `QUADS`.
     levels: Option<&'a MipLevels>,
-    map: &'a CubeMap,
     log: Mutex<Vec<(usize, Lookup)>>,
     /// Sequence number of the traced fragment being shaded (one per armed closure call).
     fragment: AtomicUsize,
@@ -329,12 +328,13 @@ impl<const QUADS: bool> Recording<'_, QUADS> {
         if ARMED.with(Cell::get).is_none() {
             return;
         }
-        // A mipmapped lookup's texels are those of the first level it blends.
-        let level = mip.and_then(|m| self.levels?.level(m.levels[0]));
-        let (map, sampler) = match level {
-            Some(map) => (map, CubeSampler { map, ..self.inner }),
-            None => (self.map, self.inner),
+        // A mipmapped lookup's texels are those of the first level it blends, read as the
+        // mipmapped sampler reads that level.
+        let sampler = match (mip, self.levels) {
+            (Some(m), Some(levels)) => MipSampler::new(self.inner, levels).level_sampler(m.levels[0]),
+            _ => self.inner,
         };
+        let map = sampler.map;
         let lookup = Lookup {
             direction: dir.to_array(),
             channel,
@@ -508,7 +508,6 @@ fn traced<const QUADS: bool>(
     let sampler = Recording::<QUADS> {
         inner: p.sampler(),
         levels,
-        map: &p.environment,
         log: Mutex::new(Vec::new()),
         fragment: AtomicUsize::new(0),
     };

@@ -40,7 +40,7 @@ use prism_shaders::lanes::{from_fn4, map4};
 use super::Face;
 use super::cubemap::CubeMap;
 use super::model::{FilterModel, fused_lerp};
-use super::sampler::CubeSampler;
+use super::sampler::{CubeSampler, ZeroDirection};
 use super::select::{FaceTie, face_table};
 
 /// The levels of a cube map below its base: level 1 (half the size) down to 1×1.
@@ -219,13 +219,19 @@ impl<'a> MipSampler<'a> {
         MipSampler { base, levels }
     }
 
-    /// The sampler of level `k`: the base sampler's settings on that level's texels.
+    /// The sampler of level `k`: the base sampler's settings on that level's texels. Under
+    /// [`FilterModel::MesaFloat`] the zero direction (with [`ZeroDirection::FaceCentre`]) reads
+    /// gallivm's corner, as its lookups with derivatives do.
     #[inline]
-    fn at(&self, k: usize) -> CubeSampler<'a> {
-        match self.levels.level(k) {
+    pub fn level_sampler(&self, k: usize) -> CubeSampler<'a> {
+        let mut s = match self.levels.level(k) {
             Some(map) => CubeSampler { map, ..self.base },
             None => self.base,
+        };
+        if s.model == FilterModel::MesaFloat && s.zero == ZeroDirection::FaceCentre {
+            s.zero = ZeroDirection::FaceCorner;
         }
+        s
     }
 
     /// The level of detail of one quad's lookups `dirs`: gallivm's under
@@ -268,11 +274,11 @@ impl<'a> MipSampler<'a> {
     /// readable reference the four-lane form ([`SamplerCube::texture4`]) is tested against.
     pub fn texture_quad(&self, dirs: [&Vec3; 4]) -> [Vec4; 4] {
         let (d1, d2, f) = self.quad_levels(dirs);
-        let first = map4(dirs, |d| self.at(d1).scalar_texture(*d));
+        let first = map4(dirs, |d| self.level_sampler(d1).scalar_texture(*d));
         if f == 0.0 {
             return first;
         }
-        let second = map4(dirs, |d| self.at(d2).scalar_texture(*d));
+        let second = map4(dirs, |d| self.level_sampler(d2).scalar_texture(*d));
         from_fn4(|l| self.blend(f, first[l], second[l]))
     }
 }
@@ -295,11 +301,11 @@ impl SamplerCube for MipSampler<'_> {
     #[inline(always)]
     fn texture4(&self, dirs: [&Vec3; 4]) -> [Vec4; 4] {
         let (d1, d2, f) = self.quad_levels(dirs);
-        let first = self.at(d1).texture4(dirs);
+        let first = self.level_sampler(d1).texture4(dirs);
         if f == 0.0 {
             return first;
         }
-        let second = self.at(d2).texture4(dirs);
+        let second = self.level_sampler(d2).texture4(dirs);
         from_fn4(|l| self.blend(f, first[l], second[l]))
     }
 
@@ -307,11 +313,11 @@ impl SamplerCube for MipSampler<'_> {
     #[inline(always)]
     fn texture_channel4(&self, dirs: [&Vec3; 4], channel: usize) -> [f32; 4] {
         let (d1, d2, f) = self.quad_levels(dirs);
-        let first = self.at(d1).texture_channel4(dirs, channel);
+        let first = self.level_sampler(d1).texture_channel4(dirs, channel);
         if f == 0.0 {
             return first;
         }
-        let second = self.at(d2).texture_channel4(dirs, channel);
+        let second = self.level_sampler(d2).texture_channel4(dirs, channel);
         from_fn4(|l| self.blend_channel(f, first[l], second[l]))
     }
 }

@@ -23,7 +23,7 @@ use super::cubemap::CubeMap;
 use super::lanes::SimdLevel;
 use super::model::{FilterModel, fixed8_coord};
 use super::seam::Edge;
-use super::select::{FaceCoords, FaceTie, face_direction, select_face};
+use super::select::{FaceCoords, FaceTie, select_face};
 
 /// The texture filter (GL's `TEXTURE_MAG_FILTER`/`MIN_FILTER` without mipmaps).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -95,11 +95,16 @@ impl CubeMap {
 
     /// [`CubeMap::locate`] under the tie rule `tie`.
     pub fn locate_with(&self, dir: Vec3, tie: FaceTie) -> Option<TexelLocation> {
-        let FaceCoords { face, s, t } = select_face(dir, tie)?;
+        Some(self.locate_coords(select_face(dir, tie)?))
+    }
+
+    /// Where a lookup at face coordinates `c` reads.
+    pub fn locate_coords(&self, c: FaceCoords) -> TexelLocation {
+        let FaceCoords { face, s, t } = c;
         let n = self.size() as f32;
         let ((i0, alpha), (j0, beta)) = (bilinear_coord(s, n), bilinear_coord(t, n));
         let (i, j) = (nearest_coord(s, self.size()), nearest_coord(t, self.size()));
-        Some(TexelLocation {
+        TexelLocation {
             face,
             s,
             t,
@@ -109,7 +114,7 @@ impl CubeMap {
             beta,
             i,
             j,
-        })
+        }
     }
 
     /// The flat index of texel `(i, j)` of `face` where `i` or `j` may lie one texel past an
@@ -164,6 +169,12 @@ pub enum ZeroDirection {
     /// the +Z centre texel on lavapipe, and were 13/255 darker with `Zero`).
     #[default]
     FaceCentre,
+    /// The corner `s = t = 0` of +Z (of −Z when `z` is −0.0), filtered as usual: what gallivm's
+    /// lookups with derivatives return (`lp_build_cube_lookup`: that path divides by `ma`
+    /// unguarded, so the zero direction's `s, t` are NaN, which the seamless filter clamps to
+    /// 0; measured on lavapipe's mipmapped `tir`). [`MipSampler`](super::MipSampler) takes it
+    /// under [`FilterModel::MesaFloat`](super::FilterModel::MesaFloat).
+    FaceCorner,
     /// Transparent black.
     Zero,
 }
@@ -207,13 +218,18 @@ impl<'a> CubeSampler<'a> {
     pub(super) fn select(&self, dir: Vec3) -> Option<FaceCoords> {
         match select_face(dir, self.tie) {
             Some(c) => Some(c),
-            None if self.zero == ZeroDirection::FaceCentre && dir == Vec3::ZERO => {
+            None if self.zero != ZeroDirection::Zero && dir == Vec3::ZERO => {
                 let face = if dir.z.is_sign_negative() {
                     Face::NegZ
                 } else {
                     Face::PosZ
                 };
-                Some(FaceCoords { face, s: 0.5, t: 0.5 })
+                let st = if self.zero == ZeroDirection::FaceCorner {
+                    0.0
+                } else {
+                    0.5
+                };
+                Some(FaceCoords { face, s: st, t: st })
             }
             None => None,
         }
@@ -239,9 +255,7 @@ impl<'a> CubeSampler<'a> {
     pub fn locate(&self, dir: Vec3) -> Option<TexelLocation> {
         let mut loc = match self.map.locate_with(dir, self.tie) {
             Some(l) => l,
-            None => self
-                .select(dir)
-                .and_then(|c| self.map.locate_with(face_direction(c.face, c.s, c.t), self.tie))?,
+            None => self.map.locate_coords(self.select(dir)?),
         };
         if self.model == FilterModel::Fixed8 {
             let size = self.map.size();

@@ -218,6 +218,34 @@ fn zero_direction_samples_the_z_face_centre_or_zero() {
     }
 }
 
+/// With `FaceCorner` the zero direction samples the corner `s = t = 0` of +Z (−Z for
+/// z = −0.0): under the Z-first tie rule, what the direction of that corner samples; seamless
+/// and bilinear, the mean of the three texels that meet there.
+#[test]
+fn zero_direction_at_the_face_corner_samples_the_corner() {
+    use prism::texture::ZeroDirection;
+    let map = random_map(4);
+    for sampler in samplers(&map).into_iter().filter(|s| s.tie == FaceTie::PreferZ) {
+        let corner = sampler.with_zero_direction(ZeroDirection::FaceCorner);
+        for (d, face) in [
+            (Vec3::ZERO, Face::PosZ),
+            (Vec3::new(0.0, 0.0, -0.0), Face::NegZ),
+            (Vec3::new(-0.0, -0.0, 0.0), Face::PosZ),
+        ] {
+            let towards = face_direction(face, 0.0, 0.0);
+            assert_eq!(corner.texture(d), corner.texture(towards), "{d} {sampler:?}");
+            assert_eq!(corner.texture_channel(d, 2), corner.texture_channel(towards, 2));
+        }
+        if sampler.seamless && sampler.filter == Filter::Linear {
+            // +Z's corner s = t = 0 is where +Z, −X and +Y meet (GL's face table).
+            let texel = |face, i, j| DVec3::from_slice(&texel64(&map, face, i, j)[..3]);
+            let mean = (texel(Face::PosZ, 0, 0) + texel(Face::NegX, 3, 0) + texel(Face::PosY, 0, 3)) / 3.0;
+            let got = corner.texture(Vec3::ZERO).truncate().as_dvec3();
+            assert!((got - mean).abs().max_element() < 1e-6, "{got} against {mean}");
+        }
+    }
+}
+
 /// NaN and infinite directions give `Vec4::ZERO` (and channel 0), never NaN or a panic.
 #[test]
 fn degenerate_directions_give_zero() {

@@ -244,6 +244,44 @@ fn under_mesa_float_the_sampler_takes_gallivm_level_and_fused_blend() {
     }
 }
 
+/// The zero direction in a mipmapped quad: under `MesaFloat` the corner `s = t = 0` of +Z, as
+/// gallivm's lookups with derivatives give it, at the quad's levels; under the other models the
+/// centre of +Z, as without mipmaps. A quad whose first lane is the zero direction has NaN
+/// derivatives, so the base level.
+#[test]
+fn a_mipmapped_zero_direction_reads_gallivm_corner_under_mesa_float() {
+    use prism::texture::ZeroDirection;
+    let map = random_map(64, 9);
+    let levels = MipLevels::new(&map);
+    let mut q = face_quad(Face::PosZ, (0.45, 0.5), 9.0 / 64.0, 1.0);
+    q[3] = Vec3::ZERO;
+    for model in FilterModel::ALL {
+        let sampler = MipSampler::new(CubeSampler::wgpu(&map).with_model(model), &levels);
+        let (d1, d2, f) = sampler.quad_levels(refs(&q));
+        assert!(d2 == d1 + 1 && f > 0.0, "{model:?}: between two levels");
+        let rule = match model {
+            FilterModel::MesaFloat => ZeroDirection::FaceCorner,
+            _ => ZeroDirection::FaceCentre,
+        };
+        let at = |k: usize| {
+            let base = CubeSampler::wgpu(levels.level(k).unwrap_or(&map)).with_model(model);
+            base.with_zero_direction(rule).texture(Vec3::ZERO)
+        };
+        let (a, b) = (at(d1), at(d2));
+        let blended = match model {
+            FilterModel::MesaFloat => Vec4::from_array(std::array::from_fn(|c| f.mul_add(b[c] - a[c], a[c]))),
+            _ => a * (1.0 - f) + b * f,
+        };
+        assert_eq!(sampler.texture_quad(refs(&q))[3], blended, "{model:?}");
+        assert_eq!(sampler.texture4(refs(&q))[3], blended, "{model:?}: the lanes");
+    }
+    // The first lane (the GPU's top-left) the zero direction: the base level alone.
+    let mut q = face_quad(Face::PosZ, (0.45, 0.5), 9.0 / 64.0, 1.0);
+    q[2] = Vec3::ZERO;
+    let sampler = MipSampler::new(CubeSampler::wgpu(&map).with_model(FilterModel::MesaFloat), &levels);
+    assert_eq!(sampler.quad_levels(refs(&q)), (0, 0, 0.0));
+}
+
 #[test]
 fn the_levels_blended_follow_lambda() {
     assert_eq!(levels_at(f32::NEG_INFINITY, 8), (0, 0, 0.0));

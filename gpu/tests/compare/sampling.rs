@@ -33,13 +33,12 @@ fn multisampled_coverage_matches_sample_for_sample() {
             let cov = c.report.coverage.as_ref().expect("both sides give coverage");
             assert_eq!(cov.samples, 4, "{at}: counted per sample");
             assert_eq!(cov.mismatches, 0, "{at}: {cov}");
-            // The resolve: in the driver's interpolation nearly every pixel is identical. Mipmapped,
-            // it is within the scene's tolerances, as single-sampled (`tir` aside: lavapipe's level
-            // of detail where `refract` gives the zero direction is not modelled).
-            if !mipmaps {
-                assert!(c.report.identical_fraction > 0.95, "{at}: {}", c.report);
-            } else if !path.ends_with("tir.toml") {
+            // The resolve: in the driver's interpolation nearly every pixel is identical; mipmapped,
+            // it is within the scene's tolerances, as single-sampled.
+            if mipmaps {
                 assert!(c.report.passed(), "{at}: {}", c.report);
+            } else {
+                assert!(c.report.identical_fraction > 0.95, "{at}: {}", c.report);
             }
         }
     }
@@ -86,13 +85,12 @@ fn multisampled_coverage_matches_sample_for_sample() {
 }
 
 /// Mipmapped lookups on Vulkan (lavapipe): the CPU's levels uploaded and blended by the GPU's
-/// own levels of detail. Every scene with no coverage mismatch, and within its tolerance but
-/// for `tir`, whose total internal reflection looks up the zero direction (`refract`'s
-/// `vec3(0)`): lavapipe's mipmapped lookup of it is not the +Z centre its plain one is (nor
-/// that of any one level), while prism keeps that rule; there it is asserted to stay as far
-/// off as it was measured, so a change either way shows. At a size where the environment is
-/// minified the GPU's mipmapped image is not its plain one, and is nearer the CPU's mipmapped
-/// image than the CPU's plain one is.
+/// own levels of detail. Every scene with no coverage mismatch, and within its tolerance: `tir`
+/// too, whose total internal reflection looks up the zero direction (`refract`'s `vec3(0)`),
+/// which gallivm's lookups with derivatives read at +Z's corner, not its centre
+/// (`ZeroDirection::FaceCorner`, which the `mesa-float` model takes mipmapped). At a size
+/// where the environment is minified the GPU's mipmapped image is not its plain one, and is
+/// nearer the CPU's mipmapped image than the CPU's plain one is.
 #[test]
 fn mipmapped_scenes_match_on_vulkan() {
     if opted_out() {
@@ -110,15 +108,7 @@ fn mipmapped_scenes_match_on_vulkan() {
         let c = compare_scene(&prepared, gpu, &scene.tolerance, &options).unwrap_or_else(|e| panic!("{e}"));
         let cov = c.report.coverage.as_ref().expect("both sides give coverage");
         assert_eq!(cov.mismatches, 0, "{}: {cov}", path.display());
-        if scene.name == "tir" {
-            let mean = c.report.channels.max_mean();
-            assert!(
-                (3.0..6.0).contains(&mean),
-                "tir mipmapped: mean {mean}, measured 4.44: {c}"
-            );
-        } else {
-            assert!(c.report.passed(), "{}: {c}", path.display());
-        }
+        assert!(c.report.passed(), "{}: {c}", path.display());
     }
     let mut scene = Scene::builtin();
     (scene.width, scene.height) = (64, 64);
