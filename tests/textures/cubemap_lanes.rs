@@ -98,7 +98,11 @@ fn samplers(map: &CubeMap) -> Vec<CubeSampler<'_>> {
     for filter in [Filter::Nearest, Filter::Linear] {
         for seamless in [false, true] {
             for tie in [FaceTie::PreferZ, FaceTie::PreferX] {
-                for zero in [ZeroDirection::FaceCentre, ZeroDirection::FaceCorner, ZeroDirection::Zero] {
+                for zero in [
+                    ZeroDirection::FaceCentre,
+                    ZeroDirection::FaceCorner,
+                    ZeroDirection::Zero,
+                ] {
                     out.push(
                         CubeSampler::new(map, filter, seamless)
                             .with_tie(tie)
