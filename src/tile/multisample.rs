@@ -171,7 +171,14 @@ impl<V: Varyings> Tile<'_, '_, V> {
         };
         r.shader_output = Some(src);
         r.depth = frag_depth.unwrap_or(input.frag_coord.z);
-        self.finish_samples(color, tri, (px, k), (live, positions), (src, frag_depth, early), &mut r);
+        self.finish_samples(
+            color,
+            tri,
+            (px, k),
+            (live, positions),
+            (src, frag_depth, early),
+            Some(&mut r),
+        );
         r
     }
 
@@ -203,7 +210,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
     /// Steps 5.–7. of a shaded pixel `px` (tile index `k`) for each sample of `live` (bit `s`
     /// for `positions[s]`): the depth write after an `early` test or the late test (at the
     /// shader's depth, or the sample's own), blending, the store and the coverage id; recorded
-    /// in `r`, whose test is failed when no sample was written.
+    /// in `r` if given, whose test is failed when no sample was written. Returns the samples
+    /// written.
     pub(super) fn finish_samples<C: ColorStore + ?Sized>(
         &mut self,
         color: &mut C,
@@ -211,10 +219,11 @@ impl<V: Varyings> Tile<'_, '_, V> {
         (px, k): (TrianglePixel, usize),
         (live, positions): (u32, &[[u8; 2]]),
         (src, frag_depth, early): (Vec4, Option<f32>, bool),
-        r: &mut FragmentRecord<V>,
-    ) {
+        mut r: Option<&mut FragmentRecord<V>>,
+    ) -> u32 {
         let st = self.ctx.state;
         let driver = self.ctx.driver;
+        let mut written = 0;
         for s in (0..positions.len()).filter(|s| live & (1 << s) != 0) {
             let p = s * TILE * TILE + k;
             if st.depth.test {
@@ -232,21 +241,27 @@ impl<V: Varyings> Tile<'_, '_, V> {
                         self.depth[p] = zs;
                     }
                 } else if !test_and_write(&st.depth, zs, &mut self.depth[p]) {
-                    if let Some(m) = r.samples.as_mut() {
+                    if let Some(m) = r.as_mut().and_then(|r| r.samples.as_mut()) {
                         m.passed &= !(1 << s);
                     }
                     continue;
                 }
             }
             self.blend_and_store(color, p, src, tri.primitive);
-            r.written.get_or_insert(color.load(p));
-            if let Some(m) = r.samples.as_mut() {
-                m.written |= 1 << s;
+            written |= 1 << s;
+            if let Some(r) = r.as_mut() {
+                r.written.get_or_insert(color.load(p));
+                if let Some(m) = r.samples.as_mut() {
+                    m.written |= 1 << s;
+                }
             }
         }
-        if r.written.is_none() {
+        if let Some(r) = r
+            && written == 0
+        {
             r.depth_test = DepthOutcome::Failed;
         }
+        written
     }
 }
 

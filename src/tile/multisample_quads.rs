@@ -18,7 +18,7 @@ use prism_shaders::lanes::from_fn4;
 
 use super::multisample::sample_masks;
 use super::reference::record;
-use super::{SetUp, Tile, counts_of};
+use super::{SetUp, Tile};
 use crate::draw::QUAD_ORDER;
 use crate::fragment::{FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
@@ -89,17 +89,16 @@ impl<V: Varyings> Tile<'_, '_, V> {
             };
             self.pixel_inputs(tri, (x, y, at))
         });
-        // The record of each covered lane before its tests, and 3. the early depth test per
-        // covered sample: a lane left with none is a helper.
-        let mut records = from_fn4(|l| {
+        // The traced lane's record before its tests (the only record a quad keeps), and 3. the
+        // early depth test per covered sample: a lane left with none is a helper.
+        let traced = (0..4).find(|&l| masks[l] != 0 && self.traced == Some(pixel(l)));
+        let mut record = traced.map(|l| {
             let (px, k, input, varyings) = &lanes[l];
             let first = masks[l].trailing_zeros() as usize;
-            (masks[l] != 0).then(|| {
-                let stored = st.depth.test.then(|| self.depth[first * TILE * TILE + k]);
-                let mut r = record(tri, *varyings, px.offset, input.frag_coord.z, stored);
-                r.samples = Some(sample_masks(masks[l], positions));
-                r
-            })
+            let stored = st.depth.test.then(|| self.depth[first * TILE * TILE + k]);
+            let mut r = record(tri, *varyings, px.offset, input.frag_coord.z, stored);
+            r.samples = Some(sample_masks(masks[l], positions));
+            r
         });
         let mut live = masks;
         for l in 0..4 {
@@ -109,36 +108,43 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 live[l] = self.samples_passing(tri, (px, driver.as_ref()), k, (masks[l], positions), false);
             }
             lanes[l].2.helper = live[l] == 0;
-            if let Some(r) = records[l].as_mut() {
-                r.samples = r.samples.map(|m| SampleMasks { passed: live[l], ..m });
-                if live[l] == 0 {
-                    r.depth_test = DepthOutcome::Failed;
-                }
+        }
+        if let (Some(l), Some(r)) = (traced, record.as_mut()) {
+            r.samples = r.samples.map(|m| SampleMasks { passed: live[l], ..m });
+            if live[l] == 0 {
+                r.depth_test = DepthOutcome::Failed;
             }
         }
+        // What the covered lanes add to the counts: a lane that no sample passed early fails.
+        let covered = masks.iter().filter(|&&m| m != 0).count() as u64;
+        let shaded = live.iter().filter(|&&m| m != 0).count() as u64;
+        self.stats.fragments_covered += covered;
+        self.stats.fragments_shaded += shaded;
+        self.stats.fragments_depth_failed += covered - shaded;
         // 4. The quad's shading, its four lanes at once, unless all are helpers.
         if live != [0; 4] {
             let [a, b, c, d] = &lanes;
             let outputs = fragment.shade4(&[a.2, b.2, c.2, d.2], [&a.3, &b.3, &c.3, &d.3]);
             for (l, output) in outputs.into_iter().enumerate().filter(|&(l, _)| live[l] != 0) {
                 let (px, k, input, _) = lanes[l];
-                let r = records[l].as_mut().expect("a live lane is covered");
-                // A discarded lane keeps its record without a shader output.
-                if let Some((src, frag_depth)) = output.resolve() {
+                let r = if traced == Some(l) { record.as_mut() } else { None };
+                // A discarded lane is counted so (a traced one keeps no shader output).
+                let Some((src, frag_depth)) = output.resolve() else {
+                    self.stats.fragments_discarded += 1;
+                    continue;
+                };
+                let r = r.map(|r| {
                     r.shader_output = Some(src);
                     r.depth = frag_depth.unwrap_or(input.frag_coord.z);
-                    self.finish_samples(color, tri, (px, k), (live[l], positions), (src, frag_depth, early), r);
+                    r
+                });
+                let finish = (src, frag_depth, early);
+                match self.finish_samples(color, tri, (px, k), (live[l], positions), finish, r) {
+                    0 => self.stats.fragments_depth_failed += 1,
+                    _ => self.stats.fragments_written += 1,
                 }
             }
         }
-        // What each covered lane adds to the counts, and the traced pixel's record.
-        for (l, r) in records.into_iter().enumerate() {
-            let Some(r) = r else { continue };
-            self.stats.fragments_covered += 1;
-            self.stats += counts_of(&r);
-            if self.traced == Some(pixel(l)) {
-                self.records.push(r);
-            }
-        }
+        self.records.extend(record);
     }
 }
