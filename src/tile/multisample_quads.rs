@@ -127,17 +127,16 @@ impl<V: Varyings> Tile<'_, '_, V> {
             let outputs = fragment.shade4(&[a.2, b.2, c.2, d.2], [&a.3, &b.3, &c.3, &d.3]);
             for (l, output) in outputs.into_iter().enumerate().filter(|&(l, _)| live[l] != 0) {
                 let (px, k, input, _) = lanes[l];
-                let r = if traced == Some(l) { record.as_mut() } else { None };
+                let mut r = if traced == Some(l) { record.as_mut() } else { None };
                 // A discarded lane is counted so (a traced one keeps no shader output).
                 let Some((src, frag_depth)) = output.resolve() else {
                     self.stats.fragments_discarded += 1;
                     continue;
                 };
-                let r = r.map(|r| {
+                if let Some(r) = r.as_mut() {
                     r.shader_output = Some(src);
                     r.depth = frag_depth.unwrap_or(input.frag_coord.z);
-                    r
-                });
+                }
                 let finish = (src, frag_depth, early);
                 match self.finish_samples(color, tri, (px, k), (live[l], positions), finish, r) {
                     0 => self.stats.fragments_depth_failed += 1,
