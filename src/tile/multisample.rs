@@ -149,10 +149,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
     {
         let st = self.ctx.state;
         let (px, k, input, varyings) = self.pixel_inputs(tri, (x, y, at));
-        let first = mask.trailing_zeros() as usize;
-        let stored = st.depth.test.then(|| self.depth[first * TILE * TILE + k]);
-        let mut r = record(tri, varyings, px.offset, input.frag_coord.z, stored);
-        r.samples = Some(sample_masks(mask, positions));
+        let mut r = self.sample_record(tri, (px, k, &input, varyings), (mask, positions));
         let driver = self.ctx.driver;
         // 3. The early depth test, per covered sample; no sample left, no shading.
         let early = st.early_z && !FS::Output::WRITES_DEPTH;
@@ -205,6 +202,27 @@ impl<V: Varyings> Tile<'_, '_, V> {
             helper: false,
         };
         (px, k, input, tri.varyings_at(px, at, driver))
+    }
+
+    /// The record of pixel `px` (tile index `k`), with its built-ins `input` and `varyings` from
+    /// [`pixel_inputs`](Self::pixel_inputs), before its tests: the depth stored at its first
+    /// covered sample, and its samples `mask` covered, none failed or written yet.
+    pub(super) fn sample_record(
+        &self,
+        tri: &SetupTriangle<V>,
+        (px, k, input, varyings): (TrianglePixel, usize, &FragmentIn, V),
+        (mask, positions): (u32, &[[u8; 2]]),
+    ) -> FragmentRecord<V> {
+        let first = mask.trailing_zeros() as usize;
+        let stored = self.ctx.state.depth.test.then(|| self.depth[first * TILE * TILE + k]);
+        let mut r = record(tri, varyings, px.offset, input.frag_coord.z, stored);
+        r.samples = Some(SampleMasks {
+            count: positions.len() as u32,
+            covered: mask,
+            passed: mask,
+            written: 0,
+        });
+        r
     }
 
     /// Steps 5.–7. of a shaded pixel `px` (tile index `k`) for each sample of `live` (bit `s`
@@ -415,15 +433,5 @@ impl<V: Varyings> Tile<'_, '_, V> {
         }
         w.len = 0;
         w.pixel = [usize::MAX; 4];
-    }
-}
-
-/// A multisampled fragment's masks before its tests: `mask` covered, none failed or written yet.
-pub(super) fn sample_masks(mask: u32, positions: &[[u8; 2]]) -> SampleMasks {
-    SampleMasks {
-        count: positions.len() as u32,
-        covered: mask,
-        passed: mask,
-        written: 0,
     }
 }

@@ -16,15 +16,13 @@
 
 use prism_shaders::lanes::from_fn4;
 
-use super::multisample::sample_masks;
-use super::reference::record;
 use super::{SetUp, Tile};
 use crate::draw::QUAD_ORDER;
 use crate::fragment::{FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
 use crate::interpolate::Varyings;
 use crate::multisample::{covered, interpolation_offset};
-use crate::raster::{TILE, binned, binned_in};
+use crate::raster::{binned, binned_in};
 use crate::setup::SetupTriangle;
 use crate::trace::{DepthOutcome, SampleMasks};
 
@@ -94,11 +92,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let traced = (0..4).find(|&l| masks[l] != 0 && self.traced == Some(pixel(l)));
         let mut record = traced.map(|l| {
             let (px, k, input, varyings) = &lanes[l];
-            let first = masks[l].trailing_zeros() as usize;
-            let stored = st.depth.test.then(|| self.depth[first * TILE * TILE + k]);
-            let mut r = record(tri, *varyings, px.offset, input.frag_coord.z, stored);
-            r.samples = Some(sample_masks(masks[l], positions));
-            r
+            self.sample_record(tri, (*px, *k, input, *varyings), (masks[l], positions))
         });
         let mut live = masks;
         for l in 0..4 {
