@@ -26,8 +26,8 @@ use crate::draw::{Draw, FragmentsOf, Program};
 use crate::framebuffer::{ColorFormat, Framebuffer};
 use crate::interpolate::MAX_COMPONENTS;
 use crate::interpolate::Varyings;
-use crate::raster::{ChunkBins, TileBins};
-use crate::setup::{Edge, SetupTriangle, WindowVertex};
+use crate::raster::{ChunkBins, TileBins, TileGrid};
+use crate::setup::{Edge, SetupParams, SetupTriangle, WindowVertex};
 use crate::state::State;
 use crate::stats::{DrawStats, StageTimes};
 use crate::texture::SimdLevel;
@@ -308,13 +308,7 @@ fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool, const FLOAT: bool>(
         Target::Bins(fb, _) => fb,
     };
     let (volume, params, depth_bounds) = prepare(fb, state)?;
-    if params.driver.is_some() && P::Varyings::COMPONENTS > MAX_COMPONENTS {
-        return Err(DrawError::State(format!(
-            "the {} interpolation model takes varyings of at most {MAX_COMPONENTS} components, not {}",
-            state.interpolation.name(),
-            P::Varyings::COMPONENTS
-        )));
-    }
+    check_driver_components(&params, state, P::Varyings::COMPONENTS)?;
     let (triangles, mut report) = assemble(draw)?;
     if triangles.is_empty() {
         return Ok((report, None));
@@ -356,19 +350,7 @@ fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool, const FLOAT: bool>(
             return Ok((report, None));
         }
     };
-    let ctx = TileContext {
-        state,
-        grid,
-        trace,
-        depth_bounds,
-        // A driver's interpolation is modelled on the reference path only.
-        path: match params.driver {
-            None => pipeline.path,
-            Some(_) => ShadingPath::Reference,
-        },
-        simd: pipeline.simd,
-        driver: params.driver.map(|d| d.frame()),
-    };
+    let ctx = tile_context(pipeline, state, &params, (grid, trace, depth_bounds));
     let fragment = FragmentsOf::new(&draw.program);
     let (stats, mut traced) = draw_tiles::<_, _, REFERENCE, FLOAT>(
         fb,
@@ -386,6 +368,39 @@ fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool, const FLOAT: bool>(
     scratch.typed.insert(TypeId::of::<P::Varyings>(), typed);
     report.times = stage_times([t0, t1, t2, t3, t4]);
     Ok((report, traced))
+}
+
+/// A driver's interpolation model takes at most `MAX_COMPONENTS` varyings components.
+fn check_driver_components(params: &SetupParams, state: &State, components: usize) -> Result<(), DrawError> {
+    if params.driver.is_some() && components > MAX_COMPONENTS {
+        return Err(DrawError::State(format!(
+            "the {} interpolation model takes varyings of at most {MAX_COMPONENTS} components, not {components}",
+            state.interpolation.name(),
+        )));
+    }
+    Ok(())
+}
+
+/// What every tile of a draw shares; a driver's interpolation is modelled on the reference
+/// path only.
+fn tile_context<'a>(
+    pipeline: &Pipeline,
+    state: &'a State,
+    params: &SetupParams,
+    (grid, trace, depth_bounds): (TileGrid, Option<(u32, u32)>, (f32, f32)),
+) -> TileContext<'a> {
+    TileContext {
+        state,
+        grid,
+        trace,
+        depth_bounds,
+        path: match params.driver {
+            None => pipeline.path,
+            Some(_) => ShadingPath::Reference,
+        },
+        simd: pipeline.simd,
+        driver: params.driver.map(|d| d.frame()),
+    }
 }
 
 /// Primitive assembly with its checks (the triangle limit, every index in range): the API

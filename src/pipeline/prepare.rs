@@ -14,25 +14,7 @@ pub(super) fn prepare(fb: &Framebuffer, state: &State) -> Result<(ClipVolume, Se
     let vp = state
         .viewport
         .unwrap_or(crate::state::Viewport::full(fb.width(), fb.height()));
-    let limit = crate::framebuffer::MAX_SIDE as i32 * 4;
-    if vp.width == 0
-        || vp.height == 0
-        || vp.width > crate::framebuffer::MAX_SIDE
-        || vp.height > crate::framebuffer::MAX_SIDE
-    {
-        return Err(DrawError::State(format!(
-            "viewport size {}x{} must be 1 to {} per side",
-            vp.width,
-            vp.height,
-            crate::framebuffer::MAX_SIDE
-        )));
-    }
-    if vp.x.unsigned_abs() > limit.unsigned_abs() || vp.y.unsigned_abs() > limit.unsigned_abs() {
-        return Err(DrawError::State(format!(
-            "viewport origin ({}, {}) is beyond ±{limit}",
-            vp.x, vp.y
-        )));
-    }
+    check_viewport(&vp)?;
     let (n, f) = state.depth_range;
     if !(n.is_finite() && f.is_finite()) {
         return Err(DrawError::State(format!("depth range ({n}, {f}) is not finite")));
@@ -56,7 +38,54 @@ pub(super) fn prepare(fb: &Framebuffer, state: &State) -> Result<(ClipVolume, Se
         guard_x: GUARD_BAND_PIXELS / 2.0 / half.0,
         guard_y: GUARD_BAND_PIXELS / 2.0 / half.1,
     };
-    // Pixels that can be written: viewport ∩ framebuffer ∩ scissor.
+    let params = SetupParams {
+        window,
+        fill_rule: state.fill_rule,
+        front_face: state.front_face,
+        cull_front: state.cull == CullMode::Front,
+        cull_back: state.cull == CullMode::Back,
+        scissor: writable_rect(fb, state, &vp),
+        driver: match state.interpolation {
+            Interpolation::Exact => None,
+            Interpolation::Llvmpipe {
+                first_vertex_convention,
+            } => Some(DriverSetup::new(
+                &window,
+                fb.height(),
+                fb.samples(),
+                first_vertex_convention,
+            )),
+        },
+    };
+    Ok((volume, params, (n.min(f) as f32, n.max(f) as f32)))
+}
+
+/// The viewport's size (1 to `MAX_SIDE` a side) and origin (within four times that of 0).
+fn check_viewport(vp: &crate::state::Viewport) -> Result<(), DrawError> {
+    let limit = crate::framebuffer::MAX_SIDE as i32 * 4;
+    if vp.width == 0
+        || vp.height == 0
+        || vp.width > crate::framebuffer::MAX_SIDE
+        || vp.height > crate::framebuffer::MAX_SIDE
+    {
+        return Err(DrawError::State(format!(
+            "viewport size {}x{} must be 1 to {} per side",
+            vp.width,
+            vp.height,
+            crate::framebuffer::MAX_SIDE
+        )));
+    }
+    if vp.x.unsigned_abs() > limit.unsigned_abs() || vp.y.unsigned_abs() > limit.unsigned_abs() {
+        return Err(DrawError::State(format!(
+            "viewport origin ({}, {}) is beyond ±{limit}",
+            vp.x, vp.y
+        )));
+    }
+    Ok(())
+}
+
+/// The pixels that can be written: viewport ∩ framebuffer ∩ scissor.
+fn writable_rect(fb: &Framebuffer, state: &State, vp: &crate::state::Viewport) -> [i32; 4] {
     let mut rect = [
         vp.x.max(0),
         vp.y.max(0),
@@ -71,24 +100,5 @@ pub(super) fn prepare(fb: &Framebuffer, state: &State) -> Result<(ClipVolume, Se
             rect[3].min(s.y.saturating_add(s.height as i32)),
         ];
     }
-    let params = SetupParams {
-        window,
-        fill_rule: state.fill_rule,
-        front_face: state.front_face,
-        cull_front: state.cull == CullMode::Front,
-        cull_back: state.cull == CullMode::Back,
-        scissor: rect,
-        driver: match state.interpolation {
-            Interpolation::Exact => None,
-            Interpolation::Llvmpipe {
-                first_vertex_convention,
-            } => Some(DriverSetup::new(
-                &window,
-                fb.height(),
-                fb.samples(),
-                first_vertex_convention,
-            )),
-        },
-    };
-    Ok((volume, params, (n.min(f) as f32, n.max(f) as f32)))
+    rect
 }

@@ -251,23 +251,44 @@ fn setup_chunk<V: Varyings, const DRIVER: bool>(
                 stats.triangles_clipped += 1;
                 win.clear();
                 win.extend(poly.iter().map(|v| window_vertex::<DRIVER>(v.clip, params)));
-                // The clipped polygon is convex: fan it from its first vertex.
-                for i in 1..poly.len().saturating_sub(1) {
-                    stats.clip_pieces += 1;
-                    emit_triangle(
-                        (
-                            [&win[0], &win[i], &win[i + 1]],
-                            driver_of_f64([poly[0].clip, poly[i].clip, poly[i + 1].clip]),
-                        ),
-                        [&poly[0].varyings, &poly[i].varyings, &poly[i + 1].varyings],
-                        primitive,
-                        params,
-                        &mut stats,
-                        (out, &mut edges),
-                    );
-                }
+                emit_fan(
+                    (&poly, &win, &driver_of_f64),
+                    primitive,
+                    params,
+                    &mut stats,
+                    (out, &mut edges),
+                );
             }
         }
     }
     stats
+}
+
+/// The clipped polygon `poly` (its window positions `win`) as triangles: it is convex, so a
+/// fan from its first vertex.
+fn emit_fan<V: Varyings>(
+    (poly, win, driver_of_f64): (
+        &[ClipVertex<V>],
+        &[WindowVertex],
+        &impl Fn([DVec4; 3]) -> Option<[[f32; 4]; 3]>,
+    ),
+    primitive: u32,
+    params: &SetupParams,
+    stats: &mut DrawStats,
+    (out, edges): (&mut Vec<SetupTriangle<V>>, &mut Option<&mut Vec<[Edge; 3]>>),
+) {
+    for i in 1..poly.len().saturating_sub(1) {
+        stats.clip_pieces += 1;
+        emit_triangle(
+            (
+                [&win[0], &win[i], &win[i + 1]],
+                driver_of_f64([poly[0].clip, poly[i].clip, poly[i + 1].clip]),
+            ),
+            [&poly[0].varyings, &poly[i].varyings, &poly[i + 1].varyings],
+            primitive,
+            params,
+            stats,
+            (out, edges),
+        );
+    }
 }
