@@ -11,12 +11,11 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use glam::{Vec3, Vec4};
-use toml::Spanned;
+use prism_scene_file::Spanned;
 
 use prism::texture::layout::MAX_RESAMPLED_SIZE;
 use prism::texture::{Filter, Layout};
 
-use crate::file::{BackgroundFile, CameraFile, EnvironmentFile, LightFile, PipelineFile, SceneFile};
 use crate::limits::{MAX_LIGHTS, MAX_OBJECTS, MAX_THREADS};
 use crate::{
     Background, BlendMode, Camera, EnvironmentSource, LightKind, LightSpec, Origin, Scene, SceneError, Settings, Site,
@@ -24,6 +23,7 @@ use crate::{
     parse_filter_model, parse_interpolation,
 };
 use objects::convert_objects;
+use prism_scene_file::{BackgroundFile, CameraFile, EnvironmentFile, LightFile, PipelineFile, SceneFile};
 
 /// Validation context: the text (for spans), the file name and the folder paths are relative to.
 pub(crate) struct Ctx<'a> {

@@ -31,18 +31,18 @@
 //! column, and the key; unknown keys are errors.
 //!
 //! ## Files
-//! - `file.rs`: the file as written, deserialized by serde (unknown keys refused).
+//! - the `prism-scene-file` crate (`scene-file/`): the file as written, deserialized by serde
+//!   (unknown keys refused).
 //! - `convert.rs`: the file checked, with its defaults filled in, into the model.
 //! - `model.rs`: the checked scene ([`Scene`], [`Camera`], [`Object`], [`LightSpec`], …).
 //! - `error.rs`: [`SceneError`] and its [`Origin`] (file, line, column).
 //! - `limits.rs`: what a scene may ask for, and the memory estimate checked before loading.
 //! - `render/`: the CPU render of a scene ([`render::prepare`], then [`render::render_prepared`]).
-//! - `trace.rs`: one pixel followed through the frame, fragment by fragment ([`trace::trace_pixel`]).
+//! - `trace/`: one pixel followed through the frame, fragment by fragment ([`trace::trace_pixel`]).
 //! - `views.rs`: debug views, each a fragment closure over the same pipeline ([`views::render_view`]).
 
 mod convert;
 mod error;
-mod file;
 pub mod limits;
 mod model;
 pub mod render;
@@ -59,7 +59,7 @@ pub use model::{
 };
 
 use convert::{Ctx, convert};
-use file::SceneFile;
+use prism_scene_file::SceneFile;
 
 /// The default scene, compiled into the binary: `prism render` with no scene draws it.
 pub const DEFAULT_SCENE: &str = include_str!("../../assets/scenes/chromatic.toml");
@@ -101,7 +101,7 @@ impl Scene {
             key: None,
             message,
         })?;
-        let raw: SceneFile = toml::from_str(text).map_err(|e| {
+        let raw: SceneFile = prism_scene_file::parse(text).map_err(|e| {
             let (line, column) = e.span().map_or((0, 0), |s| line_column(text, s.start));
             SceneError {
                 origin: Origin {

@@ -4,15 +4,15 @@
 use std::ops::Range;
 
 use glam::{EulerRot, Mat4, Quat, Vec3, Vec4};
+use prism_scene_file::Spanned;
 use prism_shaders::materials::AIR;
 use prism_shaders::{Material, PhongMaterial};
-use toml::Spanned;
 
 use prism::mesh::{MAX_MESH_TRIANGLES, Mesh};
 
 use super::{Ctx, spanned_parse};
-use crate::file::{MeshFile, ObjectFile, PhongFile, Scale, TransformFile};
 use crate::{MeshSource, Object, Optics, Origin, SceneError, ShaderName, parse_cull};
+use prism_scene_file::{MeshFile, ObjectFile, PhongFile, Scale, TransformFile};
 
 /// `[[objects]]`: every entry in file order; a scene needs at least one.
 pub(super) fn convert_objects(ctx: &Ctx, objects: Vec<ObjectFile>) -> Result<Vec<Object>, SceneError> {

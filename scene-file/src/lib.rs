@@ -1,15 +1,24 @@
 //! The scene file as written: TOML tables deserialized by serde, every unknown key an error.
 //!
-//! These types mirror the file one to one; [`super::Scene::from_toml`] checks them and turns them
-//! into a [`super::Scene`]. Values that are checked after parsing (names, paths, sizes) are kept
+//! These types mirror the file one to one; `prism-scene`'s `Scene::from_toml` checks them and
+//! turns them into a scene. Values that are checked after parsing (names, paths, sizes) are kept
 //! [`Spanned`], so their errors point at the line that holds them.
+//!
+//! A crate of its own so that the deserializers serde derives, which run once a file, are
+//! compiled at a low optimisation level and beside the pipeline rather than after it (the
+//! top `Cargo.toml`).
 
 use std::path::PathBuf;
 
 use serde::Deserialize;
-use toml::Spanned;
+pub use toml::Spanned;
 
 use prism_oracle::Tolerance;
+
+/// The whole file, parsed from its text: toml's error (with its span) on bad input.
+pub fn parse(text: &str) -> Result<SceneFile, toml::de::Error> {
+    toml::from_str(text)
+}
 
 /// The whole file.
 #[derive(Debug, Deserialize)]
