@@ -368,6 +368,11 @@ pub struct State {
     /// The arithmetic of interpolation: prism's own (the default), or a driver's, to compare
     /// with that driver.
     pub interpolation: Interpolation,
+    /// Not a GL state: every component of every vertex's varyings moved this many ulps (units
+    /// in the last place, towards +∞ for positive counts) after the vertex stage. 0, the
+    /// default, is GL's pipeline. A probe of a pixel's conditioning: how far the vertex
+    /// stage's last bit, which drivers round differently, moves it (`prism compare`).
+    pub varyings_ulps: i32,
 }
 
 impl Default for State {
@@ -386,6 +391,7 @@ impl Default for State {
             interpolation: Interpolation::Exact,
             object_id: 0,
             centroid: false,
+            varyings_ulps: 0,
         }
     }
 }

@@ -67,6 +67,40 @@ where
     }
 }
 
+/// Every component of every vertex's varyings moved `ulps` units in the last place, towards +∞
+/// for positive `ulps` ([`State::varyings_ulps`](crate::state::State::varyings_ulps)): not a GL
+/// step, a probe of how much a pixel depends on the vertex stage's last bit.
+pub fn nudge_varyings<V: Varyings>(shaded: &mut [ShadedVertex<V>], ulps: i32) {
+    let mut components = vec![0.0; V::COMPONENTS];
+    for v in shaded {
+        v.varyings.write_components(&mut components);
+        for c in &mut components {
+            *c = ulps_away(*c, ulps);
+        }
+        v.varyings = V::from_components(&components);
+    }
+}
+
+/// `x` moved `ulps` steps along the ordered f32 values: `f32::next_up` (`next_down` for
+/// negative counts) applied `|ulps|` times, in constant time. ±0 are one value (either moves to
+/// the smallest subnormal of the step's sign), the infinities are the ends, NaN stays NaN.
+pub fn ulps_away(x: f32, ulps: i32) -> f32 {
+    if x.is_nan() || ulps == 0 {
+        return x;
+    }
+    // The f32 values in order as integers: the magnitude's bits, negated for negative values.
+    let infinity = i64::from(f32::INFINITY.to_bits());
+    let bits = x.to_bits();
+    let magnitude = i64::from(bits & 0x7fff_ffff);
+    let key = if bits >> 31 == 0 { magnitude } else { -magnitude };
+    let moved = (key + i64::from(ulps)).clamp(-infinity, infinity);
+    if moved >= 0 {
+        f32::from_bits(moved as u32)
+    } else {
+        -f32::from_bits((-moved) as u32)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -86,5 +120,63 @@ mod tests {
                 .enumerate()
                 .all(|(i, v)| v.clip.x == i as f32 && v.varyings == 2.0 * i as f32)
         );
+    }
+}
+
+#[cfg(test)]
+mod ulps_tests {
+    use super::ulps_away;
+
+    /// Against `next_up` and `next_down` applied one step at a time, on the values where the
+    /// order of the f32s has its seams.
+    #[test]
+    fn ulps_away_is_next_up_repeated() {
+        let mut values = vec![
+            0.0,
+            -0.0,
+            f32::from_bits(1),
+            -f32::from_bits(1),
+            f32::MIN_POSITIVE,
+            -f32::MIN_POSITIVE,
+            f32::from_bits(0x007f_ffff),
+            1.0,
+            -1.0,
+            0.99999994,
+            f32::MAX,
+            -f32::MAX,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            171.37,
+            -3.5e-20,
+        ];
+        let mut seed = 0x9e37_79b9u32;
+        for _ in 0..2000 {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            let v = f32::from_bits(seed);
+            if !v.is_nan() {
+                values.push(v);
+            }
+        }
+        for &x in &values {
+            for ulps in -40..=40i32 {
+                let step = |v: f32| if ulps > 0 { v.next_up() } else { v.next_down() };
+                let expected = (0..ulps.unsigned_abs()).fold(x, |v, _| step(v));
+                let got = ulps_away(x, ulps);
+                // ±0 are one value here; `next_up(-0.0)` and `next_up(0.0)` agree on everything else.
+                let same = got.to_bits() == expected.to_bits() || (got == 0.0 && expected == 0.0);
+                assert!(
+                    same,
+                    "{x:e} ({:#x}) by {ulps}: {got:e} against {expected:e}",
+                    x.to_bits()
+                );
+            }
+        }
+        assert!(ulps_away(f32::NAN, 5).is_nan());
+        assert_eq!(ulps_away(1.0, i32::MAX), f32::INFINITY);
+        assert_eq!(ulps_away(-1.0, i32::MIN), f32::NEG_INFINITY);
+        assert_eq!(ulps_away(1.0, i32::MIN), -4.0);
+        assert_eq!(ulps_away(-0.0, 0).to_bits(), (-0.0f32).to_bits());
     }
 }

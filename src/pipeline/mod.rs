@@ -33,7 +33,7 @@ use crate::stats::{DrawStats, StageTimes};
 use crate::texture::SimdLevel;
 use crate::tile::{ShadingPath, TileContext};
 use crate::trace::PixelTrace;
-use crate::vertex::{ShadedVertex, shade_vertices_into};
+use crate::vertex::{ShadedVertex, nudge_varyings, shade_vertices_into};
 
 mod prepare;
 mod stages;
@@ -320,6 +320,9 @@ fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool, const FLOAT: bool>(
 
     let t0 = Instant::now();
     shade_vertices_into(draw.vertices, &|a: &A| draw.program.vertex(a), &mut typed.shaded);
+    if state.varyings_ulps != 0 {
+        nudge_varyings(&mut typed.shaded, state.varyings_ulps);
+    }
     report.stats.vertices_shaded = typed.shaded.len() as u64;
     let t1 = Instant::now();
     window_positions(&typed.shaded, &volume, &params, &mut scratch.window);

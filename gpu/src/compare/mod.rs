@@ -86,6 +86,12 @@ pub struct PixelExplanation {
     pub triangles: Option<[u32; 2]>,
     /// What the CPU pipeline did there, fragment by fragment.
     pub fragments: Vec<TracedFragment>,
+    /// How far (in steps, the largest over the channels) the CPU's pixel moves when every
+    /// vertex's varyings move one ulp up, and one down ([`State::varyings_ulps`]): the
+    /// pixel's sensitivity to the vertex stage's last bit, which drivers round their own way.
+    ///
+    /// [`State::varyings_ulps`]: prism::state::State::varyings_ulps
+    pub conditioning: [u8; 2],
 }
 
 /// A scene compared on both sides.
@@ -313,8 +319,14 @@ fn explain_worst(
         let (&a, &b) = (cpu.primitives.get(i)?, gpu.primitives.get(i)?);
         same_object.then_some([a, b])
     };
+    let worst: Vec<_> = report.worst.iter().filter(|w| w.diff > 0).take(explain).collect();
+    if worst.is_empty() {
+        return Ok(Vec::new());
+    }
+    let nudged = |ulps| render_cpu(&with_varyings_ulps(p, ulps), render_options).map(|(image, _)| image);
+    let (up, down) = (nudged(1)?, nudged(-1)?);
     let mut explanations = Vec::new();
-    for w in report.worst.iter().filter(|w| w.diff > 0).take(explain) {
+    for w in worst {
         // The report's rows are top row first; GL's window origin is the lower left.
         let window = (w.x, p.height - 1 - w.y);
         let (_, fragments) = trace_pixel(p, render_options, window).map_err(CompareSceneError::Render)?;
@@ -325,9 +337,35 @@ fn explain_worst(
             triangles: triangles(w.x, w.y),
             gpu: w.b,
             fragments,
+            conditioning: [&up, &down].map(|image| steps_apart(image, (w.x, w.y), w.a)),
         });
     }
     Ok(explanations)
+}
+
+/// `p` with every draw's vertex outputs moved `ulps` ulps ([`State::varyings_ulps`]).
+///
+/// [`State::varyings_ulps`]: prism::state::State::varyings_ulps
+fn with_varyings_ulps(p: &PreparedScene, ulps: i32) -> PreparedScene {
+    let mut p = p.clone();
+    for state in p
+        .objects
+        .iter_mut()
+        .map(|o| &mut o.state)
+        .chain(p.sky.iter_mut().map(|s| &mut s.state))
+    {
+        state.varyings_ulps = ulps;
+    }
+    p
+}
+
+/// The largest channel difference between `image`'s pixel at `(x, y)` (top row first) and
+/// `rgba`.
+fn steps_apart(image: &Rgba8Image, (x, y): (u32, u32), rgba: [u8; 4]) -> u8 {
+    let i = ((y * image.width + x) * 4) as usize;
+    image.data.get(i..i + 4).map_or(u8::MAX, |p| {
+        p.iter().zip(rgba).map(|(&a, b)| a.abs_diff(b)).max().unwrap_or(0)
+    })
 }
 
 /// Both sides sample as the peer does; the filter is the scene's, the CPU's arithmetic the one
@@ -438,9 +476,46 @@ impl std::fmt::Display for PixelExplanation {
         if e.fragments.is_empty() {
             writeln!(f, "    no CPU fragment here: the CPU shows the clear colour")?;
         }
+        writeln!(f, "    {}", e.conditioning_text())?;
         for fr in &e.fragments {
             writeln!(f, "{fr}")?;
         }
         Ok(())
+    }
+}
+
+impl PixelExplanation {
+    /// The conditioning in words: how far the vertex stage's last bit moves this pixel, and
+    /// whether that is as far as half the two sides' difference (then the drivers' rounding of
+    /// the vertex shader decides the pixel, whatever the later stages do).
+    pub fn conditioning_text(&self) -> String {
+        let [up, down] = self.conditioning;
+        let apart = self
+            .cpu
+            .iter()
+            .zip(self.gpu)
+            .map(|(&a, b)| a.abs_diff(b))
+            .max()
+            .unwrap_or(0);
+        let moved = up.max(down);
+        let verdict = if moved == 0 {
+            "well conditioned: the difference is not the vertex stage's last bit"
+        } else if 2 * u32::from(moved) >= u32::from(apart) {
+            "ill-conditioned: the vertex stage's last bit, which drivers round their own way, moves it as far as half the difference"
+        } else {
+            "the vertex stage's last bit moves it less than half the difference"
+        };
+        let steps = |n: u8| {
+            if n == 1 {
+                "1 step".to_string()
+            } else {
+                format!("{n} steps")
+            }
+        };
+        format!(
+            "conditioning: every vertex's varyings one ulp up move it {}, one down {}: {verdict}",
+            steps(up),
+            steps(down)
+        )
     }
 }

@@ -14,6 +14,7 @@ use prism_gpu::{Backend, GpuError, GpuRenderer};
 use prism_scene::Scene;
 use prism_scene::render::prepare;
 
+mod conditioning;
 mod fill_rule;
 mod sampling;
 
@@ -92,7 +93,9 @@ fn compare_all(backend: Backend) {
         // In the driver's own arithmetic (interpolation, texture filtering, blending), the
         // lecture's scenes agree to a step but for one pixel at most (the Fresnel torus's
         // silhouette pixel (171, 99), where `Ratio` 1.50 extrapolates a lookup on a black and
-        // white texel edge), and to 0.05/255 on average.
+        // white texel edge), and to 0.05/255 on average. A pixel over 2 steps must be explained:
+        // the two sides kept different triangles, or it is ill-conditioned (one ulp of the
+        // vertex stage's outputs moves it at least half as far; (171, 99) moves 5 steps).
         let over_two = r.histogram.iter().filter(|b| b.min > 2).map(|b| b.count).sum::<u64>();
         let means = [
             r.channels.r.mean,
@@ -100,6 +103,14 @@ fn compare_all(backend: Backend) {
             r.channels.b.mean,
             r.channels.a.mean,
         ];
+        for e in &c.explanations {
+            let apart = e.cpu.iter().zip(e.gpu).map(|(&a, b)| a.abs_diff(b)).max().unwrap_or(0);
+            let other_triangle = matches!(e.triangles, Some([a, b]) if a != b);
+            let moved = e.conditioning.into_iter().max().unwrap_or(0);
+            if apart > 2 && !other_triangle && 2 * u32::from(moved) < u32::from(apart) {
+                failures.push(format!("{}: a pixel {apart} steps apart not explained:\n{e}", c.scene));
+            }
+        }
         if c.interpolation != "llvmpipe" && c.interpolation != "llvmpipe-last-vertex" {
             failures.push(format!(
                 "{}: interpolation {}, not llvmpipe's",
