@@ -196,12 +196,7 @@ pub fn compare_with_peer(
     p.filter_model = options.filter_model.unwrap_or_else(|| peer.filter_model(seamless));
     let arithmetic = options.blend_arithmetic.unwrap_or_else(|| peer.blend_arithmetic());
     let interpolation = options.interpolation.unwrap_or_else(|| peer.interpolation());
-    for state in p
-        .objects
-        .iter_mut()
-        .map(|o| &mut o.state)
-        .chain(p.sky.iter_mut().map(|s| &mut s.state))
-    {
+    for state in p.states_mut() {
         state.interpolation = interpolation;
     }
     for o in &mut p.objects {
@@ -348,12 +343,7 @@ fn explain_worst(
 /// [`State::varyings_ulps`]: prism::state::State::varyings_ulps
 fn with_varyings_ulps(p: &PreparedScene, ulps: i32) -> PreparedScene {
     let mut p = p.clone();
-    for state in p
-        .objects
-        .iter_mut()
-        .map(|o| &mut o.state)
-        .chain(p.sky.iter_mut().map(|s| &mut s.state))
-    {
+    for state in p.states_mut() {
         state.varyings_ulps = ulps;
     }
     p
@@ -389,11 +379,8 @@ fn cube_map_modes(p: &PreparedScene) -> CubeMapModes {
 pub fn like_the_peer(p: &PreparedScene, rule: FillRule, seamless: bool) -> PreparedScene {
     let mut p = p.clone();
     p.seamless = seamless;
-    for o in &mut p.objects {
-        o.state.fill_rule = rule;
-    }
-    if let Some(sky) = &mut p.sky {
-        sky.state.fill_rule = rule;
+    for state in p.states_mut() {
+        state.fill_rule = rule;
     }
     p
 }

@@ -40,11 +40,8 @@ impl Peer for Nudged {
     }
     fn render(&self, p: &PreparedScene) -> Result<(Rgba8Image, CoverageImage), CompareSceneError> {
         let mut p = p.clone();
-        for o in &mut p.objects {
-            o.state.varyings_ulps = self.ulps;
-        }
-        if let Some(sky) = &mut p.sky {
-            sky.state.varyings_ulps = self.ulps;
+        for state in p.states_mut() {
+            state.varyings_ulps = self.ulps;
         }
         let pipeline = prism_scene::render::pipeline(None).map_err(CompareSceneError::Render)?;
         let options = RenderOptions {

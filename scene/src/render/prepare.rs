@@ -221,6 +221,12 @@ fn prepare_with(scene: &Scene, loaded: Option<&PreparedScene>) -> Result<Prepare
 }
 
 impl PreparedScene {
+    /// Every draw's state: the objects' in order, then the sky's.
+    pub fn states_mut(&mut self) -> impl Iterator<Item = &mut State> {
+        let sky = self.sky.iter_mut().map(|s| &mut s.state);
+        self.objects.iter_mut().map(|o| &mut o.state).chain(sky)
+    }
+
     /// Whether the sky box can be drawn after the objects, behind them, with the same image:
     /// when every object is opaque (no blending, or `ONE, ZERO`, which replaces a finite
     /// colour) and depth-tested `LESS` with writes against the cleared depth of 1. Then each sample an object covered holds that object's colour
