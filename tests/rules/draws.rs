@@ -1,4 +1,5 @@
-//! A draw as a whole: degenerate input, errors that draw nothing, the counts, and the trace.
+//! A draw as a whole: degenerate input, errors that draw nothing, the counts, the trace, and
+//! the conditioning probe (`State::varyings_ulps`).
 
 use crate::common::{H, W, coverage_counts, fb, quad};
 use glam::{Mat4, Vec3, Vec4};
@@ -359,4 +360,49 @@ fn fuzz_ill_conditioned_sliver_keeps_varyings_finite() {
         },
     );
     Pipeline::new().draw(&mut f, &state, &draw).unwrap();
+}
+
+/// `State::varyings_ulps` moves every varyings component of every vertex that many ulps after
+/// the vertex stage, on both per-pixel paths: a constant varying (which
+/// interpolates exactly at `w = 1`) reaches every fragment moved, and 0 leaves it as it is.
+#[test]
+fn varyings_ulps_move_every_vertex_output() {
+    use prism::ShadingPath;
+    use prism::vertex::ulps_away;
+    let constant = Vec4::new(1.0, -2.0, 0.0, f32::from_bits(3));
+    let geo = quad(4.0, 4.0, f64::from(W) - 4.0, f64::from(H) - 4.0, 0.0);
+    for ulps in [0, 1, -1, 3, -40] {
+        for path in [ShadingPath::Reference, ShadingPath::Fast] {
+            let mut f = fb(ColorFormat::Rgba32Float);
+            let state = State {
+                varyings_ulps: ulps,
+                ..State::default()
+            };
+            Pipeline::new()
+                .with_path(path)
+                .draw(
+                    &mut f,
+                    &state,
+                    &Draw::dynamic(&geo.0, &geo.1, &|&p: &Vec4| (p, constant), &|_, &c: &Vec4| c),
+                )
+                .unwrap();
+            let expected = constant.to_array().map(|c| ulps_away(c, ulps).to_bits());
+            let mut covered = 0;
+            for y in 0..H {
+                for x in 0..W {
+                    let c = f.color_at(x, y);
+                    if c.x == 0.0 {
+                        continue; // not covered: the clear colour
+                    }
+                    covered += 1;
+                    assert_eq!(
+                        c.to_array().map(f32::to_bits),
+                        expected,
+                        "({x}, {y}) by {ulps} on {path:?}"
+                    );
+                }
+            }
+            assert!(covered > (W * H / 4) as usize, "{covered} pixels by {ulps}");
+        }
+    }
 }
