@@ -121,11 +121,6 @@ mod tests {
                 .all(|(i, v)| v.clip.x == i as f32 && v.varyings == 2.0 * i as f32)
         );
     }
-}
-
-#[cfg(test)]
-mod ulps_tests {
-    use super::ulps_away;
 
     /// Against `next_up` and `next_down` applied one step at a time, on the values where the
     /// order of the f32s has its seams.

@@ -22,9 +22,12 @@ pub(super) fn with_varyings_ulps(p: &PreparedScene, ulps: i32) -> PreparedScene 
 /// `rgba`.
 pub(super) fn steps_apart(image: &Rgba8Image, (x, y): (u32, u32), rgba: [u8; 4]) -> u8 {
     let i = ((y * image.width + x) * 4) as usize;
-    image.data.get(i..i + 4).map_or(u8::MAX, |p| {
-        p.iter().zip(rgba).map(|(&a, b)| a.abs_diff(b)).max().unwrap_or(0)
-    })
+    image.data.get(i..i + 4).map_or(u8::MAX, |p| channel_steps(p, rgba))
+}
+
+/// The largest of the channels' differences between `a` and `b`.
+fn channel_steps(a: &[u8], b: [u8; 4]) -> u8 {
+    a.iter().zip(b).map(|(&a, b)| a.abs_diff(b)).max().unwrap_or(0)
 }
 
 impl PixelExplanation {
@@ -33,13 +36,7 @@ impl PixelExplanation {
     /// the vertex shader decides the pixel, whatever the later stages do).
     pub fn conditioning_text(&self) -> String {
         let [up, down] = self.conditioning;
-        let apart = self
-            .cpu
-            .iter()
-            .zip(self.gpu)
-            .map(|(&a, b)| a.abs_diff(b))
-            .max()
-            .unwrap_or(0);
+        let apart = channel_steps(&self.cpu, self.gpu);
         let moved = up.max(down);
         let verdict = if moved == 0 {
             "well conditioned: the difference is not the vertex stage's last bit"
