@@ -66,6 +66,18 @@ pub fn interpolation_offset(centroid: bool, (mask, positions): (u32, &[[u8; 2]])
     offset_from_centre(positions[mask.trailing_zeros() as usize])
 }
 
+/// The samples of a sample mask (bit `s` for sample `s`), lowest first.
+#[inline(always)]
+pub fn samples_of(mut mask: u32) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        (mask != 0).then(|| {
+            let s = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            s
+        })
+    })
+}
+
 /// The samples of window pixel `(x, y)` inside the triangle with (fill-rule biased) `edges`,
 /// as a bit mask (bit `s` for `positions[s]`): `E(p) ≥ 0` for all three edges at each position
 /// `p`, in the snapped sub-pixel grid, exactly.
@@ -137,6 +149,15 @@ pub fn resolve_f32(samples: impl Iterator<Item = Vec4>) -> Vec4 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn samples_of_lists_the_set_bits_lowest_first() {
+        let masks = (0..=0xffffu32).chain([0x8000_0000, 0xffff_ffff, 0x8000_0001, 0xdead_beef]);
+        for mask in masks {
+            let expected: Vec<usize> = (0..32).filter(|s| mask & (1 << s) != 0).collect();
+            assert_eq!(samples_of(mask).collect::<Vec<_>>(), expected, "{mask:#x}");
+        }
+    }
 
     #[test]
     fn positions_are_distinct_inside_the_pixel_and_centred_on_average() {

@@ -21,7 +21,7 @@ use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
 use crate::interpolate::Varyings;
 use crate::interpolate::driver::DriverFrame;
-use crate::multisample::{covered, interpolation_offset, offset_from_centre, row_spans};
+use crate::multisample::{covered, interpolation_offset, offset_from_centre, row_spans, samples_of};
 use crate::raster::{TILE, binned, binned_in};
 use crate::setup::{SetupTriangle, TrianglePixel};
 use crate::stats::DrawStats;
@@ -242,7 +242,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let st = self.ctx.state;
         let driver = self.ctx.driver;
         let mut written = 0;
-        for s in (0..positions.len()).filter(|s| live & (1 << s) != 0) {
+        for s in samples_of(live) {
             let p = s * TILE * TILE + k;
             if st.depth.test {
                 let zs = frag_depth.unwrap_or_else(|| {
@@ -391,7 +391,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
     ) -> u32 {
         let func = self.ctx.state.depth.func;
         let mut live = mask;
-        for s in (0..positions.len()).filter(|s| mask & (1 << s) != 0) {
+        for s in samples_of(mask) {
             let zs = depth_at(
                 tri,
                 pixel,
@@ -427,7 +427,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 unreachable!("the lane path takes programs that cannot discard");
             };
             let (k, live) = (w.pixel[l], w.live[l]);
-            for s in (0..32).filter(|s| live & (1 << s) != 0) {
+            for s in samples_of(live) {
                 self.blend_and_store(color, s * TILE * TILE + k, src, w.primitive[l]);
             }
         }
