@@ -22,11 +22,10 @@
 //!    perspective varying then times `1/` the interpolated `oow`.
 //!
 //! The fused operations here are `f32::mul_add`, which rounds once as the hardware does. What
-//! is not modelled: the clipper's own arithmetic for the vertices clipping makes (they go
-//! through step 1 from prism's clipped positions) and how the driver compiles the vertex
-//! shader.
+//! is not modelled: how the driver compiles the vertex shader. The triangles are the
+//! driver's clipper's ([`crate::clip::mesa`]).
 
-use glam::{DVec4, Vec4};
+use glam::Vec4;
 
 use super::{MAX_COMPONENTS, VaryingPlanes, Varyings};
 use crate::setup::{HALF, ONE, Plane, WindowTransform};
@@ -91,6 +90,13 @@ impl DriverSetup {
     #[inline]
     pub fn snapped(&self, clip: Vec4) -> (i64, i64) {
         let [x, y, _, _] = self.window(clip);
+        self.snap(x, y)
+    }
+
+    /// The snapped position of window position `(x, y)` in the driver's frame, as
+    /// [`snapped`](Self::snapped).
+    #[inline]
+    pub fn snap(&self, x: f32, y: f32) -> (i64, i64) {
         // Exact in f32 for |v| < 2^22, beyond the guard band; the cast saturates beyond.
         let snap = |v: f32| ((v - 0.5) * ONE as f32).round_ties_even() as i64 + HALF;
         (snap(x), i64::from(self.height) * ONE - snap(y))
@@ -102,12 +108,6 @@ impl DriverSetup {
         let oow = 1.0 / clip.w;
         let at = |k: usize| (clip[k] * oow).mul_add(self.scale[k], self.translate[k]);
         [at(0), at(1), at(2), oow]
-    }
-
-    /// The same for a position in f64 (from the clipper), rounded to f32 first.
-    #[inline]
-    pub fn window_f64(&self, clip: DVec4) -> [f32; 4] {
-        self.window(clip.as_vec4())
     }
 
     /// Step 2 for a triangle: its window depth, `1/w` and varyings planes in the driver's form,

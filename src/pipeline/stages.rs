@@ -5,6 +5,7 @@
 use glam::DVec4;
 
 use super::{SETUP_CHUNK, Traced};
+use crate::clip::mesa::{self, MesaVertex};
 use crate::clip::{ClipResult, ClipVertex, ClipVolume, clip_triangle};
 use crate::fragment::FragmentStage;
 use crate::framebuffer::Framebuffer;
@@ -58,7 +59,12 @@ fn window_chunk<V: Varyings, const DRIVER: bool>(
 ) {
     for (o, v) in out.iter_mut().zip(shaded) {
         let p = v.clip.as_dvec4();
-        let code = if p.is_finite() { volume.outcode(p) } else { NONFINITE };
+        // A driver's draw is cut by the driver's planes ([`crate::clip::mesa`]).
+        let code = match (p.is_finite(), DRIVER) {
+            (false, _) => NONFINITE,
+            (true, true) => mesa::clipmask(v.clip, volume.depth),
+            (true, false) => volume.outcode(p),
+        };
         *o = (
             code,
             if code == 0 {
@@ -206,11 +212,11 @@ fn setup_chunk<V: Varyings, const DRIVER: bool>(
     }
     let mut stats = DrawStats::default();
     let (mut poly, mut scratch, mut win) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut mesa_poly, mut mesa_scratch) = (Vec::new(), Vec::new());
     // A driver's window positions (a draw that models one), from clip positions.
     // `None` at compile time for prism's own draws: they build no driver positions.
     let driver = if DRIVER { params.driver } else { None };
     let driver_of = |v: [usize; 3]| driver.map(|d| v.map(|i| d.window(shaded[i].clip)));
-    let driver_of_f64 = |clip: [DVec4; 3]| driver.map(|d| clip.map(|c| d.window_f64(c)));
     for (k, idx) in chunk.iter().enumerate() {
         let primitive = first_primitive + k as u32;
         let [a, b, c] = [idx[0] as usize, idx[1] as usize, idx[2] as usize];
@@ -232,13 +238,35 @@ fn setup_chunk<V: Varyings, const DRIVER: bool>(
             );
             continue;
         }
+        // A draw that models a driver is cut by the driver's clipper ([`mesa`]).
+        if let Some(d) = &driver {
+            let tri = [a, b, c].map(|i| MesaVertex {
+                clip: shaded[i].clip,
+                window: d.window(shaded[i].clip),
+                varyings: shaded[i].varyings,
+            });
+            match mesa::clip_triangle(tri, codes, (volume.depth, d), &mut mesa_poly, &mut mesa_scratch) {
+                ClipResult::Outside => stats.triangles_outside += 1,
+                // Not reached (some outcode is set), but harmless: the triangle as it is.
+                ClipResult::Inside => {
+                    mesa_poly.clear();
+                    mesa_poly.extend(tri);
+                    emit_driver_fan(&mesa_poly, d, primitive, params, &mut stats, (out, &mut edges));
+                }
+                ClipResult::Clipped => {
+                    stats.triangles_clipped += 1;
+                    emit_driver_fan(&mesa_poly, d, primitive, params, &mut stats, (out, &mut edges));
+                }
+            }
+            continue;
+        }
         let v = [a, b, c].map(|i| ClipVertex::new(&shaded[i]));
         match clip_triangle(volume, [&v[0], &v[1], &v[2]], codes, &mut poly, &mut scratch) {
             // Not reached (some outcode is set), but harmless: draw the triangle as it is.
             ClipResult::Inside => {
-                let w = v.map(|v| window_vertex::<DRIVER>(v.clip, params));
+                let w = v.map(|v| to_window(v.clip, &params.window));
                 emit_triangle(
-                    ([&w[0], &w[1], &w[2]], driver_of_f64(v.map(|v| v.clip))),
+                    ([&w[0], &w[1], &w[2]], None),
                     [&v[0].varyings, &v[1].varyings, &v[2].varyings],
                     primitive,
                     params,
@@ -250,28 +278,68 @@ fn setup_chunk<V: Varyings, const DRIVER: bool>(
             ClipResult::Clipped => {
                 stats.triangles_clipped += 1;
                 win.clear();
-                win.extend(poly.iter().map(|v| window_vertex::<DRIVER>(v.clip, params)));
-                emit_fan(
-                    (&poly, &win, &driver_of_f64),
-                    primitive,
-                    params,
-                    &mut stats,
-                    (out, &mut edges),
-                );
+                win.extend(poly.iter().map(|v| to_window(v.clip, &params.window)));
+                emit_fan((&poly, &win), primitive, params, &mut stats, (out, &mut edges));
             }
         }
     }
     stats
 }
 
+/// A polygon from the driver's clipper as the driver's triangles: the fan from its first
+/// vertex, each triangle in the order `emit_poly` gives it, which decides the vertex its planes
+/// start from. With the first-vertex convention `(p0, pi, pi+1)`, else `(pi, pi+1, p0)`.
+fn emit_driver_fan<V: Varyings>(
+    poly: &[MesaVertex<V>],
+    d: &crate::interpolate::driver::DriverSetup,
+    primitive: u32,
+    params: &SetupParams,
+    stats: &mut DrawStats,
+    (out, edges): (&mut Vec<SetupTriangle<V>>, &mut Option<&mut Vec<[Edge; 3]>>),
+) {
+    // Beyond this a window coordinate is no pixel of any framebuffer: the clipper's output
+    // for a degenerate `w`, which the driver would rasterize as garbage. prism drops it.
+    const LIMIT: f32 = (1 << 21) as f32;
+    let window = |v: &MesaVertex<V>| {
+        let [x, y, z, _] = v.window;
+        let (x, y) = d.snap(x, y);
+        WindowVertex {
+            x,
+            y,
+            z: f64::from(z),
+            w: f64::from(v.clip.w),
+        }
+    };
+    for i in 1..poly.len().saturating_sub(1) {
+        stats.clip_pieces += 1;
+        let order = if d.first_vertex_convention {
+            [0, i, i + 1]
+        } else {
+            [i, i + 1, 0]
+        };
+        let v = order.map(|k| &poly[k]);
+        if v.iter()
+            .any(|v| !(v.window[0].abs() < LIMIT && v.window[1].abs() < LIMIT && v.window[3] > 0.0))
+        {
+            stats.triangles_nonfinite += 1;
+            continue;
+        }
+        let w = v.map(window);
+        emit_triangle(
+            ([&w[0], &w[1], &w[2]], Some(v.map(|v| v.window))),
+            v.map(|v| &v.varyings),
+            primitive,
+            params,
+            stats,
+            (out, edges),
+        );
+    }
+}
+
 /// The clipped polygon `poly` (its window positions `win`) as triangles: it is convex, so a
 /// fan from its first vertex.
 fn emit_fan<V: Varyings>(
-    (poly, win, driver_of_f64): (
-        &[ClipVertex<V>],
-        &[WindowVertex],
-        &impl Fn([DVec4; 3]) -> Option<[[f32; 4]; 3]>,
-    ),
+    (poly, win): (&[ClipVertex<V>], &[WindowVertex]),
     primitive: u32,
     params: &SetupParams,
     stats: &mut DrawStats,
@@ -280,10 +348,7 @@ fn emit_fan<V: Varyings>(
     for i in 1..poly.len().saturating_sub(1) {
         stats.clip_pieces += 1;
         emit_triangle(
-            (
-                [&win[0], &win[i], &win[i + 1]],
-                driver_of_f64([poly[0].clip, poly[i].clip, poly[i + 1].clip]),
-            ),
+            ([&win[0], &win[i], &win[i + 1]], None),
             [&poly[0].varyings, &poly[i].varyings, &poly[i + 1].varyings],
             primitive,
             params,

@@ -1,6 +1,7 @@
 //! The driver model's arithmetic against closed forms and f64.
 
 use super::*;
+use glam::DVec4;
 
 /// A triangle's window positions (x, y, z, 1/w).
 const P: [[f32; 4]; 3] = [

@@ -27,6 +27,8 @@ use crate::interpolate::Varyings;
 use crate::state::ClipDepth;
 use crate::vertex::ShadedVertex;
 
+pub mod mesa;
+
 /// The smallest `w` that reaches the perspective divide.
 pub const W_MIN: f64 = 1e-6;
 
