@@ -14,6 +14,7 @@ use prism_gpu::{Backend, GpuError, GpuRenderer};
 use prism_scene::Scene;
 use prism_scene::render::prepare;
 
+mod clipping;
 mod conditioning;
 mod fill_rule;
 mod sampling;
