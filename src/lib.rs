@@ -8,7 +8,7 @@
 //!        │
 //!  vertex.rs        vertex shading: the vertex closure, once per vertex        §11.1
 //!  assembly.rs      primitive assembly: indices → triangles                    §10.1
-//!  clip.rs          clipping in homogeneous space: near, far, w > 0, guard band §13.7
+//!  clip/            clipping in homogeneous space: near, far, w > 0, guard band §13.7
 //!  setup.rs         divide, viewport, 8-bit sub-pixel snap, exact edges, cull  §13.8, §14.6
 //!  raster.rs        binning into 128×128 tiles, covered spans per row            §14.6
 //!  ─ per tile, in parallel (tile/ connects the per-pixel stages) ─

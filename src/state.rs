@@ -279,8 +279,8 @@ pub enum Interpolation {
     Exact,
     /// Mesa's llvmpipe and lavapipe (gallivm), in a y-down framebuffer: plane coefficients in
     /// f32 from the unsnapped window positions, anchored at the framebuffer's origin, evaluated
-    /// with fused multiply-adds ([`crate::interpolate::driver`]). Such draws take the
-    /// reference path.
+    /// with fused multiply-adds ([`crate::interpolate::driver`]); the triangles cut by Mesa's
+    /// clipper ([`crate::clip::mesa`]). Such draws take the reference path.
     Llvmpipe {
         /// Which vertex of a clockwise triangle the driver puts first: with the first-vertex
         /// provoking convention (Vulkan's, `true`) the triangle `a, b, c` is set up as

@@ -20,6 +20,9 @@
 //! A vertex is interpolated from the inside end of an edge toward the outside end, whichever
 //! triangle the edge belongs to, so two triangles that share a clipped edge get bit-identical new
 //! vertices and stay watertight.
+//!
+//! A draw that models Mesa's drivers is clipped by [`mesa`] instead, their clipper: at the
+//! viewport's edges, in f32, in their order.
 
 use glam::DVec4;
 
