@@ -56,8 +56,8 @@ fn plane(i: usize, depth: ClipDepth) -> [f32; 4] {
 }
 
 /// The vertex shader's clip test (`draw_llvm.c`, `generate_clipmask`): bit `i` set when `p` is
-/// outside plane `i` (right, left, top, bottom, near, far). A NaN is inside every plane, as the driver's ordered
-/// comparisons have it.
+/// outside plane `i` (right, left, top, bottom, near, far). A NaN is inside every plane, as
+/// the driver's ordered comparisons have it.
 pub fn clipmask(p: Vec4, depth: ClipDepth) -> u8 {
     let near = match depth {
         ClipDepth::NegativeOneToOne => 0.0 > p.z + p.w,
