@@ -238,6 +238,15 @@ pub struct CompareArgs {
     /// The CPU's fill rule (default: the rule measured for the backend).
     #[arg(long = "cpu-fill-rule", value_name = "gl|vulkan", value_parser = parse_fill_rule)]
     pub cpu_fill_rule: Option<FillRule>,
+    /// Compare the vertex stage instead of the image: every draw's vertex outputs from the
+    /// CPU's closures against the peer's WGSL run as a compute shader, bit for bit (wgpu
+    /// backends only).
+    #[arg(long)]
+    pub vertices: bool,
+    /// The CPU draws from the peer's vertex outputs (captured as --vertices does) instead of
+    /// its own vertex stage: what is left apart is rasterization and the fragment stage's.
+    #[arg(long = "peer-vertices")]
+    pub peer_vertices: bool,
     #[command(flatten)]
     pub overrides: Overrides,
 }

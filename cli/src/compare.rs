@@ -71,6 +71,9 @@ pub fn compare_command(a: CompareArgs) -> CliResult<()> {
         return crate::compare_all::compare_all_command(&a);
     }
     let prepared = load_prepared(a.scene.as_deref(), &a.overrides)?;
+    if a.vertices {
+        return compare_vertices_command(&a, &prepared);
+    }
     let peer: Box<dyn Peer> = match a.backend {
         CompareBackend::Wgpu(backend) => Box::new(prism_gpu::GpuRenderer::new(crate::wgpu_backend(backend))?),
         CompareBackend::Glsl => Box::new(GlslPeer(GlslRenderer::new()?)),
@@ -98,6 +101,28 @@ pub fn compare_command(a: CompareArgs) -> CliResult<()> {
     }
 }
 
+/// `prism compare --vertices`: the vertex stage of every draw on both sides, and which outputs
+/// are apart (docs/oracle.md).
+fn compare_vertices_command(a: &CompareArgs, prepared: &PreparedScene) -> CliResult<()> {
+    if a.json.is_some() || a.out.is_some() || a.html.is_some() {
+        return Err("command line: --vertices prints its table; it takes no --json, --out or --html".into());
+    }
+    let CompareBackend::Wgpu(backend) = a.backend else {
+        return Err("command line: --vertices compares with a wgpu backend (vulkan or gl), not glsl".into());
+    };
+    let gpu = prism_gpu::GpuRenderer::new(crate::wgpu_backend(backend))?;
+    let draws = prism_gpu::compare::compare_vertices(prepared, &gpu)?;
+    println!(
+        "vertex stage of {}: the CPU's closures against {} (its WGSL run as a compute shader), bit for bit",
+        prepared.scene.name,
+        gpu.adapter_info()
+    );
+    for d in &draws {
+        print!("{d}");
+    }
+    Ok(())
+}
+
 /// The comparison the command line asks for.
 pub(crate) fn options(a: &CompareArgs) -> CompareOptions {
     CompareOptions {
@@ -107,6 +132,7 @@ pub(crate) fn options(a: &CompareArgs) -> CompareOptions {
         filter_model: a.overrides.filter_model,
         blend_arithmetic: a.overrides.blend_arithmetic,
         interpolation: a.overrides.interpolation,
+        peer_vertices: a.peer_vertices,
     }
 }
 

@@ -80,7 +80,7 @@ mod render;
 mod shared;
 
 pub use device::GpuRenderer;
-pub use render::PreparedGpuFrame;
+pub use render::{AdapterVertices, PreparedGpuFrame};
 
 use glam::Mat4;
 use std::fmt;

@@ -23,8 +23,9 @@ pub struct Plain {
     pub color: Vec4,
 }
 
-/// The number of floats of [`Plain::uniforms`]: 4 matrices of 16, then the colour.
-pub const UNIFORMS_LEN: usize = PACKED_TRANSFORMS_LEN + 4;
+/// The number of floats of [`Plain::uniforms`]: 4 matrices of 16, the colour, the opacity and
+/// 3 of padding (a struct size is a multiple of 16 bytes).
+pub const UNIFORMS_LEN: usize = PACKED_TRANSFORMS_LEN + 8;
 
 impl Plain {
     /// The colour at a point with unit view direction `i` and unit normal `n`.
@@ -59,10 +60,17 @@ impl Plain {
     }
 
     /// The WGSL `Uniforms` struct, packed: `mvp`, `model_view`, `normal_matrix` (as a mat4x4),
-    /// `texture_matrix`, then `color` ([`UNIFORMS_LEN`] floats). A translucent object's opacity
-    /// is multiplied into `color.w` before packing.
+    /// `texture_matrix`, `color`, then `opacity` 1 and 3 floats of padding ([`UNIFORMS_LEN`]).
     pub fn uniforms(&self, t: &Transforms) -> Vec<f32> {
-        t.pack_with(self.color.to_array())
+        self.uniforms_with_opacity(t, 1.0)
+    }
+
+    /// [`uniforms`](Self::uniforms) for an object of `opacity`, which the WGSL's fragment stage
+    /// multiplies into the alpha it returns, as prism's scenes do after this shader.
+    pub fn uniforms_with_opacity(&self, t: &Transforms, opacity: f32) -> Vec<f32> {
+        let mut u = t.pack_with(self.color.to_array());
+        u.extend([opacity, 0.0, 0.0, 0.0]);
+        u
     }
 }
 
@@ -117,10 +125,11 @@ mod tests {
 
     #[test]
     fn uniforms_have_the_hand_counted_length() {
-        // 4 mat4x4 (16 floats each) + the colour = 68.
-        let u = RED.uniforms(&Transforms::default());
-        assert_eq!(u.len(), 68);
+        // 4 mat4x4 (16 floats each) + the colour + the opacity and 3 of padding = 72.
+        let u = RED.uniforms_with_opacity(&Transforms::default(), 0.25);
+        assert_eq!(u.len(), 72);
         assert_eq!(u.len(), UNIFORMS_LEN);
-        assert_eq!(&u[64..], &[0.8, 0.2, 0.1, 0.5]);
+        assert_eq!(&u[64..], &[0.8, 0.2, 0.1, 0.5, 0.25, 0.0, 0.0, 0.0]);
+        assert_eq!(RED.uniforms(&Transforms::default())[68], 1.0);
     }
 }

@@ -9,6 +9,10 @@ struct Uniforms {
     normal_matrix: mat4x4<f32>,  // NormalMatrix, the 3x3 in the upper left
     texture_matrix: mat4x4<f32>, // TextureMatrix (unused here)
     color: vec4<f32>,            // Plain::color
+    opacity: f32,                // the object's, times the fragment's alpha (prism-scene's with_opacity)
+    _pad0: f32,
+    _pad1: f32,
+    _pad2: f32,
 }
 
 struct PlainVaryings {
@@ -34,7 +38,7 @@ fn vs_main(v: VertexIn) -> PlainVaryings {
 
 @fragment
 fn fs_main(v: PlainVaryings) -> @location(0) vec4<f32> {
-    return v.color;
+    return vec4<f32>(v.color.rgb, v.color.a * u.opacity); // with_opacity
 }
 
 @vertex
@@ -45,5 +49,6 @@ fn vs_per_fragment(v: VertexIn) -> SurfaceVaryings {
 // Plain::fragment_per_fragment: shaded from the interpolated surface.
 @fragment
 fn fs_per_fragment(s: SurfaceVaryings) -> @location(0) vec4<f32> {
-    return shade(normalize(s.ec_position), normalize(s.normal)); // s.view_and_normal()
+    let c = shade(normalize(s.ec_position), normalize(s.normal)); // s.view_and_normal()
+    return vec4<f32>(c.rgb, c.a * u.opacity);                   // with_opacity
 }

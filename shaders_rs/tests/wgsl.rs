@@ -160,6 +160,7 @@ fn plain_wgsl_is_valid_and_matches_its_packing() {
     let packed = shader.uniforms(&Transforms::default()).len();
     let mut members = MATRICES.to_vec();
     members.push(("color", 64));
+    members.push(("opacity", 68));
     check_layout("plain.wgsl", &m, packed, &members);
 }
 

@@ -3,8 +3,8 @@
 
 use std::borrow::Cow;
 
-use glam::{Mat4, Vec4};
-use prism_shaders::{Plain, Transforms};
+use glam::Mat4;
+use prism_shaders::Transforms;
 
 use crate::{
     GpuBlend, GpuBlendFactor, GpuCubeMap, GpuCull, GpuDepthFunc, GpuDraw, GpuFrame, GpuMesh, gl_to_wgpu_depth,
@@ -151,13 +151,8 @@ fn object(o: &PreparedObject) -> Result<GpuObject, Unsupported> {
         ..*t
     };
     let (wgsl, uniforms) = match &o.shader {
-        // The object's opacity multiplies the plain colour's alpha, as on the CPU.
-        PreparedShader::Plain(s) => {
-            let lit = Plain {
-                color: s.color * Vec4::new(1.0, 1.0, 1.0, o.opacity),
-            };
-            (PLAIN_WGSL, lit.uniforms(&gpu_t))
-        }
+        // The object's opacity multiplies the fragment's alpha, as on the CPU.
+        PreparedShader::Plain(s) => (PLAIN_WGSL, s.uniforms_with_opacity(&gpu_t, o.opacity)),
         shader => {
             if o.opacity < 1.0 {
                 // The slide shaders' WGSL twins write alpha 1 and have no opacity uniform.

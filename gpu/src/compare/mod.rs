@@ -24,6 +24,7 @@
 mod conditioning;
 mod gpu_scene;
 mod peer;
+mod vertices;
 
 use std::path::Path;
 
@@ -31,13 +32,14 @@ use serde::Serialize;
 
 pub use gpu_scene::{GpuObject, PLAIN_WGSL, SKY_WGSL, Unsupported, frame, gpu_objects};
 pub use peer::{Peer, driver_arithmetic, driver_interpolation, measured_fill_rule};
+pub use vertices::{ComponentDiff, DrawVertices, compare_vertices, ulps_apart};
 
 use crate::{GpuError, GpuRenderer};
 use prism::framebuffer::ColorFormat;
 use prism::state::{BlendArithmetic, FillRule, Interpolation};
 use prism::texture::FilterModel;
 use prism_oracle::{self, CompareError, CoverageImage, Options, Report, Rgba8Image, Tolerance};
-use prism_scene::render::{PreparedScene, RenderError, RenderOptions, render_with};
+use prism_scene::render::{PreparedScene, RenderError, RenderOptions, VertexOutputs, render_with, render_with_vertices};
 use prism_scene::trace::{TracedFragment, trace_pixel};
 
 use conditioning::{steps_apart, with_varyings_ulps};
@@ -58,6 +60,10 @@ pub struct CompareOptions {
     pub blend_arithmetic: Option<BlendArithmetic>,
     /// The CPU's interpolation arithmetic; `None` uses the peer's ([`Peer::interpolation`]).
     pub interpolation: Option<Interpolation>,
+    /// The CPU draws from the peer's vertex outputs ([`Peer::vertex_outputs`]) instead of its
+    /// own vertex stage, so that what is left apart is the later stages'. No pixel is
+    /// explained then (a trace runs the CPU's own vertex stage).
+    pub peer_vertices: bool,
 }
 
 impl Default for CompareOptions {
@@ -69,6 +75,7 @@ impl Default for CompareOptions {
             filter_model: None,
             blend_arithmetic: None,
             interpolation: None,
+            peer_vertices: false,
         }
     }
 }
@@ -213,21 +220,12 @@ pub fn compare_with_peer(
         coverage: true,
         ..RenderOptions::default()
     };
-    let (cpu, cpu_coverage) = render_cpu(&p, &render_options)?;
+    let peer_vertices = options.peer_vertices.then(|| peer.vertex_outputs(&p)).transpose()?;
+    let (cpu, cpu_coverage) = render_cpu(&p, &render_options, peer_vertices.as_deref())?;
     let (gpu_image, gpu_coverage) = peer.render(&p)?;
-    let report = measure(
-        (&cpu, &cpu_coverage),
-        (&gpu_image, &gpu_coverage),
-        tolerance,
-        options.explain,
-    )?;
-    let explanations = explain_worst(
-        &p,
-        &render_options,
-        &report,
-        (&cpu_coverage, &gpu_coverage),
-        options.explain,
-    )?;
+    let explain = if peer_vertices.is_some() { 0 } else { options.explain };
+    let report = measure((&cpu, &cpu_coverage), (&gpu_image, &gpu_coverage), tolerance, explain)?;
+    let explanations = explain_worst(&p, &render_options, &report, (&cpu_coverage, &gpu_coverage), explain)?;
     Ok(SceneComparison {
         scene: p.scene.name.clone(),
         backend: peer.name(),
@@ -247,11 +245,19 @@ pub fn compare_with_peer(
     })
 }
 
-/// The CPU side: `p` through prism's pipeline, its RGBA8 image and its coverage, top row first.
-fn render_cpu(p: &PreparedScene, options: &RenderOptions) -> Result<(Rgba8Image, CoverageImage), CompareSceneError> {
+/// The CPU side: `p` through prism's pipeline (from `vertices`, the peer's vertex outputs,
+/// where given), its RGBA8 image and its coverage, top row first.
+fn render_cpu(
+    p: &PreparedScene,
+    options: &RenderOptions,
+    vertices: Option<&[VertexOutputs]>,
+) -> Result<(Rgba8Image, CoverageImage), CompareSceneError> {
     let pipeline = prism_scene::render::pipeline(options.threads).map_err(CompareSceneError::Render)?;
-    let cpu = render_with(&pipeline, p, options).map_err(CompareSceneError::Render)?;
-    Ok(cpu.oracle_images())
+    let cpu = match vertices {
+        Some(v) => render_with_vertices(&pipeline, p, options, v),
+        None => render_with(&pipeline, p, options),
+    };
+    Ok(cpu.map_err(CompareSceneError::Render)?.oracle_images())
 }
 
 /// The GPU side: `p` as a wgpu frame on `gpu`, its image and its coverage, with the sky's id
@@ -321,7 +327,7 @@ fn explain_worst(
     if worst.is_empty() {
         return Ok(Vec::new());
     }
-    let nudged = |ulps| render_cpu(&with_varyings_ulps(p, ulps), render_options).map(|(image, _)| image);
+    let nudged = |ulps| render_cpu(&with_varyings_ulps(p, ulps), render_options, None).map(|(image, _)| image);
     let (up, down) = (nudged(1)?, nudged(-1)?);
     let mut explanations = Vec::new();
     for w in worst {

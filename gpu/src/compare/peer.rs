@@ -4,8 +4,9 @@
 use prism::state::{BlendArithmetic, FillRule, Interpolation};
 use prism::texture::FilterModel;
 use prism_oracle::{CoverageImage, Rgba8Image};
-use prism_scene::render::PreparedScene;
+use prism_scene::render::{PreparedScene, VertexOutputs};
 
+use super::gpu_scene::{frame, gpu_objects};
 use super::{CompareSceneError, render_gpu};
 use crate::{Backend, GpuRenderer};
 
@@ -36,6 +37,15 @@ pub trait Peer {
     fn interpolation(&self) -> Interpolation;
     /// `p` drawn.
     fn render(&self, p: &PreparedScene) -> Result<(Rgba8Image, CoverageImage), CompareSceneError>;
+    /// Its vertex stage's outputs for every draw of `p`, in draw order, as
+    /// [`prism_scene::render::vertex_outputs`] gives the CPU's, where it can hand them out.
+    fn vertex_outputs(&self, p: &PreparedScene) -> Result<Vec<VertexOutputs>, CompareSceneError> {
+        let _ = p;
+        Err(CompareSceneError::Peer(
+            "vertex capture",
+            format!("{} hands out no vertex outputs", self.name()),
+        ))
+    }
 }
 
 impl Peer for GpuRenderer {
@@ -73,6 +83,21 @@ impl Peer for GpuRenderer {
 
     fn render(&self, p: &PreparedScene) -> Result<(Rgba8Image, CoverageImage), CompareSceneError> {
         render_gpu(p, self)
+    }
+
+    /// Each draw's WGSL vertex function run as a compute shader ([`GpuRenderer::vertex_outputs`]).
+    fn vertex_outputs(&self, p: &PreparedScene) -> Result<Vec<VertexOutputs>, CompareSceneError> {
+        let objects = gpu_objects(p).map_err(CompareSceneError::Unsupported)?;
+        let frame = frame(p, &objects);
+        let mut out = Vec::with_capacity(frame.draws.len());
+        for (draw, object) in frame.draws.iter().zip(&objects) {
+            let captured = GpuRenderer::vertex_outputs(self, draw).map_err(CompareSceneError::Gpu)?;
+            let captured = captured.ok_or_else(|| {
+                CompareSceneError::Peer("vertex capture", format!("{}: its vertex stage is not captured", object.name))
+            })?;
+            out.push(captured.values);
+        }
+        Ok(out)
     }
 }
 

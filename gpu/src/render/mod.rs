@@ -25,10 +25,12 @@ mod resources;
 mod scopes;
 mod state;
 mod validate;
+mod vertices;
 
 pub(crate) use environment::upload_cube;
 pub(crate) use pipeline::PipelineKey;
 pub use prepared::PreparedGpuFrame;
+pub use vertices::AdapterVertices;
 pub(crate) use scopes::error_text;
 
 use super::device::GpuRenderer;

@@ -243,7 +243,7 @@ fn copy_out(
 }
 
 /// Maps `buffers` for reading and waits until the device has finished and each is mapped.
-fn map(device: &wgpu::Device, buffers: &[&wgpu::Buffer]) -> Result<(), GpuError> {
+pub(super) fn map(device: &wgpu::Device, buffers: &[&wgpu::Buffer]) -> Result<(), GpuError> {
     let (tx, rx) = std::sync::mpsc::channel();
     for buf in buffers {
         let tx = tx.clone();

@@ -113,6 +113,16 @@ pub fn render_prepared(p: &PreparedScene, options: &RenderOptions) -> Result<Ren
 
 /// [`render_prepared`] on a given pipeline (reused across turntable frames).
 pub fn render_with(pipeline: &Pipeline, p: &PreparedScene, options: &RenderOptions) -> Result<Rendered, RenderError> {
+    render_through(pipeline, pipeline, p, options)
+}
+
+/// [`render_with`], each draw issued through `calls` (which draws with `pipeline`).
+pub(super) fn render_through<D: DrawCall<Out = DrawReport>>(
+    calls: &D,
+    pipeline: &Pipeline,
+    p: &PreparedScene,
+    options: &RenderOptions,
+) -> Result<Rendered, RenderError> {
     let start = Instant::now();
     // The lookups at the pipeline's SIMD level ([`Pipeline::with_simd`]), as its lane loops.
     let mut env = p.sampler().with_level(pipeline.simd());
@@ -121,8 +131,8 @@ pub fn render_with(pipeline: &Pipeline, p: &PreparedScene, options: &RenderOptio
     }
     // Mipmapped: the same lookups on every level, each quad's level of detail from its lanes.
     let (framebuffer, results) = match &p.mip_levels {
-        Some(levels) => render_frame(pipeline, p, options, &MipSampler::new(env, levels))?,
-        None => render_frame(pipeline, p, options, &env)?,
+        Some(levels) => render_frame(calls, p, options, &MipSampler::new(env, levels))?,
+        None => render_frame(calls, p, options, &env)?,
     };
     let draws: Vec<DrawRecord> = results
         .into_iter()

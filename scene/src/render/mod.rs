@@ -38,6 +38,7 @@
 //! [`Pipeline::draw`]: prism::pipeline::Pipeline::draw
 
 mod ablation;
+mod capture;
 mod frame;
 mod lanes;
 mod prepare;
@@ -53,6 +54,7 @@ use prism::texture::CubeMapError;
 use crate::SceneError;
 
 pub use ablation::Ablation;
+pub use capture::{VertexOutputs, render_with_vertices, vertex_outputs};
 pub(crate) use frame::attributes;
 pub use frame::{
     DrawCall, DrawRecord, Frame, RenderOptions, Rendered, pipeline, render_frame, render_prepared, render_scene,
