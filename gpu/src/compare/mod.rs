@@ -39,7 +39,9 @@ use prism::framebuffer::ColorFormat;
 use prism::state::{BlendArithmetic, FillRule, Interpolation};
 use prism::texture::FilterModel;
 use prism_oracle::{self, CompareError, CoverageImage, Options, Report, Rgba8Image, Tolerance};
-use prism_scene::render::{PreparedScene, RenderError, RenderOptions, VertexOutputs, render_with, render_with_vertices};
+use prism_scene::render::{
+    PreparedScene, RenderError, RenderOptions, VertexOutputs, render_with, render_with_vertices,
+};
 use prism_scene::trace::{TracedFragment, trace_pixel};
 
 use conditioning::{steps_apart, with_varyings_ulps};

@@ -93,7 +93,10 @@ impl Peer for GpuRenderer {
         for (draw, object) in frame.draws.iter().zip(&objects) {
             let captured = GpuRenderer::vertex_outputs(self, draw).map_err(CompareSceneError::Gpu)?;
             let captured = captured.ok_or_else(|| {
-                CompareSceneError::Peer("vertex capture", format!("{}: its vertex stage is not captured", object.name))
+                CompareSceneError::Peer(
+                    "vertex capture",
+                    format!("{}: its vertex stage is not captured", object.name),
+                )
             })?;
             out.push(captured.values);
         }

@@ -30,8 +30,8 @@ mod vertices;
 pub(crate) use environment::upload_cube;
 pub(crate) use pipeline::PipelineKey;
 pub use prepared::PreparedGpuFrame;
-pub use vertices::AdapterVertices;
 pub(crate) use scopes::error_text;
+pub use vertices::AdapterVertices;
 
 use super::device::GpuRenderer;
 use super::{CoverageSource, GpuError, GpuFrame, GpuImage};

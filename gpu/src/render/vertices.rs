@@ -68,7 +68,11 @@ fn capture_module(draw: &GpuDraw<'_>) -> Option<(String, Vec<String>)> {
     let signature = format!("fn {}(v: VertexIn)", draw.vs_entry);
     let at = draw.wgsl.find(&signature)?;
     let attribute = draw.wgsl[..at].rfind("@vertex")?;
-    let mut wgsl = format!("{}{}", &draw.wgsl[..attribute], &draw.wgsl[attribute + "@vertex".len()..]);
+    let mut wgsl = format!(
+        "{}{}",
+        &draw.wgsl[..attribute],
+        &draw.wgsl[attribute + "@vertex".len()..]
+    );
     let stride: usize = members.iter().map(|(_, n)| n).sum();
     let mut names = Vec::new();
     let mut writes = String::new();
@@ -118,7 +122,10 @@ impl GpuRenderer {
         };
         let n = draw.mesh.positions.len();
         if n == 0 {
-            return Ok(Some(AdapterVertices { names, values: Vec::new() }));
+            return Ok(Some(AdapterVertices {
+                names,
+                values: Vec::new(),
+            }));
         }
         let device = &self.device;
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
@@ -208,7 +215,10 @@ impl GpuRenderer {
         };
         let (uniform_group, io_group) = (group(0, &[&uniform]), group(1, &[&vertices, &out]));
         if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(GpuError::InvalidFrame(format!("the vertex capture of {}: {e}", draw.vs_entry)));
+            return Err(GpuError::InvalidFrame(format!(
+                "the vertex capture of {}: {e}",
+                draw.vs_entry
+            )));
         }
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("prism vertex capture"),

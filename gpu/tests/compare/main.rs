@@ -18,6 +18,7 @@ mod clipping;
 mod conditioning;
 mod fill_rule;
 mod sampling;
+mod vertices;
 
 fn opted_out() -> bool {
     let out = std::env::var("PRISM_SKIP_GPU").is_ok_and(|v| v == "1");
