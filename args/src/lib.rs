@@ -26,6 +26,7 @@ use prism_scene::views::View;
 use prism_scene::{
     ShaderName, parse_blend_arithmetic, parse_cull, parse_fill_rule, parse_filter_model, parse_interpolation,
 };
+use prism_shaders::arithmetic::VertexArithmetic;
 use prism_shaders::materials::Material;
 
 /// A failure, already worded for the user.
@@ -247,6 +248,10 @@ pub struct CompareArgs {
     /// its own vertex stage: what is left apart is rasterization and the fragment stage's.
     #[arg(long = "peer-vertices")]
     pub peer_vertices: bool,
+    /// The arithmetic of the CPU's vertex stages: exact (prism's) or lavapipe (Mesa's, as
+    /// lavapipe compiles the WGSL twins); default: the peer's.
+    #[arg(long = "vertex-arithmetic", value_name = "exact|lavapipe", value_parser = parse_vertex_arithmetic)]
+    pub vertex_arithmetic: Option<VertexArithmetic>,
     #[command(flatten)]
     pub overrides: Overrides,
 }
@@ -444,4 +449,12 @@ pub struct Overrides {
     /// Worker threads, 1 to 1024 (the image is the same for any count).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_THREADS as i64))]
     pub threads: Option<u32>,
+}
+
+/// `--vertex-arithmetic`'s value.
+fn parse_vertex_arithmetic(s: &str) -> Result<VertexArithmetic, String> {
+    [VertexArithmetic::Exact, VertexArithmetic::Lavapipe]
+        .into_iter()
+        .find(|a| a.name() == s)
+        .ok_or_else(|| format!("{s:?}: expected exact or lavapipe"))
 }

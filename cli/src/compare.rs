@@ -111,10 +111,15 @@ fn compare_vertices_command(a: &CompareArgs, prepared: &PreparedScene) -> CliRes
         return Err("command line: --vertices compares with a wgpu backend (vulkan or gl), not glsl".into());
     };
     let gpu = prism_gpu::GpuRenderer::new(crate::wgpu_backend(backend))?;
-    let draws = prism_gpu::compare::compare_vertices(prepared, &gpu)?;
+    let mut prepared = prepared.clone();
+    prepared.vertex_arithmetic = a
+        .vertex_arithmetic
+        .unwrap_or_else(|| prism_gpu::compare::Peer::vertex_arithmetic(&gpu));
+    let draws = prism_gpu::compare::compare_vertices(&prepared, &gpu)?;
     println!(
-        "vertex stage of {}: the CPU's closures against {} (its WGSL run as a compute shader), bit for bit",
+        "vertex stage of {}: the CPU's closures in {} arithmetic against {} (its WGSL run as a compute shader), bit for bit",
         prepared.scene.name,
+        prepared.vertex_arithmetic.name(),
         gpu.adapter_info()
     );
     for d in &draws {
@@ -132,6 +137,7 @@ pub(crate) fn options(a: &CompareArgs) -> CompareOptions {
         filter_model: a.overrides.filter_model,
         blend_arithmetic: a.overrides.blend_arithmetic,
         interpolation: a.overrides.interpolation,
+        vertex_arithmetic: a.vertex_arithmetic,
         peer_vertices: a.peer_vertices,
     }
 }

@@ -10,8 +10,9 @@
 use crate::lanes::{from_fn4, map4};
 use glam::{Vec3, Vec4};
 
-use crate::glsl::{SamplerCube, dot, mix, normalize, pow, reflect, refract};
-use crate::transforms::{PACKED_TRANSFORMS_LEN, SurfaceVaryings, Transforms, VertexIn, through_texture_matrix};
+use crate::arithmetic::{Arithmetic, Exact};
+use crate::glsl::{SamplerCube, mix};
+use crate::transforms::{PACKED_TRANSFORMS_LEN, SurfaceVaryings, Transforms, VertexIn, through_texture_matrix_in};
 
 /// The WGSL twin of this shader, [`PREAMBLE_WGSL`](crate::PREAMBLE_WGSL) then `chromatic.wgsl`
 /// (entry points `vs_main`, `fs_main`, `vs_per_fragment`, `fs_per_fragment`; uniforms as
@@ -76,26 +77,38 @@ impl Chromatic {
     /// The vertex shader, per vertex as on the slide.
     #[inline]
     pub fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, ChromaticVaryings) {
-        let (gl_position, s) = SurfaceVaryings::vertex(t, v); // vec4 ecPosition = MVMatrix * MCVertex; gl_Position = MVPMatrix * MCVertex;
-        let i = normalize(s.ec_position); // vec3 i = normalize(ecPosition.xyz / ecPosition.w);
+        self.vertex_in::<Exact>(t, v)
+    }
+
+    /// [`vertex`](Self::vertex) in arithmetic `A` ([`crate::arithmetic`]).
+    #[inline]
+    pub fn vertex_in<A: Arithmetic>(&self, t: &Transforms, v: &VertexIn) -> (Vec4, ChromaticVaryings) {
+        let (gl_position, s) = SurfaceVaryings::vertex_in::<A>(t, v); // vec4 ecPosition = MVMatrix * MCVertex; gl_Position = MVPMatrix * MCVertex;
+        let i = A::normalize(s.ec_position); // vec3 i = normalize(ecPosition.xyz / ecPosition.w);
         let n = s.normal; // vec3 n = normalize(NormalMatrix * MCNormal);
-        (gl_position, self.varyings(t, i, n))
+        (gl_position, self.varyings_in::<A>(t, i, n))
     }
 
     /// `Ratio`, `RefractR/G/B` and `Reflect` from the unit view direction `i` and normal `n`.
     #[inline]
     pub fn varyings(&self, t: &Transforms, i: Vec3, n: Vec3) -> ChromaticVaryings {
+        self.varyings_in::<Exact>(t, i, n)
+    }
+
+    /// [`varyings`](Self::varyings) in arithmetic `A`.
+    #[inline]
+    pub fn varyings_in<A: Arithmetic>(&self, t: &Transforms, i: Vec3, n: Vec3) -> ChromaticVaryings {
         let eta_g = self.eta_g;
         let f = ((1.0 - eta_g) * (1.0 - eta_g)) / ((1.0 + eta_g) * (1.0 + eta_g)); // const float F = ((1.0-EtaG) * (1.0-EtaG)) / ((1.0+EtaG) * (1.0+EtaG));
-        let ratio = f + (1.0 - f) * pow(1.0 - dot(-i, n), self.fresnel_power); // Ratio = F + (1.0 - F) * pow((1.0 - dot(-i, n)), FresnelPower);
-        let refract_r = refract(i, n, self.eta_r); // RefractR = refract(i, n, EtaR);
-        let refract_r = through_texture_matrix(t, refract_r); // RefractR = vec3(TextureMatrix * vec4(RefractR, 1.0));
-        let refract_g = refract(i, n, self.eta_g); // RefractG = refract(i, n, EtaG);
-        let refract_g = through_texture_matrix(t, refract_g); // RefractG = vec3(TextureMatrix * vec4(RefractG, 1.0));
-        let refract_b = refract(i, n, self.eta_b); // RefractB = refract(i, n, EtaB);
-        let refract_b = through_texture_matrix(t, refract_b); // RefractB = vec3(TextureMatrix * vec4(RefractB, 1.0));
-        let reflect = reflect(i, n); // Reflect = reflect(i, n);
-        let reflect = through_texture_matrix(t, reflect); // Reflect = vec3(TextureMatrix * vec4(Reflect, 1.0));
+        let ratio = f + (1.0 - f) * A::pow(1.0 - A::dot(-i, n), self.fresnel_power); // Ratio = F + (1.0 - F) * pow((1.0 - dot(-i, n)), FresnelPower);
+        let refract_r = A::refract(i, n, self.eta_r); // RefractR = refract(i, n, EtaR);
+        let refract_r = through_texture_matrix_in::<A>(t, refract_r); // RefractR = vec3(TextureMatrix * vec4(RefractR, 1.0));
+        let refract_g = A::refract(i, n, self.eta_g); // RefractG = refract(i, n, EtaG);
+        let refract_g = through_texture_matrix_in::<A>(t, refract_g); // RefractG = vec3(TextureMatrix * vec4(RefractG, 1.0));
+        let refract_b = A::refract(i, n, self.eta_b); // RefractB = refract(i, n, EtaB);
+        let refract_b = through_texture_matrix_in::<A>(t, refract_b); // RefractB = vec3(TextureMatrix * vec4(RefractB, 1.0));
+        let reflect = A::reflect(i, n); // Reflect = reflect(i, n);
+        let reflect = through_texture_matrix_in::<A>(t, reflect); // Reflect = vec3(TextureMatrix * vec4(Reflect, 1.0));
         ChromaticVaryings {
             reflect,
             refract_r,
@@ -172,6 +185,7 @@ impl Chromatic {
 mod tests {
     use super::*;
     use crate::fresnel::Fresnel;
+    use crate::glsl::normalize;
 
     /// A sampler whose colour is the direction itself, mapped to `[0, 1]`.
     struct DirectionColour;

@@ -25,6 +25,7 @@
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+pub mod arithmetic;
 pub mod chromatic;
 pub mod fresnel;
 pub mod glsl;

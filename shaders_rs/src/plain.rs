@@ -8,7 +8,8 @@
 
 use glam::{Vec3, Vec4};
 
-use crate::glsl::{SamplerCube, dot};
+use crate::arithmetic::{Arithmetic, Exact};
+use crate::glsl::SamplerCube;
 use crate::transforms::{PACKED_TRANSFORMS_LEN, SurfaceVaryings, Transforms, VertexIn};
 
 /// The WGSL twin of this shader, [`PREAMBLE_WGSL`](crate::PREAMBLE_WGSL) then `plain.wgsl`
@@ -30,16 +31,27 @@ pub const UNIFORMS_LEN: usize = PACKED_TRANSFORMS_LEN + 8;
 impl Plain {
     /// The colour at a point with unit view direction `i` and unit normal `n`.
     pub fn shade(&self, i: Vec3, n: Vec3) -> Vec4 {
-        let lit = 0.25 + 0.75 * dot(n, -i).abs(); // a headlight, both faces lit
+        self.shade_in::<Exact>(i, n)
+    }
+
+    /// [`shade`](Self::shade) in arithmetic `A` ([`crate::arithmetic`]).
+    pub fn shade_in<A: Arithmetic>(&self, i: Vec3, n: Vec3) -> Vec4 {
+        let lit = 0.25 + 0.75 * A::dot(n, -i).abs(); // a headlight, both faces lit
         (self.color.truncate() * lit).extend(self.color.w)
     }
 
     /// Per vertex: the shaded colour is the varying.
     #[inline]
     pub fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, Vec4) {
-        let (gl_position, s) = SurfaceVaryings::vertex(t, v);
-        let (i, n) = s.view_and_normal();
-        (gl_position, self.shade(i, n))
+        self.vertex_in::<Exact>(t, v)
+    }
+
+    /// [`vertex`](Self::vertex) in arithmetic `A`.
+    #[inline]
+    pub fn vertex_in<A: Arithmetic>(&self, t: &Transforms, v: &VertexIn) -> (Vec4, Vec4) {
+        let (gl_position, s) = SurfaceVaryings::vertex_in::<A>(t, v);
+        let (i, n) = (A::normalize(s.ec_position), A::normalize(s.normal)); // s.view_and_normal()
+        (gl_position, self.shade_in::<A>(i, n))
     }
 
     /// The per-vertex fragment shader: the interpolated colour. `env` is unused; the signature is

@@ -7,6 +7,7 @@
 
 use glam::{Mat3, Mat4, Vec3, Vec4};
 
+use crate::arithmetic::{Arithmetic, Exact};
 use crate::glsl::normalize;
 
 /// The WGSL every twin opens with: the group-0 bindings (`u`, `env`, `env_sampler`), `VertexIn`,
@@ -118,13 +119,19 @@ impl SurfaceVaryings {
     /// `gl_Position = MVPMatrix·MCVertex`.
     #[inline]
     pub fn vertex(t: &Transforms, v: &VertexIn) -> (Vec4, SurfaceVaryings) {
+        Self::vertex_in::<Exact>(t, v)
+    }
+
+    /// [`vertex`](Self::vertex) in arithmetic `A` ([`crate::arithmetic`]).
+    #[inline]
+    pub fn vertex_in<A: Arithmetic>(t: &Transforms, v: &VertexIn) -> (Vec4, SurfaceVaryings) {
         let mc_vertex = v.position.extend(1.0);
-        let ec_position = t.model_view * mc_vertex; // vec4 ecPosition = MVMatrix * MCVertex;
+        let ec_position = A::mat4(&t.model_view, mc_vertex); // vec4 ecPosition = MVMatrix * MCVertex;
         let surface = SurfaceVaryings {
             ec_position: ec_position.truncate() / ec_position.w, // ecPosition.xyz / ecPosition.w
-            normal: normalize(t.normal_matrix * v.normal),       // normalize(NormalMatrix * MCNormal)
+            normal: A::normalize(A::mat3(&t.normal_matrix, v.normal)), // normalize(NormalMatrix * MCNormal)
         };
-        (t.mvp() * mc_vertex, surface) // gl_Position = MVPMatrix * MCVertex;
+        (A::mat4(&t.mvp(), mc_vertex), surface) // gl_Position = MVPMatrix * MCVertex;
     }
 
     /// The fragment's view direction and normal, `i = normalize(ecPosition)`,
@@ -138,7 +145,13 @@ impl SurfaceVaryings {
 /// write it (with `w = 1`, so a translation in the matrix does move the direction).
 #[inline]
 pub fn through_texture_matrix(t: &Transforms, v: Vec3) -> Vec3 {
-    (t.texture_matrix * v.extend(1.0)).truncate()
+    through_texture_matrix_in::<Exact>(t, v)
+}
+
+/// [`through_texture_matrix`] in arithmetic `A`.
+#[inline]
+pub fn through_texture_matrix_in<A: Arithmetic>(t: &Transforms, v: Vec3) -> Vec3 {
+    A::mat4(&t.texture_matrix, v.extend(1.0)).truncate()
 }
 
 #[cfg(test)]

@@ -43,6 +43,7 @@ use prism_scene::render::{
     PreparedScene, RenderError, RenderOptions, VertexOutputs, render_with, render_with_vertices,
 };
 use prism_scene::trace::{TracedFragment, trace_pixel};
+use prism_shaders::arithmetic::VertexArithmetic;
 
 use conditioning::{steps_apart, with_varyings_ulps};
 
@@ -62,6 +63,9 @@ pub struct CompareOptions {
     pub blend_arithmetic: Option<BlendArithmetic>,
     /// The CPU's interpolation arithmetic; `None` uses the peer's ([`Peer::interpolation`]).
     pub interpolation: Option<Interpolation>,
+    /// The arithmetic of the CPU's vertex stages; `None` uses the peer's
+    /// ([`Peer::vertex_arithmetic`]).
+    pub vertex_arithmetic: Option<VertexArithmetic>,
     /// The CPU draws from the peer's vertex outputs ([`Peer::vertex_outputs`]) instead of its
     /// own vertex stage, so that what is left apart is the later stages'. No pixel is
     /// explained then (a trace runs the CPU's own vertex stage).
@@ -77,6 +81,7 @@ impl Default for CompareOptions {
             filter_model: None,
             blend_arithmetic: None,
             interpolation: None,
+            vertex_arithmetic: None,
             peer_vertices: false,
         }
     }
@@ -121,6 +126,8 @@ pub struct SceneComparison {
     pub fill_rule: &'static str,
     /// The CPU's interpolation arithmetic.
     pub interpolation: &'static str,
+    /// The arithmetic of the CPU's vertex stages.
+    pub vertex_arithmetic: &'static str,
     /// The measurements and the tolerance verdict.
     pub report: Report,
     /// The worst pixels, explained.
@@ -208,6 +215,7 @@ pub fn compare_with_peer(
     p.filter_model = options.filter_model.unwrap_or_else(|| peer.filter_model(seamless));
     let arithmetic = options.blend_arithmetic.unwrap_or_else(|| peer.blend_arithmetic());
     let interpolation = options.interpolation.unwrap_or_else(|| peer.interpolation());
+    p.vertex_arithmetic = options.vertex_arithmetic.unwrap_or_else(|| peer.vertex_arithmetic());
     for state in p.states_mut() {
         state.interpolation = interpolation;
     }
@@ -238,6 +246,7 @@ pub fn compare_with_peer(
             FillRule::Gl => "gl",
         },
         interpolation: interpolation.name(),
+        vertex_arithmetic: p.vertex_arithmetic.name(),
         report,
         explanations,
         cpu,
@@ -418,13 +427,14 @@ impl std::fmt::Display for SceneComparison {
         )?;
         writeln!(
             f,
-            "cube maps: CPU {}, GPU {} ({} filtering); CPU texture arithmetic {}; CPU fill rule {}; CPU interpolation {}",
+            "cube maps: CPU {}, GPU {} ({} filtering); CPU texture arithmetic {}; CPU fill rule {}; CPU interpolation {}; CPU vertex arithmetic {}",
             self.cube_maps.cpu,
             self.cube_maps.gpu,
             self.cube_maps.filter,
             self.cube_maps.model,
             self.fill_rule,
-            self.interpolation
+            self.interpolation,
+            self.vertex_arithmetic
         )?;
         write!(f, "{}", self.report)?;
         for e in &self.explanations {

@@ -5,6 +5,7 @@ use prism::state::{BlendArithmetic, FillRule, Interpolation};
 use prism::texture::FilterModel;
 use prism_oracle::{CoverageImage, Rgba8Image};
 use prism_scene::render::{PreparedScene, VertexOutputs};
+use prism_shaders::arithmetic::VertexArithmetic;
 
 use super::gpu_scene::{frame, gpu_objects};
 use super::{CompareSceneError, render_gpu};
@@ -37,6 +38,10 @@ pub trait Peer {
     fn interpolation(&self) -> Interpolation;
     /// `p` drawn.
     fn render(&self, p: &PreparedScene) -> Result<(Rgba8Image, CoverageImage), CompareSceneError>;
+    /// The arithmetic that models its compiled vertex stages ([`prism_shaders::arithmetic`]).
+    fn vertex_arithmetic(&self) -> VertexArithmetic {
+        VertexArithmetic::Exact
+    }
     /// Its vertex stage's outputs for every draw of `p`, in draw order, as
     /// [`prism_scene::render::vertex_outputs`] gives the CPU's, where it can hand them out.
     fn vertex_outputs(&self, p: &PreparedScene) -> Result<Vec<VertexOutputs>, CompareSceneError> {
@@ -83,6 +88,14 @@ impl Peer for GpuRenderer {
 
     fn render(&self, p: &PreparedScene) -> Result<(Rgba8Image, CoverageImage), CompareSceneError> {
         render_gpu(p, self)
+    }
+
+    /// Lavapipe's on Vulkan through Mesa's llvmpipe (measured, [`prism_shaders::arithmetic::Lavapipe`]).
+    fn vertex_arithmetic(&self) -> VertexArithmetic {
+        match self.backend() == Backend::Vulkan && self.adapter_info().to_lowercase().contains("llvmpipe") {
+            true => VertexArithmetic::Lavapipe,
+            false => VertexArithmetic::Exact,
+        }
     }
 
     /// Each draw's WGSL vertex function run as a compute shader ([`GpuRenderer::vertex_outputs`]).

@@ -17,6 +17,9 @@ use crate::GpuRenderer;
 pub struct ComponentDiff {
     /// The WGSL output's name (`position.x`, `reflect_dir.z`, `ratio`, …).
     pub name: String,
+    /// Apart by design, not counted in [`DrawVertices::vertices_apart`]: `position.z`, GL's
+    /// `−w..w` on the CPU against wgpu's `0..w`.
+    pub by_design: bool,
     /// Vertices whose value differs in any bit.
     pub differing: usize,
     /// The largest difference in units in the last place (0 where all agree).
@@ -52,8 +55,8 @@ pub fn ulps_apart(a: f32, b: f32) -> u64 {
     ordered(a).abs_diff(ordered(b))
 }
 
-/// Every draw of `p`, the CPU's vertex stage against `gpu`'s. The clip-space `z` differs by
-/// design on Vulkan (GL's `−w..w` against wgpu's `0..w`).
+/// Every draw of `p`, the CPU's vertex stage (in `p.vertex_arithmetic`) against `gpu`'s. The
+/// clip-space `z` differs by design (GL's `−w..w` against wgpu's `0..w`).
 pub fn compare_vertices(p: &PreparedScene, gpu: &GpuRenderer) -> Result<Vec<DrawVertices>, String> {
     let cpu = vertex_outputs(p).map_err(|e| e.to_string())?;
     let objects = gpu_objects(p).map_err(|e| e.to_string())?;
@@ -83,6 +86,7 @@ pub fn compare_vertices(p: &PreparedScene, gpu: &GpuRenderer) -> Result<Vec<Draw
                     .iter()
                     .map(|name| ComponentDiff {
                         name: name.clone(),
+                        by_design: name == "position.z",
                         differing: 0,
                         max_ulps: 0,
                     })
@@ -91,7 +95,7 @@ pub fn compare_vertices(p: &PreparedScene, gpu: &GpuRenderer) -> Result<Vec<Draw
                     let mut apart = false;
                     for ((c, &x), &y) in d.components.iter_mut().zip(a).zip(b) {
                         if x.to_bits() != y.to_bits() {
-                            apart = true;
+                            apart |= !c.by_design;
                             c.differing += 1;
                             c.max_ulps = c.max_ulps.max(ulps_apart(x, y));
                         }
@@ -115,13 +119,17 @@ impl fmt::Display for DrawVertices {
         let apart: Vec<String> = self
             .components
             .iter()
-            .filter(|c| c.differing > 0)
+            .filter(|c| c.differing > 0 && !c.by_design)
             .map(|c| format!("{} {} (max {} ulps)", c.name, c.differing, c.max_ulps))
             .collect();
+        let z = match self.components.iter().any(|c| c.by_design && c.differing > 0) {
+            true => " (position.z apart by design: GL's depth range on the CPU, wgpu's on the peer)",
+            false => "",
+        };
         if apart.is_empty() {
-            writeln!(f, ": every output bit for bit")
+            writeln!(f, ": every output bit for bit{z}")
         } else {
-            writeln!(f, ": {}", apart.join(", "))
+            writeln!(f, ": {}{z}", apart.join(", "))
         }
     }
 }

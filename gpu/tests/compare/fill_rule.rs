@@ -39,8 +39,8 @@ fn gpu_grid_coverage(backend: Backend, positions: &[[f32; 3]], indices: &[u32]) 
         normals: vec![[0.0, 0.0, 1.0]; positions.len()],
         indices: indices.to_vec(),
     };
-    let mut uniforms: Vec<f32> = [Mat4::IDENTITY; 4].iter().flat_map(|m| m.to_cols_array()).collect();
-    uniforms.extend([1.0, 1.0, 1.0, 1.0]);
+    let white = prism_shaders::Plain { color: glam::Vec4::ONE };
+    let uniforms = white.uniforms(&prism_shaders::Transforms::default());
     let frame = GpuFrame {
         samples: 1,
         width: GRID,

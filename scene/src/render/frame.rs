@@ -8,6 +8,7 @@ use std::fmt;
 use std::time::{Duration, Instant};
 
 use glam::Vec4;
+use prism_shaders::arithmetic::{Lavapipe, VertexArithmetic};
 use prism_shaders::glsl::SamplerCube;
 use prism_shaders::{SurfaceVaryings, VertexIn};
 
@@ -214,7 +215,7 @@ pub fn render_frame<D: DrawCall, S: Environment>(
         fb = fb.with_coverage();
     }
     for o in &p.objects {
-        let out = draw_object(calls, &mut fb, o, env).map_err(|error| RenderError::Draw {
+        let out = draw_object(calls, &mut fb, (o, p.vertex_arithmetic), env).map_err(|error| RenderError::Draw {
             object: o.name.clone(),
             error,
         })?;
@@ -265,7 +266,7 @@ pub(super) fn with_opacity(c: Vec4, opacity: f32) -> Vec4 {
 fn draw_object<D: DrawCall, S: Environment>(
     calls: &D,
     fb: &mut Framebuffer,
-    o: &PreparedObject,
+    (o, arithmetic): (&PreparedObject, VertexArithmetic),
     env: &S,
 ) -> Result<D::Out, DrawError> {
     let (vertices, indices, state) = (&o.mesh.vertices[..], &o.mesh.indices[..], &o.state);
@@ -276,6 +277,7 @@ fn draw_object<D: DrawCall, S: Environment>(
                 transforms: &o.transforms,
                 env,
                 opacity: o.opacity,
+                arithmetic,
             };
             calls.issue(fb, state, &Draw::with_program(vertices, indices, program))
         }};
@@ -285,7 +287,9 @@ fn draw_object<D: DrawCall, S: Environment>(
         (PreparedShader::Fresnel(s), true) => lanes!(PerFragment(s)),
         (PreparedShader::Chromatic(s), false) => lanes!(*s),
         (PreparedShader::Chromatic(s), true) => lanes!(PerFragment(s)),
-        (PreparedShader::PhongRefract(_) | PreparedShader::Plain(_), _) => draw_single(calls, fb, o, env.single()),
+        (PreparedShader::PhongRefract(_) | PreparedShader::Plain(_), _) => {
+            draw_single(calls, fb, (o, arithmetic), env.single())
+        }
     }
 }
 
@@ -293,7 +297,7 @@ fn draw_object<D: DrawCall, S: Environment>(
 fn draw_single<D: DrawCall, S: SamplerCube + Sync>(
     calls: &D,
     fb: &mut Framebuffer,
-    o: &PreparedObject,
+    (o, arithmetic): (&PreparedObject, VertexArithmetic),
     env: &S,
 ) -> Result<D::Out, DrawError> {
     let t = &o.transforms;
@@ -318,11 +322,23 @@ fn draw_single<D: DrawCall, S: SamplerCube + Sync>(
         (PreparedShader::PhongRefract(s), false) => {
             draw!(|v| s.vertex(t, v), |v| s.fragment(env, v))
         }
-        (PreparedShader::PhongRefract(s), true) => {
-            draw!(|v| s.vertex_per_fragment(t, v), |v| s.fragment_per_fragment(t, env, v))
-        }
-        (PreparedShader::Plain(s), false) => draw!(|v| s.vertex(t, v), |v: &Vec4| *v),
-        (PreparedShader::Plain(s), true) => draw!(|v| SurfaceVaryings::vertex(t, v), |v| s.fragment_per_fragment(v)),
+        (PreparedShader::PhongRefract(s), true) => match arithmetic {
+            VertexArithmetic::Exact => {
+                draw!(|v| s.vertex_per_fragment(t, v), |v| s.fragment_per_fragment(t, env, v))
+            }
+            // Its vertex_per_fragment is the surface's.
+            VertexArithmetic::Lavapipe => draw!(|v| SurfaceVaryings::vertex_in::<Lavapipe>(t, v), |v| s
+                .fragment_per_fragment(t, env, v)),
+        },
+        (PreparedShader::Plain(s), false) => match arithmetic {
+            VertexArithmetic::Exact => draw!(|v| s.vertex(t, v), |v: &Vec4| *v),
+            VertexArithmetic::Lavapipe => draw!(|v| s.vertex_in::<Lavapipe>(t, v), |v: &Vec4| *v),
+        },
+        (PreparedShader::Plain(s), true) => match arithmetic {
+            VertexArithmetic::Exact => draw!(|v| SurfaceVaryings::vertex(t, v), |v| s.fragment_per_fragment(v)),
+            VertexArithmetic::Lavapipe => draw!(|v| SurfaceVaryings::vertex_in::<Lavapipe>(t, v), |v| s
+                .fragment_per_fragment(v)),
+        },
         (PreparedShader::Fresnel(_) | PreparedShader::Chromatic(_), _) => {
             unreachable!("lane shaders are drawn by draw_object")
         }

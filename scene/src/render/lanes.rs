@@ -12,6 +12,7 @@ use glam::{Vec2, Vec4};
 use prism::draw::Program;
 use prism::fragment::FragmentIn;
 use prism::mesh::Vertex;
+use prism_shaders::arithmetic::{Arithmetic, Exact, Lavapipe, VertexArithmetic};
 use prism_shaders::glsl::SamplerCube;
 use prism_shaders::lanes::map4;
 use prism_shaders::{Chromatic, ChromaticVaryings, Fresnel, FresnelVaryings, SurfaceVaryings, Transforms, VertexIn};
@@ -54,7 +55,7 @@ pub(super) trait LaneShader: Sync {
     /// What its vertex stage hands its fragment stage.
     type Varyings: prism::Varyings + std::fmt::Debug;
     /// The vertex stage.
-    fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, Self::Varyings);
+    fn vertex<A: Arithmetic>(&self, t: &Transforms, v: &VertexIn) -> (Vec4, Self::Varyings);
     /// The fragment stage.
     fn fragment(&self, t: &Transforms, env: &impl SamplerCube, v: &Self::Varyings) -> Vec4;
     /// The fragment stage of four fragments: the same four results as four calls.
@@ -70,8 +71,8 @@ macro_rules! per_vertex {
         impl LaneShader for $shader {
             type Varyings = $varyings;
             #[inline(always)]
-            fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, $varyings) {
-                $shader::vertex(self, t, v)
+            fn vertex<A: Arithmetic>(&self, t: &Transforms, v: &VertexIn) -> (Vec4, $varyings) {
+                $shader::vertex_in::<A>(self, t, v)
             }
             #[inline(always)]
             fn fragment(&self, _: &Transforms, env: &impl SamplerCube, v: &$varyings) -> Vec4 {
@@ -91,8 +92,8 @@ macro_rules! per_fragment {
         impl LaneShader for PerFragment<'_, $shader> {
             type Varyings = SurfaceVaryings;
             #[inline(always)]
-            fn vertex(&self, t: &Transforms, v: &VertexIn) -> (Vec4, SurfaceVaryings) {
-                self.0.vertex_per_fragment(t, v)
+            fn vertex<A: Arithmetic>(&self, t: &Transforms, v: &VertexIn) -> (Vec4, SurfaceVaryings) {
+                SurfaceVaryings::vertex_in::<A>(t, v) // the shader's vertex_per_fragment
             }
             #[inline(always)]
             fn fragment(&self, t: &Transforms, env: &impl SamplerCube, v: &SurfaceVaryings) -> Vec4 {
@@ -118,6 +119,8 @@ pub(super) struct LaneProgram<'a, Sh, S> {
     pub transforms: &'a Transforms,
     pub env: &'a S,
     pub opacity: f32,
+    /// The vertex stage's arithmetic.
+    pub arithmetic: VertexArithmetic,
 }
 
 impl<Sh: LaneShader, S: Environment> Program<Vertex> for LaneProgram<'_, Sh, S> {
@@ -128,7 +131,10 @@ impl<Sh: LaneShader, S: Environment> Program<Vertex> for LaneProgram<'_, Sh, S> 
 
     #[inline(always)]
     fn vertex(&self, v: &Vertex) -> (Vec4, Sh::Varyings) {
-        self.shader.vertex(self.transforms, &attributes(v))
+        match self.arithmetic {
+            VertexArithmetic::Exact => self.shader.vertex::<Exact>(self.transforms, &attributes(v)),
+            VertexArithmetic::Lavapipe => self.shader.vertex::<Lavapipe>(self.transforms, &attributes(v)),
+        }
     }
 
     #[inline(always)]

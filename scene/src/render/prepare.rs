@@ -2,6 +2,7 @@
 //! everything placed (lights in eye coordinates, each object's transforms, shader and
 //! fixed-function state, the draw order, the sky) again whenever the camera or the size changes.
 
+use prism_shaders::arithmetic::VertexArithmetic;
 use std::sync::Arc;
 
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
@@ -103,6 +104,9 @@ pub struct PreparedScene {
     pub seamless: bool,
     /// The texture arithmetic.
     pub filter_model: FilterModel,
+    /// The arithmetic of the shaders' vertex stages: prism's own, or lavapipe's
+    /// (`prism compare` takes the peer's, [`prism_shaders::arithmetic`]).
+    pub vertex_arithmetic: VertexArithmetic,
     /// The clear colour.
     pub clear: Vec4,
     /// The sky box, when the background is the environment.
@@ -210,6 +214,7 @@ fn prepare_with(scene: &Scene, loaded: Option<&PreparedScene>) -> Result<Prepare
         filter: scene.settings.filter,
         seamless: scene.settings.seamless,
         filter_model: scene.settings.filter_model,
+        vertex_arithmetic: VertexArithmetic::Exact,
         clear: scene.background.clear,
         sky: None,
         lights: Vec::new(),
