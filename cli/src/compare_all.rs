@@ -5,6 +5,7 @@
 //! picks for the peer are starred; a peer that cannot open, or cannot draw a scene as written,
 //! gets one row saying why.
 
+use prism_shaders::arithmetic::VertexArithmetic;
 use std::path::{Path, PathBuf};
 
 use prism::state::Interpolation;
@@ -26,7 +27,7 @@ pub fn compare_all_command(a: &CompareArgs) -> CliResult<()> {
     let scenes = scene_files(&dir)?;
     let peers = peers();
     println!(
-        "| scene | peer | CPU texture · interpolation | identical | max r,g,b | mean (largest) | coverage mismatches | other triangle |"
+        "| scene | peer | CPU texture · interpolation · vertex | identical | max r,g,b | mean (largest) | coverage mismatches | other triangle |"
     );
     println!("|---|---|---|---|---|---|---|---|");
     for path in &scenes {
@@ -43,18 +44,21 @@ pub fn compare_all_command(a: &CompareArgs) -> CliResult<()> {
                 }
             };
             let matched = peer.filter_model(peer.seamless(prepared.seamless));
-            let own = peer.interpolation();
-            let models = FilterModel::ALL.into_iter().map(|m| (m, own));
-            for (model, interpolation) in models.chain([(matched, Interpolation::Exact)]) {
+            let (own, own_vertex) = (peer.interpolation(), peer.vertex_arithmetic());
+            let models = FilterModel::ALL.into_iter().map(|m| (m, own, own_vertex));
+            // Then prism's own arithmetic of setup, interpolation and vertex stage.
+            let exact = (matched, Interpolation::Exact, VertexArithmetic::Exact);
+            for (model, interpolation, vertex) in models.chain([exact]) {
                 let options = CompareOptions {
                     explain: 0,
                     filter_model: Some(model),
                     interpolation: Some(interpolation),
+                    vertex_arithmetic: Some(vertex),
                     ..options(a)
                 };
-                let stars = (model == matched, interpolation == own);
+                let stars = (model == matched, interpolation == own, vertex == own_vertex);
                 match compare_with_peer(&prepared, peer, &prepared.scene.tolerance, &options) {
-                    Ok(c) => println!("{}", row(&name, peer_name, (model, interpolation), stars, &c)),
+                    Ok(c) => println!("{}", row(&name, peer_name, (model, interpolation, vertex), stars, &c)),
                     Err(e) => {
                         println!("| {name} | {peer_name} | — | not drawn: {e} | | | | |");
                         break;
@@ -70,8 +74,8 @@ pub fn compare_all_command(a: &CompareArgs) -> CliResult<()> {
 fn row(
     scene: &str,
     peer: &str,
-    (model, interpolation): (FilterModel, Interpolation),
-    matched: (bool, bool),
+    (model, interpolation, vertex): (FilterModel, Interpolation, VertexArithmetic),
+    matched: (bool, bool, bool),
     c: &SceneComparison,
 ) -> String {
     let r = &c.report;
@@ -83,11 +87,13 @@ fn row(
         .and_then(|s| s.triangles.as_ref())
         .map_or("—".to_owned(), |t| t.different.to_string());
     format!(
-        "| {scene} | {peer} | {}{} · {}{} | {:.2} % | {},{},{} | {:.4} | {mismatches} | {triangles} |",
+        "| {scene} | {peer} | {}{} · {}{} · {}{} | {:.2} % | {},{},{} | {:.4} | {mismatches} | {triangles} |",
         model.name(),
         star(matched.0),
         interpolation.name(),
         star(matched.1),
+        vertex.name(),
+        star(matched.2),
         100.0 * r.identical_fraction,
         ch.r.max,
         ch.g.max,
