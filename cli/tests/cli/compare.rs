@@ -57,19 +57,23 @@ fn compare_all_prints_every_scene_peer_and_model() {
         let drawn: Vec<&Vec<&str>> = rows.iter().filter(|r| r[1] == peer).collect();
         assert_eq!(drawn.len(), 4 * scene_count, "{peer}: {out}");
         assert!(drawn.iter().all(|r| r[6] == "0"), "{peer}: coverage mismatches\n{out}");
-        // Which of a row's two models are starred: its texture model, its interpolation.
+        // Which of a row's three models are starred: texture, interpolation, vertex arithmetic.
         let starred = |r: &&Vec<&str>| {
-            let (t, i) = r[2].split_once(" · ").expect("texture · interpolation");
-            (t.ends_with('*'), i.ends_with('*'))
+            let m: Vec<&str> = r[2].split(" · ").collect();
+            assert_eq!(m.len(), 3, "texture · interpolation · vertex: {}", r[2]);
+            (m[0].ends_with('*'), m[1].ends_with('*'), m[2].ends_with('*'))
         };
-        let count = |f: fn((bool, bool)) -> bool| drawn.iter().filter(|r| f(starred(r))).count();
+        let count = |f: fn((bool, bool, bool)) -> bool| drawn.iter().filter(|r| f(starred(r))).count();
         assert_eq!(count(|s| s.0), 2 * scene_count, "{out}");
         assert_eq!(count(|s| s.1), 3 * scene_count, "{out}");
         assert_eq!(count(|s| s.0 && s.1), scene_count, "{out}");
+        // lavapipe's vertex arithmetic is modelled, GL's is prism's own (the exact row's too).
+        let vertex = if peer == "vulkan" { 3 } else { 4 };
+        assert_eq!(count(|s| s.2), vertex * scene_count, "{out}");
     }
     assert!(
         rows.iter()
-            .any(|r| r[1] == "glsl" && r[2] == "mesa-float * · llvmpipe-last-vertex *"),
+            .any(|r| r[1] == "glsl" && r[2] == "mesa-float * · llvmpipe-last-vertex * · exact *"),
         "{out}"
     );
     let empty = temp_dir("compare-all-empty");
