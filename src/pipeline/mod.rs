@@ -202,7 +202,28 @@ impl Pipeline {
         state: &State,
         draw: &Draw<'_, A, P>,
     ) -> Result<DrawReport, DrawError> {
-        self.run(|| draw_impl::<A, P, false, false>(self, Target::Draw(fb), state, draw, None))
+        self.run(|| draw_impl::<A, P, false, false>(self, Target::Draw(fb), state, draw, (None, None)))
+            .map(|(r, _)| r)
+    }
+
+    /// [`Pipeline::draw`] with the vertex stage's outputs given, one per vertex of `draw`,
+    /// instead of running the program's vertex stage: the later stages alone, fed by another
+    /// vertex stage (a driver's, to compare with it). The same compiled draw as `draw`'s.
+    pub fn draw_from_vertices<A: Sync, P: Program<A>>(
+        &self,
+        fb: &mut Framebuffer,
+        state: &State,
+        draw: &Draw<'_, A, P>,
+        shaded: &[ShadedVertex<P::Varyings>],
+    ) -> Result<DrawReport, DrawError> {
+        if shaded.len() != draw.vertices.len() {
+            return Err(DrawError::State(format!(
+                "{} vertex outputs given for {} vertices",
+                shaded.len(),
+                draw.vertices.len()
+            )));
+        }
+        self.run(|| draw_impl::<A, P, false, false>(self, Target::Draw(fb), state, draw, (None, Some(shaded))))
             .map(|(r, _)| r)
     }
 
@@ -215,7 +236,7 @@ impl Pipeline {
         state: &State,
         draw: &Draw<'_, A, P>,
     ) -> Result<DrawReport, DrawError> {
-        self.run(|| draw_impl::<A, P, true, false>(self, Target::Draw(fb), state, draw, None))
+        self.run(|| draw_impl::<A, P, true, false>(self, Target::Draw(fb), state, draw, (None, None)))
             .map(|(r, _)| r)
     }
 
@@ -235,7 +256,7 @@ impl Pipeline {
                 fb.samples()
             )));
         }
-        self.run(|| draw_impl::<A, P, true, true>(self, Target::Draw(fb), state, draw, None))
+        self.run(|| draw_impl::<A, P, true, true>(self, Target::Draw(fb), state, draw, (None, None)))
             .map(|(r, _)| r)
     }
 
@@ -253,7 +274,7 @@ impl Pipeline {
         // No tile is drawn, so the fewest tile loops are compiled: the reference path's, for
         // one framebuffer kind (`FLOAT`, whatever `fb` is).
         let (report, _) =
-            self.run(|| draw_impl::<A, P, true, true>(self, Target::Bins(fb, &mut counts), state, draw, None))?;
+            self.run(|| draw_impl::<A, P, true, true>(self, Target::Bins(fb, &mut counts), state, draw, (None, None)))?;
         counts.resize(fb.grid().len(), 0);
         Ok((report, counts))
     }
@@ -269,7 +290,7 @@ impl Pipeline {
         pixel: (u32, u32),
     ) -> Result<(DrawReport, PixelTrace<P::Varyings>), DrawError> {
         let (report, trace) =
-            self.run(|| draw_impl::<A, P, true, false>(self, Target::Draw(fb), state, draw, Some(pixel)))?;
+            self.run(|| draw_impl::<A, P, true, false>(self, Target::Draw(fb), state, draw, (Some(pixel), None)))?;
         Ok((
             report,
             trace.unwrap_or(PixelTrace {
@@ -282,6 +303,9 @@ impl Pipeline {
 }
 
 type Traced<V> = Option<PixelTrace<V>>;
+
+/// The vertex stage's outputs a draw is given instead of shading ([`Pipeline::draw_from_vertices`]).
+type Given<'a, V> = Option<&'a [ShadedVertex<V>]>;
 
 /// What a draw ends in: the tiles drawn into the framebuffer, or only each tile's count of
 /// binned triangles ([`Pipeline::bin_counts`]).
@@ -301,7 +325,7 @@ fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool, const FLOAT: bool>(
     target: Target<'_>,
     state: &State,
     draw: &Draw<'_, A, P>,
-    trace: Option<(u32, u32)>,
+    (trace, given): (Option<(u32, u32)>, Given<'_, P::Varyings>),
 ) -> Result<(DrawReport, Traced<P::Varyings>), DrawError> {
     let fb: &Framebuffer = match &target {
         Target::Draw(fb) => fb,
@@ -319,7 +343,13 @@ fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool, const FLOAT: bool>(
     let mut typed = scratch.typed::<P::Varyings>();
 
     let t0 = Instant::now();
-    shade_vertices_into(draw.vertices, &|a: &A| draw.program.vertex(a), &mut typed.shaded);
+    match given {
+        None => shade_vertices_into(draw.vertices, &|a: &A| draw.program.vertex(a), &mut typed.shaded),
+        Some(given) => {
+            typed.shaded.clear();
+            typed.shaded.extend_from_slice(given);
+        }
+    }
     if state.varyings_ulps != 0 {
         nudge_varyings(&mut typed.shaded, state.varyings_ulps);
     }

@@ -406,3 +406,44 @@ fn varyings_ulps_move_every_vertex_output() {
         }
     }
 }
+
+/// `draw_from_vertices` runs the later stages on the vertex outputs it is given: given the
+/// draw's own (`shade_vertices`), the image is the draw's bit for bit; given them moved, the
+/// image moves with them; given the wrong number, nothing is drawn and the error says so.
+#[test]
+fn a_draw_from_given_vertices_is_the_draw_of_them() {
+    use prism::vertex::{ShadedVertex, shade_vertices};
+    let geo = quad(4.0, 4.0, f64::from(W) - 4.0, f64::from(H) - 4.0, 0.0);
+    let shader = |&p: &Vec4| (p, p * 0.5 + Vec4::splat(0.5));
+    let draw = Draw::dynamic(&geo.0, &geo.1, &shader, &|_, &c: &Vec4| c);
+    let state = State::default();
+    let pipeline = Pipeline::new();
+    let mut own = fb(ColorFormat::Rgba32Float);
+    pipeline.draw(&mut own, &state, &draw).unwrap();
+    let shaded = shade_vertices(&geo.0, &shader);
+    let mut given = fb(ColorFormat::Rgba32Float);
+    pipeline.draw_from_vertices(&mut given, &state, &draw, &shaded).unwrap();
+    let bits = |f: &prism::Framebuffer| {
+        (0..H)
+            .flat_map(|y| (0..W).map(move |x| (x, y)))
+            .map(|(x, y)| f.color_at(x, y).to_array().map(f32::to_bits))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(bits(&own), bits(&given));
+    let moved: Vec<_> = shaded
+        .iter()
+        .map(|v| ShadedVertex {
+            clip: v.clip,
+            varyings: Vec4::ONE,
+        })
+        .collect();
+    let mut other = fb(ColorFormat::Rgba32Float);
+    pipeline.draw_from_vertices(&mut other, &state, &draw, &moved).unwrap();
+    assert_ne!(bits(&own), bits(&other));
+    assert!(bits(&other).iter().any(|c| *c == [1.0f32.to_bits(); 4]));
+    let mut none = fb(ColorFormat::Rgba32Float);
+    let e = pipeline
+        .draw_from_vertices(&mut none, &state, &draw, &shaded[1..])
+        .unwrap_err();
+    assert!(e.to_string().contains("vertex outputs given"), "{e}");
+}

@@ -3,13 +3,12 @@
 
 use std::cell::Cell;
 use std::fmt;
-use std::marker::PhantomData;
 
 use glam::Vec4;
 use prism::draw::{Draw, Program};
-use prism::fragment::FragmentIn;
 use prism::pipeline::{DrawReport, Pipeline};
 use prism::state::ClipDepth;
+use prism::vertex::ShadedVertex;
 use prism::{DrawError, Framebuffer, State, Varyings};
 
 use super::frame::{DrawCall, RenderOptions, Rendered, render_frame, render_through};
@@ -105,46 +104,19 @@ impl DrawCall for Injected<'_> {
                     draw.vertices.len()
                 ))
             })?;
-        let vertices: Vec<u32> = (0..draw.vertices.len() as u32).collect();
-        let program = FromOutputs {
-            program: &draw.program,
-            outputs,
-            attributes: PhantomData,
-        };
+        let shaded: Vec<ShadedVertex<P::Varyings>> = outputs
+            .iter()
+            .map(|v| ShadedVertex {
+                clip: Vec4::from_slice(&v[..4]),
+                varyings: P::Varyings::from_components(&v[4..]),
+            })
+            .collect();
         let state = State {
             clip_depth: ClipDepth::ZeroToOne,
             ..*state
         };
-        self.pipeline
-            .draw(fb, &state, &Draw::with_program(&vertices, draw.indices, program))
-    }
-}
-
-/// `program` with its vertex stage replaced: vertex `k`'s outputs are `outputs[k]`.
-struct FromOutputs<'a, A, P> {
-    program: &'a P,
-    outputs: &'a VertexOutputs,
-    attributes: PhantomData<fn(&A)>,
-}
-
-impl<A, P: Program<A>> Program<u32> for FromOutputs<'_, A, P> {
-    type Varyings = P::Varyings;
-    type Output = P::Output;
-    const LANES: bool = P::LANES;
-    const QUADS: bool = P::QUADS;
-
-    fn vertex(&self, &k: &u32) -> (Vec4, P::Varyings) {
-        let v = &self.outputs[k as usize];
-        (Vec4::from_slice(&v[..4]), P::Varyings::from_components(&v[4..]))
-    }
-
-    #[inline(always)]
-    fn fragment(&self, fragment: &FragmentIn, varyings: &P::Varyings) -> P::Output {
-        self.program.fragment(fragment, varyings)
-    }
-
-    #[inline(always)]
-    fn fragment4(&self, fragments: &[FragmentIn; 4], varyings: [&P::Varyings; 4]) -> [P::Output; 4] {
-        self.program.fragment4(fragments, varyings)
+        // The draw's own program (its fragment stage), so that no other program type
+        // compiles the pipeline once more.
+        self.pipeline.draw_from_vertices(fb, &state, draw, &shaded)
     }
 }

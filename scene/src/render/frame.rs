@@ -322,23 +322,30 @@ fn draw_single<D: DrawCall, S: SamplerCube + Sync>(
         (PreparedShader::PhongRefract(s), false) => {
             draw!(|v| s.vertex(t, v), |v| s.fragment(env, v))
         }
-        (PreparedShader::PhongRefract(s), true) => match arithmetic {
-            VertexArithmetic::Exact => {
-                draw!(|v| s.vertex_per_fragment(t, v), |v| s.fragment_per_fragment(t, env, v))
-            }
-            // Its vertex_per_fragment is the surface's.
-            VertexArithmetic::Lavapipe => draw!(|v| SurfaceVaryings::vertex_in::<Lavapipe>(t, v), |v| s
-                .fragment_per_fragment(t, env, v)),
-        },
-        (PreparedShader::Plain(s), false) => match arithmetic {
-            VertexArithmetic::Exact => draw!(|v| s.vertex(t, v), |v: &Vec4| *v),
-            VertexArithmetic::Lavapipe => draw!(|v| s.vertex_in::<Lavapipe>(t, v), |v: &Vec4| *v),
-        },
-        (PreparedShader::Plain(s), true) => match arithmetic {
-            VertexArithmetic::Exact => draw!(|v| SurfaceVaryings::vertex(t, v), |v| s.fragment_per_fragment(v)),
-            VertexArithmetic::Lavapipe => draw!(|v| SurfaceVaryings::vertex_in::<Lavapipe>(t, v), |v| s
-                .fragment_per_fragment(v)),
-        },
+        // The arithmetic is chosen inside each vertex closure: a closure of its own would be
+        // another program type, and each compiles the whole pipeline once more.
+        (PreparedShader::PhongRefract(s), true) => draw!(
+            |v| match arithmetic {
+                VertexArithmetic::Exact => s.vertex_per_fragment(t, v),
+                // Its vertex_per_fragment is the surface's.
+                VertexArithmetic::Lavapipe => SurfaceVaryings::vertex_in::<Lavapipe>(t, v),
+            },
+            |v| s.fragment_per_fragment(t, env, v)
+        ),
+        (PreparedShader::Plain(s), false) => draw!(
+            |v| match arithmetic {
+                VertexArithmetic::Exact => s.vertex(t, v),
+                VertexArithmetic::Lavapipe => s.vertex_in::<Lavapipe>(t, v),
+            },
+            |v: &Vec4| *v
+        ),
+        (PreparedShader::Plain(s), true) => draw!(
+            |v| match arithmetic {
+                VertexArithmetic::Exact => SurfaceVaryings::vertex(t, v),
+                VertexArithmetic::Lavapipe => SurfaceVaryings::vertex_in::<Lavapipe>(t, v),
+            },
+            |v| s.fragment_per_fragment(v)
+        ),
         (PreparedShader::Fresnel(_) | PreparedShader::Chromatic(_), _) => {
             unreachable!("lane shaders are drawn by draw_object")
         }
