@@ -7,7 +7,6 @@ use prism_oracle::{CoverageImage, Rgba8Image};
 use prism_scene::render::{PreparedScene, VertexOutputs};
 use prism_shaders::arithmetic::VertexArithmetic;
 
-use super::gpu_scene::{frame, gpu_objects};
 use super::{CompareSceneError, render_gpu};
 use crate::{Backend, GpuRenderer};
 
@@ -100,20 +99,14 @@ impl Peer for GpuRenderer {
 
     /// Each draw's WGSL vertex function run as a compute shader ([`GpuRenderer::vertex_outputs`]).
     fn vertex_outputs(&self, p: &PreparedScene) -> Result<Vec<VertexOutputs>, CompareSceneError> {
-        let objects = gpu_objects(p).map_err(CompareSceneError::Unsupported)?;
-        let frame = frame(p, &objects);
-        let mut out = Vec::with_capacity(frame.draws.len());
-        for (draw, object) in frame.draws.iter().zip(&objects) {
-            let captured = GpuRenderer::vertex_outputs(self, draw).map_err(CompareSceneError::Gpu)?;
+        let draws = super::vertices::capture_draws(p, self)?;
+        let values = draws.into_iter().map(|(name, captured)| {
             let captured = captured.ok_or_else(|| {
-                CompareSceneError::Peer(
-                    "vertex capture",
-                    format!("{}: its vertex stage is not captured", object.name),
-                )
+                CompareSceneError::Peer("vertex capture", format!("{name}: its vertex stage is not captured"))
             })?;
-            out.push(captured.values);
-        }
-        Ok(out)
+            Ok(captured.values)
+        });
+        values.collect()
     }
 }
 

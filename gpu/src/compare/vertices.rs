@@ -9,8 +9,9 @@ use std::fmt;
 use prism_scene::render::{PreparedScene, vertex_outputs};
 use serde::Serialize;
 
+use super::CompareSceneError;
 use super::gpu_scene::{frame, gpu_objects};
-use crate::GpuRenderer;
+use crate::{AdapterVertices, GpuRenderer};
 
 /// One output component of one draw, over its vertices.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -55,14 +56,28 @@ pub fn ulps_apart(a: f32, b: f32) -> u64 {
     ordered(a).abs_diff(ordered(b))
 }
 
+/// Every draw of `p` on `gpu`, in draw order: its name and its vertex outputs, `None` for a
+/// draw whose vertex stage is not captured ([`GpuRenderer::vertex_outputs`]).
+pub(super) fn capture_draws(
+    p: &PreparedScene,
+    gpu: &GpuRenderer,
+) -> Result<Vec<(String, Option<AdapterVertices>)>, CompareSceneError> {
+    let objects = gpu_objects(p).map_err(CompareSceneError::Unsupported)?;
+    let frame = frame(p, &objects);
+    let captured = frame.draws.iter().zip(&objects).map(|(draw, object)| {
+        let outputs = gpu.vertex_outputs(draw).map_err(CompareSceneError::Gpu)?;
+        Ok((object.name.clone(), outputs))
+    });
+    captured.collect()
+}
+
 /// Every draw of `p`, the CPU's vertex stage (in `p.vertex_arithmetic`) against `gpu`'s. The
 /// clip-space `z` differs by design (GL's `−w..w` against wgpu's `0..w`).
 pub fn compare_vertices(p: &PreparedScene, gpu: &GpuRenderer) -> Result<Vec<DrawVertices>, String> {
     let cpu = vertex_outputs(p).map_err(|e| e.to_string())?;
-    let objects = gpu_objects(p).map_err(|e| e.to_string())?;
-    let frame = frame(p, &objects);
+    let captured = capture_draws(p, gpu).map_err(|e| e.to_string())?;
     let mut out = Vec::new();
-    for ((name, cpu), draw) in cpu.iter().zip(&frame.draws) {
+    for ((name, cpu), (_, captured)) in cpu.iter().zip(captured) {
         let mut d = DrawVertices {
             draw: name.clone(),
             vertices: cpu.len(),
@@ -70,7 +85,7 @@ pub fn compare_vertices(p: &PreparedScene, gpu: &GpuRenderer) -> Result<Vec<Draw
             components: Vec::new(),
             note: None,
         };
-        match gpu.vertex_outputs(draw).map_err(|e| e.to_string())? {
+        match captured {
             None => d.note = Some("its vertex entry takes no VertexIn: not captured".into()),
             Some(g) if g.values.len() != cpu.len() || cpu.iter().any(|v| v.len() != g.names.len()) => {
                 d.note = Some(format!(
