@@ -96,8 +96,11 @@ mod tests {
             let t64 = refract(d(i), d(n), eta as f64);
             let t32 = glsl::refract(i, n, eta);
             if k > 1e-3 {
-                // Away from the critical angle, where sqrt(k) is well conditioned.
-                prop_assert!(close(t32, t64, 8.0, 2e-6), "{t32} vs {t64}");
+                // Away from the critical angle. f32 rounding puts k off by up to a few ulps of
+                // 1 + η², which sqrt(k) amplifies by 1 / (2√k): the floor follows that bound.
+                let dk = 4.0 * f32::EPSILON as f64 * (1.0 + (eta as f64).powi(2));
+                let floor = 2e-6 + dk / (2.0 * k.sqrt());
+                prop_assert!(close(t32, t64, 8.0, floor), "{t32} vs {t64}");
             } else if k < -1e-3 {
                 prop_assert_eq!(t32, Vec3::ZERO);
                 prop_assert_eq!(t64, DVec3::ZERO);
