@@ -16,13 +16,13 @@
 //! Pipeline::new().draw(&mut fb, &State::default(), &draw).unwrap();
 //! ```
 
-use prism_shaders::lanes::from_fn4;
+use prism_shaders::lanes::{WIDE, Wide, from_fn4, from_fn8};
 use std::marker::PhantomData;
 
 use glam::Vec4;
 
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
-use crate::interpolate::Varyings;
+use crate::interpolate::{MAX_COMPONENTS, Varyings};
 
 /// A program: a vertex stage and a fragment stage over vertex attributes of type `A`.
 pub trait Program<A>: Sync {
@@ -48,11 +48,41 @@ pub trait Program<A>: Sync {
         from_fn4(|l| self.fragment(&fragments[l], varyings[l]))
     }
 
+    /// The fragment stage of eight fragments at once, their varyings component-major:
+    /// `varyings[c][l]` is component `c` (in [`Varyings::write_components`] order) of fragment
+    /// `l`, for `c` below [`Varyings::COMPONENTS`]. The lane path calls it for a lane-wide
+    /// program ([`LANES`](Self::LANES)). It must return exactly what eight calls of
+    /// [`fragment`](Self::fragment) return; the default builds each fragment's varyings and
+    /// calls [`fragment4`](Self::fragment4) twice.
+    #[inline(always)]
+    fn fragment8(&self, fragments: &[FragmentIn; WIDE], varyings: &[Wide]) -> [Self::Output; WIDE] {
+        let v: [Self::Varyings; WIDE] = from_fn8(|l| lane_of(varyings, l));
+        let [a, b, c, d] = self.fragment4(
+            &[fragments[0], fragments[1], fragments[2], fragments[3]],
+            [&v[0], &v[1], &v[2], &v[3]],
+        );
+        let [e, f, g, h] = self.fragment4(
+            &[fragments[4], fragments[5], fragments[6], fragments[7]],
+            [&v[4], &v[5], &v[6], &v[7]],
+        );
+        [a, b, c, d, e, f, g, h]
+    }
+
     /// Whether the fragment stage takes derivatives across a 2×2 quad (`dFdx`, `dFdy`, the
     /// level of detail of a mipmapped lookup: GL 4.6 §8.14.1, §15.2.2). Then every path shades
     /// whole quads through [`fragment4`](Self::fragment4), its lanes always one quad in
     /// [`QUAD_ORDER`], helper lanes included: see [`Draw::with_quads`].
     const QUADS: bool = false;
+}
+
+/// Lane `l`'s value of component-major varyings (`varyings[c][l]` is its component `c`).
+#[inline(always)]
+pub fn lane_of<V: Varyings>(varyings: &[Wide], l: usize) -> V {
+    let mut c = [0.0; MAX_COMPONENTS];
+    for (c, v) in c.iter_mut().zip(varyings).take(V::COMPONENTS) {
+        *c = v[l];
+    }
+    V::from_components(&c)
 }
 
 /// The lanes of a quad program's [`Program::fragment4`]: the pixel offsets `(dx, dy)` from the
@@ -171,6 +201,11 @@ impl<A, P: Program<A>> FragmentStage<P::Varyings> for FragmentsOf<'_, A, P> {
     #[inline(always)]
     fn shade4(&self, fragments: &[FragmentIn; 4], varyings: [&P::Varyings; 4]) -> [P::Output; 4] {
         self.0.fragment4(fragments, varyings)
+    }
+
+    #[inline(always)]
+    fn shade8(&self, fragments: &[FragmentIn; WIDE], varyings: &[Wide]) -> [P::Output; WIDE] {
+        self.0.fragment8(fragments, varyings)
     }
 }
 

@@ -7,6 +7,7 @@
 //! whether the early depth test is allowed: it is unless the shader writes depth.
 
 use glam::{Vec2, Vec4};
+use prism_shaders::lanes::{WIDE, Wide};
 
 /// The fragment stage as the per-pixel paths call it: one fragment, or four at once.
 ///
@@ -23,6 +24,9 @@ pub(crate) trait FragmentStage<V>: Sync {
     fn shade(&self, fragment: &FragmentIn, varyings: &V) -> Self::Output;
     /// Shades four fragments: the same four results as four calls of [`shade`](Self::shade).
     fn shade4(&self, fragments: &[FragmentIn; 4], varyings: [&V; 4]) -> [Self::Output; 4];
+    /// Shades eight fragments, their varyings component-major (`varyings[c][l]`): the same
+    /// eight results as eight calls of [`shade`](Self::shade).
+    fn shade8(&self, fragments: &[FragmentIn; WIDE], varyings: &[Wide]) -> [Self::Output; WIDE];
 }
 
 /// The built-in inputs of a fragment.

@@ -7,7 +7,7 @@
 //! [`GLSL_VERTEX`] and [`GLSL_FRAGMENT`] (`chromatic.vert`, `chromatic.frag`), which the `prism-glsl`
 //! backend runs on desktop OpenGL.
 
-use crate::lanes::{from_fn4, map4};
+use crate::lanes::{Vec3x8, WIDE, Wide, from_fn4, from_fn8, map4};
 use glam::{Vec3, Vec4};
 
 use crate::arithmetic::{Arithmetic, Exact};
@@ -67,6 +67,35 @@ pub struct ChromaticVaryings {
     pub refract_b: Vec3,
     /// `Ratio`: the fraction of reflected light.
     pub ratio: f32,
+}
+
+/// [`ChromaticVaryings`] of eight fragments, component-major.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ChromaticLanes {
+    /// `Reflect`.
+    pub reflect: Vec3x8,
+    /// `RefractR`.
+    pub refract_r: Vec3x8,
+    /// `RefractG`.
+    pub refract_g: Vec3x8,
+    /// `RefractB`.
+    pub refract_b: Vec3x8,
+    /// `Ratio`.
+    pub ratio: Wide,
+}
+
+impl ChromaticLanes {
+    /// The varyings whose components, in [`ChromaticVaryings`]' field order, are `c[..13]`.
+    #[inline(always)]
+    pub fn from_components(c: &[Wide]) -> ChromaticLanes {
+        ChromaticLanes {
+            reflect: Vec3x8::from_components(&c[0..3]),
+            refract_r: Vec3x8::from_components(&c[3..6]),
+            refract_g: Vec3x8::from_components(&c[6..9]),
+            refract_b: Vec3x8::from_components(&c[9..12]),
+            ratio: c[12],
+        }
+    }
 }
 
 /// The number of floats of [`Chromatic::uniforms`]: 4 matrices of 16, then `eta_r`, `eta_g`,
@@ -146,6 +175,22 @@ impl Chromatic {
         })
     }
 
+    /// [`fragment`](Self::fragment) for eight fragments at once, their varyings component-major
+    /// ([`ChromaticLanes`]) and each lookup eight directions wide ([`SamplerCube::texture8`]):
+    /// line for line the same shader, the same eight results.
+    #[inline(always)]
+    pub fn fragment8(&self, env: &impl SamplerCube, v: &ChromaticLanes) -> [Vec4; WIDE] {
+        let refract_r = env.texture_channel8(&v.refract_r, 0); // refractColor.r = vec3(texture(Cubemap, RefractR)).r;
+        let refract_g = env.texture_channel8(&v.refract_g, 1); // refractColor.g = vec3(texture(Cubemap, RefractG)).g;
+        let refract_b = env.texture_channel8(&v.refract_b, 2); // refractColor.b = vec3(texture(Cubemap, RefractB)).b;
+        let reflect_color = env.texture8(&v.reflect); // reflectColor = vec3(texture(Cubemap, Reflect));
+        from_fn8(|l| {
+            let refract_color = Vec3::new(refract_r[l], refract_g[l], refract_b[l]);
+            let color = mix(refract_color, reflect_color[l].truncate(), v.ratio[l]); // color = mix(refractColor, reflectColor, Ratio);
+            color.extend(1.0) // gl_FragColor = vec4(color, 1.0);
+        })
+    }
+
     /// The per-fragment variant's vertex shader: eye-space position and normal only.
     pub fn vertex_per_fragment(&self, t: &Transforms, v: &VertexIn) -> (Vec4, SurfaceVaryings) {
         SurfaceVaryings::vertex(t, v)
@@ -184,7 +229,7 @@ impl Chromatic {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fresnel::Fresnel;
+    use crate::fresnel::{Fresnel, FresnelLanes, FresnelVaryings};
     use crate::glsl::normalize;
 
     /// A sampler whose colour is the direction itself, mapped to `[0, 1]`.
@@ -217,6 +262,50 @@ mod tests {
             chromatic.fragment(&DirectionColour, &c),
             fresnel.fragment(&DirectionColour, &f)
         );
+    }
+
+    #[test]
+    fn eight_lanes_are_eight_fragments() {
+        let t = Transforms::default();
+        let (chromatic, fresnel) = (Chromatic::default(), Fresnel::default());
+        let vertex = |l: usize| VertexIn {
+            position: Vec3::new(0.1 * l as f32 - 0.4, 0.3 - 0.05 * l as f32, -2.5),
+            normal: Vec3::new(0.2 - 0.1 * l as f32, 0.1, 1.0),
+        };
+        let c: [ChromaticVaryings; 8] = from_fn8(|l| chromatic.vertex(&t, &vertex(l)).1);
+        let f: [FresnelVaryings; 8] = from_fn8(|l| fresnel.vertex(&t, &vertex(l)).1);
+        let v3 = |get: &dyn Fn(usize) -> Vec3| Vec3x8::from_lanes(&from_fn8(get));
+        let c8 = ChromaticLanes {
+            reflect: v3(&|l| c[l].reflect),
+            refract_r: v3(&|l| c[l].refract_r),
+            refract_g: v3(&|l| c[l].refract_g),
+            refract_b: v3(&|l| c[l].refract_b),
+            ratio: from_fn8(|l| c[l].ratio),
+        };
+        let f8 = FresnelLanes {
+            reflect: v3(&|l| f[l].reflect),
+            refract: v3(&|l| f[l].refract),
+            ratio: from_fn8(|l| f[l].ratio),
+        };
+        let (got_c, got_f) = (
+            chromatic.fragment8(&DirectionColour, &c8),
+            fresnel.fragment8(&DirectionColour, &f8),
+        );
+        for l in 0..8 {
+            assert_eq!(
+                got_c[l],
+                chromatic.fragment(&DirectionColour, &c[l]),
+                "chromatic lane {l}"
+            );
+            assert_eq!(got_f[l], fresnel.fragment(&DirectionColour, &f[l]), "fresnel lane {l}");
+        }
+        // The component order is the varyings' own (`Reflect`, the refractions, `Ratio`).
+        let components: Vec<Wide> = [c8.reflect, c8.refract_r, c8.refract_g, c8.refract_b]
+            .iter()
+            .flat_map(|v| [v.x, v.y, v.z])
+            .chain([c8.ratio])
+            .collect();
+        assert_eq!(ChromaticLanes::from_components(&components), c8);
     }
 
     #[test]

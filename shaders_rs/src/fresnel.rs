@@ -7,7 +7,7 @@
 //! [`GLSL_VERTEX`] and [`GLSL_FRAGMENT`] (`fresnel.vert`, `fresnel.frag`), which the `prism-glsl`
 //! backend runs on desktop OpenGL.
 
-use crate::lanes::{from_fn4, map4};
+use crate::lanes::{Vec3x8, WIDE, Wide, from_fn4, from_fn8, map4};
 use glam::{Vec3, Vec4};
 
 use crate::arithmetic::{Arithmetic, Exact};
@@ -57,6 +57,29 @@ pub struct FresnelVaryings {
     pub refract: Vec3,
     /// `Ratio`: the fraction of reflected light (above 1 on back faces, as on a GPU).
     pub ratio: f32,
+}
+
+/// [`FresnelVaryings`] of eight fragments, component-major.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FresnelLanes {
+    /// `Reflect`.
+    pub reflect: Vec3x8,
+    /// `Refract`.
+    pub refract: Vec3x8,
+    /// `Ratio`.
+    pub ratio: Wide,
+}
+
+impl FresnelLanes {
+    /// The varyings whose components, in [`FresnelVaryings`]' field order, are `c[..7]`.
+    #[inline(always)]
+    pub fn from_components(c: &[Wide]) -> FresnelLanes {
+        FresnelLanes {
+            reflect: Vec3x8::from_components(&c[0..3]),
+            refract: Vec3x8::from_components(&c[3..6]),
+            ratio: c[6],
+        }
+    }
 }
 
 /// The number of floats of [`Fresnel::uniforms`]: 4 matrices of 16, then `eta`,
@@ -118,6 +141,19 @@ impl Fresnel {
         let reflect_color = env.texture4(map4(v, |v| &v.reflect)); // vec3 reflectColor = vec3(texture(Cubemap, Reflect));
         from_fn4(|l| {
             let color = mix(refract_color[l].truncate(), reflect_color[l].truncate(), v[l].ratio); // color = mix(refractColor, reflectColor, Ratio);
+            color.extend(1.0) // gl_FragColor = vec4(color, 1.0);
+        })
+    }
+
+    /// [`fragment`](Self::fragment) for eight fragments at once, their varyings component-major
+    /// ([`FresnelLanes`]) and each lookup eight directions wide ([`SamplerCube::texture8`]):
+    /// line for line the same shader, the same eight results.
+    #[inline(always)]
+    pub fn fragment8(&self, env: &impl SamplerCube, v: &FresnelLanes) -> [Vec4; WIDE] {
+        let refract_color = env.texture8(&v.refract); // vec3 refractColor = vec3(texture(Cubemap, Refract));
+        let reflect_color = env.texture8(&v.reflect); // vec3 reflectColor = vec3(texture(Cubemap, Reflect));
+        from_fn8(|l| {
+            let color = mix(refract_color[l].truncate(), reflect_color[l].truncate(), v.ratio[l]); // color = mix(refractColor, reflectColor, Ratio);
             color.extend(1.0) // gl_FragColor = vec4(color, 1.0);
         })
     }

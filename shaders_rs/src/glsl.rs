@@ -9,6 +9,8 @@ use core::ops::{Add, Mul};
 
 use glam::{Vec3, Vec4};
 
+use crate::lanes::{Vec3x8, WIDE, Wide, from_fn8};
+
 /// A cube-map sampler as a shader sees it: `texture(samplerCube, dir)`.
 ///
 /// The rasterizer's texture unit implements this, so shaders never depend on it.
@@ -36,6 +38,21 @@ pub trait SamplerCube {
     #[inline]
     fn texture_channel4(&self, dirs: [&Vec3; 4], channel: usize) -> [f32; 4] {
         crate::lanes::map4(dirs, |d| self.texture_channel(*d, channel))
+    }
+
+    /// `texture` along eight directions given component-major, for shaders that run eight
+    /// fragments in lanes: exactly the eight values of eight [`texture`](Self::texture) calls,
+    /// which is what the default does.
+    #[inline]
+    fn texture8(&self, dirs: &Vec3x8) -> [Vec4; WIDE] {
+        from_fn8(|l| self.texture(dirs.lane(l)))
+    }
+
+    /// Channel `channel` of [`texture8`](Self::texture8), component-major: exactly eight
+    /// [`texture_channel`](Self::texture_channel) calls.
+    #[inline]
+    fn texture_channel8(&self, dirs: &Vec3x8, channel: usize) -> Wide {
+        from_fn8(|l| self.texture_channel(dirs.lane(l), channel))
     }
 }
 

@@ -36,8 +36,8 @@ pub mod phong_refract;
 pub mod plain;
 pub mod transforms;
 
-pub use chromatic::{Chromatic, ChromaticVaryings};
-pub use fresnel::{Fresnel, FresnelVaryings};
+pub use chromatic::{Chromatic, ChromaticLanes, ChromaticVaryings};
+pub use fresnel::{Fresnel, FresnelLanes, FresnelVaryings};
 pub use glsl::SamplerCube;
 pub use materials::{Material, UnknownMaterial};
 pub use phong_refract::{Light, PhongMaterial, PhongRefract, PhongVaryings};

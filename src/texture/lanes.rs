@@ -1,6 +1,7 @@
 //! Four cube-map lookups at once: the sampler of `sampler.rs` in SIMD lanes, bit for bit.
 //!
-//! A lane-wide shader (four fragments at a time) hands the sampler four directions. On x86-64
+//! A lane-wide shader hands the sampler four directions, or eight component-major (two
+//! groups of four, each loaded as its `x`, `y` and `z` lanes without gathering). On x86-64
 //! the SSE2 level (part of every x86-64 CPU, so no run-time test is needed) does what the scalar
 //! sampler does, one lane per direction:
 //! 1. **face selection** with compares and bit selects instead of branches: the same tie rule,
@@ -30,7 +31,7 @@
 //! and checked in debug builds.
 
 use glam::{Vec3, Vec4};
-use prism_shaders::lanes::map4;
+use prism_shaders::lanes::{Vec3x8, WIDE, Wide, from_fn8, map4};
 
 use super::model::FilterModel;
 use super::sampler::{CubeSampler, Filter};
@@ -113,11 +114,10 @@ fn has_avx2() -> bool {
     false
 }
 
-/// The AVX2 entry.
+/// The AVX2 entry: calls `f` in a function compiled with AVX2, so that `f`, inlined here, is
+/// too. Unsafe to call on a CPU without AVX2.
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    /// Calls `f` in a function compiled with AVX2, so that `f`, inlined here, is too. Unsafe to
-    /// call on a CPU without AVX2.
     #[target_feature(enable = "avx2")]
     pub(super) unsafe fn run<R>(f: impl FnOnce() -> R) -> R {
         f()
@@ -131,7 +131,9 @@ impl CubeSampler<'_> {
         match (self.level, self.model) {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: the kernel uses SSE2 only, which every x86-64 CPU has.
-            (SimdLevel::Sse2 | SimdLevel::Avx2, FilterModel::Exact) => unsafe { sse2::sample4(self, dirs) },
+            (SimdLevel::Sse2 | SimdLevel::Avx2, FilterModel::Exact) => unsafe {
+                sse2::sample4(self, sse2::dirs4(dirs))
+            },
             _ => map4(dirs, |d| self.scalar_texture(*d)),
         }
     }
@@ -143,25 +145,55 @@ impl CubeSampler<'_> {
         match (self.level, self.model) {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: as for `texture_lanes`, SSE2 is part of the x86-64 baseline.
-            (SimdLevel::Sse2 | SimdLevel::Avx2, FilterModel::Exact) => unsafe { sse2::sample_channel4(self, dirs, c) },
+            (SimdLevel::Sse2 | SimdLevel::Avx2, FilterModel::Exact) => unsafe {
+                sse2::sample_channel4(self, sse2::dirs4(dirs), c)
+            },
             _ => map4(dirs, |d| self.scalar_texture(*d).as_ref()[c & 3]),
+        }
+    }
+
+    /// `texture` of eight directions, component-major: the same eight values as eight calls.
+    #[inline(always)]
+    pub(crate) fn texture_lanes8(&self, dirs: &Vec3x8) -> [Vec4; WIDE] {
+        match (self.level, self.model) {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as for `texture_lanes`, SSE2 is part of the x86-64 baseline.
+            (SimdLevel::Sse2 | SimdLevel::Avx2, FilterModel::Exact) => unsafe {
+                let [a, b, c, d] = sse2::sample4(self, sse2::dirs_of(dirs, 0));
+                let [e, f, g, h] = sse2::sample4(self, sse2::dirs_of(dirs, 4));
+                [a, b, c, d, e, f, g, h]
+            },
+            _ => from_fn8(|l| self.scalar_texture(dirs.lane(l))),
+        }
+    }
+
+    /// Channel `c` (0..4) of `texture` along eight directions, as eight scalar calls.
+    #[inline(always)]
+    pub(crate) fn texture_channel_lanes8(&self, dirs: &Vec3x8, c: usize) -> Wide {
+        match (self.level, self.model) {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as for `texture_lanes`, SSE2 is part of the x86-64 baseline.
+            (SimdLevel::Sse2 | SimdLevel::Avx2, FilterModel::Exact) => unsafe {
+                let [a, b, c0, d] = sse2::sample_channel4(self, sse2::dirs_of(dirs, 0), c);
+                let [e, f, g, h] = sse2::sample_channel4(self, sse2::dirs_of(dirs, 4), c);
+                [a, b, c0, d, e, f, g, h]
+            },
+            _ => from_fn8(|l| self.scalar_texture(dirs.lane(l)).as_ref()[c & 3]),
         }
     }
 }
 
-/// The SSE2 kernel. Its functions are `unsafe` only because the intrinsics are, and SSE2 is
-/// part of the x86-64 baseline, so calling them is always sound. They are plain functions
-/// rather than `#[target_feature]` ones so that they can be `#[inline(always)]`: inlined into
-/// a lane-wide shader, the four directions go from the shader's registers into the lanes,
-/// instead of through the stack (a `#[target_feature]` kernel, which cannot be forced inline,
-/// was slower than the scalar sampler although it ran 30 % fewer instructions).
+/// The SSE2 kernel, `unsafe` only because the intrinsics are (SSE2 is in the x86-64 baseline).
+/// Plain functions, not `#[target_feature]` ones, so that they can be `#[inline(always)]` into
+/// the shader (a `#[target_feature]` kernel, which cannot be forced inline, was slower than the
+/// scalar sampler although it ran 30 % fewer instructions).
 #[cfg(target_arch = "x86_64")]
 #[allow(unsafe_op_in_unsafe_fn)]
 mod sse2 {
     use std::arch::x86_64::*;
 
     use glam::{Vec3, Vec4};
-    use prism_shaders::lanes::map4;
+    use prism_shaders::lanes::{Vec3x8, map4};
 
     use super::{CubeSampler, FaceTie, Filter};
 
@@ -174,13 +206,7 @@ mod sse2 {
     /// The four lanes of an `__m128i` as integers.
     #[inline(always)]
     unsafe fn ints(v: __m128i) -> [i32; 4] {
-        let f = floats(_mm_castsi128_ps(v));
-        [
-            f[0].to_bits() as i32,
-            f[1].to_bits() as i32,
-            f[2].to_bits() as i32,
-            f[3].to_bits() as i32,
-        ]
+        map4(floats(_mm_castsi128_ps(v)), |f| f.to_bits() as i32)
     }
 
     /// `mask ? a : b`, lane by lane.
@@ -218,6 +244,31 @@ mod sse2 {
         (i0, _mm_sub_ps(u, _mm_cvtepi32_ps(i0)))
     }
 
+    /// Four directions, component-major: their `x`, `y` and `z` lanes.
+    pub(super) type Dirs = (__m128, __m128, __m128);
+
+    /// Four directions into lanes.
+    #[inline(always)]
+    pub(super) unsafe fn dirs4([d0, d1, d2, d3]: [&Vec3; 4]) -> Dirs {
+        (
+            _mm_setr_ps(d0.x, d1.x, d2.x, d3.x),
+            _mm_setr_ps(d0.y, d1.y, d2.y, d3.y),
+            _mm_setr_ps(d0.z, d1.z, d2.z, d3.z),
+        )
+    }
+
+    /// Lanes `h..h + 4` of eight component-major directions.
+    #[inline(always)]
+    pub(super) unsafe fn dirs_of(d: &Vec3x8, h: usize) -> Dirs {
+        let lanes = |v: &[f32; 8]| _mm_loadu_ps(v[h..h + 4].as_ptr());
+        (lanes(&d.x), lanes(&d.y), lanes(&d.z))
+    }
+
+    /// Lane `l`'s direction.
+    fn dir((x, y, z): Dirs, l: usize) -> Vec3 {
+        Vec3::new(floats(x)[l], floats(y)[l], floats(z)[l])
+    }
+
     /// Where four lookups read: steps 1 and 2 of the module's documentation.
     struct Footprint {
         /// Per lane, the padded index of the nearest texel or of the bilinear quad's origin.
@@ -239,7 +290,7 @@ mod sse2 {
 
     /// Face selection and coordinates of four directions.
     #[inline(always)]
-    unsafe fn footprint(sampler: &CubeSampler<'_>, dirs: [&Vec3; 4]) -> Footprint {
+    unsafe fn footprint(sampler: &CubeSampler<'_>, dirs: Dirs) -> Footprint {
         let (face, s, t, special) = face_and_coords(sampler, dirs);
         let (k, a, b) = texels(sampler, face, s, t);
         Footprint {
@@ -253,11 +304,7 @@ mod sse2 {
     /// Step 1, face selection: the face (as 0..6) of each direction, its `s, t` in `[0, 1]` and
     /// the lanes the scalar sampler takes instead (all ones).
     #[inline(always)]
-    unsafe fn face_and_coords(sampler: &CubeSampler<'_>, dirs: [&Vec3; 4]) -> (__m128i, __m128, __m128, __m128) {
-        let [d0, d1, d2, d3] = dirs;
-        let x = _mm_setr_ps(d0.x, d1.x, d2.x, d3.x);
-        let y = _mm_setr_ps(d0.y, d1.y, d2.y, d3.y);
-        let z = _mm_setr_ps(d0.z, d1.z, d2.z, d3.z);
+    unsafe fn face_and_coords(sampler: &CubeSampler<'_>, (x, y, z): Dirs) -> (__m128i, __m128, __m128, __m128) {
         let sign = _mm_set1_ps(-0.0);
         let (ax, ay, az) = (_mm_andnot_ps(sign, x), _mm_andnot_ps(sign, y), _mm_andnot_ps(sign, z));
         let all_finite = _mm_and_ps(_mm_and_ps(finite(ax), finite(ay)), finite(az));
@@ -347,7 +394,7 @@ mod sse2 {
 
     /// Four lookups of whole texels: the bilinear lerps per lane on RGBA, in the scalar order.
     #[inline(always)]
-    pub(super) unsafe fn sample4(sampler: &CubeSampler<'_>, dirs: [&Vec3; 4]) -> [Vec4; 4] {
+    pub(super) unsafe fn sample4(sampler: &CubeSampler<'_>, dirs: Dirs) -> [Vec4; 4] {
         let f = footprint(sampler, dirs);
         let padded = sampler.map.padded(sampler.seamless);
         let (texels, row) = (&padded.texels[..], padded.stride);
@@ -366,9 +413,9 @@ mod sse2 {
             }
         }
         if f.special != 0 {
-            for l in 0..4 {
+            for (l, o) in out.iter_mut().enumerate() {
                 if f.special & (1 << l) != 0 {
-                    out[l] = sampler.scalar_texture(*dirs[l]);
+                    *o = sampler.scalar_texture(dir(dirs, l));
                 }
             }
         }
@@ -378,7 +425,7 @@ mod sse2 {
     /// Four lookups of channel `c` (0..4): the four texels of each lane's quad gathered into
     /// lanes, then one SIMD lerp for all four lookups, in the scalar order.
     #[inline(always)]
-    pub(super) unsafe fn sample_channel4(sampler: &CubeSampler<'_>, dirs: [&Vec3; 4], c: usize) -> [f32; 4] {
+    pub(super) unsafe fn sample_channel4(sampler: &CubeSampler<'_>, dirs: Dirs, c: usize) -> [f32; 4] {
         let f = footprint(sampler, dirs);
         let padded = sampler.map.padded(sampler.seamless);
         let (texels, row) = (&padded.texels[..], padded.stride);
@@ -407,9 +454,9 @@ mod sse2 {
             out = floats(_mm_add_ps(_mm_mul_ps(top, cb), _mm_mul_ps(bottom, f.b)));
         }
         if f.special != 0 {
-            for l in 0..4 {
+            for (l, o) in out.iter_mut().enumerate() {
                 if f.special & (1 << l) != 0 {
-                    out[l] = sampler.scalar_texture(*dirs[l]).as_ref()[c];
+                    *o = sampler.scalar_texture(dir(dirs, l)).as_ref()[c];
                 }
             }
         }

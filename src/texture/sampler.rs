@@ -17,6 +17,7 @@ use std::ops::{Add, Mul};
 
 use glam::{Vec3, Vec4};
 use prism_shaders::SamplerCube;
+use prism_shaders::lanes::{Vec3x8, WIDE, Wide};
 
 use super::Face;
 use super::cubemap::CubeMap;
@@ -383,6 +384,26 @@ impl SamplerCube for CubeSampler<'_> {
             return self.texture_lanes(dirs).map(|t| t.as_ref()[channel]);
         }
         self.texture_channel_lanes(dirs, channel)
+    }
+
+    /// Eight lookups at once, component-major, at this sampler's [`SimdLevel`]: the same values
+    /// as [`texture`](Self::texture).
+    #[inline(always)]
+    fn texture8(&self, dirs: &Vec3x8) -> [Vec4; WIDE] {
+        self.texture_lanes8(dirs)
+    }
+
+    /// Channel `channel` of [`texture8`](Self::texture8), filtering that channel only; 0 for a
+    /// channel past 3.
+    #[inline(always)]
+    fn texture_channel8(&self, dirs: &Vec3x8, channel: usize) -> Wide {
+        if channel > 3 {
+            return [0.0; WIDE];
+        }
+        if !self.channel_lookups {
+            return self.texture_lanes8(dirs).map(|t| t.as_ref()[channel]);
+        }
+        self.texture_channel_lanes8(dirs, channel)
     }
 }
 

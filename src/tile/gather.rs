@@ -1,13 +1,17 @@
-//! The lane path: every fragment of a tile shaded four at a time, for programs with a
-//! lane-wide fragment stage ([`crate::Program::fragment4`]).
+//! The lane path: every fragment of a tile shaded eight at a time, their varyings
+//! component-major, for programs with a lane-wide fragment stage
+//! ([`crate::Program::fragment8`]).
 //!
 //! The fast path's quads take four pixels of one span at once, but the rest of a span (its
 //! last one to three pixels, and quads that do not pass whole) go one at a time: on a sphere
 //! whose spans average seven pixels that is about half the fragments. Here instead each
 //! fragment that passes the early depth test (or every fragment, without one) joins the
 //! tile's **queue**, whatever triangle or span it comes from, and the queue is shaded whenever
-//! four are waiting, then stored in the order the fragments came. The tile's last group is
-//! padded by repeating its last fragment (the copies' results are dropped).
+//! eight are waiting, then stored in the order the fragments came. The tile's last group is
+//! padded by repeating its last fragment (the copies' results are dropped). The queue keeps
+//! the varyings component-major, so that the shader reads each lookup's directions as lanes:
+//! on the chromatic sphere (callgrind, 512², one thread) the tiles ran 111.3 M instructions
+//! against 118.6 M with groups of four fragments stored as structs.
 //!
 //! **Why the image is the same.** The path is taken only for a program that cannot discard
 //! and does not write depth, with the depth test (if any) before shading. Then whether a
@@ -17,36 +21,36 @@
 //! flush in the fragments' order, which for any one pixel is API order.
 
 use glam::Vec4;
-use prism_shaders::lanes::{from_fn4, map4};
+use prism_shaders::lanes::{WIDE, Wide, from_fn4, from_fn8};
 
 use super::Tile;
 use crate::blend::blend;
 use crate::depth::{clamp_to_range, clamp_to_range4, passes4};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::{ColorStore, Coverage};
-use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings, fits_lanes, quad_pixel};
+use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings, fits_lanes};
 use crate::raster::{Spans, TILE, binned};
 use crate::setup::SetupTriangle;
 use crate::state::CompareFunc;
 use crate::stats::DrawStats;
 
-/// The fragments waiting to be shaded, a ring of eight: their tile pixels, built-ins and
-/// varyings. A span adds one fragment or a quad at a time and shades a group as soon as four
-/// are waiting, so at most seven wait: the group is shaded from one place in the loop, so the
-/// shader is inlined once there.
-pub(super) struct Queue<V> {
-    /// The oldest waiting fragment's slot, and how many wait.
-    head: usize,
+/// The fragments waiting to be shaded: their tile pixels, built-ins and varyings, the
+/// varyings component-major in two blocks of eight lanes (`blocks[b][c][l]` is component `c` of
+/// the `8·b + l`-th waiting fragment), so that the oldest eight are the shader's input as they
+/// lie. A span adds one fragment or a quad at a time, and as soon as eight wait they are shaded
+/// from one place in the loop (so the shader is inlined once there) and the rest, at most
+/// three, move to the front.
+pub(super) struct Queue {
     len: usize,
-    pixel: [usize; RING],
-    inputs: [FragmentIn; RING],
-    varyings: [V; RING],
+    pixel: [usize; SLOTS],
+    inputs: [FragmentIn; SLOTS],
+    blocks: [[Wide; MAX_COMPONENTS]; 2],
 }
 
-/// The queue's slots.
-const RING: usize = 8;
+/// The queue's slots: seven waiting and a quad added.
+const SLOTS: usize = 12;
 
-impl<V: Varyings> Queue<V> {
+impl Queue {
     /// An empty queue.
     pub fn new() -> Self {
         let none = FragmentIn {
@@ -56,27 +60,65 @@ impl<V: Varyings> Queue<V> {
             helper: false,
         };
         Queue {
-            head: 0,
             len: 0,
-            pixel: [0; RING],
-            inputs: [none; RING],
-            varyings: [V::from_components(&[0.0; MAX_COMPONENTS]); RING],
+            pixel: [0; SLOTS],
+            inputs: [none; SLOTS],
+            blocks: [[[0.0; WIDE]; MAX_COMPONENTS]; 2],
         }
     }
 
-    /// Adds one fragment (the ring never holds more than seven before a push).
+    /// Component `c` of slot `k`.
     #[inline(always)]
-    fn push(&mut self, pixel: usize, input: FragmentIn, varyings: V) {
-        debug_assert!(self.len < RING, "a group is shaded as soon as four wait");
-        let slot = (self.head + self.len) % RING;
-        (self.pixel[slot], self.inputs[slot], self.varyings[slot]) = (pixel, input, varyings);
+    fn at(&mut self, c: usize, k: usize) -> &mut f32 {
+        &mut self.blocks[k / WIDE][c][k % WIDE]
+    }
+
+    /// Adds one fragment whose varyings are `v` (fewer than eight wait before a push).
+    #[inline(always)]
+    fn push<V: Varyings>(&mut self, pixel: usize, input: FragmentIn, v: &V) {
+        debug_assert!(self.len < WIDE, "a group is shaded as soon as eight wait");
+        let mut c = [0.0; MAX_COMPONENTS];
+        v.write_components(&mut c[..V::COMPONENTS]);
+        let k = self.len;
+        for (lanes, c) in self.blocks[0].iter_mut().zip(c).take(V::COMPONENTS) {
+            lanes[k] = c;
+        }
+        (self.pixel[k], self.inputs[k]) = (pixel, input);
         self.len += 1;
     }
 
-    /// The slot of the `l`-th waiting fragment.
+    /// Adds the four fragments of a quad whose varyings `quad` holds component-major.
     #[inline(always)]
-    fn slot(&self, l: usize) -> usize {
-        (self.head + l) % RING
+    fn push4<V: Varyings>(&mut self, pixel: usize, inputs: [FragmentIn; 4], quad: &[Vec4; MAX_COMPONENTS]) {
+        debug_assert!(self.len < WIDE, "a group is shaded as soon as eight wait");
+        let k = self.len;
+        if k <= WIDE - 4 {
+            for (lanes, q) in self.blocks[0].iter_mut().zip(quad).take(V::COMPONENTS) {
+                q.write_to_slice(&mut lanes[k..k + 4]);
+            }
+        } else {
+            for (c, q) in quad.iter().enumerate().take(V::COMPONENTS) {
+                for (l, q) in q.to_array().into_iter().enumerate() {
+                    *self.at(c, k + l) = q;
+                }
+            }
+        }
+        for (l, input) in inputs.into_iter().enumerate() {
+            (self.pixel[k + l], self.inputs[k + l]) = (pixel + l, input);
+        }
+        self.len += 4;
+    }
+
+    /// Drops the oldest eight, moving the rest to the front.
+    #[inline(always)]
+    fn pop8<V: Varyings>(&mut self) {
+        let [first, second] = &mut self.blocks;
+        for (to, from) in first.iter_mut().zip(second.iter()).take(V::COMPONENTS) {
+            to[..4].copy_from_slice(&from[..4]);
+        }
+        self.pixel.copy_within(WIDE..WIDE + 4, 0);
+        self.inputs.copy_within(WIDE..WIDE + 4, 0);
+        self.len -= WIDE;
     }
 }
 
@@ -88,7 +130,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
     pub(super) fn gathered_span<C, FS, const DEPTH: bool, const LESS: bool>(
         &mut self,
         color: &mut C,
-        queue: &mut Queue<V>,
+        queue: &mut Queue,
         (tri, lanes): (&SetupTriangle<V>, &LanePlanes),
         (y, x0, x1): (i32, i32, i32),
         fragment: &FS,
@@ -131,10 +173,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
                     let inv_w4 = Vec4::splat(tri.inv_w.dx) * i4 + Vec4::splat(inv_w_row);
                     row.lanes().quad::<V>(i4, Vec4::ONE / inv_w4, &mut quad);
                     let (z4, inv_w4) = (z4.to_array(), inv_w4.to_array());
-                    for l in 0..4 {
-                        let frag_coord = Vec4::new(fx + l as f32, fy, z4[l], inv_w4[l]);
-                        queue.push(p + l, input(frag_coord), quad_pixel(&quad, l));
-                    }
+                    let inputs = from_fn4(|l| input(Vec4::new(fx + l as f32, fy, z4[l], inv_w4[l])));
+                    queue.push4::<V>(p, inputs, &quad);
                     (step, whole_quad) = (4, true);
                 }
             }
@@ -153,12 +193,12 @@ impl<V: Varyings> Tile<'_, '_, V> {
                     }
                     let inv_w = tri.inv_w.dx * i + inv_w_row;
                     let frag_coord = Vec4::new(fx, fy, z, inv_w);
-                    queue.push(p, input(frag_coord), tri.planes.span_pixel(&row, i, 1.0 / inv_w));
+                    queue.push(p, input(frag_coord), &tri.planes.span_pixel(&row, i, 1.0 / inv_w));
                 } else {
                     failed += 1;
                 }
             }
-            if queue.len >= 4 {
+            if queue.len >= WIDE {
                 self.flush(color, queue, fragment);
             }
             (k, i, fx) = (k + step, i + step as f32, fx + step as f32);
@@ -197,10 +237,10 @@ impl<V: Varyings> Tile<'_, '_, V> {
         self.flush_last(color, &mut queue, fragment);
     }
 
-    /// Shades the tile's last one to three fragments, padded with copies of the last (whose
+    /// Shades the tile's last one to seven fragments, padded with copies of the last (whose
     /// results are dropped). Once a tile, so not inlined: the shader is inlined once, in the loop.
     #[inline(never)]
-    fn flush_last<C, FS>(&mut self, color: &mut C, queue: &mut Queue<V>, fragment: &FS)
+    fn flush_last<C, FS>(&mut self, color: &mut C, queue: &mut Queue, fragment: &FS)
     where
         C: ColorStore + ?Sized,
         FS: FragmentStage<V>,
@@ -209,48 +249,49 @@ impl<V: Varyings> Tile<'_, '_, V> {
         if len == 0 {
             return;
         }
-        let last = queue.slot(len - 1);
-        for l in len..4 {
-            let s = queue.slot(l);
-            (queue.pixel[s], queue.inputs[s], queue.varyings[s]) =
-                (queue.pixel[last], queue.inputs[last], queue.varyings[last]);
+        let last = len - 1;
+        for k in len..WIDE {
+            for lanes in queue.blocks[0].iter_mut().take(V::COMPONENTS) {
+                lanes[k] = lanes[last];
+            }
+            (queue.pixel[k], queue.inputs[k]) = (queue.pixel[last], queue.inputs[last]);
         }
-        queue.len = 4;
+        queue.len = WIDE;
         self.flush_group(color, queue, fragment, len);
     }
 
-    /// Shades the four oldest waiting fragments and stores them in order.
+    /// Shades the eight oldest waiting fragments and stores them in order.
     #[inline(always)]
-    fn flush<C, FS>(&mut self, color: &mut C, queue: &mut Queue<V>, fragment: &FS)
+    fn flush<C, FS>(&mut self, color: &mut C, queue: &mut Queue, fragment: &FS)
     where
         C: ColorStore + ?Sized,
         FS: FragmentStage<V>,
     {
-        self.flush_group(color, queue, fragment, 4);
+        self.flush_group(color, queue, fragment, WIDE);
     }
 
-    /// Shades the four oldest waiting fragments and stores the first `keep` of them in order:
+    /// Shades the eight oldest waiting fragments and stores the first `keep` of them in order:
     /// blending, the colour store in the format, the coverage id.
     #[inline(always)]
-    fn flush_group<C, FS>(&mut self, color: &mut C, queue: &mut Queue<V>, fragment: &FS, keep: usize)
+    fn flush_group<C, FS>(&mut self, color: &mut C, queue: &mut Queue, fragment: &FS, keep: usize)
     where
         C: ColorStore + ?Sized,
         FS: FragmentStage<V>,
     {
-        let slots: [usize; 4] = from_fn4(|l| queue.slot(l));
-        let inputs = map4(slots, |s| queue.inputs[s]);
-        let [v0, v1, v2, v3] = map4(slots, |s| &queue.varyings[s]);
-        let out = fragment.shade4(&inputs, [v0, v1, v2, v3]);
+        let inputs: [FragmentIn; WIDE] = from_fn8(|l| queue.inputs[l]);
+        let out = fragment.shade8(&inputs, &queue.blocks[0][..V::COMPONENTS]);
         // The lane path is taken only for shaders that cannot discard: every output has a colour.
-        let src = map4(out, |o| o.resolve().map_or(Vec4::ZERO, |(s, _)| s));
-        let pixels = map4(slots, |s| queue.pixel[s]);
-        (queue.head, queue.len) = ((queue.head + 4) % RING, queue.len - 4);
+        let src = out.map(|o| o.resolve().map_or(Vec4::ZERO, |(s, _)| s));
+        let pixels: [usize; WIDE] = from_fn8(|l| queue.pixel[l]);
+        queue.pop8::<V>();
         let st = self.ctx.state;
-        let [p0, p1, p2, p3] = pixels;
-        if keep == 4 && st.blend.is_none() && self.coverage.is_none() && [p1, p2, p3] == [p0 + 1, p0 + 2, p0 + 3] {
-            // Four neighbours (a quad that passed whole, the common case): stored together, as the
-            // fast path stores its quads.
-            color.store4(p0, src, [true; 4]);
+        let plain = keep == WIDE && st.blend.is_none() && self.coverage.is_none();
+        let run = |h: usize| (1..4).all(|l| pixels[h + l] == pixels[h] + l);
+        if plain && run(0) && run(4) {
+            // Two runs of four neighbours (quads that passed whole, the common case): stored
+            // together, as the fast path stores its quads.
+            color.store4(pixels[0], [src[0], src[1], src[2], src[3]], [true; 4]);
+            color.store4(pixels[4], [src[4], src[5], src[6], src[7]], [true; 4]);
             return;
         }
         let object = st.object_id.wrapping_add(1);

@@ -6,6 +6,7 @@
 use glam::{Vec3, Vec4};
 use prism::texture::{CubeMap, CubeSampler, FaceTie, Filter, SimdLevel, ZeroDirection, face_direction};
 use prism_shaders::SamplerCube;
+use prism_shaders::lanes::Vec3x8;
 
 use crate::common::{Rng, random_map};
 
@@ -119,38 +120,49 @@ fn bits(v: Vec4) -> [u32; 4] {
     v.to_array().map(f32::to_bits)
 }
 
-/// `texture4` and `texture_channel4` at `level` against the scalar `texture` and
-/// `texture_channel` for `count` directions; returns the number of lookups compared.
+/// `texture4`, `texture_channel4`, `texture8` and `texture_channel8` at `level` against the
+/// scalar `texture` and `texture_channel` for `count` directions; returns the number of
+/// directions compared.
 fn compare(sampler: CubeSampler<'_>, level: SimdLevel, count: usize, seed: u64) -> usize {
     let lanes = sampler.with_level(level);
     let mut rng = Rng(seed);
     let size = sampler.map.size();
-    for _ in 0..count / 4 {
-        let dirs: [Vec3; 4] = std::array::from_fn(|_| adversarial(&mut rng, size));
-        let [a, b, c, d] = &dirs;
-        let got = lanes.texture4([a, b, c, d]);
-        for l in 0..4 {
+    for _ in 0..count / 8 {
+        let dirs: [Vec3; 8] = std::array::from_fn(|_| adversarial(&mut rng, size));
+        let wide = Vec3x8::from_lanes(&dirs);
+        let [a, b, c, d, e, f, g, h] = &dirs;
+        let mut got = [Vec4::ZERO; 8];
+        (got[..4]).copy_from_slice(&lanes.texture4([a, b, c, d]));
+        (got[4..]).copy_from_slice(&lanes.texture4([e, f, g, h]));
+        let got8 = lanes.texture8(&wide);
+        for l in 0..8 {
             let want = sampler.texture(dirs[l]);
-            assert_eq!(
-                bits(got[l]),
-                bits(want),
-                "{level:?} {sampler:?} lane {l} of {dirs:?}: {} vs scalar {}",
-                got[l],
-                want
-            );
+            for (got, what) in [(got[l], "four lanes"), (got8[l], "eight lanes")] {
+                assert_eq!(
+                    bits(got),
+                    bits(want),
+                    "{level:?} {what} {sampler:?} lane {l} of {dirs:?}: {got} vs scalar {want}",
+                );
+            }
         }
         let channel = (rng.next_u64() % 5) as usize;
-        let got = lanes.texture_channel4([a, b, c, d], channel);
+        let mut got = [0.0; 8];
+        (got[..4]).copy_from_slice(&lanes.texture_channel4([a, b, c, d], channel));
+        (got[4..]).copy_from_slice(&lanes.texture_channel4([e, f, g, h], channel));
+        let got8 = lanes.texture_channel8(&wide, channel);
         // The same channel from whole-texel lookups (`--ablate channel-lookups`).
-        let whole = lanes
-            .with_channel_lookups(false)
-            .texture_channel4([a, b, c, d], channel);
-        for l in 0..4 {
+        let whole = lanes.with_channel_lookups(false);
+        let whole4 = whole.texture_channel4([a, b, c, d], channel);
+        let whole8 = whole.texture_channel8(&wide, channel);
+        for l in 0..8 {
             let want = sampler.texture_channel(dirs[l], channel);
             let whole_scalar = sampler.with_channel_lookups(false).texture_channel(dirs[l], channel);
+            let whole4 = if l < 4 { whole4[l] } else { want };
             for (value, what) in [
-                (got[l], "lanes"),
-                (whole[l], "whole-texel lanes"),
+                (got[l], "four lanes"),
+                (got8[l], "eight lanes"),
+                (whole4, "whole-texel four lanes"),
+                (whole8[l], "whole-texel eight lanes"),
                 (whole_scalar, "whole texel"),
             ] {
                 assert_eq!(
@@ -162,7 +174,7 @@ fn compare(sampler: CubeSampler<'_>, level: SimdLevel, count: usize, seed: u64) 
             }
         }
     }
-    count / 4 * 4
+    count / 8 * 8
 }
 
 #[test]

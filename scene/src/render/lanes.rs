@@ -9,13 +9,16 @@
 //! four fragments' varyings passed through memory).
 
 use glam::{Vec2, Vec4};
-use prism::draw::Program;
+use prism::draw::{Program, lane_of};
 use prism::fragment::FragmentIn;
 use prism::mesh::Vertex;
 use prism_shaders::arithmetic::{Arithmetic, Exact, Lavapipe, VertexArithmetic};
 use prism_shaders::glsl::SamplerCube;
-use prism_shaders::lanes::map4;
-use prism_shaders::{Chromatic, ChromaticVaryings, Fresnel, FresnelVaryings, SurfaceVaryings, Transforms, VertexIn};
+use prism_shaders::lanes::{Vec3x8, WIDE, Wide, from_fn8, map4};
+use prism_shaders::{
+    Chromatic, ChromaticLanes, ChromaticVaryings, Fresnel, FresnelLanes, FresnelVaryings, SurfaceVaryings, Transforms,
+    VertexIn,
+};
 
 use super::PreparedSky;
 use super::frame::{attributes, with_opacity};
@@ -60,6 +63,9 @@ pub(super) trait LaneShader: Sync {
     fn fragment(&self, t: &Transforms, env: &impl SamplerCube, v: &Self::Varyings) -> Vec4;
     /// The fragment stage of four fragments: the same four results as four calls.
     fn fragment4(&self, t: &Transforms, env: &impl SamplerCube, v: [&Self::Varyings; 4]) -> [Vec4; 4];
+    /// The fragment stage of eight fragments, their varyings component-major
+    /// ([`Program::fragment8`]): the same eight results as eight calls.
+    fn fragment8(&self, t: &Transforms, env: &impl SamplerCube, v: &[Wide]) -> [Vec4; WIDE];
 }
 
 /// A shader's per-fragment form (the vertex shader's quantities computed per fragment).
@@ -67,7 +73,7 @@ pub(super) struct PerFragment<'a, S>(pub &'a S);
 
 /// The per-vertex form of a shader: the slide's vertex and fragment shaders as they are.
 macro_rules! per_vertex {
-    ($shader:ident, $varyings:ident) => {
+    ($shader:ident, $varyings:ident, $lanes:ident) => {
         impl LaneShader for $shader {
             type Varyings = $varyings;
             #[inline(always)]
@@ -81,6 +87,10 @@ macro_rules! per_vertex {
             #[inline(always)]
             fn fragment4(&self, _: &Transforms, env: &impl SamplerCube, v: [&$varyings; 4]) -> [Vec4; 4] {
                 $shader::fragment4(self, env, v)
+            }
+            #[inline(always)]
+            fn fragment8(&self, _: &Transforms, env: &impl SamplerCube, v: &[Wide]) -> [Vec4; WIDE] {
+                $shader::fragment8(self, env, &$lanes::from_components(v))
             }
         }
     };
@@ -103,12 +113,23 @@ macro_rules! per_fragment {
             fn fragment4(&self, t: &Transforms, env: &impl SamplerCube, v: [&SurfaceVaryings; 4]) -> [Vec4; 4] {
                 self.0.fragment_per_fragment4(t, env, v)
             }
+            #[inline(always)]
+            fn fragment8(&self, t: &Transforms, env: &impl SamplerCube, v: &[Wide]) -> [Vec4; WIDE] {
+                let s: [SurfaceVaryings; WIDE] = from_fn8(|l| lane_of(v, l));
+                let [a, b, c, d] = self
+                    .0
+                    .fragment_per_fragment4(t, env, [&s[0], &s[1], &s[2], &s[3]]);
+                let [e, f, g, h] = self
+                    .0
+                    .fragment_per_fragment4(t, env, [&s[4], &s[5], &s[6], &s[7]]);
+                [a, b, c, d, e, f, g, h]
+            }
         }
     };
 }
 
-per_vertex!(Fresnel, FresnelVaryings);
-per_vertex!(Chromatic, ChromaticVaryings);
+per_vertex!(Fresnel, FresnelVaryings, FresnelLanes);
+per_vertex!(Chromatic, ChromaticVaryings, ChromaticLanes);
 per_fragment!(Fresnel);
 per_fragment!(Chromatic);
 
@@ -148,6 +169,13 @@ impl<Sh: LaneShader, S: Environment> Program<Vertex> for LaneProgram<'_, Sh, S> 
             with_opacity(c, self.opacity)
         })
     }
+
+    #[inline(always)]
+    fn fragment8(&self, _: &[FragmentIn; WIDE], v: &[Wide]) -> [Vec4; WIDE] {
+        self.shader
+            .fragment8(self.transforms, self.env, v)
+            .map(|c| with_opacity(c, self.opacity))
+    }
 }
 
 /// The sky box's program: the full-screen triangle's NDC as its varying, the environment
@@ -178,5 +206,11 @@ impl<S: Environment> Program<Vec2> for SkyProgram<'_, S> {
     fn fragment4(&self, _: &[FragmentIn; 4], ndc: [&Vec2; 4]) -> [Vec4; 4] {
         let [a, b, c, d] = map4(ndc, |ndc| self.sky.ray(*ndc));
         self.env.texture4([&a, &b, &c, &d])
+    }
+
+    #[inline(always)]
+    fn fragment8(&self, _: &[FragmentIn; WIDE], ndc: &[Wide]) -> [Vec4; WIDE] {
+        let rays = from_fn8(|l| self.sky.ray(Vec2::new(ndc[0][l], ndc[1][l])));
+        self.env.texture8(&Vec3x8::from_lanes(&rays))
     }
 }
