@@ -1,0 +1,235 @@
+//! The AVX2 kernel: eight lookups in 256-bit lanes, their directions component-major, with the
+//! SSE2 kernel's arithmetic operation for operation (`sse2.rs`): the same compares, bit selects,
+//! one exact division, `MINPS`/`MAXPS` in the operand order that reproduces `f32::clamp`, the
+//! truncation-and-compare `floor`, and the lerps in the scalar order; nothing fused.
+//!
+//! A channel lookup reads each lane's four texels and sets them into lanes (`VGATHERDPS` is
+//! slower here: see docs/performance.md); a whole-texel lookup reads each lane's four `vec4`s
+//! and lerps them per lane, as the SSE2 kernel does.
+//!
+//! These functions are `#[target_feature(enable = "avx2")]`: they may be called only on a CPU
+//! with AVX2, which the dispatch checks.
+
+use std::arch::x86_64::*;
+
+use glam::Vec4;
+use prism_shaders::lanes::{Vec3x8, WIDE, Wide, from_fn8};
+
+use super::super::sampler::{CubeSampler, Filter};
+use super::super::select::FaceTie;
+use super::quad;
+
+// Every padded texel index has a 32-bit lane: 6·stride² texels with stride ≤ MAX_SIZE + 2.
+const _: () = {
+    let stride = crate::texture::MAX_SIZE as u64 + 2;
+    assert!(6 * stride * stride <= i32::MAX as u64);
+};
+
+/// Where eight lookups read (see `sse2::Footprint`, whose range proof this shares).
+struct Footprint {
+    /// Per lane, the padded index of the nearest texel or of the bilinear footprint's first.
+    k: __m256i,
+    a: __m256,
+    b: __m256,
+    /// Bit `l` set: lane `l` goes to the scalar sampler.
+    special: i32,
+}
+
+/// The eight lanes of an `__m256` as floats.
+#[inline]
+#[target_feature(enable = "avx2")]
+fn floats(v: __m256) -> Wide {
+    let mut out = [0.0; WIDE];
+    // SAFETY: `out` holds eight floats, the unaligned store's width.
+    unsafe { _mm256_storeu_ps(out.as_mut_ptr(), v) };
+    out
+}
+
+/// Face selection and coordinates of eight directions: the SSE2 kernel's
+/// `face_and_coords` and `texels` eight lanes wide.
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn footprint(sampler: &CubeSampler<'_>, d: &Vec3x8) -> Footprint {
+    let (x, y, z) = (
+        _mm256_loadu_ps(d.x.as_ptr()),
+        _mm256_loadu_ps(d.y.as_ptr()),
+        _mm256_loadu_ps(d.z.as_ptr()),
+    );
+    let all_ones = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
+    let sign = _mm256_set1_ps(-0.0);
+    let (ax, ay, az) = (
+        _mm256_andnot_ps(sign, x),
+        _mm256_andnot_ps(sign, y),
+        _mm256_andnot_ps(sign, z),
+    );
+    let finite = |abs: __m256| {
+        _mm256_castsi256_ps(_mm256_cmpgt_epi32(
+            _mm256_set1_epi32(0x7f80_0000),
+            _mm256_castps_si256(abs),
+        ))
+    };
+    let all_finite = _mm256_and_ps(_mm256_and_ps(finite(ax), finite(ay)), finite(az));
+    let gt = |a, b| _mm256_cmp_ps::<_CMP_GT_OQ>(a, b);
+    let ge = |a, b| _mm256_cmp_ps::<_CMP_GE_OQ>(a, b);
+    let not = |m: __m256| _mm256_andnot_ps(m, all_ones);
+    let (is_x, is_y) = match sampler.tie {
+        FaceTie::PreferZ => {
+            let is_z = ge(az, _mm256_max_ps(ax, ay));
+            let is_x = _mm256_andnot_ps(is_z, gt(ax, ay));
+            (is_x, not(_mm256_or_ps(is_z, is_x)))
+        }
+        FaceTie::PreferX => {
+            let is_x = _mm256_and_ps(ge(ax, ay), ge(ax, az));
+            (is_x, _mm256_andnot_ps(is_x, ge(ay, az)))
+        }
+    };
+    let zero = _mm256_setzero_ps();
+    let (pos_x, pos_y, pos_z) = (gt(x, zero), gt(y, zero), gt(z, zero));
+    // The face table: +X (−z, −y), −X (z, −y), +Y (x, z), −Y (x, −z), +Z (x, −y), −Z (−x, −y).
+    let flip = |v: __m256, when: __m256| _mm256_xor_ps(v, _mm256_and_ps(when, sign));
+    let select = |m: __m256, a: __m256, b: __m256| _mm256_or_ps(_mm256_and_ps(m, a), _mm256_andnot_ps(m, b));
+    let sc = select(is_x, flip(z, pos_x), flip(x, not(_mm256_or_ps(is_y, pos_z))));
+    let tc = flip(select(is_y, z, y), not(_mm256_and_ps(is_y, pos_y)));
+    let ma = _mm256_max_ps(_mm256_max_ps(ax, ay), az);
+    // Face index: 2·axis + (negative ? 1 : 0); a compare's all-ones is −1.
+    let is_z = not(_mm256_or_ps(is_x, is_y));
+    let axis2 = _mm256_sub_epi32(
+        _mm256_and_si256(_mm256_castps_si256(is_y), _mm256_set1_epi32(2)),
+        _mm256_and_si256(_mm256_castps_si256(is_z), _mm256_set1_epi32(-4)),
+    );
+    let positive = _mm256_or_ps(
+        _mm256_and_ps(is_x, pos_x),
+        _mm256_or_ps(_mm256_and_ps(is_y, pos_y), _mm256_and_ps(is_z, pos_z)),
+    );
+    let face = _mm256_add_epi32(
+        _mm256_add_epi32(axis2, _mm256_set1_epi32(1)),
+        _mm256_castps_si256(positive),
+    );
+    let half_inv = _mm256_div_ps(_mm256_set1_ps(0.5), ma);
+    let special = not(_mm256_and_ps(all_finite, finite(half_inv)));
+    let (one, half) = (_mm256_set1_ps(1.0), _mm256_set1_ps(0.5));
+    let clamp = |v: __m256| _mm256_max_ps(zero, _mm256_min_ps(one, v));
+    let s = _mm256_andnot_ps(special, clamp(_mm256_add_ps(_mm256_mul_ps(sc, half_inv), half)));
+    let t = _mm256_andnot_ps(special, clamp(_mm256_add_ps(_mm256_mul_ps(tc, half_inv), half)));
+
+    // Texel coordinates.
+    let size = sampler.map.size() as i32;
+    let n = _mm256_set1_ps(size as f32);
+    let (i, j, a, b) = if sampler.filter == Filter::Nearest {
+        // min(trunc(s·W), W − 1).
+        let last = _mm256_set1_epi32(size - 1);
+        let coord = |s: __m256| _mm256_min_epi32(_mm256_cvttps_epi32(_mm256_mul_ps(s, n)), last);
+        (coord(s), coord(t), zero, zero)
+    } else {
+        // u = s·W − ½, floor(u) by truncation and one compare (exact on [−½, 2²²)).
+        let bilinear = |s: __m256| {
+            let u = _mm256_sub_ps(_mm256_mul_ps(s, n), half);
+            let i = _mm256_cvttps_epi32(u);
+            let above = _mm256_castps_si256(gt(_mm256_cvtepi32_ps(i), u));
+            let i0 = _mm256_add_epi32(i, above);
+            (i0, _mm256_sub_ps(u, _mm256_cvtepi32_ps(i0)))
+        };
+        let ((i0, a), (j0, b)) = (bilinear(s), bilinear(t));
+        (i0, j0, a, b)
+    };
+    // face·stride² + (j + 1)·stride + i + 1, below 6·stride² < 2³¹ (the assertion above and
+    // `sse2::Footprint::k`).
+    let stride = size + 2;
+    let ones = _mm256_set1_epi32(1);
+    let k = _mm256_add_epi32(
+        _mm256_mullo_epi32(face, _mm256_set1_epi32(stride * stride)),
+        _mm256_add_epi32(
+            _mm256_mullo_epi32(_mm256_add_epi32(j, ones), _mm256_set1_epi32(stride)),
+            _mm256_add_epi32(i, ones),
+        ),
+    );
+    Footprint {
+        k,
+        a,
+        b,
+        special: _mm256_movemask_ps(special),
+    }
+}
+
+/// The eight indices of `k`.
+#[inline]
+#[target_feature(enable = "avx2")]
+fn indices(k: __m256i) -> [usize; WIDE] {
+    let f = floats(_mm256_castsi256_ps(k));
+    from_fn8(|l| f[l].to_bits() as usize)
+}
+
+/// Eight lookups of whole texels: the bilinear lerps per lane on RGBA, in the scalar order.
+///
+/// # Safety
+/// The CPU has AVX2.
+#[target_feature(enable = "avx2")]
+pub(super) unsafe fn sample8(sampler: &CubeSampler<'_>, d: &Vec3x8) -> [Vec4; WIDE] {
+    let f = footprint(sampler, d);
+    let padded = sampler.map.padded(sampler.seamless);
+    let (texels, row) = (&padded.texels[..], padded.stride);
+    let k = indices(f.k);
+    let mut out = [Vec4::ZERO; WIDE];
+    if sampler.filter == Filter::Nearest {
+        for (o, &k) in out.iter_mut().zip(&k) {
+            *o = texels.get(k).copied().unwrap_or(Vec4::ZERO);
+        }
+    } else {
+        let (a, b) = (floats(f.a), floats(f.b));
+        for (l, o) in out.iter_mut().enumerate() {
+            // SAFETY: a bilinear footprint lies in the padded faces (`sse2::Footprint::k`).
+            let [&t00, &t10, &t01, &t11] = quad(texels, k[l], row);
+            let (a, b) = (a[l], b[l]);
+            *o = (t00 * (1.0 - a) + t10 * a) * (1.0 - b) + (t01 * (1.0 - a) + t11 * a) * b;
+        }
+    }
+    if f.special != 0 {
+        for (l, o) in out.iter_mut().enumerate() {
+            if f.special & (1 << l) != 0 {
+                *o = sampler.scalar_texture(d.lane(l));
+            }
+        }
+    }
+    out
+}
+
+/// Eight lookups of channel `c` (0..4): each footprint's four texels set into lanes, then
+/// the lerps for the eight at once, in the scalar order.
+///
+/// # Safety
+/// The CPU has AVX2.
+#[target_feature(enable = "avx2")]
+pub(super) unsafe fn sample_channel8(sampler: &CubeSampler<'_>, d: &Vec3x8, c: usize) -> Wide {
+    let f = footprint(sampler, d);
+    let padded = sampler.map.padded(sampler.seamless);
+    let (texels, row) = (&padded.texels[..], padded.stride);
+    let c = c & 3;
+    let mut out = [0.0; WIDE];
+    if sampler.filter == Filter::Nearest {
+        for (o, &k) in out.iter_mut().zip(&indices(f.k)) {
+            *o = texels.get(k).map_or(0.0, |t| t.as_ref()[c]);
+        }
+    } else {
+        let k = indices(f.k);
+        // SAFETY: a bilinear footprint lies in the padded faces (`sse2::Footprint::k`).
+        let q: [[&Vec4; 4]; WIDE] = from_fn8(|l| quad(texels, k[l], row));
+        let lanes = |t: usize| {
+            let v = |l: usize| q[l][t].as_ref()[c];
+            _mm256_setr_ps(v(0), v(1), v(2), v(3), v(4), v(5), v(6), v(7))
+        };
+        let (t00, t10, t01, t11) = (lanes(0), lanes(1), lanes(2), lanes(3));
+        let one = _mm256_set1_ps(1.0);
+        let (ca, cb) = (_mm256_sub_ps(one, f.a), _mm256_sub_ps(one, f.b));
+        let top = _mm256_add_ps(_mm256_mul_ps(t00, ca), _mm256_mul_ps(t10, f.a));
+        let bottom = _mm256_add_ps(_mm256_mul_ps(t01, ca), _mm256_mul_ps(t11, f.a));
+        out = floats(_mm256_add_ps(_mm256_mul_ps(top, cb), _mm256_mul_ps(bottom, f.b)));
+    }
+    if f.special != 0 {
+        for (l, o) in out.iter_mut().enumerate() {
+            if f.special & (1 << l) != 0 {
+                *o = sampler.scalar_texture(d.lane(l)).as_ref()[c];
+            }
+        }
+    }
+    out
+}
