@@ -107,7 +107,9 @@ impl SimdLevel {
     }
 }
 
-/// Whether this CPU has AVX2 (always false off x86-64).
+/// Whether this CPU has AVX2 (always false off x86-64): a load of std's cached answer, inlined
+/// into each lookup's dispatch.
+#[inline(always)]
 fn has_avx2() -> bool {
     #[cfg(target_arch = "x86_64")]
     return std::is_x86_feature_detected!("avx2");

@@ -5,7 +5,7 @@
 //!
 //! A channel lookup reads each lane's four texels and sets them into lanes (`VGATHERDPS` is
 //! slower here: see docs/performance.md); a whole-texel lookup reads each lane's four `vec4`s
-//! and lerps them per lane, as the SSE2 kernel does.
+//! and lerps two lanes' RGBA in one register.
 //!
 //! These functions are `#[target_feature(enable = "avx2")]`: they may be called only on a CPU
 //! with AVX2, which the dispatch checks.
@@ -159,7 +159,8 @@ fn indices(k: __m256i) -> [usize; WIDE] {
     from_fn8(|l| f[l].to_bits() as usize)
 }
 
-/// Eight lookups of whole texels: the bilinear lerps per lane on RGBA, in the scalar order.
+/// Eight lookups of whole texels: the bilinear lerps on RGBA two lanes at a time, in the
+/// scalar order.
 ///
 /// # Safety
 /// The CPU has AVX2.
@@ -175,12 +176,23 @@ pub(super) unsafe fn sample8(sampler: &CubeSampler<'_>, d: &Vec3x8) -> [Vec4; WI
             *o = texels.get(k).copied().unwrap_or(Vec4::ZERO);
         }
     } else {
-        let (a, b) = (floats(f.a), floats(f.b));
-        for (l, o) in out.iter_mut().enumerate() {
+        // Lanes l and l + 4 side by side in one register, each lerped as
+        // (t00·(1 − α) + t10·α)·(1 − β) + (t01·(1 − α) + t11·α)·β, the scalar order.
+        let one = _mm256_set1_ps(1.0);
+        let (ca, cb) = (_mm256_sub_ps(one, f.a), _mm256_sub_ps(one, f.b));
+        let load = |t: &Vec4| _mm_loadu_ps(t.as_ref().as_ptr());
+        for l in 0..WIDE / 2 {
             // SAFETY: a bilinear footprint lies in the padded faces (`sse2::Footprint::k`).
-            let [&t00, &t10, &t01, &t11] = quad(texels, k[l], row);
-            let (a, b) = (a[l], b[l]);
-            *o = (t00 * (1.0 - a) + t10 * a) * (1.0 - b) + (t01 * (1.0 - a) + t11 * a) * b;
+            let (p, q) = (quad(texels, k[l], row), quad(texels, k[l + 4], row));
+            let t = |c: usize| _mm256_set_m128(load(q[c]), load(p[c]));
+            // Weight lane l in the low half, l + 4 in the high half.
+            let w = |v: __m256| _mm256_permutevar_ps(v, _mm256_set1_epi32(l as i32));
+            let (a, ca) = (w(f.a), w(ca));
+            let top = _mm256_add_ps(_mm256_mul_ps(t(0), ca), _mm256_mul_ps(t(1), a));
+            let bottom = _mm256_add_ps(_mm256_mul_ps(t(2), ca), _mm256_mul_ps(t(3), a));
+            let v = _mm256_add_ps(_mm256_mul_ps(top, w(cb)), _mm256_mul_ps(bottom, w(f.b)));
+            _mm_storeu_ps(out[l].as_mut().as_mut_ptr(), _mm256_castps256_ps128(v));
+            _mm_storeu_ps(out[l + 4].as_mut().as_mut_ptr(), _mm256_extractf128_ps::<1>(v));
         }
     }
     if f.special != 0 {
