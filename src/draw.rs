@@ -41,6 +41,11 @@ pub trait Program<A>: Sync {
     /// operation), so that the fast path gathers fragments into groups of four for it.
     const LANES: bool = false;
 
+    /// Whether the fragment stage reads its built-in inputs ([`FragmentIn`]). A program that
+    /// does not (its fragment stages ignore them) may say `false`: the lane path then does not
+    /// keep them per waiting fragment, and hands its lane forms placeholder built-ins.
+    const BUILT_INS: bool = true;
+
     /// The fragment stage of four fragments at once. It must return exactly what four calls of
     /// [`fragment`](Self::fragment) return, which is what the default does.
     #[inline(always)]
@@ -192,6 +197,7 @@ impl<A, P: Program<A>> FragmentStage<P::Varyings> for FragmentsOf<'_, A, P> {
     type Output = P::Output;
     const LANES: bool = P::LANES;
     const QUADS: bool = P::QUADS;
+    const BUILT_INS: bool = P::BUILT_INS;
 
     #[inline(always)]
     fn shade(&self, fragment: &FragmentIn, varyings: &P::Varyings) -> P::Output {

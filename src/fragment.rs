@@ -20,6 +20,8 @@ pub(crate) trait FragmentStage<V>: Sync {
     /// Whether [`shade4`](Self::shade4) must be given whole 2×2 quads
     /// ([`crate::Program::QUADS`]).
     const QUADS: bool;
+    /// Whether the stage reads its [`FragmentIn`]s ([`crate::Program::BUILT_INS`]).
+    const BUILT_INS: bool;
     /// Shades one fragment.
     fn shade(&self, fragment: &FragmentIn, varyings: &V) -> Self::Output;
     /// Shades four fragments: the same four results as four calls of [`shade`](Self::shade).

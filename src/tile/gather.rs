@@ -34,7 +34,8 @@ use crate::setup::SetupTriangle;
 use crate::state::CompareFunc;
 use crate::stats::DrawStats;
 
-/// The fragments waiting to be shaded: their tile pixels, built-ins and varyings, the
+/// The fragments waiting to be shaded: their tile pixels, primitives, built-ins (for a program
+/// that reads them, [`crate::Program::BUILT_INS`]) and varyings, the
 /// varyings component-major in two blocks of eight lanes (`blocks[b][c][l]` is component `c` of
 /// the `8·b + l`-th waiting fragment), so that the oldest eight are the shader's input as they
 /// lie. A span adds one fragment or a quad at a time, and as soon as eight wait they are shaded
@@ -43,6 +44,7 @@ use crate::stats::DrawStats;
 pub(super) struct Queue {
     len: usize,
     pixel: [usize; SLOTS],
+    primitive: [u32; SLOTS],
     inputs: [FragmentIn; SLOTS],
     blocks: [[Wide; MAX_COMPONENTS]; 2],
 }
@@ -62,6 +64,7 @@ impl Queue {
         Queue {
             len: 0,
             pixel: [0; SLOTS],
+            primitive: [0; SLOTS],
             inputs: [none; SLOTS],
             blocks: [[[0.0; WIDE]; MAX_COMPONENTS]; 2],
         }
@@ -75,7 +78,7 @@ impl Queue {
 
     /// Adds one fragment whose varyings are `v` (fewer than eight wait before a push).
     #[inline(always)]
-    fn push<V: Varyings>(&mut self, pixel: usize, input: FragmentIn, v: &V) {
+    fn push<V: Varyings>(&mut self, pixel: usize, input: FragmentIn, v: &V, built_ins: bool) {
         debug_assert!(self.len < WIDE, "a group is shaded as soon as eight wait");
         let mut c = [0.0; MAX_COMPONENTS];
         v.write_components(&mut c[..V::COMPONENTS]);
@@ -83,13 +86,22 @@ impl Queue {
         for (lanes, c) in self.blocks[0].iter_mut().zip(c).take(V::COMPONENTS) {
             lanes[k] = c;
         }
-        (self.pixel[k], self.inputs[k]) = (pixel, input);
+        (self.pixel[k], self.primitive[k]) = (pixel, input.primitive_id);
+        if built_ins {
+            self.inputs[k] = input;
+        }
         self.len += 1;
     }
 
     /// Adds the four fragments of a quad whose varyings `quad` holds component-major.
     #[inline(always)]
-    fn push4<V: Varyings>(&mut self, pixel: usize, inputs: [FragmentIn; 4], quad: &[Vec4; MAX_COMPONENTS]) {
+    fn push4<V: Varyings>(
+        &mut self,
+        pixel: usize,
+        inputs: [FragmentIn; 4],
+        quad: &[Vec4; MAX_COMPONENTS],
+        built_ins: bool,
+    ) {
         debug_assert!(self.len < WIDE, "a group is shaded as soon as eight wait");
         let k = self.len;
         if k <= WIDE - 4 {
@@ -104,20 +116,26 @@ impl Queue {
             }
         }
         for (l, input) in inputs.into_iter().enumerate() {
-            (self.pixel[k + l], self.inputs[k + l]) = (pixel + l, input);
+            (self.pixel[k + l], self.primitive[k + l]) = (pixel + l, input.primitive_id);
+            if built_ins {
+                self.inputs[k + l] = input;
+            }
         }
         self.len += 4;
     }
 
     /// Drops the oldest eight, moving the rest to the front.
     #[inline(always)]
-    fn pop8<V: Varyings>(&mut self) {
+    fn pop8<V: Varyings>(&mut self, built_ins: bool) {
         let [first, second] = &mut self.blocks;
         for (to, from) in first.iter_mut().zip(second.iter()).take(V::COMPONENTS) {
             to[..4].copy_from_slice(&from[..4]);
         }
         self.pixel.copy_within(WIDE..WIDE + 4, 0);
-        self.inputs.copy_within(WIDE..WIDE + 4, 0);
+        self.primitive.copy_within(WIDE..WIDE + 4, 0);
+        if built_ins {
+            self.inputs.copy_within(WIDE..WIDE + 4, 0);
+        }
         self.len -= WIDE;
     }
 }
@@ -174,7 +192,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
                     row.lanes().quad::<V>(i4, Vec4::ONE / inv_w4, &mut quad);
                     let (z4, inv_w4) = (z4.to_array(), inv_w4.to_array());
                     let inputs = from_fn4(|l| input(Vec4::new(fx + l as f32, fy, z4[l], inv_w4[l])));
-                    queue.push4::<V>(p, inputs, &quad);
+                    queue.push4::<V>(p, inputs, &quad, FS::BUILT_INS);
                     (step, whole_quad) = (4, true);
                 }
             }
@@ -193,7 +211,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
                     }
                     let inv_w = tri.inv_w.dx * i + inv_w_row;
                     let frag_coord = Vec4::new(fx, fy, z, inv_w);
-                    queue.push(p, input(frag_coord), &tri.planes.span_pixel(&row, i, 1.0 / inv_w));
+                    let v = tri.planes.span_pixel(&row, i, 1.0 / inv_w);
+                    queue.push(p, input(frag_coord), &v, FS::BUILT_INS);
                 } else {
                     failed += 1;
                 }
@@ -254,7 +273,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
             for lanes in queue.blocks[0].iter_mut().take(V::COMPONENTS) {
                 lanes[k] = lanes[last];
             }
-            (queue.pixel[k], queue.inputs[k]) = (queue.pixel[last], queue.inputs[last]);
+            (queue.pixel[k], queue.primitive[k]) = (queue.pixel[last], queue.primitive[last]);
+            queue.inputs[k] = queue.inputs[last];
         }
         queue.len = WIDE;
         self.flush_group(color, queue, fragment, len);
@@ -280,10 +300,11 @@ impl<V: Varyings> Tile<'_, '_, V> {
     {
         let inputs: [FragmentIn; WIDE] = from_fn8(|l| queue.inputs[l]);
         let out = fragment.shade8(&inputs, &queue.blocks[0][..V::COMPONENTS]);
+        let primitives: [u32; WIDE] = from_fn8(|l| queue.primitive[l]);
         // The lane path is taken only for shaders that cannot discard: every output has a colour.
         let src = out.map(|o| o.resolve().map_or(Vec4::ZERO, |(s, _)| s));
         let pixels: [usize; WIDE] = from_fn8(|l| queue.pixel[l]);
-        queue.pop8::<V>();
+        queue.pop8::<V>(FS::BUILT_INS);
         let st = self.ctx.state;
         let plain = keep == WIDE && st.blend.is_none() && self.coverage.is_none();
         let run = |h: usize| (1..4).all(|l| pixels[h + l] == pixels[h] + l);
@@ -304,7 +325,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             if let Some(cov) = self.coverage.as_deref_mut() {
                 cov[p] = Coverage {
                     object,
-                    primitive: inputs[l].primitive_id,
+                    primitive: primitives[l],
                 };
             }
         }

@@ -149,6 +149,8 @@ impl<Sh: LaneShader, S: Environment> Program<Vertex> for LaneProgram<'_, Sh, S> 
     type Output = Vec4;
     const LANES: bool = true;
     const QUADS: bool = S::QUADS;
+    // The slide shaders and the sky read no gl_FragCoord, gl_FrontFacing or gl_PrimitiveID.
+    const BUILT_INS: bool = false;
 
     #[inline(always)]
     fn vertex(&self, v: &Vertex) -> (Vec4, Sh::Varyings) {
@@ -190,6 +192,8 @@ impl<S: Environment> Program<Vec2> for SkyProgram<'_, S> {
     type Output = Vec4;
     const LANES: bool = true;
     const QUADS: bool = S::QUADS;
+    // The slide shaders and the sky read no gl_FragCoord, gl_FrontFacing or gl_PrimitiveID.
+    const BUILT_INS: bool = false;
 
     #[inline(always)]
     fn vertex(&self, &ndc: &Vec2) -> (Vec4, Vec2) {

@@ -5,8 +5,10 @@
 //! for every compare function, depth writes on and off, blending, coverage ids, discards, both
 //! colour formats, shader-written depth, and varyings of every layout; and lane-wide programs
 //! (`Draw::with_lanes`), whose fragments are shaded four at a time, against the reference.
-//! Varyings of every layout: [`layouts`]; programs shaded by quads: [`quads`].
+//! Varyings of every layout: [`layouts`]; programs shaded by quads: [`quads`]; a program that
+//! reads no built-ins: [`built_ins`].
 
+mod built_ins;
 mod layouts;
 mod quads;
 
