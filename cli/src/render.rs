@@ -80,14 +80,16 @@ fn render_turntable(
     let (width, height) = (prepared.width, prepared.height);
     write_atomically(&animation, |tmp| -> CliResult<()> {
         let mut apng = animation_writer(tmp, width, height, n)?;
+        let mut last = None;
         for i in 0..n {
             prepared.set_camera(camera.orbited(std::f32::consts::TAU * i as f32 / n as f32))?;
-            let r = render::render_with(pipeline, prepared, options)?;
+            let r = render::render_reusing(pipeline, prepared, options, last.take())?;
             write_png(&r, &frame_path(&a.output, i, n))?;
             if let Some(exr) = &a.float {
                 write_exr(&r, &frame_path(exr, i, n))?;
             }
             apng.write_image_data(&r.framebuffer.to_rgba8())?;
+            last = Some(r.framebuffer);
             bar.inc(1);
         }
         apng.finish()?;

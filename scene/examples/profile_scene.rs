@@ -8,7 +8,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use prism_scene::Scene;
-use prism_scene::render::{RenderOptions, pipeline, prepare, render_with};
+use prism_scene::render::{RenderOptions, pipeline, prepare, render_reusing};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = std::env::args().nth(1).ok_or("usage: profile_scene SCENE.toml")?;
@@ -19,14 +19,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let pipeline = pipeline(env("THREADS").or(scene.settings.threads))?;
     let options = RenderOptions::default();
     let (mut frame, mut stages) = (f64::INFINITY, [f64::INFINITY; 4]);
+    let mut last = None;
     for _ in 0..frames {
         let start = Instant::now();
-        let r = render_with(&pipeline, &prepared, &options)?;
+        let r = render_reusing(&pipeline, &prepared, &options, last.take())?;
         frame = frame.min(start.elapsed().as_secs_f64() * 1e3);
         let t = &r.total.times;
         for (m, d) in stages.iter_mut().zip([t.vertex, t.setup, t.binning, t.raster]) {
             *m = m.min(d.as_secs_f64() * 1e3);
         }
+        last = Some(r.framebuffer);
     }
     let [v, s, b, r] = stages;
     println!("vertex {v:.3} setup {s:.3} binning {b:.3} raster {r:.3} total {frame:.3} ms");

@@ -213,6 +213,10 @@ impl Framebuffer {
     /// leaves them; `None` for another count.
     pub fn with_samples(mut self, samples: usize) -> Option<Self> {
         crate::multisample::positions(samples)?;
+        if samples == self.samples {
+            // The buffers already have the size: pending clears leave what new buffers would.
+            return Some(self.cleared_as_new());
+        }
         let n = self.grid.len() * TILE * TILE * samples;
         self.color = match self.format {
             ColorFormat::Rgba8Unorm => ColorBuffer::Rgba8(vec![[0; 4]; n]),
@@ -234,6 +238,30 @@ impl Framebuffer {
         };
         self.samples = samples;
         Some(self)
+    }
+
+    /// This framebuffer ready for another frame of its size, format and sample count, without
+    /// allocating: its coverage buffer dropped and its contents as [`Framebuffer::new`] leaves
+    /// them (the clears pending, as the deferred clears of every tile). A frame loop that hands
+    /// each frame its predecessor's buffers writes to memory already mapped, not to fresh pages.
+    pub fn recycled(mut self) -> Self {
+        self.coverage = None;
+        self.cleared_as_new()
+    }
+
+    /// Colour 0 and depth 1 pending on every tile (and so coverage 0 where it is kept).
+    fn cleared_as_new(mut self) -> Self {
+        self.clear_value = ClearValue {
+            color: Vec4::ZERO,
+            depth: 1.0,
+        };
+        self.pending.iter_mut().for_each(|p| {
+            *p = Pending {
+                color: true,
+                depth: true,
+            }
+        });
+        self
     }
 
     /// Samples per pixel.

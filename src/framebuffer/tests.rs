@@ -133,3 +133,48 @@ fn row_readback_is_the_pixel_readback() {
         assert_eq!(fb.to_rgba8(), expected, "{w}x{h}");
     }
 }
+
+/// A recycled framebuffer, and one given its own sample count again, reads back as a new one
+/// (colour 0, depth 1, the recycled one without coverage), whatever was drawn and cleared in it.
+#[test]
+fn recycled_buffers_read_back_as_new_ones() {
+    let t = TILE as u32;
+    let (w, h) = (t + 3, 2 * t - 1);
+    for samples in [1, 4] {
+        for format in [ColorFormat::Rgba8Unorm, ColorFormat::Rgba32Float] {
+            let new = Framebuffer::new(w, h, format).unwrap().with_samples(samples).unwrap();
+            let dirty = || {
+                let mut fb = Framebuffer::new(w, h, format)
+                    .unwrap()
+                    .with_coverage()
+                    .with_samples(samples)
+                    .unwrap();
+                fb.clear_color(Vec4::new(1.0, 0.0, 1.0, 1.0));
+                fb.clear_depth(0.25);
+                // Draw into every other tile; the rest keep their pending clears.
+                for mut tile in fb.tiles_mut().into_iter().filter(|t| t.index % 2 == 0) {
+                    tile.apply_clears();
+                    tile.depth.fill(0.5);
+                    if let Some(c) = tile.coverage {
+                        c.fill(Coverage {
+                            object: 7,
+                            primitive: 3,
+                        });
+                    }
+                }
+                fb
+            };
+            let at = format!("{samples} samples, {format:?}");
+            let recycled = dirty().recycled();
+            assert!(recycled.coverage.is_none(), "{at}");
+            let again = dirty().with_samples(samples).unwrap();
+            assert_eq!(again.coverage_top_down(), Some(vec![0; (w * h) as usize]), "{at}");
+            for fb in [recycled, again] {
+                assert_eq!(fb.to_rgba8(), new.to_rgba8(), "{at}");
+                for (x, y) in (0..w).flat_map(|x| (0..h).map(move |y| (x, y))) {
+                    assert_eq!(fb.depth_at(x, y), 1.0, "{at}: depth at ({x}, {y})");
+                }
+            }
+        }
+    }
+}

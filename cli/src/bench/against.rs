@@ -2,8 +2,9 @@
 //! scene in the same process (docs/performance.md, "prism against wgpu").
 //!
 //! Each side is timed as a user gets it:
-//! - the CPU: `render_with` on one [`Pipeline`] made once: framebuffer allocation, clear and
-//!   every draw; the image is then in memory as the framebuffer.
+//! - the CPU: `render_reusing` on one [`Pipeline`] made once, each frame into the buffers of
+//!   the one before (as wgpu's into its targets): clear and every draw; the image is then in
+//!   memory as the framebuffer.
 //! - wgpu: the scene prepared once ([`GpuRenderer::prepare`]: pipelines, cube texture, buffers,
 //!   bind groups, targets and readback buffer), then per frame the colour pass recorded,
 //!   submitted, waited for, and the image read back into memory ([`GpuRenderer::render_prepared`]);
@@ -154,9 +155,10 @@ fn run(
     prepared_gpu: &mut PreparedGpuFrame,
     n: u32,
 ) -> CliResult<Run> {
-    let cpu_frame = || -> CliResult<(f64, Rendered)> {
+    // Each CPU frame into the last one's buffers, as the wgpu side renders into one target.
+    let cpu_frame = |last: Option<Rendered>| -> CliResult<(f64, Rendered)> {
         let start = Instant::now();
-        let r = render::render_with(pipeline, p, options)?;
+        let r = render::render_reusing(pipeline, p, options, last.map(|r| r.framebuffer))?;
         Ok((ms(start.elapsed()), r))
     };
     let mut wgpu_frame = || -> CliResult<(f64, GpuImage)> {
@@ -168,11 +170,11 @@ fn run(
     let (mut cpu_image, mut gpu_image) = (None, None);
     for i in 0..WARM_UP + n {
         let ((tc, ic), (tg, ig)) = if i % 2 == 0 {
-            let c = cpu_frame()?;
+            let c = cpu_frame(cpu_image.take())?;
             (c, wgpu_frame()?)
         } else {
             let g = wgpu_frame()?;
-            (cpu_frame()?, g)
+            (cpu_frame(cpu_image.take())?, g)
         };
         if i >= WARM_UP {
             cpu.push(tc);

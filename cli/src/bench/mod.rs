@@ -174,9 +174,10 @@ fn median(sorted: &[f64]) -> f64 {
 fn time_frames(pipeline: &Pipeline, p: &PreparedScene, options: &RenderOptions, n: u32) -> CliResult<Timing> {
     let mut frames = Vec::new();
     let mut stages = [f64::INFINITY; 4];
-    let mut last = None;
+    let mut last: Option<Rendered> = None;
     for _ in 0..n {
-        let r = render::render_with(pipeline, p, options)?;
+        // Each frame into the last one's buffers, as the wgpu side renders into one target.
+        let r = render::render_reusing(pipeline, p, options, last.take().map(|r| r.framebuffer))?;
         let t = &r.total.times;
         for (m, v) in stages.iter_mut().zip([t.vertex, t.setup, t.binning, t.raster]) {
             *m = m.min(ms(v));

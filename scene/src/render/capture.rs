@@ -70,7 +70,7 @@ pub fn render_with_vertices(
         outputs,
         next: Cell::new(0),
     };
-    render_through(&calls, pipeline, p, options)
+    render_through(&calls, pipeline, p, options, None)
 }
 
 /// The [`DrawCall`] of [`render_with_vertices`]: the `k`-th draw from `outputs[k]`.

@@ -114,7 +114,19 @@ pub fn render_prepared(p: &PreparedScene, options: &RenderOptions) -> Result<Ren
 
 /// [`render_prepared`] on a given pipeline (reused across turntable frames).
 pub fn render_with(pipeline: &Pipeline, p: &PreparedScene, options: &RenderOptions) -> Result<Rendered, RenderError> {
-    render_through(pipeline, pipeline, p, options)
+    render_through(pipeline, pipeline, p, options, None)
+}
+
+/// [`render_with`] into the buffers of an earlier frame, `last` ([`Framebuffer::recycled`]),
+/// where its size, format and sample count are this frame's (else into new ones): the same
+/// image, without mapping fresh pages every frame.
+pub fn render_reusing(
+    pipeline: &Pipeline,
+    p: &PreparedScene,
+    options: &RenderOptions,
+    last: Option<Framebuffer>,
+) -> Result<Rendered, RenderError> {
+    render_through(pipeline, pipeline, p, options, last)
 }
 
 /// [`render_with`], each draw issued through `calls` (which draws with `pipeline`).
@@ -123,6 +135,7 @@ pub(super) fn render_through<D: DrawCall<Out = DrawReport>>(
     pipeline: &Pipeline,
     p: &PreparedScene,
     options: &RenderOptions,
+    last: Option<Framebuffer>,
 ) -> Result<Rendered, RenderError> {
     let start = Instant::now();
     // The lookups at the pipeline's SIMD level ([`Pipeline::with_simd`]), as its lane loops.
@@ -132,8 +145,8 @@ pub(super) fn render_through<D: DrawCall<Out = DrawReport>>(
     }
     // Mipmapped: the same lookups on every level, each quad's level of detail from its lanes.
     let (framebuffer, results) = match &p.mip_levels {
-        Some(levels) => render_frame(calls, p, options, &MipSampler::new(env, levels))?,
-        None => render_frame(calls, p, options, &env)?,
+        Some(levels) => render_frame_into(calls, p, options, &MipSampler::new(env, levels), last)?,
+        None => render_frame_into(calls, p, options, &env, last)?,
     };
     let draws: Vec<DrawRecord> = results
         .into_iter()
@@ -195,14 +208,31 @@ pub fn render_frame<D: DrawCall, S: Environment>(
     options: &RenderOptions,
     env: &S,
 ) -> Result<Frame<D::Out>, RenderError> {
+    render_frame_into(calls, p, options, env, None)
+}
+
+/// [`render_frame`] into `last`'s buffers where they fit ([`render_reusing`]).
+fn render_frame_into<D: DrawCall, S: Environment>(
+    calls: &D,
+    p: &PreparedScene,
+    options: &RenderOptions,
+    env: &S,
+    last: Option<Framebuffer>,
+) -> Result<Frame<D::Out>, RenderError> {
     let samples = p.scene.settings.samples;
     let framebuffer = limits::framebuffer_bytes(p.width, p.height, options.format, options.coverage, samples);
     p.memory.check(&p.scene, framebuffer).map_err(RenderError::Limit)?;
-    let mut fb = Framebuffer::new(p.width, p.height, options.format).map_err(RenderError::Size)?;
-    // The scene's checks allow only counts the framebuffer takes.
-    fb = fb
-        .with_samples(samples)
-        .ok_or_else(|| RenderError::Scene(format!("{samples} samples per pixel; prism draws 1, 4 or 8")))?;
+    let fits = |fb: &Framebuffer| {
+        (fb.width(), fb.height(), fb.format(), fb.samples()) == (p.width, p.height, options.format, samples)
+    };
+    let mut fb = match last {
+        Some(fb) if fits(&fb) => fb.recycled(),
+        _ => Framebuffer::new(p.width, p.height, options.format)
+            .map_err(RenderError::Size)?
+            // The scene's checks allow only counts the framebuffer takes.
+            .with_samples(samples)
+            .ok_or_else(|| RenderError::Scene(format!("{samples} samples per pixel; prism draws 1, 4 or 8")))?,
+    };
     fb.clear_color(p.clear);
     fb.clear_depth(1.0);
     let mut draws = Vec::new();

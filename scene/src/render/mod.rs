@@ -57,8 +57,8 @@ pub use ablation::Ablation;
 pub use capture::{VertexOutputs, render_with_vertices, vertex_outputs};
 pub(crate) use frame::attributes;
 pub use frame::{
-    DrawCall, DrawRecord, Frame, RenderOptions, Rendered, pipeline, render_frame, render_prepared, render_scene,
-    render_with,
+    DrawCall, DrawRecord, Frame, RenderOptions, Rendered, pipeline, render_frame, render_prepared, render_reusing,
+    render_scene, render_with,
 };
 pub use lanes::Environment;
 pub use prepare::{PreparedObject, PreparedScene, PreparedSky, load_environment, load_mesh, prepare, prepare_like};

@@ -262,3 +262,65 @@ fn prepare_like_draws_what_prepare_draws() {
     assert_eq!(like.environment.size(), 32, "the other scene's environment was taken");
     assert!(draw(&like) == draw(&render::prepare(&elsewhere).unwrap()));
 }
+
+/// A frame drawn into an earlier frame's buffers (`render_reusing`) is the frame drawn into new
+/// ones: colour, depth and coverage, blended and multisampled; buffers of another size are
+/// replaced.
+#[test]
+fn a_frame_into_recycled_buffers_is_a_frame_into_new_ones() {
+    let pipeline = Pipeline::new();
+    let cases = [
+        ("transparency.toml", 1, true, true),
+        ("chromatic.toml", 4, true, false),
+        ("tir.toml", 1, false, false),
+    ];
+    for (name, samples, coverage, sky) in cases {
+        let mut scene = Scene::load(&Path::new(ROOT).join("assets/scenes").join(name)).unwrap();
+        scene.settings.samples = samples;
+        // Without the sky, the clear colour shows around the object.
+        scene.background.sky = sky;
+        let mut p = render::prepare(&scene).unwrap();
+        p.set_size(72, 56).unwrap();
+        let options = RenderOptions {
+            coverage,
+            ..Default::default()
+        };
+        let fresh = render::render_with(&pipeline, &p, &options).unwrap();
+        // Buffers another frame drew into: the object nearer and off centre on another
+        // background, with coverage.
+        let mut other = p.clone();
+        let camera = p.scene.camera;
+        let eye = camera.target + (camera.eye - camera.target) * 0.6 + glam::Vec3::new(0.4, 0.3, 0.0);
+        other.set_camera(prism_scene::Camera { eye, ..camera }).unwrap();
+        other.clear = glam::Vec4::new(1.0, 0.0, 1.0, 1.0);
+        let with_coverage = RenderOptions {
+            coverage: true,
+            ..Default::default()
+        };
+        let dirty = render::render_with(&pipeline, &other, &with_coverage).unwrap();
+        let mut small = p.clone();
+        small.set_size(8, 8).unwrap();
+        let too_small = render::render_with(&pipeline, &small, &options).unwrap();
+        for last in [dirty.framebuffer, too_small.framebuffer] {
+            let size = (last.width(), last.height());
+            let again = render::render_reusing(&pipeline, &p, &options, Some(last)).unwrap();
+            let at = format!("{name} into a {size:?} frame's buffers");
+            let ((a, ca), (b, cb)) = (fresh.oracle_images(), again.oracle_images());
+            assert!(a.data == b.data, "{at}: colour differs");
+            assert!(
+                ca.ids == cb.ids && ca.primitives == cb.primitives,
+                "{at}: coverage differs"
+            );
+            assert!(ca.samples == cb.samples, "{at}: sample coverage differs");
+            let (f, g) = (&fresh.framebuffer, &again.framebuffer);
+            assert_eq!(g.samples(), samples, "{at}");
+            for (x, y) in (0..72).flat_map(|x| (0..56).map(move |y| (x, y))) {
+                assert_eq!(
+                    f.depth_at(x, y).to_bits(),
+                    g.depth_at(x, y).to_bits(),
+                    "{at}: depth at ({x}, {y})"
+                );
+            }
+        }
+    }
+}
