@@ -163,7 +163,8 @@ impl<C: ColorStore + ?Sized, V: Varyings> Span<'_, C, V> {
     /// Pixels `k..k + 4` (offsets `i..i + 4` from the triangle's origin, window x from `fx`) if
     /// all four pass the (early) depth test: their varyings interpolated component-major, four
     /// pixels to a SIMD operation, the closure called on each in straight-line code, and the
-    /// four results stored together. Returns `false`, having done nothing, otherwise.
+    /// four results stored together; if all four fail it, only counted. Returns `false`, having
+    /// done nothing, otherwise.
     #[inline(always)]
     fn quad<FS, const DEPTH: bool, const EARLY_Z: bool>(&mut self, k: usize, i: f32, fx: f32, fragment: &FS) -> bool
     where
@@ -173,8 +174,16 @@ impl<C: ColorStore + ?Sized, V: Varyings> Span<'_, C, V> {
         let (lo, hi) = self.depth_bounds;
         let i4 = Vec4::splat(i) + Vec4::new(0.0, 1.0, 2.0, 3.0);
         let z4 = clamp_to_range4(Vec4::splat(tri.z.dx) * i4 + Vec4::splat(self.z_row), lo, hi);
-        if DEPTH && passes4(self.func, z4, Vec4::from_slice(&self.depth[k..k + 4])) != 0xF {
-            return false;
+        if DEPTH {
+            match passes4(self.func, z4, Vec4::from_slice(&self.depth[k..k + 4])) {
+                0xF => {}
+                // All four behind what is drawn, tested before shading: nothing to do.
+                0 if EARLY_Z => {
+                    self.failed += 4;
+                    return true;
+                }
+                _ => return false,
+            }
         }
         let inv_w4 = Vec4::splat(tri.inv_w.dx) * i4 + Vec4::splat(self.inv_w_row);
         self.varyings_row

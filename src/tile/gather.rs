@@ -184,7 +184,17 @@ impl<V: Varyings> Tile<'_, '_, V> {
             if fits_lanes::<V>() && k + 4 <= n {
                 let i4 = Vec4::splat(i) + Vec4::new(0.0, 1.0, 2.0, 3.0);
                 let z4 = clamp_to_range4(Vec4::splat(tri.z.dx) * i4 + Vec4::splat(z_row), lo, hi);
-                if !DEPTH || passes4(func, z4, Vec4::from_slice(&self.depth[p..p + 4])) == 0xF {
+                let passing = if DEPTH {
+                    passes4(func, z4, Vec4::from_slice(&self.depth[p..p + 4]))
+                } else {
+                    0xF
+                };
+                if passing == 0 {
+                    // Four pixels behind what is drawn (the sky behind an object): nothing to
+                    // shade or write.
+                    failed += 4;
+                    (step, whole_quad) = (4, true);
+                } else if passing == 0xF {
                     if DEPTH && write_depth {
                         self.depth[p..p + 4].copy_from_slice(&z4.to_array());
                     }
