@@ -222,6 +222,20 @@ unsafe fn quad(texels: &[Vec4], k: usize, row: usize) -> [&Vec4; 4] {
     }
 }
 
+/// The lanes whose bit is set in `special` (directions the scalar sampler treats specially)
+/// take its value, `scalar(l)`.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn scalar_lanes<T>(out: &mut [T], special: i32, scalar: impl Fn(usize) -> T) {
+    if special != 0 {
+        for (l, o) in out.iter_mut().enumerate() {
+            if special & (1 << l) != 0 {
+                *o = scalar(l);
+            }
+        }
+    }
+}
+
 #[cfg(target_arch = "x86_64")]
 #[allow(unsafe_op_in_unsafe_fn)]
 mod sse2;

@@ -10,7 +10,7 @@ use prism_shaders::lanes::{Vec3x8, map4};
 
 use super::super::sampler::{CubeSampler, Filter};
 use super::super::select::FaceTie;
-use super::quad;
+use super::{quad, scalar_lanes};
 
 /// The four lanes of an `__m128` as floats.
 #[inline(always)]
@@ -227,13 +227,7 @@ pub(super) unsafe fn sample4(sampler: &CubeSampler<'_>, dirs: Dirs) -> [Vec4; 4]
             out[l] = (t00 * (1.0 - a) + t10 * a) * (1.0 - b) + (t01 * (1.0 - a) + t11 * a) * b;
         }
     }
-    if f.special != 0 {
-        for (l, o) in out.iter_mut().enumerate() {
-            if f.special & (1 << l) != 0 {
-                *o = sampler.scalar_texture(dir(dirs, l));
-            }
-        }
-    }
+    scalar_lanes(&mut out, f.special, |l| sampler.scalar_texture(dir(dirs, l)));
     out
 }
 
@@ -268,13 +262,9 @@ pub(super) unsafe fn sample_channel4(sampler: &CubeSampler<'_>, dirs: Dirs, c: u
         let bottom = _mm_add_ps(_mm_mul_ps(t01, ca), _mm_mul_ps(t11, f.a));
         out = floats(_mm_add_ps(_mm_mul_ps(top, cb), _mm_mul_ps(bottom, f.b)));
     }
-    if f.special != 0 {
-        for (l, o) in out.iter_mut().enumerate() {
-            if f.special & (1 << l) != 0 {
-                *o = sampler.scalar_texture(dir(dirs, l)).as_ref()[c];
-            }
-        }
-    }
+    scalar_lanes(&mut out, f.special, |l| {
+        sampler.scalar_texture(dir(dirs, l)).as_ref()[c]
+    });
     out
 }
 

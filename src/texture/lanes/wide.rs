@@ -17,7 +17,7 @@ use prism_shaders::lanes::{Vec3x8, WIDE, Wide, from_fn8};
 
 use super::super::sampler::{CubeSampler, Filter};
 use super::super::select::FaceTie;
-use super::quad;
+use super::{quad, scalar_lanes};
 
 // Every padded texel index has a 32-bit lane: 6·stride² texels with stride ≤ MAX_SIZE + 2.
 const _: () = {
@@ -195,13 +195,7 @@ pub(super) unsafe fn sample8(sampler: &CubeSampler<'_>, d: &Vec3x8) -> [Vec4; WI
             _mm_storeu_ps(out[l + 4].as_mut().as_mut_ptr(), _mm256_extractf128_ps::<1>(v));
         }
     }
-    if f.special != 0 {
-        for (l, o) in out.iter_mut().enumerate() {
-            if f.special & (1 << l) != 0 {
-                *o = sampler.scalar_texture(d.lane(l));
-            }
-        }
-    }
+    scalar_lanes(&mut out, f.special, |l| sampler.scalar_texture(d.lane(l)));
     out
 }
 
@@ -236,12 +230,6 @@ pub(super) unsafe fn sample_channel8(sampler: &CubeSampler<'_>, d: &Vec3x8, c: u
         let bottom = _mm256_add_ps(_mm256_mul_ps(t01, ca), _mm256_mul_ps(t11, f.a));
         out = floats(_mm256_add_ps(_mm256_mul_ps(top, cb), _mm256_mul_ps(bottom, f.b)));
     }
-    if f.special != 0 {
-        for (l, o) in out.iter_mut().enumerate() {
-            if f.special & (1 << l) != 0 {
-                *o = sampler.scalar_texture(d.lane(l)).as_ref()[c];
-            }
-        }
-    }
+    scalar_lanes(&mut out, f.special, |l| sampler.scalar_texture(d.lane(l)).as_ref()[c]);
     out
 }
