@@ -61,16 +61,9 @@ pub trait Program<A>: Sync {
     /// calls [`fragment4`](Self::fragment4) twice.
     #[inline(always)]
     fn fragment8(&self, fragments: &[FragmentIn; WIDE], varyings: &[Wide]) -> [Self::Output; WIDE] {
-        let v: [Self::Varyings; WIDE] = from_fn8(|l| lane_of(varyings, l));
-        let [a, b, c, d] = self.fragment4(
-            &[fragments[0], fragments[1], fragments[2], fragments[3]],
-            [&v[0], &v[1], &v[2], &v[3]],
-        );
-        let [e, f, g, h] = self.fragment4(
-            &[fragments[4], fragments[5], fragments[6], fragments[7]],
-            [&v[4], &v[5], &v[6], &v[7]],
-        );
-        [a, b, c, d, e, f, g, h]
+        by_fours(varyings, |first, v| {
+            self.fragment4(&from_fn4(|l| fragments[first + l]), v)
+        })
     }
 
     /// Whether the fragment stage takes derivatives across a 2×2 quad (`dFdx`, `dFdy`, the
@@ -78,6 +71,17 @@ pub trait Program<A>: Sync {
     /// whole quads through [`fragment4`](Self::fragment4), its lanes always one quad in
     /// [`QUAD_ORDER`], helper lanes included: see [`Draw::with_quads`].
     const QUADS: bool = false;
+}
+
+/// Eight fragments' component-major varyings shaded by a stage four lanes wide: `four` is
+/// called on lanes 0 to 3, then 4 to 7, with its group's first lane and varyings (the default
+/// [`Program::fragment8`]).
+#[inline(always)]
+pub fn by_fours<V: Varyings, O>(varyings: &[Wide], mut four: impl FnMut(usize, [&V; 4]) -> [O; 4]) -> [O; WIDE] {
+    let v: [V; WIDE] = from_fn8(|l| lane_of(varyings, l));
+    let [a, b, c, d] = four(0, [&v[0], &v[1], &v[2], &v[3]]);
+    let [e, f, g, h] = four(4, [&v[4], &v[5], &v[6], &v[7]]);
+    [a, b, c, d, e, f, g, h]
 }
 
 /// Lane `l`'s value of component-major varyings (`varyings[c][l]` is its component `c`).

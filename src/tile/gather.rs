@@ -9,9 +9,8 @@
 //! tile's **queue**, whatever triangle or span it comes from, and the queue is shaded whenever
 //! eight are waiting, then stored in the order the fragments came. The tile's last group is
 //! padded by repeating its last fragment (the copies' results are dropped). The queue keeps
-//! the varyings component-major, so that the shader reads each lookup's directions as lanes:
-//! on the chromatic sphere (callgrind, 512², one thread) the tiles ran 111.3 M instructions
-//! against 118.6 M with groups of four fragments stored as structs.
+//! the varyings component-major, so that the shader reads each lookup's directions as lanes
+//! (measured in docs/performance.md, "Every fragment in lanes").
 //!
 //! **Why the image is the same.** The path is taken only for a program that cannot discard
 //! and does not write depth, with the depth test (if any) before shading. Then whether a
@@ -284,7 +283,9 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 lanes[k] = lanes[last];
             }
             (queue.pixel[k], queue.primitive[k]) = (queue.pixel[last], queue.primitive[last]);
-            queue.inputs[k] = queue.inputs[last];
+            if FS::BUILT_INS {
+                queue.inputs[k] = queue.inputs[last];
+            }
         }
         queue.len = WIDE;
         self.flush_group(color, queue, fragment, len);

@@ -9,7 +9,7 @@
 //! four fragments' varyings passed through memory).
 
 use glam::{Vec2, Vec4};
-use prism::draw::{Program, lane_of};
+use prism::draw::{Program, by_fours};
 use prism::fragment::FragmentIn;
 use prism::mesh::Vertex;
 use prism_shaders::arithmetic::{Arithmetic, Exact, Lavapipe, VertexArithmetic};
@@ -115,14 +115,7 @@ macro_rules! per_fragment {
             }
             #[inline(always)]
             fn fragment8(&self, t: &Transforms, env: &impl SamplerCube, v: &[Wide]) -> [Vec4; WIDE] {
-                let s: [SurfaceVaryings; WIDE] = from_fn8(|l| lane_of(v, l));
-                let [a, b, c, d] = self
-                    .0
-                    .fragment_per_fragment4(t, env, [&s[0], &s[1], &s[2], &s[3]]);
-                let [e, f, g, h] = self
-                    .0
-                    .fragment_per_fragment4(t, env, [&s[4], &s[5], &s[6], &s[7]]);
-                [a, b, c, d, e, f, g, h]
+                by_fours(v, |_, s| self.0.fragment_per_fragment4(t, env, s))
             }
         }
     };
