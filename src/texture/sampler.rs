@@ -151,7 +151,7 @@ pub struct CubeSampler<'a> {
     pub tie: FaceTie,
     /// What the zero direction samples.
     pub zero: ZeroDirection,
-    /// How four lookups at once are done (the results are the same at every level).
+    /// How four or eight lookups at once are done (the results are the same at every level).
     pub level: SimdLevel,
     /// The arithmetic of the weights, texels and lerps.
     pub model: FilterModel,

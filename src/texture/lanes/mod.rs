@@ -1,8 +1,9 @@
 //! Four or eight cube-map lookups at once: the sampler of `sampler.rs` in SIMD lanes, bit for
 //! bit.
 //!
-//! A lane-wide shader hands the sampler four directions, or eight component-major (two
-//! groups of four, each loaded as its `x`, `y` and `z` lanes without gathering). On x86-64
+//! A lane-wide shader hands the sampler four directions, or eight component-major (at the
+//! SSE2 level two groups of four, each loaded as its `x`, `y` and `z` lanes without
+//! gathering). On x86-64
 //! the SSE2 level (part of every x86-64 CPU, so no run-time test is needed) does what the scalar
 //! sampler does, one lane per direction:
 //! 1. **face selection** with compares and bit selects instead of branches: the same tie rule,
@@ -46,7 +47,8 @@ pub enum SimdLevel {
     Scalar,
     /// SSE2 lanes (x86-64 only).
     Sse2,
-    /// The SSE2 lanes in code compiled for AVX2 (x86-64 CPUs that have it).
+    /// The SSE2 lanes in code compiled for AVX2, and eight-lane lookups in 256-bit lanes
+    /// (x86-64 CPUs that have it).
     Avx2,
 }
 
