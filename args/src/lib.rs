@@ -248,9 +248,14 @@ pub struct CompareArgs {
     /// its own vertex stage: what is left apart is rasterization and the fragment stage's.
     #[arg(long = "peer-vertices")]
     pub peer_vertices: bool,
-    /// The arithmetic of the CPU's vertex stages: exact (prism's) or lavapipe (Mesa's, as
-    /// lavapipe compiles the WGSL twins); default: the peer's.
-    #[arg(long = "vertex-arithmetic", value_name = "exact|lavapipe", value_parser = parse_vertex_arithmetic)]
+    /// The arithmetic of the CPU's vertex stages: exact (prism's), lavapipe (Mesa's, as
+    /// lavapipe compiles the WGSL twins) or llvmpipe-gl (as llvmpipe compiles them behind
+    /// wgpu's GL backend); default: the peer's.
+    #[arg(
+        long = "vertex-arithmetic",
+        value_name = "exact|lavapipe|llvmpipe-gl",
+        value_parser = parse_vertex_arithmetic
+    )]
     pub vertex_arithmetic: Option<VertexArithmetic>,
     #[command(flatten)]
     pub overrides: Overrides,
@@ -453,8 +458,8 @@ pub struct Overrides {
 
 /// `--vertex-arithmetic`'s value.
 fn parse_vertex_arithmetic(s: &str) -> Result<VertexArithmetic, String> {
-    [VertexArithmetic::Exact, VertexArithmetic::Lavapipe]
+    VertexArithmetic::ALL
         .into_iter()
         .find(|a| a.name() == s)
-        .ok_or_else(|| format!("{s:?}: expected exact or lavapipe"))
+        .ok_or_else(|| format!("{s:?}: expected exact, lavapipe or llvmpipe-gl"))
 }

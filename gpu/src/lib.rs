@@ -391,18 +391,6 @@ impl fmt::Display for GpuError {
 
 impl std::error::Error for GpuError {}
 
-/// Remaps a GL projection's clip depth `-w..w` to wgpu's `0..w`: `z' = (z + w)/2`.
-///
-/// Apply it to the projection (or the whole MVP): `gl_to_wgpu_depth(p) * view * model`.
-/// After the divide this is `zd' = (zd + 1)/2`, GL's window depth with the default
-/// `glDepthRange(0, 1)`, so depth tests order fragments the same way.
-pub fn gl_to_wgpu_depth(projection: Mat4) -> Mat4 {
-    // Row z of the result is (row z + row w) / 2.
-    let remap = Mat4::from_cols_array(&[
-        1.0, 0.0, 0.0, 0.0, //
-        0.0, 1.0, 0.0, 0.0, //
-        0.0, 0.0, 0.5, 0.0, //
-        0.0, 0.0, 0.5, 1.0, //
-    ]);
-    remap * projection
-}
+/// Remaps a GL projection's clip depth `-w..w` to wgpu's `0..w` (the shaders crate's, which
+/// the CPU's model of wgpu's GL backend uses too).
+pub use prism_shaders::transforms::gl_to_wgpu_depth;

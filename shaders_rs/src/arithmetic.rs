@@ -1,5 +1,6 @@
 //! The arithmetic of the built-ins a vertex stage calls: prism's own ([`Exact`], what the
-//! shaders compute unless told otherwise), or a model of a driver's ([`Lavapipe`]), so that
+//! shaders compute unless told otherwise), or a model of a driver's ([`Lavapipe`],
+//! [`LlvmpipeGl`]), so that
 //! prism's vertex outputs are the driver's to the bit and a comparison sees only the later
 //! stages.
 //!
@@ -11,6 +12,7 @@
 use glam::{Mat3, Mat4, Vec3, Vec4};
 
 use crate::glsl;
+use crate::transforms::{Transforms, gl_to_wgpu_depth};
 
 /// Which arithmetic a frame's vertex stages compute in: the run-time choice between the
 /// [`Arithmetic`] types (prism-scene's `PreparedScene::vertex_arithmetic`).
@@ -21,6 +23,8 @@ pub enum VertexArithmetic {
     Exact,
     /// [`Lavapipe`]: Mesa's lavapipe, to compare with it.
     Lavapipe,
+    /// [`LlvmpipeGl`]: Mesa's llvmpipe behind OpenGL (wgpu's GL backend), to compare with it.
+    LlvmpipeGl,
 }
 
 impl VertexArithmetic {
@@ -29,8 +33,16 @@ impl VertexArithmetic {
         match self {
             VertexArithmetic::Exact => "exact",
             VertexArithmetic::Lavapipe => "lavapipe",
+            VertexArithmetic::LlvmpipeGl => "llvmpipe-gl",
         }
     }
+
+    /// Every arithmetic, in the order of `--vertex-arithmetic`'s help.
+    pub const ALL: [VertexArithmetic; 3] = [
+        VertexArithmetic::Exact,
+        VertexArithmetic::Lavapipe,
+        VertexArithmetic::LlvmpipeGl,
+    ];
 }
 
 /// The built-ins, as one arithmetic computes them.
@@ -49,6 +61,11 @@ pub trait Arithmetic {
     fn mat4(m: &Mat4, v: Vec4) -> Vec4;
     /// `m * v` for a `mat3`.
     fn mat3(m: &Mat3, v: Vec3) -> Vec3;
+    /// `gl_Position = MVPMatrix * MCVertex`, in GL's clip depth `−w ≤ z ≤ w`.
+    #[inline(always)]
+    fn clip_position(t: &Transforms, mc_vertex: Vec4) -> Vec4 {
+        Self::mat4(&t.mvp(), mc_vertex)
+    }
 }
 
 /// prism's arithmetic: [`glsl`]'s built-ins and glam's products (the columns summed first to
@@ -101,8 +118,7 @@ impl Arithmetic for Exact {
 ///   polynomials evaluated with fused multiply-adds (`lp_build_mad` is LLVM's `fmuladd`, fused
 ///   on a CPU with FMA), and 0 where `x` is 0.
 ///
-/// No other driver is modelled: llvmpipe behind OpenGL compiles GLSL, whose lowering differs
-/// again (its products sum first to last, and its `refract` and `normalize` round otherwise).
+/// llvmpipe behind OpenGL is [`LlvmpipeGl`]: its GLSL is lowered otherwise.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Lavapipe;
 
@@ -117,22 +133,11 @@ impl Arithmetic for Lavapipe {
     }
     #[inline]
     fn pow(x: f32, y: f32) -> f32 {
-        // 0 for a negative base (prism's rule, the twins' `glsl_pow`) and at 0 (`lp_build_pow`).
-        if x <= 0.0 {
-            0.0
-        } else {
-            gallivm_exp2(gallivm_log2(x) * y)
-        }
+        gallivm_pow(x, y)
     }
     #[inline]
     fn refract(i: Vec3, n: Vec3, eta: f32) -> Vec3 {
-        let d = Self::dot(n, i);
-        let k = 1.0 - eta * (eta * (1.0 - d * d));
-        if k < 0.0 {
-            Vec3::ZERO
-        } else {
-            eta * i - (eta * d + k.sqrt()) * n
-        }
+        mesa_refract::<Self>(i, n, eta)
     }
     #[inline]
     fn reflect(i: Vec3, n: Vec3) -> Vec3 {
@@ -145,6 +150,90 @@ impl Arithmetic for Lavapipe {
     #[inline]
     fn mat3(m: &Mat3, v: Vec3) -> Vec3 {
         (m.z_axis * v.z + m.y_axis * v.y) + m.x_axis * v.x
+    }
+}
+
+/// Mesa 22.3's llvmpipe behind OpenGL, as wgpu's GL backend drives it: the WGSL twins as naga
+/// writes them in GLSL, compiled by Mesa's GLSL compiler and gallivm. Found by trying
+/// candidates against llvmpipe's own outputs (`prism compare --backend gl --vertices`): with
+/// these rules every vertex output of every lecture and stress scene is llvmpipe's, bit for bit.
+///
+/// - a matrix product sums the columns **first to last**, unfused, as glam does ([`Exact`]);
+/// - `dot` sums from the last component: `x·x' + (y·y' + z·z')`;
+/// - `normalize(v)` multiplies by the reciprocal of the length, `v · (1 / sqrt(dot(v, v)))`
+///   (Mesa's GLSL `normalize` is `v * inversesqrt(dot(v, v))`, and gallivm's reciprocal square
+///   root is an exact division by an exact square root);
+/// - `refract`, `reflect` and `pow` are lavapipe's ([`Lavapipe`]) with this `dot`;
+/// - the clip position is computed as wgpu's GL backend has it computed: the uniform MVP in
+///   wgpu's clip depth `0..w` ([`gl_to_wgpu_depth`]), and naga's GLSL remapping the output
+///   to GL's, `z·2 − w`. Its `z` then rounds as llvmpipe's does, which matters where the near
+///   plane cuts a triangle.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LlvmpipeGl;
+
+impl Arithmetic for LlvmpipeGl {
+    #[inline]
+    fn dot(x: Vec3, y: Vec3) -> f32 {
+        x.x * y.x + (x.y * y.y + x.z * y.z)
+    }
+    #[inline]
+    fn normalize(v: Vec3) -> Vec3 {
+        v * (1.0 / Self::dot(v, v).sqrt())
+    }
+    #[inline]
+    fn pow(x: f32, y: f32) -> f32 {
+        gallivm_pow(x, y)
+    }
+    #[inline]
+    fn refract(i: Vec3, n: Vec3, eta: f32) -> Vec3 {
+        mesa_refract::<Self>(i, n, eta)
+    }
+    #[inline]
+    fn reflect(i: Vec3, n: Vec3) -> Vec3 {
+        i - (2.0 * Self::dot(n, i)) * n
+    }
+    #[inline]
+    fn mat4(m: &Mat4, v: Vec4) -> Vec4 {
+        *m * v
+    }
+    #[inline]
+    fn mat3(m: &Mat3, v: Vec3) -> Vec3 {
+        *m * v
+    }
+    #[inline]
+    fn clip_position(t: &Transforms, mc_vertex: Vec4) -> Vec4 {
+        let wgpu = Transforms {
+            projection: gl_to_wgpu_depth(t.projection),
+            ..*t
+        };
+        let p = Self::mat4(&wgpu.mvp(), mc_vertex);
+        // naga: gl_Position.yz = vec2(-gl_Position.y, gl_Position.z * 2.0 - gl_Position.w),
+        // the y flip undone by wgpu's presentation.
+        Vec4::new(p.x, p.y, p.z * 2.0 - p.w, p.w)
+    }
+}
+
+/// `refract` as Mesa lowers it, with `A`'s `dot`: `k = 1 − η·(η·(1 − d²))`, then
+/// `η·i − (η·d + sqrt(k))·n`, and `vec3(0)` where `k < 0`.
+#[inline]
+fn mesa_refract<A: Arithmetic>(i: Vec3, n: Vec3, eta: f32) -> Vec3 {
+    let d = A::dot(n, i);
+    let k = 1.0 - eta * (eta * (1.0 - d * d));
+    if k < 0.0 {
+        Vec3::ZERO
+    } else {
+        eta * i - (eta * d + k.sqrt()) * n
+    }
+}
+
+/// gallivm's `pow(x, y)`: `exp2(log2(x)·y)`, and 0 for a negative base (prism's rule, the
+/// twins' `glsl_pow`) and at 0 (`lp_build_pow`).
+#[inline]
+fn gallivm_pow(x: f32, y: f32) -> f32 {
+    if x <= 0.0 {
+        0.0
+    } else {
+        gallivm_exp2(gallivm_log2(x) * y)
     }
 }
 
@@ -247,7 +336,7 @@ mod tests {
         }
     }
 
-    /// The lavapipe built-ins are the exact ones within a few ulps on unit vectors, so their
+    /// The lavapipe and llvmpipe-GL built-ins are the exact ones within a few ulps on unit vectors, so their
     /// transcription is of the same functions.
     #[test]
     fn lavapipe_built_ins_compute_the_same_functions() {
@@ -266,7 +355,12 @@ mod tests {
             }
             let (i, n) = (Exact::normalize(a), Exact::normalize(b));
             assert!((Lavapipe::normalize(a) - i).abs().max_element() < 1e-6);
+            assert!((LlvmpipeGl::normalize(a) - i).abs().max_element() < 1e-6);
+            assert!((LlvmpipeGl::dot(a, b) - Exact::dot(a, b)).abs() < 1e-5);
             assert!((Lavapipe::reflect(i, n) - Exact::reflect(i, n)).abs().max_element() < 1e-5);
+            assert!((LlvmpipeGl::reflect(i, n) - Exact::reflect(i, n)).abs().max_element() < 1e-5);
+            let gl = LlvmpipeGl::refract(i, n, 0.66) - Exact::refract(i, n, 0.66);
+            assert!(gl.abs().max_element() < 1e-5);
             assert!(
                 (Lavapipe::refract(i, n, 0.66) - Exact::refract(i, n, 0.66))
                     .abs()
@@ -278,5 +372,35 @@ mod tests {
             let m3 = Mat3::from_mat4(m);
             assert!((Lavapipe::mat3(&m3, a) - Exact::mat3(&m3, a)).abs().max_element() < 1e-5);
         }
+    }
+
+    /// llvmpipe-GL's clip position is prism's in x, y and w bit for bit (the depth remap
+    /// leaves those rows alone), and its z is GL's but for rounding: the products through the
+    /// remapped matrix and `z·2 − w` round otherwise, by some ulps of `|z| + |w|`.
+    #[test]
+    fn llvmpipe_gl_clip_depth_is_gls_rounded_through_wgpus() {
+        let projection = Mat4::perspective_rh_gl(0.9, 1.3, 0.1, 40.0);
+        let view = Mat4::look_at_rh(Vec3::new(0.3, 0.5, 4.0), Vec3::ZERO, Vec3::Y);
+        let t = Transforms::new(Mat4::from_rotation_y(0.7), view, projection);
+        let mut rounded = 0;
+        for k in 0..2_000 {
+            let f = k as f32;
+            let v = Vec4::new(
+                (f * 0.37).sin() * 2.0,
+                (f * 0.11).cos() * 2.0,
+                (f * 0.05).sin() * 4.0,
+                1.0,
+            );
+            let (gl, exact) = (LlvmpipeGl::clip_position(&t, v), Exact::clip_position(&t, v));
+            assert_eq!((gl.x, gl.y, gl.w), (exact.x, exact.y, exact.w), "{v}");
+            let scale = exact.w.abs() + exact.z.abs() + 1.0;
+            assert!(
+                (gl.z - exact.z).abs() <= 64.0 * f32::EPSILON * scale,
+                "{v}: {gl} {exact}"
+            );
+            rounded += usize::from(gl.z != exact.z);
+        }
+        // The two roundings differ often enough for the model to matter at the near plane.
+        assert!(rounded > 100, "{rounded}");
     }
 }

@@ -131,7 +131,7 @@ impl SurfaceVaryings {
             ec_position: ec_position.truncate() / ec_position.w, // ecPosition.xyz / ecPosition.w
             normal: A::normalize(A::mat3(&t.normal_matrix, v.normal)), // normalize(NormalMatrix * MCNormal)
         };
-        (A::mat4(&t.mvp(), mc_vertex), surface) // gl_Position = MVPMatrix * MCVertex;
+        (A::clip_position(t, mc_vertex), surface) // gl_Position = MVPMatrix * MCVertex;
     }
 
     /// The fragment's view direction and normal, `i = normalize(ecPosition)`,
@@ -152,6 +152,22 @@ pub fn through_texture_matrix(t: &Transforms, v: Vec3) -> Vec3 {
 #[inline]
 pub fn through_texture_matrix_in<A: Arithmetic>(t: &Transforms, v: Vec3) -> Vec3 {
     A::mat4(&t.texture_matrix, v.extend(1.0)).truncate()
+}
+
+/// Remaps a GL projection's clip depth `-w..w` to wgpu's `0..w`: `z' = (z + w)/2`.
+///
+/// Apply it to the projection (or the whole MVP): `gl_to_wgpu_depth(p) * view * model`.
+/// After the divide this is `zd' = (zd + 1)/2`, GL's window depth with the default
+/// `glDepthRange(0, 1)`, so depth tests order fragments the same way.
+pub fn gl_to_wgpu_depth(projection: Mat4) -> Mat4 {
+    // Row z of the result is (row z + row w) / 2.
+    let remap = Mat4::from_cols_array(&[
+        1.0, 0.0, 0.0, 0.0, //
+        0.0, 1.0, 0.0, 0.0, //
+        0.0, 0.0, 0.5, 0.0, //
+        0.0, 0.0, 0.5, 1.0, //
+    ]);
+    remap * projection
 }
 
 #[cfg(test)]

@@ -89,11 +89,15 @@ impl Peer for GpuRenderer {
         render_gpu(p, self)
     }
 
-    /// Lavapipe's on Vulkan through Mesa's llvmpipe (measured, [`prism_shaders::arithmetic::Lavapipe`]).
+    /// Mesa's llvmpipe's, measured: [`prism_shaders::arithmetic::Lavapipe`] on Vulkan,
+    /// [`prism_shaders::arithmetic::LlvmpipeGl`] on GL; prism's own on any other adapter.
     fn vertex_arithmetic(&self) -> VertexArithmetic {
-        match self.backend() == Backend::Vulkan && self.adapter_info().to_lowercase().contains("llvmpipe") {
-            true => VertexArithmetic::Lavapipe,
-            false => VertexArithmetic::Exact,
+        if !self.adapter_info().to_lowercase().contains("llvmpipe") {
+            return VertexArithmetic::Exact;
+        }
+        match self.backend() {
+            Backend::Vulkan => VertexArithmetic::Lavapipe,
+            Backend::Gl => VertexArithmetic::LlvmpipeGl,
         }
     }
 

@@ -92,12 +92,11 @@ fn compare_all(backend: Backend) {
         if !r.passed() {
             failures.push(format!("{}\n{c}", path.display()));
         }
-        // In the driver's own arithmetic (interpolation, texture filtering, blending), the
-        // lecture's scenes agree to a step but for one pixel at most (the Fresnel torus's
-        // silhouette pixel (171, 99), where `Ratio` 1.50 extrapolates a lookup on a black and
-        // white texel edge), and to 0.05/255 on average. A pixel over 2 steps must be explained:
-        // the two sides kept different triangles, or it is ill-conditioned (one ulp of the
-        // vertex stage's outputs moves it at least half as far; (171, 99) moves 5 steps).
+        // In the driver's own arithmetic (vertex stage, interpolation, texture filtering,
+        // blending), the lecture's scenes agree within 2 steps in every pixel, and to 0.05/255
+        // on average. Were a pixel over 2 steps, it would have to be explained: the two sides
+        // kept different triangles, or it is ill-conditioned (one ulp of the vertex stage's
+        // outputs moves it at least half as far).
         let over_two = r.histogram.iter().filter(|b| b.min > 2).map(|b| b.count).sum::<u64>();
         let means = [
             r.channels.r.mean,
@@ -118,7 +117,7 @@ fn compare_all(backend: Backend) {
                 "{}: interpolation {}, not llvmpipe's",
                 c.scene, c.interpolation
             ));
-        } else if over_two > 1 || means.iter().any(|&m| m > 0.05) || cov.mismatches != 0 {
+        } else if over_two > 0 || means.iter().any(|&m| m > 0.05) || cov.mismatches != 0 {
             failures.push(format!(
                 "{}: {over_two} pixels over 2 steps, means {means:?}, coverage mismatches {}\n{c}",
                 c.scene, cov.mismatches
@@ -192,9 +191,10 @@ fn the_driver_interpolation_is_the_closer_on_gl() {
 
 /// The stress scenes (`assets/scenes/stress`: back faces with `Ratio` ≈ 23 through the near
 /// plane, a torus edge on, 1×1, 16×16 clamped and 4096² faces), both backends, in the
-/// driver's arithmetic: no coverage mismatch, mean ≤ 0.05/255, and within 2 steps everywhere
-/// but the near-plane Fresnel torus on GL, whose 8.8 fixed-point lookups a `Ratio` of 23
-/// amplifies (one texel step of a lookup there is 23 steps of colour) in a few pixels.
+/// driver's arithmetic: no coverage mismatch, mean ≤ 0.05/255, and within 2 steps everywhere.
+/// (On GL the near-plane torus needs the vertex stage's clip depth as llvmpipe rounds it,
+/// `z·2 − w` from wgpu's: in GL's own a cut vertex moves, and a `Ratio` of 4 to 23 turns one
+/// step of a lookup there into up to 17 of colour.)
 #[test]
 fn the_stress_scenes_match_in_the_drivers_arithmetic() {
     if opted_out() {
@@ -223,13 +223,8 @@ fn the_stress_scenes_match_in_the_drivers_arithmetic() {
                 r.channels.max(),
                 r.channels.max_mean()
             );
-            let allowed = if c.scene == "near-plane-fresnel" && backend == Backend::Gl {
-                16
-            } else {
-                0
-            };
             let cov = r.coverage.as_ref().map_or(u64::MAX, |c| c.mismatches);
-            if cov != 0 || r.channels.max_mean() > 0.05 || over_two > allowed {
+            if cov != 0 || r.channels.max_mean() > 0.05 || over_two > 0 {
                 failures.push(format!("{} on {backend}:\n{c}", path.display()));
             }
         }

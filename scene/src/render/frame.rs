@@ -8,7 +8,7 @@ use std::fmt;
 use std::time::{Duration, Instant};
 
 use glam::Vec4;
-use prism_shaders::arithmetic::{Lavapipe, VertexArithmetic};
+use prism_shaders::arithmetic::{Lavapipe, LlvmpipeGl, VertexArithmetic};
 use prism_shaders::glsl::SamplerCube;
 use prism_shaders::{SurfaceVaryings, VertexIn};
 
@@ -359,6 +359,7 @@ fn draw_single<D: DrawCall, S: SamplerCube + Sync>(
                 VertexArithmetic::Exact => s.vertex_per_fragment(t, v),
                 // Its vertex_per_fragment is the surface's.
                 VertexArithmetic::Lavapipe => SurfaceVaryings::vertex_in::<Lavapipe>(t, v),
+                VertexArithmetic::LlvmpipeGl => SurfaceVaryings::vertex_in::<LlvmpipeGl>(t, v),
             },
             |v| s.fragment_per_fragment(t, env, v)
         ),
@@ -366,6 +367,7 @@ fn draw_single<D: DrawCall, S: SamplerCube + Sync>(
             |v| match arithmetic {
                 VertexArithmetic::Exact => s.vertex(t, v),
                 VertexArithmetic::Lavapipe => s.vertex_in::<Lavapipe>(t, v),
+                VertexArithmetic::LlvmpipeGl => s.vertex_in::<LlvmpipeGl>(t, v),
             },
             |v: &Vec4| *v
         ),
@@ -373,6 +375,7 @@ fn draw_single<D: DrawCall, S: SamplerCube + Sync>(
             |v| match arithmetic {
                 VertexArithmetic::Exact => SurfaceVaryings::vertex(t, v),
                 VertexArithmetic::Lavapipe => SurfaceVaryings::vertex_in::<Lavapipe>(t, v),
+                VertexArithmetic::LlvmpipeGl => SurfaceVaryings::vertex_in::<LlvmpipeGl>(t, v),
             },
             |v| s.fragment_per_fragment(v)
         ),

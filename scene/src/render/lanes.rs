@@ -12,7 +12,7 @@ use glam::{Vec2, Vec4};
 use prism::draw::{Program, by_fours};
 use prism::fragment::FragmentIn;
 use prism::mesh::Vertex;
-use prism_shaders::arithmetic::{Arithmetic, Exact, Lavapipe, VertexArithmetic};
+use prism_shaders::arithmetic::{Arithmetic, Exact, Lavapipe, LlvmpipeGl, VertexArithmetic};
 use prism_shaders::glsl::SamplerCube;
 use prism_shaders::lanes::{Vec3x8, WIDE, Wide, from_fn8, map4};
 use prism_shaders::{
@@ -150,6 +150,7 @@ impl<Sh: LaneShader, S: Environment> Program<Vertex> for LaneProgram<'_, Sh, S> 
         match self.arithmetic {
             VertexArithmetic::Exact => self.shader.vertex::<Exact>(self.transforms, &attributes(v)),
             VertexArithmetic::Lavapipe => self.shader.vertex::<Lavapipe>(self.transforms, &attributes(v)),
+            VertexArithmetic::LlvmpipeGl => self.shader.vertex::<LlvmpipeGl>(self.transforms, &attributes(v)),
         }
     }
 
