@@ -34,6 +34,14 @@ pub trait Program<A>: Sync {
     /// The vertex stage: `gl_Position` (clip coordinates) and the varyings of one vertex.
     fn vertex(&self, attributes: &A) -> (Vec4, Self::Varyings);
 
+    /// The vertex stage of eight vertices at once. It must return exactly what eight calls of
+    /// [`vertex`](Self::vertex) return, which is what the default does; a program overrides
+    /// it with a lane-wide form (the slide shaders' `vertex8`).
+    #[inline(always)]
+    fn vertex8(&self, attributes: &[A; WIDE]) -> [(Vec4, Self::Varyings); WIDE] {
+        from_fn8(|l| self.vertex(&attributes[l]))
+    }
+
     /// The fragment stage: the fragment's output from its window position and varyings.
     fn fragment(&self, fragment: &FragmentIn, varyings: &Self::Varyings) -> Self::Output;
 

@@ -8,6 +8,7 @@
 
 use crate::interpolate::Varyings;
 use glam::Vec4;
+use prism_shaders::lanes::from_fn8;
 
 /// A vertex after the vertex shader.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -29,41 +30,61 @@ where
     VS: Fn(&A) -> (Vec4, V) + Sync,
 {
     let mut out = Vec::new();
-    shade_vertices_into(vertices, shader, &mut out);
+    let eight = |a: &[A; 8]| from_fn8(|l| shader(&a[l]));
+    shade_vertices_into(vertices, shader, eight, &mut out);
     out
 }
 
-/// [`shade_vertices`] into `out` (replacing its contents, reusing its memory).
-pub fn shade_vertices_into<A, V, VS>(vertices: &[A], shader: &VS, out: &mut Vec<ShadedVertex<V>>)
+/// [`shade_vertices`] into `out` (replacing its contents, reusing its memory), eight vertices
+/// at a time through `eight` (which must compute what eight calls of `one` do) and the last
+/// one to seven through `one`. (The baseline SSE2 code of the slide shaders' `vertex8` is
+/// the faster: compiled with AVX2 its transposes cost more than the wider lanes gain.)
+pub fn shade_vertices_into<A, V, VS, VS8>(vertices: &[A], one: VS, eight: VS8, out: &mut Vec<ShadedVertex<V>>)
 where
     A: Sync,
     V: Varyings,
     VS: Fn(&A) -> (Vec4, V) + Sync,
+    VS8: Fn(&[A; 8]) -> [(Vec4, V); 8] + Sync,
 {
-    let shade = |a: &A| {
-        let (clip, varyings) = shader(a);
-        ShadedVertex { clip, varyings }
+    let shade = |out: &mut [ShadedVertex<V>], vertices: &[A]| shade_part(out, vertices, (&one, &eight));
+    // Each chunk of vertices shades into its own part of `out`. Only what `out` lacks is
+    // filled first, with a placeholder (the varyings whose components are all zero): a buffer
+    // kept from the last draw of the same size is overwritten in place (filling all of it was
+    // 4 ms a frame of a million triangles).
+    let placeholder = ShadedVertex {
+        clip: Vec4::ZERO,
+        varyings: V::from_components(&vec![0.0; V::COMPONENTS]),
     };
+    out.truncate(vertices.len());
+    out.resize(vertices.len(), placeholder);
     if vertices.len() <= CHUNK {
-        out.clear();
-        out.extend(vertices.iter().map(shade));
+        shade(out, vertices);
     } else {
-        // Each chunk of vertices shades into its own part of `out`. Only what `out` lacks is
-        // filled first, with a placeholder (the varyings whose components are all zero): a
-        // buffer kept from the last draw of the same size is overwritten in place (filling all
-        // of it was 4 ms a frame of a million triangles).
-        let placeholder = ShadedVertex {
-            clip: Vec4::ZERO,
-            varyings: V::from_components(&vec![0.0; V::COMPONENTS]),
-        };
-        out.truncate(vertices.len());
-        out.resize(vertices.len(), placeholder);
         let chunks: Vec<_> = out.chunks_mut(CHUNK).zip(vertices.chunks(CHUNK)).collect();
-        crate::parallel::map_items(chunks, |(out, vertices)| {
-            for (o, a) in out.iter_mut().zip(vertices) {
-                *o = shade(a);
-            }
-        });
+        crate::parallel::map_items(chunks, |(out, vertices)| shade(out, vertices));
+    }
+}
+
+/// `vertices` shaded into `out` in order: the whole groups of eight, then the rest one at a
+/// time.
+#[inline(always)]
+fn shade_part<A, V, VS, VS8>(out: &mut [ShadedVertex<V>], vertices: &[A], (one, eight): (&VS, &VS8))
+where
+    V: Varyings,
+    VS: Fn(&A) -> (Vec4, V),
+    VS8: Fn(&[A; 8]) -> [(Vec4, V); 8],
+{
+    let mut groups = vertices.chunks_exact(8);
+    let mut slots = out.chunks_exact_mut(8);
+    for (o, a) in (&mut slots).zip(&mut groups) {
+        let shaded = eight(a.try_into().expect("a chunk of eight"));
+        for (o, (clip, varyings)) in o.iter_mut().zip(shaded) {
+            *o = ShadedVertex { clip, varyings };
+        }
+    }
+    for (o, a) in slots.into_remainder().iter_mut().zip(groups.remainder()) {
+        let (clip, varyings) = one(a);
+        *o = ShadedVertex { clip, varyings };
     }
 }
 
@@ -120,6 +141,42 @@ mod tests {
                 .enumerate()
                 .all(|(i, v)| v.clip.x == i as f32 && v.varyings == 2.0 * i as f32)
         );
+    }
+
+    /// Whole groups of eight go to the eight-lane stage and the rest of each part one at a
+    /// time, every vertex once and in its place, for draws small and large (a part is
+    /// [`CHUNK`] vertices, the last part shorter), into a fresh buffer and a recycled one.
+    #[test]
+    fn groups_of_eight_and_the_rest_each_in_place() {
+        let (ones, eights) = (AtomicUsize::new(0), AtomicUsize::new(0));
+        let one = |&x: &f32| {
+            ones.fetch_add(1, Ordering::Relaxed);
+            (Vec4::new(x, 1.0, 0.0, 1.0), -x)
+        };
+        let eight = |a: &[f32; 8]| {
+            eights.fetch_add(1, Ordering::Relaxed);
+            from_fn8(|l| (Vec4::new(a[l], 8.0, 0.0, 1.0), -a[l]))
+        };
+        let mut out = Vec::new();
+        for n in [0, 5, 8, 13, CHUNK, CHUNK + 3, 3 * CHUNK + 21, 7] {
+            let verts: Vec<f32> = (0..n).map(|i| i as f32).collect();
+            ones.store(0, Ordering::Relaxed);
+            eights.store(0, Ordering::Relaxed);
+            shade_vertices_into(&verts, one, eight, &mut out);
+            assert_eq!(out.len(), n);
+            let rest = |part: usize| part % 8;
+            let parts: Vec<usize> = verts.chunks(CHUNK).map(<[f32]>::len).collect();
+            let singles: usize = parts.iter().map(|&p| rest(p)).sum();
+            assert_eq!(ones.load(Ordering::Relaxed), singles, "{n}");
+            assert_eq!(eights.load(Ordering::Relaxed), (n - singles) / 8, "{n}");
+            for (i, v) in out.iter().enumerate() {
+                let in_part = i % CHUNK;
+                let part_len = parts[i / CHUNK];
+                let by_eight = in_part < part_len - rest(part_len);
+                assert_eq!((v.clip.x, v.varyings), (i as f32, -(i as f32)), "{n}: {i}");
+                assert_eq!(v.clip.y, if by_eight { 8.0 } else { 1.0 }, "{n}: {i}");
+            }
+        }
     }
 
     /// Against `next_up` and `next_down` applied one step at a time, on the values where the

@@ -12,7 +12,10 @@ use glam::{Vec3, Vec4};
 
 use crate::arithmetic::{Arithmetic, Exact};
 use crate::glsl::{SamplerCube, mix};
-use crate::transforms::{PACKED_TRANSFORMS_LEN, SurfaceVaryings, Transforms, VertexIn, through_texture_matrix_in};
+use crate::glsl8::{dot8, neg8, normalize8, pow8, reflect8, refract8};
+use crate::transforms::{
+    PACKED_TRANSFORMS_LEN, SurfaceVaryings, Transforms, VertexIn, through_texture_matrix_in, through_texture_matrix8,
+};
 
 /// The WGSL twin of this shader, [`PREAMBLE_WGSL`](crate::PREAMBLE_WGSL) then `chromatic.wgsl`
 /// (entry points `vs_main`, `fs_main`, `vs_per_fragment`, `fs_per_fragment`; uniforms as
@@ -116,6 +119,38 @@ impl Chromatic {
         let i = A::normalize(s.ec_position); // vec3 i = normalize(ecPosition.xyz / ecPosition.w);
         let n = s.normal; // vec3 n = normalize(NormalMatrix * MCNormal);
         (gl_position, self.varyings_in::<A>(t, i, n))
+    }
+
+    /// [`vertex`](Self::vertex) for eight vertices at once, component-major
+    /// ([`crate::glsl8`]): line for line the same shader, the same bits in each lane.
+    #[inline(always)]
+    pub fn vertex8(&self, t: &Transforms, v: &[VertexIn; WIDE]) -> [(Vec4, ChromaticVaryings); WIDE] {
+        let (gl_position, s) = SurfaceVaryings::vertex8(t, v); // vec4 ecPosition = MVMatrix * MCVertex; gl_Position = MVPMatrix * MCVertex;
+        let i = normalize8(&s.ec_position); // vec3 i = normalize(ecPosition.xyz / ecPosition.w);
+        let n = s.normal; // vec3 n = normalize(NormalMatrix * MCNormal);
+        let eta_g = self.eta_g;
+        let f = ((1.0 - eta_g) * (1.0 - eta_g)) / ((1.0 + eta_g) * (1.0 + eta_g)); // const float F = ((1.0-EtaG) * (1.0-EtaG)) / ((1.0+EtaG) * (1.0+EtaG));
+        let cosine = dot8(&neg8(&i), &n);
+        let power = pow8(&from_fn8(|l| 1.0 - cosine[l]), self.fresnel_power);
+        let ratio: Wide = from_fn8(|l| f + (1.0 - f) * power[l]); // Ratio = F + (1.0 - F) * pow((1.0 - dot(-i, n)), FresnelPower);
+        let refract_r = refract8(&i, &n, self.eta_r); // RefractR = refract(i, n, EtaR);
+        let refract_r = through_texture_matrix8(t, &refract_r); // RefractR = vec3(TextureMatrix * vec4(RefractR, 1.0));
+        let refract_g = refract8(&i, &n, self.eta_g); // RefractG = refract(i, n, EtaG);
+        let refract_g = through_texture_matrix8(t, &refract_g); // RefractG = vec3(TextureMatrix * vec4(RefractG, 1.0));
+        let refract_b = refract8(&i, &n, self.eta_b); // RefractB = refract(i, n, EtaB);
+        let refract_b = through_texture_matrix8(t, &refract_b); // RefractB = vec3(TextureMatrix * vec4(RefractB, 1.0));
+        let reflect = reflect8(&i, &n); // Reflect = reflect(i, n);
+        let reflect = through_texture_matrix8(t, &reflect); // Reflect = vec3(TextureMatrix * vec4(Reflect, 1.0));
+        from_fn8(|l| {
+            let varyings = ChromaticVaryings {
+                reflect: reflect.lane(l),
+                refract_r: refract_r.lane(l),
+                refract_g: refract_g.lane(l),
+                refract_b: refract_b.lane(l),
+                ratio: ratio[l],
+            };
+            (gl_position.lane(l), varyings)
+        })
     }
 
     /// `Ratio`, `RefractR/G/B` and `Reflect` from the unit view direction `i` and normal `n`.

@@ -12,7 +12,10 @@ use glam::{Vec3, Vec4};
 
 use crate::arithmetic::{Arithmetic, Exact};
 use crate::glsl::{SamplerCube, mix};
-use crate::transforms::{PACKED_TRANSFORMS_LEN, SurfaceVaryings, Transforms, VertexIn, through_texture_matrix_in};
+use crate::glsl8::{dot8, neg8, normalize8, pow8, reflect8, refract8};
+use crate::transforms::{
+    PACKED_TRANSFORMS_LEN, SurfaceVaryings, Transforms, VertexIn, through_texture_matrix_in, through_texture_matrix8,
+};
 
 /// The WGSL twin of this shader, [`PREAMBLE_WGSL`](crate::PREAMBLE_WGSL) then `fresnel.wgsl`
 /// (entry points `vs_main`, `fs_main`, `vs_per_fragment`, `fs_per_fragment`; uniforms as
@@ -100,6 +103,32 @@ impl Fresnel {
         let i = A::normalize(s.ec_position); // vec3 i = normalize(ecPosition.xyz / ecPosition.w);
         let n = s.normal; // vec3 n = normalize(NormalMatrix * MCNormal);
         (gl_position, self.varyings_in::<A>(t, i, n))
+    }
+
+    /// [`vertex`](Self::vertex) for eight vertices at once, component-major
+    /// ([`crate::glsl8`]): line for line the same shader, the same bits in each lane.
+    #[inline(always)]
+    pub fn vertex8(&self, t: &Transforms, v: &[VertexIn; WIDE]) -> [(Vec4, FresnelVaryings); WIDE] {
+        let (gl_position, s) = SurfaceVaryings::vertex8(t, v); // vec4 ecPosition = MVMatrix * MCVertex; gl_Position = MVPMatrix * MCVertex;
+        let i = normalize8(&s.ec_position); // vec3 i = normalize(ecPosition.xyz / ecPosition.w);
+        let n = s.normal; // vec3 n = normalize(NormalMatrix * MCNormal);
+        let eta = self.eta;
+        let f = ((1.0 - eta) * (1.0 - eta)) / ((1.0 + eta) * (1.0 + eta)); // const float F = ((1.0-Eta) * (1.0-Eta)) / ((1.0+Eta) * (1.0+Eta));
+        let cosine = dot8(&neg8(&i), &n);
+        let power = pow8(&from_fn8(|l| 1.0 - cosine[l]), self.fresnel_power);
+        let ratio: Wide = from_fn8(|l| f + (1.0 - f) * power[l]); // Ratio = F + (1.0 - F) * pow((1.0 - dot(-i, n)), FresnelPower);
+        let refract = refract8(&i, &n, eta); // Refract = refract(i, n, Eta);
+        let refract = through_texture_matrix8(t, &refract); // Refract = vec3(TextureMatrix * vec4(Refract, 1.0));
+        let reflect = reflect8(&i, &n); // Reflect = reflect(i, n);
+        let reflect = through_texture_matrix8(t, &reflect); // Reflect = vec3(TextureMatrix * vec4(Reflect, 1.0));
+        from_fn8(|l| {
+            let varyings = FresnelVaryings {
+                reflect: reflect.lane(l),
+                refract: refract.lane(l),
+                ratio: ratio[l],
+            };
+            (gl_position.lane(l), varyings)
+        })
     }
 
     /// `Ratio`, `Refract` and `Reflect` from the unit view direction `i` and normal `n`.

@@ -29,6 +29,7 @@ pub mod arithmetic;
 pub mod chromatic;
 pub mod fresnel;
 pub mod glsl;
+pub mod glsl8;
 pub mod lanes;
 pub mod materials;
 pub mod optics;

@@ -9,6 +9,8 @@ use glam::{Mat3, Mat4, Vec3, Vec4};
 
 use crate::arithmetic::{Arithmetic, Exact};
 use crate::glsl::normalize;
+use crate::glsl8::{Vec4x8, div8, mat3_mul8, mat4_mul8, normalize8};
+use crate::lanes::{Vec3x8, WIDE, from_fn8};
 
 /// The WGSL every twin opens with: the group-0 bindings (`u`, `env`, `env_sampler`), `VertexIn`,
 /// `SurfaceVaryings`, `glsl_pow`, `through_texture_matrix`, `normal_matrix()` and `surface()`
@@ -134,11 +136,52 @@ impl SurfaceVaryings {
         (A::clip_position(t, mc_vertex), surface) // gl_Position = MVPMatrix * MCVertex;
     }
 
+    /// [`vertex`](Self::vertex) for eight vertices at once, component-major
+    /// ([`crate::glsl8`]): line for line the same shader, the same bits in each lane.
+    #[inline(always)]
+    pub fn vertex8(t: &Transforms, v: &[VertexIn; WIDE]) -> (Vec4x8, SurfaceLanes) {
+        let position = Vec3x8::from_lanes(&from_fn8(|l| v[l].position));
+        let normal = Vec3x8::from_lanes(&from_fn8(|l| v[l].normal));
+        let mc_vertex = Vec4x8::extend(&position, 1.0);
+        let ec_position = mat4_mul8(&t.model_view, &mc_vertex); // vec4 ecPosition = MVMatrix * MCVertex;
+        let surface = SurfaceLanes {
+            ec_position: div8(&ec_position.truncate(), &ec_position.w), // ecPosition.xyz / ecPosition.w
+            normal: normalize8(&mat3_mul8(&t.normal_matrix, &normal)),  // normalize(NormalMatrix * MCNormal)
+        };
+        (mat4_mul8(&t.mvp(), &mc_vertex), surface) // gl_Position = MVPMatrix * MCVertex;
+    }
+
     /// The fragment's view direction and normal, `i = normalize(ecPosition)`,
     /// `n = normalize(normal)` (the interpolated normal is no longer unit length).
     pub fn view_and_normal(&self) -> (Vec3, Vec3) {
         (normalize(self.ec_position), normalize(self.normal))
     }
+}
+
+/// [`SurfaceVaryings`] of eight vertices, component-major.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SurfaceLanes {
+    /// `ecPosition.xyz / ecPosition.w` of each.
+    pub ec_position: Vec3x8,
+    /// `normalize(NormalMatrix·MCNormal)` of each.
+    pub normal: Vec3x8,
+}
+
+impl SurfaceLanes {
+    /// Lane `l` as the one-vertex struct.
+    #[inline(always)]
+    pub fn lane(&self, l: usize) -> SurfaceVaryings {
+        SurfaceVaryings {
+            ec_position: self.ec_position.lane(l),
+            normal: self.normal.lane(l),
+        }
+    }
+}
+
+/// [`through_texture_matrix`] for eight directions.
+#[inline(always)]
+pub fn through_texture_matrix8(t: &Transforms, v: &Vec3x8) -> Vec3x8 {
+    mat4_mul8(&t.texture_matrix, &Vec4x8::extend(v, 1.0)).truncate()
 }
 
 /// `vec3(TextureMatrix * vec4(v, 1.0))`: a direction through the texture matrix, as the slides

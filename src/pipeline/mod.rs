@@ -34,6 +34,7 @@ use crate::texture::SimdLevel;
 use crate::tile::{ShadingPath, TileContext};
 use crate::trace::PixelTrace;
 use crate::vertex::{ShadedVertex, nudge_varyings, shade_vertices_into};
+use prism_shaders::lanes::from_fn8;
 
 mod prepare;
 mod stages;
@@ -344,7 +345,19 @@ fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool, const FLOAT: bool>(
 
     let t0 = Instant::now();
     match given {
-        None => shade_vertices_into(draw.vertices, &|a: &A| draw.program.vertex(a), &mut typed.shaded),
+        // The reference path shades one vertex at a time, as a student reads the stage.
+        None if REFERENCE => shade_vertices_into(
+            draw.vertices,
+            |a: &A| draw.program.vertex(a),
+            |a: &[A; 8]| from_fn8(|l| draw.program.vertex(&a[l])),
+            &mut typed.shaded,
+        ),
+        None => shade_vertices_into(
+            draw.vertices,
+            |a: &A| draw.program.vertex(a),
+            |a: &[A; 8]| draw.program.vertex8(a),
+            &mut typed.shaded,
+        ),
         Some(given) => {
             typed.shaded.clear();
             typed.shaded.extend_from_slice(given);

@@ -59,6 +59,9 @@ pub(super) trait LaneShader: Sync {
     type Varyings: prism::Varyings + std::fmt::Debug;
     /// The vertex stage.
     fn vertex<A: Arithmetic>(&self, t: &Transforms, v: &VertexIn) -> (Vec4, Self::Varyings);
+    /// The vertex stage of eight vertices in prism's arithmetic: the same results as eight
+    /// calls of `vertex::<Exact>`.
+    fn vertex8(&self, t: &Transforms, v: &[VertexIn; WIDE]) -> [(Vec4, Self::Varyings); WIDE];
     /// The fragment stage.
     fn fragment(&self, t: &Transforms, env: &impl SamplerCube, v: &Self::Varyings) -> Vec4;
     /// The fragment stage of four fragments: the same four results as four calls.
@@ -79,6 +82,10 @@ macro_rules! per_vertex {
             #[inline(always)]
             fn vertex<A: Arithmetic>(&self, t: &Transforms, v: &VertexIn) -> (Vec4, $varyings) {
                 $shader::vertex_in::<A>(self, t, v)
+            }
+            #[inline(always)]
+            fn vertex8(&self, t: &Transforms, v: &[VertexIn; WIDE]) -> [(Vec4, $varyings); WIDE] {
+                $shader::vertex8(self, t, v)
             }
             #[inline(always)]
             fn fragment(&self, _: &Transforms, env: &impl SamplerCube, v: &$varyings) -> Vec4 {
@@ -104,6 +111,11 @@ macro_rules! per_fragment {
             #[inline(always)]
             fn vertex<A: Arithmetic>(&self, t: &Transforms, v: &VertexIn) -> (Vec4, SurfaceVaryings) {
                 SurfaceVaryings::vertex_in::<A>(t, v) // the shader's vertex_per_fragment
+            }
+            #[inline(always)]
+            fn vertex8(&self, t: &Transforms, v: &[VertexIn; WIDE]) -> [(Vec4, SurfaceVaryings); WIDE] {
+                let (position, surface) = SurfaceVaryings::vertex8(t, v);
+                from_fn8(|l| (position.lane(l), surface.lane(l)))
             }
             #[inline(always)]
             fn fragment(&self, t: &Transforms, env: &impl SamplerCube, v: &SurfaceVaryings) -> Vec4 {
@@ -151,6 +163,15 @@ impl<Sh: LaneShader, S: Environment> Program<Vertex> for LaneProgram<'_, Sh, S> 
             VertexArithmetic::Exact => self.shader.vertex::<Exact>(self.transforms, &attributes(v)),
             VertexArithmetic::Lavapipe => self.shader.vertex::<Lavapipe>(self.transforms, &attributes(v)),
             VertexArithmetic::LlvmpipeGl => self.shader.vertex::<LlvmpipeGl>(self.transforms, &attributes(v)),
+        }
+    }
+
+    /// Eight vertices in lanes in prism's arithmetic; the drivers' models one by one.
+    #[inline(always)]
+    fn vertex8(&self, v: &[Vertex; WIDE]) -> [(Vec4, Sh::Varyings); WIDE] {
+        match self.arithmetic {
+            VertexArithmetic::Exact => self.shader.vertex8(self.transforms, &from_fn8(|l| attributes(&v[l]))),
+            _ => from_fn8(|l| self.vertex(&v[l])),
         }
     }
 
