@@ -67,9 +67,18 @@ fn compare_all_prints_every_scene_peer_and_model() {
         assert_eq!(count(|s| s.0), 2 * scene_count, "{out}");
         assert_eq!(count(|s| s.1), 3 * scene_count, "{out}");
         assert_eq!(count(|s| s.0 && s.1), scene_count, "{out}");
-        // lavapipe's vertex arithmetic is modelled, GL's is prism's own (the exact row's too).
-        let vertex = if peer == "vulkan" { 3 } else { 4 };
-        assert_eq!(count(|s| s.2), vertex * scene_count, "{out}");
+        // Each peer's vertex arithmetic is modelled (lavapipe's, llvmpipe-GL's): starred in
+        // the three model rows, not in the row of prism's own.
+        assert_eq!(count(|s| s.2), 3 * scene_count, "{out}");
+        let own = if peer == "vulkan" {
+            "lavapipe *"
+        } else {
+            "llvmpipe-gl *"
+        };
+        assert!(
+            drawn.iter().filter(|r| starred(r).2).all(|r| r[2].ends_with(own)),
+            "{peer}: {out}"
+        );
     }
     assert!(
         rows.iter()
