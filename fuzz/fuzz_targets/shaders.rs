@@ -3,8 +3,9 @@
 //! A small cube map (faces of 1 to 8 texels, any bytes) is sampled along any direction (zero,
 //! NaN, ±∞, denormal, huge) with either filter, seamless or not: every value must be finite and
 //! in [0, 1]. The four shaders run their vertex and fragment stages, per vertex and per fragment,
-//! on any matrices and parameters: no panic. The optics take any floats: no panic, never NaN,
-//! reflectances in [0, 1].
+//! on any matrices and parameters: no panic; the slide shaders' eight-vertex stages give each
+//! lane the bits of the one-vertex stage (any NaN as one). The optics take any floats: no panic,
+//! never NaN, reflectances in [0, 1].
 
 #![no_main]
 
@@ -15,6 +16,17 @@ use prism_fuzz::Bytes;
 use prism_shaders::glsl::SamplerCube;
 use prism_shaders::optics;
 use prism_shaders::{Chromatic, Fresnel, Light, PhongMaterial, PhongRefract, Plain, Transforms, VertexIn};
+
+/// `first` and seven more vertices from the bytes.
+fn eight_vertices(b: &mut Bytes, first: VertexIn) -> [VertexIn; 8] {
+    std::array::from_fn(|l| match l {
+        0 => first,
+        _ => VertexIn {
+            position: b.vec3(),
+            normal: b.vec3(),
+        },
+    })
+}
 
 fn mat4(b: &mut Bytes) -> Mat4 {
     match b.choose(3) {
@@ -83,6 +95,24 @@ fn optics_in_range(b: &mut Bytes) {
     let _ = optics::lecture_refraction(b.vec3(), b.vec3(), b.f32());
 }
 
+/// `x`'s bits, any NaN as `f32::NAN`'s (Rust leaves a NaN's sign and payload unspecified).
+fn canonical(x: f32) -> u32 {
+    if x.is_nan() { f32::NAN.to_bits() } else { x.to_bits() }
+}
+
+/// Eight lanes against eight one-vertex calls, output by output as floats.
+fn same_lanes<T>(lanes: &[(Vec4, T); 8], one: impl Fn(usize) -> (Vec4, T), floats: impl Fn(&Vec4, &T) -> Vec<f32>) {
+    for (l, (p, v)) in lanes.iter().enumerate() {
+        let (q, w) = one(l);
+        let (a, b) = (floats(p, v), floats(&q, &w));
+        assert_eq!(
+            a.iter().map(|&x| canonical(x)).collect::<Vec<_>>(),
+            b.iter().map(|&x| canonical(x)).collect::<Vec<_>>(),
+            "lane {l}: {a:?} against {b:?}"
+        );
+    }
+}
+
 fuzz_target!(|data: &[u8]| {
     let mut b = Bytes::new(data);
     let size = b.range(1, 8);
@@ -109,6 +139,20 @@ fuzz_target!(|data: &[u8]| {
             };
             let _ = s.fragment(&env, &s.vertex(&t, &v).1);
             let _ = s.fragment_per_fragment(&t, &env, &s.vertex_per_fragment(&t, &v).1);
+            let eight = eight_vertices(&mut b, v);
+            same_lanes(
+                &s.vertex8(&t, &eight),
+                |l| s.vertex(&t, &eight[l]),
+                |p, v| {
+                    [
+                        p.to_array().as_slice(),
+                        &v.reflect.to_array(),
+                        &v.refract.to_array(),
+                        &[v.ratio],
+                    ]
+                    .concat()
+                },
+            );
         }
         1 => {
             let s = Chromatic {
@@ -119,6 +163,15 @@ fuzz_target!(|data: &[u8]| {
             };
             let _ = s.fragment(&env, &s.vertex(&t, &v).1);
             let _ = s.fragment_per_fragment(&t, &env, &s.vertex_per_fragment(&t, &v).1);
+            let eight = eight_vertices(&mut b, v);
+            same_lanes(
+                &s.vertex8(&t, &eight),
+                |l| s.vertex(&t, &eight[l]),
+                |p, v| {
+                    let directions = [v.reflect, v.refract_r, v.refract_g, v.refract_b].map(|d| d.to_array());
+                    [p.to_array().as_slice(), directions.as_flattened(), &[v.ratio]].concat()
+                },
+            );
         }
         2 => {
             let light = |b: &mut Bytes| match b.choose(3) {
