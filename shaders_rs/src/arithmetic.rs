@@ -141,7 +141,7 @@ impl Arithmetic for Lavapipe {
     }
     #[inline]
     fn reflect(i: Vec3, n: Vec3) -> Vec3 {
-        i - (2.0 * Self::dot(n, i)) * n
+        mesa_reflect::<Self>(i, n)
     }
     #[inline]
     fn mat4(m: &Mat4, v: Vec4) -> Vec4 {
@@ -190,7 +190,7 @@ impl Arithmetic for LlvmpipeGl {
     }
     #[inline]
     fn reflect(i: Vec3, n: Vec3) -> Vec3 {
-        i - (2.0 * Self::dot(n, i)) * n
+        mesa_reflect::<Self>(i, n)
     }
     #[inline]
     fn mat4(m: &Mat4, v: Vec4) -> Vec4 {
@@ -224,6 +224,12 @@ fn mesa_refract<A: Arithmetic>(i: Vec3, n: Vec3, eta: f32) -> Vec3 {
     } else {
         eta * i - (eta * d + k.sqrt()) * n
     }
+}
+
+/// `reflect` as Mesa lowers it, with `A`'s `dot`: `i − (2·d)·n`.
+#[inline]
+fn mesa_reflect<A: Arithmetic>(i: Vec3, n: Vec3) -> Vec3 {
+    i - (2.0 * A::dot(n, i)) * n
 }
 
 /// gallivm's `pow(x, y)`: `exp2(log2(x)·y)`, and 0 for a negative base (prism's rule, the

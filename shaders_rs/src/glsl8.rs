@@ -54,19 +54,13 @@ impl Vec4x8 {
     }
 }
 
-/// `f(lane)` for each of the eight lanes.
-#[inline(always)]
-fn lanes(f: impl FnMut(usize) -> f32) -> Wide {
-    from_fn8(f)
-}
-
 /// `f` on each component of each lane.
 #[inline(always)]
 fn map3(v: &Vec3x8, mut f: impl FnMut(usize, f32) -> f32) -> Vec3x8 {
     Vec3x8 {
-        x: lanes(|l| f(l, v.x[l])),
-        y: lanes(|l| f(l, v.y[l])),
-        z: lanes(|l| f(l, v.z[l])),
+        x: from_fn8(|l| f(l, v.x[l])),
+        y: from_fn8(|l| f(l, v.y[l])),
+        z: from_fn8(|l| f(l, v.z[l])),
     }
 }
 
@@ -91,7 +85,7 @@ pub fn div8(v: &Vec3x8, s: &Wide) -> Vec3x8 {
 /// `dot(x, y)`: glam's `(x·x' + y·y') + z·z'`.
 #[inline(always)]
 pub fn dot8(x: &Vec3x8, y: &Vec3x8) -> Wide {
-    lanes(|l| (x.x[l] * y.x[l] + x.y[l] * y.y[l]) + x.z[l] * y.z[l])
+    from_fn8(|l| (x.x[l] * y.x[l] + x.y[l] * y.y[l]) + x.z[l] * y.z[l])
 }
 
 /// [`glsl::normalize`]: scaled by the largest component (glam's `max_element`, `a > b ? a : b`),
@@ -99,11 +93,11 @@ pub fn dot8(x: &Vec3x8, y: &Vec3x8) -> Wide {
 #[inline(always)]
 pub fn normalize8(v: &Vec3x8) -> Vec3x8 {
     let max = |a: f32, b: f32| if a > b { a } else { b };
-    let largest = lanes(|l| max(v.x[l].abs(), max(v.y[l].abs(), v.z[l].abs())));
+    let largest = from_fn8(|l| max(v.x[l].abs(), max(v.y[l].abs(), v.z[l].abs())));
     let keep = from_fn8(|l| largest[l] > 0.0 && largest[l].is_finite());
     let scaled = div8(v, &largest);
     let squared = dot8(&scaled, &scaled);
-    let length = lanes(|l| squared[l].sqrt());
+    let length = from_fn8(|l| squared[l].sqrt());
     zero_unless(&keep, &div8(&scaled, &length))
 }
 
@@ -117,11 +111,11 @@ fn finite8(v: &Vec3x8) -> [bool; WIDE] {
 #[inline(always)]
 pub fn reflect8(i: &Vec3x8, n: &Vec3x8) -> Vec3x8 {
     let d = dot8(n, i);
-    let twice = lanes(|l| 2.0 * d[l]);
+    let twice = from_fn8(|l| 2.0 * d[l]);
     let r = Vec3x8 {
-        x: lanes(|l| i.x[l] - twice[l] * n.x[l]),
-        y: lanes(|l| i.y[l] - twice[l] * n.y[l]),
-        z: lanes(|l| i.z[l] - twice[l] * n.z[l]),
+        x: from_fn8(|l| i.x[l] - twice[l] * n.x[l]),
+        y: from_fn8(|l| i.y[l] - twice[l] * n.y[l]),
+        z: from_fn8(|l| i.z[l] - twice[l] * n.z[l]),
     };
     zero_unless(&finite8(&r), &r)
 }
@@ -131,12 +125,12 @@ pub fn reflect8(i: &Vec3x8, n: &Vec3x8) -> Vec3x8 {
 #[inline(always)]
 pub fn refract8(i: &Vec3x8, n: &Vec3x8, eta: f32) -> Vec3x8 {
     let d = dot8(n, i);
-    let k = lanes(|l| 1.0 - eta * eta * (1.0 - d[l] * d[l]));
-    let along = lanes(|l| eta * d[l] + k[l].sqrt());
+    let k = from_fn8(|l| 1.0 - eta * eta * (1.0 - d[l] * d[l]));
+    let along = from_fn8(|l| eta * d[l] + k[l].sqrt());
     let t = Vec3x8 {
-        x: lanes(|l| eta * i.x[l] - along[l] * n.x[l]),
-        y: lanes(|l| eta * i.y[l] - along[l] * n.y[l]),
-        z: lanes(|l| eta * i.z[l] - along[l] * n.z[l]),
+        x: from_fn8(|l| eta * i.x[l] - along[l] * n.x[l]),
+        y: from_fn8(|l| eta * i.y[l] - along[l] * n.y[l]),
+        z: from_fn8(|l| eta * i.z[l] - along[l] * n.z[l]),
     };
     let finite = finite8(&t);
     let keep = from_fn8(|l| !(k[l].is_nan() || k[l] < 0.0) && finite[l]);
@@ -146,7 +140,7 @@ pub fn refract8(i: &Vec3x8, n: &Vec3x8, eta: f32) -> Vec3x8 {
 /// [`glsl::pow`] lane by lane (glibc's `powf`; 0 for a negative base).
 #[inline(always)]
 pub fn pow8(x: &Wide, y: f32) -> Wide {
-    lanes(|l| glsl::pow(x[l], y))
+    from_fn8(|l| glsl::pow(x[l], y))
 }
 
 /// `m * v` for a `mat4`: glam's `((c0·x + c1·y) + c2·z) + c3·w`.
@@ -155,7 +149,7 @@ pub fn mat4_mul8(m: &Mat4, v: &Vec4x8) -> Vec4x8 {
     let row = |r: usize| {
         let c = |axis: Vec4| axis[r];
         let (c0, c1, c2, c3) = (c(m.x_axis), c(m.y_axis), c(m.z_axis), c(m.w_axis));
-        lanes(|l| ((c0 * v.x[l] + c1 * v.y[l]) + c2 * v.z[l]) + c3 * v.w[l])
+        from_fn8(|l| ((c0 * v.x[l] + c1 * v.y[l]) + c2 * v.z[l]) + c3 * v.w[l])
     };
     Vec4x8 {
         x: row(0),
@@ -170,7 +164,7 @@ pub fn mat4_mul8(m: &Mat4, v: &Vec4x8) -> Vec4x8 {
 pub fn mat3_mul8(m: &Mat3, v: &Vec3x8) -> Vec3x8 {
     let row = |r: usize| {
         let (c0, c1, c2) = (m.x_axis[r], m.y_axis[r], m.z_axis[r]);
-        lanes(|l| (c0 * v.x[l] + c1 * v.y[l]) + c2 * v.z[l])
+        from_fn8(|l| (c0 * v.x[l] + c1 * v.y[l]) + c2 * v.z[l])
     };
     Vec3x8 {
         x: row(0),
