@@ -21,7 +21,7 @@
 
 use crate::interpolate::driver::DriverSetup;
 use crate::interpolate::{VaryingPlanes, Varyings};
-use crate::raster::RowWalk;
+use crate::raster::Coverage;
 use crate::state::{FillRule, FrontFace};
 use glam::DVec4;
 
@@ -105,10 +105,10 @@ pub struct SetupTriangle<V> {
     /// Pixel bounding box, `[x0, x1) × [y0, y1)`, already cut to the scissor rectangle and to
     /// the rows its horizontal edges allow.
     pub bbox: [i32; 4],
-    /// The edges as the rasterizer walks them, from row `bbox[1]` ([`RowWalk::EMPTY`] in a
+    /// Which centres it covers, as the rasterizer finds them ([`Coverage::NONE`] in a
     /// multisampled draw, whose samples are tested against the edges [`setup_multisampled`]
     /// returns).
-    pub walk: RowWalk,
+    pub coverage: Coverage,
     /// Window depth, linear in window space.
     pub z: Plane,
     /// `λk / wk` for `k = 0, 1, 2`: their normalized values are the perspective weights.
@@ -132,7 +132,9 @@ pub enum Rejected {
     ZeroArea,
     /// Face culling removed it.
     Culled,
-    /// Its bounding box contains no pixel centre inside the scissor rectangle.
+    /// It covers no pixel centre inside the scissor rectangle, as far as setup finds: none is
+    /// in its bounding box, its horizontal edges leave no row, or (a small triangle, whose
+    /// centres setup tests one by one) none is inside.
     NoPixels,
 }
 
@@ -210,10 +212,7 @@ pub fn setup_triangle<V: Varyings>(
     let bbox = centre_bbox(&v, params.scissor).ok_or(Rejected::NoPixels)?;
     let unbiased = edges(&v);
     let edges = unbiased.map(|e| with_fill_rule(e, params.fill_rule));
-    let Some((walk, rows)) = RowWalk::new(&edges, v.map(|v| v.1), [bbox[1], bbox[3]]) else {
-        return Err(Rejected::NoPixels);
-    };
-    let bbox = [bbox[0], rows[0], bbox[2], rows[1]];
+    let (coverage, bbox) = Coverage::new(&edges, (v.map(|v| v.0), v.map(|v| v.1)), bbox).ok_or(Rejected::NoPixels)?;
     // Step 6: the planes the per-pixel stages evaluate.
     let (z, q, affine) = planes(&unbiased, &v, &w, bbox, area);
     let inv_w = inv_w_plane(&q, affine);
@@ -221,7 +220,7 @@ pub fn setup_triangle<V: Varyings>(
     let (z, inv_w, planes) = driver_planes(params, api, driver).unwrap_or((z, inv_w, planes));
     Ok(SetupTriangle {
         bbox,
-        walk,
+        coverage,
         z,
         q,
         w: w.map(|w| w as f32),
@@ -234,7 +233,7 @@ pub fn setup_triangle<V: Varyings>(
 
 /// Sets up one triangle of a multisampled draw: as [`setup_triangle`], but its box holds every
 /// pixel whose square the triangle's bounding box overlaps (a sample anywhere inside it may be
-/// covered), its walk is [`RowWalk::EMPTY`], and its fill-rule biased edges come back beside it
+/// covered), its coverage is [`Coverage::NONE`], and its fill-rule biased edges come back beside it
 /// for the per-sample test ([`crate::multisample::covered`]).
 #[inline(always)]
 pub fn setup_multisampled<V: Varyings>(
@@ -254,7 +253,7 @@ pub fn setup_multisampled<V: Varyings>(
     let (z, inv_w, planes) = driver_planes(params, api, driver).unwrap_or((z, inv_w, planes));
     let tri = SetupTriangle {
         bbox,
-        walk: RowWalk::EMPTY,
+        coverage: Coverage::NONE,
         z,
         q,
         w: w.map(|w| w as f32),

@@ -24,7 +24,8 @@ pub struct DrawStats {
     pub triangles_zero_area: u64,
     /// Triangles removed by face culling.
     pub triangles_culled: u64,
-    /// Triangles whose bounding box holds no pixel centre of the scissor rectangle.
+    /// Triangles that setup finds to cover no pixel centre of the scissor rectangle (see
+    /// [`Rejected::NoPixels`](crate::setup::Rejected::NoPixels)).
     pub triangles_no_pixels: u64,
     /// Triangles handed to the rasterizer.
     pub triangles_rasterized: u64,
@@ -74,7 +75,7 @@ impl DrawStats {
             ("clip pieces", self.clip_pieces),
             ("triangles zero area", self.triangles_zero_area),
             ("triangles culled", self.triangles_culled),
-            ("triangles off-screen", self.triangles_no_pixels),
+            ("triangles covering no centre", self.triangles_no_pixels),
             ("triangles rasterized", self.triangles_rasterized),
             ("fragments covered", self.fragments_covered),
             ("fragments killed by depth", self.fragments_depth_failed),

@@ -2,7 +2,8 @@
 //! profilers (callgrind, perf) and for A/B runs of two builds; it links no GPU code.
 //!
 //! `cargo run --release -p prism-scene --example profile_scene -- SCENE.toml`
-//! Environment: `FRAMES` (default 20), `THREADS` (default: the scene's, else all cores).
+//! Environment: `FRAMES` (default 20), `THREADS` (default: the scene's, else all cores),
+//! `STATS=1` (also print each frame's draw counts).
 
 use std::path::Path;
 use std::time::Instant;
@@ -27,6 +28,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let t = &r.total.times;
         for (m, d) in stages.iter_mut().zip([t.vertex, t.setup, t.binning, t.raster]) {
             *m = m.min(d.as_secs_f64() * 1e3);
+        }
+        if std::env::var_os("STATS").is_some() {
+            println!("{:?}", r.total.stats);
         }
         last = Some(r.framebuffer);
     }

@@ -33,14 +33,45 @@ pub struct VaryingPlanes<V> {
 }
 
 impl<V: Varyings> VaryingPlanes<V> {
-    /// The planes of `Σ λk·Vk/wk` from the three `λk/wk` planes `(c, dx, dy)`.
+    /// The planes of `Σ λk·Vk/wk` from the three `λk/wk` planes `(c, dx, dy)`: each
+    /// component `x·a + y·b + z·c` ([`Varyings::weighted`]'s arithmetic), in SIMD lanes where
+    /// the type fits them.
     #[inline]
     pub fn new(v: &[V; 3], q: [(f32, f32, f32); 3]) -> Self {
+        if fits_lanes::<V>() {
+            return Self::new_in_lanes(v, q);
+        }
         let plane = |f: fn(&(f32, f32, f32)) -> f32| V::weighted(&v[0], &v[1], &v[2], f(&q[0]), f(&q[1]), f(&q[2]));
         VaryingPlanes {
             c: plane(|q| q.0),
             dx: plane(|q| q.1),
             dy: plane(|q| q.2),
+        }
+    }
+
+    /// [`new`](Self::new) four components to a lane: the arithmetic of the derived and glam
+    /// types' `weighted`, operation for operation (~180 instructions a 13-component triangle
+    /// one component at a time, callgrind).
+    #[inline(always)]
+    fn new_in_lanes(v: &[V; 3], q: [(f32, f32, f32); 3]) -> Self {
+        let components = |v: &V| {
+            let mut f = [0.0; MAX_COMPONENTS];
+            v.write_components(&mut f);
+            f
+        };
+        let [x, y, z] = [components(&v[0]), components(&v[1]), components(&v[2])];
+        let plane = |[a, b, c]: [f32; 3]| {
+            let mut out = [0.0; MAX_COMPONENTS];
+            for g in 0..V::COMPONENTS.div_ceil(4) {
+                let lanes = |f: &[f32; MAX_COMPONENTS]| Vec4::from_slice(&f[4 * g..4 * g + 4]);
+                (lanes(&x) * a + lanes(&y) * b + lanes(&z) * c).write_to_slice(&mut out[4 * g..4 * g + 4]);
+            }
+            V::from_components(&out)
+        };
+        VaryingPlanes {
+            c: plane([q[0].0, q[1].0, q[2].0]),
+            dx: plane([q[0].1, q[1].1, q[2].1]),
+            dy: plane([q[0].2, q[1].2, q[2].2]),
         }
     }
 

@@ -8,16 +8,19 @@
 //! exactly in integers, so coverage is decided by the same rule everywhere and two triangles
 //! sharing an edge cover each centre on it exactly once. Per row the three inequalities are
 //! linear in `x`, so each bounds `x` from one side: the span is their intersection, found with
-//! one exact integer division per edge and row instead of a test per pixel.
+//! one exact integer division per edge and row instead of a test per pixel. A small triangle's
+//! centres are tested one by one instead, at setup, into a bit mask ([`Coverage::Mask`]).
 //!
 //! Tiles are the unit of parallel work: each tile is drawn by one thread, triangles in API order,
 //! so the image is the one a sequential renderer makes, for any number of threads.
 
 mod bins;
+mod mask;
 #[cfg(test)]
 mod tests;
 
 pub use bins::{CHUNK_BITS, ChunkBins, TILE, TileBins, TileGrid, bin_chunk, bin_id, binned, binned_in};
+pub use mask::MASK_SIZE;
 
 use crate::setup::{Edge, HALF, ONE, SUBPIXEL_BITS, SetupTriangle};
 
@@ -36,15 +39,25 @@ pub fn spans<V>(tri: &SetupTriangle<V>, rect: [i32; 4], mut span: impl FnMut(i32
 /// Below the middle vertex the two-edge side is bounded by its lower edge, above it by its upper
 /// one (see [`RowWalk`]), so each row steps two edge walks, not one per edge.
 pub struct Spans<'a> {
-    walk: &'a RowWalk,
-    sides: [EdgeWalk; 2],
-    upper: EdgeWalk,
+    rows: Rows<'a>,
     /// The next row, and the end of the rows.
     y: i32,
     y_hi: i32,
     /// The columns of `rect` within the triangle's box.
     x_lo: i64,
     x_hi: i64,
+}
+
+/// Where [`Spans`] takes its rows from: the edge walks, or a small triangle's mask.
+enum Rows<'a> {
+    Walk {
+        walk: &'a RowWalk,
+        sides: [EdgeWalk; 2],
+        upper: EdgeWalk,
+    },
+    /// The mask's rows within the rectangle, row `y` of the spans first; the first column's
+    /// pixel `x`.
+    Mask { bits: u64, x: i32 },
 }
 
 impl<'a> Spans<'a> {
@@ -58,7 +71,22 @@ impl<'a> Spans<'a> {
         if x_lo >= x_hi {
             y_hi = y_lo; // no column: no row either
         }
-        let w = &tri.walk;
+        let w = match &tri.coverage {
+            Coverage::Walk(w) => w,
+            Coverage::Mask(m) => {
+                let cut = [x_lo as i32, y_lo, x_hi as i32, y_hi];
+                return Spans {
+                    rows: Rows::Mask {
+                        bits: mask::clipped(*m, (tri.bbox[0], tri.bbox[1]), cut),
+                        x: tri.bbox[0],
+                    },
+                    y: y_lo,
+                    y_hi,
+                    x_lo,
+                    x_hi,
+                };
+            }
+        };
         let mut sides = w.sides;
         let mut upper = w.upper;
         if y_lo < y_hi {
@@ -78,9 +106,7 @@ impl<'a> Spans<'a> {
             }
         }
         Spans {
-            walk: w,
-            sides,
-            upper,
+            rows: Rows::Walk { walk: w, sides, upper },
             y: y_lo,
             y_hi,
             x_lo,
@@ -94,7 +120,13 @@ impl Iterator for Spans<'_> {
 
     #[inline(always)]
     fn next(&mut self) -> Option<(i32, i32, i32)> {
-        let w = self.walk;
+        let (w, sides, upper) = match &mut self.rows {
+            Rows::Walk { walk, sides, upper } => (*walk, sides, upper),
+            Rows::Mask { bits, x } => {
+                let (j, i0, i1) = mask::next_row(bits)?;
+                return Some((self.y + j as i32, *x + i0 as i32, *x + i1 as i32));
+            }
+        };
         while self.y < self.y_hi {
             let y = self.y;
             self.y += 1;
@@ -102,16 +134,16 @@ impl Iterator for Spans<'_> {
             if y == w.split {
                 // The upper edge takes over; this row is bounded by both (a centre exactly on the
                 // middle vertex needs both fill-rule biases). Taken once per triangle.
-                let lower = self.sides[w.two].q;
+                let lower = sides[w.two].q;
                 (lo, hi) = if w.two == 0 {
                     (lo.max(-lower), hi)
                 } else {
                     (lo, hi.min(lower + 1))
                 };
-                self.sides[w.two] = self.upper;
+                sides[w.two] = *upper;
             }
             // Branch-free: one edge bounds each side.
-            let [l, r] = &mut self.sides;
+            let [l, r] = sides;
             let lo = lo.max(-l.q);
             let hi = hi.min(r.q + 1);
             l.step();
@@ -240,50 +272,14 @@ pub struct RowWalk {
 }
 
 impl RowWalk {
-    /// A walk that covers no pixel centre: a multisampled triangle's, whose samples are tested
-    /// against its edges instead ([`crate::multisample::covered`]).
-    pub const EMPTY: RowWalk = RowWalk {
-        sides: [
-            EdgeWalk {
-                q: -(1 << 40),
-                ..EdgeWalk::NONE
-            },
-            EdgeWalk::NONE,
-        ],
-        two: 0,
-        upper: EdgeWalk::NONE,
-        split: i32::MAX,
-    };
-
-    /// Prepares the walk of a triangle's `edges` over the pixel rows `bbox[1] .. bbox[3]`, first
-    /// cutting those rows to the ones a horizontal edge allows (`b·cy + c ≥ 0`). Edge `k` runs
-    /// between vertices `k+1` and `k+2` (mod 3), whose snapped `y` are `ys`. Returns the walk
-    /// and the cut row range, or `None` when no row is left. Done once per triangle, at setup
-    /// (inlined there, so the walk is built in place rather than returned and copied).
+    /// Prepares the walk of a triangle's `edges` over the pixel rows `rows` (already cut to
+    /// the ones its horizontal edges allow, [`cut_rows`]). Edge `k` runs between vertices `k+1`
+    /// and `k+2` (mod 3), whose snapped `y` are `ys`. Returns `None` when the edges enclose
+    /// nothing. Done once per triangle, at setup (inlined there, so the walk is built in place
+    /// rather than returned and copied).
     #[inline(always)]
-    pub fn new(edges: &[Edge; 3], ys: [i64; 3], rows: [i32; 2]) -> Option<(RowWalk, [i32; 2])> {
-        let [mut y0, mut y1] = rows.map(i64::from);
-        for e in edges {
-            if e.a != 0 {
-                continue;
-            }
-            // `b·ONE·y + (b·HALF + c) ≥ 0`: a bound on y from below (b > 0) or above (b < 0).
-            let (s, r) = (e.b * ONE, e.b * HALF + e.c);
-            match s.signum() {
-                1 => y0 = y0.max(-floor_div(r, s).0),
-                -1 => y1 = y1.min(floor_div(r, -s).0 + 1),
-                // a = b = 0: the edge of a zero-area triangle, which setup has already dropped;
-                // its sign alone says whether anything is inside.
-                _ => {
-                    if e.c < 0 {
-                        y1 = y0;
-                    }
-                }
-            }
-        }
-        if y0 >= y1 {
-            return None;
-        }
+    pub fn new(edges: &[Edge; 3], ys: [i64; 3], rows: [i32; 2]) -> Option<RowWalk> {
+        let [y0, y1] = rows.map(i64::from);
         let cy = y0 * ONE + HALF;
         // The sloped edges of each side; a side without one (no triangle has that) never binds.
         let mut side: [[usize; 2]; 2] = [[3; 2]; 2];
@@ -335,6 +331,64 @@ impl RowWalk {
             },
             split: split as i32,
         };
-        Some((walk, [y0 as i32, y1 as i32]))
+        Some(walk)
+    }
+}
+
+/// The rows `rows[0] .. rows[1]` cut to the ones a triangle's horizontal edges allow
+/// (`b·cy + c ≥ 0`), or `None` when none is left.
+#[inline(always)]
+pub fn cut_rows(edges: &[Edge; 3], rows: [i32; 2]) -> Option<[i32; 2]> {
+    let [mut y0, mut y1] = rows.map(i64::from);
+    for e in edges {
+        if e.a != 0 {
+            continue;
+        }
+        // `b·ONE·y + (b·HALF + c) ≥ 0`: a bound on y from below (b > 0) or above (b < 0).
+        let (s, r) = (e.b * ONE, e.b * HALF + e.c);
+        match s.signum() {
+            1 => y0 = y0.max(-floor_div(r, s).0),
+            -1 => y1 = y1.min(floor_div(r, -s).0 + 1),
+            // a = b = 0: the edge of a zero-area triangle, which setup has already dropped;
+            // its sign alone says whether anything is inside.
+            _ => {
+                if e.c < 0 {
+                    y1 = y0;
+                }
+            }
+        }
+    }
+    (y0 < y1).then_some([y0 as i32, y1 as i32])
+}
+
+/// How the rasterizer finds a set-up triangle's covered centres.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Coverage {
+    /// The edges walked row by row, from row `bbox[1]`: any triangle.
+    Walk(RowWalk),
+    /// A small triangle's covered centres, bit `8·j + i` for pixel `(bbox[0] + i, bbox[1] + j)`
+    /// ([`mask`]).
+    Mask(u64),
+}
+
+impl Coverage {
+    /// No centre at all: a multisampled triangle's, whose samples are tested against its edges
+    /// instead ([`crate::multisample::covered`]).
+    pub const NONE: Coverage = Coverage::Mask(0);
+
+    /// The coverage of a triangle with fill-rule biased `edges`, snapped vertices `(xs, ys)`
+    /// (edge `k` between vertices `k+1` and `k+2`) and pixel box `bbox` of the centres inside
+    /// them: a mask where the vertices lie within [`mask::MASK_SIZE`] pixels of each other,
+    /// else the edge walks. Returns it and the box cut to the rows its horizontal edges allow,
+    /// or `None` when it covers no centre (for a mask, exactly; for a walk, when no row is left).
+    #[inline(always)]
+    pub fn new(edges: &[Edge; 3], (xs, ys): ([i64; 3], [i64; 3]), bbox: [i32; 4]) -> Option<(Coverage, [i32; 4])> {
+        let [y0, y1] = cut_rows(edges, [bbox[1], bbox[3]])?;
+        let bbox = [bbox[0], y0, bbox[2], y1];
+        if mask::fits_mask(xs, ys) {
+            let m = mask::covered(edges, bbox);
+            return (m != 0).then_some((Coverage::Mask(m), bbox));
+        }
+        Some((Coverage::Walk(RowWalk::new(edges, ys, [y0, y1])?), bbox))
     }
 }

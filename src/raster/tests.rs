@@ -1,17 +1,35 @@
 use super::*;
 use crate::setup::{Plane, SetupTriangle};
 
-fn tri(edges: [Edge; 3], ys: [i64; 3], bbox: [i32; 4]) -> SetupTriangle<()> {
-    let none = RowWalk {
-        sides: [EdgeWalk::NONE; 2],
-        two: 0,
-        upper: EdgeWalk::NONE,
-        split: bbox[1],
-    };
-    let (walk, rows) = RowWalk::new(&edges, ys, [bbox[1], bbox[3]]).unwrap_or((none, [bbox[1], bbox[1]]));
+/// The triangle as setup makes it from its biased `edges` and snapped vertices `v`, within
+/// `bbox`: the box cut to the centres inside the vertices, and its coverage (a mask for a
+/// small one).
+fn tri(edges: [Edge; 3], v: [(i64, i64); 3], bbox: [i32; 4]) -> SetupTriangle<()> {
+    let (xs, ys) = (v.map(|v| v.0), v.map(|v| v.1));
+    let first = |lo: i64| ((lo - HALF + ONE - 1) >> SUBPIXEL_BITS) as i32;
+    let end = |hi: i64| ((hi - HALF) >> SUBPIXEL_BITS) as i32 + 1;
+    let (min, max) = (
+        |v: [i64; 3]| v[0].min(v[1]).min(v[2]),
+        |v: [i64; 3]| v[0].max(v[1]).max(v[2]),
+    );
+    let centres = [
+        first(min(xs)).max(bbox[0]),
+        first(min(ys)).max(bbox[1]),
+        end(max(xs)).min(bbox[2]),
+        end(max(ys)).min(bbox[3]),
+    ];
+    let set_up = (centres[0] < centres[2] && centres[1] < centres[3])
+        .then(|| Coverage::new(&edges, (xs, ys), centres))
+        .flatten();
+    let (coverage, bbox) = set_up.unwrap_or((Coverage::NONE, [bbox[0], bbox[1], bbox[0], bbox[1]]));
+    boxed(bbox, coverage)
+}
+
+/// A triangle with box `bbox` and `coverage`, for the tests of spans and bins.
+fn boxed(bbox: [i32; 4], coverage: Coverage) -> SetupTriangle<()> {
     SetupTriangle {
-        bbox: [bbox[0], rows[0], bbox[2], rows[1]],
-        walk,
+        bbox,
+        coverage,
         z: Plane::default(),
         q: [Plane::default(); 3],
         w: [1.0; 3],
@@ -48,12 +66,17 @@ fn span_bounds_match_per_pixel_tests() {
         seed ^= seed << 17;
         (seed % (2 * n as u64 + 1)) as i64 - n
     };
-    let mut checked = 0;
-    for k in 0..3000 {
+    let (mut checked, mut masks) = (0, 0);
+    for k in 0..4000 {
         // Vertices around the 64×64 block: anywhere, or on pixel centres (where the middle
         // vertex's row is a centre row), some pairs sharing a y (horizontal edges), some
         // nearly collinear.
         let mut v: [(i64, i64); 3] = std::array::from_fn(|_| (next(40 * ONE) + 32 * ONE, next(40 * ONE) + 32 * ONE));
+        if k % 4 == 1 {
+            // A small triangle (set up as a mask), within MASK_SIZE pixels each way.
+            let r = (MASK_SIZE * ONE - 1) / 2;
+            v = std::array::from_fn(|_| (v[0].0 + next(r), v[0].1 + next(r)));
+        }
         if k % 3 == 0 {
             v = v.map(|(x, y)| ((x & !(ONE - 1)) + HALF, (y & !(ONE - 1)) + HALF));
         }
@@ -77,7 +100,8 @@ fn span_bounds_match_per_pixel_tests() {
         }
         let bias = [k & 1, (k >> 1) & 1, (k >> 2) & 1].map(|b| b as i64);
         let edges = edges_of(v, bias);
-        let t = tri(edges, v.map(|v| v.1), [0, 0, 64, 64]);
+        let t = tri(edges, v, [0, 0, 64, 64]);
+        masks += usize::from(matches!(t.coverage, Coverage::Mask(_)));
         // Rows from the middle vertex's row (and one either side) up, and fixed cuts.
         let mut ys: Vec<i32> = v
             .iter()
@@ -86,7 +110,13 @@ fn span_bounds_match_per_pixel_tests() {
             .collect();
         ys.extend([0, 17, 40, 63]);
         for y0 in ys {
-            let rect = [(y0 % 7) * (k % 2), y0, 64 - (y0 % 5), 64];
+            // Small triangles also cut on the left near their first vertex.
+            let left = if k % 4 == 1 {
+                ((v[0].0 >> SUBPIXEL_BITS) as i32 - 1 + y0 % 3).clamp(0, 63)
+            } else {
+                (y0 % 7) * (k % 2)
+            };
+            let rect = [left, y0, 64 - (y0 % 5), 64];
             let mut covered = vec![false; 64 * 64];
             spans(&t, rect, |y, x0, x1| {
                 for x in x0..x1 {
@@ -111,6 +141,7 @@ fn span_bounds_match_per_pixel_tests() {
         }
     }
     assert!(checked > 1_000_000, "{checked} covered pixels checked");
+    assert!(masks > 500, "{masks} triangles set up as masks");
 }
 
 /// The case the split row exists for: a centre exactly on the middle vertex, which only
@@ -122,7 +153,7 @@ fn centre_on_the_middle_vertex_is_bounded_by_both_edges() {
     let v = [c(6, 0), c(3, 10), c(0, 5)];
     for bias in [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 1]] {
         let edges = edges_of(v, bias);
-        let t = tri(edges, v.map(|v| v.1), [0, 0, 16, 16]);
+        let t = tri(edges, v, [0, 0, 16, 16]);
         let mut hit = false;
         spans(&t, [0, 0, 16, 16], |y, x0, x1| hit |= y == 5 && (x0..x1).contains(&0));
         let inside = edges.iter().all(|e| e.at(HALF, 5 * ONE + HALF) >= 0);
@@ -155,10 +186,9 @@ fn bins_keep_api_order_and_cover_the_bbox() {
     let t = TILE as i32;
     let grid = TileGrid::new(3 * t as u32 + 8, t as u32 + 36);
     assert_eq!((grid.cols, grid.rows), (4, 2));
-    let e = [Edge { a: 0, b: 0, c: 0 }; 3];
     let tris = vec![
-        vec![tri(e, [0; 3], [10, 10, 2 * t + 22, 20])],
-        vec![tri(e, [0; 3], [t - 4, 0, t + 6, t + 36])],
+        vec![boxed([10, 10, 2 * t + 22, 20], Coverage::NONE)],
+        vec![boxed([t - 4, 0, t + 6, t + 36], Coverage::NONE)],
     ];
     let mut chunk_bins = [ChunkBins::default(), ChunkBins::default()];
     let mut counts = vec![0; grid.len()];
@@ -194,7 +224,6 @@ fn bins_equal_a_filter_of_every_triangle_by_tile() {
     let t = TILE as i32;
     let (w, h) = (8 * t + 5, 6 * t + 77);
     let grid = TileGrid::new(w as u32, h as u32);
-    let e = [Edge { a: 0, b: 0, c: 0 }; 3];
     let mut seed = 0x2545_f491_4f6c_dd1du64;
     let mut next = move |n: i32| {
         seed ^= seed << 13;
@@ -209,7 +238,7 @@ fn bins_equal_a_filter_of_every_triangle_by_tile() {
                     let size = if next(8) == 0 { 4 * t } else { 40 };
                     let (x0, y0) = (next(w), next(h));
                     let (x1, y1) = ((x0 + 1 + next(size)).min(w), (y0 + 1 + next(size)).min(h));
-                    tri(e, [0; 3], [x0, y0, x1, y1])
+                    boxed([x0, y0, x1, y1], Coverage::NONE)
                 })
                 .collect()
         })
