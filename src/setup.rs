@@ -216,7 +216,7 @@ pub fn setup_triangle<V: Varyings>(
     // Step 6: the planes the per-pixel stages evaluate.
     let (z, q, affine) = planes(&unbiased, &v, &w, bbox, area);
     let inv_w = inv_w_plane(&q, affine);
-    let planes = VaryingPlanes::new(&varyings, q.map(|q| (q.c, q.dx, q.dy)));
+    let planes = VaryingPlanes::new(varyings, q.map(|q| (q.c, q.dx, q.dy)));
     let (z, inv_w, planes) = driver_planes(params, api, driver).unwrap_or((z, inv_w, planes));
     Ok(SetupTriangle {
         bbox,
@@ -249,7 +249,7 @@ pub fn setup_multisampled<V: Varyings>(
     let unbiased = edges(&v);
     let (z, q, affine) = planes(&unbiased, &v, &w, bbox, area);
     let inv_w = inv_w_plane(&q, affine);
-    let planes = VaryingPlanes::new(&varyings, q.map(|q| (q.c, q.dx, q.dy)));
+    let planes = VaryingPlanes::new(varyings, q.map(|q| (q.c, q.dx, q.dy)));
     let (z, inv_w, planes) = driver_planes(params, api, driver).unwrap_or((z, inv_w, planes));
     let tri = SetupTriangle {
         bbox,
@@ -340,11 +340,11 @@ type Snapped = [(i64, i64, f64); 3];
 /// the winding). Returns facing, positions, `w`s, varyings and `|area|`.
 #[allow(clippy::type_complexity)]
 #[inline(always)]
-fn face<V: Varyings>(
+fn face<'v, V: Varyings>(
     [a, b, c]: [&WindowVertex; 3],
-    varyings: [&V; 3],
+    varyings: [&'v V; 3],
     params: &SetupParams,
-) -> Result<(bool, Snapped, [f64; 3], [V; 3], i64), Rejected> {
+) -> Result<(bool, Snapped, [f64; 3], [&'v V; 3], i64), Rejected> {
     let area = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
     if area == 0 {
         return Err(Rejected::ZeroArea);
@@ -355,9 +355,9 @@ fn face<V: Varyings>(
         return Err(Rejected::Culled);
     }
     let (order, varyings) = if ccw {
-        ([a, b, c], [*varyings[0], *varyings[1], *varyings[2]])
+        ([a, b, c], varyings)
     } else {
-        ([a, c, b], [*varyings[0], *varyings[2], *varyings[1]])
+        ([a, c, b], [varyings[0], varyings[2], varyings[1]])
     };
     Ok((
         front_facing,

@@ -37,11 +37,11 @@ impl<V: Varyings> VaryingPlanes<V> {
     /// component `x·a + y·b + z·c` ([`Varyings::weighted`]'s arithmetic), in SIMD lanes where
     /// the type fits them.
     #[inline]
-    pub fn new(v: &[V; 3], q: [(f32, f32, f32); 3]) -> Self {
+    pub fn new(v: [&V; 3], q: [(f32, f32, f32); 3]) -> Self {
         if fits_lanes::<V>() {
             return Self::new_in_lanes(v, q);
         }
-        let plane = |f: fn(&(f32, f32, f32)) -> f32| V::weighted(&v[0], &v[1], &v[2], f(&q[0]), f(&q[1]), f(&q[2]));
+        let plane = |f: fn(&(f32, f32, f32)) -> f32| V::weighted(v[0], v[1], v[2], f(&q[0]), f(&q[1]), f(&q[2]));
         VaryingPlanes {
             c: plane(|q| q.0),
             dx: plane(|q| q.1),
@@ -53,13 +53,13 @@ impl<V: Varyings> VaryingPlanes<V> {
     /// types' `weighted`, operation for operation (~180 instructions a 13-component triangle
     /// one component at a time, callgrind).
     #[inline(always)]
-    fn new_in_lanes(v: &[V; 3], q: [(f32, f32, f32); 3]) -> Self {
+    fn new_in_lanes(v: [&V; 3], q: [(f32, f32, f32); 3]) -> Self {
         let components = |v: &V| {
             let mut f = [0.0; MAX_COMPONENTS];
             v.write_components(&mut f);
             f
         };
-        let [x, y, z] = [components(&v[0]), components(&v[1]), components(&v[2])];
+        let [x, y, z] = [components(v[0]), components(v[1]), components(v[2])];
         let plane = |[a, b, c]: [f32; 3]| {
             let mut out = [0.0; MAX_COMPONENTS];
             for g in 0..V::COMPONENTS.div_ceil(4) {

@@ -40,7 +40,7 @@ fn planes_reproduce_the_weighted_sum() {
         Vec3::new(0.0, 7.0, -1.0),
     ];
     let q = [(0.3, 0.01, -0.02), (0.2, -0.015, 0.01), (0.1, 0.004, 0.012)];
-    let planes = VaryingPlanes::new(&v, q);
+    let planes = VaryingPlanes::new([&v[0], &v[1], &v[2]], q);
     for (i, j) in [(0.0, 0.0), (3.0, 5.0), (10.0, 2.0)] {
         let qk: Vec<f32> = q.iter().map(|p| p.0 + p.1 * i + p.2 * j).collect();
         let direct = interpolate(&v, perspective_weights(qk[0], qk[1], qk[2]));
