@@ -30,18 +30,19 @@ fn fb(format: ColorFormat) -> Framebuffer {
 }
 
 /// 400 random perspective triangles (a random `w` per vertex), some crossing the near or far
-/// plane, both windings.
+/// plane, both windings; one in three a few pixels across (set up as a coverage mask).
 fn random_triangles() -> (Vec<Vec4>, Vec<u32>) {
     let mut rng = Rng(4242);
     let mut clip = Vec::new();
-    for _ in 0..400 {
+    for k in 0..400 {
         let (cx, cy) = (rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
         let z = rng.range(-1.3, 1.3);
         let w = rng.range(0.5, 3.0);
+        let size = if k % 3 == 0 { 0.04 } else { 0.4 };
         for _ in 0..3 {
             let p = DVec4::new(
-                cx + rng.range(-0.4, 0.4),
-                cy + rng.range(-0.4, 0.4),
+                cx + rng.range(-size, size),
+                cy + rng.range(-size, size),
                 z + rng.range(-0.2, 0.2),
                 1.0,
             ) * w
