@@ -21,7 +21,7 @@
 
 use crate::interpolate::driver::DriverSetup;
 use crate::interpolate::{VaryingPlanes, Varyings};
-use crate::raster::Coverage;
+use crate::raster::{Coverage, RowWalk};
 use crate::state::{FillRule, FrontFace};
 use glam::DVec4;
 
@@ -194,7 +194,8 @@ pub fn to_window(p: DVec4, t: &WindowTransform) -> WindowVertex {
     }
 }
 
-/// Sets up one triangle from its three clip-space positions and varyings.
+/// Sets up one triangle from its three clip-space positions and varyings; its edge walks, if
+/// it is walked, go to `walks` (its setup chunk's), which its coverage then indexes.
 ///
 /// Inlined into the caller so that the triangle is built where it is stored: returned through
 /// a call, it was built on the stack and copied (a `memmove` of the whole struct per triangle).
@@ -202,7 +203,7 @@ pub fn to_window(p: DVec4, t: &WindowTransform) -> WindowVertex {
 pub fn setup_triangle<V: Varyings>(
     window: [&WindowVertex; 3],
     varyings: [&V; 3],
-    primitive: u32,
+    (primitive, walks): (u32, &mut Vec<RowWalk>),
     params: &SetupParams,
     driver: Option<[[f32; 4]; 3]>,
 ) -> Result<SetupTriangle<V>, Rejected> {
@@ -212,7 +213,8 @@ pub fn setup_triangle<V: Varyings>(
     let bbox = centre_bbox(&v, params.scissor).ok_or(Rejected::NoPixels)?;
     let unbiased = edges(&v);
     let edges = unbiased.map(|e| with_fill_rule(e, params.fill_rule));
-    let (coverage, bbox) = Coverage::new(&edges, (v.map(|v| v.0), v.map(|v| v.1)), bbox).ok_or(Rejected::NoPixels)?;
+    let (coverage, bbox) =
+        Coverage::new(&edges, (v.map(|v| v.0), v.map(|v| v.1)), bbox, walks).ok_or(Rejected::NoPixels)?;
     // Step 6: the planes the per-pixel stages evaluate.
     let (z, q, affine) = planes(&unbiased, &v, &w, bbox, area);
     let inv_w = inv_w_plane(&q, affine);

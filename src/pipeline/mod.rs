@@ -26,6 +26,7 @@ use crate::draw::{Draw, FragmentsOf, Program};
 use crate::framebuffer::{ColorFormat, Framebuffer};
 use crate::interpolate::MAX_COMPONENTS;
 use crate::interpolate::Varyings;
+use crate::raster::RowWalk;
 use crate::raster::{ChunkBins, TileBins, TileGrid};
 use crate::setup::{Edge, SetupParams, SetupTriangle, WindowVertex};
 use crate::state::State;
@@ -104,6 +105,8 @@ struct Scratch {
     bins: TileBins,
     /// Per setup chunk, a multisampled draw's edges of its triangles (empty otherwise).
     edges: Vec<Vec<[Edge; 3]>>,
+    /// Per setup chunk, the edge walks of its triangles that are walked.
+    walks: Vec<Vec<RowWalk>>,
     /// The buffers whose type depends on the varyings: a [`Typed<V>`] per varyings type drawn.
     typed: HashMap<TypeId, Box<dyn Any + Send>>,
 }
@@ -377,7 +380,7 @@ fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool, const FLOAT: bool>(
         window,
         triangles,
         (&volume, &params, &grid),
-        &mut typed.setup,
+        (&mut typed.setup, &mut scratch.walks),
         (&mut scratch.edges, fb.samples() > 1),
         &mut scratch.chunk_bins,
     );
@@ -402,8 +405,7 @@ fn draw_impl<A: Sync, P: Program<A>, const REFERENCE: bool, const FLOAT: bool>(
         fb,
         &ctx,
         (&scratch.bins, chunk_bins),
-        &typed.setup,
-        &scratch.edges,
+        (&typed.setup, &scratch.edges, &scratch.walks),
         &fragment,
     );
     report.stats += stats;

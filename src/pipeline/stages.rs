@@ -11,12 +11,12 @@ use crate::fragment::FragmentStage;
 use crate::framebuffer::Framebuffer;
 use crate::interpolate::Varyings;
 use crate::parallel::map_items;
-use crate::raster::{ChunkBins, TileBins, TileGrid, bin_chunk};
+use crate::raster::{ChunkBins, RowWalk, TileBins, TileGrid, bin_chunk};
 use crate::setup::{
     Edge, Rejected, SetupParams, SetupTriangle, WindowVertex, setup_multisampled, setup_triangle, to_window,
 };
 use crate::stats::DrawStats;
-use crate::tile::{TileContext, draw_tile};
+use crate::tile::{SetUp, TileContext, draw_tile};
 use crate::trace::PixelTrace;
 use crate::vertex::ShadedVertex;
 
@@ -95,26 +95,27 @@ pub(super) fn setup_and_bin<V: Varyings>(
     window: &[(u8, WindowVertex)],
     triangles: &[[u32; 3]],
     (volume, params, grid): (&ClipVolume, &SetupParams, &TileGrid),
-    setup: &mut Vec<Vec<SetupTriangle<V>>>,
+    (setup, walks): (&mut Vec<Vec<SetupTriangle<V>>>, &mut Vec<Vec<RowWalk>>),
     (edges, multisampled): (&mut Vec<Vec<[Edge; 3]>>, bool),
     chunk_bins: &mut Vec<ChunkBins>,
 ) -> DrawStats {
     let chunks = triangles.len().div_ceil(SETUP_CHUNK);
     setup.resize_with(chunks, Vec::new);
+    walks.resize_with(chunks, Vec::new);
     chunk_bins.resize_with(chunks, ChunkBins::default);
     // Empty vectors (no allocation) where the draw is single-sampled.
     edges.resize_with(chunks, Vec::new);
-    let jobs: Vec<_> = (setup.iter_mut().zip(chunk_bins.iter_mut()))
+    let jobs: Vec<_> = (setup.iter_mut().zip(walks.iter_mut()).zip(chunk_bins.iter_mut()))
         .zip(edges.iter_mut().zip(triangles.chunks(SETUP_CHUNK)))
         .enumerate()
         .collect();
-    let stats = map_items(jobs, |(c, ((out, bins), (edges, chunk)))| {
+    let stats = map_items(jobs, |(c, (((out, walks), bins), (edges, chunk)))| {
         let first = (c * SETUP_CHUNK) as u32;
         let edges = multisampled.then_some(edges);
         let stats = if params.driver.is_some() {
-            setup_chunk::<V, true>(shaded, window, chunk, first, volume, params, out, edges)
+            setup_chunk::<V, true>(shaded, window, chunk, first, volume, params, (out, walks), edges)
         } else {
-            setup_chunk::<V, false>(shaded, window, chunk, first, volume, params, out, edges)
+            setup_chunk::<V, false>(shaded, window, chunk, first, volume, params, (out, walks), edges)
         };
         bin_chunk(grid, c, out, &mut vec![0; grid.len()], bins);
         stats
@@ -131,8 +132,7 @@ pub(super) fn draw_tiles<V: Varyings, FS: FragmentStage<V>, const REFERENCE: boo
     fb: &mut Framebuffer,
     ctx: &TileContext<'_>,
     (bins, chunk_bins): (&TileBins, &[ChunkBins]),
-    setup: &[Vec<SetupTriangle<V>>],
-    edges: &[Vec<[Edge; 3]>],
+    set_up: SetUp<'_, V>,
     fragment: &FS,
 ) -> (DrawStats, Traced<V>) {
     let mut tiles = fb.tiles_mut();
@@ -143,7 +143,7 @@ pub(super) fn draw_tiles<V: Varyings, FS: FragmentStage<V>, const REFERENCE: boo
         let mut list = Vec::new();
         bins.list(tile.index, chunk_bins)
             .for_each(|run| list.extend_from_slice(run));
-        draw_tile::<V, FS, REFERENCE, FLOAT>(ctx, tile, &list, (setup, edges), fragment)
+        draw_tile::<V, FS, REFERENCE, FLOAT>(ctx, tile, &list, set_up, fragment)
     });
     let mut stats = DrawStats::default();
     let mut traced = ctx.trace.map(|(x, y)| PixelTrace {
@@ -160,6 +160,9 @@ pub(super) fn draw_tiles<V: Varyings, FS: FragmentStage<V>, const REFERENCE: boo
     (stats, traced)
 }
 
+/// Where setup puts a chunk's triangles, and the edge walks of those that are walked.
+type Out<'a, V> = (&'a mut Vec<SetupTriangle<V>>, &'a mut Vec<RowWalk>);
+
 /// The outcode of a vertex with a NaN or infinite coordinate.
 const NONFINITE: u8 = 0x80;
 
@@ -173,10 +176,10 @@ fn emit_triangle<V: Varyings>(
     primitive: u32,
     params: &SetupParams,
     stats: &mut DrawStats,
-    (out, edges): (&mut Vec<SetupTriangle<V>>, &mut Option<&mut Vec<[Edge; 3]>>),
+    ((out, walks), edges): (Out<'_, V>, &mut Option<&mut Vec<[Edge; 3]>>),
 ) {
     let set_up = match edges {
-        None => setup_triangle(w, v, primitive, params, driver),
+        None => setup_triangle(w, v, (primitive, walks), params, driver),
         Some(edges) => setup_multisampled(w, v, primitive, params, driver).map(|(t, e)| {
             edges.push(e);
             t
@@ -203,10 +206,11 @@ fn setup_chunk<V: Varyings, const DRIVER: bool>(
     first_primitive: u32,
     volume: &ClipVolume,
     params: &SetupParams,
-    out: &mut Vec<SetupTriangle<V>>,
+    (out, walks): Out<'_, V>,
     mut edges: Option<&mut Vec<[Edge; 3]>>,
 ) -> DrawStats {
     out.clear();
+    walks.clear();
     if let Some(e) = edges.as_deref_mut() {
         e.clear();
     }
@@ -234,7 +238,7 @@ fn setup_chunk<V: Varyings, const DRIVER: bool>(
                 primitive,
                 params,
                 &mut stats,
-                (out, &mut edges),
+                ((&mut *out, &mut *walks), &mut edges),
             );
             continue;
         }
@@ -251,11 +255,25 @@ fn setup_chunk<V: Varyings, const DRIVER: bool>(
                 ClipResult::Inside => {
                     mesa_poly.clear();
                     mesa_poly.extend(tri);
-                    emit_driver_fan(&mesa_poly, d, primitive, params, &mut stats, (out, &mut edges));
+                    emit_driver_fan(
+                        &mesa_poly,
+                        d,
+                        primitive,
+                        params,
+                        &mut stats,
+                        ((&mut *out, &mut *walks), &mut edges),
+                    );
                 }
                 ClipResult::Clipped => {
                     stats.triangles_clipped += 1;
-                    emit_driver_fan(&mesa_poly, d, primitive, params, &mut stats, (out, &mut edges));
+                    emit_driver_fan(
+                        &mesa_poly,
+                        d,
+                        primitive,
+                        params,
+                        &mut stats,
+                        ((&mut *out, &mut *walks), &mut edges),
+                    );
                 }
             }
             continue;
@@ -271,7 +289,7 @@ fn setup_chunk<V: Varyings, const DRIVER: bool>(
                     primitive,
                     params,
                     &mut stats,
-                    (out, &mut edges),
+                    ((&mut *out, &mut *walks), &mut edges),
                 );
             }
             ClipResult::Outside => stats.triangles_outside += 1,
@@ -279,7 +297,13 @@ fn setup_chunk<V: Varyings, const DRIVER: bool>(
                 stats.triangles_clipped += 1;
                 win.clear();
                 win.extend(poly.iter().map(|v| to_window(v.clip, &params.window)));
-                emit_fan((&poly, &win), primitive, params, &mut stats, (out, &mut edges));
+                emit_fan(
+                    (&poly, &win),
+                    primitive,
+                    params,
+                    &mut stats,
+                    ((&mut *out, &mut *walks), &mut edges),
+                );
             }
         }
     }
@@ -295,7 +319,7 @@ fn emit_driver_fan<V: Varyings>(
     primitive: u32,
     params: &SetupParams,
     stats: &mut DrawStats,
-    (out, edges): (&mut Vec<SetupTriangle<V>>, &mut Option<&mut Vec<[Edge; 3]>>),
+    (out, edges): (Out<'_, V>, &mut Option<&mut Vec<[Edge; 3]>>),
 ) {
     // Beyond this a window coordinate is no pixel of any framebuffer: the clipper's output
     // for a degenerate `w`, which the driver would rasterize as garbage. prism drops it.
@@ -331,7 +355,7 @@ fn emit_driver_fan<V: Varyings>(
             primitive,
             params,
             stats,
-            (out, edges),
+            ((&mut *out.0, &mut *out.1), edges),
         );
     }
 }
@@ -343,7 +367,7 @@ fn emit_fan<V: Varyings>(
     primitive: u32,
     params: &SetupParams,
     stats: &mut DrawStats,
-    (out, edges): (&mut Vec<SetupTriangle<V>>, &mut Option<&mut Vec<[Edge; 3]>>),
+    (out, edges): (Out<'_, V>, &mut Option<&mut Vec<[Edge; 3]>>),
 ) {
     for i in 1..poly.len().saturating_sub(1) {
         stats.clip_pieces += 1;
@@ -353,7 +377,7 @@ fn emit_fan<V: Varyings>(
             primitive,
             params,
             stats,
-            (out, edges),
+            ((&mut *out.0, &mut *out.1), edges),
         );
     }
 }

@@ -213,6 +213,13 @@ pub fn binned<V>(chunks: &[Vec<SetupTriangle<V>>], id: u32) -> &SetupTriangle<V>
     binned_in(chunks, id)
 }
 
+/// The vector kept beside the triangles of a binned triangle's setup chunk (the chunk's edge
+/// walks, which the triangle's coverage indexes).
+#[inline(always)]
+pub fn chunk_of<T>(chunks: &[Vec<T>], id: u32) -> &[T] {
+    &chunks[(id >> CHUNK_BITS) as usize]
+}
+
 /// What a bin's id names in per-chunk vectors kept beside the triangles (a multisampled
 /// draw's edges).
 #[inline(always)]

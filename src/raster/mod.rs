@@ -19,7 +19,7 @@ mod mask;
 #[cfg(test)]
 mod tests;
 
-pub use bins::{CHUNK_BITS, ChunkBins, TILE, TileBins, TileGrid, bin_chunk, bin_id, binned, binned_in};
+pub use bins::{CHUNK_BITS, ChunkBins, TILE, TileBins, TileGrid, bin_chunk, bin_id, binned, binned_in, chunk_of};
 pub use mask::MASK_SIZE;
 
 use crate::setup::{Edge, HALF, ONE, SUBPIXEL_BITS, SetupTriangle};
@@ -27,8 +27,8 @@ use crate::setup::{Edge, HALF, ONE, SUBPIXEL_BITS, SetupTriangle};
 /// Calls `span(y, x0, x1)` for every row of `rect` the triangle covers, with `[x0, x1)` its
 /// covered pixels in that row, bottom row first: the rows of [`Spans`].
 #[inline]
-pub fn spans<V>(tri: &SetupTriangle<V>, rect: [i32; 4], mut span: impl FnMut(i32, i32, i32)) {
-    for (y, x0, x1) in Spans::new(tri, rect) {
+pub fn spans<V>(tri: &SetupTriangle<V>, walks: &[RowWalk], rect: [i32; 4], mut span: impl FnMut(i32, i32, i32)) {
+    for (y, x0, x1) in Spans::new(tri, walks, rect) {
         span(y, x0, x1);
     }
 }
@@ -61,9 +61,10 @@ enum Rows<'a> {
 }
 
 impl<'a> Spans<'a> {
-    /// The spans of `tri` within `rect`.
+    /// The spans of `tri` within `rect`; `walks` are those of its setup chunk, which its
+    /// coverage may name.
     #[inline(always)]
-    pub fn new<V>(tri: &'a SetupTriangle<V>, rect: [i32; 4]) -> Spans<'a> {
+    pub fn new<V>(tri: &SetupTriangle<V>, walks: &'a [RowWalk], rect: [i32; 4]) -> Spans<'a> {
         let x_lo = tri.bbox[0].max(rect[0]) as i64;
         let x_hi = tri.bbox[2].min(rect[2]) as i64;
         let y_lo = tri.bbox[1].max(rect[1]);
@@ -71,13 +72,13 @@ impl<'a> Spans<'a> {
         if x_lo >= x_hi {
             y_hi = y_lo; // no column: no row either
         }
-        let w = match &tri.coverage {
-            Coverage::Walk(w) => w,
+        let w = match tri.coverage {
+            Coverage::Walk(k) => &walks[k as usize],
             Coverage::Mask(m) => {
                 let cut = [x_lo as i32, y_lo, x_hi as i32, y_hi];
                 return Spans {
                     rows: Rows::Mask {
-                        bits: mask::clipped(*m, (tri.bbox[0], tri.bbox[1]), cut),
+                        bits: mask::clipped(m, (tri.bbox[0], tri.bbox[1]), cut),
                         x: tri.bbox[0],
                     },
                     y: y_lo,
@@ -364,8 +365,10 @@ pub fn cut_rows(edges: &[Edge; 3], rows: [i32; 2]) -> Option<[i32; 2]> {
 /// How the rasterizer finds a set-up triangle's covered centres.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Coverage {
-    /// The edges walked row by row, from row `bbox[1]`: any triangle.
-    Walk(RowWalk),
+    /// The edges walked row by row, from row `bbox[1]`: any triangle. The walk is kept beside
+    /// the triangles of its setup chunk, this its index there (inline, it made every set-up
+    /// triangle 128 bytes larger, which the tiles read back).
+    Walk(u32),
     /// A small triangle's covered centres, bit `8·j + i` for pixel `(bbox[0] + i, bbox[1] + j)`
     /// ([`mask`]).
     Mask(u64),
@@ -379,16 +382,23 @@ impl Coverage {
     /// The coverage of a triangle with fill-rule biased `edges`, snapped vertices `(xs, ys)`
     /// (edge `k` between vertices `k+1` and `k+2`) and pixel box `bbox` of the centres inside
     /// them: a mask where the vertices lie within [`mask::MASK_SIZE`] pixels of each other,
-    /// else the edge walks. Returns it and the box cut to the rows its horizontal edges allow,
-    /// or `None` when it covers no centre (for a mask, exactly; for a walk, when no row is left).
+    /// else the edge walks, pushed to `walks`. Returns it and the box cut to the rows its
+    /// horizontal edges allow, or `None` when it covers no centre (for a mask, exactly; for a
+    /// walk, when no row is left).
     #[inline(always)]
-    pub fn new(edges: &[Edge; 3], (xs, ys): ([i64; 3], [i64; 3]), bbox: [i32; 4]) -> Option<(Coverage, [i32; 4])> {
+    pub fn new(
+        edges: &[Edge; 3],
+        (xs, ys): ([i64; 3], [i64; 3]),
+        bbox: [i32; 4],
+        walks: &mut Vec<RowWalk>,
+    ) -> Option<(Coverage, [i32; 4])> {
         let [y0, y1] = cut_rows(edges, [bbox[1], bbox[3]])?;
         let bbox = [bbox[0], y0, bbox[2], y1];
         if mask::fits_mask(xs, ys) {
             let m = mask::covered(edges, bbox);
             return (m != 0).then_some((Coverage::Mask(m), bbox));
         }
-        Some((Coverage::Walk(RowWalk::new(edges, ys, [y0, y1])?), bbox))
+        walks.push(RowWalk::new(edges, ys, [y0, y1])?);
+        Some((Coverage::Walk((walks.len() - 1) as u32), bbox))
     }
 }

@@ -3,8 +3,8 @@ use crate::setup::{Plane, SetupTriangle};
 
 /// The triangle as setup makes it from its biased `edges` and snapped vertices `v`, within
 /// `bbox`: the box cut to the centres inside the vertices, and its coverage (a mask for a
-/// small one).
-fn tri(edges: [Edge; 3], v: [(i64, i64); 3], bbox: [i32; 4]) -> SetupTriangle<()> {
+/// small one, else an index into the edge walks returned beside it).
+fn tri(edges: [Edge; 3], v: [(i64, i64); 3], bbox: [i32; 4]) -> (SetupTriangle<()>, Vec<RowWalk>) {
     let (xs, ys) = (v.map(|v| v.0), v.map(|v| v.1));
     let first = |lo: i64| ((lo - HALF + ONE - 1) >> SUBPIXEL_BITS) as i32;
     let end = |hi: i64| ((hi - HALF) >> SUBPIXEL_BITS) as i32 + 1;
@@ -18,11 +18,12 @@ fn tri(edges: [Edge; 3], v: [(i64, i64); 3], bbox: [i32; 4]) -> SetupTriangle<()
         end(max(xs)).min(bbox[2]),
         end(max(ys)).min(bbox[3]),
     ];
+    let mut walks = Vec::new();
     let set_up = (centres[0] < centres[2] && centres[1] < centres[3])
-        .then(|| Coverage::new(&edges, (xs, ys), centres))
+        .then(|| Coverage::new(&edges, (xs, ys), centres, &mut walks))
         .flatten();
     let (coverage, bbox) = set_up.unwrap_or((Coverage::NONE, [bbox[0], bbox[1], bbox[0], bbox[1]]));
-    boxed(bbox, coverage)
+    (boxed(bbox, coverage), walks)
 }
 
 /// A triangle with box `bbox` and `coverage`, for the tests of spans and bins.
@@ -100,7 +101,7 @@ fn span_bounds_match_per_pixel_tests() {
         }
         let bias = [k & 1, (k >> 1) & 1, (k >> 2) & 1].map(|b| b as i64);
         let edges = edges_of(v, bias);
-        let t = tri(edges, v, [0, 0, 64, 64]);
+        let (t, walks) = tri(edges, v, [0, 0, 64, 64]);
         masks += usize::from(matches!(t.coverage, Coverage::Mask(_)));
         // Rows from the middle vertex's row (and one either side) up, and fixed cuts.
         let mut ys: Vec<i32> = v
@@ -118,7 +119,7 @@ fn span_bounds_match_per_pixel_tests() {
             };
             let rect = [left, y0, 64 - (y0 % 5), 64];
             let mut covered = vec![false; 64 * 64];
-            spans(&t, rect, |y, x0, x1| {
+            spans(&t, &walks, rect, |y, x0, x1| {
                 for x in x0..x1 {
                     assert!(!covered[y as usize * 64 + x as usize], "pixel {x},{y} twice");
                     covered[y as usize * 64 + x as usize] = true;
@@ -153,9 +154,11 @@ fn centre_on_the_middle_vertex_is_bounded_by_both_edges() {
     let v = [c(6, 0), c(3, 10), c(0, 5)];
     for bias in [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 1]] {
         let edges = edges_of(v, bias);
-        let t = tri(edges, v, [0, 0, 16, 16]);
+        let (t, walks) = tri(edges, v, [0, 0, 16, 16]);
         let mut hit = false;
-        spans(&t, [0, 0, 16, 16], |y, x0, x1| hit |= y == 5 && (x0..x1).contains(&0));
+        spans(&t, &walks, [0, 0, 16, 16], |y, x0, x1| {
+            hit |= y == 5 && (x0..x1).contains(&0)
+        });
         let inside = edges.iter().all(|e| e.at(HALF, 5 * ONE + HALF) >= 0);
         assert_eq!(hit, inside, "bias {bias:?}");
     }

@@ -28,7 +28,13 @@ fn at(x: f64, y: f64) -> WindowVertex {
 }
 
 fn setup(t: [WindowVertex; 3], p: &SetupParams) -> Result<SetupTriangle<()>, Rejected> {
-    setup_triangle([&t[0], &t[1], &t[2]], [&(); 3], 0, p, None)
+    setup_walked(t, p).map(|(t, _)| t)
+}
+
+/// [`setup`], with the edge walks its coverage may index.
+fn setup_walked(t: [WindowVertex; 3], p: &SetupParams) -> Result<(SetupTriangle<()>, Vec<RowWalk>), Rejected> {
+    let mut walks = Vec::new();
+    setup_triangle([&t[0], &t[1], &t[2]], [&(); 3], (0, &mut walks), p, None).map(|t| (t, walks))
 }
 
 #[test]
@@ -70,9 +76,13 @@ fn fill_rules_disagree_only_on_horizontal_edges() {
     // A bottom horizontal edge through pixel centres y = 0.5: Gl owns it, Vulkan does not.
     let tri = [at(0.5, 0.5), at(6.5, 0.5), at(3.5, 6.5)];
     let inside = |rule| {
-        let Ok(t) = setup(tri, &params(rule)) else { return false };
+        let Ok((t, walks)) = setup_walked(tri, &params(rule)) else {
+            return false;
+        };
         let mut hit = false;
-        crate::raster::spans(&t, [0, 0, 8, 8], |y, x0, x1| hit |= y == 0 && (x0..x1).contains(&3));
+        crate::raster::spans(&t, &walks, [0, 0, 8, 8], |y, x0, x1| {
+            hit |= y == 0 && (x0..x1).contains(&3)
+        });
         hit
     };
     assert!(inside(FillRule::Gl));

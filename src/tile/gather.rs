@@ -28,7 +28,7 @@ use crate::depth::{clamp_to_range, clamp_to_range4, passes4};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::{ColorStore, Coverage};
 use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings, fits_lanes};
-use crate::raster::{Spans, TILE, binned};
+use crate::raster::{Spans, TILE, binned, chunk_of};
 use crate::setup::SetupTriangle;
 use crate::state::CompareFunc;
 use crate::stats::DrawStats;
@@ -252,11 +252,11 @@ impl<V: Varyings> Tile<'_, '_, V> {
         // `each_span` the chromatic sphere's tiles take 35.0–36.1 ms instead of 33.0–34.6 ms
         // (one thread, alternated).
         let mut n = DrawStats::default();
-        let rect = self.rect;
+        let (rect, walks) = (self.rect, self.walks);
         for &t in list {
             let tri = binned(setup, t);
             let lanes = tri.planes.to_lanes();
-            for (y, x0, x1) in Spans::new(tri, rect) {
+            for (y, x0, x1) in Spans::new(tri, chunk_of(walks, t), rect) {
                 n.fragments_covered += (x1 - x0) as u64;
                 n += self.gathered_span::<C, FS, DEPTH, LESS>(color, &mut queue, (tri, &lanes), (y, x0, x1), fragment);
             }

@@ -39,7 +39,7 @@ use crate::fragment::{FragmentOutput, FragmentStage};
 use crate::framebuffer::{ColorStore, ColorTile, Coverage, TileMut};
 use crate::interpolate::driver::DriverFrame;
 use crate::interpolate::{LanePlanes, Varyings};
-use crate::raster::{TileGrid, binned, spans};
+use crate::raster::{RowWalk, TileGrid, binned, chunk_of, spans};
 use crate::setup::{Edge, SetupTriangle};
 use crate::state::{CompareFunc, State};
 use crate::stats::DrawStats;
@@ -75,8 +75,8 @@ pub(crate) struct TileContext<'a> {
 }
 
 /// A draw's set-up triangles per setup chunk, and beside them (multisampled draws only) their
-/// edges.
-pub(crate) type SetUp<'a, V> = (&'a [Vec<SetupTriangle<V>>], &'a [Vec<[Edge; 3]>]);
+/// edges and the edge walks of those that are walked.
+pub(crate) type SetUp<'a, V> = (&'a [Vec<SetupTriangle<V>>], &'a [Vec<[Edge; 3]>], &'a [Vec<RowWalk>]);
 
 /// Draws the triangles `list` (indices into `setup`) into one tile; on the reference path
 /// where `REFERENCE` (only that path is then compiled), else on the context's. Where `FLOAT`,
@@ -85,7 +85,7 @@ pub(crate) fn draw_tile<V, FS, const REFERENCE: bool, const FLOAT: bool>(
     ctx: &TileContext<'_>,
     mut tile: TileMut<'_>,
     list: &[u32],
-    (setup, edges): SetUp<'_, V>,
+    (setup, edges, walks): SetUp<'_, V>,
     fragment: &FS,
 ) -> (DrawStats, Option<PixelTrace<V>>)
 where
@@ -112,6 +112,7 @@ where
         traced,
         depth,
         coverage,
+        walks,
         stats: DrawStats::default(),
         records: Vec::new(),
     };
@@ -121,10 +122,10 @@ where
             unreachable!("a float-only draw's framebuffer is single-sampled RGBA32F (checked before the draw)")
         }
         (ColorTile::Rgba8(c), Some(p)) if samples > 1 => {
-            t.multisampled::<[[u8; 4]], FS, REFERENCE>(c, list, (setup, edges), p, fragment)
+            t.multisampled::<[[u8; 4]], FS, REFERENCE>(c, list, (setup, edges, walks), p, fragment)
         }
         (ColorTile::Rgba32F(c), Some(p)) if samples > 1 => {
-            t.multisampled::<[Vec4], FS, REFERENCE>(c, list, (setup, edges), p, fragment)
+            t.multisampled::<[Vec4], FS, REFERENCE>(c, list, (setup, edges, walks), p, fragment)
         }
         (ColorTile::Rgba8(c), _) => t.triangles::<[[u8; 4]], FS, REFERENCE>(c, list, setup, fragment),
         (ColorTile::Rgba32F(c), _) => t.triangles::<[Vec4], FS, REFERENCE>(c, list, setup, fragment),
@@ -146,6 +147,8 @@ struct Tile<'a, 'c, V> {
     traced: Option<(i32, i32)>,
     depth: &'a mut [f32],
     coverage: Option<&'a mut [Coverage]>,
+    /// The draw's edge walks, per setup chunk.
+    walks: &'a [Vec<RowWalk>],
     stats: DrawStats,
     records: Vec<FragmentRecord<V>>,
 }
@@ -190,7 +193,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
     {
         for &t in list {
             let tri = binned(setup, t);
-            spans(tri, self.rect, |y, x0, x1| {
+            spans(tri, chunk_of(self.walks, t), self.rect, |y, x0, x1| {
                 self.stats.fragments_covered += (x1 - x0) as u64;
                 for x in x0..x1 {
                     self.reference_pixel(color, tri, x, y, fragment);
@@ -318,11 +321,11 @@ impl<V: Varyings> Tile<'_, '_, V> {
         mut span: impl FnMut(&mut Self, &SetupTriangle<V>, &LanePlanes, (i32, i32, i32)) -> DrawStats,
     ) {
         let mut n = DrawStats::default();
-        let rect = self.rect;
+        let (rect, walks) = (self.rect, self.walks);
         for &t in list {
             let tri = binned(setup, t);
             let lanes = tri.planes.to_lanes();
-            spans(tri, rect, |y, x0, x1| {
+            spans(tri, chunk_of(walks, t), rect, |y, x0, x1| {
                 n.fragments_covered += (x1 - x0) as u64;
                 n += span(self, tri, &lanes, (y, x0, x1));
             });

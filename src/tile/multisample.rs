@@ -104,7 +104,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         &mut self,
         color: &mut C,
         list: &[u32],
-        (setup, edges): SetUp<'_, V>,
+        (setup, edges, _): SetUp<'_, V>,
         positions: &[[u8; 2]],
         fragment: &FS,
     ) where
@@ -289,7 +289,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         &mut self,
         color: &mut C,
         list: &[u32],
-        (setup, edges): SetUp<'_, V>,
+        (setup, edges, _): SetUp<'_, V>,
         positions: &[[u8; 2]],
         fragment: &FS,
     ) where

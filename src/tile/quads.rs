@@ -26,7 +26,7 @@ use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
 use crate::interpolate::Varyings;
 use crate::interpolate::driver::DriverFrame;
-use crate::raster::{TILE, binned, spans};
+use crate::raster::{TILE, binned, chunk_of, spans};
 use crate::setup::SetupTriangle;
 use crate::trace::DepthOutcome;
 
@@ -49,7 +49,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             let tri = binned(setup, t);
             // The lower row of a quad row, waiting for the row above it.
             let mut lower: Option<(i32, Span)> = None;
-            spans(tri, self.rect, |y, x0, x1| {
+            spans(tri, chunk_of(self.walks, t), self.rect, |y, x0, x1| {
                 self.stats.fragments_covered += (x1 - x0) as u64;
                 let y0 = y & !1;
                 if let Some((ly, span)) = lower.take() {
