@@ -250,32 +250,19 @@ fn setup_chunk<V: Varyings, const DRIVER: bool>(
                 varyings: shaded[i].varyings,
             });
             match mesa::clip_triangle(tri, codes, (volume.depth, d), &mut mesa_poly, &mut mesa_scratch) {
-                ClipResult::Outside => stats.triangles_outside += 1,
+                ClipResult::Outside => {
+                    stats.triangles_outside += 1;
+                    continue;
+                }
                 // Not reached (some outcode is set), but harmless: the triangle as it is.
                 ClipResult::Inside => {
                     mesa_poly.clear();
                     mesa_poly.extend(tri);
-                    emit_driver_fan(
-                        &mesa_poly,
-                        d,
-                        primitive,
-                        params,
-                        &mut stats,
-                        ((&mut *out, &mut *walks), &mut edges),
-                    );
                 }
-                ClipResult::Clipped => {
-                    stats.triangles_clipped += 1;
-                    emit_driver_fan(
-                        &mesa_poly,
-                        d,
-                        primitive,
-                        params,
-                        &mut stats,
-                        ((&mut *out, &mut *walks), &mut edges),
-                    );
-                }
+                ClipResult::Clipped => stats.triangles_clipped += 1,
             }
+            let out = ((&mut *out, &mut *walks), &mut edges);
+            emit_driver_fan(&mesa_poly, d, primitive, params, &mut stats, out);
             continue;
         }
         let v = [a, b, c].map(|i| ClipVertex::new(&shaded[i]));
