@@ -9,8 +9,10 @@
 //! `≥ 0` there, in exact integers.
 //!
 //! The integer range: every vertex lies within `MASK_SIZE` pixels of the others, so an edge's
-//! `a` and `b` are below `MASK_SIZE·ONE = 2^11` and its value at any centre of the box (at most
-//! `MASK_SIZE` columns from a vertex) below `2·2^11·2^11 = 2^23` in magnitude: `i32` is exact.
+//! `a` and `b` are below `MASK_SIZE·ONE = 2^11`. Every centre tested, the eight columns of a row
+//! past the box's width included, lies less than `MASK_SIZE·ONE` from each vertex in x and in y,
+//! so an edge's value there is below `2·2^11·2^11 = 2^23` in magnitude (one row's step more
+//! after the last row): exact in `i32`, and in the `f32` lanes that test them.
 
 use glam::Vec4;
 

@@ -366,8 +366,8 @@ pub fn cut_rows(edges: &[Edge; 3], rows: [i32; 2]) -> Option<[i32; 2]> {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Coverage {
     /// The edges walked row by row, from row `bbox[1]`: any triangle. The walk is kept beside
-    /// the triangles of its setup chunk, this its index there (inline, it made every set-up
-    /// triangle 128 bytes larger, which the tiles read back).
+    /// the triangles of its setup chunk, this its index there (inline, it would make every
+    /// set-up triangle 128 bytes larger, which the tiles read back).
     Walk(u32),
     /// A small triangle's covered centres, bit `8·j + i` for pixel `(bbox[0] + i, bbox[1] + j)`
     /// ([`mask`]).
