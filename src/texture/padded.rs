@@ -12,6 +12,12 @@
 //! So a lookup through the padded faces gives the same bits as one through the unpadded ones.
 //! Each copy is built on first use and kept: a scene that never samples seamlessly never pays
 //! for the seamless copy.
+//!
+//! A copy also keeps each channel as a plane of its own ([`PaddedFaces::plane`], built on
+//! first use, as Mesa's and SwiftShader's samplers keep planar formats): a lookup of one
+//! channel then reads its footprint as two pairs of neighbouring floats, a quarter of the bytes.
+
+use std::sync::OnceLock;
 
 use glam::Vec4;
 
@@ -27,6 +33,8 @@ pub(crate) struct PaddedFaces {
     /// `6 · stride²` texels; padded texel `(i, j)` of face `f` is at
     /// `(f·stride + j + 1)·stride + i + 1`.
     pub texels: Vec<Vec4>,
+    /// Channel `c` of `texels`, in the same order, once a lookup has asked for it.
+    planes: [OnceLock<Vec<f32>>; 4],
 }
 
 impl PaddedFaces {
@@ -47,7 +55,17 @@ impl PaddedFaces {
                 }
             }
         }
-        PaddedFaces { stride, texels }
+        PaddedFaces {
+            stride,
+            texels,
+            planes: Default::default(),
+        }
+    }
+
+    /// Channel `c` (0..4) of every padded texel, at the texel's index: padded texel `k`'s
+    /// channel `c` is `plane(c)[k]`. Built on the first call for `c`.
+    pub fn plane(&self, c: usize) -> &[f32] {
+        self.planes[c].get_or_init(|| self.texels.iter().map(|t| t[c]).collect())
     }
 }
 

@@ -11,8 +11,9 @@
 //! 2. **coordinates**: `u = s·W − ½` and `floor(u)` (truncation, then one compare: exact on the
 //!    bilinear range), `α = u − floor(u)`; for `NEAREST`, `min(trunc(s·W), W − 1)`;
 //! 3. **fetch and filter** per lane from the faces stored with borders (`padded.rs`), so the
-//!    2×2 footprint is four reads at fixed offsets even across a seam or a corner, then the
-//!    scalar sampler's lerps in its order.
+//!    2×2 footprint is four reads at fixed offsets even across a seam or a corner (for one
+//!    channel, two reads of two floats from its plane), then the scalar sampler's lerps in its
+//!    order.
 //!
 //! A lane whose direction the scalar sampler treats specially (zero, NaN or infinite
 //! components, or so small that `½/|ma|` overflows) is sampled by the scalar sampler itself.
@@ -220,6 +221,31 @@ unsafe fn quad(texels: &[Vec4], k: usize, row: usize) -> [&Vec4; 4] {
             q.get_unchecked(1),
             q.get_unchecked(row),
             q.get_unchecked(row + 1),
+        ]
+    }
+}
+
+/// A channel plane's 2×2 footprint whose first texel is at `k` (as in [`quad`]), as two pairs
+/// of neighbouring floats, each read as one 64-bit integer: `[t00, t10]` from `k` and
+/// `[t01, t11]` from `k + row`, the first float in the low half.
+///
+/// # Safety
+/// `k + row + 1 < plane.len()`, which holds for every bilinear footprint (see
+/// `sse2::Footprint::k`: a plane has one float for each padded texel).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn pairs(plane: &[f32], k: usize, row: usize) -> [i64; 2] {
+    debug_assert!(
+        k + row + 1 < plane.len(),
+        "a bilinear footprint lies in the padded faces"
+    );
+    // SAFETY: the reads cover `k..k + 2` and `k + row..k + row + 2`, in range by the caller's
+    // contract; `read_unaligned`, since a float pair need not be 8-byte aligned.
+    unsafe {
+        let p = plane.as_ptr().add(k);
+        [
+            p.cast::<i64>().read_unaligned(),
+            p.add(row).cast::<i64>().read_unaligned(),
         ]
     }
 }

@@ -10,7 +10,7 @@ use prism_shaders::lanes::{Vec3x8, map4};
 
 use super::super::sampler::{CubeSampler, Filter};
 use super::super::select::FaceTie;
-use super::{quad, scalar_lanes};
+use super::{pairs, quad, scalar_lanes};
 
 /// The four lanes of an `__m128` as floats.
 #[inline(always)]
@@ -231,31 +231,33 @@ pub(super) unsafe fn sample4(sampler: &CubeSampler<'_>, dirs: Dirs) -> [Vec4; 4]
     out
 }
 
-/// Four lookups of channel `c` (0..4): the four texels of each lane's quad gathered into
-/// lanes, then one SIMD lerp for all four lookups, in the scalar order.
+/// Four lookups of channel `c` (0..4) from its plane: each lane's footprint as two pairs of
+/// neighbouring floats, the pairs of two lanes in one register and then split into the first
+/// and the second of each, then one SIMD lerp for all four lookups, in the scalar order.
 #[inline(always)]
 pub(super) unsafe fn sample_channel4(sampler: &CubeSampler<'_>, dirs: Dirs, c: usize) -> [f32; 4] {
     let f = footprint(sampler, dirs);
     let padded = sampler.map.padded(sampler.seamless);
-    let (texels, row) = (&padded.texels[..], padded.stride);
-    let c = c & 3;
+    let (plane, row) = (padded.plane(c & 3), padded.stride);
     let mut out = [0.0; 4];
     if sampler.filter == Filter::Nearest {
         for (o, &k) in out.iter_mut().zip(&f.k) {
-            *o = texels.get(k).map_or(0.0, |t| t.as_ref()[c]);
+            *o = plane.get(k).copied().unwrap_or(0.0);
         }
     } else {
         // SAFETY: a bilinear footprint lies in the padded faces (`Footprint::k`).
-        let [q0, q1, q2, q3] = map4(f.k, |k| quad(texels, k, row));
-        let lanes = |t: usize| {
-            _mm_setr_ps(
-                q0[t].as_ref()[c],
-                q1[t].as_ref()[c],
-                q2[t].as_ref()[c],
-                q3[t].as_ref()[c],
+        let [p0, p1, p2, p3] = map4(f.k, |k| pairs(plane, k, row));
+        // Row r's pairs of lanes 0, 1 and of lanes 2, 3, then their first and second floats:
+        // the left and the right texels of the four footprints' row.
+        let split = |r: usize| {
+            let a = _mm_castsi128_ps(_mm_set_epi64x(p1[r], p0[r]));
+            let b = _mm_castsi128_ps(_mm_set_epi64x(p3[r], p2[r]));
+            (
+                _mm_shuffle_ps::<0b10_00_10_00>(a, b),
+                _mm_shuffle_ps::<0b11_01_11_01>(a, b),
             )
         };
-        let (t00, t10, t01, t11) = (lanes(0), lanes(1), lanes(2), lanes(3));
+        let ((t00, t10), (t01, t11)) = (split(0), split(1));
         let one = _mm_set1_ps(1.0);
         let (ca, cb) = (_mm_sub_ps(one, f.a), _mm_sub_ps(one, f.b));
         let top = _mm_add_ps(_mm_mul_ps(t00, ca), _mm_mul_ps(t10, f.a));
@@ -263,7 +265,7 @@ pub(super) unsafe fn sample_channel4(sampler: &CubeSampler<'_>, dirs: Dirs, c: u
         out = floats(_mm_add_ps(_mm_mul_ps(top, cb), _mm_mul_ps(bottom, f.b)));
     }
     scalar_lanes(&mut out, f.special, |l| {
-        sampler.scalar_texture(dir(dirs, l)).as_ref()[c]
+        sampler.scalar_texture(dir(dirs, l)).as_ref()[c & 3]
     });
     out
 }

@@ -3,9 +3,10 @@
 //! one exact division, `MINPS`/`MAXPS` in the operand order that reproduces `f32::clamp`, the
 //! truncation-and-compare `floor`, and the lerps in the scalar order; nothing fused.
 //!
-//! A channel lookup reads each lane's four texels and sets them into lanes (`VGATHERDPS` is
-//! slower here: see docs/performance.md); a whole-texel lookup reads each lane's four `vec4`s
-//! and lerps two lanes' RGBA in one register.
+//! A channel lookup reads each lane's footprint from the channel's plane as two pairs of
+//! neighbouring floats and shuffles the pairs into lanes (`VGATHERDPS` is slower here: see
+//! docs/performance.md); a whole-texel lookup reads each lane's four `vec4`s and lerps two
+//! lanes' RGBA in one register.
 //!
 //! These functions are `#[target_feature(enable = "avx2")]`: they may be called only on a CPU
 //! with AVX2, which the dispatch checks.
@@ -17,7 +18,7 @@ use prism_shaders::lanes::{Vec3x8, WIDE, Wide, from_fn8};
 
 use super::super::sampler::{CubeSampler, Filter};
 use super::super::select::FaceTie;
-use super::{quad, scalar_lanes};
+use super::{pairs, quad, scalar_lanes};
 
 // Every padded texel index has a 32-bit lane: 6·stride² texels with stride ≤ MAX_SIZE + 2.
 const _: () = {
@@ -199,8 +200,9 @@ pub(super) unsafe fn sample8(sampler: &CubeSampler<'_>, d: &Vec3x8) -> [Vec4; WI
     out
 }
 
-/// Eight lookups of channel `c` (0..4): each footprint's four texels set into lanes, then
-/// the lerps for the eight at once, in the scalar order.
+/// Eight lookups of channel `c` (0..4) from its plane: each lane's footprint as two pairs of
+/// neighbouring floats (as the SSE2 kernel reads them), then the lerps for the eight at once,
+/// in the scalar order.
 ///
 /// # Safety
 /// The CPU has AVX2.
@@ -208,28 +210,35 @@ pub(super) unsafe fn sample8(sampler: &CubeSampler<'_>, d: &Vec3x8) -> [Vec4; WI
 pub(super) unsafe fn sample_channel8(sampler: &CubeSampler<'_>, d: &Vec3x8, c: usize) -> Wide {
     let f = footprint(sampler, d);
     let padded = sampler.map.padded(sampler.seamless);
-    let (texels, row) = (&padded.texels[..], padded.stride);
-    let c = c & 3;
+    let (plane, row) = (padded.plane(c & 3), padded.stride);
+    let k = indices(f.k);
     let mut out = [0.0; WIDE];
     if sampler.filter == Filter::Nearest {
-        for (o, &k) in out.iter_mut().zip(&indices(f.k)) {
-            *o = texels.get(k).map_or(0.0, |t| t.as_ref()[c]);
+        for (o, &k) in out.iter_mut().zip(&k) {
+            *o = plane.get(k).copied().unwrap_or(0.0);
         }
     } else {
-        let k = indices(f.k);
         // SAFETY: a bilinear footprint lies in the padded faces (`sse2::Footprint::k`).
-        let q: [[&Vec4; 4]; WIDE] = from_fn8(|l| quad(texels, k[l], row));
-        let lanes = |t: usize| {
-            let v = |l: usize| q[l][t].as_ref()[c];
-            _mm256_setr_ps(v(0), v(1), v(2), v(3), v(4), v(5), v(6), v(7))
+        let p: [[i64; 2]; WIDE] = from_fn8(|l| pairs(plane, k[l], row));
+        // Row r's pairs: lanes 0, 1, 4, 5 in one register and 2, 3, 6, 7 in the other (each
+        // half of a 256-bit shuffle is its own), then the footprints' left and right texels.
+        let split = |r: usize| {
+            let a = _mm256_castsi256_ps(_mm256_set_epi64x(p[5][r], p[4][r], p[1][r], p[0][r]));
+            let b = _mm256_castsi256_ps(_mm256_set_epi64x(p[7][r], p[6][r], p[3][r], p[2][r]));
+            (
+                _mm256_shuffle_ps::<0b10_00_10_00>(a, b),
+                _mm256_shuffle_ps::<0b11_01_11_01>(a, b),
+            )
         };
-        let (t00, t10, t01, t11) = (lanes(0), lanes(1), lanes(2), lanes(3));
+        let ((t00, t10), (t01, t11)) = (split(0), split(1));
         let one = _mm256_set1_ps(1.0);
         let (ca, cb) = (_mm256_sub_ps(one, f.a), _mm256_sub_ps(one, f.b));
         let top = _mm256_add_ps(_mm256_mul_ps(t00, ca), _mm256_mul_ps(t10, f.a));
         let bottom = _mm256_add_ps(_mm256_mul_ps(t01, ca), _mm256_mul_ps(t11, f.a));
         out = floats(_mm256_add_ps(_mm256_mul_ps(top, cb), _mm256_mul_ps(bottom, f.b)));
     }
-    scalar_lanes(&mut out, f.special, |l| sampler.scalar_texture(d.lane(l)).as_ref()[c]);
+    scalar_lanes(&mut out, f.special, |l| {
+        sampler.scalar_texture(d.lane(l)).as_ref()[c & 3]
+    });
     out
 }
