@@ -4,10 +4,11 @@
 //! Each function computes, lane by lane, what its one-vertex form computes: [`crate::glsl`]'s
 //! built-ins and glam's products, the same operations in the same order, their special cases
 //! (a zero vector, total internal reflection, an overflow) as selects instead of branches. So
-//! eight vertices shaded here have the bits of the same eight shaded one by one, and the lanes'
-//! straight-line code becomes SIMD operations. (`pow` stays glibc's `powf`, lane by lane.)
+//! eight vertices shaded here have the bits of the same eight shaded one by one. The lanes are
+//! worked as two halves of four glam `Vec4`s, so that each operation is one SIMD instruction
+//! (`pow` stays glibc's `powf`, lane by lane).
 
-use glam::{Mat3, Mat4, Vec4};
+use glam::{BVec4A, Mat3, Mat4, Vec4};
 
 use crate::glsl;
 use crate::lanes::{Vec3x8, WIDE, Wide, from_fn8};
@@ -54,87 +55,131 @@ impl Vec4x8 {
     }
 }
 
-/// `f` on each component of each lane.
+// Each function works on the eight lanes as two halves of four, each half a glam `Vec4` (one SSE
+// register on x86-64), so that every operation is one vector instruction and the special
+// cases are compares and bit selects; as `[f32; 8]` loops the compiler spilled most of the
+// lanes to the stack and selected lane by lane (docs/performance.md, "Vertex shading").
+
+/// Lanes `4h..4h + 4` of `w` (`h` is 0 or 1).
 #[inline(always)]
-fn map3(v: &Vec3x8, mut f: impl FnMut(usize, f32) -> f32) -> Vec3x8 {
-    Vec3x8 {
-        x: from_fn8(|l| f(l, v.x[l])),
-        y: from_fn8(|l| f(l, v.y[l])),
-        z: from_fn8(|l| f(l, v.z[l])),
-    }
+fn half(w: &Wide, h: usize) -> Vec4 {
+    Vec4::from_slice(&w[4 * h..4 * h + 4])
 }
 
-/// Lane by lane, `v` where `keep` holds, else `vec3(0)`.
+/// Half `h` of each component of `v`.
 #[inline(always)]
-fn zero_unless(keep: &[bool; WIDE], v: &Vec3x8) -> Vec3x8 {
-    map3(v, |l, c| if keep[l] { c } else { 0.0 })
+fn half3(v: &Vec3x8, h: usize) -> [Vec4; 3] {
+    [half(&v.x, h), half(&v.y, h), half(&v.z, h)]
+}
+
+/// The eight lanes whose halves are `f(0)` and `f(1)`.
+#[inline(always)]
+fn join(mut f: impl FnMut(usize) -> Vec4) -> Wide {
+    let mut w = [0.0; WIDE];
+    for h in 0..2 {
+        f(h).write_to_slice(&mut w[4 * h..4 * h + 4]);
+    }
+    w
+}
+
+/// The eight vectors whose halves (`x`, `y`, `z`) are `f(0)` and `f(1)`.
+#[inline(always)]
+fn join3(mut f: impl FnMut(usize) -> [Vec4; 3]) -> Vec3x8 {
+    let mut v = Vec3x8::default();
+    for h in 0..2 {
+        let [x, y, z] = f(h);
+        x.write_to_slice(&mut v.x[4 * h..4 * h + 4]);
+        y.write_to_slice(&mut v.y[4 * h..4 * h + 4]);
+        z.write_to_slice(&mut v.z[4 * h..4 * h + 4]);
+    }
+    v
+}
+
+/// `dot` of four vectors each: glam's `(x·x' + y·y') + z·z'`.
+#[inline(always)]
+fn dot4([x, y, z]: [Vec4; 3], [a, b, c]: [Vec4; 3]) -> Vec4 {
+    (x * a + y * b) + z * c
+}
+
+/// `sqrt` of each lane (glam has none; the four calls become one `SQRTPS`).
+#[inline(always)]
+fn sqrt4(v: Vec4) -> Vec4 {
+    Vec4::from_array(v.to_array().map(f32::sqrt))
+}
+
+/// Lane by lane, `v` where `keep` is set, else `vec3(0)` (`+0.0`, as the scalar select gives).
+#[inline(always)]
+fn zero_unless(keep: BVec4A, v: [Vec4; 3]) -> [Vec4; 3] {
+    v.map(|c| Vec4::select(keep, c, Vec4::ZERO))
+}
+
+/// Set in the lanes whose three components are all finite.
+#[inline(always)]
+fn finite3([x, y, z]: [Vec4; 3]) -> BVec4A {
+    x.is_finite_mask() & y.is_finite_mask() & z.is_finite_mask()
 }
 
 /// `-v`.
 #[inline(always)]
 pub fn neg8(v: &Vec3x8) -> Vec3x8 {
-    map3(v, |_, c| -c)
+    join3(|h| half3(v, h).map(|c| -c))
 }
 
 /// `v / s`, each lane's vector by its own scalar.
 #[inline(always)]
 pub fn div8(v: &Vec3x8, s: &Wide) -> Vec3x8 {
-    map3(v, |l, c| c / s[l])
+    join3(|h| {
+        let s = half(s, h);
+        half3(v, h).map(|c| c / s)
+    })
 }
 
 /// `dot(x, y)`: glam's `(x·x' + y·y') + z·z'`.
 #[inline(always)]
 pub fn dot8(x: &Vec3x8, y: &Vec3x8) -> Wide {
-    from_fn8(|l| (x.x[l] * y.x[l] + x.y[l] * y.y[l]) + x.z[l] * y.z[l])
+    join(|h| dot4(half3(x, h), half3(y, h)))
 }
 
 /// [`glsl::normalize`]: scaled by the largest component (glam's `max_element`, `a > b ? a : b`),
 /// then divided by the length; `vec3(0)` for a zero or non-finite `v`.
 #[inline(always)]
 pub fn normalize8(v: &Vec3x8) -> Vec3x8 {
-    let max = |a: f32, b: f32| if a > b { a } else { b };
-    let largest = from_fn8(|l| max(v.x[l].abs(), max(v.y[l].abs(), v.z[l].abs())));
-    let keep = from_fn8(|l| largest[l] > 0.0 && largest[l].is_finite());
-    let scaled = div8(v, &largest);
-    let squared = dot8(&scaled, &scaled);
-    let length = from_fn8(|l| squared[l].sqrt());
-    zero_unless(&keep, &div8(&scaled, &length))
-}
-
-/// Lane by lane, whether every component is finite.
-#[inline(always)]
-fn finite8(v: &Vec3x8) -> [bool; WIDE] {
-    from_fn8(|l| v.x[l].is_finite() && v.y[l].is_finite() && v.z[l].is_finite())
+    let max = |a: Vec4, b: Vec4| Vec4::select(a.cmpgt(b), a, b);
+    join3(|h| {
+        let [x, y, z] = half3(v, h);
+        let largest = max(x.abs(), max(y.abs(), z.abs()));
+        let keep = largest.cmpgt(Vec4::ZERO) & largest.is_finite_mask();
+        let scaled = [x / largest, y / largest, z / largest];
+        let length = sqrt4(dot4(scaled, scaled));
+        zero_unless(keep, scaled.map(|c| c / length))
+    })
 }
 
 /// [`glsl::reflect`]: `i − (2·dot(n, i))·n`, `vec3(0)` where it overflows.
 #[inline(always)]
 pub fn reflect8(i: &Vec3x8, n: &Vec3x8) -> Vec3x8 {
-    let d = dot8(n, i);
-    let twice = from_fn8(|l| 2.0 * d[l]);
-    let r = Vec3x8 {
-        x: from_fn8(|l| i.x[l] - twice[l] * n.x[l]),
-        y: from_fn8(|l| i.y[l] - twice[l] * n.y[l]),
-        z: from_fn8(|l| i.z[l] - twice[l] * n.z[l]),
-    };
-    zero_unless(&finite8(&r), &r)
+    join3(|h| {
+        let (i, n) = (half3(i, h), half3(n, h));
+        let twice = Vec4::splat(2.0) * dot4(n, i);
+        let r = [0, 1, 2].map(|c| i[c] - twice * n[c]);
+        zero_unless(finite3(r), r)
+    })
 }
 
 /// [`glsl::refract`]: `k = 1 − (η·η)·(1 − d²)`; `vec3(0)` where `k` is negative or NaN, else
 /// `η·i − (η·d + sqrt(k))·n`, `vec3(0)` where that overflows.
 #[inline(always)]
 pub fn refract8(i: &Vec3x8, n: &Vec3x8, eta: f32) -> Vec3x8 {
-    let d = dot8(n, i);
-    let k = from_fn8(|l| 1.0 - eta * eta * (1.0 - d[l] * d[l]));
-    let along = from_fn8(|l| eta * d[l] + k[l].sqrt());
-    let t = Vec3x8 {
-        x: from_fn8(|l| eta * i.x[l] - along[l] * n.x[l]),
-        y: from_fn8(|l| eta * i.y[l] - along[l] * n.y[l]),
-        z: from_fn8(|l| eta * i.z[l] - along[l] * n.z[l]),
-    };
-    let finite = finite8(&t);
-    let keep = from_fn8(|l| !(k[l].is_nan() || k[l] < 0.0) && finite[l]);
-    zero_unless(&keep, &t)
+    let (eta, one) = (Vec4::splat(eta), Vec4::ONE);
+    join3(|h| {
+        let (i, n) = (half3(i, h), half3(n, h));
+        let d = dot4(n, i);
+        let k = one - eta * eta * (one - d * d);
+        let along = eta * d + sqrt4(k);
+        let t = [0, 1, 2].map(|c| eta * i[c] - along * n[c]);
+        // `!(k < 0 || k is NaN)` is the ordered `k >= 0`.
+        zero_unless(k.cmpge(Vec4::ZERO) & finite3(t), t)
+    })
 }
 
 /// [`glsl::pow`] lane by lane (glibc's `powf`; 0 for a negative base).
@@ -147,9 +192,9 @@ pub fn pow8(x: &Wide, y: f32) -> Wide {
 #[inline(always)]
 pub fn mat4_mul8(m: &Mat4, v: &Vec4x8) -> Vec4x8 {
     let row = |r: usize| {
-        let c = |axis: Vec4| axis[r];
+        let c = |axis: Vec4| Vec4::splat(axis[r]);
         let (c0, c1, c2, c3) = (c(m.x_axis), c(m.y_axis), c(m.z_axis), c(m.w_axis));
-        from_fn8(|l| ((c0 * v.x[l] + c1 * v.y[l]) + c2 * v.z[l]) + c3 * v.w[l])
+        join(|h| ((c0 * half(&v.x, h) + c1 * half(&v.y, h)) + c2 * half(&v.z, h)) + c3 * half(&v.w, h))
     };
     Vec4x8 {
         x: row(0),
@@ -163,8 +208,12 @@ pub fn mat4_mul8(m: &Mat4, v: &Vec4x8) -> Vec4x8 {
 #[inline(always)]
 pub fn mat3_mul8(m: &Mat3, v: &Vec3x8) -> Vec3x8 {
     let row = |r: usize| {
-        let (c0, c1, c2) = (m.x_axis[r], m.y_axis[r], m.z_axis[r]);
-        from_fn8(|l| (c0 * v.x[l] + c1 * v.y[l]) + c2 * v.z[l])
+        let (c0, c1, c2) = (
+            Vec4::splat(m.x_axis[r]),
+            Vec4::splat(m.y_axis[r]),
+            Vec4::splat(m.z_axis[r]),
+        );
+        join(|h| (c0 * half(&v.x, h) + c1 * half(&v.y, h)) + c2 * half(&v.z, h))
     };
     Vec3x8 {
         x: row(0),
