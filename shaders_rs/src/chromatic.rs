@@ -8,7 +8,7 @@
 //! backend runs on desktop OpenGL.
 
 use crate::lanes::{Vec3x8, WIDE, Wide, from_fn4, from_fn8, map4};
-use glam::{Vec3, Vec4};
+use glam::{Vec3, Vec3A, Vec4};
 
 use crate::arithmetic::{Arithmetic, Exact};
 use crate::glsl::{SamplerCube, mix};
@@ -219,9 +219,10 @@ impl Chromatic {
         let refract_g = env.texture_channel8(&v.refract_g, 1); // refractColor.g = vec3(texture(Cubemap, RefractG)).g;
         let refract_b = env.texture_channel8(&v.refract_b, 2); // refractColor.b = vec3(texture(Cubemap, RefractB)).b;
         let reflect_color = env.texture8(&v.reflect); // reflectColor = vec3(texture(Cubemap, Reflect));
+        // `Vec3A`: the `vec3`s in SIMD registers, each lane's mix three products in one.
         from_fn8(|l| {
-            let refract_color = Vec3::new(refract_r[l], refract_g[l], refract_b[l]);
-            let color = mix(refract_color, reflect_color[l].truncate(), v.ratio[l]); // color = mix(refractColor, reflectColor, Ratio);
+            let refract_color = Vec3A::new(refract_r[l], refract_g[l], refract_b[l]);
+            let color = mix(refract_color, Vec3A::from_vec4(reflect_color[l]), v.ratio[l]); // color = mix(refractColor, reflectColor, Ratio);
             color.extend(1.0) // gl_FragColor = vec4(color, 1.0);
         })
     }

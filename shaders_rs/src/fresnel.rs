@@ -8,7 +8,7 @@
 //! backend runs on desktop OpenGL.
 
 use crate::lanes::{Vec3x8, WIDE, Wide, from_fn4, from_fn8, map4};
-use glam::{Vec3, Vec4};
+use glam::{Vec3, Vec3A, Vec4};
 
 use crate::arithmetic::{Arithmetic, Exact};
 use crate::glsl::{SamplerCube, mix};
@@ -181,8 +181,10 @@ impl Fresnel {
     pub fn fragment8(&self, env: &impl SamplerCube, v: &FresnelLanes) -> [Vec4; WIDE] {
         let refract_color = env.texture8(&v.refract); // vec3 refractColor = vec3(texture(Cubemap, Refract));
         let reflect_color = env.texture8(&v.reflect); // vec3 reflectColor = vec3(texture(Cubemap, Reflect));
+        // `Vec3A`: the `vec3`s in SIMD registers, each lane's mix three products in one.
         from_fn8(|l| {
-            let color = mix(refract_color[l].truncate(), reflect_color[l].truncate(), v.ratio[l]); // color = mix(refractColor, reflectColor, Ratio);
+            let (refract, reflect) = (Vec3A::from_vec4(refract_color[l]), Vec3A::from_vec4(reflect_color[l]));
+            let color = mix(refract, reflect, v.ratio[l]); // color = mix(refractColor, reflectColor, Ratio);
             color.extend(1.0) // gl_FragColor = vec4(color, 1.0);
         })
     }
