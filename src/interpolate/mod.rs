@@ -26,7 +26,7 @@
 pub mod driver;
 mod planes;
 
-pub use planes::{LanePlanes, LaneRow, SpanRow, VaryingPlanes, fits_lanes, quad_pixel};
+pub use planes::{LANE_COMPONENTS, LanePlanes, LaneRow, SpanRow, VaryingPlanes, fits_lanes, quad_pixel};
 
 use glam::{Vec2, Vec3, Vec3A, Vec4};
 

@@ -11,13 +11,19 @@ use glam::Vec4;
 
 use super::{MAX_COMPONENTS, Varyings};
 
-/// Lane groups of four components.
-const GROUPS: usize = MAX_COMPONENTS / 4;
+/// The most components a varyings type may have to be interpolated in lanes: every slide
+/// shader's fit (the chromatic one has 13). A larger type takes its own arithmetic, with the same
+/// bits; keeping the lane layouts this small (a triangle's planes are laid out again in every
+/// tile it touches, a row's in every span) is what they cost.
+pub const LANE_COMPONENTS: usize = 16;
 
-/// Whether `V` is interpolated in SIMD lanes on the fast path: at most [`MAX_COMPONENTS`].
+/// Lane groups of four components.
+const GROUPS: usize = LANE_COMPONENTS / 4;
+
+/// Whether `V` is interpolated in SIMD lanes on the fast path: at most [`LANE_COMPONENTS`].
 #[inline(always)]
 pub const fn fits_lanes<V: Varyings>() -> bool {
-    V::COMPONENTS <= MAX_COMPONENTS
+    V::COMPONENTS <= LANE_COMPONENTS
 }
 
 /// A triangle's varyings as planes over window pixels: `c + dx·i + dy·j` is `Σ λk·Vk/wk` at
@@ -55,15 +61,15 @@ impl<V: Varyings> VaryingPlanes<V> {
     #[inline(always)]
     fn new_in_lanes(v: [&V; 3], q: [(f32, f32, f32); 3]) -> Self {
         let components = |v: &V| {
-            let mut f = [0.0; MAX_COMPONENTS];
-            v.write_components(&mut f);
+            let mut f = [0.0; LANE_COMPONENTS];
+            v.write_components(&mut f[..V::COMPONENTS]);
             f
         };
         let [x, y, z] = [components(v[0]), components(v[1]), components(v[2])];
         let plane = |[a, b, c]: [f32; 3]| {
-            let mut out = [0.0; MAX_COMPONENTS];
+            let mut out = [0.0; LANE_COMPONENTS];
             for g in 0..V::COMPONENTS.div_ceil(4) {
-                let lanes = |f: &[f32; MAX_COMPONENTS]| Vec4::from_slice(&f[4 * g..4 * g + 4]);
+                let lanes = |f: &[f32; LANE_COMPONENTS]| Vec4::from_slice(&f[4 * g..4 * g + 4]);
                 (lanes(&x) * a + lanes(&y) * b + lanes(&z) * c).write_to_slice(&mut out[4 * g..4 * g + 4]);
             }
             V::from_components(&out)
@@ -95,8 +101,8 @@ impl<V: Varyings> VaryingPlanes<V> {
             return LanePlanes::UNUSED;
         }
         let lanes = |v: &V| {
-            let mut f = [0.0; MAX_COMPONENTS];
-            v.write_components(&mut f);
+            let mut f = [0.0; LANE_COMPONENTS];
+            v.write_components(&mut f[..V::COMPONENTS]);
             std::array::from_fn(|k| Vec4::from_slice(&f[4 * k..4 * k + 4]))
         };
         LanePlanes {
@@ -195,7 +201,7 @@ impl LaneRow {
     /// arithmetic of [`VaryingPlanes::pixel`] operation for operation.
     #[inline(always)]
     pub fn pixel<V: Varyings>(&self, i: f32, w: f32) -> V {
-        let mut out = [0.0; MAX_COMPONENTS];
+        let mut out = [0.0; LANE_COMPONENTS];
         for k in 0..V::COMPONENTS.div_ceil(4) {
             ((self.start[k] + self.dx[k] * i) * w).write_to_slice(&mut out[4 * k..4 * k + 4]);
         }

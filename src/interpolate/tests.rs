@@ -93,7 +93,7 @@ fn components_round_trip_in_field_order() {
     t.write_components(&mut flat);
     assert_eq!(flat[..11], core::array::from_fn::<f32, 11, _>(|k| k as f32 + 1.0));
     assert_eq!(T::from_components(&flat), t);
-    assert!(fits_lanes::<[f32; MAX_COMPONENTS]>() && !fits_lanes::<[f32; MAX_COMPONENTS + 1]>());
+    assert!(fits_lanes::<[f32; LANE_COMPONENTS]>() && !fits_lanes::<[f32; LANE_COMPONENTS + 1]>());
     assert!(fits_lanes::<()>(), "nothing to interpolate fits");
     // A hand-written field counts its components like any other.
     const { assert!(WithPair::COMPONENTS == 5 && <(f32, Pair)>::COMPONENTS == 3) };
