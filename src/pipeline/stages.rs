@@ -214,6 +214,9 @@ fn setup_chunk<V: Varyings, const DRIVER: bool>(
     if let Some(e) = edges.as_deref_mut() {
         e.clear();
     }
+    // One window position per shaded vertex: with the lengths known equal, the compiler drops
+    // the bounds checks of a triangle's varyings once its outcodes have been read.
+    assert_eq!(window.len(), shaded.len(), "a window position per shaded vertex");
     let mut stats = DrawStats::default();
     let (mut poly, mut scratch, mut win) = (Vec::new(), Vec::new(), Vec::new());
     let (mut mesa_poly, mut mesa_scratch) = (Vec::new(), Vec::new());
