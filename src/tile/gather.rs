@@ -69,12 +69,6 @@ impl Queue {
         }
     }
 
-    /// Component `c` of slot `k`.
-    #[inline(always)]
-    fn at(&mut self, c: usize, k: usize) -> &mut f32 {
-        &mut self.blocks[k / WIDE][c][k % WIDE]
-    }
-
     /// Adds one fragment whose varyings are `v` (fewer than eight wait before a push).
     #[inline(always)]
     fn push<V: Varyings>(&mut self, pixel: usize, input: FragmentIn, v: &V, built_ins: bool) {
@@ -108,9 +102,13 @@ impl Queue {
                 q.write_to_slice(&mut lanes[k..k + 4]);
             }
         } else {
-            for (c, q) in quad.iter().enumerate().take(V::COMPONENTS) {
-                for (l, q) in q.to_array().into_iter().enumerate() {
-                    *self.at(c, k + l) = q;
+            // The quad straddles the two blocks: each lane's block and place found once, then
+            // its components stored there.
+            for l in 0..4 {
+                let slot = k + l;
+                let (block, j) = (slot / WIDE, slot % WIDE);
+                for (lanes, q) in self.blocks[block].iter_mut().zip(quad).take(V::COMPONENTS) {
+                    lanes[j] = q[l];
                 }
             }
         }
