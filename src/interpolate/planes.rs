@@ -11,10 +11,10 @@ use glam::Vec4;
 
 use super::{MAX_COMPONENTS, Varyings};
 
-/// The most components a varyings type may have to be interpolated in lanes: every slide
-/// shader's fit (the chromatic one has 13). A larger type takes its own arithmetic, with the same
-/// bits; keeping the lane layouts this small (a triangle's planes are laid out again in every
-/// tile it touches, a row's in every span) is what they cost.
+/// The most components a varyings type may have to be interpolated in lanes (the slide shaders'
+/// all fit: the chromatic one has 13). A larger type takes its own arithmetic, with the same
+/// bits. The lane layouts are this small because they are laid out often: a triangle's planes
+/// in every tile it touches, a row's in every span.
 pub const LANE_COMPONENTS: usize = 16;
 
 /// Lane groups of four components.
