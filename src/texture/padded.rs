@@ -88,28 +88,14 @@ fn border_texel(map: &CubeMap, face: Face, i: i32, j: i32, seamless: bool) -> Ve
 
 #[cfg(test)]
 mod tests {
-    use super::*;
-
     /// Each channel plane holds, at every padded texel's index, that texel's channel (borders
-    /// and corners included), is built once, and is the same for both border kinds' copies as
-    /// their texels are.
+    /// and corners included), for both border kinds' copies, and is built once.
     #[test]
     fn a_plane_is_its_channel_of_every_padded_texel() {
-        let size = 5;
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let faces: Vec<Vec<u8>> = (0..6)
-            .map(|_| {
-                (0..size * size * 4)
-                    .map(|_| {
-                        seed ^= seed << 13;
-                        seed ^= seed >> 7;
-                        seed ^= seed << 17;
-                        (seed >> 56) as u8
-                    })
-                    .collect()
-            })
-            .collect();
-        let map = CubeMap::from_rgba8(size as u32, std::array::from_fn(|f| &faces[f][..])).unwrap();
+        // The procedural environment: its channels differ from texel to texel and from each
+        // other, so a plane of the wrong channel shows.
+        let map = crate::texture::environment::default_environment(16);
+        let size = map.size() as usize;
         for seamless in [false, true] {
             let padded = map.padded(seamless);
             assert_eq!(padded.texels.len(), 6 * (size + 2) * (size + 2));
