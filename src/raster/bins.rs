@@ -224,5 +224,5 @@ pub fn chunk_of<T>(chunks: &[Vec<T>], id: u32) -> &[T] {
 /// draw's edges).
 #[inline(always)]
 pub fn binned_in<T>(chunks: &[Vec<T>], id: u32) -> &T {
-    &chunks[(id >> CHUNK_BITS) as usize][(id & ((1 << CHUNK_BITS) - 1)) as usize]
+    &chunk_of(chunks, id)[(id & ((1 << CHUNK_BITS) - 1)) as usize]
 }
