@@ -161,10 +161,19 @@ impl CubeSampler<'_> {
     /// `texture` of eight directions, component-major: the same eight values as eight calls.
     #[inline(always)]
     pub(crate) fn texture_lanes8(&self, dirs: &Vec3x8) -> [Vec4; WIDE] {
-        match (self.level, self.model) {
-            #[cfg(target_arch = "x86_64")]
+        #[cfg(target_arch = "x86_64")]
+        if self.level == SimdLevel::Avx2 && self.model == FilterModel::Exact && has_avx2() {
             // SAFETY: the CPU has AVX2 (tested just before).
-            (SimdLevel::Avx2, FilterModel::Exact) if has_avx2() => unsafe { wide::sample8(self, dirs) },
+            return unsafe { wide::sample8(self, dirs) };
+        }
+        self.texture_narrow8(dirs)
+    }
+
+    /// [`Self::texture_lanes8`] below AVX2. Not inlined: inlined, its lanes were taken apart
+    /// for it in every caller, ahead of the AVX2 test (six instructions a sky pixel).
+    #[inline(never)]
+    fn texture_narrow8(&self, dirs: &Vec3x8) -> [Vec4; WIDE] {
+        match (self.level, self.model) {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: as for `texture_lanes`, SSE2 is part of the x86-64 baseline.
             (SimdLevel::Sse2 | SimdLevel::Avx2, FilterModel::Exact) => unsafe {
@@ -179,10 +188,18 @@ impl CubeSampler<'_> {
     /// Channel `c` (0..4) of `texture` along eight directions, as eight scalar calls.
     #[inline(always)]
     pub(crate) fn texture_channel_lanes8(&self, dirs: &Vec3x8, c: usize) -> Wide {
-        match (self.level, self.model) {
-            #[cfg(target_arch = "x86_64")]
+        #[cfg(target_arch = "x86_64")]
+        if self.level == SimdLevel::Avx2 && self.model == FilterModel::Exact && has_avx2() {
             // SAFETY: as for `texture_lanes8`.
-            (SimdLevel::Avx2, FilterModel::Exact) if has_avx2() => unsafe { wide::sample_channel8(self, dirs, c) },
+            return unsafe { wide::sample_channel8(self, dirs, c) };
+        }
+        self.texture_channel_narrow8(dirs, c)
+    }
+
+    /// [`Self::texture_channel_lanes8`] below AVX2, not inlined (as [`Self::texture_narrow8`]).
+    #[inline(never)]
+    fn texture_channel_narrow8(&self, dirs: &Vec3x8, c: usize) -> Wide {
+        match (self.level, self.model) {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: as for `texture_lanes`, SSE2 is part of the x86-64 baseline.
             (SimdLevel::Sse2 | SimdLevel::Avx2, FilterModel::Exact) => unsafe {
