@@ -14,7 +14,7 @@ use prism::fragment::FragmentIn;
 use prism::mesh::Vertex;
 use prism_shaders::arithmetic::{Arithmetic, Exact, Lavapipe, LlvmpipeGl, VertexArithmetic};
 use prism_shaders::glsl::SamplerCube;
-use prism_shaders::lanes::{Vec3x8, WIDE, Wide, from_fn8, map4};
+use prism_shaders::lanes::{WIDE, Wide, from_fn8, map4};
 use prism_shaders::{
     Chromatic, ChromaticLanes, ChromaticVaryings, Fresnel, FresnelLanes, FresnelVaryings, SurfaceVaryings, Transforms,
     VertexIn,
@@ -229,7 +229,6 @@ impl<S: Environment> Program<Vec2> for SkyProgram<'_, S> {
 
     #[inline(always)]
     fn fragment8(&self, _: &[FragmentIn; WIDE], ndc: &[Wide]) -> [Vec4; WIDE] {
-        let rays = from_fn8(|l| self.sky.ray(Vec2::new(ndc[0][l], ndc[1][l])));
-        self.env.texture8(&Vec3x8::from_lanes(&rays))
+        self.env.texture8(&self.sky.ray8(ndc[0], ndc[1]))
     }
 }

@@ -6,6 +6,8 @@ use prism_shaders::arithmetic::VertexArithmetic;
 use std::sync::Arc;
 
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+use prism_shaders::glsl8::{Vec4x8, div8, mat4_mul8};
+use prism_shaders::lanes::{Vec3x8, WIDE, Wide};
 use prism_shaders::{Light, Transforms};
 
 use prism::framebuffer::ColorFormat;
@@ -76,6 +78,22 @@ impl PreparedSky {
     pub fn ray(&self, ndc: Vec2) -> Vec3 {
         let p = self.inverse_projection * Vec4::new(ndc.x, ndc.y, 1.0, 1.0);
         p.truncate() / p.w
+    }
+
+    /// [`Self::ray`] of eight pixels, component-major: the same products and quotients lane by
+    /// lane.
+    #[inline(always)]
+    pub fn ray8(&self, x: Wide, y: Wide) -> Vec3x8 {
+        let p = mat4_mul8(
+            &self.inverse_projection,
+            &Vec4x8 {
+                x,
+                y,
+                z: [1.0; WIDE],
+                w: [1.0; WIDE],
+            },
+        );
+        div8(&p.truncate(), &p.w)
     }
 }
 

@@ -324,3 +324,53 @@ fn a_frame_into_recycled_buffers_is_a_frame_into_new_ones() {
         }
     }
 }
+
+/// The sky's rays eight at a time (its lane fragment stage) are its rays one at a time, bit for
+/// bit, for the scenes' projections at several sizes and for NDC on and off the screen: zeros of
+/// both signs, subnormals, the screen's edges, huge values, infinities and NaN.
+#[test]
+fn the_skys_rays_in_lanes_are_its_rays_one_at_a_time() {
+    use glam::Vec2;
+    let special = [
+        0.0,
+        -0.0,
+        1e-40,
+        -1e-40,
+        1.0,
+        -1.0,
+        0.999_999_94,
+        -0.3,
+        0.7,
+        3e38,
+        -3e38,
+        f32::INFINITY,
+        f32::NEG_INFINITY,
+        f32::NAN,
+    ];
+    let mut compared = 0;
+    for file in scene_files() {
+        let mut scene = Scene::load(&file).unwrap_or_else(|e| panic!("{e}"));
+        scene.background.sky = true;
+        for (w, h) in [(64, 64), (96, 40), (17, 203)] {
+            let mut p = render::prepare(&scene).unwrap();
+            p.set_size(w, h).unwrap();
+            let sky = p.sky.as_ref().expect("a sky");
+            let pairs: Vec<(f32, f32)> = special.iter().flat_map(|&x| special.map(|y| (x, y))).collect();
+            for (k, chunk) in pairs.chunks(8).enumerate() {
+                let mut lanes = [[0.0; 8]; 2];
+                for (l, &(x, y)) in chunk.iter().enumerate() {
+                    (lanes[0][l], lanes[1][l]) = (x, y);
+                }
+                let rays = sky.ray8(lanes[0], lanes[1]);
+                for l in 0..chunk.len() {
+                    let want = sky.ray(Vec2::new(lanes[0][l], lanes[1][l]));
+                    let got = rays.lane(l);
+                    let bits = |v: glam::Vec3| v.to_array().map(f32::to_bits);
+                    assert_eq!(bits(got), bits(want), "{} {w}x{h} group {k} lane {l}", file.display());
+                    compared += 1;
+                }
+            }
+        }
+    }
+    assert!(compared > 1000, "only {compared} rays compared");
+}
