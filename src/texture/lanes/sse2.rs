@@ -180,7 +180,6 @@ unsafe fn texels(sampler: &CubeSampler<'_>, face: __m128i, s: __m128, t: __m128)
     let size = sampler.map.size() as i32;
     let n = _mm_set1_ps(size as f32);
     let stride = size + 2;
-    let face = ints(face);
     let (i, j, a, b) = if sampler.filter == Filter::Nearest {
         // min(trunc(s·W), W − 1).
         let last = _mm_set1_epi32(size - 1);
@@ -201,10 +200,19 @@ unsafe fn texels(sampler: &CubeSampler<'_>, face: __m128i, s: __m128, t: __m128)
         _mm_madd_epi16(_mm_add_epi32(j, ones), _mm_set1_epi32(stride)),
         _mm_add_epi32(i, ones),
     );
-    let within = ints(within);
-    let face_len = stride as usize * stride as usize;
-    let at = |l: usize| face[l] as usize * face_len + within[l] as usize;
-    ([at(0), at(1), at(2), at(3)], a, b)
+    // Plus face·stride², in 32-bit lanes too: the sum is below 6·stride² < 2^31. SSE2 has no
+    // 32-bit `PMULLD`; `PMULUDQ` multiplies the even lanes and then the odd ones into 64-bit
+    // products, whose low halves are the products. (As `usize` arithmetic per lane the compiler
+    // vectorized the four 64-bit products, about 27 instructions a call.)
+    let face_len = _mm_set1_epi32(stride * stride);
+    let even = _mm_mul_epu32(face, face_len);
+    let odd = _mm_mul_epu32(_mm_srli_epi64::<32>(face), face_len);
+    let base = _mm_unpacklo_epi32(
+        _mm_shuffle_epi32::<0b00_00_10_00>(even),
+        _mm_shuffle_epi32::<0b00_00_10_00>(odd),
+    );
+    let k = ints(_mm_add_epi32(base, within));
+    (map4(k, |k| k as usize), a, b)
 }
 
 /// Four lookups of whole texels: the bilinear lerps per lane on RGBA, in the scalar order.
