@@ -85,7 +85,18 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 let (a, b) = rows[dy as usize];
                 (a..b).contains(&(qx + dx))
             });
-            if covered.contains(&true) {
+            if !covered.contains(&true) {
+                continue;
+            }
+            // Shader and lookups inlined into one function compiled for the SIMD level (for
+            // RGBA8; each copy compiles the shader again).
+            if C::FIXED_POINT {
+                let simd = self.ctx.simd;
+                simd.run(
+                    #[inline(always)]
+                    || self.shade_quad(color, tri, (qx, y0), covered, fragment),
+                );
+            } else {
                 self.shade_quad(color, tri, (qx, y0), covered, fragment);
             }
         }
@@ -93,6 +104,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
 
     /// Shades the quad whose lower-left pixel is `(qx, qy)`, `covered` saying which of its
     /// lanes the triangle covers, and writes the lanes that are not helpers.
+    #[inline(always)]
     fn shade_quad<C, FS>(
         &mut self,
         color: &mut C,
