@@ -418,6 +418,25 @@ impl<V: Varyings> Tile<'_, '_, V> {
         C: ColorStore + ?Sized,
         FS: FragmentStage<V>,
     {
+        // The shader and its lookups compiled for the SIMD level (for RGBA8), as on the lane path.
+        if C::FIXED_POINT {
+            let simd = self.ctx.simd;
+            simd.run(
+                #[inline(always)]
+                || self.shade_waiting_in(color, w, fragment),
+            );
+        } else {
+            self.shade_waiting_in(color, w, fragment);
+        }
+    }
+
+    /// [`Self::shade_waiting`]'s work.
+    #[inline(always)]
+    fn shade_waiting_in<C, FS>(&mut self, color: &mut C, w: &mut Waiting<V>, fragment: &FS)
+    where
+        C: ColorStore + ?Sized,
+        FS: FragmentStage<V>,
+    {
         let last = w.len - 1;
         let pick = |l: usize| l.min(last);
         let inputs = from_fn4(|l| w.inputs[pick(l)]);
