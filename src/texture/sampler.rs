@@ -151,8 +151,10 @@ pub struct CubeSampler<'a> {
     pub tie: FaceTie,
     /// What the zero direction samples.
     pub zero: ZeroDirection,
-    /// How four or eight lookups at once are done (the results are the same at every level).
-    pub level: SimdLevel,
+    /// How four or eight lookups at once are done (the results are the same at every level):
+    /// never a level this CPU lacks (`new` and `with_level` see to it), so that a lookup need
+    /// not test the CPU again.
+    pub(super) level: SimdLevel,
     /// The arithmetic of the weights, texels and lerps.
     pub model: FilterModel,
     /// Whether a single-channel lookup filters that channel only (on by default). Off, it
@@ -241,9 +243,20 @@ impl<'a> CubeSampler<'a> {
         CubeSampler::new(map, Filter::Linear, true)
     }
 
-    /// This sampler with four-lane lookups done at `level`.
+    /// This sampler with four- and eight-lane lookups done at `level`, or at the best level
+    /// this CPU has where it lacks `level`.
     pub fn with_level(self, level: SimdLevel) -> Self {
+        let level = if SimdLevel::available().contains(&level) {
+            level
+        } else {
+            SimdLevel::best()
+        };
         CubeSampler { level, ..self }
+    }
+
+    /// The level its lookups in lanes are done at.
+    pub fn level(&self) -> SimdLevel {
+        self.level
     }
 
     /// This sampler with the tie rule `tie`.

@@ -211,3 +211,21 @@ fn every_level_is_listed_and_named() {
         assert!(!l.name().is_empty());
     }
 }
+
+/// A sampler's level is never one the CPU lacks (its eight-lane lookups take the AVX2 kernel
+/// without testing the CPU again): asked for a level it lacks, it takes the best it has.
+#[test]
+fn a_sampler_takes_only_a_level_its_cpu_has() {
+    let map = random_map(4, 1);
+    let available = SimdLevel::available();
+    assert!(available.contains(&CubeSampler::new(&map, Filter::Linear, true).level()));
+    for level in [SimdLevel::Scalar, SimdLevel::Sse2, SimdLevel::Avx2] {
+        let got = CubeSampler::new(&map, Filter::Linear, true).with_level(level).level();
+        let want = if available.contains(&level) {
+            level
+        } else {
+            SimdLevel::best()
+        };
+        assert_eq!(got, want, "{level:?}");
+    }
+}

@@ -110,8 +110,7 @@ impl SimdLevel {
     }
 }
 
-/// Whether this CPU has AVX2 (always false off x86-64): a load of std's cached answer, inlined
-/// into each lookup's dispatch.
+/// Whether this CPU has AVX2 (always false off x86-64): a load of std's cached answer.
 #[inline(always)]
 fn has_avx2() -> bool {
     #[cfg(target_arch = "x86_64")]
@@ -162,8 +161,9 @@ impl CubeSampler<'_> {
     #[inline(always)]
     pub(crate) fn texture_lanes8(&self, dirs: &Vec3x8) -> [Vec4; WIDE] {
         #[cfg(target_arch = "x86_64")]
-        if self.level == SimdLevel::Avx2 && self.model == FilterModel::Exact && has_avx2() {
-            // SAFETY: the CPU has AVX2 (tested just before).
+        if self.level == SimdLevel::Avx2 && self.model == FilterModel::Exact {
+            debug_assert!(has_avx2(), "a sampler's level is one its CPU has");
+            // SAFETY: a sampler's level is never one the CPU lacks (`CubeSampler::with_level`).
             return unsafe { wide::sample8(self, dirs) };
         }
         self.texture_narrow8(dirs)
@@ -189,7 +189,8 @@ impl CubeSampler<'_> {
     #[inline(always)]
     pub(crate) fn texture_channel_lanes8(&self, dirs: &Vec3x8, c: usize) -> Wide {
         #[cfg(target_arch = "x86_64")]
-        if self.level == SimdLevel::Avx2 && self.model == FilterModel::Exact && has_avx2() {
+        if self.level == SimdLevel::Avx2 && self.model == FilterModel::Exact {
+            debug_assert!(has_avx2(), "a sampler's level is one its CPU has");
             // SAFETY: as for `texture_lanes8`.
             return unsafe { wide::sample_channel8(self, dirs, c) };
         }
