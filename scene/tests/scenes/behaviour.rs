@@ -362,8 +362,8 @@ fn the_skys_rays_in_lanes_are_its_rays_one_at_a_time() {
                     (lanes[0][l], lanes[1][l]) = (x, y);
                 }
                 let rays = sky.ray8(lanes[0], lanes[1]);
-                for l in 0..chunk.len() {
-                    let want = sky.ray(Vec2::new(lanes[0][l], lanes[1][l]));
+                for (l, &(x, y)) in chunk.iter().enumerate() {
+                    let want = sky.ray(Vec2::new(x, y));
                     let got = rays.lane(l);
                     let bits = |v: glam::Vec3| v.to_array().map(f32::to_bits);
                     assert_eq!(bits(got), bits(want), "{} {w}x{h} group {k} lane {l}", file.display());
