@@ -233,17 +233,17 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let simd = self.ctx.simd;
         match (test, less && test, early || !test) {
             (_, _, false) => self.reference_triangles::<C, FS>(color, list, setup, fragment),
-            (true, true, true) if C::FIXED_POINT => simd.run(
+            (true, true, true) => at_level::<C, _>(
+                simd,
                 #[inline(always)]
                 || self.gathered_spans::<C, FS, true, true>(color, list, setup, fragment),
             ),
-            (true, true, true) => self.gathered_spans::<C, FS, true, true>(color, list, setup, fragment),
             (true, false, true) => self.gathered_spans::<C, FS, true, false>(color, list, setup, fragment),
-            (false, _, true) if C::FIXED_POINT => simd.run(
+            (false, _, true) => at_level::<C, _>(
+                simd,
                 #[inline(always)]
                 || self.gathered_spans::<C, FS, false, false>(color, list, setup, fragment),
             ),
-            (false, _, true) => self.gathered_spans::<C, FS, false, false>(color, list, setup, fragment),
         }
     }
 
@@ -332,6 +332,14 @@ impl<V: Varyings> Tile<'_, '_, V> {
         }
         self.stats += n;
     }
+}
+
+/// `f`, with the shader and the lookups it inlines, compiled for `simd` where the colour format
+/// is RGBA8 (each such copy compiles the shader again; float colour keeps the baseline copy).
+/// `f` must be an `#[inline(always)]` closure, so that it is compiled into the level's entry.
+#[inline(always)]
+fn at_level<C: ColorStore + ?Sized, R>(simd: SimdLevel, f: impl FnOnce() -> R) -> R {
+    if C::FIXED_POINT { simd.run(f) } else { f() }
 }
 
 /// What one fragment's record adds to the counts (the covered count aside).

@@ -15,7 +15,7 @@ use glam::Vec4;
 use prism_shaders::lanes::from_fn4;
 
 use super::reference::record;
-use super::{SetUp, ShadingPath, Tile, counts_of, gather};
+use super::{SetUp, ShadingPath, Tile, at_level, counts_of, gather};
 use crate::depth::{clamp_to_range, test_and_write};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
@@ -418,16 +418,11 @@ impl<V: Varyings> Tile<'_, '_, V> {
         C: ColorStore + ?Sized,
         FS: FragmentStage<V>,
     {
-        // The shader and its lookups compiled for the SIMD level (for RGBA8), as on the lane path.
-        if C::FIXED_POINT {
-            let simd = self.ctx.simd;
-            simd.run(
-                #[inline(always)]
-                || self.shade_waiting_in(color, w, fragment),
-            );
-        } else {
-            self.shade_waiting_in(color, w, fragment);
-        }
+        at_level::<C, _>(
+            self.ctx.simd,
+            #[inline(always)]
+            || self.shade_waiting_in(color, w, fragment),
+        );
     }
 
     /// [`Self::shade_waiting`]'s work.

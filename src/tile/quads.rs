@@ -18,8 +18,8 @@
 use glam::Vec4;
 use prism_shaders::lanes::{from_fn4, map4};
 
-use super::Tile;
 use super::reference::record;
+use super::{Tile, at_level};
 use crate::depth::clamp_to_range;
 use crate::draw::QUAD_ORDER;
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
@@ -85,19 +85,12 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 let (a, b) = rows[dy as usize];
                 (a..b).contains(&(qx + dx))
             });
-            if !covered.contains(&true) {
-                continue;
-            }
-            // Shader and lookups inlined into one function compiled for the SIMD level (for
-            // RGBA8; each copy compiles the shader again).
-            if C::FIXED_POINT {
-                let simd = self.ctx.simd;
-                simd.run(
+            if covered.contains(&true) {
+                at_level::<C, _>(
+                    self.ctx.simd,
                     #[inline(always)]
                     || self.shade_quad(color, tri, (qx, y0), covered, fragment),
                 );
-            } else {
-                self.shade_quad(color, tri, (qx, y0), covered, fragment);
             }
         }
     }

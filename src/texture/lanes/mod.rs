@@ -170,7 +170,7 @@ impl CubeSampler<'_> {
     }
 
     /// [`Self::texture_lanes8`] below AVX2. Not inlined: inlined, its lanes were taken apart
-    /// for it in every caller, ahead of the AVX2 test (six instructions a sky pixel).
+    /// for it in every caller, ahead of the AVX2 test (eight instructions a sky pixel).
     #[inline(never)]
     fn texture_narrow8(&self, dirs: &Vec3x8) -> [Vec4; WIDE] {
         match (self.level, self.model) {
