@@ -228,8 +228,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let (test, less) = (st.depth.test, st.depth.func == CompareFunc::Less);
         debug_assert!(self.traced.is_none(), "a traced draw takes the reference path");
         // The lane loop, shader and lookups inlined into one function compiled for the level;
-        // that second copy only for RGBA8 in the depth modes of opaque, translucent and sky
-        // draws (each copy compiles the loop and the shader again).
+        // that second copy only in the depth modes of opaque and translucent draws (`LESS`) and
+        // of the sky drawn first (no test): each copy compiles the loop and the shader again.
         let simd = self.ctx.simd;
         match (test, less && test, early || !test) {
             (_, _, false) => self.reference_triangles::<C, FS>(color, list, setup, fragment),

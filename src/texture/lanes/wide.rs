@@ -9,7 +9,7 @@
 //! lanes' RGBA in one register.
 //!
 //! These functions are `#[target_feature(enable = "avx2")]`: they may be called only on a CPU
-//! with AVX2, which the dispatch checks.
+//! with AVX2, which a sampler's level guarantees (`CubeSampler::with_level`).
 
 use std::arch::x86_64::*;
 
