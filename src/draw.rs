@@ -79,6 +79,13 @@ pub trait Program<A>: Sync {
     /// whole quads through [`fragment4`](Self::fragment4), its lanes always one quad in
     /// [`QUAD_ORDER`], helper lanes included: see [`Draw::with_quads`].
     const QUADS: bool = false;
+
+    /// Whether, for a quad program, [`fragment8`](Self::fragment8) is a lane-wide form that
+    /// shades two quads at once, lanes 0–3 and 4–7, each in [`QUAD_ORDER`] with its own
+    /// derivatives (a mipmapped sampler's eight-lane lookups are two quads' lookups). Then the
+    /// fast path shades a tile's quads two at a time. It must return exactly what
+    /// [`fragment4`](Self::fragment4) returns on each quad, which the default `fragment8` does.
+    const QUAD_PAIRS: bool = false;
 }
 
 /// Eight fragments' component-major varyings shaded by a stage four lanes wide: `four` is
@@ -209,6 +216,7 @@ impl<A, P: Program<A>> FragmentStage<P::Varyings> for FragmentsOf<'_, A, P> {
     type Output = P::Output;
     const LANES: bool = P::LANES;
     const QUADS: bool = P::QUADS;
+    const QUAD_PAIRS: bool = P::QUAD_PAIRS;
     const BUILT_INS: bool = P::BUILT_INS;
 
     #[inline(always)]

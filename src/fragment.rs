@@ -20,6 +20,9 @@ pub(crate) trait FragmentStage<V>: Sync {
     /// Whether [`shade4`](Self::shade4) must be given whole 2×2 quads
     /// ([`crate::Program::QUADS`]).
     const QUADS: bool;
+    /// Whether [`shade8`](Self::shade8) of a quad stage is a lane-wide form of two quads
+    /// ([`crate::Program::QUAD_PAIRS`]).
+    const QUAD_PAIRS: bool;
     /// Whether the stage reads its [`FragmentIn`]s ([`crate::Program::BUILT_INS`]).
     const BUILT_INS: bool;
     /// Shades one fragment.

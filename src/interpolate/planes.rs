@@ -4,7 +4,7 @@
 //! [`row_start`](VaryingPlanes::row_start) once per row, [`pixel`](VaryingPlanes::pixel) per
 //! pixel. The fast path evaluates the same planes as [`LanePlanes`] (laid out once per triangle
 //! and tile): a [`LaneRow`] per span, then one pixel ([`LaneRow::pixel`]) or four pixels at once
-//! ([`LaneRow::quad`], component-major). Every route computes `(c + dy·j + dx·i)·w` in the
+//! ([`LaneRow::quad`], component-major), or a 2×2 quad ([`LanePlanes::quad_at`]). Every route computes `(c + dy·j + dx·i)·w` in the
 //! same order of operations, so all give the same bits.
 
 use glam::Vec4;
@@ -180,6 +180,22 @@ impl LanePlanes {
             *r = self.c[k] + self.dy[k] * j;
         }
         LaneRow { start, dx: self.dx }
+    }
+
+    /// A 2×2 quad's varyings, lane `l` at offsets `(i[l], j[l])` with its `w[l]`, written
+    /// component-major to lanes `h..h + 4` of `out` (`out[c][h + l]`): `(c + dy·j + dx·i)·w`,
+    /// the arithmetic of [`VaryingPlanes::row_start`] then [`VaryingPlanes::pixel`] lane for
+    /// lane, so that a quad's two rows need no row of their own.
+    #[inline(always)]
+    pub fn quad_at<V: Varyings>(&self, (i, j, w): (Vec4, Vec4, Vec4), out: &mut [[f32; 8]], h: usize) {
+        debug_assert!(fits_lanes::<V>(), "a quad of a type that does not fit the lanes");
+        let arrays = |v: &[Vec4; GROUPS]| v.map(|v| v.to_array());
+        let (c, dx, dy) = (arrays(&self.c), arrays(&self.dx), arrays(&self.dy));
+        for (k, out) in out.iter_mut().enumerate().take(V::COMPONENTS) {
+            let (g, m) = (k / 4, k % 4);
+            let start = Vec4::splat(c[g][m]) + Vec4::splat(dy[g][m]) * j;
+            ((start + Vec4::splat(dx[g][m]) * i) * w).write_to_slice(&mut out[h..h + 4]);
+        }
     }
 }
 

@@ -31,11 +31,14 @@
 //! A lookup outside a quad ([`SamplerCube::texture`]: one fragment alone, a vertex shader)
 //! has no derivatives and reads the base level. The four-lane forms
 //! ([`SamplerCube::texture4`]) are the quad forms: they must be given one quad's lanes, which
-//! is what a program shaded by quads ([`crate::Draw::with_quads`]) gets.
+//! is what a program shaded by quads ([`crate::Draw::with_quads`]) gets. The eight-lane forms
+//! ([`SamplerCube::texture8`]) take two quads, lanes 0–3 and 4–7, each with its own level of
+//! detail: the values of two four-lane lookups. Where the two quads read the same levels, each
+//! level is one eight-lane lookup.
 
 use glam::{Vec3, Vec4};
 use prism_shaders::SamplerCube;
-use prism_shaders::lanes::{from_fn4, map4};
+use prism_shaders::lanes::{Vec3x8, WIDE, Wide, from_fn4, from_fn8, map4};
 
 use super::Face;
 use super::cubemap::CubeMap;
@@ -319,5 +322,74 @@ impl SamplerCube for MipSampler<'_> {
         }
         let second = self.level_sampler(d2).texture_channel4(dirs, channel);
         from_fn4(|l| self.blend_channel(f, first[l], second[l]))
+    }
+
+    /// Two quads' lookups, lanes 0–3 and 4–7 (each in [`crate::QUAD_ORDER`]): the values of
+    /// [`texture4`](Self::texture4) on each.
+    #[inline(always)]
+    fn texture8(&self, dirs: &Vec3x8) -> [Vec4; WIDE] {
+        self.pair(
+            dirs,
+            |s| s.texture8(dirs),
+            |s, q| s.texture4(q),
+            |q| self.texture4(q),
+            |f, a, b| self.blend(f, a, b),
+        )
+    }
+
+    /// Channel `channel` of [`texture8`](Self::texture8), component-major.
+    #[inline(always)]
+    fn texture_channel8(&self, dirs: &Vec3x8, channel: usize) -> Wide {
+        self.pair(
+            dirs,
+            |s| s.texture_channel8(dirs, channel),
+            |s, q| s.texture_channel4(q, channel),
+            |q| self.texture_channel4(q, channel),
+            |f, a, b| self.blend_channel(f, a, b),
+        )
+    }
+}
+
+impl MipSampler<'_> {
+    /// Two quads' lookups (lanes 0–3 and 4–7 of `dirs`). Where the quads' first levels are
+    /// the same: `eight` on it, then the second level (`eight` where both quads blend it,
+    /// `four` where one does), each lane blended by its quad's weight as
+    /// [`texture4`](SamplerCube::texture4) blends. Otherwise `quad` (the whole four-lane
+    /// lookup) on each quad.
+    #[inline(always)]
+    fn pair<T: Copy>(
+        &self,
+        dirs: &Vec3x8,
+        eight: impl Fn(CubeSampler<'_>) -> [T; WIDE],
+        four: impl Fn(CubeSampler<'_>, [&Vec3; 4]) -> [T; 4],
+        quad: impl Fn([&Vec3; 4]) -> [T; 4],
+        blend: impl Fn(f32, T, T) -> T,
+    ) -> [T; WIDE] {
+        // Written out: through `array::map` these were calls, outside the SIMD level's copy.
+        let quad_at = |h: usize| [dirs.lane(h), dirs.lane(h + 1), dirs.lane(h + 2), dirs.lane(h + 3)];
+        let quads = [quad_at(0), quad_at(4)];
+        let (a1, a2, fa) = self.quad_levels(quads[0].each_ref());
+        let (b1, b2, fb) = self.quad_levels(quads[1].each_ref());
+        let joined = |[a, b]: [[T; 4]; 2]| [a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]];
+        if a1 != b1 {
+            return joined([quad(quads[0].each_ref()), quad(quads[1].each_ref())]);
+        }
+        let first = eight(self.level_sampler(a1));
+        let second = match (fa != 0.0, fb != 0.0) {
+            (false, false) => return first,
+            // Both blend level `a1 + 1` (`levels_at`).
+            (true, true) => eight(self.level_sampler(a2)),
+            (true, false) => joined([four(self.level_sampler(a2), quads[0].each_ref()), [first[4]; 4]]),
+            (false, true) => joined([[first[0]; 4], four(self.level_sampler(b2), quads[1].each_ref())]),
+        };
+        debug_assert!(fa == 0.0 || fb == 0.0 || a2 == b2, "a weight blends the next level");
+        from_fn8(|l| {
+            let f = if l < 4 { fa } else { fb };
+            if f == 0.0 {
+                first[l]
+            } else {
+                blend(f, first[l], second[l])
+            }
+        })
     }
 }

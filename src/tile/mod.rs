@@ -30,6 +30,7 @@ mod fast;
 mod gather;
 mod multisample;
 mod multisample_quads;
+mod quad_pairs;
 mod quads;
 mod reference;
 

@@ -11,21 +11,24 @@
 //! neighbours' differences exist, but nothing of it is tested, written or counted. The other
 //! lanes then go through the reference path's steps 5–7 (`reference.rs`) one by one.
 //!
-//! There is one quad path, not a reference and a fast one: the quad is the unit the
-//! derivatives are defined over, so both [`super::ShadingPath`]s draw quad programs here, and
-//! a traced pixel is recorded here with what its quad gave it.
+//! Both [`super::ShadingPath`]s draw quad programs here, since the quad is the unit the
+//! derivatives are defined over, and a traced pixel is recorded here with what its quad gave
+//! it. The fast path shades two quads at a time where the program has an eight-lane form for
+//! them (`quad_pairs.rs`); the reference path, and every draw that models a driver's
+//! interpolation, shades each quad as it comes.
 
 use glam::Vec4;
 use prism_shaders::lanes::{from_fn4, map4};
 
+use super::quad_pairs::Pair;
 use super::reference::record;
-use super::{Tile, at_level};
+use super::{ShadingPath, Tile, at_level};
 use crate::depth::clamp_to_range;
 use crate::draw::QUAD_ORDER;
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
-use crate::interpolate::Varyings;
 use crate::interpolate::driver::DriverFrame;
+use crate::interpolate::{LanePlanes, Varyings, fits_lanes};
 use crate::raster::{TILE, binned, chunk_of, spans};
 use crate::setup::SetupTriangle;
 use crate::trace::DepthOutcome;
@@ -45,35 +48,59 @@ impl<V: Varyings> Tile<'_, '_, V> {
         C: ColorStore + ?Sized,
         FS: FragmentStage<V>,
     {
+        let pairs =
+            FS::QUAD_PAIRS && fits_lanes::<V>() && self.ctx.path == ShadingPath::Fast && self.ctx.driver.is_none();
+        let mut pair = pairs.then(Pair::new);
         for &t in list {
             let tri = binned(setup, t);
+            let planes = if pairs {
+                tri.planes.to_lanes()
+            } else {
+                LanePlanes::UNUSED
+            };
+            let tri = (tri, &planes);
             // The lower row of a quad row, waiting for the row above it.
             let mut lower: Option<(i32, Span)> = None;
-            spans(tri, chunk_of(self.walks, t), self.rect, |y, x0, x1| {
+            spans(tri.0, chunk_of(self.walks, t), self.rect, |y, x0, x1| {
                 self.stats.fragments_covered += (x1 - x0) as u64;
                 let y0 = y & !1;
                 if let Some((ly, span)) = lower.take() {
                     if ly == y0 {
-                        self.quad_row(color, tri, y0, [span, (x0, x1)], fragment);
+                        self.quad_row(color, tri, y0, [span, (x0, x1)], fragment, &mut pair);
                         return;
                     }
-                    self.quad_row(color, tri, ly, [span, (0, 0)], fragment);
+                    self.quad_row(color, tri, ly, [span, (0, 0)], fragment, &mut pair);
                 }
                 if y == y0 {
                     lower = Some((y0, (x0, x1)));
                 } else {
-                    self.quad_row(color, tri, y0, [(0, 0), (x0, x1)], fragment);
+                    self.quad_row(color, tri, y0, [(0, 0), (x0, x1)], fragment, &mut pair);
                 }
             });
             if let Some((ly, span)) = lower {
-                self.quad_row(color, tri, ly, [span, (0, 0)], fragment);
+                self.quad_row(color, tri, ly, [span, (0, 0)], fragment, &mut pair);
             }
+        }
+        if let Some(pair) = pair.as_mut().filter(|p| p.waiting()) {
+            at_level::<C, _>(
+                self.ctx.simd,
+                #[inline(always)]
+                || self.shade_alone(color, pair, fragment),
+            );
         }
     }
 
-    /// The quads of rows `y0` and `y0 + 1` of `tri` whose spans are `rows` (lower, upper).
-    fn quad_row<C, FS>(&mut self, color: &mut C, tri: &SetupTriangle<V>, y0: i32, rows: [Span; 2], fragment: &FS)
-    where
+    /// The quads of rows `y0` and `y0 + 1` of `tri` whose spans are `rows` (lower, upper),
+    /// into `pair` where quads are shaded two at a time.
+    fn quad_row<'s, C, FS>(
+        &mut self,
+        color: &mut C,
+        tri: (&'s SetupTriangle<V>, &LanePlanes),
+        y0: i32,
+        rows: [Span; 2],
+        fragment: &FS,
+        pair: &mut Option<Pair<'s, V>>,
+    ) where
         C: ColorStore + ?Sized,
         FS: FragmentStage<V>,
     {
@@ -85,12 +112,20 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 let (a, b) = rows[dy as usize];
                 (a..b).contains(&(qx + dx))
             });
-            if covered.contains(&true) {
-                at_level::<C, _>(
+            if !covered.contains(&true) {
+                continue;
+            }
+            match pair {
+                Some(pair) => at_level::<C, _>(
                     self.ctx.simd,
                     #[inline(always)]
-                    || self.shade_quad(color, tri, (qx, y0), covered, fragment),
-                );
+                    || self.pair_quad(color, tri, (qx, y0), covered, fragment, pair),
+                ),
+                None => at_level::<C, _>(
+                    self.ctx.simd,
+                    #[inline(always)]
+                    || self.shade_quad(color, tri.0, (qx, y0), covered, fragment),
+                ),
             }
         }
     }
@@ -135,13 +170,14 @@ impl<V: Varyings> Tile<'_, '_, V> {
             [&inputs[0].1, &inputs[1].1, &inputs[2].1, &inputs[3].1],
         );
         for (l, output) in outputs.into_iter().enumerate().filter(|&(l, _)| live[l]) {
-            self.finish_lane(color, tri, pixel(l), &inputs[l], output, early);
+            let (input, varyings) = &inputs[l];
+            self.finish_lane(color, tri, pixel(l), (input, || *varyings), output, early);
         }
     }
 
     /// The tile index of window pixel `(x, y)`.
     #[inline(always)]
-    fn index(&self, (x, y): (i32, i32)) -> usize {
+    pub(super) fn index(&self, (x, y): (i32, i32)) -> usize {
         (y - self.rect[1]) as usize * TILE + (x - self.rect[0]) as usize
     }
 
@@ -183,14 +219,14 @@ impl<V: Varyings> Tile<'_, '_, V> {
     }
 
     /// Steps 5–7 of one lane that is not a helper, at window pixel `(x, y)`, from its shading
-    /// `output`: the depth write after an early test or the late test, blending, the store and
+    /// `output` (its varyings are read only for a trace): the depth write after an early test or the late test, blending, the store and
     /// the coverage id; counted, and recorded when it is the traced pixel.
-    fn finish_lane<C, O>(
+    pub(super) fn finish_lane<C, O>(
         &mut self,
         color: &mut C,
         tri: &SetupTriangle<V>,
         (x, y): (i32, i32),
-        (input, varyings): &(FragmentIn, V),
+        (input, varyings): (&FragmentIn, impl FnOnce() -> V),
         output: O,
         early: bool,
     ) where
@@ -201,7 +237,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let (k, z) = (self.index((x, y)), input.frag_coord.z);
         let mut r = (self.traced == Some((x, y))).then(|| {
             let (i, j) = ((x - tri.bbox[0]) as f32, (y - tri.bbox[1]) as f32);
-            record(tri, *varyings, (i, j), z, st.depth.test.then(|| self.depth[k]))
+            record(tri, varyings(), (i, j), z, st.depth.test.then(|| self.depth[k]))
         });
         self.stats.fragments_shaded += 1;
         let Some((src, frag_depth)) = output.resolve() else {

@@ -1,7 +1,7 @@
 //! Mipmapped cube maps: the levels (the box filter, exactly), the level of detail of a quad
 //! against closed forms and an f64 numerical derivative (the spec's, and Mesa gallivm's), the
-//! level blend, and the four-lane quad lookups bit for bit against the scalar ones at every
-//! SIMD level.
+//! level blend, and the four- and eight-lane quad lookups bit for bit against the scalar ones
+//! at every SIMD level.
 
 use glam::{DVec3, Vec3, Vec4};
 use prism::texture::{
@@ -9,6 +9,7 @@ use prism::texture::{
     levels_at, quad_lod, quad_lod_gallivm,
 };
 use prism_shaders::SamplerCube;
+use prism_shaders::lanes::Vec3x8;
 
 use crate::common::{Rng, random_map};
 
@@ -390,4 +391,66 @@ fn quad_lanes_equal_the_scalar_quad_lookups_at_every_level() {
         }
     }
     assert!(compared >= 96_000, "{compared}");
+}
+
+/// A second quad for an eight-lane lookup beside `q`: `q` itself, `q` moved by a fraction of
+/// its own steps (most often the same levels, another weight), or another adversarial quad.
+fn neighbour_quad(rng: &mut Rng, q: &[Vec3; 4]) -> [Vec3; 4] {
+    match rng.next_u64() % 3 {
+        0 => *q,
+        1 => {
+            let shift = (q[1] - q[0]) * rng.range(0.0, 2.0) as f32;
+            q.map(|d| d + shift)
+        }
+        _ => adversarial_quad(rng),
+    }
+}
+
+#[test]
+fn two_quads_in_eight_lanes_are_each_quad_alone_at_every_level() {
+    let maps = [1, 3, 64, 256].map(|size| random_map(size, u64::from(size) + 5));
+    let (mut compared, mut shared) = (0usize, 0usize);
+    for level in SimdLevel::available() {
+        for map in &maps {
+            let levels = MipLevels::new(map);
+            for seamless in [false, true] {
+                for model in [FilterModel::Exact, FilterModel::MesaFloat] {
+                    let sampler = CubeSampler::new(map, Filter::Linear, seamless).with_model(model);
+                    let mip = MipSampler::new(sampler.with_level(level), &levels);
+                    let reference = MipSampler::new(sampler.with_level(SimdLevel::Scalar), &levels);
+                    let mut rng = Rng(u64::from(map.size()) * 17 + seamless as u64);
+                    (compared, shared) = level.run(|| {
+                        for _ in 0..2_000 {
+                            let a = adversarial_quad(&mut rng);
+                            let b = neighbour_quad(&mut rng, &a);
+                            let lanes: [Vec3; 8] = std::array::from_fn(|l| if l < 4 { a[l] } else { b[l - 4] });
+                            let wide = Vec3x8::from_lanes(&lanes);
+                            let want = [a, b].map(|q| reference.texture_quad(refs(&q)));
+                            let got = mip.texture8(&wide);
+                            let bits = |v: Vec4| v.to_array().map(f32::to_bits);
+                            for l in 0..8 {
+                                assert_eq!(bits(got[l]), bits(want[l / 4][l % 4]), "{level:?} lane {l} {lanes:?}");
+                            }
+                            let channel = (rng.next_u64() % 5) as usize;
+                            let got = mip.texture_channel8(&wide, channel);
+                            for l in 0..8 {
+                                let want = want[l / 4][l % 4].to_array().get(channel).copied().unwrap_or(0.0);
+                                assert_eq!(got[l].to_bits(), want.to_bits(), "{level:?} lane {l} channel {channel}");
+                            }
+                            let (a1, _, _) = reference.quad_levels(refs(&a));
+                            let (b1, _, _) = reference.quad_levels(refs(&b));
+                            shared += usize::from(a1 == b1);
+                        }
+                        (compared + 2_000, shared)
+                    });
+                }
+            }
+        }
+    }
+    assert!(compared >= 96_000, "{compared}");
+    // Both branches are taken often: the quads on one first level (one lookup a level) and not.
+    assert!(
+        shared > compared / 4 && shared < compared * 9 / 10,
+        "{shared} of {compared}"
+    );
 }

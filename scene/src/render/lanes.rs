@@ -24,8 +24,9 @@ use super::PreparedSky;
 use super::frame::{attributes, with_opacity};
 
 /// The environment as the frame's programs sample it, and whether its four-lane lookups take
-/// a level of detail from their lanes: then the lanes must be one 2×2 quad, and the programs
-/// that use them are shaded by quads ([`Program::QUADS`]).
+/// a level of detail from their lanes: then the lanes must be one 2×2 quad, and its eight-lane
+/// lookups two quads (lanes 0–3 and 4–7), and the programs that use them are shaded by quads
+/// ([`Program::QUADS`]), two at a time where they can be ([`Program::QUAD_PAIRS`]).
 pub trait Environment: SamplerCube + Sync {
     /// Whether the four-lane lookups are quad lookups (a mipmapped sampler).
     const QUADS: bool = false;
@@ -154,6 +155,8 @@ impl<Sh: LaneShader, S: Environment> Program<Vertex> for LaneProgram<'_, Sh, S> 
     type Output = Vec4;
     const LANES: bool = true;
     const QUADS: bool = S::QUADS;
+    // A quad environment's eight-lane lookups are two quads' (`Environment`).
+    const QUAD_PAIRS: bool = S::QUADS;
     // The slide shaders and the sky read no gl_FragCoord, gl_FrontFacing or gl_PrimitiveID.
     const BUILT_INS: bool = false;
 
@@ -207,6 +210,8 @@ impl<S: Environment> Program<Vec2> for SkyProgram<'_, S> {
     type Output = Vec4;
     const LANES: bool = true;
     const QUADS: bool = S::QUADS;
+    // A quad environment's eight-lane lookups are two quads' (`Environment`).
+    const QUAD_PAIRS: bool = S::QUADS;
     // The slide shaders and the sky read no gl_FragCoord, gl_FrontFacing or gl_PrimitiveID.
     const BUILT_INS: bool = false;
 

@@ -17,6 +17,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use glam::{Vec3, Vec4};
 use prism_shaders::SamplerCube;
+use prism_shaders::lanes::{Vec3x8, WIDE, Wide, from_fn4, from_fn8};
 use serde::Serialize;
 
 use prism::draw::{Draw, Program};
@@ -295,6 +296,17 @@ impl<const QUADS: bool> SamplerCube for Recording<'_, QUADS> {
             return self.quad(dirs, Some(channel)).map(|v| v[channel]);
         }
         dirs.map(|d| self.texture_channel(*d, channel))
+    }
+    // Two quads, lanes 0–3 and 4–7, as the environment's eight-lane lookups are.
+    fn texture8(&self, dirs: &Vec3x8) -> [Vec4; WIDE] {
+        let [a, b] = [0, 4].map(|h| from_fn4(|l| dirs.lane(h + l)));
+        let [a, b] = [a, b].map(|q| self.texture4(q.each_ref()));
+        from_fn8(|l| if l < 4 { a[l] } else { b[l - 4] })
+    }
+    fn texture_channel8(&self, dirs: &Vec3x8, channel: usize) -> Wide {
+        let [a, b] = [0, 4].map(|h| from_fn4(|l| dirs.lane(h + l)));
+        let [a, b] = [a, b].map(|q| self.texture_channel4(q.each_ref(), channel));
+        from_fn8(|l| if l < 4 { a[l] } else { b[l - 4] })
     }
 }
 

@@ -1,36 +1,86 @@
 //! Programs shaded by quads (`Draw::with_quads`): with a fragment stage that ignores its
-//! neighbours they draw exactly what the reference path draws, and the quads are GL's: aligned
-//! to even pixels, lanes in `QUAD_ORDER`, helper lanes interpolated at their own centres.
+//! neighbours they draw exactly what the reference path draws, one quad at a time or two
+//! (`Program::QUAD_PAIRS`), and the quads are GL's: aligned to even pixels, lanes in
+//! `QUAD_ORDER`, helper lanes interpolated at their own centres.
 
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use glam::{Vec2, Vec4};
+use prism::draw::by_fours;
 use prism::framebuffer::{ColorFormat, Framebuffer};
+use prism::interpolate::Varyings;
 use prism::state::{Interpolation, State};
-use prism::{Draw, FragmentIn, Pipeline, QUAD_ORDER, ShadingPath};
+use prism::{Draw, FragmentIn, Pipeline, Program, QUAD_ORDER, Quads, ShadingPath};
+use prism_shaders::lanes::{WIDE, Wide, from_fn4};
 
 use super::{Leaves, Path, cases, draw_case, leaves, random_triangles, show, target, vary};
 
-/// The case's draw with a quad program whose lanes do not look at each other.
-fn draw_case_by_quads(geo: &(Vec<Vec4>, Vec<u32>), case: super::Case, part: usize, path: ShadingPath) -> Leaves {
+/// A quad program whose eight-lane form shades two quads (its quad form on lanes 0–3, then on
+/// 4–7), counting the pairs.
+struct Paired<'a, P>(P, &'a AtomicU64);
+
+impl<A, P: Program<A>> Program<A> for Paired<'_, P> {
+    type Varyings = P::Varyings;
+    type Output = P::Output;
+    const LANES: bool = true;
+    const QUADS: bool = true;
+    const QUAD_PAIRS: bool = true;
+
+    fn vertex(&self, attributes: &A) -> (Vec4, P::Varyings) {
+        self.0.vertex(attributes)
+    }
+
+    fn fragment(&self, fragment: &FragmentIn, varyings: &P::Varyings) -> P::Output {
+        self.0.fragment(fragment, varyings)
+    }
+
+    fn fragment4(&self, fragments: &[FragmentIn; 4], varyings: [&P::Varyings; 4]) -> [P::Output; 4] {
+        self.0.fragment4(fragments, varyings)
+    }
+
+    fn fragment8(&self, fragments: &[FragmentIn; WIDE], varyings: &[Wide]) -> [P::Output; WIDE] {
+        assert_eq!(varyings.len(), P::Varyings::COMPONENTS);
+        self.1.fetch_add(1, Ordering::Relaxed);
+        by_fours(varyings, |first, v| {
+            self.0.fragment4(&from_fn4(|l| fragments[first + l]), v)
+        })
+    }
+}
+
+/// The case's draw with a quad program whose lanes do not look at each other, shaded two quads
+/// at a time where the path does so if `paired`; and the pairs shaded.
+fn draw_case_by_quads(
+    geo: &(Vec<Vec4>, Vec<u32>),
+    case: super::Case,
+    part: usize,
+    (path, paired): (ShadingPath, bool),
+) -> (Leaves, u64) {
     let (state, mut f) = target(case);
-    let (quads, lanes) = (AtomicU64::new(0), AtomicU64::new(0));
+    let (quads, lanes, pairs) = (AtomicU64::new(0), AtomicU64::new(0), AtomicU64::new(0));
     let fs = |frag: &FragmentIn, v: &[f32; 13]| (!(case.discard && v[3] > 0.8)).then(|| show(frag, v, part));
     let quad = |frag: &[FragmentIn; 4], v: [&[f32; 13]; 4]| {
         quads.fetch_add(1, Ordering::Relaxed);
         lanes.fetch_add(frag.iter().filter(|f| !f.helper).count() as u64, Ordering::Relaxed);
         [0, 1, 2, 3].map(|l| fs(&frag[l], v[l]))
     };
-    let draw = Draw::with_quads(&geo.0, &geo.1, |p: &Vec4| (*p, vary(p)), quad);
-    let r = Pipeline::new().with_path(path).draw(&mut f, &state, &draw).unwrap();
+    let program = Quads(|p: &Vec4| (*p, vary(p)), quad);
+    let pipeline = Pipeline::new().with_path(path);
+    let r = if paired {
+        let draw = Draw::with_program(&geo.0, &geo.1, Paired(program, &pairs));
+        pipeline.draw(&mut f, &state, &draw)
+    } else {
+        pipeline.draw(&mut f, &state, &Draw::with_program(&geo.0, &geo.1, program))
+    }
+    .unwrap();
     let quads = quads.load(Ordering::Relaxed);
+
     // Every shaded fragment is a lane of a shaded quad, and a quad has one at least.
     assert!(
         quads * 4 >= r.stats.fragments_shaded && quads <= r.stats.fragments_shaded,
         "{case:?}"
     );
-    leaves(&f, r.stats)
+    (leaves(&f, r.stats), pairs.load(Ordering::Relaxed))
 }
 
 #[test]
@@ -46,11 +96,59 @@ fn quad_programs_draw_exactly_like_the_reference() {
     for case in cases().into_iter().chain(driver) {
         let reference = draw_case(&geo, case, 0, Path::Pipeline(ShadingPath::Reference));
         for path in [ShadingPath::Fast, ShadingPath::Reference] {
-            let by_quads = draw_case_by_quads(&geo, case, 0, path);
-            let at = format!("{case:?} {path:?}");
-            by_quads.assert_same_as(&reference, &at);
+            for paired in [false, true] {
+                let (by_quads, pairs) = draw_case_by_quads(&geo, case, 0, (path, paired));
+                let at = format!("{case:?} {path:?} paired {paired}");
+                by_quads.assert_same_as(&reference, &at);
+                // Pairs on the fast path alone, and not under a driver's interpolation (whose
+                // draws take the reference path), where quads pass.
+                let pairing = paired
+                    && path == ShadingPath::Fast
+                    && case.interpolation == Interpolation::Exact
+                    && by_quads.stats.fragments_shaded > 8;
+                assert_eq!(pairs > 0, pairing, "{at}: {pairs} pairs");
+            }
         }
     }
+}
+
+/// Tiny triangles, each inside one pixel of three, so each is one quad, at random depths:
+/// shaded two quads at a time, a quad often comes to the pixels of the one waiting (the
+/// triangle before it), whose depth and colour it must see.
+fn stacked_quads() -> (Vec<Vec4>, Vec<u32>) {
+    let mut rng = crate::common::Rng(23);
+    let pixels = [(40, 30), (41, 31), (90, 70)];
+    let mut clip = Vec::new();
+    for _ in 0..90 {
+        let (x, y) = pixels[(rng.next_u64() % 3) as usize];
+        let z = rng.range(-0.9, 0.9) as f32;
+        let at = |dx: f32, dy: f32| {
+            let (wx, wy) = (x as f32 + 0.5 + dx, y as f32 + 0.5 + dy);
+            Vec4::new(
+                wx / super::W as f32 * 2.0 - 1.0,
+                wy / super::H as f32 * 2.0 - 1.0,
+                z,
+                1.0,
+            )
+        };
+        clip.extend([at(-0.3, -0.3), at(0.4, -0.3), at(-0.3, 0.4)]);
+    }
+    let indices = (0..clip.len() as u32).collect();
+    (clip, indices)
+}
+
+#[test]
+fn quads_two_at_a_time_see_what_the_quad_before_wrote() {
+    let geo = stacked_quads();
+    let mut shaded_pairs = 0;
+    for case in cases().into_iter().filter(|c| c.samples == 1) {
+        let reference = draw_case(&geo, case, 0, Path::Pipeline(ShadingPath::Reference));
+        assert_eq!(reference.stats.fragments_covered, 90, "{case:?}");
+        let (paired, pairs) = draw_case_by_quads(&geo, case, 0, (ShadingPath::Fast, true));
+        paired.assert_same_as(&reference, &format!("{case:?}"));
+        shaded_pairs += pairs;
+    }
+    assert!(shaded_pairs > 100, "{shaded_pairs} pairs");
 }
 
 /// Small triangles at `w = 1` whose varying is the window position: in every quad the lanes
@@ -139,7 +237,7 @@ fn multisampled_quad_programs_draw_exactly_like_the_reference() {
                 &[ShadingPath::Fast]
             };
             for &path in paths {
-                let by_quads = draw_case_by_quads(&geo, case, 0, path);
+                let (by_quads, _) = draw_case_by_quads(&geo, case, 0, (path, true));
                 by_quads.assert_same_as(&reference, &format!("{case:?} {path:?}"));
             }
         }
