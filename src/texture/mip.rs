@@ -135,6 +135,59 @@ pub fn quad_lod(dirs: [&Vec3; 4], size: u32, tie: FaceTie) -> f32 {
     (size as f32 * x.max(y)).log2()
 }
 
+/// [`quad_lod`] of two quads at once (lanes 0–3 and 4–7 of `dirs`, each in
+/// [`crate::QUAD_ORDER`]): the same two values. The two screen axes of both quads are the four
+/// lanes of one vector, and each lane takes `quad_lod`'s operations in its order: the face of
+/// its quad's first lookup (the major axis by compares under the tie rule, the face table by
+/// bit selects and sign flips, which are exact), the quotient rule, the length; then each quad's
+/// larger length and its `log2`, with `quad_lod`'s special cases.
+#[inline(always)]
+pub fn quad_lod_pair(dirs: &Vec3x8, size: u32, tie: FaceTie) -> [f32; 2] {
+    // Lane k is quad k / 2 along screen axis k % 2: its first lookup and the one a pixel along.
+    let lanes = |c: &Wide, l: [usize; 4]| Vec4::new(c[l[0]], c[l[1]], c[l[2]], c[l[3]]);
+    let [px, py, pz] = [&dirs.x, &dirs.y, &dirs.z].map(|c| lanes(c, [0, 0, 4, 4]));
+    let [dx, dy, dz] = [&dirs.x, &dirs.y, &dirs.z].map(|c| lanes(c, [1, 2, 5, 6]));
+    let (dx, dy, dz) = (dx - px, dy - py, dz - pz);
+    let (ax, ay, az) = (px.abs(), py.abs(), pz.abs());
+    let finite = px.is_finite_mask() & py.is_finite_mask() & pz.is_finite_mask();
+    let (is_x, is_y) = match tie {
+        FaceTie::PreferZ => {
+            let is_z = az.cmpge(ax.max(ay));
+            let is_x = !is_z & ax.cmpgt(ay);
+            (is_x, !(is_z | is_x))
+        }
+        FaceTie::PreferX => {
+            let is_x = ax.cmpge(ay) & ax.cmpge(az);
+            (is_x, !is_x & ay.cmpge(az))
+        }
+    };
+    let is_z = !(is_x | is_y);
+    let zero = Vec4::ZERO;
+    let positive = (is_x & px.cmpgt(zero)) | (is_y & py.cmpgt(zero)) | (is_z & pz.cmpgt(zero));
+    // `face_frame` in lanes: +X (−z, −y, x), −X (z, −y, −x), +Y (x, z, y), −Y (x, −z, −y),
+    // +Z (x, −y, z), −Z (−x, −y, −z).
+    let signed = |v: Vec4| Vec4::select(positive, v, -v);
+    let frame = |x: Vec4, y: Vec4, z: Vec4| {
+        let sc = Vec4::select(is_x, -signed(z), Vec4::select(is_y, x, signed(x)));
+        let tc = Vec4::select(is_y, signed(z), -y);
+        let m = signed(Vec4::select(is_x, x, Vec4::select(is_y, y, z)));
+        (sc, tc, m)
+    };
+    let ((sc, tc, m), (dsc, dtc, dm)) = (frame(px, py, pz), frame(dx, dy, dz));
+    let (s_over, t_over, half_inv) = (sc / m, tc / m, Vec4::splat(0.5) / m);
+    let (ds, dt) = ((dsc - s_over * dm) * half_inv, (dtc - t_over * dm) * half_inv);
+    let length = (ds * ds + dt * dt).to_array().map(f32::sqrt);
+    let framed = (finite & m.cmpne(zero)).bitmask();
+    let lod = |q: usize| {
+        let (x, y) = (length[2 * q], length[2 * q + 1]);
+        if framed & (1 << (2 * q)) == 0 || x.is_nan() || y.is_nan() {
+            return 0.0;
+        }
+        (size as f32 * x.max(y)).log2()
+    };
+    [lod(0), lod(1)]
+}
+
 /// The level of detail of one quad's lookups `dirs` (lanes in [`crate::QUAD_ORDER`]) on a
 /// cube map of `size` texels a side as Mesa's gallivm computes it by default: rule 4 of the
 /// module's documentation, step by step in gallivm's order of operations. The face tie rule
@@ -368,8 +421,13 @@ impl MipSampler<'_> {
         // Written out: through `array::map` these were calls, outside the SIMD level's copy.
         let quad_at = |h: usize| [dirs.lane(h), dirs.lane(h + 1), dirs.lane(h + 2), dirs.lane(h + 3)];
         let quads = [quad_at(0), quad_at(4)];
-        let (a1, a2, fa) = self.quad_levels(quads[0].each_ref());
-        let (b1, b2, fb) = self.quad_levels(quads[1].each_ref());
+        let [(a1, a2, fa), (b1, b2, fb)] = match self.base.model {
+            FilterModel::MesaFloat => [
+                self.quad_levels(quads[0].each_ref()),
+                self.quad_levels(quads[1].each_ref()),
+            ],
+            _ => quad_lod_pair(dirs, self.base.map.size(), self.base.tie).map(|l| levels_at(l, self.levels.count())),
+        };
         let joined = |[a, b]: [[T; 4]; 2]| [a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]];
         if a1 != b1 {
             return joined([quad(quads[0].each_ref()), quad(quads[1].each_ref())]);

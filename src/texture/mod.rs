@@ -35,7 +35,7 @@ pub use cubemap::{CubeMap, MAX_SIZE};
 pub use error::{CubeMapError, ImageFault};
 pub use lanes::SimdLevel;
 pub use layout::Layout;
-pub use mip::{MipLevels, MipSampler, fast_log2, levels_at, quad_lod, quad_lod_gallivm};
+pub use mip::{MipLevels, MipSampler, fast_log2, levels_at, quad_lod, quad_lod_gallivm, quad_lod_pair};
 pub use model::{FilterModel, unorm8_times_reciprocal};
 pub use sampler::{CubeSampler, Filter, TexelLocation, ZeroDirection};
 pub use select::{FaceCoords, FaceTie, face_direction, select_face};

@@ -6,7 +6,7 @@
 use glam::{DVec3, Vec3, Vec4};
 use prism::texture::{
     CubeSampler, Face, FaceTie, Filter, FilterModel, MipLevels, MipSampler, SimdLevel, face_direction, fast_log2,
-    levels_at, quad_lod, quad_lod_gallivm,
+    levels_at, quad_lod, quad_lod_gallivm, quad_lod_pair,
 };
 use prism_shaders::SamplerCube;
 use prism_shaders::lanes::Vec3x8;
@@ -453,4 +453,40 @@ fn two_quads_in_eight_lanes_are_each_quad_alone_at_every_level() {
         shared > compared / 4 && shared < compared * 9 / 10,
         "{shared} of {compared}"
     );
+}
+
+#[test]
+fn two_quads_levels_of_detail_at_once_are_each_quads() {
+    let mut rng = Rng(41);
+    let mut ties = 0;
+    for n in 0..200_000 {
+        let a = adversarial_quad(&mut rng);
+        let mut b = neighbour_quad(&mut rng, &a);
+        if n % 8 == 0 {
+            // Two or three largest magnitudes equal: the tie rule picks the face.
+            let m = rng.range(1e-3, 10.0) as f32;
+            let sign = |rng: &mut Rng| if rng.next_u64() % 2 == 0 { m } else { -m };
+            b[0] = match rng.next_u64() % 4 {
+                0 => Vec3::new(sign(&mut rng), sign(&mut rng), 0.3 * m),
+                1 => Vec3::new(sign(&mut rng), 0.2 * m, sign(&mut rng)),
+                2 => Vec3::new(0.1 * m, sign(&mut rng), sign(&mut rng)),
+                _ => Vec3::new(sign(&mut rng), sign(&mut rng), sign(&mut rng)),
+            };
+            ties += 1;
+        }
+        let lanes: [Vec3; 8] = std::array::from_fn(|l| if l < 4 { a[l] } else { b[l - 4] });
+        let wide = Vec3x8::from_lanes(&lanes);
+        for size in [1, 64, 16384] {
+            for tie in [FaceTie::PreferZ, FaceTie::PreferX] {
+                let want = [quad_lod(refs(&a), size, tie), quad_lod(refs(&b), size, tie)];
+                let got = quad_lod_pair(&wide, size, tie);
+                assert_eq!(
+                    got.map(f32::to_bits),
+                    want.map(f32::to_bits),
+                    "{size} {tie:?} {lanes:?}"
+                );
+            }
+        }
+    }
+    assert_eq!(ties, 25_000);
 }
