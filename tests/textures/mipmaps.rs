@@ -465,7 +465,7 @@ fn two_quads_levels_of_detail_at_once_are_each_quads() {
         if n % 8 == 0 {
             // Two or three largest magnitudes equal: the tie rule picks the face.
             let m = rng.range(1e-3, 10.0) as f32;
-            let sign = |rng: &mut Rng| if rng.next_u64() % 2 == 0 { m } else { -m };
+            let sign = |rng: &mut Rng| if rng.next_u64().is_multiple_of(2) { m } else { -m };
             b[0] = match rng.next_u64() % 4 {
                 0 => Vec3::new(sign(&mut rng), sign(&mut rng), 0.3 * m),
                 1 => Vec3::new(sign(&mut rng), 0.2 * m, sign(&mut rng)),
