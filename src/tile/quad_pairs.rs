@@ -168,7 +168,30 @@ impl<V: Varyings> Tile<'_, '_, V> {
         C: ColorStore + ?Sized,
         O: FragmentOutput,
     {
-        let early = self.ctx.state.early_z && !O::WRITES_DEPTH;
+        let st = self.ctx.state;
+        let early = st.early_z && !O::WRITES_DEPTH;
+        if early && !O::CAN_DISCARD && self.traced.is_none() {
+            // What `finish_lane` does when nothing is recorded, discarded or tested late: the
+            // depth write, blending and the store.
+            let mut n = 0;
+            for (l, output) in outputs.into_iter().enumerate() {
+                let Some(q) = pair.quads[l / 4].filter(|q| q.live[l % 4]) else {
+                    continue;
+                };
+                let Some((src, _)) = output.resolve() else { continue };
+                let (dx, dy) = QUAD_ORDER[l % 4];
+                let k = self.index((q.at.0 + dx, q.at.1 + dy));
+                if st.depth.test && st.depth.write {
+                    self.depth[k] = pair.inputs[l].frag_coord.z;
+                }
+                self.blend_and_store(color, k, src, q.tri.primitive);
+                n += 1;
+            }
+            self.stats.fragments_shaded += n;
+            self.stats.fragments_written += n;
+            (pair.len, pair.quads) = (0, [None, None]);
+            return;
+        }
         for (l, output) in outputs.into_iter().enumerate() {
             let Some(q) = pair.quads[l / 4] else { continue };
             if q.live[l % 4] {

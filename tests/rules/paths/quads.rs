@@ -147,6 +147,20 @@ fn quads_two_at_a_time_see_what_the_quad_before_wrote() {
         let (paired, pairs) = draw_case_by_quads(&geo, case, 0, (ShadingPath::Fast, true));
         paired.assert_same_as(&reference, &format!("{case:?}"));
         shaded_pairs += pairs;
+        if !case.discard {
+            // A program that cannot discard: its pairs finish without a lane's own steps.
+            let (state, mut f) = target(case);
+            let quad = |frag: &[FragmentIn; 4], v: [&[f32; 13]; 4]| [0, 1, 2, 3].map(|l| show(&frag[l], v[l], 0));
+            let counted = AtomicU64::new(0);
+            let program = Paired(Quads(|p: &Vec4| (*p, vary(p)), quad), &counted);
+            let draw = Draw::with_program(&geo.0, &geo.1, program);
+            let r = Pipeline::new()
+                .with_path(ShadingPath::Fast)
+                .draw(&mut f, &state, &draw)
+                .unwrap();
+            leaves(&f, r.stats).assert_same_as(&reference, &format!("{case:?}, no discard"));
+            shaded_pairs += counted.load(Ordering::Relaxed);
+        }
     }
     assert!(shaded_pairs > 100, "{shaded_pairs} pairs");
 }
