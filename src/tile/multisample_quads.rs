@@ -13,18 +13,39 @@
 //! The other lanes finish as the reference steps do, sample by sample
 //! ([`Tile::finish_samples`]), so a program whose lanes ignore each other draws the reference
 //! path's bits, which tests check; a traced pixel is recorded with what its quad gave it.
+//!
+//! On the fast path, for a program whose eight-lane form shades two quads
+//! ([`crate::Program::QUAD_PAIRS`]), a quad with a lane to shade waits for the next, and the
+//! two are shaded in one [`FragmentStage::shade8`], as single-sampled quads are
+//! (`quad_pairs.rs`, whose argument for the image carries over: a quad that comes to the
+//! waiting one's pixels has it finished first).
 
-use prism_shaders::lanes::from_fn4;
+use prism_shaders::lanes::{WIDE, from_fn4, from_fn8};
 
-use super::{SetUp, Tile};
+use super::{SetUp, ShadingPath, Tile, at_level};
 use crate::draw::QUAD_ORDER;
-use crate::fragment::{FragmentOutput, FragmentStage};
+use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
-use crate::interpolate::Varyings;
+use crate::interpolate::{MAX_COMPONENTS, Varyings};
 use crate::multisample::{covered, interpolation_offset};
 use crate::raster::{binned, binned_in};
-use crate::setup::SetupTriangle;
-use crate::trace::{DepthOutcome, SampleMasks};
+use crate::setup::{SetupTriangle, TrianglePixel};
+use crate::trace::{DepthOutcome, FragmentRecord, SampleMasks};
+
+/// One lane of a quad: its pixel in the triangle, its tile index, its built-ins and varyings.
+type Lane<V> = (TrianglePixel, usize, FragmentIn, V);
+
+/// A quad after its early tests, with a lane to shade.
+pub(super) struct TestedQuad<'s, V> {
+    tri: &'s SetupTriangle<V>,
+    /// Its lower-left pixel.
+    at: (i32, i32),
+    lanes: [Lane<V>; 4],
+    /// Each lane's samples left to finish (0: a helper).
+    live: [u32; 4],
+    /// The traced lane and its record.
+    traced: Option<(usize, FragmentRecord<V>)>,
+}
 
 impl<V: Varyings> Tile<'_, '_, V> {
     /// Every quad of the list's triangles with a covered sample, triangle after triangle.
@@ -39,6 +60,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
         C: ColorStore + ?Sized,
         FS: FragmentStage<V>,
     {
+        let pairs = FS::QUAD_PAIRS && self.ctx.path == ShadingPath::Fast && V::COMPONENTS <= MAX_COMPONENTS;
+        let mut waiting: Option<TestedQuad<'_, V>> = None;
         for &t in list {
             let (tri, e) = (binned(setup, t), binned_in(edges, t));
             let (b, r) = (tri.bbox, self.rect);
@@ -54,27 +77,51 @@ impl<V: Varyings> Tile<'_, '_, V> {
                             0
                         }
                     });
-                    if masks != [0; 4] {
-                        self.shade_quad_samples(color, tri, (qx, qy), (masks, positions), fragment);
+                    if masks == [0; 4] {
+                        continue;
                     }
+                    at_level::<C, _>(
+                        self.ctx.simd,
+                        #[inline(always)]
+                        || {
+                            // A waiting quad at these pixels is finished first: this quad's
+                            // depth test reads what it writes.
+                            if let Some(w) = waiting.take_if(|w| w.at == (qx, qy)) {
+                                self.shade_one(color, w, positions, fragment);
+                            }
+                            let Some(quad) = self.test_quad_samples(tri, (qx, qy), (masks, positions), fragment) else {
+                                return;
+                            };
+                            match (pairs, waiting.take()) {
+                                (false, _) => self.shade_one(color, quad, positions, fragment),
+                                (true, None) => waiting = Some(quad),
+                                (true, Some(first)) => self.shade_two(color, [first, quad], positions, fragment),
+                            }
+                        },
+                    );
                 }
             }
         }
+        if let Some(w) = waiting {
+            at_level::<C, _>(
+                self.ctx.simd,
+                #[inline(always)]
+                || self.shade_one(color, w, positions, fragment),
+            );
+        }
     }
 
-    /// Shades the quad whose lower-left pixel is `(qx, qy)`, `masks` being each lane's covered
-    /// samples, and finishes the lanes that are not helpers.
-    fn shade_quad_samples<C, FS>(
+    /// Steps 1–3 of the quad whose lower-left pixel is `(qx, qy)`, `masks` being each lane's
+    /// covered samples, and what its lanes add to the counts; `None` (its record kept) when
+    /// every lane is a helper.
+    #[inline(always)]
+    fn test_quad_samples<'s, FS: FragmentStage<V>>(
         &mut self,
-        color: &mut C,
-        tri: &SetupTriangle<V>,
+        tri: &'s SetupTriangle<V>,
         (qx, qy): (i32, i32),
         (masks, positions): ([u32; 4], &[[u8; 2]]),
-        fragment: &FS,
-    ) where
-        C: ColorStore + ?Sized,
-        FS: FragmentStage<V>,
-    {
+        _: &FS,
+    ) -> Option<TestedQuad<'s, V>> {
         let st = self.ctx.state;
         let early = st.early_z && !FS::Output::WRITES_DEPTH;
         let pixel = |l: usize| (qx + QUAD_ORDER[l].0, qy + QUAD_ORDER[l].1);
@@ -115,27 +162,89 @@ impl<V: Varyings> Tile<'_, '_, V> {
         self.stats.fragments_covered += covered;
         self.stats.fragments_shaded += shaded;
         self.stats.fragments_depth_failed += covered - shaded;
-        // 4. The quad's shading, its four lanes at once, unless all are helpers.
-        if live != [0; 4] {
-            let [a, b, c, d] = &lanes;
-            let outputs = fragment.shade4(&[a.2, b.2, c.2, d.2], [&a.3, &b.3, &c.3, &d.3]);
-            for (l, output) in outputs.into_iter().enumerate().filter(|&(l, _)| live[l] != 0) {
-                let (px, k, input, _) = lanes[l];
-                let mut r = if traced == Some(l) { record.as_mut() } else { None };
-                // A discarded lane is counted so (a traced one keeps no shader output).
-                let Some((src, frag_depth)) = output.resolve() else {
-                    self.stats.fragments_discarded += 1;
-                    continue;
-                };
-                if let Some(r) = r.as_mut() {
-                    r.shader_output = Some(src);
-                    r.depth = frag_depth.unwrap_or(input.frag_coord.z);
-                }
-                let finish = (src, frag_depth, early);
-                match self.finish_samples(color, tri, (px, k), (live[l], positions), finish, r) {
-                    0 => self.stats.fragments_depth_failed += 1,
-                    _ => self.stats.fragments_written += 1,
-                }
+        if live == [0; 4] {
+            self.records.extend(record);
+            return None;
+        }
+        let traced = traced.zip(record);
+        Some(TestedQuad {
+            tri,
+            at: (qx, qy),
+            lanes,
+            live,
+            traced,
+        })
+    }
+
+    /// Step 4 of one tested quad, its four lanes at once, and the finish of its live lanes.
+    #[inline(always)]
+    fn shade_one<C, FS>(&mut self, color: &mut C, quad: TestedQuad<'_, V>, positions: &[[u8; 2]], fragment: &FS)
+    where
+        C: ColorStore + ?Sized,
+        FS: FragmentStage<V>,
+    {
+        let [a, b, c, d] = &quad.lanes;
+        let outputs = fragment.shade4(&[a.2, b.2, c.2, d.2], [&a.3, &b.3, &c.3, &d.3]);
+        self.finish_quad(color, quad, positions, outputs);
+    }
+
+    /// Step 4 of two tested quads at different pixels in one call of the eight-lane form
+    /// (lanes 0–3 the first), and the finish of their live lanes, the first quad's first.
+    #[inline(always)]
+    fn shade_two<C, FS>(&mut self, color: &mut C, quads: [TestedQuad<'_, V>; 2], positions: &[[u8; 2]], fragment: &FS)
+    where
+        C: ColorStore + ?Sized,
+        FS: FragmentStage<V>,
+    {
+        let lane = |l: usize| &quads[l / 4].lanes[l % 4];
+        let inputs: [FragmentIn; WIDE] = from_fn8(|l| lane(l).2);
+        let mut varyings = [[0.0; WIDE]; MAX_COMPONENTS];
+        for l in 0..WIDE {
+            let mut c = [0.0; MAX_COMPONENTS];
+            lane(l).3.write_components(&mut c[..V::COMPONENTS]);
+            for (lanes, c) in varyings.iter_mut().zip(c).take(V::COMPONENTS) {
+                lanes[l] = c;
+            }
+        }
+        let [a, b, c, d, e, f, g, h] = fragment.shade8(&inputs, &varyings[..V::COMPONENTS]);
+        let [first, second] = quads;
+        self.finish_quad(color, first, positions, [a, b, c, d]);
+        self.finish_quad(color, second, positions, [e, f, g, h]);
+    }
+
+    /// The finish of a quad's live lanes from their `outputs`, sample by sample, counted and
+    /// recorded.
+    #[inline(always)]
+    fn finish_quad<C, O>(&mut self, color: &mut C, quad: TestedQuad<'_, V>, positions: &[[u8; 2]], outputs: [O; 4])
+    where
+        C: ColorStore + ?Sized,
+        O: FragmentOutput,
+    {
+        let early = self.ctx.state.early_z && !O::WRITES_DEPTH;
+        let TestedQuad {
+            tri,
+            lanes,
+            live,
+            traced,
+            ..
+        } = quad;
+        let (traced, mut record) = traced.unzip();
+        for (l, output) in outputs.into_iter().enumerate().filter(|&(l, _)| live[l] != 0) {
+            let (px, k, input, _) = lanes[l];
+            let mut r = if traced == Some(l) { record.as_mut() } else { None };
+            // A discarded lane is counted so (a traced one keeps no shader output).
+            let Some((src, frag_depth)) = output.resolve() else {
+                self.stats.fragments_discarded += 1;
+                continue;
+            };
+            if let Some(r) = r.as_mut() {
+                r.shader_output = Some(src);
+                r.depth = frag_depth.unwrap_or(input.frag_coord.z);
+            }
+            let finish = (src, frag_depth, early);
+            match self.finish_samples(color, tri, (px, k), (live[l], positions), finish, r) {
+                0 => self.stats.fragments_depth_failed += 1,
+                _ => self.stats.fragments_written += 1,
             }
         }
         self.records.extend(record);

@@ -113,8 +113,8 @@ fn quad_programs_draw_exactly_like_the_reference() {
 }
 
 /// Tiny triangles, each inside one pixel of three, so each is one quad, at random depths:
-/// shaded two quads at a time, a quad often comes to the pixels of the one waiting (the
-/// triangle before it), whose depth and colour it must see.
+/// shaded two quads at a time (single-sampled and at 4 samples), a quad often comes to the
+/// pixels of the one waiting (the triangle before it), whose depth and colour it must see.
 fn stacked_quads() -> (Vec<Vec4>, Vec<u32>) {
     let mut rng = crate::common::Rng(23);
     let pixels = [(40, 30), (41, 31), (90, 70)];
@@ -131,7 +131,7 @@ fn stacked_quads() -> (Vec<Vec4>, Vec<u32>) {
                 1.0,
             )
         };
-        clip.extend([at(-0.3, -0.3), at(0.4, -0.3), at(-0.3, 0.4)]);
+        clip.extend([at(-0.45, -0.45), at(0.5, -0.45), at(-0.45, 0.5)]);
     }
     let indices = (0..clip.len() as u32).collect();
     (clip, indices)
@@ -141,7 +141,9 @@ fn stacked_quads() -> (Vec<Vec4>, Vec<u32>) {
 fn quads_two_at_a_time_see_what_the_quad_before_wrote() {
     let geo = stacked_quads();
     let mut shaded_pairs = 0;
-    for case in cases().into_iter().filter(|c| c.samples == 1) {
+    let single = cases().into_iter().filter(|c| c.samples == 1);
+    let multi = single.clone().step_by(3).map(|c| super::Case { samples: 4, ..c });
+    for case in single.chain(multi) {
         let reference = draw_case(&geo, case, 0, Path::Pipeline(ShadingPath::Reference));
         assert_eq!(reference.stats.fragments_covered, 90, "{case:?}");
         let (paired, pairs) = draw_case_by_quads(&geo, case, 0, (ShadingPath::Fast, true));
