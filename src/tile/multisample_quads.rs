@@ -27,7 +27,7 @@ use crate::draw::QUAD_ORDER;
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
 use crate::interpolate::{MAX_COMPONENTS, Varyings};
-use crate::multisample::{covered, interpolation_offset};
+use crate::multisample::{interpolation_offset, row_spans};
 use crate::raster::{binned, binned_in};
 use crate::setup::{SetupTriangle, TrianglePixel};
 use crate::trace::{DepthOutcome, FragmentRecord, SampleMasks};
@@ -68,14 +68,19 @@ impl<V: Varyings> Tile<'_, '_, V> {
             let (xs, ys) = (b[0].max(r[0])..b[2].min(r[2]), b[1].max(r[1])..b[3].min(r[3]));
             // Tiles start at even pixels, so a quad never straddles two.
             for qy in (ys.start & !1..ys.end).step_by(2) {
-                for qx in (xs.start & !1..xs.end).step_by(2) {
+                // Each sample's covered pixels in the quad's two rows (none outside the box),
+                // as the multisampled lane path finds them, and the pixels any sample covers.
+                let rows = [qy, qy + 1].map(|y| match ys.contains(&y) {
+                    true => row_spans(e, y, (xs.start, xs.end), positions),
+                    false => [(0, 0); 8],
+                });
+                let spans = rows.iter().flat_map(|r| &r[..positions.len()]).filter(|s| s.0 < s.1);
+                let from = spans.clone().map(|s| s.0).min().unwrap_or(0);
+                let to = spans.map(|s| s.1).max().unwrap_or(0);
+                for qx in (from & !1..to).step_by(2) {
                     let masks = from_fn4(|l| {
-                        let (x, y) = (qx + QUAD_ORDER[l].0, qy + QUAD_ORDER[l].1);
-                        if xs.contains(&x) && ys.contains(&y) {
-                            covered(e, x, y, positions)
-                        } else {
-                            0
-                        }
+                        let (x, spans) = (qx + QUAD_ORDER[l].0, &rows[QUAD_ORDER[l].1 as usize]);
+                        (0..positions.len()).fold(0u32, |m, s| m | (u32::from(spans[s].0 <= x && x < spans[s].1) << s))
                     });
                     if masks == [0; 4] {
                         continue;
