@@ -5,7 +5,8 @@
 //! - [`environment`]: environments from one image (crosses, panoramas);
 //! - [`cubemap_lanes`]: the four-lane sampler against the scalar one at every SIMD level;
 //! - [`filter_models`]: the texture arithmetic models;
-//! - [`mipmaps`]: the levels, the level of detail, and quad lookups.
+//! - [`mipmaps`]: the levels, the level of detail, and quad lookups;
+//! - [`mip_lanes`]: mipmapped lookups in four and eight lanes against the scalar ones.
 
 #[path = "../common/mod.rs"]
 mod common;
@@ -14,4 +15,5 @@ mod cubemap_files;
 mod cubemap_lanes;
 mod environment;
 mod filter_models;
+mod mip_lanes;
 mod mipmaps;
