@@ -1,8 +1,8 @@
 //! Rasterization (GL 4.6 §14.6): which pixel centres a set-up triangle covers, tile by tile.
 //!
 //! Input: [`SetupTriangle`]s in API order. Output: for every screen tile, the list of triangles
-//! that may touch it ([`bin`]), and for a triangle inside a tile, its covered pixels row by row
-//! as spans ([`spans`]).
+//! that may touch it ([`bin_chunk`], [`TileBins`]), and for a triangle inside a tile, its
+//! covered pixels row by row as spans ([`spans`]).
 //!
 //! A pixel is covered when its centre `(x+½, y+½)` satisfies all three edge functions, evaluated
 //! exactly in integers, so coverage is decided by the same rule everywhere and two triangles
@@ -370,7 +370,7 @@ pub enum Coverage {
     /// set-up triangle 128 bytes larger, which the tiles read back).
     Walk(u32),
     /// A small triangle's covered centres, bit `8·j + i` for pixel `(bbox[0] + i, bbox[1] + j)`
-    /// ([`mask`]).
+    /// (`raster/mask.rs`).
     Mask(u64),
 }
 
