@@ -94,7 +94,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
                             if let Some(w) = waiting.take_if(|w| w.at == (qx, qy)) {
                                 self.shade_one(color, w, positions, fragment);
                             }
-                            let Some(quad) = self.test_quad_samples(tri, (qx, qy), (masks, positions), fragment) else {
+                            let Some(quad) = self.test_quad_samples::<FS>(tri, (qx, qy), (masks, positions)) else {
                                 return;
                             };
                             match (pairs, waiting.take()) {
@@ -125,7 +125,6 @@ impl<V: Varyings> Tile<'_, '_, V> {
         tri: &'s SetupTriangle<V>,
         (qx, qy): (i32, i32),
         (masks, positions): ([u32; 4], &[[u8; 2]]),
-        _: &FS,
     ) -> Option<TestedQuad<'s, V>> {
         let st = self.ctx.state;
         let early = st.early_z && !FS::Output::WRITES_DEPTH;

@@ -14,7 +14,8 @@
 //! pixels: a quad that comes to the waiting quad's pixels (from a later triangle) has it shaded
 //! and finished first, since its depth test reads what the waiting one writes. So each pixel's
 //! fragments are still tested, blended and stored in API order. Tests compare the pairs with
-//! the reference path's quads one at a time (`scene/tests/mipmaps.rs`).
+//! the reference path's quads one at a time (`tests/rules/paths/quads.rs`, in every
+//! fixed-function case and with quads stacked on the same pixels; `scene/tests/mipmaps.rs`).
 
 use glam::Vec4;
 use prism_shaders::lanes::{WIDE, Wide, from_fn4};

@@ -219,8 +219,9 @@ impl<V: Varyings> Tile<'_, '_, V> {
     }
 
     /// Steps 5–7 of one lane that is not a helper, at window pixel `(x, y)`, from its shading
-    /// `output` (its varyings are read only for a trace): the depth write after an early test or the late test, blending, the store and
-    /// the coverage id; counted, and recorded when it is the traced pixel.
+    /// `output` (its varyings are read only for a trace): the depth write after an early test
+    /// or the late test, blending, the store and the coverage id; counted, and recorded when it
+    /// is the traced pixel.
     pub(super) fn finish_lane<C, O>(
         &mut self,
         color: &mut C,

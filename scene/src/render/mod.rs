@@ -43,6 +43,7 @@ mod frame;
 mod lanes;
 mod prepare;
 mod shader;
+mod sky;
 
 use std::fmt;
 
@@ -61,8 +62,9 @@ pub use frame::{
     render_scene, render_with,
 };
 pub use lanes::Environment;
-pub use prepare::{PreparedObject, PreparedScene, PreparedSky, load_environment, load_mesh, prepare, prepare_like};
+pub use prepare::{PreparedObject, PreparedScene, load_environment, load_mesh, prepare, prepare_like};
 pub use shader::{Plain, PreparedShader, resolve_shader};
+pub use sky::PreparedSky;
 
 /// Why a scene could not be rendered; one line, naming the file or object at fault.
 #[derive(Debug)]

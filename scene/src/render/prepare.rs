@@ -5,17 +5,16 @@
 use prism_shaders::arithmetic::VertexArithmetic;
 use std::sync::Arc;
 
-use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
-use prism_shaders::glsl8::{Vec4x8, div8, mat4_mul8};
-use prism_shaders::lanes::{Vec3x8, WIDE, Wide};
+use glam::{Mat3, Mat4, Vec3, Vec4};
 use prism_shaders::{Light, Transforms};
 
 use prism::framebuffer::ColorFormat;
 use prism::mesh::{Mesh, MeshError};
-use prism::state::{BlendState, CompareFunc, CullMode, DepthState, State};
+use prism::state::{BlendState, DepthState, State};
 use prism::texture::{CubeMap, CubeMapError, CubeSampler, Filter, FilterModel, MipLevels};
 
-use super::{PreparedShader, RenderError, resolve_shader};
+use super::sky::place_sky;
+use super::{PreparedShader, PreparedSky, RenderError, resolve_shader};
 use crate::limits::{self, MemoryEstimate};
 use crate::{BlendMode, Camera, EnvironmentSource, LightKind, LightSpec, MeshSource, Object, Scene, Settings};
 
@@ -44,57 +43,6 @@ pub struct PreparedObject {
     pub eye_depth: f32,
     /// The fixed-function state of its draw.
     pub state: State,
-}
-
-/// The sky box draw (see the module docs).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PreparedSky {
-    /// `ProjectionMatrix⁻¹`: NDC to eye space.
-    pub inverse_projection: Mat4,
-    /// Its state: no depth test, no culling, no blending. Drawn behind the objects
-    /// ([`PreparedScene::sky_behind`]), it tests `LEQUAL` against the far plane, without writes.
-    pub state: State,
-}
-
-impl PreparedSky {
-    /// The full-screen triangle, in NDC (drawn at `z = w = 1`, the far plane).
-    pub const TRIANGLE: [Vec2; 3] = [Vec2::new(-1.0, -1.0), Vec2::new(3.0, -1.0), Vec2::new(-1.0, 3.0)];
-
-    /// Its state when it is drawn after the objects: `LEQUAL` against the far plane, so it
-    /// reaches exactly the samples no object covered, and writes no depth.
-    pub fn behind(&self) -> State {
-        State {
-            depth: DepthState {
-                test: true,
-                func: CompareFunc::LessEqual,
-                write: false,
-            },
-            ..self.state
-        }
-    }
-
-    /// The eye-space ray through NDC point `ndc` (not normalized).
-    #[inline]
-    pub fn ray(&self, ndc: Vec2) -> Vec3 {
-        let p = self.inverse_projection * Vec4::new(ndc.x, ndc.y, 1.0, 1.0);
-        p.truncate() / p.w
-    }
-
-    /// [`Self::ray`] of eight pixels, component-major: the same products and quotients lane by
-    /// lane.
-    #[inline(always)]
-    pub fn ray8(&self, x: Wide, y: Wide) -> Vec3x8 {
-        let p = mat4_mul8(
-            &self.inverse_projection,
-            &Vec4x8 {
-                x,
-                y,
-                z: [1.0; WIDE],
-                w: [1.0; WIDE],
-            },
-        );
-        div8(&p.truncate(), &p.w)
-    }
 }
 
 /// A scene with its assets loaded and everything placed for one camera.
@@ -436,22 +384,4 @@ fn sort_draw_order(objects: &mut [PreparedObject]) {
         (true, true) => a.eye_depth.total_cmp(&b.eye_depth).then(a.index.cmp(&b.index)),
         (x, _) => x.cmp(&!x),
     });
-}
-
-/// The sky box draw, when the background is the environment: the inverse projection, no depth
-/// test, no culling, no blending; its id is one past the objects'.
-fn place_sky(scene: &Scene, projection: Mat4) -> Option<PreparedSky> {
-    let sky_state = State {
-        fill_rule: scene.settings.fill_rule,
-        cull: CullMode::None,
-        depth: DepthState::DISABLED,
-        blend: None,
-        object_id: scene.objects.len() as u32,
-        interpolation: scene.settings.interpolation,
-        ..State::default()
-    };
-    scene.background.sky.then(|| PreparedSky {
-        inverse_projection: projection.inverse(),
-        state: sky_state,
-    })
 }
