@@ -2,7 +2,7 @@
 //! rectangles and bitmap text, and PNG encoding.
 //!
 //! Coordinates are pixels, `x` to the right and `y` down, as in the image. Lines and shapes are
-//! anti-aliased by tiny-skia; text is the [`font`](crate::font) module's bitmap glyphs, scaled
+//! anti-aliased by tiny-skia; text is the [`crate::font`] module's bitmap glyphs, scaled
 //! by whole pixels and never anti-aliased. Every pixel is opaque (the background is white), so
 //! the premultiplied pixmap is its own straight-alpha image.
 

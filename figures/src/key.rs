@@ -16,7 +16,8 @@ const STOPS: [(f64, [f64; 3]); 5] = [
     (1.00, [253.0, 231.0, 37.0]),
 ];
 
-/// The dark-to-bright ramp: `t` in `0..=1` (clamped; NaN as 0) through [`STOPS`], linearly.
+/// The dark-to-bright ramp: `t` in `0..=1` (clamped; NaN as 0) through the key's colour stops,
+/// linearly.
 pub fn ramp(t: f64) -> Rgb {
     let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
     let k = STOPS

@@ -19,7 +19,7 @@
 //!
 //! - `cos θt = sqrt(1 - sin²θt)` one microradian from the critical angle keeps a digit or two of
 //!   `1 - sin²θt ≈ 2e-6` (`R` was 0.02 off). Here `1 - sin²θt = (1 - sin θt)(1 + sin θt)` with
-//!   `1 - sin θt = (n_t - n_i·sin θi)/n_t`, the numerator formed in double-double ([`sin_dd`]),
+//!   `1 - sin θt = (n_t - n_i·sin θi)/n_t`, the numerator formed in double-double (`sin_dd`),
 //!   since it cancels to the last digits of `sin θi` even in f64.
 //! - `asin(n_t/n_i)` near 1 multiplies the rounding of `n_t/n_i` by `1/cos θc` (40 for air
 //!   against 1.0003: 1.1e-6 rad in f32). Here `θc = atan2(n_t, sqrt((n_i - n_t)(n_i + n_t)))`.

@@ -114,7 +114,7 @@ fn capture_vertices(@builtin(global_invocation_id) id: vec3<u32>) {{
 }
 
 impl GpuRenderer {
-    /// The vertex outputs of `draw` on this adapter ([module docs](self)), or `None` for a
+    /// The vertex outputs of `draw` on this adapter (the module docs), or `None` for a
     /// draw whose vertex entry does not take a `VertexIn` and return a struct of float members.
     pub fn vertex_outputs(&self, draw: &GpuDraw<'_>) -> Result<Option<AdapterVertices>, GpuError> {
         let Some((wgsl, names)) = capture_module(draw) else {
