@@ -16,7 +16,7 @@
 //! Pipeline::new().draw(&mut fb, &State::default(), &draw).unwrap();
 //! ```
 
-use prism_shaders::lanes::{WIDE, Wide, from_fn4, from_fn8};
+use prism_shaders::lanes::{WIDE, Wide, from_fn4, from_fn8, join4};
 use std::marker::PhantomData;
 
 use glam::Vec4;
@@ -94,9 +94,8 @@ pub trait Program<A>: Sync {
 #[inline(always)]
 pub fn by_fours<V: Varyings, O>(varyings: &[Wide], mut four: impl FnMut(usize, [&V; 4]) -> [O; 4]) -> [O; WIDE] {
     let v: [V; WIDE] = from_fn8(|l| lane_of(varyings, l));
-    let [a, b, c, d] = four(0, [&v[0], &v[1], &v[2], &v[3]]);
-    let [e, f, g, h] = four(4, [&v[4], &v[5], &v[6], &v[7]]);
-    [a, b, c, d, e, f, g, h]
+    let first = four(0, [&v[0], &v[1], &v[2], &v[3]]);
+    join4(first, four(4, [&v[4], &v[5], &v[6], &v[7]]))
 }
 
 /// Lane `l`'s value of component-major varyings (`varyings[c][l]` is its component `c`).

@@ -46,6 +46,12 @@ impl Vec3x8 {
         Vec3::new(self.x[l], self.y[l], self.z[l])
     }
 
+    /// Lanes `h..h + 4` as four vectors (with `h` 0 or 4: one of two quads in eight lanes).
+    #[inline(always)]
+    pub fn four(&self, h: usize) -> [Vec3; 4] {
+        [self.lane(h), self.lane(h + 1), self.lane(h + 2), self.lane(h + 3)]
+    }
+
     /// Eight vectors, lane 0 first, component-major.
     #[inline(always)]
     pub fn from_lanes(v: &[Vec3; WIDE]) -> Vec3x8 {
@@ -67,6 +73,13 @@ pub fn from_fn4<U>(mut f: impl FnMut(usize) -> U) -> [U; 4] {
 #[inline(always)]
 pub fn from_fn8<U>(mut f: impl FnMut(usize) -> U) -> [U; WIDE] {
     [f(0), f(1), f(2), f(3), f(4), f(5), f(6), f(7)]
+}
+
+/// Two groups of four lanes as eight, `first` in lanes 0–3.
+#[inline(always)]
+pub fn join4<T>(first: [T; 4], second: [T; 4]) -> [T; WIDE] {
+    let ([a, b, c, d], [e, f, g, h]) = (first, second);
+    [a, b, c, d, e, f, g, h]
 }
 
 /// `[f(a), f(b), f(c), f(d)]` for `lanes = [a, b, c, d]`, in that order.

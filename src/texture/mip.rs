@@ -38,7 +38,7 @@
 
 use glam::{Vec3, Vec4};
 use prism_shaders::SamplerCube;
-use prism_shaders::lanes::{Vec3x8, WIDE, Wide, from_fn4, from_fn8, map4};
+use prism_shaders::lanes::{Vec3x8, WIDE, Wide, from_fn4, from_fn8, join4, map4};
 
 use super::Face;
 use super::cubemap::CubeMap;
@@ -267,9 +267,9 @@ impl MipSampler<'_> {
         quad: impl Fn([&Vec3; 4]) -> [T; 4],
         blend: impl Fn(f32, T, T) -> T,
     ) -> [T; WIDE] {
-        // Each quad's lanes as vectors, built only where a four-lane form needs them (written
-        // out: through `array::map` they were calls, outside the SIMD level's copy).
-        let quad_at = |h: usize| [dirs.lane(h), dirs.lane(h + 1), dirs.lane(h + 2), dirs.lane(h + 3)];
+        // Each quad's lanes as vectors, built only where a four-lane form needs them (not
+        // through `array::map`, whose closures were calls outside the SIMD level's copy).
+        let quad_at = |h: usize| dirs.four(h);
         let [(a1, a2, fa), (b1, b2, fb)] = match self.base.model {
             FilterModel::MesaFloat => [
                 self.quad_levels(quad_at(0).each_ref()),
@@ -277,17 +277,16 @@ impl MipSampler<'_> {
             ],
             _ => quad_lod_pair(dirs, self.base.map.size(), self.base.tie).map(|l| levels_at(l, self.levels.count())),
         };
-        let joined = |[a, b]: [[T; 4]; 2]| [a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]];
         if a1 != b1 {
-            return joined([quad(quad_at(0).each_ref()), quad(quad_at(4).each_ref())]);
+            return join4(quad(quad_at(0).each_ref()), quad(quad_at(4).each_ref()));
         }
         let first = eight(self.level_sampler(a1));
         let second = match (fa != 0.0, fb != 0.0) {
             (false, false) => return first,
             // Both blend level `a1 + 1` (`levels_at`).
             (true, true) => eight(self.level_sampler(a2)),
-            (true, false) => joined([four(self.level_sampler(a2), quad_at(0).each_ref()), [first[4]; 4]]),
-            (false, true) => joined([[first[0]; 4], four(self.level_sampler(b2), quad_at(4).each_ref())]),
+            (true, false) => join4(four(self.level_sampler(a2), quad_at(0).each_ref()), [first[4]; 4]),
+            (false, true) => join4([first[0]; 4], four(self.level_sampler(b2), quad_at(4).each_ref())),
         };
         debug_assert!(fa == 0.0 || fb == 0.0 || a2 == b2, "a weight blends the next level");
         from_fn8(|l| {

@@ -17,7 +17,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use glam::{Vec3, Vec4};
 use prism_shaders::SamplerCube;
-use prism_shaders::lanes::{Vec3x8, WIDE, Wide, from_fn4, from_fn8};
+use prism_shaders::lanes::{Vec3x8, WIDE, Wide, join4};
 use serde::Serialize;
 
 use prism::draw::{Draw, Program};
@@ -299,14 +299,12 @@ impl<const QUADS: bool> SamplerCube for Recording<'_, QUADS> {
     }
     // Two quads, lanes 0–3 and 4–7, as the environment's eight-lane lookups are.
     fn texture8(&self, dirs: &Vec3x8) -> [Vec4; WIDE] {
-        let [a, b] = [0, 4].map(|h| from_fn4(|l| dirs.lane(h + l)));
-        let [a, b] = [a, b].map(|q| self.texture4(q.each_ref()));
-        from_fn8(|l| if l < 4 { a[l] } else { b[l - 4] })
+        let [a, b] = [0, 4].map(|h| self.texture4(dirs.four(h).each_ref()));
+        join4(a, b)
     }
     fn texture_channel8(&self, dirs: &Vec3x8, channel: usize) -> Wide {
-        let [a, b] = [0, 4].map(|h| from_fn4(|l| dirs.lane(h + l)));
-        let [a, b] = [a, b].map(|q| self.texture_channel4(q.each_ref(), channel));
-        from_fn8(|l| if l < 4 { a[l] } else { b[l - 4] })
+        let [a, b] = [0, 4].map(|h| self.texture_channel4(dirs.four(h).each_ref(), channel));
+        join4(a, b)
     }
 }
 

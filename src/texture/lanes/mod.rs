@@ -35,7 +35,7 @@
 //! and checked in debug builds.
 
 use glam::{Vec3, Vec4};
-use prism_shaders::lanes::{Vec3x8, WIDE, Wide, from_fn8, map4};
+use prism_shaders::lanes::{Vec3x8, WIDE, Wide, from_fn8, join4, map4};
 
 use super::model::FilterModel;
 use super::sampler::CubeSampler;
@@ -177,9 +177,10 @@ impl CubeSampler<'_> {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: as for `texture_lanes`, SSE2 is part of the x86-64 baseline.
             (SimdLevel::Sse2 | SimdLevel::Avx2, FilterModel::Exact) => unsafe {
-                let [a, b, c, d] = sse2::sample4(self, sse2::dirs_of(dirs, 0));
-                let [e, f, g, h] = sse2::sample4(self, sse2::dirs_of(dirs, 4));
-                [a, b, c, d, e, f, g, h]
+                join4(
+                    sse2::sample4(self, sse2::dirs_of(dirs, 0)),
+                    sse2::sample4(self, sse2::dirs_of(dirs, 4)),
+                )
             },
             _ => from_fn8(|l| self.scalar_texture(dirs.lane(l))),
         }
@@ -204,9 +205,10 @@ impl CubeSampler<'_> {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: as for `texture_lanes`, SSE2 is part of the x86-64 baseline.
             (SimdLevel::Sse2 | SimdLevel::Avx2, FilterModel::Exact) => unsafe {
-                let [a, b, c0, d] = sse2::sample_channel4(self, sse2::dirs_of(dirs, 0), c);
-                let [e, f, g, h] = sse2::sample_channel4(self, sse2::dirs_of(dirs, 4), c);
-                [a, b, c0, d, e, f, g, h]
+                join4(
+                    sse2::sample_channel4(self, sse2::dirs_of(dirs, 0), c),
+                    sse2::sample_channel4(self, sse2::dirs_of(dirs, 4), c),
+                )
             },
             _ => from_fn8(|l| self.scalar_texture(dirs.lane(l)).as_ref()[c & 3]),
         }
