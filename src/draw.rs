@@ -108,6 +108,17 @@ pub fn lane_of<V: Varyings>(varyings: &[Wide], l: usize) -> V {
     V::from_components(&c)
 }
 
+/// Writes `v` as lane `l` of component-major varyings (`varyings[c][l]` becomes its component
+/// `c`): the inverse of [`lane_of`].
+#[inline(always)]
+pub fn set_lane<V: Varyings>(varyings: &mut [Wide], l: usize, v: &V) {
+    let mut c = [0.0; MAX_COMPONENTS];
+    v.write_components(&mut c[..V::COMPONENTS]);
+    for (lanes, c) in varyings.iter_mut().zip(c).take(V::COMPONENTS) {
+        lanes[l] = c;
+    }
+}
+
 /// The lanes of a quad program's [`Program::fragment4`]: the pixel offsets `(dx, dy)` from the
 /// quad's lower-left pixel (window coordinates, `y` up), so that `dFdx = lane 1 − lane 0` and
 /// `dFdy = lane 2 − lane 0` (the quad's coarse derivatives).

@@ -25,6 +25,7 @@ use prism_shaders::lanes::{WIDE, Wide, from_fn4, from_fn8};
 use super::Tile;
 use crate::blend::blend;
 use crate::depth::{clamp_to_range, clamp_to_range4, passes4};
+use crate::draw::set_lane;
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::{ColorStore, Coverage};
 use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings, fits_lanes};
@@ -73,12 +74,8 @@ impl Queue {
     #[inline(always)]
     fn push<V: Varyings>(&mut self, pixel: usize, input: FragmentIn, v: &V, built_ins: bool) {
         debug_assert!(self.len < WIDE, "a group is shaded as soon as eight wait");
-        let mut c = [0.0; MAX_COMPONENTS];
-        v.write_components(&mut c[..V::COMPONENTS]);
         let k = self.len;
-        for (lanes, c) in self.blocks[0].iter_mut().zip(c).take(V::COMPONENTS) {
-            lanes[k] = c;
-        }
+        set_lane(&mut self.blocks[0], k, v);
         (self.pixel[k], self.primitive[k]) = (pixel, input.primitive_id);
         if built_ins {
             self.inputs[k] = input;

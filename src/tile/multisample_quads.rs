@@ -23,7 +23,7 @@
 use prism_shaders::lanes::{WIDE, from_fn4, from_fn8};
 
 use super::{SetUp, ShadingPath, Tile, at_level};
-use crate::draw::QUAD_ORDER;
+use crate::draw::{QUAD_ORDER, set_lane};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
 use crate::interpolate::{MAX_COMPONENTS, Varyings};
@@ -204,11 +204,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let inputs: [FragmentIn; WIDE] = from_fn8(|l| lane(l).2);
         let mut varyings = [[0.0; WIDE]; MAX_COMPONENTS];
         for l in 0..WIDE {
-            let mut c = [0.0; MAX_COMPONENTS];
-            lane(l).3.write_components(&mut c[..V::COMPONENTS]);
-            for (lanes, c) in varyings.iter_mut().zip(c).take(V::COMPONENTS) {
-                lanes[l] = c;
-            }
+            set_lane(&mut varyings, l, &lane(l).3);
         }
         let [a, b, c, d, e, f, g, h] = fragment.shade8(&inputs, &varyings[..V::COMPONENTS]);
         let [first, second] = quads;

@@ -30,7 +30,7 @@ use crate::setup::{Plane, SetupTriangle};
 
 /// The tile's quads waiting to be shaded in eight lanes: none or one between quads.
 pub(super) struct Pair<'s, V> {
-    len: usize,
+    /// The waiting quad in slot 0; slot 1 only while a pair is shaded.
     quads: [Option<Tested<'s, V>>; 2],
     /// Lanes 0–3 the first quad's, 4–7 the second's.
     inputs: [FragmentIn; WIDE],
@@ -58,7 +58,6 @@ impl<V> Pair<'_, V> {
             helper: true,
         };
         Pair {
-            len: 0,
             quads: [None, None],
             inputs: [none; WIDE],
             varyings: [[0.0; WIDE]; MAX_COMPONENTS],
@@ -67,7 +66,7 @@ impl<V> Pair<'_, V> {
 
     /// Whether a quad waits.
     pub fn waiting(&self) -> bool {
-        self.len > 0
+        self.quads[0].is_some()
     }
 }
 
@@ -95,7 +94,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         FS: FragmentStage<V>,
     {
         debug_assert!(self.traced.is_none(), "a traced draw takes the reference path");
-        if pair.quads[0].is_some_and(|q| pair.len == 1 && q.at == at) {
+        if pair.quads[0].is_some_and(|q| q.at == at) {
             self.shade_alone(color, pair, fragment);
         }
         let st = self.ctx.state;
@@ -117,7 +116,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
         }
         // 2. `1/w` and the varyings, into the pair's lanes.
         let inv_w = plane4(&tri.inv_w, i, j);
-        let h = 4 * pair.len;
+        let slot = usize::from(pair.waiting());
+        let h = 4 * slot;
         planes.quad_at::<V>((i, j, Vec4::ONE / inv_w), &mut pair.varyings, h);
         let inv_w = inv_w.to_array();
         for l in 0..4 {
@@ -129,9 +129,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 helper: !live[l],
             };
         }
-        pair.quads[pair.len] = Some(Tested { tri, at, live });
-        pair.len += 1;
-        if pair.len == 2 {
+        pair.quads[slot] = Some(Tested { tri, at, live });
+        if slot == 1 {
             self.shade_pair(color, pair, fragment);
         }
     }
@@ -154,7 +153,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         C: ColorStore + ?Sized,
         FS: FragmentStage<V>,
     {
-        debug_assert!(pair.len == 1, "one quad waits");
+        debug_assert!(pair.waiting() && pair.quads[1].is_none(), "one quad waits");
         let varyings: [V; 4] = from_fn4(|l| lane_of(&pair.varyings, l));
         let inputs = from_fn4(|l| pair.inputs[l]);
         let outputs = fragment.shade4(&inputs, varyings.each_ref());
@@ -190,7 +189,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             }
             self.stats.fragments_shaded += n;
             self.stats.fragments_written += n;
-            (pair.len, pair.quads) = (0, [None, None]);
+            pair.quads = [None, None];
             return;
         }
         for (l, output) in outputs.into_iter().enumerate() {
@@ -208,6 +207,6 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 );
             }
         }
-        (pair.len, pair.quads) = (0, [None, None]);
+        pair.quads = [None, None];
     }
 }
