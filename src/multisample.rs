@@ -98,7 +98,8 @@ pub fn covered(edges: &[Edge; 3], x: i32, y: i32, positions: &[[u8; 2]]) -> u32 
 /// Per sample `s`, the pixels `[lo, hi)` of row `y` within `[x0, x1)` whose sample `s` the
 /// triangle with `edges` covers: [`covered`]'s test solved for `x`, one exact floor division
 /// per edge and sample (a row's samples at one height cut a convex triangle in one interval).
-/// Pixel `x` of the row has sample `s` covered exactly when `lo ≤ x < hi`.
+/// Pixel `x` of the row has sample `s` covered exactly when `lo ≤ x < hi`; the entries past
+/// `positions` are `(0, 0)`, empty.
 #[inline]
 pub fn row_spans(edges: &[Edge; 3], y: i32, (x0, x1): (i32, i32), positions: &[[u8; 2]]) -> [(i32, i32); 8] {
     const SIXTEENTH: i64 = ONE / 16;

@@ -2,8 +2,8 @@
 //! planes or, for a draw that models a driver, on the driver's ([`crate::interpolate::driver`]).
 
 use super::{Plane, SetupTriangle};
-use crate::interpolate::Varyings;
 use crate::interpolate::driver::{DriverFrame, evaluate};
+use crate::interpolate::{LanePlanes, Varyings, fits_lanes};
 
 /// A pixel of a triangle where its planes are evaluated: the pixel in the window, and its offset
 /// from the triangle's origin pixel, where prism's planes are anchored (computed once a pixel).
@@ -98,6 +98,21 @@ impl<V: Varyings> SetupTriangle<V> {
                 V::from_components(&values[..n])
             }
         }
+    }
+}
+
+impl<V: Varyings> SetupTriangle<V> {
+    /// [`varyings_at`](Self::varyings_at) on prism's planes, with the components' arithmetic in
+    /// the triangle's `lanes` ([`VaryingPlanes::to_lanes`](crate::interpolate::VaryingPlanes::to_lanes),
+    /// bit-identical) where the type fits them.
+    #[inline(always)]
+    pub fn varyings_in_lanes_at(&self, lanes: &LanePlanes, p: TrianglePixel, (dx, dy): (f32, f32)) -> V {
+        if !fits_lanes::<V>() {
+            return self.varyings_at(p, (dx, dy), None);
+        }
+        let (i, j) = (p.offset.0 + dx, p.offset.1 + dy);
+        let inv_w = self.inv_w.along_row(self.inv_w.row_start(j), i);
+        lanes.row::<V>(j).pixel(i, 1.0 / inv_w)
     }
 }
 

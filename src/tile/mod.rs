@@ -29,6 +29,7 @@
 mod fast;
 mod gather;
 mod multisample;
+mod multisample_lanes;
 mod multisample_quads;
 mod quad_pairs;
 mod quads;

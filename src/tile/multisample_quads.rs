@@ -22,13 +22,14 @@
 
 use prism_shaders::lanes::{WIDE, from_fn4, from_fn8};
 
+use super::multisample_lanes::Offsets;
 use super::{SetUp, ShadingPath, Tile, at_level};
 use crate::draw::{QUAD_ORDER, set_lane};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
-use crate::interpolate::{MAX_COMPONENTS, Varyings};
-use crate::multisample::{interpolation_offset, row_spans};
-use crate::raster::{binned, binned_in};
+use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings};
+use crate::multisample::{interpolation_offset, row_spans, samples_of};
+use crate::raster::{TILE, binned, binned_in};
 use crate::setup::{SetupTriangle, TrianglePixel};
 use crate::trace::{DepthOutcome, FragmentRecord, SampleMasks};
 
@@ -45,6 +46,9 @@ pub(super) struct TestedQuad<'s, V> {
     live: [u32; 4],
     /// The traced lane and its record.
     traced: Option<(usize, FragmentRecord<V>)>,
+    /// Whether what is left of its live samples is the store: tested early, with nothing to
+    /// record, and their depths written at the test or none to write.
+    stores_only: bool,
 }
 
 impl<V: Varyings> Tile<'_, '_, V> {
@@ -60,10 +64,17 @@ impl<V: Varyings> Tile<'_, '_, V> {
         C: ColorStore + ?Sized,
         FS: FragmentStage<V>,
     {
-        let pairs = FS::QUAD_PAIRS && self.ctx.path == ShadingPath::Fast && V::COMPONENTS <= MAX_COMPONENTS;
+        let fast = self.ctx.path == ShadingPath::Fast;
+        let pairs = FS::QUAD_PAIRS && fast && V::COMPONENTS <= MAX_COMPONENTS;
+        // On the fast path with prism's own interpolation, the varyings in lanes and the
+        // samples' depths four at a time, with the same bits.
+        let offsets =
+            (fast && self.ctx.driver.is_none() && positions.len().is_multiple_of(4)).then(|| Offsets::of(positions));
         let mut waiting: Option<TestedQuad<'_, V>> = None;
         for &t in list {
             let (tri, e) = (binned(setup, t), binned_in(edges, t));
+            let lanes = offsets.as_ref().map(|_| tri.planes.to_lanes());
+            let fast = (lanes.as_ref(), offsets.as_ref());
             let (b, r) = (tri.bbox, self.rect);
             let (xs, ys) = (b[0].max(r[0])..b[2].min(r[2]), b[1].max(r[1])..b[3].min(r[3]));
             // Tiles start at even pixels, so a quad never straddles two.
@@ -94,7 +105,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
                             if let Some(w) = waiting.take_if(|w| w.at == (qx, qy)) {
                                 self.shade_one(color, w, positions, fragment);
                             }
-                            let Some(quad) = self.test_quad_samples::<FS>(tri, (qx, qy), (masks, positions)) else {
+                            let Some(quad) = self.test_quad_samples::<FS>((tri, fast), (qx, qy), (masks, positions))
+                            else {
                                 return;
                             };
                             match (pairs, waiting.take()) {
@@ -118,11 +130,14 @@ impl<V: Varyings> Tile<'_, '_, V> {
 
     /// Steps 1–3 of the quad whose lower-left pixel is `(qx, qy)`, `masks` being each lane's
     /// covered samples, and what its lanes add to the counts; `None` (its record kept) when
-    /// every lane is a helper.
+    /// every lane is a helper. With `fast` (the triangle's planes in lanes and the samples'
+    /// offsets), the inputs are interpolated in lanes and the samples tested four at a time; a
+    /// program that cannot discard then has its samples' depths written at the test (its
+    /// shading cannot change them), as on the lane path.
     #[inline(always)]
     fn test_quad_samples<'s, FS: FragmentStage<V>>(
         &mut self,
-        tri: &'s SetupTriangle<V>,
+        (tri, fast): (&'s SetupTriangle<V>, (Option<&LanePlanes>, Option<&Offsets>)),
         (qx, qy): (i32, i32),
         (masks, positions): ([u32; 4], &[[u8; 2]]),
     ) -> Option<TestedQuad<'s, V>> {
@@ -136,7 +151,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 0 => (0.0, 0.0),
                 mask => interpolation_offset(st.centroid, (mask, positions)),
             };
-            self.pixel_inputs(tri, (x, y, at))
+            self.pixel_inputs(tri, (x, y, at), fast.0)
         });
         // The traced lane's record before its tests (the only record a quad keeps), and 3. the
         // early depth test per covered sample: a lane left with none is a helper.
@@ -146,11 +161,17 @@ impl<V: Varyings> Tile<'_, '_, V> {
             self.sample_record(tri, (*px, *k, input, *varyings), (masks[l], positions))
         });
         let mut live = masks;
+        let write = st.depth.test && early && st.depth.write && !FS::Output::CAN_DISCARD && traced.is_none();
         for l in 0..4 {
             let (px, k, ..) = lanes[l];
             if masks[l] != 0 && st.depth.test && early {
-                let driver = self.ctx.driver;
-                live[l] = self.samples_passing(tri, (px, driver.as_ref()), k, (masks[l], positions), false);
+                live[l] = match fast.1 {
+                    Some(offsets) => self.lane_samples_passing(tri, px, k, (masks[l], offsets), write),
+                    None => {
+                        let driver = self.ctx.driver;
+                        self.samples_passing(tri, (px, driver.as_ref()), k, (masks[l], positions), write)
+                    }
+                };
             }
             lanes[l].2.helper = live[l] == 0;
         }
@@ -177,6 +198,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             lanes,
             live,
             traced,
+            stores_only: early && (write || !st.depth.test || !st.depth.write),
         })
     }
 
@@ -226,8 +248,22 @@ impl<V: Varyings> Tile<'_, '_, V> {
             lanes,
             live,
             traced,
+            stores_only,
             ..
         } = quad;
+        if stores_only && !O::CAN_DISCARD {
+            // `finish_samples` with nothing left but the store (the depth written, or none).
+            for (l, output) in outputs.into_iter().enumerate().filter(|&(l, _)| live[l] != 0) {
+                let Some((src, _)) = output.resolve() else {
+                    unreachable!("a program that cannot discard");
+                };
+                for s in samples_of(live[l]) {
+                    self.blend_and_store(color, s * TILE * TILE + lanes[l].1, src, tri.primitive);
+                }
+            }
+            self.stats.fragments_written += live.iter().filter(|&&m| m != 0).count() as u64;
+            return;
+        }
         let (traced, mut record) = traced.unzip();
         for (l, output) in outputs.into_iter().enumerate().filter(|&(l, _)| live[l] != 0) {
             let (px, k, input, _) = lanes[l];
