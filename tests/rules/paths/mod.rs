@@ -309,9 +309,10 @@ fn multisampled_centroid_lane_programs_shade_exactly_like_the_reference() {
     multisampled_lanes_against_the_reference(4, true);
 }
 
-/// At `samples` samples: the lane path's groups of eight pixels (their samples depth tested four at a time, then
-/// blended and stored in order) against the reference steps, in every fixed-function case (a
-/// program that can discard takes the reference steps when multisampled).
+/// At `samples` samples: the lane path's groups of eight pixels (their samples depth tested
+/// four at a time, then blended and stored in order) against the reference steps, in every
+/// fixed-function case (a program that can discard takes the reference steps when
+/// multisampled).
 fn multisampled_lanes_against_the_reference(samples: usize, centroid: bool) {
     let geo = random_triangles();
     for case in cases().into_iter().filter(|c| !c.discard) {
