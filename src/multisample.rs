@@ -22,6 +22,7 @@
 
 use glam::Vec4;
 
+use crate::raster::EdgeWalk;
 use crate::setup::{Edge, ONE, SUBPIXEL_BITS};
 
 /// The standard 4-sample positions in sixteenths of a pixel, `(x, y)` in GL's window
@@ -123,6 +124,82 @@ pub fn row_spans(edges: &[Edge; 3], y: i32, (x0, x1): (i32, i32), positions: &[[
     out
 }
 
+/// [`row_spans`] of successive rows, from row `y0` up, without a division per row: each sloped
+/// edge's bound at each sample walked as the single-sample spans walk theirs ([`EdgeWalk`],
+/// `floor(r / |a·ONE|)` stepped by `b·ONE` in exact integers), a horizontal edge's value
+/// stepped by `b·ONE`. Row for row the spans of [`row_spans`], which tests check.
+pub struct SampleRows {
+    edges: [[SampleEdge; 3]; 8],
+    samples: usize,
+    x: (i64, i64),
+}
+
+/// One edge at one sample: which bound it is and its walk, or a horizontal edge's value.
+#[derive(Clone, Copy)]
+enum SampleEdge {
+    /// `a > 0`: pixels from `-floor(r / d)`.
+    Left(EdgeWalk),
+    /// `a < 0`: pixels below `floor(r / d) + 1`.
+    Right(EdgeWalk),
+    /// `a = 0` (a horizontal edge): all pixels of the row or none, as `r ≥ 0`.
+    Horizontal { r: i64, dr: i64 },
+}
+
+impl SampleRows {
+    /// The rows from `y0` up of the triangle with `edges`, within `[x0, x1)`.
+    pub fn new(edges: &[Edge; 3], y0: i32, (x0, x1): (i32, i32), positions: &[[u8; 2]]) -> Self {
+        const SIXTEENTH: i64 = ONE / 16;
+        let unused = SampleEdge::Horizontal { r: 0, dr: 0 };
+        let mut out = [[unused; 3]; 8];
+        for (walks, &[sx, sy]) in out.iter_mut().zip(positions) {
+            let qy = (i64::from(y0) << SUBPIXEL_BITS) + i64::from(sy) * SIXTEENTH;
+            for (w, e) in walks.iter_mut().zip(edges) {
+                // `row_spans`'s `r`, the edge function at the sample of pixel 0.
+                let r = e.b * qy + e.c + e.a * i64::from(sx) * SIXTEENTH;
+                *w = match e.a.signum() {
+                    1 => SampleEdge::Left(EdgeWalk::from_value(e, r)),
+                    -1 => SampleEdge::Right(EdgeWalk::from_value(e, r)),
+                    _ => SampleEdge::Horizontal { r, dr: e.b * ONE },
+                };
+            }
+        }
+        SampleRows {
+            edges: out,
+            samples: positions.len(),
+            x: (i64::from(x0), i64::from(x1)),
+        }
+    }
+
+    /// The current row's spans, as [`row_spans`] gives them; then moves a row up.
+    #[inline(always)]
+    pub fn next_row(&mut self) -> [(i32, i32); 8] {
+        let mut out = [(0, 0); 8];
+        for (span, walks) in out.iter_mut().zip(&mut self.edges).take(self.samples) {
+            let (mut lo, mut hi) = self.x;
+            for w in walks.iter_mut() {
+                match w {
+                    SampleEdge::Left(walk) => {
+                        lo = lo.max(-walk.quotient());
+                        walk.step();
+                    }
+                    SampleEdge::Right(walk) => {
+                        hi = hi.min(walk.quotient() + 1);
+                        walk.step();
+                    }
+                    SampleEdge::Horizontal { r, dr } => {
+                        if *r < 0 {
+                            hi = lo;
+                        }
+                        *r += *dr;
+                    }
+                }
+            }
+            *span = (lo as i32, hi.max(lo) as i32);
+        }
+        out
+    }
+}
+
 /// The resolve of one RGBA8 pixel's samples: per channel the mean of the stored bytes,
 /// rounded to nearest with halves up, `(Σ b + n/2) / n` in integers (the samples' unorm
 /// values averaged and converted back by GL's rule, without the float round trip).
@@ -181,6 +258,84 @@ mod tests {
             assert_eq!((xs.len(), ys.len()), (n, n));
         }
         assert!(positions(2).is_none() && positions(0).is_none() && positions(16).is_none());
+    }
+
+    /// The edges of triangle `v` (snapped units, either winding) with fill-rule `bias`, as
+    /// setup builds them; inside is `E ≥ 0` when counter-clockwise.
+    fn edges_of(v: [(i64, i64); 3], bias: [i64; 3]) -> [Edge; 3] {
+        std::array::from_fn(|k| {
+            let (p, q) = (v[(k + 1) % 3], v[(k + 2) % 3]);
+            let (a, b) = (p.1 - q.1, q.0 - p.0);
+            Edge {
+                a,
+                b,
+                c: -(a * p.0 + b * p.1) - bias[k],
+            }
+        })
+    }
+
+    /// Row spans against the per-sample test at every pixel, and the walked rows against the
+    /// spans, on random triangles: slivers, horizontal and vertical edges, vertices on sample
+    /// positions, far vertices (nearly horizontal edges with huge intercepts), both windings,
+    /// every bias, at 4 and 8 samples.
+    #[test]
+    fn row_spans_and_their_walk_are_the_per_sample_test() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move |n: i64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % n as u64) as i64
+        };
+        let (mut rows, mut covered_samples) = (0, 0u64);
+        for t in 0..3000 {
+            let samples = if t % 2 == 0 { 4 } else { 8 };
+            let pattern = positions(samples).unwrap();
+            let mut v = [(0, 0); 3];
+            for p in &mut v {
+                *p = match next(4) {
+                    // On a sample position of a pixel near the box.
+                    0 => {
+                        let [sx, sy] = pattern[next(samples as i64) as usize];
+                        (
+                            (8 + next(24)) * ONE + i64::from(sx) * ONE / 16,
+                            (8 + next(24)) * ONE + i64::from(sy) * ONE / 16,
+                        )
+                    }
+                    // Far away, at sub-pixel precision.
+                    1 if t % 5 == 0 => (next(1 << 30) - (1 << 29), next(1 << 30) - (1 << 29)),
+                    _ => (8 * ONE + next(24 * ONE), 8 * ONE + next(24 * ONE)),
+                };
+            }
+            match t % 7 {
+                // A horizontal or a vertical edge.
+                0 => v[1].1 = v[0].1,
+                1 => v[1].0 = v[0].0,
+                _ => {}
+            }
+            let bias = [next(2), next(2), next(2)];
+            let edges = edges_of(v, bias);
+            let (x0, x1) = (next(8) as i32 + 4, 36 + next(8) as i32);
+            let y0 = next(8) as i32 + 4;
+            let mut walk = SampleRows::new(&edges, y0, (x0, x1), pattern);
+            for y in y0..40 {
+                let spans = row_spans(&edges, y, (x0, x1), pattern);
+                assert_eq!(walk.next_row(), spans, "triangle {t} {v:?}, row {y}");
+                assert!(spans[samples..].iter().all(|&s| s == (0, 0)));
+                for x in x0 - 2..x1 + 2 {
+                    let inside = (x0..x1).contains(&x);
+                    let expect = if inside { covered(&edges, x, y, pattern) } else { 0 };
+                    let got = (0..samples).fold(0, |m, s| m | (u32::from(spans[s].0 <= x && x < spans[s].1) << s));
+                    assert_eq!(got, expect, "triangle {t} {v:?}, pixel ({x}, {y})");
+                    covered_samples += u64::from(got.count_ones());
+                }
+                rows += 1;
+            }
+        }
+        assert!(
+            rows > 90_000 && covered_samples > 400_000,
+            "{rows} rows, {covered_samples} samples"
+        );
     }
 
     #[test]

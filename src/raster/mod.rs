@@ -227,9 +227,26 @@ impl EdgeWalk {
         EdgeWalk { q, rem, d, dq, dr }
     }
 
+    /// The walk of a sloped edge `e` (`a ≠ 0`) whose function, less one pixel's step, is `r` on
+    /// the first row (a sample's point of pixel 0, for the multisampled rows).
+    #[inline(always)]
+    pub(crate) fn from_value(e: &Edge, r: i64) -> Self {
+        let d = (e.a * ONE).abs();
+        let inv_d = 1.0 / d as f64;
+        let (q, rem) = floor_div_by(r, d, inv_d);
+        let (dq, dr) = floor_div_by(e.b * ONE, d, inv_d);
+        EdgeWalk { q, rem, d, dq, dr }
+    }
+
+    /// `floor(r / d)` on the current row.
+    #[inline(always)]
+    pub(crate) fn quotient(&self) -> i64 {
+        self.q
+    }
+
     /// Moves to the next row up: `r += b·ONE`.
     #[inline(always)]
-    fn step(&mut self) {
+    pub(crate) fn step(&mut self) {
         // Branch-free carry: the carry pattern of a sloped edge is irregular, so a branch here
         // mispredicts often.
         self.rem += self.dr;

@@ -1,10 +1,11 @@
 //! A multisampled draw's per-pixel stage eight pixels at a time, for a lane-wide program that
-//! cannot discard or write depth, with the depth test early or off: each pixel's samples are
-//! depth tested and written as it comes (its shading cannot change them), four samples to a
-//! vector, its shading is queued, and eight queued pixels are shaded with one `shade8`, then
-//! blended and stored sample by sample in the order they came. A pixel already waiting is
-//! shaded before the same pixel is queued again, so each pixel still sees its fragments in API
-//! order: the same bits as the reference steps ([`super::multisample`]), which tests check.
+//! cannot discard or write depth, with the depth test early or off: each row's covered pixels
+//! found per sample ([`SampleRows`]); each pixel's samples depth tested and written as it comes
+//! (its shading cannot change them), four samples to a vector; its shading queued, and eight
+//! queued pixels shaded with one `shade8`, then blended and stored sample by sample in the
+//! order they came. A pixel already waiting is shaded before the same pixel is queued again, so
+//! each pixel still sees its fragments in API order: the same bits as the reference steps
+//! ([`super::multisample`]), which tests check.
 
 use glam::Vec4;
 use prism_shaders::lanes::{WIDE, Wide};
@@ -15,7 +16,7 @@ use crate::draw::set_lane;
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
 use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings};
-use crate::multisample::{interpolation_offset, offset_from_centre, row_spans, samples_of};
+use crate::multisample::{SampleRows, interpolation_offset, offset_from_centre, samples_of};
 use crate::raster::{TILE, binned, binned_in};
 use crate::setup::{SetupTriangle, TrianglePixel};
 use crate::stats::DrawStats;
@@ -96,10 +97,12 @@ impl<V: Varyings> Tile<'_, '_, V> {
             let (tri, e) = (binned(setup, t), binned_in(edges, t));
             let lanes = tri.planes.to_lanes();
             let (b, r) = (tri.bbox, self.rect);
-            for y in b[1].max(r[1])..b[3].min(r[3]) {
+            let ys = b[1].max(r[1])..b[3].min(r[3]);
+            let mut rows = SampleRows::new(e, ys.start, (b[0].max(r[0]), b[2].min(r[2])), positions);
+            for y in ys {
                 // Each sample's covered pixels in this row; the pixels any sample covers, and
                 // those every sample covers. (Spans past the samples are empty at 0.)
-                let spans = row_spans(e, y, (b[0].max(r[0]), b[2].min(r[2])), positions);
+                let spans = rows.next_row();
                 let used = &spans[..positions.len()];
                 let (from, to) = (used.iter().map(|s| s.0).min(), used.iter().map(|s| s.1).max());
                 let inner = (used.iter().map(|s| s.0).max(), used.iter().map(|s| s.1).min());

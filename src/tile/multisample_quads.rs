@@ -28,7 +28,7 @@ use crate::draw::{QUAD_ORDER, set_lane};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
 use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings};
-use crate::multisample::{interpolation_offset, row_spans, samples_of};
+use crate::multisample::{SampleRows, interpolation_offset, samples_of};
 use crate::raster::{TILE, binned, binned_in};
 use crate::setup::{SetupTriangle, TrianglePixel};
 use crate::trace::{DepthOutcome, FragmentRecord, SampleMasks};
@@ -77,12 +77,13 @@ impl<V: Varyings> Tile<'_, '_, V> {
             let fast = (lanes.as_ref(), offsets.as_ref());
             let (b, r) = (tri.bbox, self.rect);
             let (xs, ys) = (b[0].max(r[0])..b[2].min(r[2]), b[1].max(r[1])..b[3].min(r[3]));
+            let mut walk = SampleRows::new(e, ys.start, (xs.start, xs.end), positions);
             // Tiles start at even pixels, so a quad never straddles two.
             for qy in (ys.start & !1..ys.end).step_by(2) {
                 // Each sample's covered pixels in the quad's two rows (none outside the box),
                 // as the multisampled lane path finds them, and the pixels any sample covers.
                 let rows = [qy, qy + 1].map(|y| match ys.contains(&y) {
-                    true => row_spans(e, y, (xs.start, xs.end), positions),
+                    true => walk.next_row(),
                     false => [(0, 0); 8],
                 });
                 let spans = rows.iter().flat_map(|r| &r[..positions.len()]).filter(|s| s.0 < s.1);
