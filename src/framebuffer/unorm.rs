@@ -3,6 +3,8 @@
 
 use glam::Vec4;
 
+use crate::multisample::samples_of;
+
 /// `2^23`: added to a float in `[0, 2^23)`, it leaves the value rounded to an integer (ties to
 /// even) in the low mantissa bits.
 const ROUND_MAGIC: f32 = 8_388_608.0;
@@ -128,6 +130,14 @@ pub trait ColorStore {
             }
         }
     }
+    /// Converts a colour once and stores it at `first + s·stride` for each set bit `s` of
+    /// `samples` (a pixel's samples, `stride` apart).
+    #[inline(always)]
+    fn store_samples(&mut self, first: usize, stride: usize, samples: u32, c: Vec4) {
+        for s in samples_of(samples) {
+            self.store(first + s * stride, c);
+        }
+    }
     /// Pixels `start .. start + len`.
     fn run_mut(&mut self, start: usize, len: usize) -> &mut Self;
 }
@@ -145,6 +155,13 @@ impl ColorStore for [[u8; 4]] {
     #[inline(always)]
     fn store4(&mut self, i: usize, c: [Vec4; 4], keep: [bool; 4]) {
         store_kept(&mut self[i..i + 4], pack_unorm8x4(c), keep);
+    }
+    #[inline(always)]
+    fn store_samples(&mut self, first: usize, stride: usize, samples: u32, c: Vec4) {
+        let b = pack_unorm8(c);
+        for s in samples_of(samples) {
+            self[first + s * stride] = b;
+        }
     }
     #[inline(always)]
     fn run_mut(&mut self, start: usize, len: usize) -> &mut Self {

@@ -255,6 +255,26 @@ impl<V: Varyings> Tile<'_, '_, V> {
         written
     }
 
+    /// [`Tile::blend_and_store`] of `src` at each sample of `samples` (bit `s` for sample `s`)
+    /// of the pixel at tile index `k`, in order: the colour converted once where nothing is
+    /// blended or given a coverage id.
+    #[inline(always)]
+    pub(super) fn store_samples<C: ColorStore + ?Sized>(
+        &mut self,
+        color: &mut C,
+        (k, samples): (usize, u32),
+        src: Vec4,
+        primitive: u32,
+    ) {
+        if self.ctx.state.blend.is_none() && self.coverage.is_none() {
+            color.store_samples(k, TILE * TILE, samples, src);
+            return;
+        }
+        for s in samples_of(samples) {
+            self.blend_and_store(color, s * TILE * TILE + k, src, primitive);
+        }
+    }
+
     /// The samples of `mask` (bit `s` for `positions[s]`) of the pixel at tile index `k` that
     /// pass the depth test at their own depth, writing each passing sample's depth where
     /// `write`.

@@ -269,10 +269,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             let Some((src, _)) = out.resolve() else {
                 unreachable!("the lane path takes programs that cannot discard");
             };
-            let (k, live) = (w.pixel[l], w.live[l]);
-            for s in samples_of(live) {
-                self.blend_and_store(color, s * TILE * TILE + k, src, w.primitive[l]);
-            }
+            self.store_samples(color, (w.pixel[l], w.live[l]), src, w.primitive[l]);
         }
         w.len = 0;
         w.pixel = [usize::MAX; WIDE];

@@ -28,8 +28,8 @@ use crate::draw::{QUAD_ORDER, set_lane};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
 use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings};
-use crate::multisample::{SampleRows, interpolation_offset, samples_of};
-use crate::raster::{TILE, binned, binned_in};
+use crate::multisample::{SampleRows, interpolation_offset};
+use crate::raster::{binned, binned_in};
 use crate::setup::{SetupTriangle, TrianglePixel};
 use crate::trace::{DepthOutcome, FragmentRecord, SampleMasks};
 
@@ -258,9 +258,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 let Some((src, _)) = output.resolve() else {
                     unreachable!("a program that cannot discard");
                 };
-                for s in samples_of(live[l]) {
-                    self.blend_and_store(color, s * TILE * TILE + lanes[l].1, src, tri.primitive);
-                }
+                self.store_samples(color, (lanes[l].1, live[l]), src, tri.primitive);
             }
             self.stats.fragments_written += live.iter().filter(|&&m| m != 0).count() as u64;
             return;
