@@ -200,6 +200,51 @@ impl SampleRows {
     }
 }
 
+/// One row's samples' spans ([`row_spans`]) as the per-pixel loops read them: the pixels some
+/// sample covers, and each pixel's mask, found at once in the row's middle, where every sample
+/// is covered.
+pub struct RowCover {
+    spans: [(i32, i32); 8],
+    /// The first pixel with a covered sample (`i32::MAX` when none is).
+    pub from: i32,
+    /// One past the last pixel with a covered sample (`i32::MIN` when none is).
+    pub to: i32,
+    /// Pixels `[inner.0, inner.1)` have every sample covered.
+    inner: (i32, i32),
+    all: u32,
+}
+
+impl RowCover {
+    /// The cover of a row whose first `samples` spans are `spans` (the rest empty at 0).
+    #[inline(always)]
+    pub fn new(spans: [(i32, i32); 8], samples: usize) -> Self {
+        let (mut from, mut to, mut inner) = (i32::MAX, i32::MIN, (i32::MIN, i32::MAX));
+        for &(lo, hi) in &spans[..samples] {
+            if lo < hi {
+                (from, to) = (from.min(lo), to.max(hi));
+            }
+            inner = (inner.0.max(lo), inner.1.min(hi));
+        }
+        RowCover {
+            spans,
+            from,
+            to,
+            inner,
+            all: (1 << samples) - 1,
+        }
+    }
+
+    /// The covered samples of pixel `x` (bit `s` for sample `s`).
+    #[inline(always)]
+    pub fn mask(&self, x: i32) -> u32 {
+        if self.inner.0 <= x && x < self.inner.1 {
+            return self.all;
+        }
+        let s = &self.spans;
+        (0..8).fold(0, |m, k| m | (u32::from((s[k].0 <= x) & (x < s[k].1)) << k))
+    }
+}
+
 /// The resolve of one RGBA8 pixel's samples: per channel the mean of the stored bytes,
 /// rounded to nearest with halves up, `(Σ b + n/2) / n` in integers (the samples' unorm
 /// values averaged and converted back by GL's rule, without the float round trip).
@@ -274,8 +319,8 @@ mod tests {
         })
     }
 
-    /// Row spans against the per-sample test at every pixel, and the walked rows against the
-    /// spans, on random triangles: slivers, horizontal and vertical edges, vertices on sample
+    /// Row spans and their masks ([`RowCover`]) against the per-sample test at every pixel, and
+    /// the walked rows against the spans, on random triangles: slivers, horizontal and vertical edges, vertices on sample
     /// positions, far vertices (nearly horizontal edges with huge intercepts), both windings,
     /// every bias, at 4 and 8 samples.
     #[test]
@@ -322,11 +367,14 @@ mod tests {
                 let spans = row_spans(&edges, y, (x0, x1), pattern);
                 assert_eq!(walk.next_row(), spans, "triangle {t} {v:?}, row {y}");
                 assert!(spans[samples..].iter().all(|&s| s == (0, 0)));
+                let cover = RowCover::new(spans, samples);
                 for x in x0 - 2..x1 + 2 {
                     let inside = (x0..x1).contains(&x);
                     let expect = if inside { covered(&edges, x, y, pattern) } else { 0 };
                     let got = (0..samples).fold(0, |m, s| m | (u32::from(spans[s].0 <= x && x < spans[s].1) << s));
                     assert_eq!(got, expect, "triangle {t} {v:?}, pixel ({x}, {y})");
+                    assert_eq!(cover.mask(x), got, "triangle {t} {v:?}, pixel ({x}, {y})");
+                    assert!(got == 0 || (cover.from..cover.to).contains(&x));
                     covered_samples += u64::from(got.count_ones());
                 }
                 rows += 1;

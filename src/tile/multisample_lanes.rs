@@ -16,7 +16,7 @@ use crate::draw::set_lane;
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
 use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings};
-use crate::multisample::{SampleRows, interpolation_offset, offset_from_centre, samples_of};
+use crate::multisample::{RowCover, SampleRows, interpolation_offset, offset_from_centre, samples_of};
 use crate::raster::{TILE, binned, binned_in};
 use crate::setup::{SetupTriangle, TrianglePixel};
 use crate::stats::DrawStats;
@@ -92,7 +92,6 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let mut w = Waiting::empty();
         let mut n = DrawStats::default();
         let offsets = Offsets::of(positions);
-        let all = (1u32 << positions.len()) - 1;
         for &t in list {
             let (tri, e) = (binned(setup, t), binned_in(edges, t));
             let lanes = tri.planes.to_lanes();
@@ -100,21 +99,9 @@ impl<V: Varyings> Tile<'_, '_, V> {
             let ys = b[1].max(r[1])..b[3].min(r[3]);
             let mut rows = SampleRows::new(e, ys.start, (b[0].max(r[0]), b[2].min(r[2])), positions);
             for y in ys {
-                // Each sample's covered pixels in this row; the pixels any sample covers, and
-                // those every sample covers. (Spans past the samples are empty at 0.)
-                let spans = rows.next_row();
-                let used = &spans[..positions.len()];
-                let (from, to) = (used.iter().map(|s| s.0).min(), used.iter().map(|s| s.1).max());
-                let inner = (used.iter().map(|s| s.0).max(), used.iter().map(|s| s.1).min());
-                let (Some(from), Some(to), (Some(inner_from), Some(inner_to))) = (from, to, inner) else {
-                    continue;
-                };
-                for x in from..to {
-                    let mask = if inner_from <= x && x < inner_to {
-                        all
-                    } else {
-                        (0..spans.len()).fold(0, |m, s| m | (u32::from((spans[s].0 <= x) & (x < spans[s].1)) << s))
-                    };
+                let row = RowCover::new(rows.next_row(), positions.len());
+                for x in row.from..row.to {
+                    let mask = row.mask(x);
                     if mask != 0 {
                         let at = (x, y, mask);
                         self.lane_pixel(

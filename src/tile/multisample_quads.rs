@@ -28,7 +28,7 @@ use crate::draw::{QUAD_ORDER, set_lane};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
 use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings};
-use crate::multisample::{SampleRows, interpolation_offset};
+use crate::multisample::{RowCover, SampleRows, interpolation_offset};
 use crate::raster::{binned, binned_in};
 use crate::setup::{SetupTriangle, TrianglePixel};
 use crate::trace::{DepthOutcome, FragmentRecord, SampleMasks};
@@ -83,17 +83,12 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 // Each sample's covered pixels in the quad's two rows (none outside the box),
                 // as the multisampled lane path finds them, and the pixels any sample covers.
                 let rows = [qy, qy + 1].map(|y| match ys.contains(&y) {
-                    true => walk.next_row(),
-                    false => [(0, 0); 8],
+                    true => RowCover::new(walk.next_row(), positions.len()),
+                    false => RowCover::new([(0, 0); 8], positions.len()),
                 });
-                let spans = rows.iter().flat_map(|r| &r[..positions.len()]).filter(|s| s.0 < s.1);
-                let from = spans.clone().map(|s| s.0).min().unwrap_or(0);
-                let to = spans.map(|s| s.1).max().unwrap_or(0);
+                let (from, to) = (rows[0].from.min(rows[1].from), rows[0].to.max(rows[1].to));
                 for qx in (from & !1..to).step_by(2) {
-                    let masks = from_fn4(|l| {
-                        let (x, spans) = (qx + QUAD_ORDER[l].0, &rows[QUAD_ORDER[l].1 as usize]);
-                        (0..positions.len()).fold(0u32, |m, s| m | (u32::from(spans[s].0 <= x && x < spans[s].1) << s))
-                    });
+                    let masks = from_fn4(|l| rows[QUAD_ORDER[l].1 as usize].mask(qx + QUAD_ORDER[l].0));
                     if masks == [0; 4] {
                         continue;
                     }
