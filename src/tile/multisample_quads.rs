@@ -20,16 +20,18 @@
 //! (`quad_pairs.rs`, whose argument for the image carries over: a quad that comes to the
 //! waiting one's pixels has it finished first).
 
+use glam::Vec4;
 use prism_shaders::lanes::{WIDE, from_fn4, from_fn8};
 
 use super::multisample_lanes::Offsets;
 use super::{SetUp, ShadingPath, Tile, at_level};
+use crate::depth::clamp_to_range4;
 use crate::draw::{QUAD_ORDER, set_lane};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
-use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings};
+use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings, fits_lanes};
 use crate::multisample::{RowCover, SampleRows, interpolation_offset};
-use crate::raster::{binned, binned_in};
+use crate::raster::{TILE, binned, binned_in};
 use crate::setup::{SetupTriangle, TrianglePixel};
 use crate::trace::{DepthOutcome, FragmentRecord, SampleMasks};
 
@@ -141,14 +143,17 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let early = st.early_z && !FS::Output::WRITES_DEPTH;
         let pixel = |l: usize| (qx + QUAD_ORDER[l].0, qy + QUAD_ORDER[l].1);
         // 1.–2. Every lane's built-ins and varyings, helpers' at their centres.
-        let mut lanes = from_fn4(|l| {
-            let (x, y) = pixel(l);
-            let at = match masks[l] {
-                0 => (0.0, 0.0),
-                mask => interpolation_offset(st.centroid, (mask, positions)),
-            };
-            self.pixel_inputs(tri, (x, y, at), fast.0)
+        let ats = masks.map(|mask| match mask {
+            0 => (0.0, 0.0),
+            mask => interpolation_offset(st.centroid, (mask, positions)),
         });
+        let mut lanes = match fast.0 {
+            Some(planes) if fits_lanes::<V>() => self.sample_quad_inputs(tri, planes, (qx, qy), ats),
+            _ => from_fn4(|l| {
+                let (x, y) = pixel(l);
+                self.pixel_inputs(tri, (x, y, ats[l]), fast.0)
+            }),
+        };
         // The traced lane's record before its tests (the only record a quad keeps), and 3. the
         // early depth test per covered sample: a lane left with none is a helper.
         let traced = (0..4).find(|&l| masks[l] != 0 && self.traced == Some(pixel(l)));
@@ -195,6 +200,57 @@ impl<V: Varyings> Tile<'_, '_, V> {
             live,
             traced,
             stores_only: early && (write || !st.depth.test || !st.depth.write),
+        })
+    }
+
+    /// [`Tile::pixel_inputs`] of the four lanes of the quad at `(qx, qy)` at once, on prism's
+    /// planes (`planes` in lanes): depth and `1/w` at the centres, the varyings at each lane's
+    /// offset `ats[l]`, each lane with the scalar arithmetic (`dx·i + (c + dy·j)`, the depth
+    /// clamped; the varyings as [`SetupTriangle::varyings_in_lanes_at`] takes them).
+    #[inline(always)]
+    fn sample_quad_inputs(
+        &self,
+        tri: &SetupTriangle<V>,
+        planes: &LanePlanes,
+        (qx, qy): (i32, i32),
+        ats: [(f32, f32); 4],
+    ) -> [Lane<V>; 4] {
+        let pixel = |l: usize| (qx + QUAD_ORDER[l].0, qy + QUAD_ORDER[l].1);
+        let px = from_fn4(|l| tri.pixel(pixel(l)));
+        let (i, j) = (
+            Vec4::from_array(px.map(|p| p.offset.0)),
+            Vec4::from_array(px.map(|p| p.offset.1)),
+        );
+        let at = |plane: &crate::setup::Plane, i: Vec4, j: Vec4| {
+            Vec4::splat(plane.dx) * i + (Vec4::splat(plane.c) + Vec4::splat(plane.dy) * j)
+        };
+        let (lo, hi) = self.ctx.depth_bounds;
+        let (z, inv_w) = (
+            clamp_to_range4(at(&tri.z, i, j), lo, hi).to_array(),
+            at(&tri.inv_w, i, j).to_array(),
+        );
+        // The varyings at the offsets, divided by their own `1/w` there.
+        let (vi, vj) = (
+            i + Vec4::from_array(ats.map(|a| a.0)),
+            j + Vec4::from_array(ats.map(|a| a.1)),
+        );
+        let w = Vec4::ONE / at(&tri.inv_w, vi, vj);
+        let mut values = [[0.0; WIDE]; MAX_COMPONENTS];
+        planes.quad_at::<V>((vi, vj, w), &mut values, 0);
+        from_fn4(|l| {
+            let (x, y) = pixel(l);
+            let mut c = [0.0; MAX_COMPONENTS];
+            for (c, v) in c.iter_mut().zip(&values).take(V::COMPONENTS) {
+                *c = v[l];
+            }
+            let input = FragmentIn {
+                frag_coord: Vec4::new(x as f32 + 0.5, y as f32 + 0.5, z[l], inv_w[l]),
+                front_facing: tri.front_facing,
+                primitive_id: tri.primitive,
+                helper: false,
+            };
+            let k = (y - self.rect[1]) as usize * TILE + (x - self.rect[0]) as usize;
+            (px[l], k, input, V::from_components(&c[..V::COMPONENTS]))
         })
     }
 
