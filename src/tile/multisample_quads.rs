@@ -46,8 +46,9 @@ pub(super) struct TestedQuad<'s, V> {
     lanes: [Lane<V>; 4],
     /// Each lane's samples left to finish (0: a helper).
     live: [u32; 4],
-    /// The traced lane and its record.
-    traced: Option<(usize, FragmentRecord<V>)>,
+    /// The traced lane and its record (boxed: a quad is moved while it waits, and few are
+    /// traced).
+    traced: Option<Box<(usize, FragmentRecord<V>)>>,
     /// Whether what is left of its live samples is the store: tested early, with nothing to
     /// record, and their depths written at the test or none to write.
     stores_only: bool,
@@ -192,7 +193,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             self.records.extend(record);
             return None;
         }
-        let traced = traced.zip(record);
+        let traced = traced.zip(record).map(Box::new);
         Some(TestedQuad {
             tri,
             at: (qx, qy),
@@ -314,7 +315,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             self.stats.fragments_written += live.iter().filter(|&&m| m != 0).count() as u64;
             return;
         }
-        let (traced, mut record) = traced.unzip();
+        let (traced, mut record) = traced.map(|t| *t).unzip();
         for (l, output) in outputs.into_iter().enumerate().filter(|&(l, _)| live[l] != 0) {
             let (px, k, input, _) = lanes[l];
             let mut r = if traced == Some(l) { record.as_mut() } else { None };
