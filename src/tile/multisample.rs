@@ -9,7 +9,7 @@
 use glam::Vec4;
 
 use super::reference::record;
-use super::{SetUp, ShadingPath, Tile, counts_of, gather};
+use super::{SetUp, ShadingPath, Tile, at_level, counts_of, gather};
 use crate::depth::{clamp_to_range, test_and_write};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
@@ -57,7 +57,13 @@ impl<V: Varyings> Tile<'_, '_, V> {
         // The lanes test samples four at a time: four or eight of them.
         let lanes = const { gather::queues::<V, FS>() } && positions.len().is_multiple_of(4);
         if !REFERENCE && lanes && self.ctx.path == ShadingPath::Fast && early {
-            self.multisampled_lanes::<C, FS>(color, list, set_up, positions, fragment);
+            // The loop compiled for the SIMD level too (the shading enters it on its own).
+            let simd = self.ctx.simd;
+            at_level::<C, _>(
+                simd,
+                #[inline(always)]
+                || self.multisampled_lanes::<C, FS>(color, list, set_up, positions, fragment),
+            );
         } else {
             self.multisampled_reference::<C, FS>(color, list, set_up, positions, fragment);
         }

@@ -78,6 +78,7 @@ impl Offsets {
 
 impl<V: Varyings> Tile<'_, '_, V> {
     /// [`Tile::multisampled_reference`] eight pixels at a time (module docs).
+    #[inline(always)]
     pub(super) fn multisampled_lanes<C, FS>(
         &mut self,
         color: &mut C,
