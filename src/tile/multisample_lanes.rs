@@ -19,6 +19,7 @@ use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings};
 use crate::multisample::{RowCover, SampleRows, interpolation_offset, offset_from_centre, samples_of};
 use crate::raster::{TILE, binned, binned_in};
 use crate::setup::{SetupTriangle, TrianglePixel};
+use crate::state::CompareFunc;
 use crate::stats::DrawStats;
 
 /// Pixels waiting to be shaded eight at a time: tile pixel, live samples, primitive, built-ins
@@ -203,18 +204,19 @@ impl<V: Varyings> Tile<'_, '_, V> {
             let row = Vec4::splat(plane.c) + Vec4::splat(plane.dy) * (Vec4::splat(j) + offsets.dy[g]);
             let z = Vec4::splat(plane.dx) * (Vec4::splat(i) + offsets.dx[g]) + row;
             let z = clamp_to_range4(z, lo, hi);
-            let at = |l: usize| (4 * g + l) * TILE * TILE + k;
-            let stored = Vec4::new(
-                self.depth[at(0)],
-                self.depth[at(1)],
-                self.depth[at(2)],
-                self.depth[at(3)],
-            );
-            let passing = passes4(func, z, stored) & covered;
+            // The four samples' depths, a plane apart: one bounds check for the four.
+            const PLANE: usize = TILE * TILE;
+            let first = 4 * g * PLANE + k;
+            let depth = &mut self.depth[first..=first + 3 * PLANE];
+            let stored = Vec4::new(depth[0], depth[PLANE], depth[2 * PLANE], depth[3 * PLANE]);
+            let passing = match func {
+                CompareFunc::Less => z.cmplt(stored).bitmask(),
+                func => passes4(func, z, stored),
+            } & covered;
             if write {
                 let z = z.to_array();
                 for l in samples_of(passing) {
-                    self.depth[at(l)] = z[l];
+                    depth[l * PLANE] = z[l];
                 }
             }
             live |= passing << (4 * g);
