@@ -21,11 +21,12 @@ use glam::Vec4;
 use prism_shaders::lanes::{WIDE, Wide, from_fn4};
 
 use super::Tile;
-use crate::depth::clamp_to_range4;
+use crate::depth::{clamp_to_range4, passes4};
 use crate::draw::{QUAD_ORDER, lane_of};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
 use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings};
+use crate::raster::TILE;
 use crate::setup::{Plane, SetupTriangle};
 
 /// The tile's quads waiting to be shaded in eight lanes: none or one between quads.
@@ -107,8 +108,19 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let (lo, hi) = self.ctx.depth_bounds;
         let z = clamp_to_range4(plane4(&tri.z, i, j), lo, hi).to_array();
         let tested = st.depth.test && early;
-        let live: [bool; 4] =
-            from_fn4(|l| covered[l] && (!tested || st.depth.func.passes(z[l], self.depth[self.index(pixel(l))])));
+        let live: [bool; 4] = if tested {
+            // The quad's stored depths, two neighbours in each of two rows (`QUAD_ORDER`).
+            let k = self.index(at);
+            let d = &self.depth[k..=k + TILE + 1];
+            let passing = passes4(
+                st.depth.func,
+                Vec4::from_array(z),
+                Vec4::new(d[0], d[1], d[TILE], d[TILE + 1]),
+            );
+            from_fn4(|l| covered[l] && passing & (1 << l) != 0)
+        } else {
+            covered
+        };
         let failed = (0..4).filter(|&l| covered[l] && !live[l]).count();
         self.stats.fragments_depth_failed += failed as u64;
         if !live.contains(&true) {
