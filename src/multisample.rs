@@ -272,6 +272,7 @@ pub fn resolve_f32(samples: impl Iterator<Item = Vec4>) -> Vec4 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::raster::tests::edges_of;
 
     #[test]
     fn samples_of_lists_the_set_bits_lowest_first() {
@@ -305,24 +306,10 @@ mod tests {
         assert!(positions(2).is_none() && positions(0).is_none() && positions(16).is_none());
     }
 
-    /// The edges of triangle `v` (snapped units, either winding) with fill-rule `bias`, as
-    /// setup builds them; inside is `E ≥ 0` when counter-clockwise.
-    fn edges_of(v: [(i64, i64); 3], bias: [i64; 3]) -> [Edge; 3] {
-        std::array::from_fn(|k| {
-            let (p, q) = (v[(k + 1) % 3], v[(k + 2) % 3]);
-            let (a, b) = (p.1 - q.1, q.0 - p.0);
-            Edge {
-                a,
-                b,
-                c: -(a * p.0 + b * p.1) - bias[k],
-            }
-        })
-    }
-
     /// Row spans and their masks ([`RowCover`]) against the per-sample test at every pixel, and
-    /// the walked rows against the spans, on random triangles: slivers, horizontal and vertical edges, vertices on sample
-    /// positions, far vertices (nearly horizontal edges with huge intercepts), both windings,
-    /// every bias, at 4 and 8 samples.
+    /// the walked rows against the spans, on random triangles: slivers, horizontal and vertical
+    /// edges, vertices on sample positions, far vertices (nearly horizontal edges with huge
+    /// intercepts), both windings, every bias, at 4 and 8 samples.
     #[test]
     fn row_spans_and_their_walk_are_the_per_sample_test() {
         let mut state = 0x9e37_79b9_7f4a_7c15u64;

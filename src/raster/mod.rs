@@ -17,7 +17,7 @@
 mod bins;
 mod mask;
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;
 
 pub use bins::{CHUNK_BITS, ChunkBins, TILE, TileBins, TileGrid, bin_chunk, bin_id, binned, binned_in, chunk_of};
 pub use mask::MASK_SIZE;

@@ -42,8 +42,9 @@ fn boxed(bbox: [i32; 4], coverage: Coverage) -> SetupTriangle<()> {
 }
 
 /// The edges of the counter-clockwise triangle `v` (snapped units) as setup builds them,
-/// with fill-rule biases `bias` (edge `k` runs from vertex `k+1` to `k+2`).
-fn edges_of(v: [(i64, i64); 3], bias: [i64; 3]) -> [Edge; 3] {
+/// with fill-rule biases `bias` (edge `k` runs from vertex `k+1` to `k+2`); of a clockwise one,
+/// edges that enclose nothing.
+pub(crate) fn edges_of(v: [(i64, i64); 3], bias: [i64; 3]) -> [Edge; 3] {
     std::array::from_fn(|k| {
         let (p, q) = (v[(k + 1) % 3], v[(k + 2) % 3]);
         let (a, b) = (p.1 - q.1, q.0 - p.0);
