@@ -163,7 +163,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
             self.sample_record(tri, (*px, *k, input, *varyings), (masks[l], positions))
         });
         let mut live = masks;
-        let write = st.depth.test && early && st.depth.write && !FS::Output::CAN_DISCARD && traced.is_none();
+        let untraced = traced.is_none();
+        let write = st.depth.test && early && st.depth.write && !FS::Output::CAN_DISCARD && untraced;
         for l in 0..4 {
             let (px, k, ..) = lanes[l];
             if masks[l] != 0 && st.depth.test && early {
@@ -200,7 +201,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             lanes,
             live,
             traced,
-            stores_only: early && (write || !st.depth.test || !st.depth.write),
+            stores_only: untraced && early && (write || !st.depth.test || !st.depth.write),
         })
     }
 

@@ -373,12 +373,21 @@ fn centroid_interpolates_at_the_first_covered_sample_of_a_partly_covered_pixel()
 /// A trace of a multisampled pixel says what each fragment did to each sample: its covered,
 /// depth-passed and written samples nest, and each sample's coverage record is that of the last
 /// fragment that wrote it (none where no fragment did). Single-sampled traces have no masks.
+/// With depth writes and with no depth test (where a quad of a program that cannot discard
+/// finishes with its stores alone, unless it is traced).
 #[test]
 fn traces_say_what_happened_to_each_sample() {
+    for depth in [DepthState::LESS_WRITE, DepthState::DISABLED] {
+        traces_say_what_happened_to_each_sample_with(depth);
+    }
+}
+
+/// [`traces_say_what_happened_to_each_sample`] under `depth`.
+fn traces_say_what_happened_to_each_sample_with(depth: DepthState) {
     let clip = random_clip(Rng(31), 120, 1.1);
     let indices: Vec<u32> = (0..clip.len() as u32).collect();
     let state = State {
-        depth: DepthState::LESS_WRITE,
+        depth,
         cull: prism::state::CullMode::None,
         ..State::default()
     };
