@@ -219,19 +219,15 @@ impl EdgeWalk {
     /// The walk of a sloped edge (`a ≠ 0`) from the row whose centres are at `cy`.
     #[inline(always)]
     fn new(e: &Edge, cy: i64) -> Self {
-        let d = (e.a * ONE).abs();
-        // One division for both quotients.
-        let inv_d = 1.0 / d as f64;
-        let (q, rem) = floor_div_by(e.a * HALF + e.b * cy + e.c, d, inv_d);
-        let (dq, dr) = floor_div_by(e.b * ONE, d, inv_d);
-        EdgeWalk { q, rem, d, dq, dr }
+        EdgeWalk::from_value(e, e.a * HALF + e.b * cy + e.c)
     }
 
-    /// The walk of a sloped edge `e` (`a ≠ 0`) whose function, less one pixel's step, is `r` on
-    /// the first row (a sample's point of pixel 0, for the multisampled rows).
+    /// The walk of a sloped edge `e` (`a ≠ 0`) whose function at pixel 0's point of the first
+    /// row is `r`: its centre, or for the multisampled rows a sample's position.
     #[inline(always)]
     pub(crate) fn from_value(e: &Edge, r: i64) -> Self {
         let d = (e.a * ONE).abs();
+        // One division for both quotients.
         let inv_d = 1.0 / d as f64;
         let (q, rem) = floor_div_by(r, d, inv_d);
         let (dq, dr) = floor_div_by(e.b * ONE, d, inv_d);
