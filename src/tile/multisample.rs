@@ -13,8 +13,8 @@ use super::{SetUp, ShadingPath, Tile, at_level, counts_of, gather};
 use crate::depth::{clamp_to_range, test_and_write};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
+use crate::interpolate::Varyings;
 use crate::interpolate::driver::DriverFrame;
-use crate::interpolate::{LanePlanes, Varyings};
 use crate::multisample::{covered, interpolation_offset, offset_from_centre, samples_of};
 use crate::raster::{TILE, binned, binned_in};
 use crate::setup::{SetupTriangle, TrianglePixel};
@@ -119,7 +119,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         FS: FragmentStage<V>,
     {
         let st = self.ctx.state;
-        let (px, k, input, varyings) = self.pixel_inputs(tri, (x, y, at), None);
+        let (px, k, input, varyings) = self.pixel_inputs(tri, (x, y, at));
         let mut r = self.sample_record(tri, (px, k, &input, varyings), (mask, positions));
         let driver = self.ctx.driver;
         // 3. The early depth test, per covered sample; no sample left, no shading.
@@ -155,14 +155,10 @@ impl<V: Varyings> Tile<'_, '_, V> {
     /// own comes in step 5) and 1/w (`gl_FragCoord.w`) at the centre; and its varyings,
     /// interpolated at offset `at` from the centre (the centre whether or not it is covered, or
     /// with `centroid` the first covered sample).
-    ///
-    /// With the triangle's planes in `lanes` (and prism's own interpolation), the varyings'
-    /// arithmetic is done in them, with the same bits ([`SetupTriangle::varyings_in_lanes_at`]).
     pub(super) fn pixel_inputs(
         &self,
         tri: &SetupTriangle<V>,
         (x, y, at): (i32, i32, (f32, f32)),
-        lanes: Option<&LanePlanes>,
     ) -> (TrianglePixel, usize, FragmentIn, V) {
         let k = (y - self.rect[1]) as usize * TILE + (x - self.rect[0]) as usize;
         let px = tri.pixel((x, y));
@@ -176,11 +172,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             primitive_id: tri.primitive,
             helper: false,
         };
-        let varyings = match (lanes, driver) {
-            (Some(lanes), None) => tri.varyings_in_lanes_at(lanes, px, at),
-            _ => tri.varyings_at(px, at, driver),
-        };
-        (px, k, input, varyings)
+        (px, k, input, tri.varyings_at(px, at, driver))
     }
 
     /// The record of pixel `px` (tile index `k`), with its built-ins `input` and `varyings` from

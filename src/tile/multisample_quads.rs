@@ -32,7 +32,7 @@ use crate::framebuffer::ColorStore;
 use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings, fits_lanes};
 use crate::multisample::{RowCover, SampleRows, interpolation_offset};
 use crate::raster::{TILE, binned, binned_in};
-use crate::setup::{SetupTriangle, TrianglePixel};
+use crate::setup::{Plane, SetupTriangle, TrianglePixel};
 use crate::trace::{DepthOutcome, FragmentRecord, SampleMasks};
 
 /// One lane of a quad: its pixel in the triangle, its tile index, its built-ins and varyings.
@@ -152,7 +152,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             Some(planes) if fits_lanes::<V>() => self.sample_quad_inputs(tri, planes, (qx, qy), ats),
             _ => from_fn4(|l| {
                 let (x, y) = pixel(l);
-                self.pixel_inputs(tri, (x, y, ats[l]), fast.0)
+                self.pixel_inputs(tri, (x, y, ats[l]))
             }),
         };
         // The traced lane's record before its tests (the only record a quad keeps), and 3. the
@@ -223,7 +223,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             Vec4::from_array(px.map(|p| p.offset.0)),
             Vec4::from_array(px.map(|p| p.offset.1)),
         );
-        let at = |plane: &crate::setup::Plane, i: Vec4, j: Vec4| {
+        let at = |plane: &Plane, i: Vec4, j: Vec4| {
             Vec4::splat(plane.dx) * i + (Vec4::splat(plane.c) + Vec4::splat(plane.dy) * j)
         };
         let (lo, hi) = self.ctx.depth_bounds;
