@@ -160,7 +160,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         tri: &SetupTriangle<V>,
         (x, y, at): (i32, i32, (f32, f32)),
     ) -> (TrianglePixel, usize, FragmentIn, V) {
-        let k = (y - self.rect[1]) as usize * TILE + (x - self.rect[0]) as usize;
+        let k = self.index((x, y));
         let px = tri.pixel((x, y));
         let driver = self.ctx.driver;
         let driver = driver.as_ref();

@@ -143,7 +143,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
     {
         let st = self.ctx.state;
         n.fragments_covered += 1;
-        let k = (y - self.rect[1]) as usize * TILE + (x - self.rect[0]) as usize;
+        let k = self.index((x, y));
         // The lanes draw prism's own interpolation only: a driver's takes the reference steps.
         debug_assert!(self.ctx.driver.is_none(), "a driver's interpolation in the lanes");
         let px = tri.pixel((x, y));

@@ -31,7 +31,7 @@ use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
 use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings, fits_lanes};
 use crate::multisample::{RowCover, SampleRows, interpolation_offset};
-use crate::raster::{TILE, binned, binned_in};
+use crate::raster::{binned, binned_in};
 use crate::setup::{Plane, SetupTriangle, TrianglePixel};
 use crate::trace::{DepthOutcome, FragmentRecord, SampleMasks};
 
@@ -251,7 +251,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
                 primitive_id: tri.primitive,
                 helper: false,
             };
-            let k = (y - self.rect[1]) as usize * TILE + (x - self.rect[0]) as usize;
+            let k = self.index((x, y));
             (px[l], k, input, V::from_components(&c[..V::COMPONENTS]))
         })
     }

@@ -13,7 +13,6 @@ use crate::depth::{clamp_to_range, test_and_write};
 use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::{ColorStore, Coverage};
 use crate::interpolate::{Barycentrics, Varyings, perspective_weights};
-use crate::raster::TILE;
 use crate::setup::SetupTriangle;
 use crate::trace::{DepthOutcome, FragmentRecord};
 
@@ -76,7 +75,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         FS: FragmentStage<V>,
     {
         let st = self.ctx.state;
-        let k = (y - self.rect[1]) as usize * TILE + (x - self.rect[0]) as usize;
+        let k = self.index((x, y));
         // The pixel's offset from the triangle's origin pixel, where its planes are anchored.
         let px = tri.pixel((x, y));
         let (i, j) = px.offset;
