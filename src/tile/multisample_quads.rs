@@ -49,8 +49,9 @@ pub(super) struct TestedQuad<'s, V> {
     /// The traced lane and its record (boxed: a quad is moved while it waits, and few are
     /// traced).
     traced: Option<Box<(usize, FragmentRecord<V>)>>,
-    /// Whether what is left of its live samples is the store: tested early, with nothing to
-    /// record, and their depths written at the test or none to write.
+    /// Whether what is left of its live samples is the store: a program that cannot discard,
+    /// tested early, with nothing to record, and their depths written at the test or none to
+    /// write.
     stores_only: bool,
 }
 
@@ -201,7 +202,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             lanes,
             live,
             traced,
-            stores_only: untraced && early && (write || !st.depth.test || !st.depth.write),
+            stores_only: untraced && early && !FS::Output::CAN_DISCARD && (write || !st.depth.test || !st.depth.write),
         })
     }
 
@@ -305,7 +306,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             stores_only,
             ..
         } = quad;
-        if stores_only && !O::CAN_DISCARD {
+        if stores_only {
             // `finish_samples` with nothing left but the store (the depth written, or none).
             for (l, output) in outputs.into_iter().enumerate().filter(|&(l, _)| live[l] != 0) {
                 let Some((src, _)) = output.resolve() else {
