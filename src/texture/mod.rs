@@ -39,6 +39,7 @@ pub use layout::Layout;
 pub use lod::{fast_log2, quad_lod, quad_lod_gallivm, quad_lod_pair};
 pub use mip::{MipLevels, MipSampler, levels_at};
 pub use model::{FilterModel, unorm8_times_reciprocal};
+pub use padded::{BYTES_FROM_SIZE, TexelStore};
 pub use sampler::{CubeSampler, Filter, TexelLocation, ZeroDirection};
 pub use select::{FaceCoords, FaceTie, face_direction, select_face};
 

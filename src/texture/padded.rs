@@ -16,6 +16,11 @@
 //! A copy also keeps each channel as a plane of its own ([`PaddedFaces::plane`], built on
 //! first use, as Mesa's and SwiftShader's samplers keep planar formats): a lookup of one
 //! channel then reads its footprint as two pairs of neighbouring floats, a quarter of the bytes.
+//!
+//! And it can keep its texels as the RGBA8 bytes they came from ([`PaddedFaces::packed`], one
+//! `u32` a texel, a sixteenth of the floats and their planes together), which the AVX2 kernel
+//! turns back into the very floats the texels hold ([`unorm8`]). Large maps read them
+//! ([`TexelStore`]): there the floats miss the caches more than the decoding costs.
 
 use std::sync::OnceLock;
 
@@ -35,30 +40,92 @@ pub(crate) struct PaddedFaces {
     pub texels: Vec<Vec4>,
     /// Channel `c` of `texels`, in the same order, once a lookup has asked for it.
     planes: [OnceLock<Vec<f32>>; 4],
+    /// The texels' RGBA8 bytes, once a lookup has asked for them.
+    packed: OnceLock<Vec<u32>>,
+    /// Whether the borders are seamless.
+    seamless: bool,
+}
+
+/// Which copy of a map's texels the AVX2 kernel's bilinear lookups read: the same bits from
+/// either (the tests compare both with the scalar sampler), a different speed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum TexelStore {
+    /// The bytes for faces of [`BYTES_FROM_SIZE`] texels and more, the floats below (the
+    /// default).
+    #[default]
+    BySize,
+    /// The floats, and a channel lookup the channel's plane.
+    Floats,
+    /// The RGBA8 bytes, decoded in the kernel.
+    Bytes,
+}
+
+/// The face size from which [`TexelStore::BySize`] reads bytes. Measured on the chromatic
+/// sphere with `[environment] size` (tiles, one thread, `PRISM_TEXELS=floats|bytes` alternated,
+/// the least of six to eight runs, on a CPU with 1 MB of L2 and 32 MB of L3 for both cores):
+/// the bytes 4.7 % slower with 256² faces (6.3 MB of floats), 2 % faster with 384², 6 % with
+/// 512², 17 % with 1024² and 15 % with 2048².
+pub const BYTES_FROM_SIZE: u32 = 512;
+
+impl TexelStore {
+    /// The store `PRISM_TEXELS` names (`floats` or `bytes`), else [`TexelStore::BySize`].
+    pub fn from_env() -> TexelStore {
+        match std::env::var("PRISM_TEXELS").as_deref() {
+            Ok("floats") => TexelStore::Floats,
+            Ok("bytes") => TexelStore::Bytes,
+            _ => TexelStore::BySize,
+        }
+    }
+
+    /// Whether lookups of a map of `size`² faces read its bytes.
+    pub fn bytes(self, size: u32) -> bool {
+        match self {
+            TexelStore::BySize => size >= BYTES_FROM_SIZE,
+            TexelStore::Floats => false,
+            TexelStore::Bytes => true,
+        }
+    }
+}
+
+/// The unorm float of byte `b` (given as a float), `b / 255` correctly rounded, as
+/// `CubeMap::build` stores it, with two products and a sum instead of a division: `b · HI` is
+/// exact (`HI` = 257·2⁻¹⁶ has nine significant bits), and the one rounding of the sum with
+/// `b · LO` lands where the division's does for all 256 bytes (tested). The AVX2 kernel does
+/// these three operations in eight lanes; this scalar form is what the tests check.
+#[cfg(test)]
+pub(crate) fn unorm8(b: f32) -> f32 {
+    b * UNORM8_HI + b * UNORM8_LO
+}
+
+/// 257·2⁻¹⁶, the leading bits of 1/255.
+pub(crate) const UNORM8_HI: f32 = f32::from_bits(0x3b80_8000);
+/// 1/255 − [`UNORM8_HI`], rounded to a float.
+pub(crate) const UNORM8_LO: f32 = f32::from_bits(0x3380_8081);
+
+/// Where a padded texel comes from.
+enum Source {
+    /// The map's texel at this flat index.
+    Texel(usize),
+    /// No texel: transparent black.
+    Zero,
+    /// A seamless corner: the average of these texels of its quad (those that exist).
+    Corner([Option<usize>; 4]),
 }
 
 impl PaddedFaces {
     /// The padded copy of `map`'s faces, with seamless or clamped borders.
     pub fn build(map: &CubeMap, seamless: bool) -> PaddedFaces {
-        let n = map.size() as i32;
-        let stride = n as usize + 2;
-        let mut texels = Vec::with_capacity(6 * stride * stride);
-        for face in Face::ALL {
-            for j in -1..=n {
-                if (0..n).contains(&j) {
-                    // A row of the face: its texels as they are, one border texel each side.
-                    texels.push(border_texel(map, face, -1, j, seamless));
-                    texels.extend_from_slice(map.texel_run(map.index(face, 0, j), n as usize));
-                    texels.push(border_texel(map, face, n, j, seamless));
-                } else {
-                    texels.extend((-1..=n).map(|i| border_texel(map, face, i, j, seamless)));
-                }
-            }
-        }
+        let texels = layout(map, seamless, |source| match source {
+            Source::Texel(k) => *map.texel_at(k),
+            Source::Zero => Vec4::ZERO,
+            Source::Corner(quad) => corner_average(&quad.map(|k| k.map(|k| *map.texel_at(k)))),
+        });
         PaddedFaces {
-            stride,
+            stride: map.size() as usize + 2,
             texels,
             planes: Default::default(),
+            packed: OnceLock::new(),
+            seamless,
         }
     }
 
@@ -67,23 +134,60 @@ impl PaddedFaces {
     pub fn plane(&self, c: usize) -> &[f32] {
         self.planes[c].get_or_init(|| self.texels.iter().map(|t| t[c]).collect())
     }
+
+    /// Every padded texel as its four RGBA8 bytes in one `u32` (red in the low byte), at the
+    /// texel's index: their [`unorm8`] floats are the texel's, except at the four corners of
+    /// each face of a seamless copy. Those hold averages, which are no byte's float, and are
+    /// zero here, so a lookup whose bilinear footprint covers one (its first texel `(i0, j0)`
+    /// with both at −1 or `n − 1`) must not read them. Built on the first call, from `map`,
+    /// the map this copy is of.
+    pub fn packed(&self, map: &CubeMap) -> &[u32] {
+        debug_assert_eq!(map.size() as usize + 2, self.stride, "the map this copy is of");
+        self.packed.get_or_init(|| {
+            layout(map, self.seamless, |source| match source {
+                Source::Texel(k) => u32::from_le_bytes(map.rgba8_at(k)),
+                Source::Zero | Source::Corner(_) => 0,
+            })
+        })
+    }
 }
 
-/// Texel `(i, j)` of `face`, `i, j` in `-1..=size`, as the edge-aware sampler reads it.
-fn border_texel(map: &CubeMap, face: Face, i: i32, j: i32, seamless: bool) -> Vec4 {
+/// The padded texels of `map`'s faces in order, each `texel(where it comes from)`.
+fn layout<T>(map: &CubeMap, seamless: bool, texel: impl Fn(Source) -> T) -> Vec<T> {
+    let n = map.size() as i32;
+    let stride = n as usize + 2;
+    let mut texels = Vec::with_capacity(6 * stride * stride);
+    for face in Face::ALL {
+        for j in -1..=n {
+            if (0..n).contains(&j) {
+                // A row of the face: its texels as they are, one border texel each side.
+                let start = map.index(face, 0, j);
+                texels.push(texel(border(map, face, -1, j, seamless)));
+                texels.extend((start..start + n as usize).map(|k| texel(Source::Texel(k))));
+                texels.push(texel(border(map, face, n, j, seamless)));
+            } else {
+                texels.extend((-1..=n).map(|i| texel(border(map, face, i, j, seamless))));
+            }
+        }
+    }
+    texels
+}
+
+/// Where texel `(i, j)` of `face`, `i, j` in `-1..=size`, comes from, as the edge-aware
+/// sampler reads it.
+fn border(map: &CubeMap, face: Face, i: i32, j: i32, seamless: bool) -> Source {
     let n = map.size() as i32;
     let inside = |k: i32| (0..n).contains(&k);
     if !seamless {
-        return *map.texel_at(map.index(face, i.clamp(0, n - 1), j.clamp(0, n - 1)));
+        return Source::Texel(map.index(face, i.clamp(0, n - 1), j.clamp(0, n - 1)));
     }
     if inside(i) || inside(j) {
-        return map.seamless_index(face, i, j).map_or(Vec4::ZERO, |k| *map.texel_at(k));
+        return map.seamless_index(face, i, j).map_or(Source::Zero, Source::Texel);
     }
     // A corner: only the quad with its origin at (i0, j0) below reads it.
     let (i0, j0) = (if i < 0 { -1 } else { n - 1 }, if j < 0 { -1 } else { n - 1 });
-    let quad = [(i0, j0), (i0 + 1, j0), (i0, j0 + 1), (i0 + 1, j0 + 1)]
-        .map(|(i, j)| map.seamless_index(face, i, j).map(|k| *map.texel_at(k)));
-    corner_average(&quad)
+    let quad = [(i0, j0), (i0 + 1, j0), (i0, j0 + 1), (i0 + 1, j0 + 1)];
+    Source::Corner(quad.map(|(i, j)| map.seamless_index(face, i, j)))
 }
 
 #[cfg(test)]
@@ -108,5 +212,59 @@ mod tests {
                 assert!(std::ptr::eq(plane, padded.plane(c)), "built once");
             }
         }
+    }
+
+    /// The products and sum give the division `CubeMap::build` does, for every byte.
+    #[test]
+    fn unorm8_is_the_correctly_rounded_quotient_for_every_byte() {
+        for b in 0..=255u8 {
+            let want = b as f32 / 255.0;
+            assert_eq!(super::unorm8(f32::from(b)).to_bits(), want.to_bits(), "byte {b}");
+            // An independent reference: the quotient in f64, rounded once to f32.
+            assert_eq!(want.to_bits(), ((f64::from(b) / 255.0) as f32).to_bits(), "byte {b}");
+        }
+        assert_eq!(super::UNORM8_HI, 257.0 / 65536.0);
+        assert_eq!(
+            f64::from(super::UNORM8_LO),
+            (1.0 / 255.0 - 257.0 / 65536.0) as f32 as f64
+        );
+    }
+
+    /// The packed copy holds every padded texel's own bytes (borders included), decoding to
+    /// its float, and zero at a seamless copy's corners and only there; it is built once.
+    #[test]
+    fn packed_texels_decode_to_the_float_texels() {
+        for size in [1, 2, 5, 16] {
+            // Bytes of every value, 0 and 255 included, differing from texel to texel and face
+            // to face.
+            let face = |f: u32| -> Vec<u8> { (0..size * size * 4).map(|k| (k * 97 + 13 + f * 41) as u8).collect() };
+            let faces: Vec<Vec<u8>> = (0..6).map(face).collect();
+            let map = super::CubeMap::from_rgba8(size, std::array::from_fn(|f| &faces[f][..])).unwrap();
+            let (stride, n) = (size as usize + 2, size as i32);
+            for seamless in [false, true] {
+                let padded = map.padded(seamless);
+                let packed = padded.packed(&map);
+                assert_eq!(packed.len(), padded.texels.len());
+                for (k, (&p, t)) in packed.iter().zip(&padded.texels).enumerate() {
+                    let local = k % (stride * stride);
+                    let (i, j) = ((local % stride) as i32 - 1, (local / stride) as i32 - 1);
+                    if seamless && [-1, n].contains(&i) && [-1, n].contains(&j) {
+                        assert_eq!(p, 0, "corner {i},{j} of size {size}");
+                    } else {
+                        let decoded = p.to_le_bytes().map(|b| super::unorm8(f32::from(b)).to_bits());
+                        assert_eq!(decoded, t.to_array().map(f32::to_bits), "{i},{j} of size {size}");
+                    }
+                }
+                assert!(std::ptr::eq(packed, padded.packed(&map)), "built once");
+            }
+        }
+    }
+
+    #[test]
+    fn the_default_store_reads_bytes_from_the_measured_size() {
+        use super::{BYTES_FROM_SIZE, TexelStore};
+        assert!(!TexelStore::BySize.bytes(BYTES_FROM_SIZE - 1));
+        assert!(TexelStore::BySize.bytes(BYTES_FROM_SIZE));
+        assert!(TexelStore::Bytes.bytes(1) && !TexelStore::Floats.bytes(crate::texture::MAX_SIZE));
     }
 }

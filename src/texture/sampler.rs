@@ -23,6 +23,7 @@ use super::Face;
 use super::cubemap::CubeMap;
 use super::lanes::SimdLevel;
 use super::model::{FilterModel, fixed8_coord};
+use super::padded::TexelStore;
 use super::seam::Edge;
 use super::select::{FaceCoords, FaceTie, select_face};
 
@@ -161,6 +162,9 @@ pub struct CubeSampler<'a> {
     /// filters the whole texel and takes the channel: the same value, at the cost of a full
     /// lookup (what the skip saves, measured by `prism bench --ablate channel-lookups`).
     pub channel_lookups: bool,
+    /// Which copy of the texels the AVX2 kernel's bilinear lookups read (the same bits from
+    /// either): by default the RGBA8 bytes for large faces, the floats for small ones.
+    pub texels: TexelStore,
 }
 
 /// What `texture(samplerCube, vec3(0))` returns. GL leaves it undefined; it happens in the
@@ -194,7 +198,13 @@ impl<'a> CubeSampler<'a> {
             level: SimdLevel::from_env(),
             model: FilterModel::default(),
             channel_lookups: true,
+            texels: TexelStore::from_env(),
         }
+    }
+
+    /// This sampler with its AVX2 lookups reading the texels from `texels`.
+    pub fn with_texel_store(self, texels: TexelStore) -> Self {
+        CubeSampler { texels, ..self }
     }
 
     /// This sampler with single-channel lookups filtering one channel (`true`, the default) or

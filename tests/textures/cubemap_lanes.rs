@@ -1,10 +1,11 @@
 //! The four-lane sampler against the scalar one, bit for bit, at every SIMD level this CPU has:
 //! more than a million adversarial directions (axis ties, face edges and corners, `s, t` at 0
 //! and 1, ±0, denormals, NaN, infinities, zero, huge) for every filter, seam mode, tie rule and
-//! zero-direction rule, on maps of 1, 2, 3 and 256 texels a side.
+//! zero-direction rule, on maps of 1, 2, 3 and 256 texels a side, the eight-lane kernel reading
+//! either copy of the texels (floats or RGBA8 bytes).
 
 use glam::{Vec3, Vec4};
-use prism::texture::{CubeMap, CubeSampler, FaceTie, Filter, SimdLevel, ZeroDirection, face_direction};
+use prism::texture::{CubeMap, CubeSampler, FaceTie, Filter, SimdLevel, TexelStore, ZeroDirection, face_direction};
 use prism_shaders::SamplerCube;
 use prism_shaders::lanes::Vec3x8;
 
@@ -135,9 +136,17 @@ fn compare(sampler: CubeSampler<'_>, level: SimdLevel, count: usize, seed: u64) 
         (got[..4]).copy_from_slice(&lanes.texture4([a, b, c, d]));
         (got[4..]).copy_from_slice(&lanes.texture4([e, f, g, h]));
         let got8 = lanes.texture8(&wide);
+        // The eight-lane kernel on either copy of the texels.
+        let floats8 = lanes.with_texel_store(TexelStore::Floats).texture8(&wide);
+        let bytes8 = lanes.with_texel_store(TexelStore::Bytes).texture8(&wide);
         for l in 0..8 {
             let want = sampler.texture(dirs[l]);
-            for (got, what) in [(got[l], "four lanes"), (got8[l], "eight lanes")] {
+            for (got, what) in [
+                (got[l], "four lanes"),
+                (got8[l], "eight lanes"),
+                (floats8[l], "eight lanes from floats"),
+                (bytes8[l], "eight lanes from bytes"),
+            ] {
                 assert_eq!(
                     bits(got),
                     bits(want),
@@ -150,6 +159,12 @@ fn compare(sampler: CubeSampler<'_>, level: SimdLevel, count: usize, seed: u64) 
         (got[..4]).copy_from_slice(&lanes.texture_channel4([a, b, c, d], channel));
         (got[4..]).copy_from_slice(&lanes.texture_channel4([e, f, g, h], channel));
         let got8 = lanes.texture_channel8(&wide, channel);
+        let floats8 = lanes
+            .with_texel_store(TexelStore::Floats)
+            .texture_channel8(&wide, channel);
+        let bytes8 = lanes
+            .with_texel_store(TexelStore::Bytes)
+            .texture_channel8(&wide, channel);
         // The same channel from whole-texel lookups (`--ablate channel-lookups`).
         let whole = lanes.with_channel_lookups(false);
         let whole4 = whole.texture_channel4([a, b, c, d], channel);
@@ -161,6 +176,8 @@ fn compare(sampler: CubeSampler<'_>, level: SimdLevel, count: usize, seed: u64) 
             for (value, what) in [
                 (got[l], "four lanes"),
                 (got8[l], "eight lanes"),
+                (floats8[l], "eight lanes from floats"),
+                (bytes8[l], "eight lanes from bytes"),
                 (whole4, "whole-texel four lanes"),
                 (whole8[l], "whole-texel eight lanes"),
                 (whole_scalar, "whole texel"),

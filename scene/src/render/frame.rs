@@ -17,7 +17,7 @@ use prism::framebuffer::{ColorFormat, Framebuffer};
 use prism::mesh::Vertex;
 use prism::pipeline::{DrawError, DrawReport, Pipeline};
 use prism::state::State;
-use prism::texture::MipSampler;
+use prism::texture::{MipSampler, TexelStore};
 use prism_oracle::{CoverageImage, Rgba8Image};
 
 use super::lanes::{Environment, LaneProgram, PerFragment, SkyProgram};
@@ -37,6 +37,9 @@ pub struct RenderOptions {
     pub coverage: bool,
     /// Single-channel lookups filter the whole texel (the same image, a full lookup's cost).
     pub whole_texel_lookups: bool,
+    /// Which copy of the environment's texels the AVX2 lookups read (the same image); `None`:
+    /// the sampler's own choice (`PRISM_TEXELS`, else by the faces' size).
+    pub texel_store: Option<TexelStore>,
     /// Draw the sky box first even where it could go behind the objects
     /// ([`PreparedScene::sky_behind`]): the same image, the sky shaded under them too.
     pub sky_first: bool,
@@ -142,6 +145,9 @@ pub(super) fn render_through<D: DrawCall<Out = DrawReport>>(
     let mut env = p.sampler().with_level(pipeline.simd());
     if options.whole_texel_lookups {
         env = env.with_channel_lookups(false);
+    }
+    if let Some(store) = options.texel_store {
+        env = env.with_texel_store(store);
     }
     // Mipmapped: the same lookups on every level, each quad's level of detail from its lanes.
     let (framebuffer, results) = match &p.mip_levels {

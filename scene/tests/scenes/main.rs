@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use prism::mesh::Mesh;
-use prism::texture::SimdLevel;
+use prism::texture::{SimdLevel, TexelStore};
 use prism::{ColorFormat, Pipeline, ShadingPath};
 use prism_oracle::{Rgba8Image, Tolerance, compare, write_diff_images};
 use prism_scene::Scene;
@@ -83,7 +83,11 @@ fn every_scene_draws_the_same_bits_on_both_per_pixel_paths_at_every_simd_level()
                 coverage,
                 ..Default::default()
             };
-            let draw = |path: ShadingPath, simd: SimdLevel| {
+            let draw = |path: ShadingPath, simd: SimdLevel, store: TexelStore| {
+                let options = RenderOptions {
+                    texel_store: Some(store),
+                    ..options
+                };
                 let r =
                     render::render_with(&Pipeline::new().with_path(path).with_simd(simd), &prepared, &options).unwrap();
                 let f = &r.framebuffer;
@@ -95,15 +99,23 @@ fn every_scene_draws_the_same_bits_on_both_per_pixel_paths_at_every_simd_level()
                 let coverage = f.coverage_top_down().zip(f.primitives_top_down());
                 (colors, depths, coverage, r.total.stats)
             };
-            let reference = draw(ShadingPath::Reference, SimdLevel::Scalar);
+            let reference = draw(ShadingPath::Reference, SimdLevel::Scalar, TexelStore::Floats);
             assert!(reference.3.fragments_written > 0, "{}: nothing drawn", file.display());
             for simd in SimdLevel::available() {
-                let fast = draw(ShadingPath::Fast, simd);
-                assert!(
-                    fast == reference,
-                    "{} ({format:?}, coverage {coverage}, {simd:?}): the paths differ",
-                    file.display()
-                );
+                // Only the AVX2 kernel reads the bytes.
+                let stores: &[TexelStore] = if simd == SimdLevel::Avx2 {
+                    &[TexelStore::Floats, TexelStore::Bytes]
+                } else {
+                    &[TexelStore::Floats]
+                };
+                for &store in stores {
+                    let fast = draw(ShadingPath::Fast, simd, store);
+                    assert!(
+                        fast == reference,
+                        "{} ({format:?}, coverage {coverage}, {simd:?}, {store:?}): the paths differ",
+                        file.display()
+                    );
+                }
             }
         }
     }

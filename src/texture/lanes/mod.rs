@@ -12,7 +12,8 @@
 //!    bilinear range), `α = u − floor(u)`; for `NEAREST`, `min(trunc(s·W), W − 1)`;
 //! 3. **fetch and filter** per lane from the faces stored with borders (`padded.rs`), so the
 //!    2×2 footprint is four reads at fixed offsets even across a seam or a corner (for one
-//!    channel, two reads of two floats from its plane), then the scalar sampler's lerps in its
+//!    channel, two reads of two floats from its plane; in the AVX2 kernel on large faces, two
+//!    reads of two RGBA8 texels, decoded exactly), then the scalar sampler's lerps in its
 //!    order.
 //!
 //! A lane whose direction the scalar sampler treats specially (zero, NaN or infinite
@@ -247,14 +248,16 @@ unsafe fn quad(texels: &[Vec4], k: usize, row: usize) -> [&Vec4; 4] {
 
 /// A channel plane's 2×2 footprint whose first texel is at `k` (as in [`quad`]), as two pairs
 /// of neighbouring floats, each read as one 64-bit integer: `[t00, t10]` from `k` and
-/// `[t01, t11]` from `k + row`, the first float in the low half.
+/// `[t01, t11]` from `k + row`, the first float in the low half. The same for the packed
+/// RGBA8 texels (`T = u32`).
 ///
 /// # Safety
 /// `k + row + 1 < plane.len()`, which holds for every bilinear footprint (see
-/// `sse2::Footprint::k`: a plane has one float for each padded texel).
+/// `sse2::Footprint::k`: a plane, and the packed copy, have one value for each padded texel).
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-unsafe fn pairs(plane: &[f32], k: usize, row: usize) -> [i64; 2] {
+unsafe fn pairs<T: Copy>(plane: &[T], k: usize, row: usize) -> [i64; 2] {
+    const { assert!(size_of::<T>() == 4, "a pair is 64 bits") };
     debug_assert!(
         k + row + 1 < plane.len(),
         "a bilinear footprint lies in the padded faces"

@@ -6,7 +6,10 @@
 //! A channel lookup reads each lane's footprint from the channel's plane as two pairs of
 //! neighbouring floats and shuffles the pairs into lanes (`VGATHERDPS` is slower here: see
 //! docs/performance.md); a whole-texel lookup reads each lane's four `vec4`s and lerps two
-//! lanes' RGBA in one register.
+//! lanes' RGBA in one register. Where the sampler reads bytes (`TexelStore`: large faces),
+//! both read the footprints' RGBA8 texels instead and turn each byte into its float exactly
+//! (`unorm8x8`) before the same lerps; a lane whose footprint covers a seamless corner, which
+//! has no bytes, goes to the scalar sampler.
 //!
 //! These functions are `#[target_feature(enable = "avx2")]`: they may be called only on a CPU
 //! with AVX2, which a sampler's level guarantees (`CubeSampler::with_level`).
@@ -16,6 +19,7 @@ use std::arch::x86_64::*;
 use glam::Vec4;
 use prism_shaders::lanes::{Vec3x8, WIDE, Wide, from_fn8};
 
+use super::super::padded::{UNORM8_HI, UNORM8_LO};
 use super::super::sampler::{CubeSampler, Filter};
 use super::super::select::FaceTie;
 use super::{pairs, quad, scalar_lanes};
@@ -34,6 +38,9 @@ struct Footprint {
     b: __m256,
     /// Bit `l` set: lane `l` goes to the scalar sampler.
     special: i32,
+    /// Where the lookups read bytes, bit `l` set: lane `l`'s bilinear footprint covers a corner
+    /// of a seamless copy, whose packed texel is not its float one (`PaddedFaces::packed`).
+    corner: i32,
 }
 
 /// The eight lanes of an `__m256` as floats.
@@ -133,6 +140,19 @@ unsafe fn footprint(sampler: &CubeSampler<'_>, d: &Vec3x8) -> Footprint {
         let ((i0, a), (j0, b)) = (bilinear(s), bilinear(t));
         (i0, j0, a, b)
     };
+    let corner = if sampler.seamless && sampler.filter != Filter::Nearest && sampler.texels.bytes(size as u32) {
+        // i0 and j0 both at −1 or size − 1.
+        let last = _mm256_set1_epi32(size - 1);
+        let edge = |i| {
+            _mm256_or_si256(
+                _mm256_cmpeq_epi32(i, _mm256_set1_epi32(-1)),
+                _mm256_cmpeq_epi32(i, last),
+            )
+        };
+        _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_and_si256(edge(i), edge(j))))
+    } else {
+        0
+    };
     // face·stride² + (j + 1)·stride + i + 1, below 6·stride² < 2³¹ (the assertion above and
     // `sse2::Footprint::k`).
     let stride = size + 2;
@@ -149,7 +169,20 @@ unsafe fn footprint(sampler: &CubeSampler<'_>, d: &Vec3x8) -> Footprint {
         a,
         b,
         special: _mm256_movemask_ps(special),
+        corner,
     }
+}
+
+/// The unorm floats of eight bytes, one in the low byte of each 32-bit lane (`unorm8`, eight
+/// lanes wide: an exact product, a rounded one and their rounded sum).
+#[inline]
+#[target_feature(enable = "avx2")]
+fn unorm8x8(bytes: __m256i) -> __m256 {
+    let b = _mm256_cvtepi32_ps(bytes);
+    _mm256_add_ps(
+        _mm256_mul_ps(b, _mm256_set1_ps(UNORM8_HI)),
+        _mm256_mul_ps(b, _mm256_set1_ps(UNORM8_LO)),
+    )
 }
 
 /// The eight indices of `k`.
@@ -172,10 +205,47 @@ pub(super) unsafe fn sample8(sampler: &CubeSampler<'_>, d: &Vec3x8) -> [Vec4; WI
     let (texels, row) = (&padded.texels[..], padded.stride);
     let k = indices(f.k);
     let mut out = [Vec4::ZERO; WIDE];
+    let mut special = f.special;
     if sampler.filter == Filter::Nearest {
         for (o, &k) in out.iter_mut().zip(&k) {
             *o = texels.get(k).copied().unwrap_or(Vec4::ZERO);
         }
+    } else if sampler.texels.bytes(sampler.map.size()) {
+        let packed = padded.packed(sampler.map);
+        // Lanes l and l + 4 side by side in one register as below, from the RGBA8 copy: each
+        // lane's rows of two texels widened to eight 32-bit lanes, then the halves regrouped
+        // and the floats of the bytes.
+        let one = _mm256_set1_ps(1.0);
+        let (ca, cb) = (_mm256_sub_ps(one, f.a), _mm256_sub_ps(one, f.b));
+        let rows = |k: usize| {
+            debug_assert!(
+                k + row + 1 < packed.len(),
+                "a bilinear footprint lies in the padded faces"
+            );
+            // SAFETY: the reads cover `k..k + 2` and `k + row..k + row + 2`, in the packed copy
+            // for a bilinear footprint (`sse2::Footprint::k`); unaligned loads.
+            let p = packed.as_ptr().add(k);
+            let widen = |p: *const u32| _mm256_cvtepu8_epi32(_mm_loadl_epi64(p.cast()));
+            (widen(p), widen(p.add(row)))
+        };
+        for l in 0..WIDE / 2 {
+            let ((p0, p1), (q0, q1)) = (rows(k[l]), rows(k[l + 4]));
+            let t = |p: __m256i, q: __m256i, hi: bool| {
+                unorm8x8(if hi {
+                    _mm256_permute2x128_si256::<0x31>(p, q)
+                } else {
+                    _mm256_permute2x128_si256::<0x20>(p, q)
+                })
+            };
+            let w = |v: __m256| _mm256_permutevar_ps(v, _mm256_set1_epi32(l as i32));
+            let (a, ca) = (w(f.a), w(ca));
+            let top = _mm256_add_ps(_mm256_mul_ps(t(p0, q0, false), ca), _mm256_mul_ps(t(p0, q0, true), a));
+            let bottom = _mm256_add_ps(_mm256_mul_ps(t(p1, q1, false), ca), _mm256_mul_ps(t(p1, q1, true), a));
+            let v = _mm256_add_ps(_mm256_mul_ps(top, w(cb)), _mm256_mul_ps(bottom, w(f.b)));
+            _mm_storeu_ps(out[l].as_mut().as_mut_ptr(), _mm256_castps256_ps128(v));
+            _mm_storeu_ps(out[l + 4].as_mut().as_mut_ptr(), _mm256_extractf128_ps::<1>(v));
+        }
+        special |= f.corner;
     } else {
         // Lanes l and l + 4 side by side in one register, each lerped as
         // (t00·(1 − α) + t10·α)·(1 − β) + (t01·(1 − α) + t11·α)·β, the scalar order.
@@ -196,7 +266,7 @@ pub(super) unsafe fn sample8(sampler: &CubeSampler<'_>, d: &Vec3x8) -> [Vec4; WI
             _mm_storeu_ps(out[l + 4].as_mut().as_mut_ptr(), _mm256_extractf128_ps::<1>(v));
         }
     }
-    scalar_lanes(&mut out, f.special, |l| sampler.scalar_texture(d.lane(l)));
+    scalar_lanes(&mut out, special, |l| sampler.scalar_texture(d.lane(l)));
     out
 }
 
@@ -210,14 +280,41 @@ pub(super) unsafe fn sample8(sampler: &CubeSampler<'_>, d: &Vec3x8) -> [Vec4; WI
 pub(super) unsafe fn sample_channel8(sampler: &CubeSampler<'_>, d: &Vec3x8, c: usize) -> Wide {
     let f = footprint(sampler, d);
     let padded = sampler.map.padded(sampler.seamless);
-    let (plane, row) = (padded.plane(c & 3), padded.stride);
+    let row = padded.stride;
     let k = indices(f.k);
     let mut out = [0.0; WIDE];
+    let mut special = f.special;
     if sampler.filter == Filter::Nearest {
+        let plane = padded.plane(c & 3);
         for (o, &k) in out.iter_mut().zip(&k) {
             *o = plane.get(k).copied().unwrap_or(0.0);
         }
+    } else if sampler.texels.bytes(sampler.map.size()) {
+        let packed = padded.packed(sampler.map);
+        // As below, from the RGBA8 copy: each lane's pairs of texels' bytes, byte `c` of each
+        // texel moved to the low byte of its 32-bit lane, then the floats of the bytes.
+        // SAFETY: as below; the packed copy has one `u32` for each padded texel.
+        let p: [[i64; 2]; WIDE] = from_fn8(|l| pairs(packed, k[l], row));
+        let c = (c & 3) as i32;
+        // 32-bit lane d of each half takes byte 4d + c of its half, its other three bytes
+        // zero (a shuffle index with the top bit set).
+        let lane = |d: i32| (4 * d + c) | 0x8080_8000_u32 as i32;
+        let pick = _mm256_setr_epi32(lane(0), lane(1), lane(2), lane(3), lane(0), lane(1), lane(2), lane(3));
+        let split = |r: usize| {
+            let bytes = |v: __m256i| _mm256_castsi256_ps(_mm256_shuffle_epi8(v, pick));
+            let a = bytes(_mm256_set_epi64x(p[5][r], p[4][r], p[1][r], p[0][r]));
+            let b = bytes(_mm256_set_epi64x(p[7][r], p[6][r], p[3][r], p[2][r]));
+            let float = |v: __m256| unorm8x8(_mm256_castps_si256(v));
+            (
+                float(_mm256_shuffle_ps::<0b10_00_10_00>(a, b)),
+                float(_mm256_shuffle_ps::<0b11_01_11_01>(a, b)),
+            )
+        };
+        let ((t00, t10), (t01, t11)) = (split(0), split(1));
+        out = lerp8(&f, [t00, t10, t01, t11]);
+        special |= f.corner;
     } else {
+        let plane = padded.plane(c & 3);
         // SAFETY: a bilinear footprint lies in the padded faces (`sse2::Footprint::k`).
         let p: [[i64; 2]; WIDE] = from_fn8(|l| pairs(plane, k[l], row));
         // Row r's pairs: lanes 0, 1, 4, 5 in one register and 2, 3, 6, 7 in the other (each
@@ -231,14 +328,20 @@ pub(super) unsafe fn sample_channel8(sampler: &CubeSampler<'_>, d: &Vec3x8, c: u
             )
         };
         let ((t00, t10), (t01, t11)) = (split(0), split(1));
-        let one = _mm256_set1_ps(1.0);
-        let (ca, cb) = (_mm256_sub_ps(one, f.a), _mm256_sub_ps(one, f.b));
-        let top = _mm256_add_ps(_mm256_mul_ps(t00, ca), _mm256_mul_ps(t10, f.a));
-        let bottom = _mm256_add_ps(_mm256_mul_ps(t01, ca), _mm256_mul_ps(t11, f.a));
-        out = floats(_mm256_add_ps(_mm256_mul_ps(top, cb), _mm256_mul_ps(bottom, f.b)));
+        out = lerp8(&f, [t00, t10, t01, t11]);
     }
-    scalar_lanes(&mut out, f.special, |l| {
-        sampler.scalar_texture(d.lane(l)).as_ref()[c & 3]
-    });
+    scalar_lanes(&mut out, special, |l| sampler.scalar_texture(d.lane(l)).as_ref()[c & 3]);
     out
+}
+
+/// The bilinear lerps of eight footprints, texels `[t00, t10, t01, t11]`, in the scalar order:
+/// (t00·(1 − α) + t10·α)·(1 − β) + (t01·(1 − α) + t11·α)·β.
+#[inline]
+#[target_feature(enable = "avx2")]
+fn lerp8(f: &Footprint, [t00, t10, t01, t11]: [__m256; 4]) -> Wide {
+    let one = _mm256_set1_ps(1.0);
+    let (ca, cb) = (_mm256_sub_ps(one, f.a), _mm256_sub_ps(one, f.b));
+    let top = _mm256_add_ps(_mm256_mul_ps(t00, ca), _mm256_mul_ps(t10, f.a));
+    let bottom = _mm256_add_ps(_mm256_mul_ps(t01, ca), _mm256_mul_ps(t11, f.a));
+    floats(_mm256_add_ps(_mm256_mul_ps(top, cb), _mm256_mul_ps(bottom, f.b)))
 }
