@@ -40,6 +40,8 @@ row "ablation: --ablate sky-last" "${bench[@]}" --size 1024x1024 --ablate sky-la
 row "ablation: sky off (--clear)" "${bench[@]}" --size 1024x1024 --clear 0,0,0,1
 row "chromatic sphere, 1M triangles" "${bench[@]}" benches/chromatic-sphere-1m.toml
 row "chromatic sphere at 4096²" "${bench[@]}" benches/chromatic-sphere-20k.toml --size 4096x4096
+row "chromatic sphere, 1024² faces" "${bench[@]}" benches/chromatic-sphere-1024-faces.toml
+row "ablation: the faces as floats (PRISM_TEXELS=floats)" PRISM_TEXELS=floats "${bench[@]}" benches/chromatic-sphere-1024-faces.toml
 row "chromatic sphere, 4 samples" "${bench[@]}" benches/chromatic-sphere-20k.toml --samples 4
 row "chromatic sphere, mipmapped" "${bench[@]}" benches/chromatic-sphere-20k.toml --mipmaps true
 row "chromatic sphere, mipmapped, 4 samples" "${bench[@]}" benches/chromatic-sphere-20k.toml --mipmaps true --samples 4

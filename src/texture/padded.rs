@@ -18,9 +18,10 @@
 //! channel then reads its footprint as two pairs of neighbouring floats, a quarter of the bytes.
 //!
 //! And it can keep its texels as the RGBA8 bytes they came from ([`PaddedFaces::packed`], one
-//! `u32` a texel, a sixteenth of the floats and their planes together), which the AVX2 kernel
-//! turns back into the very floats the texels hold ([`unorm8`]). Large maps read them
-//! ([`TexelStore`]): there the floats miss the caches more than the decoding costs.
+//! `u32` a texel: a quarter of the floats, and one array for the four channels instead of a
+//! plane each), which the AVX2 kernel turns back into the very floats the texels hold
+//! (`unorm8`). Large maps read them ([`TexelStore`]): there the floats miss the caches more
+//! than the decoding costs.
 
 use std::sync::OnceLock;
 
@@ -136,7 +137,7 @@ impl PaddedFaces {
     }
 
     /// Every padded texel as its four RGBA8 bytes in one `u32` (red in the low byte), at the
-    /// texel's index: their [`unorm8`] floats are the texel's, except at the four corners of
+    /// texel's index: their `unorm8` floats are the texel's, except at the four corners of
     /// each face of a seamless copy. Those hold averages, which are no byte's float, and are
     /// zero here, so a lookup whose bilinear footprint covers one (its first texel `(i0, j0)`
     /// with both at −1 or `n − 1`) must not read them. Built on the first call, from `map`,

@@ -228,6 +228,20 @@ fn every_scene_matches_its_golden() {
     );
 }
 
+/// The benchmarks' scenes (`benches/*.toml`, which `scripts/against.sh` times) load.
+#[test]
+fn every_bench_scene_loads() {
+    let mut count = 0;
+    for entry in std::fs::read_dir(Path::new(ROOT).join("benches")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+            count += 1;
+        }
+    }
+    assert!(count >= 4, "{count} bench scenes");
+}
+
 #[test]
 fn golden_tolerances_name_existing_scenes() {
     let names: Vec<String> = scene_files()
