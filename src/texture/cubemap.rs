@@ -214,7 +214,7 @@ impl CubeMap {
     /// The faces with seamless or clamped borders (see `padded.rs`), built on first use.
     #[inline]
     pub(crate) fn padded(&self, seamless: bool) -> &PaddedFaces {
-        self.padded[usize::from(seamless)].get_or_init(|| PaddedFaces::build(self, seamless))
+        self.padded[usize::from(seamless)].get_or_init(|| PaddedFaces::new(self.size, seamless))
     }
 
     /// The seamless link of `edge` (`Edge as usize`) of `face`.

@@ -31,20 +31,21 @@ use super::Face;
 use super::cubemap::CubeMap;
 use super::sampler::corner_average;
 
-/// Six faces with borders, in GL order.
+/// Six faces with borders, in GL order, each copy built on its first use: the float texels,
+/// their channel planes, the RGBA8 bytes.
 #[derive(Clone)]
 pub(crate) struct PaddedFaces {
     /// Texels per padded row: the face size plus two.
     pub stride: usize,
-    /// `6 · stride²` texels; padded texel `(i, j)` of face `f` is at
-    /// `(f·stride + j + 1)·stride + i + 1`.
-    pub texels: Vec<Vec4>,
-    /// Channel `c` of `texels`, in the same order, once a lookup has asked for it.
-    planes: [OnceLock<Vec<f32>>; 4],
-    /// The texels' RGBA8 bytes, once a lookup has asked for them.
-    packed: OnceLock<Vec<u32>>,
     /// Whether the borders are seamless.
     seamless: bool,
+    /// `6 · stride²` texels; padded texel `(i, j)` of face `f` is at
+    /// `(f·stride + j + 1)·stride + i + 1`.
+    texels: OnceLock<Vec<Vec4>>,
+    /// Channel `c` of `texels`, in the same order.
+    planes: [OnceLock<Vec<f32>>; 4],
+    /// The texels' RGBA8 bytes, in the same order.
+    packed: OnceLock<Vec<u32>>,
 }
 
 /// Which copy of a map's texels the AVX2 kernel's bilinear lookups read: the same bits from
@@ -114,34 +115,42 @@ enum Source {
 }
 
 impl PaddedFaces {
-    /// The padded copy of `map`'s faces, with seamless or clamped borders.
-    pub fn build(map: &CubeMap, seamless: bool) -> PaddedFaces {
-        let texels = layout(map, seamless, |source| match source {
-            Source::Texel(k) => *map.texel_at(k),
-            Source::Zero => Vec4::ZERO,
-            Source::Corner(quad) => corner_average(&quad.map(|k| k.map(|k| *map.texel_at(k)))),
-        });
+    /// The padded copies of the faces of a map of `size`, with seamless or clamped borders;
+    /// none built yet. Each method takes `map`, the map they are of, to build its copy from on
+    /// its first call.
+    pub fn new(size: u32, seamless: bool) -> PaddedFaces {
         PaddedFaces {
-            stride: map.size() as usize + 2,
-            texels,
+            stride: size as usize + 2,
+            seamless,
+            texels: OnceLock::new(),
             planes: Default::default(),
             packed: OnceLock::new(),
-            seamless,
         }
     }
 
+    /// Every padded texel as floats.
+    pub fn texels(&self, map: &CubeMap) -> &[Vec4] {
+        debug_assert_eq!(map.size() as usize + 2, self.stride, "the map this copy is of");
+        self.texels.get_or_init(|| {
+            layout(map, self.seamless, |source| match source {
+                Source::Texel(k) => *map.texel_at(k),
+                Source::Zero => Vec4::ZERO,
+                Source::Corner(quad) => corner_average(&quad.map(|k| k.map(|k| *map.texel_at(k)))),
+            })
+        })
+    }
+
     /// Channel `c` (0..4) of every padded texel, at the texel's index: padded texel `k`'s
-    /// channel `c` is `plane(c)[k]`. Built on the first call for `c`.
-    pub fn plane(&self, c: usize) -> &[f32] {
-        self.planes[c].get_or_init(|| self.texels.iter().map(|t| t[c]).collect())
+    /// channel `c` is `plane(map, c)[k]`.
+    pub fn plane(&self, map: &CubeMap, c: usize) -> &[f32] {
+        self.planes[c].get_or_init(|| self.texels(map).iter().map(|t| t[c]).collect())
     }
 
     /// Every padded texel as its four RGBA8 bytes in one `u32` (red in the low byte), at the
     /// texel's index: their `unorm8` floats are the texel's, except at the four corners of
     /// each face of a seamless copy. Those hold averages, which are no byte's float, and are
     /// zero here, so a lookup whose bilinear footprint covers one (its first texel `(i0, j0)`
-    /// with both at −1 or `n − 1`) must not read them. Built on the first call, from `map`,
-    /// the map this copy is of.
+    /// with both at −1 or `n − 1`) must not read them.
     pub fn packed(&self, map: &CubeMap) -> &[u32] {
         debug_assert_eq!(map.size() as usize + 2, self.stride, "the map this copy is of");
         self.packed.get_or_init(|| {
@@ -203,14 +212,16 @@ mod tests {
         let size = map.size() as usize;
         for seamless in [false, true] {
             let padded = map.padded(seamless);
-            assert_eq!(padded.texels.len(), 6 * (size + 2) * (size + 2));
+            let texels = padded.texels(&map);
+            assert_eq!(texels.len(), 6 * (size + 2) * (size + 2));
+            assert!(std::ptr::eq(texels, padded.texels(&map)), "built once");
             for c in 0..4 {
-                let plane = padded.plane(c);
-                assert_eq!(plane.len(), padded.texels.len());
-                for (k, t) in padded.texels.iter().enumerate() {
+                let plane = padded.plane(&map, c);
+                assert_eq!(plane.len(), texels.len());
+                for (k, t) in texels.iter().enumerate() {
                     assert_eq!(plane[k].to_bits(), t[c].to_bits(), "channel {c} of texel {k}");
                 }
-                assert!(std::ptr::eq(plane, padded.plane(c)), "built once");
+                assert!(std::ptr::eq(plane, padded.plane(&map, c)), "built once");
             }
         }
     }
@@ -245,8 +256,8 @@ mod tests {
             for seamless in [false, true] {
                 let padded = map.padded(seamless);
                 let packed = padded.packed(&map);
-                assert_eq!(packed.len(), padded.texels.len());
-                for (k, (&p, t)) in packed.iter().zip(&padded.texels).enumerate() {
+                assert_eq!(packed.len(), padded.texels(&map).len());
+                for (k, (&p, t)) in packed.iter().zip(padded.texels(&map)).enumerate() {
                     let local = k % (stride * stride);
                     let (i, j) = ((local % stride) as i32 - 1, (local / stride) as i32 - 1);
                     if seamless && [-1, n].contains(&i) && [-1, n].contains(&j) {

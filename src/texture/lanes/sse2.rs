@@ -220,7 +220,7 @@ unsafe fn texels(sampler: &CubeSampler<'_>, face: __m128i, s: __m128, t: __m128)
 pub(super) unsafe fn sample4(sampler: &CubeSampler<'_>, dirs: Dirs) -> [Vec4; 4] {
     let f = footprint(sampler, dirs);
     let padded = sampler.map.padded(sampler.seamless);
-    let (texels, row) = (&padded.texels[..], padded.stride);
+    let (texels, row) = (padded.texels(sampler.map), padded.stride);
     let mut out = [Vec4::ZERO; 4];
     if sampler.filter == Filter::Nearest {
         for (o, &k) in out.iter_mut().zip(&f.k) {
@@ -246,7 +246,7 @@ pub(super) unsafe fn sample4(sampler: &CubeSampler<'_>, dirs: Dirs) -> [Vec4; 4]
 pub(super) unsafe fn sample_channel4(sampler: &CubeSampler<'_>, dirs: Dirs, c: usize) -> [f32; 4] {
     let f = footprint(sampler, dirs);
     let padded = sampler.map.padded(sampler.seamless);
-    let (plane, row) = (padded.plane(c & 3), padded.stride);
+    let (plane, row) = (padded.plane(sampler.map, c & 3), padded.stride);
     let mut out = [0.0; 4];
     if sampler.filter == Filter::Nearest {
         for (o, &k) in out.iter_mut().zip(&f.k) {

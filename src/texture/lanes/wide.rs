@@ -202,11 +202,12 @@ fn indices(k: __m256i) -> [usize; WIDE] {
 pub(super) unsafe fn sample8(sampler: &CubeSampler<'_>, d: &Vec3x8) -> [Vec4; WIDE] {
     let f = footprint(sampler, d);
     let padded = sampler.map.padded(sampler.seamless);
-    let (texels, row) = (&padded.texels[..], padded.stride);
+    let row = padded.stride;
     let k = indices(f.k);
     let mut out = [Vec4::ZERO; WIDE];
     let mut special = f.special;
     if sampler.filter == Filter::Nearest {
+        let texels = padded.texels(sampler.map);
         for (o, &k) in out.iter_mut().zip(&k) {
             *o = texels.get(k).copied().unwrap_or(Vec4::ZERO);
         }
@@ -247,6 +248,7 @@ pub(super) unsafe fn sample8(sampler: &CubeSampler<'_>, d: &Vec3x8) -> [Vec4; WI
         }
         special |= f.corner;
     } else {
+        let texels = padded.texels(sampler.map);
         // Lanes l and l + 4 side by side in one register, each lerped as
         // (t00·(1 − α) + t10·α)·(1 − β) + (t01·(1 − α) + t11·α)·β, the scalar order.
         let one = _mm256_set1_ps(1.0);
@@ -285,7 +287,7 @@ pub(super) unsafe fn sample_channel8(sampler: &CubeSampler<'_>, d: &Vec3x8, c: u
     let mut out = [0.0; WIDE];
     let mut special = f.special;
     if sampler.filter == Filter::Nearest {
-        let plane = padded.plane(c & 3);
+        let plane = padded.plane(sampler.map, c & 3);
         for (o, &k) in out.iter_mut().zip(&k) {
             *o = plane.get(k).copied().unwrap_or(0.0);
         }
@@ -314,7 +316,7 @@ pub(super) unsafe fn sample_channel8(sampler: &CubeSampler<'_>, d: &Vec3x8, c: u
         out = lerp8(&f, [t00, t10, t01, t11]);
         special |= f.corner;
     } else {
-        let plane = padded.plane(c & 3);
+        let plane = padded.plane(sampler.map, c & 3);
         // SAFETY: a bilinear footprint lies in the padded faces (`sse2::Footprint::k`).
         let p: [[i64; 2]; WIDE] = from_fn8(|l| pairs(plane, k[l], row));
         // Row r's pairs: lanes 0, 1, 4, 5 in one register and 2, 3, 6, 7 in the other (each
