@@ -103,14 +103,12 @@ pub fn covered(edges: &[Edge; 3], x: i32, y: i32, positions: &[[u8; 2]]) -> u32 
 /// `positions` are `(0, 0)`, empty.
 #[inline]
 pub fn row_spans(edges: &[Edge; 3], y: i32, (x0, x1): (i32, i32), positions: &[[u8; 2]]) -> [(i32, i32); 8] {
-    const SIXTEENTH: i64 = ONE / 16;
     let mut out = [(0, 0); 8];
-    for (span, &[sx, sy]) in out.iter_mut().zip(positions) {
-        let qy = (i64::from(y) << SUBPIXEL_BITS) + i64::from(sy) * SIXTEENTH;
+    for (span, &position) in out.iter_mut().zip(positions) {
         let (mut lo, mut hi) = (i64::from(x0), i64::from(x1));
         for e in edges {
             // E = a·ONE·x + r ≥ 0 at the sample of pixel x.
-            let r = e.b * qy + e.c + e.a * i64::from(sx) * SIXTEENTH;
+            let r = at_sample(e, y, position);
             let d = e.a * ONE;
             match d.signum() {
                 1 => lo = lo.max(-r.div_euclid(d)),
@@ -122,6 +120,15 @@ pub fn row_spans(edges: &[Edge; 3], y: i32, (x0, x1): (i32, i32), positions: &[[
         *span = (lo as i32, hi.max(lo) as i32);
     }
     out
+}
+
+/// Edge `e`'s function at sample `[sx, sy]` (sixteenths of a pixel) of pixel 0 of row `y`: at
+/// that sample of pixel `x` it is `a·ONE·x` more.
+#[inline(always)]
+fn at_sample(e: &Edge, y: i32, [sx, sy]: [u8; 2]) -> i64 {
+    const SIXTEENTH: i64 = ONE / 16;
+    let qy = (i64::from(y) << SUBPIXEL_BITS) + i64::from(sy) * SIXTEENTH;
+    e.b * qy + e.c + e.a * i64::from(sx) * SIXTEENTH
 }
 
 /// [`row_spans`] of successive rows, from row `y0` up, without a division per row: each sloped
@@ -148,14 +155,11 @@ enum SampleEdge {
 impl SampleRows {
     /// The rows from `y0` up of the triangle with `edges`, within `[x0, x1)`.
     pub fn new(edges: &[Edge; 3], y0: i32, (x0, x1): (i32, i32), positions: &[[u8; 2]]) -> Self {
-        const SIXTEENTH: i64 = ONE / 16;
         let unused = SampleEdge::Horizontal { r: 0, dr: 0 };
         let mut out = [[unused; 3]; 8];
-        for (walks, &[sx, sy]) in out.iter_mut().zip(positions) {
-            let qy = (i64::from(y0) << SUBPIXEL_BITS) + i64::from(sy) * SIXTEENTH;
+        for (walks, &position) in out.iter_mut().zip(positions) {
             for (w, e) in walks.iter_mut().zip(edges) {
-                // `row_spans`'s `r`, the edge function at the sample of pixel 0.
-                let r = e.b * qy + e.c + e.a * i64::from(sx) * SIXTEENTH;
+                let r = at_sample(e, y0, position);
                 *w = match e.a.signum() {
                     1 => SampleEdge::Left(EdgeWalk::from_value(e, r)),
                     -1 => SampleEdge::Right(EdgeWalk::from_value(e, r)),
