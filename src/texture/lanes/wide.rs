@@ -17,7 +17,7 @@
 use std::arch::x86_64::*;
 
 use glam::Vec4;
-use prism_shaders::lanes::{Vec3x8, WIDE, Wide, from_fn8};
+use prism_shaders::lanes::{Vec3x8, WIDE, Wide, from_fn4, from_fn8};
 
 use super::super::padded::{UNORM8_HI, UNORM8_LO};
 use super::super::sampler::{CubeSampler, Filter};
@@ -213,11 +213,8 @@ pub(super) unsafe fn sample8(sampler: &CubeSampler<'_>, d: &Vec3x8) -> [Vec4; WI
         }
     } else if sampler.texels.bytes(sampler.map.size()) {
         let packed = padded.packed(sampler.map);
-        // Lanes l and l + 4 side by side in one register as below, from the RGBA8 copy: each
-        // lane's rows of two texels widened to eight 32-bit lanes, then the halves regrouped
-        // and the floats of the bytes.
-        let one = _mm256_set1_ps(1.0);
-        let (ca, cb) = (_mm256_sub_ps(one, f.a), _mm256_sub_ps(one, f.b));
+        // From the RGBA8 copy: each lane's rows of two texels widened to eight 32-bit lanes,
+        // the halves regrouped into lanes l and l + 4, then the floats of the bytes.
         let rows = |k: usize| {
             debug_assert!(
                 k + row + 1 < packed.len(),
@@ -229,44 +226,21 @@ pub(super) unsafe fn sample8(sampler: &CubeSampler<'_>, d: &Vec3x8) -> [Vec4; WI
             let widen = |p: *const u32| _mm256_cvtepu8_epi32(_mm_loadl_epi64(p.cast()));
             (widen(p), widen(p.add(row)))
         };
-        for l in 0..WIDE / 2 {
+        lerp_pairs(&f, &mut out, |l| {
             let ((p0, p1), (q0, q1)) = (rows(k[l]), rows(k[l + 4]));
-            let t = |p: __m256i, q: __m256i, hi: bool| {
-                unorm8x8(if hi {
-                    _mm256_permute2x128_si256::<0x31>(p, q)
-                } else {
-                    _mm256_permute2x128_si256::<0x20>(p, q)
-                })
-            };
-            let w = |v: __m256| _mm256_permutevar_ps(v, _mm256_set1_epi32(l as i32));
-            let (a, ca) = (w(f.a), w(ca));
-            let top = _mm256_add_ps(_mm256_mul_ps(t(p0, q0, false), ca), _mm256_mul_ps(t(p0, q0, true), a));
-            let bottom = _mm256_add_ps(_mm256_mul_ps(t(p1, q1, false), ca), _mm256_mul_ps(t(p1, q1, true), a));
-            let v = _mm256_add_ps(_mm256_mul_ps(top, w(cb)), _mm256_mul_ps(bottom, w(f.b)));
-            _mm_storeu_ps(out[l].as_mut().as_mut_ptr(), _mm256_castps256_ps128(v));
-            _mm_storeu_ps(out[l + 4].as_mut().as_mut_ptr(), _mm256_extractf128_ps::<1>(v));
-        }
+            let left = |p, q| unorm8x8(_mm256_permute2x128_si256::<0x20>(p, q));
+            let right = |p, q| unorm8x8(_mm256_permute2x128_si256::<0x31>(p, q));
+            [left(p0, q0), right(p0, q0), left(p1, q1), right(p1, q1)]
+        });
         special |= f.corner;
     } else {
         let texels = padded.texels(sampler.map);
-        // Lanes l and l + 4 side by side in one register, each lerped as
-        // (t00·(1 − α) + t10·α)·(1 − β) + (t01·(1 − α) + t11·α)·β, the scalar order.
-        let one = _mm256_set1_ps(1.0);
-        let (ca, cb) = (_mm256_sub_ps(one, f.a), _mm256_sub_ps(one, f.b));
         let load = |t: &Vec4| _mm_loadu_ps(t.as_ref().as_ptr());
-        for l in 0..WIDE / 2 {
+        lerp_pairs(&f, &mut out, |l| {
             // SAFETY: a bilinear footprint lies in the padded faces (`sse2::Footprint::k`).
             let (p, q) = (quad(texels, k[l], row), quad(texels, k[l + 4], row));
-            let t = |c: usize| _mm256_set_m128(load(q[c]), load(p[c]));
-            // Weight lane l in the low half, l + 4 in the high half.
-            let w = |v: __m256| _mm256_permutevar_ps(v, _mm256_set1_epi32(l as i32));
-            let (a, ca) = (w(f.a), w(ca));
-            let top = _mm256_add_ps(_mm256_mul_ps(t(0), ca), _mm256_mul_ps(t(1), a));
-            let bottom = _mm256_add_ps(_mm256_mul_ps(t(2), ca), _mm256_mul_ps(t(3), a));
-            let v = _mm256_add_ps(_mm256_mul_ps(top, w(cb)), _mm256_mul_ps(bottom, w(f.b)));
-            _mm_storeu_ps(out[l].as_mut().as_mut_ptr(), _mm256_castps256_ps128(v));
-            _mm_storeu_ps(out[l + 4].as_mut().as_mut_ptr(), _mm256_extractf128_ps::<1>(v));
-        }
+            from_fn4(|c| _mm256_set_m128(load(q[c]), load(p[c])))
+        });
     }
     scalar_lanes(&mut out, special, |l| sampler.scalar_texture(d.lane(l)));
     out
@@ -292,48 +266,72 @@ pub(super) unsafe fn sample_channel8(sampler: &CubeSampler<'_>, d: &Vec3x8, c: u
             *o = plane.get(k).copied().unwrap_or(0.0);
         }
     } else if sampler.texels.bytes(sampler.map.size()) {
+        // From the RGBA8 copy: each lane's pairs of texels, then byte `c` of each texel moved
+        // to the low byte of its 32-bit lane and the floats of the bytes.
         let packed = padded.packed(sampler.map);
-        // As below, from the RGBA8 copy: each lane's pairs of texels' bytes, byte `c` of each
-        // texel moved to the low byte of its 32-bit lane, then the floats of the bytes.
         // SAFETY: as below; the packed copy has one `u32` for each padded texel.
-        let p: [[i64; 2]; WIDE] = from_fn8(|l| pairs(packed, k[l], row));
-        let c = (c & 3) as i32;
+        let t = pair_lanes(&from_fn8(|l| pairs(packed, k[l], row)));
         // 32-bit lane d of each half takes byte 4d + c of its half, its other three bytes
         // zero (a shuffle index with the top bit set).
+        let c = (c & 3) as i32;
         let lane = |d: i32| (4 * d + c) | 0x8080_8000_u32 as i32;
         let pick = _mm256_setr_epi32(lane(0), lane(1), lane(2), lane(3), lane(0), lane(1), lane(2), lane(3));
-        let split = |r: usize| {
-            let bytes = |v: __m256i| _mm256_castsi256_ps(_mm256_shuffle_epi8(v, pick));
-            let a = bytes(_mm256_set_epi64x(p[5][r], p[4][r], p[1][r], p[0][r]));
-            let b = bytes(_mm256_set_epi64x(p[7][r], p[6][r], p[3][r], p[2][r]));
-            let float = |v: __m256| unorm8x8(_mm256_castps_si256(v));
-            (
-                float(_mm256_shuffle_ps::<0b10_00_10_00>(a, b)),
-                float(_mm256_shuffle_ps::<0b11_01_11_01>(a, b)),
-            )
-        };
-        let ((t00, t10), (t01, t11)) = (split(0), split(1));
-        out = lerp8(&f, [t00, t10, t01, t11]);
+        out = lerp8(
+            &f,
+            t.map(|v| unorm8x8(_mm256_shuffle_epi8(_mm256_castps_si256(v), pick))),
+        );
         special |= f.corner;
     } else {
         let plane = padded.plane(sampler.map, c & 3);
         // SAFETY: a bilinear footprint lies in the padded faces (`sse2::Footprint::k`).
-        let p: [[i64; 2]; WIDE] = from_fn8(|l| pairs(plane, k[l], row));
-        // Row r's pairs: lanes 0, 1, 4, 5 in one register and 2, 3, 6, 7 in the other (each
-        // half of a 256-bit shuffle is its own), then the footprints' left and right texels.
-        let split = |r: usize| {
-            let a = _mm256_castsi256_ps(_mm256_set_epi64x(p[5][r], p[4][r], p[1][r], p[0][r]));
-            let b = _mm256_castsi256_ps(_mm256_set_epi64x(p[7][r], p[6][r], p[3][r], p[2][r]));
-            (
-                _mm256_shuffle_ps::<0b10_00_10_00>(a, b),
-                _mm256_shuffle_ps::<0b11_01_11_01>(a, b),
-            )
-        };
-        let ((t00, t10), (t01, t11)) = (split(0), split(1));
-        out = lerp8(&f, [t00, t10, t01, t11]);
+        out = lerp8(&f, pair_lanes(&from_fn8(|l| pairs(plane, k[l], row))));
     }
     scalar_lanes(&mut out, special, |l| sampler.scalar_texture(d.lane(l)).as_ref()[c & 3]);
     out
+}
+
+/// Eight footprints' texels `[t00, t10, t01, t11]` in lanes, from each lane's pair of row 0
+/// (`[t00, t10]`) and of row 1 as 64-bit integers (`pairs`): row r's pairs of lanes 0, 1, 4, 5
+/// in one register and of 2, 3, 6, 7 in the other (each half of a 256-bit shuffle is its own),
+/// then the footprints' left and right texels.
+#[inline]
+#[target_feature(enable = "avx2")]
+fn pair_lanes(p: &[[i64; 2]; WIDE]) -> [__m256; 4] {
+    let split = |r: usize| {
+        let a = _mm256_castsi256_ps(_mm256_set_epi64x(p[5][r], p[4][r], p[1][r], p[0][r]));
+        let b = _mm256_castsi256_ps(_mm256_set_epi64x(p[7][r], p[6][r], p[3][r], p[2][r]));
+        (
+            _mm256_shuffle_ps::<0b10_00_10_00>(a, b),
+            _mm256_shuffle_ps::<0b11_01_11_01>(a, b),
+        )
+    };
+    let ((t00, t10), (t01, t11)) = (split(0), split(1));
+    [t00, t10, t01, t11]
+}
+
+/// The bilinear lerps of lanes `l` and `l + 4` side by side in one register, for each `l < 4`,
+/// their texels `[t00, t10, t01, t11]` from `texels(l)` (lane `l`'s RGBA in the low half,
+/// `l + 4`'s in the high), each lerped as (t00·(1 − α) + t10·α)·(1 − β) + (t01·(1 − α) +
+/// t11·α)·β, the scalar order; into `out`.
+#[inline]
+#[target_feature(enable = "avx2")]
+fn lerp_pairs(f: &Footprint, out: &mut [Vec4; WIDE], texels: impl Fn(usize) -> [__m256; 4]) {
+    let one = _mm256_set1_ps(1.0);
+    let (ca, cb) = (_mm256_sub_ps(one, f.a), _mm256_sub_ps(one, f.b));
+    for l in 0..WIDE / 2 {
+        let [t00, t10, t01, t11] = texels(l);
+        // Lane l's weights in the low half, l + 4's in the high half.
+        let w = |v: __m256| _mm256_permutevar_ps(v, _mm256_set1_epi32(l as i32));
+        let (a, ca) = (w(f.a), w(ca));
+        let top = _mm256_add_ps(_mm256_mul_ps(t00, ca), _mm256_mul_ps(t10, a));
+        let bottom = _mm256_add_ps(_mm256_mul_ps(t01, ca), _mm256_mul_ps(t11, a));
+        let v = _mm256_add_ps(_mm256_mul_ps(top, w(cb)), _mm256_mul_ps(bottom, w(f.b)));
+        // SAFETY: each store writes the four floats of one `Vec4`.
+        unsafe {
+            _mm_storeu_ps(out[l].as_mut().as_mut_ptr(), _mm256_castps256_ps128(v));
+            _mm_storeu_ps(out[l + 4].as_mut().as_mut_ptr(), _mm256_extractf128_ps::<1>(v));
+        }
+    }
 }
 
 /// The bilinear lerps of eight footprints, texels `[t00, t10, t01, t11]`, in the scalar order:
