@@ -23,7 +23,7 @@ use crate::interpolate::driver::DriverSetup;
 use crate::interpolate::{VaryingPlanes, Varyings};
 use crate::raster::{Coverage, RowWalk};
 use crate::state::{FillRule, FrontFace};
-use glam::DVec4;
+use glam::{DVec4, Vec4};
 
 /// Fractional bits of snapped window coordinates.
 pub const SUBPIXEL_BITS: u32 = 8;
@@ -96,6 +96,13 @@ impl Plane {
     #[inline(always)]
     pub fn along_row(&self, row_start: f32, i: f32) -> f32 {
         self.dx * i + row_start
+    }
+
+    /// Four lanes of the plane at offsets `(i, j)`: `dx·i + (c + dy·j)`, lane for lane
+    /// [`Plane::along_row`] of [`Plane::row_start`].
+    #[inline(always)]
+    pub fn along_rows4(&self, i: Vec4, j: Vec4) -> Vec4 {
+        Vec4::splat(self.dx) * i + (Vec4::splat(self.c) + Vec4::splat(self.dy) * j)
     }
 }
 

@@ -84,9 +84,9 @@ impl<V: Varyings> Tile<'_, '_, V> {
     {
         for &t in list {
             let (tri, e) = (binned(setup, t), binned_in(edges, t));
-            let (b, r) = (tri.bbox, self.rect);
-            for y in b[1].max(r[1])..b[3].min(r[3]) {
-                for x in b[0].max(r[0])..b[2].min(r[2]) {
+            let (xs, ys) = self.box_in_tile(tri);
+            for y in ys {
+                for x in xs.clone() {
                     let mask = covered(e, x, y, positions);
                     if mask == 0 {
                         continue;

@@ -97,9 +97,8 @@ impl<V: Varyings> Tile<'_, '_, V> {
         for &t in list {
             let (tri, e) = (binned(setup, t), binned_in(edges, t));
             let lanes = tri.planes.to_lanes();
-            let (b, r) = (tri.bbox, self.rect);
-            let ys = b[1].max(r[1])..b[3].min(r[3]);
-            let mut rows = SampleRows::new(e, ys.start, (b[0].max(r[0]), b[2].min(r[2])), positions);
+            let (xs, ys) = self.box_in_tile(tri);
+            let mut rows = SampleRows::new(e, ys.start, (xs.start, xs.end), positions);
             for y in ys {
                 let row = RowCover::new(rows.next_row(), positions.len());
                 for x in row.from..row.to {
@@ -194,15 +193,15 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let func = self.ctx.state.depth.func;
         let (lo, hi) = self.ctx.depth_bounds;
         let (i, j) = pixel.offset;
-        let plane = &tri.z;
         let mut live = 0;
         for g in 0..offsets.groups {
             let covered = (mask >> (4 * g)) & 0xF;
             if covered == 0 {
                 continue;
             }
-            let row = Vec4::splat(plane.c) + Vec4::splat(plane.dy) * (Vec4::splat(j) + offsets.dy[g]);
-            let z = Vec4::splat(plane.dx) * (Vec4::splat(i) + offsets.dx[g]) + row;
+            let z = tri
+                .z
+                .along_rows4(Vec4::splat(i) + offsets.dx[g], Vec4::splat(j) + offsets.dy[g]);
             let z = clamp_to_range4(z, lo, hi);
             // The four samples' depths, a plane apart: one bounds check for the four.
             const PLANE: usize = TILE * TILE;

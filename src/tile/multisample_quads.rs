@@ -32,7 +32,7 @@ use crate::framebuffer::ColorStore;
 use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings, fits_lanes};
 use crate::multisample::{RowCover, SampleRows, interpolation_offset};
 use crate::raster::{binned, binned_in};
-use crate::setup::{Plane, SetupTriangle, TrianglePixel};
+use crate::setup::{SetupTriangle, TrianglePixel};
 use crate::trace::{DepthOutcome, FragmentRecord, SampleMasks};
 
 /// One lane of a quad: its pixel in the triangle, its tile index, its built-ins and varyings.
@@ -79,8 +79,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             let (tri, e) = (binned(setup, t), binned_in(edges, t));
             let lanes = offsets.as_ref().map(|_| tri.planes.to_lanes());
             let fast = (lanes.as_ref(), offsets.as_ref());
-            let (b, r) = (tri.bbox, self.rect);
-            let (xs, ys) = (b[0].max(r[0])..b[2].min(r[2]), b[1].max(r[1])..b[3].min(r[3]));
+            let (xs, ys) = self.box_in_tile(tri);
             let mut walk = SampleRows::new(e, ys.start, (xs.start, xs.end), positions);
             // Tiles start at even pixels, so a quad never straddles two.
             for qy in (ys.start & !1..ys.end).step_by(2) {
@@ -224,20 +223,17 @@ impl<V: Varyings> Tile<'_, '_, V> {
             Vec4::from_array(px.map(|p| p.offset.0)),
             Vec4::from_array(px.map(|p| p.offset.1)),
         );
-        let at = |plane: &Plane, i: Vec4, j: Vec4| {
-            Vec4::splat(plane.dx) * i + (Vec4::splat(plane.c) + Vec4::splat(plane.dy) * j)
-        };
         let (lo, hi) = self.ctx.depth_bounds;
         let (z, inv_w) = (
-            clamp_to_range4(at(&tri.z, i, j), lo, hi).to_array(),
-            at(&tri.inv_w, i, j).to_array(),
+            clamp_to_range4(tri.z.along_rows4(i, j), lo, hi).to_array(),
+            tri.inv_w.along_rows4(i, j).to_array(),
         );
         // The varyings at the offsets, divided by their own `1/w` there.
         let (vi, vj) = (
             i + Vec4::from_array(ats.map(|a| a.0)),
             j + Vec4::from_array(ats.map(|a| a.1)),
         );
-        let w = Vec4::ONE / at(&tri.inv_w, vi, vj);
+        let w = Vec4::ONE / tri.inv_w.along_rows4(vi, vj);
         let mut values = [[0.0; WIDE]; MAX_COMPONENTS];
         planes.quad_at::<V>((vi, vj, w), &mut values, 0);
         from_fn4(|l| {

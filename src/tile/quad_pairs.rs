@@ -27,7 +27,7 @@ use crate::fragment::{FragmentIn, FragmentOutput, FragmentStage};
 use crate::framebuffer::ColorStore;
 use crate::interpolate::{LanePlanes, MAX_COMPONENTS, Varyings};
 use crate::raster::TILE;
-use crate::setup::{Plane, SetupTriangle};
+use crate::setup::SetupTriangle;
 
 /// The tile's quads waiting to be shaded in eight lanes: none or one between quads.
 pub(super) struct Pair<'s, V> {
@@ -71,13 +71,6 @@ impl<V> Pair<'_, V> {
     }
 }
 
-/// Four lanes of a plane at the quad's offsets `(i, j)`: `dx·i + (c + dy·j)`, as
-/// [`Plane::along_row`] of [`Plane::row_start`].
-#[inline(always)]
-fn plane4(p: &Plane, i: Vec4, j: Vec4) -> Vec4 {
-    Vec4::splat(p.dx) * i + (Vec4::splat(p.c) + Vec4::splat(p.dy) * j)
-}
-
 impl<V: Varyings> Tile<'_, '_, V> {
     /// Steps 1–3 of the quad of `tri` whose lower-left pixel is `at` (`covered`: the lanes the
     /// triangle covers), into the pair; shaded with the waiting quad if there is one.
@@ -106,7 +99,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
         let j = Vec4::from_array(offsets.map(|(_, y)| (y - tri.bbox[1]) as f32));
         // 1. Every lane's window depth, helpers included; 3. the early depth test.
         let (lo, hi) = self.ctx.depth_bounds;
-        let z = clamp_to_range4(plane4(&tri.z, i, j), lo, hi).to_array();
+        let z = clamp_to_range4(tri.z.along_rows4(i, j), lo, hi).to_array();
         let tested = st.depth.test && early;
         let live: [bool; 4] = if tested {
             // The quad's stored depths, two neighbours in each of two rows (`QUAD_ORDER`).
@@ -127,7 +120,7 @@ impl<V: Varyings> Tile<'_, '_, V> {
             return;
         }
         // 2. `1/w` and the varyings, into the pair's lanes.
-        let inv_w = plane4(&tri.inv_w, i, j);
+        let inv_w = tri.inv_w.along_rows4(i, j);
         let slot = usize::from(pair.waiting());
         let h = 4 * slot;
         planes.quad_at::<V>((i, j, Vec4::ONE / inv_w), &mut pair.varyings, h);

@@ -17,6 +17,8 @@
 //! them (`quad_pairs.rs`); the reference path, and every draw that models a driver's
 //! interpolation, shades each quad as it comes.
 
+use std::ops::Range;
+
 use glam::Vec4;
 use prism_shaders::lanes::{from_fn4, map4};
 
@@ -179,6 +181,13 @@ impl<V: Varyings> Tile<'_, '_, V> {
     #[inline(always)]
     pub(super) fn index(&self, (x, y): (i32, i32)) -> usize {
         (y - self.rect[1]) as usize * TILE + (x - self.rect[0]) as usize
+    }
+
+    /// The columns and rows of `tri`'s bounding box that lie in this tile.
+    #[inline(always)]
+    pub(super) fn box_in_tile(&self, tri: &SetupTriangle<V>) -> (Range<i32>, Range<i32>) {
+        let (b, r) = (tri.bbox, self.rect);
+        (b[0].max(r[0])..b[2].min(r[2]), b[1].max(r[1])..b[3].min(r[3]))
     }
 
     /// Steps 1–2 for the quad's four pixels `pixel(lane)`: window depth, 1/w and the varyings,
