@@ -66,3 +66,15 @@ pub use interpolate::Varyings;
 pub use pipeline::{DrawError, DrawReport, Pipeline};
 pub use state::State;
 pub use tile::ShadingPath;
+
+/// The unit tests' random numbers: Marsaglia's 64-bit xorshift (13, 7, 17) from `state`
+/// (not zero), each call the next state.
+#[cfg(test)]
+pub(crate) fn xorshift(mut state: u64) -> impl FnMut() -> u64 {
+    move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    }
+}

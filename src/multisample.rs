@@ -316,13 +316,8 @@ mod tests {
     /// intercepts), both windings, every bias, at 4 and 8 samples.
     #[test]
     fn row_spans_and_their_walk_are_the_per_sample_test() {
-        let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = move |n: i64| {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state % n as u64) as i64
-        };
+        let mut bits = crate::xorshift(0x9e37_79b9_7f4a_7c15);
+        let mut next = move |n: i64| (bits() % n as u64) as i64;
         let (mut rows, mut covered_samples) = (0, 0u64);
         for t in 0..3000 {
             let samples = if t % 2 == 0 { 4 } else { 8 };

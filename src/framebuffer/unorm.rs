@@ -215,15 +215,11 @@ mod tests {
             1e30,
             -1e30,
         ];
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut bits = crate::xorshift(0x2545_f491_4f6c_dd1d);
         let mut values: Vec<f32> = special.to_vec();
         values.extend((0..=2550).map(|k| k as f32 / 2550.0));
-        values.extend((0..20_000).map(|_| {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            f32::from_bits(seed as u32) // any bit pattern: NaNs, infinities, huge and tiny values
-        }));
+        // Any bit pattern: NaNs, infinities, huge and tiny values.
+        values.extend((0..20_000).map(|_| f32::from_bits(bits() as u32)));
         for w in values.windows(4) {
             let c = Vec4::new(w[0], w[1], w[2], w[3]);
             assert_eq!(pack_unorm8(c), [w[0], w[1], w[2], w[3]].map(to_unorm8), "{c:?}");
@@ -233,7 +229,7 @@ mod tests {
     /// Four colours at once against one at a time, on the same values of any bit pattern.
     #[test]
     fn four_colour_conversion_matches_one_colour() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut bits = crate::xorshift(0x9e37_79b9_7f4a_7c15);
         let mut values: Vec<f32> = vec![
             f32::NAN,
             f32::INFINITY,
@@ -247,9 +243,7 @@ mod tests {
             1.5 / 255.0,
         ];
         values.extend((0..40_000).map(|_| {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
+            let seed = bits();
             if seed.is_multiple_of(3) {
                 f32::from_bits(seed as u32)
             } else {

@@ -127,13 +127,8 @@ fn default_arithmetic_is_the_built_in_arithmetic() {
 fn lanes_are_bit_identical_to_the_type_arithmetic() {
     // Random planes and offsets, 13 components (as the chromatic shader's varyings).
     type V = (Vec3, Vec3, Vec3, Vec3, f32);
-    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-    let mut r = || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 40) as f32 / (1u64 << 24) as f32 * 200.0 - 100.0
-    };
+    let mut bits = crate::xorshift(0x9e37_79b9_7f4a_7c15);
+    let mut r = || (bits() >> 40) as f32 / (1u64 << 24) as f32 * 200.0 - 100.0;
     for _ in 0..2000 {
         let mut v = || {
             (

@@ -134,13 +134,8 @@ mod tests {
     /// the range small triangles give (and at its ends).
     #[test]
     fn rows_in_lanes_are_rows_one_centre_at_a_time() {
-        let mut seed = 0x853c_49e6_748f_ea9bu64;
-        let mut next = move |n: i32| {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed % (2 * n as u64 + 1)) as i32 - n
-        };
+        let mut bits = crate::xorshift(0x853c_49e6_748f_ea9b);
+        let mut next = move |n: i32| (bits() % (2 * n as u64 + 1)) as i32 - n;
         let (steps, values) = ((MASK_SIZE * ONE) as i32, 1 << 23);
         for k in 0..100_000 {
             let pick = |n: i32, r: i32| match k % 4 {

@@ -61,13 +61,8 @@ pub(crate) fn edges_of(v: [(i64, i64); 3], bias: [i64; 3]) -> [Edge; 3] {
 /// first row, at the middle vertex's row or between (where walks are advanced, not stepped).
 #[test]
 fn span_bounds_match_per_pixel_tests() {
-    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-    let mut next = move |n: i64| {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed % (2 * n as u64 + 1)) as i64 - n
-    };
+    let mut bits = crate::xorshift(0x9e37_79b9_7f4a_7c15);
+    let mut next = move |n: i64| (bits() % (2 * n as u64 + 1)) as i64 - n;
     let (mut checked, mut masks) = (0, 0);
     for k in 0..4000 {
         // Vertices around the 64×64 block: anywhere, or on pixel centres (where the middle
@@ -228,13 +223,8 @@ fn bins_equal_a_filter_of_every_triangle_by_tile() {
     let t = TILE as i32;
     let (w, h) = (8 * t + 5, 6 * t + 77);
     let grid = TileGrid::new(w as u32, h as u32);
-    let mut seed = 0x2545_f491_4f6c_dd1du64;
-    let mut next = move |n: i32| {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed % n as u64) as i32
-    };
+    let mut bits = crate::xorshift(0x2545_f491_4f6c_dd1d);
+    let mut next = move |n: i32| (bits() % n as u64) as i32;
     let chunks: Vec<Vec<SetupTriangle<()>>> = (0..37)
         .map(|_| {
             (0..next(60))
