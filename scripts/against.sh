@@ -35,6 +35,7 @@ for skip in channel-lookups early-z blending coverage-ids; do
   row "ablation: --ablate $skip" "${bench[@]}" benches/chromatic-sphere-20k.toml --ablate "$skip"
 done
 row "Fresnel torus scene" "${bench[@]}" assets/scenes/fresnel.toml --size 1024x1024
+row "ablation: the texels as floats (PRISM_TEXELS=floats)" PRISM_TEXELS=floats "${bench[@]}" assets/scenes/fresnel.toml --size 1024x1024
 row "default scene, sky box" "${bench[@]}" --size 1024x1024
 row "ablation: --ablate sky-last" "${bench[@]}" --size 1024x1024 --ablate sky-last
 row "ablation: sky off (--clear)" "${bench[@]}" --size 1024x1024 --clear 0,0,0,1

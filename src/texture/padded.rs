@@ -20,8 +20,9 @@
 //! And it can keep its texels as the RGBA8 bytes they came from ([`PaddedFaces::packed`], one
 //! `u32` a texel: a quarter of the floats, and one array for the four channels instead of a
 //! plane each), which the AVX2 kernel turns back into the very floats the texels hold
-//! (`unorm8`). Large maps read them ([`TexelStore`]): there the floats miss the caches more
-//! than the decoding costs.
+//! (`unorm8`). Where the floats miss the caches more than the decoding costs, lookups read
+//! them ([`TexelStore`]: whole texels where the lookups scatter over the map, everything on
+//! large maps).
 
 use std::sync::OnceLock;
 
@@ -49,40 +50,71 @@ pub(crate) struct PaddedFaces {
 }
 
 /// Which copy of a map's texels the AVX2 kernel's bilinear lookups read: the same bits from
-/// either (the tests compare both with the scalar sampler), a different speed.
+/// either (the tests compare both with the scalar sampler), a different speed, which depends on
+/// how the lookups move over the map. A single-channel lookup's footprint is two pairs of
+/// floats from the channel's plane, as many bytes as its RGBA8 texels, so the bytes save it no
+/// memory traffic, only cache space across the three planes, and their decoding costs. A whole
+/// texel's footprint is four times smaller as bytes, which pays where the footprints miss the
+/// caches as floats.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum TexelStore {
-    /// The bytes for faces of [`BYTES_FROM_SIZE`] texels and more, the floats below (the
-    /// default).
+    /// For lookups whose directions jump across the map from pixel to pixel (a curved
+    /// surface's reflection and refraction): whole texels from the bytes at every size, single
+    /// channels from the bytes from [`BYTES_FROM_SIZE`] and from the planes below it. The
+    /// default.
     #[default]
-    BySize,
+    Scattered,
+    /// For lookups whose neighbouring pixels read neighbouring texels (the sky box, less than a
+    /// texel a pixel at the usual sizes, whose footprints stay in the caches): everything from
+    /// the bytes from [`BYTES_FROM_SIZE`], from the floats below it.
+    Coherent,
     /// The floats, and a channel lookup the channel's plane.
     Floats,
     /// The RGBA8 bytes, decoded in the kernel.
     Bytes,
 }
 
-/// The face size from which [`TexelStore::BySize`] reads bytes. Measured on the chromatic
-/// sphere with `[environment] size` (tiles, one thread, `PRISM_TEXELS=floats|bytes` alternated,
-/// the least of six to eight runs, on a CPU with 1 MB of L2 and 32 MB of L3 for both cores):
-/// the bytes 4.7 % slower with 256² faces (6.3 MB of floats), 2 % faster with 384², 6 % with
-/// 512², 17 % with 1024² and 15 % with 2048².
+/// The face size from which [`TexelStore::Scattered`] reads single channels and
+/// [`TexelStore::Coherent`] everything from the bytes. Measured on an AMD EPYC Zen 3 (512 KB of
+/// L2 a core, 32 MB of L3 for both cores), `PRISM_TEXELS` alternated, tiles, one thread, the
+/// least of six to eight runs: on the chromatic sphere with `[environment] size`, every lookup
+/// from the bytes against the floats 4.7 % slower with 256² faces (6.3 MB of floats), 2 % faster
+/// with 384², 6 % with 512², 17 % with 1024² and 15 % with 2048²; its channel lookups alone
+/// from the bytes 7 % slower with 256² faces.
 pub const BYTES_FROM_SIZE: u32 = 512;
 
 impl TexelStore {
-    /// The store `PRISM_TEXELS` names (`floats` or `bytes`), else [`TexelStore::BySize`].
+    /// The store `PRISM_TEXELS` names (`floats` or `bytes`), else [`TexelStore::Scattered`].
     pub fn from_env() -> TexelStore {
         match std::env::var("PRISM_TEXELS").as_deref() {
             Ok("floats") => TexelStore::Floats,
             Ok("bytes") => TexelStore::Bytes,
-            _ => TexelStore::BySize,
+            _ => TexelStore::Scattered,
         }
     }
 
-    /// Whether lookups of a map of `size`² faces read its bytes.
-    pub fn bytes(self, size: u32) -> bool {
+    /// The store for coherent lookups where this is the default: [`TexelStore::Coherent`]
+    /// for [`TexelStore::Scattered`], an override as it is.
+    pub fn coherent(self) -> TexelStore {
         match self {
-            TexelStore::BySize => size >= BYTES_FROM_SIZE,
+            TexelStore::Scattered => TexelStore::Coherent,
+            other => other,
+        }
+    }
+
+    /// Whether whole-texel lookups of a map of `size`² faces read its bytes.
+    pub fn whole_bytes(self, size: u32) -> bool {
+        match self {
+            TexelStore::Scattered | TexelStore::Bytes => true,
+            TexelStore::Coherent => size >= BYTES_FROM_SIZE,
+            TexelStore::Floats => false,
+        }
+    }
+
+    /// Whether single-channel lookups of a map of `size`² faces read its bytes.
+    pub fn channel_bytes(self, size: u32) -> bool {
+        match self {
+            TexelStore::Scattered | TexelStore::Coherent => size >= BYTES_FROM_SIZE,
             TexelStore::Floats => false,
             TexelStore::Bytes => true,
         }
@@ -273,10 +305,31 @@ mod tests {
     }
 
     #[test]
-    fn the_default_store_reads_bytes_from_the_measured_size() {
+    fn the_stores_read_bytes_where_measured() {
         use super::{BYTES_FROM_SIZE, TexelStore};
-        assert!(!TexelStore::BySize.bytes(BYTES_FROM_SIZE - 1));
-        assert!(TexelStore::BySize.bytes(BYTES_FROM_SIZE));
-        assert!(TexelStore::Bytes.bytes(1) && !TexelStore::Floats.bytes(crate::texture::MAX_SIZE));
+        use crate::texture::MAX_SIZE;
+        let (below, at) = (BYTES_FROM_SIZE - 1, BYTES_FROM_SIZE);
+        for (store, whole, channel) in [
+            (TexelStore::Scattered, [true, true], [false, true]),
+            (TexelStore::Coherent, [false, true], [false, true]),
+            (TexelStore::Floats, [false, false], [false, false]),
+            (TexelStore::Bytes, [true, true], [true, true]),
+        ] {
+            assert_eq!([store.whole_bytes(below), store.whole_bytes(at)], whole, "{store:?}");
+            assert_eq!(
+                [store.channel_bytes(below), store.channel_bytes(at)],
+                channel,
+                "{store:?}"
+            );
+            assert_eq!([store.whole_bytes(1), store.whole_bytes(MAX_SIZE)], whole, "{store:?}");
+            assert_eq!(
+                [store.channel_bytes(1), store.channel_bytes(MAX_SIZE)],
+                channel,
+                "{store:?}"
+            );
+        }
+        assert_eq!(TexelStore::default().coherent(), TexelStore::Coherent);
+        assert_eq!(TexelStore::Floats.coherent(), TexelStore::Floats);
+        assert_eq!(TexelStore::Bytes.coherent(), TexelStore::Bytes);
     }
 }

@@ -163,7 +163,8 @@ pub struct CubeSampler<'a> {
     /// lookup (what the skip saves, measured by `prism bench --ablate channel-lookups`).
     pub channel_lookups: bool,
     /// Which copy of the texels the AVX2 kernel's bilinear lookups read (the same bits from
-    /// either): by default the RGBA8 bytes for large faces, the floats for small ones.
+    /// either): by default ([`TexelStore::Scattered`]) the RGBA8 bytes for whole texels, and
+    /// for single channels of large faces (the channel planes of small ones).
     pub texels: TexelStore,
 }
 

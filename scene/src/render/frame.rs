@@ -275,6 +275,9 @@ fn draw_sky<D: DrawCall, S: Environment>(
     let Some(sky) = &p.sky else {
         return Ok(None);
     };
+    // Neighbouring pixels look up neighbouring texels along the eye rays.
+    let coherent = env.coherent();
+    let env = coherent.as_ref().unwrap_or(env);
     let draw = Draw::with_program(&PreparedSky::TRIANGLE, &[0, 1, 2], SkyProgram { sky, env });
     let out = calls.issue(fb, &state(sky), &draw).map_err(|error| RenderError::Draw {
         object: "sky".into(),

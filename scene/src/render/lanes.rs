@@ -36,12 +36,25 @@ pub trait Environment: SamplerCube + Sync {
     /// The sampler of single lookups. Such programs are compiled once per `Single` type, not
     /// once per environment.
     fn single(&self) -> &Self::Single;
+    /// The sampler for coherent lookups, whose neighbouring pixels read neighbouring texels
+    /// (the sky's): the same values, read from the texels as
+    /// [`TexelStore::coherent`](prism::texture::TexelStore::coherent) says.
+    /// `None` where it is `self` (a trace's recording, which reads the scalar sampler).
+    fn coherent(&self) -> Option<Self>
+    where
+        Self: Sized,
+    {
+        None
+    }
 }
 
 impl<'a> Environment for prism::texture::CubeSampler<'a> {
     type Single = Self;
     fn single(&self) -> &Self {
         self
+    }
+    fn coherent(&self) -> Option<Self> {
+        Some(self.with_texel_store(self.texels.coherent()))
     }
 }
 
@@ -50,6 +63,12 @@ impl<'a> Environment for prism::texture::MipSampler<'a> {
     type Single = prism::texture::CubeSampler<'a>;
     fn single(&self) -> &Self::Single {
         &self.base
+    }
+    fn coherent(&self) -> Option<Self> {
+        Some(prism::texture::MipSampler::new(
+            self.base.with_texel_store(self.base.texels.coherent()),
+            self.levels,
+        ))
     }
 }
 

@@ -6,10 +6,10 @@
 //! A channel lookup reads each lane's footprint from the channel's plane as two pairs of
 //! neighbouring floats and shuffles the pairs into lanes (`VGATHERDPS` is slower here: see
 //! docs/performance.md); a whole-texel lookup reads each lane's four `vec4`s and lerps two
-//! lanes' RGBA in one register. Where the sampler reads bytes (`TexelStore`: large faces),
-//! both read the footprints' RGBA8 texels instead and turn each byte into its float exactly
-//! (`unorm8x8`) before the same lerps; a lane whose footprint covers a seamless corner, which
-//! has no bytes, goes to the scalar sampler.
+//! lanes' RGBA in one register. Where the sampler reads bytes (`TexelStore`: whole texels of
+//! scattered lookups, and everything on large faces), they read the footprints' RGBA8 texels
+//! instead and turn each byte into its float exactly (`unorm8x8`) before the same lerps; a lane
+//! whose footprint covers a seamless corner, which has no bytes, goes to the scalar sampler.
 //!
 //! These functions are `#[target_feature(enable = "avx2")]`: they may be called only on a CPU
 //! with AVX2, which a sampler's level guarantees (`CubeSampler::with_level`).
@@ -57,7 +57,7 @@ fn floats(v: __m256) -> Wide {
 /// `face_and_coords` and `texels` eight lanes wide.
 #[inline]
 #[target_feature(enable = "avx2")]
-unsafe fn footprint(sampler: &CubeSampler<'_>, d: &Vec3x8) -> Footprint {
+unsafe fn footprint(sampler: &CubeSampler<'_>, d: &Vec3x8, bytes: bool) -> Footprint {
     let (x, y, z) = (
         _mm256_loadu_ps(d.x.as_ptr()),
         _mm256_loadu_ps(d.y.as_ptr()),
@@ -140,7 +140,7 @@ unsafe fn footprint(sampler: &CubeSampler<'_>, d: &Vec3x8) -> Footprint {
         let ((i0, a), (j0, b)) = (bilinear(s), bilinear(t));
         (i0, j0, a, b)
     };
-    let corner = if sampler.seamless && sampler.filter != Filter::Nearest && sampler.texels.bytes(size as u32) {
+    let corner = if bytes && sampler.seamless && sampler.filter != Filter::Nearest {
         // i0 and j0 both at −1 or size − 1.
         let last = _mm256_set1_epi32(size - 1);
         let edge = |i| {
@@ -200,7 +200,8 @@ fn indices(k: __m256i) -> [usize; WIDE] {
 /// The CPU has AVX2.
 #[target_feature(enable = "avx2")]
 pub(super) unsafe fn sample8(sampler: &CubeSampler<'_>, d: &Vec3x8) -> [Vec4; WIDE] {
-    let f = footprint(sampler, d);
+    let bytes = sampler.texels.whole_bytes(sampler.map.size());
+    let f = footprint(sampler, d, bytes);
     let padded = sampler.map.padded(sampler.seamless);
     let row = padded.stride;
     let k = indices(f.k);
@@ -211,7 +212,7 @@ pub(super) unsafe fn sample8(sampler: &CubeSampler<'_>, d: &Vec3x8) -> [Vec4; WI
         for (o, &k) in out.iter_mut().zip(&k) {
             *o = texels.get(k).copied().unwrap_or(Vec4::ZERO);
         }
-    } else if sampler.texels.bytes(sampler.map.size()) {
+    } else if bytes {
         let packed = padded.packed(sampler.map);
         // From the RGBA8 copy: each lane's rows of two texels widened to eight 32-bit lanes,
         // the halves regrouped into lanes l and l + 4, then the floats of the bytes.
@@ -254,7 +255,8 @@ pub(super) unsafe fn sample8(sampler: &CubeSampler<'_>, d: &Vec3x8) -> [Vec4; WI
 /// The CPU has AVX2.
 #[target_feature(enable = "avx2")]
 pub(super) unsafe fn sample_channel8(sampler: &CubeSampler<'_>, d: &Vec3x8, c: usize) -> Wide {
-    let f = footprint(sampler, d);
+    let bytes = sampler.texels.channel_bytes(sampler.map.size());
+    let f = footprint(sampler, d, bytes);
     let padded = sampler.map.padded(sampler.seamless);
     let row = padded.stride;
     let k = indices(f.k);
@@ -265,7 +267,7 @@ pub(super) unsafe fn sample_channel8(sampler: &CubeSampler<'_>, d: &Vec3x8, c: u
         for (o, &k) in out.iter_mut().zip(&k) {
             *o = plane.get(k).copied().unwrap_or(0.0);
         }
-    } else if sampler.texels.bytes(sampler.map.size()) {
+    } else if bytes {
         // From the RGBA8 copy: each lane's pairs of texels, then byte `c` of each texel moved
         // to the low byte of its 32-bit lane and the floats of the bytes.
         let packed = padded.packed(sampler.map);
