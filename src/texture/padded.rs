@@ -21,8 +21,8 @@
 //! `u32` a texel: a quarter of the floats, and one array for the four channels instead of a
 //! plane each), which the AVX2 kernel turns back into the very floats the texels hold
 //! (`unorm8`). Where the floats miss the caches more than the decoding costs, lookups read
-//! them ([`TexelStore`]: whole texels where the lookups scatter over the map, single channels
-//! on large maps).
+//! them ([`TexelStore`]: whole texels where the lookups scatter over the map, everything on
+//! large maps).
 
 use std::sync::OnceLock;
 
@@ -64,19 +64,25 @@ pub enum TexelStore {
     /// default.
     #[default]
     Scattered,
+    /// For lookups whose neighbouring pixels read neighbouring texels (the sky box, about a
+    /// texel a pixel or less): the floats below [`BYTES_FROM_SIZE`], whose footprints stay in
+    /// the caches there, and everything from the bytes from it, where the float copy would
+    /// cost more memory and build time than its lookups save in a render of a few frames
+    /// (docs/performance.md).
+    Coherent,
     /// The floats, and a channel lookup the channel's plane.
     Floats,
     /// The RGBA8 bytes, decoded in the kernel.
     Bytes,
 }
 
-/// The face size from which [`TexelStore::Scattered`] reads single channels from the bytes.
-/// Measured on an AMD EPYC Zen 3 (512 KB of L2 a core, 32 MB of L3 for both cores),
-/// `PRISM_TEXELS` alternated, tiles, one thread, the least of six to eight runs: on the
-/// chromatic sphere with `[environment] size`, every lookup from the bytes against the floats
-/// 4.7 % slower with 256² faces (6.3 MB of floats), 2 % faster with 384², 6 % with 512², 17 %
-/// with 1024² and 15 % with 2048²; its channel lookups alone from the bytes 7 % slower with 256²
-/// faces.
+/// The face size from which [`TexelStore::Scattered`] reads single channels and
+/// [`TexelStore::Coherent`] everything from the bytes. Measured on an AMD EPYC Zen 3 (512 KB of
+/// L2 a core, 32 MB of L3 for both cores), `PRISM_TEXELS` alternated, tiles, one thread, the
+/// least of six to eight runs: on the chromatic sphere with `[environment] size`, every lookup
+/// from the bytes against the floats 4.7 % slower with 256² faces (6.3 MB of floats), 2 % faster
+/// with 384², 6 % with 512², 17 % with 1024² and 15 % with 2048²; its channel lookups alone
+/// from the bytes 7 % slower with 256² faces.
 pub const BYTES_FROM_SIZE: u32 = 512;
 
 impl TexelStore {
@@ -89,27 +95,28 @@ impl TexelStore {
         }
     }
 
-    /// The store for coherent lookups, whose neighbouring pixels read neighbouring texels (the
-    /// sky box, about a texel a pixel or less): the floats, whose footprints stay in the caches
-    /// there, where this is the default; an override as it is. Measured on the same CPU, a
-    /// 1024² frame of sky alone: from the bytes 6–13 % slower than from the floats with 256²
-    /// faces, 9–10 % with 1024², 12–13 % with 2048².
+    /// The store for coherent lookups where this is the default: [`TexelStore::Coherent`]
+    /// for [`TexelStore::Scattered`], an override as it is.
     pub fn coherent(self) -> TexelStore {
         match self {
-            TexelStore::Scattered => TexelStore::Floats,
+            TexelStore::Scattered => TexelStore::Coherent,
             other => other,
         }
     }
 
-    /// Whether whole-texel lookups read the bytes.
-    pub fn whole_bytes(self) -> bool {
-        self != TexelStore::Floats
+    /// Whether whole-texel lookups of a map of `size`² faces read its bytes.
+    pub fn whole_bytes(self, size: u32) -> bool {
+        match self {
+            TexelStore::Scattered | TexelStore::Bytes => true,
+            TexelStore::Coherent => size >= BYTES_FROM_SIZE,
+            TexelStore::Floats => false,
+        }
     }
 
     /// Whether single-channel lookups of a map of `size`² faces read its bytes.
     pub fn channel_bytes(self, size: u32) -> bool {
         match self {
-            TexelStore::Scattered => size >= BYTES_FROM_SIZE,
+            TexelStore::Scattered | TexelStore::Coherent => size >= BYTES_FROM_SIZE,
             TexelStore::Floats => false,
             TexelStore::Bytes => true,
         }
@@ -303,16 +310,27 @@ mod tests {
     fn the_stores_read_bytes_where_measured() {
         use super::{BYTES_FROM_SIZE, TexelStore};
         use crate::texture::MAX_SIZE;
+        let (below, at) = (BYTES_FROM_SIZE - 1, BYTES_FROM_SIZE);
         for (store, whole, channel) in [
-            (TexelStore::Scattered, true, [false, false, true, true]),
-            (TexelStore::Floats, false, [false; 4]),
-            (TexelStore::Bytes, true, [true; 4]),
+            (TexelStore::Scattered, [true, true], [false, true]),
+            (TexelStore::Coherent, [false, true], [false, true]),
+            (TexelStore::Floats, [false, false], [false, false]),
+            (TexelStore::Bytes, [true, true], [true, true]),
         ] {
-            assert_eq!(store.whole_bytes(), whole, "{store:?}");
-            let sizes = [1, BYTES_FROM_SIZE - 1, BYTES_FROM_SIZE, MAX_SIZE];
-            assert_eq!(sizes.map(|n| store.channel_bytes(n)), channel, "{store:?}");
+            assert_eq!([store.whole_bytes(below), store.whole_bytes(at)], whole, "{store:?}");
+            assert_eq!(
+                [store.channel_bytes(below), store.channel_bytes(at)],
+                channel,
+                "{store:?}"
+            );
+            assert_eq!([store.whole_bytes(1), store.whole_bytes(MAX_SIZE)], whole, "{store:?}");
+            assert_eq!(
+                [store.channel_bytes(1), store.channel_bytes(MAX_SIZE)],
+                channel,
+                "{store:?}"
+            );
         }
-        assert_eq!(TexelStore::default().coherent(), TexelStore::Floats);
+        assert_eq!(TexelStore::default().coherent(), TexelStore::Coherent);
         assert_eq!(TexelStore::Floats.coherent(), TexelStore::Floats);
         assert_eq!(TexelStore::Bytes.coherent(), TexelStore::Bytes);
     }

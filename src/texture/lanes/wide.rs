@@ -7,10 +7,9 @@
 //! neighbouring floats and shuffles the pairs into lanes (`VGATHERDPS` is slower here: see
 //! docs/performance.md); a whole-texel lookup reads each lane's four `vec4`s and lerps two
 //! lanes' RGBA in one register. Where the sampler reads bytes (`TexelStore`: whole texels of
-//! scattered lookups, and single channels of large faces), they read the footprints' RGBA8
-//! texels instead and turn each byte into its float exactly (`unorm8x8`) before the same lerps;
-//! a lane whose footprint covers a seamless corner, which has no bytes, goes to the scalar
-//! sampler.
+//! scattered lookups, and everything on large faces), they read the footprints' RGBA8 texels
+//! instead and turn each byte into its float exactly (`unorm8x8`) before the same lerps; a lane
+//! whose footprint covers a seamless corner, which has no bytes, goes to the scalar sampler.
 //!
 //! These functions are `#[target_feature(enable = "avx2")]`: they may be called only on a CPU
 //! with AVX2, which a sampler's level guarantees (`CubeSampler::with_level`).
@@ -201,7 +200,7 @@ fn indices(k: __m256i) -> [usize; WIDE] {
 /// The CPU has AVX2.
 #[target_feature(enable = "avx2")]
 pub(super) unsafe fn sample8(sampler: &CubeSampler<'_>, d: &Vec3x8) -> [Vec4; WIDE] {
-    let bytes = sampler.texels.whole_bytes();
+    let bytes = sampler.texels.whole_bytes(sampler.map.size());
     let f = footprint(sampler, d, bytes);
     let padded = sampler.map.padded(sampler.seamless);
     let row = padded.stride;
