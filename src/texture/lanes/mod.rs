@@ -12,9 +12,9 @@
 //!    bilinear range), `α = u − floor(u)`; for `NEAREST`, `min(trunc(s·W), W − 1)`;
 //! 3. **fetch and filter** per lane from the faces stored with borders (`padded.rs`), so the
 //!    2×2 footprint is four reads at fixed offsets even across a seam or a corner (for one
-//!    channel, two reads of two floats from its plane; in the AVX2 kernel on large faces, two
-//!    reads of two RGBA8 texels, decoded exactly), then the scalar sampler's lerps in its
-//!    order.
+//!    channel, two reads of two floats from its plane; in the AVX2 kernel, where `TexelStore`
+//!    says so, two reads of two RGBA8 texels, decoded exactly), then the scalar sampler's
+//!    lerps in its order.
 //!
 //! A lane whose direction the scalar sampler treats specially (zero, NaN or infinite
 //! components, or so small that `½/|ma|` overflows) is sampled by the scalar sampler itself.
