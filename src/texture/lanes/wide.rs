@@ -217,18 +217,12 @@ pub(super) unsafe fn sample8(sampler: &CubeSampler<'_>, d: &Vec3x8) -> [Vec4; WI
         // From the RGBA8 copy: each lane's rows of two texels widened to eight 32-bit lanes,
         // the halves regrouped into lanes l and l + 4, then the floats of the bytes.
         let rows = |k: usize| {
-            debug_assert!(
-                k + row + 1 < packed.len(),
-                "a bilinear footprint lies in the padded faces"
-            );
-            // SAFETY: the reads cover `k..k + 2` and `k + row..k + row + 2`, in the packed copy
-            // for a bilinear footprint (`sse2::Footprint::k`); unaligned loads.
-            let p = packed.as_ptr().add(k);
-            let widen = |p: *const u32| _mm256_cvtepu8_epi32(_mm_loadl_epi64(p.cast()));
-            (widen(p), widen(p.add(row)))
+            // SAFETY: as below; the packed copy has one `u32` for each padded texel.
+            let widen = |pair: i64| _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(pair));
+            pairs(packed, k, row).map(widen)
         };
         lerp_pairs(&f, &mut out, |l| {
-            let ((p0, p1), (q0, q1)) = (rows(k[l]), rows(k[l + 4]));
+            let ([p0, p1], [q0, q1]) = (rows(k[l]), rows(k[l + 4]));
             let left = |p, q| unorm8x8(_mm256_permute2x128_si256::<0x20>(p, q));
             let right = |p, q| unorm8x8(_mm256_permute2x128_si256::<0x31>(p, q));
             [left(p0, q0), right(p0, q0), left(p1, q1), right(p1, q1)]
