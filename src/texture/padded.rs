@@ -310,25 +310,20 @@ mod tests {
     fn the_stores_read_bytes_where_measured() {
         use super::{BYTES_FROM_SIZE, TexelStore};
         use crate::texture::MAX_SIZE;
-        let (below, at) = (BYTES_FROM_SIZE - 1, BYTES_FROM_SIZE);
+        // At the smallest size, just below and at the threshold, and the largest.
+        let sizes = [1, BYTES_FROM_SIZE - 1, BYTES_FROM_SIZE, MAX_SIZE];
         for (store, whole, channel) in [
-            (TexelStore::Scattered, [true, true], [false, true]),
-            (TexelStore::Coherent, [false, true], [false, true]),
-            (TexelStore::Floats, [false, false], [false, false]),
-            (TexelStore::Bytes, [true, true], [true, true]),
+            (TexelStore::Scattered, [true; 4], [false, false, true, true]),
+            (
+                TexelStore::Coherent,
+                [false, false, true, true],
+                [false, false, true, true],
+            ),
+            (TexelStore::Floats, [false; 4], [false; 4]),
+            (TexelStore::Bytes, [true; 4], [true; 4]),
         ] {
-            assert_eq!([store.whole_bytes(below), store.whole_bytes(at)], whole, "{store:?}");
-            assert_eq!(
-                [store.channel_bytes(below), store.channel_bytes(at)],
-                channel,
-                "{store:?}"
-            );
-            assert_eq!([store.whole_bytes(1), store.whole_bytes(MAX_SIZE)], whole, "{store:?}");
-            assert_eq!(
-                [store.channel_bytes(1), store.channel_bytes(MAX_SIZE)],
-                channel,
-                "{store:?}"
-            );
+            assert_eq!(sizes.map(|n| store.whole_bytes(n)), whole, "{store:?}");
+            assert_eq!(sizes.map(|n| store.channel_bytes(n)), channel, "{store:?}");
         }
         assert_eq!(TexelStore::default().coherent(), TexelStore::Coherent);
         assert_eq!(TexelStore::Floats.coherent(), TexelStore::Floats);
